@@ -1,0 +1,9 @@
+//! avalanche-simsol: the similarity solution for a finite granular mass (a snow or rock
+//! avalanche) sliding down an inclined plane with Coulomb and Voellmy bed friction.
+//!
+//! The physics ([`model`]) and the integrators ([`solver`]) are plain Rust; [`simulation`]
+//! drives them through the mode switches; [`outputs`] is the one table of outputs that the CSV,
+//! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files.
+
+pub mod model;
+pub mod solver;

@@ -1,0 +1,383 @@
+//! The equations of the similarity solution, all in one place (MODEL.md §2–§6):
+//! earth-pressure coefficients, the coefficients A..D, the right-hand side (4.14) with the
+//! `-ΔC/2` term, its analytic Jacobian, the early-time series (4.16)/(4.17) as corrected,
+//! and the switching functions of the active/passive/stick rule.
+
+use super::params::Parameters;
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The state `[x_c, u_c, g, g', f, f']` (dimensionless).
+pub type State = SVector<f64, 6>;
+/// A 6×6 Jacobian.
+pub type Jacobian = SMatrix<f64, 6, 6>;
+
+/// Indices into [`State`].
+pub const XC: usize = 0;
+pub const UC: usize = 1;
+pub const G: usize = 2;
+pub const GD: usize = 3;
+pub const F: usize = 4;
+pub const FD: usize = 5;
+
+/// Dimensionless volume V = π/2 (H0(0) = g = f = 1).
+pub const VOLUME: f64 = PI / 2.0;
+
+/// How one axis of the pile deforms.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Axis {
+    /// Rate > 0 (or starting at 0 with a positive acceleration): active earth pressure.
+    Extend,
+    /// Rate < 0: passive earth pressure.
+    Contract,
+    /// Rate held at 0: no earth pressure between active and passive makes the pile yield.
+    Stick,
+}
+
+impl Axis {
+    pub fn name(self) -> &'static str {
+        match self {
+            Axis::Extend => "extend",
+            Axis::Contract => "contract",
+            Axis::Stick => "stick",
+        }
+    }
+    fn passive(self) -> bool {
+        self == Axis::Contract
+    }
+}
+
+/// Earth-pressure coefficients (2.14), (2.15) with `k_y` built from the selected `k_x`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EarthPressure {
+    pub kx_act: f64,
+    pub kx_pass: f64,
+    /// `ky[x_passive][y_passive]`.
+    pub ky: [[f64; 2]; 2],
+}
+
+impl EarthPressure {
+    /// With δ the mean bed friction angle and φ the internal one (δ ≤ φ, checked by validation).
+    pub fn new(phi: f64, delta: f64) -> Self {
+        let c2 = phi.cos().powi(2);
+        let t2 = delta.tan().powi(2);
+        let r = (1.0 - (1.0 + t2) * c2).max(0.0).sqrt();
+        let kx_act = 2.0 / c2 * (1.0 - r) - 1.0;
+        let kx_pass = 2.0 / c2 * (1.0 + r) - 1.0;
+        let ky_of = |kx: f64, sign: f64| 0.5 * (kx + 1.0 + sign * ((kx - 1.0).powi(2) + 4.0 * t2).sqrt());
+        EarthPressure {
+            kx_act,
+            kx_pass,
+            ky: [[ky_of(kx_act, -1.0), ky_of(kx_act, 1.0)], [ky_of(kx_pass, -1.0), ky_of(kx_pass, 1.0)]],
+        }
+    }
+
+    pub fn kx(&self, x: Axis) -> f64 {
+        if x.passive() { self.kx_pass } else { self.kx_act }
+    }
+
+    pub fn ky(&self, x: Axis, y: Axis) -> f64 {
+        self.ky[x.passive() as usize][y.passive() as usize]
+    }
+}
+
+/// The coefficients of (4.14) for one set of parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coefficients {
+    /// A = sin ζ.
+    pub a: f64,
+    /// C = cos ζ tan δ̄.
+    pub c: f64,
+    /// ΔC = cos ζ (tan δ_front − tan δ_rear).
+    pub dc: f64,
+    /// ε_x cos ζ.
+    pub b_scale: f64,
+    /// (ε_y/ε_xy) cos ζ.
+    pub d_scale: f64,
+    /// π/(Ξ V); 0 without drag.
+    pub drag: f64,
+    pub earth: EarthPressure,
+}
+
+impl Coefficients {
+    pub fn new(p: &Parameters) -> Self {
+        let t = &p.tunables;
+        let (s, cz) = t.zeta.sin_cos();
+        let drag = if t.xi.is_infinite() { 0.0 } else { PI / (t.xi * VOLUME) };
+        Coefficients {
+            a: s,
+            c: cz * 0.5 * (t.delta_front.tan() + t.delta_rear.tan()),
+            dc: cz * (t.delta_front.tan() - t.delta_rear.tan()),
+            b_scale: p.eps_x * cz,
+            d_scale: p.eps_y() / p.eps_xy * cz,
+            drag,
+            earth: EarthPressure::new(p.phi, t.delta_mean()),
+        }
+    }
+
+    /// B for the given x-mode.
+    pub fn b(&self, x: Axis) -> f64 {
+        self.b_scale * self.earth.kx(x)
+    }
+
+    /// D for the given modes.
+    pub fn d(&self, x: Axis, y: Axis) -> f64 {
+        self.d_scale * self.earth.ky(x, y)
+    }
+
+    /// The centre's acceleration A − C without drag: > 0 means a pile at rest starts to move.
+    pub fn u1(&self) -> f64 {
+        self.a - self.c
+    }
+
+    /// Earth-pressure acceleration of g: 4BV/(π g² f) − ΔC/2 (g'' at g' = 0).
+    pub fn gdd_at_rest(&self, x: Axis, g: f64, f: f64) -> f64 {
+        4.0 * self.b(x) * VOLUME / (PI * g * g * f) - 0.5 * self.dc
+    }
+
+    /// Earth-pressure acceleration of f: 4DV/(π g f²) (f'' at f' = 0).
+    pub fn fdd_at_rest(&self, x: Axis, y: Axis, g: f64, f: f64) -> f64 {
+        4.0 * self.d(x, y) * VOLUME / (PI * g * f * f)
+    }
+}
+
+/// The discrete state that selects the right-hand side while the pile moves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Deformation {
+    pub x: Axis,
+    pub y: Axis,
+}
+
+/// The right-hand side (4.14) in the given deformation mode (a stuck axis has zero rate and
+/// acceleration).
+#[inline]
+pub fn rhs(c: &Coefficients, m: Deformation, y: &State) -> State {
+    let (u, g, gd, f, fd) = (y[UC], y[G], y[GD], y[F], y[FD]);
+    let au = u.abs();
+    let kappa = c.drag * f * g;
+    let ud = c.a - c.c * sgn(u) - kappa * u * au;
+    let gdd = match m.x {
+        Axis::Stick => 0.0,
+        x => c.gdd_at_rest(x, g, f) - 2.0 * kappa * au * gd,
+    };
+    let fdd = match m.y {
+        Axis::Stick => 0.0,
+        ym => c.fdd_at_rest(m.x, ym, g, f) - (c.c / au + kappa * au) * fd,
+    };
+    State::new(u, ud, gd, gdd, fd, fdd)
+}
+
+/// The analytic Jacobian of [`rhs`].
+pub fn jacobian(c: &Coefficients, m: Deformation, y: &State) -> Jacobian {
+    let (u, g, gd, f, fd) = (y[UC], y[G], y[GD], y[F], y[FD]);
+    let au = u.abs();
+    let su = sgn(u);
+    let kappa = c.drag * f * g;
+    let (kg, kf) = (c.drag * f, c.drag * g);
+    let mut j = Jacobian::zeros();
+    j[(XC, UC)] = 1.0;
+    j[(UC, UC)] = -2.0 * kappa * au;
+    j[(UC, G)] = -kg * u * au;
+    j[(UC, F)] = -kf * u * au;
+    j[(G, GD)] = 1.0;
+    if m.x != Axis::Stick {
+        let gg = c.gdd_at_rest(m.x, g, f) + 0.5 * c.dc; // 4BV/(π g² f)
+        j[(GD, UC)] = -2.0 * kappa * su * gd;
+        j[(GD, G)] = -2.0 * gg / g - 2.0 * kg * au * gd;
+        j[(GD, GD)] = -2.0 * kappa * au;
+        j[(GD, F)] = -gg / f - 2.0 * kf * au * gd;
+    }
+    j[(F, FD)] = 1.0;
+    if m.y != Axis::Stick {
+        let ff = c.fdd_at_rest(m.x, m.y, g, f);
+        j[(FD, UC)] = (c.c * su / (u * u) - kappa * su) * fd;
+        j[(FD, G)] = -ff / g - kg * au * fd;
+        j[(FD, F)] = -2.0 * ff / f - kf * au * fd;
+        j[(FD, FD)] = -(c.c / au + kappa * au);
+    }
+    j
+}
+
+#[inline]
+fn sgn(u: f64) -> f64 {
+    if u > 0.0 {
+        1.0
+    } else if u < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+/// The switching rule of MODEL.md §6 for one axis whose rate is 0: the accelerations with
+/// active (`a`) and passive (`p`) pressure decide extend, contract or stick; ties go to active.
+pub fn decide(a: f64, p: f64) -> Axis {
+    if a >= 0.0 {
+        Axis::Extend
+    } else if p < 0.0 {
+        Axis::Contract
+    } else {
+        Axis::Stick
+    }
+}
+
+/// The x-axis switching accelerations (a, p) at the given g, f (g' = 0).
+pub fn x_switch(c: &Coefficients, g: f64, f: f64) -> (f64, f64) {
+    (c.gdd_at_rest(Axis::Extend, g, f), c.gdd_at_rest(Axis::Contract, g, f))
+}
+
+/// The y-axis switching accelerations (a, p) at f' = 0, for the current x-mode.
+pub fn y_switch(c: &Coefficients, x: Axis, g: f64, f: f64) -> (f64, f64) {
+    (c.fdd_at_rest(x, Axis::Extend, g, f), c.fdd_at_rest(x, Axis::Contract, g, f))
+}
+
+/// The early-time series (4.16)/(4.17) of a pile starting from rest at (x0, g0, f0) with all
+/// rates zero, with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2) and the fourth-order
+/// coefficients used to choose the hand-over time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Series {
+    pub x0: f64,
+    pub g0: f64,
+    pub f0: f64,
+    pub u1: f64,
+    pub u3: f64,
+    pub g2: f64,
+    pub f2: f64,
+    /// Truncation-error coefficients: u_c⁽⁵⁾(0), g⁽⁴⁾(0), f⁽⁴⁾(0).
+    pub u5: f64,
+    pub g4: f64,
+    pub f4: f64,
+    pub mode: Deformation,
+}
+
+impl Series {
+    /// The series for a start from rest; `None` when the pile cannot start (u1 ≤ 0).
+    pub fn new(c: &Coefficients, x0: f64, g0: f64, f0: f64) -> Option<Self> {
+        let u1 = c.u1();
+        if !(u1 > 0.0) {
+            return None;
+        }
+        let (a, p) = x_switch(c, g0, f0);
+        let x = decide(a, p);
+        let g2 = match x {
+            Axis::Extend => a,
+            Axis::Contract => p,
+            Axis::Stick => 0.0,
+        };
+        // f2 (1 + C/u1) = 4DV/(π g f²) > 0 always: the pile extends sideways from rest.
+        let y = Axis::Extend;
+        let fdd0 = c.fdd_at_rest(x, y, g0, f0);
+        let f2 = fdd0 / (1.0 + c.c / u1);
+        let kappa0 = c.drag * f0 * g0;
+        let u3 = -2.0 * kappa0 * u1 * u1;
+        // Fourth-order terms (derived by matching powers of t in (4.14)); used only for the
+        // truncation-error estimate that sets the hand-over time.
+        let kappa2 = c.drag * (g2 * f0 + f2 * g0);
+        let u5 = -(8.0 * kappa0 * u1 * u3 + 12.0 * kappa2 * u1 * u1);
+        let g4 = if x == Axis::Stick {
+            0.0
+        } else {
+            let gg0 = a + 0.5 * c.dc; // 4BV/(π g0² f0) for the selected pressure
+            let gg0 = if x == Axis::Contract { p + 0.5 * c.dc } else { gg0 };
+            gg0 * (-2.0 * g2 / g0 - f2 / f0) - 4.0 * kappa0 * u1 * g2
+        };
+        let f4 = (-fdd0 * (0.5 * g2 / g0 + f2 / f0) + c.c * f2 * u3 / (6.0 * u1 * u1) - kappa0 * u1 * f2)
+            / (0.5 + c.c / (6.0 * u1));
+        Some(Series { x0, g0, f0, u1, u3, g2, f2, u5, g4, f4, mode: Deformation { x, y } })
+    }
+
+    /// The state at time `t` after the start.
+    pub fn eval(&self, t: f64) -> State {
+        let t2 = t * t;
+        State::new(
+            self.x0 + self.u1 * t2 / 2.0 + self.u3 * t2 * t2 / 24.0,
+            self.u1 * t + self.u3 * t2 * t / 6.0,
+            self.g0 + self.g2 * t2 / 2.0,
+            self.g2 * t,
+            self.f0 + self.f2 * t2 / 2.0,
+            self.f2 * t,
+        )
+    }
+
+    /// Estimated truncation error of each component at time `t` (the first neglected term).
+    pub fn truncation(&self, t: f64) -> State {
+        let t3 = t * t * t;
+        State::new(
+            (self.u5 * t3 * t3 / 720.0).abs(),
+            (self.u5 * t3 * t * t / 120.0).abs(),
+            (self.g4 * t3 * t / 24.0).abs(),
+            (self.g4 * t3 / 6.0).abs(),
+            (self.f4 * t3 * t / 24.0).abs(),
+            (self.f4 * t3 / 6.0).abs(),
+        )
+    }
+
+    /// The hand-over time: the largest `t ≤ t_max` (found by halving) at which every component's
+    /// truncation error is below `0.01 (atol + rtol |y|)`.
+    pub fn handover_time(&self, rtol: f64, atol: f64, t_max: f64) -> f64 {
+        let mut t = t_max.min(0.5);
+        for _ in 0..200 {
+            let y = self.eval(t);
+            let e = self.truncation(t);
+            if (0..6).all(|i| e[i] <= 0.01 * (atol + rtol * y[i].abs())) {
+                return t;
+            }
+            t *= 0.5;
+        }
+        t
+    }
+}
+
+/// Closed form of the rigid centre u' = a − k u|u| (a = A − C, k ≥ 0) from (x0, u0 ≥ 0) over a
+/// time τ ≥ 0, valid while u stays > 0; returns (x, u). Used for Ξ = ∞ and for the rigid pile.
+pub fn centre_closed_form(a: f64, k: f64, x0: f64, u0: f64, tau: f64) -> (f64, f64) {
+    if k == 0.0 {
+        return (x0 + u0 * tau + 0.5 * a * tau * tau, u0 + a * tau);
+    }
+    if a == 0.0 {
+        let d = 1.0 + k * u0 * tau;
+        return (x0 + d.ln() / k, u0 / d);
+    }
+    if a > 0.0 {
+        let s = (a / k).sqrt();
+        let r = (a * k).sqrt();
+        if u0 == s {
+            return (x0 + s * tau, s);
+        }
+        if u0 < s {
+            // u = s tanh(rτ + c), x = ln(cosh(rτ+c)/cosh c)/k
+            let c0 = (u0 / s).atanh();
+            let z = r * tau + c0;
+            let lnratio = (z - c0) + ((1.0 + (-2.0 * z).exp()) / (1.0 + (-2.0 * c0).exp())).ln();
+            (x0 + lnratio / k, s * z.tanh())
+        } else {
+            // u = s coth(rτ + c), x = ln(sinh(rτ+c)/sinh c)/k
+            let c0 = (s / u0).atanh();
+            let z = r * tau + c0;
+            let lnratio = (z - c0) + ((-(-2.0 * z).exp()).ln_1p() - (-(-2.0 * c0).exp()).ln_1p());
+            (x0 + lnratio / k, s / z.tanh())
+        }
+    } else {
+        // u = s tan(c − rτ), x = ln(cos(c − rτ)/cos c)/k, valid until rτ = c
+        let s = (-a / k).sqrt();
+        let r = (-a * k).sqrt();
+        let c0 = (u0 / s).atan();
+        let z = c0 - r * tau;
+        (x0 + (z.cos() / c0.cos()).ln() / k, s * z.tan())
+    }
+}
+
+/// The time at which the rigid centre of [`centre_closed_form`] comes to rest (∞ if never).
+pub fn centre_stop_time(a: f64, k: f64, u0: f64) -> f64 {
+    if a >= 0.0 || u0 <= 0.0 {
+        return if u0 <= 0.0 && a <= 0.0 { 0.0 } else { f64::INFINITY };
+    }
+    if k == 0.0 {
+        u0 / (-a)
+    } else {
+        let s = (-a / k).sqrt();
+        let r = (-a * k).sqrt();
+        (u0 / s).atan() / r
+    }
+}

@@ -1,0 +1,7 @@
+//! The physics: parameters, coefficients, equations. Knows nothing of FMI, Zenoh, files or the CLI.
+
+pub mod equations;
+pub mod params;
+
+pub use equations::*;
+pub use params::*;

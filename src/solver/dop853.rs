@@ -1,0 +1,1 @@
+pub use super::dopri5::Dopri5 as Dop853; // placeholder until the DOP853 file lands

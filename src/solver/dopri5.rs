@@ -1,0 +1,204 @@
+//! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output and
+//! Hairer's stiffness test (used by `auto`).
+
+use super::{OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use crate::model::State;
+
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Hairer's stiffness test: h·|λ| estimate above this counts as a stiff step.
+const STIFF_HLAMB: f64 = 3.25;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Dopri5 {
+    tol: Tolerances,
+    t_prev: f64,
+    t: f64,
+    y: State,
+    /// f(t, y) (first stage of the next step, FSAL).
+    f: State,
+    h: f64,
+    ctrl: PiController,
+    /// Dense output coefficients of the last accepted step.
+    rcont: [State; 5],
+    stats: Stats,
+    /// Consecutive stiff / non-stiff verdicts of the stiffness test.
+    stiff_count: u32,
+    nonstiff_count: u32,
+}
+
+impl Dopri5 {
+    /// True once the stiffness test has flagged 15 of the recent accepted steps as stiff
+    /// (Hairer's criterion), i.e. the step size is limited by stability, not accuracy.
+    pub fn is_stiff(&self) -> bool {
+        self.stiff_count >= 15
+    }
+
+    /// Resets the stiffness test.
+    pub fn clear_stiffness(&mut self) {
+        self.stiff_count = 0;
+        self.nonstiff_count = 0;
+    }
+
+    /// Continues from a state with a known step size (used by `auto` when it hands over).
+    pub fn set_h(&mut self, h: f64) {
+        self.h = h;
+    }
+}
+
+impl Stepper for Dopri5 {
+    fn new(tol: Tolerances) -> Self {
+        let z = State::zeros();
+        Dopri5 {
+            tol,
+            t_prev: 0.0,
+            t: 0.0,
+            y: z,
+            f: z,
+            h: 0.0,
+            ctrl: PiController::new(4),
+            rcont: [z; 5],
+            stats: Stats::default(),
+            stiff_count: 0,
+            nonstiff_count: 0,
+        }
+    }
+
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.t_prev = t;
+        self.t = t;
+        self.y = y;
+        self.f = sys.rhs(&y);
+        self.stats.rhs_evals += 1;
+        self.h = initial_step(sys, &y, &self.f, 5, &self.tol, &mut self.stats);
+        self.ctrl.reset();
+        self.rcont = [y, State::zeros(), State::zeros(), State::zeros(), State::zeros()];
+        self.clear_stiffness();
+    }
+
+    fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
+        loop {
+            let (h, clipped) = clip_step(self.t, self.h, t_limit);
+            if !(h >= h_min(self.t)) {
+                return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+            }
+            let y = &self.y;
+            let k1 = self.f;
+            let k2 = sys.rhs(&(y + k1 * (h * A21)));
+            let k3 = sys.rhs(&(y + (k1 * A31 + k2 * A32) * h));
+            let k4 = sys.rhs(&(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
+            let k5 = sys.rhs(&(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
+            let ysti = y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h;
+            let k6 = sys.rhs(&ysti);
+            let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+            let k7 = sys.rhs(&y1);
+            self.stats.rhs_evals += 6;
+            let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
+            let err = error_norm(&e, y, &y1, &self.tol);
+            if !err.is_finite() {
+                // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
+                self.stats.rejected += 1;
+                self.h = h * 0.25;
+                self.ctrl.last_rejected = true;
+                if !(self.h >= h_min(self.t)) {
+                    return Err(SolverError::NonFinite { t: self.t });
+                }
+                continue;
+            }
+            let (accept, hnew) = self.ctrl.control(err, h, self.tol.h_max);
+            if !accept {
+                self.stats.rejected += 1;
+                self.h = hnew;
+                continue;
+            }
+            // Stiffness test (Hairer): h |λ| ≈ h ‖k7 − k6‖ / ‖y1 − ysti‖.
+            let stden = (y1 - ysti).norm_squared();
+            if stden > 0.0 {
+                let hlamb = h * ((k7 - k6).norm_squared() / stden).sqrt();
+                if hlamb > STIFF_HLAMB {
+                    self.nonstiff_count = 0;
+                    self.stiff_count += 1;
+                } else {
+                    self.nonstiff_count += 1;
+                    if self.nonstiff_count >= 6 {
+                        self.stiff_count = 0;
+                    }
+                }
+            }
+            let ydiff = y1 - y;
+            let bspl = k1 * h - ydiff;
+            self.rcont = [
+                *y,
+                ydiff,
+                bspl,
+                ydiff - k7 * h - bspl,
+                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+            ];
+            self.t_prev = self.t;
+            self.t = if clipped { t_limit } else { self.t + h };
+            self.y = y1;
+            self.f = k7;
+            // A step shortened to land on t_limit says nothing against the step proposed before.
+            self.h = if clipped { hnew.max(self.h) } else { hnew };
+            self.stats.steps += 1;
+            return Ok(());
+        }
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn y(&self) -> &State {
+        &self.y
+    }
+    fn dense(&self, t: f64) -> State {
+        let h = self.t - self.t_prev;
+        if h == 0.0 {
+            return self.y;
+        }
+        let s = (t - self.t_prev) / h;
+        let s1 = 1.0 - s;
+        let r = &self.rcont;
+        r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
+    }
+    fn stats(&self) -> &Stats {
+        &self.stats
+    }
+    fn h_next(&self) -> f64 {
+        self.h
+    }
+}

@@ -1,0 +1,310 @@
+//! Integrators: one method per file, all with the same interface ([`Stepper`]), plain `Copy`
+//! state, no allocation. Step control, the error norm and event location live here, apart from
+//! the right-hand side.
+
+pub mod auto;
+pub mod dop853;
+pub mod dopri5;
+pub mod events;
+pub mod rk4;
+pub mod rodas4;
+
+use crate::model::{Jacobian, State};
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// What an integrator integrates: an autonomous system with an analytic Jacobian.
+pub trait OdeSystem {
+    fn rhs(&self, y: &State) -> State;
+    fn jacobian(&self, y: &State) -> Jacobian;
+}
+
+/// The integration methods.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Method {
+    /// Classical Runge–Kutta 4 with a fixed step.
+    Rk4,
+    /// Dormand–Prince 5(4), PI step control, 4th-order dense output (the default).
+    Dopri5,
+    /// Dormand–Prince 8(5,3) with 7th-order dense output, for tight tolerances.
+    Dop853,
+    /// RODAS4, an L-stable Rosenbrock method of order 4 with analytic Jacobian.
+    Rodas4,
+    /// Dopri5 with stiffness detection, switching to Rodas4 and back.
+    Auto,
+}
+
+impl Method {
+    pub const ALL: [Method; 5] = [Method::Rk4, Method::Dopri5, Method::Dop853, Method::Rodas4, Method::Auto];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Rk4 => "rk4",
+            Method::Dopri5 => "dopri5",
+            Method::Dop853 => "dop853",
+            Method::Rodas4 => "rodas4",
+            Method::Auto => "auto",
+        }
+    }
+
+    /// Order of convergence of the method's solution.
+    pub fn order(self) -> u32 {
+        match self {
+            Method::Rk4 | Method::Rodas4 => 4,
+            Method::Dopri5 | Method::Auto => 5,
+            Method::Dop853 => 8,
+        }
+    }
+
+    pub fn from_name(s: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == s)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Tolerances and step limits.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Tolerances {
+    /// Relative tolerance (adaptive methods).
+    pub rtol: f64,
+    /// Absolute tolerance (adaptive methods).
+    pub atol: f64,
+    /// The step of the fixed-step method (rk4), dimensionless time.
+    pub h_fixed: f64,
+    /// Largest step any method may take, dimensionless time.
+    pub h_max: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances { rtol: 1e-8, atol: 1e-10, h_fixed: 1e-2, h_max: f64::INFINITY }
+    }
+}
+
+/// Work counters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Stats {
+    pub steps: u64,
+    pub rejected: u64,
+    pub rhs_evals: u64,
+    pub jac_evals: u64,
+    pub lu_decompositions: u64,
+    /// Switches between the explicit and the implicit method (auto only).
+    pub method_switches: u64,
+}
+
+impl Stats {
+    pub fn add(&mut self, o: &Stats) {
+        self.steps += o.steps;
+        self.rejected += o.rejected;
+        self.rhs_evals += o.rhs_evals;
+        self.jac_evals += o.jac_evals;
+        self.lu_decompositions += o.lu_decompositions;
+        self.method_switches += o.method_switches;
+    }
+}
+
+/// Why an integrator could not go on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SolverError {
+    /// The step size fell below the resolution of the time axis.
+    StepSizeTooSmall { t: f64, h: f64 },
+    /// The right-hand side or the solution became NaN or infinite.
+    NonFinite { t: f64 },
+    /// The Rosenbrock matrix I − γhJ was singular.
+    SingularMatrix { t: f64 },
+}
+
+impl fmt::Display for SolverError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolverError::StepSizeTooSmall { t, h } => {
+                write!(f, "step size {h:e} too small at t = {t} (the problem may need another method or a looser tolerance)")
+            }
+            SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
+            SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+/// The common interface of every integrator.
+///
+/// A stepper holds its own time, state, step-size history and the dense output of its last
+/// accepted step `[t_prev, t]`. `reset` starts it afresh (after a discontinuity of the
+/// right-hand side); `step` takes exactly one accepted step that ends at or before `t_limit`,
+/// landing exactly on `t_limit` when it reaches it.
+pub trait Stepper: Copy {
+    fn new(tol: Tolerances) -> Self;
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError>;
+    fn t(&self) -> f64;
+    fn t_prev(&self) -> f64;
+    fn y(&self) -> &State;
+    /// The dense output at `t` in `[t_prev, t]`.
+    fn dense(&self, t: f64) -> State;
+    fn stats(&self) -> &Stats;
+    /// The step size the stepper would try next.
+    fn h_next(&self) -> f64;
+}
+
+/// RMS error norm of Hairer's codes: sqrt(mean((e_i / (atol + rtol max(|y0_i|, |y1_i|)))²)).
+#[inline]
+pub fn error_norm(e: &State, y0: &State, y1: &State, tol: &Tolerances) -> f64 {
+    let mut s = 0.0;
+    for i in 0..6 {
+        let sk = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
+        let r = e[i] / sk;
+        s += r * r;
+    }
+    (s / 6.0).sqrt()
+}
+
+/// Hairer's initial step-size guess (HINIT) for a method of order `order`.
+pub fn initial_step<S: OdeSystem>(sys: &S, y: &State, f0: &State, order: u32, tol: &Tolerances, stats: &mut Stats) -> f64 {
+    let sk = y.map(|v| tol.atol + tol.rtol * v.abs());
+    let dnf = (f0.component_div(&sk)).norm_squared() / 6.0;
+    let dny = (y.component_div(&sk)).norm_squared() / 6.0;
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
+    h = h.min(tol.h_max);
+    let y1 = y + f0 * h;
+    let f1 = sys.rhs(&y1);
+    stats.rhs_evals += 1;
+    let der2 = ((f1 - f0).component_div(&sk)).norm() / 6f64.sqrt() / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 { (h * 1e-3).max(1e-6) } else { (0.01 / der12).powf(1.0 / (order as f64 + 1.0)) };
+    let h = (100.0 * h).min(h1).min(tol.h_max);
+    if h.is_finite() && h > 0.0 { h } else { 1e-6 }
+}
+
+/// The proposed step from `t` towards `t_limit`: `h` clipped to land on `t_limit` (and stretched
+/// to land on it when it is within 1 % beyond). Returns (step, whether it was clipped).
+#[inline]
+pub fn clip_step(t: f64, h: f64, t_limit: f64) -> (f64, bool) {
+    let rest = t_limit - t;
+    if h >= rest * 0.99 { (rest, true) } else { (h, false) }
+}
+
+/// Smallest admissible step at time `t`.
+#[inline]
+pub fn h_min(t: f64) -> f64 {
+    16.0 * f64::EPSILON * t.abs().max(1.0)
+}
+
+/// Hairer's PI step-size controller (DOPRI5/DOP853 form), plain data.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PiController {
+    /// Exponent 1/(q+1) − 0.75 β, with q the order of the error estimate.
+    pub expo1: f64,
+    pub beta: f64,
+    pub fac_old: f64,
+    pub last_rejected: bool,
+}
+
+impl PiController {
+    pub fn new(error_order: u32) -> Self {
+        let beta = 0.04;
+        PiController { expo1: 1.0 / (error_order as f64 + 1.0) - 0.75 * beta, beta, fac_old: 1e-4, last_rejected: false }
+    }
+
+    /// Given the error norm of a step of size h, whether to accept it and the next step size.
+    pub fn control(&mut self, err: f64, h: f64, h_max: f64) -> (bool, f64) {
+        const SAFE: f64 = 0.9;
+        const FACC1: f64 = 5.0; // 1/fac1, fac1 = 0.2 (dopri5 default; shrink at most 5×)
+        const FACC2: f64 = 0.1; // 1/fac2, fac2 = 10 (grow at most 10×)
+        let fac11 = err.powf(self.expo1);
+        if err <= 1.0 {
+            let fac = (fac11 / self.fac_old.powf(self.beta) / SAFE).clamp(FACC2, FACC1);
+            let mut hnew = (h / fac).min(h_max);
+            if self.last_rejected {
+                hnew = hnew.min(h);
+            }
+            self.fac_old = err.max(1e-4);
+            self.last_rejected = false;
+            (true, hnew)
+        } else {
+            let hnew = h / (fac11 / SAFE).min(FACC1);
+            self.last_rejected = true;
+            (false, hnew)
+        }
+    }
+
+    pub fn reset(&mut self) {
+        self.fac_old = 1e-4;
+        self.last_rejected = false;
+    }
+}
+
+/// Any of the integrators, dispatched by match (all plain `Copy` data).
+#[derive(Debug, Clone, Copy)]
+pub enum Integrator {
+    Rk4(rk4::Rk4),
+    Dopri5(dopri5::Dopri5),
+    Dop853(dop853::Dop853),
+    Rodas4(rodas4::Rodas4),
+    Auto(auto::Auto),
+}
+
+macro_rules! dispatch {
+    ($self:expr, $s:ident => $e:expr) => {
+        match $self {
+            Integrator::Rk4($s) => $e,
+            Integrator::Dopri5($s) => $e,
+            Integrator::Dop853($s) => $e,
+            Integrator::Rodas4($s) => $e,
+            Integrator::Auto($s) => $e,
+        }
+    };
+}
+
+impl Integrator {
+    pub fn new(method: Method, tol: Tolerances) -> Self {
+        match method {
+            Method::Rk4 => Integrator::Rk4(rk4::Rk4::new(tol)),
+            Method::Dopri5 => Integrator::Dopri5(dopri5::Dopri5::new(tol)),
+            Method::Dop853 => Integrator::Dop853(dop853::Dop853::new(tol)),
+            Method::Rodas4 => Integrator::Rodas4(rodas4::Rodas4::new(tol)),
+            Method::Auto => Integrator::Auto(auto::Auto::new(tol)),
+        }
+    }
+    pub fn method(&self) -> Method {
+        match self {
+            Integrator::Rk4(_) => Method::Rk4,
+            Integrator::Dopri5(_) => Method::Dopri5,
+            Integrator::Dop853(_) => Method::Dop853,
+            Integrator::Rodas4(_) => Method::Rodas4,
+            Integrator::Auto(_) => Method::Auto,
+        }
+    }
+    pub fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        dispatch!(self, s => s.reset(sys, t, y))
+    }
+    pub fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
+        dispatch!(self, s => s.step(sys, t_limit))
+    }
+    pub fn t(&self) -> f64 {
+        dispatch!(self, s => s.t())
+    }
+    pub fn t_prev(&self) -> f64 {
+        dispatch!(self, s => s.t_prev())
+    }
+    pub fn y(&self) -> &State {
+        dispatch!(self, s => s.y())
+    }
+    pub fn dense(&self, t: f64) -> State {
+        dispatch!(self, s => s.dense(t))
+    }
+    pub fn stats(&self) -> &Stats {
+        dispatch!(self, s => s.stats())
+    }
+    pub fn h_next(&self) -> f64 {
+        dispatch!(self, s => s.h_next())
+    }
+}

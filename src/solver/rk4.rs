@@ -1,0 +1,97 @@
+//! Classical Runge–Kutta 4 with a fixed step: the baseline everyone knows. Dense output by cubic
+//! Hermite interpolation between the step's ends (the right-hand side at the new point is
+//! reused as the first stage of the next step).
+
+use super::{OdeSystem, SolverError, Stats, Stepper, Tolerances, h_min};
+use crate::model::State;
+
+#[derive(Debug, Clone, Copy)]
+pub struct Rk4 {
+    tol: Tolerances,
+    t_prev: f64,
+    t: f64,
+    y_prev: State,
+    y: State,
+    f_prev: State,
+    f: State,
+    stats: Stats,
+}
+
+impl Stepper for Rk4 {
+    fn new(tol: Tolerances) -> Self {
+        let z = State::zeros();
+        Rk4 { tol, t_prev: 0.0, t: 0.0, y_prev: z, y: z, f_prev: z, f: z, stats: Stats::default() }
+    }
+
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.t_prev = t;
+        self.t = t;
+        self.y_prev = y;
+        self.y = y;
+        self.f = sys.rhs(&y);
+        self.f_prev = self.f;
+        self.stats.rhs_evals += 1;
+    }
+
+    fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
+        let h = self.tol.h_fixed.min(self.tol.h_max);
+        let (h, clipped) = super::clip_step(self.t, h, t_limit);
+        if !(h >= h_min(self.t)) {
+            return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+        }
+        let y = &self.y;
+        let k1 = self.f;
+        let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
+        let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
+        let k4 = sys.rhs(&(y + k3 * h));
+        let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        let f1 = sys.rhs(&y1);
+        self.stats.rhs_evals += 4;
+        if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
+            return Err(SolverError::NonFinite { t: self.t });
+        }
+        self.t_prev = self.t;
+        self.y_prev = self.y;
+        self.f_prev = self.f;
+        self.t = if clipped { t_limit } else { self.t + h };
+        self.y = y1;
+        self.f = f1;
+        self.stats.steps += 1;
+        Ok(())
+    }
+
+    fn t(&self) -> f64 {
+        self.t
+    }
+    fn t_prev(&self) -> f64 {
+        self.t_prev
+    }
+    fn y(&self) -> &State {
+        &self.y
+    }
+    fn dense(&self, t: f64) -> State {
+        hermite(self.t_prev, &self.y_prev, &self.f_prev, self.t, &self.y, &self.f, t)
+    }
+    fn stats(&self) -> &Stats {
+        &self.stats
+    }
+    fn h_next(&self) -> f64 {
+        self.tol.h_fixed
+    }
+}
+
+/// Cubic Hermite interpolation on [t0, t1] from values and derivatives at both ends.
+pub fn hermite(t0: f64, y0: &State, f0: &State, t1: f64, y1: &State, f1: &State, t: f64) -> State {
+    let h = t1 - t0;
+    if h == 0.0 {
+        return *y1;
+    }
+    let s = (t - t0) / h;
+    let s2 = s * s;
+    let s3 = s2 * s;
+    let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+    let h10 = s3 - 2.0 * s2 + s;
+    let h01 = -2.0 * s3 + 3.0 * s2;
+    let h11 = s3 - s2;
+    y0 * h00 + f0 * (h10 * h) + y1 * h01 + f1 * (h11 * h)
+}
