@@ -7,3 +7,11 @@
 
 pub mod model;
 pub mod solver;
+pub mod outputs;
+pub mod runner;
+pub mod scenario;
+pub mod simulation;
+
+pub use model::{Parameters, Tunables};
+pub use simulation::{Mode, Model, Options, Simulation};
+pub use solver::{Method, Tolerances};
