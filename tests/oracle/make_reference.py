@@ -404,6 +404,9 @@ SCENARIOS = [
     # extra: g2 < 0 with k_x,act but > 0 with k_x,pass, so stick from the start (the
     # Completion of MODEL.md §5), later contract.
     Scenario("stick_start", 0.1, 0.5, 100.0, 40.0, 35.0, 40.0, 15.0, 0.0, "spreading", 10.0),
+    # extra: Fig. 10's parameters with Xi = 100: g' falls to 0 where even k_x,pass cannot
+    # hold the pile (p < 0), so it goes straight from extend to contract (t ~ 9.07).
+    Scenario("direct_contract", 0.5, 1.0, 100.0, 40.0, 35.0, 35.0, 25.0, 0.0, "spreading", 10.0),
 ]
 METHOD = {"strong_drag": "Radau"}
 
@@ -536,7 +539,7 @@ def main():
                 abs(r[1] - math.log(math.cosh(w * r[0])) / kk)) for r in res["rows"])
     chk.check("rigid_drag vs closed form tanh / log cosh", e, 1e-11)
     # DOP853 vs Radau
-    for name in ("gentle", "strong_drag", "fig4_stick"):
+    for name in ("gentle", "strong_drag", "fig4_stick", "contract", "direct_contract"):
         sc = next(s for s in SCENARIOS if s.name == name)
         other = "DOP853" if METHOD.get(name, "DOP853") == "Radau" else "Radau"
         r2 = run(sc, other)
