@@ -59,7 +59,7 @@ const A: [&[(usize, f64)]; N_STAGES_EXT] = [
       (4, 1.07262030446373284651809199168e-1), (5, -1.53194377486244017527936158236e-2),
       (6, 8.27378916381402288758473766002e-3)],
     &[(0, 6.24110958716075717114429577812e-1), (3, -3.36089262944694129406857109825),
-      (4, -8.68219346841726006818189891453e-1), (5, 2.75920996994467e1),
+      (4, -8.68219346841726006818189891453e-1), (5, 2.75920996994467083049415600797e1),
       (6, 2.01540675504778934086186788979e1), (7, -4.34898841810699588477366255144e1)],
     &[(0, 4.77662536438264365890433908527e-1), (3, -2.48811461997166764192642586468),
       (4, -5.90290826836842996371446475743e-1), (5, 2.12300514481811942347288949897e1),
@@ -156,6 +156,31 @@ fn combine(coefs: &[(usize, f64)], k: &[State; N_STAGES_EXT]) -> State {
 #[inline]
 fn all_finite(v: &State) -> bool {
     v.iter().all(|x| x.is_finite())
+}
+
+/// Hairer's rcont1..rcont8 of a step from y to y1 of size h with stages k.
+#[inline]
+fn dense_coefficients(y: &State, y1: &State, h: f64, k: &[State; N_STAGES_EXT]) -> [State; 8] {
+    let ydiff = y1 - y;
+    let bspl = k[0] * h - ydiff;
+    [
+        *y,
+        ydiff,
+        bspl,
+        ydiff - k[N_STAGES] * h - bspl,
+        combine(&D[0], k) * h,
+        combine(&D[1], k) * h,
+        combine(&D[2], k) * h,
+        combine(&D[3], k) * h,
+    ]
+}
+
+/// contd8 of dop853.f: the dense output at the fraction s of the step.
+#[inline]
+fn contd8(r: &[State; 8], s: f64) -> State {
+    let s1 = 1.0 - s;
+    let conpar = r[4] + (r[5] + (r[6] + r[7] * s) * s1) * s;
+    r[0] + (r[1] + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -269,18 +294,7 @@ impl Stepper for Dop853 {
                 continue;
             }
             self.ctrl = ctrl;
-            let ydiff = y1 - y;
-            let bspl = k[0] * h - ydiff;
-            self.rcont = [
-                y,
-                ydiff,
-                bspl,
-                ydiff - k[N_STAGES] * h - bspl,
-                combine(&D[0], &k) * h,
-                combine(&D[1], &k) * h,
-                combine(&D[2], &k) * h,
-                combine(&D[3], &k) * h,
-            ];
+            self.rcont = dense_coefficients(&y, &y1, h, &k);
             self.t_prev = self.t;
             self.t = if clipped { t_limit } else { self.t + h };
             self.y = y1;
@@ -306,12 +320,7 @@ impl Stepper for Dop853 {
         if h == 0.0 {
             return self.y;
         }
-        let s = (t - self.t_prev) / h;
-        let s1 = 1.0 - s;
-        let r = &self.rcont;
-        // contd8 of dop853.f
-        let conpar = r[4] + (r[5] + (r[6] + r[7] * s) * s1) * s;
-        r[0] + (r[1] + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
+        contd8(&self.rcont, (t - self.t_prev) / h)
     }
     fn stats(&self) -> &Stats {
         &self.stats
@@ -431,6 +440,44 @@ mod tests {
             let b: f64 = A[N_STAGES].iter().map(|&(j, b)| b * pow(j, q)).sum();
             let s = b - BHH1 * pow(0, q) - BHH2 * pow(8, q) - BHH3 * pow(11, q);
             assert!(s.abs() < 1e-14, "E3, q = {q}: {s}");
+        }
+    }
+
+    /// The weights b_j(s) of the dense output at the fraction s (k_j as formal symbols).
+    fn dense_weights(s: f64) -> [f64; N_STAGES_EXT] {
+        let mut w = [0.0; N_STAGES_EXT];
+        for j in 0..N_STAGES_EXT {
+            let mut k = [State::zeros(); N_STAGES_EXT];
+            k[j][0] = 1.0;
+            let y1 = combine(A[N_STAGES], &k);
+            w[j] = contd8(&dense_coefficients(&State::zeros(), &y1, 1.0, &k), s)[0];
+        }
+        w
+    }
+
+    #[test]
+    fn dense_output_weights_satisfy_order_conditions() {
+        let c = |j: usize| if j == N_STAGES { 1.0 } else { C[j] };
+        for s in [0.0, 0.3, 0.5, 0.77, 1.0] {
+            let w = dense_weights(s);
+            for q in 0..7 {
+                let sum: f64 = (0..N_STAGES_EXT).map(|j| w[j] * c(j).powi(q)).sum();
+                let expect = s.powi(q + 1) / (q as f64 + 1.0);
+                assert!((sum - expect).abs() < 1e-13, "s = {s}, q = {q}: {sum} vs {expect}");
+            }
+            for q in 0..5 {
+                let sum: f64 = (0..N_STAGES_EXT)
+                    .map(|i| w[i] * A[i].iter().map(|&(j, a)| a * c(j).powi(q)).sum::<f64>())
+                    .sum();
+                let expect = s.powi(q + 2) / ((q as f64 + 1.0) * (q as f64 + 2.0));
+                assert!((sum - expect).abs() < 1e-13, "s = {s}, q = {q}: {sum} vs {expect}");
+            }
+        }
+        // The ends: the step's start and its 8th-order solution.
+        let (w0, w1) = (dense_weights(0.0), dense_weights(1.0));
+        for j in 0..N_STAGES_EXT {
+            let b = A[N_STAGES].iter().find(|&&(i, _)| i == j).map_or(0.0, |&(_, b)| b);
+            assert!(w0[j].abs() < 1e-15 && (w1[j] - b).abs() < 1e-15, "{j}");
         }
     }
 

@@ -321,3 +321,290 @@ impl Stepper for Rodas4 {
         self.h
     }
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::solver::dopri5::Dopri5;
+
+    /// y' = A y with A block-diagonal, blocks [[-a, w], [-w, -a]]: damped rotations.
+    pub(crate) struct Linear;
+    pub(crate) const BLOCKS: [(f64, f64); 3] = [(0.5, 2.0), (1.0, 0.5), (0.2, 3.0)];
+
+    impl Linear {
+        pub(crate) fn exact(y0: &State, t: f64) -> State {
+            let mut y = State::zeros();
+            for (b, &(a, w)) in BLOCKS.iter().enumerate() {
+                let (p, q) = (y0[2 * b], y0[2 * b + 1]);
+                let (s, c) = (w * t).sin_cos();
+                let d = (-a * t).exp();
+                y[2 * b] = d * (p * c + q * s);
+                y[2 * b + 1] = d * (q * c - p * s);
+            }
+            y
+        }
+    }
+
+    impl OdeSystem for Linear {
+        fn rhs(&self, y: &State) -> State {
+            self.jacobian(y) * y
+        }
+        fn jacobian(&self, _y: &State) -> Jacobian {
+            let mut j = Jacobian::zeros();
+            for (b, &(a, w)) in BLOCKS.iter().enumerate() {
+                let i = 2 * b;
+                j[(i, i)] = -a;
+                j[(i, i + 1)] = w;
+                j[(i + 1, i)] = -w;
+                j[(i + 1, i + 1)] = -a;
+            }
+            j
+        }
+    }
+
+    pub(crate) const Y0_LIN: [f64; 6] = [1.0, 0.0, 0.5, -1.0, -0.3, 0.8];
+
+    /// A slow oscillator (y0, y1) = (cos t, sin t) followed by components relaxing onto it
+    /// with rates 1e6, 1e4, 1e2, and a slow decay.
+    pub(crate) struct Stiff;
+    pub(crate) const L: [f64; 3] = [1e6, 1e4, 1e2];
+    pub(crate) const Y0_STIFF: [f64; 6] = [1.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+
+    impl Stiff {
+        /// Exact solution from Y0_STIFF.
+        pub(crate) fn exact(t: f64) -> State {
+            let (s, c) = t.sin_cos();
+            // y' = −λ(y − cos t): y = (λ² cos t + λ sin t)/(λ²+1) + C e^{−λt}.
+            let to_cos = |l: f64, y0: f64| {
+                let d = l * l + 1.0;
+                (l * l * c + l * s) / d + (y0 - l * l / d) * (-l * t).exp()
+            };
+            // y' = −λ(y − sin t): y = (λ² sin t − λ cos t)/(λ²+1) + C e^{−λt}.
+            let to_sin = |l: f64, y0: f64| {
+                let d = l * l + 1.0;
+                (l * l * s - l * c) / d + (y0 + l / d) * (-l * t).exp()
+            };
+            State::new(c, s, to_cos(L[0], 0.0), to_sin(L[1], 0.0), to_cos(L[2], 0.0), (-0.5 * t).exp())
+        }
+    }
+
+    impl OdeSystem for Stiff {
+        fn rhs(&self, y: &State) -> State {
+            State::new(-y[1], y[0], -L[0] * (y[2] - y[0]), -L[1] * (y[3] - y[1]), -L[2] * (y[4] - y[0]), -0.5 * y[5])
+        }
+        fn jacobian(&self, _y: &State) -> Jacobian {
+            let mut j = Jacobian::zeros();
+            j[(0, 1)] = -1.0;
+            j[(1, 0)] = 1.0;
+            j[(2, 2)] = -L[0];
+            j[(2, 0)] = L[0];
+            j[(3, 3)] = -L[1];
+            j[(3, 1)] = L[1];
+            j[(4, 4)] = -L[2];
+            j[(4, 0)] = L[2];
+            j[(5, 5)] = -0.5;
+            j
+        }
+    }
+
+    /// Integrates to `t_end` through an output grid of spacing `dt`; returns the max error of
+    /// the dense output at grid midpoints against `exact` and checks every landing.
+    pub(crate) fn run<St: Stepper, S: OdeSystem>(st: &mut St, sys: &S, t_end: f64, dt: f64, exact: impl Fn(f64) -> State) -> f64 {
+        let mut worst = 0.0f64;
+        let mut k = 1;
+        while st.t() < t_end {
+            let tl = (k as f64 * dt).min(t_end);
+            st.step(sys, tl).unwrap();
+            assert!(st.t() <= tl);
+            let tm = 0.5 * (st.t_prev() + st.t());
+            worst = worst.max((st.dense(tm) - exact(tm)).amax());
+            worst = worst.max((st.y() - exact(st.t())).amax());
+            if st.t() == tl {
+                k += 1;
+            }
+        }
+        assert_eq!(st.t(), t_end);
+        worst
+    }
+
+    fn tight() -> Tolerances {
+        Tolerances { rtol: 1e-10, atol: 1e-12, ..Tolerances::default() }
+    }
+
+    /// Tolerances so loose that every step is accepted, and h_max = h: fixed steps.
+    fn fixed(h: f64) -> Tolerances {
+        Tolerances { rtol: 1e10, atol: 1e10, h_fixed: h, h_max: h }
+    }
+
+    #[test]
+    fn local_error_is_fifth_order() {
+        // One step from the exact value, h and 2h: the local error of an order-4 method is O(h^5).
+        let mut st = Rodas4::new(fixed(1e-2));
+        let sys = Linear;
+        let y0 = State::from_row_slice(&Y0_LIN);
+        st.reset(&sys, 0.0, y0);
+        st.set_h(1e-2);
+        st.step(&sys, 1.0).unwrap();
+        let e1 = (st.y() - Linear::exact(&y0, 1e-2)).amax();
+        let mut st = Rodas4::new(fixed(2e-2));
+        st.reset(&sys, 0.0, y0);
+        st.set_h(2e-2);
+        st.step(&sys, 1.0).unwrap();
+        let e2 = (st.y() - Linear::exact(&y0, 2e-2)).amax();
+        let slope = (e2 / e1).log2();
+        eprintln!("rodas4 local error {e1:e} {e2:e}, slope {slope:.2}");
+        assert!(slope > 4.5, "local slope {slope}");
+    }
+
+    #[test]
+    fn linear_matches_exact_solution() {
+        let sys = Linear;
+        let y0 = State::from_row_slice(&Y0_LIN);
+        let mut st = Rodas4::new(tight());
+        st.reset(&sys, 0.0, y0);
+        let worst = run(&mut st, &sys, 5.0, 0.25, |t| Linear::exact(&y0, t));
+        let s = st.stats();
+        eprintln!("rodas4 rtol 1e-10: max err {worst:e}, {s:?}");
+        assert!(worst < 1e-8, "error {worst}");
+        assert_eq!(s.jac_evals, s.steps + 1);
+        assert!(s.lu_decompositions >= s.steps);
+        assert_eq!(s.lu_decompositions, s.steps + s.rejected);
+    }
+
+    #[test]
+    fn measured_order_is_four() {
+        let sys = Linear;
+        let y0 = State::from_row_slice(&Y0_LIN);
+        let t_end = 2.0;
+        let mut errs = vec![];
+        for n in [10u32, 20, 40, 80] {
+            let h = t_end / n as f64;
+            let mut st = Rodas4::new(fixed(h));
+            st.reset(&sys, 0.0, y0);
+            st.set_h(h);
+            while st.t() < t_end {
+                st.step(&sys, t_end).unwrap();
+            }
+            assert_eq!(st.stats().steps, n as u64);
+            assert_eq!(st.t(), t_end);
+            errs.push((st.y() - Linear::exact(&y0, t_end)).amax());
+        }
+        let slopes: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+        eprintln!("rodas4 fixed-step errors {errs:?}, slopes {slopes:.3?}");
+        for s in slopes {
+            assert!(s > 3.6, "order {s}");
+        }
+    }
+
+    #[test]
+    fn dense_output_is_third_order() {
+        // One step from the exact initial value; the dense output at s = 0.3, 0.5 and 0.8 has a
+        // local error O(h^4) (3rd-order interpolant).
+        let sys = Linear;
+        let y0 = State::from_row_slice(&Y0_LIN);
+        for s in [0.3, 0.5, 0.8] {
+            let mut errs = vec![];
+            for h in [0.2, 0.1, 0.05, 0.025] {
+                let mut st = Rodas4::new(fixed(h));
+                st.reset(&sys, 0.0, y0);
+                st.set_h(h);
+                st.step(&sys, 10.0).unwrap();
+                assert_eq!(st.dense(0.0), y0);
+                assert_eq!(st.dense(h), *st.y());
+                errs.push((st.dense(s * h) - Linear::exact(&y0, s * h)).amax());
+            }
+            let slopes: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+            eprintln!("rodas4 dense s={s}: errors {errs:?}, slopes {slopes:.3?}");
+            for sl in slopes {
+                assert!(sl > 3.6, "dense local order {sl}");
+            }
+        }
+    }
+
+    #[test]
+    fn stiff_problem_far_fewer_steps_than_dopri5() {
+        let sys = Stiff;
+        let y0 = State::from_row_slice(&Y0_STIFF);
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-8, ..Tolerances::default() };
+        let t_end = 1.0;
+        let mut r = Rodas4::new(tol);
+        r.reset(&sys, 0.0, y0);
+        let err_r = run(&mut r, &sys, t_end, 0.1, Stiff::exact);
+        let mut d = Dopri5::new(tol);
+        d.reset(&sys, 0.0, y0);
+        let err_d = run(&mut d, &sys, t_end, 0.1, Stiff::exact);
+        eprintln!("stiff: rodas4 {:?} err {err_r:e}; dopri5 {:?} err {err_d:e}", r.stats(), d.stats());
+        assert!(err_r < 1e-5, "rodas4 error {err_r}");
+        assert!(r.stats().steps * 10 <= d.stats().steps, "{} vs {}", r.stats().steps, d.stats().steps);
+        assert!(r.stats().steps < 300);
+    }
+
+    #[test]
+    fn singular_matrix_is_handled_by_shrinking() {
+        // y' = diag(4, 8, 16, 32, 64, 128) y: with γ = 1/4, W = I/(γh) − J is singular at h = 1,
+        // 1/2, 1/4, 1/8, 1/16 (an eigenvalue hits 4/h each time).
+        struct Growth(usize);
+        impl OdeSystem for Growth {
+            fn rhs(&self, y: &State) -> State {
+                self.jacobian(y) * y
+            }
+            fn jacobian(&self, _y: &State) -> Jacobian {
+                let mut j = Jacobian::zeros();
+                for i in 0..self.0 {
+                    j[(i, i)] = 4.0 * 2f64.powi(i as i32);
+                }
+                j
+            }
+        }
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-6, ..Tolerances::default() };
+        let y0 = State::repeat(1e-3);
+        // Only the first eigenvalue: singular at h = 1 only, recovers with h = 1/2.
+        let mut st = Rodas4::new(tol);
+        st.reset(&Growth(1), 0.0, y0);
+        st.set_h(1.0);
+        st.step(&Growth(1), 10.0).unwrap();
+        assert!(st.t() > 0.0 && st.t() <= 0.5);
+        assert!(st.stats().rejected >= 1);
+        // All six: singular five times in a row.
+        let mut st = Rodas4::new(tol);
+        st.reset(&Growth(6), 0.0, y0);
+        st.set_h(1.0);
+        assert_eq!(st.step(&Growth(6), 10.0), Err(SolverError::SingularMatrix { t: 0.0 }));
+    }
+
+    #[test]
+    fn non_finite_stage_is_retried_with_smaller_step() {
+        // y' = −y, undefined for y < 0. A first step of 10 puts the second stage below zero.
+        struct Decay;
+        impl OdeSystem for Decay {
+            fn rhs(&self, y: &State) -> State {
+                y.map(|v| if v < 0.0 { f64::NAN } else { -v })
+            }
+            fn jacobian(&self, _y: &State) -> Jacobian {
+                -Jacobian::identity()
+            }
+        }
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-12, ..Tolerances::default() };
+        let mut st = Rodas4::new(tol);
+        st.reset(&Decay, 0.0, State::repeat(1.0));
+        st.set_h(10.0);
+        while st.t() < 5.0 {
+            st.step(&Decay, 5.0).unwrap();
+        }
+        assert!(st.stats().rejected >= 1);
+        assert_eq!(st.t(), 5.0);
+        let e = (st.y()[0] - (-5f64).exp()).abs() / (-5f64).exp();
+        assert!(e < 1e-4, "relative error {e}");
+    }
+
+    #[test]
+    fn step_size_too_small_is_reported() {
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-12, ..Tolerances::default() };
+        let mut st = Rodas4::new(tol);
+        st.reset(&Stiff, 0.0, State::from_row_slice(&Y0_STIFF));
+        let t = st.t();
+        st.set_h(1e-300);
+        assert!(matches!(st.step(&Stiff, 1.0), Err(SolverError::StepSizeTooSmall { .. })));
+        assert_eq!(st.t(), t);
+    }
+}

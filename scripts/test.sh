@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Runs every test of the project. Does all set-up itself: Rust build, Python virtual environment
+# with pinned packages (FMPy, eclipse-zenoh, pytest), the FMU archive.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+export CARGO_TERM_COLOR=never
+
+echo "== Python: virtual environment .venv with pinned packages"
+if [ ! -x .venv/bin/python ]; then
+  python3 -m venv .venv
+fi
+.venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
+
+echo "== Rust: build and test the workspace"
+cargo test --workspace --locked
+
+if [ -x scripts/build-fmu.sh ]; then
+  echo "== FMU: build and package"
+  scripts/build-fmu.sh
+fi
+
+echo "== Python: pytest (FMPy against native runs, Zenoh subscribers)"
+if ls tests/python/test_*.py >/dev/null 2>&1; then
+  .venv/bin/python -m pytest -q tests/python
+fi
