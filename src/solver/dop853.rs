@@ -12,6 +12,9 @@
 //! point (the FSAL stage, also used by the dense output), stages 13..=15 are the extra stages of
 //! the dense output.
 
+// The coefficients are kept with all the digits of the source, for checking against it.
+#![allow(clippy::excessive_precision)]
+
 use super::{OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
 use crate::model::State;
 
