@@ -272,6 +272,22 @@ enum Switch {
     Stop,
 }
 
+/// The mode after a located switch of an axis in mode `from`. Leaving stick, the crossing says
+/// which way (a rose through 0: extend; else p fell through 0: contract), so a tie at the root
+/// cannot keep the pile stuck; a rate reaching 0 is decided by the rule of MODEL.md §6.
+fn leave(from: Axis, a: f64, p: f64) -> Axis {
+    match from {
+        Axis::Stick => {
+            if a >= 0.0 {
+                Axis::Extend
+            } else {
+                Axis::Contract
+            }
+        }
+        _ => decide(a, p),
+    }
+}
+
 /// A running simulation.
 #[derive(Debug, Clone, Copy)]
 pub struct Simulation {
@@ -489,7 +505,7 @@ impl Simulation {
                 ye[GD] = 0.0;
                 let (a, p) = x_switch(&self.coef, ye[G], ye[F]);
                 let from = self.deform.x;
-                let to = decide(a, p);
+                let to = leave(from, a, p);
                 self.deform.x = to;
                 self.emit(Event { t: te, kind: EventKind::XSwitch { from, to } }, on_event);
             }
@@ -497,7 +513,7 @@ impl Simulation {
                 ye[FD] = 0.0;
                 let (a, p) = y_switch(&self.coef, self.deform.x, ye[G], ye[F]);
                 let from = self.deform.y;
-                let to = decide(a, p);
+                let to = leave(from, a, p);
                 self.deform.y = to;
                 self.emit(Event { t: te, kind: EventKind::YSwitch { from, to } }, on_event);
             }

@@ -119,6 +119,8 @@ pub enum SolverError {
     NonFinite { t: f64 },
     /// The Rosenbrock matrix I − γhJ was singular.
     SingularMatrix { t: f64 },
+    /// A fixed-step explicit method left its stability region (h·|λ| above its limit).
+    Unstable { t: f64, h: f64, h_lambda: f64, limit: f64 },
 }
 
 impl fmt::Display for SolverError {
@@ -129,6 +131,12 @@ impl fmt::Display for SolverError {
             }
             SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
             SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
+            SolverError::Unstable { t, h, h_lambda, limit } => write!(
+                f,
+                "the fixed step h = {h:e} is unstable at t = {t}: h·|λ| ≈ {h_lambda:.3} exceeds the method's stability limit {limit} \
+                 (the problem is stiff here, e.g. a pile approaching a stop); use a step below {:e}, or the method rodas4 or auto",
+                h * limit / h_lambda
+            ),
         }
     }
 }

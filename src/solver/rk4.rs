@@ -5,6 +5,9 @@
 use super::{OdeSystem, SolverError, Stats, Stepper, Tolerances, h_min};
 use crate::model::State;
 
+/// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
+pub const STABILITY_LIMIT: f64 = 2.785;
+
 #[derive(Debug, Clone, Copy)]
 pub struct Rk4 {
     tol: Tolerances,
@@ -43,12 +46,22 @@ impl Stepper for Rk4 {
         let k1 = self.f;
         let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
         let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
-        let k4 = sys.rhs(&(y + k3 * h));
+        let y4 = y + k3 * h;
+        let k4 = sys.rhs(&y4);
         let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let f1 = sys.rhs(&y1);
         self.stats.rhs_evals += 4;
         if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
             return Err(SolverError::NonFinite { t: self.t });
+        }
+        // Stability check (as Hairer's stiffness test): h |λ| ≈ h ‖f(y1) − f(y4)‖ / ‖y1 − y4‖ for
+        // the two points y1 and y4 = y + h k3 that both approximate y(t + h).
+        let den = (y1 - y4).norm();
+        if den > 0.0 {
+            let h_lambda = h * (f1 - k4).norm() / den;
+            if h_lambda > STABILITY_LIMIT {
+                return Err(SolverError::Unstable { t: self.t, h, h_lambda, limit: STABILITY_LIMIT });
+            }
         }
         self.t_prev = self.t;
         self.y_prev = self.y;

@@ -1,0 +1,107 @@
+//! Every method against the independent oracle (tests/oracle/make_reference.py: SciPy at
+//! rtol 1e-13 with events, written from MODEL.md alone), on every reference scenario: gentle,
+//! steep, δ = φ, ε_xy = 0.5, strong drag, stick, contract, stop, rest, rigid.
+
+mod common;
+
+use avalanche_simsol::simulation::{Event, EventKind, SimError, Simulation};
+use avalanche_simsol::solver::SolverError;
+use avalanche_simsol::Method;
+
+/// Max over rows and components of |y − y_ref| / max(1, |y_ref|), and the mode mismatches.
+fn run_against_reference(name: &str, method: Method, rtol: f64, h_fixed: f64) -> (f64, usize, Vec<Event>, Simulation) {
+    let sc = common::scenario(name);
+    let rows = common::rows(name);
+    let mut events = Vec::new();
+    let mut sim = Simulation::new_with(sc.params(), sc.options(method, rtol, h_fixed), &mut |e| events.push(*e)).unwrap();
+    let mut worst: f64 = 0.0;
+    let mut mode_mismatch = 0;
+    for r in &rows {
+        sim.advance_to_with(r.t, &mut |e| events.push(*e)).unwrap_or_else(|e| panic!("{name} {method}: {e}"));
+        let y = sim.state();
+        for i in 0..6 {
+            let e = (y[i] - r.y[i]).abs() / r.y[i].abs().max(1.0);
+            worst = worst.max(e);
+        }
+        if sim.mode().name() != r.mode {
+            mode_mismatch += 1;
+        }
+    }
+    (worst, mode_mismatch, events, sim)
+}
+
+/// (method, rtol, fixed step, allowed error): the global error may exceed the local tolerance by
+/// the accumulation over the run.
+const CASES: [(Method, f64, f64, f64); 6] = [
+    (Method::Dopri5, 1e-8, 0.0, 2e-8),
+    (Method::Dopri5, 1e-11, 0.0, 2e-11),
+    (Method::Dop853, 1e-11, 0.0, 2e-11),
+    (Method::Rodas4, 1e-8, 0.0, 2e-8),
+    (Method::Auto, 1e-8, 0.0, 2e-8),
+    (Method::Rk4, 1e-8, 2e-3, 2e-8),
+];
+
+fn check_scenario(name: &str) {
+    let refs = common::events(name);
+    let stops = refs.iter().any(|e| e.kind == "deposit");
+    for (method, rtol, h, allowed) in CASES {
+        if method == Method::Rk4 && stops {
+            // The approach to a stop is stiff (C/|u_c| → ∞): a fixed explicit step must say so.
+            let sc = common::scenario(name);
+            let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, h)).unwrap();
+            let err = sim.advance_to(sc.t_end).expect_err("rk4 cannot reach a stop");
+            assert!(matches!(err, SimError::Solver(SolverError::Unstable { .. })), "{name}: {err}");
+            assert!(err.to_string().contains("rodas4 or auto"), "{err}");
+            continue;
+        }
+        let (err, mism, events, _) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });
+        eprintln!("{name:16} {method:7} rtol {rtol:e}: max error {err:.2e} (allowed {allowed:e})");
+        assert!(err <= allowed, "{name} {method} rtol {rtol:e}: max error {err:e} > {allowed:e}");
+        assert_eq!(mism, 0, "{name} {method}: {mism} rows with a mode other than the reference's");
+        // The same switches at the same times.
+        let ours: Vec<&Event> =
+            events.iter().filter(|e| matches!(e.kind, EventKind::XSwitch { .. } | EventKind::YSwitch { .. } | EventKind::Deposit)).collect();
+        let theirs: Vec<&common::RefEvent> = refs.iter().filter(|e| e.kind != "handover").collect();
+        assert_eq!(ours.len(), theirs.len(), "{name} {method}: events {ours:?} vs reference {:?}", theirs.iter().map(|e| (&e.kind, e.t, &e.detail)).collect::<Vec<_>>());
+        for (a, b) in ours.iter().zip(&theirs) {
+            let kind_ok = match a.kind {
+                EventKind::XSwitch { from, to } => b.kind == "x_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name())),
+                EventKind::YSwitch { from, to } => b.kind == "y_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name())),
+                _ => b.kind == "deposit",
+            };
+            assert!(kind_ok, "{name} {method}: event {a:?} vs reference {} {}", b.kind, b.detail);
+            let dt = (a.t - b.t).abs();
+            assert!(dt <= allowed * 10.0 * b.t.max(1.0), "{name} {method}: event at {} vs reference {} (|dt| = {dt:e})", a.t, b.t);
+        }
+    }
+}
+
+macro_rules! reference_tests {
+    ($($name:ident),*) => { $( #[test] fn $name() { check_scenario(stringify!($name)); } )* };
+}
+
+reference_tests!(
+    fig4_stick, gentle, steep, delta_eq_phi, eps_xy_half, strong_drag, stop_nodrag, stop_drag, rest, rigid_drag, contract,
+    stick_start, direct_contract
+);
+
+#[test]
+fn every_reference_scenario_is_tested() {
+    let tested = [
+        "fig4_stick", "gentle", "steep", "delta_eq_phi", "eps_xy_half", "strong_drag", "stop_nodrag", "stop_drag", "rest",
+        "rigid_drag", "contract", "stick_start", "direct_contract",
+    ];
+    for s in common::scenarios() {
+        assert!(tested.contains(&s.name.as_str()), "reference scenario {} has no test", s.name);
+    }
+}
+
+#[test]
+fn fig4_stick_finishes_in_a_few_hundred_steps_and_holds_g_dot_at_zero() {
+    let (_, _, events, sim) = run_against_reference("fig4_stick", Method::Dopri5, 1e-8, 1e-2);
+    let st = sim.stats();
+    assert!(st.steps + st.rejected < 400, "{st:?}");
+    let stick = events.iter().find(|e| matches!(e.kind, EventKind::XSwitch { .. })).unwrap();
+    assert!((stick.t - 6.62).abs() < 0.01, "{stick:?}");
+    assert_eq!(sim.state()[3], 0.0);
+}
