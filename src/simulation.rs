@@ -236,7 +236,7 @@ impl From<SolverError> for SimError {
 }
 
 /// How the state is computed now.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum Phase {
     /// Nothing moves.
     Still,
@@ -289,7 +289,7 @@ fn leave(from: Axis, a: f64, p: f64) -> Axis {
 }
 
 /// A running simulation.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Simulation {
     params: Parameters,
     coef: Coefficients,

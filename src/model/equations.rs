@@ -49,7 +49,7 @@ impl Axis {
 }
 
 /// Earth-pressure coefficients (2.14), (2.15) with `k_y` built from the selected `k_x`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct EarthPressure {
     pub kx_act: f64,
     pub kx_pass: f64,
@@ -83,7 +83,7 @@ impl EarthPressure {
 }
 
 /// The coefficients of (4.14) for one set of parameters.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Coefficients {
     /// A = sin ζ.
     pub a: f64,

@@ -18,7 +18,7 @@ pub const NONSTIFF_HJ: f64 = 3.0;
 /// … for this many consecutive accepted RODAS4 steps.
 pub const NONSTIFF_STEPS: u32 = 10;
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Auto {
     dopri: Dopri5,
     rodas: Rodas4,

@@ -186,7 +186,7 @@ fn contd8(r: &[State; 8], s: f64) -> State {
     r[0] + (r[1] + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
 }
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dop853 {
     tol: Tolerances,
     t_prev: f64,

@@ -40,7 +40,7 @@ const D7: f64 = 69997945.0 / 29380423.0;
 /// Hairer's stiffness test: h·|λ| estimate above this counts as a stiff step.
 const STIFF_HLAMB: f64 = 3.25;
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dopri5 {
     tol: Tolerances,
     t_prev: f64,

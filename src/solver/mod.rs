@@ -207,7 +207,7 @@ pub fn h_min(t: f64) -> f64 {
 }
 
 /// Hairer's PI step-size controller (DOPRI5/DOP853 form), plain data.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PiController {
     /// Exponent 1/(q+1) − 0.75 β, with q the order of the error estimate.
     pub expo1: f64,
@@ -251,7 +251,7 @@ impl PiController {
 }
 
 /// Any of the integrators, dispatched by match (all plain `Copy` data).
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Integrator {
     Rk4(rk4::Rk4),
     Dopri5(dopri5::Dopri5),

@@ -8,7 +8,7 @@ use crate::model::State;
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
 pub const STABILITY_LIMIT: f64 = 2.785;
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rk4 {
     tol: Tolerances,
     t_prev: f64,

@@ -82,7 +82,7 @@ const PRED: bool = true;
 /// rodas.f gives up after this many singular matrices (halving h each time).
 const MAX_SINGULAR: u32 = 5;
 
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rodas4 {
     tol: Tolerances,
     t_prev: f64,
