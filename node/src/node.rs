@@ -1,0 +1,345 @@
+//! The session and what the node declares on it, and the run that publishes every step.
+
+use crate::config::Keys;
+use crate::no_unwind;
+use crate::payload::{Format, ScenarioMessage, StateMessage, Status, StatusMessage, event_status};
+use avalanche_simsol::outputs::Record;
+use avalanche_simsol::runner::{self, RunError};
+use avalanche_simsol::scenario::Scenario;
+use avalanche_simsol::simulation::Event;
+use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+use zenoh::bytes::ZBytes;
+use zenoh::liveliness::LivelinessToken;
+use zenoh::pubsub::Publisher;
+use zenoh::qos::CongestionControl;
+use zenoh::query::{Query, Queryable};
+use zenoh::{Config, Session, Wait};
+
+/// Whether the state publisher blocks or drops when the network cannot keep up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Congestion {
+    /// Never lose a state: a put waits for room (a logger sees every step).
+    Block,
+    /// Drop states that do not fit (a live dashboard stays current).
+    Drop,
+}
+
+impl Congestion {
+    fn zenoh(self) -> CongestionControl {
+        match self {
+            Congestion::Block => CongestionControl::Block,
+            Congestion::Drop => CongestionControl::Drop,
+        }
+    }
+}
+
+/// Opens the session, retrying with exponential back-off (0.25 s doubling to 4 s) until it
+/// opens, `give_up_after` has passed, or `stop` is set. Each failure is reported on stderr.
+pub fn open_with_retry(config: &Config, give_up_after: Duration, stop: &AtomicBool) -> Result<Session, String> {
+    let start = Instant::now();
+    let mut delay = Duration::from_millis(250);
+    let mut attempt = 1u32;
+    loop {
+        match zenoh::open(config.clone()).wait() {
+            Ok(s) => return Ok(s),
+            Err(e) => {
+                let elapsed = start.elapsed();
+                if elapsed >= give_up_after {
+                    return Err(format!(
+                        "cannot open the Zenoh session: gave up after {attempt} attempts in {:.1} s (--connect-timeout {} s): {e}",
+                        elapsed.as_secs_f64(),
+                        give_up_after.as_secs_f64()
+                    ));
+                }
+                let wait = delay.min(give_up_after - elapsed);
+                eprintln!("avalanche-node: cannot open the Zenoh session (attempt {attempt}): {e}; retrying in {:.2} s", wait.as_secs_f64());
+                if sleep_unless_stopped(wait, stop) {
+                    return Err("stopped by a signal while connecting".into());
+                }
+                delay = (delay * 2).min(Duration::from_secs(4));
+                attempt += 1;
+            }
+        }
+    }
+}
+
+/// Sleeps `d` in short slices; returns true as soon as `stop` is set.
+pub fn sleep_unless_stopped(d: Duration, stop: &AtomicBool) -> bool {
+    let end = Instant::now() + d;
+    loop {
+        if stop.load(Ordering::Relaxed) {
+            return true;
+        }
+        let now = Instant::now();
+        if now >= end {
+            return false;
+        }
+        std::thread::sleep((end - now).min(Duration::from_millis(20)));
+    }
+}
+
+type Latest = Arc<Mutex<Option<ZBytes>>>;
+
+/// What a node declares on its session: the state and status publishers, the state and scenario
+/// queryables and the liveliness token. Dropping it undeclares them all.
+pub struct Streams {
+    id: String,
+    format: Format,
+    state: Publisher<'static>,
+    status: Publisher<'static>,
+    latest: Latest,
+    buf: Vec<u8>,
+    seq: u64,
+    _state_query: Queryable<()>,
+    _scenario_query: Queryable<()>,
+    _alive: LivelinessToken,
+}
+
+fn zerr(what: &str, e: zenoh::Error) -> String {
+    format!("{what}: {e}")
+}
+
+impl Streams {
+    /// Declares everything for `scenario` under `keys` (`steps` = number of states of the run).
+    pub fn declare(
+        session: &Session,
+        keys: &Keys,
+        id: &str,
+        scenario: &Scenario,
+        steps: u64,
+        format: Format,
+        congestion: Congestion,
+    ) -> Result<Streams, String> {
+        let state = session
+            .declare_publisher(keys.state.clone())
+            .encoding(format.encoding())
+            .congestion_control(congestion.zenoh())
+            .wait()
+            .map_err(|e| zerr("declaring the state publisher", e))?;
+        // Lifecycle messages are rare and must all arrive: always blocking.
+        let status = session
+            .declare_publisher(keys.status.clone())
+            .encoding(format.encoding())
+            .congestion_control(CongestionControl::Block)
+            .wait()
+            .map_err(|e| zerr("declaring the status publisher", e))?;
+
+        let latest: Latest = Arc::new(Mutex::new(None));
+        let (l, enc, key) = (latest.clone(), format.encoding(), keys.state.clone());
+        let state_query = session
+            .declare_queryable(keys.state.clone())
+            .callback(move |q: Query| {
+                no_unwind("the state queryable", || {
+                    let last = l.lock().unwrap_or_else(PoisonError::into_inner).clone();
+                    let r = match last {
+                        Some(z) => q.reply(key.clone(), z).encoding(enc.clone()).wait(),
+                        None => q.reply_err("no state published yet").wait(),
+                    };
+                    if let Err(e) = r {
+                        eprintln!("avalanche-node: replying to a state query: {e}");
+                    }
+                })
+            })
+            .wait()
+            .map_err(|e| zerr("declaring the state queryable", e))?;
+
+        let scenario_bytes = ZBytes::from(format.encode(&ScenarioMessage::new(id, scenario, steps))?);
+        let (enc, key) = (format.encoding(), keys.scenario.clone());
+        let scenario_query = session
+            .declare_queryable(keys.scenario.clone())
+            .callback(move |q: Query| {
+                no_unwind("the scenario queryable", || {
+                    if let Err(e) = q.reply(key.clone(), scenario_bytes.clone()).encoding(enc.clone()).wait() {
+                        eprintln!("avalanche-node: replying to a scenario query: {e}");
+                    }
+                })
+            })
+            .wait()
+            .map_err(|e| zerr("declaring the scenario queryable", e))?;
+
+        let alive = session.liveliness().declare_token(keys.alive.clone()).wait().map_err(|e| zerr("declaring the liveliness token", e))?;
+
+        Ok(Streams {
+            id: id.to_string(),
+            format,
+            state,
+            status,
+            latest,
+            buf: Vec::with_capacity(1024),
+            seq: 0,
+            _state_query: state_query,
+            _scenario_query: scenario_query,
+            _alive: alive,
+        })
+    }
+
+    /// Number of states published so far (the next state's `seq`).
+    pub fn published(&self) -> u64 {
+        self.seq
+    }
+
+    /// Publishes one state with the next sequence number and keeps it for the state queryable.
+    pub fn publish_state(&mut self, r: &Record) -> Result<(), String> {
+        self.format.encode_into(&StateMessage { scenario: &self.id, seq: self.seq, record: r }, &mut self.buf)?;
+        let z = ZBytes::from(self.buf.as_slice());
+        *self.latest.lock().unwrap_or_else(PoisonError::into_inner) = Some(z.clone());
+        self.state.put(z).wait().map_err(|e| zerr("publishing a state", e))?;
+        self.seq += 1;
+        Ok(())
+    }
+
+    /// Publishes a lifecycle message.
+    pub fn publish_status(&self, s: Status) -> Result<(), String> {
+        let bytes = self.format.encode(&StatusMessage::new(&self.id, s))?;
+        self.status.put(bytes).wait().map_err(|e| zerr("publishing a status", e))
+    }
+
+    /// Waits until a subscriber matches the state key; false if `stop` was set first.
+    pub fn wait_for_subscriber(&self, stop: &AtomicBool) -> Result<bool, String> {
+        let listener = self.state.matching_listener().wait().map_err(|e| zerr("declaring a matching listener", e))?;
+        if self.state.matching_status().wait().map_err(|e| zerr("matching status", e))?.matching() {
+            return Ok(true);
+        }
+        while !stop.load(Ordering::Relaxed) {
+            match listener.recv_timeout(Duration::from_millis(50)) {
+                Ok(Some(m)) if m.matching() => return Ok(true),
+                Ok(_) => {}
+                Err(e) => return Err(zerr("waiting for a subscriber", e)),
+            }
+        }
+        Ok(false)
+    }
+}
+
+/// How the run is paced.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Pace {
+    /// As fast as the solver and the network allow.
+    Fast,
+    /// Each state is published when `t_phys / factor` of wall time has passed since the start.
+    RealTime { factor: f64 },
+}
+
+impl Pace {
+    /// From the `--pace` value: 0 = as fast as possible, otherwise real time × factor.
+    pub fn from_factor(f: f64) -> Result<Pace, String> {
+        if !(f.is_finite() && f >= 0.0) {
+            return Err(format!("--pace {f}: give a finite factor ≥ 0 (0 = as fast as possible, 1 = real time, 10 = ten times faster)"));
+        }
+        Ok(if f == 0.0 { Pace::Fast } else { Pace::RealTime { factor: f } })
+    }
+    pub fn factor(self) -> f64 {
+        match self {
+            Pace::Fast => 0.0,
+            Pace::RealTime { factor } => factor,
+        }
+    }
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every state was published.
+    Finished { steps: u64 },
+    /// A signal stopped it.
+    Stopped { steps: u64 },
+    /// The simulation or a publication failed.
+    Failed { reason: String, steps: u64 },
+}
+
+enum SinkError {
+    Stopped,
+    Publish(String),
+}
+
+/// The number of states a run of `s` publishes.
+pub fn steps_of(s: &Scenario) -> u64 {
+    runner::output_times(s.t_end, s.output_dt).count() as u64
+}
+
+/// Runs `scenario`, publishing a `started` status, every state (with events as status messages
+/// before the state that follows them), and a final `finished`, `stopped` or `failed` status.
+pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &AtomicBool) -> Outcome {
+    let ts = scenario.params.scales.time();
+    let steps = steps_of(scenario);
+    let started = Status::Started { steps, t_end_s: scenario.t_end * ts, output_dt_s: scenario.output_dt * ts, pace: pace.factor() };
+    if let Err(reason) = streams.publish_status(started) {
+        return Outcome::Failed { reason, steps: 0 };
+    }
+    let t0 = Instant::now();
+    let streams = RefCell::new(streams);
+    let event_error: RefCell<Option<String>> = RefCell::new(None);
+    let result = runner::run(
+        scenario,
+        |r: &Record| -> Result<(), SinkError> {
+            if let Some(e) = event_error.borrow_mut().take() {
+                return Err(SinkError::Publish(e));
+            }
+            if let Pace::RealTime { factor } = pace {
+                let due = Duration::from_secs_f64(r.t * ts / factor);
+                if sleep_unless_stopped(due.saturating_sub(t0.elapsed()), stop) {
+                    return Err(SinkError::Stopped);
+                }
+            }
+            if stop.load(Ordering::Relaxed) {
+                return Err(SinkError::Stopped);
+            }
+            streams.borrow_mut().publish_state(r).map_err(SinkError::Publish)
+        },
+        |e: &Event| {
+            if let Err(err) = streams.borrow().publish_status(event_status(e, ts)) {
+                event_error.borrow_mut().get_or_insert(err);
+            }
+        },
+    );
+    let streams = streams.into_inner();
+    let steps_done = streams.published();
+    let (outcome, status) = match result {
+        Ok(summary) => (
+            Outcome::Finished { steps: steps_done },
+            Status::Finished { steps: steps_done, mode: summary.last.mode.name(), time: summary.last.t * ts },
+        ),
+        Err(RunError::Sink(SinkError::Stopped)) => {
+            (Outcome::Stopped { steps: steps_done }, Status::Stopped { reason: "signal".into(), steps: steps_done })
+        }
+        Err(RunError::Sink(SinkError::Publish(reason))) => {
+            (Outcome::Failed { reason: reason.clone(), steps: steps_done }, Status::Failed { reason, steps: steps_done })
+        }
+        Err(RunError::Sim(e)) => {
+            let reason = format!("simulation failed: {e}");
+            (Outcome::Failed { reason: reason.clone(), steps: steps_done }, Status::Failed { reason, steps: steps_done })
+        }
+    };
+    match streams.publish_status(status) {
+        Ok(()) => outcome,
+        Err(e) => match outcome {
+            Outcome::Failed { reason, steps } => Outcome::Failed { reason: format!("{reason}; then {e}"), steps },
+            _ => Outcome::Failed { reason: e, steps: steps_done },
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pace_factor_is_checked() {
+        assert_eq!(Pace::from_factor(0.0).unwrap(), Pace::Fast);
+        assert_eq!(Pace::from_factor(2.5).unwrap(), Pace::RealTime { factor: 2.5 });
+        for bad in [-1.0, f64::NAN, f64::INFINITY] {
+            assert!(Pace::from_factor(bad).unwrap_err().starts_with("--pace"));
+        }
+    }
+
+    #[test]
+    fn sleep_returns_early_when_stopped() {
+        let stop = AtomicBool::new(true);
+        assert!(sleep_unless_stopped(Duration::from_secs(3600), &stop));
+        let stop = AtomicBool::new(false);
+        assert!(!sleep_unless_stopped(Duration::from_millis(1), &stop));
+    }
+}

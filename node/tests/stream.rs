@@ -1,0 +1,73 @@
+//! A subscriber in the test receives every state of a run, in order, with no loss, each equal to
+//! the native run's state for that step, with the events as status messages where they belong.
+
+mod common;
+use common::*;
+use zenoh::Wait;
+
+fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {
+    let expected = native(scenario);
+    let port = free_port();
+    let session = listening("peer", port);
+    let prefix = format!("test/{test}");
+    let sub = session.declare_subscriber(format!("{prefix}/**")).wait().unwrap();
+    let (connect, listen) = (endpoint(port), endpoint(free_port()));
+    let mut args = vec!["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", &prefix];
+    args.extend_from_slice(&["--id", "run", "--wait-subscriber"]);
+    args.extend_from_slice(extra);
+    let mut node = Node::spawn(scenario, &args);
+    assert_whole_run(&sub, "run", &expected);
+    assert!(node.wait().success());
+}
+
+#[test]
+fn every_state_arrives_in_order_and_equals_the_native_run_json() {
+    // 10 001 states with switches and a deposit on the way.
+    let s = scenario_file("stream_json", &fig4(10.0, 0.001));
+    stream_whole_run("stream_json", &s, &[]);
+}
+
+#[test]
+fn every_state_arrives_in_order_and_equals_the_native_run_cbor() {
+    let s = scenario_dir().join("physical_100m.toml");
+    stream_whole_run("stream_cbor", &s, &["--encoding", "cbor"]);
+}
+
+#[test]
+fn paced_run_still_delivers_every_state() {
+    // 0.2 s of dimensionless time at 20x real time with T = 1 s: about 10 ms of pacing.
+    let s = scenario_file("stream_paced", &fig4(0.2, 0.01));
+    stream_whole_run("stream_paced", &s, &["--pace", "20"]);
+}
+
+#[test]
+fn drop_congestion_publishes_valid_states_in_increasing_order() {
+    // Whether anything is dropped depends on the machine; what arrives must be in order and exact.
+    let s = scenario_file("stream_drop", &fig4(10.0, 0.001));
+    let states = native_states(&s);
+    let port = free_port();
+    let session = listening("peer", port);
+    let sub = session.declare_subscriber("test/stream_drop/**").wait().unwrap();
+    let (connect, listen) = (endpoint(port), endpoint(free_port()));
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/stream_drop", "--id", "d", "--wait-subscriber", "--congestion", "drop"],
+    );
+    let mut last: Option<u64> = None;
+    loop {
+        let (leaf, msg) = next_msg(&sub);
+        if leaf == "status" {
+            match status_of(&msg) {
+                "started" => continue,
+                "event" => continue,
+                "finished" => break,
+                other => panic!("unexpected status {other}: {msg}"),
+            }
+        }
+        let seq = msg["seq"].as_u64().unwrap();
+        assert!(last.is_none_or(|l| seq > l), "seq {seq} after {last:?}");
+        assert_state(&msg, "d", seq, &states[seq as usize]);
+        last = Some(seq);
+    }
+    assert!(node.wait().success());
+}
