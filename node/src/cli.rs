@@ -18,6 +18,7 @@ pub const EXIT_STOPPED: u8 = 130;
 #[derive(Parser, Debug)]
 #[command(
     name = "avalanche-node",
+    allow_negative_numbers = true,
     version,
     about = "Runs an avalanche scenario and publishes every output step over Zenoh",
     after_help = "Keys: <prefix>/<id>/state (samples; queryable: latest), <prefix>/<id>/status (lifecycle),\n<prefix>/<id>/scenario (queryable), liveliness token <prefix>/<id>/alive.\nExit status: 0 finished, 1 error, 130 stopped by SIGINT/SIGTERM."

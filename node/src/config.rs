@@ -50,7 +50,47 @@ pub fn build(f: &SessionFlags) -> Result<Config, String> {
     if f.no_multicast {
         c.insert_json5("scouting/multicast/enabled", "false").map_err(|e| format!("--no-multicast: {e}"))?;
     }
+    for (key, flag, given) in [("connect/endpoints", "--connect", &f.connect), ("listen/endpoints", "--listen", &f.listen)] {
+        let origin = match (&f.config_file, given.is_empty()) {
+            (_, false) => flag.to_string(),
+            (Some(p), true) => format!("{key} of the Zenoh config {}", p.display()),
+            (None, true) => format!("default {key}"),
+        };
+        let json = c.get_json(key).map_err(|e| format!("{origin}: {e}"))?;
+        let value: serde_json::Value = serde_json::from_str(&json).map_err(|e| format!("{origin}: {e}"))?;
+        let mut endpoints = Vec::new();
+        strings(&value, &mut endpoints);
+        for ep in endpoints.iter().flat_map(|s| s.split('|')) {
+            check_endpoint(ep).map_err(|why| format!("{origin}: endpoint `{ep}`: {why}"))?;
+        }
+    }
     Ok(c)
+}
+
+/// Every string in `v` (a list of endpoints, or a map from mode to such lists).
+fn strings<'a>(v: &'a serde_json::Value, out: &mut Vec<&'a str>) {
+    match v {
+        serde_json::Value::String(s) => out.push(s),
+        serde_json::Value::Array(a) => a.iter().for_each(|x| strings(x, out)),
+        serde_json::Value::Object(m) => m.values().for_each(|x| strings(x, out)),
+        _ => {}
+    }
+}
+
+/// What Zenoh only finds out when it opens the session (and would then be retried in vain):
+/// this build speaks TCP only, and a TCP address is `host:port`.
+fn check_endpoint(ep: &str) -> Result<(), String> {
+    let (proto, rest) = ep.split_once('/').ok_or("not of the form tcp/HOST:PORT")?;
+    if proto != "tcp" {
+        return Err(format!("protocol `{proto}` is not built in: this node speaks tcp only"));
+    }
+    let address = rest.split(['?', '#']).next().unwrap_or_default();
+    let (host, port) = address.rsplit_once(':').ok_or("the address needs a port: tcp/HOST:PORT")?;
+    if host.is_empty() || host == "[]" {
+        return Err("the address needs a host: tcp/HOST:PORT".into());
+    }
+    port.parse::<u16>().map_err(|_| format!("port `{port}` is not a number in 0..=65535"))?;
+    Ok(())
 }
 
 fn load_file(p: &Path) -> Result<Config, String> {
@@ -124,6 +164,22 @@ mod tests {
     fn bad_endpoint_is_refused_with_the_flag_named() {
         let e = build(&SessionFlags { connect: vec!["nonsense".into()], ..Default::default() }).unwrap_err();
         assert!(e.starts_with("--connect nonsense"), "{e}");
+    }
+
+    #[test]
+    fn endpoints_zenoh_would_refuse_only_at_open_are_refused_now() {
+        let listen = |ep: &str| build(&SessionFlags { listen: vec![ep.into()], ..Default::default() });
+        assert!(listen("tcp/127.0.0.1:7447").is_ok());
+        assert!(listen("tcp/[::1]:7447").is_ok());
+        assert!(listen("tcp/localhost:7447").is_ok());
+        assert!(listen("tcp/127.0.0.1").unwrap_err().contains("needs a port"));
+        assert!(listen("tcp/127.0.0.1:99999").unwrap_err().contains("port `99999`"));
+        assert!(listen("tcp/:7447").unwrap_err().contains("needs a host"));
+        assert!(listen("udp/127.0.0.1:7447").unwrap_err().contains("tcp only"));
+        let e = build(&SessionFlags { connect: vec!["tcp/127.0.0.1:1|tcp/127.0.0.1".into()], ..Default::default() }).unwrap_err();
+        assert!(e.starts_with("--connect: endpoint `tcp/127.0.0.1`"), "{e}");
+        // The defaults pass.
+        build(&SessionFlags::default()).unwrap();
     }
 
     #[test]

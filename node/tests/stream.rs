@@ -7,6 +7,8 @@ use zenoh::Wait;
 
 fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {
     let expected = native(scenario);
+    let events = expected.iter().filter(|n| matches!(n, Native::Event(_))).count();
+    assert!(events >= 2, "the run should switch modes on the way ({events} events)");
     let port = free_port();
     let session = listening("peer", port);
     let prefix = format!("test/{test}");

@@ -1,0 +1,149 @@
+//! Late joiners catch up by query; signals stop a run with a final status; a killed node's
+//! liveliness token disappears.
+
+mod common;
+use common::*;
+use zenoh::Wait;
+use zenoh::query::Reply;
+use zenoh::sample::SampleKind;
+
+fn query_one(session: &zenoh::Session, key: &str) -> serde_json::Value {
+    let replies: Vec<Reply> = session.get(key).wait().unwrap().iter().collect();
+    assert_eq!(replies.len(), 1, "one reply to {key}");
+    decode(replies[0].result().expect("an Ok reply"))
+}
+
+/// A node listening on a port of its own, connected to a test session listening on another.
+struct Setup {
+    session: zenoh::Session,
+    node_port: u16,
+}
+
+fn setup() -> (Setup, String, String) {
+    let port = free_port();
+    let node_port = free_port();
+    (Setup { session: listening("peer", port), node_port }, endpoint(port), endpoint(node_port))
+}
+
+#[test]
+fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
+    let s = scenario_file("late_after", &fig4(10.0, 0.01));
+    let states = native_states(&s);
+    let (t, connect, listen) = setup();
+    let early = t.session.declare_subscriber("test/late_after/**").wait().unwrap();
+    let alive = t.session.liveliness().declare_subscriber("test/late_after/*/alive").history(true).wait().unwrap();
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/late_after", "--id", "a", "--wait-subscriber", "--hold"],
+    );
+    let token = next(&alive);
+    assert_eq!((token.kind(), token.key_expr().as_str()), (SampleKind::Put, "test/late_after/a/alive"));
+    loop {
+        let (leaf, msg) = next_msg(&early);
+        if leaf == "status" && status_of(&msg) == "finished" {
+            break;
+        }
+    }
+    // The late joiner: a new session that never subscribed, connected to the node only.
+    let late = connected("peer", t.node_port);
+    let last = query_one(&late, "test/late_after/a/state");
+    assert_state(&last, "a", states.len() as u64 - 1, states.last().unwrap());
+    let sc = query_one(&late, "test/late_after/*/scenario");
+    assert_eq!(sc["schema_version"], 1);
+    assert_eq!(sc["scenario"], "a");
+    assert_eq!(sc["steps"].as_u64(), Some(states.len() as u64));
+    assert_eq!(sc["form"], "dimensionless");
+    assert_eq!(sc["t_end"].as_f64(), Some(10.0));
+    assert_eq!(sc["parameters"]["eps_x"].as_f64(), Some(0.5));
+    let names: Vec<&str> = sc["outputs"].as_array().unwrap().iter().map(|o| o["name"].as_str().unwrap()).collect();
+    let table: Vec<&str> = avalanche_simsol::outputs::OUTPUTS.iter().map(|o| o.name).collect();
+    assert_eq!(names, table);
+    // Still alive while holding; SIGTERM ends it cleanly (the run had finished: exit 0).
+    let alive_now: Vec<Reply> = late.liveliness().get("test/late_after/**").wait().unwrap().iter().collect();
+    assert_eq!(alive_now.len(), 1);
+    node.signal("TERM");
+    assert_eq!(node.wait().code(), Some(0));
+    let gone = next(&alive);
+    assert_eq!((gone.kind(), gone.key_expr().as_str()), (SampleKind::Delete, "test/late_after/a/alive"));
+}
+
+#[test]
+fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped() {
+    // 100 s of dimensionless time at real time x 1 (T = 1 s): far longer than the test.
+    let s = scenario_file("late_during", &fig4(100.0, 0.01));
+    let states = native_states(&s);
+    let (t, connect, listen) = setup();
+    let early = t.session.declare_subscriber("test/late_during/**").wait().unwrap();
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/late_during", "--id", "d", "--wait-subscriber", "--pace", "1"],
+    );
+    let mut seen = Vec::new();
+    while seen.len() < 5 {
+        let (leaf, msg) = next_msg(&early);
+        if leaf == "state" {
+            seen.push(msg["seq"].as_u64().unwrap());
+        }
+    }
+    let late = connected("peer", t.node_port);
+    let got = query_one(&late, "test/late_during/d/state");
+    let seq = got["seq"].as_u64().unwrap();
+    assert!(seq >= 4, "the latest state, not an old one: {seq}");
+    assert_state(&got, "d", seq, &states[seq as usize]);
+    node.signal("TERM");
+    assert_eq!(node.wait().code(), Some(130));
+    // Everything up to the stop arrived in order, then the final status.
+    loop {
+        let (leaf, msg) = next_msg(&early);
+        if leaf == "state" {
+            let s = msg["seq"].as_u64().unwrap();
+            assert_eq!(s, seen.len() as u64, "no gap");
+            assert_state(&msg, "d", s, &states[s as usize]);
+            seen.push(s);
+        } else if status_of(&msg) != "event" {
+            assert_eq!(status_of(&msg), "stopped", "{msg}");
+            assert_eq!(msg["reason"], "signal");
+            assert_eq!(msg["steps"].as_u64(), Some(seen.len() as u64));
+            break;
+        }
+    }
+    assert!(seen.len() < states.len());
+}
+
+#[test]
+fn query_before_any_state_is_answered_with_an_error() {
+    let s = scenario_file("early_query", &fig4(1.0, 0.1));
+    let (t, connect, listen) = setup();
+    let alive = t.session.liveliness().declare_subscriber("test/early_query/*/alive").history(true).wait().unwrap();
+    // No subscriber of the state: the node waits before publishing anything.
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/early_query", "--id", "q", "--wait-subscriber"],
+    );
+    assert_eq!(next(&alive).kind(), SampleKind::Put);
+    let replies: Vec<Reply> = t.session.get("test/early_query/q/state").wait().unwrap().iter().collect();
+    assert_eq!(replies.len(), 1);
+    let err = replies[0].result().expect_err("an error reply");
+    assert_eq!(err.payload().try_to_string().unwrap(), "no state published yet");
+    node.signal("INT");
+    assert_eq!(node.wait().code(), Some(130));
+}
+
+#[test]
+fn killed_node_liveliness_token_disappears() {
+    let s = scenario_file("killed", &fig4(100.0, 0.01));
+    let (t, connect, listen) = setup();
+    let sub = t.session.declare_subscriber("test/killed/k/state").wait().unwrap();
+    let alive = t.session.liveliness().declare_subscriber("test/killed/*/alive").history(true).wait().unwrap();
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/killed", "--id", "k", "--wait-subscriber", "--pace", "1"],
+    );
+    let up = next(&alive);
+    assert_eq!((up.kind(), up.key_expr().as_str()), (SampleKind::Put, "test/killed/k/alive"));
+    next(&sub); // mid-run
+    node.child.kill().unwrap(); // SIGKILL: no chance to clean up
+    node.wait();
+    let gone = next(&alive);
+    assert_eq!((gone.kind(), gone.key_expr().as_str()), (SampleKind::Delete, "test/killed/k/alive"));
+}

@@ -1,0 +1,39 @@
+//! The node and a subscriber, both in client mode, connected to a Zenoh router on loopback (a
+//! session opened with mode "router"): every step still arrives, exactly.
+
+mod common;
+use common::*;
+use zenoh::Wait;
+
+#[test]
+fn node_and_subscriber_as_clients_of_a_router_deliver_every_step() {
+    let s = scenario_file("router", &fig4(10.0, 0.002));
+    let expected = native(&s);
+    let port = free_port();
+    let _router = listening("router", port);
+    let client = connected("client", port);
+    let sub = client.declare_subscriber("test/router/**").wait().unwrap();
+    let connect = endpoint(port);
+    let mut node =
+        Node::spawn(&s, &["--mode", "client", "--connect", &connect, "--no-multicast", "--prefix", "test/router", "--id", "r", "--wait-subscriber"]);
+    assert_whole_run(&sub, "r", &expected);
+    assert!(node.wait().success());
+}
+
+#[test]
+fn node_started_before_the_router_connects_once_the_router_is_up() {
+    let s = scenario_file("router_late", &fig4(2.0, 0.01));
+    let expected = native(&s);
+    let port = free_port();
+    let connect = endpoint(port);
+    let mut node = Node::spawn(
+        &s,
+        &["--mode", "client", "--connect", &connect, "--no-multicast", "--prefix", "test/router_late", "--id", "r", "--wait-subscriber", "--connect-timeout", "600"],
+    );
+    node.wait_stderr("retrying in");
+    let _router = listening("router", port);
+    let client = connected("client", port);
+    let sub = client.declare_subscriber("test/router_late/**").wait().unwrap();
+    assert_whole_run(&sub, "r", &expected);
+    assert!(node.wait().success());
+}
