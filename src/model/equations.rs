@@ -98,6 +98,10 @@ pub struct Coefficients {
     /// π/(Ξ V); 0 without drag.
     pub drag: f64,
     pub earth: EarthPressure,
+    /// 4BV/π for [active, passive] k_x (precomputed for the right-hand side).
+    pressure_x: [f64; 2],
+    /// 4DV/π for `[x passive][y passive]`.
+    pressure_y: [[f64; 2]; 2],
 }
 
 impl Coefficients {
@@ -105,14 +109,22 @@ impl Coefficients {
         let t = &p.tunables;
         let (s, cz) = t.zeta.sin_cos();
         let drag = if t.xi.is_infinite() { 0.0 } else { PI / (t.xi * VOLUME) };
+        let earth = EarthPressure::new(p.phi, t.delta_mean());
+        let (b_scale, d_scale) = (p.eps_x * cz, p.eps_y() / p.eps_xy * cz);
+        let k = 4.0 * VOLUME / PI;
         Coefficients {
             a: s,
             c: cz * 0.5 * (t.delta_front.tan() + t.delta_rear.tan()),
             dc: cz * (t.delta_front.tan() - t.delta_rear.tan()),
-            b_scale: p.eps_x * cz,
-            d_scale: p.eps_y() / p.eps_xy * cz,
+            b_scale,
+            d_scale,
             drag,
-            earth: EarthPressure::new(p.phi, t.delta_mean()),
+            earth,
+            pressure_x: [k * b_scale * earth.kx_act, k * b_scale * earth.kx_pass],
+            pressure_y: [
+                [k * d_scale * earth.ky[0][0], k * d_scale * earth.ky[0][1]],
+                [k * d_scale * earth.ky[1][0], k * d_scale * earth.ky[1][1]],
+            ],
         }
     }
 
@@ -133,12 +145,12 @@ impl Coefficients {
 
     /// Earth-pressure acceleration of g: 4BV/(π g² f) − ΔC/2 (g'' at g' = 0).
     pub fn gdd_at_rest(&self, x: Axis, g: f64, f: f64) -> f64 {
-        4.0 * self.b(x) * VOLUME / (PI * g * g * f) - 0.5 * self.dc
+        self.pressure_x[x.passive() as usize] / (g * g * f) - 0.5 * self.dc
     }
 
     /// Earth-pressure acceleration of f: 4DV/(π g f²) (f'' at f' = 0).
     pub fn fdd_at_rest(&self, x: Axis, y: Axis, g: f64, f: f64) -> f64 {
-        4.0 * self.d(x, y) * VOLUME / (PI * g * f * f)
+        self.pressure_y[x.passive() as usize][y.passive() as usize] / (g * f * f)
     }
 }
 
@@ -379,5 +391,118 @@ pub fn centre_stop_time(a: f64, k: f64, u0: f64) -> f64 {
         let s = (-a / k).sqrt();
         let r = (-a * k).sqrt();
         (u0 / s).atan() / r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::params::{DimensionlessInputs, Parameters};
+
+    fn coef(front: f64, rear: f64, xi: f64) -> Coefficients {
+        Coefficients::new(
+            &Parameters::from_dimensionless(&DimensionlessInputs {
+                eps_x: 0.3,
+                eps_xy: 0.7,
+                xi,
+                zeta: 40f64.to_radians(),
+                phi: 35f64.to_radians(),
+                delta_front: front.to_radians(),
+                delta_rear: rear.to_radians(),
+                u0: 0.0,
+                length_scale_m: 1.0,
+                gravity_m_per_s2: 9.81,
+            })
+            .unwrap(),
+        )
+    }
+
+    #[test]
+    fn earth_pressure_reduces_to_rankine_without_bed_friction_and_merges_at_delta_equal_phi() {
+        let phi = 35f64.to_radians();
+        let e = EarthPressure::new(phi, 0.0);
+        let rankine = (1.0 - phi.sin()) / (1.0 + phi.sin());
+        assert!((e.kx_act - rankine).abs() < 1e-15);
+        assert!((e.kx_pass - 1.0 / rankine).abs() < 1e-13);
+        // With δ = 0, k_y solves λ² − (k_x+1)λ + k_x = 0: λ ∈ {1, k_x}.
+        assert!((e.ky[0][0] - rankine).abs() < 1e-15 && (e.ky[0][1] - 1.0).abs() < 1e-15);
+        // δ = φ: the radicand is 0 up to rounding, whose square root is ~1e-8.
+        let e = EarthPressure::new(phi, phi);
+        assert!((e.kx_act - e.kx_pass).abs() < 1e-7);
+        assert!((e.kx_act - (2.0 / phi.cos().powi(2) - 1.0)).abs() < 1e-7);
+    }
+
+    #[test]
+    fn precomputed_pressures_equal_the_papers_b_and_d() {
+        let c = coef(35.0, 25.0, 10.0);
+        for x in [Axis::Extend, Axis::Contract] {
+            let g = 4.0 * c.b(x) * VOLUME / (PI * 1.3 * 1.3 * 0.8) - 0.5 * c.dc;
+            assert!((c.gdd_at_rest(x, 1.3, 0.8) - g).abs() < 1e-14);
+            for y in [Axis::Extend, Axis::Contract] {
+                let f = 4.0 * c.d(x, y) * VOLUME / (PI * 1.3 * 0.8 * 0.8);
+                assert!((c.fdd_at_rest(x, y, 1.3, 0.8) - f).abs() < 1e-14);
+            }
+        }
+        assert!((c.b(Axis::Extend) - 0.3 * 40f64.to_radians().cos() * c.earth.kx_act).abs() < 1e-15);
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences_in_every_mode() {
+        let y = State::new(0.7, 0.45, 1.6, 0.3, 1.2, -0.05);
+        for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY)] {
+            for x in [Axis::Extend, Axis::Contract, Axis::Stick] {
+                for ym in [Axis::Extend, Axis::Contract, Axis::Stick] {
+                    let m = Deformation { x, y: ym };
+                    let j = jacobian(&c, m, &y);
+                    for k in 0..6 {
+                        let h = 1e-6 * y[k].abs().max(1.0);
+                        let (mut yp, mut ym_) = (y, y);
+                        yp[k] += h;
+                        ym_[k] -= h;
+                        let col = (rhs(&c, m, &yp) - rhs(&c, m, &ym_)) / (2.0 * h);
+                        for i in 0..6 {
+                            assert!((j[(i, k)] - col[i]).abs() < 1e-7 * col[i].abs().max(1.0), "{m:?} d{i}/d{k}: {} vs {}", j[(i, k)], col[i]);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn series_satisfies_the_equations_to_its_order() {
+        // The residual of g'' and f'' from the series against the right-hand side is O(t²).
+        let c = coef(35.0, 25.0, 10.0);
+        let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+        let res = |t: f64| {
+            let f = rhs(&c, s.mode, &s.eval(t));
+            ((f[GD] - s.g2).abs(), (f[FD] - s.f2).abs(), (f[UC] - (s.u1 + s.u3 * t * t / 2.0)).abs())
+        };
+        let (a, b) = (res(1e-3), res(5e-4));
+        assert!(a.0 / b.0 > 3.5 && a.1 / b.1 > 3.5, "{a:?} {b:?}");
+        // The fourth-order coefficients predict the residual's t² term.
+        assert!((a.0 - (s.g4 * 1e-6 / 2.0).abs()).abs() < 0.05 * a.0, "{} vs {}", a.0, s.g4 * 1e-6 / 2.0);
+        assert!(a.2 < 1e-9);
+        assert_eq!(Series::new(&coef(35.0, 25.0, 10.0), 0.0, 1.0, 1.0).unwrap().mode.y, Axis::Extend);
+    }
+
+    #[test]
+    fn a_pile_on_a_slope_gentler_than_its_friction_has_no_series() {
+        let mut p = Parameters::from_dimensionless(&DimensionlessInputs {
+            eps_x: 0.3,
+            eps_xy: 0.7,
+            xi: 10.0,
+            zeta: 20f64.to_radians(),
+            phi: 35f64.to_radians(),
+            delta_front: 25f64.to_radians(),
+            delta_rear: 25f64.to_radians(),
+            u0: 0.0,
+            length_scale_m: 1.0,
+            gravity_m_per_s2: 9.81,
+        })
+        .unwrap();
+        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());
+        p.tunables.zeta = 25f64.to_radians(); // tan ζ = tan δ̄: u1 = 0, still at rest
+        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());
     }
 }

@@ -1,0 +1,85 @@
+//! Time per full solve, per method, of the Fig. 4 scenario (with its stick event) and of a
+//! strong-drag scenario (Ξ = 1e-5), at rtol 1e-6, 1e-8 and 1e-10. Reported as the median of
+//! repeated warm runs in this process, with the spread, and as a ratio to dopri5 (the baseline)
+//! measured in the same run. `cargo bench --bench solve`.
+
+use avalanche_simsol::model::DimensionlessInputs;
+use avalanche_simsol::simulation::Simulation;
+use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
+use std::hint::black_box;
+use std::time::Instant;
+
+fn params(xi: f64, front: f64, rear: f64, eps_x: f64) -> Parameters {
+    Parameters::from_dimensionless(&DimensionlessInputs {
+        eps_x,
+        eps_xy: 1.0,
+        xi,
+        zeta: 40f64.to_radians(),
+        phi: 35f64.to_radians(),
+        delta_front: front.to_radians(),
+        delta_rear: rear.to_radians(),
+        u0: 0.0,
+        length_scale_m: 1.0,
+        gravity_m_per_s2: 9.81,
+    })
+    .unwrap()
+}
+
+/// Median and (min, max) seconds of one full solve to t = 10.
+fn time_solve(p: Parameters, o: Options) -> (f64, f64, f64, u64) {
+    let solve = || {
+        let mut s = Simulation::new(black_box(p), o).unwrap();
+        s.advance_to(10.0).unwrap();
+        black_box(s)
+    };
+    let rhs = solve().stats().rhs_evals;
+    // Calibrate a batch to ~20 ms, then take 15 batches.
+    let t0 = Instant::now();
+    let mut n = 0u32;
+    while t0.elapsed().as_secs_f64() < 0.02 {
+        solve();
+        n += 1;
+    }
+    let mut samples: Vec<f64> = (0..15)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..n {
+                solve();
+            }
+            t.elapsed().as_secs_f64() / n as f64
+        })
+        .collect();
+    samples.sort_by(f64::total_cmp);
+    (samples[samples.len() / 2], samples[0], samples[samples.len() - 1], rhs)
+}
+
+fn main() {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
+    println!("machine: {cpu}, {} logical cores", std::thread::available_parallelism().map_or(0, |n| n.get()));
+    let scenarios = [("fig4 (stick)", params(10.0, 35.0, 25.0, 0.5)), ("strong drag Xi=1e-5", params(1e-5, 30.0, 30.0, 0.2))];
+    println!("{:<22} {:>7} {:>7} {:>12} {:>22} {:>9} {:>10}", "scenario", "method", "rtol", "median", "spread (min..max)", "rhs", "vs dopri5");
+    for (name, p) in scenarios {
+        for rtol in [1e-6, 1e-8, 1e-10] {
+            let opts = |method| Options {
+                method,
+                tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY },
+                model: Model::Spreading,
+            };
+            let base = time_solve(p, opts(Method::Dopri5)).0;
+            for method in [Method::Dopri5, Method::Dop853, Method::Rodas4, Method::Auto] {
+                let (med, lo, hi, rhs) = time_solve(p, opts(method));
+                println!(
+                    "{name:<22} {:>7} {rtol:>7.0e} {:>10.2} µs {:>9.2} .. {:>8.2} µs {rhs:>9} {:>9.2}x",
+                    method.name(),
+                    med * 1e6,
+                    lo * 1e6,
+                    hi * 1e6,
+                    med / base
+                );
+            }
+        }
+    }
+}

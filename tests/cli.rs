@@ -1,0 +1,105 @@
+//! The command-line program: CSV with units, the dimensionless columns, overrides, the summary,
+//! and clear errors with a non-zero exit.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_avalanche-simsol"))
+}
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
+}
+
+fn tmp(name: &str, text: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+#[test]
+fn physical_csv_has_units_in_the_header_and_one_row_per_output_step() {
+    let out = bin().args(["run"]).arg(example("physical_100m.toml")).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let mut lines = csv.lines();
+    let header = lines.next().unwrap();
+    for col in ["time_s", "x_c_m", "u_c_m_per_s", "semi_length_m", "semi_width_rate_m_per_s", "front_m", "rear_speed_m_per_s", "peak_depth_m", "footprint_area_m2", "mode", "valid"] {
+        assert!(header.split(',').any(|h| h == col), "missing {col} in {header}");
+    }
+    let rows: Vec<&str> = lines.collect();
+    let scenario = std::fs::read_to_string(example("physical_100m.toml")).unwrap();
+    assert!(scenario.contains("t_end_s = 60.0") && scenario.contains("output_dt_s = 0.5"));
+    assert_eq!(rows.len(), 121);
+    let last: Vec<&str> = rows[120].split(',').collect();
+    let t: f64 = last[0].parse().unwrap();
+    assert!((t - 60.0).abs() < 1e-9, "{t}");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("final:") && stderr.contains("work:") && stderr.contains("event:"), "{stderr}");
+}
+
+#[test]
+fn dimensionless_csv_has_exactly_the_paper_columns() {
+    let out = bin().args(["run", "--dimensionless", "--quiet"]).arg(example("fig04_eps_xy_1.toml")).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(csv.lines().next().unwrap(), "t,x_c,u_c,g,g_dot,f,f_dot,mode");
+    let modes: Vec<&str> = csv.lines().skip(1).map(|l| l.rsplit(',').next().unwrap()).collect();
+    assert!(modes.iter().all(|m| ["rest", "extend", "contract", "stick", "deposited"].contains(m)));
+    assert!(out.stderr.is_empty(), "--quiet prints nothing");
+}
+
+#[test]
+fn overrides_apply_and_output_goes_to_a_file() {
+    let file = std::env::temp_dir().join(format!("avalanche-cli-out-{}.csv", std::process::id()));
+    let out = bin()
+        .args(["run", "--dimensionless", "--method", "rodas4", "--rtol", "1e-6", "--dt", "0.5", "--t-end", "2", "-o"])
+        .arg(&file)
+        .arg(example("fig04_eps_xy_1.toml"))
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let csv = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 5);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("method: rodas4") && stderr.contains("rtol 1e-6"), "{stderr}");
+    std::fs::remove_file(file).ok();
+}
+
+#[test]
+fn bad_scenarios_exit_non_zero_with_a_message_naming_the_problem() {
+    let good = std::fs::read_to_string(example("fig04_eps_xy_1.toml")).unwrap();
+    for (name, text, expect) in [
+        ("unknown.toml", good.replace("[run]", "[run]\nspeed = 3"), "unknown field `speed`"),
+        ("missing.toml", good.replace("phi_deg = 35.0", ""), "missing field `phi_deg`"),
+        ("range.toml", good.replace("eps_xy = 1.0", "eps_xy = -1.0"), "eps_xy"),
+        ("syntax.toml", "[dimensionless\n".to_string(), "TOML"),
+    ] {
+        let out = bin().arg("run").arg(tmp(name, &text)).output().unwrap();
+        assert!(!out.status.success(), "{name}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.starts_with("error:") && stderr.contains(name), "{name}: {stderr}");
+        assert!(stderr.to_lowercase().contains(&expect.to_lowercase()), "{name}: {stderr}");
+        assert!(out.stdout.is_empty(), "nothing written before the error");
+    }
+    let out = bin().args(["run", "--method", "euler"]).arg(example("fig04_eps_xy_1.toml")).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("rk4, dopri5, dop853, rodas4, auto"));
+    let out = bin().args(["run", "/nonexistent/scenario.toml"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot read"));
+}
+
+#[test]
+fn every_example_runs() {
+    for entry in std::fs::read_dir(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples")).unwrap() {
+        let p = entry.unwrap().path();
+        if p.extension().is_some_and(|e| e == "toml") {
+            let out = bin().args(["run", "--quiet", "-o", "/dev/null"]).arg(&p).output().unwrap();
+            assert!(out.status.success(), "{}: {}", p.display(), String::from_utf8_lossy(&out.stderr));
+        }
+    }
+}
