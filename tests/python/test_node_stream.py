@@ -1,0 +1,175 @@
+"""A Python subscriber (eclipse-zenoh from PyPI) in its own process receives every step that
+avalanche-node publishes and checks the payload schema.
+
+The node binary is $AVALANCHE_NODE_BIN, by default target/debug/avalanche-node (built by
+`cargo test --workspace`; built here with `cargo build -p avalanche-node` when missing).
+Everything runs on 127.0.0.1 with multicast scouting off, on ports found free by the OS.
+"""
+
+import json
+import os
+import queue
+import signal
+import socket
+import subprocess
+from pathlib import Path
+
+import jsonschema
+import pytest
+import zenoh
+
+ROOT = Path(__file__).resolve().parents[2]
+DEFAULT_BIN = ROOT / "target" / "debug" / "avalanche-node"
+HANG_GUARD = 120.0  # seconds: a broken node fails the test instead of hanging it
+ENVELOPE = ["schema_version", "scenario", "seq"]
+MODES = ["rest", "extend", "contract", "stick", "deposited"]
+JSON_TYPES = {"real": "number", "integer": "integer", "boolean": "boolean"}
+
+
+@pytest.fixture(scope="module")
+def node_bin():
+    given = os.environ.get("AVALANCHE_NODE_BIN")
+    if given:
+        path = Path(given)
+        assert path.is_file(), f"AVALANCHE_NODE_BIN={given} does not exist"
+        return path
+    if not DEFAULT_BIN.is_file():
+        subprocess.run(["cargo", "build", "-p", "avalanche-node"], cwd=ROOT, check=True)
+    return DEFAULT_BIN
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def listening_session(port):
+    conf = zenoh.Config()
+    conf.insert_json5("mode", '"peer"')
+    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    conf.insert_json5("scouting/multicast/enabled", "false")
+    return zenoh.open(conf)
+
+
+def scenario(tmp_path, t_end, output_dt):
+    p = tmp_path / "py_stream.toml"
+    p.write_text(
+        "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n"
+        f"delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = {t_end}\noutput_dt = {output_dt}\n"
+    )
+    return p
+
+
+def query_one(session, key):
+    replies = list(session.get(key))
+    assert len(replies) == 1, f"one reply to {key}"
+    ok = replies[0].ok
+    assert ok is not None, f"{key}: error reply"
+    assert str(ok.encoding) == "application/json"
+    return json.loads(ok.payload.to_bytes())
+
+
+def state_schema(outputs):
+    """A JSON Schema of the state message, from the output table the node describes."""
+    props = {
+        "schema_version": {"const": 1},
+        "scenario": {"type": "string"},
+        "seq": {"type": "integer", "minimum": 0},
+    }
+    for o in outputs:
+        props[o["name"]] = {"enum": MODES} if o["kind"] == "mode" else {"type": JSON_TYPES[o["kind"]]}
+    return {
+        "type": "object",
+        "properties": props,
+        "required": list(props),
+        "additionalProperties": False,
+    }
+
+
+@pytest.fixture
+def run(node_bin, tmp_path):
+    """Starts a node publishing to a subscriber in this process; yields (session, messages, node)."""
+    port = free_port()
+    session = listening_session(port)
+    messages = queue.Queue()
+    sub = session.declare_subscriber(
+        "pytest/node/**",
+        lambda s: messages.put((str(s.key_expr), str(s.encoding), s.payload.to_bytes())),
+    )
+    path = scenario(tmp_path, 10.0, 0.005)
+    node = subprocess.Popen(
+        [
+            str(node_bin), str(path),
+            "--connect", f"tcp/127.0.0.1:{port}", "--listen", f"tcp/127.0.0.1:{free_port()}",
+            "--no-multicast", "--prefix", "pytest/node", "--id", "py", "--wait-subscriber", "--hold",
+        ],
+        stdin=subprocess.DEVNULL,
+    )
+    try:
+        yield session, messages, node
+    finally:
+        if node.poll() is None:
+            node.kill()
+            node.wait()
+        sub.undeclare()
+        session.close()
+
+
+def next_message(messages):
+    try:
+        return messages.get(timeout=HANG_GUARD)
+    except queue.Empty:
+        pytest.fail("no message from the node before the hang guard")
+
+
+def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
+    session, messages, node = run
+    key, enc, payload = next_message(messages)
+    started = json.loads(payload)
+    assert (key, enc, started["status"]) == ("pytest/node/py/status", "application/json", "started")
+    steps = started["steps"]
+
+    states, events = [], []
+    while True:
+        key, enc, payload = next_message(messages)
+        assert enc == "application/json"
+        msg = json.loads(payload)
+        if key == "pytest/node/py/state":
+            states.append(msg)
+        elif msg["status"] == "event":
+            events.append(msg)
+        else:
+            assert msg["status"] == "finished", msg
+            assert msg["steps"] == steps
+            break
+
+    # Every step, in order, no gap.
+    assert len(states) == steps == 2001
+    assert [m["seq"] for m in states] == list(range(steps))
+    assert events and events[0]["event"] == "start"
+
+    # The schema: the envelope, then the outputs of the table in its order, each of its kind.
+    sc = query_one(session, "pytest/node/py/scenario")
+    assert sc["schema_version"] == 1 and sc["scenario"] == "py" and sc["steps"] == steps
+    names = [o["name"] for o in sc["outputs"]]
+    schema = state_schema(sc["outputs"])
+    validator = jsonschema.Draft202012Validator(schema)
+    for m in states:
+        assert list(m) == ENVELOPE + names
+        validator.validate(m)
+        assert m["scenario"] == "py"
+
+    # The values hang together: geometry and the time scale.
+    ts = sc["time_scale_s"]
+    for m in states:
+        assert m["time"] == pytest.approx(m["t"] * ts, rel=1e-12)
+        assert m["front"] - m["rear"] == pytest.approx(2 * m["semi_length"], rel=1e-9, abs=1e-9)
+        assert m["front_speed"] - m["rear_speed"] == pytest.approx(2 * m["semi_length_rate"], rel=1e-9, abs=1e-9)
+    assert states[0]["t"] == 0.0 and states[-1]["t"] == pytest.approx(10.0)
+    assert len({m["mode"] for m in states}) >= 2, "the run switches modes"
+
+    # A late query gets the last state; SIGTERM while holding ends with exit status 0.
+    assert query_one(session, "pytest/node/py/state") == states[-1]
+    node.send_signal(signal.SIGTERM)
+    assert node.wait(timeout=HANG_GUARD) == 0
