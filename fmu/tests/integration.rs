@@ -1,0 +1,158 @@
+//! The FMU from outside: the shipped modelDescription.xml against the table, the dependency
+//! tree, and the FMU's exported functions against the same simulation advanced directly in
+//! Rust. (The C program of tests/c is compiled and run by tests/python/test_fmu_c_abi.py
+//! against the shared library of the packaged FMU.)
+
+use avalanche_fmu::ffi::*;
+use avalanche_fmu::fmi2::*;
+use avalanche_fmu::variables::by_name;
+use avalanche_simsol::model::params::PhysicalInputs;
+use avalanche_simsol::scenario::Scenario;
+use avalanche_simsol::{Parameters, Simulation};
+use std::ffi::CString;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::ptr;
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn vr(name: &str) -> u32 {
+    by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
+}
+
+#[test]
+fn shipped_model_description_is_the_generated_one() {
+    let shipped = std::fs::read_to_string(repo().join("modelDescription.xml")).expect("modelDescription.xml at the top");
+    let fresh = avalanche_fmu::model_description();
+    if shipped != fresh {
+        let line = shipped.lines().zip(fresh.lines()).position(|(a, b)| a != b).map_or(0, |i| i + 1);
+        panic!(
+            "modelDescription.xml differs from the variable table (first at line {line}): regenerate it with\n  cargo run -p avalanche-fmu --bin gen-model-description -- modelDescription.xml"
+        );
+    }
+}
+
+#[test]
+fn fmu_links_neither_zenoh_nor_an_async_runtime() {
+    let out = Command::new(env!("CARGO"))
+        .args(["tree", "-p", "avalanche-fmu", "-e", "normal,build", "--prefix", "none", "--offline"])
+        .current_dir(repo())
+        .output()
+        .expect("cargo tree runs");
+    assert!(out.status.success(), "cargo tree failed: {}", String::from_utf8_lossy(&out.stderr));
+    let tree = String::from_utf8_lossy(&out.stdout);
+    assert!(tree.contains("avalanche-simsol"), "unexpected tree:\n{tree}");
+    for bad in ["zenoh", "tokio", "async-std", "async-io", "smol"] {
+        assert!(!tree.lines().any(|l| l.starts_with(bad)), "the FMU depends on {bad}:\n{tree}");
+    }
+}
+
+#[test]
+fn start_values_are_the_default_scenario() {
+    let s = Scenario::from_file(&repo().join("examples/physical_100m.toml")).unwrap();
+    let d = avalanche_fmu::variables::Settings::default();
+    let (params, opts) = d.parameters(None).unwrap();
+    assert_eq!(params, s.params);
+    assert_eq!(opts, s.options);
+    let md = avalanche_fmu::model_description();
+    let stop = s.t_end * s.params.scales.time();
+    let step = s.output_dt * s.params.scales.time();
+    assert!((stop - avalanche_fmu::model_description::DEFAULT_STOP_TIME).abs() < 1e-9, "{stop}");
+    assert!((step - avalanche_fmu::model_description::DEFAULT_STEP_SIZE).abs() < 1e-9, "{step}");
+    assert!(md.contains("<DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" stepSize=\"0.5\""));
+}
+
+/// The Fig. 4 scenario in physical form: eps_x = 0.5, eps_xy = 1, Xi = 10.
+fn fig4() -> PhysicalInputs {
+    PhysicalInputs {
+        semi_length_m: 100.0,
+        semi_width_m: 100.0,
+        height_m: 50.0,
+        gravity_m_per_s2: 9.81,
+        slope_rad: 40f64.to_radians(),
+        internal_friction_rad: 35f64.to_radians(),
+        bed_front_rad: 35f64.to_radians(),
+        bed_rear_rad: 25f64.to_radians(),
+        voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5,
+        u0_m_per_s: 0.0,
+    }
+}
+
+/// An instance stepped through the exported functions.
+struct Fmu(fmi2Component);
+
+impl Fmu {
+    fn new(name: &str) -> Fmu {
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(avalanche_fmu::guid()).unwrap();
+        let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: ptr::null_mut() };
+        // SAFETY: valid strings and callbacks.
+        let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False) };
+        assert!(!c.is_null());
+        Fmu(c)
+    }
+    fn set_real(&self, names: &[&str], values: &[f64]) -> fmi2Status {
+        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        // SAFETY: matching lengths.
+        unsafe { fmi2SetReal(self.0, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+    fn get_real(&self, names: &[&str]) -> Vec<f64> {
+        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: matching lengths.
+        assert_eq!(unsafe { fmi2GetReal(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, fmi2OK);
+        out
+    }
+    fn init(&self) {
+        // SAFETY: a live instance.
+        unsafe {
+            assert_eq!(fmi2SetupExperiment(self.0, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
+            assert_eq!(fmi2EnterInitializationMode(self.0), fmi2OK);
+            assert_eq!(fmi2ExitInitializationMode(self.0), fmi2OK);
+        }
+    }
+    fn step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: a live instance.
+        unsafe { fmi2DoStep(self.0, t, h, fmi2False) }
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: freed once.
+        unsafe { fmi2FreeInstance(self.0) };
+    }
+}
+
+const STATE: [&str; 6] = ["x_c_dimless", "u_c_dimless", "g", "g_dot", "f", "f_dot"];
+
+/// The FMU stepped with h = 0.01 s over Fig. 4 is bit-identical to the simulation advanced
+/// directly to the same points.
+#[test]
+fn fmu_steps_are_bit_identical_to_the_native_simulation() {
+    let p = fig4();
+    let fmu = Fmu::new("native-compare");
+    assert_eq!(fmu.set_real(&["release_semi_length", "release_height", "voellmy_xi"], &[p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2]), fmi2OK);
+    fmu.init();
+    let params = Parameters::from_physical(&p).unwrap();
+    let mut sim = Simulation::new(params, Default::default()).unwrap();
+    let ts = params.scales.time();
+    let (h, t_end) = (0.01, 10.0 * ts);
+    let mut t = 0.0;
+    let mut steps = 0;
+    while t + h <= t_end {
+        assert_eq!(fmu.step(t, h), fmi2OK);
+        sim.advance_to((t + h) / ts).unwrap();
+        t += h;
+        steps += 1;
+        if steps % 97 == 0 {
+            let y = sim.state();
+            assert_eq!(fmu.get_real(&STATE), y.iter().copied().collect::<Vec<_>>(), "at step {steps}");
+        }
+    }
+    let y = sim.state();
+    assert_eq!(fmu.get_real(&STATE), y.iter().copied().collect::<Vec<_>>());
+    assert_eq!(sim.mode(), avalanche_simsol::Mode::Stick, "Fig. 4 sticks from t = 6.6");
+}
