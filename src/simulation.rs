@@ -468,8 +468,14 @@ impl Simulation {
         let y1 = *self.integ.y();
         // The earliest switch inside (t0, t1].
         let mut first: Option<(f64, Switch)> = None;
+        let mut dense_ready = false;
         for sw in [Switch::X, Switch::Y, Switch::Stop] {
             let Some((g0, g1)) = self.crossing(sw, &y0, &y1) else { continue };
+            if !dense_ready {
+                let sys = System { c: &self.coef, m: self.deform };
+                self.integ.prepare_dense(&sys);
+                dense_ready = true;
+            }
             let te = if g0 == 0.0 {
                 // Just switched with the rate at exactly 0, and rounding put it on the wrong side
                 // at once: decide again at the end of this step (always progress).

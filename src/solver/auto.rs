@@ -65,7 +65,11 @@ impl Auto {
 impl Stepper for Auto {
     fn new(tol: Tolerances) -> Self {
         Auto {
-            dopri: Dopri5::new(tol),
+            dopri: {
+                let mut d = Dopri5::new(tol);
+                d.test_stiffness_every_step();
+                d
+            },
             rodas: Rodas4::new(tol),
             active: Method::Dopri5,
             nonstiff_count: 0,

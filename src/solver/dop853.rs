@@ -196,8 +196,15 @@ pub struct Dop853 {
     f: State,
     h: f64,
     ctrl: PiController,
-    /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8).
+    /// The last accepted step: its start value and stages (the three extra dense-output stages
+    /// are computed only when [`Stepper::prepare_dense`] asks for them, as dop853.f does only
+    /// when dense output is requested).
+    y_prev: State,
+    k: [State; N_STAGES_EXT],
+    /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8), valid when
+    /// `dense_ready`.
     rcont: [State; 8],
+    dense_ready: bool,
     stats: Stats,
 }
 
@@ -231,7 +238,10 @@ impl Stepper for Dop853 {
             f: z,
             h: 0.0,
             ctrl: PiController::new(7),
+            y_prev: z,
+            k: [z; N_STAGES_EXT],
             rcont: [z; 8],
+            dense_ready: true,
             stats: Stats::default(),
         }
     }
@@ -245,7 +255,9 @@ impl Stepper for Dop853 {
         self.h = initial_step(sys, &y, &self.f, 8, &self.tol, &mut self.stats);
         self.ctrl.reset();
         let z = State::zeros();
+        self.y_prev = y;
         self.rcont = [y, z, z, z, z, z, z, z];
+        self.dense_ready = true;
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
@@ -287,17 +299,10 @@ impl Stepper for Dop853 {
                 continue;
             }
 
-            // Dense output: three extra stages, then Hairer's rcont1..rcont8.
-            for i in (N_STAGES + 1)..N_STAGES_EXT {
-                k[i] = sys.rhs(&(y + combine(A[i], &k) * h));
-            }
-            self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES - 1) as u64;
-            if !(all_finite(&k[13]) && all_finite(&k[14]) && all_finite(&k[15])) {
-                self.shrink_non_finite(h)?;
-                continue;
-            }
             self.ctrl = ctrl;
-            self.rcont = dense_coefficients(&y, &y1, h, &k);
+            self.y_prev = y;
+            self.k = k;
+            self.dense_ready = false;
             self.t_prev = self.t;
             self.t = if clipped { t_limit } else { self.t + h };
             self.y = y1;
@@ -318,10 +323,28 @@ impl Stepper for Dop853 {
     fn y(&self) -> &State {
         &self.y
     }
+    fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
+        if self.dense_ready {
+            return;
+        }
+        // The three extra stages of the 7th-order dense output, then Hairer's rcont1..rcont8.
+        let (y, h) = (self.y_prev, self.t - self.t_prev);
+        for i in (N_STAGES + 1)..N_STAGES_EXT {
+            self.k[i] = sys.rhs(&(y + combine(A[i], &self.k) * h));
+        }
+        self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES - 1) as u64;
+        self.rcont = dense_coefficients(&y, &self.y, h, &self.k);
+        self.dense_ready = true;
+    }
+
     fn dense(&self, t: f64) -> State {
         let h = self.t - self.t_prev;
         if h == 0.0 {
             return self.y;
+        }
+        if !self.dense_ready {
+            // Without prepare_dense: cubic Hermite from the step's ends (never stale data).
+            return super::rk4::hermite(self.t_prev, &self.y_prev, &self.k[0], self.t, &self.y, &self.f, t);
         }
         contd8(&self.rcont, (t - self.t_prev) / h)
     }
@@ -405,6 +428,7 @@ mod tests {
         let mut dense_err: f64 = 0.0;
         while s.t() < t_end {
             s.step(&Test, t_end).unwrap();
+            s.prepare_dense(&Test);
             let tm = 0.5 * (s.t_prev() + s.t());
             dense_err = dense_err.max((s.dense(tm) - exact(tm)).amax());
         }
@@ -535,6 +559,12 @@ mod tests {
             s.step(&Test, t_end).unwrap();
             let (a, b) = (s.t_prev(), s.t());
             assert!(b > a);
+            // Before prepare_dense: a cubic Hermite from the step's ends, exact at both ends.
+            assert_eq!(s.dense(b), *s.y());
+            let rhs_before = s.stats().rhs_evals;
+            s.prepare_dense(&Test);
+            s.prepare_dense(&Test);
+            assert_eq!(s.stats().rhs_evals, rhs_before + 3, "three extra stages, once");
             for frac in [0.25, 0.5, 0.75] {
                 let tm = a + frac * (b - a);
                 worst = worst.max(rel_err(&s.dense(tm), &exact(tm)));

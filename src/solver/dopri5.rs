@@ -50,9 +50,14 @@ pub struct Dopri5 {
     f: State,
     h: f64,
     ctrl: PiController,
-    /// Dense output coefficients of the last accepted step.
-    rcont: [State; 5],
+    /// The last accepted step's start value and stages k1, k3, k4, k5, k6, k7, from which the
+    /// dense output is formed when asked for (only event location needs it).
+    y_prev: State,
+    k: [State; 6],
     stats: Stats,
+    /// Run the stiffness test on every accepted step (auto) instead of Hairer's default of
+    /// every 1000th step and while it keeps firing.
+    stiffness_every_step: bool,
     /// Consecutive stiff / non-stiff verdicts of the stiffness test.
     stiff_count: u32,
     nonstiff_count: u32,
@@ -69,6 +74,11 @@ impl Dopri5 {
     pub fn clear_stiffness(&mut self) {
         self.stiff_count = 0;
         self.nonstiff_count = 0;
+    }
+
+    /// Runs the stiffness test on every accepted step (as `auto` needs).
+    pub fn test_stiffness_every_step(&mut self) {
+        self.stiffness_every_step = true;
     }
 
     /// Continues from a state with a known step size (used by `auto` when it hands over).
@@ -88,8 +98,10 @@ impl Stepper for Dopri5 {
             f: z,
             h: 0.0,
             ctrl: PiController::new(4),
-            rcont: [z; 5],
+            y_prev: z,
+            k: [z; 6],
             stats: Stats::default(),
+            stiffness_every_step: false,
             stiff_count: 0,
             nonstiff_count: 0,
         }
@@ -103,7 +115,8 @@ impl Stepper for Dopri5 {
         self.stats.rhs_evals += 1;
         self.h = initial_step(sys, &y, &self.f, 5, &self.tol, &mut self.stats);
         self.ctrl.reset();
-        self.rcont = [y, State::zeros(), State::zeros(), State::zeros(), State::zeros()];
+        self.y_prev = y;
+        self.k = [State::zeros(); 6];
         self.clear_stiffness();
     }
 
@@ -144,7 +157,8 @@ impl Stepper for Dopri5 {
             }
             // Stiffness test (Hairer): h |λ| ≈ h ‖k7 − k6‖ / ‖y1 − ysti‖.
             let stden = (y1 - ysti).norm_squared();
-            if stden > 0.0 {
+            let test = self.stiffness_every_step || self.stats.steps % 1000 == 0 || self.stiff_count > 0;
+            if test && stden > 0.0 {
                 let hlamb = h * ((k7 - k6).norm_squared() / stden).sqrt();
                 if hlamb > STIFF_HLAMB {
                     self.nonstiff_count = 0;
@@ -156,15 +170,8 @@ impl Stepper for Dopri5 {
                     }
                 }
             }
-            let ydiff = y1 - y;
-            let bspl = k1 * h - ydiff;
-            self.rcont = [
-                *y,
-                ydiff,
-                bspl,
-                ydiff - k7 * h - bspl,
-                (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
-            ];
+            self.y_prev = *y;
+            self.k = [k1, k3, k4, k5, k6, k7];
             self.t_prev = self.t;
             self.t = if clipped { t_limit } else { self.t + h };
             self.y = y1;
@@ -190,10 +197,15 @@ impl Stepper for Dopri5 {
         if h == 0.0 {
             return self.y;
         }
+        // Hairer's CONTD5 coefficients.
+        let [k1, k3, k4, k5, k6, k7] = &self.k;
+        let ydiff = self.y - self.y_prev;
+        let bspl = k1 * h - ydiff;
+        let r3 = ydiff - k7 * h - bspl;
+        let r4 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
         let s = (t - self.t_prev) / h;
         let s1 = 1.0 - s;
-        let r = &self.rcont;
-        r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
+        self.y_prev + (ydiff + (bspl + (r3 + r4 * s1) * s) * s1) * s
     }
     fn stats(&self) -> &Stats {
         &self.stats

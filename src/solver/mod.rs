@@ -156,6 +156,9 @@ pub trait Stepper: Copy {
     fn t(&self) -> f64;
     fn t_prev(&self) -> f64;
     fn y(&self) -> &State;
+    /// Makes the full-order dense output of the last step available (a method may compute extra
+    /// stages for it only when asked; event location calls this before [`Stepper::dense`]).
+    fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {}
     /// The dense output at `t` in `[t_prev, t]`.
     fn dense(&self, t: f64) -> State;
     fn stats(&self) -> &Stats;
@@ -212,14 +215,15 @@ pub struct PiController {
     /// Exponent 1/(q+1) − 0.75 β, with q the order of the error estimate.
     pub expo1: f64,
     pub beta: f64,
-    pub fac_old: f64,
+    /// β·ln(fac_old), with fac_old the last accepted error norm (at least 1e-4).
+    pub beta_ln_fac_old: f64,
     pub last_rejected: bool,
 }
 
 impl PiController {
     pub fn new(error_order: u32) -> Self {
         let beta = 0.04;
-        PiController { expo1: 1.0 / (error_order as f64 + 1.0) - 0.75 * beta, beta, fac_old: 1e-4, last_rejected: false }
+        PiController { expo1: 1.0 / (error_order as f64 + 1.0) - 0.75 * beta, beta, beta_ln_fac_old: beta * 1e-4f64.ln(), last_rejected: false }
     }
 
     /// Given the error norm of a step of size h, whether to accept it and the next step size.
@@ -227,17 +231,19 @@ impl PiController {
         const SAFE: f64 = 0.9;
         const FACC1: f64 = 5.0; // 1/fac1, fac1 = 0.2 (dopri5 default; shrink at most 5×)
         const FACC2: f64 = 0.1; // 1/fac2, fac2 = 10 (grow at most 10×)
-        let fac11 = err.powf(self.expo1);
+        // err^expo1 / fac_old^β by one logarithm and one exponential.
+        let ln_err = err.ln();
         if err <= 1.0 {
-            let fac = (fac11 / self.fac_old.powf(self.beta) / SAFE).clamp(FACC2, FACC1);
+            let fac = ((self.expo1 * ln_err - self.beta_ln_fac_old).exp() / SAFE).clamp(FACC2, FACC1);
             let mut hnew = (h / fac).min(h_max);
             if self.last_rejected {
                 hnew = hnew.min(h);
             }
-            self.fac_old = err.max(1e-4);
+            self.beta_ln_fac_old = self.beta * ln_err.max(1e-4f64.ln());
             self.last_rejected = false;
             (true, hnew)
         } else {
+            let fac11 = (self.expo1 * ln_err).exp();
             let hnew = h / (fac11 / SAFE).min(FACC1);
             self.last_rejected = true;
             (false, hnew)
@@ -245,7 +251,7 @@ impl PiController {
     }
 
     pub fn reset(&mut self) {
-        self.fac_old = 1e-4;
+        self.beta_ln_fac_old = self.beta * 1e-4f64.ln();
         self.last_rejected = false;
     }
 }
@@ -305,6 +311,9 @@ impl Integrator {
     }
     pub fn y(&self) -> &State {
         dispatch!(self, s => s.y())
+    }
+    pub fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
+        dispatch!(self, s => s.prepare_dense(sys))
     }
     pub fn dense(&self, t: f64) -> State {
         dispatch!(self, s => s.dense(t))
