@@ -106,10 +106,22 @@ fn near(a: f64, b: f64) -> bool {
 
 /// A value with its unit for messages, in degrees too for angles.
 fn show(v: f64, var: &Variable) -> String {
-    match (var.unit, var.display_unit) {
-        (Some(u), Some("deg")) => format!("{v} {u} ({}°)", v.to_degrees()),
-        (Some(u), _) => format!("{v} {u}"),
-        (None, _) => format!("{v}"),
+    match (var.ty, var.unit, var.display_unit) {
+        (VarType::Enumeration(_) | VarType::Integer, _, _) => format!("{}", v as i64),
+        (_, Some(u), Some("deg")) => format!("{v:?} {u} ({:?}°)", v.to_degrees()),
+        (_, Some(u), _) => format!("{v:?} {u}"),
+        (_, None, _) => format!("{v:?}"),
+    }
+}
+
+/// The accepted values of a variable for messages.
+fn allowed(r: &crate::variables::Range, var: &Variable) -> String {
+    match var.ty {
+        VarType::Enumeration(e) => {
+            let items: Vec<String> = e.items().iter().map(|(n, v, _)| format!("{v} = {n}")).collect();
+            format!("[{}, {}] ({})", r.min as i64, r.max as i64, items.join(", "))
+        }
+        _ => format!("{}{}", r.describe(), var.unit.map_or(String::new(), |u| format!(" {u}"))),
     }
 }
 
@@ -334,8 +346,7 @@ impl Instance {
             if let Some(r) = var.range
                 && !r.contains(v)
             {
-                let unit = var.unit.map_or(String::new(), |u| format!(" {u}"));
-                return Err(format!("`{}` = {} is out of range: allowed {}{unit}", var.name, show(v, var), r.describe()));
+                return Err(format!("`{}` = {} is out of range: allowed {}", var.name, show(v, var), allowed(&r, var)));
             }
             s.set(var.role, v);
         }

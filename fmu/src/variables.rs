@@ -160,9 +160,9 @@ impl Range {
             && if self.min_open { v > self.min } else { v >= self.min }
             && if self.max_open { v < self.max } else { v <= self.max }
     }
-    /// Written as an interval, e.g. `(0, inf)` or `[0, 1.5707963267948966)`.
+    /// Written as an interval, e.g. `(0.0, inf)` or `[0.0, 1.5707963267948966)`.
     pub fn describe(&self) -> String {
-        let b = |v: f64| if v.is_infinite() { if v > 0.0 { "inf".to_string() } else { "-inf".to_string() } } else { format!("{v}") };
+        let b = |v: f64| format!("{v:?}");
         format!(
             "{}{}, {}{}",
             if self.min_open { "(" } else { "[" },
@@ -614,7 +614,7 @@ mod tests {
         let xi = input_def(Input::VoellmyXi).range;
         assert!(xi.contains(f64::INFINITY));
         assert!(!xi.contains(f64::NEG_INFINITY));
-        assert_eq!(xi.describe(), "(0, inf]");
+        assert_eq!(xi.describe(), "(0.0, inf]");
     }
 
     #[test]

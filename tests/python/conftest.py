@@ -1,0 +1,157 @@
+"""Fixtures for the FMU tests (test_fmu_*.py): the packaged FMU, its extracted files, the CLI
+binary, and a small wrapper around fmpy's FMU2Slave that captures the FMU's log messages.
+
+The FMU is target/fmu/avalanche_simsol.fmu (scripts/build-fmu.sh writes it; built here when
+missing). The CLI is $AVALANCHE_SIMSOL_BIN, by default target/debug/avalanche-simsol (built
+here when missing)."""
+
+import os
+import subprocess
+from ctypes import byref
+from pathlib import Path
+
+import pytest
+from fmpy import calloc, extract, free, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy
+
+ROOT = Path(__file__).resolve().parents[2]
+FMU_PATH = ROOT / "target" / "fmu" / "avalanche_simsol.fmu"
+DEFAULT_CLI = ROOT / "target" / "debug" / "avalanche-simsol"
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    if not FMU_PATH.exists():
+        subprocess.run([str(ROOT / "scripts" / "build-fmu.sh")], cwd=ROOT, check=True)
+    return str(FMU_PATH)
+
+
+@pytest.fixture(scope="session")
+def model_description(fmu_path):
+    return read_model_description(fmu_path)
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu_path, tmp_path_factory):
+    return extract(fmu_path, unzipdir=str(tmp_path_factory.mktemp("fmu")))
+
+
+@pytest.fixture(scope="session")
+def cli():
+    path = Path(os.environ.get("AVALANCHE_SIMSOL_BIN", DEFAULT_CLI))
+    if not path.exists():
+        subprocess.run(["cargo", "build", "-p", "avalanche-simsol", "--bin", "avalanche-simsol"], cwd=ROOT, check=True)
+    return str(path)
+
+
+# One logger for every instance: fmpy's native proxy (which formats the variadic message)
+# keeps one Python logger, so messages are sorted by instance name here.
+_MESSAGES = {}
+
+
+def _log(env, instance_name, status, category, message):
+    _MESSAGES.setdefault(instance_name.decode(), []).append((status, category.decode(), message.decode()))
+
+
+_CALLBACKS = fmi2CallbackFunctions()
+_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_log)
+_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+addLoggerProxy(byref(_CALLBACKS))
+
+_COUNTER = [0]
+
+
+class Fmu:
+    """An instance of the FMU through fmpy's low-level API, addressed by variable names."""
+
+    def __init__(self, md, unzipdir, name=None, logging_on=False, guid=None):
+        _COUNTER[0] += 1
+        self.name = name or f"inst{_COUNTER[0]}"
+        self.md = md
+        self.vars = {v.name: v for v in md.modelVariables}
+        self.slave = FMU2Slave(
+            guid=guid or md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=self.name,
+        )
+        _MESSAGES[self.name] = []
+        self.slave.instantiate(callbacks=_CALLBACKS, loggingOn=logging_on)
+        self.time = 0.0
+
+    @property
+    def messages(self):
+        return _MESSAGES.get(self.name, [])
+
+    def last_message(self):
+        return self.messages[-1][2] if self.messages else ""
+
+    def vr(self, name):
+        return self.vars[name].valueReference
+
+    def set(self, **values):
+        reals = {k: v for k, v in values.items() if self.vars[k].type == "Real"}
+        ints = {k: v for k, v in values.items() if self.vars[k].type in ("Integer", "Enumeration")}
+        if reals:
+            self.slave.setReal([self.vr(k) for k in reals], list(reals.values()))
+        if ints:
+            self.slave.setInteger([self.vr(k) for k in ints], list(ints.values()))
+
+    def get(self, *names):
+        out = []
+        for n in names:
+            t = self.vars[n].type
+            if t == "Real":
+                out.append(self.slave.getReal([self.vr(n)])[0])
+            elif t == "Boolean":
+                out.append(bool(self.slave.getBoolean([self.vr(n)])[0]))
+            else:
+                out.append(self.slave.getInteger([self.vr(n)])[0])
+        return out[0] if len(out) == 1 else out
+
+    def reals(self, names):
+        return self.slave.getReal([self.vr(n) for n in names])
+
+    def init(self, start=0.0, stop=None, tolerance=None, **values):
+        self.set(**values)
+        self.slave.setupExperiment(tolerance=tolerance, startTime=start, stopTime=stop)
+        self.slave.enterInitializationMode()
+        self.slave.exitInitializationMode()
+        self.time = start
+        return self
+
+    def step(self, h):
+        self.slave.doStep(self.time, h)
+        self.time += h
+
+    def free(self):
+        self.slave.freeInstance()
+
+
+@pytest.fixture
+def make_fmu(model_description, unzipdir):
+    made = []
+
+    def make(**kw):
+        f = Fmu(model_description, unzipdir, **kw)
+        made.append(f)
+        return f
+
+    yield make
+    for f in made:
+        try:
+            f.free()
+        except Exception:
+            pass
+
+
+def output_names(md, types=("Real",)):
+    return [v.name for v in md.modelVariables if v.causality == "output" and v.type in types]
