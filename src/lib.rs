@@ -11,6 +11,8 @@ pub mod outputs;
 pub mod runner;
 pub mod scenario;
 pub mod simulation;
+#[cfg(feature = "plot")]
+pub mod plot;
 
 pub use model::{Parameters, Tunables};
 pub use simulation::{Mode, Model, Options, Simulation};

@@ -21,6 +21,37 @@ struct Cli {
 enum Command {
     /// Run a scenario and write its CSV.
     Run(RunArgs),
+    /// Chart a scenario: g, f, x_c, u_c against t and the phase diagrams g–g', f–f', every case
+    /// of its [sweep] (PNG).
+    #[cfg(feature = "plot")]
+    Plot(PlotArgs),
+    /// Regenerate the paper's Figs. 4–12 from the example scenarios (PNGs).
+    #[cfg(feature = "plot")]
+    Figures(FiguresArgs),
+}
+
+#[cfg(feature = "plot")]
+#[derive(clap::Args)]
+struct PlotArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "plot.png")]
+    output: PathBuf,
+    /// Title (default: the scenario's name).
+    #[arg(long)]
+    title: Option<String>,
+}
+
+#[cfg(feature = "plot")]
+#[derive(clap::Args)]
+struct FiguresArgs {
+    /// Where the example scenarios are.
+    #[arg(long, default_value = "examples")]
+    examples: PathBuf,
+    /// Where to write the PNGs.
+    #[arg(long, default_value = "docs/figures")]
+    out: PathBuf,
 }
 
 #[derive(clap::Args)]
@@ -65,14 +96,26 @@ fn parse_method(s: &str) -> Result<Method, String> {
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {
-        Command::Run(args) => match run(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(msg) => {
-                eprintln!("error: {msg}");
-                ExitCode::FAILURE
-            }
-        },
+    let result = match cli.command {
+        Command::Run(args) => run(&args),
+        #[cfg(feature = "plot")]
+        Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
+            let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
+            avalanche_simsol::plot::plot_scenario(&s, &title, &args.output)?;
+            eprintln!("wrote {}", args.output.display());
+            Ok(())
+        }),
+        #[cfg(feature = "plot")]
+        Command::Figures(args) => avalanche_simsol::plot::figures(&args.examples, &args.out, |l| eprintln!("{l}")).map(|w| {
+            eprintln!("wrote {} figures into {}", w.len(), args.out.display());
+        }),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            ExitCode::FAILURE
+        }
     }
 }
 

@@ -1,0 +1,179 @@
+//! The CSV of every point, the headline table and the target checks.
+
+use crate::measure::Point;
+use std::collections::BTreeSet;
+use std::fmt::Write as _;
+
+pub const CSV_HEADER: &str = "scenario,solver,family,setting,rtol,atol,h,status,err_state,err_event,extra_events,wall_median_s,wall_min_s,wall_p25_s,wall_p75_s,wall_max_s,repeats,rhs_evals,jac_evals,steps";
+
+pub fn csv(points: &[Point]) -> String {
+    let mut s = String::from(CSV_HEADER);
+    s.push('\n');
+    for p in points {
+        let _ = writeln!(
+            s,
+            "{},{},{},{},{:e},{:e},{:e},\"{}\",{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{},{},{},{}",
+            p.scenario,
+            p.solver,
+            p.family,
+            p.setting(),
+            p.rtol,
+            p.atol,
+            p.h,
+            p.status.replace('"', "'"),
+            p.err_state,
+            p.err_event,
+            p.extra_events,
+            p.wall.median,
+            p.wall.min,
+            p.wall.p25,
+            p.wall.p75,
+            p.wall.max,
+            p.wall.repeats,
+            p.rhs_evals,
+            p.jac_evals,
+            p.steps
+        );
+    }
+    s
+}
+
+/// The cheapest successful point of `solver` on `scenario` whose error is ≤ `level`.
+pub fn cost_at<'a>(points: &'a [Point], scenario: &str, solver: &str, level: f64) -> Option<&'a Point> {
+    points
+        .iter()
+        .filter(|p| p.scenario == scenario && p.solver == solver && p.ok() && p.err_state <= level && p.err_event <= level.max(1e-12) * 10.0)
+        .min_by(|a, b| a.wall.median.total_cmp(&b.wall.median))
+}
+
+pub fn fmt_time(s: f64) -> String {
+    if !s.is_finite() {
+        "–".into()
+    } else if s < 1e-3 {
+        format!("{:.1} µs", s * 1e6)
+    } else if s < 1.0 {
+        format!("{:.2} ms", s * 1e3)
+    } else {
+        format!("{s:.2} s")
+    }
+}
+
+/// The error levels at which solvers are compared ("at equal achieved error").
+pub const LEVELS: [f64; 3] = [1e-4, 1e-7, 1e-10];
+
+/// The headline table: per scenario and error level, the cost of each solver (median wall
+/// time of its cheapest run reaching that error), markdown.
+pub fn headline(points: &[Point], scenarios: &[(String, String)]) -> String {
+    let solvers: BTreeSet<String> = points.iter().map(|p| p.solver.clone()).collect();
+    let mut order: Vec<String> = solvers.into_iter().collect();
+    order.sort_by_key(|s| (crate::chart::style_of(s).1 + 100 * (!s.starts_with("ours/")) as usize, s.clone()));
+    order.sort_by_key(|s| crate::chart::style_of(s).0 .0 as usize * 0 + if s.starts_with("ours/") { 0 } else { 1 });
+    let mut out = String::new();
+    for &level in &LEVELS {
+        let _ = writeln!(out, "\n**Median wall time of the cheapest run reaching error ≤ {level:.0e}** (and the event time within {:.0e}); `–`: no run of that solver reached it.\n", level.max(1e-12) * 10.0);
+        let _ = write!(out, "| solver |");
+        for (_, title) in scenarios {
+            let _ = write!(out, " {title} |");
+        }
+        let _ = writeln!(out);
+        let _ = writeln!(out, "|---|{}", "---|".repeat(scenarios.len()));
+        for s in &order {
+            let _ = write!(out, "| {} |", if s == "ours/dopri5" { format!("**{s}** (default)") } else { s.clone() });
+            for (name, _) in scenarios {
+                match cost_at(points, name, s, level) {
+                    Some(p) => {
+                        let _ = write!(out, " {} ({}) |", fmt_time(p.wall.median), p.setting().replace(" = ", " "));
+                    }
+                    None => {
+                        let any = points.iter().any(|p| &p.scenario == name && &p.solver == s);
+                        let _ = write!(out, " {} |", if any { "–" } else { "n/a" });
+                    }
+                }
+            }
+            let _ = writeln!(out);
+        }
+    }
+    out
+}
+
+/// The issue's three targets, checked on the measured points; markdown lines.
+pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
+    let mut out = String::new();
+    let peers: BTreeSet<String> = points.iter().filter(|p| p.family == "peer").map(|p| p.solver.clone()).collect();
+    let ours: BTreeSet<String> = points.iter().filter(|p| p.family == "ours").map(|p| p.solver.clone()).collect();
+    let t = |sc: &str, s: &str, l: f64| cost_at(points, sc, s, l).map(|p| p.wall.median);
+    // 1. default beats every peer at equal error
+    let _ = writeln!(out, "\n**Target 1: at equal achieved error the default method (dopri5) beats every peer.**\n");
+    let _ = writeln!(out, "| scenario | error ≤ | ours/dopri5 | fastest peer | ratio (peer / dopri5) | met |");
+    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    let mut all1 = true;
+    for (sc, title) in scenarios {
+        for &l in &LEVELS {
+            let d = t(sc, "ours/dopri5", l);
+            let best = peers.iter().filter_map(|p| t(sc, p, l).map(|v| (v, p.clone()))).min_by(|a, b| a.0.total_cmp(&b.0));
+            let (met, ratio) = match (d, &best) {
+                (Some(d), Some((b, _))) => (d < *b, format!("{:.1}×", b / d)),
+                (Some(_), None) => (true, "no peer reached it".into()),
+                (None, Some(_)) => (false, "dopri5 did not reach it".into()),
+                (None, None) => (true, "nobody reached it".into()),
+            };
+            all1 &= met;
+            let _ = writeln!(
+                out,
+                "| {title} | {l:.0e} | {} | {} | {ratio} | {} |",
+                d.map_or("–".into(), fmt_time),
+                best.as_ref().map_or("–".into(), |(v, p)| format!("{p} {}", fmt_time(*v))),
+                if met { "yes" } else { "**no**" }
+            );
+        }
+    }
+    let _ = writeln!(out, "\nTarget 1 overall: {}.", if all1 { "met" } else { "**missed** (see the rows marked no)" });
+    // 2. fastest ours ≥ 100× scipy best on fig4
+    let _ = writeln!(out, "\n**Target 2: on the Fig. 4 case our fastest method is at least 100× faster than SciPy's best.**\n");
+    let _ = writeln!(out, "| error ≤ | our fastest | SciPy's fastest | speed-up | met |");
+    let _ = writeln!(out, "|---|---|---|---|---|");
+    let mut all2 = true;
+    for &l in &LEVELS {
+        let o = ours.iter().filter_map(|s| t("fig4_stick", s, l).map(|v| (v, s.clone()))).min_by(|a, b| a.0.total_cmp(&b.0));
+        let p = peers
+            .iter()
+            .filter(|s| s.starts_with("scipy/"))
+            .filter_map(|s| t("fig4_stick", s, l).map(|v| (v, s.clone())))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let (met, r) = match (&o, &p) {
+            (Some(o), Some(p)) => (p.0 / o.0 >= 100.0, format!("{:.0}×", p.0 / o.0)),
+            (Some(_), None) => (true, "SciPy did not reach it".into()),
+            _ => (false, "–".into()),
+        };
+        all2 &= met;
+        let f = |x: &Option<(f64, String)>| x.as_ref().map_or("–".into(), |(v, s)| format!("{s} {}", fmt_time(*v)));
+        let _ = writeln!(out, "| {l:.0e} | {} | {} | {r} | {} |", f(&o), f(&p), if met { "yes" } else { "**no**" });
+    }
+    let _ = writeln!(out, "\nTarget 2 overall: {}.", if all2 { "met" } else { "**missed**" });
+    // 3. auto ≤ 2× best ours
+    let _ = writeln!(out, "\n**Target 3: `auto` is never more than 2× slower than the best of our methods.**\n");
+    let _ = writeln!(out, "| scenario | error ≤ | ours/auto | our best | ratio | met |");
+    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    let mut all3 = true;
+    for (sc, title) in scenarios {
+        for &l in &LEVELS {
+            let a = t(sc, "ours/auto", l);
+            let b = ours.iter().filter_map(|s| t(sc, s, l).map(|v| (v, s.clone()))).min_by(|x, y| x.0.total_cmp(&y.0));
+            let (met, r) = match (a, &b) {
+                (Some(a), Some(b)) => (a <= 2.0 * b.0, format!("{:.2}", a / b.0)),
+                (None, Some(_)) => (false, "auto did not reach it".into()),
+                _ => (true, "–".into()),
+            };
+            all3 &= met;
+            let _ = writeln!(
+                out,
+                "| {title} | {l:.0e} | {} | {} | {r} | {} |",
+                a.map_or("–".into(), fmt_time),
+                b.as_ref().map_or("–".into(), |(v, s)| format!("{s} {}", fmt_time(*v))),
+                if met { "yes" } else { "**no**" }
+            );
+        }
+    }
+    let _ = writeln!(out, "\nTarget 3 overall: {}.", if all3 { "met" } else { "**missed**" });
+    out
+}

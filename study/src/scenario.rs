@@ -1,0 +1,141 @@
+//! The study's scenarios and their high-accuracy references.
+
+use avalanche_simsol::model::DimensionlessInputs;
+use avalanche_simsol::{Parameters, Tunables};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// A number or "inf".
+#[derive(Debug, Clone, Copy, Deserialize)]
+#[serde(untagged)]
+pub enum Num {
+    N(f64),
+    S(String0),
+}
+
+#[derive(Debug, Clone, Copy, Deserialize)]
+pub enum String0 {
+    #[serde(rename = "inf")]
+    Inf,
+}
+
+impl Num {
+    pub fn value(self) -> f64 {
+        match self {
+            Num::N(v) => v,
+            Num::S(_) => f64::INFINITY,
+        }
+    }
+}
+
+/// One scenario of `study/scenarios.json`.
+#[derive(Debug, Clone, Deserialize)]
+pub struct StudyScenario {
+    pub name: String,
+    pub title: String,
+    pub eps_x: f64,
+    pub eps_xy: f64,
+    pub xi: Num,
+    pub zeta_deg: f64,
+    pub phi_deg: f64,
+    pub delta_front_deg: f64,
+    pub delta_rear_deg: f64,
+    pub u0: f64,
+    pub t_end: f64,
+    pub output_dt: f64,
+    /// Directory of the reference, relative to the repository root.
+    pub reference: String,
+    /// Slope changes during the run: (t, ζ in degrees).
+    #[serde(default)]
+    pub slope_schedule: Vec<(f64, f64)>,
+}
+
+#[derive(Deserialize)]
+struct File {
+    scenarios: Vec<StudyScenario>,
+}
+
+/// Reads the scenario set.
+pub fn load(path: &Path) -> Result<Vec<StudyScenario>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+    let f: File = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
+    Ok(f.scenarios)
+}
+
+impl StudyScenario {
+    pub fn parameters(&self) -> Parameters {
+        Parameters::from_dimensionless(&DimensionlessInputs {
+            eps_x: self.eps_x,
+            eps_xy: self.eps_xy,
+            xi: self.xi.value(),
+            zeta: self.zeta_deg.to_radians(),
+            phi: self.phi_deg.to_radians(),
+            delta_front: self.delta_front_deg.to_radians(),
+            delta_rear: self.delta_rear_deg.to_radians(),
+            u0: self.u0,
+            length_scale_m: 1.0,
+            gravity_m_per_s2: 9.81,
+        })
+        .expect("study scenario parameters are valid")
+    }
+
+    /// The tunables after a slope change to `zeta_deg`.
+    pub fn tunables_with_slope(&self, zeta_deg: f64) -> Tunables {
+        let mut t = self.parameters().tunables;
+        t.zeta = zeta_deg.to_radians();
+        t
+    }
+
+    /// The output grid `k·dt` (as the core's runner and the oracle build it).
+    pub fn grid(&self) -> Vec<f64> {
+        avalanche_simsol::runner::output_times(self.t_end, self.output_dt).collect()
+    }
+
+    pub fn reference_path(&self, root: &Path) -> PathBuf {
+        root.join(&self.reference).join(format!("{}.csv", self.name))
+    }
+}
+
+/// A reference trajectory: the six states on the output grid, and the events that matter
+/// (x_switch, y_switch, deposit; not the series hand-over).
+#[derive(Debug, Clone)]
+pub struct Reference {
+    pub t: Vec<f64>,
+    pub y: Vec<[f64; 6]>,
+    pub events: Vec<(String, f64)>,
+}
+
+/// Reads `<dir>/<name>.csv` (`t,x_c,u_c,g,g_dot,f,f_dot[,mode]`) and `<name>_events.csv`.
+pub fn load_reference(root: &Path, sc: &StudyScenario) -> Result<Reference, String> {
+    let p = sc.reference_path(root);
+    let text = std::fs::read_to_string(&p).map_err(|e| format!("cannot read {}: {e}", p.display()))?;
+    let mut t = Vec::new();
+    let mut y = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        let cols: Vec<&str> = line.split(',').collect();
+        if cols.len() < 7 {
+            return Err(format!("{}:{}: expected 7 columns", p.display(), i + 1));
+        }
+        let v: Result<Vec<f64>, _> = cols[..7].iter().map(|c| c.parse::<f64>()).collect();
+        let v = v.map_err(|e| format!("{}:{}: {e}", p.display(), i + 1))?;
+        t.push(v[0]);
+        y.push([v[1], v[2], v[3], v[4], v[5], v[6]]);
+    }
+    let pe = root.join(&sc.reference).join(format!("{}_events.csv", sc.name));
+    let text = std::fs::read_to_string(&pe).map_err(|e| format!("cannot read {}: {e}", pe.display()))?;
+    let mut events = Vec::new();
+    for line in text.lines().skip(1) {
+        let mut cols = line.splitn(3, ',');
+        let (Some(te), Some(kind)) = (cols.next(), cols.next()) else { continue };
+        if kind == "handover" {
+            continue;
+        }
+        let te: f64 = te.parse().map_err(|e| format!("{}: {e}", pe.display()))?;
+        events.push((kind.to_string(), te));
+    }
+    let grid = sc.grid();
+    if grid.len() != t.len() || grid.iter().zip(&t).any(|(a, b)| (a - b).abs() > 1e-9) {
+        return Err(format!("{}: its time grid is not the scenario's ({} rows, expected {})", p.display(), t.len(), grid.len()));
+    }
+    Ok(Reference { t, y, events })
+}
