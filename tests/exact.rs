@@ -119,31 +119,42 @@ fn closed_form_covers_every_branch_and_agrees_with_the_ode() {
 }
 
 #[test]
-fn series_matches_the_integrated_solution_at_the_hand_over() {
-    // From the hand-over t_s, integrate to 4 t_s with dop853 at 1e-13 and compare with the series
-    // there: the difference is the series' truncation error, which must stay below the tolerance.
-    for name in ["fig4_stick", "gentle", "strong_drag", "stick_start"] {
+fn series_matches_the_oracle_up_to_the_hand_over() {
+    // The oracle integrates from t = 1e-5 with SciPy at rtol 1e-13; our series (order 16) is used
+    // up to the hand-over time chosen for the tolerance. Every oracle row before the hand-over,
+    // and the hand-over state itself (one integrator step of the oracle grid later), must agree
+    // within the tolerance.
+    for name in ["fig4_stick", "gentle", "strong_drag", "stick_start", "eps_xy_half"] {
         let sc = common::scenario(name);
+        let rows = common::rows(name);
         for rtol in [1e-6, 1e-8, 1e-10] {
             let p = sc.params();
             let sim = Simulation::new(p, opts(Method::Dopri5, rtol)).unwrap();
             let ts = sim.handover_time().expect("starts from rest");
-            let c = Coefficients::new(&p);
-            let series = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
-            let mut fine = Simulation::new(p, opts(Method::Dop853, 1e-13)).unwrap();
-            let ts_fine = fine.handover_time().unwrap();
-            assert!(ts_fine < ts);
-            fine.advance_to(ts).unwrap();
-            let y_int = *fine.state();
-            let y_ser = series.eval(ts);
+            let series = Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).unwrap();
+            assert!(ts >= 0.05 || name == "strong_drag", "{name} rtol {rtol:e}: hand-over only at {ts}");
+            let mut checked = 0;
+            for r in rows.iter().filter(|r| r.t <= ts) {
+                let y = series.eval(r.t);
+                for i in 0..6 {
+                    let tol = rtol * 1e-2 + rtol * r.y[i].abs();
+                    assert!((y[i] - r.y[i]).abs() <= tol, "{name} rtol {rtol:e} t {} component {i}: series {} vs oracle {}", r.t, y[i], r.y[i]);
+                }
+                checked += 1;
+            }
+            // And the integrated solution continues it: at the first row after the hand-over.
+            let r = rows.iter().find(|r| r.t > ts).unwrap();
+            let mut s = sim;
+            s.advance_to(r.t).unwrap();
             for i in 0..6 {
-                let tol = rtol * 1e-2 + rtol * y_int[i].abs();
-                assert!((y_int[i] - y_ser[i]).abs() <= tol, "{name} rtol {rtol:e} component {i}: series {} vs integrated {} at t_s = {ts:e}", y_ser[i], y_int[i]);
+                assert!((s.state()[i] - r.y[i]).abs() <= 10.0 * rtol * r.y[i].abs().max(1.0), "{name} rtol {rtol:e}: after hand-over, component {i}");
+            }
+            if name != "strong_drag" {
+                assert!(checked >= 1, "{name} rtol {rtol:e}: no oracle row before the hand-over {ts}");
             }
         }
     }
 }
-
 
 // The order is measured on a pile launched with u0 > 0 (stop_drag, before its stop at t ≈ 8.5):
 // from rest the C/|u_c| term is singular at t = 0 and the first step after the hand-over limits

@@ -244,23 +244,25 @@ pub fn y_switch(c: &Coefficients, x: Axis, g: f64, f: f64) -> (f64, f64) {
     (c.fdd_at_rest(x, Axis::Extend, g, f), c.fdd_at_rest(x, Axis::Contract, g, f))
 }
 
-/// The early-time series (4.16)/(4.17) of a pile starting from rest at (x0, g0, f0) with all
-/// rates zero, with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2) and the fourth-order
-/// coefficients used to choose the hand-over time.
+/// Order of the early-time Taylor series.
+pub const SERIES_ORDER: usize = 16;
+
+/// The early-time series of a pile starting from rest at (x0, g0, f0) with all rates zero:
+/// (4.16)/(4.17) with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2), continued to order
+/// [`SERIES_ORDER`] by the Taylor recurrences of (4.14). The singular term C f'/u_c is the ratio
+/// of two series that both vanish at t = 0, divided as power series, so every coefficient is
+/// exact; the higher order lets the integrator take over later, where the start's singularity no
+/// longer limits its steps.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Series {
-    pub x0: f64,
-    pub g0: f64,
-    pub f0: f64,
+    /// (4.17) as corrected: u1 = A − C, u3 = −2πu1²/(ΞV) (g0 f0), g2, f2; g3 = 0.
     pub u1: f64,
     pub u3: f64,
     pub g2: f64,
     pub f2: f64,
-    /// Truncation-error coefficients: u_c⁽⁵⁾(0), g⁽⁴⁾(0), f⁽⁴⁾(0).
-    pub u5: f64,
-    pub g4: f64,
-    pub f4: f64,
     pub mode: Deformation,
+    /// Taylor coefficients: `coef[k][i]` multiplies t^k in component i.
+    coef: [[f64; 6]; SERIES_ORDER + 1],
 }
 
 impl Series {
@@ -272,63 +274,46 @@ impl Series {
         }
         let (a, p) = x_switch(c, g0, f0);
         let x = decide(a, p);
+        // f2 (1 + C/u1) = 4DV/(π g f²) > 0 always: the pile extends sideways from rest.
+        let mode = Deformation { x, y: Axis::Extend };
         let g2 = match x {
             Axis::Extend => a,
             Axis::Contract => p,
             Axis::Stick => 0.0,
         };
-        // f2 (1 + C/u1) = 4DV/(π g f²) > 0 always: the pile extends sideways from rest.
-        let y = Axis::Extend;
-        let fdd0 = c.fdd_at_rest(x, y, g0, f0);
-        let f2 = fdd0 / (1.0 + c.c / u1);
-        let kappa0 = c.drag * f0 * g0;
-        let u3 = -2.0 * kappa0 * u1 * u1;
-        // Fourth-order terms (derived by matching powers of t in (4.14)); used only for the
-        // truncation-error estimate that sets the hand-over time.
-        let kappa2 = c.drag * (g2 * f0 + f2 * g0);
-        let u5 = -(8.0 * kappa0 * u1 * u3 + 12.0 * kappa2 * u1 * u1);
-        let g4 = if x == Axis::Stick {
-            0.0
-        } else {
-            let gg0 = a + 0.5 * c.dc; // 4BV/(π g0² f0) for the selected pressure
-            let gg0 = if x == Axis::Contract { p + 0.5 * c.dc } else { gg0 };
-            gg0 * (-2.0 * g2 / g0 - f2 / f0) - 4.0 * kappa0 * u1 * g2
-        };
-        let f4 = (-fdd0 * (0.5 * g2 / g0 + f2 / f0) + c.c * f2 * u3 / (6.0 * u1 * u1) - kappa0 * u1 * f2)
-            / (0.5 + c.c / (6.0 * u1));
-        Some(Series { x0, g0, f0, u1, u3, g2, f2, u5, g4, f4, mode: Deformation { x, y } })
+        let f2 = c.fdd_at_rest(x, mode.y, g0, f0) / (1.0 + c.c / u1);
+        let u3 = -2.0 * c.drag * f0 * g0 * u1 * u1;
+        let coef = taylor(c, mode, x0, g0, f0);
+        Some(Series { u1, u3, g2, f2, mode, coef })
+    }
+
+    /// The Taylor coefficient of t^k of component i (k ≤ [`SERIES_ORDER`]).
+    pub fn coefficient(&self, k: usize, i: usize) -> f64 {
+        self.coef[k][i]
     }
 
     /// The state at time `t` after the start.
     pub fn eval(&self, t: f64) -> State {
-        let t2 = t * t;
-        State::new(
-            self.x0 + self.u1 * t2 / 2.0 + self.u3 * t2 * t2 / 24.0,
-            self.u1 * t + self.u3 * t2 * t / 6.0,
-            self.g0 + self.g2 * t2 / 2.0,
-            self.g2 * t,
-            self.f0 + self.f2 * t2 / 2.0,
-            self.f2 * t,
-        )
+        let mut y = [0.0; 6];
+        for k in (0..=SERIES_ORDER).rev() {
+            for (yi, ci) in y.iter_mut().zip(self.coef[k]) {
+                *yi = *yi * t + ci;
+            }
+        }
+        State::from(y)
     }
 
-    /// Estimated truncation error of each component at time `t` (the first neglected term).
+    /// Estimated truncation error of each component at time `t`: the last two terms.
     pub fn truncation(&self, t: f64) -> State {
-        let t3 = t * t * t;
-        State::new(
-            (self.u5 * t3 * t3 / 720.0).abs(),
-            (self.u5 * t3 * t * t / 120.0).abs(),
-            (self.g4 * t3 * t / 24.0).abs(),
-            (self.g4 * t3 / 6.0).abs(),
-            (self.f4 * t3 * t / 24.0).abs(),
-            (self.f4 * t3 / 6.0).abs(),
-        )
+        let n = SERIES_ORDER;
+        let (tn1, tn) = (t.powi(n as i32 - 1), t.powi(n as i32));
+        State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
     }
 
-    /// The hand-over time: the largest `t ≤ t_max` (found by halving) at which every component's
+    /// The hand-over time: the largest `t ≤ t_max` (by halving) at which every component's
     /// truncation error is below `0.01 (atol + rtol |y|)`.
     pub fn handover_time(&self, rtol: f64, atol: f64, t_max: f64) -> f64 {
-        let mut t = t_max.min(0.5);
+        let mut t = t_max;
         for _ in 0..200 {
             let y = self.eval(t);
             let e = self.truncation(t);
@@ -339,6 +324,57 @@ impl Series {
         }
         t
     }
+}
+
+/// Taylor coefficients of (4.14) from rest at (x0, g0, f0), in the given mode, by the recurrences
+/// of power-series arithmetic: products by Cauchy sums, quotients by series division, and the
+/// singular C f'/u_c as (f'/t)/(u_c/t), both regular with u_c/t → u1 > 0.
+fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64; 6]; SERIES_ORDER + 1] {
+    const N: usize = SERIES_ORDER;
+    let cauchy = |a: &[f64; N + 1], b: &[f64; N + 1], k: usize| a[..k + 1].iter().zip(b[..k + 1].iter().rev()).map(|(p, q)| p * q).sum::<f64>();
+    // Σ_{j=1..k} a_j b_{k−j}
+    let cauchy1 = |a: &[f64; N + 1], b: &[f64; N + 1], k: usize| a[1..k + 1].iter().zip(b[..k].iter().rev()).map(|(p, q)| p * q).sum::<f64>();
+    let (mut x, mut u, mut g, mut gd, mut f, mut fd) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
+    x[0] = x0;
+    g[0] = g0;
+    f[0] = f0;
+    // Products and quotients as series, filled one order at a time.
+    let (mut fg, mut fgu, mut gg, mut ggf, mut ff, mut gff) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
+    let (mut r1, mut r2) = ([0.0; N + 1], [0.0; N + 1]); // 1/(g² f), 1/(g f²)
+    let mut w = [0.0; N + 1]; // (f'/t)/(u_c/t)
+    let px = c.pressure_x[m.x.passive() as usize];
+    let py = c.pressure_y[m.x.passive() as usize][m.y.passive() as usize];
+    let u1 = c.u1();
+    for k in 0..N {
+        fg[k] = cauchy(&f, &g, k);
+        fgu[k] = cauchy(&fg, &u, k);
+        gg[k] = cauchy(&g, &g, k);
+        ggf[k] = cauchy(&gg, &f, k);
+        ff[k] = cauchy(&f, &f, k);
+        gff[k] = cauchy(&g, &ff, k);
+        r1[k] = if k == 0 { 1.0 / ggf[0] } else { -cauchy1(&ggf, &r1, k) / ggf[0] };
+        r2[k] = if k == 0 { 1.0 / gff[0] } else { -cauchy1(&gff, &r2, k) / gff[0] };
+        let kp = (k + 1) as f64;
+        let delta = if k == 0 { 1.0 } else { 0.0 };
+        x[k + 1] = u[k] / kp;
+        u[k + 1] = (u1 * delta - c.drag * cauchy(&fgu, &u, k)) / kp;
+        g[k + 1] = gd[k] / kp;
+        if m.x != Axis::Stick {
+            gd[k + 1] = (px * r1[k] - 0.5 * c.dc * delta - 2.0 * c.drag * cauchy(&fgu, &gd, k)) / kp;
+        }
+        f[k + 1] = fd[k] / kp;
+        // fd' = py/(g f²) − C (f'/u) − κ u f', with (f'/u)_k = w_k and
+        // w_k = (fd_{k+1} − Σ_{j=1..k} u_{j+1} w_{k−j}) / u1: linear in fd_{k+1}.
+        let tail: f64 = u[2..k + 2].iter().zip(w[..k].iter().rev()).map(|(p, q)| p * q).sum();
+        let rest = py * r2[k] - c.drag * cauchy(&fgu, &fd, k);
+        fd[k + 1] = (rest + c.c / u1 * tail) / (kp + c.c / u1);
+        w[k] = (fd[k + 1] - tail) / u1;
+    }
+    let mut out = [[0.0; 6]; N + 1];
+    for k in 0..=N {
+        out[k] = [x[k], u[k], g[k], gd[k], f[k], fd[k]];
+    }
+    out
 }
 
 /// Closed form of the rigid centre u' = a − k u|u| (a = A − C, k ≥ 0) from (x0, u0 ≥ 0) over a
@@ -470,20 +506,46 @@ mod tests {
     }
 
     #[test]
-    fn series_satisfies_the_equations_to_its_order() {
-        // The residual of g'' and f'' from the series against the right-hand side is O(t²).
+    fn taylor_coefficients_agree_with_the_printed_series_and_hand_derived_fourth_order_terms() {
+        for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY), coef(35.0, 25.0, 0.01)] {
+            let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+            let k = |n: usize, i: usize| s.coefficient(n, i);
+            // (4.16)/(4.17) as corrected: u = u1 t + u3 t³/6, x = u1 t²/2 + u3 t⁴/24,
+            // g = 1 + g2 t²/2 (g3 = 0), f = 1 + f2 t²/2.
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1.0);
+            assert!(close(k(1, UC), s.u1) && close(k(3, UC), s.u3 / 6.0) && close(k(2, XC), s.u1 / 2.0));
+            assert!(close(k(4, XC), s.u3 / 24.0) && close(k(2, G), s.g2 / 2.0) && close(k(3, G), 0.0));
+            assert!(close(k(2, F), s.f2 / 2.0) && close(k(1, FD), s.f2) && close(k(3, F), 0.0));
+            assert_eq!(k(2, UC), 0.0);
+            // Fourth-order terms derived by hand from (4.14):
+            // g⁗(0) = G0 (−2 g2 − f2) − 4 κ0 u1 g2, with G0 = 4BV/π;
+            // f⁗(0) (1/2 + C/(6 u1)) = −F0 (g2/2 + f2) + C f2 u3/(6 u1²) − κ0 u1 f2;
+            // u⁽⁵⁾(0) = −(8 κ0 u1 u3 + 12 κ0 (g2 + f2) u1²).
+            let (u1, u3, g2, f2) = (s.u1, s.u3, s.g2, s.f2);
+            let k0 = c.drag;
+            let g0 = g2 + 0.5 * c.dc;
+            let f0 = c.fdd_at_rest(s.mode.x, s.mode.y, 1.0, 1.0);
+            let g4 = g0 * (-2.0 * g2 - f2) - 4.0 * k0 * u1 * g2;
+            let f4 = (-f0 * (0.5 * g2 + f2) + c.c * f2 * u3 / (6.0 * u1 * u1) - k0 * u1 * f2) / (0.5 + c.c / (6.0 * u1));
+            let u5 = -(8.0 * k0 * u1 * u3 + 12.0 * k0 * (g2 + f2) * u1 * u1);
+            assert!(close(k(4, G) * 24.0, g4), "{} vs {g4}", k(4, G) * 24.0);
+            assert!(close(k(4, F) * 24.0, f4), "{} vs {f4}", k(4, F) * 24.0);
+            assert!(close(k(5, UC) * 120.0, u5), "{} vs {u5}", k(5, UC) * 120.0);
+        }
+    }
+
+    #[test]
+    fn series_satisfies_the_equations() {
+        // The residual of the series' derivative against the right-hand side is O(t^N).
         let c = coef(35.0, 25.0, 10.0);
         let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
-        let res = |t: f64| {
+        for t in [0.01, 0.05, 0.1] {
             let f = rhs(&c, s.mode, &s.eval(t));
-            ((f[GD] - s.g2).abs(), (f[FD] - s.f2).abs(), (f[UC] - (s.u1 + s.u3 * t * t / 2.0)).abs())
-        };
-        let (a, b) = (res(1e-3), res(5e-4));
-        assert!(a.0 / b.0 > 3.5 && a.1 / b.1 > 3.5, "{a:?} {b:?}");
-        // The fourth-order coefficients predict the residual's t² term.
-        assert!((a.0 - (s.g4 * 1e-6 / 2.0).abs()).abs() < 0.05 * a.0, "{} vs {}", a.0, s.g4 * 1e-6 / 2.0);
-        assert!(a.2 < 1e-9);
-        assert_eq!(Series::new(&coef(35.0, 25.0, 10.0), 0.0, 1.0, 1.0).unwrap().mode.y, Axis::Extend);
+            let d = State::from_fn(|i, _| (1..=SERIES_ORDER).map(|k| k as f64 * s.coefficient(k, i) * t.powi(k as i32 - 1)).sum());
+            let res = (f - d).amax();
+            assert!(res < 1e-12, "t {t}: residual {res:e}");
+        }
+        assert_eq!(s.mode.y, Axis::Extend);
     }
 
     #[test]
