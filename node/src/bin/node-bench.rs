@@ -1,0 +1,215 @@
+//! Benchmark of the node's publishing path: a long run published over TCP loopback to a
+//! subscriber session in the same process (two sessions, so every message crosses the network
+//! stack). Reports states per second sustained with reliable, blocking delivery and no loss, and
+//! the latency from publish to receipt (p50, p99), at full speed and at a paced rate.
+//!
+//! `cargo run --release -p avalanche-node --bin node-bench -- [--states N] [--paced-rate R] [--encoding json|cbor]`
+
+use avalanche_node::config::Keys;
+use avalanche_node::no_unwind;
+use avalanche_node::node::{Congestion, Streams, steps_of};
+use avalanche_node::payload::Format;
+use avalanche_simsol::outputs::Record;
+use avalanche_simsol::runner;
+use avalanche_simsol::scenario::Scenario;
+use clap::Parser;
+use std::process::ExitCode;
+use std::sync::atomic::AtomicBool;
+use std::sync::{Arc, Mutex, PoisonError};
+use std::time::{Duration, Instant};
+use zenoh::sample::Sample;
+use zenoh::{Config, Session, Wait};
+
+#[derive(Parser)]
+#[command(name = "node-bench", about = "Throughput and latency of avalanche-node's publishing path on loopback")]
+struct Args {
+    /// States of the full-speed run.
+    #[arg(long, default_value_t = 1_000_000)]
+    states: u64,
+    /// States per second of the paced (latency) run.
+    #[arg(long, default_value_t = 10_000.0)]
+    paced_rate: f64,
+    /// States of the paced run.
+    #[arg(long, default_value_t = 50_000)]
+    paced_states: u64,
+    #[arg(long, value_enum, default_value = "json")]
+    encoding: Format,
+}
+
+/// Fig. 4's avalanche over 100 time units, sampled `states` times.
+fn scenario(states: u64) -> Result<Scenario, String> {
+    let dt = 100.0 / (states.max(2) - 1) as f64;
+    Scenario::from_toml(
+        &format!(
+            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\ndelta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 100.0\noutput_dt = {dt:e}\n"
+        ),
+        "bench",
+    )
+    .map_err(|e| e.to_string())
+}
+
+fn session(mode_json: &str) -> Result<Session, String> {
+    let mut c = Config::default();
+    for (k, v) in [("mode", "\"peer\""), ("scouting/multicast/enabled", "false")] {
+        c.insert_json5(k, v).map_err(|e| e.to_string())?;
+    }
+    let (k, v) = mode_json.split_once('=').ok_or("endpoint setting")?;
+    c.insert_json5(k, v).map_err(|e| e.to_string())?;
+    if k == "connect/endpoints" {
+        c.insert_json5("listen/endpoints", "[]").map_err(|e| e.to_string())?;
+    }
+    zenoh::open(c).wait().map_err(|e| e.to_string())
+}
+
+#[derive(serde::Deserialize)]
+struct Seq {
+    seq: u64,
+}
+
+struct Received {
+    /// (seq, instant of receipt), in order of receipt.
+    at: Vec<(u64, Instant)>,
+    bad: u64,
+}
+
+struct Figures {
+    states: u64,
+    rate: f64,
+    p50_us: f64,
+    p99_us: f64,
+    max_us: f64,
+}
+
+fn percentile(sorted: &[f64], p: f64) -> f64 {
+    sorted[((sorted.len() - 1) as f64 * p).round() as usize]
+}
+
+/// Publishes a whole run of `s` and measures it; `rate = None` is as fast as possible.
+fn measure(publisher: &Session, subscriber: &Session, s: &Scenario, format: Format, rate: Option<f64>, tag: &str) -> Result<Figures, String> {
+    let keys = Keys::new("bench", tag)?;
+    let steps = steps_of(s);
+    let received = Arc::new(Mutex::new(Received { at: Vec::with_capacity(steps as usize), bad: 0 }));
+    let r = received.clone();
+    let sub = subscriber
+        .declare_subscriber(keys.state.clone())
+        .callback(move |sample: Sample| {
+            no_unwind("the bench subscriber", || {
+                let now = Instant::now();
+                let bytes = sample.payload().to_bytes();
+                let seq = match format {
+                    Format::Json => serde_json::from_slice::<Seq>(&bytes).ok(),
+                    Format::Cbor => ciborium::from_reader::<Seq, _>(&bytes[..]).ok(),
+                };
+                let mut g = r.lock().unwrap_or_else(PoisonError::into_inner);
+                match seq {
+                    Some(Seq { seq }) => g.at.push((seq, now)),
+                    None => g.bad += 1,
+                }
+            })
+        })
+        .wait()
+        .map_err(|e| e.to_string())?;
+    let mut streams = Streams::declare(publisher, &keys, tag, s, steps, format, Congestion::Block)?;
+    let never = AtomicBool::new(false);
+    streams.wait_for_subscriber(&never)?;
+    let mut sent: Vec<Instant> = Vec::with_capacity(steps as usize);
+    let start = Instant::now();
+    runner::run(
+        s,
+        |rec: &Record| -> Result<(), String> {
+            if let Some(rate) = rate {
+                let due = start + Duration::from_secs_f64(sent.len() as f64 / rate);
+                while Instant::now() < due {
+                    std::hint::spin_loop();
+                }
+            }
+            sent.push(Instant::now());
+            streams.publish_state(rec)
+        },
+        |_| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let deadline = Instant::now() + Duration::from_secs(120);
+    loop {
+        let n = received.lock().unwrap_or_else(PoisonError::into_inner).at.len() as u64;
+        if n >= steps {
+            break;
+        }
+        if Instant::now() > deadline {
+            return Err(format!("{tag}: only {n} of {steps} states arrived within 120 s"));
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    drop(sub);
+    let g = received.lock().unwrap_or_else(PoisonError::into_inner);
+    if g.bad > 0 {
+        return Err(format!("{tag}: {} payloads did not decode", g.bad));
+    }
+    if let Some((i, (seq, _))) = g.at.iter().enumerate().find(|(i, (seq, _))| *seq != *i as u64) {
+        return Err(format!("{tag}: loss or reordering: receipt {i} carried seq {seq}"));
+    }
+    let elapsed = g.at.last().map_or(Duration::ZERO, |(_, t)| *t - start);
+    let mut lat: Vec<f64> = g.at.iter().map(|(seq, t)| (*t - sent[*seq as usize]).as_secs_f64() * 1e6).collect();
+    lat.sort_by(f64::total_cmp);
+    Ok(Figures {
+        states: steps,
+        rate: steps as f64 / elapsed.as_secs_f64(),
+        p50_us: percentile(&lat, 0.5),
+        p99_us: percentile(&lat, 0.99),
+        max_us: *lat.last().unwrap_or(&0.0),
+    })
+}
+
+fn report(what: &str, f: &Figures) {
+    println!(
+        "{what}: {} states, {:.0} states/s received, no loss, in order; latency p50 {:.1} us, p99 {:.1} us, max {:.1} us",
+        f.states, f.rate, f.p50_us, f.p99_us, f.max_us
+    );
+}
+
+fn bench(a: &Args) -> Result<(), String> {
+    let port = std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map_err(|e| e.to_string())?.port();
+    let subscriber = session(&format!("listen/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
+    let publisher = session(&format!("connect/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
+
+    let s = scenario(a.states)?;
+    let t = Instant::now();
+    let mut n = 0u64;
+    let summary = runner::run(
+        &s,
+        |_: &Record| -> Result<(), String> {
+            n += 1;
+            Ok(())
+        },
+        |_| {},
+    )
+    .map_err(|e| e.to_string())?;
+    let solve = t.elapsed().as_secs_f64();
+    let (rec, mut buf) = (summary.last, Vec::new());
+    let t = Instant::now();
+    for seq in 0..n {
+        a.encoding.encode_into(&avalanche_node::payload::StateMessage { scenario: "bench", seq, record: &rec }, &mut buf)?;
+    }
+    let encode = t.elapsed().as_secs_f64();
+    println!("encoding {:?}, {} bytes per state message", a.encoding, buf.len());
+    println!("solver alone: {:.0} states/s; encoding alone: {:.0} states/s", n as f64 / solve, n as f64 / encode);
+
+    // Warm-up (connection, allocations), then the measured runs.
+    measure(&publisher, &subscriber, &scenario(10_000)?, a.encoding, None, "warmup")?;
+    report("full speed", &measure(&publisher, &subscriber, &s, a.encoding, None, "full")?);
+    let paced = scenario(a.paced_states)?;
+    report(&format!("paced at {:.0} states/s", a.paced_rate), &measure(&publisher, &subscriber, &paced, a.encoding, Some(a.paced_rate), "paced")?);
+    publisher.close().wait().map_err(|e| e.to_string())?;
+    subscriber.close().wait().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match bench(&Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("node-bench: error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
