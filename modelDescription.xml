@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{1bb7ce3b-fe7a-64a0-1dc8-1ffced5ab8e5}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{2e0b1dd9-a4c6-c4f0-210b-7e762b9c2adf}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -84,7 +84,7 @@
       <Real min="1e-15" max="1.0" start="1e-8"/>
     </ScalarVariable>
     <!-- index 9 -->
-    <ScalarVariable name="atol" valueReference="8" description="absolute tolerance of the adaptive integrators (dimensionless state)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="atol" valueReference="8" description="absolute tolerance of the adaptive integrators (dimensionless state), &gt; 0" causality="parameter" variability="fixed" initial="exact">
       <Real min="0.0" max="1.0" start="1e-10"/>
     </ScalarVariable>
     <!-- index 10 -->

@@ -239,16 +239,14 @@ impl Instance {
         Ok(sim)
     }
 
-    fn log_event(&self, e: &Event, time_scale: f64) {
-        self.log(Status::Ok, Category::Events, &format!("time {:.9} s, dimensionless {e}", e.t * time_scale));
-    }
 
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
-    fn track_validity(&mut self, sim: &Simulation, first: bool) {
-        let valid = sim.validity().valid();
+    fn track_validity(&mut self, first: bool) {
+        let Some(validity) = self.model.sim.as_ref().map(|s| *s.validity()) else { return };
+        let valid = validity.valid();
         let time = self.model.time;
         if first || (self.model.valid && !valid) {
-            for w in sim.validity().warnings() {
+            for w in validity.warnings() {
                 self.log(Status::Warning, Category::Validity, &format!("time {time} s: {w}"));
             }
         } else if !self.model.valid && valid {
@@ -261,11 +259,11 @@ impl Instance {
         let sim = {
             let me = &*self;
             let ts = me.model.settings.semi_length / me.model.settings.gravity;
-            me.build(&mut |e| me.log_event(e, ts.sqrt()))?
+            me.build(&mut |e| log_event(&me.logger, e, ts.sqrt()))?
         };
         self.model.sim = Some(sim);
         self.model.time = self.model.experiment.start;
-        self.track_validity(&sim, true);
+        self.track_validity(true);
         self.model.state = MachineState::StepComplete;
         Ok(Status::Ok)
     }
@@ -373,22 +371,25 @@ impl Instance {
         {
             return Err(format!("the step from {t} s by {h} s ends at {t_end} s, past stopTime = {stop} s"));
         }
-        let Some(mut sim) = self.model.sim else {
+        let Instance { logger, model, .. } = self;
+        let Some(sim) = model.sim.as_mut() else {
             return Err("no simulation in state stepComplete".into());
         };
-        {
-            let me = &*self;
-            let ts = sim.params().scales.time();
-            let on_event = &mut |e: &Event| me.log_event(e, ts);
-            let tunables = me.model.settings.tunables(sim.params());
+        let ts = sim.params().scales.time();
+        let on_event = &mut |e: &Event| log_event(logger, e, ts);
+        // The inputs were checked when they were set; they act from this communication point on.
+        let tunables = model.settings.tunables(sim.params());
+        if tunables != sim.params().tunables {
             sim.set_tunables_with(tunables, on_event).map_err(|e| core_error_of(&e))?;
-            let target = (t_end / ts).max(sim.t());
-            sim.advance_to_with(target, on_event)
-                .map_err(|e| format!("the step from {t} s to {t_end} s failed, the FMU stays at {t} s: {e}"))?;
         }
-        self.model.sim = Some(sim);
-        self.model.time = t_end;
-        self.track_validity(&sim, false);
+        let target = (t_end / ts).max(sim.t());
+        // Advanced in place (a copy of the whole simulation per step would cost more than the
+        // step itself at small h): after a failure the instance is in `error` and its outputs
+        // show where the integrator stopped; fmi2SetFMUstate or fmi2Reset go on from there.
+        sim.advance_to_with(target, on_event)
+            .map_err(|e| format!("the step from {t} s to {t_end} s failed at t = {} s: {e}", sim.t() * ts))?;
+        model.time = t_end;
+        self.track_validity(false);
         Ok(Status::Ok)
     }
 
@@ -412,9 +413,71 @@ impl Instance {
     }
 }
 
+fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
+    logger.log(Status::Ok, Category::Events, &format!("time {:.9} s, dimensionless {e}", e.t * time_scale));
+}
+
 fn core_error_of(e: &avalanche_simsol::simulation::SimError) -> String {
     match e {
         avalanche_simsol::simulation::SimError::Parameter(p) => core_error(p),
         other => other.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::ffi::CString;
+
+    fn instance() -> Instance {
+        let logger = Logger { callback: None, env: std::ptr::null_mut(), instance_name: CString::new("t").unwrap(), flags: Flags::all(true) };
+        Instance::new(logger, true)
+    }
+
+    fn initialized() -> Instance {
+        let mut i = instance();
+        assert_eq!(i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode), Status::Ok);
+        assert_eq!(i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode), Status::Ok);
+        i
+    }
+
+    /// A solver failure inside a step (here forced by atol = 0, which the FMU's own range refuses
+    /// but the core accepts) is fmi2Error naming the step, and the instance is in `error`.
+    #[test]
+    fn a_failed_step_is_an_error_and_leaves_the_instance_in_error() {
+        let mut i = initialized();
+        let sim = i.model.sim.unwrap();
+        let mut opts = *sim.options();
+        opts.tol.atol = 0.0;
+        i.model.sim = Some(Simulation::new(*sim.params(), opts).unwrap());
+        let mut t = 0.0;
+        let mut failed = None;
+        for _ in 0..60 {
+            let mut msg = String::new();
+            let s = i.call(Call::DoStep, |inst| {
+                inst.do_step(t, 1.0).inspect_err(|e| msg = e.clone())
+            });
+            if s != Status::Ok {
+                failed = Some((s, msg));
+                break;
+            }
+            t += 1.0;
+        }
+        let (s, msg) = failed.expect("atol = 0 fails in stick");
+        assert_eq!(s, Status::Error);
+        assert!(msg.contains(&format!("the step from {t} s to {} s failed at t =", t + 1.0)), "{msg}");
+        assert_eq!(i.model.state, MachineState::Error);
+        assert_eq!(i.call(Call::DoStep, |inst| inst.do_step(t, 1.0)), Status::Error);
+    }
+
+    #[test]
+    fn every_variable_reads_in_initialization_mode_from_a_provisional_run() {
+        let mut i = instance();
+        i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
+        let vrs: Vec<u32> = variables().iter().filter(|v| v.ty == VarType::Real).map(|v| v.vr).collect();
+        let mut got = vec![f64::NAN; vrs.len()];
+        assert_eq!(i.get(Access::Real, &vrs, &mut |k, v| got[k] = v), Ok(Status::Ok));
+        assert!(got.iter().all(|v| v.is_finite()), "{got:?}");
+        assert!(i.model.sim.is_none());
     }
 }

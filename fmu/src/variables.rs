@@ -289,7 +289,9 @@ fn param_def(p: Param) -> Def {
             None,
             Range::new(1e-15, false, 1.0, true),
         ),
-        Param::Atol => real("atol", "absolute tolerance of the adaptive integrators (dimensionless state)", None, None, Range::new(0.0, false, 1.0, true)),
+        // atol = 0 is refused: a state component held at exactly 0 (g' in stick, the rates of a
+        // deposit) makes the core's error norm 0/0 (see fmu/CORE_REQUESTS.md).
+        Param::Atol => real("atol", "absolute tolerance of the adaptive integrators (dimensionless state), > 0", None, None, Range::new(0.0, true, 1.0, true)),
     }
 }
 

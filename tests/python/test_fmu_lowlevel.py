@@ -388,7 +388,7 @@ BAD_REALS = [
     ("internal_friction", [math.nan, 0.0, math.pi / 2, 2.0]),
     ("initial_speed", [math.nan, math.inf, -0.1]),
     ("rtol", [math.nan, 0.0, 1e-16, 1.0, math.inf]),
-    ("atol", [math.nan, -1e-12, 1.0]),
+    ("atol", [math.nan, -1e-12, 0.0, 1.0]),
     ("slope", [math.nan, math.inf, -0.01, math.pi / 2]),
     ("bed_friction_front", [math.nan, -math.inf, -0.1, 1.6]),
     ("bed_friction_rear", [math.nan, math.inf, -1e-9]),
