@@ -75,8 +75,8 @@ pub fn ladder() -> Vec<f64> {
 
 pub fn map_row(sc: &StudyScenario) -> Row {
     // Reference: rodas4 and dop853 at tight tolerance (rodas4 where dop853 is stiff-limited).
-    let reference = ours::solve(sc, Method::Dop853, ours::tolerances(1e-12))
-        .or_else(|_| ours::solve(sc, Method::Rodas4, ours::tolerances(1e-11)))
+    let reference = ours::solve(sc, Method::Rodas4, ours::tolerances(1e-11))
+        .or_else(|_| ours::solve(sc, Method::Dop853, ours::tolerances(1e-12)))
         .expect("a reference");
     let mut rk4_h_max = None;
     let mut rk4_h_stable = None;
