@@ -156,3 +156,12 @@ fn fmu_steps_are_bit_identical_to_the_native_simulation() {
     assert_eq!(fmu.get_real(&STATE), y.iter().copied().collect::<Vec<_>>());
     assert_eq!(sim.mode(), avalanche_simsol::Mode::Stick, "Fig. 4 sticks from t = 6.6");
 }
+
+#[test]
+fn readme_lists_every_variable_with_its_value_reference() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    for v in avalanche_fmu::variables::variables() {
+        let row = format!("| {} | `{}` |", v.vr, v.name);
+        assert!(readme.contains(&row), "fmu/README.md has no row {row}");
+    }
+}
