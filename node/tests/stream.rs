@@ -73,3 +73,27 @@ fn drop_congestion_publishes_valid_states_in_increasing_order() {
     }
     assert!(node.wait().success());
 }
+
+#[test]
+fn slow_subscriber_with_a_small_queue_still_gets_every_state_intact() {
+    // Back-pressure from a 16-message queue and a reader that pauses: the node blocks, loses
+    // nothing, garbles nothing.
+    let s = scenario_file("stream_slow", &fig4(10.0, 0.0005));
+    let states = native_states(&s);
+    let port = free_port();
+    let session = listening("peer", port);
+    let sub = session.declare_subscriber("test/stream_slow/s/state").with(zenoh::handlers::FifoChannel::new(16)).wait().unwrap();
+    let (connect, listen) = (endpoint(port), endpoint(free_port()));
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/stream_slow", "--id", "s", "--wait-subscriber"],
+    );
+    for (seq, r) in states.iter().enumerate() {
+        if seq % 500 == 0 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        let (_, msg) = next_msg(&sub);
+        assert_state(&msg, "s", seq as u64, r);
+    }
+    assert!(node.wait().success());
+}
