@@ -93,6 +93,7 @@ impl Logger {
     }
 
     /// Calls the logger directly (also before an instance exists).
+    #[allow(clippy::not_unsafe_ptr_arg_deref)] // `env` is opaque here: only handed back to the master
     pub fn send(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, name: &CStr, status: Status, cat: Category, msg: &str) {
         let Some(f) = callback else { return };
         let m = c_message(msg);

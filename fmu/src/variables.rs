@@ -631,8 +631,7 @@ mod tests {
 
     #[test]
     fn core_errors_name_fmu_variables() {
-        let mut s = Settings::default();
-        s.bed_front = 60f64.to_radians();
+        let s = Settings { bed_front: 60f64.to_radians(), ..Default::default() };
         let e = s.parameters(None).unwrap_err();
         assert!(e.contains("`bed_friction_front`") && e.contains("`internal_friction`"), "{e}");
     }
