@@ -239,7 +239,6 @@ impl Instance {
         Ok(sim)
     }
 
-
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
     fn track_validity(&mut self, first: bool) {
         let Some(validity) = self.model.sim.as_ref().map(|s| *s.validity()) else { return };
@@ -258,8 +257,9 @@ impl Instance {
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
         let sim = {
             let me = &*self;
-            let ts = me.model.settings.semi_length / me.model.settings.gravity;
-            me.build(&mut |e| log_event(&me.logger, e, ts.sqrt()))?
+            // T = sqrt(L_x / g), for the event times in seconds (build validates both first).
+            let time_scale = (me.model.settings.semi_length / me.model.settings.gravity).sqrt();
+            me.build(&mut |e| log_event(&me.logger, e, time_scale))?
         };
         self.model.sim = Some(sim);
         self.model.time = self.model.experiment.start;
