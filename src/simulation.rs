@@ -45,11 +45,10 @@ impl Options {
         if !(t.rtol.is_finite() && t.rtol >= 1e-15 && t.rtol < 1.0) {
             return bad("rtol", t.rtol, "[1e-15, 1)");
         }
-        if !(t.atol.is_finite() && t.atol >= 0.0 && t.atol < 1.0) {
-            return bad("atol", t.atol, "[0, 1)");
-        }
-        if t.atol == 0.0 && t.rtol == 0.0 {
-            return bad("atol", t.atol, "> 0 when rtol = 0");
+        // atol > 0: a component can be exactly 0 for good (g' while the pile sticks), and a pure
+        // relative scale would divide by zero there.
+        if !(t.atol.is_finite() && t.atol > 0.0 && t.atol < 1.0) {
+            return bad("atol", t.atol, "(0, 1): the absolute tolerance must be > 0");
         }
         if !(t.h_fixed.is_finite() && t.h_fixed > 0.0) {
             return bad("h_fixed", t.h_fixed, "a finite number > 0");
@@ -265,7 +264,7 @@ impl OdeSystem for System<'_> {
 }
 
 /// Which switch fired.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 enum Switch {
     X,
     Y,
@@ -300,6 +299,12 @@ pub struct Simulation {
     deform: Deformation,
     phase: Phase,
     integ: Integrator,
+    /// A switch located inside the integrator's last step, beyond the time reached so far: it is
+    /// applied when the simulation reaches it (the integrator runs ahead of `t` and the state at
+    /// `t` comes from its dense output).
+    pending: Option<(f64, Switch)>,
+    /// No integrator step goes beyond this time (or the requested time, if later).
+    horizon: f64,
     counts: EventCounts,
     validity: Validity,
 }
@@ -327,6 +332,8 @@ impl Simulation {
             deform: Deformation { x: Axis::Extend, y: Axis::Extend },
             phase: Phase::Still,
             integ: Integrator::new(opts.method, opts.tol),
+            pending: None,
+            horizon: f64::INFINITY,
             counts: EventCounts::default(),
             validity: Validity {
                 initial_condition: params.eps_x <= eps_x_limit,
@@ -389,7 +396,14 @@ impl Simulation {
     fn start_integrator(&mut self) {
         let sys = System { c: &self.coef, m: self.deform };
         self.integ.reset(&sys, self.t, self.y);
+        self.pending = None;
         self.phase = Phase::Integrating;
+    }
+
+    /// Integrator steps never go beyond `t` (or beyond a later requested time): set it to the end
+    /// of the run (the CLI) or the experiment's stop time (the FMU) so that no work is done past it.
+    pub fn set_horizon(&mut self, t: f64) {
+        self.horizon = t;
     }
 
     fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
@@ -403,7 +417,9 @@ impl Simulation {
         on_event(&e);
     }
 
-    /// Advances to `t_target` (dimensionless), landing exactly on it.
+    /// Advances to `t_target` (dimensionless), landing exactly on it: the integrator keeps its
+    /// history and may run ahead; the state at `t_target` comes from its dense output, and
+    /// switches are applied in time order as they are reached.
     pub fn advance_to(&mut self, t_target: f64) -> Result<(), SimError> {
         self.advance_to_with(t_target, &mut |_| {})
     }
@@ -449,24 +465,48 @@ impl Simulation {
                         self.y[UC] = u;
                     }
                 }
-                Phase::Integrating => self.integrate_step(t_target, on_event)?,
+                Phase::Integrating => {
+                    if let Some((te, sw)) = self.pending {
+                        if te <= t_target {
+                            self.apply_switch(te, sw, on_event);
+                        } else {
+                            self.report(t_target);
+                        }
+                    } else if self.integ.t() >= t_target {
+                        self.report(t_target);
+                    } else {
+                        self.take_step(self.horizon.max(t_target))?;
+                    }
+                }
             }
             self.check_rear(on_event);
         }
         Ok(())
     }
 
-    /// One accepted integrator step, with event location inside it.
-    fn integrate_step(&mut self, t_target: f64, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
+    /// The state at `t` inside the integrator's last step, from its dense output.
+    fn report(&mut self, t: f64) {
+        self.y = if t == self.integ.t() {
+            *self.integ.y()
+        } else {
+            let sys = System { c: &self.coef, m: self.deform };
+            self.integ.prepare_dense(&sys);
+            self.integ.dense(t)
+        };
+        self.t = t;
+    }
+
+    /// One accepted integrator step (not beyond `t_limit`); the earliest switch inside it becomes
+    /// `pending`.
+    fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
         let y0 = *self.integ.y();
         let t0 = self.integ.t();
         {
             let sys = System { c: &self.coef, m: self.deform };
-            self.integ.step(&sys, t_target)?;
+            self.integ.step(&sys, t_limit)?;
         }
         let t1 = self.integ.t();
         let y1 = *self.integ.y();
-        // The earliest switch inside (t0, t1].
         let mut first: Option<(f64, Switch)> = None;
         let mut dense_ready = false;
         for sw in [Switch::X, Switch::Y, Switch::Stop] {
@@ -489,13 +529,15 @@ impl Simulation {
                 first = Some((te, sw));
             }
         }
-        let Some((te, sw)) = first else {
-            self.t = t1;
-            self.y = y1;
-            return Ok(());
-        };
-        let mut ye = if te == t1 { y1 } else { self.integ.dense(te) };
+        self.pending = first;
+        Ok(())
+    }
+
+    /// Applies the located switch `sw` at `te` (inside the integrator's last step).
+    fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) {
+        let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
         self.t = te;
+        self.pending = None;
         match sw {
             Switch::Stop => {
                 ye[UC] = 0.0;
@@ -505,7 +547,7 @@ impl Simulation {
                 self.motion = Motion::Deposited;
                 self.phase = Phase::Still;
                 self.emit(Event { t: te, kind: EventKind::Deposit }, on_event);
-                return Ok(());
+                return;
             }
             Switch::X => {
                 ye[GD] = 0.0;
@@ -513,7 +555,10 @@ impl Simulation {
                 let from = self.deform.x;
                 let to = leave(from, a, p);
                 self.deform.x = to;
-                self.emit(Event { t: te, kind: EventKind::XSwitch { from, to } }, on_event);
+                // The same mode again (a rate touching 0 and turning back) is no switch to report.
+                if to != from {
+                    self.emit(Event { t: te, kind: EventKind::XSwitch { from, to } }, on_event);
+                }
             }
             Switch::Y => {
                 ye[FD] = 0.0;
@@ -521,12 +566,13 @@ impl Simulation {
                 let from = self.deform.y;
                 let to = leave(from, a, p);
                 self.deform.y = to;
-                self.emit(Event { t: te, kind: EventKind::YSwitch { from, to } }, on_event);
+                if to != from {
+                    self.emit(Event { t: te, kind: EventKind::YSwitch { from, to } }, on_event);
+                }
             }
         }
         self.y = ye;
         self.start_integrator();
-        Ok(())
     }
 
     /// The switching function of `sw` in the current mode at state `y`.

@@ -111,6 +111,7 @@ fn invalid_options_are_refused() {
         ("rtol", Tolerances { rtol: f64::NAN, ..Tolerances::default() }),
         ("rtol", Tolerances { rtol: 2.0, ..Tolerances::default() }),
         ("atol", Tolerances { atol: -1.0, ..Tolerances::default() }),
+        ("atol", Tolerances { atol: 0.0, ..Tolerances::default() }),
         ("h_fixed", Tolerances { h_fixed: 0.0, ..Tolerances::default() }),
         ("h_max", Tolerances { h_max: 0.0, ..Tolerances::default() }),
     ] {

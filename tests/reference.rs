@@ -31,13 +31,13 @@ fn run_against_reference(name: &str, method: Method, rtol: f64, h_fixed: f64) ->
 }
 
 /// (method, rtol, fixed step, allowed error): the global error may exceed the local tolerance by
-/// the accumulation over the run.
+/// the accumulation over the run, up to 10×; outputs come from the dense output between steps.
 const CASES: [(Method, f64, f64, f64); 6] = [
-    (Method::Dopri5, 1e-8, 0.0, 2e-8),
-    (Method::Dopri5, 1e-11, 0.0, 2e-11),
-    (Method::Dop853, 1e-11, 0.0, 2e-11),
-    (Method::Rodas4, 1e-8, 0.0, 2e-8),
-    (Method::Auto, 1e-8, 0.0, 2e-8),
+    (Method::Dopri5, 1e-8, 0.0, 1e-7),
+    (Method::Dopri5, 1e-11, 0.0, 1e-10),
+    (Method::Dop853, 1e-11, 0.0, 1e-10),
+    (Method::Rodas4, 1e-8, 0.0, 1e-7),
+    (Method::Auto, 1e-8, 0.0, 1e-7),
     (Method::Rk4, 1e-8, 2e-3, 2e-8),
 ];
 
