@@ -147,3 +147,34 @@ fn killed_node_liveliness_token_disappears() {
     let gone = next(&alive);
     assert_eq!((gone.kind(), gone.key_expr().as_str()), (SampleKind::Delete, "test/killed/k/alive"));
 }
+
+#[test]
+fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
+    // RK4 with a fixed step far beyond its stability limit on a strongly dragged pile.
+    let toml = fig4(10.0, 0.1).replace("xi = 10.0", "xi = 0.001") + "method = \"rk4\"\nrk4_step = 0.5\n";
+    let s = scenario_file("sim_fails", &toml);
+    let (t, connect, listen) = setup();
+    let sub = t.session.declare_subscriber("test/sim_fails/**").wait().unwrap();
+    let mut node = Node::spawn(
+        &s,
+        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/sim_fails", "--id", "f", "--wait-subscriber"],
+    );
+    let mut states = 0;
+    let failed = loop {
+        let (leaf, msg) = next_msg(&sub);
+        match (leaf.as_str(), msg["status"].as_str()) {
+            ("state", _) => {
+                assert_eq!(msg["seq"].as_u64(), Some(states));
+                states += 1;
+            }
+            ("status", Some("failed")) => break msg,
+            ("status", Some("started" | "event")) => {}
+            other => panic!("unexpected {other:?}: {msg}"),
+        }
+    };
+    assert_eq!(failed["steps"].as_u64(), Some(states));
+    let reason = failed["reason"].as_str().unwrap();
+    assert!(reason.starts_with("simulation failed:") && reason.contains("unstable"), "{reason}");
+    assert_eq!(node.wait().code(), Some(1));
+    node.wait_stderr("unstable");
+}

@@ -37,3 +37,22 @@ fn node_started_before_the_router_connects_once_the_router_is_up() {
     assert_whole_run(&sub, "r", &expected);
     assert!(node.wait().success());
 }
+
+#[test]
+fn zenoh_config_file_alone_sets_up_a_client_of_the_router() {
+    let s = scenario_file("router_config", &fig4(1.0, 0.01));
+    let expected = native(&s);
+    let port = free_port();
+    let _router = listening("router", port);
+    let client = connected("client", port);
+    let sub = client.declare_subscriber("test/router_config/**").wait().unwrap();
+    let cfg = s.with_extension("json5");
+    std::fs::write(
+        &cfg,
+        format!("{{ mode: \"client\", connect: {{ endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}", endpoint(port)),
+    )
+    .unwrap();
+    let mut node = Node::spawn(&s, &["--config", cfg.to_str().unwrap(), "--prefix", "test/router_config", "--id", "c", "--wait-subscriber"]);
+    assert_whole_run(&sub, "c", &expected);
+    assert!(node.wait().success());
+}
