@@ -69,7 +69,7 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
 
 #[test]
 fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped() {
-    // 100 s of dimensionless time at real time x 1 (T = 1 s): far longer than the test.
+    // 100 time units at real time (T = 0.319 s): 32 s, far longer than the test needs.
     let s = scenario_file("late_during", &fig4(100.0, 0.01));
     let states = native_states(&s);
     let (t, connect, listen) = setup();

@@ -36,10 +36,16 @@ fn every_state_arrives_in_order_and_equals_the_native_run_cbor() {
 }
 
 #[test]
-fn paced_run_still_delivers_every_state() {
-    // 0.2 s of dimensionless time at 20x real time with T = 1 s: about 10 ms of pacing.
-    let s = scenario_file("stream_paced", &fig4(0.2, 0.01));
-    stream_whole_run("stream_paced", &s, &["--pace", "20"]);
+fn paced_run_delivers_every_state_and_takes_at_least_the_paced_time() {
+    // Fig. 4 with L_x = 1 m: T = sqrt(1 m / 9.81 m/s²) = 0.319 s, so t_end = 1 is 0.319 s of
+    // physical time; at half real time (pace 0.5) the last state is due 0.638 s after the start.
+    let s = scenario_file("stream_paced", &fig4(1.0, 0.05));
+    let scenario = avalanche_simsol::scenario::Scenario::from_file(&s).unwrap();
+    let due = std::time::Duration::from_secs_f64(scenario.t_end * scenario.params.scales.time() / 0.5);
+    let start = std::time::Instant::now();
+    stream_whole_run("stream_paced", &s, &["--pace", "0.5"]);
+    // A lower bound only: the node cannot publish the last state before it is due.
+    assert!(start.elapsed() >= due, "{:?} < {due:?}", start.elapsed());
 }
 
 #[test]
