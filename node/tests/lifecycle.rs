@@ -13,6 +13,15 @@ fn query_one(session: &zenoh::Session, key: &str) -> serde_json::Value {
     decode(replies[0].result().expect("an Ok reply"))
 }
 
+/// A session connected to the node's own port, once the node's declarations have reached it (the
+/// liveliness token is declared after the queryables).
+fn late_joiner(node_port: u16, alive_key: &str) -> zenoh::Session {
+    let late = connected("peer", node_port);
+    let alive = late.liveliness().declare_subscriber(alive_key).history(true).wait().unwrap();
+    assert_eq!(next(&alive).kind(), SampleKind::Put);
+    late
+}
+
 /// A node listening on a port of its own, connected to a test session listening on another.
 struct Setup {
     session: zenoh::Session,
@@ -45,7 +54,7 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
         }
     }
     // The late joiner: a new session that never subscribed, connected to the node only.
-    let late = connected("peer", t.node_port);
+    let late = late_joiner(t.node_port, "test/late_after/a/alive");
     let last = query_one(&late, "test/late_after/a/state");
     assert_state(&last, "a", states.len() as u64 - 1, states.last().unwrap());
     let sc = query_one(&late, "test/late_after/*/scenario");
@@ -85,7 +94,7 @@ fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped
             seen.push(msg["seq"].as_u64().unwrap());
         }
     }
-    let late = connected("peer", t.node_port);
+    let late = late_joiner(t.node_port, "test/late_during/d/alive");
     let got = query_one(&late, "test/late_during/d/state");
     let seq = got["seq"].as_u64().unwrap();
     assert!(seq >= 4, "the latest state, not an old one: {seq}");
