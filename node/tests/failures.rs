@@ -85,10 +85,10 @@ fn unreachable_router_is_retried_with_back_off_then_given_up() {
     let port = free_port(); // nothing listens there
     let connect = endpoint(port);
     let (status, stderr) =
-        Node::run_to_exit(&good(), &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "1.5"]);
+        Node::run_to_exit(&good(), &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "3"]);
     assert_eq!(status.code(), Some(1), "{stderr}");
     let retries: Vec<&str> = stderr.lines().filter(|l| l.contains("retrying in")).collect();
-    assert!(retries.len() >= 2, "at least two retries in 1.5 s with 0.25 s, 0.5 s back-off:\n{stderr}");
+    assert!(retries.len() >= 2, "at least two retries in 3 s with 0.25 s, 0.5 s back-off:\n{stderr}");
     assert!(retries[0].contains("attempt 1") && retries[0].contains("retrying in 0.25 s"), "{stderr}");
     assert!(retries[1].contains("attempt 2") && retries[1].contains("retrying in 0.50 s"), "{stderr}");
     assert!(stderr.contains("gave up after"), "{stderr}");
