@@ -1,5 +1,6 @@
 """A Python subscriber (eclipse-zenoh from PyPI) in its own process receives every step that
-avalanche-node publishes and checks the payload schema.
+avalanche-node publishes and checks the payload schema: once with the node as a peer of the
+subscriber, once with both as clients of a router (a session opened here with mode "router").
 
 The node binary is $AVALANCHE_NODE_BIN, by default target/debug/avalanche-node (built by
 `cargo test --workspace`; built here with `cargo build -p avalanche-node` when missing).
@@ -44,10 +45,12 @@ def free_port():
         return s.getsockname()[1]
 
 
-def listening_session(port):
+def session(mode, listen=None, connect=None):
     conf = zenoh.Config()
-    conf.insert_json5("mode", '"peer"')
-    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{port}"]))
+    conf.insert_json5("mode", json.dumps(mode))
+    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{listen}"] if listen else []))
+    if connect:
+        conf.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{connect}"]))
     conf.insert_json5("scouting/multicast/enabled", "false")
     return zenoh.open(conf)
 
@@ -87,33 +90,46 @@ def state_schema(outputs):
     }
 
 
-@pytest.fixture
-def run(node_bin, tmp_path):
-    """Starts a node publishing to a subscriber in this process; yields (session, messages, node)."""
+@pytest.fixture(params=["peer", "router"])
+def run(request, node_bin, tmp_path):
+    """Starts a node publishing to a subscriber in this process; yields (session, messages, node).
+
+    peer: the subscriber's session listens, the node (a peer) connects to it.
+    router: a session opened here with mode "router" listens; the subscriber's session and the
+    node are both its clients.
+    """
     port = free_port()
-    session = listening_session(port)
+    if request.param == "peer":
+        router = None
+        sub_session = session("peer", listen=port)
+        node_flags = ["--mode", "peer", "--listen", f"tcp/127.0.0.1:{free_port()}"]
+    else:
+        router = session("router", listen=port)
+        sub_session = session("client", connect=port)
+        node_flags = ["--mode", "client"]
     messages = queue.Queue()
-    sub = session.declare_subscriber(
+    sub = sub_session.declare_subscriber(
         "pytest/node/**",
         lambda s: messages.put((str(s.key_expr), str(s.encoding), s.payload.to_bytes())),
     )
     path = scenario(tmp_path, 10.0, 0.005)
     node = subprocess.Popen(
         [
-            str(node_bin), str(path),
-            "--connect", f"tcp/127.0.0.1:{port}", "--listen", f"tcp/127.0.0.1:{free_port()}",
+            str(node_bin), str(path), *node_flags, "--connect", f"tcp/127.0.0.1:{port}",
             "--no-multicast", "--prefix", "pytest/node", "--id", "py", "--wait-subscriber", "--hold",
         ],
         stdin=subprocess.DEVNULL,
     )
     try:
-        yield session, messages, node
+        yield sub_session, messages, node
     finally:
         if node.poll() is None:
             node.kill()
             node.wait()
         sub.undeclare()
-        session.close()
+        sub_session.close()
+        if router is not None:
+            router.close()
 
 
 def next_message(messages):
@@ -124,7 +140,7 @@ def next_message(messages):
 
 
 def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
-    session, messages, node = run
+    sub_session, messages, node = run
     key, enc, payload = next_message(messages)
     started = json.loads(payload)
     assert (key, enc, started["status"]) == ("pytest/node/py/status", "application/json", "started")
@@ -150,7 +166,7 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
     assert events and events[0]["event"] == "start"
 
     # The schema: the envelope, then the outputs of the table in its order, each of its kind.
-    sc = query_one(session, "pytest/node/py/scenario")
+    sc = query_one(sub_session, "pytest/node/py/scenario")
     assert sc["schema_version"] == 1 and sc["scenario"] == "py" and sc["steps"] == steps
     names = [o["name"] for o in sc["outputs"]]
     schema = state_schema(sc["outputs"])
@@ -170,6 +186,6 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
     assert len({m["mode"] for m in states}) >= 2, "the run switches modes"
 
     # A late query gets the last state; SIGTERM while holding ends with exit status 0.
-    assert query_one(session, "pytest/node/py/state") == states[-1]
+    assert query_one(sub_session, "pytest/node/py/state") == states[-1]
     node.send_signal(signal.SIGTERM)
     assert node.wait(timeout=HANG_GUARD) == 0
