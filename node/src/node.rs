@@ -185,6 +185,7 @@ impl Streams {
     pub fn publish_state(&mut self, r: &Record) -> Result<(), String> {
         self.format.encode_into(&StateMessage { scenario: &self.id, seq: self.seq, record: r }, &mut self.buf)?;
         let z = ZBytes::from(self.buf.as_slice());
+        // Kept before it goes out, so that whoever has received state n gets n or later by query.
         *self.latest.lock().unwrap_or_else(PoisonError::into_inner) = Some(z.clone());
         self.state.put(z).wait().map_err(|e| zerr("publishing a state", e))?;
         self.seq += 1;
@@ -297,6 +298,11 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
     );
     let streams = streams.into_inner();
     let steps_done = streams.published();
+    // An event after the last state whose status could not be published.
+    let result = match (result, event_error.into_inner()) {
+        (Ok(_), Some(e)) => Err(RunError::Sink(SinkError::Publish(e))),
+        (r, _) => r,
+    };
     let (outcome, status) = match result {
         Ok(summary) => (
             Outcome::Finished { steps: steps_done },
