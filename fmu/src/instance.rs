@@ -448,7 +448,8 @@ mod tests {
         let mut i = initialized();
         let sim = i.model.sim.unwrap();
         let mut opts = *sim.options();
-        opts.tol.atol = 0.0;
+        // A step-size limit below the time axis' resolution: the integrator fails at its first step.
+        opts.tol.h_max = 1e-20;
         i.model.sim = Some(Simulation::new(*sim.params(), opts).unwrap());
         let mut t = 0.0;
         let mut failed = None;
@@ -463,7 +464,7 @@ mod tests {
             }
             t += 1.0;
         }
-        let (s, msg) = failed.expect("atol = 0 fails in stick");
+        let (s, msg) = failed.expect("h_max = 1e-20 fails at the hand-over");
         assert_eq!(s, Status::Error);
         assert!(msg.contains(&format!("the step from {t} s to {} s failed at t =", t + 1.0)), "{msg}");
         assert_eq!(i.model.state, MachineState::Error);
