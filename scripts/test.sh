@@ -14,12 +14,8 @@ fi
 echo "== Rust: build and test the workspace"
 cargo test --workspace --locked
 
-if [ -x scripts/build-fmu.sh ]; then
-  echo "== FMU: build and package"
-  scripts/build-fmu.sh
-fi
+echo "== FMU: build and package target/fmu/avalanche_simsol.fmu"
+scripts/build-fmu.sh
 
-echo "== Python: pytest (FMPy against native runs, Zenoh subscribers)"
-if ls tests/python/test_*.py >/dev/null 2>&1; then
-  .venv/bin/python -m pytest -q tests/python
-fi
+echo "== Python: pytest (FMPy against native runs, the C ABI program, Zenoh subscribers, study smoke)"
+.venv/bin/python -m pytest -q tests/python

@@ -306,7 +306,10 @@ impl Series {
     /// Estimated truncation error of each component at time `t`: the last two terms.
     pub fn truncation(&self, t: f64) -> State {
         let n = SERIES_ORDER;
-        let (tn1, tn) = (t.powi(n as i32 - 1), t.powi(n as i32));
+        // t^(n−1) by plain multiplication: powi's rounding differs between optimised and debug
+        // builds, and the hand-over time must not depend on the build.
+        let tn1 = (1..n).fold(1.0, |p, _| p * t);
+        let tn = tn1 * t;
         State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
     }
 

@@ -87,7 +87,9 @@ def test_simulate_fmu_matches_the_native_run(fmu_path, model_description, cli, t
     values, t_end, dt, _ = SCENARIOS[name]
     rows = run_cli(cli, tmp_path, name)
     h = dt * factor
-    res = simulate_fmu(fmu_path, start_values=dict(values), stop_time=t_end, output_interval=h)
+    # The tolerance given to fmi2SetupExperiment replaces the rtol parameter: give the same one.
+    rtol = values.get("rtol", 1e-8)
+    res = simulate_fmu(fmu_path, start_values=dict(values), stop_time=t_end, output_interval=h, relative_tolerance=rtol)
     assert abs(res["time"][-1] - t_end) < 1e-9
     vars_ = {v.name: v for v in model_description.modelVariables}
     reals = output_names(model_description)
