@@ -105,3 +105,29 @@ fn fig4_stick_finishes_in_a_few_hundred_steps_and_holds_g_dot_at_zero() {
     assert!((stick.t - 6.62).abs() < 0.01, "{stick:?}");
     assert_eq!(sim.state()[3], 0.0);
 }
+
+#[test]
+fn loose_tolerances_still_find_the_stop_quickly() {
+    // A stage overshooting below u_c = 0 must not hold the speed near 0 (a sliding mode that hid
+    // the stop from dop853 at rtol 1e-3 for 10^6 evaluations): every adaptive method deposits
+    // near the reference time with little work, at every tolerance.
+    for name in ["stop_drag", "stop_nodrag"] {
+        let sc = common::scenario(name);
+        let t_ref = common::events(name).iter().find(|e| e.kind == "deposit").unwrap().t;
+        for method in [Method::Dopri5, Method::Dop853, Method::Rodas4, Method::Auto] {
+            for rtol in [1e-3, 1e-4, 1e-5, 1e-6] {
+                let mut deposit = None;
+                let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, 1e-2)).unwrap();
+                sim.advance_to_with(sc.t_end, &mut |e| {
+                    if e.kind == EventKind::Deposit {
+                        deposit = Some(e.t)
+                    }
+                })
+                .unwrap();
+                let t = deposit.unwrap_or_else(|| panic!("{name} {method} rtol {rtol:e}: no deposit"));
+                assert!((t - t_ref).abs() < 100.0 * rtol, "{name} {method} rtol {rtol:e}: deposit at {t} vs {t_ref}");
+                assert!(sim.stats().rhs_evals < 3000, "{name} {method} rtol {rtol:e}: {:?}", sim.stats());
+            }
+        }
+    }
+}

@@ -161,14 +161,17 @@ pub struct Deformation {
     pub y: Axis,
 }
 
-/// The right-hand side (4.14) in the given deformation mode (a stuck axis has zero rate and
-/// acceleration).
+/// The right-hand side (4.14) in the given deformation mode while the pile moves down-slope
+/// (u_c > 0; a stuck axis has zero rate and acceleration).
 #[inline]
 pub fn rhs(c: &Coefficients, m: Deformation, y: &State) -> State {
     let (u, g, gd, f, fd) = (y[UC], y[G], y[GD], y[F], y[FD]);
     let au = u.abs();
     let kappa = c.drag * f * g;
-    let ud = c.a - c.c * sgn(u) - kappa * u * au;
+    // While the pile moves, u_c > 0 and sgn(u_c) = 1. The friction keeps that direction in the
+    // integrator's stages too: flipping it where a stage overshoots below 0 would hold u_c
+    // near 0 (a sliding mode) and hide the stop's sign change from the event location.
+    let ud = c.a - c.c - kappa * u * au;
     let gdd = match m.x {
         Axis::Stick => 0.0,
         x => c.gdd_at_rest(x, g, f) - 2.0 * kappa * au * gd,
