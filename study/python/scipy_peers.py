@@ -67,30 +67,6 @@ def grid(sc):
     return [k * sc["output_dt"] for k in range(n + 1)]
 
 
-def event_list(m, xmode, ymode):
-    """The oracle's switching functions for the current modes (terminal, directed)."""
-    mk = oracle.make_event
-    evs = []
-    if m.A <= m.C:
-        evs.append(mk(lambda yy: yy[1] - U_STOP, -1, "deposit"))
-    kx = m.kx(xmode)
-    if xmode == "extend":
-        evs.append(mk(lambda yy: yy[3], -1, "x_zero"))
-    elif xmode == "contract":
-        evs.append(mk(lambda yy: yy[3], +1, "x_zero"))
-    else:
-        evs.append(mk(lambda yy: m.gdd0(yy, m.kx_act), +1, "x_stick_a"))
-        evs.append(mk(lambda yy: m.gdd0(yy, m.kx_pass), -1, "x_stick_p"))
-    if ymode == "extend":
-        evs.append(mk(lambda yy: yy[5], -1, "y_zero"))
-    elif ymode == "contract":
-        evs.append(mk(lambda yy: yy[5], +1, "y_zero"))
-    else:
-        evs.append(mk(lambda yy: m.fdd0(yy, m.ky(kx, "extend")), +1, "y_stick_a"))
-        evs.append(mk(lambda yy: m.fdd0(yy, m.ky(kx, "contract")), -1, "y_stick_p"))
-    return evs
-
-
 def decide_modes(m, y, xmode, ymode):
     """Modes for axes whose rate is 0 (start, or a re-anchor after a slope change)."""
     if y[3] == 0.0:
@@ -151,7 +127,7 @@ def solve(sc, method, rtol, atol, stop_at_outputs=False, max_events=2000):
         if deposited:
             fill_frozen(t_stop)
         while not deposited and t < t_stop - 1e-15:
-            evs = event_list(m, xmode, ymode)
+            evs = oracle.event_list(m, xmode, ymode)
             xm, ym, mm = xmode, ymode, m
             fun = lambda tt, yy: mm.rhs(tt, yy, xm, ym)  # noqa: E731
             if stop_at_outputs:

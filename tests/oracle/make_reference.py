@@ -209,6 +209,29 @@ def make_event(fun, direction, tag):
     return ev
 
 
+def event_list(m, xmode, ymode):
+    """The switching functions for the current modes (terminal, directed)."""
+    evs = []
+    if m.A <= m.C:
+        evs.append(make_event(lambda yy: yy[1] - U_STOP, -1, "deposit"))
+    kx = m.kx(xmode)
+    if xmode == "extend":
+        evs.append(make_event(lambda yy: yy[3], -1, "x_zero"))
+    elif xmode == "contract":
+        evs.append(make_event(lambda yy: yy[3], +1, "x_zero"))
+    else:
+        evs.append(make_event(lambda yy: m.gdd0(yy, m.kx_act), +1, "x_stick_a"))
+        evs.append(make_event(lambda yy: m.gdd0(yy, m.kx_pass), -1, "x_stick_p"))
+    if ymode == "extend":
+        evs.append(make_event(lambda yy: yy[5], -1, "y_zero"))
+    elif ymode == "contract":
+        evs.append(make_event(lambda yy: yy[5], +1, "y_zero"))
+    else:
+        evs.append(make_event(lambda yy: m.fdd0(yy, m.ky(kx, "extend")), +1, "y_stick_a"))
+        evs.append(make_event(lambda yy: m.fdd0(yy, m.ky(kx, "contract")), -1, "y_stick_p"))
+    return evs
+
+
 def run_spreading(sc: Scenario, method="DOP853", t_s=None, max_events=2000):
     m = Model(sc)
     dt = sc.output_dt
@@ -247,31 +270,11 @@ def run_spreading(sc: Scenario, method="DOP853", t_s=None, max_events=2000):
                        f"g2={R(series.g2)};f2={R(series.f2)}"))
     deposited = False
 
-    def event_list():
-        evs = []
-        if m.A <= m.C:
-            evs.append(make_event(lambda yy: yy[1] - U_STOP, -1, "deposit"))
-        kx = m.kx(xmode)
-        if xmode == "extend":
-            evs.append(make_event(lambda yy: yy[3], -1, "x_zero"))
-        elif xmode == "contract":
-            evs.append(make_event(lambda yy: yy[3], +1, "x_zero"))
-        else:
-            evs.append(make_event(lambda yy: m.gdd0(yy, m.kx_act), +1, "x_stick_a"))
-            evs.append(make_event(lambda yy: m.gdd0(yy, m.kx_pass), -1, "x_stick_p"))
-        if ymode == "extend":
-            evs.append(make_event(lambda yy: yy[5], -1, "y_zero"))
-        elif ymode == "contract":
-            evs.append(make_event(lambda yy: yy[5], +1, "y_zero"))
-        else:
-            evs.append(make_event(lambda yy: m.fdd0(yy, m.ky(kx, "extend")), +1, "y_stick_a"))
-            evs.append(make_event(lambda yy: m.fdd0(yy, m.ky(kx, "contract")), -1, "y_stick_p"))
-        return evs
 
     for k in range(k0, n_out + 1):
         t_target = times[k]
         while not deposited and t < t_target:
-            evs = event_list()
+            evs = event_list(m, xmode, ymode)
             xm, ym = xmode, ymode
             sol = solve_ivp(lambda tt, yy: m.rhs(tt, yy, xm, ym), (t, t_target), y,
                             method=method, rtol=RTOL, atol=ATOL, events=evs)
