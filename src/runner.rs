@@ -36,6 +36,7 @@ pub fn run<E>(
         on_event(e);
     })
     .map_err(RunError::Sim)?;
+    sim.set_horizon(scenario.t_end);
     let mut rows = 0;
     for t in output_times(scenario.t_end, scenario.output_dt) {
         sim.advance_to_with(t, &mut |e| {

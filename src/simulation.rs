@@ -6,7 +6,7 @@ use crate::model::{
     Axis, Coefficients, Deformation, F, FD, G, GD, Parameters, ParameterError, Series, State, Tunables, UC, XC, centre_closed_form,
     centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
 };
-use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events};
+use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -474,6 +474,12 @@ impl Simulation {
                         }
                     } else if self.integ.t() >= t_target {
                         self.report(t_target);
+                    } else if t_target - self.integ.t() <= h_min(t_target) {
+                        // Within the time axis' resolution of the integrator (e.g. a target a
+                        // rounding error past the horizon): no step can be that short.
+                        let t = self.integ.t();
+                        self.report(t);
+                        self.t = t_target;
                     } else {
                         self.take_step(self.horizon.max(t_target))?;
                     }

@@ -235,3 +235,22 @@ fn advancing_in_small_pieces_lands_on_each_time_and_keeps_the_step_size() {
     assert!(many.stats().steps <= one.stats().steps + 1000, "{:?} vs {:?}", many.stats(), one.stats());
     assert!(many.stats().rejected <= one.stats().rejected + 5, "{:?} vs {:?}", many.stats(), one.stats());
 }
+
+#[test]
+fn a_horizon_keeps_steps_from_going_past_it_without_limiting_later_targets() {
+    let sc = common::scenario("gentle");
+    let mut free = Simulation::new(sc.params(), opts(Method::Dopri5, 1e-6)).unwrap();
+    let mut bounded = free;
+    bounded.set_horizon(3.0);
+    free.advance_to(3.0).unwrap();
+    bounded.advance_to(3.0).unwrap();
+    // The last step of the free run ends past 3 and the state at 3 is interpolated; the bounded
+    // one lands on 3. Both agree to the tolerance.
+    for i in 0..6 {
+        assert!((free.state()[i] - bounded.state()[i]).abs() < 1e-5 * free.state()[i].abs().max(1.0));
+    }
+    // A target a rounding error past the horizon (a master's accumulated time) is reached too.
+    bounded.advance_to(3.0 * (1.0 + 2.0 * f64::EPSILON)).expect("a hair past the horizon");
+    bounded.advance_to(4.0).expect("a target past the horizon is still reached");
+    assert_eq!(bounded.t(), 4.0);
+}

@@ -235,6 +235,10 @@ impl Instance {
         let (params, opts) = self.model.settings.parameters(self.model.experiment.tolerance)?;
         let mut sim = Simulation::new_with(params, opts, on_event).map_err(|e| e.to_string())?;
         let t0 = self.model.experiment.start / params.scales.time();
+        if let Some(stop) = self.model.experiment.stop {
+            // No integrator step beyond the experiment's end.
+            sim.set_horizon(stop / params.scales.time());
+        }
         sim.advance_to_with(t0, on_event).map_err(|e| format!("advancing to startTime: {e}"))?;
         Ok(sim)
     }
