@@ -126,6 +126,9 @@ impl Stepper for Auto {
     fn y(&self) -> &State {
         if self.active == Method::Rodas4 { self.rodas.y() } else { self.dopri.y() }
     }
+    fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
+        if self.active == Method::Rodas4 { self.rodas.prepare_dense(sys) } else { self.dopri.prepare_dense(sys) }
+    }
     fn dense(&self, t: f64) -> State {
         if self.active == Method::Rodas4 { self.rodas.dense(t) } else { self.dopri.dense(t) }
     }

@@ -51,9 +51,12 @@ pub struct Dopri5 {
     h: f64,
     ctrl: PiController,
     /// The last accepted step's start value and stages k1, k3, k4, k5, k6, k7, from which the
-    /// dense output is formed when asked for (only event location needs it).
+    /// dense output is formed when asked for (event location and output between steps).
     y_prev: State,
     k: [State; 6],
+    /// Hairer's CONTD5 coefficients of the last step, valid when `dense_ready`.
+    rcont: [State; 5],
+    dense_ready: bool,
     stats: Stats,
     /// Run the stiffness test on every accepted step (auto) instead of Hairer's default of
     /// every 1000th step and while it keeps firing.
@@ -74,6 +77,15 @@ impl Dopri5 {
     pub fn clear_stiffness(&mut self) {
         self.stiff_count = 0;
         self.nonstiff_count = 0;
+    }
+
+    /// Hairer's CONTD5 coefficients of the last step.
+    fn contd5(&self) -> [State; 5] {
+        let h = self.t - self.t_prev;
+        let [k1, k3, k4, k5, k6, k7] = &self.k;
+        let ydiff = self.y - self.y_prev;
+        let bspl = k1 * h - ydiff;
+        [self.y_prev, ydiff, bspl, ydiff - k7 * h - bspl, (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h]
     }
 
     /// Runs the stiffness test on every accepted step (as `auto` needs).
@@ -100,6 +112,8 @@ impl Stepper for Dopri5 {
             ctrl: PiController::new(4),
             y_prev: z,
             k: [z; 6],
+            rcont: [z; 5],
+            dense_ready: false,
             stats: Stats::default(),
             stiffness_every_step: false,
             stiff_count: 0,
@@ -117,6 +131,7 @@ impl Stepper for Dopri5 {
         self.ctrl.reset();
         self.y_prev = y;
         self.k = [State::zeros(); 6];
+        self.dense_ready = false;
         self.clear_stiffness();
     }
 
@@ -172,6 +187,7 @@ impl Stepper for Dopri5 {
             }
             self.y_prev = *y;
             self.k = [k1, k3, k4, k5, k6, k7];
+            self.dense_ready = false;
             self.t_prev = self.t;
             self.t = if clipped { t_limit } else { self.t + h };
             self.y = y1;
@@ -192,20 +208,28 @@ impl Stepper for Dopri5 {
     fn y(&self) -> &State {
         &self.y
     }
+    fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {
+        if !self.dense_ready {
+            self.rcont = self.contd5();
+            self.dense_ready = true;
+        }
+    }
+
     fn dense(&self, t: f64) -> State {
         let h = self.t - self.t_prev;
         if h == 0.0 {
             return self.y;
         }
-        // Hairer's CONTD5 coefficients.
-        let [k1, k3, k4, k5, k6, k7] = &self.k;
-        let ydiff = self.y - self.y_prev;
-        let bspl = k1 * h - ydiff;
-        let r3 = ydiff - k7 * h - bspl;
-        let r4 = (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h;
+        let fresh;
+        let r = if self.dense_ready {
+            &self.rcont
+        } else {
+            fresh = self.contd5();
+            &fresh
+        };
         let s = (t - self.t_prev) / h;
         let s1 = 1.0 - s;
-        self.y_prev + (ydiff + (bspl + (r3 + r4 * s1) * s) * s1) * s
+        r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
     }
     fn stats(&self) -> &Stats {
         &self.stats
