@@ -687,9 +687,6 @@ impl Simulation {
     pub fn options(&self) -> &Options {
         &self.opts
     }
-    pub fn motion(&self) -> Motion {
-        self.motion
-    }
     pub fn deformation(&self) -> Deformation {
         self.deform
     }

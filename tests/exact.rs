@@ -34,6 +34,7 @@ fn without_drag_the_centre_moves_as_u_equals_a_minus_c_times_t() {
     for method in Method::ALL {
         for model in [Model::Spreading, Model::Rigid] {
             let mut sim = Simulation::new(p, Options { model, ..opts(method, 1e-9) }).unwrap();
+            assert_eq!(*sim.coefficients(), c);
             for k in 1..=40 {
                 let t = 0.25 * k as f64;
                 sim.advance_to(t).unwrap();

@@ -104,6 +104,8 @@ fn fig4_stick_finishes_in_a_few_hundred_steps_and_holds_g_dot_at_zero() {
     let stick = events.iter().find(|e| matches!(e.kind, EventKind::XSwitch { .. })).unwrap();
     assert!((stick.t - 6.62).abs() < 0.01, "{stick:?}");
     assert_eq!(sim.state()[3], 0.0);
+    assert_eq!(sim.deformation().x, avalanche_simsol::model::Axis::Stick);
+    assert_eq!(sim.deformation().y, avalanche_simsol::model::Axis::Extend);
 }
 
 #[test]
