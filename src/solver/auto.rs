@@ -10,7 +10,7 @@
 
 use super::dopri5::Dopri5;
 use super::rodas4::Rodas4;
-use super::{Method, OdeSystem, SolverError, Stats, Stepper, Tolerances};
+use super::{Ends, Method, OdeSystem, SolverError, Stats, Stepper, Tolerances};
 use crate::model::State;
 
 /// RODAS4 → DOPRI5 when h·‖J‖∞ stays below this …
@@ -117,14 +117,8 @@ impl Stepper for Auto {
         r
     }
 
-    fn t(&self) -> f64 {
-        if self.active == Method::Rodas4 { self.rodas.t() } else { self.dopri.t() }
-    }
-    fn t_prev(&self) -> f64 {
-        if self.active == Method::Rodas4 { self.rodas.t_prev() } else { self.dopri.t_prev() }
-    }
-    fn y(&self) -> &State {
-        if self.active == Method::Rodas4 { self.rodas.y() } else { self.dopri.y() }
+    fn ends(&self) -> &Ends {
+        if self.active == Method::Rodas4 { self.rodas.ends() } else { self.dopri.ends() }
     }
     fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
         if self.active == Method::Rodas4 { self.rodas.prepare_dense(sys) } else { self.dopri.prepare_dense(sys) }

@@ -15,7 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -189,9 +189,7 @@ fn contd8(r: &[State; 8], s: f64) -> State {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dop853 {
     tol: Tolerances,
-    t_prev: f64,
-    t: f64,
-    y: State,
+    at: Ends,
     /// f(t, y) (first stage of the next step).
     f: State,
     h: f64,
@@ -220,8 +218,8 @@ impl Dop853 {
         self.stats.rejected += 1;
         self.h = h * 0.25;
         self.ctrl.last_rejected = true;
-        if !(self.h >= h_min(self.t)) {
-            return Err(SolverError::NonFinite { t: self.t });
+        if !(self.h >= h_min(self.at.t)) {
+            return Err(SolverError::NonFinite { t: self.at.t });
         }
         Ok(())
     }
@@ -232,9 +230,7 @@ impl Stepper for Dop853 {
         let z = State::zeros();
         Dop853 {
             tol,
-            t_prev: 0.0,
-            t: 0.0,
-            y: z,
+            at: Ends::at(0.0, z),
             f: z,
             h: 0.0,
             ctrl: PiController::new(7),
@@ -247,9 +243,7 @@ impl Stepper for Dop853 {
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.t_prev = t;
-        self.t = t;
-        self.y = y;
+        self.at = Ends::at(t, y);
         self.f = sys.rhs(&y);
         self.stats.rhs_evals += 1;
         self.h = initial_step(sys, &y, &self.f, 8, &self.tol, &mut self.stats);
@@ -262,11 +256,11 @@ impl Stepper for Dop853 {
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         loop {
-            let (h, clipped) = clip_step(self.t, self.h, t_limit);
-            if !(h >= h_min(self.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
+            if !(h >= h_min(self.at.t)) {
+                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
             }
-            let y = self.y;
+            let y = self.at.y;
             let mut k = [State::zeros(); N_STAGES_EXT];
             k[0] = self.f;
             for i in 1..N_STAGES {
@@ -303,50 +297,41 @@ impl Stepper for Dop853 {
             self.y_prev = y;
             self.k = k;
             self.dense_ready = false;
-            self.t_prev = self.t;
-            self.t = if clipped { t_limit } else { self.t + h };
-            self.y = y1;
+            self.at.advance(h, clipped, t_limit, y1);
             self.f = k[N_STAGES];
-            // A step shortened to land on t_limit says nothing against the step proposed before.
-            self.h = if clipped { hnew.max(self.h) } else { hnew };
+            self.h = next_step(hnew, self.h, clipped);
             self.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn y(&self) -> &State {
-        &self.y
+    fn ends(&self) -> &Ends {
+        &self.at
     }
     fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
         if self.dense_ready {
             return;
         }
         // The three extra stages of the 7th-order dense output, then Hairer's rcont1..rcont8.
-        let (y, h) = (self.y_prev, self.t - self.t_prev);
+        let (y, h) = (self.y_prev, self.at.t - self.at.t_prev);
         for i in (N_STAGES + 1)..N_STAGES_EXT {
             self.k[i] = sys.rhs(&(y + combine(A[i], &self.k) * h));
         }
         self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES - 1) as u64;
-        self.rcont = dense_coefficients(&y, &self.y, h, &self.k);
+        self.rcont = dense_coefficients(&y, &self.at.y, h, &self.k);
         self.dense_ready = true;
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.t - self.t_prev;
+        let h = self.at.t - self.at.t_prev;
         if h == 0.0 {
-            return self.y;
+            return self.at.y;
         }
         if !self.dense_ready {
             // Without prepare_dense: cubic Hermite from the step's ends (never stale data).
-            return super::rk4::hermite(self.t_prev, &self.y_prev, &self.k[0], self.t, &self.y, &self.f, t);
+            return super::rk4::hermite(self.at.t_prev, &self.y_prev, &self.k[0], self.at.t, &self.at.y, &self.f, t);
         }
-        contd8(&self.rcont, (t - self.t_prev) / h)
+        contd8(&self.rcont, (t - self.at.t_prev) / h)
     }
     fn stats(&self) -> &Stats {
         &self.stats

@@ -1,7 +1,7 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output and
 //! Hairer's stiffness test (used by `auto`).
 
-use super::{OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -43,9 +43,7 @@ const STIFF_HLAMB: f64 = 3.25;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dopri5 {
     tol: Tolerances,
-    t_prev: f64,
-    t: f64,
-    y: State,
+    at: Ends,
     /// f(t, y) (first stage of the next step, FSAL).
     f: State,
     h: f64,
@@ -81,9 +79,9 @@ impl Dopri5 {
 
     /// Hairer's CONTD5 coefficients of the last step.
     fn contd5(&self) -> [State; 5] {
-        let h = self.t - self.t_prev;
+        let h = self.at.t - self.at.t_prev;
         let [k1, k3, k4, k5, k6, k7] = &self.k;
-        let ydiff = self.y - self.y_prev;
+        let ydiff = self.at.y - self.y_prev;
         let bspl = k1 * h - ydiff;
         [self.y_prev, ydiff, bspl, ydiff - k7 * h - bspl, (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h]
     }
@@ -104,9 +102,7 @@ impl Stepper for Dopri5 {
         let z = State::zeros();
         Dopri5 {
             tol,
-            t_prev: 0.0,
-            t: 0.0,
-            y: z,
+            at: Ends::at(0.0, z),
             f: z,
             h: 0.0,
             ctrl: PiController::new(4),
@@ -122,9 +118,7 @@ impl Stepper for Dopri5 {
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.t_prev = t;
-        self.t = t;
-        self.y = y;
+        self.at = Ends::at(t, y);
         self.f = sys.rhs(&y);
         self.stats.rhs_evals += 1;
         self.h = initial_step(sys, &y, &self.f, 5, &self.tol, &mut self.stats);
@@ -137,11 +131,11 @@ impl Stepper for Dopri5 {
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         loop {
-            let (h, clipped) = clip_step(self.t, self.h, t_limit);
-            if !(h >= h_min(self.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
+            if !(h >= h_min(self.at.t)) {
+                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
             }
-            let y = &self.y;
+            let y = &self.at.y;
             let k1 = self.f;
             let k2 = sys.rhs(&(y + k1 * (h * A21)));
             let k3 = sys.rhs(&(y + (k1 * A31 + k2 * A32) * h));
@@ -159,8 +153,8 @@ impl Stepper for Dopri5 {
                 self.stats.rejected += 1;
                 self.h = h * 0.25;
                 self.ctrl.last_rejected = true;
-                if !(self.h >= h_min(self.t)) {
-                    return Err(SolverError::NonFinite { t: self.t });
+                if !(self.h >= h_min(self.at.t)) {
+                    return Err(SolverError::NonFinite { t: self.at.t });
                 }
                 continue;
             }
@@ -188,25 +182,16 @@ impl Stepper for Dopri5 {
             self.y_prev = *y;
             self.k = [k1, k3, k4, k5, k6, k7];
             self.dense_ready = false;
-            self.t_prev = self.t;
-            self.t = if clipped { t_limit } else { self.t + h };
-            self.y = y1;
+            self.at.advance(h, clipped, t_limit, y1);
             self.f = k7;
-            // A step shortened to land on t_limit says nothing against the step proposed before.
-            self.h = if clipped { hnew.max(self.h) } else { hnew };
+            self.h = next_step(hnew, self.h, clipped);
             self.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn y(&self) -> &State {
-        &self.y
+    fn ends(&self) -> &Ends {
+        &self.at
     }
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {
         if !self.dense_ready {
@@ -216,9 +201,9 @@ impl Stepper for Dopri5 {
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.t - self.t_prev;
+        let h = self.at.t - self.at.t_prev;
         if h == 0.0 {
-            return self.y;
+            return self.at.y;
         }
         let fresh;
         let r = if self.dense_ready {
@@ -227,7 +212,7 @@ impl Stepper for Dopri5 {
             fresh = self.contd5();
             &fresh
         };
-        let s = (t - self.t_prev) / h;
+        let s = (t - self.at.t_prev) / h;
         let s1 = 1.0 - s;
         r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
     }

@@ -153,9 +153,17 @@ pub trait Stepper: Copy {
     fn new(tol: Tolerances) -> Self;
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError>;
-    fn t(&self) -> f64;
-    fn t_prev(&self) -> f64;
-    fn y(&self) -> &State;
+    /// The ends of the last accepted step.
+    fn ends(&self) -> &Ends;
+    fn t(&self) -> f64 {
+        self.ends().t
+    }
+    fn t_prev(&self) -> f64 {
+        self.ends().t_prev
+    }
+    fn y(&self) -> &State {
+        &self.ends().y
+    }
     /// Makes the full-order dense output of the last step available (a method may compute extra
     /// stages for it only when asked; event location calls this before [`Stepper::dense`]).
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {}
@@ -164,6 +172,36 @@ pub trait Stepper: Copy {
     fn stats(&self) -> &Stats;
     /// The step size the stepper would try next.
     fn h_next(&self) -> f64;
+}
+
+/// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Ends {
+    pub t_prev: f64,
+    pub t: f64,
+    pub y: State,
+}
+
+impl Ends {
+    /// At `(t, y)` with no step taken.
+    pub fn at(t: f64, y: State) -> Self {
+        Ends { t_prev: t, t, y }
+    }
+
+    /// Records an accepted step of size `h` to `y1`, ending exactly on `t_limit` when the step
+    /// was clipped to it.
+    pub fn advance(&mut self, h: f64, clipped: bool, t_limit: f64, y1: State) {
+        self.t_prev = self.t;
+        self.t = if clipped { t_limit } else { self.t + h };
+        self.y = y1;
+    }
+}
+
+/// The step to propose after an accepted one: a step shortened to land on `t_limit` says
+/// nothing against the step `h_before` proposed before it.
+#[inline]
+pub fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
+    if clipped { h_new.max(h_before) } else { h_new }
 }
 
 /// RMS error norm of Hairer's codes: sqrt(mean((e_i / (atol + rtol max(|y0_i|, |y1_i|)))²)).

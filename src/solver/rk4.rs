@@ -2,7 +2,7 @@
 //! Hermite interpolation between the step's ends (the right-hand side at the new point is
 //! reused as the first stage of the next step).
 
-use super::{OdeSystem, SolverError, Stats, Stepper, Tolerances, h_min};
+use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances, h_min};
 use crate::model::State;
 
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
@@ -11,10 +11,8 @@ pub const STABILITY_LIMIT: f64 = 2.785;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rk4 {
     tol: Tolerances,
-    t_prev: f64,
-    t: f64,
+    at: Ends,
     y_prev: State,
-    y: State,
     f_prev: State,
     f: State,
     stats: Stats,
@@ -23,14 +21,14 @@ pub struct Rk4 {
 impl Stepper for Rk4 {
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
-        Rk4 { tol, t_prev: 0.0, t: 0.0, y_prev: z, y: z, f_prev: z, f: z, stats: Stats::default() }
+        Rk4 { tol, at: Ends::at(0.0, z), y_prev: z, f_prev: z, f: z, stats: Stats::default() }
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.t_prev = t;
-        self.t = t;
+        self.at.t_prev = t;
+        self.at.t = t;
         self.y_prev = y;
-        self.y = y;
+        self.at.y = y;
         self.f = sys.rhs(&y);
         self.f_prev = self.f;
         self.stats.rhs_evals += 1;
@@ -38,11 +36,11 @@ impl Stepper for Rk4 {
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         let h = self.tol.h_fixed.min(self.tol.h_max);
-        let (h, clipped) = super::clip_step(self.t, h, t_limit);
-        if !(h >= h_min(self.t)) {
-            return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+        let (h, clipped) = super::clip_step(self.at.t, h, t_limit);
+        if !(h >= h_min(self.at.t)) {
+            return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
         }
-        let y = &self.y;
+        let y = &self.at.y;
         let k1 = self.f;
         let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
         let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
@@ -52,7 +50,7 @@ impl Stepper for Rk4 {
         let f1 = sys.rhs(&y1);
         self.stats.rhs_evals += 4;
         if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
-            return Err(SolverError::NonFinite { t: self.t });
+            return Err(SolverError::NonFinite { t: self.at.t });
         }
         // Stability check (as Hairer's stiffness test): h |λ| ≈ h ‖f(y1) − f(y4)‖ / ‖y1 − y4‖ for
         // the two points y1 and y4 = y + h k3 that both approximate y(t + h).
@@ -60,30 +58,22 @@ impl Stepper for Rk4 {
         if den > 0.0 {
             let h_lambda = h * (f1 - k4).norm() / den;
             if h_lambda > STABILITY_LIMIT {
-                return Err(SolverError::Unstable { t: self.t, h, h_lambda, limit: STABILITY_LIMIT });
+                return Err(SolverError::Unstable { t: self.at.t, h, h_lambda, limit: STABILITY_LIMIT });
             }
         }
-        self.t_prev = self.t;
-        self.y_prev = self.y;
+        self.y_prev = self.at.y;
         self.f_prev = self.f;
-        self.t = if clipped { t_limit } else { self.t + h };
-        self.y = y1;
+        self.at.advance(h, clipped, t_limit, y1);
         self.f = f1;
         self.stats.steps += 1;
         Ok(())
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn y(&self) -> &State {
-        &self.y
+    fn ends(&self) -> &Ends {
+        &self.at
     }
     fn dense(&self, t: f64) -> State {
-        hermite(self.t_prev, &self.y_prev, &self.f_prev, self.t, &self.y, &self.f, t)
+        hermite(self.at.t_prev, &self.y_prev, &self.f_prev, self.at.t, &self.at.y, &self.f, t)
     }
     fn stats(&self) -> &Stats {
         &self.stats

@@ -29,7 +29,7 @@
 //! needed by the next step anyway), so that a step whose end point leaves the domain of the
 //! right-hand side is rejected and retried with a smaller step.
 
-use super::{OdeSystem, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, next_step, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
 use crate::model::{Jacobian, State};
 
 // ROCOE, METH = 1.
@@ -85,9 +85,7 @@ const MAX_SINGULAR: u32 = 5;
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rodas4 {
     tol: Tolerances,
-    t_prev: f64,
-    t: f64,
-    y: State,
+    at: Ends,
     /// f(y) and J(y) at the current point.
     f: State,
     jac: Jacobian,
@@ -136,9 +134,7 @@ impl Rodas4 {
     }
 
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.t_prev = t;
-        self.t = t;
-        self.y = y;
+        self.at = Ends::at(t, y);
         self.f = sys.rhs(&y);
         self.jac = sys.jacobian(&y);
         self.stats.rhs_evals += 1;
@@ -155,7 +151,7 @@ impl Rodas4 {
         self.stats.rejected += 1;
         self.last_rejected = true;
         self.h = h_new;
-        if !(self.h >= h_min(self.t)) { Err(err) } else { Ok(()) }
+        if !(self.h >= h_min(self.at.t)) { Err(err) } else { Ok(()) }
     }
 }
 
@@ -169,9 +165,7 @@ impl Stepper for Rodas4 {
         let z = State::zeros();
         Rodas4 {
             tol,
-            t_prev: 0.0,
-            t: 0.0,
-            y: z,
+            at: Ends::at(0.0, z),
             f: z,
             jac: Jacobian::zeros(),
             h: 0.0,
@@ -192,13 +186,13 @@ impl Stepper for Rodas4 {
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         if !finite(&self.f) || !self.jac.iter().all(|x| x.is_finite()) {
-            return Err(SolverError::NonFinite { t: self.t });
+            return Err(SolverError::NonFinite { t: self.at.t });
         }
         let mut n_singular = 0;
         loop {
-            let (h, clipped) = clip_step(self.t, self.h, t_limit);
-            if !(h >= h_min(self.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.t, h });
+            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
+            if !(h >= h_min(self.at.t)) {
+                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
             }
             // W = I/(γh) − J, LU-decomposed (fixed size: no allocation).
             let mut w = -self.jac;
@@ -212,16 +206,16 @@ impl Stepper for Rodas4 {
                 // rodas.f: halve h, give up after 5 singular matrices.
                 n_singular += 1;
                 if n_singular >= MAX_SINGULAR {
-                    return Err(SolverError::SingularMatrix { t: self.t });
+                    return Err(SolverError::SingularMatrix { t: self.at.t });
                 }
-                self.shrink(h * 0.5, SolverError::SingularMatrix { t: self.t })?;
+                self.shrink(h * 0.5, SolverError::SingularMatrix { t: self.at.t })?;
                 continue;
             }
             let solve = |mut b: State| -> State {
                 lu.solve_mut(&mut b);
                 b
             };
-            let y = self.y;
+            let y = self.at.y;
             let hi = 1.0 / h;
             let k1 = solve(self.f);
             let k2 = solve(sys.rhs(&(y + k1 * A21)) + k1 * (C21 * hi));
@@ -237,27 +231,27 @@ impl Stepper for Rodas4 {
             let err = error_norm(&k6, &y, &y1, &self.tol);
             if !err.is_finite() || !finite(&y1) {
                 // A stage left the domain of the right-hand side: shrink and retry.
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
                 continue;
             }
             // rodas.f: fac = max(fac2, min(fac1, err^(1/4)/safe)), h_new = h/fac.
             let mut fac = (err.powf(0.25) / SAFE).clamp(FAC2, FAC1);
             let mut h_new = h / fac;
             if err > 1.0 {
-                self.shrink(h_new, SolverError::StepSizeTooSmall { t: self.t, h: h_new })?;
+                self.shrink(h_new, SolverError::StepSizeTooSmall { t: self.at.t, h: h_new })?;
                 continue;
             }
             // f and J at the new point (the next step's first stage and matrix).
             let f1 = sys.rhs(&y1);
             self.stats.rhs_evals += 1;
             if !finite(&f1) {
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
                 continue;
             }
             let j1 = sys.jacobian(&y1);
             self.stats.jac_evals += 1;
             if !j1.iter().all(|x| x.is_finite()) {
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
                 continue;
             }
             // Accepted.
@@ -283,33 +277,24 @@ impl Stepper for Rodas4 {
                 k1 * D21 + k2 * D22 + k3 * D23 + k4 * D24 + k5 * D25,
                 k1 * D31 + k2 * D32 + k3 * D33 + k4 * D34 + k5 * D35,
             ];
-            self.t_prev = self.t;
-            self.t = if clipped { t_limit } else { self.t + h };
-            self.y = y1;
+            self.at.advance(h, clipped, t_limit, y1);
             self.f = f1;
             self.jac = j1;
-            // A step shortened to land on t_limit says nothing against the step proposed before.
-            self.h = if clipped { h_new.max(self.h.min(self.tol.h_max)) } else { h_new };
+            self.h = next_step(h_new, self.h.min(self.tol.h_max), clipped);
             self.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn t(&self) -> f64 {
-        self.t
-    }
-    fn t_prev(&self) -> f64 {
-        self.t_prev
-    }
-    fn y(&self) -> &State {
-        &self.y
+    fn ends(&self) -> &Ends {
+        &self.at
     }
     fn dense(&self, t: f64) -> State {
-        let h = self.t - self.t_prev;
+        let h = self.at.t - self.at.t_prev;
         if h == 0.0 {
-            return self.y;
+            return self.at.y;
         }
-        let s = (t - self.t_prev) / h;
+        let s = (t - self.at.t_prev) / h;
         let s1 = 1.0 - s;
         let c = &self.cont;
         c[0] * s1 + (c[1] + (c[2] + c[3] * s) * s1) * s
