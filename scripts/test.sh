@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Runs every test of the project. Does all set-up itself: Rust build, Python virtual environment
-# with pinned packages (FMPy, eclipse-zenoh, pytest), the FMU archive.
+# with pinned packages (FMPy, eclipse-zenoh, pytest), zenohd for the router test, the FMU archive.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
@@ -13,6 +13,10 @@ fi
 
 echo "== Rust: build and test the workspace"
 cargo test --workspace --locked
+
+echo "== zenohd 1.10.2 (the production Zenoh router, TCP only) into target/tools for the router test"
+cargo install --quiet --locked zenohd@1.10.2 --root target/tools --no-default-features --features zenoh/transport_tcp
+export ZENOHD="$PWD/target/tools/bin/zenohd"
 
 echo "== FMU: build and package target/fmu/avalanche_simsol.fmu"
 scripts/build-fmu.sh

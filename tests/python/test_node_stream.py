@@ -1,6 +1,7 @@
 """A Python subscriber (eclipse-zenoh from PyPI) in its own process receives every step that
 avalanche-node publishes and checks the payload schema: once with the node as a peer of the
-subscriber, once with both as clients of a router (a session opened here with mode "router").
+subscriber, once with both as clients of a router (a session opened here with mode "router"),
+once through the production router zenohd ($ZENOHD, installed by scripts/test.sh).
 
 The node binary is $AVALANCHE_NODE_BIN, by default target/debug/avalanche-node (built by
 `cargo test --workspace`; built here with `cargo build -p avalanche-node` when missing).
@@ -13,6 +14,7 @@ import queue
 import signal
 import socket
 import subprocess
+import time
 from pathlib import Path
 
 import jsonschema
@@ -90,21 +92,50 @@ def state_schema(outputs):
     }
 
 
-@pytest.fixture(params=["peer", "router"])
+def start_zenohd(port):
+    """The production router, zenohd from crates.io ($ZENOHD, installed by scripts/test.sh), on
+    loopback with multicast scouting off; returns the process once it accepts connections."""
+    exe = os.environ.get("ZENOHD")
+    if not exe:
+        pytest.skip("ZENOHD is not set (scripts/test.sh installs zenohd and sets it)")
+    proc = subprocess.Popen(
+        [exe, "--listen", f"tcp/127.0.0.1:{port}", "--no-multicast-scouting"],
+        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+    )
+    for _ in range(int(HANG_GUARD * 10)):
+        if proc.poll() is not None:
+            pytest.fail(f"zenohd exited with status {proc.returncode}")
+        try:
+            socket.create_connection(("127.0.0.1", port), timeout=0.1).close()
+            return proc
+        except OSError:
+            time.sleep(0.1)
+    proc.kill()
+    pytest.fail("zenohd did not listen before the hang guard")
+
+
+@pytest.fixture(params=["peer", "router", "zenohd"])
 def run(request, node_bin, tmp_path):
     """Starts a node publishing to a subscriber in this process; yields (session, messages, node).
 
     peer: the subscriber's session listens, the node (a peer) connects to it.
     router: a session opened here with mode "router" listens; the subscriber's session and the
     node are both its clients.
+    zenohd: the same with the production router zenohd as a separate process.
     """
     port = free_port()
+    zenohd = None
     if request.param == "peer":
         router = None
         sub_session = session("peer", listen=port)
         node_flags = ["--mode", "peer", "--listen", f"tcp/127.0.0.1:{free_port()}"]
-    else:
+    elif request.param == "router":
         router = session("router", listen=port)
+        sub_session = session("client", connect=port)
+        node_flags = ["--mode", "client"]
+    else:
+        router = None
+        zenohd = start_zenohd(port)
         sub_session = session("client", connect=port)
         node_flags = ["--mode", "client"]
     messages = queue.Queue()
@@ -130,6 +161,9 @@ def run(request, node_bin, tmp_path):
         sub_session.close()
         if router is not None:
             router.close()
+        if zenohd is not None:
+            zenohd.terminate()
+            zenohd.wait(timeout=HANG_GUARD)
 
 
 def next_message(messages):
