@@ -175,23 +175,8 @@ def solve(sc, method, rtol, atol, stop_at_outputs=False, max_events=2000):
                 deposited = True
                 fill_frozen(t_stop)
                 break
-            if tag.startswith("x"):
-                a, p = m.gdd0(y, m.kx_act), m.gdd0(y, m.kx_pass)
-                if tag == "x_zero":
-                    y[3] = 0.0
-                    xmode = oracle.decide(a, p)
-                else:
-                    xmode = "extend" if tag == "x_stick_a" else "contract"
-                events.append(["x_switch", float(t)])
-            else:
-                kx = m.kx(xmode)
-                a, p = m.fdd0(y, m.ky(kx, "extend")), m.fdd0(y, m.ky(kx, "contract"))
-                if tag == "y_zero":
-                    y[5] = 0.0
-                    ymode = oracle.decide(a, p)
-                else:
-                    ymode = "extend" if tag == "y_stick_a" else "contract"
-                events.append(["y_switch", float(t)])
+            xmode, ymode, _, _ = oracle.apply_switch(m, tag, y, xmode, ymode)
+            events.append(["x_switch" if tag.startswith("x") else "y_switch", float(t)])
         if t_change and t >= t_change[0] - 1e-12:
             t = t_change[0]
             m = make_model(sc, t_change[1])

@@ -209,6 +209,28 @@ def make_event(fun, direction, tag):
     return ev
 
 
+def apply_switch(m, tag, y, xmode, ymode):
+    """The rule of MODEL.md section 6 at a located x or y switch `tag`: sets the rate to 0 in `y`
+    when it reached 0, and returns the new (xmode, ymode) and the accelerations (a, p) with
+    active and passive pressure that decided it."""
+    if tag.startswith("x"):
+        a, p = m.gdd0(y, m.kx_act), m.gdd0(y, m.kx_pass)
+        if tag == "x_zero":
+            y[3] = 0.0
+            xmode = decide(a, p)
+        else:
+            xmode = "extend" if tag == "x_stick_a" else "contract"
+    else:
+        kx = m.kx(xmode)
+        a, p = m.fdd0(y, m.ky(kx, "extend")), m.fdd0(y, m.ky(kx, "contract"))
+        if tag == "y_zero":
+            y[5] = 0.0
+            ymode = decide(a, p)
+        else:
+            ymode = "extend" if tag == "y_stick_a" else "contract"
+    return xmode, ymode, a, p
+
+
 def event_list(m, xmode, ymode):
     """The switching functions for the current modes (terminal, directed)."""
     evs = []
@@ -302,33 +324,10 @@ def run_spreading(sc: Scenario, method="DOP853", t_s=None, max_events=2000):
                 deposited = True
                 xmode = "deposited"
                 break
-            if tag.startswith("x"):
-                old = xmode
-                a = m.gdd0(y, m.kx_act)
-                p = m.gdd0(y, m.kx_pass)
-                if tag == "x_zero":
-                    y[3] = 0.0
-                    xmode = decide(a, p)
-                elif tag == "x_stick_a":
-                    xmode = "extend"
-                else:
-                    xmode = "contract"
-                events.append((t, "x_switch", f"{old}->{xmode};a={R(a)};p={R(p)};g={R(y[2])};"
-                                              f"f={R(y[4])}"))
-            else:
-                old = ymode
-                kx = m.kx(xmode)
-                a = m.fdd0(y, m.ky(kx, "extend"))
-                p = m.fdd0(y, m.ky(kx, "contract"))
-                if tag == "y_zero":
-                    y[5] = 0.0
-                    ymode = decide(a, p)
-                elif tag == "y_stick_a":
-                    ymode = "extend"
-                else:
-                    ymode = "contract"
-                events.append((t, "y_switch", f"{old}->{ymode};a={R(a)};p={R(p)};g={R(y[2])};"
-                                              f"f={R(y[4])}"))
+            old = xmode if tag.startswith("x") else ymode
+            xmode, ymode, a, p = apply_switch(m, tag, y, xmode, ymode)
+            kind, new = ("x_switch", xmode) if tag.startswith("x") else ("y_switch", ymode)
+            events.append((t, kind, f"{old}->{new};a={R(a)};p={R(p)};g={R(y[2])};f={R(y[4])}"))
         rows.append((t_target, *y, xmode))
     return dict(rows=rows, events=events, model=m, method=method, nfev=nfev, t_s=t_s,
                 series=series)
