@@ -247,8 +247,10 @@ pub fn y_switch(c: &Coefficients, x: Axis, g: f64, f: f64) -> (f64, f64) {
     (c.fdd_at_rest(x, Axis::Extend, g, f), c.fdd_at_rest(x, Axis::Contract, g, f))
 }
 
-/// Order of the early-time Taylor series.
-pub const SERIES_ORDER: usize = 16;
+/// Order of the early-time Taylor series. On the paper's Fig. 4 case the series converges to
+/// t ≈ 1.3; at order 24 it holds rtol 1e-8 to t ≈ 0.49 (order 16: 0.27), which saves the
+/// integrator four steps for about 4 000 more instructions of recurrences.
+pub const SERIES_ORDER: usize = 24;
 
 /// The early-time series of a pile starting from rest at (x0, g0, f0) with all rates zero:
 /// (4.16)/(4.17) with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2), continued to order
@@ -316,17 +318,20 @@ impl Series {
         State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
     }
 
-    /// The hand-over time: the largest `t ≤ t_max` (by halving) at which every component's
-    /// truncation error is below `0.01 (atol + rtol |y|)`.
+    /// The hand-over time: the largest `t ≤ t_max` (to within 2 %) at which every component's
+    /// truncation error is below `0.01 (atol + rtol |y|)`. The truncation grows like t^(N−1) while
+    /// the tolerance hardly changes, so a failing t is scaled by 0.98 r^(−1/(N−1)), r being the
+    /// worst ratio of truncation to allowance: usually one or two trials.
     pub fn handover_time(&self, rtol: f64, atol: f64, t_max: f64) -> f64 {
         let mut t = t_max;
         for _ in 0..200 {
             let y = self.eval(t);
             let e = self.truncation(t);
-            if (0..6).all(|i| e[i] <= 0.01 * (atol + rtol * y[i].abs())) {
+            let r = (0..6).map(|i| e[i] / (0.01 * (atol + rtol * y[i].abs()))).fold(0.0, f64::max);
+            if r <= 1.0 {
                 return t;
             }
-            t *= 0.5;
+            t *= (0.98 * r.powf(-1.0 / (SERIES_ORDER - 1) as f64)).min(0.98);
         }
         t
     }
@@ -335,46 +340,64 @@ impl Series {
 /// Taylor coefficients of (4.14) from rest at (x0, g0, f0), in the given mode, by the recurrences
 /// of power-series arithmetic: products by Cauchy sums, quotients by series division, and the
 /// singular C f'/u_c as (f'/t)/(u_c/t), both regular with u_c/t → u1 > 0.
+///
+/// From rest the solution has a parity: x_c, g, f are even in t and u_c, g', f' odd (the
+/// system is unchanged under t → −t with the rates reversed, and u_c|u_c| = u_c² in the series).
+/// So every other coefficient of every series here is exactly 0, and the sums run over the
+/// others only: a quarter of the work of the full recurrences.
 fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64; 6]; SERIES_ORDER + 1] {
     const N: usize = SERIES_ORDER;
-    let cauchy = |a: &[f64; N + 1], b: &[f64; N + 1], k: usize| a[..k + 1].iter().zip(b[..k + 1].iter().rev()).map(|(p, q)| p * q).sum::<f64>();
-    // Σ_{j=1..k} a_j b_{k−j}
-    let cauchy1 = |a: &[f64; N + 1], b: &[f64; N + 1], k: usize| a[1..k + 1].iter().zip(b[..k].iter().rev()).map(|(p, q)| p * q).sum::<f64>();
+    const EVEN: usize = 0;
+    const ODD: usize = 1;
+    // Σ a_j b_{k−j} over j ≥ lo with j of parity `pa` (a's other coefficients are 0).
+    let cauchy_from = |a: &[f64; N + 1], pa: usize, b: &[f64; N + 1], k: usize, lo: usize| {
+        let mut s = 0.0;
+        let mut j = lo + (lo + pa) % 2;
+        while j <= k {
+            s += a[j] * b[k - j];
+            j += 2;
+        }
+        s
+    };
+    let cauchy = |a: &[f64; N + 1], pa: usize, b: &[f64; N + 1], k: usize| cauchy_from(a, pa, b, k, 0);
     let (mut x, mut u, mut g, mut gd, mut f, mut fd) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
     x[0] = x0;
     g[0] = g0;
     f[0] = f0;
-    // Products and quotients as series, filled one order at a time.
-    let (mut fg, mut fgu, mut gg, mut ggf, mut ff, mut gff) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
-    let (mut r1, mut r2) = ([0.0; N + 1], [0.0; N + 1]); // 1/(g² f), 1/(g f²)
-    let mut w = [0.0; N + 1]; // (f'/t)/(u_c/t)
+    // Products and quotients as series, filled one order at a time: f g, f g u, g² f, g f²,
+    // 1/(g² f), 1/(g f²) and w = (f'/t)/(u_c/t).
+    let (mut fg, mut fgu, mut ggf, mut gff) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
+    let (mut r1, mut r2, mut w) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
     let px = c.pressure_x[m.x.passive() as usize];
     let py = c.pressure_y[m.x.passive() as usize][m.y.passive() as usize];
     let u1 = c.u1();
     for k in 0..N {
-        fg[k] = cauchy(&f, &g, k);
-        fgu[k] = cauchy(&fg, &u, k);
-        gg[k] = cauchy(&g, &g, k);
-        ggf[k] = cauchy(&gg, &f, k);
-        ff[k] = cauchy(&f, &f, k);
-        gff[k] = cauchy(&g, &ff, k);
-        r1[k] = if k == 0 { 1.0 / ggf[0] } else { -cauchy1(&ggf, &r1, k) / ggf[0] };
-        r2[k] = if k == 0 { 1.0 / gff[0] } else { -cauchy1(&gff, &r2, k) / gff[0] };
         let kp = (k + 1) as f64;
-        let delta = if k == 0 { 1.0 } else { 0.0 };
-        x[k + 1] = u[k] / kp;
-        u[k + 1] = (u1 * delta - c.drag * cauchy(&fgu, &u, k)) / kp;
-        g[k + 1] = gd[k] / kp;
-        if m.x != Axis::Stick {
-            gd[k + 1] = (px * r1[k] - 0.5 * c.dc * delta - 2.0 * c.drag * cauchy(&fgu, &gd, k)) / kp;
+        if k % 2 == 0 {
+            // Even products; the odd rates' next coefficients.
+            fg[k] = cauchy(&f, EVEN, &g, k);
+            ggf[k] = cauchy(&fg, EVEN, &g, k);
+            gff[k] = cauchy(&fg, EVEN, &f, k);
+            r1[k] = if k == 0 { 1.0 / ggf[0] } else { -cauchy_from(&ggf, EVEN, &r1, k, 1) / ggf[0] };
+            r2[k] = if k == 0 { 1.0 / gff[0] } else { -cauchy_from(&gff, EVEN, &r2, k, 1) / gff[0] };
+            let delta = if k == 0 { 1.0 } else { 0.0 };
+            u[k + 1] = (u1 * delta - c.drag * cauchy(&fgu, ODD, &u, k)) / kp;
+            if m.x != Axis::Stick {
+                gd[k + 1] = (px * r1[k] - 0.5 * c.dc * delta - 2.0 * c.drag * cauchy(&fgu, ODD, &gd, k)) / kp;
+            }
+            // fd' = py/(g f²) − C (f'/u) − κ u f', with (f'/u)_k = w_k and
+            // w_k = (fd_{k+1} − Σ_{j=1..k} u_{j+1} w_{k−j}) / u1: linear in fd_{k+1}.
+            let tail = cauchy_from(&u, ODD, &w, k + 1, 2);
+            let rest = py * r2[k] - c.drag * cauchy(&fgu, ODD, &fd, k);
+            fd[k + 1] = (rest + c.c / u1 * tail) / (kp + c.c / u1);
+            w[k] = (fd[k + 1] - tail) / u1;
+        } else {
+            // The odd product; the even positions' next coefficients.
+            fgu[k] = cauchy(&fg, EVEN, &u, k);
+            x[k + 1] = u[k] / kp;
+            g[k + 1] = gd[k] / kp;
+            f[k + 1] = fd[k] / kp;
         }
-        f[k + 1] = fd[k] / kp;
-        // fd' = py/(g f²) − C (f'/u) − κ u f', with (f'/u)_k = w_k and
-        // w_k = (fd_{k+1} − Σ_{j=1..k} u_{j+1} w_{k−j}) / u1: linear in fd_{k+1}.
-        let tail: f64 = u[2..k + 2].iter().zip(w[..k].iter().rev()).map(|(p, q)| p * q).sum();
-        let rest = py * r2[k] - c.drag * cauchy(&fgu, &fd, k);
-        fd[k + 1] = (rest + c.c / u1 * tail) / (kp + c.c / u1);
-        w[k] = (fd[k + 1] - tail) / u1;
     }
     let mut out = [[0.0; 6]; N + 1];
     for k in 0..=N {
@@ -552,6 +575,22 @@ mod tests {
             assert!(res < 1e-12, "t {t}: residual {res:e}");
         }
         assert_eq!(s.mode.y, Axis::Extend);
+    }
+
+    #[test]
+    fn hand_over_is_within_a_few_percent_of_the_latest_time_the_series_holds_the_tolerance() {
+        let holds = |s: &Series, t: f64, rtol: f64| {
+            let (y, e) = (s.eval(t), s.truncation(t));
+            (0..6).all(|i| e[i] <= 0.01 * (rtol * 1e-2 + rtol * y[i].abs()))
+        };
+        for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY), coef(35.0, 25.0, 0.01)] {
+            let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+            for rtol in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
+                let t = s.handover_time(rtol, rtol * 1e-2, 0.5);
+                assert!(holds(&s, t, rtol), "rtol {rtol:e}: fails at its own hand-over {t}");
+                assert!(t == 0.5 || !holds(&s, t / 0.98 / 0.98, rtol), "rtol {rtol:e}: {t} is more than 4 % early");
+            }
+        }
     }
 
     #[test]
