@@ -393,9 +393,16 @@ impl Simulation {
         }
     }
 
+    /// Starts the integrator at the current state: afresh, or, when it was already integrating
+    /// (a switch, a changed input), with the step size it had.
     fn start_integrator(&mut self) {
         let sys = System { c: &self.coef, m: self.deform };
-        self.integ.reset(&sys, self.t, self.y);
+        if self.phase == Phase::Integrating {
+            let h = self.integ.h_next();
+            self.integ.restart(&sys, self.t, self.y, h);
+        } else {
+            self.integ.reset(&sys, self.t, self.y);
+        }
         self.pending = None;
         self.phase = Phase::Integrating;
     }

@@ -46,7 +46,7 @@ impl Auto {
 
     fn switch_to_rodas<S: OdeSystem>(&mut self, sys: &S) {
         let (t, y, h) = (self.dopri.t(), *self.dopri.y(), self.dopri.h_next());
-        self.rodas.reset_with_h(sys, t, y, h);
+        self.rodas.restart(sys, t, y, h);
         self.active = Method::Rodas4;
         self.nonstiff_count = 0;
         self.switches += 1;
@@ -54,8 +54,7 @@ impl Auto {
 
     fn switch_to_dopri<S: OdeSystem>(&mut self, sys: &S) {
         let (t, y, h) = (self.rodas.t(), *self.rodas.y(), self.rodas.h_next());
-        self.dopri.reset(sys, t, y);
-        self.dopri.set_h(h);
+        self.dopri.restart(sys, t, y, h);
         self.active = Method::Dopri5;
         self.nonstiff_count = 0;
         self.switches += 1;
@@ -81,6 +80,18 @@ impl Stepper for Auto {
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.dopri.reset(sys, t, y);
         self.active = Method::Dopri5;
+        self.nonstiff_count = 0;
+        self.update_stats();
+    }
+
+    /// Continues with the method that was active: a switch does not make a stiff problem
+    /// non-stiff, and DOPRI5 at RODAS4's step would be unstable.
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        if self.active == Method::Rodas4 {
+            self.rodas.restart(sys, t, y, h);
+        } else {
+            self.dopri.restart(sys, t, y, h);
+        }
         self.nonstiff_count = 0;
         self.update_stats();
     }
@@ -138,7 +149,7 @@ impl Stepper for Auto {
 mod tests {
     use super::*;
     use crate::model::Jacobian;
-    use crate::solver::rodas4::tests::{Linear, Stiff, Y0_LIN, Y0_STIFF, run};
+    use crate::solver::rodas4::tests::{L, Linear, Stiff, Y0_LIN, Y0_STIFF, run};
 
     /// Stiffness that fades: y2 relaxes onto y0 = cos t with rate λ = 1 + 1e5 s², s = y5 = e^{−2t},
     /// so λ ≈ 1e5 at first and ≈ 1 after t ≈ 3.
@@ -278,6 +289,43 @@ mod tests {
         }
         eprintln!("dopri5 alone: {:?}", d.stats());
         assert!(s.steps * 5 <= d.stats().steps);
+    }
+
+    #[test]
+    fn restart_takes_the_given_step_without_an_initial_guess_in_every_method() {
+        let y0 = State::from_row_slice(&Y0_LIN);
+        for method in Method::ALL {
+            let mut st = crate::solver::Integrator::new(method, tol());
+            st.restart(&Linear, 1.0, y0, 0.01);
+            // f (and J for rodas4) at the start, no evaluation for a step-size guess.
+            assert_eq!(st.stats().rhs_evals, 1, "{method}");
+            st.step(&Linear, f64::INFINITY).unwrap();
+            let h = if method == Method::Rk4 { tol().h_fixed } else { 0.01 };
+            assert_eq!((st.t_prev(), st.t()), (1.0, 1.0 + h), "{method}");
+            assert!((st.y() - Linear::exact(&y0, h)).amax() < 1e-9, "{method}");
+        }
+    }
+
+    #[test]
+    fn restart_keeps_the_implicit_method_on_a_stiff_problem() {
+        let y0 = State::from_row_slice(&Y0_STIFF);
+        let mut a = Auto::new(tol());
+        a.reset(&Stiff, 0.0, y0);
+        while a.t() < 0.2 {
+            a.step(&Stiff, 0.2).unwrap();
+        }
+        assert_eq!(a.active(), Method::Rodas4);
+        let (y, h) = (*a.y(), a.h_next());
+        // DOPRI5 at RODAS4's step would be far outside its stability region (h·1e6 ≫ 3.3).
+        assert!(h * L[0] > 100.0, "h {h}");
+        a.restart(&Stiff, 0.2, y, h);
+        assert_eq!(a.active(), Method::Rodas4);
+        let steps = a.stats().steps;
+        while a.t() < 1.0 {
+            a.step(&Stiff, 1.0).unwrap();
+        }
+        assert!(a.stats().steps - steps < 50, "{:?}", a.stats());
+        assert!((a.y() - Stiff::exact(1.0)).amax() < 1e-5);
     }
 
     #[test]

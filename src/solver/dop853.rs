@@ -207,9 +207,16 @@ pub struct Dop853 {
 }
 
 impl Dop853 {
-    /// Continues from a state with a known step size.
-    pub fn set_h(&mut self, h: f64) {
-        self.h = h;
+    /// At `(t, y)` with no step taken and no step size chosen.
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.at = Ends::at(t, y);
+        self.f = sys.rhs(&y);
+        self.stats.rhs_evals += 1;
+        self.ctrl.reset();
+        let z = State::zeros();
+        self.y_prev = y;
+        self.rcont = [y, z, z, z, z, z, z, z];
+        self.dense_ready = true;
     }
 
     /// Shrinks the step after a non-finite stage or error estimate; an error once the step has
@@ -243,15 +250,13 @@ impl Stepper for Dop853 {
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at = Ends::at(t, y);
-        self.f = sys.rhs(&y);
-        self.stats.rhs_evals += 1;
+        self.start(sys, t, y);
         self.h = initial_step(sys, &y, &self.f, 8, &self.tol, &mut self.stats);
-        self.ctrl.reset();
-        let z = State::zeros();
-        self.y_prev = y;
-        self.rcont = [y, z, z, z, z, z, z, z];
-        self.dense_ready = true;
+    }
+
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        self.start(sys, t, y);
+        self.h = h.min(self.tol.h_max);
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
@@ -408,8 +413,7 @@ mod tests {
     /// largest error of the dense output at mid-step.
     fn fixed(h: f64, t_end: f64) -> (f64, f64, u64) {
         let mut s = Dop853::new(Tolerances { rtol: 1e10, atol: 1e10, h_fixed: h, h_max: h });
-        s.reset(&Test, 0.0, y0());
-        s.set_h(h);
+        s.restart(&Test, 0.0, y0(), h);
         let mut dense_err: f64 = 0.0;
         while s.t() < t_end {
             s.step(&Test, t_end).unwrap();
@@ -579,8 +583,7 @@ mod tests {
         }
         // One huge proposed step is clipped onto the limit in one go.
         let mut s = Dop853::new(Tolerances { rtol: 1e10, atol: 1e10, ..Tolerances::default() });
-        s.reset(&Test, 0.0, y0());
-        s.set_h(5.0);
+        s.restart(&Test, 0.0, y0(), 5.0);
         s.step(&Test, 0.123).unwrap();
         assert_eq!((s.t_prev(), s.t(), s.stats().steps), (0.0, 0.123, 1));
         assert!(s.h_next() >= 5.0);
@@ -605,8 +608,7 @@ mod tests {
     fn non_finite_stages_shrink_the_step_and_a_wall_is_an_error() {
         let sys = Wall { slope: 0.0 };
         let mut s = Dop853::new(Tolerances::default());
-        s.reset(&sys, 0.0, State::from([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]));
-        s.set_h(10.0); // stages of this step go far below zero
+        s.restart(&sys, 0.0, State::from([1.0, 0.0, 0.0, 0.0, 0.0, 0.0]), 10.0); // stages of this step go far below zero
         while s.t() < 3.0 {
             s.step(&sys, 3.0).unwrap();
             assert!(s.y()[0].is_finite() && s.rcont.iter().all(all_finite));

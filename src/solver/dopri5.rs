@@ -91,9 +91,16 @@ impl Dopri5 {
         self.stiffness_every_step = true;
     }
 
-    /// Continues from a state with a known step size (used by `auto` when it hands over).
-    pub fn set_h(&mut self, h: f64) {
-        self.h = h;
+    /// At `(t, y)` with no step taken and no step size chosen.
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.at = Ends::at(t, y);
+        self.f = sys.rhs(&y);
+        self.stats.rhs_evals += 1;
+        self.ctrl.reset();
+        self.y_prev = y;
+        self.k = [State::zeros(); 6];
+        self.dense_ready = false;
+        self.clear_stiffness();
     }
 }
 
@@ -118,15 +125,13 @@ impl Stepper for Dopri5 {
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at = Ends::at(t, y);
-        self.f = sys.rhs(&y);
-        self.stats.rhs_evals += 1;
+        self.start(sys, t, y);
         self.h = initial_step(sys, &y, &self.f, 5, &self.tol, &mut self.stats);
-        self.ctrl.reset();
-        self.y_prev = y;
-        self.k = [State::zeros(); 6];
-        self.dense_ready = false;
-        self.clear_stiffness();
+    }
+
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        self.start(sys, t, y);
+        self.h = h.min(self.tol.h_max);
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {

@@ -152,6 +152,12 @@ impl std::error::Error for SolverError {}
 pub trait Stepper: Copy {
     fn new(tol: Tolerances) -> Self;
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    /// Continues from `(t, y)` after a discontinuity of the right-hand side (a located switch, a
+    /// changed input) with `h` as the first step: the step size the run had before it, instead
+    /// of a fresh guess. The solution is as smooth after the switch as before, so its step size
+    /// carries over (as in OrdinaryDiffEq.jl after a callback); a guess too large costs one
+    /// rejected step.
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64);
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError>;
     /// The ends of the last accepted step.
     fn ends(&self) -> &Ends;
@@ -337,6 +343,9 @@ impl Integrator {
     }
     pub fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         dispatch!(self, s => s.reset(sys, t, y))
+    }
+    pub fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        dispatch!(self, s => s.restart(sys, t, y, h))
     }
     pub fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         dispatch!(self, s => s.step(sys, t_limit))

@@ -34,6 +34,11 @@ impl Stepper for Rk4 {
         self.stats.rhs_evals += 1;
     }
 
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, _h: f64) {
+        // The step is fixed: a restart is a reset.
+        self.reset(sys, t, y);
+    }
+
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         let h = self.tol.h_fixed.min(self.tol.h_max);
         let (h, clipped) = super::clip_step(self.at.t, h, t_limit);

@@ -101,18 +101,6 @@ pub struct Rodas4 {
 }
 
 impl Rodas4 {
-    /// Continues from a state with a known step size (used by `auto` when it hands over).
-    pub fn set_h(&mut self, h: f64) {
-        self.h = h;
-    }
-
-    /// Like [`Stepper::reset`], but with a given first step instead of Hairer's initial guess
-    /// (saves the right-hand side evaluation of the guess).
-    pub fn reset_with_h<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
-        self.start(sys, t, y);
-        self.h = h.min(self.tol.h_max);
-    }
-
     /// ‖J‖∞ (largest absolute row sum) of the Jacobian at the current point, an upper bound of
     /// its spectral radius.
     pub fn jac_norm_inf(&self) -> f64 {
@@ -182,6 +170,11 @@ impl Stepper for Rodas4 {
         self.start(sys, t, y);
         let f = self.f;
         self.h = initial_step(sys, &y, &f, 4, &self.tol, &mut self.stats);
+    }
+
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        self.start(sys, t, y);
+        self.h = h.min(self.tol.h_max);
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
@@ -427,13 +420,11 @@ pub(crate) mod tests {
         let mut st = Rodas4::new(fixed(1e-2));
         let sys = Linear;
         let y0 = State::from_row_slice(&Y0_LIN);
-        st.reset(&sys, 0.0, y0);
-        st.set_h(1e-2);
+        st.restart(&sys, 0.0, y0, 1e-2);
         st.step(&sys, 1.0).unwrap();
         let e1 = (st.y() - Linear::exact(&y0, 1e-2)).amax();
         let mut st = Rodas4::new(fixed(2e-2));
-        st.reset(&sys, 0.0, y0);
-        st.set_h(2e-2);
+        st.restart(&sys, 0.0, y0, 2e-2);
         st.step(&sys, 1.0).unwrap();
         let e2 = (st.y() - Linear::exact(&y0, 2e-2)).amax();
         let slope = (e2 / e1).log2();
@@ -465,8 +456,7 @@ pub(crate) mod tests {
         for n in [10u32, 20, 40, 80] {
             let h = t_end / n as f64;
             let mut st = Rodas4::new(fixed(h));
-            st.reset(&sys, 0.0, y0);
-            st.set_h(h);
+            st.restart(&sys, 0.0, y0, h);
             while st.t() < t_end {
                 st.step(&sys, t_end).unwrap();
             }
@@ -491,8 +481,7 @@ pub(crate) mod tests {
             let mut errs = vec![];
             for h in [0.2, 0.1, 0.05, 0.025] {
                 let mut st = Rodas4::new(fixed(h));
-                st.reset(&sys, 0.0, y0);
-                st.set_h(h);
+                st.restart(&sys, 0.0, y0, h);
                 st.step(&sys, 10.0).unwrap();
                 assert_eq!(st.dense(0.0), y0);
                 assert_eq!(st.dense(h), *st.y());
@@ -545,15 +534,13 @@ pub(crate) mod tests {
         let y0 = State::repeat(1e-3);
         // Only the first eigenvalue: singular at h = 1 only, recovers with h = 1/2.
         let mut st = Rodas4::new(tol);
-        st.reset(&Growth(1), 0.0, y0);
-        st.set_h(1.0);
+        st.restart(&Growth(1), 0.0, y0, 1.0);
         st.step(&Growth(1), 10.0).unwrap();
         assert!(st.t() > 0.0 && st.t() <= 0.5);
         assert!(st.stats().rejected >= 1);
         // All six: singular five times in a row.
         let mut st = Rodas4::new(tol);
-        st.reset(&Growth(6), 0.0, y0);
-        st.set_h(1.0);
+        st.restart(&Growth(6), 0.0, y0, 1.0);
         assert_eq!(st.step(&Growth(6), 10.0), Err(SolverError::SingularMatrix { t: 0.0 }));
     }
 
@@ -571,8 +558,7 @@ pub(crate) mod tests {
         }
         let tol = Tolerances { rtol: 1e-6, atol: 1e-12, ..Tolerances::default() };
         let mut st = Rodas4::new(tol);
-        st.reset(&Decay, 0.0, State::repeat(1.0));
-        st.set_h(10.0);
+        st.restart(&Decay, 0.0, State::repeat(1.0), 10.0);
         while st.t() < 5.0 {
             st.step(&Decay, 5.0).unwrap();
         }
@@ -586,9 +572,8 @@ pub(crate) mod tests {
     fn step_size_too_small_is_reported() {
         let tol = Tolerances { rtol: 1e-6, atol: 1e-12, ..Tolerances::default() };
         let mut st = Rodas4::new(tol);
-        st.reset(&Stiff, 0.0, State::from_row_slice(&Y0_STIFF));
+        st.restart(&Stiff, 0.0, State::from_row_slice(&Y0_STIFF), 1e-300);
         let t = st.t();
-        st.set_h(1e-300);
         assert!(matches!(st.step(&Stiff, 1.0), Err(SolverError::StepSizeTooSmall { .. })));
         assert_eq!(st.t(), t);
     }
