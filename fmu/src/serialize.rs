@@ -16,7 +16,7 @@
 use crate::instance::Model;
 
 pub const MAGIC: &[u8; 8] = b"AVSIMFMU";
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 const HEADER: usize = 8 + 4 + 16 + 8;
 const TRAILER: usize = 4;
 

@@ -15,7 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, initial_step, sum_sq};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -279,18 +279,20 @@ impl Stepper for Dop853 {
             // Error estimate of dop853.f: err5² / sqrt(err5² + 0.01 err3²) in the RMS norm.
             let e5 = combine(&E5, &k) * h;
             let e3 = (incr - k[0] * BHH1 - k[8] * BHH2 - k[11] * BHH3) * h;
-            let n5 = error_norm(&e5, &y, &y1, &self.tol);
-            let n3 = error_norm(&e3, &y, &y1, &self.tol);
-            let (s5, s3) = (n5 * n5, n3 * n3);
+            // With the sums of squares s5, s3 of the weighted estimates, err = s5 / sqrt(6 deno),
+            // deno = s5 + 0.01 s3 (dop853.f); the controller takes its square, which needs no root.
+            let w = error_weights(&y, &y1, &self.tol);
+            let s5 = sum_sq(&e5.component_mul(&w));
+            let s3 = sum_sq(&e3.component_mul(&w));
             let deno = s5 + 0.01 * s3;
-            let err = if deno > 0.0 { s5 / deno.sqrt() } else { s5 };
-            if !err.is_finite() || !all_finite(&k[N_STAGES]) {
+            let err_sq = if deno > 0.0 { s5 * s5 / (6.0 * deno) } else { 0.0 };
+            if !err_sq.is_finite() || !all_finite(&k[N_STAGES]) {
                 // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
                 self.shrink_non_finite(h)?;
                 continue;
             }
             let mut ctrl = self.ctrl;
-            let (accept, hnew) = ctrl.control(err, h, self.tol.h_max);
+            let (accept, hnew) = ctrl.control_sq(err_sq, h, self.tol.h_max);
             if !accept {
                 self.ctrl = ctrl;
                 self.stats.rejected += 1;

@@ -1,7 +1,7 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output and
 //! Hairer's stiffness test (used by `auto`).
 
-use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, sum_sq, initial_step};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -140,20 +140,30 @@ impl Stepper for Dopri5 {
             if !(h >= h_min(self.at.t)) {
                 return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
             }
+            // Each stage's argument is a sum of the known stages, formed while the previous
+            // right-hand side is evaluated, plus the newest stage last: one multiply and one add
+            // on the chain from one evaluation to the next.
             let y = &self.at.y;
             let k1 = self.f;
             let k2 = sys.rhs(&(y + k1 * (h * A21)));
-            let k3 = sys.rhs(&(y + (k1 * A31 + k2 * A32) * h));
-            let k4 = sys.rhs(&(y + (k1 * A41 + k2 * A42 + k3 * A43) * h));
-            let k5 = sys.rhs(&(y + (k1 * A51 + k2 * A52 + k3 * A53 + k4 * A54) * h));
-            let ysti = y + (k1 * A61 + k2 * A62 + k3 * A63 + k4 * A64 + k5 * A65) * h;
+            let b3 = y + k1 * (h * A31);
+            let k3 = sys.rhs(&(b3 + k2 * (h * A32)));
+            let b4 = y + k1 * (h * A41) + k2 * (h * A42);
+            let k4 = sys.rhs(&(b4 + k3 * (h * A43)));
+            let b5 = y + k1 * (h * A51) + k2 * (h * A52) + k3 * (h * A53);
+            let k5 = sys.rhs(&(b5 + k4 * (h * A54)));
+            let b6 = y + k1 * (h * A61) + k2 * (h * A62) + k3 * (h * A63) + k4 * (h * A64);
+            let ysti = b6 + k5 * (h * A65);
             let k6 = sys.rhs(&ysti);
-            let y1 = y + (k1 * A71 + k3 * A73 + k4 * A74 + k5 * A75 + k6 * A76) * h;
+            let b7 = y + k1 * (h * A71) + k3 * (h * A73) + k4 * (h * A74) + k5 * (h * A75);
+            let y1 = b7 + k6 * (h * A76);
             let k7 = sys.rhs(&y1);
             self.stats.rhs_evals += 6;
-            let e = (k1 * E1 + k3 * E3 + k4 * E4 + k5 * E5 + k6 * E6 + k7 * E7) * h;
-            let err = error_norm(&e, y, &y1, &self.tol);
-            if !err.is_finite() {
+            // The weighted error (e6 + k7 hE7)·w with everything but k7 formed first.
+            let w = error_weights(y, &y1, &self.tol);
+            let e6w = (k1 * (h * E1) + k3 * (h * E3) + k4 * (h * E4) + k5 * (h * E5) + k6 * (h * E6)).component_mul(&w);
+            let err_sq = sum_sq(&(e6w + k7.component_mul(&(w * (h * E7))))) * (1.0 / 6.0);
+            if !err_sq.is_finite() {
                 // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
                 self.stats.rejected += 1;
                 self.h = h * 0.25;
@@ -163,7 +173,7 @@ impl Stepper for Dopri5 {
                 }
                 continue;
             }
-            let (accept, hnew) = self.ctrl.control(err, h, self.tol.h_max);
+            let (accept, hnew) = self.ctrl.control_sq(err_sq, h, self.tol.h_max);
             if !accept {
                 self.stats.rejected += 1;
                 self.h = hnew;

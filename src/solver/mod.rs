@@ -1,14 +1,16 @@
 //! Integrators: one method per file, all with the same interface ([`Stepper`]), plain `Copy`
-//! state, no allocation. Step control, the error norm and event location live here, apart from
-//! the right-hand side.
+//! state, no allocation. The error norm and step limits live here, the PI step-size controller
+//! in [`control`], event location in [`events`], all apart from the right-hand side.
 
 pub mod auto;
+pub mod control;
 pub mod dop853;
 pub mod dopri5;
 pub mod events;
 pub mod rk4;
 pub mod rodas4;
 
+pub use control::PiController;
 use crate::model::{Jacobian, State};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -213,13 +215,22 @@ pub fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
 /// RMS error norm of Hairer's codes: sqrt(mean((e_i / (atol + rtol max(|y0_i|, |y1_i|)))²)).
 #[inline]
 pub fn error_norm(e: &State, y0: &State, y1: &State, tol: &Tolerances) -> f64 {
-    let mut s = 0.0;
-    for i in 0..6 {
-        let sk = tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs());
-        let r = e[i] / sk;
-        s += r * r;
-    }
-    (s / 6.0).sqrt()
+    (sum_sq(&e.component_mul(&error_weights(y0, y1, tol))) / 6.0).sqrt()
+}
+
+/// The weights 1/(atol + rtol max(|y0_i|, |y1_i|)) of [`error_norm`]. They need only the ends
+/// of a step, which are known before its error estimate, so a method can form them (and their
+/// divisions) off the path from its last stage to the next step size.
+#[inline]
+pub fn error_weights(y0: &State, y1: &State, tol: &Tolerances) -> State {
+    State::from_fn(|i, _| 1.0 / (tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs())))
+}
+
+/// Σ v_i², summed in pairs (a shorter chain of dependent additions than one running sum).
+#[inline]
+pub fn sum_sq(v: &State) -> f64 {
+    let r = |i: usize| v[i] * v[i];
+    (r(0) + r(1)) + (r(2) + r(3)) + (r(4) + r(5))
 }
 
 /// Hairer's initial step-size guess (HINIT) for a method of order `order`.
@@ -251,53 +262,6 @@ pub fn clip_step(t: f64, h: f64, t_limit: f64) -> (f64, bool) {
 #[inline]
 pub fn h_min(t: f64) -> f64 {
     16.0 * f64::EPSILON * t.abs().max(1.0)
-}
-
-/// Hairer's PI step-size controller (DOPRI5/DOP853 form), plain data.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct PiController {
-    /// Exponent 1/(q+1) − 0.75 β, with q the order of the error estimate.
-    pub expo1: f64,
-    pub beta: f64,
-    /// β·ln(fac_old), with fac_old the last accepted error norm (at least 1e-4).
-    pub beta_ln_fac_old: f64,
-    pub last_rejected: bool,
-}
-
-impl PiController {
-    pub fn new(error_order: u32) -> Self {
-        let beta = 0.04;
-        PiController { expo1: 1.0 / (error_order as f64 + 1.0) - 0.75 * beta, beta, beta_ln_fac_old: beta * 1e-4f64.ln(), last_rejected: false }
-    }
-
-    /// Given the error norm of a step of size h, whether to accept it and the next step size.
-    pub fn control(&mut self, err: f64, h: f64, h_max: f64) -> (bool, f64) {
-        const SAFE: f64 = 0.9;
-        const FACC1: f64 = 5.0; // 1/fac1, fac1 = 0.2 (dopri5 default; shrink at most 5×)
-        const FACC2: f64 = 0.1; // 1/fac2, fac2 = 10 (grow at most 10×)
-        // err^expo1 / fac_old^β by one logarithm and one exponential.
-        let ln_err = err.ln();
-        if err <= 1.0 {
-            let fac = ((self.expo1 * ln_err - self.beta_ln_fac_old).exp() / SAFE).clamp(FACC2, FACC1);
-            let mut hnew = (h / fac).min(h_max);
-            if self.last_rejected {
-                hnew = hnew.min(h);
-            }
-            self.beta_ln_fac_old = self.beta * ln_err.max(1e-4f64.ln());
-            self.last_rejected = false;
-            (true, hnew)
-        } else {
-            let fac11 = (self.expo1 * ln_err).exp();
-            let hnew = h / (fac11 / SAFE).min(FACC1);
-            self.last_rejected = true;
-            (false, hnew)
-        }
-    }
-
-    pub fn reset(&mut self) {
-        self.beta_ln_fac_old = self.beta * 1e-4f64.ln();
-        self.last_rejected = false;
-    }
 }
 
 /// Any of the integrators, dispatched by match (all plain `Copy` data).
