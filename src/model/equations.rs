@@ -297,13 +297,21 @@ impl Series {
         self.coef[k][i]
     }
 
-    /// The state at time `t` after the start.
+    /// The state at time `t` after the start: Horner in t² over each component's coefficients of
+    /// its parity (x_c, g, f even; u_c, g', f' odd, times t), half the chain of Horner in t.
     pub fn eval(&self, t: f64) -> State {
+        let s = t * t;
         let mut y = [0.0; 6];
-        for k in (0..=SERIES_ORDER).rev() {
-            for (yi, ci) in y.iter_mut().zip(self.coef[k]) {
-                *yi = *yi * t + ci;
+        for k in (0..=SERIES_ORDER / 2).rev() {
+            for (i, yi) in y.iter_mut().enumerate() {
+                let j = 2 * k + i % 2;
+                if j <= SERIES_ORDER {
+                    *yi = *yi * s + self.coef[j][i];
+                }
             }
+        }
+        for i in [UC, GD, FD] {
+            y[i] *= t;
         }
         State::from(y)
     }
@@ -311,9 +319,7 @@ impl Series {
     /// Estimated truncation error of each component at time `t`: the last two terms.
     pub fn truncation(&self, t: f64) -> State {
         let n = SERIES_ORDER;
-        // t^(n−1) by plain multiplication: powi's rounding differs between optimised and debug
-        // builds, and the hand-over time must not depend on the build.
-        let tn1 = (1..n).fold(1.0, |p, _| p * t);
+        let tn1 = pow_by_squaring(t, n - 1);
         let tn = tn1 * t;
         State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
     }
@@ -335,6 +341,20 @@ impl Series {
         }
         t
     }
+}
+
+/// t^n by squaring, in plain multiplications: `powi`'s rounding differs between optimised and
+/// debug builds, and the hand-over time must not depend on the build.
+fn pow_by_squaring(t: f64, mut n: usize) -> f64 {
+    let (mut base, mut p) = (t, 1.0);
+    while n > 0 {
+        if n & 1 == 1 {
+            p *= base;
+        }
+        base *= base;
+        n >>= 1;
+    }
+    p
 }
 
 /// Taylor coefficients of (4.14) from rest at (x0, g0, f0), in the given mode, by the recurrences
