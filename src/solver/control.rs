@@ -1,5 +1,5 @@
-//! Step-size control: Hairer's PI controller (DOPRI5/DOP853 form) with its powers taken from
-//! small tables instead of `ln` and `exp`.
+//! Step-size control: Hairer's PI controller (DOPRI5/DOP853 form) and rodas.f's predictive
+//! controller (RODAS4), with their powers taken from small tables instead of `ln` and `exp`.
 //!
 //! Why tables: in an explicit Runge–Kutta step everything waits for the next step size, and the
 //! step size waits for the error estimate. `err^(−α)` by `exp(−α ln err)` puts two libm calls
@@ -133,6 +133,84 @@ impl PiController {
     }
 }
 
+/// rodas.f's powers of err²: err^(−1/4), err^(−1/2) and err^(1/4).
+#[derive(Debug)]
+struct RodasPowers {
+    inv_root4: PowTable,
+    inv_root2: PowTable,
+    root4: PowTable,
+}
+
+fn rodas_powers() -> &'static RodasPowers {
+    static TABLES: OnceLock<RodasPowers> = OnceLock::new();
+    TABLES.get_or_init(|| RodasPowers { inv_root4: PowTable::new(-0.125), inv_root2: PowTable::new(-0.25), root4: PowTable::new(0.125) })
+}
+
+/// The step-size control of rodas.f (Hairer & Wanner) for RODAS4, plain data:
+/// h_new = h / fac with fac = err^(1/4) / SAFE clamped to [1/6, 5] (grow at most 6×, shrink at
+/// most 5×), and from the second accepted step on Gustafsson's predictive factor
+/// (h_acc / h) (err² / err_acc)^(1/4) / SAFE (err_acc = max(err of the last accepted step,
+/// 1e-2)) where it is the larger. Powers from tables as in [`PiController`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PredictiveController {
+    /// Accepted steps since the last reset.
+    n_accepted: u64,
+    /// The last accepted step and err_acc^(1/4).
+    h_acc: f64,
+    err_acc_root4: f64,
+    /// The last attempt was rejected (the next step may not grow).
+    pub last_rejected: bool,
+}
+
+impl Default for PredictiveController {
+    fn default() -> Self {
+        PredictiveController { n_accepted: 0, h_acc: 0.0, err_acc_root4: 1.0, last_rejected: false }
+    }
+}
+
+impl PredictiveController {
+    /// h / fac from err² alone, clamped: the step after a rejection, and the first candidate
+    /// after an acceptance.
+    fn basic(err_sq: f64, h: f64, p: &RodasPowers) -> f64 {
+        (h * SAFE * p.inv_root4.pow(err_sq)).clamp(h / RODAS_FAC1, h / RODAS_FAC2)
+    }
+
+    /// The step to retry with after an attempt of size h with err² > 1.
+    pub fn rejected(&mut self, err_sq: f64, h: f64) -> f64 {
+        self.last_rejected = true;
+        Self::basic(err_sq, h, rodas_powers())
+    }
+
+    /// The next step after an accepted one of size h with error err² ≤ 1.
+    pub fn accepted(&mut self, err_sq: f64, h: f64, h_max: f64) -> f64 {
+        let p = rodas_powers();
+        let mut h_new = Self::basic(err_sq, h, p);
+        self.n_accepted += 1;
+        if self.n_accepted > 1 {
+            // h / facgus = h (h / h_acc) SAFE err^(−1/2) err_acc^(1/4), in the same clamp.
+            let gus = (h * (h / self.h_acc) * SAFE * self.err_acc_root4 * p.inv_root2.pow(err_sq)).clamp(h / RODAS_FAC1, h / RODAS_FAC2);
+            h_new = h_new.min(gus);
+        }
+        self.h_acc = h;
+        self.err_acc_root4 = p.root4.pow(err_sq.max(1e-4));
+        h_new = h_new.min(h_max);
+        if self.last_rejected {
+            h_new = h_new.min(h);
+        }
+        self.last_rejected = false;
+        h_new
+    }
+
+    /// Forgets the step history (after a discontinuity).
+    pub fn reset(&mut self) {
+        *self = PredictiveController::default();
+    }
+}
+
+/// rodas.f's defaults: shrink at most 5× (FAC1 = 1/WORK(3)), grow at most 6× (FAC2 = 1/WORK(4)).
+const RODAS_FAC1: f64 = 5.0;
+const RODAS_FAC2: f64 = 1.0 / 6.0;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -188,6 +266,34 @@ mod tests {
             let fac = (err.powf(expo1) / err_old.max(1e-4).powf(BETA) / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
             assert!(ok && (h / (0.1 / fac) - 1.0).abs() < 2e-3, "err {err}: {h} vs {}", 0.1 / fac);
         }
+    }
+
+    #[test]
+    fn rodas_control_follows_rodas_f_to_the_table_accuracy() {
+        // rodas.f: fac = clamp(err^(1/4)/SAFE, 1/6, 5); from the second step
+        // facgus = clamp((h_acc/h) (err²/err_acc)^(1/4)/SAFE, 1/6, 5), fac = max(fac, facgus).
+        let rodas = |err: f64, h: f64, prev: Option<(f64, f64)>| {
+            let mut fac = (err.powf(0.25) / SAFE).clamp(1.0 / 6.0, 5.0);
+            if let Some((h_acc, err_acc)) = prev {
+                let facgus: f64 = ((h_acc / h) * (err * err / err_acc).powf(0.25) / SAFE).clamp(1.0 / 6.0, 5.0);
+                fac = fac.max(facgus);
+            }
+            h / fac
+        };
+        let mut c = PredictiveController::default();
+        let mut prev: Option<(f64, f64)> = None;
+        let mut h = 0.01;
+        for err in [0.3f64, 1e-3, 0.8, 1e-9, 0.5, 0.05] {
+            let ours = c.accepted(err * err, h, f64::INFINITY);
+            let theirs = rodas(err, h, prev);
+            assert!((ours / theirs - 1.0).abs() < 3e-3, "err {err}: {ours} vs {theirs}");
+            prev = Some((h, err.max(1e-2)));
+            h = ours;
+        }
+        let h_rej = c.rejected(9.0, h);
+        assert!((h_rej / (h / (3f64.powf(0.25) / SAFE)) - 1.0).abs() < 3e-3);
+        assert!(c.accepted(1e-12, h_rej, f64::INFINITY) <= h_rej, "no growth right after a rejection");
+        assert_eq!(c.rejected(1e12, 1.0), 0.2, "at most 5× smaller");
     }
 
     #[test]

@@ -158,7 +158,7 @@ fn combine(coefs: &[(usize, f64)], k: &[State; N_STAGES_EXT]) -> State {
 
 #[inline]
 fn all_finite(v: &State) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.as_slice().iter().all(|x| x.is_finite())
 }
 
 /// Hairer's rcont1..rcont8 of a step from y to y1 of size h with stages k.

@@ -182,9 +182,9 @@ impl Stepper for Dopri5 {
             // Stiffness test (Hairer): h |λ| ≈ h ‖k7 − k6‖ / ‖y1 − ysti‖.
             let stden = (y1 - ysti).norm_squared();
             let test = self.stiffness_every_step || self.stats.steps % 1000 == 0 || self.stiff_count > 0;
+            // Compared squared, h² ‖k7 − k6‖² > 3.25² ‖y1 − ysti‖²: no root, no division.
             if test && stden > 0.0 {
-                let hlamb = h * ((k7 - k6).norm_squared() / stden).sqrt();
-                if hlamb > STIFF_HLAMB {
+                if h * h * (k7 - k6).norm_squared() > STIFF_HLAMB * STIFF_HLAMB * stden {
                     self.nonstiff_count = 0;
                     self.stiff_count += 1;
                 } else {

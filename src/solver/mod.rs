@@ -10,7 +10,7 @@ pub mod events;
 pub mod rk4;
 pub mod rodas4;
 
-pub use control::PiController;
+pub use control::{PiController, PredictiveController};
 use crate::model::{Jacobian, State};
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -212,15 +212,10 @@ pub fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
     if clipped { h_new.max(h_before) } else { h_new }
 }
 
-/// RMS error norm of Hairer's codes: sqrt(mean((e_i / (atol + rtol max(|y0_i|, |y1_i|)))²)).
-#[inline]
-pub fn error_norm(e: &State, y0: &State, y1: &State, tol: &Tolerances) -> f64 {
-    (sum_sq(&e.component_mul(&error_weights(y0, y1, tol))) / 6.0).sqrt()
-}
-
-/// The weights 1/(atol + rtol max(|y0_i|, |y1_i|)) of [`error_norm`]. They need only the ends
-/// of a step, which are known before its error estimate, so a method can form them (and their
-/// divisions) off the path from its last stage to the next step size.
+/// The weights w_i = 1/(atol + rtol max(|y0_i|, |y1_i|)) of Hairer's RMS error norm
+/// err = sqrt(Σ (e_i w_i)² / 6) (the methods take err² = [`sum_sq`](e·w)/6 and no root). They
+/// need only the ends of a step, which are known before its error estimate, so a method can form
+/// them (and their divisions) off the path from its last stage to the next step size.
 #[inline]
 pub fn error_weights(y0: &State, y1: &State, tol: &Tolerances) -> State {
     State::from_fn(|i, _| 1.0 / (tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs())))

@@ -29,7 +29,7 @@
 //! needed by the next step anyway), so that a step whose end point leaves the domain of the
 //! right-hand side is rejected and retried with a smaller step.
 
-use super::{Ends, OdeSystem, next_step, SolverError, Stats, Stepper, Tolerances, clip_step, error_norm, h_min, initial_step};
+use super::{Ends, OdeSystem, PredictiveController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, initial_step, next_step, sum_sq};
 use crate::model::{Jacobian, State};
 
 // ROCOE, METH = 1.
@@ -71,14 +71,6 @@ const D34: f64 = 24.76722511418386;
 const D35: f64 = -6.594389125716872;
 // (C2, C3, C4 = 0.386, 0.21, 0.63 and D1..D4 only enter non-autonomous systems.)
 
-// Step-size control of rodas.f (defaults WORK(3) = 0.2, WORK(4) = 6).
-/// h may shrink at most by this factor (FAC1 = 1/WORK(3)).
-const FAC1: f64 = 5.0;
-/// h may grow at most by 1/FAC2 (FAC2 = 1/WORK(4)).
-const FAC2: f64 = 1.0 / 6.0;
-const SAFE: f64 = 0.9;
-/// Gustafsson's predictive controller (rodas.f's default, IWORK(3) = 0).
-const PRED: bool = true;
 /// rodas.f gives up after this many singular matrices (halving h each time).
 const MAX_SINGULAR: u32 = 5;
 
@@ -93,11 +85,8 @@ pub struct Rodas4 {
     /// Dense output of the last accepted step: y0, y1, q2, q3 (rodas.f CONT).
     cont: [State; 4],
     stats: Stats,
-    last_rejected: bool,
-    /// Gustafsson controller memory: accepted steps since reset, last accepted h and error.
-    n_accepted: u64,
-    h_acc: f64,
-    err_acc: f64,
+    /// rodas.f's step-size control with Gustafsson's predictive factor.
+    ctrl: PredictiveController,
 }
 
 impl Rodas4 {
@@ -128,16 +117,13 @@ impl Rodas4 {
         self.stats.rhs_evals += 1;
         self.stats.jac_evals += 1;
         self.cont = [y, y, State::zeros(), State::zeros()];
-        self.last_rejected = false;
-        self.n_accepted = 0;
-        self.h_acc = 0.0;
-        self.err_acc = 1.0;
+        self.ctrl.reset();
     }
 
     /// A rejected attempt: retry with `h_new`, failing if that is below the time resolution.
     fn shrink(&mut self, h_new: f64, err: SolverError) -> Result<(), SolverError> {
         self.stats.rejected += 1;
-        self.last_rejected = true;
+        self.ctrl.last_rejected = true;
         self.h = h_new;
         if !(self.h >= h_min(self.at.t)) { Err(err) } else { Ok(()) }
     }
@@ -145,7 +131,7 @@ impl Rodas4 {
 
 #[inline]
 fn finite(v: &State) -> bool {
-    v.iter().all(|x| x.is_finite())
+    v.as_slice().iter().all(|x| x.is_finite())
 }
 
 impl Stepper for Rodas4 {
@@ -159,10 +145,7 @@ impl Stepper for Rodas4 {
             h: 0.0,
             cont: [z; 4],
             stats: Stats::default(),
-            last_rejected: false,
-            n_accepted: 0,
-            h_acc: 0.0,
-            err_acc: 1.0,
+            ctrl: PredictiveController::default(),
         }
     }
 
@@ -178,7 +161,7 @@ impl Stepper for Rodas4 {
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
-        if !finite(&self.f) || !self.jac.iter().all(|x| x.is_finite()) {
+        if !finite(&self.f) || !self.jac.as_slice().iter().all(|x| x.is_finite()) {
             return Err(SolverError::NonFinite { t: self.at.t });
         }
         let mut n_singular = 0;
@@ -221,16 +204,14 @@ impl Stepper for Rodas4 {
             let y1 = y_emb + k6;
             self.stats.rhs_evals += 5;
 
-            let err = error_norm(&k6, &y, &y1, &self.tol);
-            if !err.is_finite() || !finite(&y1) {
+            let err_sq = sum_sq(&k6.component_mul(&error_weights(&y, &y1, &self.tol))) * (1.0 / 6.0);
+            if !err_sq.is_finite() || !finite(&y1) {
                 // A stage left the domain of the right-hand side: shrink and retry.
                 self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
                 continue;
             }
-            // rodas.f: fac = max(fac2, min(fac1, err^(1/4)/safe)), h_new = h/fac.
-            let mut fac = (err.powf(0.25) / SAFE).clamp(FAC2, FAC1);
-            let mut h_new = h / fac;
-            if err > 1.0 {
+            if err_sq > 1.0 {
+                let h_new = self.ctrl.rejected(err_sq, h);
                 self.shrink(h_new, SolverError::StepSizeTooSmall { t: self.at.t, h: h_new })?;
                 continue;
             }
@@ -243,27 +224,12 @@ impl Stepper for Rodas4 {
             }
             let j1 = sys.jacobian(&y1);
             self.stats.jac_evals += 1;
-            if !j1.iter().all(|x| x.is_finite()) {
+            if !j1.as_slice().iter().all(|x| x.is_finite()) {
                 self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
                 continue;
             }
             // Accepted.
-            self.n_accepted += 1;
-            if PRED {
-                // Predictive controller of Gustafsson.
-                if self.n_accepted > 1 {
-                    let facgus = ((self.h_acc / h) * (err * err / self.err_acc).powf(0.25) / SAFE).clamp(FAC2, FAC1);
-                    fac = fac.max(facgus);
-                    h_new = h / fac;
-                }
-                self.h_acc = h;
-                self.err_acc = err.max(1e-2);
-            }
-            h_new = h_new.min(self.tol.h_max);
-            if self.last_rejected {
-                h_new = h_new.min(h);
-            }
-            self.last_rejected = false;
+            let h_new = self.ctrl.accepted(err_sq, h, self.tol.h_max);
             self.cont = [
                 y,
                 y1,
