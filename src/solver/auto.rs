@@ -306,15 +306,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn restart_keeps_the_implicit_method_on_a_stiff_problem() {
-        let y0 = State::from_row_slice(&Y0_STIFF);
+    /// Auto on the stiff problem up to t = 0.2, where it has switched to RODAS4.
+    fn stiff_in_rodas4() -> Auto {
         let mut a = Auto::new(tol());
-        a.reset(&Stiff, 0.0, y0);
+        a.reset(&Stiff, 0.0, State::from_row_slice(&Y0_STIFF));
         while a.t() < 0.2 {
             a.step(&Stiff, 0.2).unwrap();
         }
         assert_eq!(a.active(), Method::Rodas4);
+        a
+    }
+
+    #[test]
+    fn restart_keeps_the_implicit_method_on_a_stiff_problem() {
+        let mut a = stiff_in_rodas4();
         let (y, h) = (*a.y(), a.h_next());
         // DOPRI5 at RODAS4's step would be far outside its stability region (h·1e6 ≫ 3.3).
         assert!(h * L[0] > 100.0, "h {h}");
@@ -330,13 +335,7 @@ mod tests {
 
     #[test]
     fn reset_starts_with_dopri5_again() {
-        let y0 = State::from_row_slice(&Y0_STIFF);
-        let mut a = Auto::new(tol());
-        a.reset(&Stiff, 0.0, y0);
-        while a.t() < 0.2 {
-            a.step(&Stiff, 0.2).unwrap();
-        }
-        assert_eq!(a.active(), Method::Rodas4);
+        let mut a = stiff_in_rodas4();
         let before = *a.stats();
         let y = *a.y();
         a.reset(&Stiff, 0.2, y);
