@@ -1,5 +1,5 @@
 //! Integrators: one method per file, all with the same interface ([`Stepper`]), plain `Copy`
-//! state, no allocation. The error norm and step limits live here, the PI step-size controller
+//! state, no allocation. The error norm and step limits live here, the step-size controllers
 //! in [`control`], event location in [`events`], all apart from the right-hand side.
 
 pub mod auto;
