@@ -391,32 +391,38 @@ fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64;
     let px = c.pressure_x[m.x.passive() as usize];
     let py = c.pressure_y[m.x.passive() as usize][m.y.passive() as usize];
     let u1 = c.u1();
+    // The divisors, inverted once: the recurrences are a chain from one order to the next, and a
+    // multiplication is a third of a division's latency on it.
+    let inv_kp: [f64; N] = std::array::from_fn(|k| 1.0 / (k + 1) as f64);
+    let inv_fd: [f64; N] = std::array::from_fn(|k| 1.0 / ((k + 1) as f64 + c.c / u1));
+    let inv_u1 = 1.0 / u1;
     for k in 0..N {
-        let kp = (k + 1) as f64;
+        let inv_k = inv_kp[k];
         if k % 2 == 0 {
             // Even products; the odd rates' next coefficients.
             fg[k] = cauchy(&f, EVEN, &g, k);
             ggf[k] = cauchy(&fg, EVEN, &g, k);
             gff[k] = cauchy(&fg, EVEN, &f, k);
-            r1[k] = if k == 0 { 1.0 / ggf[0] } else { -cauchy_from(&ggf, EVEN, &r1, k, 1) / ggf[0] };
-            r2[k] = if k == 0 { 1.0 / gff[0] } else { -cauchy_from(&gff, EVEN, &r2, k, 1) / gff[0] };
+            // r1 = 1/(g² f), r2 = 1/(g f²): r_0 = 1/p_0, r_k = −r_0 Σ_{j≥1} p_j r_(k−j).
+            r1[k] = if k == 0 { 1.0 / ggf[0] } else { -cauchy_from(&ggf, EVEN, &r1, k, 1) * r1[0] };
+            r2[k] = if k == 0 { 1.0 / gff[0] } else { -cauchy_from(&gff, EVEN, &r2, k, 1) * r2[0] };
             let delta = if k == 0 { 1.0 } else { 0.0 };
-            u[k + 1] = (u1 * delta - c.drag * cauchy(&fgu, ODD, &u, k)) / kp;
+            u[k + 1] = (u1 * delta - c.drag * cauchy(&fgu, ODD, &u, k)) * inv_k;
             if m.x != Axis::Stick {
-                gd[k + 1] = (px * r1[k] - 0.5 * c.dc * delta - 2.0 * c.drag * cauchy(&fgu, ODD, &gd, k)) / kp;
+                gd[k + 1] = (px * r1[k] - 0.5 * c.dc * delta - 2.0 * c.drag * cauchy(&fgu, ODD, &gd, k)) * inv_k;
             }
             // fd' = py/(g f²) − C (f'/u) − κ u f', with (f'/u)_k = w_k and
             // w_k = (fd_{k+1} − Σ_{j=1..k} u_{j+1} w_{k−j}) / u1: linear in fd_{k+1}.
             let tail = cauchy_from(&u, ODD, &w, k + 1, 2);
             let rest = py * r2[k] - c.drag * cauchy(&fgu, ODD, &fd, k);
-            fd[k + 1] = (rest + c.c / u1 * tail) / (kp + c.c / u1);
-            w[k] = (fd[k + 1] - tail) / u1;
+            fd[k + 1] = (rest + c.c * inv_u1 * tail) * inv_fd[k];
+            w[k] = (fd[k + 1] - tail) * inv_u1;
         } else {
             // The odd product; the even positions' next coefficients.
             fgu[k] = cauchy(&fg, EVEN, &u, k);
-            x[k + 1] = u[k] / kp;
-            g[k + 1] = gd[k] / kp;
-            f[k + 1] = fd[k] / kp;
+            x[k + 1] = u[k] * inv_k;
+            g[k + 1] = gd[k] * inv_k;
+            f[k + 1] = fd[k] * inv_k;
         }
     }
     let mut out = [[0.0; 6]; N + 1];
