@@ -56,10 +56,15 @@ fn time_solve(p: Parameters, o: Options) -> (f64, f64, f64, u64) {
 fn main() {
     let cpu = std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|s| s.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
         .unwrap_or_else(|| "unknown CPU".into());
     println!("machine: {cpu}, {} logical cores", std::thread::available_parallelism().map_or(0, |n| n.get()));
-    let scenarios = [("fig4 (stick)", params(10.0, 35.0, 25.0, 0.5)), ("strong drag Xi=1e-5", params(1e-5, 30.0, 30.0, 0.2))];
+    let scenarios =
+        [("fig4 (stick)", params(10.0, 35.0, 25.0, 0.5)), ("strong drag Xi=1e-5", params(1e-5, 30.0, 30.0, 0.2))];
     println!(
         "{:<22} {:>7} {:>7} {:>12} {:>22} {:>9} {:>10} {:>9}",
         "scenario", "method", "rtol", "median", "spread (min..max)", "rhs", "vs dopri5", "speed-up"

@@ -6,13 +6,13 @@
 //! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files.
 
 pub mod model;
-pub mod solver;
 pub mod outputs;
+#[cfg(feature = "plot")]
+pub mod plot;
 pub mod runner;
 pub mod scenario;
 pub mod simulation;
-#[cfg(feature = "plot")]
-pub mod plot;
+pub mod solver;
 
 pub use model::{Parameters, Tunables};
 pub use simulation::{Mode, Model, Options, Simulation};

@@ -101,10 +101,26 @@ pub const OUTPUTS: &[Output] = &[
     out!("g_dot", "1", Dimensionless, Real, "rate of g", |r| r.y[GD]),
     out!("f", "1", Dimensionless, Real, "dimensionless cross-slope semi-axis", |r| r.y[F]),
     out!("f_dot", "1", Dimensionless, Real, "rate of f", |r| r.y[FD]),
-    out!("mode", "", Discrete, Mode, "down-slope mode: rest, extend, contract, stick, deposited", |r| r.mode.code() as f64),
-    out!("mode_y", "", Discrete, Mode, "cross-slope mode: rest, extend, contract, stick, deposited", |r| r.mode_y.code() as f64),
-    out!("moving", "", Discrete, Boolean, "the pile moves", |r| (r.mode != Mode::Rest && r.mode != Mode::Deposited) as i32 as f64),
-    out!("valid", "", Discrete, Boolean, "the similarity assumptions hold now (MODEL.md section 7)", |r| r.valid as i32 as f64),
+    out!("mode", "", Discrete, Mode, "down-slope mode: rest, extend, contract, stick, deposited", |r| r.mode.code()
+        as f64),
+    out!(
+        "mode_y",
+        "",
+        Discrete,
+        Mode,
+        "cross-slope mode: rest, extend, contract, stick, deposited",
+        |r| r.mode_y.code() as f64
+    ),
+    out!("moving", "", Discrete, Boolean, "the pile moves", |r| (r.mode != Mode::Rest && r.mode != Mode::Deposited)
+        as i32 as f64),
+    out!(
+        "valid",
+        "",
+        Discrete,
+        Boolean,
+        "the similarity assumptions hold now (MODEL.md section 7)",
+        |r| r.valid as i32 as f64
+    ),
     out!("events", "", Discrete, Integer, "number of events so far (starts, switches, deposits)", |r| r.events as f64),
 ];
 

@@ -76,7 +76,11 @@ pub fn run_cases(s: &Scenario) -> Result<Vec<Case>, String> {
         let label = match &s.sweep {
             Some(sw) => {
                 let v = sw.values[k].value();
-                format!("{} = {}", pretty_param(&sw.parameter), if v.is_infinite() { "inf".into() } else { format!("{v}") })
+                format!(
+                    "{} = {}",
+                    pretty_param(&sw.parameter),
+                    if v.is_infinite() { "inf".into() } else { format!("{v}") }
+                )
             }
             None => c.name.clone(),
         };
@@ -116,7 +120,9 @@ pub fn parameter_line(s: &Scenario) -> String {
     let p = &s.params;
     let t = &p.tunables;
     let swept = s.sweep.as_ref().map(|w| w.parameter.rsplit('.').next().unwrap_or("").to_string()).unwrap_or_default();
-    let v = |key: &str, text: String| if swept == key { format!("{} varied", pretty_param(key).split(' ').next().unwrap_or(key)) } else { text };
+    let v = |key: &str, text: String| {
+        if swept == key { format!("{} varied", pretty_param(key).split(' ').next().unwrap_or(key)) } else { text }
+    };
     let xi = if t.xi.is_infinite() { "∞".to_string() } else { format!("{}", t.xi) };
     [
         v("eps_x", format!("ε_x = {}", p.eps_x)),
@@ -184,14 +190,15 @@ fn panel(
             .draw_series(LineSeries::new(c.records.iter().map(|r| (fx(r), fy(r))), col.stroke_width(2)))
             .map_err(e)?;
         if legend {
-            s.label(c.label.clone()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+            s.label(c.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
         }
         // Mark the down-slope switches (into stick, contract, ...) on the curve.
         for ev in &c.events {
-            if let EventKind::XSwitch { .. } = ev.kind {
-                if let Some(r) = c.records.iter().min_by(|a, b| (a.t - ev.t).abs().total_cmp(&(b.t - ev.t).abs())) {
-                    ch.draw_series(std::iter::once(Circle::new((fx(r), fy(r)), 4, col.filled()))).map_err(e)?;
-                }
+            if let EventKind::XSwitch { .. } = ev.kind
+                && let Some(r) = c.records.iter().min_by(|a, b| (a.t - ev.t).abs().total_cmp(&(b.t - ev.t).abs()))
+            {
+                ch.draw_series(std::iter::once(Circle::new((fx(r), fy(r)), 4, col.filled()))).map_err(e)?;
             }
         }
     }
@@ -226,13 +233,32 @@ pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String>
     let (top, rest) = root.split_vertically(if sub.is_empty() { 50 } else { 80 });
     top.draw(&Text::new(head.to_string(), (20, 10), ("sans-serif", 28).into_font().color(&BLACK))).map_err(e)?;
     for (i, l) in sub.iter().enumerate() {
-        top.draw(&Text::new(l.to_string(), (20, 44 + 22 * i as i32), ("sans-serif", 18).into_font().color(&BLACK))).map_err(e)?;
+        top.draw(&Text::new(l.to_string(), (20, 44 + 22 * i as i32), ("sans-serif", 18).into_font().color(&BLACK)))
+            .map_err(e)?;
     }
     let areas = rest.split_evenly((3, 2));
     let t = |r: &Record| r.t;
     let tl = "t  [dimensionless, unit √(L_x/g)]";
-    panel(&areas[0], cases, "phase diagram g – g'", "g'  [dimensionless, unit √(g L_x)]", "g  [dimensionless, unit L_x]", &|r| r.y[GD], &|r| r.y[G], true)?;
-    panel(&areas[1], cases, "phase diagram f – f'", "f'  [dimensionless, unit L_y/√(L_x/g)]", "f  [dimensionless, unit L_y]", &|r| r.y[FD], &|r| r.y[F], false)?;
+    panel(
+        &areas[0],
+        cases,
+        "phase diagram g – g'",
+        "g'  [dimensionless, unit √(g L_x)]",
+        "g  [dimensionless, unit L_x]",
+        &|r| r.y[GD],
+        &|r| r.y[G],
+        true,
+    )?;
+    panel(
+        &areas[1],
+        cases,
+        "phase diagram f – f'",
+        "f'  [dimensionless, unit L_y/√(L_x/g)]",
+        "f  [dimensionless, unit L_y]",
+        &|r| r.y[FD],
+        &|r| r.y[F],
+        false,
+    )?;
     panel(&areas[2], cases, "down-slope semi-axis g(t)", tl, "g  [dimensionless, unit L_x]", &t, &|r| r.y[G], false)?;
     panel(&areas[3], cases, "cross-slope semi-axis f(t)", tl, "f  [dimensionless, unit L_y]", &t, &|r| r.y[F], false)?;
     panel(&areas[4], cases, "centre position x_c(t)", tl, "x_c  [dimensionless, unit L_x]", &t, &|r| r.y[XC], false)?;
@@ -245,12 +271,29 @@ pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String>
 pub const FIGURES: &[(&str, &str, &[&str])] = &[
     ("fig04", "Fig. 4: ζ = 40°, ε_x varied", &["fig04_eps_xy_1", "fig04_eps_xy_0.5"]),
     ("fig05", "Fig. 5: ζ = 60°, ε_x varied", &["fig05_eps_xy_1", "fig05_eps_xy_0.5"]),
-    ("fig06", "Fig. 6: time histories, ε_x varied", &["fig06_zeta_60_eps_xy_1", "fig06_zeta_60_eps_xy_0.5", "fig06_zeta_40_eps_xy_1", "fig06_zeta_40_eps_xy_0.5"]),
+    (
+        "fig06",
+        "Fig. 6: time histories, ε_x varied",
+        &["fig06_zeta_60_eps_xy_1", "fig06_zeta_60_eps_xy_0.5", "fig06_zeta_40_eps_xy_1", "fig06_zeta_40_eps_xy_0.5"],
+    ),
     ("fig07", "Fig. 7: ε_x = 0.2, ζ varied", &["fig07_eps_xy_1", "fig07_eps_xy_0.5"]),
     ("fig08", "Fig. 8: ε_x = 0.5, ζ varied", &["fig08_eps_xy_1", "fig08_eps_xy_0.5"]),
-    ("fig09", "Fig. 9: time histories, ζ varied", &["fig09_eps_x_0.2_eps_xy_1", "fig09_eps_x_0.2_eps_xy_0.5", "fig09_eps_x_0.5_eps_xy_1", "fig09_eps_x_0.5_eps_xy_0.5"]),
+    (
+        "fig09",
+        "Fig. 9: time histories, ζ varied",
+        &[
+            "fig09_eps_x_0.2_eps_xy_1",
+            "fig09_eps_x_0.2_eps_xy_0.5",
+            "fig09_eps_x_0.5_eps_xy_1",
+            "fig09_eps_x_0.5_eps_xy_0.5",
+        ],
+    ),
     ("fig10", "Fig. 10: Δδ and Ξ varied", &["fig10_delta_delta", "fig10_xi"]),
-    ("fig11", "Fig. 11: time histories, Δδ and Ξ varied", &["fig11_delta_delta_eps_xy_1", "fig11_delta_delta_eps_xy_0.5", "fig11_xi_eps_xy_1", "fig11_xi_eps_xy_0.5"]),
+    (
+        "fig11",
+        "Fig. 11: time histories, Δδ and Ξ varied",
+        &["fig11_delta_delta_eps_xy_1", "fig11_delta_delta_eps_xy_0.5", "fig11_xi_eps_xy_1", "fig11_xi_eps_xy_0.5"],
+    ),
     ("fig12", "Fig. 12: Ξ varied", &["fig12_xi_eps_xy_0.5", "fig12_xi_eps_xy_1"]),
 ];
 

@@ -170,7 +170,8 @@ pub struct Scenario {
 impl Scenario {
     /// Reads a scenario file.
     pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("cannot read {}: {e}", path.display())))?;
+        let text =
+            std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("cannot read {}: {e}", path.display())))?;
         let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
         Self::from_toml(&text, &name).map_err(|e| ScenarioError(format!("{}: {}", path.display(), e.0)))
     }
@@ -224,7 +225,11 @@ impl Scenario {
                     "give either [dimensionless] or the physical tables [pile], [friction], [slope], not both".into(),
                 ));
             }
-            _ => return Err(ScenarioError("the physical form needs all three tables [pile], [friction] and [slope]".into())),
+            _ => {
+                return Err(ScenarioError(
+                    "the physical form needs all three tables [pile], [friction] and [slope]".into(),
+                ));
+            }
         };
         let params = params.map_err(|e| ScenarioError(format!("{e}")))?;
         let time_scale = match form {
@@ -236,13 +241,15 @@ impl Scenario {
             match (form, dimless, phys) {
                 (Form::Dimensionless, Some(v), None) => Ok(v),
                 (Form::Physical, None, Some(v)) => Ok(v / time_scale),
-                (Form::Dimensionless, _, Some(_)) => {
-                    Err(ScenarioError(format!("[run] {what}_s is for the physical form; the dimensionless form takes {what}")))
+                (Form::Dimensionless, _, Some(_)) => Err(ScenarioError(format!(
+                    "[run] {what}_s is for the physical form; the dimensionless form takes {what}"
+                ))),
+                (Form::Physical, Some(_), _) => Err(ScenarioError(format!(
+                    "[run] {what} is for the dimensionless form; the physical form takes {what}_s (seconds)"
+                ))),
+                (Form::Dimensionless, None, None) => {
+                    Err(ScenarioError(format!("[run] needs {what} (dimensionless time)")))
                 }
-                (Form::Physical, Some(_), _) => {
-                    Err(ScenarioError(format!("[run] {what} is for the dimensionless form; the physical form takes {what}_s (seconds)")))
-                }
-                (Form::Dimensionless, None, None) => Err(ScenarioError(format!("[run] needs {what} (dimensionless time)"))),
                 (Form::Physical, None, None) => Err(ScenarioError(format!("[run] needs {what}_s (seconds)"))),
             }
         };
@@ -299,10 +306,19 @@ impl Scenario {
     /// The scenario with the sweep's `k`-th value applied.
     pub fn case(&self, k: usize) -> Result<Scenario, ScenarioError> {
         let Some(sweep) = &self.sweep else {
-            return if k == 0 { Ok(self.clone()) } else { Err(ScenarioError(format!("case {k}: the scenario has no [sweep]"))) };
+            return if k == 0 {
+                Ok(self.clone())
+            } else {
+                Err(ScenarioError(format!("case {k}: the scenario has no [sweep]")))
+            };
         };
         let v = sweep.values.get(k).ok_or_else(|| {
-            ScenarioError(format!("case {k} does not exist: the sweep of {} has {} values (0..{})", sweep.parameter, sweep.values.len(), sweep.values.len().saturating_sub(1)))
+            ScenarioError(format!(
+                "case {k} does not exist: the sweep of {} has {} values (0..{})",
+                sweep.parameter,
+                sweep.values.len(),
+                sweep.values.len().saturating_sub(1)
+            ))
         })?;
         let (section, key) = match sweep.parameter.split_once('.') {
             Some((s, k)) => (s.to_string(), k.to_string()),
@@ -316,7 +332,12 @@ impl Scenario {
         let val = v.value();
         sec.insert(key, if val.is_infinite() { toml::Value::String("inf".into()) } else { toml::Value::Float(val) });
         let mut s = Scenario::from_table(table, &self.name)?;
-        s.name = format!("{}[{}={}]", self.name, sweep.parameter, if val.is_infinite() { "inf".into() } else { format!("{val}") });
+        s.name = format!(
+            "{}[{}={}]",
+            self.name,
+            sweep.parameter,
+            if val.is_infinite() { "inf".into() } else { format!("{val}") }
+        );
         Ok(s)
     }
 

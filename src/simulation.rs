@@ -3,8 +3,8 @@
 //! simulation is plain `Copy` data, so a snapshot is a copy).
 
 use crate::model::{
-    Axis, Coefficients, Deformation, F, FD, G, GD, Parameters, ParameterError, Series, State, Tunables, UC, XC, centre_closed_form,
-    centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
+    Axis, Coefficients, Deformation, F, FD, G, GD, ParameterError, Parameters, Series, State, Tunables, UC, XC,
+    centre_closed_form, centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
 };
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
@@ -137,10 +137,16 @@ impl fmt::Display for Event {
         match self.kind {
             EventKind::Start => write!(f, "t = {:.12}: start from rest", self.t),
             EventKind::Handover => write!(f, "t = {:.12}: early-time series handed over to the integrator", self.t),
-            EventKind::XSwitch { from, to } => write!(f, "t = {:.12}: down-slope {} -> {}", self.t, from.name(), to.name()),
-            EventKind::YSwitch { from, to } => write!(f, "t = {:.12}: cross-slope {} -> {}", self.t, from.name(), to.name()),
+            EventKind::XSwitch { from, to } => {
+                write!(f, "t = {:.12}: down-slope {} -> {}", self.t, from.name(), to.name())
+            }
+            EventKind::YSwitch { from, to } => {
+                write!(f, "t = {:.12}: cross-slope {} -> {}", self.t, from.name(), to.name())
+            }
             EventKind::Deposit => write!(f, "t = {:.12}: stopped, deposited", self.t),
-            EventKind::RearUpslope => write!(f, "t = {:.12}: rear moves up-slope (similarity assumption u >= 0 broken)", self.t),
+            EventKind::RearUpslope => {
+                write!(f, "t = {:.12}: rear moves up-slope (similarity assumption u >= 0 broken)", self.t)
+            }
         }
     }
 }
@@ -194,7 +200,9 @@ impl Validity {
             w.push("eps_xy > 1: the model assumes L_y <= L_x".into());
         }
         if let Some(t) = self.rear_upslope_since {
-            w.push(format!("the rear moved up-slope (u_c - g' < 0) from t = {t:.6}: the similarity solution assumes u >= 0"));
+            w.push(format!(
+                "the rear moved up-slope (u_c - g' < 0) from t = {t:.6}: the similarity solution assumes u >= 0"
+            ));
         }
         w
     }
@@ -206,7 +214,10 @@ pub enum SimError {
     Parameter(ParameterError),
     Solver(SolverError),
     /// `advance_to` asked for a time before the current one, or not a finite time.
-    BadTime { now: f64, requested: f64 },
+    BadTime {
+        now: f64,
+        requested: f64,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -215,7 +226,10 @@ impl fmt::Display for SimError {
             SimError::Parameter(e) => e.fmt(f),
             SimError::Solver(e) => e.fmt(f),
             SimError::BadTime { now, requested } => {
-                write!(f, "cannot advance to t = {requested}: the simulation is at t = {now} and only moves forward to finite times")
+                write!(
+                    f,
+                    "cannot advance to t = {requested}: the simulation is at t = {now} and only moves forward to finite times"
+                )
             }
         }
     }
@@ -236,6 +250,7 @@ impl From<SolverError> for SimError {
 
 /// How the state is computed now.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[expect(clippy::large_enum_variant, reason = "a simulation is plain Copy data: the series is held inline, not boxed")]
 enum Phase {
     /// Nothing moves.
     Still,
@@ -660,10 +675,16 @@ impl Simulation {
                     self.start(on_event);
                     if self.opts.model == Model::Spreading {
                         if old.x != self.deform.x {
-                            self.emit(Event { t: self.t, kind: EventKind::XSwitch { from: old.x, to: self.deform.x } }, on_event);
+                            self.emit(
+                                Event { t: self.t, kind: EventKind::XSwitch { from: old.x, to: self.deform.x } },
+                                on_event,
+                            );
                         }
                         if old.y != self.deform.y {
-                            self.emit(Event { t: self.t, kind: EventKind::YSwitch { from: old.y, to: self.deform.y } }, on_event);
+                            self.emit(
+                                Event { t: self.t, kind: EventKind::YSwitch { from: old.y, to: self.deform.y } },
+                                on_event,
+                            );
                         }
                     }
                 } else {

@@ -27,7 +27,19 @@ fn physical_csv_has_units_in_the_header_and_one_row_per_output_step() {
     let csv = String::from_utf8(out.stdout).unwrap();
     let mut lines = csv.lines();
     let header = lines.next().unwrap();
-    for col in ["time_s", "x_c_m", "u_c_m_per_s", "semi_length_m", "semi_width_rate_m_per_s", "front_m", "rear_speed_m_per_s", "peak_depth_m", "footprint_area_m2", "mode", "valid"] {
+    for col in [
+        "time_s",
+        "x_c_m",
+        "u_c_m_per_s",
+        "semi_length_m",
+        "semi_width_rate_m_per_s",
+        "front_m",
+        "rear_speed_m_per_s",
+        "peak_depth_m",
+        "footprint_area_m2",
+        "mode",
+        "valid",
+    ] {
         assert!(header.split(',').any(|h| h == col), "missing {col} in {header}");
     }
     let rows: Vec<&str> = lines.collect();

@@ -45,7 +45,8 @@ fn dimless_err(f: impl Fn(&mut DimensionlessInputs)) -> (String, f64, String) {
 
 #[test]
 fn invalid_dimensionless_parameters_are_named_with_value_and_range() {
-    let cases: Vec<(&str, Box<dyn Fn(&mut DimensionlessInputs)>)> = vec![
+    type Change = Box<dyn Fn(&mut DimensionlessInputs)>;
+    let cases: Vec<(&str, Change)> = vec![
         ("eps_x", Box::new(|d| d.eps_x = 0.0)),
         ("eps_x", Box::new(|d| d.eps_x = f64::NAN)),
         ("eps_x", Box::new(|d| d.eps_x = f64::INFINITY)),
@@ -212,15 +213,19 @@ fn scenario_files_with_unknown_keys_missing_values_or_bad_ranges_are_refused_cle
     assert!(e.contains("no parameters"), "{e}");
     let e = scenario_err(&format!("{GOOD}\n[slope]\nangle_deg = 30.0\n"));
     assert!(e.contains("not both"), "{e}");
-    assert!(Scenario::from_toml(&GOOD.replace("xi = 10.0", "xi = \"inf\""), "t").unwrap().params.tunables.xi.is_infinite());
+    assert!(
+        Scenario::from_toml(&GOOD.replace("xi = 10.0", "xi = \"inf\""), "t").unwrap().params.tunables.xi.is_infinite()
+    );
 }
 
 #[test]
 fn sweep_cases_apply_their_values_and_refuse_out_of_range_cases() {
-    let s = Scenario::from_toml(&format!("{GOOD}\n[sweep]\nparameter = \"eps_x\"\nvalues = [0.1, 0.2, 0.5]\n"), "t").unwrap();
+    let s = Scenario::from_toml(&format!("{GOOD}\n[sweep]\nparameter = \"eps_x\"\nvalues = [0.1, 0.2, 0.5]\n"), "t")
+        .unwrap();
     assert_eq!(s.cases(), 3);
     assert_eq!(s.case(1).unwrap().params.eps_x, 0.2);
     assert!(s.case(3).unwrap_err().to_string().contains("does not exist"));
-    let s = Scenario::from_toml(&format!("{GOOD}\n[sweep]\nparameter = \"xi\"\nvalues = [1.0, \"inf\"]\n"), "t").unwrap();
+    let s =
+        Scenario::from_toml(&format!("{GOOD}\n[sweep]\nparameter = \"xi\"\nvalues = [1.0, \"inf\"]\n"), "t").unwrap();
     assert!(s.case(1).unwrap().params.tunables.xi.is_infinite());
 }

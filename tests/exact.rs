@@ -24,7 +24,11 @@ fn params(xi: f64, zeta_deg: f64, delta_deg: f64, u0: f64) -> Parameters {
 }
 
 fn opts(method: Method, rtol: f64) -> Options {
-    Options { method, tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY }, model: Model::Spreading }
+    Options {
+        method,
+        tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY },
+        model: Model::Spreading,
+    }
 }
 
 #[test]
@@ -99,7 +103,15 @@ fn rigid_pile_with_drag_matches_the_closed_form_riccati_solution() {
 #[test]
 fn closed_form_covers_every_branch_and_agrees_with_the_ode() {
     // Each branch of u' = a - k u|u| against a fine RK4 integration of the same ODE.
-    for (a, k, u0) in [(0.3, 0.0, 0.2), (0.3, 0.5, 0.1), (0.3, 0.5, 2.0), (0.3, 0.5, (0.3f64 / 0.5).sqrt()), (0.0, 0.5, 1.0), (-0.2, 0.5, 1.0), (-0.2, 0.0, 1.0)] {
+    for (a, k, u0) in [
+        (0.3, 0.0, 0.2),
+        (0.3, 0.5, 0.1),
+        (0.3, 0.5, 2.0),
+        (0.3, 0.5, (0.3f64 / 0.5).sqrt()),
+        (0.0, 0.5, 1.0),
+        (-0.2, 0.5, 1.0),
+        (-0.2, 0.0, 1.0),
+    ] {
         let tau = 1.0;
         let (mut x, mut u) = (0.0f64, u0);
         let n = 20000;
@@ -139,7 +151,13 @@ fn series_matches_the_oracle_up_to_the_hand_over() {
                 let y = series.eval(r.t);
                 for i in 0..6 {
                     let tol = rtol * 1e-2 + rtol * r.y[i].abs();
-                    assert!((y[i] - r.y[i]).abs() <= tol, "{name} rtol {rtol:e} t {} component {i}: series {} vs oracle {}", r.t, y[i], r.y[i]);
+                    assert!(
+                        (y[i] - r.y[i]).abs() <= tol,
+                        "{name} rtol {rtol:e} t {} component {i}: series {} vs oracle {}",
+                        r.t,
+                        y[i],
+                        r.y[i]
+                    );
                 }
                 checked += 1;
             }
@@ -148,7 +166,10 @@ fn series_matches_the_oracle_up_to_the_hand_over() {
             let mut s = sim;
             s.advance_to(r.t).unwrap();
             for i in 0..6 {
-                assert!((s.state()[i] - r.y[i]).abs() <= 10.0 * rtol * r.y[i].abs().max(1.0), "{name} rtol {rtol:e}: after hand-over, component {i}");
+                assert!(
+                    (s.state()[i] - r.y[i]).abs() <= 10.0 * rtol * r.y[i].abs().max(1.0),
+                    "{name} rtol {rtol:e}: after hand-over, component {i}"
+                );
             }
             if name != "strong_drag" {
                 assert!(checked >= 1, "{name} rtol {rtol:e}: no oracle row before the hand-over {ts}");
@@ -162,18 +183,21 @@ fn series_matches_the_oracle_up_to_the_hand_over() {
 // a fixed-step method's accuracy.
 #[test]
 fn rk4_converges_with_order_four() {
-    let e: Vec<f64> = [0.02, 0.01, 0.005].iter().map(|&h| {
-        let sc = common::scenario("stop_drag");
-        let mut sim = Simulation::new(sc.params(), sc.options(Method::Rk4, 1e-8, h)).unwrap();
-        let mut worst: f64 = 0.0;
-        for r in common::rows("stop_drag").iter().filter(|r| r.t <= 6.0) {
-            sim.advance_to(r.t).unwrap();
-            for i in 0..6 {
-                worst = worst.max((sim.state()[i] - r.y[i]).abs() / r.y[i].abs().max(1.0));
+    let e: Vec<f64> = [0.02, 0.01, 0.005]
+        .iter()
+        .map(|&h| {
+            let sc = common::scenario("stop_drag");
+            let mut sim = Simulation::new(sc.params(), sc.options(Method::Rk4, 1e-8, h)).unwrap();
+            let mut worst: f64 = 0.0;
+            for r in common::rows("stop_drag").iter().filter(|r| r.t <= 6.0) {
+                sim.advance_to(r.t).unwrap();
+                for i in 0..6 {
+                    worst = worst.max((sim.state()[i] - r.y[i]).abs() / r.y[i].abs().max(1.0));
+                }
             }
-        }
-        worst
-    }).collect();
+            worst
+        })
+        .collect();
     for w in e.windows(2) {
         let order = (w[0] / w[1]).log2();
         assert!((3.7..4.4).contains(&order), "rk4 observed order {order} from errors {e:?}");

@@ -1,6 +1,6 @@
 //! The paper's qualitative claims (MODEL.md §9) as tests.
 
-use avalanche_simsol::model::{DimensionlessInputs, GD, FD, UC, XC};
+use avalanche_simsol::model::{DimensionlessInputs, FD, GD, UC, XC};
 use avalanche_simsol::simulation::{Mode, Simulation};
 use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
 

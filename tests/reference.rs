@@ -4,16 +4,17 @@
 
 mod common;
 
+use avalanche_simsol::Method;
 use avalanche_simsol::simulation::{Event, EventKind, SimError, Simulation};
 use avalanche_simsol::solver::SolverError;
-use avalanche_simsol::Method;
 
 /// Max over rows and components of |y − y_ref| / max(1, |y_ref|), and the mode mismatches.
 fn run_against_reference(name: &str, method: Method, rtol: f64, h_fixed: f64) -> (f64, usize, Vec<Event>, Simulation) {
     let sc = common::scenario(name);
     let rows = common::rows(name);
     let mut events = Vec::new();
-    let mut sim = Simulation::new_with(sc.params(), sc.options(method, rtol, h_fixed), &mut |e| events.push(*e)).unwrap();
+    let mut sim =
+        Simulation::new_with(sc.params(), sc.options(method, rtol, h_fixed), &mut |e| events.push(*e)).unwrap();
     let mut worst: f64 = 0.0;
     let mut mode_mismatch = 0;
     for r in &rows {
@@ -59,19 +60,35 @@ fn check_scenario(name: &str) {
         assert!(err <= allowed, "{name} {method} rtol {rtol:e}: max error {err:e} > {allowed:e}");
         assert_eq!(mism, 0, "{name} {method}: {mism} rows with a mode other than the reference's");
         // The same switches at the same times.
-        let ours: Vec<&Event> =
-            events.iter().filter(|e| matches!(e.kind, EventKind::XSwitch { .. } | EventKind::YSwitch { .. } | EventKind::Deposit)).collect();
+        let ours: Vec<&Event> = events
+            .iter()
+            .filter(|e| matches!(e.kind, EventKind::XSwitch { .. } | EventKind::YSwitch { .. } | EventKind::Deposit))
+            .collect();
         let theirs: Vec<&common::RefEvent> = refs.iter().filter(|e| e.kind != "handover").collect();
-        assert_eq!(ours.len(), theirs.len(), "{name} {method}: events {ours:?} vs reference {:?}", theirs.iter().map(|e| (&e.kind, e.t, &e.detail)).collect::<Vec<_>>());
+        assert_eq!(
+            ours.len(),
+            theirs.len(),
+            "{name} {method}: events {ours:?} vs reference {:?}",
+            theirs.iter().map(|e| (&e.kind, e.t, &e.detail)).collect::<Vec<_>>()
+        );
         for (a, b) in ours.iter().zip(&theirs) {
             let kind_ok = match a.kind {
-                EventKind::XSwitch { from, to } => b.kind == "x_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name())),
-                EventKind::YSwitch { from, to } => b.kind == "y_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name())),
+                EventKind::XSwitch { from, to } => {
+                    b.kind == "x_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name()))
+                }
+                EventKind::YSwitch { from, to } => {
+                    b.kind == "y_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name()))
+                }
                 _ => b.kind == "deposit",
             };
             assert!(kind_ok, "{name} {method}: event {a:?} vs reference {} {}", b.kind, b.detail);
             let dt = (a.t - b.t).abs();
-            assert!(dt <= allowed * 10.0 * b.t.max(1.0), "{name} {method}: event at {} vs reference {} (|dt| = {dt:e})", a.t, b.t);
+            assert!(
+                dt <= allowed * 10.0 * b.t.max(1.0),
+                "{name} {method}: event at {} vs reference {} (|dt| = {dt:e})",
+                a.t,
+                b.t
+            );
         }
     }
 }
@@ -81,15 +98,37 @@ macro_rules! reference_tests {
 }
 
 reference_tests!(
-    fig4_stick, gentle, steep, delta_eq_phi, eps_xy_half, strong_drag, stop_nodrag, stop_drag, rest, rigid_drag, contract,
-    stick_start, direct_contract
+    fig4_stick,
+    gentle,
+    steep,
+    delta_eq_phi,
+    eps_xy_half,
+    strong_drag,
+    stop_nodrag,
+    stop_drag,
+    rest,
+    rigid_drag,
+    contract,
+    stick_start,
+    direct_contract
 );
 
 #[test]
 fn every_reference_scenario_is_tested() {
     let tested = [
-        "fig4_stick", "gentle", "steep", "delta_eq_phi", "eps_xy_half", "strong_drag", "stop_nodrag", "stop_drag", "rest",
-        "rigid_drag", "contract", "stick_start", "direct_contract",
+        "fig4_stick",
+        "gentle",
+        "steep",
+        "delta_eq_phi",
+        "eps_xy_half",
+        "strong_drag",
+        "stop_nodrag",
+        "stop_drag",
+        "rest",
+        "rigid_drag",
+        "contract",
+        "stick_start",
+        "direct_contract",
     ];
     for s in common::scenarios() {
         assert!(tested.contains(&s.name.as_str()), "reference scenario {} has no test", s.name);

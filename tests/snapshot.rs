@@ -25,7 +25,15 @@ fn trajectory(mut s: Simulation, from: f64) -> Vec<[u64; 7]> {
         .map(|k| {
             s.advance_to(from + 0.1 * k as f64).unwrap();
             let y = s.state();
-            [s.t().to_bits(), y[0].to_bits(), y[1].to_bits(), y[2].to_bits(), y[3].to_bits(), y[4].to_bits(), y[5].to_bits()]
+            [
+                s.t().to_bits(),
+                y[0].to_bits(),
+                y[1].to_bits(),
+                y[2].to_bits(),
+                y[3].to_bits(),
+                y[4].to_bits(),
+                y[5].to_bits(),
+            ]
         })
         .collect()
 }

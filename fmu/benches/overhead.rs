@@ -64,11 +64,21 @@ fn native(read_all: bool) -> f64 {
 fn fmu(read_all: bool) -> f64 {
     let name = CString::new("bench").expect("name");
     let guid = CString::new(avalanche_fmu::guid()).expect("guid");
-    let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: ptr::null_mut() };
+    let cb = fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: ptr::null_mut(),
+    };
     let p = fig4();
     let vrs = [by_name("release_height").expect("var").vr, by_name("voellmy_xi").expect("var").vr];
     let vals = [p.height_m, p.voellmy_xi_m_per_s2];
-    let outs: Vec<u32> = variables().iter().filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output(_))).map(|v| v.vr).collect();
+    let outs: Vec<u32> = variables()
+        .iter()
+        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output(_)))
+        .map(|v| v.vr)
+        .collect();
     let mut buf = vec![0.0; outs.len()];
     let x_vr = by_name("x_c_dimless").expect("var").vr;
     let mut x = 0.0;
@@ -128,7 +138,15 @@ fn main() {
     let (n, no, f, r) = (median(tn), median(tno), median(tf), median(tr));
     println!("Fig. 4 scenario, h = {H} s, {steps} communication steps, median of {reps} runs");
     println!("native Simulation::advance_to : {:>9.3} ms", n.as_secs_f64() * 1e3);
-    println!("fmi2DoStep loop               : {:>9.3} ms  ratio {:.3}", f.as_secs_f64() * 1e3, f.as_secs_f64() / n.as_secs_f64());
+    println!(
+        "fmi2DoStep loop               : {:>9.3} ms  ratio {:.3}",
+        f.as_secs_f64() * 1e3,
+        f.as_secs_f64() / n.as_secs_f64()
+    );
     println!("native + every Real output    : {:>9.3} ms", no.as_secs_f64() * 1e3);
-    println!("fmi2DoStep + fmi2GetReal (all): {:>9.3} ms  ratio {:.3} (to native + outputs)", r.as_secs_f64() * 1e3, r.as_secs_f64() / no.as_secs_f64());
+    println!(
+        "fmi2DoStep + fmi2GetReal (all): {:>9.3} ms  ratio {:.3} (to native + outputs)",
+        r.as_secs_f64() * 1e3,
+        r.as_secs_f64() / no.as_secs_f64()
+    );
 }

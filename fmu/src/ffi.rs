@@ -45,7 +45,11 @@ fn guard(c: fmi2Component, call: &str, f: impl FnOnce() -> fmi2Status) -> fmi2St
                 // the closure that panicked no longer borrows it.
                 if let Some(inst) = unsafe { (c as *mut Instance).as_mut() } {
                     inst.model.state = MachineState::Fatal;
-                    inst.logger.log(Status::Fatal, Category::StatusError, &format!("{call}: internal error (panic): {text}"));
+                    inst.logger.log(
+                        Status::Fatal,
+                        Category::StatusError,
+                        &format!("{call}: internal error (panic): {text}"),
+                    );
                 }
             }));
             fmi2Fatal
@@ -180,7 +184,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let name = unsafe { c_str(instanceName, "instanceName") };
         let shown = crate::log::c_message(name.as_ref().map_or("?", |n| n));
         let fail = |msg: &str| {
-            Logger::send(cb.logger, cb.componentEnvironment, &shown, Status::Error, Category::StatusError, &format!("fmi2Instantiate: {msg}"));
+            Logger::send(
+                cb.logger,
+                cb.componentEnvironment,
+                &shown,
+                Status::Error,
+                Category::StatusError,
+                &format!("fmi2Instantiate: {msg}"),
+            );
             ptr::null_mut()
         };
         let name = match name {
@@ -194,7 +205,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
         // SAFETY: per the function's contract.
         match unsafe { c_str(fmuGUID, "fmuGUID") } {
             Ok(g) if g == guid() => {}
-            Ok(g) => return fail(&format!("wrong GUID {g}: this binary has GUID {} (modelDescription.xml and binary differ)", guid())),
+            Ok(g) => {
+                return fail(&format!(
+                    "wrong GUID {g}: this binary has GUID {} (modelDescription.xml and binary differ)",
+                    guid()
+                ));
+            }
             Err(e) => return fail(&e),
         }
         let logger = Logger {
@@ -273,7 +289,15 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements.
-unsafe fn get_into<T>(c: fmi2Component, call: Call, access: Access, vr: *const fmi2ValueReference, nvr: usize, value: *mut T, conv: fn(f64) -> T) -> fmi2Status {
+unsafe fn get_into<T>(
+    c: fmi2Component,
+    call: Call,
+    access: Access,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    conv: fn(f64) -> T,
+) -> fmi2Status {
     with(c, call, |inst| {
         // SAFETY: per the caller's contract.
         let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
@@ -287,7 +311,15 @@ unsafe fn get_into<T>(c: fmi2Component, call: Call, access: Access, vr: *const f
 ///
 /// # Safety
 /// `vr` and `value` must hold `nvr` elements.
-unsafe fn set_from<T: Copy>(c: fmi2Component, call: Call, access: Access, vr: *const fmi2ValueReference, nvr: usize, value: *const T, conv: fn(T) -> f64) -> fmi2Status {
+unsafe fn set_from<T: Copy>(
+    c: fmi2Component,
+    call: Call,
+    access: Access,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    conv: fn(T) -> f64,
+) -> fmi2Status {
     with(c, call, |inst| {
         // SAFETY: per the caller's contract.
         let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
@@ -300,7 +332,12 @@ unsafe fn set_from<T: Copy>(c: fmi2Component, call: Call, access: Access, vr: *c
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { get_into(c, Call::GetReal, Access::Real, vr, nvr, value, |v| v) }
 }
@@ -308,7 +345,12 @@ pub unsafe extern "C" fn fmi2GetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { get_into(c, Call::GetInteger, Access::Integer, vr, nvr, value, |v| v as fmi2Integer) }
 }
@@ -316,15 +358,27 @@ pub unsafe extern "C" fn fmi2GetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { get_into(c, Call::GetBoolean, Access::Boolean, vr, nvr, value, |v| if v != 0.0 { fmi2True } else { fmi2False }) }
+    unsafe {
+        get_into(c, Call::GetBoolean, Access::Boolean, vr, nvr, value, |v| if v != 0.0 { fmi2True } else { fmi2False })
+    }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
     unsafe { get_into(c, Call::GetString, Access::String, vr, nvr, value, |_| ptr::null()) }
@@ -333,7 +387,12 @@ pub unsafe extern "C" fn fmi2GetString(c: fmi2Component, vr: *const fmi2ValueRef
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetReal(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { set_from(c, Call::SetReal, Access::Real, vr, nvr, value, |v| v) }
 }
@@ -341,7 +400,12 @@ pub unsafe extern "C" fn fmi2SetReal(c: fmi2Component, vr: *const fmi2ValueRefer
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetInteger(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { set_from(c, Call::SetInteger, Access::Integer, vr, nvr, value, |v| v as f64) }
 }
@@ -349,7 +413,12 @@ pub unsafe extern "C" fn fmi2SetInteger(c: fmi2Component, vr: *const fmi2ValueRe
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetBoolean(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { set_from(c, Call::SetBoolean, Access::Boolean, vr, nvr, value, |v| v as f64) }
 }
@@ -357,7 +426,12 @@ pub unsafe extern "C" fn fmi2SetBoolean(c: fmi2Component, vr: *const fmi2ValueRe
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SetString(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SetString(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
     unsafe { set_from(c, Call::SetString, Access::String, vr, nvr, value, |_| f64::NAN) }
@@ -417,7 +491,11 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2F
 /// `c` must be null or an instance of this FMU; `FMUstate` a state of this FMU; `size` null or
 /// writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     with(c, Call::SerializedFMUstateSize, |_| {
         // SAFETY: per the function's contract.
         let st = unsafe { fmu_state(FMUstate) }?;
@@ -432,13 +510,21 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(c: fmi2Component, FMUstate: 
 /// `c` must be null or an instance of this FMU; `FMUstate` a state of this FMU;
 /// `serializedState` must hold `size` writable bytes.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate, serializedState: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe extern "C" fn fmi2SerializeFMUstate(
+    c: fmi2Component,
+    FMUstate: fmi2FMUstate,
+    serializedState: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     with(c, Call::SerializeFMUstate, |_| {
         // SAFETY: per the function's contract.
         let st = unsafe { fmu_state(FMUstate) }?;
         let bytes = serialize::to_bytes(&st.model, guid_bytes())?;
         if size != bytes.len() {
-            return Err(format!("size = {size}, but the state serializes to {} bytes (ask fmi2SerializedFMUstateSize)", bytes.len()));
+            return Err(format!(
+                "size = {size}, but the state serializes to {} bytes (ask fmi2SerializedFMUstateSize)",
+                bytes.len()
+            ));
         }
         // SAFETY: per the function's contract.
         let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState[]") }?;
@@ -451,7 +537,12 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(c: fmi2Component, FMUstate: fmi2F
 /// `c` must be null or an instance of this FMU; `serializedState` must hold `size` bytes;
 /// `FMUstate` must be null or point to a state pointer (NULL, or a state of this FMU).
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(c: fmi2Component, serializedState: *const fmi2Byte, size: usize, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
+    c: fmi2Component,
+    serializedState: *const fmi2Byte,
+    size: usize,
+    FMUstate: *mut fmi2FMUstate,
+) -> fmi2Status {
     with(c, Call::DeSerializeFMUstate, |_| {
         // SAFETY: per the function's contract.
         let slot = unsafe { FMUstate.as_mut() }.ok_or("FMUstate is NULL")?;
@@ -481,7 +572,9 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
-    with(c, Call::GetDirectionalDerivative, |_| Err("not provided by this FMU (providesDirectionalDerivative = false)".into()))
+    with(c, Call::GetDirectionalDerivative, |_| {
+        Err("not provided by this FMU (providesDirectionalDerivative = false)".into())
+    })
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -499,7 +592,9 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    with(c, Call::SetRealInputDerivatives, |_| Err("this FMU cannot interpolate inputs (canInterpolateInputs = false)".into()))
+    with(c, Call::SetRealInputDerivatives, |_| {
+        Err("this FMU cannot interpolate inputs (canInterpolateInputs = false)".into())
+    })
 }
 
 /// # Safety
@@ -513,7 +608,9 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    with(c, Call::GetRealOutputDerivatives, |_| Err("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)".into()))
+    with(c, Call::GetRealOutputDerivatives, |_| {
+        Err("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)".into())
+    })
 }
 
 /// # Safety
@@ -541,7 +638,14 @@ pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
 ///
 /// # Safety
 /// `value` must be null or writable.
-unsafe fn status_into<T>(c: fmi2Component, call: Call, s: fmi2StatusKind, asked: Access, value: *mut T, conv: fn(f64) -> T) -> fmi2Status {
+unsafe fn status_into<T>(
+    c: fmi2Component,
+    call: Call,
+    s: fmi2StatusKind,
+    asked: Access,
+    value: *mut T,
+    conv: fn(f64) -> T,
+) -> fmi2Status {
     with(c, call, |inst| {
         let kind = StatusKind::from_c(s).ok_or_else(|| format!("unknown fmi2StatusKind {s}"))?;
         // SAFETY: per the caller's contract.
@@ -573,7 +677,11 @@ pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `value` null or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetIntegerStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { status_into(c, Call::GetIntegerStatus, s, Access::Integer, value, |v| v as fmi2Integer) }
 }
@@ -581,15 +689,32 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(c: fmi2Component, s: fmi2StatusKin
 /// # Safety
 /// `c` must be null or an instance of this FMU; `value` null or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetBooleanStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetBooleanStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetBooleanStatus, s, Access::Boolean, value, |v| if v != 0.0 { fmi2True } else { fmi2False }) }
+    unsafe {
+        status_into(
+            c,
+            Call::GetBooleanStatus,
+            s,
+            Access::Boolean,
+            value,
+            |v| if v != 0.0 { fmi2True } else { fmi2False },
+        )
+    }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `value` null or writable.
 #[unsafe(no_mangle)]
-pub unsafe extern "C" fn fmi2GetStringStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2String) -> fmi2Status {
+pub unsafe extern "C" fn fmi2GetStringStatus(
+    c: fmi2Component,
+    s: fmi2StatusKind,
+    value: *mut fmi2String,
+) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe { status_into(c, Call::GetStringStatus, s, Access::String, value, |_| ptr::null()) }
 }
@@ -600,7 +725,12 @@ mod tests {
 
     #[test]
     fn a_panic_is_fatal_and_leaves_the_instance_fatal() {
-        let logger = Logger { callback: None, env: ptr::null_mut(), instance_name: CString::new("p").unwrap(), flags: Flags::all(true) };
+        let logger = Logger {
+            callback: None,
+            env: ptr::null_mut(),
+            instance_name: CString::new("p").unwrap(),
+            flags: Flags::all(true),
+        };
         let inst = Box::into_raw(Box::new(Instance::new(logger, true)));
         let c = inst as fmi2Component;
         let s = with(c, Call::SetupExperiment, |_| panic!("boom"));

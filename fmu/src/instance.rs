@@ -6,9 +6,9 @@ use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
 use crate::state_machine::{Call, MachineState};
 use crate::variables::{Causality, Role, Settings, VarType, Variable, by_vr, core_error, variables};
+use avalanche_simsol::Simulation;
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::simulation::Event;
-use avalanche_simsol::Simulation;
 use serde::{Deserialize, Serialize};
 
 /// What `fmi2SetupExperiment` said.
@@ -166,11 +166,19 @@ impl Instance {
     pub fn call(&mut self, call: Call, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
         let state = self.model.state;
         if state == MachineState::Fatal {
-            self.log(Status::Fatal, Category::StatusError, &format!("{}: the instance is in state fatal after an internal error", call.name()));
+            self.log(
+                Status::Fatal,
+                Category::StatusError,
+                &format!("{}: the instance is in state fatal after an internal error", call.name()),
+            );
             return Status::Fatal;
         }
         if !call.legal_in(state) {
-            self.log(Status::Error, Category::StatusError, &format!("{}: illegal call in state {}", call.name(), state.name()));
+            self.log(
+                Status::Error,
+                Category::StatusError,
+                &format!("{}: illegal call in state {}", call.name(), state.name()),
+            );
             self.model.state = MachineState::Error;
             return Status::Error;
         }
@@ -205,15 +213,25 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    pub fn setup_experiment(&mut self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> Result<Status, String> {
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Result<Status, String> {
         if let Some(tol) = tolerance {
             let range = crate::variables::by_name("rtol").and_then(|v| v.range).ok_or("rtol missing from the table")?;
             if !range.contains(tol) {
-                return Err(format!("tolerance = {tol} is out of range: allowed {} (a relative tolerance)", range.describe()));
+                return Err(format!(
+                    "tolerance = {tol} is out of range: allowed {} (a relative tolerance)",
+                    range.describe()
+                ));
             }
         }
         if !(start.is_finite() && start >= 0.0) {
-            return Err(format!("startTime = {start} s: the pile is released at time 0, so startTime must be a finite time >= 0"));
+            return Err(format!(
+                "startTime = {start} s: the pile is released at time 0, so startTime must be a finite time >= 0"
+            ));
         }
         if let Some(stop) = stop
             && !(stop.is_finite() && stop >= start)
@@ -304,7 +322,9 @@ impl Instance {
     fn record(&self) -> Result<Record, String> {
         match &self.model.sim {
             Some(sim) => Ok(Record::of(sim)),
-            None => self.build(&mut |_| {}).map(|sim| Record::of(&sim)).map_err(|e| format!("cannot compute outputs: {e}")),
+            None => {
+                self.build(&mut |_| {}).map(|sim| Record::of(&sim)).map_err(|e| format!("cannot compute outputs: {e}"))
+            }
         }
     }
 
@@ -366,7 +386,10 @@ impl Instance {
             return Err(format!("communicationStepSize = {h} s must be a finite number > 0"));
         }
         if !(t.is_finite() && near(t, self.model.time)) {
-            return Err(format!("currentCommunicationPoint = {t} s does not match the FMU's time {} s", self.model.time));
+            return Err(format!(
+                "currentCommunicationPoint = {t} s does not match the FMU's time {} s",
+                self.model.time
+            ));
         }
         let t_end = t + h;
         if let Some(stop) = self.model.experiment.stop
@@ -434,7 +457,12 @@ mod tests {
     use std::ffi::CString;
 
     fn instance() -> Instance {
-        let logger = Logger { callback: None, env: std::ptr::null_mut(), instance_name: CString::new("t").unwrap(), flags: Flags::all(true) };
+        let logger = Logger {
+            callback: None,
+            env: std::ptr::null_mut(),
+            instance_name: CString::new("t").unwrap(),
+            flags: Flags::all(true),
+        };
         Instance::new(logger, true)
     }
 
@@ -459,9 +487,7 @@ mod tests {
         let mut failed = None;
         for _ in 0..60 {
             let mut msg = String::new();
-            let s = i.call(Call::DoStep, |inst| {
-                inst.do_step(t, 1.0).inspect_err(|e| msg = e.clone())
-            });
+            let s = i.call(Call::DoStep, |inst| inst.do_step(t, 1.0).inspect_err(|e| msg = e.clone()));
             if s != Status::Ok {
                 failed = Some((s, msg));
                 break;

@@ -17,7 +17,8 @@ pub enum Category {
 }
 
 impl Category {
-    pub const ALL: [Category; 4] = [Category::StatusError, Category::StatusWarning, Category::Events, Category::Validity];
+    pub const ALL: [Category; 4] =
+        [Category::StatusError, Category::StatusWarning, Category::Events, Category::Validity];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -30,10 +31,16 @@ impl Category {
 
     pub fn description(self) -> &'static str {
         match self {
-            Category::StatusError => "calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)",
+            Category::StatusError => {
+                "calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)"
+            }
             Category::StatusWarning => "calls that return fmi2Discard, with the reason",
-            Category::Events => "model events: start from rest, series hand-over, mode switches, deposit, with their times",
-            Category::Validity => "validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on",
+            Category::Events => {
+                "model events: start from rest, series hand-over, mode switches, deposit, with their times"
+            }
+            Category::Validity => {
+                "validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"
+            }
         }
     }
 
@@ -94,7 +101,14 @@ impl Logger {
 
     /// Calls the logger directly (also before an instance exists).
     #[allow(clippy::not_unsafe_ptr_arg_deref)] // `env` is opaque here: only handed back to the master
-    pub fn send(callback: fmi2CallbackLogger, env: fmi2ComponentEnvironment, name: &CStr, status: Status, cat: Category, msg: &str) {
+    pub fn send(
+        callback: fmi2CallbackLogger,
+        env: fmi2ComponentEnvironment,
+        name: &CStr,
+        status: Status,
+        cat: Category,
+        msg: &str,
+    ) {
         let Some(f) = callback else { return };
         let m = c_message(msg);
         let c = c_message(cat.name());

@@ -10,7 +10,8 @@ pub const MODEL_IDENTIFIER: &str = "avalanche_simsol";
 pub const MODEL_NAME: &str = "avalanche_simsol";
 
 /// The units of `<UnitDefinitions>`: name and SI base-unit exponents (m, s, rad).
-const UNITS: [(&str, i32, i32, i32); 6] = [("m", 1, 0, 0), ("m/s", 1, -1, 0), ("m/s2", 1, -2, 0), ("m2", 2, 0, 0), ("s", 0, 1, 0), ("rad", 0, 0, 1)];
+const UNITS: [(&str, i32, i32, i32); 6] =
+    [("m", 1, 0, 0), ("m/s", 1, -1, 0), ("m/s2", 1, -2, 0), ("m2", 2, 0, 0), ("s", 0, 1, 0), ("rad", 0, 0, 1)];
 
 /// The default experiment: the default scenario `examples/physical_100m.toml`.
 pub const DEFAULT_STOP_TIME: f64 = 60.0;
@@ -107,7 +108,8 @@ fn document(guid: &str) -> String {
     for e in EnumType::ALL {
         let _ = writeln!(x, "    <SimpleType name=\"{}\">\n      <Enumeration>", e.name());
         for (name, value, desc) in e.items() {
-            let _ = writeln!(x, "        <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>", esc(name), esc(desc));
+            let _ =
+                writeln!(x, "        <Item name=\"{}\" value=\"{value}\" description=\"{}\"/>", esc(name), esc(desc));
         }
         x.push_str("      </Enumeration>\n    </SimpleType>\n");
     }

@@ -37,7 +37,11 @@ pub fn to_bytes(model: &Model, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
 /// Reads a model serialized by [`to_bytes`] for the FMU of GUID `guid`.
 pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Model, String> {
     if bytes.len() < HEADER + TRAILER {
-        return Err(format!("{} bytes are too few for a serialized FMU state (at least {})", bytes.len(), HEADER + TRAILER));
+        return Err(format!(
+            "{} bytes are too few for a serialized FMU state (at least {})",
+            bytes.len(),
+            HEADER + TRAILER
+        ));
     }
     if &bytes[0..8] != MAGIC {
         return Err("these bytes are not a serialized state of this FMU (wrong magic)".into());
@@ -52,15 +56,18 @@ pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Model, String> {
     let n = u64::from_le_bytes(bytes[28..36].try_into().map_err(|_| "short length")?);
     let expected = (HEADER as u64).checked_add(n).and_then(|x| x.checked_add(TRAILER as u64));
     if expected != Some(bytes.len() as u64) {
-        return Err(format!("the serialized state says its payload has {n} bytes, but {} bytes were given in all", bytes.len()));
+        return Err(format!(
+            "the serialized state says its payload has {n} bytes, but {} bytes were given in all",
+            bytes.len()
+        ));
     }
     let body_end = HEADER + n as usize;
     let crc = u32::from_le_bytes(bytes[body_end..].try_into().map_err(|_| "short checksum")?);
     if crc32fast::hash(&bytes[..body_end]) != crc {
         return Err("the serialized state's checksum does not match: the bytes were changed".into());
     }
-    let (model, rest): (Model, &[u8]) =
-        postcard::take_from_bytes(&bytes[HEADER..body_end]).map_err(|e| format!("cannot decode the serialized state: {e}"))?;
+    let (model, rest): (Model, &[u8]) = postcard::take_from_bytes(&bytes[HEADER..body_end])
+        .map_err(|e| format!("cannot decode the serialized state: {e}"))?;
     if !rest.is_empty() {
         return Err(format!("the serialized state has {} bytes after its end", rest.len()));
     }

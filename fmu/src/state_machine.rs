@@ -102,10 +102,20 @@ const fn mask(states: &[MachineState]) -> u16 {
 }
 
 /// All states but `fatal` (and the implicit start/end state, which has no instance).
-const LIVE: u16 = mask(&[Instantiated, InitializationMode, StepComplete, StepInProgress, StepFailed, StepCanceled, Terminated, Error]);
+const LIVE: u16 = mask(&[
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepInProgress,
+    StepFailed,
+    StepCanceled,
+    Terminated,
+    Error,
+]);
 /// Where an instance can be reset and its FMU state handled (and, in the standard's table,
 /// freed: `fmi2FreeInstance` frees in every state, `fatal` included, so nothing leaks).
-const SETTLED: u16 = mask(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+const SETTLED: u16 =
+    mask(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// Where values can be read.
 const READABLE: u16 = mask(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
 /// Where a status can be inquired.
@@ -172,9 +182,11 @@ impl Call {
             Call::GetRealOutputDerivatives => mask(&[StepComplete, StepFailed, StepCanceled, Terminated, Error]),
             Call::DoStep => mask(&[StepComplete]),
             Call::CancelStep => mask(&[StepInProgress]),
-            Call::GetStatus | Call::GetRealStatus | Call::GetIntegerStatus | Call::GetBooleanStatus | Call::GetStringStatus => {
-                STATUS
-            }
+            Call::GetStatus
+            | Call::GetRealStatus
+            | Call::GetIntegerStatus
+            | Call::GetBooleanStatus
+            | Call::GetStringStatus => STATUS,
         }
     }
 
@@ -197,7 +209,8 @@ mod tests {
 
     #[test]
     fn table_rows_match_the_standard() {
-        let legal = |c: Call| -> Vec<&str> { MachineState::ALL.iter().filter(|s| c.legal_in(**s)).map(|s| s.name()).collect() };
+        let legal =
+            |c: Call| -> Vec<&str> { MachineState::ALL.iter().filter(|s| c.legal_in(**s)).map(|s| s.name()).collect() };
         assert_eq!(legal(Call::DoStep), ["stepComplete"]);
         assert_eq!(legal(Call::ExitInitializationMode), ["initializationMode"]);
         assert_eq!(legal(Call::SetupExperiment), ["instantiated"]);

@@ -260,11 +260,24 @@ struct Def {
 }
 
 fn param_def(p: Param) -> Def {
-    let real = |name, description, unit, display_unit, range| Def { name, description, ty: VarType::Real, unit, display_unit, range };
+    let real = |name, description, unit, display_unit, range| Def {
+        name,
+        description,
+        ty: VarType::Real,
+        unit,
+        display_unit,
+        range,
+    };
     match p {
-        Param::SemiLength => real("release_semi_length", "L_x: down-slope semi-axis of the pile at release", Some("m"), None, POSITIVE),
-        Param::SemiWidth => real("release_semi_width", "L_y: cross-slope semi-axis of the pile at release", Some("m"), None, POSITIVE),
-        Param::Height => real("release_height", "H: height of the pile at its centre at release", Some("m"), None, POSITIVE),
+        Param::SemiLength => {
+            real("release_semi_length", "L_x: down-slope semi-axis of the pile at release", Some("m"), None, POSITIVE)
+        }
+        Param::SemiWidth => {
+            real("release_semi_width", "L_y: cross-slope semi-axis of the pile at release", Some("m"), None, POSITIVE)
+        }
+        Param::Height => {
+            real("release_height", "H: height of the pile at its centre at release", Some("m"), None, POSITIVE)
+        }
         Param::Gravity => real("gravity", "gravitational acceleration", Some("m/s2"), None, POSITIVE),
         Param::InternalFriction => real(
             "internal_friction",
@@ -273,7 +286,9 @@ fn param_def(p: Param) -> Def {
             Some("deg"),
             Range::new(0.0, true, HALF_PI, true),
         ),
-        Param::InitialSpeed => real("initial_speed", "initial down-slope speed of the centre of mass", Some("m/s"), None, NON_NEGATIVE),
+        Param::InitialSpeed => {
+            real("initial_speed", "initial down-slope speed of the centre of mass", Some("m/s"), None, NON_NEGATIVE)
+        }
         Param::Method => Def {
             name: "method",
             description: "integration method",
@@ -291,7 +306,13 @@ fn param_def(p: Param) -> Def {
         ),
         // atol = 0 is refused: a state component held at exactly 0 (g' in stick, the rates of a
         // deposit) makes the core's error norm 0/0 (see fmu/CORE_REQUESTS.md).
-        Param::Atol => real("atol", "absolute tolerance of the adaptive integrators (dimensionless state), > 0", None, None, Range::new(0.0, true, 1.0, true)),
+        Param::Atol => real(
+            "atol",
+            "absolute tolerance of the adaptive integrators (dimensionless state), > 0",
+            None,
+            None,
+            Range::new(0.0, true, 1.0, true),
+        ),
     }
 }
 
@@ -370,8 +391,11 @@ fn build() -> Vec<Variable> {
             "" | "1" => None,
             u => Some(u),
         };
-        let (causality, initial) =
-            if o.name == INDEPENDENT { (Causality::Independent, None) } else { (Causality::Output, Some(Initial::Calculated)) };
+        let (causality, initial) = if o.name == INDEPENDENT {
+            (Causality::Independent, None)
+        } else {
+            (Causality::Output, Some(Initial::Calculated))
+        };
         let vr = v.len() as u32;
         v.push(Variable {
             name: o.name,

@@ -24,7 +24,8 @@ fn vr(name: &str) -> u32 {
 
 #[test]
 fn shipped_model_description_is_the_generated_one() {
-    let shipped = std::fs::read_to_string(repo().join("modelDescription.xml")).expect("modelDescription.xml at the top");
+    let shipped =
+        std::fs::read_to_string(repo().join("modelDescription.xml")).expect("modelDescription.xml at the top");
     let fresh = avalanche_fmu::model_description();
     if shipped != fresh {
         let line = shipped.lines().zip(fresh.lines()).position(|(a, b)| a != b).map_or(0, |i| i + 1);
@@ -87,9 +88,17 @@ impl Fmu {
     fn new(name: &str) -> Fmu {
         let name = CString::new(name).unwrap();
         let guid = CString::new(avalanche_fmu::guid()).unwrap();
-        let cb = fmi2CallbackFunctions { logger: None, allocateMemory: None, freeMemory: None, stepFinished: None, componentEnvironment: ptr::null_mut() };
+        let cb = fmi2CallbackFunctions {
+            logger: None,
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: ptr::null_mut(),
+        };
         // SAFETY: valid strings and callbacks.
-        let c = unsafe { fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False) };
+        let c = unsafe {
+            fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False)
+        };
         assert!(!c.is_null());
         Fmu(c)
     }
@@ -134,7 +143,13 @@ const STATE: [&str; 6] = ["x_c_dimless", "u_c_dimless", "g", "g_dot", "f", "f_do
 fn fmu_steps_are_bit_identical_to_the_native_simulation() {
     let p = fig4();
     let fmu = Fmu::new("native-compare");
-    assert_eq!(fmu.set_real(&["release_semi_length", "release_height", "voellmy_xi"], &[p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2]), fmi2OK);
+    assert_eq!(
+        fmu.set_real(
+            &["release_semi_length", "release_height", "voellmy_xi"],
+            &[p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2]
+        ),
+        fmi2OK
+    );
     fmu.init();
     let params = Parameters::from_physical(&p).unwrap();
     let mut sim = Simulation::new(params, Default::default()).unwrap();

@@ -42,15 +42,19 @@ pub fn build(f: &SessionFlags) -> Result<Config, String> {
         c.insert_json5("mode", v).map_err(|e| format!("--mode: {e}"))?;
     }
     if !f.connect.is_empty() {
-        c.insert_json5("connect/endpoints", &json_list(&f.connect)).map_err(|e| format!("--connect {}: {e}", f.connect.join(" ")))?;
+        c.insert_json5("connect/endpoints", &json_list(&f.connect))
+            .map_err(|e| format!("--connect {}: {e}", f.connect.join(" ")))?;
     }
     if !f.listen.is_empty() {
-        c.insert_json5("listen/endpoints", &json_list(&f.listen)).map_err(|e| format!("--listen {}: {e}", f.listen.join(" ")))?;
+        c.insert_json5("listen/endpoints", &json_list(&f.listen))
+            .map_err(|e| format!("--listen {}: {e}", f.listen.join(" ")))?;
     }
     if f.no_multicast {
         c.insert_json5("scouting/multicast/enabled", "false").map_err(|e| format!("--no-multicast: {e}"))?;
     }
-    for (key, flag, given) in [("connect/endpoints", "--connect", &f.connect), ("listen/endpoints", "--listen", &f.listen)] {
+    for (key, flag, given) in
+        [("connect/endpoints", "--connect", &f.connect), ("listen/endpoints", "--listen", &f.listen)]
+    {
         let origin = match (&f.config_file, given.is_empty()) {
             (_, false) => flag.to_string(),
             (Some(p), true) => format!("{key} of the Zenoh config {}", p.display()),
@@ -111,10 +115,8 @@ pub struct Keys {
 /// A scenario name as one key-expression chunk: characters other than ASCII letters, digits and
 /// `_ - . = , + [ ]` become `_`.
 pub fn sanitize_id(name: &str) -> String {
-    let s: String = name
-        .chars()
-        .map(|c| if c.is_ascii_alphanumeric() || "_-.=,+[]".contains(c) { c } else { '_' })
-        .collect();
+    let s: String =
+        name.chars().map(|c| if c.is_ascii_alphanumeric() || "_-.=,+[]".contains(c) { c } else { '_' }).collect();
     if s.is_empty() { "scenario".into() } else { s }
 }
 
@@ -122,19 +124,22 @@ impl Keys {
     /// `<prefix>/<id>/{state,status,scenario,alive}`; the prefix is one or more chunks, the id
     /// exactly one, neither with wildcards.
     pub fn new(prefix: &str, id: &str) -> Result<Keys, String> {
-        let prefix_ke = KeyExpr::new(prefix.to_string()).map_err(|e| format!("--prefix `{prefix}` is not a key expression: {e}"))?;
+        let prefix_ke = KeyExpr::new(prefix.to_string())
+            .map_err(|e| format!("--prefix `{prefix}` is not a key expression: {e}"))?;
         if prefix_ke.is_wild() {
             return Err(format!("--prefix `{prefix}` must not contain wildcards (`*`, `**`, `$*`)"));
         }
         if id.is_empty() || id.contains('/') {
             return Err(format!("--id `{id}` must be one non-empty key-expression chunk (no `/`)"));
         }
-        let id_ke = KeyExpr::new(id.to_string()).map_err(|e| format!("--id `{id}` is not a key-expression chunk: {e}"))?;
+        let id_ke =
+            KeyExpr::new(id.to_string()).map_err(|e| format!("--id `{id}` is not a key-expression chunk: {e}"))?;
         if id_ke.is_wild() {
             return Err(format!("--id `{id}` must not contain wildcards (`*`, `$*`)"));
         }
         let k = |leaf: &str| -> Result<KeyExpr<'static>, String> {
-            KeyExpr::new(format!("{prefix}/{id}/{leaf}")).map_err(|e| format!("key expression {prefix}/{id}/{leaf}: {e}"))
+            KeyExpr::new(format!("{prefix}/{id}/{leaf}"))
+                .map_err(|e| format!("key expression {prefix}/{id}/{leaf}: {e}"))
         };
         Ok(Keys { state: k("state")?, status: k("status")?, scenario: k("scenario")?, alive: k("alive")? })
     }
@@ -176,7 +181,8 @@ mod tests {
         assert!(listen("tcp/127.0.0.1:99999").unwrap_err().contains("port `99999`"));
         assert!(listen("tcp/:7447").unwrap_err().contains("needs a host"));
         assert!(listen("udp/127.0.0.1:7447").unwrap_err().contains("tcp only"));
-        let e = build(&SessionFlags { connect: vec!["tcp/127.0.0.1:1|tcp/127.0.0.1".into()], ..Default::default() }).unwrap_err();
+        let e = build(&SessionFlags { connect: vec!["tcp/127.0.0.1:1|tcp/127.0.0.1".into()], ..Default::default() })
+            .unwrap_err();
         assert!(e.starts_with("--connect: endpoint `tcp/127.0.0.1`"), "{e}");
         // The defaults pass.
         build(&SessionFlags::default()).unwrap();

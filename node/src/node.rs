@@ -55,7 +55,10 @@ pub fn open_with_retry(config: &Config, give_up_after: Duration, stop: &AtomicBo
                     ));
                 }
                 let wait = delay.min(give_up_after - elapsed);
-                eprintln!("avalanche-node: cannot open the Zenoh session (attempt {attempt}): {e}; retrying in {:.2} s", wait.as_secs_f64());
+                eprintln!(
+                    "avalanche-node: cannot open the Zenoh session (attempt {attempt}): {e}; retrying in {:.2} s",
+                    wait.as_secs_f64()
+                );
                 if sleep_unless_stopped(wait, stop) {
                     return Err("stopped by a signal while connecting".into());
                 }
@@ -160,7 +163,11 @@ impl Streams {
             .wait()
             .map_err(|e| zerr("declaring the scenario queryable", e))?;
 
-        let alive = session.liveliness().declare_token(keys.alive.clone()).wait().map_err(|e| zerr("declaring the liveliness token", e))?;
+        let alive = session
+            .liveliness()
+            .declare_token(keys.alive.clone())
+            .wait()
+            .map_err(|e| zerr("declaring the liveliness token", e))?;
 
         Ok(Streams {
             id: id.to_string(),
@@ -228,7 +235,9 @@ impl Pace {
     /// From the `--pace` value: 0 = as fast as possible, otherwise real time × factor.
     pub fn from_factor(f: f64) -> Result<Pace, String> {
         if !(f.is_finite() && f >= 0.0) {
-            return Err(format!("--pace {f}: give a finite factor ≥ 0 (0 = as fast as possible, 1 = real time, 10 = ten times faster)"));
+            return Err(format!(
+                "--pace {f}: give a finite factor ≥ 0 (0 = as fast as possible, 1 = real time, 10 = ten times faster)"
+            ));
         }
         Ok(if f == 0.0 { Pace::Fast } else { Pace::RealTime { factor: f } })
     }
@@ -266,7 +275,12 @@ pub fn steps_of(s: &Scenario) -> u64 {
 pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &AtomicBool) -> Outcome {
     let ts = scenario.params.scales.time();
     let steps = steps_of(scenario);
-    let started = Status::Started { steps, t_end_s: scenario.t_end * ts, output_dt_s: scenario.output_dt * ts, pace: pace.factor() };
+    let started = Status::Started {
+        steps,
+        t_end_s: scenario.t_end * ts,
+        output_dt_s: scenario.output_dt * ts,
+        pace: pace.factor(),
+    };
     if let Err(reason) = streams.publish_status(started) {
         return Outcome::Failed { reason, steps: 0 };
     }
@@ -311,12 +325,16 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
         Err(RunError::Sink(SinkError::Stopped)) => {
             (Outcome::Stopped { steps: steps_done }, Status::Stopped { reason: "signal".into(), steps: steps_done })
         }
-        Err(RunError::Sink(SinkError::Publish(reason))) => {
-            (Outcome::Failed { reason: reason.clone(), steps: steps_done }, Status::Failed { reason, steps: steps_done })
-        }
+        Err(RunError::Sink(SinkError::Publish(reason))) => (
+            Outcome::Failed { reason: reason.clone(), steps: steps_done },
+            Status::Failed { reason, steps: steps_done },
+        ),
         Err(RunError::Sim(e)) => {
             let reason = format!("simulation failed: {e}");
-            (Outcome::Failed { reason: reason.clone(), steps: steps_done }, Status::Failed { reason, steps: steps_done })
+            (
+                Outcome::Failed { reason: reason.clone(), steps: steps_done },
+                Status::Failed { reason, steps: steps_done },
+            )
         }
     };
     match streams.publish_status(status) {

@@ -308,8 +308,12 @@ mod tests {
     fn status_messages_are_tagged() {
         let m = StatusMessage::new("s1", Status::Stopped { reason: "signal".into(), steps: 4 });
         let v: serde_json::Value = serde_json::from_slice(&Format::Json.encode(&m).unwrap()).unwrap();
-        assert_eq!(v, serde_json::json!({"schema_version": 1, "scenario": "s1", "status": "stopped", "reason": "signal", "steps": 4}));
-        let e = event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
+        assert_eq!(
+            v,
+            serde_json::json!({"schema_version": 1, "scenario": "s1", "status": "stopped", "reason": "signal", "steps": 4})
+        );
+        let e =
+            event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
         let v: serde_json::Value = serde_json::to_value(StatusMessage::new("s1", e)).unwrap();
         assert_eq!(v["status"], "event");
         assert_eq!(v["event"], "x_switch");

@@ -34,7 +34,11 @@ fn scenario_with_a_parameter_out_of_range() {
 
 #[test]
 fn zenoh_config_file_missing() {
-    fails_with(&good(), &["--config", "/nonexistent/zenoh.json5"], "cannot read the Zenoh config /nonexistent/zenoh.json5");
+    fails_with(
+        &good(),
+        &["--config", "/nonexistent/zenoh.json5"],
+        "cannot read the Zenoh config /nonexistent/zenoh.json5",
+    );
 }
 
 #[test]
@@ -84,8 +88,10 @@ fn unknown_flag_value_is_a_usage_error() {
 fn unreachable_router_is_retried_with_back_off_then_given_up() {
     let port = free_port(); // nothing listens there
     let connect = endpoint(port);
-    let (status, stderr) =
-        Node::run_to_exit(&good(), &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "3"]);
+    let (status, stderr) = Node::run_to_exit(
+        &good(),
+        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "3"],
+    );
     assert_eq!(status.code(), Some(1), "{stderr}");
     let retries: Vec<&str> = stderr.lines().filter(|l| l.contains("retrying in")).collect();
     assert!(retries.len() >= 2, "at least two retries in 3 s with 0.25 s, 0.5 s back-off:\n{stderr}");
@@ -97,7 +103,10 @@ fn unreachable_router_is_retried_with_back_off_then_given_up() {
 #[test]
 fn signal_while_retrying_stops_the_node() {
     let connect = endpoint(free_port());
-    let mut node = Node::spawn(&good(), &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "600"]);
+    let mut node = Node::spawn(
+        &good(),
+        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "600"],
+    );
     node.wait_stderr("retrying in");
     node.signal("INT");
     assert_eq!(node.wait().code(), Some(130));

@@ -43,7 +43,19 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     let alive = t.session.liveliness().declare_subscriber("test/late_after/*/alive").history(true).wait().unwrap();
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/late_after", "--id", "a", "--wait-subscriber", "--hold"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/late_after",
+            "--id",
+            "a",
+            "--wait-subscriber",
+            "--hold",
+        ],
     );
     let token = next(&alive);
     assert_eq!((token.kind(), token.key_expr().as_str()), (SampleKind::Put, "test/late_after/a/alive"));
@@ -85,7 +97,20 @@ fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped
     let early = t.session.declare_subscriber("test/late_during/**").wait().unwrap();
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/late_during", "--id", "d", "--wait-subscriber", "--pace", "1"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/late_during",
+            "--id",
+            "d",
+            "--wait-subscriber",
+            "--pace",
+            "1",
+        ],
     );
     let mut seen = Vec::new();
     while seen.len() < 5 {
@@ -127,7 +152,18 @@ fn query_before_any_state_is_answered_with_an_error() {
     // No subscriber of the state: the node waits before publishing anything.
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/early_query", "--id", "q", "--wait-subscriber"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/early_query",
+            "--id",
+            "q",
+            "--wait-subscriber",
+        ],
     );
     assert_eq!(next(&alive).kind(), SampleKind::Put);
     let replies: Vec<Reply> = t.session.get("test/early_query/q/state").wait().unwrap().iter().collect();
@@ -146,7 +182,20 @@ fn killed_node_liveliness_token_disappears() {
     let alive = t.session.liveliness().declare_subscriber("test/killed/*/alive").history(true).wait().unwrap();
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/killed", "--id", "k", "--wait-subscriber", "--pace", "1"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/killed",
+            "--id",
+            "k",
+            "--wait-subscriber",
+            "--pace",
+            "1",
+        ],
     );
     let up = next(&alive);
     assert_eq!((up.kind(), up.key_expr().as_str()), (SampleKind::Put, "test/killed/k/alive"));
@@ -166,7 +215,18 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     let sub = t.session.declare_subscriber("test/sim_fails/**").wait().unwrap();
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/sim_fails", "--id", "f", "--wait-subscriber"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/sim_fails",
+            "--id",
+            "f",
+            "--wait-subscriber",
+        ],
     );
     let mut states = 0;
     let failed = loop {

@@ -14,8 +14,21 @@ fn node_and_subscriber_as_clients_of_a_router_deliver_every_step() {
     let client = connected("client", port);
     let sub = client.declare_subscriber("test/router/**").wait().unwrap();
     let connect = endpoint(port);
-    let mut node =
-        Node::spawn(&s, &["--mode", "client", "--connect", &connect, "--no-multicast", "--prefix", "test/router", "--id", "r", "--wait-subscriber"]);
+    let mut node = Node::spawn(
+        &s,
+        &[
+            "--mode",
+            "client",
+            "--connect",
+            &connect,
+            "--no-multicast",
+            "--prefix",
+            "test/router",
+            "--id",
+            "r",
+            "--wait-subscriber",
+        ],
+    );
     assert_whole_run(&sub, "r", &expected);
     assert!(node.wait().success());
 }
@@ -28,7 +41,20 @@ fn node_started_before_the_router_connects_once_the_router_is_up() {
     let connect = endpoint(port);
     let mut node = Node::spawn(
         &s,
-        &["--mode", "client", "--connect", &connect, "--no-multicast", "--prefix", "test/router_late", "--id", "r", "--wait-subscriber", "--connect-timeout", "600"],
+        &[
+            "--mode",
+            "client",
+            "--connect",
+            &connect,
+            "--no-multicast",
+            "--prefix",
+            "test/router_late",
+            "--id",
+            "r",
+            "--wait-subscriber",
+            "--connect-timeout",
+            "600",
+        ],
     );
     node.wait_stderr("retrying in");
     let _router = listening("router", port);
@@ -52,7 +78,10 @@ fn zenoh_config_file_alone_sets_up_a_client_of_the_router() {
         format!("{{ mode: \"client\", connect: {{ endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}", endpoint(port)),
     )
     .unwrap();
-    let mut node = Node::spawn(&s, &["--config", cfg.to_str().unwrap(), "--prefix", "test/router_config", "--id", "c", "--wait-subscriber"]);
+    let mut node = Node::spawn(
+        &s,
+        &["--config", cfg.to_str().unwrap(), "--prefix", "test/router_config", "--id", "c", "--wait-subscriber"],
+    );
     assert_whole_run(&sub, "c", &expected);
     assert!(node.wait().success());
 }

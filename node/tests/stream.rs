@@ -14,7 +14,8 @@ fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {
     let prefix = format!("test/{test}");
     let sub = session.declare_subscriber(format!("{prefix}/**")).wait().unwrap();
     let (connect, listen) = (endpoint(port), endpoint(free_port()));
-    let mut args = vec!["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", &prefix];
+    let mut args =
+        vec!["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", &prefix];
     args.extend_from_slice(&["--id", "run", "--wait-subscriber"]);
     args.extend_from_slice(extra);
     let mut node = Node::spawn(scenario, &args);
@@ -59,7 +60,20 @@ fn drop_congestion_publishes_valid_states_in_increasing_order() {
     let (connect, listen) = (endpoint(port), endpoint(free_port()));
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/stream_drop", "--id", "d", "--wait-subscriber", "--congestion", "drop"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/stream_drop",
+            "--id",
+            "d",
+            "--wait-subscriber",
+            "--congestion",
+            "drop",
+        ],
     );
     let mut last: Option<u64> = None;
     loop {
@@ -88,11 +102,26 @@ fn slow_subscriber_with_a_small_queue_still_gets_every_state_intact() {
     let states = native_states(&s);
     let port = free_port();
     let session = listening("peer", port);
-    let sub = session.declare_subscriber("test/stream_slow/s/state").with(zenoh::handlers::FifoChannel::new(16)).wait().unwrap();
+    let sub = session
+        .declare_subscriber("test/stream_slow/s/state")
+        .with(zenoh::handlers::FifoChannel::new(16))
+        .wait()
+        .unwrap();
     let (connect, listen) = (endpoint(port), endpoint(free_port()));
     let mut node = Node::spawn(
         &s,
-        &["--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", "test/stream_slow", "--id", "s", "--wait-subscriber"],
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/stream_slow",
+            "--id",
+            "s",
+            "--wait-subscriber",
+        ],
     );
     for (seq, r) in states.iter().enumerate() {
         if seq % 500 == 0 {

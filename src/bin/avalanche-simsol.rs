@@ -11,7 +11,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "avalanche-simsol", version, about = "Similarity solution of a granular avalanche on an inclined plane (Coulomb + Voellmy friction)")]
+#[command(
+    name = "avalanche-simsol",
+    version,
+    about = "Similarity solution of a granular avalanche on an inclined plane (Coulomb + Voellmy friction)"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -106,9 +110,11 @@ fn main() -> ExitCode {
             Ok(())
         }),
         #[cfg(feature = "plot")]
-        Command::Figures(args) => avalanche_simsol::plot::figures(&args.examples, &args.out, |l| eprintln!("{l}")).map(|w| {
-            eprintln!("wrote {} figures into {}", w.len(), args.out.display());
-        }),
+        Command::Figures(args) => {
+            avalanche_simsol::plot::figures(&args.examples, &args.out, |l| eprintln!("{l}")).map(|w| {
+                eprintln!("wrote {} figures into {}", w.len(), args.out.display());
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -155,13 +161,12 @@ fn run(args: &RunArgs) -> Result<(), String> {
     };
     let mut w = BufWriter::new(out);
     let columns: Vec<(String, &Output)> = if args.dimensionless {
-        DIMENSIONLESS_CSV.iter().map(|(h, n)| (h.to_string(), outputs::output(n).expect("dimensionless column in the table"))).collect()
-    } else {
-        OUTPUTS
+        DIMENSIONLESS_CSV
             .iter()
-            .filter(|o| o.group != Group::Dimensionless)
-            .map(|o| (outputs::csv_header(o), o))
+            .map(|(h, n)| (h.to_string(), outputs::output(n).expect("dimensionless column in the table")))
             .collect()
+    } else {
+        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (outputs::csv_header(o), o)).collect()
     };
     let header: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
     writeln!(w, "{}", header.join(",")).map_err(|e| e.to_string())?;
@@ -194,7 +199,12 @@ fn run(args: &RunArgs) -> Result<(), String> {
     if !quiet {
         let sim = &summary.sim;
         let st = sim.stats();
-        eprintln!("scenario: {} ({} form, {} model)", s.name, if s.form == Form::Physical { "physical" } else { "dimensionless" }, format!("{:?}", s.options.model).to_lowercase());
+        eprintln!(
+            "scenario: {} ({} form, {} model)",
+            s.name,
+            if s.form == Form::Physical { "physical" } else { "dimensionless" },
+            format!("{:?}", s.options.model).to_lowercase()
+        );
         eprintln!(
             "method: {}  rtol {:e}  atol {:e}{}",
             s.options.method,
@@ -202,7 +212,15 @@ fn run(args: &RunArgs) -> Result<(), String> {
             s.options.tol.atol,
             if s.options.method == Method::Rk4 { format!("  step {:e}", s.options.tol.h_fixed) } else { String::new() }
         );
-        eprintln!("final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)", time_unit(sim.t()), sim.mode().name(), sim.state()[0], sim.state()[1], sim.state()[2], sim.state()[4]);
+        eprintln!(
+            "final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)",
+            time_unit(sim.t()),
+            sim.mode().name(),
+            sim.state()[0],
+            sim.state()[1],
+            sim.state()[2],
+            sim.state()[4]
+        );
         eprintln!(
             "work: {} steps, {} rejected, {} rhs, {} jacobians, {} LU, {} events, {} rows",
             st.steps,

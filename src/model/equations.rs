@@ -380,7 +380,8 @@ fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64;
         s
     };
     let cauchy = |a: &[f64; N + 1], pa: usize, b: &[f64; N + 1], k: usize| cauchy_from(a, pa, b, k, 0);
-    let (mut x, mut u, mut g, mut gd, mut f, mut fd) = ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
+    let (mut x, mut u, mut g, mut gd, mut f, mut fd) =
+        ([0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1], [0.0; N + 1]);
     x[0] = x0;
     g[0] = g0;
     f[0] = f0;
@@ -552,7 +553,12 @@ mod tests {
                         ym_[k] -= h;
                         let col = (rhs(&c, m, &yp) - rhs(&c, m, &ym_)) / (2.0 * h);
                         for i in 0..6 {
-                            assert!((j[(i, k)] - col[i]).abs() < 1e-7 * col[i].abs().max(1.0), "{m:?} d{i}/d{k}: {} vs {}", j[(i, k)], col[i]);
+                            assert!(
+                                (j[(i, k)] - col[i]).abs() < 1e-7 * col[i].abs().max(1.0),
+                                "{m:?} d{i}/d{k}: {} vs {}",
+                                j[(i, k)],
+                                col[i]
+                            );
                         }
                     }
                 }
@@ -581,7 +587,8 @@ mod tests {
             let g0 = g2 + 0.5 * c.dc;
             let f0 = c.fdd_at_rest(s.mode.x, s.mode.y, 1.0, 1.0);
             let g4 = g0 * (-2.0 * g2 - f2) - 4.0 * k0 * u1 * g2;
-            let f4 = (-f0 * (0.5 * g2 + f2) + c.c * f2 * u3 / (6.0 * u1 * u1) - k0 * u1 * f2) / (0.5 + c.c / (6.0 * u1));
+            let f4 =
+                (-f0 * (0.5 * g2 + f2) + c.c * f2 * u3 / (6.0 * u1 * u1) - k0 * u1 * f2) / (0.5 + c.c / (6.0 * u1));
             let u5 = -(8.0 * k0 * u1 * u3 + 12.0 * k0 * (g2 + f2) * u1 * u1);
             assert!(close(k(4, G) * 24.0, g4), "{} vs {g4}", k(4, G) * 24.0);
             assert!(close(k(4, F) * 24.0, f4), "{} vs {f4}", k(4, F) * 24.0);
@@ -596,7 +603,9 @@ mod tests {
         let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
         for t in [0.01, 0.05, 0.1] {
             let f = rhs(&c, s.mode, &s.eval(t));
-            let d = State::from_fn(|i, _| (1..=SERIES_ORDER).map(|k| k as f64 * s.coefficient(k, i) * t.powi(k as i32 - 1)).sum());
+            let d = State::from_fn(|i, _| {
+                (1..=SERIES_ORDER).map(|k| k as f64 * s.coefficient(k, i) * t.powi(k as i32 - 1)).sum()
+            });
             let res = (f - d).amax();
             assert!(res < 1e-12, "t {t}: residual {res:e}");
         }

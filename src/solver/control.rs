@@ -68,7 +68,12 @@ fn powers(error_order: u32) -> &'static Powers {
         // In steady state the PI rule holds err at SAFE^(1/(expo1 − β)); the first step's
         // elementary rule h (err_ss / err)^expo0 goes there.
         let first_safe = SAFE.powf(expo0 / (expo1 - BETA));
-        Powers { first_safe, first: PowTable::new(-0.5 * expo0), pi: PowTable::new(-0.5 * expo1), memory: PowTable::new(0.5 * BETA) }
+        Powers {
+            first_safe,
+            first: PowTable::new(-0.5 * expo0),
+            pi: PowTable::new(-0.5 * expo1),
+            memory: PowTable::new(0.5 * BETA),
+        }
     })
 }
 
@@ -143,7 +148,11 @@ struct RodasPowers {
 
 fn rodas_powers() -> &'static RodasPowers {
     static TABLES: OnceLock<RodasPowers> = OnceLock::new();
-    TABLES.get_or_init(|| RodasPowers { inv_root4: PowTable::new(-0.125), inv_root2: PowTable::new(-0.25), root4: PowTable::new(0.125) })
+    TABLES.get_or_init(|| RodasPowers {
+        inv_root4: PowTable::new(-0.125),
+        inv_root2: PowTable::new(-0.25),
+        root4: PowTable::new(0.125),
+    })
 }
 
 /// The step-size control of rodas.f (Hairer & Wanner) for RODAS4, plain data:
@@ -188,7 +197,8 @@ impl PredictiveController {
         self.n_accepted += 1;
         if self.n_accepted > 1 {
             // h / facgus = h (h / h_acc) SAFE err^(−1/2) err_acc^(1/4), in the same clamp.
-            let gus = (h * (h / self.h_acc) * SAFE * self.err_acc_root4 * p.inv_root2.pow(err_sq)).clamp(h / RODAS_FAC1, h / RODAS_FAC2);
+            let gus = (h * (h / self.h_acc) * SAFE * self.err_acc_root4 * p.inv_root2.pow(err_sq))
+                .clamp(h / RODAS_FAC1, h / RODAS_FAC2);
             h_new = h_new.min(gus);
         }
         self.h_acc = h;
@@ -301,7 +311,10 @@ mod tests {
         let mut c = PiController::new(4);
         c.control(0.5, 0.1, f64::INFINITY);
         let (ok, h) = c.control(100.0, 0.1, f64::INFINITY);
-        assert!(!ok && h < 0.1 && h >= 0.02 && (h / (0.1 * SAFE * 100f64.powf(-(0.2 - 0.75 * BETA))) - 1.0).abs() < 2e-3);
+        assert!(
+            !ok && (0.02..0.1).contains(&h)
+                && (h / (0.1 * SAFE * 100f64.powf(-(0.2 - 0.75 * BETA))) - 1.0).abs() < 2e-3
+        );
         let (ok, h2) = c.control(1e-6, h, f64::INFINITY);
         assert!(ok && h2 == h, "after a rejection the step may not grow: {h2} vs {h}");
         assert_eq!(c.control(1e-12, 0.1, 0.15).1, 0.15, "h_max caps the step");

@@ -15,7 +15,10 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, initial_step, sum_sq};
+use super::{
+    Ends, OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
+    initial_step, next_step, sum_sq,
+};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -321,8 +324,8 @@ impl Stepper for Dop853 {
         }
         // The three extra stages of the 7th-order dense output, then Hairer's rcont1..rcont8.
         let (y, h) = (self.y_prev, self.at.t - self.at.t_prev);
-        for i in (N_STAGES + 1)..N_STAGES_EXT {
-            self.k[i] = sys.rhs(&(y + combine(A[i], &self.k) * h));
+        for (i, a) in A.iter().enumerate().take(N_STAGES_EXT).skip(N_STAGES + 1) {
+            self.k[i] = sys.rhs(&(y + combine(a, &self.k) * h));
         }
         self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES - 1) as u64;
         self.rcont = dense_coefficients(&y, &self.at.y, h, &self.k);
@@ -442,10 +445,8 @@ mod tests {
             assert!((s - 1.0 / (q as f64 + 1.0)).abs() < 1e-14, "q = {q}: {s}");
         }
         for q in 0..6 {
-            let s: f64 = A[N_STAGES]
-                .iter()
-                .map(|&(i, b)| b * A[i].iter().map(|&(j, a)| a * pow(j, q)).sum::<f64>())
-                .sum();
+            let s: f64 =
+                A[N_STAGES].iter().map(|&(i, b)| b * A[i].iter().map(|&(j, a)| a * pow(j, q)).sum::<f64>()).sum();
             let expect = 1.0 / ((q as f64 + 1.0) * (q as f64 + 2.0));
             assert!((s - expect).abs() < 1e-13, "q = {q}: {s} vs {expect}");
         }
@@ -484,9 +485,8 @@ mod tests {
                 assert!((sum - expect).abs() < 1e-13, "s = {s}, q = {q}: {sum} vs {expect}");
             }
             for q in 0..5 {
-                let sum: f64 = (0..N_STAGES_EXT)
-                    .map(|i| w[i] * A[i].iter().map(|&(j, a)| a * c(j).powi(q)).sum::<f64>())
-                    .sum();
+                let sum: f64 =
+                    (0..N_STAGES_EXT).map(|i| w[i] * A[i].iter().map(|&(j, a)| a * c(j).powi(q)).sum::<f64>()).sum();
                 let expect = s.powi(q + 2) / ((q as f64 + 1.0) * (q as f64 + 2.0));
                 assert!((sum - expect).abs() < 1e-13, "s = {s}, q = {q}: {sum} vs {expect}");
             }

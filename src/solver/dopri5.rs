@@ -1,7 +1,10 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output and
 //! Hairer's stiffness test (used by `auto`).
 
-use super::{Ends, OdeSystem, next_step, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, sum_sq, initial_step};
+use super::{
+    Ends, OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
+    initial_step, next_step, sum_sq,
+};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -83,7 +86,13 @@ impl Dopri5 {
         let [k1, k3, k4, k5, k6, k7] = &self.k;
         let ydiff = self.at.y - self.y_prev;
         let bspl = k1 * h - ydiff;
-        [self.y_prev, ydiff, bspl, ydiff - k7 * h - bspl, (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h]
+        [
+            self.y_prev,
+            ydiff,
+            bspl,
+            ydiff - k7 * h - bspl,
+            (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
+        ]
     }
 
     /// Runs the stiffness test on every accepted step (as `auto` needs).
@@ -181,7 +190,7 @@ impl Stepper for Dopri5 {
             }
             // Stiffness test (Hairer): h |λ| ≈ h ‖k7 − k6‖ / ‖y1 − ysti‖.
             let stden = (y1 - ysti).norm_squared();
-            let test = self.stiffness_every_step || self.stats.steps % 1000 == 0 || self.stiff_count > 0;
+            let test = self.stiffness_every_step || self.stats.steps.is_multiple_of(1000) || self.stiff_count > 0;
             // Compared squared, h² ‖k7 − k6‖² > 3.25² ‖y1 − ysti‖²: no root, no division.
             if test && stden > 0.0 {
                 if h * h * (k7 - k6).norm_squared() > STIFF_HLAMB * STIFF_HLAMB * stden {

@@ -10,8 +10,8 @@ pub mod events;
 pub mod rk4;
 pub mod rodas4;
 
-pub use control::{PiController, PredictiveController};
 use crate::model::{Jacobian, State};
+pub use control::{PiController, PredictiveController};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -129,7 +129,10 @@ impl fmt::Display for SolverError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             SolverError::StepSizeTooSmall { t, h } => {
-                write!(f, "step size {h:e} too small at t = {t} (the problem may need another method or a looser tolerance)")
+                write!(
+                    f,
+                    "step size {h:e} too small at t = {t} (the problem may need another method or a looser tolerance)"
+                )
             }
             SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
             SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
@@ -229,7 +232,14 @@ pub fn sum_sq(v: &State) -> f64 {
 }
 
 /// Hairer's initial step-size guess (HINIT) for a method of order `order`.
-pub fn initial_step<S: OdeSystem>(sys: &S, y: &State, f0: &State, order: u32, tol: &Tolerances, stats: &mut Stats) -> f64 {
+pub fn initial_step<S: OdeSystem>(
+    sys: &S,
+    y: &State,
+    f0: &State,
+    order: u32,
+    tol: &Tolerances,
+    stats: &mut Stats,
+) -> f64 {
     let sk = y.map(|v| tol.atol + tol.rtol * v.abs());
     let dnf = (f0.component_div(&sk)).norm_squared() / 6.0;
     let dny = (y.component_div(&sk)).norm_squared() / 6.0;

@@ -29,7 +29,10 @@
 //! needed by the next step anyway), so that a step whose end point leaves the domain of the
 //! right-hand side is rejected and retried with a smaller step.
 
-use super::{Ends, OdeSystem, PredictiveController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min, initial_step, next_step, sum_sq};
+use super::{
+    Ends, OdeSystem, PredictiveController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
+    initial_step, next_step, sum_sq,
+};
 use crate::model::{Jacobian, State};
 
 // ROCOE, METH = 1.
@@ -353,7 +356,13 @@ pub(crate) mod tests {
 
     /// Integrates to `t_end` through an output grid of spacing `dt`; returns the max error of
     /// the dense output at grid midpoints against `exact` and checks every landing.
-    pub(crate) fn run<St: Stepper, S: OdeSystem>(st: &mut St, sys: &S, t_end: f64, dt: f64, exact: impl Fn(f64) -> State) -> f64 {
+    pub(crate) fn run<St: Stepper, S: OdeSystem>(
+        st: &mut St,
+        sys: &S,
+        t_end: f64,
+        dt: f64,
+        exact: impl Fn(f64) -> State,
+    ) -> f64 {
         let mut worst = 0.0f64;
         let mut k = 1;
         while st.t() < t_end {

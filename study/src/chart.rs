@@ -77,7 +77,11 @@ pub fn work_precision(points: &[Point], title: &str, out: &Path) -> Result<(), S
         let (xlo, xhi) = log_range(points.iter().map(&xs));
         let mut ch = ChartBuilder::on(area)
             .caption(
-                if k == 0 { "error against wall time (median of repeated runs)" } else { "error against right-hand-side evaluations" },
+                if k == 0 {
+                    "error against wall time (median of repeated runs)"
+                } else {
+                    "error against right-hand-side evaluations"
+                },
                 ("sans-serif", 20),
             )
             .margin(12)
@@ -95,8 +99,11 @@ pub fn work_precision(points: &[Point], title: &str, out: &Path) -> Result<(), S
             .light_line_style(RGBColor(238, 238, 238))
             .draw()
             .map_err(e)?;
-        ch.draw_series(std::iter::once(PathElement::new(vec![(xlo, yhi * 5.0), (xhi, yhi * 5.0)], RGBColor(150, 150, 150))))
-            .map_err(e)?;
+        ch.draw_series(std::iter::once(PathElement::new(
+            vec![(xlo, yhi * 5.0), (xhi, yhi * 5.0)],
+            RGBColor(150, 150, 150),
+        )))
+        .map_err(e)?;
         ch.draw_series(std::iter::once(Text::new(
             "did not finish (failed or over budget) ×",
             (xlo * 1.2, y_top / 2.5),
@@ -105,7 +112,8 @@ pub fn work_precision(points: &[Point], title: &str, out: &Path) -> Result<(), S
         .map_err(e)?;
         for (solver, ps) in &by {
             let (col, marker, ours) = style_of(solver);
-            let mut ok: Vec<(f64, f64)> = ps.iter().filter(|p| p.ok()).map(|p| (xs(p), p.err_state.max(FLOOR))).collect();
+            let mut ok: Vec<(f64, f64)> =
+                ps.iter().filter(|p| p.ok()).map(|p| (xs(p), p.err_state.max(FLOOR))).collect();
             ok.sort_by(|a, b| a.0.total_cmp(&b.0));
             let width = if ours { 3 } else { 2 };
             let s = if ours {

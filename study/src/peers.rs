@@ -120,6 +120,9 @@ pub fn decide_modes(c: &Coefficients, m: &mut Deformation, y: &State) {
 /// A peer integrator over one segment: from (t0, y0) in a fixed mode until a switch falls at a
 /// step end or t_stop is reached; it hands each accepted step's dense output to `on_step`,
 /// which returns true to stop (a switch fell in that step).
+/// Called with each accepted step `[ta, tb]` and its dense output; returns true to stop.
+pub type OnStep<'a> = dyn FnMut(f64, f64, &dyn Fn(f64) -> State) -> bool + 'a;
+
 pub trait PeerSegment {
     fn name(&self) -> String;
     #[allow(clippy::too_many_arguments)]
@@ -131,7 +134,7 @@ pub trait PeerSegment {
         y0: State,
         t_stop: f64,
         counter: &Cell<u64>,
-        on_step: &mut dyn FnMut(f64, f64, &dyn Fn(f64) -> State) -> bool,
+        on_step: &mut OnStep,
     ) -> Result<(), String>;
 }
 
@@ -185,7 +188,10 @@ pub fn solve_peer(sc: &StudyScenario, peer: &dyn PeerSegment, rtol: f64, atol: f
                         }
                         None => (tb, None),
                     };
-                    while rows.len() < grid.len() && grid[rows.len()] <= t_end + 1e-12 * t_end.max(1.0) && grid[rows.len()] > ta - 1e-15 {
+                    while rows.len() < grid.len()
+                        && grid[rows.len()] <= t_end + 1e-12 * t_end.max(1.0)
+                        && grid[rows.len()] > ta - 1e-15
+                    {
                         let tg = grid[rows.len()].min(tb);
                         rows.push(arr(&dense(tg)));
                     }
@@ -301,7 +307,7 @@ impl PeerSegment for OdeSolversDopri5 {
         y0: State,
         t_stop: f64,
         counter: &Cell<u64>,
-        on_step: &mut dyn FnMut(f64, f64, &dyn Fn(f64) -> State) -> bool,
+        on_step: &mut OnStep,
     ) -> Result<(), String> {
         // solout sees only the step end; the switches are checked there with the previous step
         // end, and the step's dense output is taken from the continuous output model afterwards.
@@ -317,7 +323,15 @@ impl PeerSegment for OdeSolversDopri5 {
             f
         };
         let sys = OsSystem { c, m, counter, stop: &mut stop, _p: std::marker::PhantomData };
-        let mut solver = ode_solvers::Dopri5::new(sys, t0, t_stop, t_stop - t0, OVec::from_column_slice(y0.as_slice()), self.rtol, self.atol);
+        let mut solver = ode_solvers::Dopri5::new(
+            sys,
+            t0,
+            t_stop,
+            t_stop - t0,
+            OVec::from_column_slice(y0.as_slice()),
+            self.rtol,
+            self.atol,
+        );
         let mut model = ode_solvers::continuous_output_model::ContinuousOutputModel::default();
         solver.integrate_with_continuous_output_model(&mut model).map_err(|e| format!("ode_solvers: {e}"))?;
         // x_out holds the step ends (the continuous mode does not store the initial point).

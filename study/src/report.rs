@@ -42,7 +42,13 @@ pub fn csv(points: &[Point]) -> String {
 pub fn cost_at<'a>(points: &'a [Point], scenario: &str, solver: &str, level: f64) -> Option<&'a Point> {
     points
         .iter()
-        .filter(|p| p.scenario == scenario && p.solver == solver && p.ok() && p.err_state <= level && p.err_event <= level.max(1e-12) * 10.0)
+        .filter(|p| {
+            p.scenario == scenario
+                && p.solver == solver
+                && p.ok()
+                && p.err_state <= level
+                && p.err_event <= level.max(1e-12) * 10.0
+        })
         .min_by(|a, b| a.wall.median.total_cmp(&b.wall.median))
 }
 
@@ -67,10 +73,13 @@ pub fn headline(points: &[Point], scenarios: &[(String, String)]) -> String {
     let solvers: BTreeSet<String> = points.iter().map(|p| p.solver.clone()).collect();
     let mut order: Vec<String> = solvers.into_iter().collect();
     order.sort_by_key(|s| (crate::chart::style_of(s).1 + 100 * (!s.starts_with("ours/")) as usize, s.clone()));
-    order.sort_by_key(|s| crate::chart::style_of(s).0 .0 as usize * 0 + if s.starts_with("ours/") { 0 } else { 1 });
     let mut out = String::new();
     for &level in &LEVELS {
-        let _ = writeln!(out, "\n**Median wall time of the cheapest run reaching error ≤ {level:.0e}** (and the event time within {:.0e}); `–`: no run of that solver reached it.\n", level.max(1e-12) * 10.0);
+        let _ = writeln!(
+            out,
+            "\n**Median wall time of the cheapest run reaching error ≤ {level:.0e}** (and the event time within {:.0e}); `–`: no run of that solver reached it.\n",
+            level.max(1e-12) * 10.0
+        );
         let _ = write!(out, "| solver |");
         for (_, title) in scenarios {
             let _ = write!(out, " {title} |");
@@ -110,7 +119,8 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
     for (sc, title) in scenarios {
         for &l in &LEVELS {
             let d = t(sc, "ours/dopri5", l);
-            let best = peers.iter().filter_map(|p| t(sc, p, l).map(|v| (v, p.clone()))).min_by(|a, b| a.0.total_cmp(&b.0));
+            let best =
+                peers.iter().filter_map(|p| t(sc, p, l).map(|v| (v, p.clone()))).min_by(|a, b| a.0.total_cmp(&b.0));
             let (met, ratio) = match (d, &best) {
                 (Some(d), Some((b, _))) => (d < *b, format!("{:.1}×", b / d)),
                 (Some(_), None) => (true, "no peer reached it".into()),
@@ -129,12 +139,18 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
     }
     let _ = writeln!(out, "\nTarget 1 overall: {}.", if all1 { "met" } else { "**missed** (see the rows marked no)" });
     // 2. fastest ours ≥ 100× scipy best on fig4
-    let _ = writeln!(out, "\n**Target 2: on the Fig. 4 case our fastest method is at least 100× faster than SciPy's best.**\n");
+    let _ = writeln!(
+        out,
+        "\n**Target 2: on the Fig. 4 case our fastest method is at least 100× faster than SciPy's best.**\n"
+    );
     let _ = writeln!(out, "| error ≤ | our fastest | SciPy's fastest | speed-up | met |");
     let _ = writeln!(out, "|---|---|---|---|---|");
     let mut all2 = true;
     for &l in &LEVELS {
-        let o = ours.iter().filter_map(|s| t("fig4_stick", s, l).map(|v| (v, s.clone()))).min_by(|a, b| a.0.total_cmp(&b.0));
+        let o = ours
+            .iter()
+            .filter_map(|s| t("fig4_stick", s, l).map(|v| (v, s.clone())))
+            .min_by(|a, b| a.0.total_cmp(&b.0));
         let p = peers
             .iter()
             .filter(|s| s.starts_with("scipy/"))

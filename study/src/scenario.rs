@@ -135,7 +135,12 @@ pub fn load_reference(root: &Path, sc: &StudyScenario) -> Result<Reference, Stri
     }
     let grid = sc.grid();
     if grid.len() != t.len() || grid.iter().zip(&t).any(|(a, b)| (a - b).abs() > 1e-9) {
-        return Err(format!("{}: its time grid is not the scenario's ({} rows, expected {})", p.display(), t.len(), grid.len()));
+        return Err(format!(
+            "{}: its time grid is not the scenario's ({} rows, expected {})",
+            p.display(),
+            t.len(),
+            grid.len()
+        ));
     }
     Ok(Reference { t, y, events })
 }

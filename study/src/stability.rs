@@ -4,7 +4,7 @@
 
 use crate::ours;
 use crate::scenario::{Num, StudyScenario};
-use avalanche_simsol::model::{Axis, Coefficients, Deformation, GD, Jacobian, State, FD, jacobian, rhs};
+use avalanche_simsol::model::{Axis, Coefficients, Deformation, FD, GD, Jacobian, State, jacobian, rhs};
 use avalanche_simsol::solver::{Integrator, OdeSystem};
 use avalanche_simsol::{Method, Tolerances};
 use serde::Serialize;
@@ -164,7 +164,8 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
     let c = Coefficients::new(&p);
     let sys = Plain { c: &c };
     // Start past the series, from our own solution at t = 1 (smooth there).
-    let start = ours::solve(&StudyScenario { t_end: 1.0, ..sc.clone() }, Method::Dop853, ours::tolerances(1e-12)).expect("start");
+    let start = ours::solve(&StudyScenario { t_end: 1.0, ..sc.clone() }, Method::Dop853, ours::tolerances(1e-12))
+        .expect("start");
     let y0 = start.y.last().copied().expect("a row");
     let mut integ = Integrator::new(method, Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() });
     integ.reset(&sys, 1.0, State::from_column_slice(&y0));

@@ -23,7 +23,10 @@ fn study_runs_on_a_tiny_sweep() {
         assert!(csv.contains(solver), "{solver} missing from the CSV");
     }
     // Our default method reaches the reference on the Fig. 4 case at rtol 1e-6.
-    let line = csv.lines().find(|l| l.starts_with("fig4_stick,ours/dopri5,") && l.contains("rtol = 1e-6")).expect("a dopri5 point");
+    let line = csv
+        .lines()
+        .find(|l| l.starts_with("fig4_stick,ours/dopri5,") && l.contains("rtol = 1e-6"))
+        .expect("a dopri5 point");
     let err: f64 = line.split(',').nth(8).unwrap().parse().unwrap();
     assert!(err < 1e-4, "dopri5 error {err} on fig4_stick");
     for png in ["study/wp_fig4_stick.png", "study/wp_slope_flattens.png"] {

@@ -85,7 +85,14 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// Publishes a whole run of `s` and measures it; `rate = None` is as fast as possible.
-fn measure(publisher: &Session, subscriber: &Session, s: &Scenario, format: Format, rate: Option<f64>, tag: &str) -> Result<Figures, String> {
+fn measure(
+    publisher: &Session,
+    subscriber: &Session,
+    s: &Scenario,
+    format: Format,
+    rate: Option<f64>,
+    tag: &str,
+) -> Result<Figures, String> {
     let keys = Keys::new("bench", tag)?;
     let steps = steps_of(s);
     let received = Arc::new(Mutex::new(Received { at: Vec::with_capacity(steps as usize), bad: 0 }));
@@ -168,7 +175,8 @@ fn report(what: &str, f: &Figures) {
 }
 
 fn bench(a: &Args) -> Result<(), String> {
-    let port = std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map_err(|e| e.to_string())?.port();
+    let port =
+        std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map_err(|e| e.to_string())?.port();
     let subscriber = session(&format!("listen/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
     let publisher = session(&format!("connect/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
 
@@ -188,7 +196,8 @@ fn bench(a: &Args) -> Result<(), String> {
     let (rec, mut buf) = (summary.last, Vec::new());
     let t = Instant::now();
     for seq in 0..n {
-        a.encoding.encode_into(&avalanche_node::payload::StateMessage { scenario: "bench", seq, record: &rec }, &mut buf)?;
+        a.encoding
+            .encode_into(&avalanche_node::payload::StateMessage { scenario: "bench", seq, record: &rec }, &mut buf)?;
     }
     let encode = t.elapsed().as_secs_f64();
     println!("encoding {:?}, {} bytes per state message", a.encoding, buf.len());
@@ -198,7 +207,10 @@ fn bench(a: &Args) -> Result<(), String> {
     measure(&publisher, &subscriber, &scenario(10_000)?, a.encoding, None, "warmup")?;
     report("full speed", &measure(&publisher, &subscriber, &s, a.encoding, None, "full")?);
     let paced = scenario(a.paced_states)?;
-    report(&format!("paced at {:.0} states/s", a.paced_rate), &measure(&publisher, &subscriber, &paced, a.encoding, Some(a.paced_rate), "paced")?);
+    report(
+        &format!("paced at {:.0} states/s", a.paced_rate),
+        &measure(&publisher, &subscriber, &paced, a.encoding, Some(a.paced_rate), "paced")?,
+    );
     publisher.close().wait().map_err(|e| e.to_string())?;
     subscriber.close().wait().map_err(|e| e.to_string())?;
     Ok(())
