@@ -3,7 +3,7 @@
 
 use crate::outputs::Record;
 use crate::scenario::Scenario;
-use crate::simulation::{Event, SimError, Simulation};
+use crate::simulation::{Budget, Event, SimError, Simulation};
 
 /// The output times `k·dt` for `k = 0, 1, …` up to `t_end`, plus `t_end` itself when it is not on
 /// the grid (computed as `k·dt`, never by accumulation).
@@ -24,9 +24,21 @@ pub struct Summary {
 }
 
 /// Runs `scenario`, calling `sink` with each output record and `on_event` with each event
-/// (events come before the record of the output time that follows them).
+/// (events come before the record of the output time that follows them), within the default
+/// [`Budget`] for the whole run.
 pub fn run<E>(
     scenario: &Scenario,
+    sink: impl FnMut(&Record) -> Result<(), E>,
+    on_event: impl FnMut(&Event),
+) -> Result<Summary, RunError<E>> {
+    run_within(scenario, &Budget::default(), sink, on_event)
+}
+
+/// As [`run`], with `budget` bounding the integrator steps, the wall-clock time and cancellation
+/// of the whole run (not of each output interval).
+pub fn run_within<E>(
+    scenario: &Scenario,
+    budget: &Budget,
     mut sink: impl FnMut(&Record) -> Result<(), E>,
     mut on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
@@ -39,10 +51,15 @@ pub fn run<E>(
     sim.set_horizon(scenario.t_end);
     let mut rows = 0;
     for t in output_times(scenario.t_end, scenario.output_dt) {
-        sim.advance_to_with(t, &mut |e| {
-            events.push(*e);
-            on_event(e);
-        })
+        let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps), ..*budget };
+        sim.advance_to_within(
+            t,
+            &mut |e| {
+                events.push(*e);
+                on_event(e);
+            },
+            &left,
+        )
         .map_err(RunError::Sim)?;
         sink(&Record::of(&sim)).map_err(RunError::Sink)?;
         rows += 1;

@@ -9,6 +9,8 @@ use crate::model::{
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
 
 /// Below this dimensionless speed a decelerating pile counts as stopped (MODEL.md §6.3).
 pub const U_STOP: f64 = 1e-9;
@@ -208,6 +210,56 @@ impl Validity {
     }
 }
 
+/// The integrator steps one call of [`Simulation::advance_to_within`] may take by default.
+/// Every valid scenario needs far fewer (the sweep in `tests/sweep.rs` measures it); the bound
+/// turns a run that would not finish into an error that says so.
+pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
+
+/// How often (in integrator steps) the deadline and the cancel flag are looked at.
+const BUDGET_CHECK_EVERY: u64 = 64;
+
+/// The work one call may do: a number of integrator steps, a wall-clock deadline, and a flag
+/// another thread sets to stop it (a signal handler, an FMU's terminate).
+#[derive(Debug, Clone, Copy)]
+pub struct Budget<'a> {
+    pub max_steps: u64,
+    pub deadline: Option<Instant>,
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+impl Default for Budget<'_> {
+    fn default() -> Self {
+        Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: None }
+    }
+}
+
+impl Budget<'_> {
+    /// Why the call must stop now, after `steps` steps of it, if it must.
+    fn exceeded(&self, steps: u64, t: f64) -> Option<SimError> {
+        if steps >= self.max_steps {
+            return Some(SimError::WorkLimit { limit: Limit::Steps(self.max_steps), t });
+        }
+        if steps.is_multiple_of(BUDGET_CHECK_EVERY) {
+            if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Some(SimError::Cancelled { t });
+            }
+            if let Some(d) = self.deadline
+                && Instant::now() >= d
+            {
+                return Some(SimError::WorkLimit { limit: Limit::Deadline, t });
+            }
+        }
+        None
+    }
+}
+
+/// Which bound of a [`Budget`] was reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Limit {
+    Steps(u64),
+    Deadline,
+}
+
 /// Why a simulation could not go on.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SimError {
@@ -218,6 +270,15 @@ pub enum SimError {
         now: f64,
         requested: f64,
     },
+    /// The call used up its [`Budget`] at (dimensionless) time `t`.
+    WorkLimit {
+        limit: Limit,
+        t: f64,
+    },
+    /// The budget's cancel flag was set; the simulation stopped at `t`.
+    Cancelled {
+        t: f64,
+    },
 }
 
 impl fmt::Display for SimError {
@@ -225,6 +286,17 @@ impl fmt::Display for SimError {
         match self {
             SimError::Parameter(e) => e.fmt(f),
             SimError::Solver(e) => e.fmt(f),
+            SimError::WorkLimit { limit: Limit::Steps(n), t } => write!(
+                f,
+                "stopped after {n} integrator steps at t = {t:.6} without reaching the requested time: \
+                 the run needs more work than its step limit allows (raise max_steps, or shorten t_end)"
+            ),
+            SimError::WorkLimit { limit: Limit::Deadline, t } => write!(
+                f,
+                "stopped at t = {t:.6}: the wall-clock time limit was reached before the requested time \
+                 (raise the time limit, or shorten t_end)"
+            ),
+            SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6}"),
             SimError::BadTime { now, requested } => {
                 write!(
                     f,
@@ -448,9 +520,21 @@ impl Simulation {
 
     /// Advances to `t_target`, calling `on_event` for every event on the way.
     pub fn advance_to_with(&mut self, t_target: f64, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
+        self.advance_to_within(t_target, on_event, &Budget::default())
+    }
+
+    /// Advances to `t_target` within `budget`: when it is used up (or its cancel flag is set),
+    /// the simulation stays at the last state it reached, consistent, and the error says why.
+    pub fn advance_to_within(
+        &mut self,
+        t_target: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+    ) -> Result<(), SimError> {
         if !(t_target.is_finite() && t_target >= self.t) {
             return Err(SimError::BadTime { now: self.t, requested: t_target });
         }
+        let mut steps = 0u64;
         while self.t < t_target {
             match self.phase {
                 Phase::Still => {
@@ -503,7 +587,11 @@ impl Simulation {
                         self.report(t);
                         self.t = t_target;
                     } else {
+                        if let Some(e) = budget.exceeded(steps, self.t) {
+                            return Err(e);
+                        }
                         self.take_step(self.horizon.max(t_target))?;
+                        steps += 1;
                     }
                 }
             }
