@@ -77,6 +77,7 @@ fn main() {
                 method,
                 tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY },
                 model: Model::Spreading,
+                ..Options::default()
             };
             let methods = [Method::Dopri5, Method::Dop853, Method::Rodas4, Method::Auto];
             let runs: Vec<_> = methods.iter().map(|&m| time_solve(p, opts(m))).collect();

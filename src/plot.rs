@@ -75,7 +75,7 @@ pub fn run_cases(s: &Scenario) -> Result<Vec<Case>, String> {
         let c = s.case(k).map_err(|e| e.to_string())?;
         let label = match &s.sweep {
             Some(sw) => {
-                let v = sw.values[k].value();
+                let v = sw.values[k].0;
                 format!(
                     "{} = {}",
                     pretty_param(&sw.parameter),

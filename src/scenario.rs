@@ -1,14 +1,22 @@
-//! Scenario files (TOML, read with serde) in either parameter form, with an optional sweep of
-//! one parameter (the family of curves of a figure panel).
+//! Scenarios: the values a user gives, by the keys of the parameter table, in either form, and
+//! the validated run they make. [`Inputs`] is the one scenario structure of the TOML files, the
+//! study's and the tests' JSON data, the CLI's overrides and the Python package; every value goes
+//! through the table's ranges, and every message names the key the user wrote.
 
-use crate::model::{DimensionlessInputs, Parameters, PhysicalInputs};
-use crate::simulation::{Model, Options};
-use crate::solver::{Method, Tolerances};
+use crate::model::table::{Kind, MAX_ROWS};
+use crate::model::{
+    DimensionlessInputs, MaybeInf, ParamId, ParamSpec, ParameterError, Parameters, PhysicalInputs, Scales,
+};
+use crate::simulation::Options;
+use crate::solver::Tolerances;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
 
-/// A scenario that could not be read: the message says what and where.
+pub use crate::model::Form;
+
+/// A scenario that could not be read or built: the message says what and where.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ScenarioError(pub String);
 
@@ -20,134 +28,304 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// A number, or "inf" / "infinity" for no Voellmy drag.
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(untagged)]
-enum MaybeInf {
-    Num(f64),
-    Word(InfWord),
+/// The sections that hold no parameter but describe the scenario.
+const META: &[&str] = &["name", "description", "sweep"];
+
+/// The values of one scenario as a user gives them: by parameter, in the display units of the
+/// table (degrees for angles, 1-based positions for a choice), in one form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Inputs {
+    pub form: Form,
+    values: BTreeMap<ParamId, f64>,
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-enum InfWord {
-    #[serde(rename = "inf", alias = "infinity", alias = "Inf", alias = "Infinity")]
-    Inf,
+impl Inputs {
+    pub fn new(form: Form) -> Self {
+        Inputs { form, values: BTreeMap::new() }
+    }
+
+    /// The key of `id` in this form (the name users see in messages).
+    pub fn key_of(&self, id: ParamId) -> String {
+        key_name(self.form, id)
+    }
+
+    /// The parameter of `key` in this form; an unknown key, or one of the other form, is an
+    /// error that says which keys there are.
+    pub fn spec(&self, key: &str) -> Result<&'static ParamSpec, ScenarioError> {
+        if let Some(s) = ParamSpec::by_key(self.form, key) {
+            return Ok(s);
+        }
+        let other = match self.form {
+            Form::Physical => Form::Dimensionless,
+            Form::Dimensionless => Form::Physical,
+        };
+        if ParamSpec::by_key(other, key).is_some() {
+            return Err(ScenarioError(format!(
+                "`{key}` is a key of the {} form, but this scenario is {}: its keys are {}",
+                other.name(),
+                self.form.name(),
+                keys(self.form).join(", ")
+            )));
+        }
+        Err(ScenarioError(format!(
+            "unknown key `{key}`: the {} form's keys are {}",
+            self.form.name(),
+            keys(self.form).join(", ")
+        )))
+    }
+
+    /// Sets `key` to `value` (in the key's display unit), checked against its range.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), ScenarioError> {
+        let spec = self.spec(key)?;
+        self.set_id(spec.id, value)
+    }
+
+    /// Sets the parameter `id` to `value` (display unit), checked against its range.
+    pub fn set_id(&mut self, id: ParamId, value: f64) -> Result<(), ScenarioError> {
+        let spec = id.spec();
+        spec.check(spec.to_si(value)).map_err(|e| self.error(&e))?;
+        self.values.insert(id, value);
+        Ok(())
+    }
+
+    /// Sets `key` from a word: a choice's name (`method = "rodas4"`), or `inf` for a real that
+    /// accepts infinity.
+    pub fn set_text(&mut self, key: &str, text: &str) -> Result<(), ScenarioError> {
+        let spec = self.spec(key)?;
+        match spec.kind {
+            Kind::Choice { names } => match spec.choice(text) {
+                Some(v) => self.set_id(spec.id, v),
+                None => Err(ScenarioError(format!("`{key}` = \"{text}\" is not one of {}", names.join(", ")))),
+            },
+            Kind::Real { range, .. } if range.max.is_infinite() => match MaybeInf::parse(text) {
+                Some(v) => self.set_id(spec.id, v),
+                None => Err(ScenarioError(format!(
+                    "`{key}` = \"{text}\" is not a number: give a number in {}, or \"inf\"",
+                    spec.allowed()
+                ))),
+            },
+            _ => Err(ScenarioError(format!("`{key}` = \"{text}\" is not a number: give {}", spec.allowed()))),
+        }
+    }
+
+    /// Sets `key` from a TOML value (a number, or a word as [`Inputs::set_text`] takes).
+    fn set_toml(&mut self, key: &str, v: &toml::Value) -> Result<(), ScenarioError> {
+        match v {
+            toml::Value::Float(x) => self.set(key, *x),
+            toml::Value::Integer(i) => self.set(key, *i as f64),
+            toml::Value::String(s) => self.set_text(key, s),
+            other => {
+                let spec = self.spec(key)?;
+                Err(ScenarioError(format!("`{key}` = {other} is not a value: give {}", spec.allowed())))
+            }
+        }
+    }
+
+    /// The value of `id` as given (display unit), or its default.
+    pub fn get(&self, id: ParamId) -> Option<f64> {
+        self.values.get(&id).copied().or(id.spec().default)
+    }
+
+    /// The value of `id` in SI, or the error that it is missing.
+    fn si(&self, id: ParamId) -> Result<f64, ParameterError> {
+        let spec = id.spec();
+        self.get(id).map(|v| spec.to_si(v)).ok_or(ParameterError::Missing { id })
+    }
+
+    /// A parameter error in this form's words.
+    pub fn error(&self, e: &ParameterError) -> ScenarioError {
+        ScenarioError(e.render(&|id| self.key_of(id)))
+    }
+
+    /// Every value given, by key, in the table's order.
+    pub fn given(&self) -> Vec<(&'static str, f64)> {
+        self.values.iter().filter_map(|(id, v)| id.spec().key(self.form).map(|k| (k.key, *v))).collect()
+    }
+
+    /// Reads the parameter tables of a scenario file: every table but the meta sections holds
+    /// keys of the form, each in its own section.
+    fn from_toml(form: Form, table: &toml::Table) -> Result<Self, ScenarioError> {
+        let mut inputs = Inputs::new(form);
+        for (section, body) in table {
+            if META.contains(&section.as_str()) {
+                continue;
+            }
+            let toml::Value::Table(body) = body else {
+                return Err(ScenarioError(format!("`{section}` must be a table [{section}]")));
+            };
+            let here = section_keys(form, section);
+            if here.is_empty() {
+                let sections: Vec<&str> = sections(form);
+                return Err(ScenarioError(format!(
+                    "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep])",
+                    form.name(),
+                    sections.join("], [")
+                )));
+            }
+            for (key, v) in body {
+                let spec = match inputs.spec(key) {
+                    Ok(s) => s,
+                    Err(_)
+                        if ParamSpec::by_key(form, key).is_none()
+                            && !keys_of_other_form(form).contains(&key.as_str()) =>
+                    {
+                        return Err(ScenarioError(format!(
+                            "unknown key `{key}` in [{section}]: its keys are {}",
+                            here.join(", ")
+                        )));
+                    }
+                    Err(e) => return Err(ScenarioError(format!("[{section}] {}", e.0))),
+                };
+                let want = spec.key(form).map_or("", |k| k.section);
+                if want != section {
+                    return Err(ScenarioError(format!("`{key}` belongs in [{want}], not in [{section}]")));
+                }
+                inputs.set_toml(key, v)?;
+            }
+        }
+        Ok(inputs)
+    }
+
+    /// Validates everything and forms the run.
+    pub fn build(&self) -> Result<Run, ScenarioError> {
+        self.build_run().map_err(|e| self.error(&e))
+    }
+
+    fn build_run(&self) -> Result<Run, ParameterError> {
+        use ParamId::*;
+        let params = match self.form {
+            Form::Dimensionless => Parameters::from_dimensionless(&DimensionlessInputs {
+                eps_x: self.si(EpsX)?,
+                eps_xy: self.si(EpsXy)?,
+                xi: self.si(Xi)?,
+                zeta: self.si(Slope)?,
+                phi: self.si(InternalFriction)?,
+                delta_front: self.si(BedFront)?,
+                delta_rear: self.si(BedRear)?,
+                u0: self.si(U0)?,
+                length_scale_m: self.si(LengthScale)?,
+                gravity_m_per_s2: self.si(Gravity)?,
+            })?,
+            Form::Physical => Parameters::from_physical(&PhysicalInputs {
+                semi_length_m: self.si(SemiLength)?,
+                semi_width_m: self.si(SemiWidth)?,
+                height_m: self.si(Height)?,
+                gravity_m_per_s2: self.si(Gravity)?,
+                slope_rad: self.si(Slope)?,
+                internal_friction_rad: self.si(InternalFriction)?,
+                bed_front_rad: self.si(BedFront)?,
+                bed_rear_rad: self.si(BedRear)?,
+                voellmy_xi_m_per_s2: self.si(VoellmyXi)?,
+                u0_m_per_s: self.si(InitialSpeed)?,
+            })?,
+        };
+        let time = Times { form: self.form, scales: params.scales };
+        let t_end = time.dimensionless(self, TEnd, TEndS)?;
+        let output_dt = time.dimensionless(self, OutputDt, OutputDtS)?;
+        let rows = (t_end / output_dt).floor() + 1.0;
+        if rows > MAX_ROWS {
+            return Err(ParameterError::TooManyRows { rows });
+        }
+        let h_fixed = match (self.form, self.values.get(&Rk4StepS)) {
+            (Form::Physical, Some(_)) => time.dimensionless(self, Rk4Step, Rk4StepS)?,
+            _ => self.si(Rk4Step)?,
+        };
+        let options = Options {
+            method: crate::solver::Method::ALL[self.si(ParamId::Method)? as usize - 1],
+            tol: Tolerances { rtol: self.si(Rtol)?, atol: self.si(Atol)?, h_fixed, h_max: f64::INFINITY },
+            model: if self.si(ParamId::Model)? == 2.0 {
+                crate::simulation::Model::Rigid
+            } else {
+                crate::simulation::Model::Spreading
+            },
+            max_steps: self.si(MaxSteps)? as u64,
+        };
+        options.validate()?;
+        Ok(Run { params, options, t_end, output_dt })
+    }
 }
 
-impl MaybeInf {
-    fn value(self) -> f64 {
-        match self {
-            MaybeInf::Num(v) => v,
-            MaybeInf::Word(_) => f64::INFINITY,
+/// A time of the scenario's form made dimensionless (seconds divided by T = sqrt(L_x/g)), and
+/// checked against the dimensionless range.
+struct Times {
+    form: Form,
+    scales: Scales,
+}
+
+impl Times {
+    fn dimensionless(&self, inputs: &Inputs, dimless: ParamId, seconds: ParamId) -> Result<f64, ParameterError> {
+        match self.form {
+            Form::Dimensionless => inputs.si(dimless),
+            Form::Physical => {
+                let t = inputs.si(seconds)? / self.scales.time();
+                let from: &'static [ParamId] = match seconds {
+                    ParamId::TEndS => &[ParamId::TEndS, ParamId::SemiLength, ParamId::Gravity],
+                    ParamId::OutputDtS => &[ParamId::OutputDtS, ParamId::SemiLength, ParamId::Gravity],
+                    _ => &[ParamId::Rk4StepS, ParamId::SemiLength, ParamId::Gravity],
+                };
+                dimless.spec().check(t).map_err(|_| ParameterError::Derived { id: dimless, value: t, from })?;
+                Ok(t)
+            }
         }
     }
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct File {
-    name: Option<String>,
-    description: Option<String>,
-    dimensionless: Option<Dimless>,
-    pile: Option<Pile>,
-    friction: Option<Friction>,
-    slope: Option<Slope>,
-    run: Run,
-    sweep: Option<Sweep>,
+/// The key of `id` in `form`, or its canonical name when it has none there.
+fn key_name(form: Form, id: ParamId) -> String {
+    let spec = id.spec();
+    spec.key(form).map_or(spec.name, |k| k.key).to_string()
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Dimless {
-    eps_x: f64,
-    eps_xy: f64,
-    xi: MaybeInf,
-    zeta_deg: f64,
-    phi_deg: f64,
-    delta_front_deg: f64,
-    delta_rear_deg: f64,
-    #[serde(default)]
-    u0: f64,
-    #[serde(default = "one")]
-    length_scale_m: f64,
-    #[serde(default = "gravity")]
-    gravity_m_per_s2: f64,
+/// The keys of a form, in the table's order.
+fn keys(form: Form) -> Vec<&'static str> {
+    crate::model::PARAMETERS.iter().filter_map(|p| p.key(form).map(|k| k.key)).collect()
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Pile {
-    semi_length_m: f64,
-    semi_width_m: f64,
-    height_m: f64,
-    #[serde(default)]
-    initial_speed_m_per_s: f64,
-    #[serde(default = "gravity")]
-    gravity_m_per_s2: f64,
+/// The keys of one section of a form.
+fn section_keys(form: Form, section: &str) -> Vec<&'static str> {
+    crate::model::PARAMETERS
+        .iter()
+        .filter_map(|p| p.key(form).filter(|k| k.section == section).map(|k| k.key))
+        .collect()
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Friction {
-    internal_deg: f64,
-    bed_front_deg: f64,
-    bed_rear_deg: f64,
-    voellmy_xi_m_per_s2: Option<MaybeInf>,
+/// The sections of a form, in the table's order of first use.
+fn sections(form: Form) -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for k in crate::model::PARAMETERS.iter().filter_map(|p| p.key(form)) {
+        if !out.contains(&k.section) {
+            out.push(k.section);
+        }
+    }
+    out
 }
 
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct Slope {
-    angle_deg: f64,
+/// The keys of the form other than `form`.
+fn keys_of_other_form(form: Form) -> Vec<&'static str> {
+    keys(match form {
+        Form::Physical => Form::Dimensionless,
+        Form::Dimensionless => Form::Physical,
+    })
 }
 
-#[derive(Debug, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
-struct Run {
-    t_end: Option<f64>,
-    output_dt: Option<f64>,
-    t_end_s: Option<f64>,
-    output_dt_s: Option<f64>,
-    method: Option<Method>,
-    rtol: Option<f64>,
-    atol: Option<f64>,
-    /// Step of the fixed-step method, in the scenario's time unit.
-    rk4_step: Option<f64>,
-    model: Option<Model>,
+/// The validated run a scenario's inputs make.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Run {
+    pub params: Parameters,
+    pub options: Options,
+    /// End time, dimensionless.
+    pub t_end: f64,
+    /// Output interval, dimensionless.
+    pub output_dt: f64,
 }
 
-/// The family of one figure panel: `parameter` (a key of `[dimensionless]`, or `section.key`)
-/// takes each of `values` in turn.
+/// The family of one figure panel: `parameter` (a key of the scenario's form) takes each of
+/// `values` in turn.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Sweep {
     pub parameter: String,
-    pub values: Vec<MaybeInfPub>,
-}
-
-/// A sweep value: a number or "inf".
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(transparent)]
-pub struct MaybeInfPub(MaybeInf);
-
-impl MaybeInfPub {
-    pub fn value(self) -> f64 {
-        self.0.value()
-    }
-}
-
-fn one() -> f64 {
-    1.0
-}
-fn gravity() -> f64 {
-    9.81
-}
-
-/// The form the scenario was written in; it sets the unit of times given and written.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Form {
-    Physical,
-    Dimensionless,
+    pub values: Vec<MaybeInf>,
 }
 
 /// A validated scenario.
@@ -163,8 +341,8 @@ pub struct Scenario {
     /// Output interval, dimensionless.
     pub output_dt: f64,
     pub sweep: Option<Sweep>,
-    /// The table the scenario was read from (to apply sweep cases).
-    source: toml::Table,
+    /// The values it was built from.
+    pub inputs: Inputs,
 }
 
 impl Scenario {
@@ -179,123 +357,59 @@ impl Scenario {
     /// Parses a scenario from TOML text.
     pub fn from_toml(text: &str, default_name: &str) -> Result<Self, ScenarioError> {
         let table: toml::Table = text.parse().map_err(|e: toml::de::Error| ScenarioError(e.to_string()))?;
-        Self::from_table(table, default_name)
+        let text_of = |key: &str| -> Result<Option<String>, ScenarioError> {
+            match table.get(key) {
+                None => Ok(None),
+                Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+                Some(v) => Err(ScenarioError(format!("`{key}` must be a string, not {v}"))),
+            }
+        };
+        let name = text_of("name")?.unwrap_or_else(|| default_name.to_string());
+        let description = text_of("description")?;
+        let sweep = match table.get("sweep") {
+            None => None,
+            Some(v) => {
+                Some(v.clone().try_into::<Sweep>().map_err(|e| ScenarioError(format!("[sweep]: {}", e.message())))?)
+            }
+        };
+        let form = form_of(&table)?;
+        let inputs = Inputs::from_toml(form, &table)?;
+        Self::new(name, description, inputs, sweep)
     }
 
-    fn from_table(table: toml::Table, default_name: &str) -> Result<Self, ScenarioError> {
-        let file: File = table.clone().try_into().map_err(|e: toml::de::Error| ScenarioError(e.to_string()))?;
-        let (form, params) = match (&file.dimensionless, &file.pile, &file.friction, &file.slope) {
-            (Some(d), None, None, None) => (
-                Form::Dimensionless,
-                Parameters::from_dimensionless(&DimensionlessInputs {
-                    eps_x: d.eps_x,
-                    eps_xy: d.eps_xy,
-                    xi: d.xi.value(),
-                    zeta: d.zeta_deg.to_radians(),
-                    phi: d.phi_deg.to_radians(),
-                    delta_front: d.delta_front_deg.to_radians(),
-                    delta_rear: d.delta_rear_deg.to_radians(),
-                    u0: d.u0,
-                    length_scale_m: d.length_scale_m,
-                    gravity_m_per_s2: d.gravity_m_per_s2,
-                }),
-            ),
-            (None, Some(p), Some(f), Some(s)) => (
-                Form::Physical,
-                Parameters::from_physical(&PhysicalInputs {
-                    semi_length_m: p.semi_length_m,
-                    semi_width_m: p.semi_width_m,
-                    height_m: p.height_m,
-                    gravity_m_per_s2: p.gravity_m_per_s2,
-                    slope_rad: s.angle_deg.to_radians(),
-                    internal_friction_rad: f.internal_deg.to_radians(),
-                    bed_front_rad: f.bed_front_deg.to_radians(),
-                    bed_rear_rad: f.bed_rear_deg.to_radians(),
-                    voellmy_xi_m_per_s2: f.voellmy_xi_m_per_s2.map_or(f64::INFINITY, MaybeInf::value),
-                    u0_m_per_s: p.initial_speed_m_per_s,
-                }),
-            ),
-            (None, None, None, None) => {
-                return Err(ScenarioError(
-                    "no parameters: give either a [dimensionless] table or the physical tables [pile], [friction] and [slope]".into(),
-                ));
-            }
-            (Some(_), _, _, _) => {
-                return Err(ScenarioError(
-                    "give either [dimensionless] or the physical tables [pile], [friction], [slope], not both".into(),
-                ));
-            }
-            _ => {
-                return Err(ScenarioError(
-                    "the physical form needs all three tables [pile], [friction] and [slope]".into(),
-                ));
-            }
-        };
-        let params = params.map_err(|e| ScenarioError(format!("{e}")))?;
-        let time_scale = match form {
-            Form::Physical => params.scales.time(),
-            Form::Dimensionless => 1.0,
-        };
-        let r = &file.run;
-        let pick = |dimless: Option<f64>, phys: Option<f64>, what: &str| -> Result<f64, ScenarioError> {
-            match (form, dimless, phys) {
-                (Form::Dimensionless, Some(v), None) => Ok(v),
-                (Form::Physical, None, Some(v)) => Ok(v / time_scale),
-                (Form::Dimensionless, _, Some(_)) => Err(ScenarioError(format!(
-                    "[run] {what}_s is for the physical form; the dimensionless form takes {what}"
-                ))),
-                (Form::Physical, Some(_), _) => Err(ScenarioError(format!(
-                    "[run] {what} is for the dimensionless form; the physical form takes {what}_s (seconds)"
-                ))),
-                (Form::Dimensionless, None, None) => {
-                    Err(ScenarioError(format!("[run] needs {what} (dimensionless time)")))
-                }
-                (Form::Physical, None, None) => Err(ScenarioError(format!("[run] needs {what}_s (seconds)"))),
-            }
-        };
-        let t_end = pick(r.t_end, r.t_end_s, "t_end")?;
-        let output_dt = pick(r.output_dt, r.output_dt_s, "output_dt")?;
-        let defaults = Options::default();
-        let options = Options {
-            method: r.method.unwrap_or(defaults.method),
-            tol: Tolerances {
-                rtol: r.rtol.unwrap_or(defaults.tol.rtol),
-                atol: r.atol.unwrap_or(defaults.tol.atol),
-                h_fixed: r.rk4_step.map_or(defaults.tol.h_fixed, |h| h / time_scale),
-                h_max: defaults.tol.h_max,
-            },
-            model: r.model.unwrap_or_default(),
-        };
-        let s = Scenario {
-            name: file.name.clone().unwrap_or_else(|| default_name.to_string()),
-            description: file.description.clone(),
-            form,
-            params,
-            options,
-            t_end,
-            output_dt,
-            sweep: file.sweep.clone(),
-            source: table,
-        };
-        s.validate_run()?;
-        Ok(s)
+    /// A scenario from its inputs.
+    pub fn new(
+        name: String,
+        description: Option<String>,
+        inputs: Inputs,
+        sweep: Option<Sweep>,
+    ) -> Result<Self, ScenarioError> {
+        let run = inputs.build()?;
+        Ok(Scenario {
+            name,
+            description,
+            form: inputs.form,
+            params: run.params,
+            options: run.options,
+            t_end: run.t_end,
+            output_dt: run.output_dt,
+            sweep,
+            inputs,
+        })
     }
 
-    /// Checks the run settings (times and numerical options).
-    pub fn validate_run(&self) -> Result<(), ScenarioError> {
-        if !(self.t_end.is_finite() && self.t_end >= 0.0) {
-            return Err(ScenarioError(format!("t_end = {} must be a finite time ≥ 0", self.t_end)));
-        }
-        if !(self.output_dt.is_finite() && self.output_dt > 0.0) {
-            return Err(ScenarioError(format!("output_dt = {} must be a finite interval > 0", self.output_dt)));
-        }
-        if self.t_end / self.output_dt > 1e8 {
-            return Err(ScenarioError(format!(
-                "t_end / output_dt = {:e} rows is more than 1e8: choose a larger output_dt",
-                self.t_end / self.output_dt
-            )));
-        }
-        self.options.validate().map_err(|e| ScenarioError(e.to_string()))
+    /// The scenario with `key` set to `value` (display unit), validated again.
+    pub fn with(&self, key: &str, value: f64) -> Result<Scenario, ScenarioError> {
+        let mut inputs = self.inputs.clone();
+        inputs.set(key, value)?;
+        Scenario::new(self.name.clone(), self.description.clone(), inputs, self.sweep.clone())
+    }
+
+    /// The scenario with `key` set from a word (a method's name, `inf`), validated again.
+    pub fn with_text(&self, key: &str, text: &str) -> Result<Scenario, ScenarioError> {
+        let mut inputs = self.inputs.clone();
+        inputs.set_text(key, text)?;
+        Scenario::new(self.name.clone(), self.description.clone(), inputs, self.sweep.clone())
     }
 
     /// The number of cases of the sweep (1 without a sweep).
@@ -320,24 +434,10 @@ impl Scenario {
                 sweep.values.len().saturating_sub(1)
             ))
         })?;
-        let (section, key) = match sweep.parameter.split_once('.') {
-            Some((s, k)) => (s.to_string(), k.to_string()),
-            None => ("dimensionless".to_string(), sweep.parameter.clone()),
-        };
-        let mut table = self.source.clone();
-        let sec = table
-            .get_mut(&section)
-            .and_then(|s| s.as_table_mut())
-            .ok_or_else(|| ScenarioError(format!("sweep parameter {}: no table [{section}]", sweep.parameter)))?;
-        let val = v.value();
-        sec.insert(key, if val.is_infinite() { toml::Value::String("inf".into()) } else { toml::Value::Float(val) });
-        let mut s = Scenario::from_table(table, &self.name)?;
-        s.name = format!(
-            "{}[{}={}]",
-            self.name,
-            sweep.parameter,
-            if val.is_infinite() { "inf".into() } else { format!("{val}") }
-        );
+        let key = sweep.parameter.rsplit('.').next().unwrap_or_default();
+        let mut s = self.with(key, v.0).map_err(|e| ScenarioError(format!("[sweep] case {k}: {}", e.0)))?;
+        let shown = if v.0.is_infinite() { "inf".to_string() } else { format!("{}", v.0) };
+        s.name = format!("{}[{}={shown}]", self.name, sweep.parameter);
         Ok(s)
     }
 
@@ -347,5 +447,71 @@ impl Scenario {
             Form::Physical => t / self.params.scales.time(),
             Form::Dimensionless => t,
         }
+    }
+}
+
+/// The form of a scenario file: [dimensionless], or the physical tables [pile], [friction],
+/// [slope].
+fn form_of(table: &toml::Table) -> Result<Form, ScenarioError> {
+    let has = |s: &str| table.contains_key(s);
+    let physical = ["pile", "friction", "slope"];
+    match (has("dimensionless"), physical.iter().filter(|s| has(s)).count()) {
+        (true, 0) => Ok(Form::Dimensionless),
+        (false, 3) => Ok(Form::Physical),
+        (false, 0) => Err(ScenarioError(
+            "no parameters: give either a [dimensionless] table or the physical tables [pile], [friction] and [slope]"
+                .into(),
+        )),
+        (true, _) => Err(ScenarioError(
+            "give either [dimensionless] or the physical tables [pile], [friction], [slope], not both".into(),
+        )),
+        (false, _) => {
+            let missing: Vec<&str> = physical.iter().copied().filter(|s| !has(s)).collect();
+            Err(ScenarioError(format!(
+                "the physical form needs all three tables [pile], [friction] and [slope]: [{}] is missing",
+                missing.join("], [")
+            )))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::simulation::Model;
+    use crate::solver::Method;
+
+    const GOOD: &str = "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n\
+                        delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 10.0\noutput_dt = 0.1\n";
+
+    #[test]
+    fn the_tables_choices_are_the_methods_and_models_in_order() {
+        use crate::model::table::{METHOD_NAMES, MODEL_NAMES};
+        for (i, m) in Method::ALL.iter().enumerate() {
+            assert_eq!(METHOD_NAMES[i], m.name());
+        }
+        assert_eq!(MODEL_NAMES, ["spreading", "rigid"]);
+        let s = Scenario::from_toml(&format!("{GOOD}model = \"rigid\"\n"), "t").unwrap();
+        assert_eq!(s.options.model, Model::Rigid);
+    }
+
+    #[test]
+    fn overrides_go_through_the_table_and_name_the_key() {
+        let s = Scenario::from_toml(GOOD, "t").unwrap();
+        assert_eq!(s.with("eps_x", 0.25).unwrap().params.eps_x, 0.25);
+        let e = s.with("zeta_deg", -1.0).unwrap_err().0;
+        assert_eq!(e, "`zeta_deg` = -1 deg is out of range: allowed [0, 89] deg");
+        let e = s.with("angle_deg", 30.0).unwrap_err().0;
+        assert!(e.starts_with("`angle_deg` is a key of the physical form"), "{e}");
+        assert_eq!(s.with_text("method", "rodas4").unwrap().options.method, Method::Rodas4);
+        assert!(s.with_text("xi", "Infinity").unwrap().params.tunables.xi.is_infinite());
+    }
+
+    #[test]
+    fn physical_times_are_checked_in_time_scales_and_name_their_inputs() {
+        let text = "[pile]\nsemi_length_m = 100.0\nsemi_width_m = 100.0\nheight_m = 10.0\n[friction]\ninternal_deg = 35.0\n\
+                    bed_front_deg = 35.0\nbed_rear_deg = 25.0\n[slope]\nangle_deg = 40.0\n[run]\nt_end_s = 1e9\noutput_dt_s = 1e4\n";
+        let e = Scenario::from_toml(text, "t").unwrap_err().0;
+        assert!(e.starts_with("`t_end_s` and `semi_length_m` and `gravity_m_per_s2` give t_end = 3.13209e8"), "{e}");
     }
 }

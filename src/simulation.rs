@@ -3,8 +3,8 @@
 //! simulation is plain `Copy` data, so a snapshot is a copy).
 
 use crate::model::{
-    Axis, Coefficients, Deformation, F, FD, G, GD, ParameterError, Parameters, Series, State, Tunables, UC, XC,
-    centre_closed_form, centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
+    Axis, Coefficients, Deformation, F, FD, G, GD, ParamId, ParameterError, Parameters, Series, State, Tunables, UC,
+    XC, centre_closed_form, centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
 };
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
@@ -32,33 +32,31 @@ pub struct Options {
     pub method: Method,
     pub tol: Tolerances,
     pub model: Model,
+    /// Most integrator steps one call of [`Simulation::advance_to_with`] may take.
+    pub max_steps: u64,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { method: Method::Dopri5, tol: Tolerances::default(), model: Model::Spreading }
+        Options {
+            method: Method::Dopri5,
+            tol: Tolerances::default(),
+            model: Model::Spreading,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
     }
 }
 
 impl Options {
+    /// Checks every option against the parameter table (atol > 0: a component can be exactly 0
+    /// for good, g' while the pile sticks, and a pure relative scale would divide by zero there).
     pub fn validate(&self) -> Result<(), ParameterError> {
         let t = &self.tol;
-        let bad = |name, value, allowed: &str| Err(ParameterError { name, value, allowed: allowed.into() });
-        if !(t.rtol.is_finite() && t.rtol >= 1e-15 && t.rtol < 1.0) {
-            return bad("rtol", t.rtol, "[1e-15, 1)");
-        }
-        // atol > 0: a component can be exactly 0 for good (g' while the pile sticks), and a pure
-        // relative scale would divide by zero there.
-        if !(t.atol.is_finite() && t.atol > 0.0 && t.atol < 1.0) {
-            return bad("atol", t.atol, "(0, 1): the absolute tolerance must be > 0");
-        }
-        if !(t.h_fixed.is_finite() && t.h_fixed > 0.0) {
-            return bad("h_fixed", t.h_fixed, "a finite number > 0");
-        }
-        if !(t.h_max > 0.0) {
-            return bad("h_max", t.h_max, "> 0 (infinity allowed)");
-        }
-        Ok(())
+        ParamId::Rtol.spec().check(t.rtol)?;
+        ParamId::Atol.spec().check(t.atol)?;
+        ParamId::Rk4Step.spec().check(t.h_fixed)?;
+        ParamId::HMax.spec().check(t.h_max)?;
+        ParamId::MaxSteps.spec().check(self.max_steps as f64)
     }
 }
 
@@ -520,7 +518,7 @@ impl Simulation {
 
     /// Advances to `t_target`, calling `on_event` for every event on the way.
     pub fn advance_to_with(&mut self, t_target: f64, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
-        self.advance_to_within(t_target, on_event, &Budget::default())
+        self.advance_to_within(t_target, on_event, &Budget { max_steps: self.opts.max_steps, ..Budget::default() })
     }
 
     /// Advances to `t_target` within `budget`: when it is used up (or its cancel flag is set),

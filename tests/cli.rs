@@ -85,8 +85,8 @@ fn overrides_apply_and_output_goes_to_a_file() {
 fn bad_scenarios_exit_non_zero_with_a_message_naming_the_problem() {
     let good = std::fs::read_to_string(example("fig04_eps_xy_1.toml")).unwrap();
     for (name, text, expect) in [
-        ("unknown.toml", good.replace("[run]", "[run]\nspeed = 3"), "unknown field `speed`"),
-        ("missing.toml", good.replace("phi_deg = 35.0", ""), "missing field `phi_deg`"),
+        ("unknown.toml", good.replace("[run]", "[run]\nspeed = 3"), "unknown key `speed` in [run]: its keys are"),
+        ("missing.toml", good.replace("phi_deg = 35.0", ""), "`phi_deg` is missing"),
         ("range.toml", good.replace("eps_xy = 1.0", "eps_xy = -1.0"), "eps_xy"),
         ("syntax.toml", "[dimensionless\n".to_string(), "TOML"),
     ] {

@@ -1,7 +1,7 @@
 //! Every error path: a typed error naming the parameter, its value and the allowed range; the
 //! simulation unchanged after a refused call; scenario files with unknown keys or missing values.
 
-use avalanche_simsol::model::{DimensionlessInputs, PhysicalInputs};
+use avalanche_simsol::model::{DimensionlessInputs, ParamId, PhysicalInputs};
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{EventKind, Mode, SimError, Simulation};
 use avalanche_simsol::{Method, Options, Parameters, Tolerances, Tunables};
@@ -36,42 +36,43 @@ fn physical() -> PhysicalInputs {
     }
 }
 
-fn dimless_err(f: impl Fn(&mut DimensionlessInputs)) -> (String, f64, String) {
+fn dimless_err(f: impl Fn(&mut DimensionlessInputs)) -> (Vec<ParamId>, String) {
     let mut d = dimless();
     f(&mut d);
     let e = Parameters::from_dimensionless(&d).expect_err("must be refused");
-    (e.name.to_string(), e.value, e.to_string())
+    (e.params(), e.to_string())
 }
 
 #[test]
 fn invalid_dimensionless_parameters_are_named_with_value_and_range() {
     type Change = Box<dyn Fn(&mut DimensionlessInputs)>;
-    let cases: Vec<(&str, Change)> = vec![
-        ("eps_x", Box::new(|d| d.eps_x = 0.0)),
-        ("eps_x", Box::new(|d| d.eps_x = f64::NAN)),
-        ("eps_x", Box::new(|d| d.eps_x = f64::INFINITY)),
-        ("eps_xy", Box::new(|d| d.eps_xy = -1.0)),
-        ("eps_xy", Box::new(|d| d.eps_xy = 0.0)),
-        ("xi", Box::new(|d| d.xi = 0.0)),
-        ("xi", Box::new(|d| d.xi = f64::NAN)),
-        ("xi", Box::new(|d| d.xi = -5.0)),
-        ("zeta", Box::new(|d| d.zeta = 90f64.to_radians())),
-        ("zeta", Box::new(|d| d.zeta = -0.1)),
-        ("phi", Box::new(|d| d.phi = 0.0)),
-        ("delta_front", Box::new(|d| d.delta_front = f64::NAN)),
-        ("delta_rear", Box::new(|d| d.delta_rear = -0.01)),
-        ("delta_mean", Box::new(|d| d.delta_front = 40f64.to_radians())),
-        ("u0", Box::new(|d| d.u0 = -1.0)),
-        ("u0", Box::new(|d| d.u0 = f64::INFINITY)),
-        ("length_scale_m", Box::new(|d| d.length_scale_m = 0.0)),
+    use ParamId::*;
+    let cases: Vec<(ParamId, Change)> = vec![
+        (EpsX, Box::new(|d| d.eps_x = 0.0)),
+        (EpsX, Box::new(|d| d.eps_x = f64::NAN)),
+        (EpsX, Box::new(|d| d.eps_x = f64::INFINITY)),
+        (EpsXy, Box::new(|d| d.eps_xy = -1.0)),
+        (EpsXy, Box::new(|d| d.eps_xy = 0.0)),
+        (Xi, Box::new(|d| d.xi = 0.0)),
+        (Xi, Box::new(|d| d.xi = f64::NAN)),
+        (Xi, Box::new(|d| d.xi = -5.0)),
+        (Slope, Box::new(|d| d.zeta = 90f64.to_radians())),
+        (Slope, Box::new(|d| d.zeta = -0.1)),
+        (InternalFriction, Box::new(|d| d.phi = -0.01)),
+        (BedFront, Box::new(|d| d.delta_front = f64::NAN)),
+        (BedRear, Box::new(|d| d.delta_rear = -0.01)),
+        (U0, Box::new(|d| d.u0 = -1.0)),
+        (U0, Box::new(|d| d.u0 = f64::INFINITY)),
+        (LengthScale, Box::new(|d| d.length_scale_m = 0.0)),
     ];
-    for (name, f) in cases {
-        let (n, _, msg) = dimless_err(f);
-        assert_eq!(n, name, "{msg}");
-        assert!(msg.contains(name) && msg.contains("allowed"), "{msg}");
+    for (id, f) in cases {
+        let (ids, msg) = dimless_err(f);
+        assert_eq!(ids, vec![id], "{msg}");
+        assert!(msg.contains(id.spec().name) && msg.contains("allowed"), "{msg}");
     }
-    let (_, v, msg) = dimless_err(|d| d.delta_front = 40f64.to_radians());
-    assert!(v > 35f64.to_radians() && msg.contains("φ"), "{msg}");
+    let (ids, msg) = dimless_err(|d| d.delta_front = 40f64.to_radians());
+    assert_eq!(ids, vec![BedFront, BedRear, InternalFriction]);
+    assert!(msg.contains("exceeds `internal_friction` = 35"), "{msg}");
 }
 
 #[test]
@@ -85,19 +86,24 @@ fn delta_equal_to_phi_and_infinite_xi_are_valid() {
 
 #[test]
 fn invalid_physical_parameters_are_named() {
-    for (name, f) in [
-        ("semi_length_m", (|p: &mut PhysicalInputs| p.semi_length_m = 0.0) as fn(&mut PhysicalInputs)),
-        ("semi_width_m", |p| p.semi_width_m = -3.0),
-        ("height_m", |p| p.height_m = f64::NAN),
-        ("gravity_m_per_s2", |p| p.gravity_m_per_s2 = 0.0),
-        ("voellmy_xi_m_per_s2", |p| p.voellmy_xi_m_per_s2 = 0.0),
-        ("u0_m_per_s", |p| p.u0_m_per_s = f64::NAN),
-        ("zeta", |p| p.slope_rad = 2.0),
+    use ParamId::*;
+    for (ids, f) in [
+        (vec![SemiLength], (|p: &mut PhysicalInputs| p.semi_length_m = 0.0) as fn(&mut PhysicalInputs)),
+        (vec![SemiLength], |p| p.semi_length_m = 1e308),
+        (vec![SemiWidth], |p| p.semi_width_m = -3.0),
+        (vec![Height], |p| p.height_m = f64::NAN),
+        (vec![Gravity], |p| p.gravity_m_per_s2 = 0.0),
+        (vec![Gravity], |p| p.gravity_m_per_s2 = 1e-308),
+        (vec![VoellmyXi], |p| p.voellmy_xi_m_per_s2 = 0.0),
+        (vec![InitialSpeed], |p| p.u0_m_per_s = f64::NAN),
+        (vec![Slope], |p| p.slope_rad = 2.0),
+        (vec![Height, SemiLength], |p| p.height_m = 1e-5),
+        (vec![SemiWidth, SemiLength], |p| p.semi_width_m = 1e6),
     ] {
         let mut p = physical();
         f(&mut p);
-        let e = Parameters::from_physical(&p).expect_err(name);
-        assert_eq!(e.name, name, "{e}");
+        let e = Parameters::from_physical(&p).expect_err("refused");
+        assert_eq!(e.params(), ids, "{e}");
     }
     let mut p = physical();
     p.voellmy_xi_m_per_s2 = f64::INFINITY;
@@ -107,17 +113,18 @@ fn invalid_physical_parameters_are_named() {
 #[test]
 fn invalid_options_are_refused() {
     let p = Parameters::from_dimensionless(&dimless()).unwrap();
-    for (name, tol) in [
-        ("rtol", Tolerances { rtol: 0.0, ..Tolerances::default() }),
-        ("rtol", Tolerances { rtol: f64::NAN, ..Tolerances::default() }),
-        ("rtol", Tolerances { rtol: 2.0, ..Tolerances::default() }),
-        ("atol", Tolerances { atol: -1.0, ..Tolerances::default() }),
-        ("atol", Tolerances { atol: 0.0, ..Tolerances::default() }),
-        ("h_fixed", Tolerances { h_fixed: 0.0, ..Tolerances::default() }),
-        ("h_max", Tolerances { h_max: 0.0, ..Tolerances::default() }),
+    use ParamId::*;
+    for (id, tol) in [
+        (Rtol, Tolerances { rtol: 0.0, ..Tolerances::default() }),
+        (Rtol, Tolerances { rtol: f64::NAN, ..Tolerances::default() }),
+        (Rtol, Tolerances { rtol: 2.0, ..Tolerances::default() }),
+        (Atol, Tolerances { atol: -1.0, ..Tolerances::default() }),
+        (Atol, Tolerances { atol: 0.0, ..Tolerances::default() }),
+        (Rk4Step, Tolerances { h_fixed: 0.0, ..Tolerances::default() }),
+        (HMax, Tolerances { h_max: 0.0, ..Tolerances::default() }),
     ] {
-        let e = Simulation::new(p, Options { tol, ..Options::default() }).expect_err(name);
-        assert!(matches!(&e, SimError::Parameter(pe) if pe.name == name), "{e}");
+        let e = Simulation::new(p, Options { tol, ..Options::default() }).expect_err("refused");
+        assert!(matches!(&e, SimError::Parameter(pe) if pe.params() == vec![id]), "{e}");
     }
 }
 
@@ -134,7 +141,7 @@ fn refused_calls_leave_the_simulation_unchanged() {
     }
     let bad = Tunables { delta_front: 50f64.to_radians(), ..p.tunables };
     let e = s.set_tunables(bad).expect_err("δ̄ > φ");
-    assert!(e.to_string().contains("delta_mean"), "{e}");
+    assert!(e.to_string().contains("mean bed friction angle"), "{e}");
     let bad = Tunables { zeta: f64::NAN, ..p.tunables };
     assert!(s.set_tunables(bad).is_err());
     assert_eq!(s, before);
@@ -196,17 +203,30 @@ output_dt = 0.1
 fn scenario_files_with_unknown_keys_missing_values_or_bad_ranges_are_refused_clearly() {
     Scenario::from_toml(GOOD, "t").expect("the good one parses");
     let e = scenario_err(&GOOD.replace("eps_xy = 1.0", "eps_xy = 1.0\nepsx = 3"));
-    assert!(e.contains("unknown field `epsx`"), "{e}");
+    assert!(e.starts_with("unknown key `epsx` in [dimensionless]: its keys are"), "{e}");
     let e = scenario_err(&GOOD.replace("phi_deg = 35.0\n", ""));
-    assert!(e.contains("missing field `phi_deg`"), "{e}");
-    let e = scenario_err(&GOOD.replace("xi = 10.0", "xi = \"lots\""));
-    assert!(e.contains("xi"), "{e}");
+    assert!(e.starts_with("`phi_deg` is missing: give [0, 89] deg"), "{e}");
+    for word in ["lots", "nan", "INFX"] {
+        let e = scenario_err(&GOOD.replace("xi = 10.0", &format!("xi = \"{word}\"")));
+        assert_eq!(
+            e,
+            format!("`xi` = \"{word}\" is not a number: give a number in [1e-6, inf] (inf: none), or \"inf\"")
+        );
+    }
     let e = scenario_err(&GOOD.replace("delta_front_deg = 35.0", "delta_front_deg = 60.0"));
-    assert!(e.contains("delta_mean"), "{e}");
+    assert!(e.contains("exceeds `phi_deg` = 35"), "{e}");
     let e = scenario_err(&GOOD.replace("output_dt = 0.1", "output_dt = 0"));
-    assert!(e.contains("output_dt"), "{e}");
+    assert!(e.starts_with("`output_dt` = 0 is out of range"), "{e}");
+    let e = scenario_err(&GOOD.replace("output_dt = 0.1", "output_dt = 1e-9"));
+    assert!(e.contains("1e10 output rows, more than 1e6: choose a larger `output_dt`"), "{e}");
     let e = scenario_err(&GOOD.replace("t_end = 10.0", "t_end_s = 10.0"));
-    assert!(e.contains("t_end_s is for the physical form"), "{e}");
+    assert!(e.starts_with("[run] `t_end_s` is a key of the physical form"), "{e}");
+    let e = scenario_err(&GOOD.replace("eps_x = 0.5", "eps_x = nan"));
+    assert!(e.starts_with("`eps_x` = nan is out of range"), "{e}");
+    let e = scenario_err(&GOOD.replace("[run]", "[run]\neps_xy = 0.5"));
+    assert!(e.starts_with("`eps_xy` belongs in [dimensionless], not in [run]"), "{e}");
+    let e = scenario_err(&format!("{GOOD}[output]\nx = 1\n"));
+    assert!(e.starts_with("unknown table [output]"), "{e}");
     let e = scenario_err(&GOOD.replace("[run]", "[run]\nmethod = \"euler\""));
     assert!(e.contains("euler"), "{e}");
     let e = scenario_err("[run]\nt_end = 1.0\noutput_dt = 0.1\n");

@@ -28,6 +28,7 @@ fn opts(method: Method, rtol: f64) -> Options {
         method,
         tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY },
         model: Model::Spreading,
+        ..Options::default()
     }
 }
 
@@ -227,8 +228,9 @@ fn adaptive_methods_converge_with_their_order_at_fixed_steps() {
 fn fixed_step_error(method: Method, h: f64) -> f64 {
     let sc = common::scenario("stop_drag");
     let rows = common::rows("stop_drag");
-    let mut o = sc.options(method, 0.9, 1e-2);
-    o.tol.atol = 0.9;
+    // The loosest tolerances the table accepts: with h_max = h every step is accepted.
+    let mut o = sc.options(method, 0.1, 1e-2);
+    o.tol.atol = 0.1;
     o.tol.h_max = h;
     let mut sim = Simulation::new(sc.params(), o).unwrap();
     let mut worst: f64 = 0.0;

@@ -30,7 +30,8 @@ fn sim(p: &P) -> Simulation {
     })
     .unwrap();
     let tol = Tolerances { rtol: 1e-9, atol: 1e-11, h_fixed: 1e-2, h_max: f64::INFINITY };
-    Simulation::new(params, Options { method: Method::Dopri5, tol, model: Model::Spreading }).unwrap()
+    Simulation::new(params, Options { method: Method::Dopri5, tol, model: Model::Spreading, ..Options::default() })
+        .unwrap()
 }
 
 /// (g, f) at time t.

@@ -43,7 +43,7 @@ fn restoring_a_snapshot_replays_bit_identically_for_every_method() {
     for method in Method::ALL {
         for model in [Model::Spreading, Model::Rigid] {
             let tol = Tolerances { rtol: 1e-8, atol: 1e-10, h_fixed: 1e-2, h_max: f64::INFINITY };
-            let mut s = Simulation::new(fig4(), Options { method, tol, model }).unwrap();
+            let mut s = Simulation::new(fig4(), Options { method, tol, model, ..Options::default() }).unwrap();
             s.advance_to(3.3).unwrap();
             let snap = s; // Copy is the snapshot
             let first = trajectory(s, 3.3);

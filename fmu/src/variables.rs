@@ -556,6 +556,7 @@ impl Settings {
             method: self.method,
             tol: Tolerances { rtol: tolerance.unwrap_or(self.rtol), atol: self.atol, ..defaults.tol },
             model: Model::Spreading,
+            ..defaults
         };
         opts.validate().map_err(|e| core_error(&e))?;
         Ok((params, opts))
@@ -572,28 +573,10 @@ impl Settings {
     }
 }
 
-/// A core validation error in the FMU's words: which FMU variables it concerns.
+/// A core validation error in the FMU's words: the table's canonical names are the FMU's
+/// variable names.
 pub fn core_error(e: &ParameterError) -> String {
-    let vars: &[&str] = match e.name {
-        "semi_length_m" | "length_x" => &["release_semi_length"],
-        "semi_width_m" | "length_y" => &["release_semi_width"],
-        "height_m" | "height" => &["release_height"],
-        "gravity_m_per_s2" | "gravity" => &["gravity"],
-        "voellmy_xi_m_per_s2" | "xi" => &["voellmy_xi"],
-        "u0_m_per_s" | "u0" => &["initial_speed"],
-        "phi" => &["internal_friction"],
-        "zeta" => &["slope"],
-        "delta_front" => &["bed_friction_front"],
-        "delta_rear" => &["bed_friction_rear"],
-        "delta_mean" => &["bed_friction_front", "bed_friction_rear", "internal_friction"],
-        "eps_x" => &["release_height", "release_semi_length"],
-        "eps_xy" => &["release_semi_width", "release_semi_length"],
-        "rtol" => &["rtol"],
-        "atol" => &["atol"],
-        _ => &[],
-    };
-    let list: Vec<String> = vars.iter().map(|v| format!("`{v}`")).collect();
-    if list.is_empty() { e.to_string() } else { format!("{}: {e}", list.join(", ")) }
+    e.to_string()
 }
 
 #[cfg(test)]

@@ -29,7 +29,7 @@ fn scenario_that_is_not_toml() {
 #[test]
 fn scenario_with_a_parameter_out_of_range() {
     let s = scenario_file("bad_param", &fig4(1.0, 0.1).replace("phi_deg = 35.0", "phi_deg = 95.0"));
-    fails_with(&s, &[], "parameter `phi`");
+    fails_with(&s, &[], "`phi_deg` = 95 deg is out of range");
 }
 
 #[test]

@@ -68,34 +68,33 @@ struct RunArgs {
     /// Write exactly the columns t,x_c,u_c,g,g_dot,f,f_dot,mode (dimensionless).
     #[arg(long)]
     dimensionless: bool,
-    /// Integration method.
-    #[arg(long, value_parser = parse_method)]
-    method: Option<Method>,
-    /// Relative tolerance (adaptive methods).
+    /// Integration method: rk4, dopri5, dop853, rodas4 or auto.
     #[arg(long)]
+    method: Option<String>,
+    /// Relative tolerance (adaptive methods).
+    #[arg(long, allow_negative_numbers = true)]
     rtol: Option<f64>,
     /// Absolute tolerance (adaptive methods).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     atol: Option<f64>,
     /// Output interval, in the scenario's time unit (s for the physical form).
-    #[arg(long)]
+    #[arg(long, allow_negative_numbers = true)]
     dt: Option<f64>,
     /// End time, in the scenario's time unit.
-    #[arg(long = "t-end")]
+    #[arg(long = "t-end", allow_negative_numbers = true)]
     t_end: Option<f64>,
     /// Fixed step of rk4, in the scenario's time unit.
-    #[arg(long = "rk4-step")]
+    #[arg(long = "rk4-step", allow_negative_numbers = true)]
     rk4_step: Option<f64>,
+    /// Most integrator steps the run may take (default: the scenario's max_steps, 1e6).
+    #[arg(long = "max-steps", allow_negative_numbers = true)]
+    max_steps: Option<f64>,
     /// Run case K (0-based) of the scenario's [sweep].
     #[arg(long)]
     case: Option<usize>,
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
-}
-
-fn parse_method(s: &str) -> Result<Method, String> {
-    Method::from_name(s).ok_or_else(|| format!("unknown method `{s}`: use one of rk4, dopri5, dop853, rodas4, auto"))
 }
 
 fn main() -> ExitCode {
@@ -131,25 +130,24 @@ fn scenario_with_overrides(args: &RunArgs) -> Result<Scenario, String> {
         Some(k) => base.case(k).map_err(|e| e.to_string())?,
         None => base,
     };
-    if let Some(m) = args.method {
-        s.options.method = m;
+    let seconds = s.form == Form::Physical;
+    let time_key = |dimless: &'static str| if seconds { format!("{dimless}_s") } else { dimless.to_string() };
+    let numbers = [
+        ("--rtol", "rtol".to_string(), args.rtol),
+        ("--atol", "atol".to_string(), args.atol),
+        ("--dt", time_key("output_dt"), args.dt),
+        ("--t-end", time_key("t_end"), args.t_end),
+        ("--rk4-step", "rk4_step".to_string(), args.rk4_step),
+        ("--max-steps", "max_steps".to_string(), args.max_steps),
+    ];
+    for (flag, key, value) in numbers {
+        if let Some(v) = value {
+            s = s.with(&key, v).map_err(|e| format!("{flag}: {e}"))?;
+        }
     }
-    if let Some(v) = args.rtol {
-        s.options.tol.rtol = v;
+    if let Some(m) = &args.method {
+        s = s.with_text("method", m).map_err(|e| format!("--method: {e}"))?;
     }
-    if let Some(v) = args.atol {
-        s.options.tol.atol = v;
-    }
-    if let Some(v) = args.dt {
-        s.output_dt = s.to_dimensionless_time(v);
-    }
-    if let Some(v) = args.t_end {
-        s.t_end = s.to_dimensionless_time(v);
-    }
-    if let Some(v) = args.rk4_step {
-        s.options.tol.h_fixed = s.to_dimensionless_time(v);
-    }
-    s.validate_run().map_err(|e| format!("{}: {e}", args.scenario.display()))?;
     Ok(s)
 }
 

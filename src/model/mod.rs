@@ -2,6 +2,8 @@
 
 pub mod equations;
 pub mod params;
+pub mod table;
 
 pub use equations::*;
 pub use params::*;
+pub use table::{Form, MaybeInf, PARAMETERS, ParamId, ParamSpec, ParameterError};

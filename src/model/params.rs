@@ -1,44 +1,18 @@
 //! Parameters in the two forms a user has (physical SI and the paper's dimensionless form),
 //! their validation, and the scales that connect them.
 
+use super::table::{ParamId, ParameterError};
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
-/// A parameter that failed validation: which one, the value it had and the range it must lie in.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ParameterError {
-    pub name: &'static str,
-    pub value: f64,
-    pub allowed: String,
+/// Checks `v` (SI) against the table's range of `id`.
+fn check(id: ParamId, v: f64) -> Result<(), ParameterError> {
+    id.spec().check(v)
 }
 
-impl fmt::Display for ParameterError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "parameter `{}` = {} is out of range: allowed {}", self.name, self.value, self.allowed)
-    }
-}
-
-impl std::error::Error for ParameterError {}
-
-fn err(name: &'static str, value: f64, allowed: impl Into<String>) -> ParameterError {
-    ParameterError { name, value, allowed: allowed.into() }
-}
-
-/// Finite and strictly positive.
-fn positive(name: &'static str, v: f64) -> Result<(), ParameterError> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(err(name, v, "a finite number > 0")) }
-}
-
-/// An angle in [lo, hi] radians (given in the message in degrees).
-fn angle(name: &'static str, v: f64, lo_deg: f64, hi_deg: f64, open_hi: bool) -> Result<(), ParameterError> {
-    let (lo, hi) = (lo_deg.to_radians(), hi_deg.to_radians());
-    let ok = v.is_finite() && v >= lo && if open_hi { v < hi } else { v <= hi };
-    if ok {
-        Ok(())
-    } else {
-        let close = if open_hi { ")" } else { "]" };
-        Err(err(name, v, format!("[{lo_deg}°, {hi_deg}°{close} given in radians ([{lo}, {hi}{close})")))
-    }
+/// Checks a dimensionless group formed from physical inputs: out of its range, the error names
+/// the inputs it came from.
+fn derived(id: ParamId, v: f64, from: &'static [ParamId]) -> Result<(), ParameterError> {
+    id.spec().check(v).map_err(|_| ParameterError::Derived { id, value: v, from })
 }
 
 /// The friction and slope parameters that a co-simulation master may change while a run goes on.
@@ -141,45 +115,32 @@ impl Tunables {
 
     /// Checks the tunables against the fixed internal friction angle φ.
     pub fn validate(&self, phi: f64) -> Result<(), ParameterError> {
-        angle("zeta", self.zeta, 0.0, 90.0, true)?;
-        angle("delta_front", self.delta_front, 0.0, 90.0, true)?;
-        angle("delta_rear", self.delta_rear, 0.0, 90.0, true)?;
-        if self.xi.is_nan() || self.xi <= 0.0 {
-            return Err(err("xi", self.xi, "a number > 0, or infinity for no Voellmy drag"));
-        }
+        check(ParamId::Slope, self.zeta)?;
+        check(ParamId::BedFront, self.delta_front)?;
+        check(ParamId::BedRear, self.delta_rear)?;
+        check(ParamId::Xi, self.xi)?;
         let dm = self.delta_mean();
         if dm > phi * (1.0 + 1e-12) {
-            return Err(err(
-                "delta_mean",
-                dm,
-                format!(
-                    "mean bed friction angle δ̄ ≤ internal friction φ = {:.6} rad ({:.4}°); δ̄ = {:.4}° from tan δ̄ = (tan δ_front + tan δ_rear)/2",
-                    phi,
-                    phi.to_degrees(),
-                    dm.to_degrees()
-                ),
-            ));
+            return Err(ParameterError::MeanFriction { delta_mean: dm, phi });
         }
         Ok(())
     }
 }
 
 impl Parameters {
-    /// Validates every parameter; the error names the first one out of range.
+    /// Validates every parameter; the error names the first one out of range. The physical
+    /// scales were checked when they were formed; here they only need to be finite and > 0.
     pub fn validate(&self) -> Result<(), ParameterError> {
-        positive("eps_x", self.eps_x)?;
-        positive("eps_xy", self.eps_xy)?;
-        angle("phi", self.phi, 0.0, 90.0, true)?;
-        if self.phi <= 0.0 {
-            return Err(err("phi", self.phi, "(0°, 90°) given in radians"));
+        check(ParamId::EpsX, self.eps_x)?;
+        check(ParamId::EpsXy, self.eps_xy)?;
+        check(ParamId::InternalFriction, self.phi)?;
+        check(ParamId::U0, self.u0)?;
+        check(ParamId::Gravity, self.scales.gravity)?;
+        for (what, v) in [("L_x", self.scales.length_x), ("L_y", self.scales.length_y), ("H", self.scales.height)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ParameterError::Inconsistent { what, value: v });
+            }
         }
-        if !(self.u0.is_finite() && self.u0 >= 0.0) {
-            return Err(err("u0", self.u0, "a finite number ≥ 0 (the pile moves down-slope)"));
-        }
-        positive("length_x", self.scales.length_x)?;
-        positive("length_y", self.scales.length_y)?;
-        positive("height", self.scales.height)?;
-        positive("gravity", self.scales.gravity)?;
         self.tunables.validate(self.phi)
     }
 
@@ -190,8 +151,8 @@ impl Parameters {
 
     /// From the dimensionless form; the physical scales follow from `length_scale_m`.
     pub fn from_dimensionless(d: &DimensionlessInputs) -> Result<Self, ParameterError> {
-        positive("length_scale_m", d.length_scale_m)?;
-        positive("gravity_m_per_s2", d.gravity_m_per_s2)?;
+        check(ParamId::LengthScale, d.length_scale_m)?;
+        check(ParamId::Gravity, d.gravity_m_per_s2)?;
         let p = Parameters {
             eps_x: d.eps_x,
             eps_xy: d.eps_xy,
@@ -209,18 +170,16 @@ impl Parameters {
         Ok(p)
     }
 
-    /// From the physical form.
+    /// From the physical form: each input against its range, then the dimensionless groups
+    /// they form (an error names the inputs of the group).
     pub fn from_physical(p: &PhysicalInputs) -> Result<Self, ParameterError> {
-        positive("semi_length_m", p.semi_length_m)?;
-        positive("semi_width_m", p.semi_width_m)?;
-        positive("height_m", p.height_m)?;
-        positive("gravity_m_per_s2", p.gravity_m_per_s2)?;
-        if p.voellmy_xi_m_per_s2.is_nan() || p.voellmy_xi_m_per_s2 <= 0.0 {
-            return Err(err("voellmy_xi_m_per_s2", p.voellmy_xi_m_per_s2, "a number > 0, or infinity for no drag"));
-        }
-        if !(p.u0_m_per_s.is_finite() && p.u0_m_per_s >= 0.0) {
-            return Err(err("u0_m_per_s", p.u0_m_per_s, "a finite number ≥ 0"));
-        }
+        use ParamId::*;
+        check(SemiLength, p.semi_length_m)?;
+        check(SemiWidth, p.semi_width_m)?;
+        check(Height, p.height_m)?;
+        check(Gravity, p.gravity_m_per_s2)?;
+        check(InitialSpeed, p.u0_m_per_s)?;
+        check(InternalFriction, p.internal_friction_rad)?;
         let scales = Scales {
             length_x: p.semi_length_m,
             length_y: p.semi_width_m,
@@ -228,30 +187,41 @@ impl Parameters {
             gravity: p.gravity_m_per_s2,
         };
         let eps_x = p.height_m / p.semi_length_m;
-        let out = Parameters {
-            eps_x,
-            eps_xy: p.semi_width_m / p.semi_length_m,
-            phi: p.internal_friction_rad,
-            u0: p.u0_m_per_s / scales.velocity_x(),
-            tunables: Tunables {
-                zeta: p.slope_rad,
-                delta_front: p.bed_front_rad,
-                delta_rear: p.bed_rear_rad,
-                xi: xi_from_physical(p.voellmy_xi_m_per_s2, eps_x, p.gravity_m_per_s2),
-            },
-            scales,
-        };
+        derived(EpsX, eps_x, &[Height, SemiLength])?;
+        let eps_xy = p.semi_width_m / p.semi_length_m;
+        derived(EpsXy, eps_xy, &[SemiWidth, SemiLength])?;
+        let u0 = p.u0_m_per_s / scales.velocity_x();
+        derived(U0, u0, &[InitialSpeed, SemiLength, Gravity])?;
+        let tunables =
+            physical_tunables(p.slope_rad, p.bed_front_rad, p.bed_rear_rad, p.voellmy_xi_m_per_s2, eps_x, &scales)?;
+        let out = Parameters { eps_x, eps_xy, phi: p.internal_friction_rad, u0, tunables, scales };
         out.validate()?;
         Ok(out)
     }
 }
 
+/// The tunables from their physical values (radians, ξ in m/s²) for a pile of aspect ratio
+/// `eps_x` and scales `scales`: each against its range, and Ξ = ε_x ξ / g as a group formed from
+/// them (the mean friction against φ is checked with the fixed parameters).
+pub fn physical_tunables(
+    slope: f64,
+    front: f64,
+    rear: f64,
+    xi_m_per_s2: f64,
+    eps_x: f64,
+    scales: &Scales,
+) -> Result<Tunables, ParameterError> {
+    use ParamId::*;
+    check(Slope, slope)?;
+    check(BedFront, front)?;
+    check(BedRear, rear)?;
+    check(VoellmyXi, xi_m_per_s2)?;
+    let xi = xi_from_physical(xi_m_per_s2, eps_x, scales.gravity);
+    derived(Xi, xi, &[VoellmyXi, Height, SemiLength, Gravity])?;
+    Ok(Tunables { zeta: slope, delta_front: front, delta_rear: rear, xi })
+}
+
 /// Ξ = ε_x ξ / g (infinity stays infinity).
 pub fn xi_from_physical(xi_m_per_s2: f64, eps_x: f64, gravity: f64) -> f64 {
     if xi_m_per_s2.is_infinite() { f64::INFINITY } else { eps_x * xi_m_per_s2 / gravity }
-}
-
-/// ξ = Ξ g / ε_x (infinity stays infinity).
-pub fn xi_to_physical(xi: f64, eps_x: f64, gravity: f64) -> f64 {
-    if xi.is_infinite() { f64::INFINITY } else { xi * gravity / eps_x }
 }

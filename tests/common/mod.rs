@@ -48,6 +48,7 @@ impl RefScenario {
             method,
             tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed, h_max: f64::INFINITY },
             model: if self.model == "rigid" { Model::Rigid } else { Model::Spreading },
+            ..Options::default()
         }
     }
 }
