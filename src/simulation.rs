@@ -2,9 +2,10 @@
 //! located as events on the integrator's dense output, `advance_to(t)`, and snapshots (the whole
 //! simulation is plain `Copy` data, so a snapshot is a copy).
 
+use crate::model::switching::{self, After, Switch};
 use crate::model::{
     Axis, Coefficients, Deformation, F, FD, G, GD, ParamId, ParameterError, Parameters, Series, State, Tunables, UC,
-    XC, centre_closed_form, centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
+    XC, centre_closed_form, centre_stop_time, jacobian, rhs, stiffness,
 };
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
@@ -12,8 +13,7 @@ use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// Below this dimensionless speed a decelerating pile counts as stopped (MODEL.md §6.3).
-pub const U_STOP: f64 = 1e-9;
+pub use crate::model::switching::U_STOP;
 
 /// Which model a scene asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -346,29 +346,8 @@ impl OdeSystem for System<'_> {
     fn jacobian(&self, y: &State) -> crate::model::Jacobian {
         jacobian(self.c, self.m, y)
     }
-}
-
-/// Which switch fired.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-enum Switch {
-    X,
-    Y,
-    Stop,
-}
-
-/// The mode after a located switch of an axis in mode `from`. Leaving stick, the crossing says
-/// which way (a rose through 0: extend; else p fell through 0: contract), so a tie at the root
-/// cannot keep the pile stuck; a rate reaching 0 is decided by the rule of MODEL.md §6.
-fn leave(from: Axis, a: f64, p: f64) -> Axis {
-    match from {
-        Axis::Stick => {
-            if a >= 0.0 {
-                Axis::Extend
-            } else {
-                Axis::Contract
-            }
-        }
-        _ => decide(a, p),
+    fn stiffness(&self, y: &State) -> f64 {
+        stiffness(self.c, self.m, y)
     }
 }
 
@@ -388,6 +367,9 @@ pub struct Simulation {
     /// applied when the simulation reaches it (the integrator runs ahead of `t` and the state at
     /// `t` comes from its dense output).
     pending: Option<(f64, Switch)>,
+    /// The time, inside the integrator's last step, at which the rear began to move up-slope,
+    /// when that has not been reported yet (it is reported once the simulation reaches it).
+    pending_rear: Option<f64>,
     /// No integrator step goes beyond this time (or the requested time, if later).
     horizon: f64,
     counts: EventCounts,
@@ -418,6 +400,7 @@ impl Simulation {
             phase: Phase::Still,
             integ: Integrator::new(opts.method, opts.tol),
             pending: None,
+            pending_rear: None,
             horizon: f64::INFINITY,
             counts: EventCounts::default(),
             validity: Validity {
@@ -437,7 +420,7 @@ impl Simulation {
         let y = self.y;
         let u = y[UC];
         if self.opts.model == Model::Rigid {
-            if u > 0.0 || self.coef.u1() > 0.0 {
+            if u > 0.0 || switching::starts(&self.coef) {
                 if u == 0.0 {
                     self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
                 }
@@ -451,18 +434,7 @@ impl Simulation {
         if u > 0.0 {
             // Moving: integrate directly; choose modes for any axis whose rate is 0.
             self.motion = Motion::Moving;
-            if y[GD] == 0.0 {
-                let (a, p) = x_switch(&self.coef, y[G], y[F]);
-                self.deform.x = decide(a, p);
-            } else {
-                self.deform.x = if y[GD] > 0.0 { Axis::Extend } else { Axis::Contract };
-            }
-            if y[FD] == 0.0 {
-                let (a, p) = y_switch(&self.coef, self.deform.x, y[G], y[F]);
-                self.deform.y = decide(a, p);
-            } else {
-                self.deform.y = if y[FD] > 0.0 { Axis::Extend } else { Axis::Contract };
-            }
+            self.deform = switching::modes(&self.coef, &y);
             self.start_integrator();
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
@@ -470,6 +442,11 @@ impl Simulation {
             self.motion = Motion::Moving;
             self.deform = series.mode;
             self.phase = Phase::Series { series, t0: self.t, t_handover: th };
+            // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
+            // when g2 > u1 (condition (5.2) broken).
+            if series.g2 > series.u1 {
+                self.note_rear(self.t, on_event);
+            }
         } else {
             // u = 0 and A ≤ C: static friction holds the pile.
             self.phase = Phase::Still;
@@ -489,6 +466,7 @@ impl Simulation {
             self.integ.reset(&sys, self.t, self.y);
         }
         self.pending = None;
+        self.pending_rear = None;
         self.phase = Phase::Integrating;
     }
 
@@ -540,12 +518,20 @@ impl Simulation {
                 }
                 Phase::Series { series, t0, t_handover } => {
                     let t_end = t0 + t_handover;
-                    if t_target < t_end {
-                        self.t = t_target;
-                        self.y = series.eval(t_target - t0);
-                    } else {
-                        self.t = t_end;
-                        self.y = series.eval(t_handover);
+                    let t_new = t_target.min(t_end);
+                    let y_new = series.eval(t_new - t0);
+                    if self.validity.rear_upslope_since.is_none() && rear(&y_new) <= 0.0 {
+                        let (ta, ra) = (self.t, rear(&self.y));
+                        let tr = if ra > 0.0 {
+                            events::locate(|t| rear(&series.eval(t - t0)), ta, ra, t_new, rear(&y_new))
+                        } else {
+                            ta
+                        };
+                        self.note_rear(tr, on_event);
+                    }
+                    self.t = t_new;
+                    self.y = y_new;
+                    if t_new == t_end {
                         self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
                         self.start_integrator();
                     }
@@ -556,6 +542,7 @@ impl Simulation {
                     let t_stop = t0 + centre_stop_time(a, k, u0);
                     if t_stop <= t_target {
                         let (x, _) = centre_closed_form(a, k, x0, u0, t_stop - t0);
+                        self.pending_rear = None;
                         self.t = t_stop;
                         self.y[XC] = x;
                         self.y[UC] = 0.0;
@@ -572,16 +559,20 @@ impl Simulation {
                 Phase::Integrating => {
                     if let Some((te, sw)) = self.pending {
                         if te <= t_target {
+                            self.reach(te, on_event);
                             self.apply_switch(te, sw, on_event);
                         } else {
+                            self.reach(t_target, on_event);
                             self.report(t_target);
                         }
                     } else if self.integ.t() >= t_target {
+                        self.reach(t_target, on_event);
                         self.report(t_target);
                     } else if t_target - self.integ.t() <= h_min(t_target) {
                         // Within the time axis' resolution of the integrator (e.g. a target a
                         // rounding error past the horizon): no step can be that short.
                         let t = self.integ.t();
+                        self.reach(t, on_event);
                         self.report(t);
                         self.t = t_target;
                     } else {
@@ -593,9 +584,27 @@ impl Simulation {
                     }
                 }
             }
-            self.check_rear(on_event);
         }
+        self.validity.rear_upslope_now = self.motion == Motion::Moving && rear(&self.y) < 0.0;
         Ok(())
+    }
+
+    /// Reports the rear moving up-slope once the simulation reaches the time it began.
+    fn reach(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
+        if let Some(tr) = self.pending_rear
+            && tr <= t
+        {
+            self.pending_rear = None;
+            self.note_rear(tr, on_event);
+        }
+    }
+
+    /// The rear began to move up-slope at `t` (reported the first time only).
+    fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
+        if self.validity.rear_upslope_since.is_none() {
+            self.validity.rear_upslope_since = Some(t);
+            on_event(&Event { t, kind: EventKind::RearUpslope });
+        }
     }
 
     /// The state at `t` inside the integrator's last step, from its dense output.
@@ -610,40 +619,47 @@ impl Simulation {
         self.t = t;
     }
 
-    /// One accepted integrator step (not beyond `t_limit`); the earliest switch inside it becomes
-    /// `pending`.
+    /// One accepted integrator step (not beyond `t_limit`). The earliest switch inside it becomes
+    /// `pending`, and the rear's first move up-slope `pending_rear`: each switching function is
+    /// located on the dense output where it falls between the step's ends, and also where its
+    /// ends (values and rates) leave room for a fall and rise inside the step that the ends hide
+    /// (a switch pair inside one step), which sampling the dense output then finds.
     fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
-        let y0 = *self.integ.y();
-        let t0 = self.integ.t();
-        {
-            let sys = System { c: &self.coef, m: self.deform };
-            self.integ.step(&sys, t_limit)?;
-        }
-        let t1 = self.integ.t();
-        let y1 = *self.integ.y();
+        let (t0, y0, f0) = (self.integ.t(), *self.integ.y(), *self.integ.f());
+        let (c, m) = (self.coef, self.deform);
+        let sys = System { c: &c, m };
+        self.integ.step(&sys, t_limit)?;
+        let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
         let mut first: Option<(f64, Switch)> = None;
-        let mut dense_ready = false;
-        for sw in [Switch::X, Switch::Y, Switch::Stop] {
-            let Some((g0, g1)) = self.crossing(sw, &y0, &y1) else { continue };
-            if !dense_ready {
-                let sys = System { c: &self.coef, m: self.deform };
-                self.integ.prepare_dense(&sys);
-                dense_ready = true;
+        for sw in Switch::ALL {
+            if !switching::armed(&c, sw) {
+                continue;
             }
-            let te = if g0 == 0.0 {
+            let value = |y: &State| switching::value(&c, m, sw, y);
+            let (s0, s1) = (value(&y0), value(&y1));
+            let te = if s0 == 0.0 && s1 < 0.0 {
                 // Just switched with the rate at exactly 0, and rounding put it on the wrong side
                 // at once: decide again at the end of this step (always progress).
-                t1
+                Some(t1)
             } else {
-                let integ = self.integ;
-                let this = *self;
-                events::locate(|t| this.switch_value(sw, &integ.dense(t)), t0, g0, t1, g1)
+                let (r0, r1) = (switching::rate(&c, m, sw, &y0, &f0), switching::rate(&c, m, sw, &y1, &f1));
+                fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1))
             };
-            if first.is_none_or(|(tf, _)| te < tf) {
+            if let Some(te) = te
+                && first.is_none_or(|(tf, _)| te < tf)
+            {
                 first = Some((te, sw));
             }
         }
         self.pending = first;
+        if self.validity.rear_upslope_since.is_none() && self.opts.model == Model::Spreading {
+            let (r0, r1) = (rear(&y0), rear(&y1));
+            self.pending_rear = if r0 <= 0.0 {
+                (r1 <= 0.0).then_some(t0)
+            } else {
+                fall_inside(&mut self.integ, &sys, rear, (t0, r0, f0[UC] - f0[GD]), (t1, r1, f1[UC] - f1[GD]))
+            };
+        }
         Ok(())
     }
 
@@ -652,86 +668,28 @@ impl Simulation {
         let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
         self.t = te;
         self.pending = None;
-        match sw {
-            Switch::Stop => {
-                ye[UC] = 0.0;
-                ye[GD] = 0.0;
-                ye[FD] = 0.0;
-                self.y = ye;
+        let from = self.deform;
+        let after = switching::apply(&self.coef, from, sw, &mut ye);
+        self.y = ye;
+        match after {
+            After::Deposit => {
                 self.motion = Motion::Deposited;
                 self.phase = Phase::Still;
+                self.pending_rear = None;
                 self.emit(Event { t: te, kind: EventKind::Deposit }, on_event);
-                return;
             }
-            Switch::X => {
-                ye[GD] = 0.0;
-                let (a, p) = x_switch(&self.coef, ye[G], ye[F]);
-                let from = self.deform.x;
-                let to = leave(from, a, p);
-                self.deform.x = to;
+            After::Moving(to) => {
+                self.deform = to;
                 // The same mode again (a rate touching 0 and turning back) is no switch to report.
-                if to != from {
-                    self.emit(Event { t: te, kind: EventKind::XSwitch { from, to } }, on_event);
+                if to.x != from.x {
+                    self.emit(Event { t: te, kind: EventKind::XSwitch { from: from.x, to: to.x } }, on_event);
                 }
-            }
-            Switch::Y => {
-                ye[FD] = 0.0;
-                let (a, p) = y_switch(&self.coef, self.deform.x, ye[G], ye[F]);
-                let from = self.deform.y;
-                let to = leave(from, a, p);
-                self.deform.y = to;
-                if to != from {
-                    self.emit(Event { t: te, kind: EventKind::YSwitch { from, to } }, on_event);
+                if to.y != from.y {
+                    self.emit(Event { t: te, kind: EventKind::YSwitch { from: from.y, to: to.y } }, on_event);
                 }
+                self.start_integrator();
             }
         }
-        self.y = ye;
-        self.start_integrator();
-    }
-
-    /// The switching function of `sw` in the current mode at state `y`.
-    fn switch_value(&self, sw: Switch, y: &State) -> f64 {
-        match sw {
-            Switch::Stop => y[UC] - U_STOP,
-            Switch::X => match self.deform.x {
-                Axis::Extend => y[GD],
-                Axis::Contract => -y[GD],
-                // Leaves stick when a rises through 0 or p falls through 0: min(-a, p) falls.
-                Axis::Stick => {
-                    let (a, p) = x_switch(&self.coef, y[G], y[F]);
-                    (-a).min(p)
-                }
-            },
-            Switch::Y => match self.deform.y {
-                Axis::Extend => y[FD],
-                Axis::Contract => -y[FD],
-                Axis::Stick => {
-                    let (a, p) = y_switch(&self.coef, self.deform.x, y[G], y[F]);
-                    (-a).min(p)
-                }
-            },
-        }
-    }
-
-    /// Whether switch `sw` fires over a step from y0 to y1: its values if so. Every switching
-    /// function is defined to fall from > 0 to ≤ 0; a value of exactly 0 at the start (just
-    /// switched) fires only when the end is strictly negative.
-    fn crossing(&self, sw: Switch, y0: &State, y1: &State) -> Option<(f64, f64)> {
-        if sw == Switch::Stop && self.coef.u1() > 0.0 {
-            return None;
-        }
-        let g0 = self.switch_value(sw, y0);
-        let g1 = self.switch_value(sw, y1);
-        if events::falls(g0, g1) || (g0 == 0.0 && g1 < 0.0) { Some((g0, g1)) } else { None }
-    }
-
-    fn check_rear(&mut self, on_event: &mut dyn FnMut(&Event)) {
-        let up = self.motion == Motion::Moving && self.y[UC] - self.y[GD] < 0.0;
-        if up && self.validity.rear_upslope_since.is_none() {
-            self.validity.rear_upslope_since = Some(self.t);
-            on_event(&Event { t: self.t, kind: EventKind::RearUpslope });
-        }
-        self.validity.rear_upslope_now = up;
     }
 
     /// Changes the slope, bed friction or drag from now on (a co-simulation input). A pile at
@@ -750,7 +708,7 @@ impl Simulation {
         self.coef = Coefficients::new(&self.params);
         match self.phase {
             Phase::Still => {
-                if self.coef.u1() > 0.0 {
+                if switching::starts(&self.coef) {
                     self.start(on_event);
                 }
             }
@@ -837,4 +795,31 @@ impl Simulation {
             _ => None,
         }
     }
+}
+
+/// The rear's speed u_c − g': it falls through 0 when the rear begins to move up-slope.
+fn rear(y: &State) -> f64 {
+    y[UC] - y[GD]
+}
+
+/// The first time inside the integrator's last step at which `value` falls to ≤ 0, given its
+/// value and rate at both ends; `None` when it does not.
+fn fall_inside(
+    integ: &mut Integrator,
+    sys: &System,
+    value: impl Fn(&State) -> f64,
+    (t0, s0, r0): (f64, f64, f64),
+    (t1, s1, r1): (f64, f64, f64),
+) -> Option<f64> {
+    if !(s0 > 0.0) {
+        return None;
+    }
+    let turns = events::may_turn(s0, r0, s1, r1, t1 - t0);
+    if s1 > 0.0 && !turns {
+        return None;
+    }
+    integ.prepare_dense(sys);
+    let integ = &*integ;
+    let s = |t: f64| value(&integ.dense(t));
+    if turns { events::first_fall(s, t0, s0, t1, s1) } else { Some(events::locate(s, t0, s0, t1, s1)) }
 }

@@ -1,9 +1,10 @@
-//! The equations of the similarity solution, all in one place (MODEL.md §2–§6):
+//! The equations of the similarity solution, all in one place (MODEL.md §2–§5):
 //! earth-pressure coefficients, the coefficients A..D, the right-hand side (4.14) with the
-//! `-ΔC/2` term, its analytic Jacobian, the early-time series (4.16)/(4.17) as corrected,
-//! and the switching functions of the active/passive/stick rule.
+//! `-ΔC/2` term, its analytic Jacobian and the early-time series (4.16)/(4.17) as corrected
+//! (the switching rules are in [`super::switching`]).
 
 use super::params::Parameters;
+use super::switching;
 use nalgebra::{SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -183,6 +184,24 @@ pub fn rhs(c: &Coefficients, m: Deformation, y: &State) -> State {
     State::new(u, ud, gd, gdd, fd, fdd)
 }
 
+/// The largest rate of (4.14) at `y`, the |λ| that bounds an explicit method's stable step, from
+/// the system's structure: the damping of f' (C/|u_c| + κ|u_c|, unbounded as u_c → 0), of u_c
+/// and g' (2κ|u_c|), and the earth-pressure oscillations of g and f, whose frequencies are
+/// sqrt(2·4BV/(π g³ f)) and sqrt(2·4DV/(π g f³)) (the linearised restoring terms). A stuck axis
+/// contributes nothing.
+pub fn stiffness(c: &Coefficients, m: Deformation, y: &State) -> f64 {
+    let (au, g, f) = (y[UC].abs(), y[G], y[F]);
+    let kappa = c.drag * f * g;
+    let mut rho = 2.0 * kappa * au;
+    if m.x != Axis::Stick {
+        rho = rho.max((2.0 * (c.gdd_at_rest(m.x, g, f) + 0.5 * c.dc).abs() / g).sqrt());
+    }
+    if m.y != Axis::Stick {
+        rho = rho.max(c.c / au + kappa * au).max((2.0 * c.fdd_at_rest(m.x, m.y, g, f).abs() / f).sqrt());
+    }
+    rho
+}
+
 /// The analytic Jacobian of [`rhs`].
 pub fn jacobian(c: &Coefficients, m: Deformation, y: &State) -> Jacobian {
     let (u, g, gd, f, fd) = (y[UC], y[G], y[GD], y[F], y[FD]);
@@ -225,28 +244,6 @@ fn sgn(u: f64) -> f64 {
     }
 }
 
-/// The switching rule of MODEL.md §6 for one axis whose rate is 0: the accelerations with
-/// active (`a`) and passive (`p`) pressure decide extend, contract or stick; ties go to active.
-pub fn decide(a: f64, p: f64) -> Axis {
-    if a >= 0.0 {
-        Axis::Extend
-    } else if p < 0.0 {
-        Axis::Contract
-    } else {
-        Axis::Stick
-    }
-}
-
-/// The x-axis switching accelerations (a, p) at the given g, f (g' = 0).
-pub fn x_switch(c: &Coefficients, g: f64, f: f64) -> (f64, f64) {
-    (c.gdd_at_rest(Axis::Extend, g, f), c.gdd_at_rest(Axis::Contract, g, f))
-}
-
-/// The y-axis switching accelerations (a, p) at f' = 0, for the current x-mode.
-pub fn y_switch(c: &Coefficients, x: Axis, g: f64, f: f64) -> (f64, f64) {
-    (c.fdd_at_rest(x, Axis::Extend, g, f), c.fdd_at_rest(x, Axis::Contract, g, f))
-}
-
 /// Order of the early-time Taylor series. On the paper's Fig. 4 case the series converges to
 /// t ≈ 1.3; at order 24 it holds rtol 1e-8 to t ≈ 0.49 (order 16: 0.27), which saves the
 /// integrator four steps for about 4 000 more instructions of recurrences.
@@ -273,12 +270,12 @@ pub struct Series {
 impl Series {
     /// The series for a start from rest; `None` when the pile cannot start (u1 ≤ 0).
     pub fn new(c: &Coefficients, x0: f64, g0: f64, f0: f64) -> Option<Self> {
-        let u1 = c.u1();
-        if !(u1 > 0.0) {
+        if !switching::starts(c) {
             return None;
         }
-        let (a, p) = x_switch(c, g0, f0);
-        let x = decide(a, p);
+        let u1 = c.u1();
+        let (a, p) = switching::x_accel(c, g0, f0);
+        let x = switching::decide(a, p);
         // f2 (1 + C/u1) = 4DV/(π g f²) > 0 always: the pile extends sideways from rest.
         let mode = Deformation { x, y: Axis::Extend };
         let g2 = match x {

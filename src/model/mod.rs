@@ -2,8 +2,10 @@
 
 pub mod equations;
 pub mod params;
+pub mod switching;
 pub mod table;
 
 pub use equations::*;
 pub use params::*;
+pub use switching::{Switch, U_STOP};
 pub use table::{Form, MaybeInf, PARAMETERS, ParamId, ParamSpec, ParameterError};

@@ -1,147 +1,204 @@
-//! Automatic stiffness switching: DOPRI5 while the problem is non-stiff, RODAS4 while it is stiff.
+//! Stiffness switching: an explicit method (DOPRI5 or DOP853) while the problem is non-stiff,
+//! RODAS4 while it is stiff. Every adaptive explicit method of the crate runs inside it, so that
+//! a stiff stretch of a run (the singular Coulomb term C f'/u_c while u_c is tiny near the
+//! friction threshold or a stop, strong Voellmy drag) is never left to the explicit method to
+//! crawl through; `auto` chooses the explicit method by the tolerance as well.
 //!
-//! Starts with DOPRI5. When Hairer's stiffness test of DOPRI5 ([`Dopri5::is_stiff`]) fires, the
-//! integration continues with RODAS4 from the current point, with DOPRI5's step size as the first
-//! step. RODAS4 hands back to DOPRI5 once, for [`NONSTIFF_STEPS`] consecutive accepted steps,
-//! h·‖J‖∞ (an upper bound of h times the spectral radius of J) stayed below [`NONSTIFF_HJ`], i.e.
-//! the step RODAS4 takes would be inside DOPRI5's stability region (which reaches to about
-//! |hλ| ≈ 3.3). The switch happens at the start of a step, so `t`, `t_prev`, `y` and `dense`
-//! always describe the last accepted step of the active method.
+//! The measure is h·ρ, with ρ = [`OdeSystem::stiffness`] the system's largest rate at the step's
+//! end: an explicit step is stable only while h·ρ stays below the method's stability limit on
+//! the negative real axis ([`Explicit::STABILITY`]), so steps that keep coming out near that
+//! limit are limited by stability, not accuracy. After [`STIFF_STEPS`] such steps in a row the
+//! integration continues with RODAS4 from the current point, with the explicit method's step as
+//! its first step; it hands back once, for [`NONSTIFF_STEPS`] accepted steps in a row, the step
+//! RODAS4 proposes is well inside the explicit method's stability region. The switch happens at
+//! the start of a step, so `t`, `t_prev`, `y` and `dense` always describe the last accepted step
+//! of the active method.
 
+use super::dop853::Dop853;
 use super::dopri5::Dopri5;
 use super::rodas4::Rodas4;
-use super::{Ends, Method, OdeSystem, SolverError, Stats, Stepper, Tolerances};
+use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances};
 use crate::model::State;
 
-/// RODAS4 → DOPRI5 when h·‖J‖∞ stays below this …
-pub const NONSTIFF_HJ: f64 = 3.0;
-/// … for this many consecutive accepted RODAS4 steps.
+/// An explicit method the switch can drive.
+pub trait Explicit: Stepper {
+    /// The stability limit of the method on the negative real axis, |hλ| (Hairer's stiffness
+    /// test thresholds: 3.25 for DOPRI5, 6.1 for DOP853).
+    const STABILITY: f64;
+}
+
+impl Explicit for Dopri5 {
+    const STABILITY: f64 = 3.25;
+}
+
+impl Explicit for Dop853 {
+    const STABILITY: f64 = 6.1;
+}
+
+/// An explicit step with h·ρ above this fraction of the stability limit is stability-limited …
+pub const STIFF_FRACTION: f64 = 0.8;
+/// … and this many of them in a row switch to RODAS4.
+pub const STIFF_STEPS: u32 = 6;
+/// RODAS4 hands back when its proposed step has h·ρ below this fraction of the limit …
+pub const NONSTIFF_FRACTION: f64 = 0.5;
+/// … for this many accepted steps in a row.
 pub const NONSTIFF_STEPS: u32 = 10;
 
+/// `auto` uses DOP853 below this relative tolerance and DOPRI5 from it up (Hairer's practice:
+/// the higher order pays at tight tolerances; measured in the study, docs/study.md).
+pub const DOP853_BELOW: f64 = 1e-7;
+
+/// Which method takes the steps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Active {
+    Explicit,
+    Implicit,
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Auto {
-    dopri: Dopri5,
+pub struct Switching<E> {
+    explicit: E,
     rodas: Rodas4,
-    /// `Method::Dopri5` or `Method::Rodas4`.
-    active: Method,
-    /// Consecutive accepted RODAS4 steps with h·‖J‖∞ < NONSTIFF_HJ.
-    nonstiff_count: u32,
+    active: Active,
+    /// Consecutive accepted steps that speak for the other method.
+    count: u32,
     switches: u64,
     /// Sum of both inner steppers' work, plus the switches.
     stats: Stats,
 }
 
-impl Auto {
+impl<E: Explicit> Switching<E> {
     /// The method that took the last step (and takes the next, unless it switches first).
-    pub fn active(&self) -> Method {
+    pub fn active(&self) -> Active {
         self.active
     }
 
     fn update_stats(&mut self) {
-        let mut s = *self.dopri.stats();
+        let mut s = *self.explicit.stats();
         s.add(self.rodas.stats());
         s.method_switches += self.switches;
         self.stats = s;
     }
 
     fn switch_to_rodas<S: OdeSystem>(&mut self, sys: &S) {
-        let (t, y, h) = (self.dopri.t(), *self.dopri.y(), self.dopri.h_next());
+        let (t, y, h) = (self.explicit.t(), *self.explicit.y(), self.explicit.h_next());
         self.rodas.restart(sys, t, y, h);
-        self.active = Method::Rodas4;
-        self.nonstiff_count = 0;
+        self.active = Active::Implicit;
+        self.count = 0;
         self.switches += 1;
     }
 
-    fn switch_to_dopri<S: OdeSystem>(&mut self, sys: &S) {
+    fn switch_to_explicit<S: OdeSystem>(&mut self, sys: &S) {
         let (t, y, h) = (self.rodas.t(), *self.rodas.y(), self.rodas.h_next());
-        self.dopri.restart(sys, t, y, h);
-        self.active = Method::Dopri5;
-        self.nonstiff_count = 0;
+        self.explicit.restart(sys, t, y, h);
+        self.active = Active::Explicit;
+        self.count = 0;
         self.switches += 1;
+    }
+
+    /// Counts a step that speaks for the other method.
+    fn tally(&mut self, speaks: bool) {
+        self.count = if speaks { self.count + 1 } else { 0 };
     }
 }
 
-impl Stepper for Auto {
+impl<E: Explicit> Stepper for Switching<E> {
     fn new(tol: Tolerances) -> Self {
-        Auto {
-            dopri: {
-                let mut d = Dopri5::new(tol);
-                d.test_stiffness_every_step();
-                d
-            },
+        Switching {
+            explicit: E::new(tol),
             rodas: Rodas4::new(tol),
-            active: Method::Dopri5,
-            nonstiff_count: 0,
+            active: Active::Explicit,
+            count: 0,
             switches: 0,
             stats: Stats::default(),
         }
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.dopri.reset(sys, t, y);
-        self.active = Method::Dopri5;
-        self.nonstiff_count = 0;
+        self.explicit.reset(sys, t, y);
+        self.active = Active::Explicit;
+        self.count = 0;
         self.update_stats();
     }
 
-    /// Continues with the method that was active: a switch does not make a stiff problem
-    /// non-stiff, and DOPRI5 at RODAS4's step would be unstable.
+    /// Continues with the method that was active, and keeps the count of steps that speak for
+    /// the other one: a switch of the right-hand side does not change how stiff the problem is
+    /// (and an explicit method at its stability limit may make a rate flip sign every step).
     fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
-        if self.active == Method::Rodas4 {
-            self.rodas.restart(sys, t, y, h);
-        } else {
-            self.dopri.restart(sys, t, y, h);
+        match self.active {
+            Active::Implicit => self.rodas.restart(sys, t, y, h),
+            Active::Explicit => self.explicit.restart(sys, t, y, h),
         }
-        self.nonstiff_count = 0;
         self.update_stats();
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         match self.active {
-            Method::Rodas4 if self.nonstiff_count >= NONSTIFF_STEPS => self.switch_to_dopri(sys),
-            Method::Rodas4 => {}
-            _ if self.dopri.is_stiff() => self.switch_to_rodas(sys),
+            Active::Explicit if self.count >= STIFF_STEPS => self.switch_to_rodas(sys),
+            Active::Implicit if self.count >= NONSTIFF_STEPS => self.switch_to_explicit(sys),
             _ => {}
         }
-        let r = if self.active == Method::Rodas4 {
-            let r = self.rodas.step(sys, t_limit);
-            if r.is_ok() {
-                if self.rodas.stiffness_ratio() < NONSTIFF_HJ {
-                    self.nonstiff_count += 1;
-                } else {
-                    self.nonstiff_count = 0;
+        let r = match self.active {
+            Active::Implicit => {
+                let r = self.rodas.step(sys, t_limit);
+                if r.is_ok() {
+                    let hr = self.rodas.h_next() * sys.stiffness(self.rodas.y());
+                    self.tally(hr < NONSTIFF_FRACTION * E::STABILITY);
                 }
+                r
             }
-            r
-        } else {
-            match self.dopri.step(sys, t_limit) {
-                // DOPRI5 could not go on (stability-limited before the stiffness test fired):
-                // let the implicit method try from the same point.
+            Active::Explicit => match self.explicit.step(sys, t_limit) {
+                // The explicit method could not go on (stability-limited before the count
+                // switched): the implicit method goes on from the same point.
                 Err(SolverError::StepSizeTooSmall { .. }) => {
                     self.switch_to_rodas(sys);
                     self.rodas.step(sys, t_limit)
                 }
+                Ok(()) => {
+                    let h = self.explicit.t() - self.explicit.t_prev();
+                    let hr = h * sys.stiffness(self.explicit.y());
+                    self.tally(hr > STIFF_FRACTION * E::STABILITY);
+                    Ok(())
+                }
                 r => r,
-            }
+            },
         };
         self.update_stats();
         r
     }
 
     fn ends(&self) -> &Ends {
-        if self.active == Method::Rodas4 { self.rodas.ends() } else { self.dopri.ends() }
+        match self.active {
+            Active::Implicit => self.rodas.ends(),
+            Active::Explicit => self.explicit.ends(),
+        }
     }
     fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
-        if self.active == Method::Rodas4 { self.rodas.prepare_dense(sys) } else { self.dopri.prepare_dense(sys) }
+        match self.active {
+            Active::Implicit => self.rodas.prepare_dense(sys),
+            Active::Explicit => self.explicit.prepare_dense(sys),
+        }
     }
     fn dense(&self, t: f64) -> State {
-        if self.active == Method::Rodas4 { self.rodas.dense(t) } else { self.dopri.dense(t) }
+        match self.active {
+            Active::Implicit => self.rodas.dense(t),
+            Active::Explicit => self.explicit.dense(t),
+        }
     }
     fn stats(&self) -> &Stats {
         &self.stats
     }
     fn h_next(&self) -> f64 {
-        if self.active == Method::Rodas4 { self.rodas.h_next() } else { self.dopri.h_next() }
+        match self.active {
+            Active::Implicit => self.rodas.h_next(),
+            Active::Explicit => self.explicit.h_next(),
+        }
+    }
+    fn f(&self) -> &State {
+        match self.active {
+            Active::Implicit => self.rodas.f(),
+            Active::Explicit => self.explicit.f(),
+        }
     }
 }
 
@@ -189,11 +246,11 @@ mod tests {
     #[test]
     fn nonstiff_problem_stays_with_dopri5() {
         let y0 = State::from_row_slice(&Y0_LIN);
-        let mut a = Auto::new(tol());
+        let mut a = Switching::<Dopri5>::new(tol());
         a.reset(&Linear, 0.0, y0);
         let err = run(&mut a, &Linear, 5.0, 0.5, |t| Linear::exact(&y0, t));
         eprintln!("auto on linear: {:?}, err {err:e}", a.stats());
-        assert_eq!(a.active(), Method::Dopri5);
+        assert_eq!(a.active(), Active::Explicit);
         assert_eq!(a.stats().method_switches, 0);
         assert_eq!(a.stats().jac_evals, 0);
         assert!(err < 1e-5);
@@ -202,7 +259,7 @@ mod tests {
     #[test]
     fn switches_to_rodas4_on_stiff_problem() {
         let y0 = State::from_row_slice(&Y0_STIFF);
-        let mut a = Auto::new(tol());
+        let mut a = Switching::<Dopri5>::new(tol());
         a.reset(&Stiff, 0.0, y0);
         let (t_end, dt) = (1.0, 0.1);
         let mut k = 1;
@@ -213,7 +270,7 @@ mod tests {
             a.step(&Stiff, tl).unwrap();
             calls += 1;
             if a.t() > 0.01 {
-                assert_eq!(a.active(), Method::Rodas4, "at t = {}", a.t());
+                assert_eq!(a.active(), Active::Implicit, "at t = {}", a.t());
             }
             let tm = 0.5 * (a.t_prev() + a.t());
             worst = worst.max((a.dense(tm) - Stiff::exact(tm)).amax()).max((a.y() - Stiff::exact(a.t())).amax());
@@ -230,8 +287,8 @@ mod tests {
         assert!(s.steps < 500, "steps {}", s.steps);
         assert!(worst < 1e-5, "error {worst}");
         // The sum of both inner steppers' work.
-        assert_eq!(s.steps, a.dopri.stats().steps + a.rodas.stats().steps);
-        assert_eq!(s.rhs_evals, a.dopri.stats().rhs_evals + a.rodas.stats().rhs_evals);
+        assert_eq!(s.steps, a.explicit.stats().steps + a.rodas.stats().steps);
+        assert_eq!(s.rhs_evals, a.explicit.stats().rhs_evals + a.rodas.stats().rhs_evals);
         // Far fewer steps than DOPRI5 alone.
         let mut d = Dopri5::new(tol());
         d.reset(&Stiff, 0.0, y0);
@@ -257,7 +314,7 @@ mod tests {
         }
         assert_eq!(r.t(), t_end);
 
-        let mut a = Auto::new(tol());
+        let mut a = Switching::<Dopri5>::new(tol());
         a.reset(&Fading, 0.0, y0);
         let mut seen = vec![];
         let mut worst = 0.0f64;
@@ -275,8 +332,8 @@ mod tests {
         }
         let s = *a.stats();
         eprintln!("auto on fading: {s:?}, err {worst:e}, rodas4 {:?}", a.rodas.stats());
-        assert!(seen.len() >= 3 && seen[0] == Method::Dopri5 && seen[1] == Method::Rodas4, "{seen:?}");
-        assert_eq!(a.active(), Method::Dopri5);
+        assert!(seen.len() >= 3 && seen[0] == Active::Explicit && seen[1] == Active::Implicit, "{seen:?}");
+        assert_eq!(a.active(), Active::Explicit);
         assert!(s.method_switches >= 2);
         assert_eq!(s.method_switches as usize, seen.len() - 1);
         assert_eq!(a.t(), t_end);
@@ -293,6 +350,7 @@ mod tests {
 
     #[test]
     fn restart_takes_the_given_step_without_an_initial_guess_in_every_method() {
+        use crate::solver::Method;
         let y0 = State::from_row_slice(&Y0_LIN);
         for method in Method::ALL {
             let mut st = crate::solver::Integrator::new(method, tol());
@@ -307,13 +365,13 @@ mod tests {
     }
 
     /// Auto on the stiff problem up to t = 0.2, where it has switched to RODAS4.
-    fn stiff_in_rodas4() -> Auto {
-        let mut a = Auto::new(tol());
+    fn stiff_in_rodas4() -> Switching<Dopri5> {
+        let mut a = Switching::<Dopri5>::new(tol());
         a.reset(&Stiff, 0.0, State::from_row_slice(&Y0_STIFF));
         while a.t() < 0.2 {
             a.step(&Stiff, 0.2).unwrap();
         }
-        assert_eq!(a.active(), Method::Rodas4);
+        assert_eq!(a.active(), Active::Implicit);
         a
     }
 
@@ -321,10 +379,10 @@ mod tests {
     fn restart_keeps_the_implicit_method_on_a_stiff_problem() {
         let mut a = stiff_in_rodas4();
         let (y, h) = (*a.y(), a.h_next());
-        // DOPRI5 at RODAS4's step would be far outside its stability region (h·1e6 ≫ 3.3).
+        // DOPRI5 at RODAS4's step would be far outside its stability region (h·1e6 ≫ 3.25).
         assert!(h * L[0] > 100.0, "h {h}");
         a.restart(&Stiff, 0.2, y, h);
-        assert_eq!(a.active(), Method::Rodas4);
+        assert_eq!(a.active(), Active::Implicit);
         let steps = a.stats().steps;
         while a.t() < 1.0 {
             a.step(&Stiff, 1.0).unwrap();
@@ -339,7 +397,7 @@ mod tests {
         let before = *a.stats();
         let y = *a.y();
         a.reset(&Stiff, 0.2, y);
-        assert_eq!(a.active(), Method::Dopri5);
+        assert_eq!(a.active(), Active::Explicit);
         assert_eq!((a.t(), a.t_prev(), *a.y()), (0.2, 0.2, y));
         assert_eq!(a.stats().steps, before.steps);
         assert_eq!(a.stats().method_switches, before.method_switches);

@@ -349,6 +349,9 @@ impl Stepper for Dop853 {
     fn h_next(&self) -> f64 {
         self.h
     }
+    fn f(&self) -> &State {
+        &self.f
+    }
 }
 
 #[cfg(test)]

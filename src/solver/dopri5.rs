@@ -1,5 +1,4 @@
-//! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output and
-//! Hairer's stiffness test (used by `auto`).
+//! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output.
 
 use super::{
     Ends, OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
@@ -40,9 +39,6 @@ const D5: f64 = 701980252875.0 / 199316789632.0;
 const D6: f64 = -1453857185.0 / 822651844.0;
 const D7: f64 = 69997945.0 / 29380423.0;
 
-/// Hairer's stiffness test: h·|λ| estimate above this counts as a stiff step.
-const STIFF_HLAMB: f64 = 3.25;
-
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dopri5 {
     tol: Tolerances,
@@ -59,27 +55,9 @@ pub struct Dopri5 {
     rcont: [State; 5],
     dense_ready: bool,
     stats: Stats,
-    /// Run the stiffness test on every accepted step (auto) instead of Hairer's default of
-    /// every 1000th step and while it keeps firing.
-    stiffness_every_step: bool,
-    /// Consecutive stiff / non-stiff verdicts of the stiffness test.
-    stiff_count: u32,
-    nonstiff_count: u32,
 }
 
 impl Dopri5 {
-    /// True once the stiffness test has flagged 15 of the recent accepted steps as stiff
-    /// (Hairer's criterion), i.e. the step size is limited by stability, not accuracy.
-    pub fn is_stiff(&self) -> bool {
-        self.stiff_count >= 15
-    }
-
-    /// Resets the stiffness test.
-    pub fn clear_stiffness(&mut self) {
-        self.stiff_count = 0;
-        self.nonstiff_count = 0;
-    }
-
     /// Hairer's CONTD5 coefficients of the last step.
     fn contd5(&self) -> [State; 5] {
         let h = self.at.t - self.at.t_prev;
@@ -95,11 +73,6 @@ impl Dopri5 {
         ]
     }
 
-    /// Runs the stiffness test on every accepted step (as `auto` needs).
-    pub fn test_stiffness_every_step(&mut self) {
-        self.stiffness_every_step = true;
-    }
-
     /// At `(t, y)` with no step taken and no step size chosen.
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.at = Ends::at(t, y);
@@ -109,7 +82,6 @@ impl Dopri5 {
         self.y_prev = y;
         self.k = [State::zeros(); 6];
         self.dense_ready = false;
-        self.clear_stiffness();
     }
 }
 
@@ -127,9 +99,6 @@ impl Stepper for Dopri5 {
             rcont: [z; 5],
             dense_ready: false,
             stats: Stats::default(),
-            stiffness_every_step: false,
-            stiff_count: 0,
-            nonstiff_count: 0,
         }
     }
 
@@ -162,8 +131,8 @@ impl Stepper for Dopri5 {
             let b5 = y + k1 * (h * A51) + k2 * (h * A52) + k3 * (h * A53);
             let k5 = sys.rhs(&(b5 + k4 * (h * A54)));
             let b6 = y + k1 * (h * A61) + k2 * (h * A62) + k3 * (h * A63) + k4 * (h * A64);
-            let ysti = b6 + k5 * (h * A65);
-            let k6 = sys.rhs(&ysti);
+            let y6 = b6 + k5 * (h * A65);
+            let k6 = sys.rhs(&y6);
             let b7 = y + k1 * (h * A71) + k3 * (h * A73) + k4 * (h * A74) + k5 * (h * A75);
             let y1 = b7 + k6 * (h * A76);
             let k7 = sys.rhs(&y1);
@@ -187,21 +156,6 @@ impl Stepper for Dopri5 {
                 self.stats.rejected += 1;
                 self.h = hnew;
                 continue;
-            }
-            // Stiffness test (Hairer): h |λ| ≈ h ‖k7 − k6‖ / ‖y1 − ysti‖.
-            let stden = (y1 - ysti).norm_squared();
-            let test = self.stiffness_every_step || self.stats.steps.is_multiple_of(1000) || self.stiff_count > 0;
-            // Compared squared, h² ‖k7 − k6‖² > 3.25² ‖y1 − ysti‖²: no root, no division.
-            if test && stden > 0.0 {
-                if h * h * (k7 - k6).norm_squared() > STIFF_HLAMB * STIFF_HLAMB * stden {
-                    self.nonstiff_count = 0;
-                    self.stiff_count += 1;
-                } else {
-                    self.nonstiff_count += 1;
-                    if self.nonstiff_count >= 6 {
-                        self.stiff_count = 0;
-                    }
-                }
             }
             self.y_prev = *y;
             self.k = [k1, k3, k4, k5, k6, k7];
@@ -245,5 +199,8 @@ impl Stepper for Dopri5 {
     }
     fn h_next(&self) -> f64 {
         self.h
+    }
+    fn f(&self) -> &State {
+        &self.f
     }
 }

@@ -19,6 +19,13 @@ use std::fmt;
 pub trait OdeSystem {
     fn rhs(&self, y: &State) -> State;
     fn jacobian(&self, y: &State) -> Jacobian;
+    /// An estimate of the largest |λ| of the Jacobian at `y`: the rate that bounds the stable
+    /// step of an explicit method. By default ‖J‖∞, the largest absolute row sum (an upper bound
+    /// of the spectral radius); a system that knows its structure gives a sharper one.
+    fn stiffness(&self, y: &State) -> f64 {
+        let j = self.jacobian(y);
+        (0..6).map(|i| (0..6).map(|k| j[(i, k)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    }
 }
 
 /// The integration methods.
@@ -33,7 +40,7 @@ pub enum Method {
     Dop853,
     /// RODAS4, an L-stable Rosenbrock method of order 4 with analytic Jacobian.
     Rodas4,
-    /// Dopri5 with stiffness detection, switching to Rodas4 and back.
+    /// DOPRI5 or DOP853 by the tolerance, switching to RODAS4 where the problem is stiff.
     Auto,
 }
 
@@ -47,15 +54,6 @@ impl Method {
             Method::Dop853 => "dop853",
             Method::Rodas4 => "rodas4",
             Method::Auto => "auto",
-        }
-    }
-
-    /// Order of convergence of the method's solution.
-    pub fn order(self) -> u32 {
-        match self {
-            Method::Rk4 | Method::Rodas4 => 4,
-            Method::Dopri5 | Method::Auto => 5,
-            Method::Dop853 => 8,
         }
     }
 
@@ -183,6 +181,9 @@ pub trait Stepper: Copy {
     fn stats(&self) -> &Stats;
     /// The step size the stepper would try next.
     fn h_next(&self) -> f64;
+    /// The right-hand side at the end of the last accepted step (every method keeps it for its
+    /// next step).
+    fn f(&self) -> &State;
 }
 
 /// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
@@ -273,10 +274,9 @@ pub fn h_min(t: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Integrator {
     Rk4(rk4::Rk4),
-    Dopri5(dopri5::Dopri5),
-    Dop853(dop853::Dop853),
+    Dopri5(auto::Switching<dopri5::Dopri5>),
+    Dop853(auto::Switching<dop853::Dop853>),
     Rodas4(rodas4::Rodas4),
-    Auto(auto::Auto),
 }
 
 macro_rules! dispatch {
@@ -286,28 +286,23 @@ macro_rules! dispatch {
             Integrator::Dopri5($s) => $e,
             Integrator::Dop853($s) => $e,
             Integrator::Rodas4($s) => $e,
-            Integrator::Auto($s) => $e,
         }
     };
 }
 
 impl Integrator {
+    /// The stepper of `method`: the explicit methods inside the stiffness switch, `auto` as the
+    /// explicit method its tolerance calls for.
     pub fn new(method: Method, tol: Tolerances) -> Self {
+        let dop853 = || Integrator::Dop853(auto::Switching::new(tol));
+        let dopri5 = || Integrator::Dopri5(auto::Switching::new(tol));
         match method {
             Method::Rk4 => Integrator::Rk4(rk4::Rk4::new(tol)),
-            Method::Dopri5 => Integrator::Dopri5(dopri5::Dopri5::new(tol)),
-            Method::Dop853 => Integrator::Dop853(dop853::Dop853::new(tol)),
+            Method::Dopri5 => dopri5(),
+            Method::Dop853 => dop853(),
             Method::Rodas4 => Integrator::Rodas4(rodas4::Rodas4::new(tol)),
-            Method::Auto => Integrator::Auto(auto::Auto::new(tol)),
-        }
-    }
-    pub fn method(&self) -> Method {
-        match self {
-            Integrator::Rk4(_) => Method::Rk4,
-            Integrator::Dopri5(_) => Method::Dopri5,
-            Integrator::Dop853(_) => Method::Dop853,
-            Integrator::Rodas4(_) => Method::Rodas4,
-            Integrator::Auto(_) => Method::Auto,
+            Method::Auto if tol.rtol < auto::DOP853_BELOW => dop853(),
+            Method::Auto => dopri5(),
         }
     }
     pub fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
@@ -339,5 +334,8 @@ impl Integrator {
     }
     pub fn h_next(&self) -> f64 {
         dispatch!(self, s => s.h_next())
+    }
+    pub fn f(&self) -> &State {
+        dispatch!(self, s => s.f())
     }
 }

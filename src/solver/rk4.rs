@@ -86,6 +86,9 @@ impl Stepper for Rk4 {
     fn h_next(&self) -> f64 {
         self.tol.h_fixed
     }
+    fn f(&self) -> &State {
+        &self.f
+    }
 }
 
 /// Cubic Hermite interpolation on [t0, t1] from values and derivatives at both ends.

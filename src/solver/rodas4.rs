@@ -267,6 +267,9 @@ impl Stepper for Rodas4 {
     fn h_next(&self) -> f64 {
         self.h
     }
+    fn f(&self) -> &State {
+        &self.f
+    }
 }
 
 #[cfg(test)]
