@@ -13,6 +13,7 @@ pub mod runner;
 pub mod scenario;
 pub mod simulation;
 pub mod solver;
+pub mod trajectory;
 
 pub use model::{Parameters, Tunables};
 pub use simulation::{Mode, Model, Options, Simulation};

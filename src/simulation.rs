@@ -387,8 +387,7 @@ impl Simulation {
         params.validate()?;
         opts.validate()?;
         let coef = Coefficients::new(&params);
-        let t = &params.tunables;
-        let eps_x_limit = (t.zeta.tan() - t.delta_mean().tan()) / (2.0 * coef.earth.kx_act);
+        let eps_x_limit = Self::eps_x_limit(&params, &coef);
         let mut sim = Simulation {
             params,
             coef,
@@ -413,6 +412,12 @@ impl Simulation {
         };
         sim.start(on_event);
         Ok(sim)
+    }
+
+    /// The right-hand side of condition (5.2): (tan ζ − tan δ̄) / (2 k_x,act).
+    fn eps_x_limit(params: &Parameters, coef: &Coefficients) -> f64 {
+        let t = &params.tunables;
+        (t.zeta.tan() - t.delta_mean().tan()) / (2.0 * coef.earth.kx_act)
     }
 
     /// Chooses how to go on from the current state with all rates as they are.
@@ -560,20 +565,20 @@ impl Simulation {
                     if let Some((te, sw)) = self.pending {
                         if te <= t_target {
                             self.reach(te, on_event);
-                            self.apply_switch(te, sw, on_event);
+                            self.apply_switch(te, sw, on_event)?;
                         } else {
                             self.reach(t_target, on_event);
-                            self.report(t_target);
+                            self.report(t_target)?;
                         }
                     } else if self.integ.t() >= t_target {
                         self.reach(t_target, on_event);
-                        self.report(t_target);
+                        self.report(t_target)?;
                     } else if t_target - self.integ.t() <= h_min(t_target) {
                         // Within the time axis' resolution of the integrator (e.g. a target a
                         // rounding error past the horizon): no step can be that short.
                         let t = self.integ.t();
                         self.reach(t, on_event);
-                        self.report(t);
+                        self.report(t)?;
                         self.t = t_target;
                     } else {
                         if let Some(e) = budget.exceeded(steps, self.t) {
@@ -607,16 +612,70 @@ impl Simulation {
         }
     }
 
+    /// Advances to the end of the current smooth piece of the run (the end of an integrator step,
+    /// a switch, the series' hand-over, a stop), but not beyond `t_limit`, and returns that piece:
+    /// the state at any time in it, from the integrator's dense output, the series or the closed
+    /// form. The pieces of a run, one after another, give its state at every time (the field,
+    /// probes and peak maps are computed from them).
+    pub fn next_piece(
+        &mut self,
+        t_limit: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+    ) -> Result<Piece, SimError> {
+        if !(t_limit.is_finite() && t_limit > self.t) {
+            return Err(SimError::BadTime { now: self.t, requested: t_limit });
+        }
+        let t0 = self.t;
+        let (end, eval) = match self.phase {
+            Phase::Still => (t_limit, Eval::Constant(self.y)),
+            Phase::Series { series, t0: ts, t_handover } => {
+                ((ts + t_handover).min(t_limit), Eval::Series { series, t0: ts })
+            }
+            Phase::ClosedForm { t0: tc, x0, u0 } => {
+                let t_stop = tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0);
+                let eval = Eval::Closed { a: self.coef.u1(), k: self.coef.drag, t0: tc, x0, u0, y: self.y };
+                (t_stop.min(t_limit), eval)
+            }
+            Phase::Integrating => {
+                if self.pending.is_none() && self.integ.t() <= self.t && t_limit - self.t > h_min(t_limit) {
+                    if let Some(e) = budget.exceeded(0, self.t) {
+                        return Err(e);
+                    }
+                    self.take_step(self.horizon.max(t_limit))?;
+                }
+                let end = self.pending.map_or(self.integ.t(), |(te, _)| te).min(t_limit).max(self.t);
+                let sys = System { c: &self.coef, m: self.deform };
+                self.integ.prepare_dense(&sys);
+                (if end > self.t { end } else { t_limit }, Eval::Dense(self.integ))
+            }
+        };
+        let (mode, mode_y) = (self.mode(), self.mode_y());
+        self.advance_to_within(end, on_event, budget)?;
+        Ok(Piece { t0, t1: end, eval, mode, mode_y })
+    }
+
     /// The state at `t` inside the integrator's last step, from its dense output.
-    fn report(&mut self, t: f64) {
-        self.y = if t == self.integ.t() {
+    fn report(&mut self, t: f64) -> Result<(), SimError> {
+        let y = if t == self.integ.t() {
             *self.integ.y()
         } else {
             let sys = System { c: &self.coef, m: self.deform };
             self.integ.prepare_dense(&sys);
             self.integ.dense(t)
         };
+        self.accept(t, y)
+    }
+
+    /// Takes `y` as the state at `t`, unless it is not finite: the last line of defence, so that
+    /// no non-finite state ever leaves the simulation with success.
+    fn accept(&mut self, t: f64, y: State) -> Result<(), SimError> {
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(SimError::Solver(SolverError::NonFinite { t }));
+        }
+        self.y = y;
         self.t = t;
+        Ok(())
     }
 
     /// One accepted integrator step (not beyond `t_limit`). The earliest switch inside it becomes
@@ -664,13 +723,12 @@ impl Simulation {
     }
 
     /// Applies the located switch `sw` at `te` (inside the integrator's last step).
-    fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) {
+    fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
         let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
-        self.t = te;
         self.pending = None;
         let from = self.deform;
         let after = switching::apply(&self.coef, from, sw, &mut ye);
-        self.y = ye;
+        self.accept(te, ye)?;
         match after {
             After::Deposit => {
                 self.motion = Motion::Deposited;
@@ -690,6 +748,7 @@ impl Simulation {
                 self.start_integrator();
             }
         }
+        Ok(())
     }
 
     /// Changes the slope, bed friction or drag from now on (a co-simulation input). A pile at
@@ -738,6 +797,84 @@ impl Simulation {
                     self.start(on_event);
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Checks a simulation that came from outside (a deserialized FMU state) as strictly as a set
+    /// of parameters: valid parameters and options, the coefficients they give, a finite time and state with positive semi-axes, modes and phase consistent
+    /// with each other, and the state equal to what its phase (series, closed form, the
+    /// integrator's dense output) gives at its time.
+    pub fn check(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())?;
+        self.opts.validate().map_err(|e| e.to_string())?;
+        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
+        if self.coef != Coefficients::new(&self.params) {
+            return fail("the coefficients are not those of its parameters");
+        }
+        if !(self.t.is_finite() && self.t >= 0.0) || self.horizon.is_nan() {
+            return fail("its time is not a finite time >= 0");
+        }
+        if !(self.y.iter().all(|v| v.is_finite()) && self.y[G] > 0.0 && self.y[F] > 0.0 && self.y[UC] >= 0.0) {
+            return fail("its state is not finite with g, f > 0 and u_c >= 0");
+        }
+        let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
+        match (self.phase, self.motion) {
+            (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
+            (Phase::Series { series, t0, t_handover }, Motion::Moving) => {
+                let again = Series::new(
+                    &self.coef,
+                    series.coefficient(0, XC),
+                    series.coefficient(0, G),
+                    series.coefficient(0, F),
+                );
+                let span =
+                    t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
+                if again != Some(series) || !span || series.mode != self.deform || series.eval(self.t - t0) != self.y {
+                    return fail("its early-time series does not give its state");
+                }
+                Ok(())
+            }
+            (Phase::ClosedForm { t0, x0, u0 }, Motion::Moving) if self.opts.model == Model::Rigid => {
+                let ok = t0.is_finite() && t0 <= self.t && x0.is_finite() && u0.is_finite() && u0 >= 0.0;
+                let (x, u) = centre_closed_form(self.coef.u1(), self.coef.drag, x0, u0, self.t - t0);
+                let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
+                if !ok || !near(x, self.y[XC]) || !near(u, self.y[UC]) {
+                    return fail("its closed form does not give its state");
+                }
+                Ok(())
+            }
+            (Phase::Integrating, Motion::Moving) if self.opts.model == Model::Spreading => self.check_integrator(),
+            _ => fail("its phase and motion do not go together"),
+        }
+    }
+
+    /// The integrator's part of [`Simulation::check`].
+    fn check_integrator(&self) -> Result<(), String> {
+        let integ = &self.integ;
+        let (t0, t1, h) = (integ.t_prev(), integ.t(), integ.h_next());
+        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
+        if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && h.is_finite() && h > 0.0) {
+            return fail("its integrator's step is not finite");
+        }
+        let fresh = Integrator::new(self.opts.method, self.opts.tol);
+        if !integ.uses(&self.opts.tol) || std::mem::discriminant(integ) != std::mem::discriminant(&fresh) {
+            return fail("its integrator is not the one of its options");
+        }
+        if self.pending.is_some_and(|(te, _)| !(te >= self.t && te <= t1))
+            || self.pending_rear.is_some_and(|tr| !(tr >= t0 && tr <= t1))
+        {
+            return fail("a pending event lies outside the integrator's last step");
+        }
+        let at_t = if self.t >= t1 {
+            *integ.y()
+        } else if self.t >= t0 {
+            integ.dense(self.t)
+        } else {
+            return fail("its time lies before the integrator's last step");
+        };
+        if at_t != self.y || !integ.f().iter().all(|v| v.is_finite()) {
+            return fail("its integrator does not give its state");
         }
         Ok(())
     }
@@ -822,4 +959,49 @@ fn fall_inside(
     let integ = &*integ;
     let s = |t: f64| value(&integ.dense(t));
     if turns { events::first_fall(s, t0, s0, t1, s1) } else { Some(events::locate(s, t0, s0, t1, s1)) }
+}
+
+/// How a [`Piece`] gives its state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[expect(clippy::large_enum_variant, reason = "a piece is plain Copy data: the integrator is held inline")]
+enum Eval {
+    Constant(State),
+    Series { series: Series, t0: f64 },
+    Closed { a: f64, k: f64, t0: f64, x0: f64, u0: f64, y: State },
+    Dense(Integrator),
+}
+
+/// One smooth piece `[t0, t1]` of a run (see [`Simulation::next_piece`]): its state at any time
+/// in it, and its modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub t0: f64,
+    pub t1: f64,
+    eval: Eval,
+    pub mode: Mode,
+    pub mode_y: Mode,
+}
+
+impl Piece {
+    /// The state at `t` in `[t0, t1]`.
+    pub fn state(&self, t: f64) -> State {
+        match &self.eval {
+            Eval::Constant(y) => *y,
+            Eval::Series { series, t0 } => series.eval(t - t0),
+            Eval::Closed { a, k, t0, x0, u0, y } => {
+                let (x, u) = centre_closed_form(*a, *k, *x0, *u0, t - t0);
+                let mut y = *y;
+                y[XC] = x;
+                y[UC] = u;
+                y
+            }
+            Eval::Dense(integ) => {
+                if t == integ.t() {
+                    *integ.y()
+                } else {
+                    integ.dense(t)
+                }
+            }
+        }
+    }
 }

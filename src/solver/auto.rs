@@ -200,6 +200,9 @@ impl<E: Explicit> Stepper for Switching<E> {
             Active::Explicit => self.explicit.f(),
         }
     }
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.explicit.uses(tol) && self.rodas.uses(tol)
+    }
 }
 
 #[cfg(test)]

@@ -352,6 +352,9 @@ impl Stepper for Dop853 {
     fn f(&self) -> &State {
         &self.f
     }
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.tol == *tol
+    }
 }
 
 #[cfg(test)]

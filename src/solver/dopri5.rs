@@ -203,4 +203,7 @@ impl Stepper for Dopri5 {
     fn f(&self) -> &State {
         &self.f
     }
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.tol == *tol
+    }
 }

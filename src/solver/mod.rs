@@ -184,6 +184,8 @@ pub trait Stepper: Copy {
     /// The right-hand side at the end of the last accepted step (every method keeps it for its
     /// next step).
     fn f(&self) -> &State;
+    /// Whether the stepper integrates with exactly these tolerances (a check of restored state).
+    fn uses(&self, tol: &Tolerances) -> bool;
 }
 
 /// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
@@ -338,5 +340,8 @@ impl Integrator {
     }
     pub fn f(&self) -> &State {
         dispatch!(self, s => s.f())
+    }
+    pub fn uses(&self, tol: &Tolerances) -> bool {
+        dispatch!(self, s => s.uses(tol))
     }
 }

@@ -89,6 +89,9 @@ impl Stepper for Rk4 {
     fn f(&self) -> &State {
         &self.f
     }
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.tol == *tol
+    }
 }
 
 /// Cubic Hermite interpolation on [t0, t1] from values and derivatives at both ends.

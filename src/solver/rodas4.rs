@@ -270,6 +270,9 @@ impl Stepper for Rodas4 {
     fn f(&self) -> &State {
         &self.f
     }
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.tol == *tol
+    }
 }
 
 #[cfg(test)]

@@ -1,0 +1,86 @@
+//! A whole run kept as its smooth pieces (the integrator's steps with their dense output, the
+//! early-time series, the closed form, rest): the state at any time of the run, not only at the
+//! output times. The field, the probes and the peak maps are computed from it.
+
+use crate::model::State;
+use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
+
+/// The pieces of a run from its start to its end, in time order, and its events.
+#[derive(Debug, Clone)]
+pub struct Trajectory {
+    pub pieces: Vec<Piece>,
+    pub events: Vec<Event>,
+}
+
+impl Trajectory {
+    /// Runs `sim` to `t_end`, keeping every piece, within `budget` for the whole run.
+    pub fn record(sim: &mut Simulation, t_end: f64, budget: &Budget) -> Result<Self, SimError> {
+        let mut pieces = Vec::new();
+        let mut events = Vec::new();
+        let steps0 = sim.stats().steps;
+        while sim.t() < t_end {
+            let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
+            pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left)?);
+        }
+        Ok(Trajectory { pieces, events })
+    }
+
+    /// The start and end time.
+    pub fn span(&self) -> (f64, f64) {
+        (self.pieces.first().map_or(0.0, |p| p.t0), self.pieces.last().map_or(0.0, |p| p.t1))
+    }
+
+    /// The piece that holds time `t` (the first or last piece outside the span).
+    pub fn piece_at(&self, t: f64) -> &Piece {
+        let i = self.pieces.partition_point(|p| p.t1 < t).min(self.pieces.len().saturating_sub(1));
+        &self.pieces[i]
+    }
+
+    /// The state at time `t` (clamped to the span).
+    pub fn state(&self, t: f64) -> State {
+        let (a, b) = self.span();
+        self.piece_at(t).state(t.clamp(a, b))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    fn sim(method: &str, zeta: f64) -> (Simulation, f64) {
+        let text = format!(
+            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = {zeta}\nphi_deg = 35.0\n\
+             delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 10.0\noutput_dt = 0.1\nmethod = \"{method}\"\n"
+        );
+        let s = Scenario::from_toml(&text, "t").unwrap();
+        (Simulation::new(s.params, s.options).unwrap(), s.t_end)
+    }
+
+    #[test]
+    fn the_state_between_output_times_is_what_advance_to_gives_and_pieces_tile_the_run() {
+        for method in ["dopri5", "dop853", "rodas4", "rk4", "auto"] {
+            let (mut a, t_end) = sim(method, 40.0);
+            let mut b = a;
+            let tr = Trajectory::record(&mut a, t_end, &Budget::default()).unwrap();
+            assert_eq!(tr.span(), (0.0, t_end));
+            for w in tr.pieces.windows(2) {
+                assert_eq!(w[0].t1, w[1].t0, "{method}: pieces tile the run");
+            }
+            assert!(tr.events.iter().any(|e| matches!(e.kind, crate::simulation::EventKind::XSwitch { .. })));
+            for k in 0..=1000 {
+                let t = k as f64 * 0.01;
+                b.advance_to(t).unwrap();
+                assert_eq!(tr.state(t), *b.state(), "{method} at t = {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn a_pile_at_rest_is_one_constant_piece() {
+        let (mut s, t_end) = sim("dopri5", 20.0);
+        let tr = Trajectory::record(&mut s, t_end, &Budget::default()).unwrap();
+        assert_eq!(tr.pieces.len(), 1);
+        assert_eq!(tr.state(3.0), State::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0));
+    }
+}
