@@ -40,14 +40,41 @@ impl Record {
     }
 }
 
-/// The type of an output as an FMU sees it.
+/// The type of an output.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Kind {
     Real,
     Integer,
     Boolean,
-    /// An enumeration of [`Mode`] values (1-based codes).
+    /// One of the [`Mode`]s.
     Mode,
+}
+
+/// An output's value, typed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i64),
+    Boolean(bool),
+    Mode(Mode),
+}
+
+impl Value {
+    /// As a number: a real as it is, an integer or a boolean (0/1) as a real, a mode as its
+    /// 1-based code (the FMU's Enumeration value).
+    pub fn number(self) -> f64 {
+        match self {
+            Value::Real(v) => v,
+            Value::Integer(v) => v as f64,
+            Value::Boolean(v) => v as i32 as f64,
+            Value::Mode(m) => m.code() as f64,
+        }
+    }
+
+    /// Whether the value may leave as a result (a real must be finite).
+    pub fn is_finite(self) -> bool {
+        !matches!(self, Value::Real(v) if !v.is_finite())
+    }
 }
 
 /// Physical (SI) or dimensionless.
@@ -68,60 +95,79 @@ pub struct Output {
     pub description: &'static str,
     pub kind: Kind,
     pub group: Group,
-    pub value: fn(&Record) -> f64,
+    /// The column header in the dimensionless CSV (`t,x_c,u_c,g,g_dot,f,f_dot,mode`), if the
+    /// output is one of its columns.
+    pub dimensionless_column: Option<&'static str>,
+    pub value: fn(&Record) -> Value,
 }
 
 macro_rules! out {
-    ($name:literal, $unit:literal, $group:ident, $kind:ident, $desc:literal, $f:expr) => {
-        Output { name: $name, unit: $unit, description: $desc, kind: Kind::$kind, group: Group::$group, value: $f }
+    ($name:literal, $unit:literal, $group:ident, $kind:ident, $col:expr, $desc:literal, $f:expr) => {
+        Output {
+            name: $name,
+            unit: $unit,
+            description: $desc,
+            kind: Kind::$kind,
+            group: Group::$group,
+            dimensionless_column: $col,
+            value: $f,
+        }
     };
+}
+
+fn real(v: f64) -> Value {
+    Value::Real(v)
 }
 
 /// Every output, physical first.
 pub const OUTPUTS: &[Output] = &[
-    out!("time", "s", Physical, Real, "time since release", |r| r.t * r.scales.time()),
-    out!("x_c", "m", Physical, Real, "centre-of-mass position down-slope", |r| r.y[XC] * r.scales.length_x),
-    out!("u_c", "m/s", Physical, Real, "centre-of-mass speed down-slope", |r| r.y[UC] * r.vx()),
-    out!("semi_length", "m", Physical, Real, "down-slope semi-axis g L_x", |r| r.y[G] * r.scales.length_x),
-    out!("semi_length_rate", "m/s", Physical, Real, "rate of the down-slope semi-axis", |r| r.y[GD] * r.vx()),
-    out!("semi_width", "m", Physical, Real, "cross-slope semi-axis f L_y", |r| r.y[F] * r.scales.length_y),
-    out!("semi_width_rate", "m/s", Physical, Real, "rate of the cross-slope semi-axis", |r| r.y[FD] * r.vy()),
-    out!("front", "m", Physical, Real, "front position (x_c + g) L_x", |r| (r.y[XC] + r.y[G]) * r.scales.length_x),
-    out!("rear", "m", Physical, Real, "rear position (x_c - g) L_x", |r| (r.y[XC] - r.y[G]) * r.scales.length_x),
-    out!("front_speed", "m/s", Physical, Real, "front speed (u_c + g')", |r| (r.y[UC] + r.y[GD]) * r.vx()),
-    out!("rear_speed", "m/s", Physical, Real, "rear speed (u_c - g')", |r| (r.y[UC] - r.y[GD]) * r.vx()),
-    out!("peak_depth", "m", Physical, Real, "depth at the centre H/(g f)", |r| r.scales.height / (r.y[G] * r.y[F])),
-    out!("footprint_area", "m2", Physical, Real, "area of the elliptic footprint pi g f L_x L_y", |r| {
-        PI * r.y[G] * r.y[F] * r.scales.length_x * r.scales.length_y
+    out!("time", "s", Physical, Real, None, "time since release", |r| real(r.t * r.scales.time())),
+    out!("x_c", "m", Physical, Real, None, "centre-of-mass position down-slope", |r| real(r.y[XC] * r.scales.length_x)),
+    out!("u_c", "m/s", Physical, Real, None, "centre-of-mass speed down-slope", |r| real(r.y[UC] * r.vx())),
+    out!("semi_length", "m", Physical, Real, None, "down-slope semi-axis g L_x", |r| real(r.y[G] * r.scales.length_x)),
+    out!("semi_length_rate", "m/s", Physical, Real, None, "rate of the down-slope semi-axis", |r| real(
+        r.y[GD] * r.vx()
+    )),
+    out!("semi_width", "m", Physical, Real, None, "cross-slope semi-axis f L_y", |r| real(r.y[F] * r.scales.length_y)),
+    out!("semi_width_rate", "m/s", Physical, Real, None, "rate of the cross-slope semi-axis", |r| real(
+        r.y[FD] * r.vy()
+    )),
+    out!("front", "m", Physical, Real, None, "front position (x_c + g) L_x", |r| real(
+        (r.y[XC] + r.y[G]) * r.scales.length_x
+    )),
+    out!("rear", "m", Physical, Real, None, "rear position (x_c - g) L_x", |r| real(
+        (r.y[XC] - r.y[G]) * r.scales.length_x
+    )),
+    out!("front_speed", "m/s", Physical, Real, None, "front speed (u_c + g')", |r| real((r.y[UC] + r.y[GD]) * r.vx())),
+    out!("rear_speed", "m/s", Physical, Real, None, "rear speed (u_c - g')", |r| real((r.y[UC] - r.y[GD]) * r.vx())),
+    out!("peak_depth", "m", Physical, Real, None, "depth at the centre H/(g f)", |r| real(
+        r.scales.height / (r.y[G] * r.y[F])
+    )),
+    out!("footprint_area", "m2", Physical, Real, None, "area of the elliptic footprint pi g f L_x L_y", |r| {
+        real(PI * r.y[G] * r.y[F] * r.scales.length_x * r.scales.length_y)
     }),
-    out!("t", "1", Dimensionless, Real, "dimensionless time t/sqrt(L_x/g)", |r| r.t),
-    out!("x_c_dimless", "1", Dimensionless, Real, "dimensionless centre position", |r| r.y[XC]),
-    out!("u_c_dimless", "1", Dimensionless, Real, "dimensionless centre speed", |r| r.y[UC]),
-    out!("g", "1", Dimensionless, Real, "dimensionless down-slope semi-axis", |r| r.y[G]),
-    out!("g_dot", "1", Dimensionless, Real, "rate of g", |r| r.y[GD]),
-    out!("f", "1", Dimensionless, Real, "dimensionless cross-slope semi-axis", |r| r.y[F]),
-    out!("f_dot", "1", Dimensionless, Real, "rate of f", |r| r.y[FD]),
-    out!("mode", "", Discrete, Mode, "down-slope mode: rest, extend, contract, stick, deposited", |r| r.mode.code()
-        as f64),
-    out!(
-        "mode_y",
-        "",
-        Discrete,
-        Mode,
-        "cross-slope mode: rest, extend, contract, stick, deposited",
-        |r| r.mode_y.code() as f64
-    ),
-    out!("moving", "", Discrete, Boolean, "the pile moves", |r| (r.mode != Mode::Rest && r.mode != Mode::Deposited)
-        as i32 as f64),
-    out!(
-        "valid",
-        "",
-        Discrete,
-        Boolean,
-        "the similarity assumptions hold now (MODEL.md section 7)",
-        |r| r.valid as i32 as f64
-    ),
-    out!("events", "", Discrete, Integer, "number of events so far (starts, switches, deposits)", |r| r.events as f64),
+    out!("t", "1", Dimensionless, Real, Some("t"), "dimensionless time t/sqrt(L_x/g)", |r| real(r.t)),
+    out!("x_c_dimless", "1", Dimensionless, Real, Some("x_c"), "dimensionless centre position", |r| real(r.y[XC])),
+    out!("u_c_dimless", "1", Dimensionless, Real, Some("u_c"), "dimensionless centre speed", |r| real(r.y[UC])),
+    out!("g", "1", Dimensionless, Real, Some("g"), "dimensionless down-slope semi-axis", |r| real(r.y[G])),
+    out!("g_dot", "1", Dimensionless, Real, Some("g_dot"), "rate of g", |r| real(r.y[GD])),
+    out!("f", "1", Dimensionless, Real, Some("f"), "dimensionless cross-slope semi-axis", |r| real(r.y[F])),
+    out!("f_dot", "1", Dimensionless, Real, Some("f_dot"), "rate of f", |r| real(r.y[FD])),
+    out!("mode", "", Discrete, Mode, Some("mode"), "down-slope mode: rest, extend, contract, stick, deposited", |r| {
+        Value::Mode(r.mode)
+    }),
+    out!("mode_y", "", Discrete, Mode, None, "cross-slope mode: rest, extend, contract, stick, deposited", |r| {
+        Value::Mode(r.mode_y)
+    }),
+    out!("moving", "", Discrete, Boolean, None, "the pile moves", |r| {
+        Value::Boolean(r.mode != Mode::Rest && r.mode != Mode::Deposited)
+    }),
+    out!("valid", "", Discrete, Boolean, None, "the similarity assumptions hold now (MODEL.md section 7)", |r| {
+        Value::Boolean(r.valid)
+    }),
+    out!("events", "", Discrete, Integer, None, "number of events so far (starts, switches, deposits)", |r| {
+        Value::Integer(r.events as i64)
+    }),
 ];
 
 /// The output named `name`.
@@ -137,26 +183,51 @@ pub fn csv_header(o: &Output) -> String {
     }
 }
 
-/// Formats the value of `o` for CSV (discrete modes by name).
-pub fn csv_value(o: &Output, r: &Record) -> String {
-    match o.kind {
-        Kind::Mode => {
-            let code = (o.value)(r) as usize;
-            Mode::ALL.get(code.wrapping_sub(1)).map_or("?", |m| m.name()).to_string()
-        }
-        Kind::Boolean | Kind::Integer => format!("{}", (o.value)(r) as i64),
-        Kind::Real => format!("{:.15e}", (o.value)(r)),
+/// Formats a value for CSV (a mode by its name).
+pub fn csv_value(v: Value) -> String {
+    match v {
+        Value::Mode(m) => m.name().to_string(),
+        Value::Boolean(b) => format!("{}", b as i32),
+        Value::Integer(i) => format!("{i}"),
+        Value::Real(x) => format!("{x:.15e}"),
     }
 }
 
-/// The dimensionless CSV columns, exactly `t,x_c,u_c,g,g_dot,f,f_dot,mode`.
-pub const DIMENSIONLESS_CSV: [(&str, &str); 8] = [
-    ("t", "t"),
-    ("x_c", "x_c_dimless"),
-    ("u_c", "u_c_dimless"),
-    ("g", "g"),
-    ("g_dot", "g_dot"),
-    ("f", "f"),
-    ("f_dot", "f_dot"),
-    ("mode", "mode"),
-];
+/// The outputs of the dimensionless CSV with their headers, in table order.
+pub fn dimensionless_columns() -> impl Iterator<Item = (&'static str, &'static Output)> {
+    OUTPUTS.iter().filter_map(|o| o.dimensionless_column.map(|h| (h, o)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_dimensionless_columns_are_exactly_the_papers() {
+        let h: Vec<&str> = dimensionless_columns().map(|(h, _)| h).collect();
+        assert_eq!(h.join(","), "t,x_c,u_c,g,g_dot,f,f_dot,mode");
+    }
+
+    #[test]
+    fn every_value_has_the_kind_its_output_declares() {
+        let s = crate::scenario::Scenario::from_toml(
+            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n\
+             delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 1.0\noutput_dt = 0.1\n",
+            "t",
+        )
+        .unwrap();
+        let mut sim = Simulation::new(s.params, s.options).unwrap();
+        sim.advance_to(0.7).unwrap();
+        let r = Record::of(&sim);
+        for o in OUTPUTS {
+            let ok = matches!(
+                ((o.value)(&r), o.kind),
+                (Value::Real(_), Kind::Real)
+                    | (Value::Integer(_), Kind::Integer)
+                    | (Value::Boolean(_), Kind::Boolean)
+                    | (Value::Mode(_), Kind::Mode)
+            );
+            assert!(ok, "{}", o.name);
+        }
+    }
+}

@@ -340,7 +340,7 @@ impl Instance {
                     if record.is_none() {
                         record = Some(self.record()?);
                     }
-                    record.as_ref().map_or(f64::NAN, |r| (o.value)(r))
+                    record.as_ref().map_or(f64::NAN, |r| (o.value)(r).number())
                 }
             };
             out(k, value);

@@ -4,9 +4,9 @@
 //! output of [`OUTPUTS`], in table order: adding an output to the table adds it here with no edit.
 
 use avalanche_simsol::model::Axis;
-use avalanche_simsol::outputs::{Group, Kind, OUTPUTS, Output, Record};
+use avalanche_simsol::outputs::{self, Group, Kind, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::{Form, Scenario};
-use avalanche_simsol::simulation::{Event, EventKind, Mode};
+use avalanche_simsol::simulation::{Event, EventKind};
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 use zenoh::bytes::Encoding;
@@ -60,19 +60,12 @@ enum Value {
 }
 
 fn value(o: &Output, r: &Record) -> Value {
-    let v = (o.value)(r);
-    match o.kind {
-        Kind::Real => Value::Real(v),
-        Kind::Integer => Value::Integer(v as i64),
-        Kind::Boolean => Value::Boolean(v != 0.0),
-        Kind::Mode => Value::Mode(mode_name(v)),
+    match (o.value)(r) {
+        outputs::Value::Real(v) => Value::Real(v),
+        outputs::Value::Integer(v) => Value::Integer(v),
+        outputs::Value::Boolean(v) => Value::Boolean(v),
+        outputs::Value::Mode(m) => Value::Mode(m.name()),
     }
-}
-
-/// The name of the mode whose 1-based code is `code`.
-fn mode_name(code: f64) -> &'static str {
-    let i = code as usize;
-    Mode::ALL.get(i.wrapping_sub(1)).map_or("unknown", |m| m.name())
 }
 
 impl Serialize for Value {
@@ -246,7 +239,7 @@ impl<'a> ScenarioMessage<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use avalanche_simsol::simulation::Simulation;
+    use avalanche_simsol::simulation::{Mode, Simulation};
 
     fn record() -> Record {
         let s = Scenario::from_toml(
@@ -285,7 +278,7 @@ mod tests {
         assert_eq!(v["scenario"], "s1");
         assert_eq!(v["seq"], 7);
         for o in OUTPUTS {
-            let x = (o.value)(&r);
+            let x = (o.value)(&r).number();
             match o.kind {
                 Kind::Real => assert_eq!(v[o.name].as_f64().unwrap(), x, "{}", o.name),
                 Kind::Integer => assert_eq!(v[o.name].as_i64().unwrap(), x as i64),

@@ -1,14 +1,15 @@
 //! The command-line program: scenario file in, CSV out, summary on stderr.
 
-use avalanche_simsol::outputs::{self, DIMENSIONLESS_CSV, Group, OUTPUTS, Output, Record};
+use avalanche_simsol::outputs::{self, Group, OUTPUTS, Output, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
-use avalanche_simsol::simulation::Event;
+use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use avalanche_simsol::solver::Method;
 use clap::{Parser, Subcommand};
-use std::io::{BufWriter, Write};
+use std::io::{BufWriter, IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::{Duration, Instant};
 
 #[derive(Parser)]
 #[command(
@@ -92,9 +93,19 @@ struct RunArgs {
     /// Run case K (0-based) of the scenario's [sweep].
     #[arg(long)]
     case: Option<usize>,
+    /// Stop with an error after this many seconds of wall-clock time.
+    #[arg(long = "time-limit", default_value_t = 600.0, value_name = "SECONDS", value_parser = positive_seconds)]
+    time_limit: f64,
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
+}
+
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 1e6 => Ok(v),
+        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, 1e6]")),
+    }
 }
 
 fn main() -> ExitCode {
@@ -105,20 +116,20 @@ fn main() -> ExitCode {
         Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
             let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
             avalanche_simsol::plot::plot_scenario(&s, &title, &args.output)?;
-            eprintln!("wrote {}", args.output.display());
+            say(format_args!("wrote {}", args.output.display()));
             Ok(())
         }),
         #[cfg(feature = "plot")]
         Command::Figures(args) => {
-            avalanche_simsol::plot::figures(&args.examples, &args.out, |l| eprintln!("{l}")).map(|w| {
-                eprintln!("wrote {} figures into {}", w.len(), args.out.display());
+            avalanche_simsol::plot::figures(&args.examples, &args.out, |l| say(format_args!("{l}"))).map(|w| {
+                say(format_args!("wrote {} figures into {}", w.len(), args.out.display()));
             })
         }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
-            eprintln!("error: {msg}");
+            say(format_args!("error: {msg}"));
             ExitCode::FAILURE
         }
     }
@@ -151,6 +162,42 @@ fn scenario_with_overrides(args: &RunArgs) -> Result<Scenario, String> {
     Ok(s)
 }
 
+/// A line on stderr; a failed write (a full disk, a closed pipe) is not an error of the run.
+fn say(msg: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
+
+/// Progress of a long run on a terminal: a line rewritten at most twice a second, after the
+/// first second.
+struct Progress {
+    on: bool,
+    start: Instant,
+    last: Instant,
+    shown: bool,
+}
+
+impl Progress {
+    fn new(quiet: bool) -> Self {
+        let now = Instant::now();
+        Progress { on: !quiet && std::io::stderr().is_terminal(), start: now, last: now, shown: false }
+    }
+    fn tick(&mut self, t: f64, t_end: f64, unit: &str) {
+        if !self.on || self.last.elapsed() < Duration::from_millis(500) || self.start.elapsed() < Duration::from_secs(1)
+        {
+            return;
+        }
+        self.last = Instant::now();
+        self.shown = true;
+        let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
+        let _ = write!(std::io::stderr(), "\r  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)   ");
+    }
+    fn done(&self) {
+        if self.shown {
+            let _ = writeln!(std::io::stderr());
+        }
+    }
+}
+
 fn run(args: &RunArgs) -> Result<(), String> {
     let s = scenario_with_overrides(args)?;
     let out: Box<dyn Write> = match &args.output {
@@ -159,79 +206,102 @@ fn run(args: &RunArgs) -> Result<(), String> {
     };
     let mut w = BufWriter::new(out);
     let columns: Vec<(String, &Output)> = if args.dimensionless {
-        DIMENSIONLESS_CSV
-            .iter()
-            .map(|(h, n)| (h.to_string(), outputs::output(n).expect("dimensionless column in the table")))
-            .collect()
+        outputs::dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
     } else {
         OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (outputs::csv_header(o), o)).collect()
     };
     let header: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
-    writeln!(w, "{}", header.join(",")).map_err(|e| e.to_string())?;
+    writeln!(w, "{}", header.join(",")).map_err(|e| format!("writing the CSV: {e}"))?;
+    let seconds = s.form == Form::Physical;
+    let ts = s.params.scales.time();
+    let time_unit = |t: f64| if seconds { format!("{:.6} s", t * ts) } else { format!("{t:.6}") };
+    let mut progress = Progress::new(args.quiet);
     let mut line = String::new();
-    let sink = |r: &Record| -> std::io::Result<()> {
+    let sink = |r: &Record| -> Result<(), String> {
         line.clear();
         for (i, (_, o)) in columns.iter().enumerate() {
+            let v = (o.value)(r);
+            if !v.is_finite() {
+                return Err(format!(
+                    "`{}` is not finite at t = {} ({v:?}): nothing after it is written",
+                    o.name,
+                    time_unit(r.t)
+                ));
+            }
             if i > 0 {
                 line.push(',');
             }
-            line.push_str(&outputs::csv_value(o, r));
+            line.push_str(&outputs::csv_value(v));
         }
-        writeln!(w, "{line}")
+        writeln!(w, "{line}").map_err(|e| format!("writing the CSV: {e}"))?;
+        progress.tick(
+            r.t * if seconds { ts } else { 1.0 },
+            s.t_end * if seconds { ts } else { 1.0 },
+            if seconds { " s" } else { "" },
+        );
+        Ok(())
     };
     let quiet = args.quiet;
-    let time_unit = |t: f64| match s.form {
-        Form::Physical => format!("{:.6} s", t * s.params.scales.time()),
-        Form::Dimensionless => format!("{t:.6}"),
-    };
-    let summary = runner::run(&s, sink, |e: &Event| {
+    let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
+    let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
+    let result = runner::run_within(&s, &budget, sink, |e: &Event| {
         if !quiet {
-            eprintln!("event: {e}  [{}]", time_unit(e.t));
+            say(format_args!("event: {e}  [{}]", time_unit(e.t)));
         }
-    })
-    .map_err(|e| match e {
+    });
+    progress.done();
+    let summary = result.map_err(|e| match e {
+        RunError::Sim(SimError::WorkLimit { limit: Limit::Deadline, t }) => format!(
+            "{}: stopped at t = {} after the time limit of {} s (--time-limit): the run needs more time than that \
+             (raise --time-limit, or shorten t_end)",
+            s.name,
+            time_unit(t),
+            args.time_limit
+        ),
         RunError::Sim(e) => format!("{}: {e}", s.name),
-        RunError::Sink(e) => format!("writing the CSV: {e}"),
+        RunError::Sink(e) => e,
     })?;
     w.flush().map_err(|e| format!("writing the CSV: {e}"))?;
     if !quiet {
-        let sim = &summary.sim;
-        let st = sim.stats();
-        eprintln!(
-            "scenario: {} ({} form, {} model)",
-            s.name,
-            if s.form == Form::Physical { "physical" } else { "dimensionless" },
-            format!("{:?}", s.options.model).to_lowercase()
-        );
-        eprintln!(
-            "method: {}  rtol {:e}  atol {:e}{}",
-            s.options.method,
-            s.options.tol.rtol,
-            s.options.tol.atol,
-            if s.options.method == Method::Rk4 { format!("  step {:e}", s.options.tol.h_fixed) } else { String::new() }
-        );
-        eprintln!(
-            "final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)",
-            time_unit(sim.t()),
-            sim.mode().name(),
-            sim.state()[0],
-            sim.state()[1],
-            sim.state()[2],
-            sim.state()[4]
-        );
-        eprintln!(
-            "work: {} steps, {} rejected, {} rhs, {} jacobians, {} LU, {} events, {} rows",
-            st.steps,
-            st.rejected,
-            st.rhs_evals,
-            st.jac_evals,
-            st.lu_decompositions,
-            sim.event_counts().total(),
-            summary.rows
-        );
-        for w in sim.validity().warnings() {
-            eprintln!("warning: {w}");
-        }
+        summarize(&s, &summary, &time_unit);
     }
     Ok(())
+}
+
+/// The summary on stderr: scenario, method, final state, work, warnings.
+fn summarize(s: &Scenario, summary: &runner::Summary, time_unit: &dyn Fn(f64) -> String) {
+    let sim = &summary.sim;
+    let st = sim.stats();
+    let model = format!("{:?}", s.options.model).to_lowercase();
+    say(format_args!("scenario: {} ({} form, {model} model)", s.name, s.form.name()));
+    let step =
+        if s.options.method == Method::Rk4 { format!("  step {:e}", s.options.tol.h_fixed) } else { String::new() };
+    say(format_args!(
+        "method: {}  rtol {:e}  atol {:e}{step}",
+        s.options.method, s.options.tol.rtol, s.options.tol.atol
+    ));
+    let y = sim.state();
+    say(format_args!(
+        "final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)",
+        time_unit(sim.t()),
+        sim.mode().name(),
+        y[0],
+        y[1],
+        y[2],
+        y[4]
+    ));
+    say(format_args!(
+        "work: {} steps, {} rejected, {} rhs, {} jacobians, {} LU, {} stiffness switches, {} events, {} rows",
+        st.steps,
+        st.rejected,
+        st.rhs_evals,
+        st.jac_evals,
+        st.lu_decompositions,
+        st.method_switches,
+        sim.event_counts().total(),
+        summary.rows
+    ));
+    for w in sim.validity().warnings() {
+        say(format_args!("warning: {w}"));
+    }
 }
