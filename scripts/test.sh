@@ -18,6 +18,9 @@ cargo clippy --workspace --all-targets --locked -- -D warnings
 echo "== Rust: build and test the workspace"
 cargo test --workspace --locked
 
+echo "== Rust: the parameter sweep (4000 seeded cases per method, weighted at the edges), optimised"
+SWEEP_CASES=4000 cargo test --release --locked --test sweep
+
 echo "== zenohd 1.10.2 (the production Zenoh router, TCP only) into target/tools for the router test"
 cargo install --quiet --locked zenohd@1.10.2 --root target/tools --no-default-features --features zenoh/transport_tcp
 export ZENOHD="$PWD/target/tools/bin/zenohd"

@@ -324,8 +324,9 @@ impl From<SolverError> for SimError {
 enum Phase {
     /// Nothing moves.
     Still,
-    /// The early-time series from `t0` until `t0 + t_handover`.
-    Series { series: Series, t0: f64, t_handover: f64 },
+    /// The early-time series from `t0` until `t0 + t_handover`, where the integrator takes over,
+    /// or where a switch located on the series (`then`) is applied first.
+    Series { series: Series, t0: f64, t_handover: f64, then: Option<Switch> },
     /// The integrator carries the state.
     Integrating,
     /// The rigid centre in closed form from the anchor (t0, x0, u0).
@@ -436,17 +437,26 @@ impl Simulation {
             }
             return;
         }
-        if u > 0.0 {
+        let can_start = switching::starts(&self.coef);
+        if u > U_STOP || (u > 0.0 && can_start) {
             // Moving: integrate directly; choose modes for any axis whose rate is 0.
             self.motion = Motion::Moving;
             self.deform = switching::modes(&self.coef, &y);
             self.start_integrator();
+        } else if u > 0.0 {
+            // Slower than a stopped pile, and static friction holds it: deposited at once.
+            let mut ye = y;
+            switching::apply(&self.coef, self.deform, Switch::Stop, &mut ye);
+            self.y = ye;
+            self.motion = Motion::Deposited;
+            self.phase = Phase::Still;
+            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-            let th = series.handover_time(self.opts.tol.rtol, self.opts.tol.atol, 0.5);
+            let (th, then) = Self::series_end(&self.coef, &series, self.opts.tol);
             self.motion = Motion::Moving;
             self.deform = series.mode;
-            self.phase = Phase::Series { series, t0: self.t, t_handover: th };
+            self.phase = Phase::Series { series, t0: self.t, t_handover: th, then };
             // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
             // when g2 > u1 (condition (5.2) broken).
             if series.g2 > series.u1 {
@@ -458,6 +468,39 @@ impl Simulation {
             self.y[GD] = 0.0;
             self.y[FD] = 0.0;
         }
+    }
+
+    /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
+    /// function falls on it (the series continues the start's mode, which holds only until then).
+    fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
+        let th = series.handover_time(tol.rtol, tol.atol, 0.5);
+        let mut end = (th, None);
+        let m = series.mode;
+        // Every switching function starts at 0 and grows (or is positive) from rest: from a
+        // hair after the start to the hand-over, with the values and rates at both ends.
+        let ta = th * 1e-6;
+        let (ya, yb) = (series.eval(ta), series.eval(th));
+        let (fa, fb) = (rhs(c, m, &ya), rhs(c, m, &yb));
+        for sw in Switch::ALL.into_iter().filter(|&sw| switching::armed(c, sw)) {
+            let s = |t: f64| switching::value(c, m, sw, &series.eval(t));
+            let (sa, sb) = (switching::value(c, m, sw, &ya), switching::value(c, m, sw, &yb));
+            if !(sa > 0.0) {
+                continue;
+            }
+            let (ra, rb) = (switching::rate(c, m, sw, &ya, &fa), switching::rate(c, m, sw, &yb, &fb));
+            let turns = events::may_turn(sa, ra, sb, rb, th - ta);
+            let te = match (sb > 0.0, turns) {
+                (true, false) => None,
+                (_, true) => events::first_fall(s, ta, sa, th, sb),
+                (false, false) => Some(events::locate(s, ta, sa, th, sb)),
+            };
+            if let Some(te) = te
+                && te < end.0
+            {
+                end = (te, Some(sw));
+            }
+        }
+        end
     }
 
     /// Starts the integrator at the current state: afresh, or, when it was already integrating
@@ -521,7 +564,7 @@ impl Simulation {
                 Phase::Still => {
                     self.t = t_target;
                 }
-                Phase::Series { series, t0, t_handover } => {
+                Phase::Series { series, t0, t_handover, then } => {
                     let t_end = t0 + t_handover;
                     let t_new = t_target.min(t_end);
                     let y_new = series.eval(t_new - t0);
@@ -538,7 +581,10 @@ impl Simulation {
                     self.y = y_new;
                     if t_new == t_end {
                         self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
-                        self.start_integrator();
+                        match then {
+                            Some(sw) => self.switch_at(t_end, y_new, sw, on_event)?,
+                            None => self.start_integrator(),
+                        }
                     }
                 }
                 Phase::ClosedForm { t0, x0, u0 } => {
@@ -629,7 +675,7 @@ impl Simulation {
         let t0 = self.t;
         let (end, eval) = match self.phase {
             Phase::Still => (t_limit, Eval::Constant(self.y)),
-            Phase::Series { series, t0: ts, t_handover } => {
+            Phase::Series { series, t0: ts, t_handover, .. } => {
                 ((ts + t_handover).min(t_limit), Eval::Series { series, t0: ts })
             }
             Phase::ClosedForm { t0: tc, x0, u0 } => {
@@ -685,23 +731,33 @@ impl Simulation {
     /// (a switch pair inside one step), which sampling the dense output then finds.
     fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
         let (t0, y0, f0) = (self.integ.t(), *self.integ.y(), *self.integ.f());
-        let (c, m) = (self.coef, self.deform);
-        let sys = System { c: &c, m };
+        let (c, m) = (&self.coef, self.deform);
+        let sys = System { c, m };
+        // While the Coulomb term C f'/u_c acts faster than a step (a start from a tiny speed,
+        // near the friction threshold or a stop), its rate C/u_c must not change by more than
+        // half within a step: no error estimate of a fixed-stage method sees a stiffness that
+        // changes by orders of magnitude inside the step it judges.
+        let (u, du) = (y0[UC], f0[UC]);
+        let t_limit = if m.y != Axis::Stick && du != 0.0 && self.integ.h_next() * c.c > u {
+            t_limit.min(t0 + 0.5 * u / du.abs())
+        } else {
+            t_limit
+        };
         self.integ.step(&sys, t_limit)?;
         let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
         let mut first: Option<(f64, Switch)> = None;
         for sw in Switch::ALL {
-            if !switching::armed(&c, sw) {
+            if !switching::armed(c, sw) {
                 continue;
             }
-            let value = |y: &State| switching::value(&c, m, sw, y);
+            let value = |y: &State| switching::value(c, m, sw, y);
             let (s0, s1) = (value(&y0), value(&y1));
             let te = if s0 == 0.0 && s1 < 0.0 {
                 // Just switched with the rate at exactly 0, and rounding put it on the wrong side
                 // at once: decide again at the end of this step (always progress).
                 Some(t1)
             } else {
-                let (r0, r1) = (switching::rate(&c, m, sw, &y0, &f0), switching::rate(&c, m, sw, &y1, &f1));
+                let (r0, r1) = (switching::rate(c, m, sw, &y0, &f0), switching::rate(c, m, sw, &y1, &f1));
                 fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1))
             };
             if let Some(te) = te
@@ -724,7 +780,18 @@ impl Simulation {
 
     /// Applies the located switch `sw` at `te` (inside the integrator's last step).
     fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
-        let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
+        let ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
+        self.switch_at(te, ye, sw, on_event)
+    }
+
+    /// Applies switch `sw` at `te`, where the state is `ye`, and goes on in the new mode.
+    fn switch_at(
+        &mut self,
+        te: f64,
+        mut ye: State,
+        sw: Switch,
+        on_event: &mut dyn FnMut(&Event),
+    ) -> Result<(), SimError> {
         self.pending = None;
         let from = self.deform;
         let after = switching::apply(&self.coef, from, sw, &mut ye);
@@ -821,7 +888,7 @@ impl Simulation {
         let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
         match (self.phase, self.motion) {
             (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
-            (Phase::Series { series, t0, t_handover }, Motion::Moving) => {
+            (Phase::Series { series, t0, t_handover, then }, Motion::Moving) => {
                 let again = Series::new(
                     &self.coef,
                     series.coefficient(0, XC),
@@ -830,7 +897,13 @@ impl Simulation {
                 );
                 let span =
                     t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
-                if again != Some(series) || !span || series.mode != self.deform || series.eval(self.t - t0) != self.y {
+                let end = again.map(|s| Self::series_end(&self.coef, &s, self.opts.tol));
+                if again != Some(series)
+                    || end != Some((t_handover, then))
+                    || !span
+                    || series.mode != self.deform
+                    || series.eval(self.t - t0) != self.y
+                {
                     return fail("its early-time series does not give its state");
                 }
                 Ok(())

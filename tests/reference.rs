@@ -42,17 +42,22 @@ const CASES: [(Method, f64, f64, f64); 6] = [
     (Method::Rk4, 1e-8, 2e-3, 2e-8),
 ];
 
+/// The scenarios on which rk4's fixed step cannot hold the tolerance: the approach to a stop
+/// (C/|u_c| → ∞) and strong drag are stiff.
+const RK4_REFUSES: [&str; 3] = ["stop_drag", "stop_nodrag", "strong_drag"];
+
 fn check_scenario(name: &str) {
     let refs = common::events(name);
-    let stops = refs.iter().any(|e| e.kind == "deposit");
     for (method, rtol, h, allowed) in CASES {
-        if method == Method::Rk4 && stops {
-            // The approach to a stop is stiff (C/|u_c| → ∞): a fixed explicit step must say so.
+        if method == Method::Rk4 && RK4_REFUSES.contains(&name) {
+            // A fixed explicit step must say that it cannot, and what to use instead.
             let sc = common::scenario(name);
             let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, h)).unwrap();
-            let err = sim.advance_to(sc.t_end).expect_err("rk4 cannot reach a stop");
-            assert!(matches!(err, SimError::Solver(SolverError::Unstable { .. })), "{name}: {err}");
-            assert!(err.to_string().contains("rodas4 or auto"), "{err}");
+            let err = sim.advance_to(sc.t_end).expect_err("rk4 cannot hold the tolerance here");
+            let refused =
+                matches!(err, SimError::Solver(SolverError::Unstable { .. } | SolverError::Inaccurate { .. }));
+            assert!(refused, "{name}: {err}");
+            assert!(err.to_string().contains("auto, dop"), "{err}");
             continue;
         }
         let (err, mism, events, _) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });

@@ -243,7 +243,7 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     };
     assert_eq!(failed["steps"].as_u64(), Some(states));
     let reason = failed["reason"].as_str().unwrap();
-    assert!(reason.starts_with("simulation failed:") && reason.contains("unstable"), "{reason}");
+    assert!(reason.starts_with("simulation failed:") && reason.contains("rk4"), "{reason}");
     assert_eq!(node.wait().code(), Some(1));
-    node.wait_stderr("unstable");
+    node.wait_stderr("rk4");
 }

@@ -189,6 +189,21 @@ fn contd8(r: &[State; 8], s: f64) -> State {
     r[0] + (r[1] + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
 }
 
+/// [`contd8`] and its derivative with respect to s, by carrying the derivative through each
+/// factor of the nested form.
+fn contd8_with_rate(r: &[State; 8], s: f64) -> (State, State) {
+    let s1 = 1.0 - s;
+    // Each level is v = a + b·x with x = s or s1 (dx/ds = 1 or −1).
+    let level = |a: &State, (b, db): (State, State), x: f64, dx: f64| (a + b * x, db * x + b * dx);
+    let mut v = (r[7], State::zeros());
+    for (i, (x, dx)) in
+        [(6, (s, 1.0)), (5, (s1, -1.0)), (4, (s, 1.0)), (3, (s1, -1.0)), (2, (s, 1.0)), (1, (s1, -1.0)), (0, (s, 1.0))]
+    {
+        v = level(&r[i], v, x, dx);
+    }
+    v
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dop853 {
     tol: Tolerances,
@@ -197,15 +212,12 @@ pub struct Dop853 {
     f: State,
     h: f64,
     ctrl: PiController,
-    /// The last accepted step: its start value and stages (the three extra dense-output stages
-    /// are computed only when [`Stepper::prepare_dense`] asks for them, as dop853.f does only
-    /// when dense output is requested).
+    /// The last accepted step: its start value and stages, the three extra dense-output stages
+    /// among them (every step checks its dense output, so they are always there).
     y_prev: State,
     k: [State; N_STAGES_EXT],
-    /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8), valid when
-    /// `dense_ready`.
+    /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8).
     rcont: [State; 8],
-    dense_ready: bool,
     stats: Stats,
 }
 
@@ -219,7 +231,6 @@ impl Dop853 {
         let z = State::zeros();
         self.y_prev = y;
         self.rcont = [y, z, z, z, z, z, z, z];
-        self.dense_ready = true;
     }
 
     /// Shrinks the step after a non-finite stage or error estimate; an error once the step has
@@ -247,7 +258,6 @@ impl Stepper for Dop853 {
             y_prev: z,
             k: [z; N_STAGES_EXT],
             rcont: [z; 8],
-            dense_ready: true,
             stats: Stats::default(),
         }
     }
@@ -302,11 +312,28 @@ impl Stepper for Dop853 {
                 self.h = hnew;
                 continue;
             }
+            // The dense output is an order lower than the step: it must hold the tolerance
+            // between the step's ends too. Its error at mid-step is estimated from its defect
+            // there, p'(mid) − f(p(mid)), over half the step; a step whose estimate exceeds the
+            // tolerance is taken again shorter (the error is O(h^8)).
+            for (i, a) in A.iter().enumerate().take(N_STAGES_EXT).skip(N_STAGES + 1) {
+                k[i] = sys.rhs(&(y + combine(a, &k) * h));
+            }
+            let rcont = dense_coefficients(&y, &y1, h, &k);
+            let (p_mid, rate_mid) = contd8_with_rate(&rcont, 0.5);
+            let defect = rate_mid / h - sys.rhs(&p_mid);
+            self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES) as u64;
+            let dense_sq = sum_sq(&(defect * (0.5 * h)).component_mul(&w)) * (1.0 / 6.0);
+            if !(dense_sq <= 1.0) {
+                self.stats.rejected += 1;
+                self.h = h * if dense_sq.is_finite() { (0.9 * dense_sq.powf(-1.0 / 16.0)).max(0.2) } else { 0.25 };
+                continue;
+            }
 
             self.ctrl = ctrl;
             self.y_prev = y;
             self.k = k;
-            self.dense_ready = false;
+            self.rcont = rcont;
             self.at.advance(h, clipped, t_limit, y1);
             self.f = k[N_STAGES];
             self.h = next_step(hnew, self.h, clipped);
@@ -318,28 +345,10 @@ impl Stepper for Dop853 {
     fn ends(&self) -> &Ends {
         &self.at
     }
-    fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
-        if self.dense_ready {
-            return;
-        }
-        // The three extra stages of the 7th-order dense output, then Hairer's rcont1..rcont8.
-        let (y, h) = (self.y_prev, self.at.t - self.at.t_prev);
-        for (i, a) in A.iter().enumerate().take(N_STAGES_EXT).skip(N_STAGES + 1) {
-            self.k[i] = sys.rhs(&(y + combine(a, &self.k) * h));
-        }
-        self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES - 1) as u64;
-        self.rcont = dense_coefficients(&y, &self.at.y, h, &self.k);
-        self.dense_ready = true;
-    }
-
     fn dense(&self, t: f64) -> State {
         let h = self.at.t - self.at.t_prev;
         if h == 0.0 {
             return self.at.y;
-        }
-        if !self.dense_ready {
-            // Without prepare_dense: cubic Hermite from the step's ends (never stale data).
-            return super::rk4::hermite(self.at.t_prev, &self.y_prev, &self.k[0], self.at.t, &self.at.y, &self.f, t);
         }
         contd8(&self.rcont, (t - self.at.t_prev) / h)
     }
@@ -556,12 +565,10 @@ mod tests {
             s.step(&Test, t_end).unwrap();
             let (a, b) = (s.t_prev(), s.t());
             assert!(b > a);
-            // Before prepare_dense: a cubic Hermite from the step's ends, exact at both ends.
-            assert_eq!(s.dense(b), *s.y());
+            // The dense output is there after every step, without further evaluations.
             let rhs_before = s.stats().rhs_evals;
             s.prepare_dense(&Test);
-            s.prepare_dense(&Test);
-            assert_eq!(s.stats().rhs_evals, rhs_before + 3, "three extra stages, once");
+            assert_eq!(s.stats().rhs_evals, rhs_before);
             for frac in [0.25, 0.5, 0.75] {
                 let tm = a + frac * (b - a);
                 worst = worst.max(rel_err(&s.dense(tm), &exact(tm)));

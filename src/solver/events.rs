@@ -60,16 +60,22 @@ fn hermite(s0: f64, r0: f64, s1: f64, r1: f64, h: f64, x: f64) -> f64 {
 }
 
 /// Whether the ends of a step (values and rates of a switching function) leave room for it to
-/// turn inside the step: its cubic Hermite interpolant dips below half the smaller end value, or
-/// rises above the larger one by half the difference, somewhere inside. Only then does the
-/// function need to be sampled to find a fall and rise that the ends hide, or the first of
-/// several zeros.
+/// turn inside the step where that matters: its cubic Hermite interpolant dips below half the
+/// smaller end value when both ends are above 0 (a fall and rise the ends hide), or is not
+/// monotone when the function falls through 0 (the zero found might not be the first). Only then
+/// does the function need to be sampled.
 pub fn may_turn(s0: f64, r0: f64, s1: f64, r1: f64, h: f64) -> bool {
-    let (lo, hi) = (s0.min(s1), s0.max(s1));
-    (1..8).any(|k| {
-        let v = hermite(s0, r0, s1, r1, h, k as f64 / 8.0);
-        v < 0.5 * lo || v > hi + 0.5 * (hi - lo)
-    })
+    // A monotone interpolant cannot turn (Fritsch and Carlson's condition: end slopes of the
+    // sign of the change, and within three times it): the usual case, settled without sampling.
+    let (d, m0, m1) = (s1 - s0, h * r0, h * r1);
+    if d != 0.0 && m0 * d >= 0.0 && m1 * d >= 0.0 && m0 * m0 + m1 * m1 <= 9.0 * d * d {
+        return false;
+    }
+    if s1 <= 0.0 {
+        return true;
+    }
+    let lo = s0.min(s1);
+    (1..8).any(|k| hermite(s0, r0, s1, r1, h, k as f64 / 8.0) < 0.5 * lo)
 }
 
 /// The first time in `(t0, t1]` at which `s` (with `s(t0) = s0 > 0`) falls to `≤ 0`, from
@@ -162,9 +168,13 @@ mod tests {
     }
 
     #[test]
-    fn monotone_ends_need_no_samples() {
+    fn monotone_ends_and_a_hump_above_zero_need_no_samples() {
         assert!(!may_turn(1.0, -1.0, 0.2, -0.5, 1.0));
         assert!(!may_turn(0.5, 0.1, 0.7, 0.3, 1.0));
+        // Rising to a maximum and falling back, above 0 all the way: nothing to find.
+        assert!(!may_turn(0.5, 2.0, 0.5, -2.0, 1.0));
+        // Falling through 0 after a rise: the first zero must be searched for.
+        assert!(may_turn(0.5, 2.0, -0.5, -2.0, 1.0));
     }
 
     #[test]

@@ -121,6 +121,8 @@ pub enum SolverError {
     SingularMatrix { t: f64 },
     /// A fixed-step explicit method left its stability region (h·|λ| above its limit).
     Unstable { t: f64, h: f64, h_lambda: f64, limit: f64 },
+    /// A fixed step's local error estimate is `err` times the tolerance; `h_fit` would meet it.
+    Inaccurate { t: f64, h: f64, err: f64, h_fit: f64 },
 }
 
 impl fmt::Display for SolverError {
@@ -134,11 +136,29 @@ impl fmt::Display for SolverError {
             }
             SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
             SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
-            SolverError::Unstable { t, h, h_lambda, limit } => write!(
+            SolverError::Unstable { t, h, h_lambda, limit } => {
+                let h_stable = h * limit / h_lambda;
+                write!(
+                    f,
+                    "the fixed step h = {h:e} of rk4 is unstable at t = {t:.6}: h·|λ| ≈ {h_lambda:.3e} exceeds its \
+                     stability limit {limit}: the problem is stiff here. "
+                )?;
+                if h_stable < 1e-6 {
+                    write!(f, "No practical fixed step is stable (it would take h < {h_stable:.1e}; ")?;
+                } else {
+                    write!(f, "A step below {h_stable:.1e} would be stable here (")?;
+                }
+                write!(
+                    f,
+                    "the stiffness grows without bound as a pile comes to a stop, which no fixed step passes): use \
+                     auto, dopri5, dop853 or rodas4, which hand stiff stretches to RODAS4"
+                )
+            }
+            SolverError::Inaccurate { t, h, err, h_fit } => write!(
                 f,
-                "the fixed step h = {h:e} is unstable at t = {t}: h·|λ| ≈ {h_lambda:.3} exceeds the method's stability limit {limit} \
-                 (the problem is stiff here, e.g. a pile approaching a stop); use a step below {:e}, or the method rodas4 or auto",
-                h * limit / h_lambda
+                "the fixed step h = {h:e} of rk4 misses the tolerance at t = {t:.6}: its local error estimate is \
+                 {err:.3} times rtol/atol; take a step of at most {h_fit:.1e}, loosen rtol, or use an adaptive \
+                 method (auto, dopri5, dop853, rodas4)"
             ),
         }
     }

@@ -1,8 +1,15 @@
 //! Classical Runge–Kutta 4 with a fixed step: the baseline everyone knows. Dense output by cubic
 //! Hermite interpolation between the step's ends (the right-hand side at the new point is
 //! reused as the first stage of the next step).
+//!
+//! A fixed step either meets the tolerances or the method refuses: every step's local error is
+//! checked against rtol/atol with the embedded third-order solution of the same stages and the
+//! right-hand side at the new point, y3 = y + h (k1/6 + k2/3 + k3/3 + f1/6), whose difference
+//! from RK4's, h (k4 − f1)/6, bounds RK4's own local error (one order lower, so from above); and
+//! a step outside the stability region (h·ρ above 2.785, ρ the system's largest rate) is refused
+//! as unstable. Neither costs a right-hand side evaluation.
 
-use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances, h_min};
+use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances, error_weights, h_min, sum_sq};
 use crate::model::State;
 
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
@@ -49,22 +56,22 @@ impl Stepper for Rk4 {
         let k1 = self.f;
         let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
         let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
-        let y4 = y + k3 * h;
-        let k4 = sys.rhs(&y4);
+        let k4 = sys.rhs(&(y + k3 * h));
         let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let f1 = sys.rhs(&y1);
         self.stats.rhs_evals += 4;
         if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
             return Err(SolverError::NonFinite { t: self.at.t });
         }
-        // Stability check (as Hairer's stiffness test): h |λ| ≈ h ‖f(y1) − f(y4)‖ / ‖y1 − y4‖ for
-        // the two points y1 and y4 = y + h k3 that both approximate y(t + h).
-        let den = (y1 - y4).norm();
-        if den > 0.0 {
-            let h_lambda = h * (f1 - k4).norm() / den;
-            if h_lambda > STABILITY_LIMIT {
-                return Err(SolverError::Unstable { t: self.at.t, h, h_lambda, limit: STABILITY_LIMIT });
-            }
+        let h_lambda = h * sys.stiffness(y).max(sys.stiffness(&y1));
+        if h_lambda > STABILITY_LIMIT {
+            return Err(SolverError::Unstable { t: self.at.t, h, h_lambda, limit: STABILITY_LIMIT });
+        }
+        let w = error_weights(y, &y1, &self.tol);
+        let err_sq = sum_sq(&((k4 - f1) * (h / 6.0)).component_mul(&w)) * (1.0 / 6.0);
+        if err_sq > 1.0 {
+            let err = err_sq.sqrt();
+            return Err(SolverError::Inaccurate { t: self.at.t, h, err, h_fit: 0.9 * h * err.powf(-0.25) });
         }
         self.y_prev = self.at.y;
         self.f_prev = self.f;
