@@ -31,34 +31,56 @@ fn run_against_reference(name: &str, method: Method, rtol: f64, h_fixed: f64) ->
     (worst, mode_mismatch, events, sim)
 }
 
-/// (method, rtol, fixed step, allowed error): the global error may exceed the local tolerance by
-/// the accumulation over the run, up to 10×; outputs come from the dense output between steps.
-const CASES: [(Method, f64, f64, f64); 6] = [
+/// (method, rtol, fixed step, allowed error): the promise is the tolerance at every output row,
+/// from the dense output between steps, within 10× (the global error may exceed the local
+/// tolerance by the accumulation over the run); loose tolerances are held to it too.
+const CASES: [(Method, f64, f64, f64); 14] = [
+    (Method::Dopri5, 1e-4, 0.0, 1e-3),
+    (Method::Dop853, 1e-4, 0.0, 1e-3),
+    (Method::Rodas4, 1e-4, 0.0, 1e-3),
+    (Method::Auto, 1e-4, 0.0, 1e-3),
+    (Method::Dopri5, 1e-6, 0.0, 1e-5),
+    (Method::Dop853, 1e-6, 0.0, 1e-5),
+    (Method::Rodas4, 1e-6, 0.0, 1e-5),
     (Method::Dopri5, 1e-8, 0.0, 1e-7),
     (Method::Dopri5, 1e-11, 0.0, 1e-10),
     (Method::Dop853, 1e-11, 0.0, 1e-10),
     (Method::Rodas4, 1e-8, 0.0, 1e-7),
     (Method::Auto, 1e-8, 0.0, 1e-7),
+    (Method::Auto, 1e-11, 0.0, 1e-10),
     (Method::Rk4, 1e-8, 2e-3, 2e-8),
 ];
 
-/// The scenarios on which rk4's fixed step cannot hold the tolerance: the approach to a stop
-/// (C/|u_c| → ∞) and strong drag are stiff.
-const RK4_REFUSES: [&str; 3] = ["stop_drag", "stop_nodrag", "strong_drag"];
+/// The scenarios on which rk4's fixed step must hold the tolerance; on the others (stiff: a stop,
+/// drag, the friction threshold, a start from a tiny speed) it may refuse instead, saying so.
+const RK4_HOLDS: [&str; 10] = [
+    "fig4_stick",
+    "gentle",
+    "steep",
+    "delta_eq_phi",
+    "eps_xy_half",
+    "rest",
+    "rigid_drag",
+    "contract",
+    "stick_start",
+    "direct_contract",
+];
 
 fn check_scenario(name: &str) {
     let refs = common::events(name);
     for (method, rtol, h, allowed) in CASES {
-        if method == Method::Rk4 && RK4_REFUSES.contains(&name) {
-            // A fixed explicit step must say that it cannot, and what to use instead.
+        if method == Method::Rk4 && !RK4_HOLDS.contains(&name) {
+            // A fixed explicit step either holds the tolerance or says that it cannot, and what
+            // to use instead.
             let sc = common::scenario(name);
             let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, h)).unwrap();
-            let err = sim.advance_to(sc.t_end).expect_err("rk4 cannot hold the tolerance here");
-            let refused =
-                matches!(err, SimError::Solver(SolverError::Unstable { .. } | SolverError::Inaccurate { .. }));
-            assert!(refused, "{name}: {err}");
-            assert!(err.to_string().contains("auto, dop"), "{err}");
-            continue;
+            if let Err(err) = sim.advance_to(sc.t_end) {
+                let refused =
+                    matches!(err, SimError::Solver(SolverError::Unstable { .. } | SolverError::Inaccurate { .. }));
+                assert!(refused, "{name}: {err}");
+                assert!(err.to_string().contains("auto, dop"), "{err}");
+                continue;
+            }
         }
         let (err, mism, events, _) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });
         eprintln!("{name:16} {method:7} rtol {rtol:e}: max error {err:.2e} (allowed {allowed:e})");
@@ -115,7 +137,12 @@ reference_tests!(
     rigid_drag,
     contract,
     stick_start,
-    direct_contract
+    direct_contract,
+    threshold,
+    tiny_u0,
+    moderate_drag,
+    switch_pair,
+    early_switch
 );
 
 #[test]
@@ -134,6 +161,11 @@ fn every_reference_scenario_is_tested() {
         "contract",
         "stick_start",
         "direct_contract",
+        "threshold",
+        "tiny_u0",
+        "moderate_drag",
+        "switch_pair",
+        "early_switch",
     ];
     for s in common::scenarios() {
         assert!(tested.contains(&s.name.as_str()), "reference scenario {} has no test", s.name);

@@ -298,8 +298,14 @@ def run_spreading(sc: Scenario, method="DOP853", t_s=None, max_events=2000):
         while not deposited and t < t_target:
             evs = event_list(m, xmode, ymode)
             xm, ym = xmode, ymode
+            # From a tiny speed the Coulomb rate C/u_c falls by orders of magnitude within the
+            # integrator's first guess of a step: start with a step over which u_c changes little.
+            kw = {}
+            du = m.rhs(t, y, xm, ym)[1]
+            if t == 0.0 and 0.0 < y[1] < 1e-3 and m.C > 0.0 and du != 0.0:
+                kw["first_step"] = min(1e-3 * y[1] / abs(du), t_target - t)
             sol = solve_ivp(lambda tt, yy: m.rhs(tt, yy, xm, ym), (t, t_target), y,
-                            method=method, rtol=RTOL, atol=ATOL, events=evs)
+                            method=method, rtol=RTOL, atol=ATOL, events=evs, **kw)
             nfev += sol.nfev
             if sol.status == -1:
                 raise RuntimeError(f"{sc.name}: integration failed at t={t}: {sol.message}")
@@ -409,8 +415,28 @@ SCENARIOS = [
     # extra: Fig. 10's parameters with Xi = 100: g' falls to 0 where even k_x,pass cannot
     # hold the pile (p < 0), so it goes straight from extend to contract (t ~ 9.07).
     Scenario("direct_contract", 0.5, 1.0, 100.0, 40.0, 35.0, 35.0, 25.0, 0.0, "spreading", 10.0),
+    # Reliability at the edges (found by the project's seeded sweep or reported against it):
+    # the slope a hair (1e-6 deg) above the mean bed friction: A - C ~ 2e-8, the Coulomb term
+    # C f'/u_c stiff for the whole run.
+    Scenario("threshold", 0.5, 1.0, 10.0, 40.000001, 89.0, 40.0, 40.0, 0.0, "spreading", 10.0),
+    # a start from a tiny speed (u0 = 1e-9) on a steep slope: C/u_c ~ 1e9 at the start.
+    Scenario("tiny_u0", 0.011877574139958491, 1.003136118182373, 0.04169626763289713,
+             66.33570173637426, 60.44931399176368, 18.84596471395335, 22.672687290735144, 1e-9,
+             "spreading", 5.0),
+    # moderate Voellmy drag, where DOP853's dense output used to miss loose tolerances.
+    Scenario("moderate_drag", 0.3, 1.0, 0.05, 45.0, 35.0, 30.0, 30.0, 0.0, "spreading", 10.0),
+    # a contract -> stick -> contract pair 0.26 apart (t ~ 24.88 and 25.14): inside one step
+    # of a high-order method.
+    Scenario("switch_pair", 0.32187, 0.44083, INF, 67.98295, 71.17579, 75.69868, 35.13542,
+             1.70353, "spreading", 32.8),
+    # eps_xy = 0.01: the pile sticks down-slope at t ~ 0.0238, before a long early-time series
+    # would hand over.
+    Scenario("early_switch", 0.03476638911526655, 0.01, INF, 28.94980065278213,
+             24.663817913591963, 14.496775401034615, 10.481922076034321, 0.0, "spreading", 5.0),
 ]
-METHOD = {"strong_drag": "Radau"}
+METHOD = {"strong_drag": "Radau", "threshold": "Radau", "tiny_u0": "Radau", "moderate_drag": "Radau"}
+# Stiff edges, checked against an independent second integrator (BDF) in the self-checks.
+CROSS_CHECKED = ["threshold", "tiny_u0", "moderate_drag", "switch_pair", "early_switch"]
 
 
 def fmt(v):
@@ -553,6 +579,18 @@ def main():
               f"(nfev {r2['nfev']}): max state diff {d:.3e}, event time diff {de:.3e}")
         chk.check(f"{name} {results[name]['method']} vs {other} max state difference", d, 1e-10)
         chk.check(f"{name} event times agree", de, 1e-9)
+    # the edges against BDF, an independent (multistep) integrator
+    for name in CROSS_CHECKED:
+        sc = next(s for s in SCENARIOS if s.name == name)
+        r2 = run(sc, "BDF")
+        d = max_diff(results[name]["rows"], r2["rows"])
+        ev1 = [t for (t, k, _) in results[name]["events"] if k != "handover"]
+        ev2 = [t for (t, k, _) in r2["events"] if k != "handover"]
+        de = max([abs(p - q) for p, q in zip(ev1, ev2)] or [0.0])
+        print(f"  {name}: {results[name]['method']} vs BDF: max state diff {d:.3e}, event time diff {de:.3e}")
+        chk.check(f"{name} {results[name]['method']} vs BDF max state difference", d, 1e-9)
+        chk.check(f"{name} same events as BDF", abs(len(ev1) - len(ev2)), 0)
+        chk.check(f"{name} event times agree with BDF", de, 1e-8)
     # LSODA on strong_drag as a third opinion
     sc = next(s for s in SCENARIOS if s.name == "strong_drag")
     r3 = run(sc, "LSODA")
