@@ -217,13 +217,36 @@ fn panel(
 /// The chart of a scenario: time series of g, f, x_c, u_c and the phase diagrams g–g', f–f',
 /// every case of its sweep, parameters in the title.
 pub fn plot_scenario(s: &Scenario, title: &str, out: &Path) -> Result<(), String> {
+    check_png_path(out)?;
     init_fonts()?;
     let cases = run_cases(s)?;
     plot_cases(&cases, &format!("{title}\n{}", parameter_line(s)), out)
 }
 
+/// Checks that `out` names a PNG file that can be written: not a directory, ending in `.png`, in
+/// a directory that exists.
+pub fn check_png_path(out: &Path) -> Result<(), String> {
+    if out.is_dir() {
+        return Err(format!(
+            "{} is a directory: give the PNG file to write, e.g. {}",
+            out.display(),
+            out.join("plot.png").display()
+        ));
+    }
+    if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
+        return Err(format!("{}: the chart is a PNG image, give a file name ending in .png", out.display()));
+    }
+    match out.parent() {
+        Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => {
+            Err(format!("{}: the directory {} does not exist", out.display(), d.display()))
+        }
+        _ => Ok(()),
+    }
+}
+
 /// Draws already-run cases (see [`plot_scenario`]).
 pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String> {
+    check_png_path(out)?;
     init_fonts()?;
     let root = BitMapBackend::new(out, (1500, 1500)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;

@@ -60,7 +60,7 @@ pub fn run_within<E>(
             },
             &left,
         )
-        .map_err(RunError::Sim)?;
+        .map_err(|e| RunError::Sim(e.of_whole_run(budget)))?;
         sink(&Record::of(&sim)).map_err(RunError::Sink)?;
         rows += 1;
     }

@@ -277,6 +277,24 @@ pub enum SimError {
     Cancelled {
         t: f64,
     },
+    /// The integrator could not go on, and the state says why in the model's terms.
+    Stalled {
+        error: SolverError,
+        why: String,
+    },
+}
+
+impl SimError {
+    /// The error of a call that had what was left of `budget` as its own: a step limit reached
+    /// is the whole run's.
+    pub fn of_whole_run(self, budget: &Budget) -> SimError {
+        match self {
+            SimError::WorkLimit { limit: Limit::Steps(_), t } => {
+                SimError::WorkLimit { limit: Limit::Steps(budget.max_steps), t }
+            }
+            e => e,
+        }
+    }
 }
 
 impl fmt::Display for SimError {
@@ -284,6 +302,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Parameter(e) => e.fmt(f),
             SimError::Solver(e) => e.fmt(f),
+            SimError::Stalled { error, why } => write!(f, "{error}: {why}"),
             SimError::WorkLimit { limit: Limit::Steps(n), t } => write!(
                 f,
                 "stopped after {n} integrator steps at t = {t:.6} without reaching the requested time: \
@@ -743,7 +762,9 @@ impl Simulation {
         } else {
             t_limit
         };
-        self.integ.step(&sys, t_limit)?;
+        if let Err(e) = self.integ.step(&sys, t_limit) {
+            return Err(explain(e, self.integ.y(), self.opts.method));
+        }
         let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
         let mut first: Option<(f64, Switch)> = None;
         for sw in Switch::ALL {
@@ -1076,5 +1097,58 @@ impl Piece {
                 }
             }
         }
+    }
+}
+
+/// A solver failure with what the state says about it, when it says something: a semi-axis that
+/// has collapsed, a pile that has spread beyond measure, a pile that is stopping.
+fn explain(e: SolverError, y: &State, method: Method) -> SimError {
+    let (u, g, f) = (y[UC], y[G], y[F]);
+    let why = if matches!(e, SolverError::Unstable { .. } | SolverError::Inaccurate { .. }) {
+        return SimError::Solver(e);
+    } else if g < 1e-6 {
+        format!(
+            "the down-slope semi-axis g has fallen to {g:.1e}: the pile has contracted to a line across the slope \
+             (the friction differs too much from front to rear for its earth pressure to hold it); the similarity \
+             solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if f < 1e-6 {
+        format!(
+            "the cross-slope semi-axis f has fallen to {f:.1e}: the pile has contracted to a line down the slope; \
+             the similarity solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if g * f > 1e12 {
+        format!("the pile has spread to {:.1e} times its area at release: shorten t_end", g * f)
+    } else if u > 0.0 && u < 1e-6 {
+        format!(
+            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular{}",
+            if method == Method::Rodas4 { "" } else { ": try rodas4" }
+        )
+    } else {
+        "loosen rtol, or try another method (auto, rodas4)".to_string()
+    };
+    SimError::Stalled { error: e, why }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_solver_failure_says_what_the_state_shows() {
+        let e = SolverError::StepSizeTooSmall { t: 8.42, h: 1e-17 };
+        let at = |g: f64, f: f64, u: f64| explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), Method::Dopri5).to_string();
+        assert!(
+            at(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"),
+            "{}",
+            at(3e-9, 1.0, 0.5)
+        );
+        assert!(at(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
+        assert!(at(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
+        assert!(at(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)") && at(1.0, 1.0, 1e-8).contains("rodas4"));
+        assert!(at(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
+        // rk4's own refusals already say what to do.
+        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: 0.05 };
+        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4), SimError::Solver(r));
     }
 }

@@ -20,7 +20,7 @@ impl Trajectory {
         let steps0 = sim.stats().steps;
         while sim.t() < t_end {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
-            pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left)?);
+            pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left).map_err(|e| e.of_whole_run(budget))?);
         }
         Ok(Trajectory { pieces, events })
     }

@@ -115,3 +115,77 @@ fn every_example_runs() {
         }
     }
 }
+
+fn stderr_of(args: &[&str]) -> (bool, String, usize) {
+    let out = bin().args(args).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned(), out.stdout.len())
+}
+
+#[test]
+fn negative_and_out_of_range_flags_get_the_range_message_not_a_parser_error() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let f = fig4.to_str().unwrap();
+    for (flag, value, expect) in [
+        ("--rtol", "-1", "--rtol: `rtol` = -1 is out of range: allowed [1e-13, 0.1]"),
+        ("--atol", "0", "--atol: `atol` = 0 is out of range"),
+        ("--dt", "1e-9", "output rows, more than 1e6"),
+        ("--t-end", "1e9", "--t-end: `t_end` = 1e9 is out of range: allowed [0, 1e6]"),
+        ("--max-steps", "0.5", "a whole number in [1, 1e9]"),
+        ("--method", "euler", "`method` = \"euler\" is not one of rk4, dopri5, dop853, rodas4, auto"),
+    ] {
+        let (ok, err, stdout) = stderr_of(&["run", f, flag, value]);
+        assert!(!ok && err.contains(expect) && stdout == 0, "{flag} {value}: {err}");
+    }
+    let (ok, err, _) = stderr_of(&["run", f, "--time-limit", "-3"]);
+    assert!(!ok && err.contains("not a time limit: give seconds in (0, 1e6]"), "{err}");
+}
+
+#[test]
+fn physical_time_flags_are_checked_in_seconds_with_the_scale_named() {
+    let p = example("physical_100m.toml");
+    let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap(), "--t-end", "1e9"]);
+    assert!(!ok && err.contains("`t_end_s` and `semi_length_m` and `gravity_m_per_s2` give t_end"), "{err}");
+}
+
+#[test]
+fn a_run_that_needs_more_steps_than_allowed_stops_with_an_error_that_says_so() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let (ok, err, _) = stderr_of(&["run", fig4.to_str().unwrap(), "--max-steps", "5", "-o", "/dev/null"]);
+    assert!(!ok && err.contains("stopped after 5 integrator steps") && err.contains("raise max_steps"), "{err}");
+}
+
+#[test]
+fn infinity_words_and_bad_words_for_xi_are_read_or_named() {
+    let good = std::fs::read_to_string(example("fig04_eps_xy_1.toml")).unwrap();
+    for word in ["inf", "INF", "Infinity"] {
+        let p = tmp(&format!("xi_{word}.toml"), &good.replace("xi = 10.0", &format!("xi = \"{word}\"")));
+        let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap(), "-o", "/dev/null", "-q"]);
+        assert!(ok, "{word}: {err}");
+    }
+    for word in ["nan", "foo"] {
+        let p = tmp(&format!("xi_{word}.toml"), &good.replace("xi = 10.0", &format!("xi = \"{word}\"")));
+        let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap()]);
+        assert!(!ok && err.contains(&format!("`xi` = \"{word}\" is not a number")) && err.contains("\"inf\""), "{err}");
+    }
+}
+
+#[test]
+fn a_full_stderr_never_panics_the_program() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = bin().args(["run", fig4.to_str().unwrap(), "-o", "/dev/null"]).stderr(full).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "a summary that cannot be written is no error of the run");
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap();
+    let out = bin().args(["run", "/nonexistent.toml"]).stderr(full).output().unwrap();
+    assert_eq!(out.status.code(), Some(1), "an error, not a panic (101)");
+}
+
+#[test]
+fn plotting_into_a_directory_says_to_give_a_png_file() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let dir = std::env::temp_dir();
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "-o", dir.to_str().unwrap()]);
+    assert!(!ok && err.contains("is a directory: give the PNG file to write"), "{err}");
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "-o", "/tmp/plot.jpeg"]);
+    assert!(!ok && err.contains("give a file name ending in .png"), "{err}");
+}

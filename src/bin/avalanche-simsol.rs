@@ -94,7 +94,13 @@ struct RunArgs {
     #[arg(long)]
     case: Option<usize>,
     /// Stop with an error after this many seconds of wall-clock time.
-    #[arg(long = "time-limit", default_value_t = 600.0, value_name = "SECONDS", value_parser = positive_seconds)]
+    #[arg(
+        long = "time-limit",
+        default_value_t = 600.0,
+        value_name = "SECONDS",
+        value_parser = positive_seconds,
+        allow_negative_numbers = true
+    )]
     time_limit: f64,
     /// No summary on stderr.
     #[arg(short, long)]
