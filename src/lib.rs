@@ -3,12 +3,18 @@
 //!
 //! The physics ([`model`]) and the integrators ([`solver`]) are plain Rust; [`simulation`]
 //! drives them through the mode switches; [`outputs`] is the one table of outputs that the CSV,
-//! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files.
+//! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files; [`field`] is
+//! the flow field (depth and velocity anywhere, probes, sections, rasters, peak maps) and
+//! [`raster`] its ESRI ASCII grid files.
 
+pub mod field;
 pub mod model;
 pub mod outputs;
 #[cfg(feature = "plot")]
 pub mod plot;
+#[cfg(feature = "plot")]
+pub mod plot_field;
+pub mod raster;
 pub mod runner;
 pub mod scenario;
 pub mod simulation;

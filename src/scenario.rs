@@ -28,8 +28,9 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// The sections that hold no parameter but describe the scenario.
-const META: &[&str] = &["name", "description", "sweep"];
+/// The sections that hold no parameter of the run: the scenario's description, its sweep, and
+/// what the field is evaluated at (read by [`FieldSetup::from_toml`]).
+const META: &[&str] = &["name", "description", "sweep", "probe", "section", "flow", "grid"];
 
 /// The values of one scenario as a user gives them: by parameter, in the display units of the
 /// table (degrees for angles, 1-based positions for a choice), in one form.
@@ -157,7 +158,8 @@ impl Inputs {
             if here.is_empty() {
                 let sections: Vec<&str> = sections(form);
                 return Err(ScenarioError(format!(
-                    "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep])",
+                    "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
+                     [[section]], [flow], [grid])",
                     form.name(),
                     sections.join("], [")
                 )));
@@ -343,6 +345,8 @@ pub struct Scenario {
     pub sweep: Option<Sweep>,
     /// The values it was built from.
     pub inputs: Inputs,
+    /// Probes, sections, flow density and raster frame for the field.
+    pub field: FieldSetup,
 }
 
 impl Scenario {
@@ -374,7 +378,8 @@ impl Scenario {
         };
         let form = form_of(&table)?;
         let inputs = Inputs::from_toml(form, &table)?;
-        Self::new(name, description, inputs, sweep)
+        let field = FieldSetup::from_toml(&table)?;
+        Ok(Scenario { field, ..Self::new(name, description, inputs, sweep)? })
     }
 
     /// A scenario from its inputs.
@@ -395,6 +400,7 @@ impl Scenario {
             output_dt: run.output_dt,
             sweep,
             inputs,
+            field: FieldSetup::default(),
         })
     }
 
@@ -402,14 +408,20 @@ impl Scenario {
     pub fn with(&self, key: &str, value: f64) -> Result<Scenario, ScenarioError> {
         let mut inputs = self.inputs.clone();
         inputs.set(key, value)?;
-        Scenario::new(self.name.clone(), self.description.clone(), inputs, self.sweep.clone())
+        self.rebuilt(inputs)
     }
 
     /// The scenario with `key` set from a word (a method's name, `inf`), validated again.
     pub fn with_text(&self, key: &str, text: &str) -> Result<Scenario, ScenarioError> {
         let mut inputs = self.inputs.clone();
         inputs.set_text(key, text)?;
-        Scenario::new(self.name.clone(), self.description.clone(), inputs, self.sweep.clone())
+        self.rebuilt(inputs)
+    }
+
+    /// The scenario with other inputs (its field setup kept).
+    fn rebuilt(&self, inputs: Inputs) -> Result<Scenario, ScenarioError> {
+        let s = Scenario::new(self.name.clone(), self.description.clone(), inputs, self.sweep.clone())?;
+        Ok(Scenario { field: self.field.clone(), ..s })
     }
 
     /// The number of cases of the sweep (1 without a sweep).
@@ -472,6 +484,232 @@ fn form_of(table: &toml::Table) -> Result<Form, ScenarioError> {
                 missing.join("], [")
             )))
         }
+    }
+}
+
+/// A length as a scenario gives it: metres on the plane, or dimensionless (`L_x` down-slope,
+/// `L_y` across).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Length {
+    Metres(f64),
+    Scaled(f64),
+}
+
+/// A probe: a point on the plane, from the release centre (`x` down-slope, `y` across).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ProbeSpec {
+    pub name: String,
+    pub x: Length,
+    pub y: Length,
+}
+
+/// A section: the line `x = x_s` across the slope.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SectionSpec {
+    pub name: String,
+    pub x: Length,
+}
+
+/// What a scenario asks of the field: probes `[[probe]]`, sections `[[section]]`, the flow
+/// density `[flow]` and where the release centre lies in the raster frame `[grid]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FieldSetup {
+    pub probes: Vec<ProbeSpec>,
+    pub sections: Vec<SectionSpec>,
+    /// Flow density ρ [kg/m³] of the dynamic pressure ρ|u|².
+    pub density: f64,
+    /// The release centre in the raster frame [m].
+    pub x0_m: f64,
+    pub y0_m: f64,
+}
+
+impl Default for FieldSetup {
+    fn default() -> Self {
+        FieldSetup {
+            probes: Vec::new(),
+            sections: Vec::new(),
+            density: crate::field::DEFAULT_DENSITY,
+            x0_m: 0.0,
+            y0_m: 0.0,
+        }
+    }
+}
+
+/// A key of the field's tables: where it is written, its unit, closed accepted range and
+/// default (the field's rows of the parameter table, checked and reported the same way).
+#[derive(Debug, Clone, Copy)]
+pub struct FieldKey {
+    pub section: &'static str,
+    pub key: &'static str,
+    pub unit: &'static str,
+    pub range: crate::model::table::Range,
+    pub default: Option<f64>,
+    pub description: &'static str,
+}
+
+const fn field_key(
+    section: &'static str,
+    key: &'static str,
+    unit: &'static str,
+    min: f64,
+    max: f64,
+    default: Option<f64>,
+    description: &'static str,
+) -> FieldKey {
+    FieldKey { section, key, unit, range: crate::model::table::Range { min, max }, default, description }
+}
+
+/// Farthest probe or section from the release centre: 1e9 m, or 1e6 semi-axes.
+const FAR_M: f64 = 1e9;
+const FAR: f64 = 1e6;
+
+/// Every key of `[flow]`, `[grid]`, `[[probe]]` and `[[section]]` (besides the probes' and
+/// sections' `name`).
+pub const FIELD_KEYS: &[FieldKey] = &[
+    field_key("flow", "density_kg_per_m3", "kg/m3", 1.0, 2e4, Some(crate::field::DEFAULT_DENSITY), "flow density for the dynamic pressure rho |u|^2"),
+    field_key("grid", "x0_m", "m", -FAR_M, FAR_M, Some(0.0), "down-slope coordinate of the release centre in the raster frame"),
+    field_key("grid", "y0_m", "m", -FAR_M, FAR_M, Some(0.0), "cross-slope coordinate of the release centre in the raster frame"),
+    field_key("probe", "x_m", "m", -FAR_M, FAR_M, None, "down-slope distance from the release centre"),
+    field_key("probe", "y_m", "m", -FAR_M, FAR_M, None, "cross-slope distance from the release centre"),
+    field_key("probe", "x", "1", -FAR, FAR, None, "down-slope distance from the release centre in L_x"),
+    field_key("probe", "y", "1", -FAR, FAR, None, "cross-slope distance from the release centre in L_y"),
+    field_key("section", "x_m", "m", -FAR_M, FAR_M, None, "down-slope distance of the section from the release centre"),
+    field_key("section", "x", "1", -FAR, FAR, None, "down-slope distance of the section from the release centre in L_x"),
+];
+
+impl FieldKey {
+    /// The row of `key` in `section`.
+    pub fn of(section: &str, key: &str) -> Option<&'static FieldKey> {
+        FIELD_KEYS.iter().find(|k| k.section == section && k.key == key)
+    }
+
+    /// `v` if it lies in the range, else the message naming the key, the value and the range.
+    pub fn check(&self, v: f64) -> Result<f64, String> {
+        use crate::model::table::short;
+        let unit = |s: String| if self.unit == "1" { s } else { format!("{s} {}", self.unit) };
+        if self.range.contains(v) {
+            Ok(v)
+        } else {
+            Err(format!("`{}` = {} is out of range: allowed {}", self.key, unit(short(v)), unit(self.range.describe())))
+        }
+    }
+
+    /// The value of this key in `body`, checked; `None` when it is not there.
+    fn read(&self, body: &toml::Table) -> Result<Option<f64>, String> {
+        match body.get(self.key) {
+            None => Ok(None),
+            Some(toml::Value::Float(x)) => self.check(*x).map(Some),
+            Some(toml::Value::Integer(i)) => self.check(*i as f64).map(Some),
+            Some(v) => Err(format!("`{}` = {v} is not a number", self.key)),
+        }
+    }
+}
+
+/// A name for a CSV field: no comma, quote or line break.
+fn csv_name(v: Option<&toml::Value>, what: &str) -> Result<String, String> {
+    match v {
+        Some(toml::Value::String(s)) if !s.is_empty() && !s.contains([',', '"', '\n', '\r']) => Ok(s.clone()),
+        Some(toml::Value::String(s)) => {
+            Err(format!("`name` = \"{s}\" cannot be a CSV field: give a non-empty name without commas, quotes or line breaks"))
+        }
+        Some(v) => Err(format!("`name` = {v} is not a string")),
+        None => Err(format!("`name` is missing: give each {what} a name")),
+    }
+}
+
+/// The keys allowed in a table of the field.
+fn allowed_keys(section: &str, with_name: bool) -> Vec<&'static str> {
+    let mut keys: Vec<&'static str> = if with_name { vec!["name"] } else { vec![] };
+    keys.extend(FIELD_KEYS.iter().filter(|k| k.section == section).map(|k| k.key));
+    keys
+}
+
+/// Refuses keys of `body` that are not in `section`.
+fn only_known(body: &toml::Table, section: &str, with_name: bool, place: &str) -> Result<(), String> {
+    let keys = allowed_keys(section, with_name);
+    match body.keys().find(|k| !keys.contains(&k.as_str())) {
+        Some(k) => Err(format!("unknown key `{k}` in {place}: its keys are {}", keys.join(", "))),
+        None => Ok(()),
+    }
+}
+
+/// The tables `[[name]]` of a scenario file, each with its position.
+fn array_of_tables<'t>(table: &'t toml::Table, name: &str) -> Result<Vec<&'t toml::Table>, String> {
+    match table.get(name) {
+        None => Ok(Vec::new()),
+        Some(toml::Value::Array(items)) => items
+            .iter()
+            .enumerate()
+            .map(|(i, v)| match v {
+                toml::Value::Table(t) => Ok(t),
+                _ => Err(format!("[[{name}]] {i} must be a table")),
+            })
+            .collect(),
+        Some(_) => Err(format!("`{name}` must be a list of tables [[{name}]]")),
+    }
+}
+
+impl FieldSetup {
+    /// Reads `[[probe]]`, `[[section]]`, `[flow]` and `[grid]` of a scenario file.
+    pub fn from_toml(table: &toml::Table) -> Result<Self, ScenarioError> {
+        Self::read(table).map_err(ScenarioError)
+    }
+
+    fn read(table: &toml::Table) -> Result<Self, String> {
+        let mut out = FieldSetup::default();
+        for (section, with) in [("flow", "density"), ("grid", "the raster frame")] {
+            let Some(body) = table.get(section) else { continue };
+            let toml::Value::Table(body) = body else {
+                return Err(format!("`{section}` must be a table [{section}] ({with})"));
+            };
+            only_known(body, section, false, &format!("[{section}]"))?;
+            for k in FIELD_KEYS.iter().filter(|k| k.section == section) {
+                let v = k.read(body).map_err(|e| format!("[{section}] {e}"))?.or(k.default).unwrap_or(0.0);
+                match k.key {
+                    "density_kg_per_m3" => out.density = v,
+                    "x0_m" => out.x0_m = v,
+                    _ => out.y0_m = v,
+                }
+            }
+        }
+        for (i, body) in array_of_tables(table, "probe")?.into_iter().enumerate() {
+            let place = format!("[[probe]] {i}");
+            only_known(body, "probe", true, &place)?;
+            let name = csv_name(body.get("name"), "probe").map_err(|e| format!("{place}: {e}"))?;
+            let place = format!("{place} (`{name}`)");
+            let get = |key: &str| FieldKey::of("probe", key).expect("a probe key").read(body);
+            let get = |key: &str| get(key).map_err(|e| format!("{place}: {e}"));
+            let (x, y) = match (get("x_m")?, get("y_m")?, get("x")?, get("y")?) {
+                (Some(x), Some(y), None, None) => (Length::Metres(x), Length::Metres(y)),
+                (None, None, Some(x), Some(y)) => (Length::Scaled(x), Length::Scaled(y)),
+                _ => {
+                    return Err(format!(
+                        "{place}: give either `x_m` and `y_m` (metres from the release centre) or `x` and `y` \
+                         (dimensionless), both of one pair"
+                    ));
+                }
+            };
+            out.probes.push(ProbeSpec { name, x, y });
+        }
+        for (i, body) in array_of_tables(table, "section")?.into_iter().enumerate() {
+            let place = format!("[[section]] {i}");
+            only_known(body, "section", true, &place)?;
+            let name = csv_name(body.get("name"), "section").map_err(|e| format!("{place}: {e}"))?;
+            let place = format!("{place} (`{name}`)");
+            let get = |key: &str| FieldKey::of("section", key).expect("a section key").read(body);
+            let get = |key: &str| get(key).map_err(|e| format!("{place}: {e}"));
+            let x = match (get("x_m")?, get("x")?) {
+                (Some(x), None) => Length::Metres(x),
+                (None, Some(x)) => Length::Scaled(x),
+                _ => {
+                    return Err(format!(
+                        "{place}: give either `x_m` (metres from the release centre) or `x` (dimensionless)"
+                    ));
+                }
+            };
+            out.sections.push(SectionSpec { name, x });
+        }
+        Ok(out)
     }
 }
 

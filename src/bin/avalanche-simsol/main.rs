@@ -1,4 +1,7 @@
-//! The command-line program: scenario file in, CSV out, summary on stderr.
+//! The command-line program: scenario file in, CSV out, summary on stderr; the flow field's
+//! probes, rasters, peak maps and comparisons (`field.rs`).
+
+mod field;
 
 use avalanche_simsol::outputs::{self, Group, OUTPUTS, Output, Record};
 use avalanche_simsol::runner::{self, RunError};
@@ -33,6 +36,15 @@ enum Command {
     /// Regenerate the paper's Figs. 4–12 from the example scenarios (PNGs).
     #[cfg(feature = "plot")]
     Figures(FiguresArgs),
+    /// Depth and velocity at points (probes) and flux through sections over time (CSV), with
+    /// located arrival, passage end and peaks (stderr, --summary JSON).
+    Probe(field::ProbeArgs),
+    /// Rasters (ESRI ASCII grids) of depth, speed and pressure at given times, the peak maps,
+    /// and pictures: contours, profiles, peak maps, an animated GIF.
+    Field(field::FieldArgs),
+    /// Compare a flow code's raster of depth or speed with the analytic field: L1, L2 and max
+    /// errors and a difference picture.
+    Compare(field::CompareArgs),
 }
 
 #[cfg(feature = "plot")]
@@ -69,6 +81,16 @@ struct RunArgs {
     /// Write exactly the columns t,x_c,u_c,g,g_dot,f,f_dot,mode (dimensionless).
     #[arg(long)]
     dimensionless: bool,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// No summary on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// How a scenario is solved: the overrides every command that runs one takes.
+#[derive(clap::Args)]
+struct SolveArgs {
     /// Integration method: rk4, dopri5, dop853, rodas4 or auto.
     #[arg(long)]
     method: Option<String>,
@@ -96,9 +118,6 @@ struct RunArgs {
     /// Stop with an error after this many seconds of wall-clock time.
     #[arg(long = "time-limit", default_value_t = 600.0, value_name = "SECONDS", value_parser = positive_seconds)]
     time_limit: f64,
-    /// No summary on stderr.
-    #[arg(short, long)]
-    quiet: bool,
 }
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
@@ -112,6 +131,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Run(args) => run(&args),
+        Command::Probe(args) => field::probe(&args),
+        Command::Field(args) => field::field(&args),
+        Command::Compare(args) => field::compare(&args),
         #[cfg(feature = "plot")]
         Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
             let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
@@ -135,8 +157,8 @@ fn main() -> ExitCode {
     }
 }
 
-fn scenario_with_overrides(args: &RunArgs) -> Result<Scenario, String> {
-    let base = Scenario::from_file(&args.scenario).map_err(|e| e.to_string())?;
+fn scenario_with_overrides(path: &std::path::Path, args: &SolveArgs) -> Result<Scenario, String> {
+    let base = Scenario::from_file(path).map_err(|e| e.to_string())?;
     let mut s = match args.case {
         Some(k) => base.case(k).map_err(|e| e.to_string())?,
         None => base,
@@ -199,7 +221,7 @@ impl Progress {
 }
 
 fn run(args: &RunArgs) -> Result<(), String> {
-    let s = scenario_with_overrides(args)?;
+    let s = scenario_with_overrides(&args.scenario, &args.solve)?;
     let out: Box<dyn Write> = match &args.output {
         Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("cannot create {}: {e}", p.display()))?),
         None => Box::new(std::io::stdout().lock()),
@@ -242,7 +264,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
         Ok(())
     };
     let quiet = args.quiet;
-    let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
+    let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
     let result = runner::run_within(&s, &budget, sink, |e: &Event| {
         if !quiet {
@@ -256,7 +278,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
              (raise --time-limit, or shorten t_end)",
             s.name,
             time_unit(t),
-            args.time_limit
+            args.solve.time_limit
         ),
         RunError::Sim(e) => format!("{}: {e}", s.name),
         RunError::Sink(e) => e,

@@ -1,0 +1,629 @@
+//! The field's commands: `probe` (points and sections over time, located arrival, passage and
+//! peaks), `field` (rasters at given times, peak maps, pictures) and `compare` (a flow code's
+//! raster against the analytic field).
+
+use super::{SolveArgs, say, scenario_with_overrides};
+use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
+use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
+use avalanche_simsol::field::section::SectionHistory;
+use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::model::table::short;
+use avalanche_simsol::outputs::{Value, csv_value};
+use avalanche_simsol::plot_field::{self, TimeLabel};
+use avalanche_simsol::raster::Raster;
+use avalanche_simsol::runner::output_times;
+use avalanche_simsol::scenario::{FieldKey, Form, Length, Scenario};
+use avalanche_simsol::simulation::{Budget, Limit, SimError, Simulation};
+use serde_json::json;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+#[derive(clap::Args)]
+pub struct ProbeArgs {
+    /// Scenario file (TOML); its [[probe]] and [[section]] tables are used.
+    scenario: PathBuf,
+    /// Another probe at X,Y: metres from the release centre (down-slope, across) for a physical
+    /// scenario, units of L_x and L_y for a dimensionless one. Repeat for more.
+    #[arg(long = "at", value_name = "X,Y", allow_hyphen_values = true)]
+    at: Vec<String>,
+    /// Another section x = X (the same unit). Repeat for more.
+    #[arg(long = "section", value_name = "X", allow_hyphen_values = true)]
+    section: Vec<String>,
+    /// Dimensionless CSV columns t,probe,x,y,h,u,v (and t,section,x,q,volume).
+    #[arg(long)]
+    dimensionless: bool,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// Write the probes' CSV here instead of stdout.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Write the sections' CSV here (default: beside --output, as NAME_sections.csv).
+    #[arg(long = "sections-out")]
+    sections_out: Option<PathBuf>,
+    /// Write the located summary (arrival, passage, peaks; section crossings) as JSON.
+    #[arg(long)]
+    summary: Option<PathBuf>,
+    /// No summary on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+#[derive(clap::Args)]
+pub struct FieldArgs {
+    /// Scenario file (TOML); its [flow] density and [grid] frame are used.
+    scenario: PathBuf,
+    /// Times of the depth, speed and pressure rasters, in the scenario's time unit (default:
+    /// 0, t_end/4, t_end/2, 3 t_end/4, t_end).
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    times: Option<Vec<f64>>,
+    /// Cell size [m] (default: 1, 2 or 5 times a power of ten, at most 400 cells along the
+    /// longer side of the extent).
+    #[arg(long, allow_negative_numbers = true)]
+    cell: Option<f64>,
+    /// `auto` (the area the pile covers over the run) or XMIN,XMAX,YMIN,YMAX in metres of the
+    /// raster frame.
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
+    extent: String,
+    /// Frames of the animated GIF of the depth.
+    #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=1000))]
+    frames: u32,
+    /// Rasters only, no PNG or GIF.
+    #[arg(long = "no-plots")]
+    no_plots: bool,
+    /// The directory to write into (made if missing).
+    #[arg(short, long)]
+    output: PathBuf,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// No summary on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum Quantity {
+    Depth,
+    Speed,
+}
+
+#[derive(clap::Args)]
+pub struct CompareArgs {
+    /// Scenario file (TOML); its [grid] x0_m, y0_m place the release centre in the raster.
+    scenario: PathBuf,
+    /// The flow code's raster (ESRI ASCII grid, metres on the plane: x down-slope, y across).
+    #[arg(long)]
+    raster: PathBuf,
+    /// The raster's time, in the scenario's time unit.
+    #[arg(long, allow_negative_numbers = true)]
+    time: f64,
+    /// What the raster holds: depth [m] or speed [m/s].
+    #[arg(long, value_enum)]
+    quantity: Quantity,
+    /// The difference picture (default: beside the raster, as NAME_vs_analytic.png).
+    #[arg(long)]
+    png: Option<PathBuf>,
+    /// Write the errors as JSON.
+    #[arg(long)]
+    json: Option<PathBuf>,
+    #[command(flatten)]
+    solve: SolveArgs,
+}
+
+/// A solved scenario with everything the field needs.
+struct Solved {
+    s: Scenario,
+    sim: Simulation,
+    tl: Timeline,
+    units: Units,
+    frame: Frame,
+}
+
+impl Solved {
+    fn new(path: &Path, args: &SolveArgs) -> Result<Solved, String> {
+        let s = scenario_with_overrides(path, args)?;
+        let mut sim = Simulation::new(s.params, s.options).map_err(|e| format!("{}: {e}", s.name))?;
+        sim.set_horizon(s.t_end);
+        let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
+        let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
+        let tl = Timeline::record(&mut sim, s.t_end, &budget).map_err(|e| match e {
+            SimError::WorkLimit { limit: Limit::Deadline, t } => format!(
+                "{}: stopped at t = {t:.6} after the time limit of {} s (--time-limit): raise --time-limit, or shorten t_end",
+                s.name, args.time_limit
+            ),
+            e => format!("{}: {e}", s.name),
+        })?;
+        let units = Units::new(s.params.scales, s.field.density);
+        let frame = Frame { x0: s.field.x0_m, y0: s.field.y0_m };
+        Ok(Solved { s, sim, tl, units, frame })
+    }
+
+    fn seconds(&self) -> bool {
+        self.s.form == Form::Physical
+    }
+
+    /// A time for a message, in the scenario's unit.
+    fn time(&self, t: f64) -> String {
+        if self.seconds() { format!("{} s", short(self.units.time_s(t))) } else { short(t) }
+    }
+
+    /// A time in the scenario's unit, for the output.
+    fn time_out(&self, t: f64, dimensionless: bool) -> f64 {
+        if dimensionless { t } else { self.units.time_s(t) }
+    }
+
+    /// A down-slope length of the scenario's form, dimensionless.
+    fn x_of(&self, l: Length) -> f64 {
+        match l {
+            Length::Metres(v) => self.units.x_of_m(v),
+            Length::Scaled(v) => v,
+        }
+    }
+
+    fn y_of(&self, l: Length) -> f64 {
+        match l {
+            Length::Metres(v) => self.units.y_of_m(v),
+            Length::Scaled(v) => v,
+        }
+    }
+
+    /// A length given on the command line, in the scenario's length unit.
+    fn length(&self, v: f64) -> Length {
+        if self.seconds() { Length::Metres(v) } else { Length::Scaled(v) }
+    }
+
+    /// The scenario time `t` (its unit) as dimensionless, inside the run.
+    fn run_time(&self, t: f64, flag: &str) -> Result<f64, String> {
+        let d = self.s.to_dimensionless_time(t);
+        if !(d >= 0.0 && d <= self.s.t_end * (1.0 + 1e-12)) {
+            return Err(format!(
+                "{flag} {}: not a time of the run, which goes from 0 to {}",
+                short(t),
+                self.time(self.s.t_end)
+            ));
+        }
+        Ok(d.min(self.s.t_end))
+    }
+
+    fn warnings(&self) -> Vec<String> {
+        self.sim.validity().warnings()
+    }
+
+    fn scan(&self) -> Result<Scan<'_>, String> {
+        Scan::new(&self.tl, self.units.eps_xy()).map_err(|e| format!("{}: {e}", self.s.name))
+    }
+}
+
+/// Numbers `A,B,...` of a flag, each finite.
+fn numbers(text: &str, n: usize, flag: &str, what: &str) -> Result<Vec<f64>, String> {
+    let v: Vec<f64> = text.split(',').filter_map(|w| w.trim().parse::<f64>().ok()).collect();
+    if v.len() != n || text.split(',').count() != n || !v.iter().all(|x| x.is_finite()) {
+        return Err(format!("{flag} `{text}`: give {what} as {n} finite numbers separated by commas"));
+    }
+    Ok(v)
+}
+
+fn create(path: &Path) -> Result<BufWriter<std::fs::File>, String> {
+    std::fs::File::create(path).map(BufWriter::new).map_err(|e| format!("cannot create {}: {e}", path.display()))
+}
+
+fn real(v: f64) -> String {
+    csv_value(Value::Real(v))
+}
+
+/// A peak as JSON, or null.
+fn peak_json(p: Option<Peak>, value: &dyn Fn(f64) -> f64, time: &dyn Fn(f64) -> f64) -> serde_json::Value {
+    p.map_or(serde_json::Value::Null, |p| json!({ "value": value(p.value), "time": time(p.t) }))
+}
+
+pub fn probe(args: &ProbeArgs) -> Result<(), String> {
+    let run = Solved::new(&args.scenario, &args.solve)?;
+    let s = &run.s;
+    let dimless = args.dimensionless;
+    let key_x = if run.seconds() { "x_m" } else { "x" };
+    let key_y = if run.seconds() { "y_m" } else { "y" };
+    let mut probes: Vec<(String, f64, f64)> =
+        s.field.probes.iter().map(|p| (p.name.clone(), run.x_of(p.x), run.y_of(p.y))).collect();
+    for (k, at) in args.at.iter().enumerate() {
+        let v = numbers(at, 2, "--at", "a probe's X,Y")?;
+        for (key, val) in [(key_x, v[0]), (key_y, v[1])] {
+            FieldKey::of("probe", key).expect("a probe key").check(val).map_err(|e| format!("--at {at}: {e}"))?;
+        }
+        probes.push((format!("at{k}"), run.x_of(run.length(v[0])), run.y_of(run.length(v[1]))));
+    }
+    let mut sections: Vec<(String, f64)> = s.field.sections.iter().map(|c| (c.name.clone(), run.x_of(c.x))).collect();
+    for (k, at) in args.section.iter().enumerate() {
+        let v = numbers(at, 1, "--section", "a section's X")?;
+        FieldKey::of("section", key_x).expect("a section key").check(v[0]).map_err(|e| format!("--section {at}: {e}"))?;
+        sections.push((format!("section{k}"), run.x_of(run.length(v[0]))));
+    }
+    let sections_out = match (&args.sections_out, &args.output) {
+        (Some(p), _) => Some(p.clone()),
+        (None, Some(o)) => {
+            let stem = o.file_stem().map_or("probes".into(), |s| s.to_string_lossy().into_owned());
+            Some(o.with_file_name(format!("{stem}_sections.csv")))
+        }
+        (None, None) => None,
+    };
+    if !sections.is_empty() && sections_out.is_none() {
+        return Err("the sections' CSV needs a file: give --sections-out FILE (or --output FILE for the probes)".into());
+    }
+    let scan = run.scan()?;
+    let mut work = Work::default();
+    let histories: Vec<PointHistory> = probes.iter().map(|(_, x, y)| scan.analyse(*x, *y, &mut work)).collect();
+    let passes: Vec<SectionHistory> = sections.iter().map(|(_, x)| SectionHistory::new(&scan, *x, &mut work)).collect();
+    let u = &run.units;
+    let times: Vec<f64> = output_times(s.t_end, s.output_dt).collect();
+
+    let out: Box<dyn Write> = match &args.output {
+        Some(p) => Box::new(create(p)?),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut w = BufWriter::new(out);
+    let io = |e: std::io::Error| format!("writing the probes' CSV: {e}");
+    if dimless {
+        writeln!(w, "t,probe,x,y,h,u,v").map_err(io)?;
+    } else {
+        writeln!(w, "time_s,probe,name,x_m,y_m,depth_m,u_m_per_s,v_m_per_s,speed_m_per_s,pressure_pa").map_err(io)?;
+    }
+    for &t in &times {
+        let snap = run.tl.snapshot(t);
+        for (k, (name, x, y)) in probes.iter().enumerate() {
+            let f = snap.at(*x, *y);
+            let line = if dimless {
+                format!("{},{k},{},{},{},{},{}", real(t), real(*x), real(*y), real(f.h), real(f.u), real(f.v))
+            } else {
+                let sq = f.u * f.u + (u.eps_xy() * f.v).powi(2);
+                format!(
+                    "{},{k},{name},{},{},{},{},{},{},{}",
+                    real(u.time_s(t)),
+                    real(u.x_m(*x)),
+                    real(u.y_m(*y)),
+                    real(u.depth_m(f.h)),
+                    real(u.u_m_per_s(f.u)),
+                    real(u.v_m_per_s(f.v)),
+                    real(u.speed_m_per_s(sq)),
+                    real(u.pressure_pa(sq))
+                )
+            };
+            writeln!(w, "{line}").map_err(io)?;
+        }
+    }
+    w.flush().map_err(io)?;
+    if let Some(path) = &sections_out
+        && !sections.is_empty()
+    {
+        let mut w = create(path)?;
+        let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
+        if dimless {
+            writeln!(w, "t,section,x,q,volume").map_err(io)?;
+        } else {
+            writeln!(w, "time_s,section,name,x_m,flux_m3_per_s,volume_m3").map_err(io)?;
+        }
+        for &t in &times {
+            for (k, ((name, x), h)) in sections.iter().zip(&passes).enumerate() {
+                let (q, v) = (h.flux(&run.tl, t), h.volume(&run.tl, t));
+                let line = if dimless {
+                    format!("{},{k},{},{},{}", real(t), real(*x), real(q), real(v))
+                } else {
+                    format!(
+                        "{},{k},{name},{},{},{}",
+                        real(u.time_s(t)),
+                        real(u.x_m(*x)),
+                        real(u.flux_m3_per_s(q)),
+                        real(u.volume_m3(v))
+                    )
+                };
+                writeln!(w, "{line}").map_err(io)?;
+            }
+        }
+        w.flush().map_err(io)?;
+    }
+
+    // The located summary, in the output's units.
+    let time = |t: f64| run.time_out(t, dimless);
+    let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
+    let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
+    let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+    let volume = |v: f64| if dimless { v } else { u.volume_m3(v) };
+    let (tu, lu) = if dimless { ("", "") } else { (" s", " m") };
+    let total = volume(std::f64::consts::FRAC_PI_2);
+    if !args.quiet {
+        say(format_args!("scenario: {} ({} form), density {} kg/m3", s.name, s.form.name(), short(u.density)));
+        for (k, ((name, x, y), h)) in probes.iter().zip(&histories).enumerate() {
+            let (px, py) = if dimless { (*x, *y) } else { (u.x_m(*x), u.y_m(*y)) };
+            let at = format!("probe {k} `{name}` at x = {}{lu}, y = {}{lu}", short(px), short(py));
+            let Some(a) = h.arrival else {
+                say(format_args!("{at}: never reached"));
+                continue;
+            };
+            let end = match h.passage_end {
+                Some(e) => format!("passage end {}{tu}", short(time(e))),
+                None => format!("still covered at the end ({}{tu})", short(time(s.t_end))),
+            };
+            let pk = |p: Option<Peak>, f: &dyn Fn(f64) -> f64, unit: &str| {
+                p.map_or("-".into(), |p| format!("{}{unit} at {}{tu}", short(f(p.value)), short(time(p.t))))
+            };
+            let (du, su, pu) = if dimless { ("", "", "") } else { (" m", " m/s", " Pa") };
+            say(format_args!(
+                "{at}: arrival {}{tu}, {end}, {} passage(s); peak depth {}, peak speed {}, peak pressure {}",
+                short(time(a)),
+                h.passages,
+                pk(h.depth, &depth, du),
+                pk(h.speed_sq, &speed, su),
+                pk(h.speed_sq, &pressure, pu)
+            ));
+        }
+        for (k, ((name, x), h)) in sections.iter().zip(&passes).enumerate() {
+            let px = if dimless { *x } else { u.x_m(*x) };
+            let at = format!("section {k} `{name}` at x = {}{lu}", short(px));
+            let Some(first) = h.first else {
+                say(format_args!("{at}: no material crosses it"));
+                continue;
+            };
+            let last = match h.last {
+                Some(l) => format!("last material crosses at {}{tu}", short(time(l))),
+                None => format!("material still on it at the end ({}{tu})", short(time(s.t_end))),
+            };
+            let vu = if dimless { "" } else { " m3" };
+            say(format_args!(
+                "{at}: first material at {}{tu}, {last}; volume passed {}{vu} of {}{vu}",
+                short(time(first)),
+                short(volume(h.total)),
+                short(total)
+            ));
+        }
+        for wn in run.warnings() {
+            say(format_args!("warning: {wn}"));
+        }
+    }
+    if let Some(path) = &args.summary {
+        let probes_json: Vec<serde_json::Value> = probes
+            .iter()
+            .zip(&histories)
+            .enumerate()
+            .map(|(k, ((name, x, y), h))| {
+                json!({
+                    "probe": k,
+                    "name": name,
+                    "x": if dimless { *x } else { u.x_m(*x) },
+                    "y": if dimless { *y } else { u.y_m(*y) },
+                    "arrival": h.arrival.map(time),
+                    "passage_end": h.passage_end.map(time),
+                    "covered_at_end": h.covered_at_end,
+                    "passages": h.passages,
+                    "peak_depth": peak_json(h.depth, &depth, &time),
+                    "peak_speed": peak_json(h.speed_sq, &speed, &time),
+                    "peak_pressure": peak_json(h.speed_sq, &pressure, &time),
+                })
+            })
+            .collect();
+        let sections_json: Vec<serde_json::Value> = sections
+            .iter()
+            .zip(&passes)
+            .enumerate()
+            .map(|(k, ((name, x), h))| {
+                json!({
+                    "section": k,
+                    "name": name,
+                    "x": if dimless { *x } else { u.x_m(*x) },
+                    "first": h.first.map(time),
+                    "last": h.last.map(time),
+                    "covered_at_end": h.covered_at_end,
+                    "volume_passed": volume(h.total),
+                    "volume_total": total,
+                })
+            })
+            .collect();
+        let units = if dimless {
+            json!({ "time": "sqrt(L_x/g)", "length": "L_x (x), L_y (y)", "depth": "H", "speed": "sqrt(g L_x)",
+                    "pressure": "rho g L_x", "volume": "H L_x L_y" })
+        } else {
+            json!({ "time": "s", "length": "m", "depth": "m", "speed": "m/s", "pressure": "Pa", "volume": "m3" })
+        };
+        let doc = json!({
+            "scenario": s.name,
+            "form": if dimless { "dimensionless" } else { "physical" },
+            "units": units,
+            "density_kg_per_m3": u.density,
+            "t_end": time(s.t_end),
+            "valid": run.warnings().is_empty(),
+            "warnings": run.warnings(),
+            "probes": probes_json,
+            "sections": sections_json,
+        });
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
+        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(())
+}
+
+/// The raster grid of the field command: the extent (auto or given) covered by cells.
+fn field_grid(run: &Solved, scan: &Scan, extent: &str, cell: Option<f64>) -> Result<Grid, String> {
+    let ext = if extent == "auto" {
+        map::footprint_extent(scan, &run.units, &run.frame)
+    } else {
+        let v = numbers(extent, 4, "--extent", "auto or XMIN,XMAX,YMIN,YMAX")?;
+        Extent { xmin: v[0], xmax: v[1], ymin: v[2], ymax: v[3] }
+    };
+    let cell = cell.unwrap_or_else(|| map::auto_cell(&ext, 400.0));
+    Grid::covering(&ext, cell, &run.frame).map_err(|e| format!("--cell {} --extent {extent}: {e}", short(cell)))
+}
+
+/// `what` in `dir`, for a time label of a file name.
+fn time_tag(run: &Solved, t: f64) -> String {
+    if run.seconds() { format!("t{}s", short(run.units.time_s(t))) } else { format!("t{}", short(t)) }
+}
+
+pub fn field(args: &FieldArgs) -> Result<(), String> {
+    if let Some(c) = args.cell
+        && !(c.is_finite() && c > 0.0)
+    {
+        return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
+    }
+    let run = Solved::new(&args.scenario, &args.solve)?;
+    let s = &run.s;
+    let times: Vec<f64> = match &args.times {
+        Some(ts) => ts.iter().map(|&t| run.run_time(t, "--times")).collect::<Result<_, _>>()?,
+        None => (0..=4).map(|k| s.t_end * k as f64 / 4.0).collect(),
+    };
+    let scan = run.scan()?;
+    let grid = field_grid(&run, &scan, &args.extent, args.cell)?;
+    std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
+    let dir = &args.output;
+    let mut written: Vec<PathBuf> = Vec::new();
+    let mut write = |name: String, values: Vec<f64>| -> Result<(), String> {
+        let p = dir.join(name);
+        Raster { grid, nodata: None, values }.write(&p)?;
+        written.push(p);
+        Ok(())
+    };
+    for &t in &times {
+        let m = map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units);
+        let tag = time_tag(&run, t);
+        write(format!("depth_{tag}.asc"), m.depth)?;
+        write(format!("speed_{tag}.asc"), m.speed)?;
+        write(format!("pressure_{tag}.asc"), m.pressure)?;
+    }
+    let started = Instant::now();
+    let peaks = map::peak_maps(&scan, &grid, &run.frame, &run.units);
+    let peak_time = started.elapsed().as_secs_f64();
+    let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
+    let (pd, ps, pp) = (max(&peaks.depth), max(&peaks.speed), max(&peaks.pressure));
+    write("peak_depth.asc".into(), peaks.depth.clone())?;
+    write("peak_speed.asc".into(), peaks.speed.clone())?;
+    write("peak_pressure.asc".into(), peaks.pressure.clone())?;
+    if !args.no_plots {
+        let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
+        let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
+        let title = if title.len() > 70 { s.name.clone() } else { title };
+        let u = &run.units;
+        let png = |n: &str| dir.join(n);
+        plot_field::contours(&run.tl, u, &run.frame, &times, &label, &format!("{title}: depth contours on the plane"), &png("depth_contours.png"))?;
+        plot_field::profiles(&run.tl, u, &run.frame, &times, &label, &format!("{title}: profiles"), &png("profiles.png"))?;
+        let maps: [(&str, &Vec<f64>, f64, f64, &str, &str); 3] = [
+            ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
+            ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
+            ("peak_pressure.png", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
+        ];
+        for (name, values, scale, top, what, unit) in maps {
+            let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
+            let t = format!("{title}: {what}");
+            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name))?;
+        }
+        // The GIF on a coarser grid of the same extent, at most 320 cells wide.
+        let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
+        let ext = Extent {
+            xmin: grid.xll,
+            xmax: grid.xll + grid.ncols as f64 * grid.cell,
+            ymin: grid.yll,
+            ymax: grid.yll + grid.nrows as f64 * grid.cell,
+        };
+        let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
+        plot_field::depth_gif(&run.tl, u, &run.frame, &gif_grid, args.frames as usize, &label, &title, &png("depth.gif"))?;
+        for n in ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"] {
+            written.push(png(n));
+        }
+    }
+    if !args.quiet {
+        say(format_args!(
+            "raster: {} x {} cells of {} m, lower-left corner ({}, {}) m; the release centre at ({}, {}) m is a cell centre",
+            grid.ncols,
+            grid.nrows,
+            short(grid.cell),
+            short(grid.xll),
+            short(grid.yll),
+            short(run.frame.x0),
+            short(run.frame.y0)
+        ));
+        say(format_args!(
+            "peak maps located on the dense output ({} samples of the run) in {:.2} s: peak depth {} m, speed {} m/s, pressure {} Pa (density {} kg/m3)",
+            scan.times().len(),
+            peak_time,
+            short(pd),
+            short(ps),
+            short(pp),
+            short(run.units.density)
+        ));
+        for wn in run.warnings() {
+            say(format_args!("warning: {wn}"));
+        }
+        say(format_args!("wrote {} files into {}", written.len(), dir.display()));
+    }
+    Ok(())
+}
+
+pub fn compare(args: &CompareArgs) -> Result<(), String> {
+    let raster = Raster::read(&args.raster)?;
+    let run = Solved::new(&args.scenario, &args.solve)?;
+    let t = run.run_time(args.time, "--time")?;
+    let snap: Snapshot = run.tl.snapshot(t);
+    let grid = raster.grid;
+    let maps = map::snapshot_maps(&snap, &grid, &run.frame, &run.units);
+    let (analytic, what, unit) = match args.quantity {
+        Quantity::Depth => (&maps.depth, "depth", "m"),
+        Quantity::Speed => (&maps.speed, "speed", "m/s"),
+    };
+    let (mut l1, mut l1a, mut l2, mut l2a, mut mx, mut mxa) = (0.0, 0.0, 0.0, 0.0, 0.0f64, 0.0f64);
+    let mut cells = 0usize;
+    let mut diff = vec![0.0; grid.len()];
+    for i in 0..grid.len() {
+        let Some(b) = raster.get(i) else { continue };
+        let a = analytic[i];
+        if a == 0.0 && b == 0.0 {
+            continue;
+        }
+        cells += 1;
+        let d = b - a;
+        diff[i] = d;
+        (l1, l1a) = (l1 + d.abs(), l1a + a.abs());
+        (l2, l2a) = (l2 + d * d, l2a + a * a);
+        (mx, mxa) = (mx.max(d.abs()), mxa.max(a.abs()));
+    }
+    if mxa == 0.0 {
+        return Err(format!(
+            "{}: the analytic {what} is 0 on every cell at {}: the raster does not overlap the pile \
+             (check the time and [grid] x0_m, y0_m = {}, {} m)",
+            args.raster.display(),
+            run.time(t),
+            short(run.frame.x0),
+            short(run.frame.y0)
+        ));
+    }
+    let (e1, e2, emax) = (l1 / l1a, (l2 / l2a).sqrt(), mx / mxa);
+    say(format_args!(
+        "{what} at {} on {} ({} x {} cells of {} m): {cells} cells where either is non-zero",
+        run.time(t),
+        args.raster.display(),
+        grid.ncols,
+        grid.nrows,
+        short(grid.cell)
+    ));
+    say(format_args!(
+        "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
+        short(e1),
+        short(e2),
+        short(emax),
+        short(mx)
+    ));
+    for wn in run.warnings() {
+        say(format_args!("warning: {wn}"));
+    }
+    let png = args.png.clone().unwrap_or_else(|| {
+        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
+        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
+    });
+    let title = format!("{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})", run.time(t), short(e1), short(e2), short(emax));
+    let m = mx.max(f64::MIN_POSITIVE);
+    plot_field::raster_png(&grid, &diff, (-m, m), &plot_field::diverging(m), &title, &format!("difference  [{unit}]"), &png)?;
+    say(format_args!("wrote {}", png.display()));
+    if let Some(path) = &args.json {
+        let doc = json!({
+            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": cells,
+            "l1": e1, "l2": e2, "max": emax, "max_abs_difference": mx,
+        });
+        let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
+        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    Ok(())
+}

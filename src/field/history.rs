@@ -1,0 +1,492 @@
+//! What happens at one point over a whole run: when the margin reaches it (arrival), when the
+//! last material leaves (passage end), and the peaks of depth and speed with their times. One
+//! rule for the probes of the CLI and the other faces, the sections and every cell of a peak map.
+//!
+//! The times come from the run's dense output ([`Timeline`]), not from its output grid:
+//! - the run is sampled so finely that between two samples the pile moves by at most 2 % of its
+//!   semi-axes ([`STEP`]); the samples include every piece boundary (steps, switches, hand-over);
+//! - the coverage `1 − ν² − μ²` (positive inside the footprint) is a smooth function of time: its
+//!   sign changes between samples bracket the arrival and exit times, which safeguarded Newton
+//!   iterations (its rate comes from the state's own rates) locate to 1e-13 in time; a sample
+//!   maximum below 0 but within what the coverage can rise between samples (its rate bound times
+//!   the spacing) is maximised on the dense output, so that a brief touch between samples is
+//!   found too;
+//! - within each covered interval, every local maximum of the sampled depth and speed (the
+//!   interval's ends included as neighbours) is refined by Brent's method on the dense output to
+//!   1e-7 of the bracket in time, so the peak value is exact to far below 1e-6 relative; a peak
+//!   of speed may lie at the interval's end (the fast front arriving).
+//!
+//! Nothing assumes one passage: a point may be covered, left and covered again (a contracting
+//! pile), or stay covered to the end (a deposit).
+
+use super::{FieldError, Snapshot};
+use crate::model::{F, G, State, XC};
+use crate::simulation::{Budget, Event, SimError, Simulation};
+use crate::trajectory::Trajectory;
+
+/// Largest movement of the pile between two samples, relative to its semi-axes.
+pub const STEP: f64 = 0.02;
+/// Most samples a run may need (the memory of about 100 MB).
+pub const MAX_SAMPLES: usize = 2_000_000;
+/// Relative width (of the refined bracket) to which peak times are located.
+const PEAK_TOL: f64 = 1e-7;
+
+/// A run from its start to its end: its smooth pieces (the dense output), or its initial state
+/// alone when it has no duration.
+#[derive(Debug, Clone)]
+pub struct Timeline {
+    traj: Trajectory,
+    /// Each piece's end time, packed, so that finding a time's piece touches one piece only.
+    ends: Vec<f64>,
+    y0: State,
+    t_end: f64,
+}
+
+impl Timeline {
+    /// Runs `sim` to `t_end` within `budget`, keeping every piece.
+    pub fn record(sim: &mut Simulation, t_end: f64, budget: &Budget) -> Result<Self, SimError> {
+        let y0 = *sim.state();
+        let t_start = sim.t();
+        let traj = Trajectory::record(sim, t_end, budget)?;
+        let ends = traj.pieces.iter().map(|p| p.t1).collect();
+        Ok(Timeline { traj, ends, y0, t_end: t_end.max(t_start) })
+    }
+
+    /// The state at `t` (clamped to the run), as [`Trajectory::state`] gives it.
+    pub fn state(&self, t: f64) -> State {
+        let n = self.ends.len();
+        if n == 0 {
+            return self.y0;
+        }
+        let i = self.ends.partition_point(|&t1| t1 < t).min(n - 1);
+        let p = &self.traj.pieces[i];
+        p.state(t.clamp(self.traj.pieces[0].t0, self.ends[n - 1]))
+    }
+
+    /// The field at `t`.
+    pub fn snapshot(&self, t: f64) -> Snapshot {
+        Snapshot::new(&self.state(t))
+    }
+
+    /// Start and end time.
+    pub fn span(&self) -> (f64, f64) {
+        if self.traj.pieces.is_empty() { (self.t_end, self.t_end) } else { self.traj.span() }
+    }
+
+    /// The run's events.
+    pub fn events(&self) -> &[Event] {
+        &self.traj.events
+    }
+
+    /// The trajectory's pieces.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.traj
+    }
+}
+
+/// A peak: its value and the (dimensionless) time it is reached.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Peak {
+    pub t: f64,
+    pub value: f64,
+}
+
+impl Peak {
+    fn keep_larger(slot: &mut Option<Peak>, p: Peak) {
+        if slot.is_none_or(|q| p.value > q.value) {
+            *slot = Some(p);
+        }
+    }
+}
+
+/// What happens at one point (dimensionless times and values).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PointHistory {
+    /// The first time the point is covered (the margin reaches it), if ever; the start time when
+    /// it lies inside the released pile.
+    pub arrival: Option<f64>,
+    /// The time the last material leaves it, when it was covered and is bare at the end.
+    pub passage_end: Option<f64>,
+    /// Covered at the end of the run (e.g. the deposit lies on it).
+    pub covered_at_end: bool,
+    /// How many separate times it is covered.
+    pub passages: u32,
+    /// Peak depth (unit `H`).
+    pub depth: Option<Peak>,
+    /// Peak squared speed `u² + (ε_xy v)²` (unit `g L_x`); the pressure peaks with it.
+    pub speed_sq: Option<Peak>,
+}
+
+/// One time interval during which a point is covered; an end that is a located root of the
+/// coverage is `*_root` (the other kind is the start or end of the run).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Interval {
+    pub a: f64,
+    pub b: f64,
+    pub a_root: bool,
+    pub b_root: bool,
+    /// The samples inside `(a, b)`: `first..last` (empty for a touch between samples).
+    pub first: usize,
+    pub last: usize,
+}
+
+/// The run, sampled: the base of every point's history.
+#[derive(Debug, Clone)]
+pub struct Scan<'a> {
+    timeline: &'a Timeline,
+    t: Vec<f64>,
+    snap: Vec<Snapshot>,
+    /// How far the coverage can rise near the margin from each sample to its neighbours.
+    slack: Vec<f64>,
+    /// `x_c` and `1/g` of each sample, packed for the scan of a point's coverage.
+    xc: Vec<f64>,
+    inv_g: Vec<f64>,
+    eps_xy: f64,
+}
+
+/// Buffers reused from point to point, and what is common to the points of one cross-slope
+/// position `y` (a raster row).
+#[derive(Debug, Clone, Default)]
+pub struct Work {
+    s: Vec<f64>,
+    pub intervals: Vec<Interval>,
+    /// The `y` that `lateral` and `reach` are for.
+    row: Option<f64>,
+    /// `1 − μ²` at each sample.
+    lateral: Vec<f64>,
+    /// The down-slope range outside which the coverage stays below what the scan looks at.
+    reach: (f64, f64),
+}
+
+/// How far the pile moves from `a` to `b`, relative to its semi-axes.
+fn movement(a: &State, b: &State) -> f64 {
+    ((b[XC] - a[XC]).abs() + (b[G] - a[G]).abs()) / a[G].min(b[G]) + (b[F] - a[F]).abs() / a[F].min(b[F])
+}
+
+impl<'a> Scan<'a> {
+    /// Samples `timeline` (see the module note); `eps_xy = L_y/L_x` weighs the cross-slope
+    /// velocity in the speed.
+    pub fn new(timeline: &'a Timeline, eps_xy: f64) -> Result<Self, FieldError> {
+        let mut t: Vec<f64> = Vec::new();
+        let pieces = &timeline.traj.pieces;
+        if pieces.is_empty() {
+            t.push(timeline.t_end);
+        }
+        for p in pieces {
+            if t.is_empty() {
+                t.push(p.t0);
+            }
+            let len = p.t1 - p.t0;
+            if !(len > 0.0) {
+                continue;
+            }
+            let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
+            let moved = movement(&y0, &ym) + movement(&ym, &y1);
+            let n = (moved / STEP).ceil().max(1.0);
+            if t.len() as f64 + n > MAX_SAMPLES as f64 {
+                let total: f64 = t.len() as f64 + n;
+                return Err(FieldError::TooLong { samples: total });
+            }
+            let n = n as usize;
+            for j in 1..n {
+                t.push(p.t0 + len * j as f64 / n as f64);
+            }
+            t.push(p.t1);
+        }
+        let snap: Vec<Snapshot> = t.iter().map(|&ti| timeline.snapshot(ti)).collect();
+        let rate: Vec<f64> = snap.iter().map(Snapshot::margin_rate_bound).collect();
+        let k = t.len();
+        let slack = (0..k)
+            .map(|i| {
+                let lo = i.saturating_sub(1);
+                let hi = (i + 1).min(k - 1);
+                let r = rate[lo].max(rate[i]).max(rate[hi]);
+                2.0 * r * (t[i] - t[lo]).max(t[hi] - t[i])
+            })
+            .collect();
+        let xc = snap.iter().map(|s| s.xc).collect();
+        let inv_g = snap.iter().map(|s| s.inv_g).collect();
+        Ok(Scan { timeline, t, snap, slack, xc, inv_g, eps_xy })
+    }
+
+    /// The sample times.
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// The field at each sample time.
+    pub fn snapshots(&self) -> &[Snapshot] {
+        &self.snap
+    }
+
+    /// The run.
+    pub fn timeline(&self) -> &Timeline {
+        self.timeline
+    }
+
+    /// `ε_xy`.
+    pub fn eps_xy(&self) -> f64 {
+        self.eps_xy
+    }
+
+    /// The history of point `(x, y)` (dimensionless); its covered intervals are left in
+    /// `work.intervals`.
+    pub fn analyse(&self, x: f64, y: f64, work: &mut Work) -> PointHistory {
+        self.intervals(x, y, work);
+        let mut out = PointHistory {
+            arrival: work.intervals.first().map(|iv| iv.a),
+            passages: work.intervals.len() as u32,
+            ..PointHistory::default()
+        };
+        if let Some(last) = work.intervals.last() {
+            out.covered_at_end = !last.b_root;
+            out.passage_end = last.b_root.then_some(last.b);
+        }
+        let tl = self.timeline;
+        let eps_xy = self.eps_xy;
+        let depth = |t: f64| tl.snapshot(t).depth_extended(x, y);
+        let speed = |t: f64| tl.snapshot(t).speed_sq_extended(x, y, eps_xy);
+        for iv in &work.intervals {
+            let d = self.peak_in(iv, depth, |k| self.snap[k].depth_extended(x, y));
+            Peak::keep_larger(&mut out.depth, d);
+            let s = self.peak_in(iv, speed, |k| self.snap[k].speed_sq_extended(x, y, eps_xy));
+            Peak::keep_larger(&mut out.speed_sq, s);
+        }
+        // The extended depth is 0 on the margin: a covered point has a positive peak.
+        if let Some(d) = &mut out.depth {
+            d.value = d.value.max(0.0);
+        }
+        out
+    }
+
+    /// The largest value of `f` over the covered interval `iv`: its ends, and every local
+    /// maximum of the samples (`at(k)` is `f` at sample `k`) refined on the dense output.
+    fn peak_in(&self, iv: &Interval, f: impl Fn(f64) -> f64, at: impl Fn(usize) -> f64) -> Peak {
+        let (fa, fb) = (f(iv.a), f(iv.b));
+        let mut best = if fb > fa { Peak { t: iv.b, value: fb } } else { Peak { t: iv.a, value: fa } };
+        if iv.first == iv.last {
+            // A touch between samples: one smooth hump.
+            let (t, v) = maximize(&f, iv.a, iv.b);
+            if v > best.value {
+                best = Peak { t, value: v };
+            }
+            return best;
+        }
+        let n = iv.last - iv.first;
+        let node = |j: usize| -> (f64, f64) {
+            // j = 0 is the interval's start, j = n + 1 its end, j in 1..=n the samples.
+            if j == 0 {
+                (iv.a, fa)
+            } else if j == n + 1 {
+                (iv.b, fb)
+            } else {
+                let k = iv.first + j - 1;
+                (self.t[k], at(k))
+            }
+        };
+        let mut prev = node(0);
+        let mut cur = node(1);
+        for j in 1..=n {
+            let next = node(j + 1);
+            // A local maximum (the first sample of a plateau, so a deposit's constant depth is
+            // refined once).
+            if cur.1 > prev.1 && cur.1 >= next.1 {
+                let (t, v) = maximize(&f, prev.0, next.0);
+                let p = if v > cur.1 { Peak { t, value: v } } else { Peak { t: cur.0, value: cur.1 } };
+                if p.value > best.value {
+                    best = p;
+                }
+            }
+            prev = cur;
+            cur = next;
+        }
+        best
+    }
+
+    /// The intervals during which `(x, y)` is covered, in time order, into `work.intervals`.
+    pub fn intervals(&self, x: f64, y: f64, work: &mut Work) {
+        let k = self.t.len();
+        work.intervals.clear();
+        if work.row != Some(y) {
+            self.set_row(y, work);
+        }
+        if !(x > work.reach.0 && x < work.reach.1) {
+            return;
+        }
+        work.s.clear();
+        work.s.extend((0..k).map(|i| {
+            let nu = (x - self.xc[i]) * self.inv_g[i];
+            work.lateral[i] - nu * nu
+        }));
+        let s = &work.s;
+        let tl = self.timeline;
+        let cov = |t: f64| {
+            let sn = tl.snapshot(t);
+            (sn.coverage(x, y), sn.coverage_rate(x, y))
+        };
+        let mut i = 0;
+        while i < k {
+            if s[i] > 0.0 {
+                let start = i;
+                while i + 1 < k && s[i + 1] > 0.0 {
+                    i += 1;
+                }
+                let (a, a_root) =
+                    if start == 0 { (self.t[0], false) } else { (root(cov, self.t[start - 1], self.t[start]), true) };
+                let (b, b_root) = if i + 1 == k { (self.t[k - 1], false) } else { (root(cov, self.t[i + 1], self.t[i]), true) };
+                work.intervals.push(Interval { a, b, a_root, b_root, first: start, last: i + 1 });
+            } else if s[i] > -self.slack[i]
+                && (i == 0 || s[i] >= s[i - 1])
+                && (i + 1 == k || s[i] >= s[i + 1])
+                && k > 1
+            {
+                // A sample maximum just below 0: the point may be touched between samples.
+                let (lo, hi) = (self.t[i.saturating_sub(1)], self.t[(i + 1).min(k - 1)]);
+                let (tm, sm) = maximize(|t| cov(t).0, lo, hi);
+                if sm > 0.0 {
+                    // Both neighbours are bare samples (they are no higher than this one).
+                    let (a, b) = (root(cov, lo, tm), root(cov, hi, tm));
+                    work.intervals.push(Interval { a, b, a_root: true, b_root: true, first: 0, last: 0 });
+                }
+            }
+            i += 1;
+        }
+    }
+}
+
+impl Scan<'_> {
+    /// Prepares `work` for points at `y`: `1 − μ²` at each sample, and the down-slope reach
+    /// outside which every sample's coverage is below minus its slack (so that the scan of
+    /// [`Scan::intervals`] finds nothing there).
+    fn set_row(&self, y: f64, work: &mut Work) {
+        work.row = Some(y);
+        work.lateral.clear();
+        work.lateral.extend(self.snap.iter().map(|sn| {
+            let mu = y * sn.inv_f;
+            1.0 - mu * mu
+        }));
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for i in 0..self.t.len() {
+            let c = work.lateral[i] + self.slack[i];
+            if c > 0.0 {
+                let half = c.sqrt() / self.inv_g[i];
+                lo = lo.min(self.xc[i] - half);
+                hi = hi.max(self.xc[i] + half);
+            }
+        }
+        work.reach = (lo, hi);
+    }
+}
+
+/// The time in `[min(bare, covered), max(..)]` where the coverage `f` (value and rate) crosses
+/// 0, given that it is `≤ 0` at `bare` and `> 0` at `covered`: safeguarded Newton iterations,
+/// bisecting when a step leaves the bracket, to 1e-13 in time.
+pub fn root(f: impl Fn(f64) -> (f64, f64), bare: f64, covered: f64) -> f64 {
+    let (mut lo, mut hi) = (bare, covered); // lo: bare side, hi: covered side (in either order)
+    let tol = 1e-13 * (1.0 + bare.abs().max(covered.abs()));
+    let mut t = 0.5 * (lo + hi);
+    for _ in 0..100 {
+        let (v, r) = f(t);
+        if v > 0.0 {
+            hi = t;
+        } else {
+            lo = t;
+        }
+        let (a, b) = if lo < hi { (lo, hi) } else { (hi, lo) };
+        let step = v / r;
+        if step.abs() <= tol || b - a <= tol {
+            return (t - step).clamp(a, b);
+        }
+        t = if t - step > a && t - step < b { t - step } else { 0.5 * (a + b) };
+    }
+    t
+}
+
+/// The maximum of `f` on `[a, b]` by Brent's method (golden sections and parabolic steps,
+/// Brent 1973, `fmin`), to [`PEAK_TOL`] of the bracket: `(t, f(t))`.
+pub fn maximize(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
+    const C: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    let (mut a, mut b) = if a <= b { (a, b) } else { (b, a) };
+    let tol_abs = PEAK_TOL * (b - a) + 4.0 * f64::EPSILON * a.abs().max(b.abs());
+    let mut x = a + C * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = -f(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..200 {
+        let m = 0.5 * (a + b);
+        let tol1 = tol_abs;
+        let tol2 = 2.0 * tol1;
+        if (x - m).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let r = e;
+            e = d;
+            if p.abs() < (0.5 * q * r).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(m - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= m { a - x } else { b - x };
+            d = C * e;
+        }
+        let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let fu = -f(u);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, -fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn brent_finds_an_interior_maximum_and_a_maximum_at_an_end() {
+        let (t, v) = maximize(|t| -(t - 0.3f64).powi(2) + 2.0, 0.0, 1.0);
+        assert!((t - 0.3).abs() < 1e-6 && (v - 2.0).abs() < 1e-12, "{t} {v}");
+        let (t, v) = maximize(|t| t, 0.0, 1.0);
+        assert!((t - 1.0).abs() < 1e-6 && (v - 1.0).abs() < 1e-6, "{t} {v}");
+    }
+
+    #[test]
+    fn newton_root_finds_the_crossing_from_either_side() {
+        let f = |t: f64| (t * t - 2.0, 2.0 * t);
+        assert!((root(f, 0.0, 2.0) - 2f64.sqrt()).abs() < 1e-12);
+        let g = |t: f64| (2.0 - t * t, -2.0 * t);
+        assert!((root(g, 2.0, 0.0) - 2f64.sqrt()).abs() < 1e-12);
+    }
+}
