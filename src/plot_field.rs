@@ -136,6 +136,9 @@ pub fn contours(
     root.present().map_err(|er| format!("writing {}: {er}", out.display()))
 }
 
+/// A profile's point `(coordinate, value)` of a snapshot at a position, if it is drawn there.
+type Profile<'a> = dyn Fn(&Snapshot, f64) -> Option<(f64, f64)> + 'a;
+
 /// One profile panel: `f(s, p)` against the coordinate `p` for each snapshot, inside the
 /// footprint only.
 #[allow(clippy::too_many_arguments)]
@@ -147,7 +150,7 @@ fn profile_panel(
     xlabel: &str,
     ylabel: &str,
     along: &dyn Fn(&Snapshot) -> (f64, f64),
-    value: &dyn Fn(&Snapshot, f64) -> Option<(f64, f64)>,
+    value: &Profile,
 ) -> Result<(), String> {
     let lines: Vec<Vec<(f64, f64)>> = snaps
         .iter()
@@ -217,16 +220,9 @@ pub fn profiles(
         let fl = s.at(x, 0.0);
         (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x0 + units.x_m(x), f(x)))
     };
-    profile_panel(
-        &p[0],
-        &snaps,
-        &labels,
-        "depth along the slope (y = 0)",
-        "x  [m]",
-        "depth  [m]",
-        &along,
-        &|s, x| inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h)),
-    )?;
+    profile_panel(&p[0], &snaps, &labels, "depth along the slope (y = 0)", "x  [m]", "depth  [m]", &along, &|s, x| {
+        inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h))
+    })?;
     profile_panel(
         &p[1],
         &snaps,
@@ -371,7 +367,11 @@ pub fn diverging(m: f64) -> impl Fn(f64) -> RGBColor {
     move |v| {
         let s = if m > 0.0 { (v / m).clamp(-1.0, 1.0) } else { 0.0 };
         let k = |a: f64, b: f64| (a + (b - a) * s.abs()) as u8;
-        if s >= 0.0 { RGBColor(255, k(255.0, 40.0), k(255.0, 40.0)) } else { RGBColor(k(255.0, 30.0), k(255.0, 90.0), 255) }
+        if s >= 0.0 {
+            RGBColor(255, k(255.0, 40.0), k(255.0, 40.0))
+        } else {
+            RGBColor(k(255.0, 30.0), k(255.0, 90.0), 255)
+        }
     }
 }
 
@@ -394,6 +394,7 @@ pub fn raster_png(
 
 /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
 /// colour scale (0 to the release height) for all frames.
+#[allow(clippy::too_many_arguments)]
 pub fn depth_gif(
     tl: &Timeline,
     units: &Units,
@@ -413,7 +414,15 @@ pub fn depth_gif(
         let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
         let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
         root.fill(&WHITE).map_err(e)?;
-        raster_panel(&root, grid, &maps.depth, (0.0, top), &colour, &format!("{title}   {}", label.show(t)), "depth  [m]")?;
+        raster_panel(
+            &root,
+            grid,
+            &maps.depth,
+            (0.0, top),
+            &colour,
+            &format!("{title}   {}", label.show(t)),
+            "depth  [m]",
+        )?;
         root.present().map_err(|er| format!("writing {}: {er}", out.display()))?;
     }
     Ok(())

@@ -92,7 +92,11 @@ impl Raster {
                 return if optional {
                     Ok(None)
                 } else {
-                    Err(format!("{name}:{n}: expected the header line `{} VALUE`, found `{}`", want.join("` or `"), line.trim()))
+                    Err(format!(
+                        "{name}:{n}: expected the header line `{} VALUE`, found `{}`",
+                        want.join("` or `"),
+                        line.trim()
+                    ))
                 };
             }
             let value = words.next().and_then(|w| w.parse::<f64>().ok()).filter(|v| v.is_finite());
@@ -134,9 +138,9 @@ impl Raster {
             last_line = n;
             let before = values.len();
             for (col, w) in line.split_whitespace().enumerate() {
-                let v: f64 = w.parse().map_err(|_| {
-                    format!("{name}:{n}: `{w}` (row {}, column {}) is not a number", row + 1, col + 1)
-                })?;
+                let v: f64 = w
+                    .parse()
+                    .map_err(|_| format!("{name}:{n}: `{w}` (row {}, column {}) is not a number", row + 1, col + 1))?;
                 if !v.is_finite() && nodata != Some(v) {
                     return Err(format!("{name}:{n}: `{w}` (row {}, column {}) is not finite", row + 1, col + 1));
                 }
@@ -183,14 +187,26 @@ mod tests {
     fn malformed_headers_and_wrong_counts_name_the_file_the_line_and_what_was_expected() {
         let good = raster().to_asc();
         for (text, want) in [
-            (good.replace("ncols", "ncolumns"), "b.asc:1: expected the header line `ncols VALUE`, found `ncolumns        3`"),
-            (good.replace("nrows        2", "nrows        2.5"), "b.asc:2: `nrows` must be a whole number >= 1, found 2.5"),
+            (
+                good.replace("ncols", "ncolumns"),
+                "b.asc:1: expected the header line `ncols VALUE`, found `ncolumns        3`",
+            ),
+            (
+                good.replace("nrows        2", "nrows        2.5"),
+                "b.asc:2: `nrows` must be a whole number >= 1, found 2.5",
+            ),
             (good.replace("cellsize     0.5", "cellsize     -1"), "b.asc:5: `cellsize` must be positive, found -1"),
-            (good.replace("cellsize     0.5", "cellsize     x"), "b.asc:5: `cellsize` needs one finite number, found `cellsize     x`"),
+            (
+                good.replace("cellsize     0.5", "cellsize     x"),
+                "b.asc:5: `cellsize` needs one finite number, found `cellsize     x`",
+            ),
             (good.replace("1.25000000e0 ", ""), "b.asc:7: row 1 has 2 values, expected ncols = 3"),
             (good.replace("1.25000000e0", "abc"), "b.asc:7: `abc` (row 1, column 2) is not a number"),
             (good.replace("1.25000000e0", "nan"), "b.asc:7: `nan` (row 1, column 2) is not finite"),
-            (good.lines().take(7).collect::<Vec<_>>().join("\n"), "b.asc:8: the file ends after 1 rows of values, expected nrows = 2"),
+            (
+                good.lines().take(7).collect::<Vec<_>>().join("\n"),
+                "b.asc:8: the file ends after 1 rows of values, expected nrows = 2",
+            ),
             (format!("{good}1 2 3\n"), "b.asc:9: more rows of values than nrows = 2"),
             ("ncols 3\n".into(), "b.asc: the file ends before the header line `nrows`"),
         ] {

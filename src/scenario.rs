@@ -566,15 +566,47 @@ const FAR: f64 = 1e6;
 /// Every key of `[flow]`, `[grid]`, `[[probe]]` and `[[section]]` (besides the probes' and
 /// sections' `name`).
 pub const FIELD_KEYS: &[FieldKey] = &[
-    field_key("flow", "density_kg_per_m3", "kg/m3", 1.0, 2e4, Some(crate::field::DEFAULT_DENSITY), "flow density for the dynamic pressure rho |u|^2"),
-    field_key("grid", "x0_m", "m", -FAR_M, FAR_M, Some(0.0), "down-slope coordinate of the release centre in the raster frame"),
-    field_key("grid", "y0_m", "m", -FAR_M, FAR_M, Some(0.0), "cross-slope coordinate of the release centre in the raster frame"),
+    field_key(
+        "flow",
+        "density_kg_per_m3",
+        "kg/m3",
+        1.0,
+        2e4,
+        Some(crate::field::DEFAULT_DENSITY),
+        "flow density for the dynamic pressure rho |u|^2",
+    ),
+    field_key(
+        "grid",
+        "x0_m",
+        "m",
+        -FAR_M,
+        FAR_M,
+        Some(0.0),
+        "down-slope coordinate of the release centre in the raster frame",
+    ),
+    field_key(
+        "grid",
+        "y0_m",
+        "m",
+        -FAR_M,
+        FAR_M,
+        Some(0.0),
+        "cross-slope coordinate of the release centre in the raster frame",
+    ),
     field_key("probe", "x_m", "m", -FAR_M, FAR_M, None, "down-slope distance from the release centre"),
     field_key("probe", "y_m", "m", -FAR_M, FAR_M, None, "cross-slope distance from the release centre"),
     field_key("probe", "x", "1", -FAR, FAR, None, "down-slope distance from the release centre in L_x"),
     field_key("probe", "y", "1", -FAR, FAR, None, "cross-slope distance from the release centre in L_y"),
     field_key("section", "x_m", "m", -FAR_M, FAR_M, None, "down-slope distance of the section from the release centre"),
-    field_key("section", "x", "1", -FAR, FAR, None, "down-slope distance of the section from the release centre in L_x"),
+    field_key(
+        "section",
+        "x",
+        "1",
+        -FAR,
+        FAR,
+        None,
+        "down-slope distance of the section from the release centre in L_x",
+    ),
 ];
 
 impl FieldKey {
@@ -609,9 +641,9 @@ impl FieldKey {
 fn csv_name(v: Option<&toml::Value>, what: &str) -> Result<String, String> {
     match v {
         Some(toml::Value::String(s)) if !s.is_empty() && !s.contains([',', '"', '\n', '\r']) => Ok(s.clone()),
-        Some(toml::Value::String(s)) => {
-            Err(format!("`name` = \"{s}\" cannot be a CSV field: give a non-empty name without commas, quotes or line breaks"))
-        }
+        Some(toml::Value::String(s)) => Err(format!(
+            "`name` = \"{s}\" cannot be a CSV field: give a non-empty name without commas, quotes or line breaks"
+        )),
         Some(v) => Err(format!("`name` = {v} is not a string")),
         None => Err(format!("`name` is missing: give each {what} a name")),
     }

@@ -333,12 +333,10 @@ impl<'a> Scan<'a> {
                 }
                 let (a, a_root) =
                     if start == 0 { (self.t[0], false) } else { (root(cov, self.t[start - 1], self.t[start]), true) };
-                let (b, b_root) = if i + 1 == k { (self.t[k - 1], false) } else { (root(cov, self.t[i + 1], self.t[i]), true) };
+                let (b, b_root) =
+                    if i + 1 == k { (self.t[k - 1], false) } else { (root(cov, self.t[i + 1], self.t[i]), true) };
                 work.intervals.push(Interval { a, b, a_root, b_root, first: start, last: i + 1 });
-            } else if s[i] > -self.slack[i]
-                && (i == 0 || s[i] >= s[i - 1])
-                && (i + 1 == k || s[i] >= s[i + 1])
-                && k > 1
+            } else if s[i] > -self.slack[i] && (i == 0 || s[i] >= s[i - 1]) && (i + 1 == k || s[i] >= s[i + 1]) && k > 1
             {
                 // A sample maximum just below 0: the point may be touched between samples.
                 let (lo, hi) = (self.t[i.saturating_sub(1)], self.t[(i + 1).min(k - 1)]);

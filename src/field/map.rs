@@ -79,13 +79,7 @@ impl Grid {
         let (j0, j1) = (((ymin - frame.y0) / cell).floor(), ((ymax - frame.y0) / cell).ceil());
         let (ncols, nrows) = (i1 - i0 + 1.0, j1 - j0 + 1.0);
         check_cells(ncols, nrows, cell)?;
-        Grid::new(
-            ncols as usize,
-            nrows as usize,
-            frame.x0 + (i0 - 0.5) * cell,
-            frame.y0 + (j0 - 0.5) * cell,
-            cell,
-        )
+        Grid::new(ncols as usize, nrows as usize, frame.x0 + (i0 - 0.5) * cell, frame.y0 + (j0 - 0.5) * cell, cell)
     }
 
     /// Number of cells.
@@ -175,7 +169,9 @@ fn per_cell<W: Default>(
     let n = grid.len();
     let (mut depth, mut speed_sq) = (vec![0.0; n], vec![0.0; n]);
     let threads = std::thread::available_parallelism().map_or(1, |t| t.get()).min(grid.nrows);
-    let mut rows: Vec<Vec<(usize, &mut [f64], &mut [f64])>> = (0..threads).map(|_| Vec::new()).collect();
+    // Row r (its index, depth and squared-speed cells) goes to thread r mod threads.
+    type Row<'a> = (usize, &'a mut [f64], &'a mut [f64]);
+    let mut rows: Vec<Vec<Row>> = (0..threads).map(|_| Vec::new()).collect();
     for (r, (d, s)) in depth.chunks_mut(grid.ncols).zip(speed_sq.chunks_mut(grid.ncols)).enumerate() {
         rows[r % threads].push((r, d, s));
     }

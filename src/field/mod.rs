@@ -243,7 +243,7 @@ impl fmt::Display for FieldError {
                 short(*ncols),
                 short(*nrows),
                 short(ncols * nrows),
-                short(map::MAX_CELLS as f64),
+                map::MAX_CELLS,
                 short(*cell_that_fits)
             ),
             FieldError::Bad(m) => f.write_str(m),

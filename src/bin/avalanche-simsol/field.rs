@@ -121,7 +121,10 @@ struct Solved {
 
 impl Solved {
     fn new(path: &Path, args: &SolveArgs) -> Result<Solved, String> {
-        let s = scenario_with_overrides(path, args)?;
+        Solved::solve(scenario_with_overrides(path, args)?, args)
+    }
+
+    fn solve(s: Scenario, args: &SolveArgs) -> Result<Solved, String> {
         let mut sim = Simulation::new(s.params, s.options).map_err(|e| format!("{}: {e}", s.name))?;
         sim.set_horizon(s.t_end);
         let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
@@ -234,7 +237,10 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     let mut sections: Vec<(String, f64)> = s.field.sections.iter().map(|c| (c.name.clone(), run.x_of(c.x))).collect();
     for (k, at) in args.section.iter().enumerate() {
         let v = numbers(at, 1, "--section", "a section's X")?;
-        FieldKey::of("section", key_x).expect("a section key").check(v[0]).map_err(|e| format!("--section {at}: {e}"))?;
+        FieldKey::of("section", key_x)
+            .expect("a section key")
+            .check(v[0])
+            .map_err(|e| format!("--section {at}: {e}"))?;
         sections.push((format!("section{k}"), run.x_of(run.length(v[0]))));
     }
     let sections_out = match (&args.sections_out, &args.output) {
@@ -438,16 +444,20 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     Ok(())
 }
 
-/// The raster grid of the field command: the extent (auto or given) covered by cells.
-fn field_grid(run: &Solved, scan: &Scan, extent: &str, cell: Option<f64>) -> Result<Grid, String> {
-    let ext = if extent == "auto" {
-        map::footprint_extent(scan, &run.units, &run.frame)
-    } else {
-        let v = numbers(extent, 4, "--extent", "auto or XMIN,XMAX,YMIN,YMAX")?;
-        Extent { xmin: v[0], xmax: v[1], ymin: v[2], ymax: v[3] }
-    };
-    let cell = cell.unwrap_or_else(|| map::auto_cell(&ext, 400.0));
-    Grid::covering(&ext, cell, &run.frame).map_err(|e| format!("--cell {} --extent {extent}: {e}", short(cell)))
+/// The extent of `--extent`: `None` for auto.
+fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
+    if extent == "auto" {
+        return Ok(None);
+    }
+    let v = numbers(extent, 4, "--extent", "auto or XMIN,XMAX,YMIN,YMAX")?;
+    Ok(Some(Extent { xmin: v[0], xmax: v[1], ymin: v[2], ymax: v[3] }))
+}
+
+/// The raster grid of the field command: the extent (auto: the area the pile covers) covered by
+/// cells.
+fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> Result<Grid, String> {
+    let cell = cell.unwrap_or_else(|| map::auto_cell(ext, 400.0));
+    Grid::covering(ext, cell, frame).map_err(|e| format!("--cell {} --extent {extent}: {e}", short(cell)))
 }
 
 /// `what` in `dir`, for a time label of a file name.
@@ -461,14 +471,22 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     {
         return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
     }
-    let run = Solved::new(&args.scenario, &args.solve)?;
+    let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
+    let frame = Frame { x0: scenario.field.x0_m, y0: scenario.field.y0_m };
+    // A given extent is checked before any work; the automatic one needs the run.
+    let given = explicit_extent(&args.extent)?;
+    let early = given.map(|ext| field_grid(&ext, args.cell, &frame, &args.extent)).transpose()?;
+    let run = Solved::solve(scenario, &args.solve)?;
     let s = &run.s;
     let times: Vec<f64> = match &args.times {
         Some(ts) => ts.iter().map(|&t| run.run_time(t, "--times")).collect::<Result<_, _>>()?,
         None => (0..=4).map(|k| s.t_end * k as f64 / 4.0).collect(),
     };
     let scan = run.scan()?;
-    let grid = field_grid(&run, &scan, &args.extent, args.cell)?;
+    let grid = match early {
+        Some(g) => g,
+        None => field_grid(&map::footprint_extent(&scan, &run.units, &frame), args.cell, &frame, &args.extent)?,
+    };
     std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let dir = &args.output;
     let mut written: Vec<PathBuf> = Vec::new();
@@ -499,9 +517,25 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         let title = if title.len() > 70 { s.name.clone() } else { title };
         let u = &run.units;
         let png = |n: &str| dir.join(n);
-        plot_field::contours(&run.tl, u, &run.frame, &times, &label, &format!("{title}: depth contours on the plane"), &png("depth_contours.png"))?;
-        plot_field::profiles(&run.tl, u, &run.frame, &times, &label, &format!("{title}: profiles"), &png("profiles.png"))?;
-        let maps: [(&str, &Vec<f64>, f64, f64, &str, &str); 3] = [
+        plot_field::contours(
+            &run.tl,
+            u,
+            &run.frame,
+            &times,
+            &label,
+            &format!("{title}: depth contours on the plane"),
+            &png("depth_contours.png"),
+        )?;
+        plot_field::profiles(
+            &run.tl,
+            u,
+            &run.frame,
+            &times,
+            &label,
+            &format!("{title}: profiles"),
+            &png("profiles.png"),
+        )?;
+        let maps = [
             ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
             ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
             ("peak_pressure.png", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
@@ -520,8 +554,19 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
             ymax: grid.yll + grid.nrows as f64 * grid.cell,
         };
         let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
-        plot_field::depth_gif(&run.tl, u, &run.frame, &gif_grid, args.frames as usize, &label, &title, &png("depth.gif"))?;
-        for n in ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"] {
+        plot_field::depth_gif(
+            &run.tl,
+            u,
+            &run.frame,
+            &gif_grid,
+            args.frames as usize,
+            &label,
+            &title,
+            &png("depth.gif"),
+        )?;
+        for n in
+            ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"]
+        {
             written.push(png(n));
         }
     }
@@ -613,9 +658,23 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
         args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
     });
-    let title = format!("{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})", run.time(t), short(e1), short(e2), short(emax));
+    let title = format!(
+        "{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})",
+        run.time(t),
+        short(e1),
+        short(e2),
+        short(emax)
+    );
     let m = mx.max(f64::MIN_POSITIVE);
-    plot_field::raster_png(&grid, &diff, (-m, m), &plot_field::diverging(m), &title, &format!("difference  [{unit}]"), &png)?;
+    plot_field::raster_png(
+        &grid,
+        &diff,
+        (-m, m),
+        &plot_field::diverging(m),
+        &title,
+        &format!("difference  [{unit}]"),
+        &png,
+    )?;
     say(format_args!("wrote {}", png.display()));
     if let Some(path) = &args.json {
         let doc = json!({

@@ -1,0 +1,308 @@
+//! The flow field against facts that do not come from its own code: the volume of the pile, the
+//! kinematics of its front, mass balance through a section and in the PDE, the geometry of the
+//! volume downstream of a section, brute-force maxima, and the independent oracle's states.
+
+mod common;
+
+use avalanche_simsol::field::history::{Scan, Timeline, Work};
+use avalanche_simsol::field::map::{self, Frame, Grid};
+use avalanche_simsol::field::section::SectionHistory;
+use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::model::{F, G, GD, State, UC, XC};
+use avalanche_simsol::outputs::{Record, output};
+use avalanche_simsol::scenario::Scenario;
+use avalanche_simsol::simulation::{Budget, Simulation};
+use avalanche_simsol::{Method, Options, Tolerances};
+use std::f64::consts::{FRAC_PI_2, PI};
+
+fn example(name: &str) -> Scenario {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name);
+    Scenario::from_file(&p).unwrap()
+}
+
+fn record(s: &Scenario) -> (Simulation, Timeline) {
+    let mut sim = Simulation::new(s.params, s.options).unwrap();
+    sim.set_horizon(s.t_end);
+    let tl = Timeline::record(&mut sim, s.t_end, &Budget::default()).unwrap();
+    (sim, tl)
+}
+
+/// Gauss–Legendre nodes on [-1, 1] by the Golub–Welsch-free textbook Newton iteration, written
+/// here apart from the crate's (which works on [0, 1]).
+fn gauss(n: usize) -> Vec<(f64, f64)> {
+    (0..n)
+        .map(|i| {
+            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+            loop {
+                let (mut p0, mut p1) = (1.0, x);
+                for k in 2..=n {
+                    let k = k as f64;
+                    (p0, p1) = (p1, ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k);
+                }
+                let dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
+                let dx = p1 / dp;
+                x -= dx;
+                if dx.abs() < 1e-15 {
+                    return (x, 2.0 / ((1.0 - x * x) * dp * dp));
+                }
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn the_volume_under_the_field_is_pi_over_2_to_rounding_at_every_output_time() {
+    let s = example("fig04_eps_xy_1.toml");
+    let (_, tl) = record(&s);
+    let nodes = gauss(8);
+    for k in 0..=100 {
+        let t = 0.1 * k as f64;
+        let y = tl.state(t);
+        let snap = Snapshot::new(&y);
+        // ∬ h dx dy over the footprint in polar coordinates x = x_c + g r cos θ, y = f r sin θ:
+        // the integrand (1 − r²) r is a cubic in r (Gauss–Legendre exact) and constant in θ
+        // (equal steps exact).
+        let mut vol = 0.0;
+        for &(z, w) in &nodes {
+            let r = 0.5 * (z + 1.0);
+            for j in 0..16 {
+                let th = 2.0 * PI * j as f64 / 16.0;
+                let h = snap.at(y[XC] + y[G] * r * th.cos(), y[F] * r * th.sin()).h;
+                vol += 0.5 * w * r * h * 2.0 * PI / 16.0;
+            }
+        }
+        vol *= y[G] * y[F];
+        assert!((vol - FRAC_PI_2).abs() < 1e-14, "t = {t}: volume {vol}");
+    }
+}
+
+#[test]
+fn a_raster_sums_to_the_volume_as_its_cells_shrink() {
+    let s = example("physical_100m.toml");
+    let (_, tl) = record(&s);
+    let units = Units::new(s.params.scales, 200.0);
+    let exact = PI * 10.0 * 100.0 * 100.0 / 2.0;
+    let mut errs = Vec::new();
+    for cell in [8.0, 4.0, 2.0] {
+        let ext = map::Extent { xmin: 100.0, xmax: 600.0, ymin: -200.0, ymax: 200.0 };
+        let g = Grid::covering(&ext, cell, &Frame::default()).unwrap();
+        let m = map::snapshot_maps(&tl.snapshot(tl.span().1 * 0.3), &g, &Frame::default(), &units);
+        let v: f64 = m.depth.iter().sum::<f64>() * cell * cell;
+        errs.push(((v - exact) / exact).abs());
+    }
+    assert!(errs[2] < 1e-4 && errs[2] < errs[0], "{errs:?}");
+}
+
+#[test]
+fn the_velocity_at_the_front_is_the_front_speed_and_the_front_moves_with_it() {
+    let s = example("physical_100m.toml");
+    let (_, tl) = record(&s);
+    let front_speed = output("front_speed").unwrap();
+    let front = output("front").unwrap();
+    for k in 1..60 {
+        let t = s.t_end * k as f64 / 60.0;
+        let y = tl.state(t);
+        let r = Record { t, y, ..Record::of(&Simulation::new(s.params, s.options).unwrap()) };
+        let snap = Snapshot::new(&y);
+        let x_front = y[XC] + y[G] * (1.0 - 1e-12);
+        let u = snap.at(x_front, 0.0).u * s.params.scales.velocity_x();
+        let want = (front_speed.value)(&r).number();
+        assert!((u - want).abs() <= 1e-9 * want.abs().max(1.0), "t = {t}: u {u} vs front speed {want}");
+        // The front position's rate by central differences of the dense output.
+        let d = 1e-4;
+        let at = |t: f64| (front.value)(&Record { t, y: tl.state(t), ..r }).number();
+        let rate = (at(t + d) - at(t - d)) / (2.0 * d * s.params.scales.time());
+        assert!((rate - want).abs() < 1e-5 * want.abs().max(1.0), "t = {t}: d(front)/dt {rate} vs {want}");
+    }
+}
+
+#[test]
+fn mass_balance_holds_at_interior_points_by_finite_differences() {
+    let s = example("fig04_eps_xy_1.toml");
+    let (_, tl) = record(&s);
+    let (dt, dx) = (1e-4, 1e-4);
+    for &t in &[0.8, 2.0, 4.5, 6.0, 8.0] {
+        let y = tl.state(t);
+        let (at, bt) = (Snapshot::new(&tl.state(t - dt)), Snapshot::new(&tl.state(t + dt)));
+        let sn = Snapshot::new(&y);
+        for &(nu, mu) in &[(0.0, 0.0), (0.5, 0.3), (-0.6, -0.2), (0.2, -0.7)] {
+            let (x, yy) = (y[XC] + y[G] * nu, y[F] * mu);
+            let h_t = (bt.at(x, yy).h - at.at(x, yy).h) / (2.0 * dt);
+            let flux_x = |x: f64| {
+                let f = sn.at(x, yy);
+                f.h * f.u
+            };
+            let flux_y = |yy: f64| {
+                let f = sn.at(x, yy);
+                f.h * f.v
+            };
+            let div = (flux_x(x + dx) - flux_x(x - dx)) / (2.0 * dx) + (flux_y(yy + dx) - flux_y(yy - dx)) / (2.0 * dx);
+            let scale = h_t.abs().max(div.abs()).max(1e-3);
+            assert!((h_t + div).abs() < 2e-6 * scale.max(1.0), "t = {t} at ({nu}, {mu}): h_t {h_t} + div {div}");
+        }
+    }
+}
+
+/// The volume of the paraboloid downstream of `x = x_s`: `∫_{ν_s}^1 (4/3)(1 − ν²)^{3/2} dν` in
+/// closed form (the pile's volume is π/2 whatever g, f are).
+fn downstream(nu: f64) -> f64 {
+    let nu = nu.clamp(-1.0, 1.0);
+    let prim = |v: f64| v * (5.0 - 2.0 * v * v) * (1.0 - v * v).sqrt() / 8.0 + 3.0 / 8.0 * v.asin();
+    4.0 / 3.0 * (prim(1.0) - prim(nu))
+}
+
+#[test]
+fn the_volume_through_a_section_is_the_pile_once_it_has_passed_and_the_cap_beyond_the_section_meanwhile() {
+    let s = example("physical_dam.toml");
+    let (_, tl) = record(&s);
+    let units = Units::new(s.params.scales, 300.0);
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let mut work = Work::default();
+    for xs_m in [150.0, 400.0, 800.0] {
+        let xs = units.x_of_m(xs_m);
+        let sec = SectionHistory::new(&scan, xs, &mut work);
+        assert!(sec.last.is_some(), "the pile has passed {xs_m} m");
+        assert!((sec.total - FRAC_PI_2).abs() < 1e-8, "{xs_m} m: total {} vs pi/2", sec.total);
+        let (first, last) = (sec.first.unwrap(), sec.last.unwrap());
+        for k in 0..=20 {
+            let t = first + (last - first) * k as f64 / 20.0;
+            let y = tl.state(t);
+            let want = downstream((xs - y[XC]) / y[G]) - downstream((xs - 0.0) / 1.0);
+            let got = sec.volume(&tl, t);
+            assert!((got - want).abs() < 1e-7, "{xs_m} m, t = {t}: volume {got} vs cap {want}");
+        }
+        // The front reaches the section when x_c + g = x_s; the rear leaves when x_c − g = x_s.
+        let yf = tl.state(first);
+        let yl = tl.state(last);
+        assert!((yf[XC] + yf[G] - xs).abs() < 1e-10 && (yl[XC] - yl[G] - xs).abs() < 1e-10);
+    }
+    // A section inside the released pile has its downstream part already past it.
+    let sec = SectionHistory::new(&scan, 0.5, &mut work);
+    assert_eq!(sec.first, Some(0.0));
+    assert!((sec.total - (FRAC_PI_2 - downstream(0.5))).abs() < 1e-8, "{}", sec.total);
+}
+
+/// The maximum over the run of `f(state)` by brute force: 200 000 equal steps of the dense
+/// output, then golden sections around the best.
+fn brute_max(tl: &Timeline, f: &dyn Fn(&State) -> f64) -> f64 {
+    let (t0, t1) = tl.span();
+    let n = 200_000;
+    let at = |t: f64| f(&tl.state(t));
+    let (mut best_k, mut best) = (0, f64::NEG_INFINITY);
+    for k in 0..=n {
+        let v = at(t0 + (t1 - t0) * k as f64 / n as f64);
+        if v > best {
+            (best_k, best) = (k, v);
+        }
+    }
+    let h = (t1 - t0) / n as f64;
+    let (mut a, mut b) = ((t0 + h * (best_k as f64 - 1.0)).max(t0), (t0 + h * (best_k as f64 + 1.0)).min(t1));
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    for _ in 0..80 {
+        let (c, d) = (b - r * (b - a), a + r * (b - a));
+        if at(c) > at(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+    }
+    best.max(at(0.5 * (a + b)))
+}
+
+#[test]
+fn peak_map_cells_match_a_brute_force_maximum_to_1e_6() {
+    for name in ["fig04_eps_xy_1.toml", "physical_dam.toml"] {
+        let s = example(name);
+        let (_, tl) = record(&s);
+        let units = Units::new(s.params.scales, 200.0);
+        let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+        let frame = Frame::default();
+        let ext = map::footprint_extent(&scan, &units, &frame);
+        let cell = (ext.xmax - ext.xmin) / 23.0;
+        let grid = Grid::covering(&ext, cell, &frame).unwrap();
+        let maps = map::peak_maps(&scan, &grid, &frame, &units);
+        let eps_xy = units.eps_xy();
+        let mut checked = 0;
+        for r in (0..grid.nrows).step_by(2) {
+            for i in 0..grid.ncols {
+                let (x, y) = (units.x_of_m(grid.x_centre(i)), units.y_of_m(grid.y_centre(r)));
+                let cov = |st: &State| Snapshot::new(st).coverage(x, y);
+                let depth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(x, y).max(0.0));
+                let speed = brute_max(&tl, &|st| {
+                    if cov(st) > 0.0 { Snapshot::new(st).speed_sq_extended(x, y, eps_xy) } else { 0.0 }
+                });
+                let k = r * grid.ncols + i;
+                let (d, v) = (units.depth_m(depth), units.speed_m_per_s(speed));
+                assert!(
+                    (maps.depth[k] - d).abs() <= 1e-6 * d.max(1e-9 * units.depth_m(1.0)),
+                    "{name} cell {i},{r}: peak depth {} vs brute force {d}",
+                    maps.depth[k]
+                );
+                // The brute force samples the covered time only, so it stays below a peak at
+                // the margin by up to its step times the margin's rate.
+                assert!(
+                    maps.speed[k] >= v * (1.0 - 1e-6) && maps.speed[k] <= v * (1.0 + 1e-4) + 1e-12,
+                    "{name} cell {i},{r}: peak speed {} vs brute force {v}",
+                    maps.speed[k]
+                );
+                checked += (d > 0.0) as usize;
+            }
+        }
+        assert!(checked > 40, "{name}: {checked} covered cells checked");
+    }
+}
+
+#[test]
+fn a_point_on_the_centre_line_is_reached_when_the_oracles_front_reaches_it() {
+    // The oracle's states (an independent SciPy solve) at 0.1 intervals, the front x_c + g
+    // interpolated by cubic Hermite with its rate u_c + g': when it passes x, the margin
+    // reaches (x, 0).
+    let refs = common::rows("fig4_stick");
+    let sc = common::scenario("fig4_stick");
+    let opts = Options {
+        method: Method::Dop853,
+        tol: Tolerances { rtol: 1e-12, atol: 1e-14, h_fixed: 1e-2, h_max: f64::INFINITY },
+        ..Options::default()
+    };
+    let mut sim = Simulation::new(sc.params(), opts).unwrap();
+    let tl = Timeline::record(&mut sim, sc.t_end, &Budget::default()).unwrap();
+    let scan = Scan::new(&tl, sc.eps_xy).unwrap();
+    let mut work = Work::default();
+    for &x in &[1.5, 2.5, 4.0, 6.0] {
+        let front = |r: &common::Row| (r.y[XC] + r.y[G], r.y[UC] + r.y[GD]);
+        let k = refs.windows(2).position(|w| front(&w[0]).0 < x && front(&w[1]).0 >= x).unwrap();
+        let ((p0, m0), (p1, m1), h) = (front(&refs[k]), front(&refs[k + 1]), refs[k + 1].t - refs[k].t);
+        let herm = |s: f64| {
+            let (s2, s3) = (s * s, s * s * s);
+            (2.0 * s3 - 3.0 * s2 + 1.0) * p0
+                + (s3 - 2.0 * s2 + s) * h * m0
+                + (-2.0 * s3 + 3.0 * s2) * p1
+                + (s3 - s2) * h * m1
+        };
+        let (mut a, mut b) = (0.0, 1.0);
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if herm(m) < x { a = m } else { b = m }
+        }
+        let want = refs[k].t + h * a;
+        let got = scan.analyse(x, 0.0, &mut work).arrival.unwrap();
+        assert!((got - want).abs() < 1e-5, "x = {x}: arrival {got} vs the oracle's front {want}");
+    }
+}
+
+#[test]
+fn a_deposit_keeps_its_cells_covered_and_their_peak_is_reached_once() {
+    let text = "[dimensionless]\neps_x = 0.1\neps_xy = 1.0\nxi = \"inf\"\nzeta_deg = 20.0\nphi_deg = 35.0\n\
+                delta_front_deg = 25.0\ndelta_rear_deg = 25.0\nu0 = 0.5\n[run]\nt_end = 6.0\noutput_dt = 0.1\n";
+    let s = Scenario::from_toml(text, "stop").unwrap();
+    let (sim, tl) = record(&s);
+    assert_eq!(sim.mode().name(), "deposited");
+    let scan = Scan::new(&tl, 1.0).unwrap();
+    let mut work = Work::default();
+    let y = tl.state(s.t_end);
+    let h = scan.analyse(y[XC], 0.0, &mut work);
+    assert!(h.covered_at_end && h.passage_end.is_none(), "{h:?}");
+    let peak = h.depth.unwrap();
+    let truth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(y[XC], 0.0).max(0.0));
+    assert!((peak.value - truth).abs() < 1e-9 * truth, "{} vs {truth}", peak.value);
+}

@@ -1,0 +1,259 @@
+//! The field's commands: the probe and section CSVs and summaries, the rasters and pictures, the
+//! comparison with a raster perturbed by a known amount, and every bad input refused in one line.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_avalanche-simsol"))
+}
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("avalanche-field-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ok(out: &Output) -> String {
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The one-line error of a failed run.
+fn fails(out: &Output) -> String {
+    assert!(!out.status.success(), "must fail");
+    let e = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(e.starts_with("error: ") && e.lines().count() == 1, "one line: {e}");
+    e
+}
+
+#[test]
+fn the_dimensionless_probe_csv_has_exactly_its_columns_and_numbers_file_probes_then_at_probes() {
+    let d = dir("dimless");
+    let text = std::fs::read_to_string(example("fig04_eps_xy_1.toml")).unwrap()
+        + "\n[[probe]]\nname = \"p\"\nx = 2.0\ny = 0.5\n";
+    let scen = d.join("s.toml");
+    std::fs::write(&scen, text).unwrap();
+    let out = bin()
+        .args(["probe", "--dimensionless", "--at", "1,0", "--at", "-3,0.25", "--quiet"])
+        .arg(&scen)
+        .output()
+        .unwrap();
+    ok(&out);
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next().unwrap(), "t,probe,x,y,h,u,v");
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 101 * 3, "one row per output time and probe");
+    assert_eq!((rows[0][1], rows[0][2], rows[0][3]), (0.0, 2.0, 0.5));
+    assert_eq!((rows[1][1], rows[1][2], rows[2][1], rows[2][2]), (1.0, 1.0, 2.0, -3.0));
+    // Outside the footprint: no material and no velocity; the point (1, 0) at t = 0 is on the
+    // margin, the point (-3, 0.25) is never reached.
+    assert!(rows.iter().filter(|r| r[1] == 2.0).all(|r| r[4] == 0.0 && r[5] == 0.0 && r[6] == 0.0));
+    let at = |t: f64, p: f64| rows.iter().find(|r| (r[0] - t).abs() < 1e-9 && r[1] == p).unwrap().clone();
+    let r = at(5.0, 0.0);
+    assert!(r[4] > 0.0 && r[5] > 0.0, "{r:?}");
+}
+
+#[test]
+fn the_physical_probe_csv_sections_and_summary_carry_units_and_located_times() {
+    let d = dir("phys");
+    let (csv, json) = (d.join("p.csv"), d.join("p.json"));
+    let out = bin()
+        .arg("probe")
+        .arg(example("physical_dam.toml"))
+        .arg("-o")
+        .arg(&csv)
+        .arg("--summary")
+        .arg(&json)
+        .output()
+        .unwrap();
+    let stderr = ok(&out);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert_eq!(
+        text.lines().next().unwrap(),
+        "time_s,probe,name,x_m,y_m,depth_m,u_m_per_s,v_m_per_s,speed_m_per_s,pressure_pa"
+    );
+    assert_eq!(text.lines().count(), 1 + 161 * 2);
+    let sec = std::fs::read_to_string(d.join("p_sections.csv")).unwrap();
+    assert_eq!(sec.lines().next().unwrap(), "time_s,section,name,x_m,flux_m3_per_s,volume_m3");
+    let last: Vec<&str> = sec.lines().last().unwrap().split(',').collect();
+    let v: f64 = last[5].parse().unwrap();
+    assert!((v - std::f64::consts::PI * 10.0 * 100.0 * 100.0 / 2.0).abs() < 1e-3, "the whole pile passed: {v}");
+    assert!(stderr.contains("probe 0 `dam` at x = 800 m, y = 0 m: arrival"), "{stderr}");
+    assert!(stderr.contains("section 0 `dam_line` at x = 800 m: first material at"), "{stderr}");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+    let dam = &j["probes"][0];
+    assert_eq!(dam["name"], "dam");
+    let (arr, end) = (dam["arrival"].as_f64().unwrap(), dam["passage_end"].as_f64().unwrap());
+    let tpd = dam["peak_depth"]["time"].as_f64().unwrap();
+    assert!(arr < tpd && tpd < end, "{dam}");
+    // The pressure is rho |u|^2 with the scenario's density (300 kg/m3) at the speed's peak.
+    let (sp, pp) = (dam["peak_speed"]["value"].as_f64().unwrap(), dam["peak_pressure"]["value"].as_f64().unwrap());
+    assert!((pp - 300.0 * sp * sp).abs() < 1e-9 * pp);
+    assert_eq!(j["sections"][0]["first"], dam["arrival"], "the front reaches the section's axis point first");
+    assert_eq!(j["units"]["pressure"], "Pa");
+}
+
+#[test]
+fn bad_probes_and_field_tables_are_refused_in_one_line_naming_the_key_and_the_range() {
+    let d = dir("bad");
+    let base = std::fs::read_to_string(example("physical_100m.toml")).unwrap();
+    for (extra, want) in [
+        (
+            "[[probe]]\nname = \"a\"\nx_m = nan\ny_m = 0.0\n",
+            "[[probe]] 0 (`a`): `x_m` = nan m is out of range: allowed [-1e9, 1e9] m",
+        ),
+        ("[[probe]]\nname = \"a\"\nx_m = inf\ny_m = 0.0\n", "[[probe]] 0 (`a`): `x_m` = inf m is out of range"),
+        ("[[probe]]\nname = \"a\"\nx_m = 1.0\n", "[[probe]] 0 (`a`): give either `x_m` and `y_m`"),
+        ("[[probe]]\nname = \"a\"\nx_m = 1.0\ny = 0.0\n", "give either `x_m` and `y_m`"),
+        ("[[probe]]\nx_m = 1.0\ny_m = 0.0\n", "[[probe]] 0: `name` is missing"),
+        ("[[probe]]\nname = \"a,b\"\nx_m = 1.0\ny_m = 0.0\n", "cannot be a CSV field"),
+        (
+            "[[probe]]\nname = \"a\"\nx_m = 1.0\ny_m = 0.0\nz_m = 1\n",
+            "unknown key `z_m` in [[probe]] 0: its keys are name, x_m, y_m, x, y",
+        ),
+        ("[[section]]\nname = \"s\"\n", "[[section]] 0 (`s`): give either `x_m`"),
+        (
+            "[flow]\ndensity_kg_per_m3 = 0.0\n",
+            "[flow] `density_kg_per_m3` = 0 kg/m3 is out of range: allowed [1, 20000] kg/m3",
+        ),
+        ("[flow]\nrho = 300.0\n", "unknown key `rho` in [flow]: its keys are density_kg_per_m3"),
+        ("[grid]\nx0_m = \"left\"\n", "[grid] `x0_m` = \"left\" is not a number"),
+        ("probe = 3\n", "`probe` must be a list of tables [[probe]]"),
+    ] {
+        let p = d.join("s.toml");
+        std::fs::write(&p, format!("{extra}{base}")).unwrap();
+        let e = fails(&bin().arg("probe").arg(&p).output().unwrap());
+        assert!(e.contains(want), "{extra}: {e}");
+    }
+    let s = example("physical_dam.toml");
+    for (args, want) in [
+        (vec!["--at", "nan,0"], "--at `nan,0`: give a probe's X,Y as 2 finite numbers"),
+        (vec!["--at", "1"], "--at `1`: give a probe's X,Y as 2 finite numbers"),
+        (vec!["--at", "2e9,0"], "--at 2e9,0: `x_m` = 2e9 m is out of range: allowed [-1e9, 1e9] m"),
+        (vec!["--section", "inf"], "--section `inf`: give a section's X as 1 finite numbers"),
+    ] {
+        let e = fails(&bin().arg("probe").args(&args).arg(&s).output().unwrap());
+        assert!(e.contains(want), "{args:?}: {e}");
+    }
+    let e = fails(&bin().arg("probe").arg(&s).output().unwrap());
+    assert!(e.contains("give --sections-out FILE"), "{e}");
+}
+
+fn field(args: &[&str], out: &Path) -> Output {
+    bin().arg("field").arg(example("physical_dam.toml")).args(args).arg("-o").arg(out).output().unwrap()
+}
+
+#[test]
+fn the_field_command_writes_rasters_peak_maps_and_pictures() {
+    let d = dir("field");
+    let stderr = ok(&field(&["--times", "0,40", "--cell", "10", "--frames", "3"], &d));
+    for f in [
+        "depth_t0s.asc",
+        "speed_t40s.asc",
+        "pressure_t40s.asc",
+        "peak_depth.asc",
+        "peak_speed.asc",
+        "peak_pressure.asc",
+        "depth_contours.png",
+        "profiles.png",
+        "peak_depth.png",
+        "depth.gif",
+    ] {
+        assert!(d.join(f).metadata().is_ok_and(|m| m.len() > 100), "{f}");
+    }
+    assert!(stderr.contains("the release centre at (0, 0) m is a cell centre"), "{stderr}");
+    let peak = avalanche_simsol::raster::Raster::read(&d.join("peak_depth.asc")).unwrap();
+    let at0 = avalanche_simsol::raster::Raster::read(&d.join("depth_t0s.asc")).unwrap();
+    assert_eq!(peak.grid, at0.grid);
+    // The release centre's cell: the peak depth there is the release height, reached at t = 0.
+    let g = peak.grid;
+    let (i, r) = (((0.0 - g.xll) / g.cell) as usize, ((g.yll + g.nrows as f64 * g.cell - 0.0) / g.cell) as usize);
+    assert_eq!(peak.values[r * g.ncols + i], 10.0);
+    assert!(peak.values.iter().zip(&at0.values).all(|(p, a)| p >= a), "a peak is at least any time's value");
+    let png = std::fs::read(d.join("peak_depth.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    assert_eq!(&std::fs::read(d.join("depth.gif")).unwrap()[..6], b"GIF89a");
+}
+
+#[test]
+fn a_raster_of_too_many_cells_is_refused_before_any_work_with_the_cell_size_that_fits() {
+    let d = dir("big");
+    let e = fails(&field(&["--cell", "0.1", "--extent", "-200,2000,-300,300"], &d));
+    assert!(e.contains("cells, more than 10000000: choose a cell size of at least 0.364 m"), "{e}");
+    assert!(std::fs::read_dir(&d).unwrap().next().is_none(), "nothing written");
+    for (args, want) in [
+        (vec!["--cell", "-1"], "--cell -1: give the cell size as a positive length"),
+        (vec!["--extent", "0,1,2"], "--extent `0,1,2`: give auto or XMIN,XMAX,YMIN,YMAX as 4 finite numbers"),
+        (vec!["--extent", "5,1,0,1"], "the extent 5,1,0,1 is empty"),
+        (vec!["--times", "100"], "--times 100: not a time of the run, which goes from 0 to 80 s"),
+    ] {
+        let e = fails(&field(&args, &d));
+        assert!(e.contains(want), "{args:?}: {e}");
+    }
+}
+
+fn compare(raster: &Path, time: &str, quantity: &str, png: &Path) -> Output {
+    bin()
+        .arg("compare")
+        .arg(example("physical_dam.toml"))
+        .arg("--raster")
+        .arg(raster)
+        .args(["--time", time, "--quantity", quantity, "--png"])
+        .arg(png)
+        .arg("--json")
+        .arg(png.with_extension("json"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn compare_reports_a_known_perturbation_of_a_raster_the_project_wrote() {
+    let d = dir("compare");
+    ok(&field(&["--times", "30", "--cell", "5", "--no-plots"], &d));
+    for (file, q) in [("depth_t30s.asc", "depth"), ("speed_t30s.asc", "speed")] {
+        let mut r = avalanche_simsol::raster::Raster::read(&d.join(file)).unwrap();
+        let exact = compare(&d.join(file), "30", q, &d.join("same.png"));
+        ok(&exact);
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("same.json")).unwrap()).unwrap();
+        assert!(j["l1"].as_f64().unwrap() < 1e-8 && j["max"].as_f64().unwrap() < 1e-8, "{j}");
+        // Every value 2 % too large: each relative error is 0.02.
+        r.values.iter_mut().for_each(|v| *v *= 1.02);
+        let p = d.join(format!("perturbed_{file}"));
+        r.write(&p).unwrap();
+        let stderr = ok(&compare(&p, "30", q, &d.join("diff.png")));
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join("diff.json")).unwrap()).unwrap();
+        for k in ["l1", "l2", "max"] {
+            assert!((j[k].as_f64().unwrap() - 0.02).abs() < 1e-7, "{q} {k}: {j}");
+        }
+        assert!(stderr.contains("errors relative to the analytic field's norms: L1 0.02"), "{stderr}");
+        assert!(d.join("diff.png").metadata().unwrap().len() > 1000);
+    }
+}
+
+#[test]
+fn compare_refuses_a_malformed_raster_naming_the_file_and_line() {
+    let d = dir("badasc");
+    let good = "ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 5\n1 2\n3 4\n";
+    for (text, want) in [
+        (good.replace("nrows 2", "rows 2"), "bad.asc:2: expected the header line `nrows VALUE`, found `rows 2`"),
+        (good.replace("3 4", "3"), "bad.asc:7: row 2 has 1 values, expected ncols = 2"),
+        (good.replace("\n3 4", ""), "bad.asc:7: the file ends after 1 rows of values, expected nrows = 2"),
+    ] {
+        let p = d.join("bad.asc");
+        std::fs::write(&p, text).unwrap();
+        let e = fails(&compare(&p, "30", "depth", &d.join("x.png")));
+        assert!(e.contains(want), "{e}");
+    }
+    let p = d.join("far.asc");
+    std::fs::write(&p, "ncols 2\nnrows 2\nxllcorner 1e6\nyllcorner 0\ncellsize 5\n1 2\n3 4\n").unwrap();
+    let e = fails(&compare(&p, "30", "depth", &d.join("x.png")));
+    assert!(e.contains("the raster does not overlap the pile"), "{e}");
+}
