@@ -4,8 +4,9 @@
 //!   stays in cache), against one solve of the Fig. 4 case;
 //! - peak maps: a 1000 × 1000-cell set (depth, speed, pressure) of the Fig. 4 case, all cores,
 //!   and its ratio to one solve;
-//! - probes and sections: what four probes and two sections (their CSV rows and located summaries)
-//!   add to a run that writes the default CSV.
+//! - probes and sections: what four probes and two sections add to a run that writes the default
+//!   CSV: the run kept as its pieces, the located summaries, and the field at every output time
+//!   (the probes' own CSV text is output like the run's, and costs as many numbers as it has).
 
 use avalanche_simsol::field::Units;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
@@ -127,38 +128,60 @@ fn main() {
         times[1] / t_solve
     );
 
-    // Probes and sections against the run with its CSV.
+    // Probes and sections against the run with its CSV (what `avalanche-simsol run` does).
     let t_run = median(|| {
         black_box(run_csv(black_box(&s)));
     });
     let probes = [(1.0, 0.0), (3.0, 0.2), (5.0, -0.5), (0.0, 0.0)];
     let sections = [2.0, 4.0];
-    let t_probe = median(|| {
-        let tl = solve(&s);
+    let times: Vec<f64> = runner::output_times(s.t_end, s.output_dt).collect();
+    // The work probes and sections add: the run kept as its pieces instead of only stepped,
+    // the sampled run, the located summaries, and the field at every output time (as numbers).
+    let t_record = median(|| {
+        black_box(solve(black_box(&s)));
+    });
+    let t_plain = median(|| {
+        let mut sim = Simulation::new(s.params, s.options).unwrap();
+        sim.set_horizon(s.t_end);
+        for &t in &times {
+            sim.advance_to(t).unwrap();
+            black_box(sim.state());
+        }
+    });
+    let t_located = median(|| {
         let scan = Scan::new(&tl, units.eps_xy()).unwrap();
         let mut work = Work::default();
-        let mut out = String::new();
         for &(px, py) in &probes {
             black_box(scan.analyse(px, py, &mut work));
         }
-        let secs: Vec<SectionHistory> = sections.iter().map(|&xs| SectionHistory::new(&scan, xs, &mut work)).collect();
-        for t in runner::output_times(s.t_end, s.output_dt) {
+        for &xs in &sections {
+            black_box(SectionHistory::new(&scan, xs, &mut work));
+        }
+    });
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let mut work = Work::default();
+    let secs: Vec<SectionHistory> = sections.iter().map(|&xs| SectionHistory::new(&scan, xs, &mut work)).collect();
+    let t_rows = median(|| {
+        for &t in &times {
             let sn = tl.snapshot(t);
             for &(px, py) in &probes {
-                let f = sn.at(px, py);
-                out.push_str(&format!("{t:.15e},{:.15e},{:.15e},{:.15e}\n", f.h, f.u, f.v));
+                black_box(sn.at(px, py));
             }
             for sec in &secs {
-                out.push_str(&format!("{t:.15e},{:.15e},{:.15e}\n", sec.flux(&tl, t), sec.volume(&tl, t)));
+                black_box((sec.flux(&tl, t), sec.volume(&tl, t)));
             }
         }
-        black_box(out);
     });
+    let added = (t_record - t_plain).max(0.0) + t_located + t_rows;
     println!(
-        "run with its CSV: {:.1} us; 4 probes + 2 sections (trajectory, located summaries, CSV rows): {:.1} us \
-         = {:.0} % of the run",
+        "run with its CSV ({} rows): {:.1} us; 4 probes + 2 sections add {:.1} us = {:.1} % \
+         (trajectory kept {:.1} us over stepping, located summaries {:.1} us, field at the output times {:.1} us)",
+        times.len(),
         t_run * 1e6,
-        t_probe * 1e6,
-        100.0 * t_probe / t_run
+        added * 1e6,
+        100.0 * added / t_run,
+        (t_record - t_plain) * 1e6,
+        t_located * 1e6,
+        t_rows * 1e6
     );
 }

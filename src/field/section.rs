@@ -6,7 +6,7 @@
 //! Material spans the section exactly while the point `(x_s, 0)` is covered, so the crossing times
 //! are that point's arrival and passage end ([`super::history`]). The volume is integrated over
 //! each covered interval, split at the run's samples (every piece boundary among them), by
-//! 16-point Gauss–Legendre on the dense output; next to a located root the flux behaves like
+//! 8-point Gauss–Legendre on the dense output; next to a located root the flux behaves like
 //! `(t − t_root)^{3/2}`, and the substitution `t = t_root + (t₁ − t_root) τ²` makes it smooth, so
 //! the integral converges to rounding there too.
 
@@ -55,11 +55,14 @@ pub struct SectionHistory {
     segments: Vec<Segment>,
 }
 
-/// 16-point Gauss–Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial).
-fn gauss16() -> &'static [(f64, f64); 16] {
-    static NODES: OnceLock<[(f64, f64); 16]> = OnceLock::new();
+/// Gauss–Legendre nodes per segment: exact to degree 15, far beyond the flux's variation over
+/// a segment (the pile moves by at most 2 % of its size over one).
+const N: usize = 8;
+
+/// [`N`]-point Gauss–Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial).
+fn gauss() -> &'static [(f64, f64); N] {
+    static NODES: OnceLock<[(f64, f64); N]> = OnceLock::new();
     NODES.get_or_init(|| {
-        const N: usize = 16;
         let mut out = [(0.0, 0.0); N];
         for (i, slot) in out.iter_mut().enumerate() {
             let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (N as f64 + 0.5)).cos();
@@ -85,7 +88,7 @@ fn gauss16() -> &'static [(f64, f64); 16] {
 
 /// `∫_a^b q dt`, with the 3/2-power root at `a` (`root_at_a`) or at `b` smoothed away.
 fn integrate(q: &impl Fn(f64) -> f64, a: f64, b: f64, root_at_a: bool, root_at_b: bool) -> f64 {
-    let nodes = gauss16();
+    let nodes = gauss();
     let len = b - a;
     if len == 0.0 {
         return 0.0;
@@ -166,9 +169,9 @@ mod tests {
     use super::*;
 
     #[test]
-    fn gauss_legendre_integrates_polynomials_to_degree_31_and_the_substitution_a_three_halves_power() {
-        let p = |t: f64| 3.0 * t.powi(31) - t.powi(7) + 2.0;
-        let exact = 3.0 / 32.0 - 1.0 / 8.0 + 2.0;
+    fn gauss_legendre_integrates_polynomials_to_degree_15_and_the_substitution_a_three_halves_power() {
+        let p = |t: f64| 3.0 * t.powi(15) - t.powi(7) + 2.0;
+        let exact = 3.0 / 16.0 - 1.0 / 8.0 + 2.0;
         assert!((integrate(&p, 0.0, 1.0, false, false) - exact).abs() < 1e-14);
         let s = |t: f64| (t - 1.0).max(0.0).powf(1.5);
         let exact = 2.0 / 5.0 * 2f64.powf(2.5);
