@@ -3,7 +3,7 @@
 //!
 //! Why tables: in an explicit Runge–Kutta step everything waits for the next step size, and the
 //! step size waits for the error estimate. `err^(−α)` by `exp(−α ln err)` puts two libm calls
-//! (about 60 cycles of latency) on that path once per step; this was a fifth of a DOPRI5 step on
+//! (about 60 cycles of latency) on that path once per step, a fifth of a DOPRI5 step on
 //! the Fig. 4 problem. A power from the exponent bits and three table entries takes about 20
 //! cycles and is within 0.2 % of the exact one, far inside the controller's safety factor.
 
