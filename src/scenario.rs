@@ -143,6 +143,27 @@ impl Inputs {
         self.values.iter().filter_map(|(id, v)| id.spec().key(self.form).map(|k| (k.key, *v))).collect()
     }
 
+    /// The inputs of a data row that names its values by key (a JSON object of the study or of
+    /// the reference data): `value` is a number, or a word as [`Inputs::set_text`] takes; keys
+    /// that are not parameters of `form` are left to the caller (`extra` says which may appear).
+    pub fn from_pairs<'a>(
+        form: Form,
+        pairs: impl IntoIterator<Item = (&'a str, &'a InputValue)>,
+        extra: &[&str],
+    ) -> Result<Self, ScenarioError> {
+        let mut inputs = Inputs::new(form);
+        for (key, v) in pairs {
+            if extra.contains(&key) {
+                continue;
+            }
+            match v {
+                InputValue::Number(x) => inputs.set(key, *x)?,
+                InputValue::Text(t) => inputs.set_text(key, t)?,
+            }
+        }
+        Ok(inputs)
+    }
+
     /// Reads the parameter tables of a scenario file: every table but the meta sections holds
     /// keys of the form, each in its own section.
     fn from_toml(form: Form, table: &toml::Table) -> Result<Self, ScenarioError> {
@@ -308,6 +329,14 @@ fn keys_of_other_form(form: Form) -> Vec<&'static str> {
         Form::Physical => Form::Dimensionless,
         Form::Dimensionless => Form::Physical,
     })
+}
+
+/// A value as data files write it: a number, or a word (a choice's name, `inf`).
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(untagged)]
+pub enum InputValue {
+    Number(f64),
+    Text(String),
 }
 
 /// The validated run a scenario's inputs make.

@@ -266,7 +266,7 @@ fn a_point_on_the_centre_line_is_reached_when_the_oracles_front_reaches_it() {
     };
     let mut sim = Simulation::new(sc.params(), opts).unwrap();
     let tl = Timeline::record(&mut sim, sc.t_end, &Budget::default()).unwrap();
-    let scan = Scan::new(&tl, sc.eps_xy).unwrap();
+    let scan = Scan::new(&tl, sc.params().eps_xy).unwrap();
     let mut work = Work::default();
     for &x in &[1.5, 2.5, 4.0, 6.0] {
         let front = |r: &common::Row| (r.y[XC] + r.y[G], r.y[UC] + r.y[GD]);

@@ -131,6 +131,18 @@ fn real_main() -> Result<(), String> {
     }
     let refs: Vec<Reference> =
         scenarios.iter().map(|s| scenario::load_reference(&cli.root, s)).collect::<Result<_, _>>()?;
+    let mut points = measure_rust(&cli, &scenarios, &refs);
+    let scipy_versions = read_scipy(&cli, &scenarios, &refs, &mut points)?;
+    eprintln!("peers: {scipy_versions}");
+    write_report(&cli, &scenarios, &points, &machine, &scipy_versions)?;
+    if !cli.quick && !cli.no_stability {
+        stability_map(&cli.root, &cli.out)?;
+    }
+    Ok(())
+}
+
+/// Our methods and the Rust peers on every scenario, timed here.
+fn measure_rust(cli: &Cli, scenarios: &[StudyScenario], refs: &[Reference]) -> Vec<Point> {
     let rtols: Vec<f64> = if cli.quick { vec![1e-3, 1e-6] } else { ours::RTOLS.to_vec() };
     let steps: Vec<f64> = if cli.quick { vec![0.1, 0.01] } else { ours::RK4_STEPS.to_vec() };
     let rep = if cli.quick { Repeat { min: 1, max: 2, target_s: 0.01 } } else { Repeat::default() };
@@ -139,106 +151,100 @@ fn real_main() -> Result<(), String> {
     let total = scenarios.len() * (steps.len() + rtols.len() * (adaptive.len() + n_rust_peers));
     let mut prog = Progress::new(total as u64, "rust");
     let mut points: Vec<Point> = Vec::new();
-    for (sc, r) in scenarios.iter().zip(&refs) {
+    let mut keep = |p: Point| {
+        prog.tick(&line(&p));
+        points.push(p);
+    };
+    for (sc, r) in scenarios.iter().zip(refs) {
         for &h in &steps {
             let tol = ours::rk4_tolerances(h);
             let (res, wall) = measure::timed(rep, || ours::solve(sc, Method::Rk4, tol));
-            let p = point(
-                Setting { scenario: &sc.name, solver: "ours/rk4", family: "ours", rtol: f64::NAN, atol: f64::NAN, h },
-                res,
-                wall,
-                r,
-            );
-            prog.tick(&line(&p));
-            points.push(p);
+            let s =
+                Setting { scenario: &sc.name, solver: "ours/rk4", family: "ours", rtol: f64::NAN, atol: f64::NAN, h };
+            keep(point(s, res, wall, r));
         }
         for &m in &adaptive {
             for &rtol in &rtols {
                 let tol = ours::tolerances(rtol);
                 let (res, wall) = measure::timed(rep, || ours::solve(sc, m, tol));
-                let p = point(
-                    Setting {
-                        scenario: &sc.name,
-                        solver: &format!("ours/{}", m.name()),
-                        family: "ours",
-                        rtol,
-                        atol: tol.atol,
-                        h: f64::NAN,
-                    },
-                    res,
-                    wall,
-                    r,
-                );
-                prog.tick(&line(&p));
-                points.push(p);
+                let solver = format!("ours/{}", m.name());
+                let s =
+                    Setting { scenario: &sc.name, solver: &solver, family: "ours", rtol, atol: tol.atol, h: f64::NAN };
+                keep(point(s, res, wall, r));
             }
         }
         for &rtol in &rtols {
             let atol = ours::ATOL_FACTOR * rtol;
             let peer = OdeSolversDopri5 { rtol, atol };
             let (res, wall) = measure::timed(rep, || peers::solve_peer(sc, &peer, rtol, atol));
-            let p = point(
-                Setting { scenario: &sc.name, solver: &peer.name(), family: "peer", rtol, atol, h: f64::NAN },
-                res,
-                wall,
-                r,
-            );
-            prog.tick(&line(&p));
-            points.push(p);
+            let solver = peer.name();
+            let s = Setting { scenario: &sc.name, solver: &solver, family: "peer", rtol, atol, h: f64::NAN };
+            keep(point(s, res, wall, r));
         }
     }
     prog.finish();
-    // SciPy
+    points
+}
+
+/// The SciPy peers' points from the file `scripts/study.sh` wrote; returns their versions.
+fn read_scipy(
+    cli: &Cli,
+    scenarios: &[StudyScenario],
+    refs: &[Reference],
+    points: &mut Vec<Point>,
+) -> Result<String, String> {
     let scipy_path = cli.root.join(&cli.scipy);
-    let mut scipy_versions = String::from("SciPy peers not run (no ");
-    scipy_versions.push_str(&scipy_path.display().to_string());
-    scipy_versions.push(')');
-    if let Ok(text) = std::fs::read_to_string(&scipy_path) {
-        let f: ScipyFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", scipy_path.display()))?;
-        scipy_versions = format!("Python {}, numpy {}, SciPy {}", f.python, f.numpy, f.scipy);
-        for run in f.runs {
-            let Some(i) = scenarios.iter().position(|s| s.name == run.scenario) else { continue };
-            let wall = Timing::of(run.wall.clone());
-            let res = if run.status == "ok" {
-                match run.y {
-                    Some(rows) if rows.iter().all(|r| r.is_some()) => Ok(Traj {
-                        y: rows.into_iter().map(|r| r.expect("checked")).collect(),
-                        events: run.events.clone(),
-                        rhs_evals: run.nfev,
-                        jac_evals: run.njev,
-                        steps: 0,
-                    }),
-                    _ => Err("incomplete output".to_string()),
-                }
-            } else {
-                Err(run.status.trim_start_matches("failed: ").to_string())
-            };
-            let mut p = point(
-                Setting {
-                    scenario: &run.scenario,
-                    solver: &run.solver,
-                    family: "peer",
-                    rtol: run.rtol,
-                    atol: run.atol,
-                    h: f64::NAN,
-                },
-                res,
-                wall,
-                &refs[i],
-            );
-            if run.status.starts_with("skipped") {
-                p.status = run.status.clone();
+    let Ok(text) = std::fs::read_to_string(&scipy_path) else {
+        return Ok(format!("SciPy peers not run (no {})", scipy_path.display()));
+    };
+    let f: ScipyFile = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", scipy_path.display()))?;
+    for run in f.runs {
+        let Some(i) = scenarios.iter().position(|s| s.name == run.scenario) else { continue };
+        let wall = Timing::of(run.wall.clone());
+        let res = if run.status == "ok" {
+            match run.y {
+                Some(rows) if rows.iter().all(|r| r.is_some()) => Ok(Traj {
+                    y: rows.into_iter().map(|r| r.expect("checked")).collect(),
+                    events: run.events.clone(),
+                    rhs_evals: run.nfev,
+                    jac_evals: run.njev,
+                    steps: 0,
+                }),
+                _ => Err("incomplete output".to_string()),
             }
-            points.push(p);
+        } else {
+            Err(run.status.trim_start_matches("failed: ").to_string())
+        };
+        let s = Setting {
+            scenario: &run.scenario,
+            solver: &run.solver,
+            family: "peer",
+            rtol: run.rtol,
+            atol: run.atol,
+            h: f64::NAN,
+        };
+        let mut p = point(s, res, wall, &refs[i]);
+        if run.status.starts_with("skipped") {
+            p.status = run.status.clone();
         }
+        points.push(p);
     }
-    eprintln!("peers: {scipy_versions}");
-    // Outputs
+    Ok(format!("Python {}, numpy {}, SciPy {}", f.python, f.numpy, f.scipy))
+}
+
+/// The points CSV, the charts and the study's page.
+fn write_report(
+    cli: &Cli,
+    scenarios: &[StudyScenario],
+    points: &[Point],
+    machine: &str,
+    scipy_versions: &str,
+) -> Result<(), String> {
     std::fs::create_dir_all(cli.out.join("study")).map_err(|e| e.to_string())?;
     let csv_path = cli.out.join("study/points.csv");
-    std::fs::write(&csv_path, report::csv(&points)).map_err(|e| e.to_string())?;
+    std::fs::write(&csv_path, report::csv(points)).map_err(|e| e.to_string())?;
     eprintln!("wrote {}", csv_path.display());
-    for sc in &scenarios {
+    for sc in scenarios {
         let ps: Vec<Point> = points.iter().filter(|p| p.scenario == sc.name).cloned().collect();
         let png = cli.out.join(format!("study/wp_{}.png", sc.name));
         chart::work_precision(&ps, &format!("Work-precision: {} — scenario `{}`", sc.title, sc.name), &png)?;
@@ -253,10 +259,10 @@ fn real_main() -> Result<(), String> {
     );
     let _ = writeln!(md, "{}", METHOD_NOTES);
     let _ = writeln!(md, "\n## Headline\n\n![Fig. 4 work-precision](study/wp_fig4_stick.png)\n");
-    let _ = writeln!(md, "{}", report::headline(&points, &titles));
-    let _ = writeln!(md, "\n## Targets\n{}", report::targets(&points, &titles));
+    let _ = writeln!(md, "{}", report::headline(points, &titles));
+    let _ = writeln!(md, "\n## Targets\n{}", report::targets(points, &titles));
     let _ = writeln!(md, "\n## Charts\n");
-    for sc in &scenarios {
+    for sc in scenarios {
         let _ = writeln!(md, "### {}: {}\n\n![{}](study/wp_{}.png)\n", sc.name, sc.title, sc.name, sc.name);
     }
     let _ = writeln!(md, "\n## Failures\n");
@@ -274,9 +280,6 @@ fn real_main() -> Result<(), String> {
     let md_path = cli.out.join(if cli.quick { "study/quick.md" } else { "study.md" });
     std::fs::write(&md_path, md).map_err(|e| e.to_string())?;
     eprintln!("wrote {}", md_path.display());
-    if !cli.quick && !cli.no_stability {
-        stability_map(&cli.root, &cli.out)?;
-    }
     Ok(())
 }
 
@@ -451,6 +454,3 @@ fn stability_chart(rows: &[stability::Row], out: &Path) -> Result<(), String> {
     root.present().map_err(|e| e.to_string())?;
     Ok(())
 }
-
-#[allow(dead_code)]
-fn unused(_: &StudyScenario) {}

@@ -57,6 +57,8 @@ pub fn tolerances(rtol: f64) -> Tolerances {
     Tolerances { rtol, atol: ATOL_FACTOR * rtol, ..Tolerances::default() }
 }
 
+/// rk4 at the fixed step `h`, its per-step error check at the loosest relative tolerance the
+/// parameter table accepts (0.1): the study measures what the fixed step itself achieves.
 pub fn rk4_tolerances(h: f64) -> Tolerances {
-    Tolerances { h_fixed: h, ..Tolerances::default() }
+    Tolerances { h_fixed: h, rtol: 0.1, atol: 1e-4, ..Tolerances::default() }
 }

@@ -1,82 +1,84 @@
 //! The study's scenarios and their high-accuracy references.
 
-use avalanche_simsol::model::DimensionlessInputs;
+use avalanche_simsol::model::Form;
+use avalanche_simsol::scenario::{InputValue, Inputs, Scenario};
 use avalanche_simsol::{Parameters, Tunables};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// A number or "inf".
-#[derive(Debug, Clone, Copy, Deserialize)]
-#[serde(untagged)]
-pub enum Num {
-    N(f64),
-    S(String0),
-}
-
-#[derive(Debug, Clone, Copy, Deserialize)]
-pub enum String0 {
-    #[serde(rename = "inf")]
-    Inf,
-}
-
-impl Num {
-    pub fn value(self) -> f64 {
-        match self {
-            Num::N(v) => v,
-            Num::S(_) => f64::INFINITY,
-        }
-    }
-}
-
-/// One scenario of `study/scenarios.json`.
-#[derive(Debug, Clone, Deserialize)]
+/// One scenario of `study/scenarios.json`: the core's scenario (read from the same keys as a
+/// scenario file's dimensionless form) with the study's own fields.
+#[derive(Debug, Clone)]
 pub struct StudyScenario {
     pub name: String,
     pub title: String,
-    pub eps_x: f64,
-    pub eps_xy: f64,
-    pub xi: Num,
-    pub zeta_deg: f64,
-    pub phi_deg: f64,
-    pub delta_front_deg: f64,
-    pub delta_rear_deg: f64,
-    pub u0: f64,
-    pub t_end: f64,
-    pub output_dt: f64,
     /// Directory of the reference, relative to the repository root.
     pub reference: String,
     /// Slope changes during the run: (t, ζ in degrees).
-    #[serde(default)]
     pub slope_schedule: Vec<(f64, f64)>,
+    pub scenario: Scenario,
+    /// End time and output interval, dimensionless.
+    pub t_end: f64,
+    pub output_dt: f64,
+}
+
+/// The study's own fields of a row; every other key is a parameter.
+const OWN: [&str; 4] = ["name", "title", "reference", "slope_schedule"];
+
+#[derive(Deserialize)]
+struct Row {
+    name: String,
+    title: String,
+    #[serde(default)]
+    reference: String,
+    #[serde(default)]
+    slope_schedule: Vec<(f64, f64)>,
+    #[serde(flatten)]
+    values: BTreeMap<String, InputValue>,
 }
 
 #[derive(Deserialize)]
 struct File {
-    scenarios: Vec<StudyScenario>,
+    scenarios: Vec<Row>,
 }
 
 /// Reads the scenario set.
 pub fn load(path: &Path) -> Result<Vec<StudyScenario>, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
     let f: File = serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))?;
-    Ok(f.scenarios)
+    f.scenarios
+        .into_iter()
+        .map(|r| {
+            let pairs = r.values.iter().map(|(k, v)| (k.as_str(), v));
+            let inputs =
+                Inputs::from_pairs(Form::Dimensionless, pairs, &OWN).map_err(|e| format!("{}: {e}", r.name))?;
+            StudyScenario::new(r.name, r.title, r.reference, r.slope_schedule, inputs)
+        })
+        .collect()
 }
 
 impl StudyScenario {
+    pub fn new(
+        name: String,
+        title: String,
+        reference: String,
+        slope_schedule: Vec<(f64, f64)>,
+        inputs: Inputs,
+    ) -> Result<Self, String> {
+        let scenario = Scenario::new(name.clone(), None, inputs, None).map_err(|e| format!("{name}: {e}"))?;
+        let (t_end, output_dt) = (scenario.t_end, scenario.output_dt);
+        Ok(StudyScenario { name, title, reference, slope_schedule, scenario, t_end, output_dt })
+    }
+
+    /// The same scenario ending at `t_end` instead.
+    pub fn until(&self, t_end: f64) -> Result<Self, String> {
+        let scenario = self.scenario.with("t_end", t_end).map_err(|e| e.to_string())?;
+        Ok(StudyScenario { scenario, t_end, ..self.clone() })
+    }
+
     pub fn parameters(&self) -> Parameters {
-        Parameters::from_dimensionless(&DimensionlessInputs {
-            eps_x: self.eps_x,
-            eps_xy: self.eps_xy,
-            xi: self.xi.value(),
-            zeta: self.zeta_deg.to_radians(),
-            phi: self.phi_deg.to_radians(),
-            delta_front: self.delta_front_deg.to_radians(),
-            delta_rear: self.delta_rear_deg.to_radians(),
-            u0: self.u0,
-            length_scale_m: 1.0,
-            gravity_m_per_s2: 9.81,
-        })
-        .expect("study scenario parameters are valid")
+        self.scenario.params
     }
 
     /// The tunables after a slope change to `zeta_deg`.

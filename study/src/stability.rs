@@ -3,8 +3,10 @@
 //! is not); the behaviour approaching a stop; and a plain integrator on the chattering switch.
 
 use crate::ours;
-use crate::scenario::{Num, StudyScenario};
+use crate::scenario::StudyScenario;
+use avalanche_simsol::model::Form;
 use avalanche_simsol::model::{Axis, Coefficients, Deformation, FD, GD, Jacobian, State, jacobian, rhs};
+use avalanche_simsol::scenario::Inputs;
 use avalanche_simsol::solver::{Integrator, OdeSystem};
 use avalanche_simsol::{Method, Tolerances};
 use serde::Serialize;
@@ -14,22 +16,23 @@ pub const XIS: [f64; 11] = [1e3, 1e2, 1e1, 1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e
 
 /// The map's scenario family: the strong-drag case with Ξ varied.
 pub fn family(xi: f64) -> StudyScenario {
-    StudyScenario {
-        name: format!("xi_{xi:e}"),
-        title: format!("Ξ = {xi:e}"),
-        eps_x: 0.2,
-        eps_xy: 1.0,
-        xi: Num::N(xi),
-        zeta_deg: 40.0,
-        phi_deg: 35.0,
-        delta_front_deg: 30.0,
-        delta_rear_deg: 30.0,
-        u0: 0.0,
-        t_end: 10.0,
-        output_dt: 0.1,
-        reference: String::new(),
-        slope_schedule: vec![],
+    let mut inputs = Inputs::new(Form::Dimensionless);
+    let values = [
+        ("eps_x", 0.2),
+        ("eps_xy", 1.0),
+        ("xi", xi),
+        ("zeta_deg", 40.0),
+        ("phi_deg", 35.0),
+        ("delta_front_deg", 30.0),
+        ("delta_rear_deg", 30.0),
+        ("t_end", 10.0),
+        ("output_dt", 0.1),
+    ];
+    for (k, v) in values {
+        inputs.set(k, v).expect("the stability family is valid");
     }
+    StudyScenario::new(format!("xi_{xi:e}"), format!("Ξ = {xi:e}"), String::new(), vec![], inputs)
+        .expect("the stability family is valid")
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -107,10 +110,7 @@ pub fn map_row(sc: &StudyScenario) -> Row {
     let (r, rr) = mean(Method::Rodas4);
     let (a, _) = mean(Method::Auto);
     Row {
-        xi: match sc.xi {
-            Num::N(v) => v,
-            Num::S(_) => f64::INFINITY,
-        },
+        xi: sc.parameters().tunables.xi,
         rk4_h_max,
         rk4_h_stable,
         rk4_failure: failure,
@@ -164,8 +164,8 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
     let c = Coefficients::new(&p);
     let sys = Plain { c: &c };
     // Start past the series, from our own solution at t = 1 (smooth there).
-    let start = ours::solve(&StudyScenario { t_end: 1.0, ..sc.clone() }, Method::Dop853, ours::tolerances(1e-12))
-        .expect("start");
+    let start =
+        ours::solve(&sc.until(1.0).expect("a shorter run"), Method::Dop853, ours::tolerances(1e-12)).expect("start");
     let y0 = start.y.last().copied().expect("a row");
     let mut integ = Integrator::new(method, Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() });
     integ.reset(&sys, 1.0, State::from_column_slice(&y0));

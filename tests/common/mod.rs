@@ -1,54 +1,47 @@
 //! Loading the oracle's reference data (tests/data/reference, made by tests/oracle/make_reference.py).
 #![allow(dead_code)]
 
-use avalanche_simsol::model::DimensionlessInputs;
-use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
+use avalanche_simsol::model::Form;
+use avalanche_simsol::scenario::{InputValue, Inputs, Scenario};
+use avalanche_simsol::{Method, Options, Parameters, Tolerances};
 use serde::Deserialize;
+use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-#[derive(Debug, Clone, Deserialize)]
+/// One reference scenario: its name and the scenario its keys make (the core's one scenario
+/// structure, read from the same keys as a scenario file's).
+#[derive(Debug, Clone)]
 pub struct RefScenario {
     pub name: String,
-    pub eps_x: f64,
-    pub eps_xy: f64,
-    pub xi: serde_json::Value,
-    pub zeta_deg: f64,
-    pub phi_deg: f64,
-    pub delta_front_deg: f64,
-    pub delta_rear_deg: f64,
-    pub u0: f64,
-    pub model: String,
+    pub scenario: Scenario,
     pub t_end: f64,
-    pub output_dt: f64,
+}
+
+#[derive(Deserialize)]
+struct Entry {
+    name: String,
+    #[serde(flatten)]
+    values: BTreeMap<String, InputValue>,
 }
 
 impl RefScenario {
+    fn of(e: Entry) -> RefScenario {
+        let pairs = e.values.iter().map(|(k, v)| (k.as_str(), v));
+        let inputs = Inputs::from_pairs(Form::Dimensionless, pairs, &["oracle_method"])
+            .unwrap_or_else(|err| panic!("reference {}: {err}", e.name));
+        let scenario = Scenario::new(e.name.clone(), None, inputs, None).expect("reference parameters are valid");
+        RefScenario { t_end: scenario.t_end, name: e.name, scenario }
+    }
+
     pub fn params(&self) -> Parameters {
-        let xi = match &self.xi {
-            serde_json::Value::String(s) if s == "inf" => f64::INFINITY,
-            v => v.as_f64().expect("xi is a number or \"inf\""),
-        };
-        Parameters::from_dimensionless(&DimensionlessInputs {
-            eps_x: self.eps_x,
-            eps_xy: self.eps_xy,
-            xi,
-            zeta: self.zeta_deg.to_radians(),
-            phi: self.phi_deg.to_radians(),
-            delta_front: self.delta_front_deg.to_radians(),
-            delta_rear: self.delta_rear_deg.to_radians(),
-            u0: self.u0,
-            length_scale_m: 1.0,
-            gravity_m_per_s2: 9.81,
-        })
-        .expect("reference parameters are valid")
+        self.scenario.params
     }
 
     pub fn options(&self, method: Method, rtol: f64, h_fixed: f64) -> Options {
         Options {
             method,
             tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed, h_max: f64::INFINITY },
-            model: if self.model == "rigid" { Model::Rigid } else { Model::Spreading },
-            ..Options::default()
+            ..self.scenario.options
         }
     }
 }
@@ -71,7 +64,8 @@ pub fn dir() -> PathBuf {
 
 pub fn scenarios() -> Vec<RefScenario> {
     let text = std::fs::read_to_string(dir().join("scenarios.json")).expect("scenarios.json");
-    serde_json::from_str(&text).expect("scenarios.json parses")
+    let entries: Vec<Entry> = serde_json::from_str(&text).expect("scenarios.json parses");
+    entries.into_iter().map(RefScenario::of).collect()
 }
 
 pub fn scenario(name: &str) -> RefScenario {
