@@ -36,17 +36,17 @@ impl Explicit for Dop853 {
 }
 
 /// An explicit step with h·ρ above this fraction of the stability limit is stability-limited …
-pub const STIFF_FRACTION: f64 = 0.8;
+pub const STIFF_FRACTION: f64 = 0.6;
 /// … and this many of them in a row switch to RODAS4.
 pub const STIFF_STEPS: u32 = 6;
 /// RODAS4 hands back when its proposed step has h·ρ below this fraction of the limit …
-pub const NONSTIFF_FRACTION: f64 = 0.5;
+pub const NONSTIFF_FRACTION: f64 = 0.3;
 /// … for this many accepted steps in a row.
 pub const NONSTIFF_STEPS: u32 = 10;
 
 /// `auto` uses DOP853 below this relative tolerance and DOPRI5 from it up (Hairer's practice:
 /// the higher order pays at tight tolerances; measured in the study, docs/study.md).
-pub const DOP853_BELOW: f64 = 1e-7;
+pub const DOP853_BELOW: f64 = 5e-10;
 
 /// Which method takes the steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -151,7 +151,11 @@ impl<E: Explicit> Stepper for Switching<E> {
                 // The explicit method could not go on (stability-limited before the count
                 // switched): the implicit method goes on from the same point.
                 Err(SolverError::StepSizeTooSmall { .. }) => {
+                    // The explicit step collapsed: its size is no guide, RODAS4 starts with its
+                    // own initial guess.
                     self.switch_to_rodas(sys);
+                    let (t, y) = (self.rodas.t(), *self.rodas.y());
+                    self.rodas.reset(sys, t, y);
                     self.rodas.step(sys, t_limit)
                 }
                 Ok(()) => {

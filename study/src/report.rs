@@ -166,29 +166,49 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
         let _ = writeln!(out, "| {l:.0e} | {} | {} | {r} | {} |", f(&o), f(&p), if met { "yes" } else { "**no**" });
     }
     let _ = writeln!(out, "\nTarget 2 overall: {}.", if all2 { "met" } else { "**missed**" });
-    // 3. auto ≤ 2× best ours
-    let _ = writeln!(out, "\n**Target 3: `auto` is never more than 2× slower than the best of our methods.**\n");
-    let _ = writeln!(out, "| scenario | error ≤ | ours/auto | our best | ratio | met |");
-    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    // 3. auto ≤ 1.25× the fastest of ours at every tolerance
+    let _ = writeln!(
+        out,
+        "\n**Target 3: at every tolerance (rtol 1e-3 … 1e-12) `auto` is within 1.25× of the fastest of our adaptive \
+         methods at that tolerance.** Per scenario, the worst ratio and the tolerance it occurs at.\n"
+    );
+    let _ = writeln!(out, "| scenario | worst auto / fastest | at rtol | fastest there | met |");
+    let _ = writeln!(out, "|---|---|---|---|---|");
     let mut all3 = true;
+    let adaptive = ["ours/dopri5", "ours/dop853", "ours/rodas4", "ours/auto"];
+    let at = |sc: &str, solver: &str, rtol: f64| {
+        points
+            .iter()
+            .find(|p| p.ok() && p.scenario == sc && p.solver == solver && p.rtol == rtol)
+            .map(|p| p.wall.median)
+    };
     for (sc, title) in scenarios {
-        for &l in &LEVELS {
-            let a = t(sc, "ours/auto", l);
-            let b = ours.iter().filter_map(|s| t(sc, s, l).map(|v| (v, s.clone()))).min_by(|x, y| x.0.total_cmp(&y.0));
-            let (met, r) = match (a, &b) {
-                (Some(a), Some(b)) => (a <= 2.0 * b.0, format!("{:.2}", a / b.0)),
-                (None, Some(_)) => (false, "auto did not reach it".into()),
-                _ => (true, "–".into()),
+        let mut rtols: Vec<f64> =
+            points.iter().filter(|p| p.scenario == *sc && p.solver == "ours/auto").map(|p| p.rtol).collect();
+        rtols.sort_by(f64::total_cmp);
+        let mut worst: Option<(f64, f64, String)> = None;
+        let mut auto_failed = false;
+        for &rtol in &rtols {
+            let Some(a) = at(sc, "ours/auto", rtol) else {
+                auto_failed = true;
+                continue;
             };
-            all3 &= met;
-            let _ = writeln!(
-                out,
-                "| {title} | {l:.0e} | {} | {} | {r} | {} |",
-                a.map_or("–".into(), fmt_time),
-                b.as_ref().map_or("–".into(), |(v, s)| format!("{s} {}", fmt_time(*v))),
-                if met { "yes" } else { "**no**" }
-            );
+            let fastest = adaptive
+                .iter()
+                .filter_map(|s| at(sc, s, rtol).map(|v| (v, s.to_string())))
+                .min_by(|x, y| x.0.total_cmp(&y.0));
+            if let Some((b, s)) = fastest
+                && worst.as_ref().is_none_or(|w| a / b > w.0)
+            {
+                worst = Some((a / b, rtol, s));
+            }
         }
+        let met = !auto_failed && worst.as_ref().is_some_and(|w| w.0 <= 1.25);
+        all3 &= met;
+        let (r, rt, s) = worst.map_or(("–".into(), "–".into(), "–".into()), |(r, rt, s)| {
+            (format!("{r:.2}"), format!("{rt:.0e}"), s)
+        });
+        let _ = writeln!(out, "| {title} | {r} | {rt} | {s} | {} |", if met { "yes" } else { "**no**" });
     }
     let _ = writeln!(out, "\nTarget 3 overall: {}.", if all3 { "met" } else { "**missed**" });
     out
