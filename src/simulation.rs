@@ -649,6 +649,9 @@ impl Simulation {
                         if let Some(e) = budget.exceeded(steps, self.t) {
                             return Err(e);
                         }
+                        // The run passes the rest of the last step before the next one.
+                        let t_step = self.integ.t();
+                        self.reach(t_step, on_event);
                         self.take_step(self.horizon.max(t_target))?;
                         steps += 1;
                     }

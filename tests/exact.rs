@@ -281,3 +281,37 @@ fn a_horizon_keeps_steps_from_going_past_it_without_limiting_later_targets() {
     bounded.advance_to(4.0).expect("a target past the horizon is still reached");
     assert_eq!(bounded.t(), 4.0);
 }
+
+#[test]
+fn the_rear_moving_up_slope_is_located_where_u_c_equals_g_dot_whatever_the_output_grid() {
+    use avalanche_simsol::simulation::EventKind;
+    // stop_drag: a pile launched at u0 = 1 on a gentle slope extends while it slows; its rear
+    // stops and turns up-slope before the pile deposits.
+    let sc = common::scenario("stop_drag");
+    let mut times = Vec::new();
+    for dt in [0.1, 1.0, 3.0] {
+        let mut sim = Simulation::new(sc.params(), sc.options(Method::Dopri5, 1e-10, 1e-2)).unwrap();
+        let mut rear = None;
+        let mut t = 0.0;
+        while t < sc.t_end {
+            t = (t + dt).min(sc.t_end);
+            sim.advance_to_with(t, &mut |e| {
+                if e.kind == EventKind::RearUpslope {
+                    rear = Some(e.t);
+                }
+            })
+            .unwrap();
+        }
+        times.push(rear.expect("the rear moves up-slope"));
+        assert_eq!(sim.validity().rear_upslope_since, rear);
+    }
+    assert!(times.iter().all(|&t| (t - times[0]).abs() < 1e-9), "{times:?}");
+    // At that time u_c − g' = 0, by the oracle's rows around it (linear interpolation).
+    let rows = common::rows("stop_drag");
+    let k = rows.iter().position(|r| r.t > times[0]).unwrap();
+    let (a, b) = (&rows[k - 1], &rows[k]);
+    let (ra, rb) = (a.y[1] - a.y[3], b.y[1] - b.y[3]);
+    assert!(ra > 0.0 && rb < 0.0, "{ra} {rb}");
+    let t_lin = a.t + (b.t - a.t) * ra / (ra - rb);
+    assert!((t_lin - times[0]).abs() < 1e-3, "{t_lin} vs {}", times[0]);
+}

@@ -209,3 +209,24 @@ fn loose_tolerances_still_find_the_stop_quickly() {
         }
     }
 }
+
+#[test]
+fn dop853_finds_the_switch_pair_inside_one_step_at_the_tolerances_that_missed_it() {
+    // contract -> stick at t ~ 24.88 and stick -> contract at 25.14: at rtol 1e-8 and 1e-9
+    // DOP853's steps there are longer than the pair, so the ends of one step hide both.
+    let refs = common::events("switch_pair");
+    let want: Vec<f64> = refs.iter().filter(|e| e.kind == "x_switch").map(|e| e.t).collect();
+    assert_eq!(want.len(), 8);
+    for rtol in [1e-8, 1e-9] {
+        let (err, _, events, sim) = run_against_reference("switch_pair", Method::Dop853, rtol, 1e-2);
+        let got: Vec<f64> =
+            events.iter().filter(|e| matches!(e.kind, EventKind::XSwitch { .. })).map(|e| e.t).collect();
+        assert_eq!(got.len(), 8, "rtol {rtol:e}: {got:?}");
+        for (a, b) in got.iter().zip(&want) {
+            assert!((a - b).abs() < 1e-6, "rtol {rtol:e}: {a} vs {b}");
+        }
+        assert!(err < 100.0 * rtol, "rtol {rtol:e}: error {err:e}");
+        // The pair is shorter than the steps around it.
+        assert!(sim.stats().steps < 200, "{:?}", sim.stats());
+    }
+}
