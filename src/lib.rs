@@ -5,6 +5,7 @@
 //! drives them through the mode switches; [`outputs`] is the one table of outputs that the CSV,
 //! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files.
 
+pub mod continuous;
 pub mod model;
 pub mod outputs;
 #[cfg(feature = "plot")]

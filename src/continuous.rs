@@ -1,0 +1,675 @@
+//! The continuous-time view of the model, for an importer whose own integrator advances the six
+//! states (a Model Exchange FMU, an ODE solver in Python): the states and their time
+//! derivatives, the event indicators, what happens at an event (the switches of MODEL.md §6,
+//! the deposit, a start from rest, an input changed), and the start from rest itself. It knows no
+//! FMI type; times and rates are dimensionless.
+//!
+//! **The start from rest.** At u_c = 0 the term C f'/u_c is 0/0, and just after it the
+//! f'-equation is stiff with rate C/u_c. While the early-time series of MODEL.md §5 runs, the
+//! derivatives are the series' own, a function of time alone (exact, and neither singular nor
+//! stiff), and the series' hand-over time is a time event at which the states are set to the
+//! series there. Whatever the importer's integrator made of the series before, it goes on from the
+//! series' value at the hand-over, exactly as the simulation does. An importer that steps past the
+//! time event gets the right-hand side at its own state from the hand-over time on.
+//!
+//! **Events.** The indicators are the switching functions of [`crate::model::switching`], which
+//! fall through 0 when their switch fires, and the rear's speed u_c − g' (MODEL.md §7, for the
+//! `valid` output). [`Continuous::update`] applies, at the importer's state, every switch whose
+//! function is ≤ 0 there: each at most once per event, so a rate set to 0 that turns back (the
+//! same mode again) does not fire twice. During the early-time series no switch is watched, as in
+//! the simulation.
+
+use crate::model::switching::{self, After, Switch};
+use crate::model::{
+    Coefficients, Deformation, F, FD, G, GD, Parameters, SERIES_ORDER, Series, State, Tunables, UC, XC, rhs,
+};
+use crate::outputs::Record;
+use crate::simulation::{Event, EventCounts, EventKind, Mode, Motion, Options, SimError, Simulation, Validity};
+use serde::{Deserialize, Serialize};
+
+/// One continuous state: its position in [`State`] and the output of [`crate::outputs::OUTPUTS`]
+/// that shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct StateSpec {
+    pub index: usize,
+    pub output: &'static str,
+    /// What its time derivative is.
+    pub derivative: &'static str,
+}
+
+/// The six continuous states, in the order of [`State`].
+pub const STATES: [StateSpec; 6] = [
+    StateSpec { index: XC, output: "x_c_dimless", derivative: "rate of the dimensionless centre position" },
+    StateSpec { index: UC, output: "u_c_dimless", derivative: "rate of the dimensionless centre speed" },
+    StateSpec { index: G, output: "g", derivative: "rate of g" },
+    StateSpec { index: GD, output: "g_dot", derivative: "rate of g_dot" },
+    StateSpec { index: F, output: "f", derivative: "rate of f" },
+    StateSpec { index: FD, output: "f_dot", derivative: "rate of f_dot" },
+];
+
+/// One event indicator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct IndicatorSpec {
+    pub name: &'static str,
+    pub description: &'static str,
+}
+
+/// The event indicators, in the order of [`Continuous::indicators`].
+pub const INDICATORS: [IndicatorSpec; 4] = [
+    IndicatorSpec {
+        name: "indicator_x",
+        description: "down-slope switch: g_dot (extend), -g_dot (contract), min(-a, p) (stick); 1 when not watched",
+    },
+    IndicatorSpec {
+        name: "indicator_y",
+        description: "cross-slope switch: f_dot (extend), -f_dot (contract), min(-a, p) (stick); 1 when not watched",
+    },
+    IndicatorSpec {
+        name: "indicator_motion",
+        description: "moving: u_c - 1e-9 where static friction can hold the pile (the stop), else 1; \
+                      at rest or deposited: -(A - C), the start",
+    },
+    IndicatorSpec {
+        name: "indicator_rear",
+        description: "moving: the rear's speed u_c - g_dot (MODEL.md section 7); else 1",
+    },
+];
+
+/// The value of an indicator whose switch cannot fire: positive, finite.
+const IDLE: f64 = 1.0;
+
+/// How near (relative) the importer's time must come to the hand-over time for the time event.
+const TIME_EVENT_SLACK: f64 = 1e-12;
+
+/// The early-time series of a start from rest at `t0`, handed over at `t0 + t_handover`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+struct Start {
+    series: Series,
+    t0: f64,
+    t_handover: f64,
+}
+
+/// How the derivatives are formed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[expect(clippy::large_enum_variant, reason = "plain Copy data: the series is held inline, not boxed")]
+enum Phase {
+    /// At rest or deposited: nothing moves.
+    Still,
+    /// The early-time series runs.
+    Series(Start),
+    /// Moving: the right-hand side at the importer's state.
+    Moving,
+}
+
+/// The model as an importer's integrator sees it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Continuous {
+    params: Parameters,
+    coef: Coefficients,
+    opts: Options,
+    t: f64,
+    y: State,
+    motion: Motion,
+    deform: Deformation,
+    phase: Phase,
+    /// The inputs changed since the last event: the modes are decided afresh at the next one.
+    inputs_changed: bool,
+    counts: EventCounts,
+    validity: Validity,
+}
+
+/// The time derivatives of a moving pile at `y` in mode `m`: the right-hand side, or, at the
+/// instant of a start from rest (u_c = f' = 0, where C f'/u_c is 0/0), its limit: the first
+/// coefficients of the series that starts there.
+fn moving_rates(c: &Coefficients, m: Deformation, y: &State) -> State {
+    if y[UC] == 0.0
+        && y[FD] == 0.0
+        && let Some(s) = Series::new(c, y[XC], y[G], y[F])
+    {
+        return State::from_fn(|i, _| s.coefficient(1, i));
+    }
+    rhs(c, m, y)
+}
+
+/// The time derivative of the series at `tau` after its start.
+fn series_rates(s: &Series, tau: f64) -> State {
+    State::from_fn(|i, _| {
+        let mut d = 0.0;
+        for k in (1..=SERIES_ORDER).rev() {
+            d = d * tau + k as f64 * s.coefficient(k, i);
+        }
+        d
+    })
+}
+
+/// The rear's speed u_c − g': negative while the rear moves up-slope.
+fn rear(y: &State) -> f64 {
+    y[UC] - y[GD]
+}
+
+/// The start indicator: −(A − C), with its sign exactly that of [`switching::starts`] (which
+/// counts A − C within rounding of 0 as rest).
+fn start_indicator(c: &Coefficients) -> f64 {
+    let v = -c.u1();
+    if switching::starts(c) { v.min(-f64::MIN_POSITIVE) } else { v.max(f64::MIN_POSITIVE) }
+}
+
+impl Continuous {
+    /// The run from release (t = 0) at dimensionless time `t_start` ≥ 0: the state the simulation
+    /// reaches there, and from then on the importer's. Reports the events on the way.
+    pub fn new_with(
+        params: Parameters,
+        opts: Options,
+        t_start: f64,
+        on_event: &mut dyn FnMut(&Event),
+    ) -> Result<Self, SimError> {
+        let opts = Options { model: crate::simulation::Model::Spreading, ..opts };
+        let mut sim = Simulation::new_with(params, opts, on_event)?;
+        sim.advance_to_with(t_start, on_event)?;
+        let mut c = Self::from_simulation(&sim);
+        if let Some(th) = sim.handover_time() {
+            // The series of a fresh simulation is the release's: from rest at (0, 1, 1), t = 0.
+            if let Some(series) = Series::new(&c.coef, 0.0, 1.0, 1.0)
+                && series.eval(sim.t()) == *sim.state()
+            {
+                c.phase = Phase::Series(Start { series, t0: 0.0, t_handover: th });
+            }
+        }
+        Ok(c)
+    }
+
+    /// The continuous view of a simulation at its time. A simulation in an early-time series
+    /// shows the right-hand side at its state (the series' start is its own).
+    pub fn from_simulation(sim: &Simulation) -> Self {
+        let motion = match sim.mode() {
+            Mode::Rest => Motion::Rest,
+            Mode::Deposited => Motion::Deposited,
+            _ => Motion::Moving,
+        };
+        Continuous {
+            params: *sim.params(),
+            coef: *sim.coefficients(),
+            opts: *sim.options(),
+            t: sim.t(),
+            y: *sim.state(),
+            motion,
+            deform: sim.deformation(),
+            phase: if motion == Motion::Moving { Phase::Moving } else { Phase::Still },
+            inputs_changed: false,
+            counts: *sim.event_counts(),
+            validity: *sim.validity(),
+        }
+    }
+
+    pub fn t(&self) -> f64 {
+        self.t
+    }
+    pub fn state(&self) -> &State {
+        &self.y
+    }
+    pub fn params(&self) -> &Parameters {
+        &self.params
+    }
+    pub fn options(&self) -> &Options {
+        &self.opts
+    }
+    pub fn coefficients(&self) -> &Coefficients {
+        &self.coef
+    }
+    pub fn validity(&self) -> &Validity {
+        &self.validity
+    }
+    pub fn event_counts(&self) -> &EventCounts {
+        &self.counts
+    }
+
+    /// The importer's time.
+    pub fn set_time(&mut self, t: f64) {
+        self.t = t;
+    }
+
+    /// The importer's states.
+    pub fn set_state(&mut self, y: State) {
+        self.y = y;
+    }
+
+    /// The mode a user sees (down-slope while moving).
+    pub fn mode(&self) -> Mode {
+        match self.motion {
+            Motion::Rest => Mode::Rest,
+            Motion::Deposited => Mode::Deposited,
+            Motion::Moving => axis_mode(self.deform.x),
+        }
+    }
+
+    /// The cross-slope mode while moving.
+    pub fn mode_y(&self) -> Mode {
+        match self.motion {
+            Motion::Moving => axis_mode(self.deform.y),
+            _ => self.mode(),
+        }
+    }
+
+    /// The outputs' record now.
+    pub fn record(&self) -> Record {
+        Record {
+            t: self.t,
+            y: self.y,
+            mode: self.mode(),
+            mode_y: self.mode_y(),
+            valid: self.validity.valid(),
+            events: self.counts.total(),
+            scales: self.params.scales,
+        }
+    }
+
+    /// The time derivatives of the states (dimensionless).
+    pub fn derivatives(&self) -> State {
+        match self.phase {
+            Phase::Still => State::zeros(),
+            Phase::Series(s) if self.t - s.t0 < s.t_handover => series_rates(&s.series, self.t - s.t0),
+            Phase::Series(_) | Phase::Moving => moving_rates(&self.coef, self.deform, &self.y),
+        }
+    }
+
+    /// The event indicators of [`INDICATORS`].
+    pub fn indicators(&self) -> [f64; 4] {
+        match self.phase {
+            Phase::Still => [IDLE, IDLE, start_indicator(&self.coef), IDLE],
+            Phase::Series(_) => [IDLE; 4],
+            Phase::Moving => {
+                let [x, y, stop] = switching::indicators(&self.coef, self.deform, &self.y);
+                [x, y, if stop.is_finite() { stop } else { IDLE }, rear(&self.y)]
+            }
+        }
+    }
+
+    /// The time of the next time event: the series' hand-over, while it runs.
+    pub fn next_time_event(&self) -> Option<f64> {
+        match self.phase {
+            Phase::Series(s) => Some(s.t0 + s.t_handover),
+            _ => None,
+        }
+    }
+
+    /// Changes the slope, bed friction or drag from now on. The derivatives change at once; the
+    /// modes are decided afresh at the next event (the indicators show when one is due). An
+    /// early-time series belongs to the old coefficients: after its start it ends (the importer's
+    /// state goes on under the right-hand side); at its very start it starts again, or not at all.
+    pub fn set_tunables_with(&mut self, tunables: Tunables, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
+        tunables.validate(self.params.phi)?;
+        if tunables == self.params.tunables {
+            return Ok(());
+        }
+        self.params.tunables = tunables;
+        self.coef = Coefficients::new(&self.params);
+        self.inputs_changed = true;
+        if let Phase::Series(s) = self.phase {
+            if self.t > s.t0 {
+                self.phase = Phase::Moving;
+            } else {
+                self.motion = Motion::Rest;
+                self.phase = Phase::Still;
+                self.start(on_event);
+            }
+        }
+        Ok(())
+    }
+
+    /// Event Mode at the importer's time and state: the series' hand-over at its time event,
+    /// a start from rest, modes decided afresh after an input changed, every switch whose function
+    /// is ≤ 0, the rear's direction. Returns whether the states changed.
+    pub fn update(&mut self, on_event: &mut dyn FnMut(&Event)) -> bool {
+        let before = self.y;
+        if let Phase::Series(s) = self.phase {
+            let t_end = s.t0 + s.t_handover;
+            if self.t >= t_end - TIME_EVENT_SLACK * t_end.abs() {
+                if self.t <= t_end + TIME_EVENT_SLACK * t_end.abs() {
+                    self.y = s.series.eval(s.t_handover);
+                }
+                self.phase = Phase::Moving;
+                self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
+            }
+        }
+        match self.phase {
+            Phase::Still => {
+                if switching::starts(&self.coef) {
+                    self.start(on_event);
+                }
+            }
+            Phase::Series(_) => {}
+            Phase::Moving => {
+                if self.inputs_changed && self.y[UC] > 0.0 {
+                    let old = self.deform;
+                    self.deform = switching::modes(&self.coef, &self.y);
+                    self.emit_mode_change(old, on_event);
+                }
+                self.apply_switches(on_event);
+            }
+        }
+        self.inputs_changed = false;
+        self.track_rear(on_event);
+        self.y != before
+    }
+
+    /// Applies every switch whose function is ≤ 0 at the state, once each: the stop first (it
+    /// sets every rate to 0), then the down-slope and the cross-slope axes.
+    fn apply_switches(&mut self, on_event: &mut dyn FnMut(&Event)) {
+        if switching::armed(&self.coef, Switch::Stop)
+            && switching::value(&self.coef, self.deform, Switch::Stop, &self.y) <= 0.0
+        {
+            switching::apply(&self.coef, self.deform, Switch::Stop, &mut self.y);
+            self.motion = Motion::Deposited;
+            self.phase = Phase::Still;
+            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
+            return;
+        }
+        for sw in [Switch::X, Switch::Y] {
+            if switching::value(&self.coef, self.deform, sw, &self.y) <= 0.0 {
+                let old = self.deform;
+                if let After::Moving(to) = switching::apply(&self.coef, old, sw, &mut self.y) {
+                    self.deform = to;
+                    self.emit_mode_change(old, on_event);
+                }
+            }
+        }
+    }
+
+    /// Starts the early-time series at the current position and semi-axes, if the slope lets the
+    /// pile move; otherwise the pile stays where it is.
+    fn start(&mut self, on_event: &mut dyn FnMut(&Event)) {
+        let y = self.y;
+        match Series::new(&self.coef, y[XC], y[G], y[F]) {
+            Some(series) => {
+                let tol = self.opts.tol;
+                let t_handover = series.handover_time(tol.rtol, tol.atol, 0.5);
+                self.y = series.eval(0.0);
+                self.motion = Motion::Moving;
+                self.deform = series.mode;
+                self.phase = Phase::Series(Start { series, t0: self.t, t_handover });
+                self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
+                // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
+                // when g2 > u1, and the series keeps that direction until its hand-over.
+                self.validity.rear_upslope_now = series.g2 > series.u1;
+                if self.validity.rear_upslope_now {
+                    self.note_rear(self.t, on_event);
+                }
+            }
+            None => {
+                self.y[UC] = 0.0;
+                self.y[GD] = 0.0;
+                self.y[FD] = 0.0;
+            }
+        }
+    }
+
+    /// The rear's direction after an event, once the integrator carries the state.
+    fn track_rear(&mut self, on_event: &mut dyn FnMut(&Event)) {
+        match self.phase {
+            Phase::Moving => {
+                self.validity.rear_upslope_now = rear(&self.y) < 0.0;
+                if self.validity.rear_upslope_now {
+                    self.note_rear(self.t, on_event);
+                }
+            }
+            Phase::Still => self.validity.rear_upslope_now = false,
+            Phase::Series(_) => {}
+        }
+    }
+
+    fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
+        if self.validity.rear_upslope_since.is_none() {
+            self.validity.rear_upslope_since = Some(t);
+            on_event(&Event { t, kind: EventKind::RearUpslope });
+        }
+    }
+
+    fn emit_mode_change(&mut self, old: Deformation, on_event: &mut dyn FnMut(&Event)) {
+        let t = self.t;
+        if old.x != self.deform.x {
+            self.emit(Event { t, kind: EventKind::XSwitch { from: old.x, to: self.deform.x } }, on_event);
+        }
+        if old.y != self.deform.y {
+            self.emit(Event { t, kind: EventKind::YSwitch { from: old.y, to: self.deform.y } }, on_event);
+        }
+    }
+
+    fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
+        match e.kind {
+            EventKind::XSwitch { .. } => self.counts.x_switches += 1,
+            EventKind::YSwitch { .. } => self.counts.y_switches += 1,
+            EventKind::Deposit => self.counts.deposits += 1,
+            EventKind::Start => self.counts.starts += 1,
+            EventKind::Handover | EventKind::RearUpslope => {}
+        }
+        on_event(&e);
+    }
+
+    /// Checks a continuous view that came from outside (a deserialized state) as strictly as a
+    /// set of parameters: valid parameters and options, the coefficients they give, a finite
+    /// time and state, motion and phase consistent, a series that is the one of its start.
+    pub fn check(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())?;
+        self.opts.validate().map_err(|e| e.to_string())?;
+        let fail = |what: &str| Err(format!("inconsistent continuous state: {what}"));
+        if self.coef != Coefficients::new(&self.params) {
+            return fail("the coefficients are not those of its parameters");
+        }
+        if !(self.t.is_finite() && self.y.iter().all(|v| v.is_finite())) {
+            return fail("its time or state is not finite");
+        }
+        match (self.phase, self.motion) {
+            (Phase::Still, Motion::Rest | Motion::Deposited)
+                if self.y[UC] == 0.0 && self.y[GD] == 0.0 && self.y[FD] == 0.0 =>
+            {
+                Ok(())
+            }
+            (Phase::Moving, Motion::Moving) => Ok(()),
+            (Phase::Series(s), Motion::Moving) => {
+                let again = Series::new(
+                    &self.coef,
+                    s.series.coefficient(0, XC),
+                    s.series.coefficient(0, G),
+                    s.series.coefficient(0, F),
+                );
+                if again != Some(s.series)
+                    || s.series.mode != self.deform
+                    || !(s.t0.is_finite() && s.t_handover > 0.0 && s.t_handover <= 0.5)
+                {
+                    return fail("its early-time series is not the one of its start");
+                }
+                Ok(())
+            }
+            _ => fail("its phase and motion do not go together"),
+        }
+    }
+}
+
+fn axis_mode(a: crate::model::Axis) -> Mode {
+    match a {
+        crate::model::Axis::Extend => Mode::Extend,
+        crate::model::Axis::Contract => Mode::Contract,
+        crate::model::Axis::Stick => Mode::Stick,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Axis;
+    use crate::model::params::PhysicalInputs;
+    use crate::outputs::output;
+
+    fn fig4() -> Parameters {
+        Parameters::from_physical(&PhysicalInputs {
+            semi_length_m: 100.0,
+            semi_width_m: 100.0,
+            height_m: 50.0,
+            gravity_m_per_s2: 9.81,
+            slope_rad: 40f64.to_radians(),
+            internal_friction_rad: 35f64.to_radians(),
+            bed_front_rad: 35f64.to_radians(),
+            bed_rear_rad: 25f64.to_radians(),
+            voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5,
+            u0_m_per_s: 0.0,
+        })
+        .unwrap()
+    }
+
+    /// A classical RK4 over the continuous view, with events located by bisection on the
+    /// indicators and the time event honoured: a plain importer in a few lines.
+    fn integrate(c: &mut Continuous, t_end: f64, h: f64) -> Vec<(f64, Mode)> {
+        let mut modes = vec![(c.t(), c.mode())];
+        let mut none = |_: &Event| {};
+        c.update(&mut none);
+        while c.t() < t_end {
+            let t0 = c.t();
+            let y0 = *c.state();
+            let t1 = (t0 + h).min(t_end).min(c.next_time_event().unwrap_or(f64::INFINITY));
+            let z0 = c.indicators();
+            let step = |c: &mut Continuous, t1: f64| {
+                let dt = t1 - t0;
+                let mut f = |t: f64, y: State, c: &mut Continuous| {
+                    c.set_time(t);
+                    c.set_state(y);
+                    c.derivatives()
+                };
+                let k1 = f(t0, y0, c);
+                let k2 = f(t0 + dt / 2.0, y0 + k1 * (dt / 2.0), c);
+                let k3 = f(t0 + dt / 2.0, y0 + k2 * (dt / 2.0), c);
+                let k4 = f(t1, y0 + k3 * dt, c);
+                c.set_time(t1);
+                c.set_state(y0 + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0));
+            };
+            step(c, t1);
+            let crossed = |z: [f64; 4]| z0.iter().zip(z).any(|(a, b)| (*a > 0.0) != (b > 0.0));
+            let mut t_event = None;
+            if crossed(c.indicators()) {
+                let (mut lo, mut hi) = (t0, t1);
+                for _ in 0..60 {
+                    let mid = 0.5 * (lo + hi);
+                    step(c, mid);
+                    if crossed(c.indicators()) { hi = mid } else { lo = mid }
+                }
+                step(c, hi);
+                t_event = Some(hi);
+            }
+            if t_event.is_some() || c.next_time_event() == Some(c.t()) {
+                c.update(&mut none);
+                if modes.last().map(|m| m.1) != Some(c.mode()) {
+                    modes.push((c.t(), c.mode()));
+                }
+            }
+        }
+        modes
+    }
+
+    #[test]
+    fn every_state_is_the_output_the_table_names() {
+        let mut sim = Simulation::new(fig4(), Options::default()).unwrap();
+        sim.advance_to(2.0).unwrap();
+        let c = Continuous::from_simulation(&sim);
+        let r = c.record();
+        for s in STATES {
+            let o = output(s.output).unwrap_or_else(|| panic!("no output {}", s.output));
+            assert_eq!((o.value)(&r).number(), c.state()[s.index], "{}", s.output);
+        }
+    }
+
+    #[test]
+    fn the_series_hands_over_at_its_time_event_with_the_simulations_state() {
+        let p = fig4();
+        let mut c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        assert_eq!(c.mode(), Mode::Extend);
+        assert_eq!(c.indicators(), [IDLE; 4]);
+        // At t = 0 the derivatives are the limit of the singular right-hand side: finite.
+        let d0 = c.derivatives();
+        assert!(d0.iter().all(|v| v.is_finite()) && d0[UC] > 0.0, "{d0:?}");
+        let th = c.next_time_event().expect("a start from rest has a time event");
+        // An importer that got the series badly wrong before the hand-over...
+        c.set_time(th);
+        c.set_state(State::new(9.0, 9.0, 9.0, 9.0, 9.0, 9.0));
+        assert!(c.update(&mut |_| {}));
+        // ...goes on from exactly the simulation's state there.
+        let mut sim = Simulation::new(p, Options::default()).unwrap();
+        sim.advance_to(th).unwrap();
+        assert_eq!(c.state(), sim.state());
+        assert_eq!(c.next_time_event(), None);
+        assert_eq!(c.derivatives(), rhs(c.coefficients(), sim.deformation(), sim.state()));
+    }
+
+    #[test]
+    fn an_rk4_importer_follows_the_simulation_through_its_switches_to_stick() {
+        let p = fig4();
+        let mut c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        let modes = integrate(&mut c, 10.0, 1e-3);
+        let names: Vec<Mode> = modes.iter().map(|m| m.1).collect();
+        assert_eq!(names, [Mode::Extend, Mode::Stick], "{modes:?}");
+        let mut sim = Simulation::new(p, Options::default()).unwrap();
+        let mut t_stick = None;
+        sim.advance_to_with(10.0, &mut |e| {
+            if let EventKind::XSwitch { to: Axis::Stick, .. } = e.kind {
+                t_stick = Some(e.t);
+            }
+        })
+        .unwrap();
+        assert!((modes[1].0 - t_stick.unwrap()).abs() < 1e-6, "{modes:?} vs {t_stick:?}");
+        let (a, b) = (c.state(), sim.state());
+        assert!((a - b).amax() < 1e-7 * b.amax(), "{a:?} vs {b:?}");
+        assert_eq!(c.state()[GD], 0.0, "stick holds g' at 0 by its derivatives");
+        assert_eq!(c.event_counts(), sim.event_counts());
+    }
+
+    #[test]
+    fn a_slope_lowered_deposits_the_pile_and_a_steep_one_starts_it_again() {
+        let p = fig4();
+        let mut c = Continuous::new_with(p, Options::default(), 2.0, &mut |_| {}).unwrap();
+        assert_eq!(c.next_time_event(), None);
+        let low = Tunables { zeta: 20f64.to_radians(), ..p.tunables };
+        c.set_tunables_with(low, &mut |_| {}).unwrap();
+        integrate(&mut c, 30.0, 1e-3);
+        assert_eq!(c.mode(), Mode::Deposited);
+        assert_eq!(c.derivatives(), State::zeros());
+        assert!(c.indicators()[2] > 0.0, "a gentle slope keeps it deposited");
+        let x = c.state()[XC];
+        c.set_tunables_with(p.tunables, &mut |_| {}).unwrap();
+        assert!(c.indicators()[2] < 0.0, "a steep slope is an event");
+        c.update(&mut |_| {});
+        assert!(matches!(c.mode(), Mode::Extend | Mode::Contract | Mode::Stick), "{:?}", c.mode());
+        assert!(c.next_time_event().is_some());
+        integrate(&mut c, 32.0, 1e-3);
+        assert!(c.state()[XC] > x);
+        assert_eq!(c.event_counts().starts, 2);
+        assert_eq!(c.event_counts().deposits, 1);
+    }
+
+    #[test]
+    fn a_pile_on_a_gentle_slope_stays_at_rest_with_zero_derivatives() {
+        let mut p = fig4();
+        p.tunables.zeta = 20f64.to_radians();
+        let c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        assert_eq!(c.mode(), Mode::Rest);
+        assert_eq!(c.derivatives(), State::zeros());
+        assert!(c.indicators().iter().all(|z| *z > 0.0));
+        c.check().unwrap();
+    }
+
+    #[test]
+    fn a_tampered_view_is_refused() {
+        let mut c = Continuous::new_with(fig4(), Options::default(), 0.0, &mut |_| {}).unwrap();
+        c.check().unwrap();
+        let mut bad = c;
+        bad.y[G] = f64::NAN;
+        assert!(bad.check().unwrap_err().contains("not finite"));
+        let mut bad = c;
+        bad.params.tunables.zeta = 2.0;
+        assert!(bad.check().is_err());
+        let mut bad = c;
+        bad.motion = Motion::Rest;
+        assert!(bad.check().unwrap_err().contains("phase and motion"));
+        c.update(&mut |_| {});
+        c.set_time(c.next_time_event().unwrap());
+        c.update(&mut |_| {});
+        c.check().unwrap();
+    }
+}
