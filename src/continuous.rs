@@ -529,7 +529,7 @@ mod tests {
             let z0 = c.indicators();
             let step = |c: &mut Continuous, t1: f64| {
                 let dt = t1 - t0;
-                let mut f = |t: f64, y: State, c: &mut Continuous| {
+                let f = |t: f64, y: State, c: &mut Continuous| {
                     c.set_time(t);
                     c.set_state(y);
                     c.derivatives()
