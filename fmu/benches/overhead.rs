@@ -76,7 +76,7 @@ fn fmu(read_all: bool) -> f64 {
     let vals = [p.height_m, p.voellmy_xi_m_per_s2];
     let outs: Vec<u32> = variables()
         .iter()
-        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output(_)))
+        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output { .. }))
         .map(|v| v.vr)
         .collect();
     let mut buf = vec![0.0; outs.len()];

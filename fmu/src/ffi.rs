@@ -1,133 +1,19 @@
-//! The exported FMI 2.0 functions: all 25 common and 9 Co-Simulation functions, with the
-//! standard's names and signatures. Every body runs inside `catch_unwind`: a panic becomes
-//! fmi2Fatal with a log message and puts the instance into `fatal`. Null pointers and
-//! impossible sizes are errors. The logic lives in [`crate::instance::Instance`].
+//! The exported FMI 2.0 functions: the 27 common, 9 Co-Simulation and 10 Model Exchange functions,
+//! with the standard's names and signatures, over the one instance core. Every body runs inside
+//! `catch_unwind` ([`crate::abi::with`]); null pointers and impossible sizes are errors. One
+//! shared library serves both interfaces: `fmi2Instantiate` takes either `fmuType`.
 
-#![allow(non_snake_case)] // the standard's parameter names
+#![allow(non_snake_case, non_upper_case_globals)] // the standard's names
 
+use crate::abi::{self, c_str, out, slice, slice_mut, with};
 use crate::fmi2::*;
-use crate::instance::{Access, Instance, Model};
-use crate::log::{Category, Flags, Logger};
-use crate::model_description::{guid, guid_bytes};
-use crate::serialize;
-use crate::state_machine::{Call, MachineState};
-use std::any::Any;
-use std::ffi::{CStr, CString, c_char};
+use crate::instance::Instance;
+use crate::log::{Callback, Category, Flags, Logger};
+use crate::model_description::guid;
+use crate::state_machine::{Access, Call, Interface};
+use std::ffi::{CString, c_char};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
-
-/// The allocation behind an `fmi2FMUstate`.
-struct FmuState {
-    magic: u64,
-    model: Model,
-}
-
-const STATE_MAGIC: u64 = 0x4156_5349_4d53_5431; // "AVSIMST1"
-
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
-/// Runs `f`; a panic becomes fmi2Fatal, logged, and the instance `c` (if any) goes to `fatal`.
-fn guard(c: fmi2Component, call: &str, f: impl FnOnce() -> fmi2Status) -> fmi2Status {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(s) => s,
-        Err(p) => {
-            let text = panic_text(p.as_ref());
-            let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: `c` is null or an instance from fmi2Instantiate (the standard's contract);
-                // the closure that panicked no longer borrows it.
-                if let Some(inst) = unsafe { (c as *mut Instance).as_mut() } {
-                    inst.model.state = MachineState::Fatal;
-                    inst.logger.log(
-                        Status::Fatal,
-                        Category::StatusError,
-                        &format!("{call}: internal error (panic): {text}"),
-                    );
-                }
-            }));
-            fmi2Fatal
-        }
-    }
-}
-
-/// Runs `body` on the instance `c` under the state machine.
-fn with(c: fmi2Component, call: Call, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> fmi2Status {
-    guard(c, call.name(), || {
-        // SAFETY: as in `guard`.
-        match unsafe { (c as *mut Instance).as_mut() } {
-            None => fmi2Error,
-            Some(inst) => inst.call(call, body).code(),
-        }
-    })
-}
-
-/// A slice from a C array; `n = 0` needs no pointer.
-///
-/// # Safety
-/// When `n > 0` and `p` is not null, `p` must point to `n` readable values.
-unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T], String> {
-    if n == 0 {
-        return Ok(&[]);
-    }
-    if p.is_null() {
-        return Err(format!("{what} is NULL but its length is {n}"));
-    }
-    if n > isize::MAX as usize / size_of::<T>().max(1) {
-        return Err(format!("length {n} of {what} is impossible"));
-    }
-    // SAFETY: non-null, length checked, validity per the caller's contract.
-    Ok(unsafe { std::slice::from_raw_parts(p, n) })
-}
-
-/// As [`slice`], writable.
-///
-/// # Safety
-/// When `n > 0` and `p` is not null, `p` must point to `n` writable values.
-unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mut [T], String> {
-    if n == 0 {
-        return Ok(&mut []);
-    }
-    if p.is_null() {
-        return Err(format!("{what} is NULL but its length is {n}"));
-    }
-    if n > isize::MAX as usize / size_of::<T>().max(1) {
-        return Err(format!("length {n} of {what} is impossible"));
-    }
-    // SAFETY: non-null, length checked, validity per the caller's contract.
-    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
-}
-
-/// A C string argument, or an error naming it.
-///
-/// # Safety
-/// `p` must be null or a NUL-terminated string.
-unsafe fn c_str<'a>(p: *const c_char, what: &str) -> Result<&'a str, String> {
-    if p.is_null() {
-        return Err(format!("{what} is NULL"));
-    }
-    // SAFETY: non-null and NUL-terminated per the caller's contract.
-    unsafe { CStr::from_ptr(p) }.to_str().map_err(|_| format!("{what} is not UTF-8"))
-}
-
-/// The FMU state behind `s`, checked to be one of ours.
-///
-/// # Safety
-/// `s` must be null or a pointer this FMU returned as an `fmi2FMUstate`.
-unsafe fn fmu_state<'a>(s: fmi2FMUstate) -> Result<&'a mut FmuState, String> {
-    // SAFETY: per the caller's contract.
-    match unsafe { (s as *mut FmuState).as_mut() } {
-        None => Err("the FMU state is NULL".into()),
-        Some(st) if st.magic == STATE_MAGIC => Ok(st),
-        Some(_) => Err("the pointer is not an FMU state of this FMU (or was freed)".into()),
-    }
-}
 
 // ---------------------------------------------------------------------------------------------
 // Common functions
@@ -185,7 +71,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
         let shown = crate::log::c_message(name.as_ref().map_or("?", |n| n));
         let fail = |msg: &str| {
             Logger::send(
-                cb.logger,
+                Callback::Fmi2(cb.logger),
                 cb.componentEnvironment,
                 &shown,
                 Status::Error,
@@ -195,13 +81,17 @@ pub unsafe extern "C" fn fmi2Instantiate(
             ptr::null_mut()
         };
         let name = match name {
-            Ok("") => return fail("instanceName is empty"),
+            Ok(n) if n.trim().is_empty() => return fail("instanceName is empty"),
             Ok(n) => n,
             Err(e) => return fail(&e),
         };
-        if fmuType != fmi2CoSimulation {
-            return fail(&format!("fmuType = {fmuType}: this FMU supports Co-Simulation (fmi2CoSimulation = 1) only"));
-        }
+        let interface = match fmuType {
+            fmi2CoSimulation => Interface::Fmi2Cs,
+            fmi2ModelExchange => Interface::Fmi2Me,
+            other => {
+                return fail(&format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
+            }
+        };
         // SAFETY: per the function's contract.
         match unsafe { c_str(fmuGUID, "fmuGUID") } {
             Ok(g) if g == guid() => {}
@@ -214,12 +104,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(e) => return fail(&e),
         }
         let logger = Logger {
-            callback: cb.logger,
+            callback: Callback::Fmi2(cb.logger),
             env: cb.componentEnvironment,
             instance_name: CString::new(name).unwrap_or_default(),
             flags: Flags::at_instantiation(loggingOn != fmi2False),
         };
-        Box::into_raw(Box::new(Instance::new(logger, loggingOn != fmi2False))) as fmi2Component
+        Box::into_raw(Box::new(Instance::new(logger, loggingOn != fmi2False, interface))) as fmi2Component
     }));
     made.unwrap_or(ptr::null_mut())
 }
@@ -285,50 +175,6 @@ pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
     with(c, Call::Reset, Instance::reset)
 }
 
-/// Reads values of one access type into a C array.
-///
-/// # Safety
-/// `vr` and `value` must hold `nvr` elements.
-unsafe fn get_into<T>(
-    c: fmi2Component,
-    call: Call,
-    access: Access,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    conv: fn(f64) -> T,
-) -> fmi2Status {
-    with(c, call, |inst| {
-        // SAFETY: per the caller's contract.
-        let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
-        // SAFETY: per the caller's contract.
-        let out = unsafe { slice_mut(value, nvr, "value[]") }?;
-        inst.get(access, vrs, &mut |k, v| out[k] = conv(v))
-    })
-}
-
-/// Sets values of one access type from a C array.
-///
-/// # Safety
-/// `vr` and `value` must hold `nvr` elements.
-unsafe fn set_from<T: Copy>(
-    c: fmi2Component,
-    call: Call,
-    access: Access,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    conv: fn(T) -> f64,
-) -> fmi2Status {
-    with(c, call, |inst| {
-        // SAFETY: per the caller's contract.
-        let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
-        // SAFETY: per the caller's contract.
-        let vals = unsafe { slice(value, nvr, "value[]") }?;
-        inst.set(access, vrs, &|k| conv(vals[k]))
-    })
-}
-
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
@@ -339,7 +185,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { get_into(c, Call::GetReal, Access::Real, vr, nvr, value, |v| v) }
+    unsafe { abi::get_into(c, Call::Get(Access::Float64), Access::Float64, vr, nvr, value, nvr, |v| v) }
 }
 
 /// # Safety
@@ -352,7 +198,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { get_into(c, Call::GetInteger, Access::Integer, vr, nvr, value, |v| v as fmi2Integer) }
+    unsafe { abi::get_into(c, Call::Get(Access::Int32), Access::Int32, vr, nvr, value, nvr, |v| v as fmi2Integer) }
 }
 
 /// # Safety
@@ -366,7 +212,9 @@ pub unsafe extern "C" fn fmi2GetBoolean(
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe {
-        get_into(c, Call::GetBoolean, Access::Boolean, vr, nvr, value, |v| if v != 0.0 { fmi2True } else { fmi2False })
+        abi::get_into(c, Call::Get(Access::Boolean), Access::Boolean, vr, nvr, value, nvr, |v| {
+            if v != 0.0 { fmi2True } else { fmi2False }
+        })
     }
 }
 
@@ -381,7 +229,7 @@ pub unsafe extern "C" fn fmi2GetString(
 ) -> fmi2Status {
     // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
-    unsafe { get_into(c, Call::GetString, Access::String, vr, nvr, value, |_| ptr::null()) }
+    unsafe { abi::get_into(c, Call::Get(Access::String), Access::String, vr, nvr, value, nvr, |_| ptr::null()) }
 }
 
 /// # Safety
@@ -394,7 +242,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { set_from(c, Call::SetReal, Access::Real, vr, nvr, value, |v| v) }
+    unsafe { abi::set_from(c, Call::Set(Access::Float64), Access::Float64, vr, nvr, value, nvr, |v| v) }
 }
 
 /// # Safety
@@ -407,7 +255,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { set_from(c, Call::SetInteger, Access::Integer, vr, nvr, value, |v| v as f64) }
+    unsafe { abi::set_from(c, Call::Set(Access::Int32), Access::Int32, vr, nvr, value, nvr, |v| v as f64) }
 }
 
 /// # Safety
@@ -420,7 +268,7 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { set_from(c, Call::SetBoolean, Access::Boolean, vr, nvr, value, |v| v as f64) }
+    unsafe { abi::set_from(c, Call::Set(Access::Boolean), Access::Boolean, vr, nvr, value, nvr, |v| v as f64) }
 }
 
 /// # Safety
@@ -434,7 +282,7 @@ pub unsafe extern "C" fn fmi2SetString(
 ) -> fmi2Status {
     // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
-    unsafe { set_from(c, Call::SetString, Access::String, vr, nvr, value, |_| f64::NAN) }
+    unsafe { abi::set_from(c, Call::Set(Access::String), Access::String, vr, nvr, value, nvr, |_| f64::NAN) }
 }
 
 /// # Safety
@@ -442,28 +290,16 @@ pub unsafe extern "C" fn fmi2SetString(
 /// pointer (NULL, or a state of this FMU).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    with(c, Call::GetFMUstate, |inst| {
-        // SAFETY: per the function's contract.
-        let slot = unsafe { FMUstate.as_mut() }.ok_or("FMUstate is NULL")?;
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model: inst.model })) as fmi2FMUstate;
-        } else {
-            // SAFETY: a non-null state pointer must be one this FMU returned.
-            unsafe { fmu_state(*slot) }?.model = inst.model;
-        }
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    with(c, Call::GetFMUState, |inst| unsafe { abi::get_state(inst, FMUstate) })
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `FMUstate` must be null or a state of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    with(c, Call::SetFMUstate, |inst| {
-        // SAFETY: per the function's contract.
-        inst.model = unsafe { fmu_state(FMUstate) }?.model;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    with(c, Call::SetFMUState, |inst| unsafe { abi::set_state(inst, FMUstate) })
 }
 
 /// # Safety
@@ -471,20 +307,8 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 /// pointer (NULL, or a state of this FMU).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
-    with(c, Call::FreeFMUstate, |_| {
-        // SAFETY: per the function's contract.
-        let slot = unsafe { FMUstate.as_mut() }.ok_or("FMUstate is NULL")?;
-        if slot.is_null() {
-            return Ok(Status::Ok);
-        }
-        // SAFETY: a non-null state pointer must be one this FMU returned.
-        let st = unsafe { fmu_state(*slot) }?;
-        st.magic = 0;
-        // SAFETY: allocated by Box in fmi2GetFMUstate or fmi2DeSerializeFMUstate.
-        drop(unsafe { Box::from_raw(*slot as *mut FmuState) });
-        *slot = ptr::null_mut();
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    with(c, Call::FreeFMUState, |_| unsafe { abi::free_state(FMUstate) })
 }
 
 /// # Safety
@@ -496,12 +320,11 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    with(c, Call::SerializedFMUstateSize, |_| {
+    with(c, Call::SerializedFMUStateSize, |inst| {
         // SAFETY: per the function's contract.
-        let st = unsafe { fmu_state(FMUstate) }?;
+        let n = unsafe { abi::state_bytes(inst, FMUstate) }?.len();
         // SAFETY: per the function's contract.
-        let out = unsafe { size.as_mut() }.ok_or("size is NULL")?;
-        *out = serialize::to_bytes(&st.model, guid_bytes())?.len();
+        *unsafe { out(size, "size") }? = n;
         Ok(Status::Ok)
     })
 }
@@ -516,20 +339,9 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     serializedState: *mut fmi2Byte,
     size: usize,
 ) -> fmi2Status {
-    with(c, Call::SerializeFMUstate, |_| {
-        // SAFETY: per the function's contract.
-        let st = unsafe { fmu_state(FMUstate) }?;
-        let bytes = serialize::to_bytes(&st.model, guid_bytes())?;
-        if size != bytes.len() {
-            return Err(format!(
-                "size = {size}, but the state serializes to {} bytes (ask fmi2SerializedFMUstateSize)",
-                bytes.len()
-            ));
-        }
-        // SAFETY: per the function's contract.
-        let out = unsafe { slice_mut(serializedState as *mut u8, size, "serializedState[]") }?;
-        out.copy_from_slice(&bytes);
-        Ok(Status::Ok)
+    // SAFETY: per the function's contract.
+    with(c, Call::SerializeFMUState, |inst| unsafe {
+        abi::serialize_state(inst, FMUstate, serializedState as *mut u8, size)
     })
 }
 
@@ -543,19 +355,9 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     size: usize,
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    with(c, Call::DeSerializeFMUstate, |_| {
-        // SAFETY: per the function's contract.
-        let slot = unsafe { FMUstate.as_mut() }.ok_or("FMUstate is NULL")?;
-        // SAFETY: per the function's contract.
-        let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState[]") }?;
-        let model = serialize::from_bytes(bytes, guid_bytes())?;
-        if slot.is_null() {
-            *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model })) as fmi2FMUstate;
-        } else {
-            // SAFETY: a non-null state pointer must be one this FMU returned.
-            unsafe { fmu_state(*slot) }?.model = model;
-        }
-        Ok(Status::Ok)
+    // SAFETY: per the function's contract.
+    with(c, Call::DeserializeFMUState, |inst| unsafe {
+        abi::deserialize_state(inst, serializedState as *const u8, size, FMUstate)
     })
 }
 
@@ -608,7 +410,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    with(c, Call::GetRealOutputDerivatives, |_| {
+    with(c, Call::GetOutputDerivatives, |_| {
         Err("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)".into())
     })
 }
@@ -649,7 +451,7 @@ unsafe fn status_into<T>(
     with(c, call, |inst| {
         let kind = StatusKind::from_c(s).ok_or_else(|| format!("unknown fmi2StatusKind {s}"))?;
         // SAFETY: per the caller's contract.
-        let out = unsafe { value.as_mut() }.ok_or("value is NULL")?;
+        let out = unsafe { out(value, "value") }?;
         let (status, v) = inst.status(kind, asked)?;
         if status == Status::Ok {
             *out = conv(v);
@@ -663,7 +465,7 @@ unsafe fn status_into<T>(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStatus, s, Access::Integer, value, |_| fmi2OK) }
+    unsafe { status_into(c, Call::GetStatus("fmi2GetStatus"), s, Access::Int32, value, |_| fmi2OK) }
 }
 
 /// # Safety
@@ -671,7 +473,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetRealStatus, s, Access::Real, value, |v| v) }
+    unsafe { status_into(c, Call::GetStatus("fmi2GetRealStatus"), s, Access::Float64, value, |v| v) }
 }
 
 /// # Safety
@@ -683,7 +485,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetIntegerStatus, s, Access::Integer, value, |v| v as fmi2Integer) }
+    unsafe { status_into(c, Call::GetStatus("fmi2GetIntegerStatus"), s, Access::Int32, value, |v| v as fmi2Integer) }
 }
 
 /// # Safety
@@ -696,14 +498,9 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
     unsafe {
-        status_into(
-            c,
-            Call::GetBooleanStatus,
-            s,
-            Access::Boolean,
-            value,
-            |v| if v != 0.0 { fmi2True } else { fmi2False },
-        )
+        status_into(c, Call::GetStatus("fmi2GetBooleanStatus"), s, Access::Boolean, value, |v| {
+            if v != 0.0 { fmi2True } else { fmi2False }
+        })
     }
 }
 
@@ -716,22 +513,149 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStringStatus, s, Access::String, value, |_| ptr::null()) }
+    unsafe { status_into(c, Call::GetStatus("fmi2GetStringStatus"), s, Access::String, value, |_| ptr::null()) }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange functions
+// ---------------------------------------------------------------------------------------------
+
+/// # Safety
+/// `c` must be null or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+    with(c, Call::EnterEventMode, Instance::enter_event_mode)
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `fmi2eventInfo` null or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
+    with(c, Call::NewDiscreteStates, |inst| {
+        // SAFETY: per the function's contract.
+        let info = unsafe { out(fmi2eventInfo, "fmi2eventInfo") }?;
+        let u = inst.update_discrete_states()?;
+        let b = |x: bool| if x { fmi2True } else { fmi2False };
+        *info = fmi2EventInfo {
+            newDiscreteStatesNeeded: fmi2False,
+            terminateSimulation: fmi2False,
+            nominalsOfContinuousStatesChanged: fmi2False,
+            valuesOfContinuousStatesChanged: b(u.values_changed),
+            nextEventTimeDefined: b(u.next_event_time.is_some()),
+            nextEventTime: u.next_event_time.unwrap_or(0.0),
+        };
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+    with(c, Call::EnterContinuousTimeMode, Instance::enter_continuous_time_mode)
+}
+
+/// No step events: the FMU needs no call at the end of an integrator step
+/// (`completedIntegratorStepNotNeeded`); it answers one with `false` for both flags.
+///
+/// # Safety
+/// `c` must be null or an instance of this FMU; the flags null or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+    c: fmi2Component,
+    noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
+    enterEventMode: *mut fmi2Boolean,
+    terminateSimulation: *mut fmi2Boolean,
+) -> fmi2Status {
+    let _ = noSetFMUStatePriorToCurrentPoint;
+    with(c, Call::CompletedIntegratorStep, |_| {
+        // SAFETY: per the function's contract.
+        *unsafe { out(enterEventMode, "enterEventMode") }? = fmi2False;
+        // SAFETY: per the function's contract.
+        *unsafe { out(terminateSimulation, "terminateSimulation") }? = fmi2False;
+        Ok(Status::Ok)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
+    with(c, Call::SetTime, |inst| inst.set_time(time))
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `x` must hold `nx` values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
+    with(c, Call::SetContinuousStates, |inst| {
+        // SAFETY: per the function's contract.
+        inst.set_continuous_states(unsafe { slice(x, nx, "x[]") }?)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `derivatives` must hold `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
+    with(c, Call::GetDerivatives, |inst| {
+        // SAFETY: per the function's contract.
+        inst.get_derivatives(unsafe { slice_mut(derivatives, nx, "derivatives[]") }?)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `eventIndicators` must hold `ni` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetEventIndicators(
+    c: fmi2Component,
+    eventIndicators: *mut fmi2Real,
+    ni: usize,
+) -> fmi2Status {
+    with(c, Call::GetEventIndicators, |inst| {
+        // SAFETY: per the function's contract.
+        inst.get_event_indicators(unsafe { slice_mut(eventIndicators, ni, "eventIndicators[]") }?)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `x` must hold `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
+    with(c, Call::GetContinuousStates, |inst| {
+        // SAFETY: per the function's contract.
+        inst.get_continuous_states(unsafe { slice_mut(x, nx, "x[]") }?)
+    })
+}
+
+/// # Safety
+/// `c` must be null or an instance of this FMU; `x_nominal` must hold `nx` writable values.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+    c: fmi2Component,
+    x_nominal: *mut fmi2Real,
+    nx: usize,
+) -> fmi2Status {
+    with(c, Call::GetNominalsOfContinuousStates, |inst| {
+        // SAFETY: per the function's contract.
+        inst.get_nominals(unsafe { slice_mut(x_nominal, nx, "x_nominal[]") }?)
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::state_machine::MachineState;
 
     #[test]
     fn a_panic_is_fatal_and_leaves_the_instance_fatal() {
         let logger = Logger {
-            callback: None,
+            callback: Callback::Fmi2(None),
             env: ptr::null_mut(),
             instance_name: CString::new("p").unwrap(),
             flags: Flags::all(true),
         };
-        let inst = Box::into_raw(Box::new(Instance::new(logger, true)));
+        let inst = Box::into_raw(Box::new(Instance::new(logger, true, Interface::Fmi2Cs)));
         let c = inst as fmi2Component;
         let s = with(c, Call::SetupExperiment, |_| panic!("boom"));
         assert_eq!(s, fmi2Fatal);
@@ -749,6 +673,7 @@ mod tests {
         unsafe {
             assert_eq!(fmi2DoStep(ptr::null_mut(), 0.0, 1.0, fmi2False), fmi2Error);
             assert_eq!(fmi2Reset(ptr::null_mut()), fmi2Error);
+            assert_eq!(fmi2GetDerivatives(ptr::null_mut(), ptr::null_mut(), 0), fmi2Error);
             fmi2FreeInstance(ptr::null_mut());
         }
     }

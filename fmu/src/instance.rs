@@ -1,17 +1,21 @@
-//! One FMU instance in safe Rust: the state machine applied to every call, the values a master
-//! sets, the simulation it steps. The exported C functions in [`crate::ffi`] only turn pointers
-//! into slices and call these methods.
+//! The one instance core behind every interface and version: the state machine applied to every
+//! call, the values an importer sets, the run it advances: a [`Simulation`] stepped by
+//! Co-Simulation, or a [`Continuous`] view whose states the importer integrates (Model Exchange).
+//! The exported C functions of [`crate::ffi`] (FMI 2.0) and [`crate::ffi3`] (FMI 3.0) only turn
+//! pointers into slices and call these methods.
 
 use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
-use crate::state_machine::{Call, MachineState};
+use crate::state_machine::{Access, Call, Interface, MachineState, Version};
 use crate::variables::{Causality, Role, Settings, VarType, Variable, by_vr, core_error, variables};
 use avalanche_simsol::Simulation;
+use avalanche_simsol::continuous::{Continuous, INDICATORS, STATES};
+use avalanche_simsol::model::table::ParamSpec;
 use avalanche_simsol::outputs::Record;
-use avalanche_simsol::simulation::Event;
+use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use serde::{Deserialize, Serialize};
 
-/// What `fmi2SetupExperiment` said.
+/// What the importer said about the experiment (fmi2SetupExperiment, fmi3EnterInitializationMode).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Experiment {
     pub tolerance: Option<f64>,
@@ -25,64 +29,99 @@ impl Default for Experiment {
     }
 }
 
+/// The run of an initialized instance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[expect(clippy::large_enum_variant, reason = "plain Copy data: an FMU state is a copy of it")]
+pub enum Run {
+    /// Not initialized yet.
+    None,
+    /// Co-Simulation: the simulation the FMU advances itself.
+    Cs(Simulation),
+    /// Model Exchange: the states the importer integrates.
+    Me(Continuous),
+}
+
 /// Everything an FMU state captures: all of an instance but its name and logger.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Model {
+    pub interface: Interface,
     pub state: MachineState,
     pub settings: Settings,
     pub experiment: Experiment,
-    /// The running simulation, from `fmi2ExitInitializationMode` on.
-    pub sim: Option<Simulation>,
-    /// The FMU's time [s], as the master's communication points give it.
+    pub run: Run,
+    /// The FMU's time [s]: the communication point, or the importer's time.
     pub time: f64,
-    /// Whether the validity conditions held at the last communication point.
+    /// Whether the validity conditions held at the last communication point or event.
     pub valid: bool,
 }
 
 impl Model {
-    pub fn initial() -> Model {
+    pub fn initial(interface: Interface) -> Model {
         Model {
+            interface,
             state: MachineState::Instantiated,
             settings: Settings::default(),
             experiment: Experiment::default(),
-            sim: None,
+            run: Run::None,
             time: 0.0,
             valid: true,
         }
     }
 
-    /// Checks a model that came from outside (a deserialized FMU state).
+    /// Checks a model that came from outside (a deserialized FMU state) as strictly as a set of
+    /// parameters: every setting in its range, a sane experiment and time, a state machine state
+    /// of its interface with the run it needs, the run's own check, and the run's fixed
+    /// parameters and options those of the settings.
     pub fn check(&self) -> Result<(), String> {
-        for v in variables() {
-            let value = match v.role {
-                Role::Param(p) => self.settings.param(p),
-                Role::Input(i) => self.settings.input(i),
-                Role::Output(_) => continue,
-            };
-            if let Some(r) = v.range
-                && !r.contains(value)
-            {
-                return Err(format!("`{}` = {value} outside {}", v.name, r.describe()));
-            }
-        }
-        if !self.time.is_finite() {
-            return Err(format!("time {} is not finite", self.time));
+        self.settings.check().map_err(|e| core_error(&e))?;
+        let e = &self.experiment;
+        if !(self.time.is_finite() && e.start.is_finite() && e.start >= 0.0)
+            || e.stop.is_some_and(|s| !(s.is_finite() && s >= e.start))
+            || e.tolerance.is_some_and(|t| ParamSpec::check(avalanche_simsol::model::ParamId::Rtol.spec(), t).is_err())
+        {
+            return Err(format!("time {} s or experiment {e:?} is not a valid one", self.time));
         }
         use MachineState::*;
-        let needs_sim = match self.state {
+        let me = self.interface.model_exchange();
+        let needs_run = match self.state {
             Instantiated | InitializationMode => Some(false),
-            StepComplete | StepInProgress | StepFailed | StepCanceled | Terminated => Some(true),
-            Error => None,
+            EventMode | ContinuousTimeMode if me => Some(true),
+            StepComplete | StepInProgress | StepFailed | StepCanceled if !me => Some(true),
+            Terminated => Some(true),
+            Error if self.interface.version() == Version::Fmi2 => None,
             Fatal => return Err("a state taken in `fatal` cannot exist".into()),
+            s => {
+                return Err(format!(
+                    "state {} is not one of {}",
+                    s.name(self.interface.version()),
+                    self.interface.name()
+                ));
+            }
         };
-        if let Some(need) = needs_sim
-            && need != self.sim.is_some()
-        {
-            return Err(format!("state {} {} a simulation", self.state.name(), if need { "needs" } else { "has no" }));
+        let (params, opts, tunables) = match &self.run {
+            Run::None => {
+                if needs_run == Some(true) {
+                    return Err(format!("state {} needs a run", self.state.name(self.interface.version())));
+                }
+                return Ok(());
+            }
+            Run::Cs(_) if me => return Err("a Co-Simulation run in a Model Exchange instance".into()),
+            Run::Me(_) if !me => return Err("a Model Exchange run in a Co-Simulation instance".into()),
+            Run::Cs(sim) => {
+                sim.check()?;
+                (*sim.params(), *sim.options(), sim.params().tunables)
+            }
+            Run::Me(c) => {
+                c.check()?;
+                (*c.params(), *c.options(), c.params().tunables)
+            }
+        };
+        if needs_run == Some(false) {
+            return Err(format!("state {} has no run", self.state.name(self.interface.version())));
         }
-        if let Some(sim) = &self.sim {
-            sim.params().validate().map_err(|e| e.to_string())?;
-            sim.options().validate().map_err(|e| e.to_string())?;
+        let (p, o) = self.settings.parameters(self.experiment.tolerance).map_err(|e| core_error(&e))?;
+        if (avalanche_simsol::Parameters { tunables, ..p }) != params || o != opts {
+            return Err("the run's parameters or options are not those of its settings".into());
         }
         Ok(())
     }
@@ -92,9 +131,17 @@ impl Model {
 #[derive(Debug)]
 pub struct Instance {
     pub logger: Logger,
-    /// `loggingOn` of `fmi2Instantiate`, for `fmi2Reset`.
+    /// `loggingOn` of the instantiation, for reset.
     logging_on_at_start: bool,
     pub model: Model,
+}
+
+/// What an event update found (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EventUpdate {
+    pub values_changed: bool,
+    /// The next time event [s].
+    pub next_event_time: Option<f64>,
 }
 
 /// How near a communication point must be to the FMU's time, relative to max(1, |time|).
@@ -104,57 +151,83 @@ fn near(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_MATCH * a.abs().max(b.abs()).max(1.0)
 }
 
-/// A value with its unit for messages, in degrees too for angles.
-fn show(v: f64, var: &Variable) -> String {
-    match (var.ty, var.unit, var.display_unit) {
-        (VarType::Enumeration(_) | VarType::Integer, _, _) => format!("{}", v as i64),
-        (_, Some(u), Some("deg")) => format!("{v:?} {u} ({:?}°)", v.to_degrees()),
-        (_, Some(u), _) => format!("{v:?} {u}"),
-        (_, None, _) => format!("{v:?}"),
-    }
-}
-
-/// The accepted values of a variable for messages.
-fn allowed(r: &crate::variables::Range, var: &Variable) -> String {
-    match var.ty {
-        VarType::Enumeration(e) => {
-            let items: Vec<String> = e.items().iter().map(|(n, v, _)| format!("{v} = {n}")).collect();
-            format!("[{}, {}] ({})", r.min as i64, r.max as i64, items.join(", "))
-        }
-        _ => format!("{}{}", r.describe(), var.unit.map_or(String::new(), |u| format!(" {u}"))),
-    }
-}
-
-/// The family of types a get/set call reaches.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Access {
-    Real,
-    Integer,
-    Boolean,
-    String,
-}
-
 impl Access {
-    fn fits(self, ty: VarType) -> bool {
+    /// Whether a call of this type family reaches a variable of type `ty` in version `v`.
+    fn fits(self, ty: VarType, v: Version) -> bool {
         matches!(
-            (self, ty),
-            (Access::Real, VarType::Real)
-                | (Access::Integer, VarType::Integer | VarType::Enumeration(_))
-                | (Access::Boolean, VarType::Boolean)
+            (self, ty, v),
+            (Access::Float64, VarType::Real, _)
+                | (Access::Int32, VarType::Integer, _)
+                | (Access::Int32, VarType::Enumeration(_), Version::Fmi2)
+                | (Access::Int64, VarType::Enumeration(_), Version::Fmi3)
+                | (Access::Boolean, VarType::Boolean, _)
         )
     }
-    fn getter(ty: VarType) -> &'static str {
-        match ty {
-            VarType::Real => "fmi2GetReal/fmi2SetReal",
-            VarType::Integer | VarType::Enumeration(_) => "fmi2GetInteger/fmi2SetInteger",
-            VarType::Boolean => "fmi2GetBoolean/fmi2SetBoolean",
+
+    /// The family that reaches `ty` in version `v`.
+    fn of(ty: VarType, v: Version) -> Access {
+        match (ty, v) {
+            (VarType::Real, _) => Access::Float64,
+            (VarType::Integer, _) | (VarType::Enumeration(_), Version::Fmi2) => Access::Int32,
+            (VarType::Enumeration(_), Version::Fmi3) => Access::Int64,
+            (VarType::Boolean, _) => Access::Boolean,
         }
     }
+}
+
+/// The instance's run, or the one its settings would start (before initialization, or in an
+/// error before the run existed).
+#[expect(clippy::large_enum_variant, reason = "plain Copy data, held on the stack for one call")]
+enum View {
+    Cs(Simulation),
+    Me(Continuous),
+}
+
+impl View {
+    fn record(&self) -> Record {
+        match self {
+            View::Cs(sim) => Record::of(sim),
+            View::Me(c) => c.record(),
+        }
+    }
+    fn continuous(&self) -> Continuous {
+        match self {
+            View::Cs(sim) => Continuous::from_simulation(sim),
+            View::Me(c) => *c,
+        }
+    }
+}
+
+/// A step's failure in the FMU's words.
+fn step_error(e: &SimError, t: f64, t_end: f64, at: f64, max_steps: u64) -> String {
+    match e {
+        SimError::WorkLimit { limit: Limit::Steps(n), .. } => format!(
+            "the step from {t} s to {t_end} s stopped after {n} integrator steps at t = {at} s: the work bound \
+             `max_steps` = {max_steps} per step is used up; raise `max_steps` or take shorter communication steps"
+        ),
+        SimError::Parameter(p) => core_error(p),
+        other => format!("the step from {t} s to {t_end} s failed at t = {at} s: {other}"),
+    }
+}
+
+fn sim_error(e: &SimError) -> String {
+    match e {
+        SimError::Parameter(p) => core_error(p),
+        other => other.to_string(),
+    }
+}
+
+fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
+    logger.log(Status::Ok, Category::Events, &format!("time {:.9} s, dimensionless {e}", e.t * time_scale));
 }
 
 impl Instance {
-    pub fn new(logger: Logger, logging_on: bool) -> Instance {
-        Instance { logger, logging_on_at_start: logging_on, model: Model::initial() }
+    pub fn new(logger: Logger, logging_on: bool, interface: Interface) -> Instance {
+        Instance { logger, logging_on_at_start: logging_on, model: Model::initial(interface) }
+    }
+
+    pub fn version(&self) -> Version {
+        self.model.interface.version()
     }
 
     pub fn log(&self, status: Status, cat: Category, msg: &str) {
@@ -162,31 +235,31 @@ impl Instance {
     }
 
     /// Runs `call` under the state machine: an illegal call, or a body that fails, logs the reason
-    /// and puts the instance into `error`; an instance in `fatal` answers nothing but fmi2Fatal.
+    /// and puts the instance into the version's error state; in `fatal` only fmi2Fatal answers.
     pub fn call(&mut self, call: Call, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
-        let state = self.model.state;
+        let (state, v) = (self.model.state, self.version());
         if state == MachineState::Fatal {
             self.log(
                 Status::Fatal,
                 Category::StatusError,
-                &format!("{}: the instance is in state fatal after an internal error", call.name()),
+                &format!("{}: the instance is in state fatal after an internal error", call.name(v)),
             );
             return Status::Fatal;
         }
-        if !call.legal_in(state) {
+        if !call.legal_in(self.model.interface, state) {
             self.log(
                 Status::Error,
                 Category::StatusError,
-                &format!("{}: illegal call in state {}", call.name(), state.name()),
+                &format!("{}: illegal call in state {} ({})", call.name(v), state.name(v), self.model.interface.name()),
             );
-            self.model.state = MachineState::Error;
+            self.model.state = self.model.interface.on_error();
             return Status::Error;
         }
         match body(self) {
             Ok(s) => s,
             Err(msg) => {
-                self.log(Status::Error, Category::StatusError, &format!("{}: {msg}", call.name()));
-                self.model.state = MachineState::Error;
+                self.log(Status::Error, Category::StatusError, &format!("{}: {msg}", call.name(v)));
+                self.model.state = self.model.interface.on_error();
                 Status::Error
             }
         }
@@ -194,6 +267,12 @@ impl Instance {
 
     fn initialized(&self) -> bool {
         !matches!(self.model.state, MachineState::Instantiated | MachineState::InitializationMode)
+    }
+
+    fn time_scale(&self) -> f64 {
+        (self.model.settings.get(avalanche_simsol::model::ParamId::SemiLength)
+            / self.model.settings.get(avalanche_simsol::model::ParamId::Gravity))
+        .sqrt()
     }
 
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<Status, String> {
@@ -220,11 +299,11 @@ impl Instance {
         stop: Option<f64>,
     ) -> Result<Status, String> {
         if let Some(tol) = tolerance {
-            let range = crate::variables::by_name("rtol").and_then(|v| v.range).ok_or("rtol missing from the table")?;
-            if !range.contains(tol) {
+            let spec = avalanche_simsol::model::ParamId::Rtol.spec();
+            if spec.check(tol).is_err() {
                 return Err(format!(
-                    "tolerance = {tol} is out of range: allowed {} (a relative tolerance)",
-                    range.describe()
+                    "tolerance = {tol} is out of range: allowed {} (a relative tolerance, as the parameter `rtol`)",
+                    spec.allowed()
                 ));
             }
         }
@@ -248,22 +327,42 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// A simulation from the current settings, advanced to the start time.
-    fn build(&self, on_event: &mut dyn FnMut(&Event)) -> Result<Simulation, String> {
-        let (params, opts) = self.model.settings.parameters(self.model.experiment.tolerance)?;
-        let mut sim = Simulation::new_with(params, opts, on_event).map_err(|e| e.to_string())?;
-        let t0 = self.model.experiment.start / params.scales.time();
+    /// The run the current settings start, at the start time.
+    fn build(&self, on_event: &mut dyn FnMut(&Event)) -> Result<View, String> {
+        let (params, opts) =
+            self.model.settings.parameters(self.model.experiment.tolerance).map_err(|e| core_error(&e))?;
+        let ts = params.scales.time();
+        let t0 = self.model.experiment.start / ts;
+        if self.model.interface.model_exchange() {
+            let c = Continuous::new_with(params, opts, t0, on_event)
+                .map_err(|e| format!("at startTime: {}", sim_error(&e)))?;
+            return Ok(View::Me(c));
+        }
+        let mut sim = Simulation::new_with(params, opts, on_event).map_err(|e| sim_error(&e))?;
         if let Some(stop) = self.model.experiment.stop {
             // No integrator step beyond the experiment's end.
-            sim.set_horizon(stop / params.scales.time());
+            sim.set_horizon(stop / ts);
         }
-        sim.advance_to_with(t0, on_event).map_err(|e| format!("advancing to startTime: {e}"))?;
-        Ok(sim)
+        sim.advance_to_with(t0, on_event).map_err(|e| format!("advancing to startTime: {}", sim_error(&e)))?;
+        Ok(View::Cs(sim))
+    }
+
+    /// The run now, or the provisional one of the settings.
+    fn view(&self) -> Result<View, String> {
+        match self.model.run {
+            Run::Cs(sim) => Ok(View::Cs(sim)),
+            Run::Me(c) => Ok(View::Me(c)),
+            Run::None => self.build(&mut |_| {}).map_err(|e| format!("cannot compute outputs: {e}")),
+        }
     }
 
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
     fn track_validity(&mut self, first: bool) {
-        let Some(validity) = self.model.sim.as_ref().map(|s| *s.validity()) else { return };
+        let validity = match &self.model.run {
+            Run::Cs(sim) => *sim.validity(),
+            Run::Me(c) => *c.validity(),
+            Run::None => return,
+        };
         let valid = validity.valid();
         let time = self.model.time;
         if first || (self.model.valid && !valid) {
@@ -277,16 +376,18 @@ impl Instance {
     }
 
     pub fn exit_initialization_mode(&mut self) -> Result<Status, String> {
-        let sim = {
+        let view = {
             let me = &*self;
-            // T = sqrt(L_x / g), for the event times in seconds (build validates both first).
-            let time_scale = (me.model.settings.semi_length / me.model.settings.gravity).sqrt();
-            me.build(&mut |e| log_event(&me.logger, e, time_scale))?
+            let ts = me.time_scale();
+            me.build(&mut |e| log_event(&me.logger, e, ts))?
         };
-        self.model.sim = Some(sim);
+        self.model.run = match view {
+            View::Cs(sim) => Run::Cs(sim),
+            View::Me(c) => Run::Me(c),
+        };
         self.model.time = self.model.experiment.start;
         self.track_validity(true);
-        self.model.state = MachineState::StepComplete;
+        self.model.state = self.model.interface.initialized();
         Ok(Status::Ok)
     }
 
@@ -296,53 +397,59 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Result<Status, String> {
-        self.model = Model::initial();
+        self.model = Model::initial(self.model.interface);
         self.logger.flags = Flags::at_instantiation(self.logging_on_at_start);
         Ok(Status::Ok)
     }
 
     /// The variable of `vr`, checked to be reachable by `access`.
     fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
+        let v = self.version();
         let var = by_vr(vr).ok_or_else(|| {
             format!("unknown value reference {vr} (the FMU's value references are 0 to {})", variables().len() - 1)
         })?;
-        if !access.fits(var.ty) {
+        if !access.fits(var.ty, v) {
+            let family = Access::of(var.ty, v).name(v);
+            let p = if v == Version::Fmi2 { "fmi2" } else { "fmi3" };
             return Err(format!(
-                "value reference {vr} is `{}`, a {} variable: use {}",
+                "value reference {vr} is `{}`, a {} variable: use {p}Get{family}/{p}Set{family}",
                 var.name,
-                var.ty.name(),
-                Access::getter(var.ty)
+                var.ty.name()
             ));
         }
         Ok(var)
     }
 
-    /// The output record now: of the running simulation, or of the one the current settings
-    /// would start (initialization mode, or an error before the simulation existed).
-    fn record(&self) -> Result<Record, String> {
-        match &self.model.sim {
-            Some(sim) => Ok(Record::of(sim)),
-            None => {
-                self.build(&mut |_| {}).map(|sim| Record::of(&sim)).map_err(|e| format!("cannot compute outputs: {e}"))
-            }
-        }
-    }
-
-    /// Reads variables as numbers (the caller converts them to the C type of `access`).
+    /// Reads variables as numbers (the caller converts them to the C type of `access`). No
+    /// computed Real leaves with success unless it is finite.
     pub fn get(&self, access: Access, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Result<Status, String> {
-        let mut record = None;
+        let mut view = None;
         for (k, &vr) in vrs.iter().enumerate() {
             let var = self.variable(vr, access)?;
             let value = match var.role {
-                Role::Param(p) => self.model.settings.param(p),
-                Role::Input(i) => self.model.settings.input(i),
-                Role::Output(o) => {
-                    if record.is_none() {
-                        record = Some(self.record()?);
+                Role::Setting(spec) => {
+                    out(k, self.model.settings.get(spec.id));
+                    continue;
+                }
+                _ => {
+                    if view.is_none() {
+                        view = Some(self.view()?);
                     }
-                    record.as_ref().map_or(f64::NAN, |r| (o.value)(r).number())
+                    let Some(view) = view.as_ref() else { continue };
+                    match var.role {
+                        Role::Output { output, .. } => (output.value)(&view.record()).number(),
+                        Role::Derivative(s) => view.continuous().derivatives()[STATES[s].index] / self.time_scale(),
+                        Role::Indicator(i) => view.continuous().indicators()[i],
+                        Role::Setting(_) => continue,
+                    }
                 }
             };
+            if !value.is_finite() {
+                return Err(format!(
+                    "`{}` = {value} at time {} s is not finite: the state is not one the model can be evaluated at",
+                    var.name, self.model.time
+                ));
+            }
             out(k, value);
         }
         Ok(Status::Ok)
@@ -351,33 +458,57 @@ impl Instance {
     /// Sets variables: checks every value first and changes nothing unless all are good.
     pub fn set(&mut self, access: Access, vrs: &[u32], value: &dyn Fn(usize) -> f64) -> Result<Status, String> {
         let initialized = self.initialized();
-        let state = self.model.state.name();
+        let v = self.version();
+        let state = self.model.state;
         let mut s = self.model.settings;
+        let mut states = Vec::new();
         for (k, &vr) in vrs.iter().enumerate() {
             let var = self.variable(vr, access)?;
-            let v = value(k);
-            if !var.settable(initialized) {
-                return Err(match var.causality {
-                    Causality::Parameter => format!(
-                        "`{}` is a fixed parameter: it can be set in instantiated and initializationMode only, not in {state}",
-                        var.name
-                    ),
-                    _ => format!("`{}` is an {} and cannot be set", var.name, var.causality.name()),
-                });
+            let x = value(k);
+            match var.role {
+                Role::Setting(spec) => {
+                    if var.causality == Causality::Parameter && initialized {
+                        return Err(format!(
+                            "`{}` is a fixed parameter: it can be set before initialization only, not in {}",
+                            var.name,
+                            state.name(v)
+                        ));
+                    }
+                    spec.check(x).map_err(|e| format!("{} (the value set: {x:?})", core_error(&e)))?;
+                    s.set(spec.id, x);
+                }
+                Role::Output { state: Some(k), .. }
+                    if self.model.interface.model_exchange() && state == MachineState::ContinuousTimeMode =>
+                {
+                    if !x.is_finite() {
+                        return Err(format!("`{}` = {x} is not a finite state", var.name));
+                    }
+                    states.push((STATES[k].index, x));
+                }
+                _ => {
+                    return Err(format!("`{}` is an {} and cannot be set", var.name, var.causality.name()));
+                }
             }
-            if let Some(r) = var.range
-                && !r.contains(v)
-            {
-                return Err(format!("`{}` = {} is out of range: allowed {}", var.name, show(v, var), allowed(&r, var)));
+        }
+        let ts = self.time_scale();
+        let Instance { logger, model, .. } = self;
+        match &mut model.run {
+            // Co-Simulation: the new inputs must suit the fixed parameters now; they act from the
+            // next communication point on.
+            Run::Cs(sim) => s.tunables(sim.params()).validate(sim.params().phi).map_err(|e| core_error(&e))?,
+            // Model Exchange: they act at once.
+            Run::Me(c) => {
+                let tunables = s.tunables(c.params());
+                c.set_tunables_with(tunables, &mut |e| log_event(logger, e, ts)).map_err(|e| sim_error(&e))?;
+                let mut y = *c.state();
+                for (i, x) in states {
+                    y[i] = x;
+                }
+                c.set_state(y);
             }
-            s.set(var.role, v);
+            Run::None => {}
         }
-        if let Some(sim) = &self.model.sim {
-            // A running simulation: the new inputs must suit its fixed parameters (mean bed
-            // friction at most the internal friction).
-            s.tunables(sim.params()).validate(sim.params().phi).map_err(|e| core_error(&e))?;
-        }
-        self.model.settings = s;
+        model.settings = s;
         Ok(Status::Ok)
     }
 
@@ -399,22 +530,23 @@ impl Instance {
             return Err(format!("the step from {t} s by {h} s ends at {t_end} s, past stopTime = {stop} s"));
         }
         let Instance { logger, model, .. } = self;
-        let Some(sim) = model.sim.as_mut() else {
-            return Err("no simulation in state stepComplete".into());
+        let Run::Cs(sim) = &mut model.run else {
+            return Err("no simulation to step".into());
         };
         let ts = sim.params().scales.time();
         let on_event = &mut |e: &Event| log_event(logger, e, ts);
         // The inputs were checked when they were set; they act from this communication point on.
         let tunables = model.settings.tunables(sim.params());
         if tunables != sim.params().tunables {
-            sim.set_tunables_with(tunables, on_event).map_err(|e| core_error_of(&e))?;
+            sim.set_tunables_with(tunables, on_event).map_err(|e| sim_error(&e))?;
         }
         let target = (t_end / ts).max(sim.t());
+        let max_steps = sim.options().max_steps;
         // Advanced in place (a copy of the whole simulation per step would cost more than the
-        // step itself at small h): after a failure the instance is in `error` and its outputs
-        // show where the integrator stopped; fmi2SetFMUstate or fmi2Reset go on from there.
-        sim.advance_to_with(target, on_event)
-            .map_err(|e| format!("the step from {t} s to {t_end} s failed at t = {} s: {e}", sim.t() * ts))?;
+        // step itself at small h): after a failure the instance is in its error state and its
+        // outputs show where the integrator stopped; restoring an FMU state or a reset goes on.
+        sim.advance_to_within(target, on_event, &Budget { max_steps, ..Budget::default() })
+            .map_err(|e| step_error(&e, t, t_end, sim.t() * ts, max_steps))?;
         model.time = t_end;
         self.track_validity(false);
         Ok(Status::Ok)
@@ -423,7 +555,7 @@ impl Instance {
     /// `fmi2Get*Status`: this FMU never returns fmi2Pending or fmi2Discard from fmi2DoStep.
     pub fn status(&self, kind: StatusKind, asked: Access) -> Result<(Status, f64), String> {
         match (kind, asked) {
-            (StatusKind::LastSuccessfulTime, Access::Real) => Ok((Status::Ok, self.model.time)),
+            (StatusKind::LastSuccessfulTime, Access::Float64) => Ok((Status::Ok, self.model.time)),
             (StatusKind::Terminated, Access::Boolean) => Ok((Status::Ok, 0.0)),
             _ => {
                 self.log(
@@ -438,51 +570,158 @@ impl Instance {
             }
         }
     }
-}
 
-fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
-    logger.log(Status::Ok, Category::Events, &format!("time {:.9} s, dimensionless {e}", e.t * time_scale));
-}
+    // --- Model Exchange ---------------------------------------------------------------------
 
-fn core_error_of(e: &avalanche_simsol::simulation::SimError) -> String {
-    match e {
-        avalanche_simsol::simulation::SimError::Parameter(p) => core_error(p),
-        other => other.to_string(),
+    fn continuous(&mut self) -> Result<&mut Continuous, String> {
+        match &mut self.model.run {
+            Run::Me(c) => Ok(c),
+            _ => Err("no Model Exchange run".into()),
+        }
+    }
+
+    fn check_len(n: usize, expected: usize, what: &str) -> Result<(), String> {
+        if n != expected {
+            return Err(format!("{what} has {n} elements, but the FMU has {expected}"));
+        }
+        Ok(())
+    }
+
+    pub fn set_time(&mut self, time: f64) -> Result<Status, String> {
+        // Any finite time: an integrator's stages may lie past the stop time (CVode steps beyond
+        // its output time and interpolates back).
+        if !time.is_finite() {
+            return Err(format!("time = {time} s is not a finite time"));
+        }
+        let ts = self.time_scale();
+        self.continuous()?.set_time(time / ts);
+        self.model.time = time;
+        Ok(Status::Ok)
+    }
+
+    pub fn set_continuous_states(&mut self, x: &[f64]) -> Result<Status, String> {
+        Self::check_len(x.len(), STATES.len(), "the state vector")?;
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(format!("state {k} (`{}`) = {} is not finite", STATES[k].output, x[k]));
+        }
+        let c = self.continuous()?;
+        let mut y = *c.state();
+        for (s, v) in STATES.iter().zip(x) {
+            y[s.index] = *v;
+        }
+        c.set_state(y);
+        Ok(Status::Ok)
+    }
+
+    /// The continuous view now: the run, or the provisional one before it exists.
+    fn continuous_view(&self) -> Result<Continuous, String> {
+        Ok(self.view()?.continuous())
+    }
+
+    pub fn get_continuous_states(&self, out: &mut [f64]) -> Result<Status, String> {
+        Self::check_len(out.len(), STATES.len(), "the state vector")?;
+        let c = self.continuous_view()?;
+        for (o, s) in out.iter_mut().zip(STATES) {
+            *o = c.state()[s.index];
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_derivatives(&self, out: &mut [f64]) -> Result<Status, String> {
+        Self::check_len(out.len(), STATES.len(), "the derivative vector")?;
+        let c = self.continuous_view()?;
+        let d = c.derivatives();
+        let ts = self.time_scale();
+        for (o, s) in out.iter_mut().zip(STATES) {
+            *o = d[s.index] / ts;
+        }
+        if out.iter().any(|v| !v.is_finite()) {
+            return Err(format!(
+                "the derivatives at time {} s and the states set, {:?}, are not finite: the importer's integrator \
+                 left the states the model is defined at (reduce its step size or tolerance)",
+                self.model.time,
+                c.state().as_slice()
+            ));
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_event_indicators(&self, out: &mut [f64]) -> Result<Status, String> {
+        Self::check_len(out.len(), INDICATORS.len(), "the event indicator vector")?;
+        let z = self.continuous_view()?.indicators();
+        out.copy_from_slice(&z);
+        if z.iter().any(|v| !v.is_finite()) {
+            return Err(format!("the event indicators at time {} s are not finite: {z:?}", self.model.time));
+        }
+        Ok(Status::Ok)
+    }
+
+    pub fn get_nominals(&self, out: &mut [f64]) -> Result<Status, String> {
+        Self::check_len(out.len(), STATES.len(), "the nominal vector")?;
+        // The dimensionless states are of order 1.
+        out.fill(1.0);
+        Ok(Status::Ok)
+    }
+
+    pub fn enter_event_mode(&mut self) -> Result<Status, String> {
+        self.model.state = MachineState::EventMode;
+        Ok(Status::Ok)
+    }
+
+    pub fn enter_continuous_time_mode(&mut self) -> Result<Status, String> {
+        self.model.state = MachineState::ContinuousTimeMode;
+        Ok(Status::Ok)
+    }
+
+    /// The event update at the importer's time and states.
+    pub fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
+        let ts = self.time_scale();
+        let Instance { logger, model, .. } = self;
+        let Run::Me(c) = &mut model.run else { return Err("no Model Exchange run".into()) };
+        let values_changed = c.update(&mut |e| log_event(logger, e, ts));
+        let next_event_time = c.next_time_event().map(|t| t * ts);
+        self.track_validity(false);
+        Ok(EventUpdate { values_changed, next_event_time })
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::log::Callback;
+    use avalanche_simsol::model::ParamId;
     use std::ffi::CString;
 
-    fn instance() -> Instance {
+    fn instance(i: Interface) -> Instance {
         let logger = Logger {
-            callback: None,
+            callback: Callback::Fmi2(None),
             env: std::ptr::null_mut(),
             instance_name: CString::new("t").unwrap(),
             flags: Flags::all(true),
         };
-        Instance::new(logger, true)
+        Instance::new(logger, true, i)
     }
 
-    fn initialized() -> Instance {
-        let mut i = instance();
-        assert_eq!(i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode), Status::Ok);
-        assert_eq!(i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode), Status::Ok);
-        i
+    fn initialized(i: Interface) -> Instance {
+        let mut inst = instance(i);
+        assert_eq!(inst.call(Call::EnterInitializationMode, Instance::enter_initialization_mode), Status::Ok);
+        assert_eq!(inst.call(Call::ExitInitializationMode, Instance::exit_initialization_mode), Status::Ok);
+        inst
     }
 
-    /// A solver failure inside a step (here forced by atol = 0, which the FMU's own range refuses
-    /// but the core accepts) is fmi2Error naming the step, and the instance is in `error`.
+    fn vr(name: &str) -> u32 {
+        crate::variables::by_name(name).unwrap().vr
+    }
+
+    /// A solver failure inside a step is fmi2Error naming the step, and the instance is in `error`.
     #[test]
     fn a_failed_step_is_an_error_and_leaves_the_instance_in_error() {
-        let mut i = initialized();
-        let sim = i.model.sim.unwrap();
+        let mut i = initialized(Interface::Fmi2Cs);
+        let Run::Cs(sim) = i.model.run else { panic!() };
         let mut opts = *sim.options();
         // A step-size limit below the time axis' resolution: the integrator fails at its first step.
         opts.tol.h_max = 1e-20;
-        i.model.sim = Some(Simulation::new(*sim.params(), opts).unwrap());
+        i.model.run = Run::Cs(Simulation::new(*sim.params(), opts).unwrap());
         let mut t = 0.0;
         let mut failed = None;
         for _ in 0..60 {
@@ -502,13 +741,56 @@ mod tests {
     }
 
     #[test]
-    fn every_variable_reads_in_initialization_mode_from_a_provisional_run() {
-        let mut i = instance();
+    fn a_long_step_with_a_small_max_steps_is_an_error_that_names_the_bound() {
+        let mut i = instance(Interface::Fmi2Cs);
+        assert_eq!(i.set(Access::Int32, &[vr("max_steps")], &|_| 5.0), Ok(Status::Ok));
         i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
-        let vrs: Vec<u32> = variables().iter().filter(|v| v.ty == VarType::Real).map(|v| v.vr).collect();
-        let mut got = vec![f64::NAN; vrs.len()];
-        assert_eq!(i.get(Access::Real, &vrs, &mut |k, v| got[k] = v), Ok(Status::Ok));
-        assert!(got.iter().all(|v| v.is_finite()), "{got:?}");
-        assert!(i.model.sim.is_none());
+        i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode);
+        let mut msg = String::new();
+        let s = i.call(Call::DoStep, |inst| inst.do_step(0.0, 60.0).inspect_err(|e| msg = e.clone()));
+        assert_eq!(s, Status::Error);
+        assert!(msg.contains("stopped after 5 integrator steps") && msg.contains("raise `max_steps`"), "{msg}");
+    }
+
+    #[test]
+    fn every_variable_reads_in_initialization_mode_from_a_provisional_run() {
+        for interface in Interface::ALL {
+            let mut i = instance(interface);
+            i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
+            let vrs: Vec<u32> = variables().iter().filter(|v| v.ty == VarType::Real).map(|v| v.vr).collect();
+            let mut got = vec![f64::NAN; vrs.len()];
+            assert_eq!(i.get(Access::Float64, &vrs, &mut |k, v| got[k] = v), Ok(Status::Ok));
+            let xi = vrs.iter().position(|v| *v == vr("voellmy_xi")).unwrap();
+            assert!(got.iter().enumerate().all(|(k, v)| v.is_finite() || k == xi), "{got:?}");
+            assert!(matches!(i.model.run, Run::None));
+        }
+    }
+
+    #[test]
+    fn declared_bounds_are_accepted_and_a_tiny_gravity_is_refused_at_set_time() {
+        let mut i = instance(Interface::Fmi2Cs);
+        for name in ["slope", "release_height", "gravity", "max_steps"] {
+            let var = crate::variables::by_name(name).unwrap();
+            let r = var.range.unwrap();
+            let a = if var.ty == VarType::Integer { Access::Int32 } else { Access::Float64 };
+            assert_eq!(i.set(a, &[var.vr], &|_| r.max), Ok(Status::Ok), "{name} max");
+            assert_eq!(i.set(a, &[var.vr], &|_| r.min), Ok(Status::Ok), "{name} min");
+        }
+        let e = i.set(Access::Float64, &[vr("gravity")], &|_| 1e-308).unwrap_err();
+        assert!(e.contains("`gravity`") && e.contains("out of range") && e.contains("1e-308"), "{e}");
+        assert_eq!(i.model.settings.get(ParamId::Gravity), 0.001);
+    }
+
+    #[test]
+    fn a_state_restored_from_another_interface_is_refused() {
+        let mut m = initialized(Interface::Fmi2Cs).model;
+        m.interface = Interface::Fmi2Me;
+        assert!(m.check().unwrap_err().contains("is not one of FMI 2.0 Model Exchange"));
+        m.state = MachineState::Terminated;
+        assert!(m.check().unwrap_err().contains("Co-Simulation run in a Model Exchange"));
+        let mut m = initialized(Interface::Fmi2Me).model;
+        m.check().unwrap();
+        m.settings.set(ParamId::Height, 20.0);
+        assert!(m.check().unwrap_err().contains("not those of its settings"));
     }
 }

@@ -1,23 +1,30 @@
-//! avalanche-fmu: the similarity solution of `avalanche-simsol` as an FMI 2.0 Co-Simulation FMU.
+//! avalanche-fmu: the similarity solution of `avalanche-simsol` as an FMU: FMI 2.0 and FMI 3.0,
+//! each with Co-Simulation and Model Exchange, from one shared library.
 //!
-//! - [`fmi2`]: the standard's C types, written out;
-//! - [`state_machine`]: which call is legal in which state (one table);
-//! - [`variables`]: the variable table (parameters and inputs defined here, outputs from the
-//!   core's `OUTPUTS`), with value references, causality, variability, start values and ranges;
-//! - [`instance`]: one instance in safe Rust (setters, getters, `fmi2DoStep`, …);
-//! - [`ffi`]: the exported C functions, each inside `catch_unwind`;
-//! - [`model_description`]: `modelDescription.xml` and the GUID, generated from the table;
+//! - [`fmi2`], [`fmi3`]: the standards' C types, written out;
+//! - [`state_machine`]: which call is legal in which state, per interface and version (one table);
+//! - [`variables`]: the variable table (parameters and inputs from the core's parameter table,
+//!   outputs from its output table, derivatives and event indicators from its continuous view);
+//! - [`units`]: unit names and their base-unit exponents;
+//! - [`instance`]: the one instance core in safe Rust;
+//! - [`abi`]: what both versions' exports share (`catch_unwind`, slices, FMU state pointers);
+//! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0;
+//! - [`model_description`]: both `modelDescription.xml` and their tokens, generated from the table;
 //! - [`serialize`]: the byte format of serialized FMU states.
 //!
 //! The crate links neither Zenoh nor an async runtime.
 
+pub mod abi;
 pub mod ffi;
+pub mod ffi3;
 pub mod fmi2;
+pub mod fmi3;
 pub mod instance;
 pub mod log;
 pub mod model_description;
 pub mod serialize;
 pub mod state_machine;
+pub mod units;
 pub mod variables;
 
-pub use model_description::{MODEL_IDENTIFIER, guid, model_description};
+pub use model_description::{MODEL_IDENTIFIER, guid, model_description, token};

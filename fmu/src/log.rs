@@ -1,7 +1,9 @@
-//! Log categories and the call into the master's `fmi2CallbackLogger`.
+//! Log categories and the call into the importer's logger: FMI 2.0's `fmi2CallbackLogger`
+//! (variadic, the message a printf format) or FMI 3.0's `fmi3LogMessageCallback`.
 
-use crate::fmi2::{Status, fmi2CallbackLogger, fmi2ComponentEnvironment};
-use std::ffi::{CStr, CString};
+use crate::fmi2::{Status, fmi2CallbackLogger};
+use crate::fmi3::fmi3LogMessageCallback;
+use std::ffi::{CStr, CString, c_void};
 
 /// The `<LogCategories>` of the FMU.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,11 +77,18 @@ impl Flags {
     }
 }
 
-/// The master's logger, its environment and the instance name.
+/// The importer's logging function, of either version.
+#[derive(Debug, Clone, Copy)]
+pub enum Callback {
+    Fmi2(fmi2CallbackLogger),
+    Fmi3(fmi3LogMessageCallback),
+}
+
+/// The importer's logger, its environment and the instance name.
 #[derive(Debug)]
 pub struct Logger {
-    pub callback: fmi2CallbackLogger,
-    pub env: fmi2ComponentEnvironment,
+    pub callback: Callback,
+    pub env: *mut c_void,
     pub instance_name: CString,
     pub flags: Flags,
 }
@@ -100,21 +109,24 @@ impl Logger {
     }
 
     /// Calls the logger directly (also before an instance exists).
-    #[allow(clippy::not_unsafe_ptr_arg_deref)] // `env` is opaque here: only handed back to the master
-    pub fn send(
-        callback: fmi2CallbackLogger,
-        env: fmi2ComponentEnvironment,
-        name: &CStr,
-        status: Status,
-        cat: Category,
-        msg: &str,
-    ) {
-        let Some(f) = callback else { return };
-        let m = c_message(msg);
-        let c = c_message(cat.name());
-        // SAFETY: the master gave us this logger for this purpose; every string is NUL-terminated
-        // and outlives the call.
-        unsafe { f(env, name.as_ptr(), status.code(), c.as_ptr(), m.as_ptr()) };
+    #[allow(clippy::not_unsafe_ptr_arg_deref)] // `env` is opaque here: only handed back to the importer
+    pub fn send(callback: Callback, env: *mut c_void, name: &CStr, status: Status, cat: Category, msg: &str) {
+        let c = CString::new(cat.name()).unwrap_or_default();
+        match callback {
+            Callback::Fmi2(Some(f)) => {
+                let m = c_message(msg);
+                // SAFETY: the importer gave us this logger for this purpose; every string is
+                // NUL-terminated and outlives the call.
+                unsafe { f(env, name.as_ptr(), status.code(), c.as_ptr(), m.as_ptr()) };
+            }
+            Callback::Fmi3(Some(f)) => {
+                // FMI 3.0's message is plain text, with `#` the escape of value references.
+                let m = CString::new(msg.replace('#', "##").replace('\0', "\\0")).unwrap_or_default();
+                // SAFETY: as above.
+                unsafe { f(env, status.code(), c.as_ptr(), m.as_ptr()) };
+            }
+            Callback::Fmi2(None) | Callback::Fmi3(None) => {}
+        }
     }
 }
 

@@ -78,16 +78,17 @@ pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Model, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::state_machine::MachineState;
+    use crate::instance::Run;
+    use crate::state_machine::{Interface, MachineState};
 
     const G: [u8; 16] = [7; 16];
 
     fn sample() -> Model {
-        let mut m = Model::initial();
+        let mut m = Model::initial(Interface::Fmi2Cs);
         let (p, o) = m.settings.parameters(None).unwrap();
         let mut sim = avalanche_simsol::Simulation::new(p, o).unwrap();
         sim.advance_to(1.234).unwrap();
-        m.sim = Some(sim);
+        m.run = Run::Cs(sim);
         m.time = 1.234 * p.scales.time();
         m.state = MachineState::StepComplete;
         m
@@ -128,12 +129,12 @@ mod tests {
     #[test]
     fn a_consistent_checksum_over_an_inconsistent_model_is_an_error() {
         let mut m = sample();
-        m.sim = None;
+        m.run = Run::None;
         let b = to_bytes(&m, &G).unwrap();
         let e = from_bytes(&b, &G).unwrap_err();
         assert!(e.contains("inconsistent"), "{e}");
         let mut m = sample();
-        m.settings.gravity = -1.0;
+        m.settings.set(avalanche_simsol::model::ParamId::Gravity, -1.0);
         assert!(from_bytes(&to_bytes(&m, &G).unwrap(), &G).unwrap_err().contains("gravity"));
     }
 }

@@ -1,12 +1,16 @@
-//! The table of FMU variables: the parameters and inputs defined here, then one variable for
-//! every line of the core's [`OUTPUTS`] table. Getters, setters, range checks, value references,
-//! `modelDescription.xml` and the GUID are all derived from [`variables()`].
+//! The table of FMU variables, for every interface and version: one parameter or input per row of
+//! the core's parameter table [`PARAMETERS`] with an FMU role, one output per line of the core's
+//! [`OUTPUTS`], one derivative per continuous state of [`STATES`] and one variable per event
+//! indicator of [`INDICATORS`]. Getters, setters, range checks, value references, both
+//! `modelDescription.xml` and their GUIDs are all derived from [`variables()`].
 
+use avalanche_simsol::continuous::{INDICATORS, STATES};
 use avalanche_simsol::model::params::{PhysicalInputs, xi_from_physical};
-use avalanche_simsol::model::{ParameterError, Parameters, Tunables};
+use avalanche_simsol::model::table::{Fmi, Kind as ParamKind, ParamSpec, Range};
+use avalanche_simsol::model::{PARAMETERS, ParamId, ParameterError, Parameters, Tunables};
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Output};
 use avalanche_simsol::simulation::Options;
-use avalanche_simsol::{Method, Model, Tolerances};
+use avalanche_simsol::{Method, Mode, Model, Tolerances};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -30,64 +34,60 @@ impl VarType {
     }
 }
 
-/// The declared enumeration types.
+/// A declared enumeration type: the modes of the outputs, or the choices of a parameter.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum EnumType {
-    /// The modes of [`avalanche_simsol::Mode`], 1-based.
     Mode,
-    /// The integration methods of [`Method`], 1-based.
-    Method,
+    Choice(ParamId),
 }
 
 impl EnumType {
-    pub const ALL: [EnumType; 2] = [EnumType::Mode, EnumType::Method];
-    pub fn name(self) -> &'static str {
+    /// Every enumeration type the variables use, in table order.
+    pub fn all() -> Vec<EnumType> {
+        let mut v = Vec::new();
+        for var in variables() {
+            if let VarType::Enumeration(e) = var.ty
+                && !v.contains(&e)
+            {
+                v.push(e);
+            }
+        }
+        v
+    }
+
+    /// The type's name: `Mode`, or the parameter's name capitalised (`Method`).
+    pub fn name(self) -> String {
         match self {
-            EnumType::Mode => "Mode",
-            EnumType::Method => "Method",
+            EnumType::Mode => "Mode".into(),
+            EnumType::Choice(id) => {
+                let mut c = id.spec().name.chars();
+                c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default()
+            }
         }
     }
-    /// Items `(name, value, description)`.
+
+    /// Items `(name, value, description)`, values 1-based.
     pub fn items(self) -> Vec<(&'static str, i32, &'static str)> {
         match self {
-            EnumType::Mode => avalanche_simsol::Mode::ALL
+            EnumType::Mode => Mode::ALL
                 .iter()
                 .map(|m| {
                     let d = match m {
-                        avalanche_simsol::Mode::Rest => "released, not moving (slope too gentle to start)",
-                        avalanche_simsol::Mode::Extend => "moving, extending (active pressure)",
-                        avalanche_simsol::Mode::Contract => "moving, contracting (passive pressure)",
-                        avalanche_simsol::Mode::Stick => "moving, rigid along this axis",
-                        avalanche_simsol::Mode::Deposited => "stopped after moving, held by static friction",
+                        Mode::Rest => "released, not moving (slope too gentle to start)",
+                        Mode::Extend => "moving, extending (active pressure)",
+                        Mode::Contract => "moving, contracting (passive pressure)",
+                        Mode::Stick => "moving, rigid along this axis",
+                        Mode::Deposited => "stopped after moving, held by static friction",
                     };
                     (m.name(), m.code(), d)
                 })
                 .collect(),
-            EnumType::Method => Method::ALL
-                .iter()
-                .map(|m| {
-                    let d = match m {
-                        Method::Rk4 => "classical Runge-Kutta 4, fixed step",
-                        Method::Dopri5 => "Dormand-Prince 5(4), adaptive (default)",
-                        Method::Dop853 => "Dormand-Prince 8(5,3), adaptive, for tight tolerances",
-                        Method::Rodas4 => "RODAS4 Rosenbrock, L-stable, adaptive",
-                        Method::Auto => "DOPRI5 with stiffness detection, switching to RODAS4",
-                    };
-                    (m.name(), method_code(*m), d)
-                })
-                .collect(),
+            EnumType::Choice(id) => match id.spec().kind {
+                ParamKind::Choice { names } => names.iter().zip(1..).map(|(n, v)| (*n, v, "")).collect(),
+                _ => Vec::new(),
+            },
         }
     }
-}
-
-/// The Enumeration value of a method (1-based).
-pub fn method_code(m: Method) -> i32 {
-    Method::ALL.iter().position(|x| *x == m).map_or(0, |i| i as i32 + 1)
-}
-
-/// The method of an Enumeration value.
-pub fn method_of_code(code: i32) -> Option<Method> {
-    usize::try_from(code).ok().and_then(|c| c.checked_sub(1)).and_then(|i| Method::ALL.get(i).copied())
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -95,6 +95,7 @@ pub enum Causality {
     Parameter,
     Input,
     Output,
+    Local,
     Independent,
 }
 
@@ -104,6 +105,7 @@ impl Causality {
             Causality::Parameter => "parameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
             Causality::Independent => "independent",
         }
     }
@@ -141,75 +143,22 @@ impl Initial {
     }
 }
 
-/// The values a variable accepts. Bounds may be infinite; an infinite value is accepted only
-/// when the closed bound is itself infinite.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Range {
-    pub min: f64,
-    pub min_open: bool,
-    pub max: f64,
-    pub max_open: bool,
-}
-
-impl Range {
-    const fn new(min: f64, min_open: bool, max: f64, max_open: bool) -> Range {
-        Range { min, min_open, max, max_open }
-    }
-    pub fn contains(&self, v: f64) -> bool {
-        !v.is_nan()
-            && if self.min_open { v > self.min } else { v >= self.min }
-            && if self.max_open { v < self.max } else { v <= self.max }
-    }
-    /// Written as an interval, e.g. `(0.0, inf)` or `[0.0, 1.5707963267948966)`.
-    pub fn describe(&self) -> String {
-        let b = |v: f64| format!("{v:?}");
-        format!(
-            "{}{}, {}{}",
-            if self.min_open { "(" } else { "[" },
-            b(self.min),
-            b(self.max),
-            if self.max_open { ")" } else { "]" }
-        )
-    }
-}
-
-const POSITIVE: Range = Range::new(0.0, true, f64::INFINITY, true);
-const NON_NEGATIVE: Range = Range::new(0.0, false, f64::INFINITY, true);
-const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
-
-/// The parameters (fixed, set before the run).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Param {
-    SemiLength,
-    SemiWidth,
-    Height,
-    Gravity,
-    InternalFriction,
-    InitialSpeed,
-    Method,
-    Rtol,
-    Atol,
-}
-
-/// The inputs (a master may change them between steps).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Input {
-    Slope,
-    BedFront,
-    BedRear,
-    VoellmyXi,
-}
-
-/// Where a variable's value lives.
+/// Where a variable's value comes from.
 #[derive(Debug, Clone, Copy)]
 pub enum Role {
-    Param(Param),
-    Input(Input),
-    Output(&'static Output),
+    /// A parameter or an input: a row of the core's parameter table.
+    Setting(&'static ParamSpec),
+    /// An output of the core's table; `state` is its position in [`STATES`] if it is a
+    /// continuous state.
+    Output { output: &'static Output, state: Option<usize> },
+    /// The time derivative of the continuous state `STATES[k]`.
+    Derivative(usize),
+    /// The event indicator `INDICATORS[k]`.
+    Indicator(usize),
 }
 
 /// One FMU variable.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone)]
 pub struct Variable {
     pub name: &'static str,
     pub vr: u32,
@@ -219,166 +168,112 @@ pub struct Variable {
     pub variability: Variability,
     pub initial: Option<Initial>,
     /// SI unit as declared in `<UnitDefinitions>`; `None` for dimensionless and discrete.
-    pub unit: Option<&'static str>,
+    pub unit: Option<String>,
     pub display_unit: Option<&'static str>,
-    /// Accepted values of a Real parameter or input (and of an Enumeration, as codes).
+    /// Accepted values of a parameter or an input (closed; what is declared is what is accepted).
     pub range: Option<Range>,
     pub role: Role,
 }
 
 impl Variable {
-    /// 1-based index in `<ModelVariables>`.
+    /// 1-based index in `<ModelVariables>` (FMI 2.0's references).
     pub fn index(&self) -> usize {
         self.vr as usize + 1
     }
     /// The start value of a parameter or input.
     pub fn start(&self) -> Option<f64> {
-        let s = Settings::default();
         match self.role {
-            Role::Param(p) => Some(s.param(p)),
-            Role::Input(i) => Some(s.input(i)),
-            Role::Output(_) => None,
+            Role::Setting(spec) => Some(Settings::default().get(spec.id)),
+            _ => None,
         }
     }
-    /// Whether a master may set the variable in a state where setting is legal at all.
-    pub fn settable(&self, initialized: bool) -> bool {
+    /// The row of the parameter table, for a parameter or input.
+    pub fn spec(&self) -> Option<&'static ParamSpec> {
         match self.role {
-            Role::Param(_) => !initialized,
-            Role::Input(_) => true,
-            Role::Output(_) => false,
+            Role::Setting(spec) => Some(spec),
+            _ => None,
+        }
+    }
+    /// The position in [`STATES`] of a continuous state.
+    pub fn state(&self) -> Option<usize> {
+        match self.role {
+            Role::Output { state, .. } => state,
+            _ => None,
         }
     }
 }
-
-struct Def {
-    name: &'static str,
-    description: &'static str,
-    ty: VarType,
-    unit: Option<&'static str>,
-    display_unit: Option<&'static str>,
-    range: Range,
-}
-
-fn param_def(p: Param) -> Def {
-    let real = |name, description, unit, display_unit, range| Def {
-        name,
-        description,
-        ty: VarType::Real,
-        unit,
-        display_unit,
-        range,
-    };
-    match p {
-        Param::SemiLength => {
-            real("release_semi_length", "L_x: down-slope semi-axis of the pile at release", Some("m"), None, POSITIVE)
-        }
-        Param::SemiWidth => {
-            real("release_semi_width", "L_y: cross-slope semi-axis of the pile at release", Some("m"), None, POSITIVE)
-        }
-        Param::Height => {
-            real("release_height", "H: height of the pile at its centre at release", Some("m"), None, POSITIVE)
-        }
-        Param::Gravity => real("gravity", "gravitational acceleration", Some("m/s2"), None, POSITIVE),
-        Param::InternalFriction => real(
-            "internal_friction",
-            "internal friction angle phi (mean bed friction must not exceed it)",
-            Some("rad"),
-            Some("deg"),
-            Range::new(0.0, true, HALF_PI, true),
-        ),
-        Param::InitialSpeed => {
-            real("initial_speed", "initial down-slope speed of the centre of mass", Some("m/s"), None, NON_NEGATIVE)
-        }
-        Param::Method => Def {
-            name: "method",
-            description: "integration method",
-            ty: VarType::Enumeration(EnumType::Method),
-            unit: None,
-            display_unit: None,
-            range: Range::new(1.0, false, Method::ALL.len() as f64, false),
-        },
-        Param::Rtol => real(
-            "rtol",
-            "relative tolerance of the adaptive integrators (a tolerance given to fmi2SetupExperiment replaces it)",
-            None,
-            None,
-            Range::new(1e-15, false, 1.0, true),
-        ),
-        // atol = 0 is refused: a state component held at exactly 0 (g' in stick, the rates of a
-        // deposit) makes the core's error norm 0/0 (see fmu/CORE_REQUESTS.md).
-        Param::Atol => real(
-            "atol",
-            "absolute tolerance of the adaptive integrators (dimensionless state), > 0",
-            None,
-            None,
-            Range::new(0.0, true, 1.0, true),
-        ),
-    }
-}
-
-fn input_def(i: Input) -> Def {
-    let angle = |name, description| Def {
-        name,
-        description,
-        ty: VarType::Real,
-        unit: Some("rad"),
-        display_unit: Some("deg"),
-        range: Range::new(0.0, false, HALF_PI, true),
-    };
-    match i {
-        Input::Slope => angle("slope", "slope angle zeta of the plane (lower it to let the pile run out and deposit)"),
-        Input::BedFront => angle("bed_friction_front", "bed friction angle at the front of the pile"),
-        Input::BedRear => angle("bed_friction_rear", "bed friction angle at the rear of the pile"),
-        Input::VoellmyXi => Def {
-            name: "voellmy_xi",
-            description: "Voellmy drag coefficient xi (inf: no drag)",
-            ty: VarType::Real,
-            unit: Some("m/s2"),
-            display_unit: None,
-            range: Range::new(0.0, true, f64::INFINITY, false),
-        },
-    }
-}
-
-const PARAMS: [Param; 9] = [
-    Param::SemiLength,
-    Param::SemiWidth,
-    Param::Height,
-    Param::Gravity,
-    Param::InternalFriction,
-    Param::InitialSpeed,
-    Param::Method,
-    Param::Rtol,
-    Param::Atol,
-];
-const INPUTS: [Input; 4] = [Input::Slope, Input::BedFront, Input::BedRear, Input::VoellmyXi];
 
 /// The name of the core output that becomes the FMU's independent variable.
 pub const INDEPENDENT: &str = "time";
 
+/// The start values the parameter table gives none for, or another one than the FMU's default
+/// scenario `examples/physical_100m.toml` (a test compares): a 100 m × 100 m pile, 10 m high, on
+/// a 40° slope, the friction angles of the paper's Fig. 4, ξ = 1000 m/s².
+const SCENARIO_STARTS: &[(ParamId, f64)] = &[
+    (ParamId::SemiLength, 100.0),
+    (ParamId::SemiWidth, 100.0),
+    (ParamId::Height, 10.0),
+    (ParamId::InternalFriction, 35.0 * DEG),
+    (ParamId::Slope, 40.0 * DEG),
+    (ParamId::BedFront, 35.0 * DEG),
+    (ParamId::BedRear, 25.0 * DEG),
+    (ParamId::VoellmyXi, 1000.0),
+];
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// The rows of the parameter table that are FMU variables.
+fn fmi_rows() -> impl Iterator<Item = &'static ParamSpec> {
+    PARAMETERS.iter().filter(|p| p.fmi != Fmi::No)
+}
+
+const fn count_fmi_rows() -> usize {
+    let (mut n, mut i) = (0, 0);
+    while i < PARAMETERS.len() {
+        if !matches!(PARAMETERS[i].fmi, Fmi::No) {
+            n += 1;
+        }
+        i += 1;
+    }
+    n
+}
+
+/// How many parameters and inputs the FMU has.
+pub const N_SETTINGS: usize = count_fmi_rows();
+
+fn unit_of(u: &str) -> Option<String> {
+    match u {
+        "" | "1" => None,
+        u => Some(u.to_string()),
+    }
+}
+
 fn build() -> Vec<Variable> {
-    let mut v = Vec::new();
-    let push = |v: &mut Vec<Variable>, d: Def, causality, variability, initial, role| {
-        let vr = v.len() as u32;
+    let mut v: Vec<Variable> = Vec::new();
+    for spec in fmi_rows() {
+        let (ty, unit, display_unit) = match spec.kind {
+            ParamKind::Real { unit, display, .. } => {
+                (VarType::Real, unit_of(unit), (display != unit && !display.is_empty()).then_some(display))
+            }
+            ParamKind::Count { .. } => (VarType::Integer, None, None),
+            ParamKind::Choice { .. } => (VarType::Enumeration(EnumType::Choice(spec.id)), None, None),
+        };
+        let (causality, variability, initial) = match spec.fmi {
+            Fmi::Input => (Causality::Input, Variability::Continuous, None),
+            _ => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
+        };
         v.push(Variable {
-            name: d.name,
-            vr,
-            description: d.description,
-            ty: d.ty,
+            name: spec.name,
+            vr: v.len() as u32,
+            description: spec.description,
+            ty,
             causality,
             variability,
             initial,
-            unit: d.unit,
-            display_unit: d.display_unit,
-            range: Some(d.range),
-            role,
+            unit,
+            display_unit,
+            range: Some(spec.si_range()),
+            role: Role::Setting(spec),
         });
-    };
-    for p in PARAMS {
-        push(&mut v, param_def(p), Causality::Parameter, Variability::Fixed, Some(Initial::Exact), Role::Param(p));
-    }
-    for i in INPUTS {
-        push(&mut v, input_def(i), Causality::Input, Variability::Continuous, None, Role::Input(i));
     }
     for o in OUTPUTS {
         let (ty, variability) = match o.kind {
@@ -387,31 +282,63 @@ fn build() -> Vec<Variable> {
             Kind::Boolean => (VarType::Boolean, Variability::Discrete),
             Kind::Mode => (VarType::Enumeration(EnumType::Mode), Variability::Discrete),
         };
-        let unit = match o.unit {
-            "" | "1" => None,
-            u => Some(u),
-        };
         let (causality, initial) = if o.name == INDEPENDENT {
             (Causality::Independent, None)
         } else {
             (Causality::Output, Some(Initial::Calculated))
         };
-        let vr = v.len() as u32;
+        let state = STATES.iter().position(|s| s.output == o.name);
         v.push(Variable {
             name: o.name,
-            vr,
+            vr: v.len() as u32,
             description: o.description,
             ty,
             causality,
             variability,
             initial,
-            unit,
+            unit: unit_of(o.unit),
             display_unit: None,
             range: None,
-            role: Role::Output(o),
+            role: Role::Output { output: o, state },
+        });
+    }
+    for (k, s) in STATES.iter().enumerate() {
+        let state_unit = OUTPUTS.iter().find(|o| o.name == s.output).map_or("1", |o| o.unit);
+        v.push(Variable {
+            name: derivative_name(s.output),
+            vr: v.len() as u32,
+            description: s.derivative,
+            ty: VarType::Real,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit: Some(crate::units::per_second(state_unit)),
+            display_unit: None,
+            range: None,
+            role: Role::Derivative(k),
+        });
+    }
+    for (k, i) in INDICATORS.iter().enumerate() {
+        v.push(Variable {
+            name: i.name,
+            vr: v.len() as u32,
+            description: i.description,
+            ty: VarType::Real,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit: None,
+            display_unit: None,
+            range: None,
+            role: Role::Indicator(k),
         });
     }
     v
+}
+
+/// `der(name)`, leaked once per state (the table is built once).
+fn derivative_name(state: &str) -> &'static str {
+    Box::leak(format!("der({state})").into_boxed_str())
 }
 
 /// Every variable, in `<ModelVariables>` order; the value reference is the position.
@@ -430,153 +357,119 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     variables().iter().find(|v| v.name == name)
 }
 
-/// The FMU name of a parameter or input.
-pub fn param_name(p: Param) -> &'static str {
-    param_def(p).name
-}
-pub fn input_name(i: Input) -> &'static str {
-    input_def(i).name
+/// The variable of a parameter-table row.
+pub fn of_param(id: ParamId) -> Option<&'static Variable> {
+    variables().iter().find(|v| v.spec().is_some_and(|s| s.id == id))
 }
 
-/// The values of every parameter and input: what the master has set.
+/// The variables of the continuous states, in the order of [`STATES`].
+pub fn state_variables() -> impl Iterator<Item = &'static Variable> {
+    (0..STATES.len()).filter_map(|k| variables().iter().find(|v| v.state() == Some(k)))
+}
+
+/// The values of every parameter and input (SI), in the order of the FMU's rows of the table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
-    pub semi_length: f64,
-    pub semi_width: f64,
-    pub height: f64,
-    pub gravity: f64,
-    pub internal_friction: f64,
-    pub initial_speed: f64,
-    pub method: Method,
-    pub rtol: f64,
-    pub atol: f64,
-    pub slope: f64,
-    pub bed_front: f64,
-    pub bed_rear: f64,
-    pub voellmy_xi: f64,
+    values: [f64; N_SETTINGS],
 }
 
-/// The start values: the default scenario `examples/physical_100m.toml` (a 100 m x 100 m pile,
-/// 10 m high, on a 40° slope, the friction angles of the paper's Fig. 4, xi = 1000 m/s²).
 impl Default for Settings {
     fn default() -> Self {
-        let tol = Tolerances::default();
-        Settings {
-            semi_length: 100.0,
-            semi_width: 100.0,
-            height: 10.0,
-            gravity: 9.81,
-            internal_friction: 35f64.to_radians(),
-            initial_speed: 0.0,
-            method: Options::default().method,
-            rtol: tol.rtol,
-            atol: tol.atol,
-            slope: 40f64.to_radians(),
-            bed_front: 35f64.to_radians(),
-            bed_rear: 25f64.to_radians(),
-            voellmy_xi: 1000.0,
+        let mut values = [f64::NAN; N_SETTINGS];
+        for (k, spec) in fmi_rows().enumerate() {
+            values[k] = SCENARIO_STARTS
+                .iter()
+                .find(|(id, _)| *id == spec.id)
+                .map(|(_, v)| *v)
+                .or(spec.default_si())
+                .unwrap_or(f64::NAN);
         }
+        Settings { values }
     }
 }
 
 impl Settings {
-    pub fn param(&self, p: Param) -> f64 {
-        match p {
-            Param::SemiLength => self.semi_length,
-            Param::SemiWidth => self.semi_width,
-            Param::Height => self.height,
-            Param::Gravity => self.gravity,
-            Param::InternalFriction => self.internal_friction,
-            Param::InitialSpeed => self.initial_speed,
-            Param::Method => method_code(self.method) as f64,
-            Param::Rtol => self.rtol,
-            Param::Atol => self.atol,
+    fn position(id: ParamId) -> Option<usize> {
+        fmi_rows().position(|s| s.id == id)
+    }
+
+    /// The value of a parameter or input (NaN for a row that is not an FMU variable).
+    pub fn get(&self, id: ParamId) -> f64 {
+        Self::position(id).map_or(f64::NAN, |k| self.values[k])
+    }
+
+    /// Stores a value already checked against its row's range.
+    pub fn set(&mut self, id: ParamId, v: f64) {
+        if let Some(k) = Self::position(id) {
+            self.values[k] = v;
         }
     }
 
-    pub fn input(&self, i: Input) -> f64 {
-        match i {
-            Input::Slope => self.slope,
-            Input::BedFront => self.bed_front,
-            Input::BedRear => self.bed_rear,
-            Input::VoellmyXi => self.voellmy_xi,
+    /// Every value against its row's range (a deserialized state).
+    pub fn check(&self) -> Result<(), ParameterError> {
+        for (k, spec) in fmi_rows().enumerate() {
+            spec.check(self.values[k])?;
         }
-    }
-
-    /// Stores a value already checked against the variable's range.
-    pub fn set(&mut self, role: Role, v: f64) {
-        match role {
-            Role::Param(p) => match p {
-                Param::SemiLength => self.semi_length = v,
-                Param::SemiWidth => self.semi_width = v,
-                Param::Height => self.height = v,
-                Param::Gravity => self.gravity = v,
-                Param::InternalFriction => self.internal_friction = v,
-                Param::InitialSpeed => self.initial_speed = v,
-                Param::Method => {
-                    if let Some(m) = method_of_code(v as i32) {
-                        self.method = m;
-                    }
-                }
-                Param::Rtol => self.rtol = v,
-                Param::Atol => self.atol = v,
-            },
-            Role::Input(i) => match i {
-                Input::Slope => self.slope = v,
-                Input::BedFront => self.bed_front = v,
-                Input::BedRear => self.bed_rear = v,
-                Input::VoellmyXi => self.voellmy_xi = v,
-            },
-            Role::Output(_) => {}
-        }
+        Ok(())
     }
 
     /// The core's physical inputs.
     pub fn physical(&self) -> PhysicalInputs {
+        use ParamId::*;
         PhysicalInputs {
-            semi_length_m: self.semi_length,
-            semi_width_m: self.semi_width,
-            height_m: self.height,
-            gravity_m_per_s2: self.gravity,
-            slope_rad: self.slope,
-            internal_friction_rad: self.internal_friction,
-            bed_front_rad: self.bed_front,
-            bed_rear_rad: self.bed_rear,
-            voellmy_xi_m_per_s2: self.voellmy_xi,
-            u0_m_per_s: self.initial_speed,
+            semi_length_m: self.get(SemiLength),
+            semi_width_m: self.get(SemiWidth),
+            height_m: self.get(Height),
+            gravity_m_per_s2: self.get(Gravity),
+            slope_rad: self.get(Slope),
+            internal_friction_rad: self.get(InternalFriction),
+            bed_front_rad: self.get(BedFront),
+            bed_rear_rad: self.get(BedRear),
+            voellmy_xi_m_per_s2: self.get(VoellmyXi),
+            u0_m_per_s: self.get(InitialSpeed),
         }
+    }
+
+    /// The integration method chosen.
+    pub fn method(&self) -> Method {
+        let code = self.get(ParamId::Method);
+        Method::ALL.get((code as usize).wrapping_sub(1)).copied().unwrap_or(Method::Dopri5)
     }
 
     /// Validated parameters and options, with `rtol` replaced by the experiment's tolerance when
     /// one was given.
-    pub fn parameters(&self, tolerance: Option<f64>) -> Result<(Parameters, Options), String> {
-        let params = Parameters::from_physical(&self.physical()).map_err(|e| core_error(&e))?;
+    pub fn parameters(&self, tolerance: Option<f64>) -> Result<(Parameters, Options), ParameterError> {
+        let params = Parameters::from_physical(&self.physical())?;
         let defaults = Options::default();
         let opts = Options {
-            method: self.method,
-            tol: Tolerances { rtol: tolerance.unwrap_or(self.rtol), atol: self.atol, ..defaults.tol },
+            method: self.method(),
+            tol: Tolerances {
+                rtol: tolerance.unwrap_or(self.get(ParamId::Rtol)),
+                atol: self.get(ParamId::Atol),
+                ..defaults.tol
+            },
             model: Model::Spreading,
-            ..defaults
+            max_steps: self.get(ParamId::MaxSteps) as u64,
         };
-        opts.validate().map_err(|e| core_error(&e))?;
+        opts.validate()?;
         Ok((params, opts))
     }
 
-    /// The tunables of the inputs, for a simulation whose fixed parameters are `params`.
+    /// The tunables of the inputs, for a run whose fixed parameters are `params`.
     pub fn tunables(&self, params: &Parameters) -> Tunables {
+        use ParamId::*;
         Tunables {
-            zeta: self.slope,
-            delta_front: self.bed_front,
-            delta_rear: self.bed_rear,
-            xi: xi_from_physical(self.voellmy_xi, params.eps_x, params.scales.gravity),
+            zeta: self.get(Slope),
+            delta_front: self.get(BedFront),
+            delta_rear: self.get(BedRear),
+            xi: xi_from_physical(self.get(VoellmyXi), params.eps_x, params.scales.gravity),
         }
     }
 }
 
-/// A core validation error in the FMU's words: the table's canonical names are the FMU's
-/// variable names.
+/// A core validation error in the FMU's words: each parameter named by its FMU variable.
 pub fn core_error(e: &ParameterError) -> String {
-    e.to_string()
+    e.render(&|id| of_param(id).map_or(id.spec().name, |v| v.name).to_string())
 }
 
 #[cfg(test)]
@@ -595,13 +488,35 @@ mod tests {
     }
 
     #[test]
-    fn every_core_output_is_a_variable_with_its_unit() {
+    fn the_parameters_and_inputs_are_the_tables_fmu_rows_with_its_ranges_and_units() {
+        let settings: Vec<&Variable> = variables().iter().filter(|v| v.spec().is_some()).collect();
+        let rows: Vec<&ParamSpec> = PARAMETERS.iter().filter(|p| p.fmi != Fmi::No).collect();
+        assert_eq!(settings.len(), rows.len());
+        assert_eq!(settings.len(), N_SETTINGS);
+        for (v, p) in settings.iter().zip(rows) {
+            assert_eq!(v.name, p.name);
+            assert_eq!(v.range, Some(p.si_range()));
+            assert_eq!(v.causality == Causality::Input, p.fmi == Fmi::Input);
+        }
+        let slope = by_name("slope").unwrap();
+        assert_eq!((slope.unit.as_deref(), slope.display_unit), (Some("rad"), Some("deg")));
+        assert_eq!(by_name("max_steps").unwrap().ty, VarType::Integer);
+        assert_eq!(EnumType::Choice(ParamId::Method).name(), "Method");
+    }
+
+    #[test]
+    fn every_core_output_is_a_variable_with_its_unit_and_every_state_has_a_derivative() {
         for o in OUTPUTS {
             let var = by_name(o.name).unwrap_or_else(|| panic!("{} missing", o.name));
-            assert!(matches!(var.role, Role::Output(x) if x.name == o.name));
-            assert_eq!(var.unit.unwrap_or("1"), if o.unit.is_empty() { "1" } else { o.unit });
+            assert!(matches!(var.role, Role::Output { output, .. } if output.name == o.name));
+            assert_eq!(var.unit.clone().unwrap_or("1".into()), if o.unit.is_empty() { "1" } else { o.unit });
         }
         assert_eq!(variables().iter().filter(|v| v.causality == Causality::Independent).count(), 1);
+        assert_eq!(state_variables().count(), STATES.len());
+        for s in STATES {
+            let d = by_name(&format!("der({})", s.output)).unwrap();
+            assert_eq!(d.unit.as_deref(), Some("1/s"));
+        }
     }
 
     #[test]
@@ -611,35 +526,15 @@ mod tests {
                 assert!(r.contains(s), "{} start {} outside {}", v.name, s, r.describe());
             }
         }
+        Settings::default().check().unwrap();
         Settings::default().parameters(None).unwrap();
     }
 
     #[test]
-    fn ranges_reject_nan_and_open_bounds() {
-        assert!(!POSITIVE.contains(f64::NAN));
-        assert!(!POSITIVE.contains(0.0));
-        assert!(!POSITIVE.contains(f64::INFINITY));
-        assert!(NON_NEGATIVE.contains(0.0));
-        let xi = input_def(Input::VoellmyXi).range;
-        assert!(xi.contains(f64::INFINITY));
-        assert!(!xi.contains(f64::NEG_INFINITY));
-        assert_eq!(xi.describe(), "(0.0, inf]");
-    }
-
-    #[test]
-    fn method_codes_round_trip() {
-        for m in Method::ALL {
-            assert_eq!(method_of_code(method_code(m)), Some(m));
-        }
-        assert_eq!(method_of_code(0), None);
-        assert_eq!(method_of_code(6), None);
-        assert_eq!(method_of_code(-1), None);
-    }
-
-    #[test]
     fn core_errors_name_fmu_variables() {
-        let s = Settings { bed_front: 60f64.to_radians(), ..Default::default() };
-        let e = s.parameters(None).unwrap_err();
+        let mut s = Settings::default();
+        s.set(ParamId::BedFront, 60f64.to_radians());
+        let e = core_error(&s.parameters(None).unwrap_err());
         assert!(e.contains("`bed_friction_front`") && e.contains("`internal_friction`"), "{e}");
     }
 }

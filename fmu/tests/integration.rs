@@ -1,10 +1,13 @@
-//! The FMU from outside: the shipped modelDescription.xml against the table, the dependency
-//! tree, and the FMU's exported functions against the same simulation advanced directly in
-//! Rust. (The C program of tests/c is compiled and run by tests/python/test_fmu_c_abi.py
-//! against the shared library of the packaged FMU.)
+//! The FMU from outside: the shipped descriptions against the table, the dependency tree, and
+//! the FMU's exported functions of both versions against the same simulation advanced directly
+//! in Rust. (The C programs of tests/c are compiled and run by tests/python/test_fmu_c_abi.py
+//! against the shared library of the packaged FMUs.)
 
 use avalanche_fmu::ffi::*;
+use avalanche_fmu::ffi3::*;
 use avalanche_fmu::fmi2::*;
+use avalanche_fmu::fmi3::{fmi3Instance, fmi3OK};
+use avalanche_fmu::state_machine::Version;
 use avalanche_fmu::variables::by_name;
 use avalanche_simsol::model::params::PhysicalInputs;
 use avalanche_simsol::scenario::Scenario;
@@ -23,15 +26,16 @@ fn vr(name: &str) -> u32 {
 }
 
 #[test]
-fn shipped_model_description_is_the_generated_one() {
-    let shipped =
-        std::fs::read_to_string(repo().join("modelDescription.xml")).expect("modelDescription.xml at the top");
-    let fresh = avalanche_fmu::model_description();
-    if shipped != fresh {
-        let line = shipped.lines().zip(fresh.lines()).position(|(a, b)| a != b).map_or(0, |i| i + 1);
-        panic!(
-            "modelDescription.xml differs from the variable table (first at line {line}): regenerate it with\n  cargo run -p avalanche-fmu --bin gen-model-description -- modelDescription.xml"
-        );
+fn shipped_model_descriptions_are_the_generated_ones() {
+    for (file, version) in [("modelDescription.xml", Version::Fmi2), ("fmu/modelDescription.fmi3.xml", Version::Fmi3)] {
+        let shipped = std::fs::read_to_string(repo().join(file)).unwrap_or_default();
+        let fresh = avalanche_fmu::model_description(version);
+        if shipped != fresh {
+            let line = shipped.lines().zip(fresh.lines()).position(|(a, b)| a != b).map_or(0, |i| i + 1);
+            panic!(
+                "{file} differs from the variable table (first at line {line}): regenerate both with\n  cargo run -p avalanche-fmu --bin gen-model-description -- modelDescription.xml fmu/modelDescription.fmi3.xml"
+            );
+        }
     }
 }
 
@@ -57,12 +61,12 @@ fn start_values_are_the_default_scenario() {
     let (params, opts) = d.parameters(None).unwrap();
     assert_eq!(params, s.params);
     assert_eq!(opts, s.options);
-    let md = avalanche_fmu::model_description();
+    let md = avalanche_fmu::model_description(Version::Fmi2);
     let stop = s.t_end * s.params.scales.time();
     let step = s.output_dt * s.params.scales.time();
     assert!((stop - avalanche_fmu::model_description::DEFAULT_STOP_TIME).abs() < 1e-9, "{stop}");
     assert!((step - avalanche_fmu::model_description::DEFAULT_STEP_SIZE).abs() < 1e-9, "{step}");
-    assert!(md.contains("<DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" stepSize=\"0.5\""));
+    assert!(md.contains("<DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" tolerance=\"1e-8\" stepSize=\"0.5\""));
 }
 
 /// The Fig. 4 scenario in physical form: eps_x = 0.5, eps_xy = 1, Xi = 10.
@@ -170,6 +174,88 @@ fn fmu_steps_are_bit_identical_to_the_native_simulation() {
     let y = sim.state();
     assert_eq!(fmu.get_real(&STATE), y.iter().copied().collect::<Vec<_>>());
     assert_eq!(sim.mode(), avalanche_simsol::Mode::Stick, "Fig. 4 sticks from t = 6.6");
+}
+
+/// An FMI 3.0 Co-Simulation instance, stepped through its exported functions.
+struct Fmu3(fmi3Instance);
+
+impl Fmu3 {
+    fn new(name: &str) -> Fmu3 {
+        let name = CString::new(name).unwrap();
+        let token = CString::new(avalanche_fmu::token(Version::Fmi3)).unwrap();
+        // SAFETY: valid strings; no callbacks.
+        let c = unsafe {
+            fmi3InstantiateCoSimulation(
+                name.as_ptr(),
+                token.as_ptr(),
+                ptr::null(),
+                false,
+                false,
+                false,
+                false,
+                ptr::null(),
+                0,
+                ptr::null_mut(),
+                None,
+                None,
+            )
+        };
+        assert!(!c.is_null());
+        Fmu3(c)
+    }
+    fn set_real(&self, names: &[&str], values: &[f64]) {
+        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        // SAFETY: matching lengths.
+        assert_eq!(unsafe { fmi3SetFloat64(self.0, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }, fmi3OK);
+    }
+    fn get_real(&self, names: &[&str]) -> Vec<f64> {
+        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        let mut out = vec![0.0; vrs.len()];
+        // SAFETY: matching lengths.
+        assert_eq!(unsafe { fmi3GetFloat64(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, fmi3OK);
+        out
+    }
+    fn step(&self, t: f64, h: f64) {
+        let (mut event, mut terminate, mut early, mut last) = (true, true, true, 0.0);
+        // SAFETY: a live instance, valid out-parameters.
+        let s = unsafe { fmi3DoStep(self.0, t, h, false, &mut event, &mut terminate, &mut early, &mut last) };
+        assert_eq!(s, fmi3OK);
+        assert!(!event && !terminate && !early);
+        assert_eq!(last, t + h);
+    }
+}
+
+impl Drop for Fmu3 {
+    fn drop(&mut self) {
+        // SAFETY: freed once.
+        unsafe { fmi3FreeInstance(self.0) };
+    }
+}
+
+/// FMI 3.0 Co-Simulation is the same instance core as FMI 2.0: the same steps give the same
+/// bits.
+#[test]
+fn fmi_3_co_simulation_is_bit_identical_to_fmi_2() {
+    let p = fig4();
+    let names = ["release_semi_length", "release_height", "voellmy_xi"];
+    let values = [p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2];
+    let two = Fmu::new("two");
+    assert_eq!(two.set_real(&names, &values), fmi2OK);
+    two.init();
+    let three = Fmu3::new("three");
+    three.set_real(&names, &values);
+    // SAFETY: a live instance.
+    unsafe {
+        assert_eq!(fmi3EnterInitializationMode(three.0, false, 0.0, 0.0, false, 0.0), fmi3OK);
+        assert_eq!(fmi3ExitInitializationMode(three.0), fmi3OK);
+    }
+    let mut t = 0.0;
+    for _ in 0..500 {
+        assert_eq!(two.step(t, 0.05), fmi2OK);
+        three.step(t, 0.05);
+        t += 0.05;
+        assert_eq!(two.get_real(&STATE), three.get_real(&STATE));
+    }
 }
 
 #[test]
