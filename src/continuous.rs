@@ -92,7 +92,7 @@ struct Start {
 /// How the derivatives are formed.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[expect(clippy::large_enum_variant, reason = "plain Copy data: the series is held inline, not boxed")]
-enum Phase {
+enum Regime {
     /// At rest or deposited: nothing moves.
     Still,
     /// The early-time series runs.
@@ -111,7 +111,7 @@ pub struct Continuous {
     y: State,
     motion: Motion,
     deform: Deformation,
-    phase: Phase,
+    phase: Regime,
     /// The inputs changed since the last event: the modes are decided afresh at the next one.
     inputs_changed: bool,
     counts: EventCounts,
@@ -172,7 +172,7 @@ impl Continuous {
             if let Some(series) = Series::new(&c.coef, 0.0, 1.0, 1.0)
                 && series.eval(sim.t()) == *sim.state()
             {
-                c.phase = Phase::Series(Start { series, t0: 0.0, t_handover: th });
+                c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th });
             }
         }
         Ok(c)
@@ -194,7 +194,7 @@ impl Continuous {
             y: *sim.state(),
             motion,
             deform: sim.deformation(),
-            phase: if motion == Motion::Moving { Phase::Moving } else { Phase::Still },
+            phase: if motion == Motion::Moving { Regime::Moving } else { Regime::Still },
             inputs_changed: false,
             counts: *sim.event_counts(),
             validity: *sim.validity(),
@@ -266,18 +266,18 @@ impl Continuous {
     /// The time derivatives of the states (dimensionless).
     pub fn derivatives(&self) -> State {
         match self.phase {
-            Phase::Still => State::zeros(),
-            Phase::Series(s) if self.t - s.t0 < s.t_handover => series_rates(&s.series, self.t - s.t0),
-            Phase::Series(_) | Phase::Moving => moving_rates(&self.coef, self.deform, &self.y),
+            Regime::Still => State::zeros(),
+            Regime::Series(s) if self.t - s.t0 < s.t_handover => series_rates(&s.series, self.t - s.t0),
+            Regime::Series(_) | Regime::Moving => moving_rates(&self.coef, self.deform, &self.y),
         }
     }
 
     /// The event indicators of [`INDICATORS`].
     pub fn indicators(&self) -> [f64; 4] {
         match self.phase {
-            Phase::Still => [IDLE, IDLE, start_indicator(&self.coef), IDLE],
-            Phase::Series(_) => [IDLE; 4],
-            Phase::Moving => {
+            Regime::Still => [IDLE, IDLE, start_indicator(&self.coef), IDLE],
+            Regime::Series(_) => [IDLE; 4],
+            Regime::Moving => {
                 let [x, y, stop] = switching::indicators(&self.coef, self.deform, &self.y);
                 [x, y, if stop.is_finite() { stop } else { IDLE }, rear(&self.y)]
             }
@@ -287,7 +287,7 @@ impl Continuous {
     /// The time of the next time event: the series' hand-over, while it runs.
     pub fn next_time_event(&self) -> Option<f64> {
         match self.phase {
-            Phase::Series(s) => Some(s.t0 + s.t_handover),
+            Regime::Series(s) => Some(s.t0 + s.t_handover),
             _ => None,
         }
     }
@@ -304,12 +304,12 @@ impl Continuous {
         self.params.tunables = tunables;
         self.coef = Coefficients::new(&self.params);
         self.inputs_changed = true;
-        if let Phase::Series(s) = self.phase {
+        if let Regime::Series(s) = self.phase {
             if self.t > s.t0 {
-                self.phase = Phase::Moving;
+                self.phase = Regime::Moving;
             } else {
                 self.motion = Motion::Rest;
-                self.phase = Phase::Still;
+                self.phase = Regime::Still;
                 self.start(on_event);
             }
         }
@@ -321,24 +321,24 @@ impl Continuous {
     /// is ≤ 0, the rear's direction. Returns whether the states changed.
     pub fn update(&mut self, on_event: &mut dyn FnMut(&Event)) -> bool {
         let before = self.y;
-        if let Phase::Series(s) = self.phase {
+        if let Regime::Series(s) = self.phase {
             let t_end = s.t0 + s.t_handover;
             if self.t >= t_end - TIME_EVENT_SLACK * t_end.abs() {
                 if self.t <= t_end + TIME_EVENT_SLACK * t_end.abs() {
                     self.y = s.series.eval(s.t_handover);
                 }
-                self.phase = Phase::Moving;
+                self.phase = Regime::Moving;
                 self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
             }
         }
         match self.phase {
-            Phase::Still => {
+            Regime::Still => {
                 if switching::starts(&self.coef) {
                     self.start(on_event);
                 }
             }
-            Phase::Series(_) => {}
-            Phase::Moving => {
+            Regime::Series(_) => {}
+            Regime::Moving => {
                 if self.inputs_changed && self.y[UC] > 0.0 {
                     let old = self.deform;
                     self.deform = switching::modes(&self.coef, &self.y);
@@ -360,7 +360,7 @@ impl Continuous {
         {
             switching::apply(&self.coef, self.deform, Switch::Stop, &mut self.y);
             self.motion = Motion::Deposited;
-            self.phase = Phase::Still;
+            self.phase = Regime::Still;
             self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
             return;
         }
@@ -386,7 +386,7 @@ impl Continuous {
                 self.y = series.eval(0.0);
                 self.motion = Motion::Moving;
                 self.deform = series.mode;
-                self.phase = Phase::Series(Start { series, t0: self.t, t_handover });
+                self.phase = Regime::Series(Start { series, t0: self.t, t_handover });
                 self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
                 // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
                 // when g2 > u1, and the series keeps that direction until its hand-over.
@@ -406,14 +406,14 @@ impl Continuous {
     /// The rear's direction after an event, once the integrator carries the state.
     fn track_rear(&mut self, on_event: &mut dyn FnMut(&Event)) {
         match self.phase {
-            Phase::Moving => {
+            Regime::Moving => {
                 self.validity.rear_upslope_now = rear(&self.y) < 0.0;
                 if self.validity.rear_upslope_now {
                     self.note_rear(self.t, on_event);
                 }
             }
-            Phase::Still => self.validity.rear_upslope_now = false,
-            Phase::Series(_) => {}
+            Regime::Still => self.validity.rear_upslope_now = false,
+            Regime::Series(_) => {}
         }
     }
 
@@ -459,13 +459,13 @@ impl Continuous {
             return fail("its time or state is not finite");
         }
         match (self.phase, self.motion) {
-            (Phase::Still, Motion::Rest | Motion::Deposited)
+            (Regime::Still, Motion::Rest | Motion::Deposited)
                 if self.y[UC] == 0.0 && self.y[GD] == 0.0 && self.y[FD] == 0.0 =>
             {
                 Ok(())
             }
-            (Phase::Moving, Motion::Moving) => Ok(()),
-            (Phase::Series(s), Motion::Moving) => {
+            (Regime::Moving, Motion::Moving) => Ok(()),
+            (Regime::Series(s), Motion::Moving) => {
                 let again = Series::new(
                     &self.coef,
                     s.series.coefficient(0, XC),

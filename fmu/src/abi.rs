@@ -4,7 +4,7 @@
 //! the allocation behind an FMU state pointer.
 
 use crate::fmi2::{Status, fmi2Error, fmi2Fatal, fmi2Status};
-use crate::instance::{Instance, Model};
+use crate::instance::{Instance, Snapshot};
 use crate::log::Category;
 use crate::model_description::token_bytes;
 use crate::serialize;
@@ -17,7 +17,7 @@ use std::ptr;
 /// The allocation behind an FMU state pointer.
 pub struct FmuState {
     magic: u64,
-    pub model: Model,
+    pub model: Snapshot,
 }
 
 const STATE_MAGIC: u64 = 0x4156_5349_4d53_5431; // "AVSIMST1"

@@ -1,6 +1,6 @@
 //! The one instance core behind every interface and version: the state machine applied to every
 //! call, the values an importer sets, the run it advances: a [`Simulation`] stepped by
-//! Co-Simulation, or a [`Continuous`] view whose states the importer integrates (Model Exchange).
+//! Co-Simulation, or a [`Continuous`] view whose states the importer integrates (Snapshot Exchange).
 //! The exported C functions of [`crate::ffi`] (FMI 2.0) and [`crate::ffi3`] (FMI 3.0) only turn
 //! pointers into slices and call these methods.
 
@@ -43,7 +43,7 @@ pub enum Run {
 
 /// Everything an FMU state captures: all of an instance but its name and logger.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Model {
+pub struct Snapshot {
     pub interface: Interface,
     pub state: MachineState,
     pub settings: Settings,
@@ -55,9 +55,9 @@ pub struct Model {
     pub valid: bool,
 }
 
-impl Model {
-    pub fn initial(interface: Interface) -> Model {
-        Model {
+impl Snapshot {
+    pub fn initial(interface: Interface) -> Snapshot {
+        Snapshot {
             interface,
             state: MachineState::Instantiated,
             settings: Settings::default(),
@@ -133,7 +133,7 @@ pub struct Instance {
     pub logger: Logger,
     /// `loggingOn` of the instantiation, for reset.
     logging_on_at_start: bool,
-    pub model: Model,
+    pub model: Snapshot,
 }
 
 /// What an event update found (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
@@ -223,7 +223,7 @@ fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
 
 impl Instance {
     pub fn new(logger: Logger, logging_on: bool, interface: Interface) -> Instance {
-        Instance { logger, logging_on_at_start: logging_on, model: Model::initial(interface) }
+        Instance { logger, logging_on_at_start: logging_on, model: Snapshot::initial(interface) }
     }
 
     pub fn version(&self) -> Version {
@@ -397,7 +397,7 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Result<Status, String> {
-        self.model = Model::initial(self.model.interface);
+        self.model = Snapshot::initial(self.model.interface);
         self.logger.flags = Flags::at_instantiation(self.logging_on_at_start);
         Ok(Status::Ok)
     }

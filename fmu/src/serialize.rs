@@ -6,22 +6,25 @@
 //!      8     4  format version, u32 little-endian
 //!     12    16  GUID of the FMU (binary form of the modelDescription guid): foreign states fail
 //!     28     8  payload length n, u64 little-endian
-//!     36     n  payload: the instance's `Model` in postcard
+//!     36     n  payload: the instance's `Snapshot` in postcard
 //!   36+n     4  CRC-32 (IEEE) of bytes 0 .. 36+n, u32 little-endian
 //! ```
 //!
 //! Reading checks every field, decodes the payload to its exact end and then checks the model's
 //! values, so garbage, truncated, foreign or tampered bytes are an error, never a crash.
 
-use crate::instance::Model;
+use crate::instance::Snapshot;
 
 pub const MAGIC: &[u8; 8] = b"AVSIMFMU";
-pub const FORMAT_VERSION: u32 = 2;
+/// The version of the byte format. The layout of the payload (every serialized type's fields and
+/// variants) is pinned per version in `fmu/tests/data/state-layout-v<N>.txt`, and a test fails
+/// when it changes: a new layout needs a new version.
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 16 + 8;
 const TRAILER: usize = 4;
 
 /// Serializes `model` for the FMU of GUID `guid`.
-pub fn to_bytes(model: &Model, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
+pub fn to_bytes(model: &Snapshot, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
     let payload = postcard::to_allocvec(model).map_err(|e| format!("cannot encode the FMU state: {e}"))?;
     let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
     out.extend_from_slice(MAGIC);
@@ -35,7 +38,7 @@ pub fn to_bytes(model: &Model, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
 }
 
 /// Reads a model serialized by [`to_bytes`] for the FMU of GUID `guid`.
-pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Model, String> {
+pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Snapshot, String> {
     if bytes.len() < HEADER + TRAILER {
         return Err(format!(
             "{} bytes are too few for a serialized FMU state (at least {})",
@@ -66,7 +69,7 @@ pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Model, String> {
     if crc32fast::hash(&bytes[..body_end]) != crc {
         return Err("the serialized state's checksum does not match: the bytes were changed".into());
     }
-    let (model, rest): (Model, &[u8]) = postcard::take_from_bytes(&bytes[HEADER..body_end])
+    let (model, rest): (Snapshot, &[u8]) = postcard::take_from_bytes(&bytes[HEADER..body_end])
         .map_err(|e| format!("cannot decode the serialized state: {e}"))?;
     if !rest.is_empty() {
         return Err(format!("the serialized state has {} bytes after its end", rest.len()));
@@ -80,11 +83,13 @@ mod tests {
     use super::*;
     use crate::instance::Run;
     use crate::state_machine::{Interface, MachineState};
+    use avalanche_simsol::continuous::Continuous;
+    use avalanche_simsol::simulation::Options;
 
     const G: [u8; 16] = [7; 16];
 
-    fn sample() -> Model {
-        let mut m = Model::initial(Interface::Fmi2Cs);
+    fn sample() -> Snapshot {
+        let mut m = Snapshot::initial(Interface::Fmi2Cs);
         let (p, o) = m.settings.parameters(None).unwrap();
         let mut sim = avalanche_simsol::Simulation::new(p, o).unwrap();
         sim.advance_to(1.234).unwrap();
@@ -92,6 +97,114 @@ mod tests {
         m.time = 1.234 * p.scales.time();
         m.state = MachineState::StepComplete;
         m
+    }
+
+    /// Snapshots of every interface, in every phase of a run and with every integrator.
+    fn samples() -> Vec<Snapshot> {
+        let mut out = Vec::new();
+        let base = Snapshot::initial(Interface::Fmi2Cs);
+        out.push(Snapshot {
+            experiment: crate::instance::Experiment { tolerance: Some(1e-6), start: 0.0, stop: Some(10.0) },
+            ..base
+        });
+        let (p, o) = base.settings.parameters(None).unwrap();
+        for method in avalanche_simsol::Method::ALL {
+            for t in [0.0, 0.05, 2.0, 12.0] {
+                let mut sim = avalanche_simsol::Simulation::new(p, Options { method, ..o }).unwrap();
+                sim.advance_to(t).unwrap();
+                out.push(Snapshot { run: Run::Cs(sim), state: MachineState::StepComplete, ..base });
+            }
+        }
+        let mut gentle = p;
+        gentle.tunables.zeta = 20f64.to_radians();
+        out.push(Snapshot { run: Run::Cs(avalanche_simsol::Simulation::new(gentle, o).unwrap()), ..base });
+        let mut sim = avalanche_simsol::Simulation::new(p, o).unwrap();
+        sim.advance_to(2.0).unwrap();
+        sim.set_tunables(gentle.tunables).unwrap();
+        sim.advance_to(40.0).unwrap();
+        assert_eq!(sim.mode(), avalanche_simsol::Mode::Deposited);
+        out.push(Snapshot { run: Run::Cs(sim), ..base });
+        for t in [0.0, 2.0] {
+            let c = Continuous::new_with(p, o, t, &mut |_| {}).unwrap();
+            out.push(Snapshot {
+                interface: Interface::Fmi3Me,
+                run: Run::Me(c),
+                state: MachineState::EventMode,
+                ..base
+            });
+        }
+        out.push(Snapshot {
+            interface: Interface::Fmi2Me,
+            run: Run::Me(Continuous::new_with(gentle, o, 0.0, &mut |_| {}).unwrap()),
+            ..base
+        });
+        out
+    }
+
+    /// The formats of every type a serialized snapshot holds, traced from each sample (one
+    /// trace per sample: the formats are keyed by type name, and a generic type's instances
+    /// share one), each distinct format once.
+    fn layout() -> String {
+        use serde_reflection::{Samples, Tracer, TracerConfig};
+        let mut lines = std::collections::BTreeSet::new();
+        for s in samples() {
+            let mut tracer = Tracer::new(TracerConfig::default());
+            tracer.trace_value(&mut Samples::new(), &s).unwrap();
+            for (name, format) in tracer.registry_unchecked() {
+                lines.insert(format!("{name}: {format:?}\n"));
+            }
+        }
+        lines.into_iter().collect()
+    }
+
+    #[test]
+    fn the_serialized_layout_is_the_one_of_its_format_version() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+        let path = dir.join(format!("state-layout-v{FORMAT_VERSION}.txt"));
+        let fresh = layout();
+        if std::env::var_os("AVALANCHE_FMU_WRITE_LAYOUT").is_some() && !path.exists() {
+            std::fs::create_dir_all(&dir).unwrap();
+            std::fs::write(&path, &fresh).unwrap();
+        }
+        let pinned = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            pinned == fresh,
+            "the layout of serialized FMU states differs from {}: a serialized type changed. Bump FORMAT_VERSION in \
+             fmu/src/serialize.rs and pin the new layout with AVALANCHE_FMU_WRITE_LAYOUT=1 cargo test -p avalanche-fmu \
+             --lib serialize (an existing version's file is never overwritten)",
+            path.display()
+        );
+    }
+
+    /// A state altered after serialization, its checksum recomputed so that only the values'
+    /// validation can notice.
+    fn altered(m: &Snapshot) -> Vec<u8> {
+        to_bytes(m, &G).unwrap()
+    }
+
+    #[test]
+    fn a_state_with_a_nan_or_an_out_of_range_value_and_a_valid_checksum_is_refused() {
+        let m = sample();
+        let Run::Cs(sim) = m.run else { panic!() };
+        // A NaN in the simulation's state: bytes patched in place, checksum recomputed.
+        let good = to_bytes(&m, &G).unwrap();
+        let x = sim.state()[1].to_le_bytes();
+        let at = good.windows(8).position(|w| w == x).expect("u_c in the payload");
+        let mut bad = good.clone();
+        bad[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+        let n = bad.len() - TRAILER;
+        let crc = crc32fast::hash(&bad[..n]);
+        bad[n..].copy_from_slice(&crc.to_le_bytes());
+        let e = from_bytes(&bad, &G).unwrap_err();
+        assert!(e.contains("inconsistent"), "{e}");
+        // An out-of-range setting.
+        let mut m2 = m;
+        m2.settings.set(avalanche_simsol::model::ParamId::Slope, 1.6);
+        let e = from_bytes(&altered(&m2), &G).unwrap_err();
+        assert!(e.contains("`slope`") && e.contains("out of range"), "{e}");
+        // A time that is not finite.
+        let e = from_bytes(&altered(&Snapshot { time: f64::INFINITY, ..m }), &G).unwrap_err();
+        assert!(e.contains("inconsistent"), "{e}");
     }
 
     #[test]
