@@ -84,9 +84,9 @@ int main(int argc, char **argv) {
 
     fmi2CallbackFunctions cb = {logger, calloc, free, NULL, NULL};
 
-    /* Refusals: wrong GUID, Model Exchange, no callbacks. */
+    /* Refusals: wrong GUID, a type that is neither interface, no callbacks. */
     CHECK(p_fmi2Instantiate("bad", fmi2CoSimulation, "{not-the-guid}", NULL, &cb, fmi2False, fmi2False) == NULL);
-    CHECK(p_fmi2Instantiate("me", fmi2ModelExchange, guid, NULL, &cb, fmi2False, fmi2False) == NULL);
+    CHECK(p_fmi2Instantiate("me", 7, guid, NULL, &cb, fmi2False, fmi2False) == NULL);
     CHECK(p_fmi2Instantiate("nocb", fmi2CoSimulation, guid, NULL, NULL, fmi2False, fmi2False) == NULL);
     CHECK(n_errors_logged == 2);
 

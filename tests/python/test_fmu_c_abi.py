@@ -51,6 +51,6 @@ def test_c_program_steps_the_shared_library(smoke, unzipdir, model_description, 
     assert int(out["mode"]) == f.get("mode") == 4  # Fig. 4 sticks from t = 6.6
     # The refusals were logged with their reasons.
     assert "wrong GUID {not-the-guid}" in run.stderr
-    assert "supports Co-Simulation (fmi2CoSimulation = 1) only" in run.stderr
+    assert "fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)" in run.stderr
     assert "fmi2DoStep: illegal call in state instantiated" in run.stderr
     assert "fmi2DeSerializeFMUstate" in run.stderr

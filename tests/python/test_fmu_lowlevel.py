@@ -172,7 +172,7 @@ def test_serialize_with_wrong_size_is_an_error(make_fmu):
     f.slave.fmi2SerializedFMUstateSize(f.slave.component, s, ctypes.byref(size))
     buf = (ctypes.c_char * (size.value + 8))()
     fails(ERROR, f.slave.fmi2SerializeFMUstate, f.slave.component, s, buf, size.value + 8)
-    assert "ask fmi2SerializedFMUstateSize" in f.last_message()
+    assert "ask for the serialized state's size first" in f.last_message()
     f.slave.setFMUstate(s)
     f.slave.freeFMUstate(s)
 
@@ -372,9 +372,9 @@ def test_wrong_guid_and_wrong_type_are_refused(model_description, unzipdir):
         instanceName="asme",
     )
     _MESSAGES["asme"] = []
-    made = s.fmi2Instantiate(b"asme", fmi2ModelExchange, model_description.guid.encode(), b"", ctypes.byref(_CALLBACKS), 0, 0)
+    made = s.fmi2Instantiate(b"asme", 7, model_description.guid.encode(), b"", ctypes.byref(_CALLBACKS), 0, 0)
     assert not made
-    assert any("Co-Simulation" in m for _, _, m in _MESSAGES["asme"])
+    assert any("fmuType = 7 is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)" in m for _, _, m in _MESSAGES["asme"])
     s.freeLibrary()
 
 
@@ -385,7 +385,7 @@ BAD_REALS = [
     ("release_semi_width", [math.nan, math.inf, 0.0]),
     ("release_height", [math.nan, -math.inf, -5.0]),
     ("gravity", [math.nan, math.inf, 0.0]),
-    ("internal_friction", [math.nan, 0.0, math.pi / 2, 2.0]),
+    ("internal_friction", [math.nan, -1e-9, math.pi / 2, 2.0]),
     ("initial_speed", [math.nan, math.inf, -0.1]),
     ("rtol", [math.nan, 0.0, 1e-16, 1.0, math.inf]),
     ("atol", [math.nan, -1e-12, 0.0, 1.0]),
@@ -405,7 +405,7 @@ def test_bad_real_values_are_errors_naming_variable_value_and_range(make_fmu, na
         e = fails(ERROR, f.slave.setReal, [f.vr(name)], [v])
         msg = f.last_message()
         assert f"`{name}`" in msg and "out of range: allowed" in msg, msg
-        shown = float(re.search(f"`{name}` = (\\S+)", msg).group(1))
+        shown = float(re.search(r"\(the value set: (\S+)\)", msg).group(1))
         assert shown == v or (math.isnan(shown) and math.isnan(v)), msg
         assert f.get(name) == old  # unchanged (readable in the error state)
         f.slave.reset()
@@ -431,7 +431,7 @@ def test_bad_inputs_while_running_leave_the_run_unchanged(make_fmu):
     # Each angle in range, together too rough for the internal friction: named jointly.
     fails(ERROR, f.slave.setReal, [f.vr("bed_friction_front")], [math.radians(50)])
     msg = f.last_message()
-    assert "`bed_friction_front`, `bed_friction_rear`, `internal_friction`" in msg and "delta_mean" in msg, msg
+    assert "mean bed friction angle" in msg and "`bed_friction_front`" in msg and "`internal_friction` = 35" in msg, msg
     f.slave.setFMUstate(state)
     # A fixed parameter cannot change while running.
     fails(ERROR, f.slave.setReal, [f.vr("gravity")], [9.8])
@@ -454,7 +454,7 @@ def test_bad_integers_booleans_and_strings(make_fmu):
     f = make_fmu()
     for v in [0, 6, -1]:
         fails(ERROR, f.slave.setInteger, [f.vr("method")], [v])
-        assert "`method`" in f.last_message() and "[1, 5]" in f.last_message()
+        assert "`method`" in f.last_message() and "one of rk4, dopri5, dop853, rodas4, auto" in f.last_message()
         f.slave.reset()
     fails(ERROR, f.slave.setBoolean, [f.vr("moving")], [True])
     assert "`moving` is an output" in f.last_message()
