@@ -112,8 +112,9 @@ pub struct Continuous {
     motion: Motion,
     deform: Deformation,
     phase: Regime,
-    /// The inputs changed since the last event: the modes are decided afresh at the next one.
-    inputs_changed: bool,
+    /// The slope, friction and drag at the last event: when they differ at the next one, the
+    /// modes are decided afresh there.
+    event_tunables: Tunables,
     counts: EventCounts,
     validity: Validity,
 }
@@ -195,7 +196,7 @@ impl Continuous {
             motion,
             deform: sim.deformation(),
             phase: if motion == Motion::Moving { Regime::Moving } else { Regime::Still },
-            inputs_changed: false,
+            event_tunables: sim.params().tunables,
             counts: *sim.event_counts(),
             validity: *sim.validity(),
         }
@@ -303,7 +304,6 @@ impl Continuous {
         }
         self.params.tunables = tunables;
         self.coef = Coefficients::new(&self.params);
-        self.inputs_changed = true;
         if let Regime::Series(s) = self.phase {
             if self.t > s.t0 {
                 self.phase = Regime::Moving;
@@ -317,8 +317,9 @@ impl Continuous {
     }
 
     /// Event Mode at the importer's time and state: the series' hand-over at its time event,
-    /// a start from rest, modes decided afresh after an input changed, every switch whose function
-    /// is ≤ 0, the rear's direction. Returns whether the states changed.
+    /// a start from rest, every switch whose function is ≤ 0, the modes of axes at rate 0 decided
+    /// afresh when an input differs from the last event's, the rear's direction. Returns whether
+    /// the states changed.
     pub fn update(&mut self, on_event: &mut dyn FnMut(&Event)) -> bool {
         let before = self.y;
         if let Regime::Series(s) = self.phase {
@@ -339,15 +340,15 @@ impl Continuous {
             }
             Regime::Series(_) => {}
             Regime::Moving => {
-                if self.inputs_changed && self.y[UC] > 0.0 {
+                self.apply_switches(on_event);
+                if self.motion == Motion::Moving && self.params.tunables != self.event_tunables && self.y[UC] > 0.0 {
                     let old = self.deform;
                     self.deform = switching::modes(&self.coef, &self.y);
                     self.emit_mode_change(old, on_event);
                 }
-                self.apply_switches(on_event);
             }
         }
-        self.inputs_changed = false;
+        self.event_tunables = self.params.tunables;
         self.track_rear(on_event);
         self.y != before
     }

@@ -155,3 +155,12 @@ def make_fmu(model_description, unzipdir):
 
 def output_names(md, types=("Real",)):
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type in types]
+
+
+FMU3_PATH = ROOT / "target" / "fmu" / "avalanche_simsol_fmi3.fmu"
+
+
+@pytest.fixture(scope="session")
+def fmu3_path(fmu_path):
+    # scripts/build-fmu.sh writes both archives (fmu_path builds them when missing).
+    return str(FMU3_PATH)
