@@ -1,0 +1,260 @@
+/* C ABI smoke test of the FMI 3.0 exports of the avalanche_simsol FMU.
+ *
+ * The function types below are written out from the FMI 3.0.2 standard (fmi3FunctionTypes.h);
+ * the basic types come from the generated include/avalanche_fmu3.h. Each exported function is
+ * assigned to a pointer of its standard type, so that a signature that differs from the standard
+ * fails to compile (-Werror). The program then loads the shared library with dlopen, resolves
+ * every function into the standard types, steps Fig. 4 with h = 0.01 s in Co-Simulation, replays
+ * a serialized state in a second instance, and runs the Model Exchange start: the time event of
+ * the series hand-over and finite derivatives at t = 0.
+ *
+ * usage: fmi3_smoke LIBRARY TOKEN VR_X_C VR_U_C VR_SEMI_LENGTH VR_MODE VR_SEMI_LENGTH_PARAM
+ *                   VR_HEIGHT_PARAM VR_XI_INPUT
+ * prints lines "name value" and exits 0 when every check passed. */
+
+#include <dlfcn.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "avalanche_fmu3.h"
+
+/* The standard's function types (FMI 3.0.2, fmi3FunctionTypes.h), written out. */
+typedef const char *fmi3GetVersionTYPE(void);
+typedef fmi3Instance fmi3InstantiateModelExchangeTYPE(fmi3String instanceName, fmi3String instantiationToken,
+                                                      fmi3String resourcePath, fmi3Boolean visible,
+                                                      fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
+                                                      fmi3LogMessageCallback logMessage);
+typedef fmi3Instance fmi3InstantiateCoSimulationTYPE(
+    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible,
+    fmi3Boolean loggingOn, fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
+    const fmi3ValueReference requiredIntermediateVariables[], size_t nRequiredIntermediateVariables,
+    fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage,
+    fmi3IntermediateUpdateCallback intermediateUpdate);
+typedef void fmi3FreeInstanceTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3EnterInitializationModeTYPE(fmi3Instance instance, fmi3Boolean toleranceDefined,
+                                                   fmi3Float64 tolerance, fmi3Float64 startTime,
+                                                   fmi3Boolean stopTimeDefined, fmi3Float64 stopTime);
+typedef fmi3Status fmi3ExitInitializationModeTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3EnterEventModeTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3TerminateTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3ResetTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3GetFloat64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                                      size_t nValueReferences, fmi3Float64 values[], size_t nValues);
+typedef fmi3Status fmi3GetInt64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                                    size_t nValueReferences, fmi3Int64 values[], size_t nValues);
+typedef fmi3Status fmi3SetFloat64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
+                                      size_t nValueReferences, const fmi3Float64 values[], size_t nValues);
+typedef fmi3Status fmi3GetFMUStateTYPE(fmi3Instance instance, fmi3FMUState *FMUState);
+typedef fmi3Status fmi3SetFMUStateTYPE(fmi3Instance instance, fmi3FMUState FMUState);
+typedef fmi3Status fmi3FreeFMUStateTYPE(fmi3Instance instance, fmi3FMUState *FMUState);
+typedef fmi3Status fmi3SerializedFMUStateSizeTYPE(fmi3Instance instance, fmi3FMUState FMUState, size_t *size);
+typedef fmi3Status fmi3SerializeFMUStateTYPE(fmi3Instance instance, fmi3FMUState FMUState,
+                                             fmi3Byte serializedState[], size_t size);
+typedef fmi3Status fmi3DeserializeFMUStateTYPE(fmi3Instance instance, const fmi3Byte serializedState[],
+                                               size_t size, fmi3FMUState *FMUState);
+typedef fmi3Status fmi3UpdateDiscreteStatesTYPE(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
+                                                fmi3Boolean *terminateSimulation,
+                                                fmi3Boolean *nominalsOfContinuousStatesChanged,
+                                                fmi3Boolean *valuesOfContinuousStatesChanged,
+                                                fmi3Boolean *nextEventTimeDefined, fmi3Float64 *nextEventTime);
+typedef fmi3Status fmi3EnterContinuousTimeModeTYPE(fmi3Instance instance);
+typedef fmi3Status fmi3SetTimeTYPE(fmi3Instance instance, fmi3Float64 time);
+typedef fmi3Status fmi3SetContinuousStatesTYPE(fmi3Instance instance, const fmi3Float64 continuousStates[],
+                                               size_t nContinuousStates);
+typedef fmi3Status fmi3GetContinuousStateDerivativesTYPE(fmi3Instance instance, fmi3Float64 derivatives[],
+                                                         size_t nContinuousStates);
+typedef fmi3Status fmi3GetEventIndicatorsTYPE(fmi3Instance instance, fmi3Float64 eventIndicators[],
+                                              size_t nEventIndicators);
+typedef fmi3Status fmi3GetContinuousStatesTYPE(fmi3Instance instance, fmi3Float64 continuousStates[],
+                                               size_t nContinuousStates);
+typedef fmi3Status fmi3GetNumberOfContinuousStatesTYPE(fmi3Instance instance, size_t *nContinuousStates);
+typedef fmi3Status fmi3DoStepTYPE(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
+                                  fmi3Float64 communicationStepSize, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
+                                  fmi3Boolean *eventHandlingNeeded, fmi3Boolean *terminateSimulation,
+                                  fmi3Boolean *earlyReturn, fmi3Float64 *lastSuccessfulTime);
+
+/* The exports have the standard's signatures (a mismatch does not compile). */
+#define SAME(name) static name##TYPE *const same_##name __attribute__((unused)) = name;
+SAME(fmi3GetVersion)
+SAME(fmi3InstantiateModelExchange)
+SAME(fmi3InstantiateCoSimulation)
+SAME(fmi3FreeInstance)
+SAME(fmi3EnterInitializationMode)
+SAME(fmi3ExitInitializationMode)
+SAME(fmi3EnterEventMode)
+SAME(fmi3Terminate)
+SAME(fmi3Reset)
+SAME(fmi3GetFloat64)
+SAME(fmi3GetInt64)
+SAME(fmi3SetFloat64)
+SAME(fmi3GetFMUState)
+SAME(fmi3SetFMUState)
+SAME(fmi3FreeFMUState)
+SAME(fmi3SerializedFMUStateSize)
+SAME(fmi3SerializeFMUState)
+SAME(fmi3DeserializeFMUState)
+SAME(fmi3UpdateDiscreteStates)
+SAME(fmi3EnterContinuousTimeMode)
+SAME(fmi3SetTime)
+SAME(fmi3SetContinuousStates)
+SAME(fmi3GetContinuousStateDerivatives)
+SAME(fmi3GetEventIndicators)
+SAME(fmi3GetContinuousStates)
+SAME(fmi3GetNumberOfContinuousStates)
+SAME(fmi3DoStep)
+
+_Static_assert(sizeof(fmi3Status) == sizeof(int), "fmi3Status is an int-sized enum");
+
+#define LOAD(name)                                                          \
+    name##TYPE *p_##name = (name##TYPE *)dlsym(lib, #name);                 \
+    if (!p_##name) {                                                        \
+        fprintf(stderr, "missing symbol %s\n", #name);                      \
+        return 2;                                                           \
+    }
+
+#define CHECK(cond)                                                         \
+    if (!(cond)) {                                                          \
+        fprintf(stderr, "check failed, line %d: %s\n", __LINE__, #cond);    \
+        return 1;                                                           \
+    }
+
+static int n_errors_logged = 0;
+
+static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
+    (void)env;
+    fprintf(stderr, "[%s] (status %d): %s\n", category, (int)status, message);
+    if (status >= fmi3Error) n_errors_logged++;
+}
+
+int main(int argc, char **argv) {
+    if (argc != 10) {
+        fprintf(stderr, "usage: fmi3_smoke LIBRARY TOKEN and 7 value references\n");
+        return 2;
+    }
+    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
+    if (!lib) {
+        fprintf(stderr, "dlopen: %s\n", dlerror());
+        return 2;
+    }
+    const char *token = argv[2];
+    fmi3ValueReference out_vr[3];
+    for (int i = 0; i < 3; i++) out_vr[i] = (fmi3ValueReference)strtoul(argv[3 + i], NULL, 10);
+    fmi3ValueReference vr_mode = (fmi3ValueReference)strtoul(argv[6], NULL, 10);
+    fmi3ValueReference par_vr[3];
+    for (int i = 0; i < 3; i++) par_vr[i] = (fmi3ValueReference)strtoul(argv[7 + i], NULL, 10);
+
+    LOAD(fmi3GetVersion)
+    LOAD(fmi3InstantiateModelExchange)
+    LOAD(fmi3InstantiateCoSimulation)
+    LOAD(fmi3FreeInstance)
+    LOAD(fmi3EnterInitializationMode)
+    LOAD(fmi3ExitInitializationMode)
+    LOAD(fmi3Terminate)
+    LOAD(fmi3GetFloat64)
+    LOAD(fmi3GetInt64)
+    LOAD(fmi3SetFloat64)
+    LOAD(fmi3GetFMUState)
+    LOAD(fmi3SetFMUState)
+    LOAD(fmi3FreeFMUState)
+    LOAD(fmi3SerializedFMUStateSize)
+    LOAD(fmi3SerializeFMUState)
+    LOAD(fmi3DeserializeFMUState)
+    LOAD(fmi3UpdateDiscreteStates)
+    LOAD(fmi3EnterContinuousTimeMode)
+    LOAD(fmi3GetContinuousStateDerivatives)
+    LOAD(fmi3GetNumberOfContinuousStates)
+    LOAD(fmi3DoStep)
+
+    CHECK(strcmp(p_fmi3GetVersion(), "3.0") == 0);
+
+    /* Refusals: wrong token, Event Mode in Co-Simulation. */
+    CHECK(p_fmi3InstantiateCoSimulation("bad", "{not-the-token}", NULL, false, false, false, false, NULL, 0, NULL,
+                                        logger, NULL) == NULL);
+    CHECK(p_fmi3InstantiateCoSimulation("ev", token, NULL, false, false, true, false, NULL, 0, NULL, logger, NULL) ==
+          NULL);
+    CHECK(n_errors_logged == 2);
+
+    fmi3Instance a = p_fmi3InstantiateCoSimulation("a", token, NULL, false, false, false, false, NULL, 0, NULL,
+                                                   logger, NULL);
+    CHECK(a != NULL);
+    /* Fig. 4: eps_x = 0.5 (L_x = 100 m, H = 50 m), Xi = 10 (xi = Xi g / eps_x). */
+    fmi3Float64 par[3] = {100.0, 50.0, 10.0 * 9.81 / 0.5};
+    CHECK(p_fmi3SetFloat64(a, par_vr, 3, par, 3) == fmi3OK);
+    CHECK(p_fmi3EnterInitializationMode(a, false, 0.0, 0.0, false, 0.0) == fmi3OK);
+    CHECK(p_fmi3ExitInitializationMode(a) == fmi3OK);
+
+    const double h = 0.01, t_end = 10.0 * sqrt(100.0 / 9.81);
+    double t = 0.0, t_saved = 0.0;
+    int steps = 0;
+    fmi3FMUState saved = NULL;
+    while (t + h <= t_end) {
+        fmi3Boolean event = true, terminate = true, early = true;
+        fmi3Float64 last = -1.0;
+        CHECK(p_fmi3DoStep(a, t, h, false, &event, &terminate, &early, &last) == fmi3OK);
+        CHECK(!event && !terminate && !early && last == t + h);
+        t += h;
+        steps++;
+        if (steps == 1000) {
+            CHECK(p_fmi3GetFMUState(a, &saved) == fmi3OK);
+            t_saved = t;
+        }
+    }
+    fmi3Float64 out[3];
+    fmi3Int64 mode;
+    CHECK(p_fmi3GetFloat64(a, out_vr, 3, out, 3) == fmi3OK);
+    CHECK(p_fmi3GetInt64(a, &vr_mode, 1, &mode, 1) == fmi3OK);
+    printf("steps %d\nt %.17g\nx_c %.17g\nu_c %.17g\nsemi_length %.17g\nmode %lld\n", steps, t, out[0], out[1],
+           out[2], (long long)mode);
+
+    size_t size = 0;
+    CHECK(p_fmi3SerializedFMUStateSize(a, saved, &size) == fmi3OK);
+    fmi3Byte *bytes = malloc(size);
+    CHECK(bytes != NULL);
+    CHECK(p_fmi3SerializeFMUState(a, saved, bytes, size) == fmi3OK);
+    CHECK(p_fmi3FreeFMUState(a, &saved) == fmi3OK && saved == NULL);
+    fmi3Instance b = p_fmi3InstantiateCoSimulation("b", token, NULL, false, false, false, false, NULL, 0, NULL,
+                                                   logger, NULL);
+    CHECK(b != NULL);
+    fmi3FMUState restored = NULL;
+    CHECK(p_fmi3DeserializeFMUState(b, bytes, size, &restored) == fmi3OK);
+    CHECK(p_fmi3SetFMUState(b, restored) == fmi3OK);
+    CHECK(p_fmi3FreeFMUState(b, &restored) == fmi3OK);
+    free(bytes);
+    double tb = t_saved;
+    while (tb + h <= t_end) {
+        fmi3Boolean event, terminate, early;
+        fmi3Float64 last;
+        CHECK(p_fmi3DoStep(b, tb, h, false, &event, &terminate, &early, &last) == fmi3OK);
+        tb += h;
+    }
+    fmi3Float64 out_b[3];
+    CHECK(p_fmi3GetFloat64(b, out_vr, 3, out_b, 3) == fmi3OK);
+    CHECK(memcmp(out, out_b, sizeof out) == 0);
+    printf("replay bit-exact\n");
+    CHECK(p_fmi3Terminate(a) == fmi3OK);
+    p_fmi3FreeInstance(a);
+    p_fmi3FreeInstance(b);
+
+    /* Model Exchange: six states, the series' hand-over as a time event, finite derivatives at t = 0. */
+    fmi3Instance m = p_fmi3InstantiateModelExchange("m", token, NULL, false, false, NULL, logger);
+    CHECK(m != NULL);
+    size_t nx = 0;
+    CHECK(p_fmi3GetNumberOfContinuousStates(m, &nx) == fmi3OK && nx == 6);
+    CHECK(p_fmi3EnterInitializationMode(m, false, 0.0, 0.0, false, 0.0) == fmi3OK);
+    CHECK(p_fmi3ExitInitializationMode(m) == fmi3OK);
+    fmi3Boolean need, term, nominals, values, defined;
+    fmi3Float64 next = 0.0;
+    CHECK(p_fmi3UpdateDiscreteStates(m, &need, &term, &nominals, &values, &defined, &next) == fmi3OK);
+    CHECK(!need && !term && defined && next > 0.0);
+    CHECK(p_fmi3EnterContinuousTimeMode(m) == fmi3OK);
+    fmi3Float64 dx[6];
+    CHECK(p_fmi3GetContinuousStateDerivatives(m, dx, 6) == fmi3OK);
+    for (int i = 0; i < 6; i++) CHECK(isfinite(dx[i]));
+    CHECK(dx[1] > 0.0);
+    printf("handover %.17g\n", next);
+    p_fmi3FreeInstance(m);
+    dlclose(lib);
+    return 0;
+}

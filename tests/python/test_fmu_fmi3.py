@@ -1,0 +1,157 @@
+"""The FMI 3.0 archive: FMPy validates it and simulates both interfaces; its results equal the FMI
+2.0 FMU's (Co-Simulation bit-identical, the same integrator on the same instance core; Model
+Exchange to the CVode tolerance); the description declares what is unsupported; the low-level
+API refuses what the FMU does not provide and serializes states as FMI 2.0 does."""
+
+import ctypes
+import math
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description, simulate_fmu
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi3 import FMU3Slave
+from fmpy.validation import validate_fmu
+
+from conftest import ROOT
+
+FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
+REALS = ["x_c", "u_c", "semi_length", "semi_width", "front", "rear", "peak_depth", "g", "g_dot", "f", "f_dot"]
+
+
+@pytest.fixture(scope="module")
+def md3(fmu3_path):
+    return read_model_description(fmu3_path)
+
+
+def test_fmpy_validation_finds_no_problem(fmu3_path):
+    assert validate_fmu(fmu3_path) == []
+
+
+def test_archive_holds_the_fmi_3_description_and_the_same_library(fmu3_path, fmu_path):
+    with zipfile.ZipFile(fmu3_path) as z3, zipfile.ZipFile(fmu_path) as z2:
+        names = set(z3.namelist())
+        assert {"modelDescription.xml", "binaries/x86_64-linux/avalanche_simsol.so", "documentation/index.html"} <= names
+        assert z3.read("modelDescription.xml") == (ROOT / "fmu" / "modelDescription.fmi3.xml").read_bytes()
+        assert z3.read("binaries/x86_64-linux/avalanche_simsol.so") == z2.read("binaries/linux64/avalanche_simsol.so")
+
+
+def test_description_declares_both_interfaces_units_types_and_what_is_unsupported(md3, model_description):
+    assert md3.fmiVersion == "3.0"
+    cs, me = md3.coSimulation, md3.modelExchange
+    assert cs.modelIdentifier == me.modelIdentifier == "avalanche_simsol"
+    assert not cs.hasEventMode and not cs.mightReturnEarlyFromDoStep and not cs.providesIntermediateUpdate
+    assert not me.needsCompletedIntegratorStep
+    assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
+    assert md3.instantiationToken != model_description.guid
+    names = {v.name: v for v in md3.modelVariables}
+    assert [v.name for v in md3.modelVariables] == [v.name for v in model_description.modelVariables]
+    assert names["slope"].type == "Float64" and names["slope"].unit == "rad" and names["slope"].displayUnit == "deg"
+    assert names["max_steps"].type == "Int32" and names["method"].type == "Enumeration"
+    assert names["mode"].declaredType.name == "Mode"
+    assert len(md3.eventIndicators) == 4 and len(md3.derivatives) == 6
+    assert {u.name for u in md3.unitDefinitions} == {u.name for u in model_description.unitDefinitions}
+
+
+@pytest.mark.parametrize("start", [{}, FIG4], ids=["default", "fig4"])
+def test_co_simulation_is_bit_identical_to_fmi_2(fmu_path, fmu3_path, start):
+    a = simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values=start, output=REALS + ["mode", "events"])
+    b = simulate_fmu(fmu3_path, fmi_type="CoSimulation", start_values=start, output=REALS + ["mode", "events"])
+    assert np.array_equal(a["time"], b["time"])
+    for n in REALS + ["mode", "events"]:
+        assert np.array_equal(a[n], b[n]), n
+
+
+@pytest.mark.parametrize("start", [{}, FIG4], ids=["default", "fig4"])
+def test_model_exchange_equals_fmi_2_to_the_cvode_tolerance(fmu_path, fmu3_path, start):
+    kw = dict(fmi_type="ModelExchange", solver="CVode", relative_tolerance=1e-10, start_values=start, output_interval=0.5)
+    a = simulate_fmu(fmu_path, output=REALS + ["mode", "events"], **kw)
+    b = simulate_fmu(fmu3_path, output=REALS + ["mode", "events"], **kw)
+    grid = lambda r: {round(t / 0.5): row for t, row in zip(r["time"], r) if abs(t - round(t / 0.5) * 0.5) < 1e-9}
+    ga, gb = grid(a), grid(b)
+    assert sorted(ga) == sorted(gb)
+    for n in REALS:
+        scale = max(1.0, float(np.max(np.abs(a[n]))))
+        worst = max(abs(float(ga[k][n]) - float(gb[k][n])) for k in ga) / scale
+        assert worst < 1e-8, f"{n}: {worst:.3e}"
+    assert list(a["mode"]) == list(b["mode"]) and a["events"][-1] == b["events"][-1]
+
+
+def slave(md3, unzipdir3, name):
+    s = FMU3Slave(guid=md3.instantiationToken, unzipDirectory=unzipdir3, modelIdentifier=md3.coSimulation.modelIdentifier, instanceName=name)
+    return s
+
+
+@pytest.fixture(scope="module")
+def unzipdir3(fmu3_path, tmp_path_factory):
+    from fmpy import extract
+
+    return extract(fmu3_path, unzipdir=str(tmp_path_factory.mktemp("fmu3")))
+
+
+def test_event_mode_is_refused_at_instantiation(md3, unzipdir3):
+    s = slave(md3, unzipdir3, "evmode")
+    with pytest.raises(Exception):
+        s.instantiate(eventModeUsed=True)
+    s.freeLibrary()
+
+
+def test_serialized_state_replays_bit_exactly_and_foreign_bytes_are_refused(md3, unzipdir3):
+    vr = {v.name: v.valueReference for v in md3.modelVariables}
+    s = slave(md3, unzipdir3, "ser")
+    s.instantiate()
+    s.setFloat64([vr["release_height"], vr["voellmy_xi"]], [FIG4["release_height"], FIG4["voellmy_xi"]])
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    t = 0.0
+    for _ in range(50):
+        s.doStep(t, 0.1)
+        t += 0.1
+    state = s.getFMUState()
+    t_saved = t
+    data = s.serializeFMUState(state)
+    s.freeFMUState(state)
+    for _ in range(50):
+        s.doStep(t, 0.1)
+        t += 0.1
+    expected = s.getFloat64([vr[n] for n in REALS])
+    other = slave(md3, unzipdir3, "ser2")
+    other.instantiate()
+    restored = other.deserializeFMUState(data)
+    other.setFMUState(restored)
+    other.freeFMUState(restored)
+    t = t_saved
+    for _ in range(50):
+        other.doStep(t, 0.1)
+        t += 0.1
+    assert other.getFloat64([vr[n] for n in REALS]) == expected
+    bad = bytearray(data)
+    bad[12] ^= 0xFF  # another FMU's token
+    with pytest.raises(FMICallException):
+        other.deserializeFMUState(bytes(bad))
+    other.freeInstance()
+    s.freeInstance()
+
+
+def test_refused_calls_say_why_and_types_of_other_widths_have_no_variables(md3, unzipdir3):
+    vr = {v.name: v.valueReference for v in md3.modelVariables}
+    s = slave(md3, unzipdir3, "refuse")
+    s.instantiate()
+    c = s.component
+    # An Int32 variable is not a Float64 one, and Enumerations are read with fmi3GetInt64.
+    with pytest.raises(FMICallException):
+        s.getFloat64([vr["max_steps"]])
+    s.reset()
+    assert list(s.getInt64([vr["method"]])) == [2]
+    with pytest.raises(FMICallException):
+        s.getFloat32([vr["x_c"]])
+    s.reset()
+    with pytest.raises(FMICallException):
+        s.fmi3EnterConfigurationMode(c)
+    s.reset()
+    s.enterInitializationMode()
+    s.exitInitializationMode()
+    with pytest.raises(FMICallException):
+        s.fmi3EnterEventMode(c)  # no Event Mode in Co-Simulation
+    s.freeInstance()
