@@ -153,17 +153,48 @@ fn state_variable(k: usize) -> Option<&'static Variable> {
     state_variables().nth(k)
 }
 
+/// The FMI 3.0 type of a Real variable with a unit: `(name, unit, display unit)`, the name the
+/// unit's, with the display unit after a colon when there is one.
+fn float_type(v: &Variable) -> Option<(String, String, Option<&'static str>)> {
+    let u = v.unit.as_ref()?;
+    let name = match v.display_unit {
+        Some(d) => format!("{u}:{d}"),
+        None => u.clone(),
+    };
+    Some((name, u.clone(), v.display_unit))
+}
+
+/// Every FMI 3.0 Float64Type the variables use, in table order.
+fn float_types() -> Vec<(String, String, Option<&'static str>)> {
+    let mut out: Vec<(String, String, Option<&'static str>)> = Vec::new();
+    for t in variables().iter().filter(|v| v.ty == VarType::Real).filter_map(float_type) {
+        if !out.iter().any(|o| o.0 == t.0) {
+            out.push(t);
+        }
+    }
+    out
+}
+
 /// The type-specific attributes of a variable.
 fn attributes(v: &Variable, version: Version) -> String {
     let mut a = String::new();
     if let VarType::Enumeration(e) = v.ty {
         let _ = write!(a, " declaredType=\"{}\"", esc(&e.name()));
     }
-    if let Some(u) = &v.unit {
-        let _ = write!(a, " unit=\"{}\"", esc(u));
-    }
-    if let Some(d) = v.display_unit {
-        let _ = write!(a, " displayUnit=\"{}\"", esc(d));
+    match (version, float_type(v)) {
+        // FMI 3.0: the unit by a declared Float64Type (as the Reference FMUs do), which every
+        // importer reads.
+        (Version::Fmi3, Some(t)) => {
+            let _ = write!(a, " declaredType=\"{}\"", esc(&t.0));
+        }
+        _ => {
+            if let Some(u) = &v.unit {
+                let _ = write!(a, " unit=\"{}\"", esc(u));
+            }
+            if let Some(d) = v.display_unit {
+                let _ = write!(a, " displayUnit=\"{}\"", esc(d));
+            }
+        }
     }
     if let Some(r) = v.range {
         let (lo, hi) = match v.ty {
@@ -288,6 +319,12 @@ fn document(version: Version, token: &str) -> String {
         x.push_str("    </Unit>\n");
     }
     x.push_str("  </UnitDefinitions>\n  <TypeDefinitions>\n");
+    if version == Version::Fmi3 {
+        for (name, unit, display) in float_types() {
+            let d = display.map_or(String::new(), |d| format!(" displayUnit=\"{}\"", esc(d)));
+            let _ = writeln!(x, "    <Float64Type name=\"{}\" unit=\"{}\"{d}/>", esc(&name), esc(&unit));
+        }
+    }
     for e in EnumType::all() {
         let item = |name: &str, value: i32, desc: &str| {
             let d = if desc.is_empty() { String::new() } else { format!(" description=\"{}\"", esc(desc)) };

@@ -47,7 +47,10 @@ def test_description_declares_both_interfaces_units_types_and_what_is_unsupporte
     assert md3.instantiationToken != model_description.guid
     names = {v.name: v for v in md3.modelVariables}
     assert [v.name for v in md3.modelVariables] == [v.name for v in model_description.modelVariables]
-    assert names["slope"].type == "Float64" and names["slope"].unit == "rad" and names["slope"].displayUnit == "deg"
+    # Units by declared Float64Types (what FMI 3 importers such as fmi-sim read).
+    slope = names["slope"].declaredType
+    assert names["slope"].type == "Float64" and slope.unit == "rad" and slope.displayUnit == "deg"
+    assert names["der(g)"].declaredType.unit == "1/s"
     assert names["max_steps"].type == "Int32" and names["method"].type == "Enumeration"
     assert names["mode"].declaredType.name == "Mode"
     assert len(md3.eventIndicators) == 4 and len(md3.derivatives) == 6
