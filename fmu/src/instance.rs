@@ -613,34 +613,41 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// The continuous view now: the run, or the provisional one before it exists.
-    fn continuous_view(&self) -> Result<Continuous, String> {
-        Ok(self.view()?.continuous())
+    /// `f` of the continuous view now: the run's (borrowed: this is the integrator's inner loop),
+    /// or the provisional one before it exists.
+    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous) -> R) -> Result<R, String> {
+        match &self.model.run {
+            Run::Me(c) => Ok(f(c)),
+            _ => Ok(f(&self.view()?.continuous())),
+        }
     }
 
     pub fn get_continuous_states(&self, out: &mut [f64]) -> Result<Status, String> {
         Self::check_len(out.len(), STATES.len(), "the state vector")?;
-        let c = self.continuous_view()?;
-        for (o, s) in out.iter_mut().zip(STATES) {
-            *o = c.state()[s.index];
-        }
+        self.with_continuous(|c| {
+            for (o, s) in out.iter_mut().zip(STATES) {
+                *o = c.state()[s.index];
+            }
+        })?;
         Ok(Status::Ok)
     }
 
     pub fn get_derivatives(&self, out: &mut [f64]) -> Result<Status, String> {
         Self::check_len(out.len(), STATES.len(), "the derivative vector")?;
-        let c = self.continuous_view()?;
-        let d = c.derivatives();
-        let ts = self.time_scale();
-        for (o, s) in out.iter_mut().zip(STATES) {
-            *o = d[s.index] / ts;
-        }
-        if out.iter().any(|v| !v.is_finite()) {
+        let finite = self.with_continuous(|c| {
+            let d = c.derivatives();
+            let ts = c.params().scales.time();
+            for (o, s) in out.iter_mut().zip(STATES) {
+                *o = d[s.index] / ts;
+            }
+            out.iter().all(|v| v.is_finite()).then_some(()).ok_or(*c.state())
+        })?;
+        if let Err(y) = finite {
             return Err(format!(
                 "the derivatives at time {} s and the states set, {:?}, are not finite: the importer's integrator \
                  left the states the model is defined at (reduce its step size or tolerance)",
                 self.model.time,
-                c.state().as_slice()
+                y.as_slice()
             ));
         }
         Ok(Status::Ok)
@@ -648,7 +655,7 @@ impl Instance {
 
     pub fn get_event_indicators(&self, out: &mut [f64]) -> Result<Status, String> {
         Self::check_len(out.len(), INDICATORS.len(), "the event indicator vector")?;
-        let z = self.continuous_view()?.indicators();
+        let z = self.with_continuous(Continuous::indicators)?;
         out.copy_from_slice(&z);
         if z.iter().any(|v| !v.is_finite()) {
             return Err(format!("the event indicators at time {} s are not finite: {z:?}", self.model.time));
