@@ -183,17 +183,45 @@ enum View {
     Me(Continuous),
 }
 
+/// A run, borrowed.
+#[derive(Clone, Copy)]
+enum ViewRef<'a> {
+    Cs(&'a Simulation),
+    Me(&'a Continuous),
+}
+
 impl View {
-    fn record(&self) -> Record {
+    fn as_ref(&self) -> ViewRef<'_> {
         match self {
-            View::Cs(sim) => Record::of(sim),
-            View::Me(c) => c.record(),
+            View::Cs(sim) => ViewRef::Cs(sim),
+            View::Me(c) => ViewRef::Me(c),
         }
     }
     fn continuous(&self) -> Continuous {
         match self {
             View::Cs(sim) => Continuous::from_simulation(sim),
             View::Me(c) => *c,
+        }
+    }
+}
+
+impl ViewRef<'_> {
+    fn record(self) -> Record {
+        match self {
+            ViewRef::Cs(sim) => Record::of(sim),
+            ViewRef::Me(c) => c.record(),
+        }
+    }
+    fn derivatives(self) -> avalanche_simsol::model::State {
+        match self {
+            ViewRef::Cs(sim) => Continuous::from_simulation(sim).derivatives(),
+            ViewRef::Me(c) => c.derivatives(),
+        }
+    }
+    fn indicators(self) -> [f64; 4] {
+        match self {
+            ViewRef::Cs(sim) => Continuous::from_simulation(sim).indicators(),
+            ViewRef::Me(c) => c.indicators(),
         }
     }
 }
@@ -423,26 +451,35 @@ impl Instance {
     /// Reads variables as numbers (the caller converts them to the C type of `access`). No
     /// computed Real leaves with success unless it is finite.
     pub fn get(&self, access: Access, vrs: &[u32], out: &mut dyn FnMut(usize, f64)) -> Result<Status, String> {
-        let mut view = None;
+        // The record, derivatives and indicators, each computed once per call when first needed,
+        // from the run in place (or a provisional one before it exists).
+        let mut provisional = None;
+        let mut view: Option<ViewRef> = match &self.model.run {
+            Run::Cs(sim) => Some(ViewRef::Cs(sim)),
+            Run::Me(c) => Some(ViewRef::Me(c)),
+            Run::None => None,
+        };
+        let mut record = None;
+        let mut rates = None;
+        let mut indicators = None;
         for (k, &vr) in vrs.iter().enumerate() {
             let var = self.variable(vr, access)?;
+            if let Role::Setting(spec) = var.role {
+                out(k, self.model.settings.get(spec.id));
+                continue;
+            }
+            if view.is_none() {
+                view = Some(provisional.insert(self.view()?).as_ref());
+            }
+            let Some(v) = view else { continue };
             let value = match var.role {
-                Role::Setting(spec) => {
-                    out(k, self.model.settings.get(spec.id));
-                    continue;
+                Role::Output { output, .. } => (output.value)(record.get_or_insert_with(|| v.record())).number(),
+                Role::Derivative(s) => {
+                    let d = rates.get_or_insert_with(|| v.derivatives());
+                    d[STATES[s].index] / self.time_scale()
                 }
-                _ => {
-                    if view.is_none() {
-                        view = Some(self.view()?);
-                    }
-                    let Some(view) = view.as_ref() else { continue };
-                    match var.role {
-                        Role::Output { output, .. } => (output.value)(&view.record()).number(),
-                        Role::Derivative(s) => view.continuous().derivatives()[STATES[s].index] / self.time_scale(),
-                        Role::Indicator(i) => view.continuous().indicators()[i],
-                        Role::Setting(_) => continue,
-                    }
-                }
+                Role::Indicator(i) => indicators.get_or_insert_with(|| v.indicators())[i],
+                Role::Setting(_) => continue,
             };
             if !value.is_finite() {
                 return Err(format!(
