@@ -826,6 +826,20 @@ mod tests {
     }
 
     #[test]
+    fn a_state_output_is_settable_in_continuous_time_mode_only() {
+        let mut i = initialized(Interface::Fmi2Me);
+        let e = i.set(Access::Float64, &[vr("g")], &|_| 1.5).unwrap_err();
+        assert!(e.contains("`g` is an output"), "{e}");
+        i.model.state = MachineState::ContinuousTimeMode;
+        assert_eq!(i.set(Access::Float64, &[vr("g")], &|_| 1.5), Ok(Status::Ok));
+        let Run::Me(c) = i.model.run else { panic!() };
+        assert_eq!(c.state()[avalanche_simsol::model::G], 1.5);
+        assert!(i.set(Access::Float64, &[vr("g")], &|_| f64::NAN).unwrap_err().contains("not a finite state"));
+        let mut cs = initialized(Interface::Fmi2Cs);
+        assert!(cs.set(Access::Float64, &[vr("g")], &|_| 1.5).unwrap_err().contains("`g` is an output"));
+    }
+
+    #[test]
     fn a_state_restored_from_another_interface_is_refused() {
         let mut m = initialized(Interface::Fmi2Cs).model;
         m.interface = Interface::Fmi2Me;

@@ -144,13 +144,23 @@ def test_explicit_euler_follows_co_simulation_to_its_first_order_on_the_default_
     assert me["g_dot"][-1] == 0.0  # stuck: g' held at 0 by the derivatives
 
 
+THRESHOLD = {"slope": math.atan(0.5 * (math.tan(math.radians(35)) + math.tan(math.radians(25)))) + 1e-4}
+
+
 def test_cvode_copes_near_the_friction_threshold_where_the_start_stays_stiff(fmu_path):
     # tan(slope) just above the mean bed friction: u_c stays small and C/u_c large all run long.
-    slope = math.atan(0.5 * (math.tan(math.radians(35)) + math.tan(math.radians(25)))) + 1e-4
-    start = {"slope": slope}
-    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values=start, relative_tolerance=1e-10, output=["x_c"])
-    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", start_values=start, relative_tolerance=1e-10, output=["x_c"])
+    cs = simulate_fmu(fmu_path, fmi_type="CoSimulation", start_values=THRESHOLD, relative_tolerance=1e-10, output=["x_c"])
+    me = simulate_fmu(fmu_path, fmi_type="ModelExchange", start_values=THRESHOLD, relative_tolerance=1e-10, output=["x_c"])
     assert me["x_c"][-1] == pytest.approx(cs["x_c"][-1], rel=1e-6)
+
+
+def test_explicit_euler_near_the_friction_threshold_gives_finite_numbers_or_an_error_never_nan(fmu_path):
+    try:
+        r = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="Euler", start_values=THRESHOLD, output=["x_c", "f_dot"])
+    except FMICallException as e:
+        assert e.status == ERROR
+        return
+    assert np.all(np.isfinite(r["x_c"])) and np.all(np.isfinite(r["f_dot"]))
 
 
 # --- the Model Exchange state machine (FMI 2.0.4, 3.2.3) -----------------------------------------
