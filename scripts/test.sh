@@ -22,8 +22,8 @@ echo "== zenohd 1.10.2 (the production Zenoh router, TCP only) into target/tools
 cargo install --quiet --locked zenohd@1.10.2 --root target/tools --no-default-features --features zenoh/transport_tcp
 export ZENOHD="$PWD/target/tools/bin/zenohd"
 
-echo "== FMU: build and package target/fmu/avalanche_simsol.fmu"
+echo "== FMU: build and package target/fmu/avalanche_simsol.fmu (FMI 2.0) and avalanche_simsol_fmi3.fmu (FMI 3.0)"
 scripts/build-fmu.sh
 
-echo "== Python: pytest (FMPy against native runs, the C ABI program, Zenoh subscribers, study smoke)"
+echo "== Python: pytest (FMPy: both FMU versions and interfaces against native runs, the C ABI programs, Zenoh subscribers, study smoke)"
 .venv/bin/python -m pytest -q tests/python

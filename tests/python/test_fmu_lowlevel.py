@@ -538,6 +538,17 @@ def test_a_step_past_stop_time_is_an_error(make_fmu):
     assert "tolerance = 2" in f.last_message()
 
 
+def test_a_step_that_needs_more_than_max_steps_is_an_error_that_says_what_to_do(make_fmu):
+    f = make_fmu()
+    f.set(max_steps=5)
+    f.init()
+    fails(ERROR, f.slave.doStep, 0.0, 60.0)
+    msg = f.last_message()
+    assert "stopped after 5 integrator steps" in msg and "raise `max_steps`" in msg, msg
+    # The instance keeps what it reached, readable in the error state.
+    assert math.isfinite(f.get("x_c"))
+
+
 def test_start_time_after_release_continues_the_run(make_fmu):
     a = make_fmu().init()
     run(a, 0.5, 40)
