@@ -293,25 +293,16 @@ impl Continuous {
         }
     }
 
-    /// Changes the slope, bed friction or drag from now on. The derivatives change at once; the
-    /// modes are decided afresh at the next event (the indicators show when one is due). An
-    /// early-time series belongs to the old coefficients: after its start it ends (the importer's
-    /// state goes on under the right-hand side); at its very start it starts again, or not at all.
-    pub fn set_tunables_with(&mut self, tunables: Tunables, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
+    /// Changes the slope, bed friction or drag from now on: the derivatives of a moving pile
+    /// change at once; the modes are decided afresh at the next event (the indicators show when
+    /// one is due). An early-time series keeps the coefficients of its start until its hand-over
+    /// or the next event, where it ends at its state then, or, at the very instant of its start,
+    /// starts again with the new coefficients (or not at all).
+    pub fn set_tunables_with(&mut self, tunables: Tunables) -> Result<(), SimError> {
         tunables.validate(self.params.phi)?;
-        if tunables == self.params.tunables {
-            return Ok(());
-        }
-        self.params.tunables = tunables;
-        self.coef = Coefficients::new(&self.params);
-        if let Regime::Series(s) = self.phase {
-            if self.t > s.t0 {
-                self.phase = Regime::Moving;
-            } else {
-                self.motion = Motion::Rest;
-                self.phase = Regime::Still;
-                self.start(on_event);
-            }
+        if tunables != self.params.tunables {
+            self.params.tunables = tunables;
+            self.coef = Coefficients::new(&self.params);
         }
         Ok(())
     }
@@ -322,6 +313,7 @@ impl Continuous {
     /// the states changed.
     pub fn update(&mut self, on_event: &mut dyn FnMut(&Event)) -> bool {
         let before = self.y;
+        let inputs_changed = self.params.tunables != self.event_tunables;
         if let Regime::Series(s) = self.phase {
             let t_end = s.t0 + s.t_handover;
             if self.t >= t_end - TIME_EVENT_SLACK * t_end.abs() {
@@ -330,6 +322,14 @@ impl Continuous {
                 }
                 self.phase = Regime::Moving;
                 self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
+            } else if inputs_changed && self.t > s.t0 {
+                // The series belongs to the old coefficients: it ends at its state now.
+                self.y = s.series.eval(self.t - s.t0);
+                self.phase = Regime::Moving;
+            } else if inputs_changed {
+                // At the very instant of the start: it starts again with the new coefficients.
+                self.motion = Motion::Rest;
+                self.phase = Regime::Still;
             }
         }
         match self.phase {
@@ -341,7 +341,7 @@ impl Continuous {
             Regime::Series(_) => {}
             Regime::Moving => {
                 self.apply_switches(on_event);
-                if self.motion == Motion::Moving && self.params.tunables != self.event_tunables && self.y[UC] > 0.0 {
+                if self.motion == Motion::Moving && inputs_changed && self.y[UC] > 0.0 {
                     let old = self.deform;
                     self.deform = switching::modes(&self.coef, &self.y);
                     self.emit_mode_change(old, on_event);
@@ -627,13 +627,13 @@ mod tests {
         let mut c = Continuous::new_with(p, Options::default(), 2.0, &mut |_| {}).unwrap();
         assert_eq!(c.next_time_event(), None);
         let low = Tunables { zeta: 20f64.to_radians(), ..p.tunables };
-        c.set_tunables_with(low, &mut |_| {}).unwrap();
+        c.set_tunables_with(low).unwrap();
         integrate(&mut c, 30.0, 1e-3);
         assert_eq!(c.mode(), Mode::Deposited);
         assert_eq!(c.derivatives(), State::zeros());
         assert!(c.indicators()[2] > 0.0, "a gentle slope keeps it deposited");
         let x = c.state()[XC];
-        c.set_tunables_with(p.tunables, &mut |_| {}).unwrap();
+        c.set_tunables_with(p.tunables).unwrap();
         assert!(c.indicators()[2] < 0.0, "a steep slope is an event");
         c.update(&mut |_| {});
         assert!(matches!(c.mode(), Mode::Extend | Mode::Contract | Mode::Stick), "{:?}", c.mode());

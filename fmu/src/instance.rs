@@ -527,8 +527,7 @@ impl Instance {
                 }
             }
         }
-        let ts = self.time_scale();
-        let Instance { logger, model, .. } = self;
+        let model = &mut self.model;
         match &mut model.run {
             // Co-Simulation: the new inputs must suit the fixed parameters now; they act from the
             // next communication point on.
@@ -536,7 +535,7 @@ impl Instance {
             // Model Exchange: they act at once.
             Run::Me(c) => {
                 let tunables = s.tunables(c.params());
-                c.set_tunables_with(tunables, &mut |e| log_event(logger, e, ts)).map_err(|e| sim_error(&e))?;
+                c.set_tunables_with(tunables).map_err(|e| sim_error(&e))?;
                 let mut y = *c.state();
                 for (i, x) in states {
                     y[i] = x;

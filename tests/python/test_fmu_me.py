@@ -2,7 +2,7 @@
 the six states, and must agree with the Co-Simulation run of the same FMU: every Real output to
 1e-6 of its scale (CVode), the same modes in the same order, the same events at the same times
 within 1e-6 s. Cases: the default experiment, a stick (the paper's Fig. 4), a deposit, a slope
-lowered mid-run. Also the Model Exchange state machine (every call in every reachable state
+lowered mid-run, a deposited pile whose slope steepens again. Also the Model Exchange state machine (every call in every reachable state
 against the standard's table) and the refusals of states and sizes an importer gets wrong."""
 
 import ctypes
@@ -23,12 +23,19 @@ LOWERED = np.array(
     dtype=[("time", float), ("slope", float)],
 )
 
+RESTARTED = np.array(
+    [(0.0, math.radians(40)), (20.0, math.radians(40)), (20.0, math.radians(15)), (40.0, math.radians(15)),
+     (40.0, math.radians(45)), (60.0, math.radians(45))],
+    dtype=[("time", float), ("slope", float)],
+)
+
 # name: (start values, input signal, stop time [s], the mode sequence)
 CASES = {
     "default": ({}, None, 60.0, [2, 4]),
     "stick_fig4": (FIG4, None, 31.9, [2, 4]),
     "deposit": ({"slope": math.radians(25), "initial_speed": 15.0, "voellmy_xi": 500.0}, None, 30.0, [2, 5]),
     "slope_lowered": ({}, LOWERED, 60.0, [2, 4, 5]),
+    "deposited_then_steepened": ({}, RESTARTED, 60.0, [2, 4, 5, 4]),
 }
 
 
@@ -54,7 +61,8 @@ def cs_events(md, unzipdir, case):
     f = Fmu(md, unzipdir, logging_on=True).init(stop=stop, tolerance=1e-10, **start)
     while f.time < stop - 1e-9:
         if signal is not None:
-            f.set(slope=float(signal["slope"][-1] if f.time >= 20.0 - 1e-9 else signal["slope"][0]))
+            # The value after the last jump at or before this communication point.
+            f.set(slope=float(signal["slope"][np.searchsorted(signal["time"], f.time + 1e-9, side="right") - 1]))
         f.step(min(0.5, stop - f.time))
     out = []
     for _, cat, m in f.messages:
