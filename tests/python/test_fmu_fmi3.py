@@ -158,3 +158,136 @@ def test_refused_calls_say_why_and_types_of_other_widths_have_no_variables(md3, 
     with pytest.raises(FMICallException):
         s.fmi3EnterEventMode(c)  # no Event Mode in Co-Simulation
     s.freeInstance()
+
+
+# --- the FMI 3.0 state machines (the "Allowed Function Calls" of each state, FMI 3.0.2) -----------
+
+ME_STATES = ["Instantiated", "Initialization Mode", "Event Mode", "Continuous-Time Mode", "Terminated"]
+CS_STATES = ["Instantiated", "Initialization Mode", "Step Mode", "Terminated"]
+EVALUATED = ["Initialization Mode", "Event Mode", "Continuous-Time Mode", "Terminated"]
+ME_LEGAL = {
+    "enterInitializationMode": ["Instantiated"],
+    "exitInitializationMode": ["Initialization Mode"],
+    "enterEventMode": ["Continuous-Time Mode"],
+    "updateDiscreteStates": ["Event Mode"],
+    "enterContinuousTimeMode": ["Event Mode"],
+    "completedIntegratorStep": ["Continuous-Time Mode"],
+    "setTime": ["Continuous-Time Mode"],
+    "setContinuousStates": ["Continuous-Time Mode"],
+    "getContinuousStateDerivatives": EVALUATED,
+    "getEventIndicators": EVALUATED,
+    "getFloat64": ME_STATES,
+    "setFloat64": ["Instantiated", "Initialization Mode", "Event Mode", "Continuous-Time Mode"],
+    "terminate": ["Event Mode", "Continuous-Time Mode"],
+    "reset": ME_STATES,
+    "doStep": [],
+    "enterStepMode": [],
+}
+CS_LEGAL = {
+    "enterInitializationMode": ["Instantiated"],
+    "exitInitializationMode": ["Initialization Mode"],
+    "doStep": ["Step Mode"],
+    "terminate": ["Step Mode"],
+    "getFloat64": CS_STATES,
+    "setFloat64": ["Instantiated", "Initialization Mode", "Step Mode"],
+    "reset": CS_STATES,
+    "getContinuousStateDerivatives": [],
+    "updateDiscreteStates": [],
+    "enterStepMode": [],
+    "setTime": [],
+}
+
+
+class Inst3:
+    """An FMI 3.0 instance through fmpy's low-level classes, with its log messages."""
+
+    count = 0
+
+    def __init__(self, md3, unzipdir3, me):
+        from fmpy.fmi3 import FMU3Model, fmi3LogMessageCallback
+
+        Inst3.count += 1
+        self.messages = []
+        cls = FMU3Model if me else FMU3Slave
+        self.f = cls(guid=md3.instantiationToken, unzipDirectory=unzipdir3, modelIdentifier="avalanche_simsol", instanceName=f"i3_{Inst3.count}")
+        self.f.instantiate(logMessage=lambda env, status, cat, msg: self.messages.append(msg.decode()))
+        self.me = me
+        self.vr = {v.name: v.valueReference for v in md3.modelVariables}
+
+    def reach(self, state):
+        f = self.f
+        if state == "Instantiated":
+            return
+        f.enterInitializationMode()
+        if state == "Initialization Mode":
+            return
+        f.exitInitializationMode()
+        if state in ("Event Mode", "Step Mode"):
+            return
+        if state == "Continuous-Time Mode":
+            f.updateDiscreteStates()
+            f.enterContinuousTimeMode()
+            return
+        f.terminate()
+
+    def attempt(self, call):
+        f, c = self.f, self.f.component
+        x6 = (ctypes.c_double * 6)()
+        b = lambda: ctypes.byref(ctypes.c_bool())
+        if call in ("enterInitializationMode", "exitInitializationMode", "terminate", "reset", "enterEventMode", "enterContinuousTimeMode"):
+            return getattr(f, call)()
+        if call == "updateDiscreteStates":
+            return f.fmi3UpdateDiscreteStates(c, b(), b(), b(), b(), b(), ctypes.byref(ctypes.c_double()))
+        if call == "completedIntegratorStep":
+            return f.fmi3CompletedIntegratorStep(c, True, b(), b())
+        if call == "setTime":
+            return f.fmi3SetTime(c, 0.1)
+        if call == "setContinuousStates":
+            return f.fmi3SetContinuousStates(c, x6, 6)
+        if call == "getContinuousStateDerivatives":
+            return f.fmi3GetContinuousStateDerivatives(c, x6, 6)
+        if call == "getEventIndicators":
+            return f.fmi3GetEventIndicators(c, (ctypes.c_double * 4)(), 4)
+        if call == "getFloat64":
+            return f.getFloat64([self.vr["x_c"]])
+        if call == "setFloat64":
+            return f.setFloat64([self.vr["slope"]], [math.radians(39)])
+        if call == "enterStepMode":
+            return f.fmi3EnterStepMode(c)
+        if call == "doStep":
+            return f.fmi3DoStep(c, 0.0, 0.1, False, b(), b(), b(), ctypes.byref(ctypes.c_double()))
+        raise AssertionError(call)
+
+
+def check_state_machine(md3, unzipdir3, me, state, call, legal):
+    inst = Inst3(md3, unzipdir3, me)
+    try:
+        inst.reach(state)
+        if state in legal[call]:
+            n = len(inst.messages)
+            inst.attempt(call)
+            assert not any("illegal call" in m for m in inst.messages[n:]), inst.messages
+        else:
+            with pytest.raises(FMICallException) as e:
+                inst.attempt(call)
+            assert e.value.status == 3
+            name = f"fmi3{call[0].upper()}{call[1:]}"
+            assert any(f"{name}: illegal call in state {state}" in m for m in inst.messages), inst.messages
+            # FMI 3.0 has no error state: after the error the instance is Terminated, where
+            # values can be read and the instance reset.
+            inst.f.getFloat64([inst.vr["x_c"]])
+            inst.f.reset()
+    finally:
+        inst.f.freeInstance()
+
+
+@pytest.mark.parametrize("state", ME_STATES)
+@pytest.mark.parametrize("call", list(ME_LEGAL))
+def test_fmi_3_model_exchange_state_machine(md3, unzipdir3, state, call):
+    check_state_machine(md3, unzipdir3, True, state, call, ME_LEGAL)
+
+
+@pytest.mark.parametrize("state", CS_STATES)
+@pytest.mark.parametrize("call", list(CS_LEGAL))
+def test_fmi_3_co_simulation_state_machine(md3, unzipdir3, state, call):
+    check_state_machine(md3, unzipdir3, False, state, call, CS_LEGAL)
