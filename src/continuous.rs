@@ -16,8 +16,10 @@
 //! fall through 0 when their switch fires, and the rear's speed u_c − g' (MODEL.md §7, for the
 //! `valid` output). [`Continuous::update`] applies, at the importer's state, every switch whose
 //! function is ≤ 0 there: each at most once per event, so a rate set to 0 that turns back (the
-//! same mode again) does not fire twice. During the early-time series no switch is watched, as in
-//! the simulation.
+//! same mode again) does not fire twice. During the early-time series the indicators are idle: a
+//! switch located on the release's series ends it, as in the simulation, and is applied at its
+//! time event. (A restart from rest or a deposit hands over at its tolerances' time: the core's
+//! location of a switch on a series is private to the simulation.)
 
 use crate::model::switching::{self, After, Switch};
 use crate::model::{
@@ -81,12 +83,15 @@ const IDLE: f64 = 1.0;
 /// How near (relative) the importer's time must come to the hand-over time for the time event.
 const TIME_EVENT_SLACK: f64 = 1e-12;
 
-/// The early-time series of a start from rest at `t0`, handed over at `t0 + t_handover`.
+/// The early-time series of a start from rest at `t0`, handed over at `t0 + t_handover`: at its
+/// hand-over for the tolerances, or earlier, at a switch located on the series (`ends_in_switch`),
+/// which is applied there.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct Start {
     series: Series,
     t0: f64,
     t_handover: f64,
+    ends_in_switch: bool,
 }
 
 /// How the derivatives are formed.
@@ -169,11 +174,15 @@ impl Continuous {
         sim.advance_to_with(t_start, on_event)?;
         let mut c = Self::from_simulation(&sim);
         if let Some(th) = sim.handover_time() {
-            // The series of a fresh simulation is the release's: from rest at (0, 1, 1), t = 0.
+            // The series of a fresh simulation is the release's: from rest at (0, 1, 1), t = 0; it
+            // ends where the simulation's does, earlier than its tolerances' hand-over when a
+            // switch falls on it.
             if let Some(series) = Series::new(&c.coef, 0.0, 1.0, 1.0)
                 && series.eval(sim.t()) == *sim.state()
             {
-                c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th });
+                let tol = opts.tol;
+                let ends_in_switch = th < series.handover_time(tol.rtol, tol.atol, 0.5);
+                c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th, ends_in_switch });
             }
         }
         Ok(c)
@@ -322,6 +331,9 @@ impl Continuous {
                 }
                 self.phase = Regime::Moving;
                 self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
+                if s.ends_in_switch {
+                    self.apply_located_switch(on_event);
+                }
             } else if inputs_changed && self.t > s.t0 {
                 // The series belongs to the old coefficients: it ends at its state now.
                 self.y = s.series.eval(self.t - s.t0);
@@ -376,6 +388,28 @@ impl Continuous {
         }
     }
 
+    /// Applies the switch located at the end of a series, whose function is at its root there (on
+    /// either side of 0 by rounding): the armed one nearest to 0.
+    fn apply_located_switch(&mut self, on_event: &mut dyn FnMut(&Event)) {
+        let (c, m, y) = (self.coef, self.deform, self.y);
+        let nearest = Switch::ALL
+            .into_iter()
+            .filter(|&sw| switching::armed(&c, sw))
+            .min_by(|&a, &b| switching::value(&c, m, a, &y).abs().total_cmp(&switching::value(&c, m, b, &y).abs()));
+        let Some(sw) = nearest else { return };
+        match switching::apply(&c, m, sw, &mut self.y) {
+            After::Deposit => {
+                self.motion = Motion::Deposited;
+                self.phase = Regime::Still;
+                self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
+            }
+            After::Moving(to) => {
+                self.deform = to;
+                self.emit_mode_change(m, on_event);
+            }
+        }
+    }
+
     /// Starts the early-time series at the current position and semi-axes, if the slope lets the
     /// pile move; otherwise the pile stays where it is.
     fn start(&mut self, on_event: &mut dyn FnMut(&Event)) {
@@ -387,7 +421,7 @@ impl Continuous {
                 self.y = series.eval(0.0);
                 self.motion = Motion::Moving;
                 self.deform = series.mode;
-                self.phase = Regime::Series(Start { series, t0: self.t, t_handover });
+                self.phase = Regime::Series(Start { series, t0: self.t, t_handover, ends_in_switch: false });
                 self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
                 // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
                 // when g2 > u1, and the series keeps that direction until its hand-over.
@@ -619,6 +653,34 @@ mod tests {
         assert!((a - b).amax() < 1e-7 * b.amax(), "{a:?} vs {b:?}");
         assert_eq!(c.state()[GD], 0.0, "stick holds g' at 0 by its derivatives");
         assert_eq!(c.event_counts(), sim.event_counts());
+    }
+
+    #[test]
+    fn a_switch_on_the_series_ends_it_at_its_time_event_in_the_simulations_mode() {
+        // The oracle's early_switch: the pile sticks down-slope at t = 0.0238, on the series.
+        let p = Parameters::from_dimensionless(&crate::model::params::DimensionlessInputs {
+            eps_x: 0.03476638911526655,
+            eps_xy: 0.01,
+            xi: f64::INFINITY,
+            zeta: 28.94980065278213f64.to_radians(),
+            phi: 24.663817913591963f64.to_radians(),
+            delta_front: 14.496775401034615f64.to_radians(),
+            delta_rear: 10.481922076034321f64.to_radians(),
+            u0: 0.0,
+            length_scale_m: 1.0,
+            gravity_m_per_s2: 9.81,
+        })
+        .unwrap();
+        let mut c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        let te = c.next_time_event().unwrap();
+        assert!((te - 0.02384437048023057).abs() < 1e-6, "{te}");
+        c.set_time(te);
+        c.update(&mut |_| {});
+        assert_eq!(c.mode(), Mode::Stick);
+        assert_eq!(c.state()[GD], 0.0);
+        let mut sim = Simulation::new(p, Options::default()).unwrap();
+        sim.advance_to(te).unwrap();
+        assert_eq!((c.state(), c.mode()), (sim.state(), sim.mode()));
     }
 
     #[test]

@@ -29,6 +29,16 @@ RESTARTED = np.array(
     dtype=[("time", float), ("slope", float)],
 )
 
+EARLY_SWITCH = {
+    "release_height": 0.03476638911526655 * 100,
+    "release_semi_width": 1.0,
+    "voellmy_xi": math.inf,
+    "slope": math.radians(28.94980065278213),
+    "internal_friction": math.radians(24.663817913591963),
+    "bed_friction_front": math.radians(14.496775401034615),
+    "bed_friction_rear": math.radians(10.481922076034321),
+}
+
 # name: (start values, input signal, stop time [s], the mode sequence)
 CASES = {
     "default": ({}, None, 60.0, [2, 4]),
@@ -36,6 +46,9 @@ CASES = {
     "deposit": ({"slope": math.radians(25), "initial_speed": 15.0, "voellmy_xi": 500.0}, None, 30.0, [2, 5]),
     "slope_lowered": ({}, LOWERED, 60.0, [2, 4, 5]),
     "deposited_then_steepened": ({}, RESTARTED, 60.0, [2, 4, 5, 4]),
+    # The oracle's early_switch (eps_xy = 0.01): the pile sticks down-slope at t = 0.0238 T, on
+    # the early-time series, before its tolerances' hand-over; then contracts.
+    "switch_on_the_series": (EARLY_SWITCH, None, 5.0 * math.sqrt(100 / 9.81), [2, 4, 3]),
 }
 
 
