@@ -1019,7 +1019,7 @@ impl Simulation {
         &self.counts
     }
     /// Integrator work so far.
-    pub fn stats(&self) -> &Stats {
+    pub fn stats(&self) -> Stats {
         self.integ.stats()
     }
     /// The early-time hand-over time in use (if the run started from rest).

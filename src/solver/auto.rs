@@ -17,7 +17,7 @@
 use super::dop853::Dop853;
 use super::dopri5::Dopri5;
 use super::rodas4::Rodas4;
-use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances};
+use super::{Core, OdeSystem, SolverError, Stats, Stepper, Tolerances};
 use crate::model::State;
 
 /// An explicit method the switch can drive.
@@ -63,21 +63,12 @@ pub struct Switching<E> {
     /// Consecutive accepted steps that speak for the other method.
     count: u32,
     switches: u64,
-    /// Sum of both inner steppers' work, plus the switches.
-    stats: Stats,
 }
 
 impl<E: Explicit> Switching<E> {
     /// The method that took the last step (and takes the next, unless it switches first).
     pub fn active(&self) -> Active {
         self.active
-    }
-
-    fn update_stats(&mut self) {
-        let mut s = *self.explicit.stats();
-        s.add(self.rodas.stats());
-        s.method_switches += self.switches;
-        self.stats = s;
     }
 
     fn switch_to_rodas<S: OdeSystem>(&mut self, sys: &S) {
@@ -103,22 +94,37 @@ impl<E: Explicit> Switching<E> {
 }
 
 impl<E: Explicit> Stepper for Switching<E> {
+    const ORDER: u32 = E::ORDER;
+
     fn new(tol: Tolerances) -> Self {
-        Switching {
-            explicit: E::new(tol),
-            rodas: Rodas4::new(tol),
-            active: Active::Explicit,
-            count: 0,
-            switches: 0,
-            stats: Stats::default(),
+        Switching { explicit: E::new(tol), rodas: Rodas4::new(tol), active: Active::Explicit, count: 0, switches: 0 }
+    }
+
+    /// The active method's.
+    fn core(&self) -> &Core {
+        match self.active {
+            Active::Implicit => self.rodas.core(),
+            Active::Explicit => self.explicit.core(),
         }
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        match self.active {
+            Active::Implicit => self.rodas.core_mut(),
+            Active::Explicit => self.explicit.core_mut(),
+        }
+    }
+
+    /// Starts with the explicit method.
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.explicit.start(sys, t, y);
+        self.active = Active::Explicit;
+        self.count = 0;
     }
 
     fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.explicit.reset(sys, t, y);
         self.active = Active::Explicit;
         self.count = 0;
-        self.update_stats();
     }
 
     /// Continues with the method that was active, and keeps the count of steps that speak for
@@ -129,7 +135,6 @@ impl<E: Explicit> Stepper for Switching<E> {
             Active::Implicit => self.rodas.restart(sys, t, y, h),
             Active::Explicit => self.explicit.restart(sys, t, y, h),
         }
-        self.update_stats();
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
@@ -138,7 +143,7 @@ impl<E: Explicit> Stepper for Switching<E> {
             Active::Implicit if self.count >= NONSTIFF_STEPS => self.switch_to_explicit(sys),
             _ => {}
         }
-        let r = match self.active {
+        match self.active {
             Active::Implicit => {
                 let r = self.rodas.step(sys, t_limit);
                 if r.is_ok() {
@@ -149,10 +154,9 @@ impl<E: Explicit> Stepper for Switching<E> {
             }
             Active::Explicit => match self.explicit.step(sys, t_limit) {
                 // The explicit method could not go on (stability-limited before the count
-                // switched): the implicit method goes on from the same point.
+                // switched): the implicit method goes on from the same point, with its own
+                // initial guess (the collapsed step is no guide).
                 Err(SolverError::StepSizeTooSmall { .. }) => {
-                    // The explicit step collapsed: its size is no guide, RODAS4 starts with its
-                    // own initial guess.
                     self.switch_to_rodas(sys);
                     let (t, y) = (self.rodas.t(), *self.rodas.y());
                     self.rodas.reset(sys, t, y);
@@ -166,17 +170,9 @@ impl<E: Explicit> Stepper for Switching<E> {
                 }
                 r => r,
             },
-        };
-        self.update_stats();
-        r
-    }
-
-    fn ends(&self) -> &Ends {
-        match self.active {
-            Active::Implicit => self.rodas.ends(),
-            Active::Explicit => self.explicit.ends(),
         }
     }
+
     fn prepare_dense<S: OdeSystem>(&mut self, sys: &S) {
         match self.active {
             Active::Implicit => self.rodas.prepare_dense(sys),
@@ -189,20 +185,12 @@ impl<E: Explicit> Stepper for Switching<E> {
             Active::Explicit => self.explicit.dense(t),
         }
     }
-    fn stats(&self) -> &Stats {
-        &self.stats
-    }
-    fn h_next(&self) -> f64 {
-        match self.active {
-            Active::Implicit => self.rodas.h_next(),
-            Active::Explicit => self.explicit.h_next(),
-        }
-    }
-    fn f(&self) -> &State {
-        match self.active {
-            Active::Implicit => self.rodas.f(),
-            Active::Explicit => self.explicit.f(),
-        }
+    /// Both methods' work, and the switches between them.
+    fn stats(&self) -> Stats {
+        let mut s = self.explicit.stats();
+        s.add(&self.rodas.stats());
+        s.method_switches += self.switches;
+        s
     }
     fn uses(&self, tol: &Tolerances) -> bool {
         self.explicit.uses(tol) && self.rodas.uses(tol)
@@ -286,7 +274,7 @@ mod tests {
             }
         }
         assert_eq!(a.t(), t_end);
-        let s = *a.stats();
+        let s = a.stats();
         eprintln!("auto on stiff: {s:?}, err {worst:e}");
         assert_eq!(s.method_switches, 1);
         assert_eq!(s.steps, calls);
@@ -337,7 +325,7 @@ mod tests {
             assert_eq!(a.t(), tl);
             worst = worst.max((a.y() - grid[k - 1]).amax());
         }
-        let s = *a.stats();
+        let s = a.stats();
         eprintln!("auto on fading: {s:?}, err {worst:e}, rodas4 {:?}", a.rodas.stats());
         assert!(seen.len() >= 3 && seen[0] == Active::Explicit && seen[1] == Active::Implicit, "{seen:?}");
         assert_eq!(a.active(), Active::Explicit);
@@ -401,7 +389,7 @@ mod tests {
     #[test]
     fn reset_starts_with_dopri5_again() {
         let mut a = stiff_in_rodas4();
-        let before = *a.stats();
+        let before = a.stats();
         let y = *a.y();
         a.reset(&Stiff, 0.2, y);
         assert_eq!(a.active(), Active::Explicit);

@@ -15,10 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{
-    Ends, OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
-    initial_step, next_step, sum_sq,
-};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -206,11 +203,7 @@ fn contd8_with_rate(r: &[State; 8], s: f64) -> (State, State) {
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dop853 {
-    tol: Tolerances,
-    at: Ends,
-    /// f(t, y) (first stage of the next step).
-    f: State,
-    h: f64,
+    core: Core,
     ctrl: PiController,
     /// The last accepted step: its start value and stages, the three extra dense-output stages
     /// among them (every step checks its dense output, so they are always there).
@@ -218,83 +211,65 @@ pub struct Dop853 {
     k: [State; N_STAGES_EXT],
     /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8).
     rcont: [State; 8],
-    stats: Stats,
 }
 
 impl Dop853 {
-    /// At `(t, y)` with no step taken and no step size chosen.
-    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at = Ends::at(t, y);
-        self.f = sys.rhs(&y);
-        self.stats.rhs_evals += 1;
-        self.ctrl.reset();
-        let z = State::zeros();
-        self.y_prev = y;
-        self.rcont = [y, z, z, z, z, z, z, z];
-    }
-
     /// Shrinks the step after a non-finite stage or error estimate; an error once the step has
     /// fallen below the time resolution.
     fn shrink_non_finite(&mut self, h: f64) -> Result<(), SolverError> {
-        self.stats.rejected += 1;
-        self.h = h * 0.25;
+        self.core.stats.rejected += 1;
+        self.core.h = h * 0.25;
         self.ctrl.last_rejected = true;
-        if !(self.h >= h_min(self.at.t)) {
-            return Err(SolverError::NonFinite { t: self.at.t });
+        if !(self.core.h >= h_min(self.core.at.t)) {
+            return Err(SolverError::NonFinite { t: self.core.at.t });
         }
         Ok(())
     }
 }
 
 impl Stepper for Dop853 {
+    const ORDER: u32 = 8;
+
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
-        Dop853 {
-            tol,
-            at: Ends::at(0.0, z),
-            f: z,
-            h: 0.0,
-            ctrl: PiController::new(7),
-            y_prev: z,
-            k: [z; N_STAGES_EXT],
-            rcont: [z; 8],
-            stats: Stats::default(),
-        }
+        Dop853 { core: Core::new(tol), ctrl: PiController::new(7), y_prev: z, k: [z; N_STAGES_EXT], rcont: [z; 8] }
     }
 
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.start(sys, t, y);
-        self.h = initial_step(sys, &y, &self.f, 8, &self.tol, &mut self.stats);
+    fn core(&self) -> &Core {
+        &self.core
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
     }
 
-    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
-        self.start(sys, t, y);
-        self.h = h.min(self.tol.h_max);
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.core.start(sys, t, y);
+        self.ctrl.reset();
+        let z = State::zeros();
+        self.y_prev = y;
+        self.rcont = [y, z, z, z, z, z, z, z];
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         loop {
-            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
-            if !(h >= h_min(self.at.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
-            }
-            let y = self.at.y;
+            let (h, clipped) = self.core.attempt(t_limit)?;
+            let y = self.core.at.y;
             let mut k = [State::zeros(); N_STAGES_EXT];
-            k[0] = self.f;
+            k[0] = self.core.f;
             for i in 1..N_STAGES {
                 k[i] = sys.rhs(&(y + combine(A[i], &k) * h));
             }
             let incr = combine(A[N_STAGES], &k); // Σ b_j k_j
             let y1 = y + incr * h;
             k[N_STAGES] = sys.rhs(&y1);
-            self.stats.rhs_evals += N_STAGES as u64;
+            self.core.stats.rhs_evals += N_STAGES as u64;
 
             // Error estimate of dop853.f: err5² / sqrt(err5² + 0.01 err3²) in the RMS norm.
             let e5 = combine(&E5, &k) * h;
             let e3 = (incr - k[0] * BHH1 - k[8] * BHH2 - k[11] * BHH3) * h;
             // With the sums of squares s5, s3 of the weighted estimates, err = s5 / sqrt(6 deno),
             // deno = s5 + 0.01 s3 (dop853.f); the controller takes its square, which needs no root.
-            let w = error_weights(&y, &y1, &self.tol);
+            let w = error_weights(&y, &y1, &self.core.tol);
             let s5 = sum_sq(&e5.component_mul(&w));
             let s3 = sum_sq(&e3.component_mul(&w));
             let deno = s5 + 0.01 * s3;
@@ -305,11 +280,11 @@ impl Stepper for Dop853 {
                 continue;
             }
             let mut ctrl = self.ctrl;
-            let (accept, hnew) = ctrl.control_sq(err_sq, h, self.tol.h_max);
+            let (accept, hnew) = ctrl.control_sq(err_sq, h, self.core.tol.h_max);
             if !accept {
                 self.ctrl = ctrl;
-                self.stats.rejected += 1;
-                self.h = hnew;
+                self.core.stats.rejected += 1;
+                self.core.h = hnew;
                 continue;
             }
             // The dense output is an order lower than the step: it must hold the tolerance
@@ -322,11 +297,11 @@ impl Stepper for Dop853 {
             let rcont = dense_coefficients(&y, &y1, h, &k);
             let (p_mid, rate_mid) = contd8_with_rate(&rcont, 0.5);
             let defect = rate_mid / h - sys.rhs(&p_mid);
-            self.stats.rhs_evals += (N_STAGES_EXT - N_STAGES) as u64;
+            self.core.stats.rhs_evals += (N_STAGES_EXT - N_STAGES) as u64;
             let dense_sq = sum_sq(&(defect * (0.5 * h)).component_mul(&w)) * (1.0 / 6.0);
             if !(dense_sq <= 1.0) {
-                self.stats.rejected += 1;
-                self.h = h * if dense_sq.is_finite() { (0.9 * dense_sq.powf(-1.0 / 16.0)).max(0.2) } else { 0.25 };
+                self.core.stats.rejected += 1;
+                self.core.h = h * if dense_sq.is_finite() { (0.9 * dense_sq.powf(-1.0 / 16.0)).max(0.2) } else { 0.25 };
                 continue;
             }
 
@@ -334,35 +309,20 @@ impl Stepper for Dop853 {
             self.y_prev = y;
             self.k = k;
             self.rcont = rcont;
-            self.at.advance(h, clipped, t_limit, y1);
-            self.f = k[N_STAGES];
-            self.h = next_step(hnew, self.h, clipped);
-            self.stats.steps += 1;
+            self.core.at.advance(h, clipped, t_limit, y1);
+            self.core.f = k[N_STAGES];
+            self.core.h = next_step(hnew, self.core.h, clipped);
+            self.core.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn ends(&self) -> &Ends {
-        &self.at
-    }
     fn dense(&self, t: f64) -> State {
-        let h = self.at.t - self.at.t_prev;
+        let h = self.core.at.t - self.core.at.t_prev;
         if h == 0.0 {
-            return self.at.y;
+            return self.core.at.y;
         }
-        contd8(&self.rcont, (t - self.at.t_prev) / h)
-    }
-    fn stats(&self) -> &Stats {
-        &self.stats
-    }
-    fn h_next(&self) -> f64 {
-        self.h
-    }
-    fn f(&self) -> &State {
-        &self.f
-    }
-    fn uses(&self, tol: &Tolerances) -> bool {
-        self.tol == *tol
+        contd8(&self.rcont, (t - self.core.at.t_prev) / h)
     }
 }
 

@@ -1,9 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output.
 
-use super::{
-    Ends, OdeSystem, PiController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
-    initial_step, next_step, sum_sq,
-};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -41,11 +38,7 @@ const D7: f64 = 69997945.0 / 29380423.0;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Dopri5 {
-    tol: Tolerances,
-    at: Ends,
-    /// f(t, y) (first stage of the next step, FSAL).
-    f: State,
-    h: f64,
+    core: Core,
     ctrl: PiController,
     /// The last accepted step's start value and stages k1, k3, k4, k5, k6, k7, from which the
     /// dense output is formed when asked for (event location and output between steps).
@@ -54,15 +47,14 @@ pub struct Dopri5 {
     /// Hairer's CONTD5 coefficients of the last step, valid when `dense_ready`.
     rcont: [State; 5],
     dense_ready: bool,
-    stats: Stats,
 }
 
 impl Dopri5 {
     /// Hairer's CONTD5 coefficients of the last step.
     fn contd5(&self) -> [State; 5] {
-        let h = self.at.t - self.at.t_prev;
+        let h = self.core.at.t - self.core.at.t_prev;
         let [k1, k3, k4, k5, k6, k7] = &self.k;
-        let ydiff = self.at.y - self.y_prev;
+        let ydiff = self.core.at.y - self.y_prev;
         let bspl = k1 * h - ydiff;
         [
             self.y_prev,
@@ -72,57 +64,46 @@ impl Dopri5 {
             (k1 * D1 + k3 * D3 + k4 * D4 + k5 * D5 + k6 * D6 + k7 * D7) * h,
         ]
     }
-
-    /// At `(t, y)` with no step taken and no step size chosen.
-    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at = Ends::at(t, y);
-        self.f = sys.rhs(&y);
-        self.stats.rhs_evals += 1;
-        self.ctrl.reset();
-        self.y_prev = y;
-        self.k = [State::zeros(); 6];
-        self.dense_ready = false;
-    }
 }
 
 impl Stepper for Dopri5 {
+    const ORDER: u32 = 5;
+
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
         Dopri5 {
-            tol,
-            at: Ends::at(0.0, z),
-            f: z,
-            h: 0.0,
+            core: Core::new(tol),
             ctrl: PiController::new(4),
             y_prev: z,
             k: [z; 6],
             rcont: [z; 5],
             dense_ready: false,
-            stats: Stats::default(),
         }
     }
 
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.start(sys, t, y);
-        self.h = initial_step(sys, &y, &self.f, 5, &self.tol, &mut self.stats);
+    fn core(&self) -> &Core {
+        &self.core
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
     }
 
-    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
-        self.start(sys, t, y);
-        self.h = h.min(self.tol.h_max);
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.core.start(sys, t, y);
+        self.ctrl.reset();
+        self.y_prev = y;
+        self.k = [State::zeros(); 6];
+        self.dense_ready = false;
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         loop {
-            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
-            if !(h >= h_min(self.at.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
-            }
+            let (h, clipped) = self.core.attempt(t_limit)?;
             // Each stage's argument is a sum of the known stages, formed while the previous
             // right-hand side is evaluated, plus the newest stage last: one multiply and one add
             // on the chain from one evaluation to the next.
-            let y = &self.at.y;
-            let k1 = self.f;
+            let y = &self.core.at.y;
+            let k1 = self.core.f;
             let k2 = sys.rhs(&(y + k1 * (h * A21)));
             let b3 = y + k1 * (h * A31);
             let k3 = sys.rhs(&(b3 + k2 * (h * A32)));
@@ -136,41 +117,38 @@ impl Stepper for Dopri5 {
             let b7 = y + k1 * (h * A71) + k3 * (h * A73) + k4 * (h * A74) + k5 * (h * A75);
             let y1 = b7 + k6 * (h * A76);
             let k7 = sys.rhs(&y1);
-            self.stats.rhs_evals += 6;
+            self.core.stats.rhs_evals += 6;
             // The weighted error (e6 + k7 hE7)·w with everything but k7 formed first.
-            let w = error_weights(y, &y1, &self.tol);
+            let w = error_weights(y, &y1, &self.core.tol);
             let e6w = (k1 * (h * E1) + k3 * (h * E3) + k4 * (h * E4) + k5 * (h * E5) + k6 * (h * E6)).component_mul(&w);
             let err_sq = sum_sq(&(e6w + k7.component_mul(&(w * (h * E7))))) * (1.0 / 6.0);
             if !err_sq.is_finite() {
                 // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
-                self.stats.rejected += 1;
-                self.h = h * 0.25;
+                self.core.stats.rejected += 1;
+                self.core.h = h * 0.25;
                 self.ctrl.last_rejected = true;
-                if !(self.h >= h_min(self.at.t)) {
-                    return Err(SolverError::NonFinite { t: self.at.t });
+                if !(self.core.h >= h_min(self.core.at.t)) {
+                    return Err(SolverError::NonFinite { t: self.core.at.t });
                 }
                 continue;
             }
-            let (accept, hnew) = self.ctrl.control_sq(err_sq, h, self.tol.h_max);
+            let (accept, hnew) = self.ctrl.control_sq(err_sq, h, self.core.tol.h_max);
             if !accept {
-                self.stats.rejected += 1;
-                self.h = hnew;
+                self.core.stats.rejected += 1;
+                self.core.h = hnew;
                 continue;
             }
             self.y_prev = *y;
             self.k = [k1, k3, k4, k5, k6, k7];
             self.dense_ready = false;
-            self.at.advance(h, clipped, t_limit, y1);
-            self.f = k7;
-            self.h = next_step(hnew, self.h, clipped);
-            self.stats.steps += 1;
+            self.core.at.advance(h, clipped, t_limit, y1);
+            self.core.f = k7;
+            self.core.h = next_step(hnew, self.core.h, clipped);
+            self.core.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn ends(&self) -> &Ends {
-        &self.at
-    }
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {
         if !self.dense_ready {
             self.rcont = self.contd5();
@@ -179,9 +157,9 @@ impl Stepper for Dopri5 {
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.at.t - self.at.t_prev;
+        let h = self.core.at.t - self.core.at.t_prev;
         if h == 0.0 {
-            return self.at.y;
+            return self.core.at.y;
         }
         let fresh;
         let r = if self.dense_ready {
@@ -190,20 +168,8 @@ impl Stepper for Dopri5 {
             fresh = self.contd5();
             &fresh
         };
-        let s = (t - self.at.t_prev) / h;
+        let s = (t - self.core.at.t_prev) / h;
         let s1 = 1.0 - s;
         r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
-    }
-    fn stats(&self) -> &Stats {
-        &self.stats
-    }
-    fn h_next(&self) -> f64 {
-        self.h
-    }
-    fn f(&self) -> &State {
-        &self.f
-    }
-    fn uses(&self, tol: &Tolerances) -> bool {
-        self.tol == *tol
     }
 }

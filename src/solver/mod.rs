@@ -173,17 +173,37 @@ impl std::error::Error for SolverError {}
 /// right-hand side); `step` takes exactly one accepted step that ends at or before `t_limit`,
 /// landing exactly on `t_limit` when it reaches it.
 pub trait Stepper: Copy {
+    /// The order Hairer's initial step guess assumes.
+    const ORDER: u32;
     fn new(tol: Tolerances) -> Self;
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    /// What the stepper keeps in common with every other.
+    fn core(&self) -> &Core;
+    fn core_mut(&mut self) -> &mut Core;
+    /// At `(t, y)` with no step taken: the common part started, then the method's own (its
+    /// stages, its controller's memory).
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    /// Starts afresh at `(t, y)` with Hairer's initial step guess.
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.start(sys, t, y);
+        let c = self.core_mut();
+        let (f, tol) = (c.f, c.tol);
+        c.h = initial_step(sys, &y, &f, Self::ORDER, &tol, &mut c.stats);
+    }
     /// Continues from `(t, y)` after a discontinuity of the right-hand side (a located switch, a
     /// changed input) with `h` as the first step: the step size the run had before it, instead
     /// of a fresh guess. The solution is as smooth after the switch as before, so its step size
     /// carries over (as in OrdinaryDiffEq.jl after a callback); a guess too large costs one
     /// rejected step.
-    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64);
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        self.start(sys, t, y);
+        let c = self.core_mut();
+        c.h = h.min(c.tol.h_max);
+    }
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError>;
     /// The ends of the last accepted step.
-    fn ends(&self) -> &Ends;
+    fn ends(&self) -> &Ends {
+        &self.core().at
+    }
     fn t(&self) -> f64 {
         self.ends().t
     }
@@ -198,14 +218,53 @@ pub trait Stepper: Copy {
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {}
     /// The dense output at `t` in `[t_prev, t]`.
     fn dense(&self, t: f64) -> State;
-    fn stats(&self) -> &Stats;
+    fn stats(&self) -> Stats {
+        self.core().stats
+    }
     /// The step size the stepper would try next.
-    fn h_next(&self) -> f64;
+    fn h_next(&self) -> f64 {
+        self.core().h
+    }
     /// The right-hand side at the end of the last accepted step (every method keeps it for its
     /// next step).
-    fn f(&self) -> &State;
+    fn f(&self) -> &State {
+        &self.core().f
+    }
     /// Whether the stepper integrates with exactly these tolerances (a check of restored state).
-    fn uses(&self, tol: &Tolerances) -> bool;
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.core().tol == *tol
+    }
+}
+
+/// What every stepper keeps: its tolerances, the ends of its last accepted step, the right-hand
+/// side at the end (the first stage of the next step), the step it would try next, its work.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Core {
+    pub tol: Tolerances,
+    pub at: Ends,
+    pub f: State,
+    pub h: f64,
+    pub stats: Stats,
+}
+
+impl Core {
+    pub fn new(tol: Tolerances) -> Self {
+        Core { tol, at: Ends::at(0.0, State::zeros()), f: State::zeros(), h: 0.0, stats: Stats::default() }
+    }
+
+    /// At `(t, y)` with no step taken: the right-hand side there evaluated.
+    pub fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.at = Ends::at(t, y);
+        self.f = sys.rhs(&y);
+        self.stats.rhs_evals += 1;
+    }
+
+    /// The next attempt from the end of the last step towards `t_limit`: the step and whether it
+    /// was clipped to land there, or the error that it has fallen below the time resolution.
+    pub fn attempt(&self, t_limit: f64) -> Result<(f64, bool), SolverError> {
+        let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
+        if h >= h_min(self.at.t) { Ok((h, clipped)) } else { Err(SolverError::StepSizeTooSmall { t: self.at.t, h }) }
+    }
 }
 
 /// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
@@ -352,7 +411,7 @@ impl Integrator {
     pub fn dense(&self, t: f64) -> State {
         dispatch!(self, s => s.dense(t))
     }
-    pub fn stats(&self) -> &Stats {
+    pub fn stats(&self) -> Stats {
         dispatch!(self, s => s.stats())
     }
     pub fn h_next(&self) -> f64 {

@@ -9,7 +9,7 @@
 //! a step outside the stability region (h·ρ above 2.785, ρ the system's largest rate) is refused
 //! as unstable. Neither costs a right-hand side evaluation.
 
-use super::{Ends, OdeSystem, SolverError, Stats, Stepper, Tolerances, error_weights, h_min, sum_sq};
+use super::{Core, OdeSystem, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
@@ -17,87 +17,78 @@ pub const STABILITY_LIMIT: f64 = 2.785;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rk4 {
-    tol: Tolerances,
-    at: Ends,
+    /// Its step `h` is the fixed one.
+    core: Core,
     y_prev: State,
     f_prev: State,
-    f: State,
-    stats: Stats,
 }
 
 impl Stepper for Rk4 {
+    const ORDER: u32 = 4;
+
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
-        Rk4 { tol, at: Ends::at(0.0, z), y_prev: z, f_prev: z, f: z, stats: Stats::default() }
+        let mut core = Core::new(tol);
+        core.h = tol.h_fixed.min(tol.h_max);
+        Rk4 { core, y_prev: z, f_prev: z }
     }
 
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at.t_prev = t;
-        self.at.t = t;
+    fn core(&self) -> &Core {
+        &self.core
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
+    }
+
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.core.start(sys, t, y);
         self.y_prev = y;
-        self.at.y = y;
-        self.f = sys.rhs(&y);
-        self.f_prev = self.f;
-        self.stats.rhs_evals += 1;
+        self.f_prev = self.core.f;
     }
 
+    /// The step is fixed: no guess.
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.start(sys, t, y);
+    }
+
+    /// The step is fixed: a restart is a reset.
     fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, _h: f64) {
-        // The step is fixed: a restart is a reset.
-        self.reset(sys, t, y);
+        self.start(sys, t, y);
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
-        let h = self.tol.h_fixed.min(self.tol.h_max);
-        let (h, clipped) = super::clip_step(self.at.t, h, t_limit);
-        if !(h >= h_min(self.at.t)) {
-            return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
-        }
-        let y = &self.at.y;
-        let k1 = self.f;
+        let (h, clipped) = self.core.attempt(t_limit)?;
+        let y = &self.core.at.y;
+        let k1 = self.core.f;
         let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
         let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
         let k4 = sys.rhs(&(y + k3 * h));
         let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
         let f1 = sys.rhs(&y1);
-        self.stats.rhs_evals += 4;
+        self.core.stats.rhs_evals += 4;
         if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
-            return Err(SolverError::NonFinite { t: self.at.t });
+            return Err(SolverError::NonFinite { t: self.core.at.t });
         }
         let h_lambda = h * sys.stiffness(y).max(sys.stiffness(&y1));
         if h_lambda > STABILITY_LIMIT {
-            return Err(SolverError::Unstable { t: self.at.t, h, h_lambda, limit: STABILITY_LIMIT });
+            return Err(SolverError::Unstable { t: self.core.at.t, h, h_lambda, limit: STABILITY_LIMIT });
         }
-        let w = error_weights(y, &y1, &self.tol);
+        let w = error_weights(y, &y1, &self.core.tol);
         let err_sq = sum_sq(&((k4 - f1) * (h / 6.0)).component_mul(&w)) * (1.0 / 6.0);
         if err_sq > 1.0 {
             let err = err_sq.sqrt();
-            return Err(SolverError::Inaccurate { t: self.at.t, h, err, h_fit: 0.9 * h * err.powf(-0.25) });
+            return Err(SolverError::Inaccurate { t: self.core.at.t, h, err, h_fit: 0.9 * h * err.powf(-0.25) });
         }
-        self.y_prev = self.at.y;
-        self.f_prev = self.f;
-        self.at.advance(h, clipped, t_limit, y1);
-        self.f = f1;
-        self.stats.steps += 1;
+        self.y_prev = self.core.at.y;
+        self.f_prev = self.core.f;
+        self.core.at.advance(h, clipped, t_limit, y1);
+        self.core.f = f1;
+        self.core.stats.steps += 1;
         Ok(())
     }
 
-    fn ends(&self) -> &Ends {
-        &self.at
-    }
     fn dense(&self, t: f64) -> State {
-        hermite(self.at.t_prev, &self.y_prev, &self.f_prev, self.at.t, &self.at.y, &self.f, t)
-    }
-    fn stats(&self) -> &Stats {
-        &self.stats
-    }
-    fn h_next(&self) -> f64 {
-        self.tol.h_fixed
-    }
-    fn f(&self) -> &State {
-        &self.f
-    }
-    fn uses(&self, tol: &Tolerances) -> bool {
-        self.tol == *tol
+        hermite(self.core.at.t_prev, &self.y_prev, &self.f_prev, self.core.at.t, &self.core.at.y, &self.core.f, t)
     }
 }
 

@@ -30,8 +30,7 @@
 //! right-hand side is rejected and retried with a smaller step.
 
 use super::{
-    Ends, OdeSystem, PredictiveController, SolverError, Stats, Stepper, Tolerances, clip_step, error_weights, h_min,
-    initial_step, next_step, sum_sq,
+    Core, OdeSystem, PredictiveController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq,
 };
 use crate::model::{Jacobian, State};
 
@@ -79,56 +78,22 @@ const MAX_SINGULAR: u32 = 5;
 
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rodas4 {
-    tol: Tolerances,
-    at: Ends,
-    /// f(y) and J(y) at the current point.
-    f: State,
+    core: Core,
+    /// J(y) at the current point.
     jac: Jacobian,
-    h: f64,
     /// Dense output of the last accepted step: y0, y1, q2, q3 (rodas.f CONT).
     cont: [State; 4],
-    stats: Stats,
     /// rodas.f's step-size control with Gustafsson's predictive factor.
     ctrl: PredictiveController,
 }
 
 impl Rodas4 {
-    /// ‖J‖∞ (largest absolute row sum) of the Jacobian at the current point, an upper bound of
-    /// its spectral radius.
-    pub fn jac_norm_inf(&self) -> f64 {
-        let mut m = 0.0f64;
-        for i in 0..6 {
-            let mut s = 0.0;
-            for j in 0..6 {
-                s += self.jac[(i, j)].abs();
-            }
-            m = m.max(s);
-        }
-        m
-    }
-
-    /// h_next · ‖J‖∞: a bound of h|λ| for the step that would come next. Below ~3 the step is
-    /// inside the stability region of an explicit method such as DOPRI5.
-    pub fn stiffness_ratio(&self) -> f64 {
-        self.h * self.jac_norm_inf()
-    }
-
-    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.at = Ends::at(t, y);
-        self.f = sys.rhs(&y);
-        self.jac = sys.jacobian(&y);
-        self.stats.rhs_evals += 1;
-        self.stats.jac_evals += 1;
-        self.cont = [y, y, State::zeros(), State::zeros()];
-        self.ctrl.reset();
-    }
-
     /// A rejected attempt: retry with `h_new`, failing if that is below the time resolution.
     fn shrink(&mut self, h_new: f64, err: SolverError) -> Result<(), SolverError> {
-        self.stats.rejected += 1;
+        self.core.stats.rejected += 1;
         self.ctrl.last_rejected = true;
-        self.h = h_new;
-        if !(self.h >= h_min(self.at.t)) { Err(err) } else { Ok(()) }
+        self.core.h = h_new;
+        if !(self.core.h >= h_min(self.core.at.t)) { Err(err) } else { Ok(()) }
     }
 }
 
@@ -138,41 +103,35 @@ fn finite(v: &State) -> bool {
 }
 
 impl Stepper for Rodas4 {
+    const ORDER: u32 = 4;
+
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
-        Rodas4 {
-            tol,
-            at: Ends::at(0.0, z),
-            f: z,
-            jac: Jacobian::zeros(),
-            h: 0.0,
-            cont: [z; 4],
-            stats: Stats::default(),
-            ctrl: PredictiveController::default(),
-        }
+        Rodas4 { core: Core::new(tol), jac: Jacobian::zeros(), cont: [z; 4], ctrl: PredictiveController::default() }
     }
 
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
-        self.start(sys, t, y);
-        let f = self.f;
-        self.h = initial_step(sys, &y, &f, 4, &self.tol, &mut self.stats);
+    fn core(&self) -> &Core {
+        &self.core
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        &mut self.core
     }
 
-    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
-        self.start(sys, t, y);
-        self.h = h.min(self.tol.h_max);
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.core.start(sys, t, y);
+        self.jac = sys.jacobian(&y);
+        self.core.stats.jac_evals += 1;
+        self.cont = [y, y, State::zeros(), State::zeros()];
+        self.ctrl.reset();
     }
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
-        if !finite(&self.f) || !self.jac.as_slice().iter().all(|x| x.is_finite()) {
-            return Err(SolverError::NonFinite { t: self.at.t });
+        if !finite(&self.core.f) || !self.jac.as_slice().iter().all(|x| x.is_finite()) {
+            return Err(SolverError::NonFinite { t: self.core.at.t });
         }
         let mut n_singular = 0;
         loop {
-            let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
-            if !(h >= h_min(self.at.t)) {
-                return Err(SolverError::StepSizeTooSmall { t: self.at.t, h });
-            }
+            let (h, clipped) = self.core.attempt(t_limit)?;
             // W = I/(γh) − J, LU-decomposed (fixed size: no allocation).
             let mut w = -self.jac;
             let fac = 1.0 / (GAMMA * h);
@@ -180,23 +139,23 @@ impl Stepper for Rodas4 {
                 w[(i, i)] += fac;
             }
             let lu = w.lu();
-            self.stats.lu_decompositions += 1;
+            self.core.stats.lu_decompositions += 1;
             if !lu.is_invertible() {
                 // rodas.f: halve h, give up after 5 singular matrices.
                 n_singular += 1;
                 if n_singular >= MAX_SINGULAR {
-                    return Err(SolverError::SingularMatrix { t: self.at.t });
+                    return Err(SolverError::SingularMatrix { t: self.core.at.t });
                 }
-                self.shrink(h * 0.5, SolverError::SingularMatrix { t: self.at.t })?;
+                self.shrink(h * 0.5, SolverError::SingularMatrix { t: self.core.at.t })?;
                 continue;
             }
             let solve = |mut b: State| -> State {
                 lu.solve_mut(&mut b);
                 b
             };
-            let y = self.at.y;
+            let y = self.core.at.y;
             let hi = 1.0 / h;
-            let k1 = solve(self.f);
+            let k1 = solve(self.core.f);
             let k2 = solve(sys.rhs(&(y + k1 * A21)) + k1 * (C21 * hi));
             let k3 = solve(sys.rhs(&(y + k1 * A31 + k2 * A32)) + (k1 * C31 + k2 * C32) * hi);
             let k4 = solve(sys.rhs(&(y + k1 * A41 + k2 * A42 + k3 * A43)) + (k1 * C41 + k2 * C42 + k3 * C43) * hi);
@@ -205,73 +164,58 @@ impl Stepper for Rodas4 {
             let y_emb = y5 + k5;
             let k6 = solve(sys.rhs(&y_emb) + (k1 * C61 + k2 * C62 + k3 * C63 + k4 * C64 + k5 * C65) * hi);
             let y1 = y_emb + k6;
-            self.stats.rhs_evals += 5;
+            self.core.stats.rhs_evals += 5;
 
-            let err_sq = sum_sq(&k6.component_mul(&error_weights(&y, &y1, &self.tol))) * (1.0 / 6.0);
+            let err_sq = sum_sq(&k6.component_mul(&error_weights(&y, &y1, &self.core.tol))) * (1.0 / 6.0);
             if !err_sq.is_finite() || !finite(&y1) {
                 // A stage left the domain of the right-hand side: shrink and retry.
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.core.at.t })?;
                 continue;
             }
             if err_sq > 1.0 {
                 let h_new = self.ctrl.rejected(err_sq, h);
-                self.shrink(h_new, SolverError::StepSizeTooSmall { t: self.at.t, h: h_new })?;
+                self.shrink(h_new, SolverError::StepSizeTooSmall { t: self.core.at.t, h: h_new })?;
                 continue;
             }
             // f and J at the new point (the next step's first stage and matrix).
             let f1 = sys.rhs(&y1);
-            self.stats.rhs_evals += 1;
+            self.core.stats.rhs_evals += 1;
             if !finite(&f1) {
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.core.at.t })?;
                 continue;
             }
             let j1 = sys.jacobian(&y1);
-            self.stats.jac_evals += 1;
+            self.core.stats.jac_evals += 1;
             if !j1.as_slice().iter().all(|x| x.is_finite()) {
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.at.t })?;
+                self.shrink(h * 0.25, SolverError::NonFinite { t: self.core.at.t })?;
                 continue;
             }
             // Accepted.
-            let h_new = self.ctrl.accepted(err_sq, h, self.tol.h_max);
+            let h_new = self.ctrl.accepted(err_sq, h, self.core.tol.h_max);
             self.cont = [
                 y,
                 y1,
                 k1 * D21 + k2 * D22 + k3 * D23 + k4 * D24 + k5 * D25,
                 k1 * D31 + k2 * D32 + k3 * D33 + k4 * D34 + k5 * D35,
             ];
-            self.at.advance(h, clipped, t_limit, y1);
-            self.f = f1;
+            self.core.at.advance(h, clipped, t_limit, y1);
+            self.core.f = f1;
             self.jac = j1;
-            self.h = next_step(h_new, self.h.min(self.tol.h_max), clipped);
-            self.stats.steps += 1;
+            self.core.h = next_step(h_new, self.core.h.min(self.core.tol.h_max), clipped);
+            self.core.stats.steps += 1;
             return Ok(());
         }
     }
 
-    fn ends(&self) -> &Ends {
-        &self.at
-    }
     fn dense(&self, t: f64) -> State {
-        let h = self.at.t - self.at.t_prev;
+        let h = self.core.at.t - self.core.at.t_prev;
         if h == 0.0 {
-            return self.at.y;
+            return self.core.at.y;
         }
-        let s = (t - self.at.t_prev) / h;
+        let s = (t - self.core.at.t_prev) / h;
         let s1 = 1.0 - s;
         let c = &self.cont;
         c[0] * s1 + (c[1] + (c[2] + c[3] * s) * s1) * s
-    }
-    fn stats(&self) -> &Stats {
-        &self.stats
-    }
-    fn h_next(&self) -> f64 {
-        self.h
-    }
-    fn f(&self) -> &State {
-        &self.f
-    }
-    fn uses(&self, tol: &Tolerances) -> bool {
-        self.tol == *tol
     }
 }
 

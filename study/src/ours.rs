@@ -42,7 +42,7 @@ pub fn solve(sc: &StudyScenario, method: Method, tol: Tolerances) -> Result<Traj
         let s = sim.state();
         y.push([s[0], s[1], s[2], s[3], s[4], s[5]]);
     }
-    let st = *sim.stats();
+    let st = sim.stats();
     Ok(Traj { y, events, rhs_evals: st.rhs_evals, jac_evals: st.jac_evals, steps: st.steps })
 }
 

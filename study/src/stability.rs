@@ -185,7 +185,7 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
             after += 1;
         }
     }
-    let st = *integ.stats();
+    let st = integ.stats();
     Chatter {
         method: method.name().into(),
         reached_t: integ.t(),
