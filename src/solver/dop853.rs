@@ -235,12 +235,7 @@ impl Stepper for Dop853 {
         Dop853 { core: Core::new(tol), ctrl: PiController::new(7), y_prev: z, k: [z; N_STAGES_EXT], rcont: [z; 8] }
     }
 
-    fn core(&self) -> &Core {
-        &self.core
-    }
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
+    core_access!();
 
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.core.start(sys, t, y);

@@ -81,12 +81,7 @@ impl Stepper for Dopri5 {
         }
     }
 
-    fn core(&self) -> &Core {
-        &self.core
-    }
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
+    core_access!();
 
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.core.start(sys, t, y);

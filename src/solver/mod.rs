@@ -2,6 +2,18 @@
 //! state, no allocation. The error norm and step limits live here, the step-size controllers
 //! in [`control`], event location in [`events`], all apart from the right-hand side.
 
+/// The `core` and `core_mut` of a stepper that holds its [`Core`] in a field `core`.
+macro_rules! core_access {
+    () => {
+        fn core(&self) -> &Core {
+            &self.core
+        }
+        fn core_mut(&mut self) -> &mut Core {
+            &mut self.core
+        }
+    };
+}
+
 pub mod auto;
 pub mod control;
 pub mod dop853;

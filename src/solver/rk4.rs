@@ -33,12 +33,7 @@ impl Stepper for Rk4 {
         Rk4 { core, y_prev: z, f_prev: z }
     }
 
-    fn core(&self) -> &Core {
-        &self.core
-    }
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
+    core_access!();
 
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.core.start(sys, t, y);

@@ -110,12 +110,7 @@ impl Stepper for Rodas4 {
         Rodas4 { core: Core::new(tol), jac: Jacobian::zeros(), cont: [z; 4], ctrl: PredictiveController::default() }
     }
 
-    fn core(&self) -> &Core {
-        &self.core
-    }
-    fn core_mut(&mut self) -> &mut Core {
-        &mut self.core
-    }
+    core_access!();
 
     fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         self.core.start(sys, t, y);
