@@ -22,11 +22,11 @@
 //! location of a switch on a series is private to the simulation.)
 
 use crate::model::switching::{self, After, Switch};
-use crate::model::{
-    Coefficients, Deformation, F, FD, G, GD, Parameters, SERIES_ORDER, Series, State, Tunables, UC, XC, rhs,
-};
+use crate::model::{Coefficients, Deformation, F, FD, G, GD, Parameters, Series, State, Tunables, UC, XC, rhs};
 use crate::outputs::Record;
-use crate::simulation::{Event, EventCounts, EventKind, Mode, Motion, Options, SimError, Simulation, Validity};
+use crate::simulation::{
+    Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
+};
 use serde::{Deserialize, Serialize};
 
 /// One continuous state: its position in [`State`] and the output of [`crate::outputs::OUTPUTS`]
@@ -137,27 +137,11 @@ fn moving_rates(c: &Coefficients, m: Deformation, y: &State) -> State {
     rhs(c, m, y)
 }
 
-/// The time derivative of the series at `tau` after its start.
-fn series_rates(s: &Series, tau: f64) -> State {
-    State::from_fn(|i, _| {
-        let mut d = 0.0;
-        for k in (1..=SERIES_ORDER).rev() {
-            d = d * tau + k as f64 * s.coefficient(k, i);
-        }
-        d
-    })
-}
-
-/// The rear's speed u_c − g': negative while the rear moves up-slope.
-fn rear(y: &State) -> f64 {
-    y[UC] - y[GD]
-}
-
-/// The start indicator: −(A − C), with its sign exactly that of [`switching::starts`] (which
-/// counts A − C within rounding of 0 as rest).
+/// The start's indicator: its switching function, positive where that is exactly 0 (a pile at
+/// the threshold stays at rest, [`switching::starts`]).
 fn start_indicator(c: &Coefficients) -> f64 {
-    let v = -c.u1();
-    if switching::starts(c) { v.min(-f64::MIN_POSITIVE) } else { v.max(f64::MIN_POSITIVE) }
+    let v = switching::start_value(c);
+    if v == 0.0 { f64::MIN_POSITIVE } else { v }
 }
 
 impl Continuous {
@@ -180,8 +164,7 @@ impl Continuous {
             if let Some(series) = Series::new(&c.coef, 0.0, 1.0, 1.0)
                 && series.eval(sim.t()) == *sim.state()
             {
-                let tol = opts.tol;
-                let ends_in_switch = th < series.handover_time(tol.rtol, tol.atol, 0.5);
+                let ends_in_switch = series_end(&c.coef, &series, opts.tol).1.is_some();
                 c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th, ends_in_switch });
             }
         }
@@ -245,19 +228,12 @@ impl Continuous {
 
     /// The mode a user sees (down-slope while moving).
     pub fn mode(&self) -> Mode {
-        match self.motion {
-            Motion::Rest => Mode::Rest,
-            Motion::Deposited => Mode::Deposited,
-            Motion::Moving => axis_mode(self.deform.x),
-        }
+        Mode::of(self.motion, self.deform, Model::Spreading).0
     }
 
     /// The cross-slope mode while moving.
     pub fn mode_y(&self) -> Mode {
-        match self.motion {
-            Motion::Moving => axis_mode(self.deform.y),
-            _ => self.mode(),
-        }
+        Mode::of(self.motion, self.deform, Model::Spreading).1
     }
 
     /// The outputs' record now.
@@ -277,7 +253,7 @@ impl Continuous {
     pub fn derivatives(&self) -> State {
         match self.phase {
             Regime::Still => State::zeros(),
-            Regime::Series(s) if self.t - s.t0 < s.t_handover => series_rates(&s.series, self.t - s.t0),
+            Regime::Series(s) if self.t - s.t0 < s.t_handover => s.series.rate(self.t - s.t0),
             Regime::Series(_) | Regime::Moving => moving_rates(&self.coef, self.deform, &self.y),
         }
     }
@@ -289,7 +265,7 @@ impl Continuous {
             Regime::Series(_) => [IDLE; 4],
             Regime::Moving => {
                 let [x, y, stop] = switching::indicators(&self.coef, self.deform, &self.y);
-                [x, y, if stop.is_finite() { stop } else { IDLE }, rear(&self.y)]
+                [x, y, if stop.is_finite() { stop } else { IDLE }, switching::rear_speed(&self.y)]
             }
         }
     }
@@ -416,12 +392,12 @@ impl Continuous {
         let y = self.y;
         match Series::new(&self.coef, y[XC], y[G], y[F]) {
             Some(series) => {
-                let tol = self.opts.tol;
-                let t_handover = series.handover_time(tol.rtol, tol.atol, 0.5);
+                let (t_handover, then) = series_end(&self.coef, &series, self.opts.tol);
                 self.y = series.eval(0.0);
                 self.motion = Motion::Moving;
                 self.deform = series.mode;
-                self.phase = Regime::Series(Start { series, t0: self.t, t_handover, ends_in_switch: false });
+                let start = Start { series, t0: self.t, t_handover, ends_in_switch: then.is_some() };
+                self.phase = Regime::Series(start);
                 self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
                 // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
                 // when g2 > u1, and the series keeps that direction until its hand-over.
@@ -442,7 +418,7 @@ impl Continuous {
     fn track_rear(&mut self, on_event: &mut dyn FnMut(&Event)) {
         match self.phase {
             Regime::Moving => {
-                self.validity.rear_upslope_now = rear(&self.y) < 0.0;
+                self.validity.rear_upslope_now = switching::rear_speed(&self.y) < 0.0;
                 if self.validity.rear_upslope_now {
                     self.note_rear(self.t, on_event);
                 }
@@ -453,9 +429,8 @@ impl Continuous {
     }
 
     fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
-        if self.validity.rear_upslope_since.is_none() {
-            self.validity.rear_upslope_since = Some(t);
-            on_event(&Event { t, kind: EventKind::RearUpslope });
+        if let Some(e) = self.validity.rear_upslope_at(t) {
+            on_event(&e);
         }
     }
 
@@ -470,13 +445,7 @@ impl Continuous {
     }
 
     fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
-        match e.kind {
-            EventKind::XSwitch { .. } => self.counts.x_switches += 1,
-            EventKind::YSwitch { .. } => self.counts.y_switches += 1,
-            EventKind::Deposit => self.counts.deposits += 1,
-            EventKind::Start => self.counts.starts += 1,
-            EventKind::Handover | EventKind::RearUpslope => {}
-        }
+        self.counts.count(&e);
         on_event(&e);
     }
 
@@ -517,14 +486,6 @@ impl Continuous {
             }
             _ => fail("its phase and motion do not go together"),
         }
-    }
-}
-
-fn axis_mode(a: crate::model::Axis) -> Mode {
-    match a {
-        crate::model::Axis::Extend => Mode::Extend,
-        crate::model::Axis::Contract => Mode::Contract,
-        crate::model::Axis::Stick => Mode::Stick,
     }
 }
 

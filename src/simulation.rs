@@ -91,7 +91,19 @@ impl Mode {
     pub fn code(self) -> i32 {
         Mode::ALL.iter().position(|m| *m == self).unwrap_or(0) as i32 + 1
     }
-    fn from_axis(a: Axis) -> Mode {
+    /// The modes a user sees, down-slope and cross-slope: the axes' while a spreading pile
+    /// moves; stick for the rigid pile while it moves; rest or deposited otherwise.
+    pub fn of(motion: Motion, deform: Deformation, model: Model) -> (Mode, Mode) {
+        match (motion, model) {
+            (Motion::Rest, _) => (Mode::Rest, Mode::Rest),
+            (Motion::Deposited, _) => (Mode::Deposited, Mode::Deposited),
+            (Motion::Moving, Model::Rigid) => (Mode::Stick, Mode::Stick),
+            (Motion::Moving, Model::Spreading) => (Mode::from_axis(deform.x), Mode::from_axis(deform.y)),
+        }
+    }
+
+    /// The mode of a moving axis.
+    pub fn from_axis(a: Axis) -> Mode {
         match a {
             Axis::Extend => Mode::Extend,
             Axis::Contract => Mode::Contract,
@@ -161,6 +173,17 @@ pub struct EventCounts {
 }
 
 impl EventCounts {
+    /// Counts an event.
+    pub fn count(&mut self, e: &Event) {
+        match e.kind {
+            EventKind::XSwitch { .. } => self.x_switches += 1,
+            EventKind::YSwitch { .. } => self.y_switches += 1,
+            EventKind::Deposit => self.deposits += 1,
+            EventKind::Start => self.starts += 1,
+            EventKind::Handover | EventKind::RearUpslope => {}
+        }
+    }
+
     pub fn total(&self) -> u64 {
         self.x_switches + self.y_switches + self.deposits + self.starts
     }
@@ -182,6 +205,15 @@ pub struct Validity {
 }
 
 impl Validity {
+    /// The rear began to move up-slope at `t`: its event, the first time only.
+    pub fn rear_upslope_at(&mut self, t: f64) -> Option<Event> {
+        if self.rear_upslope_since.is_some() {
+            return None;
+        }
+        self.rear_upslope_since = Some(t);
+        Some(Event { t, kind: EventKind::RearUpslope })
+    }
+
     /// Everything holds now.
     pub fn valid(&self) -> bool {
         self.aspect && !self.rear_upslope_now
@@ -371,6 +403,39 @@ impl OdeSystem for System<'_> {
     }
 }
 
+/// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
+/// function falls on it (the series continues the start's mode, which holds only until then).
+pub fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
+    let th = series.handover_time(tol.rtol, tol.atol, 0.5);
+    let mut end = (th, None);
+    let m = series.mode;
+    // Every switching function starts at 0 and grows (or is positive) from rest: from a
+    // hair after the start to the hand-over, with the values and rates at both ends.
+    let ta = th * 1e-6;
+    let (ya, yb) = (series.eval(ta), series.eval(th));
+    let (fa, fb) = (rhs(c, m, &ya), rhs(c, m, &yb));
+    for sw in Switch::ALL.into_iter().filter(|&sw| switching::armed(c, sw)) {
+        let s = |t: f64| switching::value(c, m, sw, &series.eval(t));
+        let (sa, sb) = (switching::value(c, m, sw, &ya), switching::value(c, m, sw, &yb));
+        if !(sa > 0.0) {
+            continue;
+        }
+        let (ra, rb) = (switching::rate(c, m, sw, &ya, &fa), switching::rate(c, m, sw, &yb, &fb));
+        let turns = events::may_turn(sa, ra, sb, rb, th - ta);
+        let te = match (sb > 0.0, turns) {
+            (true, false) => None,
+            (_, true) => events::first_fall(s, ta, sa, th, sb),
+            (false, false) => Some(events::locate(s, ta, sa, th, sb)),
+        };
+        if let Some(te) = te
+            && te < end.0
+        {
+            end = (te, Some(sw));
+        }
+    }
+    end
+}
+
 /// A running simulation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Simulation {
@@ -472,7 +537,7 @@ impl Simulation {
             self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-            let (th, then) = Self::series_end(&self.coef, &series, self.opts.tol);
+            let (th, then) = series_end(&self.coef, &series, self.opts.tol);
             self.motion = Motion::Moving;
             self.deform = series.mode;
             self.phase = Phase::Series { series, t0: self.t, t_handover: th, then };
@@ -487,39 +552,6 @@ impl Simulation {
             self.y[GD] = 0.0;
             self.y[FD] = 0.0;
         }
-    }
-
-    /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
-    /// function falls on it (the series continues the start's mode, which holds only until then).
-    fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
-        let th = series.handover_time(tol.rtol, tol.atol, 0.5);
-        let mut end = (th, None);
-        let m = series.mode;
-        // Every switching function starts at 0 and grows (or is positive) from rest: from a
-        // hair after the start to the hand-over, with the values and rates at both ends.
-        let ta = th * 1e-6;
-        let (ya, yb) = (series.eval(ta), series.eval(th));
-        let (fa, fb) = (rhs(c, m, &ya), rhs(c, m, &yb));
-        for sw in Switch::ALL.into_iter().filter(|&sw| switching::armed(c, sw)) {
-            let s = |t: f64| switching::value(c, m, sw, &series.eval(t));
-            let (sa, sb) = (switching::value(c, m, sw, &ya), switching::value(c, m, sw, &yb));
-            if !(sa > 0.0) {
-                continue;
-            }
-            let (ra, rb) = (switching::rate(c, m, sw, &ya, &fa), switching::rate(c, m, sw, &yb, &fb));
-            let turns = events::may_turn(sa, ra, sb, rb, th - ta);
-            let te = match (sb > 0.0, turns) {
-                (true, false) => None,
-                (_, true) => events::first_fall(s, ta, sa, th, sb),
-                (false, false) => Some(events::locate(s, ta, sa, th, sb)),
-            };
-            if let Some(te) = te
-                && te < end.0
-            {
-                end = (te, Some(sw));
-            }
-        }
-        end
     }
 
     /// Starts the integrator at the current state: afresh, or, when it was already integrating
@@ -544,13 +576,7 @@ impl Simulation {
     }
 
     fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
-        match e.kind {
-            EventKind::XSwitch { .. } => self.counts.x_switches += 1,
-            EventKind::YSwitch { .. } => self.counts.y_switches += 1,
-            EventKind::Deposit => self.counts.deposits += 1,
-            EventKind::Start => self.counts.starts += 1,
-            EventKind::Handover | EventKind::RearUpslope => {}
-        }
+        self.counts.count(&e);
         on_event(&e);
     }
 
@@ -587,10 +613,16 @@ impl Simulation {
                     let t_end = t0 + t_handover;
                     let t_new = t_target.min(t_end);
                     let y_new = series.eval(t_new - t0);
-                    if self.validity.rear_upslope_since.is_none() && rear(&y_new) <= 0.0 {
-                        let (ta, ra) = (self.t, rear(&self.y));
+                    if self.validity.rear_upslope_since.is_none() && switching::rear_speed(&y_new) <= 0.0 {
+                        let (ta, ra) = (self.t, switching::rear_speed(&self.y));
                         let tr = if ra > 0.0 {
-                            events::locate(|t| rear(&series.eval(t - t0)), ta, ra, t_new, rear(&y_new))
+                            events::locate(
+                                |t| switching::rear_speed(&series.eval(t - t0)),
+                                ta,
+                                ra,
+                                t_new,
+                                switching::rear_speed(&y_new),
+                            )
                         } else {
                             ta
                         };
@@ -658,7 +690,7 @@ impl Simulation {
                 }
             }
         }
-        self.validity.rear_upslope_now = self.motion == Motion::Moving && rear(&self.y) < 0.0;
+        self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
         Ok(())
     }
 
@@ -674,9 +706,8 @@ impl Simulation {
 
     /// The rear began to move up-slope at `t` (reported the first time only).
     fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
-        if self.validity.rear_upslope_since.is_none() {
-            self.validity.rear_upslope_since = Some(t);
-            on_event(&Event { t, kind: EventKind::RearUpslope });
+        if let Some(e) = self.validity.rear_upslope_at(t) {
+            on_event(&e);
         }
     }
 
@@ -792,11 +823,17 @@ impl Simulation {
         }
         self.pending = first;
         if self.validity.rear_upslope_since.is_none() && self.opts.model == Model::Spreading {
-            let (r0, r1) = (rear(&y0), rear(&y1));
+            let (r0, r1) = (switching::rear_speed(&y0), switching::rear_speed(&y1));
             self.pending_rear = if r0 <= 0.0 {
                 (r1 <= 0.0).then_some(t0)
             } else {
-                fall_inside(&mut self.integ, &sys, rear, (t0, r0, f0[UC] - f0[GD]), (t1, r1, f1[UC] - f1[GD]))
+                fall_inside(
+                    &mut self.integ,
+                    &sys,
+                    switching::rear_speed,
+                    (t0, r0, f0[UC] - f0[GD]),
+                    (t1, r1, f1[UC] - f1[GD]),
+                )
             };
         }
         Ok(())
@@ -921,7 +958,7 @@ impl Simulation {
                 );
                 let span =
                     t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
-                let end = again.map(|s| Self::series_end(&self.coef, &s, self.opts.tol));
+                let end = again.map(|s| series_end(&self.coef, &s, self.opts.tol));
                 if again != Some(series)
                     || end != Some((t_handover, then))
                     || !span
@@ -998,19 +1035,11 @@ impl Simulation {
     }
     /// The mode a user sees (the down-slope one while moving).
     pub fn mode(&self) -> Mode {
-        match self.motion {
-            Motion::Rest => Mode::Rest,
-            Motion::Deposited => Mode::Deposited,
-            Motion::Moving if self.opts.model == Model::Rigid => Mode::Stick,
-            Motion::Moving => Mode::from_axis(self.deform.x),
-        }
+        Mode::of(self.motion, self.deform, self.opts.model).0
     }
     /// The cross-slope deformation mode while moving.
     pub fn mode_y(&self) -> Mode {
-        match self.motion {
-            Motion::Moving if self.opts.model == Model::Spreading => Mode::from_axis(self.deform.y),
-            _ => self.mode(),
-        }
+        Mode::of(self.motion, self.deform, self.opts.model).1
     }
     pub fn validity(&self) -> &Validity {
         &self.validity
@@ -1029,11 +1058,6 @@ impl Simulation {
             _ => None,
         }
     }
-}
-
-/// The rear's speed u_c − g': it falls through 0 when the rear begins to move up-slope.
-fn rear(y: &State) -> f64 {
-    y[UC] - y[GD]
 }
 
 /// The first time inside the integrator's last step at which `value` falls to ≤ 0, given its

@@ -313,6 +313,11 @@ impl Series {
         State::from(y)
     }
 
+    /// The time derivative of the series at time `t` after the start.
+    pub fn rate(&self, t: f64) -> State {
+        State::from_fn(|i, _| (1..=SERIES_ORDER).rev().fold(0.0, |d, k| d * t + k as f64 * self.coef[k][i]))
+    }
+
     /// Estimated truncation error of each component at time `t`: the last two terms.
     pub fn truncation(&self, t: f64) -> State {
         let n = SERIES_ORDER;

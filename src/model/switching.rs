@@ -31,7 +31,19 @@ impl Switch {
 /// rounding of `A` and `C` themselves. `A − C` within rounding of 0 (as for ζ = δ̄ given
 /// exactly) means the slope is at the friction threshold, where static friction holds: rest.
 pub fn starts(c: &Coefficients) -> bool {
-    c.u1() > threshold(c)
+    start_value(c) < 0.0
+}
+
+/// The start's switching function: it falls through 0 where [`starts`] turns true (the slope
+/// steepening, or the friction falling, past the threshold).
+pub fn start_value(c: &Coefficients) -> f64 {
+    threshold(c) - c.u1()
+}
+
+/// The rear's speed u_c − g' (MODEL.md §7): it falls through 0 when the rear begins to move
+/// up-slope, where the similarity solution's assumption u ≥ 0 breaks.
+pub fn rear_speed(y: &State) -> f64 {
+    y[UC] - y[GD]
 }
 
 /// The rounding error bound of `A − C`: A = sin ζ and C = cos ζ tan δ̄ are each a few ulps off.
