@@ -1,0 +1,179 @@
+//! `Scenario`: an immutable, validated scenario of the core ([`Scenario`]), built from a file or
+//! from keyword values through the one scenario structure [`Inputs`] (the parameter table's keys,
+//! ranges and messages).
+
+use avalanche_simsol::model::table::Kind;
+use avalanche_simsol::model::ParamSpec;
+use avalanche_simsol::scenario::{Inputs, Scenario};
+use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyString};
+use std::collections::hash_map::DefaultHasher;
+use std::hash::{Hash, Hasher};
+use std::io::ErrorKind;
+use std::path::PathBuf;
+
+#[pyclass(frozen, name = "Scenario", module = "avalanche_simsol._native")]
+pub(crate) struct PyScenario {
+    pub(crate) inner: Scenario,
+}
+
+/// Sets `key` of `inputs` from a Python value: a number, or a word (a choice's name, "inf").
+/// A key the form does not have, or a value of the wrong type, is a `TypeError`; a value the
+/// table does not accept is a `ValueError`; both carry the core's message.
+pub(crate) fn set_value(inputs: &mut Inputs, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+    let spec = inputs.spec(key).map_err(|e| crate::type_error(e.0))?;
+    if let Ok(s) = v.cast::<PyString>() {
+        return inputs.set_text(key, s.to_str()?).map_err(|e| crate::value_error(e.0));
+    }
+    let number = if v.is_instance_of::<PyBool>() { None } else { v.extract::<f64>().ok() };
+    match number {
+        Some(x) => inputs.set(key, x).map_err(|e| crate::value_error(e.0)),
+        None => Err(crate::type_error(format!(
+            "`{key}` = {} ({}) is not a value: give {}",
+            v.repr().map_or_else(|_| "?".into(), |r| r.to_string()),
+            v.get_type().name().map_or_else(|_| "?".into(), |n| n.to_string()),
+            spec.allowed()
+        ))),
+    }
+}
+
+/// A value of the table as Python shows it: a choice by its name, a count as an int.
+pub(crate) fn to_python<'py>(py: Python<'py>, spec: &ParamSpec, v: f64) -> PyResult<Bound<'py, PyAny>> {
+    match spec.kind {
+        Kind::Choice { names } if v.fract() == 0.0 && v >= 1.0 && (v as usize) <= names.len() => {
+            Ok(names[v as usize - 1].into_pyobject(py)?.into_any())
+        }
+        Kind::Count { .. } => Ok((v as i64).into_pyobject(py)?.into_any()),
+        _ => Ok(v.into_pyobject(py)?.into_any()),
+    }
+}
+
+/// The error of a scenario file that could not be read: the OS error's Python class (a missing
+/// file is `FileNotFoundError`), with the core's message; a file that was read but is not a valid
+/// scenario is a `ValueError`.
+fn file_error(path: &PathBuf, message: String) -> PyErr {
+    match std::fs::read(path) {
+        Ok(_) => crate::value_error(message),
+        Err(e) => match e.kind() {
+            ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
+            ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
+            ErrorKind::IsADirectory => PyIsADirectoryError::new_err(message),
+            _ => PyOSError::new_err(message),
+        },
+    }
+}
+
+impl PyScenario {
+    fn with_inputs(&self, inputs: Inputs) -> PyResult<Self> {
+        let s = &self.inner;
+        Scenario::new(s.name.clone(), s.description.clone(), inputs, s.sweep.clone())
+            .map(|inner| PyScenario { inner })
+            .map_err(|e| crate::value_error(e.0))
+    }
+
+    /// The scenario with `values` set (keys of its form), validated again.
+    pub(crate) fn replaced(&self, values: &[(String, Bound<'_, PyAny>)]) -> PyResult<Self> {
+        let mut inputs = self.inner.inputs.clone();
+        for (k, v) in values {
+            set_value(&mut inputs, k, v)?;
+        }
+        self.with_inputs(inputs)
+    }
+}
+
+#[pymethods]
+impl PyScenario {
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        crate::guard(|| {
+            py.detach(|| Scenario::from_file(&path))
+                .map(|inner| PyScenario { inner })
+                .map_err(|e| file_error(&path, e.0))
+        })
+    }
+
+    #[staticmethod]
+    #[pyo3(signature = (form, values, name = None, description = None))]
+    fn from_values(
+        form: &str,
+        values: Vec<(String, Bound<'_, PyAny>)>,
+        name: Option<String>,
+        description: Option<String>,
+    ) -> PyResult<Self> {
+        crate::guard(|| {
+            let mut inputs = Inputs::new(crate::tables::form(form)?);
+            for (k, v) in &values {
+                set_value(&mut inputs, k, v)?;
+            }
+            Scenario::new(name.unwrap_or_else(|| "scenario".into()), description, inputs, None)
+                .map(|inner| PyScenario { inner })
+                .map_err(|e| crate::value_error(e.0))
+        })
+    }
+
+    fn replace(&self, values: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Self> {
+        crate::guard(|| self.replaced(&values))
+    }
+
+    #[getter]
+    fn form(&self) -> &'static str {
+        self.inner.form.name()
+    }
+
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    #[getter]
+    fn description(&self) -> Option<String> {
+        self.inner.description.clone()
+    }
+
+    /// Seconds per dimensionless time unit, T = sqrt(L_x / g).
+    #[getter]
+    fn time_scale(&self) -> f64 {
+        self.inner.params.scales.time()
+    }
+
+    /// The values given, `(key, value)` in the table's order.
+    fn given<'py>(&self, py: Python<'py>) -> PyResult<Vec<(&'static str, Bound<'py, PyAny>)>> {
+        crate::guard(|| {
+            let form = self.inner.form;
+            self.inner
+                .inputs
+                .given()
+                .into_iter()
+                .map(|(k, v)| {
+                    let spec = ParamSpec::by_key(form, k).ok_or_else(|| crate::type_error(format!("`{k}`")))?;
+                    Ok((k, to_python(py, spec, v)?))
+                })
+                .collect()
+        })
+    }
+
+    /// The value of `key`: as given, else the table's default, else None.
+    fn get<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Option<Bound<'py, PyAny>>> {
+        crate::guard(|| {
+            let spec = self.inner.inputs.spec(key).map_err(|e| crate::type_error(e.0))?;
+            self.inner.inputs.get(spec.id).map(|v| to_python(py, spec, v)).transpose()
+        })
+    }
+
+    fn __eq__(&self, other: &Self) -> bool {
+        let (a, b) = (&self.inner, &other.inner);
+        a.inputs == b.inputs && a.name == b.name && a.description == b.description
+    }
+
+    fn __hash__(&self) -> u64 {
+        let mut h = DefaultHasher::new();
+        self.inner.name.hash(&mut h);
+        self.inner.form.hash(&mut h);
+        for (k, v) in self.inner.inputs.given() {
+            k.hash(&mut h);
+            (v + 0.0).to_bits().hash(&mut h); // -0.0 == 0.0: one hash
+        }
+        h.finish()
+    }
+}
