@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of the project. Does all set-up itself: Rust build, Python virtual environment
-# with pinned packages (FMPy, eclipse-zenoh, pytest), zenohd for the router test, the FMU archive.
+# with pinned packages (FMPy, eclipse-zenoh, pytest, maturin, Dask), zenohd for the router test, the FMU
+# archive, the Python package's wheel.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
@@ -25,5 +26,9 @@ export ZENOHD="$PWD/target/tools/bin/zenohd"
 echo "== FMU: build and package target/fmu/avalanche_simsol.fmu"
 scripts/build-fmu.sh
 
-echo "== Python: pytest (FMPy against native runs, the C ABI program, Zenoh subscribers, study smoke)"
+echo "== Python package: build the abi3 wheel (maturin from requirements.txt, release, in target/) into .venv"
+PATH="$PWD/.venv/bin:$PATH" MATURIN_PEP517_ARGS="--locked" \
+  .venv/bin/pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
+
+echo "== Python: pytest (FMPy against native runs, the C ABI program, Zenoh subscribers, study smoke, the package)"
 .venv/bin/python -m pytest -q tests/python

@@ -54,6 +54,8 @@ _FORMS = ("physical", "dimensionless")
 _MODES = np.array(_native.mode_names())
 # Column header -> (output name, unit, kind, description), for both kinds of result.
 _COLUMNS = {d: {h: (n, u, k, desc) for h, n, u, k, desc in _native.columns(d)} for d in (False, True)}
+# Column header -> (position, kind).
+_INDEX = {d: {h: (j, c[2]) for j, (h, c) in enumerate(_COLUMNS[d].items())} for d in (False, True)}
 
 
 class MemberFailureWarning(UserWarning):
@@ -247,22 +249,19 @@ def _column(kind: str, values: np.ndarray) -> np.ndarray:
 class Solution(Mapping[str, np.ndarray]):
     """The result of :func:`simulate`: a read-only mapping from column name to a NumPy array,
     one element per output time, named as the CLI's CSV columns (:attr:`columns`, with
-    :attr:`units`). Reals are float64, ``mode`` and ``mode_y`` strings, ``moving`` and ``valid``
+    :attr:`units`), each computed from the run's output records when first asked for. Reals are float64, ``mode`` and ``mode_y`` strings, ``moving`` and ``valid``
     booleans, ``events`` integers. :attr:`events` lists the run's events, :attr:`warnings` its
     validity warnings (MODEL.md section 7: reported, never refused)."""
 
-    __slots__ = ("scenario", "dimensionless", "events", "warnings", "_block", "_index", "_cache")
+    __slots__ = ("scenario", "dimensionless", "events", "warnings", "_run", "_index", "_cache")
 
-    def __init__(
-        self, scenario: Scenario, dimensionless: bool, block: np.ndarray, events: list[Event], warnings: list[str]
-    ) -> None:
-        block.flags.writeable = False
+    def __init__(self, scenario: Scenario, dimensionless: bool, run: _native.Run, events: list[Event], warnings: list[str]) -> None:
         self.scenario = scenario
         self.dimensionless = dimensionless
         self.events = events
         self.warnings = warnings
-        self._block = block
-        self._index = {h: (j, kind) for j, (h, (_, _, kind, _)) in enumerate(_COLUMNS[dimensionless].items())}
+        self._run = run
+        self._index = _INDEX[dimensionless]
         self._cache: dict[str, np.ndarray] = {}
 
     @property
@@ -280,7 +279,7 @@ class Solution(Mapping[str, np.ndarray]):
             if name not in self._index:
                 raise KeyError(f"{name!r} is not a column: the columns are {', '.join(self._index)}")
             j, kind = self._index[name]
-            column = _column(kind, self._block[j])
+            column = _column(kind, self._run.column(j))
             column.flags.writeable = False
             self._cache[name] = column
         return self._cache[name]
@@ -292,8 +291,7 @@ class Solution(Mapping[str, np.ndarray]):
         return len(self._index)
 
     def __repr__(self) -> str:
-        rows = self._block.shape[1]
-        return f"<Solution of {self.scenario!r}: {rows} rows, columns {', '.join(self._index)}>"
+        return f"<Solution of {self.scenario!r}: {self._run.rows} rows, columns {', '.join(self._index)}>"
 
     def to_pandas(self) -> Any:
         """The columns as a ``pandas.DataFrame`` (needs pandas)."""
@@ -384,8 +382,8 @@ def simulate(
     s = _run_scenario(scenario, method, rtol, atol)
     dimensionless = _check_flag("dimensionless", dimensionless)
     times = None if t is None else _numbers("t", np.atleast_1d(np.asarray(t)))
-    block, events, warns = _native.simulate(s._s, dimensionless, times, time_limit)
-    return Solution(s, dimensionless, block, [Event(*e) for e in events], warns)
+    run, events, warns = _native.simulate(s._s, dimensionless, times, time_limit)
+    return Solution(s, dimensionless, run, [Event(*e) for e in events], warns)
 
 
 class Batch(Mapping[str, np.ndarray]):

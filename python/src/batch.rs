@@ -98,7 +98,7 @@ where
         });
         let mut interrupted: Option<PyErr> = None;
         // Disconnected (the worker ended without a word) counts as finished: join says how.
-        let wait = || rx.lock().map_or(false, |r| matches!(r.recv_timeout(POLL), Err(mpsc::RecvTimeoutError::Timeout)));
+        let wait = || rx.lock().is_ok_and(|r| matches!(r.recv_timeout(POLL), Err(mpsc::RecvTimeoutError::Timeout)));
         while py.detach(wait) {
             if interrupted.is_some() {
                 continue;
@@ -244,9 +244,14 @@ pub(crate) fn simulate_many<'py>(
             })
             .collect::<PyResult<Vec<_>>>()?;
         let limit = crate::solve::deadline(time_limit)?.map(|d| d - Instant::now());
-        let outcome = drive(py, n, wanted.len(), progress.as_ref(), || inputs.clone(), |state, i, cancel, row| {
-            member(state, &overrides, &wanted, limit, i, cancel, row)
-        })?;
+        let outcome = drive(
+            py,
+            n,
+            wanted.len(),
+            progress.as_ref(),
+            || inputs.clone(),
+            |state, i, cancel, row| member(state, &overrides, &wanted, limit, i, cancel, row),
+        )?;
         Ok(to_python(py, outcome))
     })
 }
@@ -257,11 +262,18 @@ pub(crate) fn simulate_many<'py>(
 #[pyfunction]
 pub(crate) fn _member_panics_for_test(py: Python<'_>, n: usize, panicking: usize) -> PyResult<Batch<'_>> {
     crate::guard(|| {
-        let outcome = drive(py, n, 1, None, || (), |_, i, _, row| {
-            assert!(i != panicking, "member {i} panics");
-            row[0] = i as f64;
-            Ok(())
-        })?;
+        let outcome = drive(
+            py,
+            n,
+            1,
+            None,
+            || (),
+            |_, i, _, row| {
+                assert!(i != panicking, "member {i} panics");
+                row[0] = i as f64;
+                Ok(())
+            },
+        )?;
         Ok(to_python(py, outcome))
     })
 }

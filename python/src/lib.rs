@@ -65,6 +65,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SimulationError", m.py().get_type::<SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<solve::PyRun>()?;
     m.add_function(wrap_pyfunction!(tables::parameters, m)?)?;
     m.add_function(wrap_pyfunction!(tables::columns, m)?)?;
     m.add_function(wrap_pyfunction!(tables::mode_names, m)?)?;

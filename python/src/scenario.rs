@@ -2,8 +2,8 @@
 //! from keyword values through the one scenario structure [`Inputs`] (the parameter table's keys,
 //! ranges and messages).
 
-use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::model::ParamSpec;
+use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::scenario::{Inputs, Scenario};
 use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
 use pyo3::prelude::*;

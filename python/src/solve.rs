@@ -7,8 +7,7 @@ use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Budget, Event, EventKind, SimError, Simulation};
-use numpy::ndarray::Array2;
-use numpy::{PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
 use std::time::{Duration, Instant};
@@ -65,13 +64,55 @@ fn run_at(s: &Scenario, times: &[f64], budget: &Budget) -> Result<(Vec<Record>, 
     Ok((records, events, sim))
 }
 
-/// The result of one run for Python.
-type Columns<'py> = (Bound<'py, PyArray2<f64>>, Vec<(f64, &'static str, String)>, Vec<String>);
+/// A finished run: its output records, from which each column is computed when it is asked for.
+#[pyclass(frozen, name = "Run", module = "avalanche_simsol._native")]
+pub(crate) struct PyRun {
+    name: String,
+    dimensionless: bool,
+    time_unit: f64,
+    records: Vec<Record>,
+}
 
-/// Runs `scenario` and returns its columns (a `columns × rows` array of numbers: reals as they
-/// are, modes by their 1-based code, booleans as 0/1, integers as reals), its events `(time,
-/// kind, detail)` with times in the unit of the time column, and its validity warnings. `times`
-/// are in the scenario's time unit (s for the physical form); None: the scenario's output grid.
+#[pymethods]
+impl PyRun {
+    /// The number of output rows.
+    #[getter]
+    fn rows(&self) -> usize {
+        self.records.len()
+    }
+
+    /// Column `j` of the result (in the order of `columns(dimensionless)`) as numbers: reals as
+    /// they are, a mode by its 1-based code, a boolean as 0/1, an integer as a real. A value that
+    /// is not finite is a `SimulationError` (as the CLI refuses to write it).
+    fn column<'py>(&self, py: Python<'py>, j: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        crate::guard(|| {
+            let columns = column_outputs(self.dimensionless);
+            let (header, o) = columns
+                .get(j)
+                .ok_or_else(|| crate::value_error(format!("column {j} does not exist: there are {}", columns.len())))?;
+            let mut values = Vec::with_capacity(self.records.len());
+            for r in &self.records {
+                let v = (o.value)(r);
+                if !v.is_finite() {
+                    return Err(crate::SimulationError::new_err(format!(
+                        "{}: `{header}` is not finite at t = {} ({v:?})",
+                        self.name,
+                        r.t * self.time_unit
+                    )));
+                }
+                values.push(v.number());
+            }
+            Ok(PyArray1::from_vec(py, values))
+        })
+    }
+}
+
+/// The result of one run for Python: the run, its events and its validity warnings.
+type Finished = (PyRun, Vec<(f64, &'static str, String)>, Vec<String>);
+
+/// Runs `scenario` and returns the run (its columns on demand), its events `(time, kind,
+/// detail)` with times in the unit of the time column, and its validity warnings. `times` are in
+/// the scenario's time unit (s for the physical form); None: the scenario's output grid.
 #[pyfunction]
 #[pyo3(signature = (scenario, dimensionless, times = None, time_limit = None))]
 pub(crate) fn simulate<'py>(
@@ -80,13 +121,11 @@ pub(crate) fn simulate<'py>(
     dimensionless: bool,
     times: Option<PyReadonlyArray1<'py, f64>>,
     time_limit: Option<f64>,
-) -> PyResult<Columns<'py>> {
+) -> PyResult<Finished> {
     crate::guard(|| {
         let s = &scenario.inner;
-        let times: Option<Vec<f64>> =
-            times.map(|t| t.as_array().iter().map(|&v| s.to_dimensionless_time(v)).collect());
+        let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| s.to_dimensionless_time(v)).collect());
         let budget = Budget { max_steps: s.options.max_steps, deadline: deadline(time_limit)?, cancel: None };
-        let columns = column_outputs(dimensionless);
         let run = py.detach(|| match &times {
             None => {
                 let mut records = Vec::new();
@@ -108,20 +147,6 @@ pub(crate) fn simulate<'py>(
             Some(t) => run_at(s, t, &budget),
         });
         let (records, events, sim) = run.map_err(|e| sim_error(&s.name, e))?;
-        let mut block = Array2::<f64>::zeros((columns.len(), records.len()));
-        for (j, (header, o)) in columns.iter().enumerate() {
-            for (i, r) in records.iter().enumerate() {
-                let v = (o.value)(r);
-                if !v.is_finite() {
-                    return Err(crate::SimulationError::new_err(format!(
-                        "{}: `{header}` is not finite at t = {} ({v:?})",
-                        s.name,
-                        r.t * time_unit(s, dimensionless)
-                    )));
-                }
-                block[[j, i]] = v.number();
-            }
-        }
         let unit = time_unit(s, dimensionless);
         let events = events
             .iter()
@@ -130,7 +155,8 @@ pub(crate) fn simulate<'py>(
                 (e.t * unit, kind, detail)
             })
             .collect();
-        Ok((PyArray2::from_owned_array(py, block), events, sim.validity().warnings()))
+        let run = PyRun { name: s.name.clone(), dimensionless, time_unit: unit, records };
+        Ok((run, events, sim.validity().warnings()))
     })
 }
 

@@ -73,9 +73,12 @@ pub(crate) fn parameters<'py>(py: Python<'py>, form: &str) -> PyResult<Vec<Bound
     })
 }
 
-/// The columns of a result: `(header, output name, unit, kind, description)` in the CSV's order.
+/// A column for Python: `(header, output name, unit, kind, description)`.
+type Column = (String, &'static str, &'static str, &'static str, &'static str);
+
+/// The columns of a result in the CSV's order.
 #[pyfunction]
-pub(crate) fn columns(dimensionless: bool) -> PyResult<Vec<(String, &'static str, &'static str, &'static str, &'static str)>> {
+pub(crate) fn columns(dimensionless: bool) -> PyResult<Vec<Column>> {
     crate::guard(|| {
         Ok(column_outputs(dimensionless)
             .into_iter()

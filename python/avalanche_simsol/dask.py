@@ -1,0 +1,130 @@
+"""An ensemble over a ``dask.distributed`` cluster: :func:`simulate_many` splits the members into
+chunks, runs each chunk on a worker with the local batch (all the worker's cores), and joins the
+results in member order. A member's result depends on its own inputs only, so the result is bit
+for bit the local :func:`avalanche_simsol.simulate_many`'s, on any cluster.
+
+Every worker needs this package, the same version as the client (it is checked)::
+
+    from dask.distributed import Client
+    from dask_jobqueue import SLURMCluster          # or LocalCluster, or any Dask cluster
+
+    cluster = SLURMCluster(cores=32, processes=1, memory="16GB", walltime="01:00:00")
+    cluster.scale(jobs=8)                           # 8 nodes, one worker process each
+    client = Client(cluster)
+    batch = avalanche_simsol.dask.simulate_many(base, params, outputs=["front_m"], client=client)
+
+One worker process per node (``processes=1``) is best: inside a task the members run on all the
+node's cores (rayon; ``RAYON_NUM_THREADS`` limits them), and the worker's threads share that pool.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+import avalanche_simsol as _av
+
+__all__ = ["simulate_many"]
+
+
+def _chunk(
+    scenario: _av.Scenario,
+    keys: list[str],
+    arrays: list[np.ndarray],
+    outputs: list[str],
+    dimensionless: bool,
+    time_limit: float | None,
+) -> tuple[str, np.ndarray, np.ndarray, list[tuple[int, str]]]:
+    """One task: the local batch of some members (indices from 0 within the chunk)."""
+    return (_av.__version__, *_av._run_members(scenario, keys, arrays, outputs, dimensionless, time_limit))
+
+
+def simulate_many(
+    base: _av.Scenario,
+    params: Mapping[str, Any],
+    *,
+    outputs: list[str] | str,
+    client: Any,
+    chunk: int | None = None,
+    dimensionless: bool = False,
+    method: str | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    time_limit: float | None = 10.0,
+    progress: bool = False,
+) -> _av.Batch:
+    """:func:`avalanche_simsol.simulate_many` on a ``dask.distributed`` cluster.
+
+    Parameters
+    ----------
+    base, params, outputs, dimensionless, method, rtol, atol, time_limit
+        As for :func:`avalanche_simsol.simulate_many`; checked on the client before anything is
+        sent.
+    client : dask.distributed.Client
+        The cluster to run on.
+    chunk : int, optional
+        Members per task. None: the members split into about four tasks per worker thread (at
+        least 1000 members a task), so that the tasks balance and each amortizes its overhead.
+    progress : bool, default False
+        A progress bar (tqdm, on stderr) over the finished chunks.
+
+    Returns
+    -------
+    Batch
+        The same values, status and errors as the local batch, bit for bit.
+
+    Raises
+    ------
+    RuntimeError
+        A worker runs another version of avalanche_simsol.
+    """
+    s, keys, arrays, names, dimensionless = _av._prepare(base, params, outputs, dimensionless, method, rtol, atol)
+    _av._run_members(s, keys, [a[:0] for a in arrays], names, dimensionless, time_limit)
+    n = len(arrays[0])
+    if chunk is None:
+        threads = max(1, sum(client.nthreads().values()))
+        chunk = max(1000, math.ceil(n / (4 * threads)))
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)):
+        raise TypeError(f"chunk must be a number of members (int), not {chunk!r}")
+    if chunk < 1:
+        raise ValueError(f"chunk = {chunk} is not a number of members: give 1 or more")
+    bounds = [(lo, min(n, lo + int(chunk))) for lo in range(0, n, int(chunk))]
+    futures = [
+        client.submit(_chunk, s, keys, [a[lo:hi] for a in arrays], names, dimensionless, time_limit, pure=False)
+        for lo, hi in bounds
+    ]
+    bar = _av._Progress(n, "dask simulate_many") if _av._check_flag("progress", progress) else None
+    try:
+        if bar is None:
+            parts = client.gather(futures)
+        else:
+            from distributed import as_completed
+
+            where = {f.key: i for i, f in enumerate(futures)}
+            parts = [None] * len(futures)
+            done = 0
+            for future in as_completed(futures):
+                i = where[future.key]
+                parts[i] = future.result()
+                done += bounds[i][1] - bounds[i][0]
+                bar(done)
+    except BaseException:
+        client.cancel(futures)
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    versions = {p[0] for p in parts}
+    if versions != {_av.__version__}:
+        raise RuntimeError(
+            f"the workers run avalanche_simsol {', '.join(sorted(versions))}, this client {_av.__version__}: "
+            "install the same version on every worker"
+        )
+    width = len(names)
+    values = np.concatenate([p[1] for p in parts], axis=1) if parts else np.empty((width, 0))
+    ok = np.concatenate([p[2] for p in parts]) if parts else np.empty(0, dtype=bool)
+    errors = [(lo + i, e) for (lo, _), p in zip(bounds, parts) for i, e in p[3]]
+    return _av._batch(names, dimensionless, values, ok, errors)
