@@ -191,7 +191,8 @@ def _form_constructor(form: str, summary: str) -> classmethod:
     def make(cls: type[Scenario], **values: Any) -> Scenario:
         return cls._from_values(form, values)
 
-    table = _native.parameters(form)
+    # Required keys first, then those with a default, each in the table's order.
+    table = sorted(_native.parameters(form), key=lambda p: p["default"] is not None)
     make.__name__ = make.__qualname__ = form
     make.__signature__ = inspect.Signature(  # type: ignore[attr-defined]
         [inspect.Parameter("cls", inspect.Parameter.POSITIONAL_ONLY)]

@@ -1,0 +1,153 @@
+"""The Python API as a user meets it: columns, units and events from the core's tables; output
+times of one's choice; scenarios that print as the call that makes them, pickle and hash; pandas;
+the batch's progress bar; signatures, docstrings and type stubs that say the same as the table."""
+
+import ast
+import inspect
+import math
+import pickle
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import avalanche_simsol as av
+import avalanche_simsol.dask as avd
+
+ROOT = Path(__file__).resolve().parents[2]
+PACKAGE = ROOT / "python" / "avalanche_simsol"
+FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"
+PHYSICAL = ROOT / "examples" / "physical_100m.toml"
+
+
+def test_the_columns_and_units_are_the_clis_csv_headers():
+    sol = av.simulate(av.Scenario.from_toml(PHYSICAL))
+    assert sol.columns[:3] == ["time_s", "x_c_m", "u_c_m_per_s"] and sol.columns[-5:] == ["mode", "mode_y", "moving", "valid", "events"]
+    assert sol.units["u_c_m_per_s"] == "m/s" and sol.units["footprint_area_m2"] == "m2" and sol.units["mode"] == ""
+    dim = av.simulate(av.Scenario.from_toml(FIG4), dimensionless=True)
+    assert dim.columns == ["t", "x_c", "u_c", "g", "g_dot", "f", "f_dot", "mode"] and set(dim.units.values()) == {"1", ""}
+    assert sol["mode"].dtype.kind == "U" and sol["valid"].dtype == bool and sol["events"].dtype == np.int64
+    assert list(sol) == sol.columns and len(sol) == len(sol.columns)
+
+
+def test_a_solution_is_read_only_and_names_its_columns_when_asked_for_another():
+    sol = av.simulate(av.Scenario.from_toml(FIG4), dimensionless=True)
+    with pytest.raises(ValueError):
+        sol["x_c"][0] = 1.0
+    with pytest.raises(KeyError, match="'x_c_m' is not a column: the columns are t, x_c"):
+        sol["x_c_m"]
+
+
+def test_events_come_with_their_times_in_the_unit_of_the_time_column():
+    s = av.Scenario.from_toml(FIG4)
+    dim = av.simulate(s, dimensionless=True)
+    stick = [e for e in dim.events if e.kind == "x_switch"]
+    assert len(stick) == 1 and stick[0].detail == "extend->stick" and abs(stick[0].time - 6.61998574) < 1e-8
+    phys = av.simulate(s)
+    assert [e.kind for e in phys.events] == [e.kind for e in dim.events]
+    assert [e.time for e in phys.events] == [e.time * s.time_scale for e in dim.events]
+    assert dim.events[0] == av.Event(0.0, "start", "")
+
+
+def test_output_times_of_ones_choice_are_the_grid_runs_values_at_those_times():
+    s = av.Scenario.from_toml(FIG4)
+    grid = av.simulate(s, dimensionless=True)
+    chosen = av.simulate(s, dimensionless=True, t=grid["t"])
+    for c in grid.columns:
+        assert np.array_equal(grid[c], chosen[c]), c
+    some = av.simulate(s, dimensionless=True, t=[0.0, 2.5, 6.62, 7.0])
+    assert list(some["t"]) == [0.0, 2.5, 6.62, 7.0] and list(some["mode"]) == ["extend", "extend", "stick", "stick"]
+    p = av.Scenario.from_toml(PHYSICAL)
+    assert av.simulate(p, t=[0.0, 10.0])["time_s"][1] == pytest.approx(10.0, rel=1e-15)
+    assert len(av.simulate(s, t=[])["time_s"]) == 0
+
+
+def test_the_run_options_override_the_scenarios_and_default_to_the_tables():
+    s = av.Scenario.from_toml(FIG4)
+    table = {p["key"]: p["default"] for p in av.parameters("dimensionless")}
+    assert (s["method"], s["rtol"], s["atol"]) == (table["method"], table["rtol"], table["atol"]) == ("dopri5", 1e-8, 1e-10)
+    assert av.simulate(s, method="rodas4", rtol=1e-6).scenario.values["method"] == "rodas4"
+    a, b = av.simulate(s, method="dop853", rtol=1e-11), av.simulate(s.replace(method="dop853", rtol=1e-11))
+    assert np.array_equal(a["x_c_m"], b["x_c_m"])
+
+
+def test_a_scenario_prints_as_the_call_that_makes_it_and_pickles_and_hashes_as_itself():
+    s = av.Scenario.from_toml(FIG4).replace(xi=math.inf, method="rodas4", max_steps=5000)
+    text = repr(s)
+    assert text.startswith("Scenario.dimensionless(eps_x=0.5, eps_xy=1.0, xi=float('inf'),") and "method='rodas4'" in text
+    again = eval(text, {"Scenario": av.Scenario})
+    assert again.values == s.values and again["max_steps"] == 5000
+    back = pickle.loads(pickle.dumps(s))
+    assert back == s and hash(back) == hash(s) and back.name == "fig04_eps_xy_1"
+    assert s != s.replace(eps_x=0.25) and len({s, back}) == 1
+    assert s.keys() == [p["key"] for p in av.parameters("dimensionless")]
+
+
+def test_to_pandas_gives_the_columns_and_the_batch_with_its_status():
+    s = av.Scenario.from_toml(FIG4)
+    df = av.simulate(s, dimensionless=True).to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == ["t", "x_c", "u_c", "g", "g_dot", "f", "f_dot", "mode"]
+    with pytest.warns(av.MemberFailureWarning):
+        batch = av.simulate_many(s, {"eps_x": [0.1, 20.0]}, outputs="x_c", dimensionless=True)
+    frame = batch.to_pandas()
+    assert list(frame.columns) == ["x_c", "status"] and frame["status"][0] == "ok" and frame["status"][1].startswith("`eps_x` = 20")
+
+
+def test_a_batch_with_a_progress_bar_gives_the_same_numbers(capsys):
+    s = av.Scenario.from_toml(FIG4)
+    params = {"eps_x": np.linspace(0.1, 0.5, 2000)}
+    quiet = av.simulate_many(s, params, outputs=["x_c", "mode"], dimensionless=True)
+    shown = av.simulate_many(s, params, outputs=["x_c", "mode"], dimensionless=True, progress=True)
+    assert np.array_equal(quiet["x_c"], shown["x_c"]) and np.array_equal(quiet["mode"], shown["mode"])
+    assert repr(shown) == "<Batch: 2000 members, 0 failed; outputs x_c, mode>"
+    with pytest.raises(TypeError, match="progress must be True or False"):
+        av.simulate_many(s, params, outputs=["x_c"], dimensionless=True, progress="yes")
+
+
+def test_the_constructors_signatures_and_docstrings_are_the_parameter_table():
+    for form in ("dimensionless", "physical"):
+        table = av.parameters(form)
+        sig = inspect.signature(getattr(av.Scenario, form))
+        assert sorted(sig.parameters) == sorted(p["key"] for p in table)
+        for p in table:
+            param = sig.parameters[p["key"]]
+            assert param.kind == inspect.Parameter.KEYWORD_ONLY
+            assert param.default == (inspect.Parameter.empty if p["default"] is None else p["default"])
+            assert p["description"] in getattr(av.Scenario, form).__doc__
+    assert "Raises" in av.simulate.__doc__ and "time_limit" in av.simulate_many.__doc__
+
+
+def stub_functions(path):
+    tree = ast.parse(path.read_text())
+    out = {}
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ClassDef):
+            for item in node.body:
+                if isinstance(item, ast.FunctionDef):
+                    out[f"{node.name}.{item.name}"] = item
+        elif isinstance(node, ast.FunctionDef) and node in tree.body:
+            out[node.name] = node
+    return out, tree
+
+
+def names(fn):
+    a = fn.args
+    every = a.posonlyargs + a.args + ([a.vararg] if a.vararg else []) + a.kwonlyargs + ([a.kwarg] if a.kwarg else [])
+    return [x.arg for x in every if x.arg not in ("self", "cls")]
+
+
+def test_the_type_stubs_have_every_public_name_with_the_runtimes_parameters():
+    stubs, tree = stub_functions(PACKAGE / "__init__.pyi")
+    declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
+    assert set(av.__all__) <= declared
+    for form in ("dimensionless", "physical"):
+        assert names(stubs[f"Scenario.{form}"]) == list(inspect.signature(getattr(av.Scenario, form)).parameters)
+    for name in ("simulate", "simulate_many", "parameters", "columns"):
+        assert names(stubs[name]) == list(inspect.signature(getattr(av, name)).parameters), name
+    for name in ("from_toml", "replace", "keys"):
+        assert names(stubs[f"Scenario.{name}"]) == [p for p in inspect.signature(getattr(av.Scenario, name)).parameters if p != "self"]
+    dask_stubs, _ = stub_functions(PACKAGE / "dask.pyi")
+    assert names(dask_stubs["simulate_many"]) == list(inspect.signature(avd.simulate_many).parameters)
+    for public in av.__all__:
+        assert getattr(av, public).__doc__, public
