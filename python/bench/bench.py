@@ -92,16 +92,26 @@ def main():
     with tempfile.NamedTemporaryFile(suffix=".f64") as f:
         f.write(np.concatenate(list(params.values())).astype(np.float64).tobytes())
         f.flush()
-        runs = [native("batch", FIG4, RTOL, f.name, ",".join(params)) for _ in range(3)]
+        cmd = [str(NATIVE), "batch", str(FIG4), str(RTOL), f.name, ",".join(params)]
+        runs = [native(*cmd[1:]) for _ in range(3)]
+        # The machine's own parallel ceiling: one native loop per core at once.
+        together = []
+        for _ in range(3):
+            procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(cores)]
+            outs = [p.communicate()[0].split() for p in procs]
+            together.append(sum(float(dict(zip(o[::2], o[1::2]))["members_per_s"]) for o in outs))
     native_rate = max(float(r["members_per_s"]) for r in runs)
+    parallel_rate = max(together)
     batch = av.simulate_many(base, params, outputs=["x_c"], dimensionless=True, rtol=RTOL)
     local = best(lambda: av.simulate_many(base, params, outputs=["x_c"], dimensionless=True, rtol=RTOL))
     rate = args.members / local
     same = float(sum(batch["x_c"][batch.ok].tolist())) == float(runs[0]["sum_x_c"])
     print(f"\n1. batch of {args.members} Fig. 4-like members, rtol {RTOL:g}")
     print(f"   native Rust loop, 1 thread:       {native_rate:12.0f} members/s")
+    print(f"   native Rust loops, {cores} at once:     {parallel_rate:12.0f} members/s ({parallel_rate / native_rate:.2f}x one: what the cores give now)")
     print(f"   simulate_many, {cores} cores:           {rate:12.0f} members/s")
     print(f"   ratio to native x {cores} cores:        {rate / (native_rate * cores):12.1%}   (target >= 80 %)")
+    print(f"   ratio to the {cores} native loops:       {rate / parallel_rate:12.1%}")
     print(f"   same numbers as the native loop:  {'yes' if same else 'NO'} (sum of x_c, bit for bit)")
 
     # 2. Single simulate calls against the native solve.
