@@ -277,6 +277,24 @@ pub enum SimError {
     Cancelled {
         t: f64,
     },
+    /// The integrator could not go on, and the state says why in the model's terms.
+    Stalled {
+        error: SolverError,
+        why: String,
+    },
+}
+
+impl SimError {
+    /// The error of a call that had what was left of `budget` as its own: a step limit reached
+    /// is the whole run's.
+    pub fn of_whole_run(self, budget: &Budget) -> SimError {
+        match self {
+            SimError::WorkLimit { limit: Limit::Steps(_), t } => {
+                SimError::WorkLimit { limit: Limit::Steps(budget.max_steps), t }
+            }
+            e => e,
+        }
+    }
 }
 
 impl fmt::Display for SimError {
@@ -284,6 +302,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Parameter(e) => e.fmt(f),
             SimError::Solver(e) => e.fmt(f),
+            SimError::Stalled { error, why } => write!(f, "{error}: {why}"),
             SimError::WorkLimit { limit: Limit::Steps(n), t } => write!(
                 f,
                 "stopped after {n} integrator steps at t = {t:.6} without reaching the requested time: \
@@ -324,8 +343,9 @@ impl From<SolverError> for SimError {
 enum Phase {
     /// Nothing moves.
     Still,
-    /// The early-time series from `t0` until `t0 + t_handover`.
-    Series { series: Series, t0: f64, t_handover: f64 },
+    /// The early-time series from `t0` until `t0 + t_handover`, where the integrator takes over,
+    /// or where a switch located on the series (`then`) is applied first.
+    Series { series: Series, t0: f64, t_handover: f64, then: Option<Switch> },
     /// The integrator carries the state.
     Integrating,
     /// The rigid centre in closed form from the anchor (t0, x0, u0).
@@ -436,17 +456,26 @@ impl Simulation {
             }
             return;
         }
-        if u > 0.0 {
+        let can_start = switching::starts(&self.coef);
+        if u > U_STOP || (u > 0.0 && can_start) {
             // Moving: integrate directly; choose modes for any axis whose rate is 0.
             self.motion = Motion::Moving;
             self.deform = switching::modes(&self.coef, &y);
             self.start_integrator();
+        } else if u > 0.0 {
+            // Slower than a stopped pile, and static friction holds it: deposited at once.
+            let mut ye = y;
+            switching::apply(&self.coef, self.deform, Switch::Stop, &mut ye);
+            self.y = ye;
+            self.motion = Motion::Deposited;
+            self.phase = Phase::Still;
+            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-            let th = series.handover_time(self.opts.tol.rtol, self.opts.tol.atol, 0.5);
+            let (th, then) = Self::series_end(&self.coef, &series, self.opts.tol);
             self.motion = Motion::Moving;
             self.deform = series.mode;
-            self.phase = Phase::Series { series, t0: self.t, t_handover: th };
+            self.phase = Phase::Series { series, t0: self.t, t_handover: th, then };
             // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
             // when g2 > u1 (condition (5.2) broken).
             if series.g2 > series.u1 {
@@ -458,6 +487,39 @@ impl Simulation {
             self.y[GD] = 0.0;
             self.y[FD] = 0.0;
         }
+    }
+
+    /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
+    /// function falls on it (the series continues the start's mode, which holds only until then).
+    fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
+        let th = series.handover_time(tol.rtol, tol.atol, 0.5);
+        let mut end = (th, None);
+        let m = series.mode;
+        // Every switching function starts at 0 and grows (or is positive) from rest: from a
+        // hair after the start to the hand-over, with the values and rates at both ends.
+        let ta = th * 1e-6;
+        let (ya, yb) = (series.eval(ta), series.eval(th));
+        let (fa, fb) = (rhs(c, m, &ya), rhs(c, m, &yb));
+        for sw in Switch::ALL.into_iter().filter(|&sw| switching::armed(c, sw)) {
+            let s = |t: f64| switching::value(c, m, sw, &series.eval(t));
+            let (sa, sb) = (switching::value(c, m, sw, &ya), switching::value(c, m, sw, &yb));
+            if !(sa > 0.0) {
+                continue;
+            }
+            let (ra, rb) = (switching::rate(c, m, sw, &ya, &fa), switching::rate(c, m, sw, &yb, &fb));
+            let turns = events::may_turn(sa, ra, sb, rb, th - ta);
+            let te = match (sb > 0.0, turns) {
+                (true, false) => None,
+                (_, true) => events::first_fall(s, ta, sa, th, sb),
+                (false, false) => Some(events::locate(s, ta, sa, th, sb)),
+            };
+            if let Some(te) = te
+                && te < end.0
+            {
+                end = (te, Some(sw));
+            }
+        }
+        end
     }
 
     /// Starts the integrator at the current state: afresh, or, when it was already integrating
@@ -521,7 +583,7 @@ impl Simulation {
                 Phase::Still => {
                     self.t = t_target;
                 }
-                Phase::Series { series, t0, t_handover } => {
+                Phase::Series { series, t0, t_handover, then } => {
                     let t_end = t0 + t_handover;
                     let t_new = t_target.min(t_end);
                     let y_new = series.eval(t_new - t0);
@@ -538,7 +600,10 @@ impl Simulation {
                     self.y = y_new;
                     if t_new == t_end {
                         self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
-                        self.start_integrator();
+                        match then {
+                            Some(sw) => self.switch_at(t_end, y_new, sw, on_event)?,
+                            None => self.start_integrator(),
+                        }
                     }
                 }
                 Phase::ClosedForm { t0, x0, u0 } => {
@@ -629,7 +694,7 @@ impl Simulation {
         let t0 = self.t;
         let (end, eval) = match self.phase {
             Phase::Still => (t_limit, Eval::Constant(self.y)),
-            Phase::Series { series, t0: ts, t_handover } => {
+            Phase::Series { series, t0: ts, t_handover, .. } => {
                 ((ts + t_handover).min(t_limit), Eval::Series { series, t0: ts })
             }
             Phase::ClosedForm { t0: tc, x0, u0 } => {
@@ -685,23 +750,35 @@ impl Simulation {
     /// (a switch pair inside one step), which sampling the dense output then finds.
     fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
         let (t0, y0, f0) = (self.integ.t(), *self.integ.y(), *self.integ.f());
-        let (c, m) = (self.coef, self.deform);
-        let sys = System { c: &c, m };
-        self.integ.step(&sys, t_limit)?;
+        let (c, m) = (&self.coef, self.deform);
+        let sys = System { c, m };
+        // While the Coulomb term C f'/u_c acts faster than a step (a start from a tiny speed,
+        // near the friction threshold or a stop), its rate C/u_c must not change by more than
+        // half within a step: no error estimate of a fixed-stage method sees a stiffness that
+        // changes by orders of magnitude inside the step it judges.
+        let (u, du) = (y0[UC], f0[UC]);
+        let t_limit = if m.y != Axis::Stick && du != 0.0 && self.integ.h_next() * c.c > u {
+            t_limit.min(t0 + 0.5 * u / du.abs())
+        } else {
+            t_limit
+        };
+        if let Err(e) = self.integ.step(&sys, t_limit) {
+            return Err(explain(e, self.integ.y(), self.opts.method));
+        }
         let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
         let mut first: Option<(f64, Switch)> = None;
         for sw in Switch::ALL {
-            if !switching::armed(&c, sw) {
+            if !switching::armed(c, sw) {
                 continue;
             }
-            let value = |y: &State| switching::value(&c, m, sw, y);
+            let value = |y: &State| switching::value(c, m, sw, y);
             let (s0, s1) = (value(&y0), value(&y1));
             let te = if s0 == 0.0 && s1 < 0.0 {
                 // Just switched with the rate at exactly 0, and rounding put it on the wrong side
                 // at once: decide again at the end of this step (always progress).
                 Some(t1)
             } else {
-                let (r0, r1) = (switching::rate(&c, m, sw, &y0, &f0), switching::rate(&c, m, sw, &y1, &f1));
+                let (r0, r1) = (switching::rate(c, m, sw, &y0, &f0), switching::rate(c, m, sw, &y1, &f1));
                 fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1))
             };
             if let Some(te) = te
@@ -724,7 +801,18 @@ impl Simulation {
 
     /// Applies the located switch `sw` at `te` (inside the integrator's last step).
     fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
-        let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
+        let ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
+        self.switch_at(te, ye, sw, on_event)
+    }
+
+    /// Applies switch `sw` at `te`, where the state is `ye`, and goes on in the new mode.
+    fn switch_at(
+        &mut self,
+        te: f64,
+        mut ye: State,
+        sw: Switch,
+        on_event: &mut dyn FnMut(&Event),
+    ) -> Result<(), SimError> {
         self.pending = None;
         let from = self.deform;
         let after = switching::apply(&self.coef, from, sw, &mut ye);
@@ -821,7 +909,7 @@ impl Simulation {
         let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
         match (self.phase, self.motion) {
             (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
-            (Phase::Series { series, t0, t_handover }, Motion::Moving) => {
+            (Phase::Series { series, t0, t_handover, then }, Motion::Moving) => {
                 let again = Series::new(
                     &self.coef,
                     series.coefficient(0, XC),
@@ -830,7 +918,13 @@ impl Simulation {
                 );
                 let span =
                     t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
-                if again != Some(series) || !span || series.mode != self.deform || series.eval(self.t - t0) != self.y {
+                let end = again.map(|s| Self::series_end(&self.coef, &s, self.opts.tol));
+                if again != Some(series)
+                    || end != Some((t_handover, then))
+                    || !span
+                    || series.mode != self.deform
+                    || series.eval(self.t - t0) != self.y
+                {
                     return fail("its early-time series does not give its state");
                 }
                 Ok(())
@@ -1003,5 +1097,58 @@ impl Piece {
                 }
             }
         }
+    }
+}
+
+/// A solver failure with what the state says about it, when it says something: a semi-axis that
+/// has collapsed, a pile that has spread beyond measure, a pile that is stopping.
+fn explain(e: SolverError, y: &State, method: Method) -> SimError {
+    let (u, g, f) = (y[UC], y[G], y[F]);
+    let why = if matches!(e, SolverError::Unstable { .. } | SolverError::Inaccurate { .. }) {
+        return SimError::Solver(e);
+    } else if g < 1e-6 {
+        format!(
+            "the down-slope semi-axis g has fallen to {g:.1e}: the pile has contracted to a line across the slope \
+             (the friction differs too much from front to rear for its earth pressure to hold it); the similarity \
+             solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if f < 1e-6 {
+        format!(
+            "the cross-slope semi-axis f has fallen to {f:.1e}: the pile has contracted to a line down the slope; \
+             the similarity solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if g * f > 1e12 {
+        format!("the pile has spread to {:.1e} times its area at release: shorten t_end", g * f)
+    } else if u > 0.0 && u < 1e-6 {
+        format!(
+            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular{}",
+            if method == Method::Rodas4 { "" } else { ": try rodas4" }
+        )
+    } else {
+        "loosen rtol, or try another method (auto, rodas4)".to_string()
+    };
+    SimError::Stalled { error: e, why }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_solver_failure_says_what_the_state_shows() {
+        let e = SolverError::StepSizeTooSmall { t: 8.42, h: 1e-17 };
+        let at = |g: f64, f: f64, u: f64| explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), Method::Dopri5).to_string();
+        assert!(
+            at(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"),
+            "{}",
+            at(3e-9, 1.0, 0.5)
+        );
+        assert!(at(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
+        assert!(at(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
+        assert!(at(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)") && at(1.0, 1.0, 1e-8).contains("rodas4"));
+        assert!(at(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
+        // rk4's own refusals already say what to do.
+        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: 0.05 };
+        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4), SimError::Solver(r));
     }
 }
