@@ -294,6 +294,36 @@ class Solution(Mapping[str, np.ndarray]):
     def __repr__(self) -> str:
         return f"<Solution of {self.scenario!r}: {self._run.rows} rows, columns {', '.join(self._index)}>"
 
+    def field(self, x: Any, y: Any, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The flow at points ``(x, y)`` and times ``t`` (MODEL.md section 10, the core's field):
+        ``(h, u, v)`` depth (normal to the bed), down-slope and cross-slope velocity, each 0
+        outside the footprint. ``x``, ``y``, ``t`` broadcast as NumPy arrays do; the result has
+        their shape. Units are the solution's: ``x`` down-slope from the release centre and ``y``
+        across in m, ``t`` in s, ``h`` in m, ``u``, ``v`` in m/s for the physical columns; units of
+        ``L_x``, ``L_y``, ``sqrt(L_x/g)``, ``H``, ``sqrt(g L_x)`` and ``L_y/T`` for the
+        dimensionless ones. A time outside the run (``[0, last output time]``) or a position that
+        is not finite is a ``ValueError``. The field is exact in the similarity model's sense:
+        :attr:`warnings` tell where the model's assumptions break (MODEL.md section 7)."""
+        xs, ys, ts = np.broadcast_arrays(_reals("x", x), _reals("y", y), _reals("t", t))
+        flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys, ts)]
+        return tuple(a.reshape(xs.shape) for a in self._run.field(*flat))  # type: ignore[return-value]
+
+    def probes(self, x: Any, y: Any) -> dict[str, np.ndarray]:
+        """What happens at points ``(x, y)`` over the whole run (the core's point histories,
+        located on the dense output, not on the output grid): ``arrival`` and ``passage_end``
+        times, ``passages``, ``covered_at_end``, ``peak_depth``, ``peak_speed``, ``peak_pressure``
+        (``rho |u|^2`` with the scenario's flow density, 200 kg/m^3 unless its ``[flow]`` table
+        says otherwise) and the times of the depth and speed peaks. Each an array of the
+        broadcast shape of ``x`` and ``y``; NaN where there is none (a point never reached). Units
+        as for :meth:`field`."""
+        xs, ys = np.broadcast_arrays(_reals("x", x), _reals("y", y))
+        flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys)]
+        out = {}
+        for name, column in self._run.probes(*flat):
+            column = column.reshape(xs.shape)
+            out[name] = column.astype(np.int64) if name == "passages" else column != 0 if name == "covered_at_end" else column
+        return out
+
     def to_pandas(self) -> Any:
         """The columns as a ``pandas.DataFrame`` (needs pandas)."""
         pd = _import("pandas", "to_pandas()", "pandas")
@@ -327,10 +357,15 @@ def _run_scenario(scenario: Any, method: str | None, rtol: float | None, atol: f
     return s.replace(**options) if options else s
 
 
-def _numbers(name: str, values: Any) -> np.ndarray:
+def _reals(name: str, values: Any) -> np.ndarray:
     array = np.asarray(values)
     if array.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be numbers, not an array of {array.dtype}")
+    return np.asarray(array, dtype=np.float64)
+
+
+def _numbers(name: str, values: Any) -> np.ndarray:
+    array = _reals(name, values)
     if array.ndim != 1:
         raise ValueError(f"{name} must be a 1-D array, not of shape {array.shape}")
     return np.ascontiguousarray(array, dtype=np.float64)
@@ -360,9 +395,9 @@ def simulate(
         ``auto``) and tolerances. None: the scenario's own, whose defaults are the core's
         (dopri5, rtol 1e-8, atol 1e-10; see ``parameters("physical")``).
     t : array of float, optional
-        Output times, non-decreasing, in the scenario's time unit (seconds for the physical form,
-        units of sqrt(L_x/g) for the dimensionless one). None: the scenario's grid ``k *
-        output_dt`` up to ``t_end``, exactly as the CLI writes it.
+        Output times, non-decreasing, in the unit of the result's time column (seconds for the
+        physical columns, units of sqrt(L_x/g) for the dimensionless ones). None: the scenario's
+        grid ``k * output_dt`` up to ``t_end``, exactly as the CLI writes it.
     time_limit : float, optional
         Wall-clock seconds the run may take (None: bounded by its ``max_steps`` only).
 
@@ -370,7 +405,7 @@ def simulate(
     -------
     Solution
         ``sol["x_c_m"]``, ``sol.columns``, ``sol.units``, ``sol.events``, ``sol.warnings``,
-        ``sol.to_pandas()``.
+        ``sol.field(x, y, t)``, ``sol.probes(x, y)``, ``sol.to_pandas()``.
 
     Raises
     ------

@@ -3,6 +3,8 @@
 
 use crate::scenario::PyScenario;
 use crate::tables::column_outputs;
+use avalanche_simsol::field::history::{Scan, Timeline, Work};
+use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
@@ -10,6 +12,7 @@ use avalanche_simsol::simulation::{Budget, Event, EventKind, SimError, Simulatio
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
+use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 /// A failed run as the Python exception users expect: the inputs or the requested times are a
@@ -64,13 +67,71 @@ fn run_at(s: &Scenario, times: &[f64], budget: &Budget) -> Result<(Vec<Record>, 
     Ok((records, events, sim))
 }
 
-/// A finished run: its output records, from which each column is computed when it is asked for.
+/// A finished run: its output records, from which each column is computed when it is asked for,
+/// and (made on the first question about the field) its whole trajectory.
 #[pyclass(frozen, name = "Run", module = "avalanche_simsol._native")]
 pub(crate) struct PyRun {
-    name: String,
+    scenario: Scenario,
     dimensionless: bool,
     time_unit: f64,
     records: Vec<Record>,
+    /// The time the run reached (dimensionless).
+    t_last: f64,
+    timeline: OnceLock<Result<Timeline, String>>,
+}
+
+impl PyRun {
+    /// The run's trajectory from its start to its last output time, recorded once (the same
+    /// steps as the run itself: a trajectory is bit-identical to `advance_to`).
+    fn timeline(&self, py: Python<'_>) -> PyResult<&Timeline> {
+        let s = &self.scenario;
+        py.detach(|| {
+            self.timeline.get_or_init(|| {
+                let mut sim = Simulation::new(s.params, s.options).map_err(|e| e.to_string())?;
+                sim.set_horizon(self.t_last);
+                let budget = Budget { max_steps: s.options.max_steps, ..Budget::default() };
+                Timeline::record(&mut sim, self.t_last, &budget).map_err(|e| e.to_string())
+            })
+        })
+        .as_ref()
+        .map_err(|e| crate::SimulationError::new_err(format!("{}: {e}", s.name)))
+    }
+
+    fn units(&self) -> Units {
+        Units::new(self.scenario.params.scales, self.scenario.field.density)
+    }
+
+    /// Dimensionless times of times in the result's unit, each within the run (a time beyond
+    /// the run's last by no more than rounding is its last).
+    fn times(&self, t: &[f64]) -> PyResult<Vec<f64>> {
+        t.iter()
+            .map(|&v| {
+                let d = v / self.time_unit;
+                if d >= 0.0 && d <= self.t_last {
+                    Ok(d)
+                } else if d > self.t_last && d <= self.t_last * (1.0 + 4.0 * f64::EPSILON) {
+                    Ok(self.t_last)
+                } else {
+                    Err(crate::value_error(format!(
+                        "t = {v} is not a time of this run: it covers [0, {}] (simulate with a later end time)",
+                        self.t_last * self.time_unit
+                    )))
+                }
+            })
+            .collect()
+    }
+
+    /// Dimensionless positions of positions in the result's unit (m for the physical one).
+    fn positions(&self, x: &[f64], y: &[f64]) -> PyResult<(Vec<f64>, Vec<f64>)> {
+        if let Some(bad) = x.iter().chain(y).find(|v| !v.is_finite()) {
+            return Err(crate::value_error(format!("x and y must be finite positions, not {bad}")));
+        }
+        let u = self.units();
+        let dimless = self.dimensionless;
+        let xs = x.iter().map(|&v| if dimless { v } else { u.x_of_m(v) }).collect();
+        let ys = y.iter().map(|&v| if dimless { v } else { u.y_of_m(v) }).collect();
+        Ok((xs, ys))
+    }
 }
 
 #[pymethods]
@@ -96,7 +157,7 @@ impl PyRun {
                 if !v.is_finite() {
                     return Err(crate::SimulationError::new_err(format!(
                         "{}: `{header}` is not finite at t = {} ({v:?})",
-                        self.name,
+                        self.scenario.name,
                         r.t * self.time_unit
                     )));
                 }
@@ -105,14 +166,121 @@ impl PyRun {
             Ok(PyArray1::from_vec(py, values))
         })
     }
+
+    /// The flow at points `(x[i], y[i])` at times `t[i]` (the result's units: m, m, s for the
+    /// physical one): depth, down-slope and cross-slope velocity, each 0 outside the footprint
+    /// (MODEL.md section 10, the core's field).
+    fn field<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        y: PyReadonlyArray1<'py, f64>,
+        t: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(Array<'py>, Array<'py>, Array<'py>)> {
+        crate::guard(|| {
+            let (x, y, t) = (x.as_array().to_vec(), y.as_array().to_vec(), t.as_array().to_vec());
+            if x.len() != y.len() || x.len() != t.len() {
+                return Err(crate::value_error("x, y and t must have one length".into()));
+            }
+            let (x, y) = self.positions(&x, &y)?;
+            let t = self.times(&t)?;
+            let tl = self.timeline(py)?;
+            let u = self.units();
+            let physical = !self.dimensionless;
+            let (h, vu, vv) = py.detach(|| {
+                let (mut h, mut vu, mut vv) = (vec![0.0; x.len()], vec![0.0; x.len()], vec![0.0; x.len()]);
+                let mut at: Option<(f64, Snapshot)> = None;
+                for i in 0..x.len() {
+                    let snap = match at {
+                        Some((ti, snap)) if ti == t[i] => snap,
+                        _ => {
+                            let snap = tl.snapshot(t[i]);
+                            at = Some((t[i], snap));
+                            snap
+                        }
+                    };
+                    let f = snap.at(x[i], y[i]);
+                    (h[i], vu[i], vv[i]) =
+                        if physical { (u.depth_m(f.h), u.u_m_per_s(f.u), u.v_m_per_s(f.v)) } else { (f.h, f.u, f.v) };
+                }
+                (h, vu, vv)
+            });
+            Ok((PyArray1::from_vec(py, h), PyArray1::from_vec(py, vu), PyArray1::from_vec(py, vv)))
+        })
+    }
+
+    /// What happens at points `(x[i], y[i])` over the run (the core's point histories): arrival
+    /// and passage-end times, passages, whether covered at the end, and the peaks of depth, speed
+    /// and dynamic pressure with their times, in the result's units; NaN where there is none.
+    fn probes<'py>(
+        &self,
+        py: Python<'py>,
+        x: PyReadonlyArray1<'py, f64>,
+        y: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<Vec<(&'static str, Array<'py>)>> {
+        crate::guard(|| {
+            let (x, y) = (x.as_array().to_vec(), y.as_array().to_vec());
+            if x.len() != y.len() {
+                return Err(crate::value_error("x and y must have one length".into()));
+            }
+            let (x, y) = self.positions(&x, &y)?;
+            let tl = self.timeline(py)?;
+            let u = self.units();
+            let scan = Scan::new(tl, u.eps_xy()).map_err(|e| crate::SimulationError::new_err(e.to_string()))?;
+            let (unit, dimless) = (self.time_unit, self.dimensionless);
+            let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
+            let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
+            let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+            let columns = py.detach(|| {
+                let mut work = Work::default();
+                let mut c: [Vec<f64>; 9] = Default::default();
+                for (&xi, &yi) in x.iter().zip(&y) {
+                    let h = scan.analyse(xi, yi, &mut work);
+                    let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
+                    let row = [
+                        time(h.arrival),
+                        time(h.passage_end),
+                        h.passages as f64,
+                        h.covered_at_end as u8 as f64,
+                        h.depth.map_or(f64::NAN, |p| depth(p.value)),
+                        time(h.depth.map(|p| p.t)),
+                        h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
+                        time(h.speed_sq.map(|p| p.t)),
+                        h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
+                    ];
+                    for (col, v) in c.iter_mut().zip(row) {
+                        col.push(v);
+                    }
+                }
+                c
+            });
+            Ok(PROBE_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect())
+        })
+    }
 }
+
+/// A NumPy array of numbers.
+type Array<'py> = Bound<'py, PyArray1<f64>>;
+
+/// The columns of `Run.probes`, in order.
+const PROBE_COLUMNS: [&str; 9] = [
+    "arrival",
+    "passage_end",
+    "passages",
+    "covered_at_end",
+    "peak_depth",
+    "peak_depth_time",
+    "peak_speed",
+    "peak_speed_time",
+    "peak_pressure",
+];
 
 /// The result of one run for Python: the run, its events and its validity warnings.
 type Finished = (PyRun, Vec<(f64, &'static str, String)>, Vec<String>);
 
 /// Runs `scenario` and returns the run (its columns on demand), its events `(time, kind,
 /// detail)` with times in the unit of the time column, and its validity warnings. `times` are in
-/// the scenario's time unit (s for the physical form); None: the scenario's output grid.
+/// the unit of the time column too (s for the physical columns); None: the scenario's output grid.
 #[pyfunction]
 #[pyo3(signature = (scenario, dimensionless, times = None, time_limit = None))]
 pub(crate) fn simulate<'py>(
@@ -124,7 +292,8 @@ pub(crate) fn simulate<'py>(
 ) -> PyResult<Finished> {
     crate::guard(|| {
         let s = &scenario.inner;
-        let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| s.to_dimensionless_time(v)).collect());
+        let unit = time_unit(s, dimensionless);
+        let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| v / unit).collect());
         let budget = Budget { max_steps: s.options.max_steps, deadline: deadline(time_limit)?, cancel: None };
         let run = py.detach(|| match &times {
             None => {
@@ -147,7 +316,6 @@ pub(crate) fn simulate<'py>(
             Some(t) => run_at(s, t, &budget),
         });
         let (records, events, sim) = run.map_err(|e| sim_error(&s.name, e))?;
-        let unit = time_unit(s, dimensionless);
         let events = events
             .iter()
             .map(|e| {
@@ -155,7 +323,14 @@ pub(crate) fn simulate<'py>(
                 (e.t * unit, kind, detail)
             })
             .collect();
-        let run = PyRun { name: s.name.clone(), dimensionless, time_unit: unit, records };
+        let run = PyRun {
+            scenario: s.clone(),
+            dimensionless,
+            time_unit: unit,
+            t_last: sim.t(),
+            records,
+            timeline: OnceLock::new(),
+        };
         Ok((run, events, sim.validity().warnings()))
     })
 }
