@@ -315,7 +315,16 @@ pub(crate) fn simulate<'py>(
             }
             Some(t) => run_at(s, t, &budget),
         });
-        let (records, events, sim) = run.map_err(|e| sim_error(&s.name, e))?;
+        let (records, events, sim) = run.map_err(|e| match e {
+            SimError::BadTime { now, requested } => crate::value_error(format!(
+                "{}: cannot give the state at t = {}: the run is at t = {} and only moves forward (give finite, \
+                 non-decreasing times)",
+                s.name,
+                requested * unit,
+                now * unit
+            )),
+            e => sim_error(&s.name, e),
+        })?;
         let events = events
             .iter()
             .map(|e| {

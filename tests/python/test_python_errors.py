@@ -85,9 +85,11 @@ def test_simulate_refuses_wrong_arguments_with_the_right_exceptions(fig4):
         av.simulate(fig4, dimensionless="yes")
     with pytest.raises(ValueError, match="`rtol` = 2 is out of range"):
         av.simulate(fig4, rtol=2.0)
-    with pytest.raises(ValueError, match="cannot advance to t = 1: the simulation is at t = 2"):
-        av.simulate(fig4, t=[0.0, 2.0, 1.0])
-    with pytest.raises(ValueError, match="cannot advance to t = NaN"):
+    with pytest.raises(ValueError, match="cannot give the state at t = 1: the run is at t = 2 and only moves forward"):
+        av.simulate(fig4, dimensionless=True, t=[0.0, 2.0, 1.0])
+    with pytest.raises(ValueError, match="cannot give the state at t = 1: the run is at t = 2 and only moves forward"):
+        av.simulate(av.Scenario.from_toml(ROOT / "examples" / "physical_100m.toml"), t=[0.0, 2.0, 1.0])
+    with pytest.raises(ValueError, match="cannot give the state at t = NaN"):
         av.simulate(fig4, t=[float("nan")])
     with pytest.raises(TypeError, match="t must be numbers"):
         av.simulate(fig4, t=["soon"])
@@ -98,7 +100,7 @@ def test_simulate_refuses_wrong_arguments_with_the_right_exceptions(fig4):
 def test_a_run_that_uses_up_its_step_limit_is_a_simulation_error_saying_what_to_raise(fig4):
     with pytest.raises(av.SimulationError, match=r"integrator steps at t = .*\(raise max_steps"):
         av.simulate(fig4.replace(max_steps=5))
-    with pytest.raises(av.SimulationError, match="rodas4 or auto"):
+    with pytest.raises(av.SimulationError, match="the fixed step h = 1e-2 of rk4 misses the tolerance .* adaptive method"):
         av.simulate(av.Scenario.dimensionless(**{**FIG4, "zeta_deg": 20.0, "u0": 2.0, "xi": 1.0}), method="rk4")
 
 
