@@ -243,7 +243,7 @@ pub(crate) fn simulate_many<'py>(
                 })
             })
             .collect::<PyResult<Vec<_>>>()?;
-        let limit = crate::solve::deadline(time_limit)?.map(|d| d - Instant::now());
+        let limit = crate::solve::time_limit(time_limit)?;
         let outcome = drive(
             py,
             n,

@@ -25,15 +25,14 @@ pub(crate) fn sim_error(name: &str, e: SimError) -> PyErr {
     }
 }
 
-/// The deadline `seconds` from now; `None`: none. Anything but a positive number of seconds is a
-/// `ValueError`.
-pub(crate) fn deadline(seconds: Option<f64>) -> PyResult<Option<Instant>> {
+/// A wall-clock time limit of `seconds`; `None`: none. Anything but a positive number of seconds
+/// is a `ValueError`.
+pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
     seconds
         .map(|s| {
             Duration::try_from_secs_f64(s)
                 .ok()
                 .filter(|d| !d.is_zero())
-                .map(|d| Instant::now() + d)
                 .ok_or_else(|| crate::value_error(format!("time_limit = {s} is not a time limit: give seconds > 0")))
         })
         .transpose()
@@ -294,7 +293,11 @@ pub(crate) fn simulate<'py>(
         let s = &scenario.inner;
         let unit = time_unit(s, dimensionless);
         let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| v / unit).collect());
-        let budget = Budget { max_steps: s.options.max_steps, deadline: deadline(time_limit)?, cancel: None };
+        let budget = Budget {
+            max_steps: s.options.max_steps,
+            deadline: self::time_limit(time_limit)?.map(|d| Instant::now() + d),
+            cancel: None,
+        };
         let run = py.detach(|| match &times {
             None => {
                 let mut records = Vec::new();
