@@ -183,7 +183,7 @@ fn to_python(py: Python<'_>, o: Outcome) -> Batch<'_> {
 /// time (seconds; None: only its step limit).
 #[pyfunction]
 #[pyo3(signature = (base, keys, values, outputs, dimensionless, time_limit = None, progress = None))]
-#[allow(clippy::too_many_arguments)]
+#[expect(clippy::too_many_arguments, reason = "the arguments of the Python call, one each")]
 pub(crate) fn simulate_many<'py>(
     py: Python<'py>,
     base: &PyScenario,
