@@ -50,6 +50,18 @@ pub enum Kind {
     Mode,
 }
 
+impl Kind {
+    /// The kind's name in the tables the faces publish: `real`, `integer`, `boolean`, `mode`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Real => "real",
+            Kind::Integer => "integer",
+            Kind::Boolean => "boolean",
+            Kind::Mode => "mode",
+        }
+    }
+}
+
 /// An output's value, typed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Value {
@@ -83,6 +95,17 @@ pub enum Group {
     Physical,
     Dimensionless,
     Discrete,
+}
+
+impl Group {
+    /// The group's name in the tables the faces publish: `physical`, `dimensionless`, `discrete`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Group::Physical => "physical",
+            Group::Dimensionless => "dimensionless",
+            Group::Discrete => "discrete",
+        }
+    }
 }
 
 /// One output.
@@ -196,6 +219,17 @@ pub fn csv_value(v: Value) -> String {
 /// The outputs of the dimensionless CSV with their headers, in table order.
 pub fn dimensionless_columns() -> impl Iterator<Item = (&'static str, &'static Output)> {
     OUTPUTS.iter().filter_map(|o| o.dimensionless_column.map(|h| (h, o)))
+}
+
+/// The columns of a run's CSV with their headers, in table order: the dimensionless columns
+/// `t,x_c,u_c,g,g_dot,f,f_dot,mode`, or every output but the dimensionless ones, headed with their
+/// units (`x_c_m`, `u_c_m_per_s`, …).
+pub fn csv_columns(dimensionless: bool) -> Vec<(String, &'static Output)> {
+    if dimensionless {
+        dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
+    } else {
+        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (csv_header(o), o)).collect()
+    }
 }
 
 #[cfg(test)]

@@ -39,6 +39,32 @@ pub fn run<E>(
 pub fn run_within<E>(
     scenario: &Scenario,
     budget: &Budget,
+    sink: impl FnMut(&Record) -> Result<(), E>,
+    on_event: impl FnMut(&Event),
+) -> Result<Summary, RunError<E>> {
+    let times = output_times(scenario.t_end, scenario.output_dt);
+    run_over(scenario, times, scenario.t_end, budget, sink, on_event)
+}
+
+/// As [`run_within`] at the given dimensionless `times` instead of the scenario's output grid:
+/// one record per time, in order. Times must be finite and non-decreasing
+/// ([`SimError::BadTime`] otherwise); the run ends at the last.
+pub fn run_at<E>(
+    scenario: &Scenario,
+    times: &[f64],
+    budget: &Budget,
+    sink: impl FnMut(&Record) -> Result<(), E>,
+    on_event: impl FnMut(&Event),
+) -> Result<Summary, RunError<E>> {
+    let horizon = times.last().copied().unwrap_or(0.0);
+    run_over(scenario, times.iter().copied(), horizon, budget, sink, on_event)
+}
+
+fn run_over<E>(
+    scenario: &Scenario,
+    times: impl Iterator<Item = f64>,
+    horizon: f64,
+    budget: &Budget,
     mut sink: impl FnMut(&Record) -> Result<(), E>,
     mut on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
@@ -48,9 +74,9 @@ pub fn run_within<E>(
         on_event(e);
     })
     .map_err(RunError::Sim)?;
-    sim.set_horizon(scenario.t_end);
+    sim.set_horizon(horizon);
     let mut rows = 0;
-    for t in output_times(scenario.t_end, scenario.output_dt) {
+    for t in times {
         let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps), ..*budget };
         sim.advance_to_within(
             t,
@@ -87,7 +113,82 @@ impl<E: std::fmt::Debug + std::fmt::Display> std::error::Error for RunError<E> {
 
 #[cfg(test)]
 mod tests {
-    use super::output_times;
+    use super::*;
+    use std::convert::Infallible;
+
+    fn fig4() -> Scenario {
+        Scenario::from_toml(
+            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n\
+             delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 3.0\noutput_dt = 0.25\n",
+            "fig4",
+        )
+        .unwrap()
+    }
+
+    fn records(r: Result<Summary, RunError<Infallible>>, out: Vec<Record>) -> Result<(Vec<Record>, Summary), SimError> {
+        match r {
+            Ok(s) => Ok((out, s)),
+            Err(RunError::Sim(e)) => Err(e),
+            Err(RunError::Sink(never)) => match never {},
+        }
+    }
+
+    #[test]
+    fn a_run_at_the_grid_times_is_the_run_on_the_grid() {
+        let s = fig4();
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        let grid = run_within(
+            &s,
+            &Budget::default(),
+            |r| {
+                a.push(*r);
+                Ok(())
+            },
+            |_| {},
+        );
+        let (a, grid) = records(grid, a).unwrap();
+        let times: Vec<f64> = output_times(s.t_end, s.output_dt).collect();
+        let at = run_at(
+            &s,
+            &times,
+            &Budget::default(),
+            |r| {
+                b.push(*r);
+                Ok(())
+            },
+            |_| {},
+        );
+        let (b, at) = records(at, b).unwrap();
+        assert_eq!(a.len(), 13);
+        assert_eq!((a.len() as u64, at.rows), (grid.rows, grid.rows));
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!((x.t, x.y), (y.t, y.y));
+        }
+        assert_eq!(grid.events, at.events);
+    }
+
+    #[test]
+    fn a_run_at_times_out_of_order_says_so_and_stops_there() {
+        let s = fig4();
+        let mut out = Vec::new();
+        let r = run_at(
+            &s,
+            &[0.0, 1.0, 0.5, 2.0],
+            &Budget::default(),
+            |r| {
+                out.push(*r);
+                Ok(())
+            },
+            |_| {},
+        );
+        match records(r, Vec::new()) {
+            Err(SimError::BadTime { now, requested }) => assert_eq!((now, requested), (1.0, 0.5)),
+            other => panic!("expected BadTime, got {:?}", other.map(|(_, s)| s.rows)),
+        }
+        assert_eq!(out.len(), 2);
+        let r = run_at(&s, &[0.5, f64::NAN], &Budget::default(), |_| Ok(()), |_| {});
+        assert!(matches!(records(r, Vec::new()), Err(SimError::BadTime { .. })));
+    }
 
     #[test]
     fn output_grid_is_exact_and_ends_at_t_end() {

@@ -28,6 +28,25 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
+/// A scenario file that could not be read (with the OS error's kind: a missing file, a
+/// directory, no permission), or was read and is not a valid scenario.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FileError {
+    Unreadable { kind: std::io::ErrorKind, message: String },
+    Invalid(ScenarioError),
+}
+
+impl fmt::Display for FileError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            FileError::Unreadable { message, .. } => f.write_str(message),
+            FileError::Invalid(e) => e.fmt(f),
+        }
+    }
+}
+
+impl std::error::Error for FileError {}
+
 /// The sections that hold no parameter of the run: the scenario's description, its sweep, and
 /// what the field is evaluated at (read by [`FieldSetup::from_toml`]).
 const META: &[&str] = &["name", "description", "sweep", "probe", "section", "flow", "grid"];
@@ -249,10 +268,7 @@ impl Inputs {
         if rows > MAX_ROWS {
             return Err(ParameterError::TooManyRows { rows });
         }
-        let h_fixed = match (self.form, self.values.get(&Rk4StepS)) {
-            (Form::Physical, Some(_)) => time.dimensionless(self, Rk4Step, Rk4StepS)?,
-            _ => self.si(Rk4Step)?,
-        };
+        let h_fixed = time.dimensionless(self, Rk4Step, Rk4StepS)?;
         let options = Options {
             method: crate::solver::Method::ALL[self.si(ParamId::Method)? as usize - 1],
             tol: Tolerances { rtol: self.si(Rtol)?, atol: self.si(Atol)?, h_fixed, h_max: f64::INFINITY },
@@ -279,6 +295,9 @@ impl Times {
     fn dimensionless(&self, inputs: &Inputs, dimless: ParamId, seconds: ParamId) -> Result<f64, ParameterError> {
         match self.form {
             Form::Dimensionless => inputs.si(dimless),
+            Form::Physical if seconds.spec().fallback == Some(dimless) && !inputs.values.contains_key(&seconds) => {
+                inputs.si(dimless)
+            }
             Form::Physical => {
                 let t = inputs.si(seconds)? / self.scales.time();
                 let from: &'static [ParamId] = match seconds {
@@ -380,11 +399,14 @@ pub struct Scenario {
 
 impl Scenario {
     /// Reads a scenario file.
-    pub fn from_file(path: &Path) -> Result<Self, ScenarioError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|e| ScenarioError(format!("cannot read {}: {e}", path.display())))?;
+    pub fn from_file(path: &Path) -> Result<Self, FileError> {
+        let text = std::fs::read_to_string(path).map_err(|e| FileError::Unreadable {
+            kind: e.kind(),
+            message: format!("cannot read {}: {e}", path.display()),
+        })?;
         let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
-        Self::from_toml(&text, &name).map_err(|e| ScenarioError(format!("{}: {}", path.display(), e.0)))
+        Self::from_toml(&text, &name)
+            .map_err(|e| FileError::Invalid(ScenarioError(format!("{}: {}", path.display(), e.0))))
     }
 
     /// Parses a scenario from TOML text.

@@ -137,6 +137,35 @@ pub enum EventKind {
     RearUpslope,
 }
 
+impl EventKind {
+    /// The event's name as every output writes it: `start`, `handover`, `x_switch`, `y_switch`,
+    /// `deposit`, `rear_upslope`.
+    pub fn name(self) -> &'static str {
+        match self {
+            EventKind::Start => "start",
+            EventKind::Handover => "handover",
+            EventKind::XSwitch { .. } => "x_switch",
+            EventKind::YSwitch { .. } => "y_switch",
+            EventKind::Deposit => "deposit",
+            EventKind::RearUpslope => "rear_upslope",
+        }
+    }
+
+    /// The modes a switch goes from and to; None for the other events.
+    pub fn modes(self) -> Option<(Axis, Axis)> {
+        match self {
+            EventKind::XSwitch { from, to } | EventKind::YSwitch { from, to } => Some((from, to)),
+            _ => None,
+        }
+    }
+
+    /// The event's detail as the event files and Python write it: `"{from}->{to}"` for a switch
+    /// (`compression->expansion`), empty for the other events.
+    pub fn detail(self) -> String {
+        self.modes().map_or_else(String::new, |(from, to)| format!("{}->{}", from.name(), to.name()))
+    }
+}
+
 /// One event with its (dimensionless) time.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Event {

@@ -99,15 +99,7 @@ fn check_scenario(name: &str) {
             theirs.iter().map(|e| (&e.kind, e.t, &e.detail)).collect::<Vec<_>>()
         );
         for (a, b) in ours.iter().zip(&theirs) {
-            let kind_ok = match a.kind {
-                EventKind::XSwitch { from, to } => {
-                    b.kind == "x_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name()))
-                }
-                EventKind::YSwitch { from, to } => {
-                    b.kind == "y_switch" && b.detail.starts_with(&format!("{}->{}", from.name(), to.name()))
-                }
-                _ => b.kind == "deposit",
-            };
+            let kind_ok = b.kind == a.kind.name() && b.detail.starts_with(&a.kind.detail());
             assert!(kind_ok, "{name} {method}: event {a:?} vs reference {} {}", b.kind, b.detail);
             let dt = (a.t - b.t).abs();
             assert!(

@@ -65,8 +65,9 @@ class MemberFailureWarning(UserWarning):
 def parameters(form: str) -> list[dict[str, Any]]:
     """The parameters of a scenario form (``"physical"`` or ``"dimensionless"``), from the core's
     parameter table, in its order: dicts with ``key``, ``section``, ``kind`` (``"real"``,
-    ``"count"`` or ``"choice"``), ``unit``, ``min``, ``max``, ``default`` (``None``: required),
-    ``choices``, ``allowed`` (the accepted values in words) and ``description``."""
+    ``"count"`` or ``"choice"``), ``unit``, ``min``, ``max``, ``default`` (``None``: none of its
+    own), ``required`` (no default, and no other parameter stands in: the description says which
+    does), ``choices``, ``allowed`` (the accepted values in words) and ``description``."""
     return _native.parameters(form)
 
 
@@ -183,16 +184,24 @@ def _restore(form: str, values: list[tuple[str, Any]], name: str, description: s
 
 def _parameter_doc(p: dict[str, Any]) -> str:
     kind = {"real": "float", "count": "int", "choice": "str"}[p["kind"]]
-    default = "required" if p["default"] is None else f"default {_show(p['default'])}"
+    if p["required"]:
+        default = "required"
+    elif p["default"] is None:
+        default = "optional"
+    else:
+        default = f"default {_show(p['default'])}"
     return f"{p['key']} : {kind}, {default}\n    {p['description']}; {p['allowed']}."
 
 
 def _form_constructor(form: str, summary: str) -> classmethod:
-    def make(cls: type[Scenario], **values: Any) -> Scenario:
-        return cls._from_values(form, values)
+    # Required keys first, then the others, each in the table's order.
+    table = sorted(_native.parameters(form), key=lambda p: not p["required"])
+    derived = {p["key"] for p in table if not p["required"] and p["default"] is None}
 
-    # Required keys first, then those with a default, each in the table's order.
-    table = sorted(_native.parameters(form), key=lambda p: p["default"] is not None)
+    def make(cls: type[Scenario], **values: Any) -> Scenario:
+        # None for a key another parameter stands in for (rk4_step in seconds) is not giving it.
+        return cls._from_values(form, {k: v for k, v in values.items() if not (v is None and k in derived)})
+
     make.__name__ = make.__qualname__ = form
     make.__signature__ = inspect.Signature(  # type: ignore[attr-defined]
         [inspect.Parameter("cls", inspect.Parameter.POSITIONAL_ONLY)]
@@ -200,7 +209,7 @@ def _form_constructor(form: str, summary: str) -> classmethod:
             inspect.Parameter(
                 p["key"],
                 inspect.Parameter.KEYWORD_ONLY,
-                default=inspect.Parameter.empty if p["default"] is None else p["default"],
+                default=inspect.Parameter.empty if p["required"] else p["default"],
             )
             for p in table
         ]

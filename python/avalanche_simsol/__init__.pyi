@@ -59,7 +59,6 @@ class Scenario:
         bed_rear_deg: float,
         t_end_s: float,
         output_dt_s: float,
-        rk4_step: float,
         gravity_m_per_s2: float = ...,
         initial_speed_m_per_s: float = ...,
         method: str = ...,
@@ -67,6 +66,7 @@ class Scenario:
         atol: float = ...,
         max_steps: int = ...,
         voellmy_xi_m_per_s2: float | str = ...,
+        rk4_step: float | None = ...,
         model: str = ...,
     ) -> Scenario: ...
 

@@ -76,16 +76,18 @@ fn single(s: &Scenario, calls: usize) -> Result<(), String> {
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().collect();
     let result = match args.get(1).map(String::as_str) {
-        Some("batch") if args.len() == 6 => Scenario::from_file(Path::new(&args[2])).map_err(|e| e.0).and_then(|s| {
-            let rtol: f64 = args[3].parse().map_err(|e| format!("RTOL: {e}"))?;
-            let bytes = std::fs::read(&args[4]).map_err(|e| format!("{}: {e}", args[4]))?;
-            let members: Vec<f64> =
-                bytes.chunks_exact(8).map(|b| f64::from_ne_bytes(b.try_into().unwrap_or([0; 8]))).collect();
-            let keys: Vec<&str> = args[5].split(',').collect();
-            batch(&s, rtol, &members, &keys)
-        }),
+        Some("batch") if args.len() == 6 => {
+            Scenario::from_file(Path::new(&args[2])).map_err(|e| e.to_string()).and_then(|s| {
+                let rtol: f64 = args[3].parse().map_err(|e| format!("RTOL: {e}"))?;
+                let bytes = std::fs::read(&args[4]).map_err(|e| format!("{}: {e}", args[4]))?;
+                let members: Vec<f64> =
+                    bytes.chunks_exact(8).map(|b| f64::from_ne_bytes(b.try_into().unwrap_or([0; 8]))).collect();
+                let keys: Vec<&str> = args[5].split(',').collect();
+                batch(&s, rtol, &members, &keys)
+            })
+        }
         Some("single") if args.len() == 4 => Scenario::from_file(Path::new(&args[2]))
-            .map_err(|e| e.0)
+            .map_err(|e| e.to_string())
             .and_then(|s| single(&s, args[3].parse().map_err(|e| format!("CALLS: {e}"))?)),
         _ => {
             Err("usage: native_loop batch SCENARIO.toml RTOL MEMBERS.f64 KEY,KEY,... | single SCENARIO.toml CALLS"

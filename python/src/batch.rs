@@ -6,10 +6,9 @@
 //! chunks). While the members run, the calling thread checks for Ctrl-C and reports progress.
 
 use crate::scenario::PyScenario;
-use crate::tables::column_outputs;
 use avalanche_simsol::model::ParamId;
 use avalanche_simsol::model::table::Kind;
-use avalanche_simsol::outputs::{Output, Record};
+use avalanche_simsol::outputs::{self, Output, Record};
 use avalanche_simsol::scenario::Inputs;
 use avalanche_simsol::simulation::{Budget, Simulation};
 use numpy::ndarray::Array2;
@@ -223,12 +222,12 @@ pub(crate) fn simulate_many<'py>(
             overrides.push((spec.id, column));
         }
         let n = n.map_or(0, |(_, len)| len);
-        let columns = column_outputs(dimensionless);
+        let columns = outputs::csv_columns(dimensionless);
         let wanted = outputs
             .iter()
             .map(|name| {
                 columns.iter().find(|(h, _)| h == name).cloned().ok_or_else(|| {
-                    let other = column_outputs(!dimensionless).iter().any(|(h, _)| h == name);
+                    let other = outputs::csv_columns(!dimensionless).iter().any(|(h, _)| h == name);
                     let names: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
                     crate::value_error(if other {
                         format!(

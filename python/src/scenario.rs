@@ -4,7 +4,7 @@
 
 use avalanche_simsol::model::ParamSpec;
 use avalanche_simsol::model::table::Kind;
-use avalanche_simsol::scenario::{Inputs, Scenario};
+use avalanche_simsol::scenario::{FileError, Inputs, Scenario};
 use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyString};
@@ -52,10 +52,10 @@ pub(crate) fn to_python<'py>(py: Python<'py>, spec: &ParamSpec, v: f64) -> PyRes
 /// The error of a scenario file that could not be read: the OS error's Python class (a missing
 /// file is `FileNotFoundError`), with the core's message; a file that was read but is not a valid
 /// scenario is a `ValueError`.
-fn file_error(path: &PathBuf, message: String) -> PyErr {
-    match std::fs::read(path) {
-        Ok(_) => crate::value_error(message),
-        Err(e) => match e.kind() {
+fn file_error(e: FileError) -> PyErr {
+    match e {
+        FileError::Invalid(e) => crate::value_error(e.0),
+        FileError::Unreadable { kind, message } => match kind {
             ErrorKind::NotFound => PyFileNotFoundError::new_err(message),
             ErrorKind::PermissionDenied => PyPermissionError::new_err(message),
             ErrorKind::IsADirectory => PyIsADirectoryError::new_err(message),
@@ -86,11 +86,7 @@ impl PyScenario {
 impl PyScenario {
     #[staticmethod]
     fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
-        crate::guard(|| {
-            py.detach(|| Scenario::from_file(&path))
-                .map(|inner| PyScenario { inner })
-                .map_err(|e| file_error(&path, e.0))
-        })
+        crate::guard(|| py.detach(|| Scenario::from_file(&path)).map(|inner| PyScenario { inner }).map_err(file_error))
     }
 
     #[staticmethod]

@@ -2,13 +2,12 @@
 //! validity warnings.
 
 use crate::scenario::PyScenario;
-use crate::tables::column_outputs;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::{Snapshot, Units};
-use avalanche_simsol::outputs::Record;
+use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::{Budget, Event, EventKind, SimError, Simulation};
+use avalanche_simsol::simulation::{Budget, SimError, Simulation};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
@@ -36,34 +35,6 @@ pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
                 .ok_or_else(|| crate::value_error(format!("time_limit = {s} is not a time limit: give seconds > 0")))
         })
         .transpose()
-}
-
-/// The name and detail of an event, as the Zenoh node's status messages and the oracle's event
-/// files write them.
-fn event_words(kind: EventKind) -> (&'static str, String) {
-    match kind {
-        EventKind::Start => ("start", String::new()),
-        EventKind::Handover => ("handover", String::new()),
-        EventKind::XSwitch { from, to } => ("x_switch", format!("{}->{}", from.name(), to.name())),
-        EventKind::YSwitch { from, to } => ("y_switch", format!("{}->{}", from.name(), to.name())),
-        EventKind::Deposit => ("deposit", String::new()),
-        EventKind::RearUpslope => ("rear_upslope", String::new()),
-    }
-}
-
-/// Runs `s` to each of `times` (dimensionless, in order) within `budget`: the output records and
-/// the events. The same loop as [`runner::run_within`] over given times instead of the grid.
-fn run_at(s: &Scenario, times: &[f64], budget: &Budget) -> Result<(Vec<Record>, Vec<Event>, Simulation), SimError> {
-    let mut events = Vec::new();
-    let mut sim = Simulation::new_with(s.params, s.options, &mut |e| events.push(*e))?;
-    sim.set_horizon(times.last().copied().unwrap_or(0.0));
-    let mut records = Vec::with_capacity(times.len());
-    for &t in times {
-        let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps), ..*budget };
-        sim.advance_to_within(t, &mut |e| events.push(*e), &left)?;
-        records.push(Record::of(&sim));
-    }
-    Ok((records, events, sim))
 }
 
 /// A finished run: its output records, from which each column is computed when it is asked for,
@@ -146,7 +117,7 @@ impl PyRun {
     /// is not finite is a `SimulationError` (as the CLI refuses to write it).
     fn column<'py>(&self, py: Python<'py>, j: usize) -> PyResult<Bound<'py, PyArray1<f64>>> {
         crate::guard(|| {
-            let columns = column_outputs(self.dimensionless);
+            let columns = outputs::csv_columns(self.dimensionless);
             let (header, o) = columns
                 .get(j)
                 .ok_or_else(|| crate::value_error(format!("column {j} does not exist: there are {}", columns.len())))?;
@@ -298,27 +269,20 @@ pub(crate) fn simulate<'py>(
             deadline: self::time_limit(time_limit)?.map(|d| Instant::now() + d),
             cancel: None,
         };
+        let mut records = Vec::new();
+        let sink = |r: &Record| {
+            records.push(*r);
+            Ok::<(), Infallible>(())
+        };
         let run = py.detach(|| match &times {
-            None => {
-                let mut records = Vec::new();
-                runner::run_within(
-                    s,
-                    &budget,
-                    |r| {
-                        records.push(*r);
-                        Ok::<(), Infallible>(())
-                    },
-                    |_| {},
-                )
-                .map(|summary| (records, summary.events, summary.sim))
-                .map_err(|e| match e {
-                    RunError::Sim(e) => e,
-                    RunError::Sink(never) => match never {},
-                })
-            }
-            Some(t) => run_at(s, t, &budget),
+            None => runner::run_within(s, &budget, sink, |_| {}),
+            Some(t) => runner::run_at(s, t, &budget, sink, |_| {}),
         });
-        let (records, events, sim) = run.map_err(|e| match e {
+        let run = run.map(|summary| (summary.events, summary.sim)).map_err(|e| match e {
+            RunError::Sim(e) => e,
+            RunError::Sink(never) => match never {},
+        });
+        let (events, sim) = run.map_err(|e| match e {
             SimError::BadTime { now, requested } => crate::value_error(format!(
                 "{}: cannot give the state at t = {}: the run is at t = {} and only moves forward (give finite, \
                  non-decreasing times)",
@@ -328,13 +292,7 @@ pub(crate) fn simulate<'py>(
             )),
             e => sim_error(&s.name, e),
         })?;
-        let events = events
-            .iter()
-            .map(|e| {
-                let (kind, detail) = event_words(e.kind);
-                (e.t * unit, kind, detail)
-            })
-            .collect();
+        let events = events.iter().map(|e| (e.t * unit, e.kind.name(), e.kind.detail())).collect();
         let run = PyRun {
             scenario: s.clone(),
             dimensionless,

@@ -5,7 +5,7 @@
 use avalanche_simsol::Mode;
 use avalanche_simsol::model::table::Kind as ParamKind;
 use avalanche_simsol::model::{Form, PARAMETERS};
-use avalanche_simsol::outputs::{self, Group, Kind, OUTPUTS, Output};
+use avalanche_simsol::outputs;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -17,29 +17,10 @@ pub(crate) fn form(name: &str) -> PyResult<Form> {
         .ok_or_else(|| crate::value_error(format!("`{name}` is not a form: give \"physical\" or \"dimensionless\"")))
 }
 
-/// The columns of a run's result, as the CLI's CSV has them: the dimensionless columns
-/// `t,x_c,u_c,g,g_dot,f,f_dot,mode`, or every output but the dimensionless ones, headed with
-/// their units (`x_c_m`, `u_c_m_per_s`, …).
-pub(crate) fn column_outputs(dimensionless: bool) -> Vec<(String, &'static Output)> {
-    if dimensionless {
-        outputs::dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
-    } else {
-        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (outputs::csv_header(o), o)).collect()
-    }
-}
-
-fn kind_name(k: Kind) -> &'static str {
-    match k {
-        Kind::Real => "real",
-        Kind::Integer => "integer",
-        Kind::Boolean => "boolean",
-        Kind::Mode => "mode",
-    }
-}
-
 /// The parameters of `form`, in the table's order: dicts with `key`, `section`, `kind` ("real",
-/// "count" or "choice"), `unit` (the unit a user writes), `min`, `max`, `default` (None: required),
-/// `choices`, `allowed` (the accepted values in words) and `description`.
+/// "count" or "choice"), `unit` (the unit a user writes), `min`, `max`, `default` (None: none of
+/// its own), `required` (no default and no other parameter standing in), `choices`, `allowed`
+/// (the accepted values in words) and `description`.
 #[pyfunction]
 pub(crate) fn parameters<'py>(py: Python<'py>, form: &str) -> PyResult<Vec<Bound<'py, PyDict>>> {
     crate::guard(|| {
@@ -53,6 +34,7 @@ pub(crate) fn parameters<'py>(py: Python<'py>, form: &str) -> PyResult<Vec<Bound
             d.set_item("unit", p.display_unit())?;
             d.set_item("allowed", p.allowed())?;
             d.set_item("description", p.description)?;
+            d.set_item("required", p.required())?;
             let (kind, range, choices): (&str, _, &[&str]) = match p.kind {
                 ParamKind::Real { range, .. } => ("real", Some(range), &[]),
                 ParamKind::Count { range } => ("count", Some(range), &[]),
@@ -80,9 +62,9 @@ type Column = (String, &'static str, &'static str, &'static str, &'static str);
 #[pyfunction]
 pub(crate) fn columns(dimensionless: bool) -> PyResult<Vec<Column>> {
     crate::guard(|| {
-        Ok(column_outputs(dimensionless)
+        Ok(outputs::csv_columns(dimensionless)
             .into_iter()
-            .map(|(h, o)| (h, o.name, o.unit, kind_name(o.kind), o.description))
+            .map(|(h, o)| (h, o.name, o.unit, o.kind.name(), o.description))
             .collect())
     })
 }

@@ -127,8 +127,12 @@ pub struct ParamSpec {
     /// The scenario-file keys of the forms the parameter belongs to.
     pub keys: &'static [Key],
     pub kind: Kind,
-    /// The value when none is given, in the display unit; `None`: the key is required.
+    /// The value when none is given, in the display unit; `None`: the key is required unless it
+    /// has a `fallback`.
     pub default: Option<f64>,
+    /// The parameter whose value (made this one's unit) stands in when this one is not given: the
+    /// fixed rk4 step in seconds falls back to the dimensionless step's default.
+    pub fallback: Option<ParamId>,
     pub description: &'static str,
     pub fmi: Fmi,
 }
@@ -175,6 +179,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "L_x: down-slope semi-axis of the pile at release",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::SemiWidth,
@@ -184,6 +189,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "L_y: cross-slope semi-axis of the pile at release",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Height,
@@ -193,6 +199,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "H: height of the pile at its centre at release",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Gravity,
@@ -202,6 +209,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(9.81),
         description: "gravitational acceleration",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::InternalFriction,
@@ -211,6 +219,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "internal friction angle phi (the mean bed friction must not exceed it)",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::InitialSpeed,
@@ -220,6 +229,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(0.0),
         description: "initial down-slope speed of the centre of mass",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Method,
@@ -229,6 +239,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(2.0),
         description: "integration method",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Rtol,
@@ -238,6 +249,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1e-8),
         description: "relative tolerance of the adaptive integrators (and of rk4's step check)",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Atol,
@@ -247,6 +259,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1e-10),
         description: "absolute tolerance of the integrators on the dimensionless state",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::MaxSteps,
@@ -256,6 +269,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1e6),
         description: "most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error",
         fmi: Fmi::Parameter,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Slope,
@@ -265,6 +279,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "slope angle zeta of the plane",
         fmi: Fmi::Input,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::BedFront,
@@ -274,6 +289,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "bed friction angle at the front of the pile",
         fmi: Fmi::Input,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::BedRear,
@@ -283,6 +299,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "bed friction angle at the rear of the pile",
         fmi: Fmi::Input,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::VoellmyXi,
@@ -292,6 +309,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(f64::INFINITY),
         description: "Voellmy drag coefficient xi (inf: no drag)",
         fmi: Fmi::Input,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::EpsX,
@@ -301,6 +319,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "aspect ratio H/L_x of the pile at release",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::EpsXy,
@@ -310,6 +329,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "ratio L_y/L_x of the semi-axes at release",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Xi,
@@ -319,6 +339,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "dimensionless Voellmy number eps_x xi/g (inf: no drag)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::U0,
@@ -328,6 +349,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(0.0),
         description: "initial centre speed in units of sqrt(g L_x)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::LengthScale,
@@ -337,6 +359,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1.0),
         description: "L_x used to report physical outputs of a dimensionless scenario",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::TEnd,
@@ -346,6 +369,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "end time of the run in units of sqrt(L_x/g)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::OutputDt,
@@ -355,6 +379,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "interval between output rows in units of sqrt(L_x/g)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::TEndS,
@@ -364,6 +389,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "end time of the run",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::OutputDtS,
@@ -373,6 +399,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "interval between output rows",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Rk4Step,
@@ -382,6 +409,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1e-2),
         description: "the fixed step of rk4 in units of sqrt(L_x/g)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::Rk4StepS,
@@ -391,6 +419,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: None,
         description: "the fixed step of rk4 (default: 0.01 sqrt(L_x/g))",
         fmi: Fmi::No,
+        fallback: Some(ParamId::Rk4Step),
     },
     ParamSpec {
         id: ParamId::Model,
@@ -400,6 +429,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(1.0),
         description: "spreading (the similarity solution) or rigid (the Voellmy point mass)",
         fmi: Fmi::No,
+        fallback: None,
     },
     ParamSpec {
         id: ParamId::HMax,
@@ -409,6 +439,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         default: Some(f64::INFINITY),
         description: "largest integrator step in units of sqrt(L_x/g) (internal)",
         fmi: Fmi::No,
+        fallback: None,
     },
 ];
 
@@ -433,6 +464,11 @@ impl ParamSpec {
     /// This parameter's key in `form`, if it belongs to that form.
     pub fn key(&self, form: Form) -> Option<&'static Key> {
         self.keys.iter().find(|k| k.form == form)
+    }
+
+    /// Whether a scenario must give this parameter (no default and no fallback).
+    pub fn required(&self) -> bool {
+        self.default.is_none() && self.fallback.is_none()
     }
 
     /// The accepted values in SI (for a real: the display range times `to_si`).

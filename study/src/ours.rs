@@ -9,9 +9,7 @@ use avalanche_simsol::{Method, Options, Simulation, Tolerances};
 /// The kind name of an event as the references write it (None: not compared).
 pub fn kind_name(e: &Event) -> Option<&'static str> {
     match e.kind {
-        EventKind::XSwitch { .. } => Some("x_switch"),
-        EventKind::YSwitch { .. } => Some("y_switch"),
-        EventKind::Deposit => Some("deposit"),
+        EventKind::XSwitch { .. } | EventKind::YSwitch { .. } | EventKind::Deposit => Some(e.kind.name()),
         _ => None,
     }
 }

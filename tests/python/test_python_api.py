@@ -113,8 +113,17 @@ def test_the_constructors_signatures_and_docstrings_are_the_parameter_table():
         for p in table:
             param = sig.parameters[p["key"]]
             assert param.kind == inspect.Parameter.KEYWORD_ONLY
-            assert param.default == (inspect.Parameter.empty if p["default"] is None else p["default"])
+            assert param.default == (inspect.Parameter.empty if p["required"] else p["default"])
             assert p["description"] in getattr(av.Scenario, form).__doc__
+    # The required keys alone make a scenario (rk4_step in seconds falls back to 0.01 T, the
+    # dimensionless default), and None for that key is not giving it.
+    pile = dict(semi_length_m=50.0, semi_width_m=50.0, height_m=5.0, internal_deg=35.0, angle_deg=40.0)
+    run = dict(bed_front_deg=30.0, bed_rear_deg=25.0, t_end_s=10.0, output_dt_s=1.0)
+    assert {p["key"] for p in av.parameters("physical") if p["required"]} == set(pile) | set(run)
+    s = av.Scenario.physical(**pile, **run, method="rk4")
+    assert s.values == av.Scenario.physical(**pile, **run, method="rk4", rk4_step=None).values
+    explicit = av.Scenario.physical(**pile, **run, method="rk4", rk4_step=0.01 * np.sqrt(50.0 / 9.81))
+    assert np.allclose(av.simulate(s)["x_c_m"], av.simulate(explicit)["x_c_m"], rtol=1e-12, atol=0)
     assert "Raises" in av.simulate.__doc__ and "time_limit" in av.simulate_many.__doc__
 
 

@@ -3,7 +3,7 @@
 
 mod field;
 
-use avalanche_simsol::outputs::{self, Group, OUTPUTS, Output, Record};
+use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
@@ -233,11 +233,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = BufWriter::new(out);
-    let columns: Vec<(String, &Output)> = if args.dimensionless {
-        outputs::dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
-    } else {
-        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (outputs::csv_header(o), o)).collect()
-    };
+    let columns = outputs::csv_columns(args.dimensionless);
     let header: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
     writeln!(w, "{}", header.join(",")).map_err(|e| format!("writing the CSV: {e}"))?;
     let seconds = s.form == Form::Physical;
