@@ -3,6 +3,7 @@
 use crate::config::{self, Keys, SessionFlags, SessionMode};
 use crate::node::{self, Congestion, Outcome, Pace, Streams};
 use crate::payload::Format;
+use crate::say;
 use avalanche_simsol::scenario::Scenario;
 use clap::Parser;
 use std::path::PathBuf;
@@ -14,6 +15,9 @@ use zenoh::Wait;
 
 /// Exit status after a signal stopped the run (as a shell reports SIGINT).
 pub const EXIT_STOPPED: u8 = 130;
+
+/// Largest `--connect-timeout`: one day.
+const MAX_CONNECT_TIMEOUT_S: f64 = 86_400.0;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -77,14 +81,25 @@ struct Prepared {
     connect_timeout: Duration,
 }
 
+/// A number as a user would write it: `1e300`, not three hundred digits.
+fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e9).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
+}
+
+/// `v` seconds as a duration, if `0 ≤ v ≤ max`.
+fn seconds(flag: &str, v: f64, max: f64) -> Result<Duration, String> {
+    if !(v >= 0.0 && v <= max) {
+        return Err(format!("{flag} {}: give a number of seconds in [0, {}]", number(v), number(max)));
+    }
+    Duration::try_from_secs_f64(v).map_err(|e| format!("{flag} {}: {e}", number(v)))
+}
+
 fn prepare(a: &Args) -> Result<Prepared, String> {
     let scenario = Scenario::from_file(&a.scenario).map_err(|e| e.to_string())?;
     let id = a.id.clone().unwrap_or_else(|| config::sanitize_id(&scenario.name));
     let keys = Keys::new(&a.prefix, &id)?;
     let pace = Pace::from_factor(a.pace)?;
-    if !(a.connect_timeout.is_finite() && a.connect_timeout >= 0.0) {
-        return Err(format!("--connect-timeout {}: give a finite number of seconds ≥ 0", a.connect_timeout));
-    }
+    let connect_timeout = seconds("--connect-timeout", a.connect_timeout, MAX_CONNECT_TIMEOUT_S)?;
     let config = config::build(&SessionFlags {
         config_file: a.config.clone(),
         mode: a.mode,
@@ -92,16 +107,41 @@ fn prepare(a: &Args) -> Result<Prepared, String> {
         listen: a.listen.clone(),
         no_multicast: a.no_multicast,
     })?;
-    Ok(Prepared { scenario, id, keys, config, pace, connect_timeout: Duration::from_secs_f64(a.connect_timeout) })
+    Ok(Prepared { scenario, id, keys, config, pace, connect_timeout })
+}
+
+/// Zenoh's log (`tracing`) to stderr when `RUST_LOG` is set (e.g. `RUST_LOG=zenoh=info`). A
+/// failed write is dropped silently, like every other message of the node.
+fn init_log() {
+    let Ok(filter) = tracing_subscriber::EnvFilter::try_from_default_env() else { return };
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .with_ansi(false)
+        .log_internal_errors(false)
+        .try_init();
+}
+
+/// Parses the command line; a usage error or `--help` is printed by clap, and a failure to print
+/// it (stdout or stderr full or closed) is an error, not a success.
+pub fn parse() -> Result<Args, ExitCode> {
+    Args::try_parse().map_err(|e| {
+        let code = e.exit_code();
+        let printed = e.print();
+        match (printed, code) {
+            (Err(_), 0) => ExitCode::FAILURE,
+            _ => ExitCode::from(u8::try_from(code).unwrap_or(1)),
+        }
+    })
 }
 
 /// The whole program: checks, session, run, final status, close. Never panics into Zenoh.
 pub fn main_with(a: Args) -> ExitCode {
-    zenoh::try_init_log_from_env();
+    init_log();
     let p = match prepare(&a) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("avalanche-node: error: {e}");
+            say!("error: {e}");
             return ExitCode::FAILURE;
         }
     };
@@ -109,20 +149,21 @@ pub fn main_with(a: Args) -> ExitCode {
     {
         let stop = stop.clone();
         if let Err(e) = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed)) {
-            eprintln!("avalanche-node: error: cannot install the SIGINT/SIGTERM handler: {e}");
+            say!("error: cannot install the SIGINT/SIGTERM handler: {e}");
             return ExitCode::FAILURE;
         }
     }
+    say!("opening the Zenoh session");
     let session = match node::open_with_retry(&p.config, p.connect_timeout, &stop) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("avalanche-node: error: {e}");
+            say!("error: {e}");
             return if stop.load(Ordering::Relaxed) { ExitCode::from(EXIT_STOPPED) } else { ExitCode::FAILURE };
         }
     };
     let code = serve(&session, &p, &a, &stop);
     if let Err(e) = session.close().wait() {
-        eprintln!("avalanche-node: closing the Zenoh session: {e}");
+        say!("closing the Zenoh session: {}", crate::zenoh_text(&e));
     }
     code
 }
@@ -132,13 +173,13 @@ fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, stop: &AtomicBool) ->
     let mut streams = match Streams::declare(session, &p.keys, &p.id, &p.scenario, steps, a.encoding, a.congestion) {
         Ok(s) => s,
         Err(e) => {
-            eprintln!("avalanche-node: error: {e}");
+            say!("error: {e}");
             return ExitCode::FAILURE;
         }
     };
-    eprintln!("avalanche-node: {} ({steps} states) on {} (zenoh id {})", p.scenario.name, p.keys.state, session.zid());
+    say!("{} ({steps} states) on {} (zenoh id {})", p.scenario.name, p.keys.state, session.zid());
     if a.wait_subscriber {
-        eprintln!("avalanche-node: waiting for a subscriber of {}", p.keys.state);
+        say!("waiting for a subscriber of {}", p.keys.state);
         match streams.wait_for_subscriber(stop) {
             Ok(true) => {}
             Ok(false) => {
@@ -146,7 +187,7 @@ fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, stop: &AtomicBool) ->
                 return ExitCode::from(EXIT_STOPPED);
             }
             Err(e) => {
-                eprintln!("avalanche-node: error: {e}");
+                say!("error: {e}");
                 return ExitCode::FAILURE;
             }
         }
@@ -154,19 +195,19 @@ fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, stop: &AtomicBool) ->
     let outcome = node::run(&mut streams, &p.scenario, p.pace, stop);
     match outcome {
         Outcome::Finished { steps } => {
-            eprintln!("avalanche-node: finished, {steps} states published");
+            say!("finished, {steps} states published");
             if a.hold {
-                eprintln!("avalanche-node: holding (queryables and liveliness) until SIGINT/SIGTERM");
+                say!("holding (queryables and liveliness) until SIGINT/SIGTERM");
                 while !node::sleep_unless_stopped(Duration::from_secs(3600), stop) {}
             }
             ExitCode::SUCCESS
         }
         Outcome::Stopped { steps } => {
-            eprintln!("avalanche-node: stopped by a signal after {steps} states");
+            say!("stopped by a signal after {steps} states");
             ExitCode::from(EXIT_STOPPED)
         }
         Outcome::Failed { reason, steps } => {
-            eprintln!("avalanche-node: error: {reason} (after {steps} states)");
+            say!("error: {reason} (after {steps} states)");
             ExitCode::FAILURE
         }
     }

@@ -1,5 +1,8 @@
-//! The Zenoh configuration from the flags (over an optional JSON5 file), and the key expressions.
+//! The Zenoh configuration from the flags (over an optional JSON5 file), the checks of the
+//! values the node relies on, and the key expressions.
 
+use crate::zenoh_text;
+use serde_json::Value;
 use std::path::Path;
 use zenoh::Config;
 use zenoh::key_expr::KeyExpr;
@@ -27,8 +30,9 @@ fn json_list(items: &[String]) -> String {
     serde_json::to_string(items).unwrap_or_else(|_| "[]".into())
 }
 
-/// Builds the Zenoh configuration: the file (if any), then each flag given on top of it.
-/// Every error names the file or the flag.
+/// Builds the Zenoh configuration: the file (if any), then each flag given on top of it; then
+/// checks the values the node relies on. Every error names the file or the flag, the key, the
+/// value and what is allowed.
 pub fn build(f: &SessionFlags) -> Result<Config, String> {
     let mut c = match &f.config_file {
         Some(p) => load_file(p)?,
@@ -39,50 +43,132 @@ pub fn build(f: &SessionFlags) -> Result<Config, String> {
             SessionMode::Peer => "\"peer\"",
             SessionMode::Client => "\"client\"",
         };
-        c.insert_json5("mode", v).map_err(|e| format!("--mode: {e}"))?;
+        c.insert_json5("mode", v).map_err(|e| format!("--mode: {}", zenoh_text(&e)))?;
     }
     if !f.connect.is_empty() {
         c.insert_json5("connect/endpoints", &json_list(&f.connect))
-            .map_err(|e| format!("--connect {}: {e}", f.connect.join(" ")))?;
+            .map_err(|e| format!("--connect {}: {}", f.connect.join(" "), zenoh_text(&e)))?;
     }
     if !f.listen.is_empty() {
         c.insert_json5("listen/endpoints", &json_list(&f.listen))
-            .map_err(|e| format!("--listen {}: {e}", f.listen.join(" ")))?;
+            .map_err(|e| format!("--listen {}: {}", f.listen.join(" "), zenoh_text(&e)))?;
     }
     if f.no_multicast {
-        c.insert_json5("scouting/multicast/enabled", "false").map_err(|e| format!("--no-multicast: {e}"))?;
+        c.insert_json5("scouting/multicast/enabled", "false")
+            .map_err(|e| format!("--no-multicast: {}", zenoh_text(&e)))?;
     }
+    let origin = |key: &str, flag: Option<&str>| match (flag, &f.config_file) {
+        (Some(flag), _) => flag.to_string(),
+        (None, Some(p)) => format!("{key} of the Zenoh config {}", p.display()),
+        (None, None) => format!("default {key}"),
+    };
+    let tree = tree(&c)?;
     for (key, flag, given) in
         [("connect/endpoints", "--connect", &f.connect), ("listen/endpoints", "--listen", &f.listen)]
     {
-        let origin = match (&f.config_file, given.is_empty()) {
-            (_, false) => flag.to_string(),
-            (Some(p), true) => format!("{key} of the Zenoh config {}", p.display()),
-            (None, true) => format!("default {key}"),
-        };
-        let json = c.get_json(key).map_err(|e| format!("{origin}: {e}"))?;
-        let value: serde_json::Value = serde_json::from_str(&json).map_err(|e| format!("{origin}: {e}"))?;
+        let origin = origin(key, (!given.is_empty()).then_some(flag));
         let mut endpoints = Vec::new();
-        strings(&value, &mut endpoints);
+        strings(at(&tree, key), &mut endpoints);
         for ep in endpoints.iter().flat_map(|s| s.split('|')) {
             check_endpoint(ep).map_err(|why| format!("{origin}: endpoint `{ep}`: {why}"))?;
+        }
+    }
+    let mode_flag = f.mode.map(|_| "--mode");
+    for rule in &RULES {
+        let v = at(&tree, rule.key);
+        if !(v.is_null() || leaves(v).iter().all(|x| (rule.ok)(x))) {
+            let origin = origin(rule.key, if rule.key == "mode" { mode_flag } else { None });
+            return Err(format!("{origin} = {v}: allowed {}", rule.allowed));
         }
     }
     Ok(c)
 }
 
+/// The whole configuration as JSON (Zenoh writes it so for display).
+fn tree(c: &Config) -> Result<Value, String> {
+    use std::fmt::Write;
+    let mut text = String::new();
+    write!(text, "{c}").map_err(|_| "the Zenoh configuration cannot be written as JSON".to_string())?;
+    serde_json::from_str(&text).map_err(|e| format!("the Zenoh configuration as JSON: {e}"))
+}
+
+/// The value at `key` (`a/b/c`); `null` when it is not set.
+fn at<'a>(tree: &'a Value, key: &str) -> &'a Value {
+    tree.pointer(&format!("/{key}")).unwrap_or(&Value::Null)
+}
+
 /// Every string in `v` (a list of endpoints, or a map from mode to such lists).
-fn strings<'a>(v: &'a serde_json::Value, out: &mut Vec<&'a str>) {
+fn strings<'a>(v: &'a Value, out: &mut Vec<&'a str>) {
     match v {
-        serde_json::Value::String(s) => out.push(s),
-        serde_json::Value::Array(a) => a.iter().for_each(|x| strings(x, out)),
-        serde_json::Value::Object(m) => m.values().for_each(|x| strings(x, out)),
+        Value::String(s) => out.push(s),
+        Value::Array(a) => a.iter().for_each(|x| strings(x, out)),
+        Value::Object(m) => m.values().for_each(|x| strings(x, out)),
         _ => {}
     }
 }
 
+/// The value, or each value of a map from mode to value.
+fn leaves(v: &Value) -> Vec<&Value> {
+    match v {
+        Value::Object(m) => m.values().collect(),
+        v => vec![v],
+    }
+}
+
+/// A value of the Zenoh configuration the node relies on, and what it may be.
+struct Rule {
+    key: &'static str,
+    ok: fn(&Value) -> bool,
+    allowed: &'static str,
+}
+
+fn int_in(v: &Value, lo: i64, hi: i64) -> bool {
+    v.as_i64().is_some_and(|x| (lo..=hi).contains(&x))
+}
+
+/// Longest wait the node accepts from a Zenoh setting: one hour, in milliseconds.
+const HOUR_MS: i64 = 3_600_000;
+
+fn timeout_ok(v: &Value) -> bool {
+    int_in(v, -1, HOUR_MS)
+}
+fn period_ok(v: &Value) -> bool {
+    int_in(v, 1, HOUR_MS)
+}
+fn factor_ok(v: &Value) -> bool {
+    v.as_f64().is_some_and(|x| (1.0..=100.0).contains(&x))
+}
+
+const TIMEOUT: &str = "-1 (Zenoh retries until the node's --connect-timeout gives up) or milliseconds in [0, 3600000]";
+const PERIOD: &str = "milliseconds in [1, 3600000]: after a lost connection Zenoh retries with this period, and the \
+     node relies on it to reconnect";
+const FACTOR: &str = "a number in [1, 100]";
+
+/// The values the node relies on: its mode (the connection watch knows peers and routers), how
+/// long the open may wait, and the retry period that brings a lost connection back.
+const RULES: [Rule; 6] = [
+    Rule {
+        key: "mode",
+        ok: |v| v.as_str().is_some_and(|m| m == "peer" || m == "client"),
+        allowed: "\"peer\" or \"client\" (a router is zenohd's job)",
+    },
+    Rule { key: "connect/timeout_ms", ok: timeout_ok, allowed: TIMEOUT },
+    Rule { key: "listen/timeout_ms", ok: timeout_ok, allowed: TIMEOUT },
+    Rule { key: "connect/retry/period_init_ms", ok: period_ok, allowed: PERIOD },
+    Rule { key: "connect/retry/period_max_ms", ok: period_ok, allowed: PERIOD },
+    Rule { key: "connect/retry/period_increase_factor", ok: factor_ok, allowed: FACTOR },
+];
+
+/// The endpoint settings (after `#`) that override a key of [`RULES`] for one endpoint.
+const ENDPOINT_RULES: [(&str, &str); 3] = [
+    ("retry_period_init_ms", "connect/retry/period_init_ms"),
+    ("retry_period_max_ms", "connect/retry/period_max_ms"),
+    ("retry_period_increase_factor", "connect/retry/period_increase_factor"),
+];
+
 /// What Zenoh only finds out when it opens the session (and would then be retried in vain):
-/// this build speaks TCP only, and a TCP address is `host:port`.
+/// this build speaks TCP only, and a TCP address is `host:port`; and the retry settings an
+/// endpoint may carry after `#`.
 fn check_endpoint(ep: &str) -> Result<(), String> {
     let (proto, rest) = ep.split_once('/').ok_or("not of the form tcp/HOST:PORT")?;
     if proto != "tcp" {
@@ -94,13 +180,65 @@ fn check_endpoint(ep: &str) -> Result<(), String> {
         return Err("the address needs a host: tcp/HOST:PORT".into());
     }
     port.parse::<u16>().map_err(|_| format!("port `{port}` is not a number in 0..=65535"))?;
+    let settings = rest.split_once('#').map_or("", |(_, s)| s);
+    for (name, value) in settings.split(';').filter_map(|kv| kv.split_once('=')) {
+        let rule =
+            ENDPOINT_RULES.iter().find(|(n, _)| *n == name).and_then(|(_, k)| RULES.iter().find(|r| r.key == *k));
+        if let Some(rule) = rule {
+            let v = serde_json::from_str::<Value>(value).unwrap_or(Value::Null);
+            if !(rule.ok)(&v) {
+                return Err(format!("{name} = {value}: allowed {}", rule.allowed));
+            }
+        }
+    }
     Ok(())
 }
 
 fn load_file(p: &Path) -> Result<Config, String> {
     // Read it ourselves first: Zenoh's message for a missing file does not say which.
     let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read the Zenoh config {}: {e}", p.display()))?;
-    Config::from_json5(&text).map_err(|e| format!("Zenoh config {}: {e}", p.display()))
+    Config::from_json5(&text).map_err(|e| {
+        let why = short_digits(&zenoh_text(&e));
+        match json5::from_str::<Value>(&text).ok().as_ref().and_then(|v| culprit(v, "")) {
+            Some((key, value)) => format!("Zenoh config {}: `{key}` = {value}: {why}", p.display()),
+            None => format!("Zenoh config {}: {why}", p.display()),
+        }
+    })
+}
+
+/// Whether Zenoh refuses `value` at `key` on its own, and if so whether because the key is unknown.
+fn refused(key: &str, value: &Value) -> Option<bool> {
+    let e = Config::default().insert_json5(key, &value.to_string()).err()?;
+    Some(zenoh_text(&e).contains("unknown key"))
+}
+
+/// The key of `v` (under `path`) that Zenoh refuses, with its value: Zenoh's message for a file
+/// names no key. Each key is tried alone on a default configuration, down to the deepest one
+/// refused for its value (a key refused as unknown ends the search: its parent holds no such
+/// key, or it cannot be set alone, like a mode-dependent value's `router`/`peer`/`client`).
+fn culprit<'a>(v: &'a Value, path: &str) -> Option<(String, &'a Value)> {
+    let Value::Object(m) = v else { return None };
+    m.iter().find_map(|(k, child)| {
+        let key = if path.is_empty() { k.clone() } else { format!("{path}/{k}") };
+        let unknown = refused(&key, child)?;
+        let deeper = if unknown { None } else { culprit(child, &key) };
+        Some(deeper.unwrap_or((key, child)))
+    })
+}
+
+/// `text` with runs of more than 12 digits cut (Zenoh writes `1e300` out in full).
+fn short_digits(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut run = 0;
+    for c in text.chars() {
+        run = if c.is_ascii_digit() { run + 1 } else { 0 };
+        if run <= 12 {
+            out.push(c);
+        } else if run == 13 {
+            out.push('…');
+        }
+    }
+    out
 }
 
 /// The key expressions of one node.
@@ -125,21 +263,21 @@ impl Keys {
     /// exactly one, neither with wildcards.
     pub fn new(prefix: &str, id: &str) -> Result<Keys, String> {
         let prefix_ke = KeyExpr::new(prefix.to_string())
-            .map_err(|e| format!("--prefix `{prefix}` is not a key expression: {e}"))?;
+            .map_err(|e| format!("--prefix `{prefix}` is not a key expression: {}", zenoh_text(&e)))?;
         if prefix_ke.is_wild() {
             return Err(format!("--prefix `{prefix}` must not contain wildcards (`*`, `**`, `$*`)"));
         }
         if id.is_empty() || id.contains('/') {
             return Err(format!("--id `{id}` must be one non-empty key-expression chunk (no `/`)"));
         }
-        let id_ke =
-            KeyExpr::new(id.to_string()).map_err(|e| format!("--id `{id}` is not a key-expression chunk: {e}"))?;
+        let id_ke = KeyExpr::new(id.to_string())
+            .map_err(|e| format!("--id `{id}` is not a key-expression chunk: {}", zenoh_text(&e)))?;
         if id_ke.is_wild() {
             return Err(format!("--id `{id}` must not contain wildcards (`*`, `$*`)"));
         }
         let k = |leaf: &str| -> Result<KeyExpr<'static>, String> {
             KeyExpr::new(format!("{prefix}/{id}/{leaf}"))
-                .map_err(|e| format!("key expression {prefix}/{id}/{leaf}: {e}"))
+                .map_err(|e| format!("key expression {prefix}/{id}/{leaf}: {}", zenoh_text(&e)))
         };
         Ok(Keys { state: k("state")?, status: k("status")?, scenario: k("scenario")?, alive: k("alive")? })
     }

@@ -9,6 +9,21 @@ pub mod config;
 pub mod node;
 pub mod payload;
 
+/// Writes one line `avalanche-node: …` to stderr, formatted like `format!`.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {
+        $crate::say_line(format_args!($($arg)*))
+    };
+}
+
+/// The line of [`say!`]. A failed write (stderr closed or full) is ignored: a message must never
+/// stop the node, let alone panic it.
+pub fn say_line(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let _ = writeln!(std::io::stderr().lock(), "avalanche-node: {args}");
+}
+
 /// Runs `f`, catching a panic so that it cannot unwind into Zenoh (which would abort the
 /// process): the panic is reported on stderr with `what` and swallowed.
 pub fn no_unwind(what: &str, f: impl FnOnce()) {
@@ -18,8 +33,38 @@ pub fn no_unwind(what: &str, f: impl FnOnce()) {
             .map(|s| s.to_string())
             .or_else(|| p.downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown panic".into());
-        eprintln!("avalanche-node: internal error in {what} (ignored): {msg}");
+        say!("internal error in {what} (ignored): {msg}");
     }
+}
+
+/// An error of Zenoh as text for a user: without the source locations Zenoh appends to its
+/// messages (` at /…/zenoh-x.y.z/src/file.rs:86.`), which name files of a dependency that nobody
+/// reading the message can act on.
+pub fn zenoh_text(e: &dyn std::fmt::Display) -> String {
+    let text = e.to_string();
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text.as_str();
+    while let Some(i) = rest.find(" at ") {
+        let after = &rest[i + 4..];
+        let end = after.find(char::is_whitespace).unwrap_or(after.len());
+        if is_source_location(&after[..end]) {
+            out.push_str(&rest[..i]);
+            rest = &after[end..];
+        } else {
+            out.push_str(&rest[..i + 4]);
+            rest = after;
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// `path/to/file.rs:123` with an optional final period.
+fn is_source_location(token: &str) -> bool {
+    let t = token.strip_suffix('.').unwrap_or(token);
+    t.rsplit_once(':').is_some_and(|(file, line)| {
+        file.ends_with(".rs") && !line.is_empty() && line.bytes().all(|b| b.is_ascii_digit())
+    })
 }
 
 #[cfg(test)]
@@ -30,5 +75,14 @@ mod tests {
         super::no_unwind("test", || ran = true);
         assert!(ran);
         super::no_unwind("test", || panic!("boom"));
+    }
+
+    #[test]
+    fn zenoh_texts_lose_the_source_locations_of_the_dependency() {
+        let e = "Unable to connect to any of [tcp/127.0.0.1:1]!  at /root/.cargo/registry/src/index.crates.io-1949cf8c6b5b557f/zenoh-1.10.2/src/net/runtime/orchestrator.rs:447. - Caused by timeout at src/a.rs:3.";
+        assert_eq!(super::zenoh_text(&e), "Unable to connect to any of [tcp/127.0.0.1:1]!  - Caused by timeout");
+        // Other uses of " at " stay.
+        let e = "stopped at t = 3.5 at the rear";
+        assert_eq!(super::zenoh_text(&e), e);
     }
 }

@@ -1,14 +1,15 @@
 //! The session and what the node declares on it, and the run that publishes every step.
 
 use crate::config::Keys;
-use crate::no_unwind;
 use crate::payload::{Format, ScenarioMessage, StateMessage, Status, StatusMessage, event_status};
+use crate::{no_unwind, say, zenoh_text};
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::Event;
+use avalanche_simsol::simulation::{Budget, DEFAULT_MAX_STEPS, Event, SimError};
 use std::cell::RefCell;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{self, RecvTimeoutError};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::{Duration, Instant};
 use zenoh::bytes::ZBytes;
@@ -36,51 +37,92 @@ impl Congestion {
     }
 }
 
+/// One attempt at opening the session.
+enum Attempt {
+    Opened(Session),
+    Failed(String),
+    /// `give_up_after` passed while the attempt was still under way.
+    TimedOut,
+    Stopped,
+}
+
+/// Opens the session on a thread of its own, so that neither a Zenoh configuration that makes
+/// the open wait (`connect/timeout_ms: -1`) nor a slow network can keep the node from giving up
+/// at `deadline` or from stopping on `stop`.
+fn open_once(config: Config, deadline: Instant, stop: &AtomicBool) -> Attempt {
+    let (tx, rx) = mpsc::channel();
+    let spawned = std::thread::Builder::new().name("zenoh-open".into()).spawn(move || {
+        let _ = tx.send(zenoh::open(config).wait());
+    });
+    if let Err(e) = spawned {
+        return Attempt::Failed(format!("cannot start a thread: {e}"));
+    }
+    loop {
+        match rx.recv_timeout(Duration::from_millis(20)) {
+            Ok(Ok(s)) => return Attempt::Opened(s),
+            Ok(Err(e)) => return Attempt::Failed(zenoh_text(&e)),
+            Err(RecvTimeoutError::Disconnected) => return Attempt::Failed("the open ended without a result".into()),
+            Err(RecvTimeoutError::Timeout) if stop.load(Ordering::Relaxed) => return Attempt::Stopped,
+            Err(RecvTimeoutError::Timeout) if Instant::now() >= deadline => return Attempt::TimedOut,
+            Err(RecvTimeoutError::Timeout) => {}
+        }
+    }
+}
+
 /// Opens the session, retrying with exponential back-off (0.25 s doubling to 4 s) until it
 /// opens, `give_up_after` has passed, or `stop` is set. Each failure is reported on stderr.
 pub fn open_with_retry(config: &Config, give_up_after: Duration, stop: &AtomicBool) -> Result<Session, String> {
     let start = Instant::now();
+    let deadline = start.checked_add(give_up_after).unwrap_or(start);
     let mut delay = Duration::from_millis(250);
     let mut attempt = 1u32;
+    let gave_up = |attempt: u32, why: &str| {
+        format!(
+            "cannot open the Zenoh session: gave up after {attempt} attempts in {:.1} s (--connect-timeout {} s): {why}",
+            start.elapsed().as_secs_f64(),
+            give_up_after.as_secs_f64()
+        )
+    };
     loop {
-        match zenoh::open(config.clone()).wait() {
-            Ok(s) => return Ok(s),
-            Err(e) => {
-                let elapsed = start.elapsed();
-                if elapsed >= give_up_after {
-                    return Err(format!(
-                        "cannot open the Zenoh session: gave up after {attempt} attempts in {:.1} s (--connect-timeout {} s): {e}",
-                        elapsed.as_secs_f64(),
-                        give_up_after.as_secs_f64()
-                    ));
-                }
-                let wait = delay.min(give_up_after - elapsed);
-                eprintln!(
-                    "avalanche-node: cannot open the Zenoh session (attempt {attempt}): {e}; retrying in {:.2} s",
-                    wait.as_secs_f64()
-                );
-                if sleep_unless_stopped(wait, stop) {
-                    return Err("stopped by a signal while connecting".into());
-                }
-                delay = (delay * 2).min(Duration::from_secs(4));
-                attempt += 1;
+        let e = match open_once(config.clone(), deadline, stop) {
+            Attempt::Opened(s) => return Ok(s),
+            Attempt::Stopped => return Err("stopped by a signal while connecting".into()),
+            Attempt::TimedOut => {
+                return Err(gave_up(
+                    attempt,
+                    "the last attempt was still under way (Zenoh retries on its own when the config's \
+                     connect/timeout_ms is not 0)",
+                ));
             }
+            Attempt::Failed(e) => e,
+        };
+        let elapsed = start.elapsed();
+        if elapsed >= give_up_after {
+            return Err(gave_up(attempt, &e));
         }
+        let wait = delay.min(give_up_after - elapsed);
+        say!("cannot open the Zenoh session (attempt {attempt}): {e}; retrying in {:.2} s", wait.as_secs_f64());
+        if sleep_unless_stopped(wait, stop) {
+            return Err("stopped by a signal while connecting".into());
+        }
+        delay = (delay * 2).min(Duration::from_secs(4));
+        attempt += 1;
     }
 }
 
 /// Sleeps `d` in short slices; returns true as soon as `stop` is set.
 pub fn sleep_unless_stopped(d: Duration, stop: &AtomicBool) -> bool {
-    let end = Instant::now() + d;
+    let end = Instant::now().checked_add(d);
     loop {
         if stop.load(Ordering::Relaxed) {
             return true;
         }
         let now = Instant::now();
-        if now >= end {
+        let left = end.map_or(Duration::from_millis(20), |end| end.saturating_duration_since(now));
+        if left.is_zero() {
             return false;
         }
-        std::thread::sleep((end - now).min(Duration::from_millis(20)));
+        std::thread::sleep(left.min(Duration::from_millis(20)));
     }
 }
 
@@ -102,7 +144,7 @@ pub struct Streams {
 }
 
 fn zerr(what: &str, e: zenoh::Error) -> String {
-    format!("{what}: {e}")
+    format!("{what}: {}", zenoh_text(&e))
 }
 
 impl Streams {
@@ -142,7 +184,7 @@ impl Streams {
                         None => q.reply_err("no state published yet").wait(),
                     };
                     if let Err(e) = r {
-                        eprintln!("avalanche-node: replying to a state query: {e}");
+                        say!("replying to a state query: {}", zenoh_text(&e));
                     }
                 })
             })
@@ -156,7 +198,7 @@ impl Streams {
             .callback(move |q: Query| {
                 no_unwind("the scenario queryable", || {
                     if let Err(e) = q.reply(key.clone(), scenario_bytes.clone()).encoding(enc.clone()).wait() {
-                        eprintln!("avalanche-node: replying to a scenario query: {e}");
+                        say!("replying to a scenario query: {}", zenoh_text(&e));
                     }
                 })
             })
@@ -272,6 +314,7 @@ pub fn steps_of(s: &Scenario) -> u64 {
 
 /// Runs `scenario`, publishing a `started` status, every state (with events as status messages
 /// before the state that follows them), and a final `finished`, `stopped` or `failed` status.
+/// `stop` stops the run, also within a solver step.
 pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &AtomicBool) -> Outcome {
     let ts = scenario.params.scales.time();
     let steps = steps_of(scenario);
@@ -287,14 +330,16 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
     let t0 = Instant::now();
     let streams = RefCell::new(streams);
     let event_error: RefCell<Option<String>> = RefCell::new(None);
-    let result = runner::run(
+    let budget = Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: Some(stop) };
+    let result = runner::run_within(
         scenario,
+        &budget,
         |r: &Record| -> Result<(), SinkError> {
             if let Some(e) = event_error.borrow_mut().take() {
                 return Err(SinkError::Publish(e));
             }
             if let Pace::RealTime { factor } = pace {
-                let due = Duration::from_secs_f64(r.t * ts / factor);
+                let due = Duration::try_from_secs_f64(r.t * ts / factor).unwrap_or(Duration::MAX);
                 if sleep_unless_stopped(due.saturating_sub(t0.elapsed()), stop) {
                     return Err(SinkError::Stopped);
                 }
@@ -322,7 +367,7 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
             Outcome::Finished { steps: steps_done },
             Status::Finished { steps: steps_done, mode: summary.last.mode.name(), time: summary.last.t * ts },
         ),
-        Err(RunError::Sink(SinkError::Stopped)) => {
+        Err(RunError::Sink(SinkError::Stopped) | RunError::Sim(SimError::Cancelled { .. })) => {
             (Outcome::Stopped { steps: steps_done }, Status::Stopped { reason: "signal".into(), steps: steps_done })
         }
         Err(RunError::Sink(SinkError::Publish(reason))) => (

@@ -75,6 +75,164 @@ fn bad_keys_and_numbers() {
     fails_with(&good(), &["--prefix", "avalanche/**"], "--prefix `avalanche/**`");
     fails_with(&good(), &["--pace", "-1"], "--pace -1");
     fails_with(&good(), &["--connect-timeout", "inf"], "--connect-timeout inf");
+    fails_with(
+        &good(),
+        &["--connect-timeout", "1e300"],
+        "--connect-timeout 1e300: give a number of seconds in [0, 86400]",
+    );
+}
+
+/// A Zenoh config file for one test.
+fn config_file(test: &str, text: &str) -> String {
+    let p = scenario_file(test, "").with_extension("json5");
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+#[test]
+fn zenoh_config_errors_name_the_key_and_the_value() {
+    let cases = [
+        ("{ connect: { timeout_ms: \"x\" } }", "`connect/timeout_ms` = \"x\": invalid type"),
+        (
+            "{ scouting: { multicast: { enabled: 3 } } }",
+            "`scouting/multicast/enabled` = 3: invalid type: integer `3`, expected a boolean",
+        ),
+        (
+            "{ connect: { timeout_ms: 1e300 } }",
+            "`connect/timeout_ms` = 1e+300: invalid type: floating point `100000000000…",
+        ),
+    ];
+    for (i, (text, needle)) in cases.iter().enumerate() {
+        fails_with(&good(), &["--config", &config_file(&format!("cfg_named_{i}"), text)], needle);
+    }
+}
+
+#[test]
+fn zenoh_config_values_the_node_relies_on_are_checked_against_their_range() {
+    let cases = [
+        ("{ connect: { timeout_ms: -5 } }", "connect/timeout_ms of the Zenoh config", "= -5: allowed -1"),
+        (
+            "{ connect: { timeout_ms: { router: -1, peer: -1, client: 7200000 } } }",
+            "connect/timeout_ms",
+            "[0, 3600000]",
+        ),
+        ("{ listen: { timeout_ms: -2 } }", "listen/timeout_ms", "= -2: allowed -1"),
+        (
+            "{ connect: { retry: { period_init_ms: -1 } } }",
+            "connect/retry/period_init_ms",
+            "= -1: allowed milliseconds in [1, 3600000]",
+        ),
+        (
+            "{ connect: { retry: { period_max_ms: 0 } } }",
+            "connect/retry/period_max_ms",
+            "= 0: allowed milliseconds in [1, 3600000]",
+        ),
+        (
+            "{ connect: { retry: { period_increase_factor: 0.5 } } }",
+            "connect/retry/period_increase_factor",
+            "= 0.5: allowed a number in [1, 100]",
+        ),
+        ("{ mode: \"router\" }", "mode of the Zenoh config", "a router is zenohd's job"),
+        (
+            "{ connect: { endpoints: [\"tcp/127.0.0.1:7447#retry_period_init_ms=0\"] } }",
+            "retry_period_init_ms = 0",
+            "[1, 3600000]",
+        ),
+    ];
+    for (i, (text, key, range)) in cases.iter().enumerate() {
+        let (status, stderr) = Node::run_to_exit(&good(), &["--config", &config_file(&format!("cfg_rule_{i}"), text)]);
+        assert_eq!(status.code(), Some(1), "{text}: {stderr}");
+        assert!(stderr.contains(key) && stderr.contains(range), "{text}: {stderr}");
+    }
+}
+
+#[test]
+fn a_config_whose_open_never_returns_is_given_up_at_the_connect_timeout() {
+    // connect/timeout_ms: -1 makes Zenoh retry inside the open for ever.
+    let cfg = config_file(
+        "cfg_forever",
+        &format!(
+            "{{ mode: \"client\", connect: {{ timeout_ms: -1, endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}",
+            endpoint(free_port())
+        ),
+    );
+    let (status, stderr) = Node::run_to_exit(&good(), &["--config", &cfg, "--connect-timeout", "2"]);
+    assert_eq!(status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("gave up after 1 attempts") && stderr.contains("still under way"), "{stderr}");
+}
+
+#[test]
+fn a_signal_stops_a_config_whose_open_never_returns() {
+    let cfg = config_file(
+        "cfg_forever_signal",
+        &format!(
+            "{{ mode: \"client\", connect: {{ timeout_ms: -1, endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}",
+            endpoint(free_port())
+        ),
+    );
+    let mut node = Node::spawn(&good(), &["--config", &cfg, "--connect-timeout", "600"]);
+    node.wait_stderr("opening the Zenoh session");
+    node.signal("TERM");
+    assert_eq!(node.wait().code(), Some(130));
+    node.wait_stderr("stopped by a signal while connecting");
+}
+
+#[test]
+fn our_messages_name_no_source_file_of_a_dependency() {
+    let connect = endpoint(free_port());
+    let (_, stderr) = Node::run_to_exit(
+        &good(),
+        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "1"],
+    );
+    let ours: Vec<&str> = stderr.lines().filter(|l| l.starts_with("avalanche-node:")).collect();
+    assert!(ours.iter().any(|l| l.contains("Unable to connect")), "Zenoh's reason is kept:\n{stderr}");
+    assert!(ours.iter().all(|l| !l.contains(".rs:")), "{stderr}");
+}
+
+/// Runs the node with stderr (and stdout) on /dev/full, where every write fails.
+fn run_with_full_output(args: &[&str], envs: &[(&str, &str)]) -> std::process::ExitStatus {
+    let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
+        .args(args)
+        .envs(envs.iter().copied())
+        .stdin(std::process::Stdio::null())
+        .stdout(full())
+        .stderr(full())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + HANG_GUARD;
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            return s;
+        }
+        assert!(std::time::Instant::now() < deadline, "the node did not exit");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
+#[test]
+fn a_full_stderr_neither_panics_the_node_nor_changes_its_exit_status() {
+    let good = good();
+    let good = good.to_str().unwrap();
+    assert_eq!(run_with_full_output(&["/nonexistent/scenario.toml"], &[]).code(), Some(1));
+    assert_eq!(run_with_full_output(&[good, "--no-multicast"], &[]).code(), Some(0));
+    assert_eq!(run_with_full_output(&[good, "--no-multicast"], &[("RUST_LOG", "zenoh=debug")]).code(), Some(0));
+    assert_eq!(run_with_full_output(&[good, "--mode", "router"], &[]).code(), Some(2));
+    assert_eq!(run_with_full_output(&["--help"], &[]).code(), Some(1), "help that cannot be written is a failure");
+}
+
+#[test]
+fn zenohs_log_goes_to_stderr_not_stdout() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
+        .args([good().to_str().unwrap(), "--no-multicast"])
+        .env("RUST_LOG", "zenoh=info")
+        .stdin(std::process::Stdio::null())
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(out.stdout.is_empty(), "stdout: {}", String::from_utf8_lossy(&out.stdout));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.lines().any(|l| l.contains("INFO") && l.contains("zenoh")), "{stderr}");
 }
 
 #[test]

@@ -247,3 +247,44 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     assert_eq!(node.wait().code(), Some(1));
     node.wait_stderr("unstable");
 }
+
+#[test]
+fn sigterm_during_a_long_solver_step_stops_the_run_within_the_step() {
+    // RK4 with a step of 1e-7: the interval to the second output (t = 10) would take 10⁸ steps,
+    // beyond the run's budget of 10⁶; were the signal looked at only between output steps, the
+    // run would end when that budget ran out, as failed (exit 1).
+    let s = scenario_file("cancel", &(fig4(10.0, 10.0) + "method = \"rk4\"\nrk4_step = 1e-7\n"));
+    let (t, connect, listen) = setup();
+    let sub = t.session.declare_subscriber("test/cancel/**").wait().unwrap();
+    let mut node = Node::spawn(
+        &s,
+        &[
+            "--connect",
+            &connect,
+            "--listen",
+            &listen,
+            "--no-multicast",
+            "--prefix",
+            "test/cancel",
+            "--id",
+            "c",
+            "--wait-subscriber",
+        ],
+    );
+    loop {
+        let (leaf, msg) = next_msg(&sub);
+        if leaf == "state" {
+            assert_eq!(msg["seq"], 0);
+            break;
+        }
+    }
+    node.signal("TERM");
+    let stopped = loop {
+        let (leaf, msg) = next_msg(&sub);
+        if leaf == "status" && status_of(&msg) != "event" {
+            break msg;
+        }
+    };
+    assert_eq!((status_of(&stopped), stopped["steps"].as_u64()), ("stopped", Some(1)), "{stopped}");
+    assert_eq!(node.wait().code(), Some(130));
+}
