@@ -365,7 +365,11 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
     let (outcome, status) = match result {
         Ok(summary) => (
             Outcome::Finished { steps: steps_done },
-            Status::Finished { steps: steps_done, mode: summary.last.mode.name(), time: summary.last.t * ts },
+            Status::Finished {
+                steps: steps_done,
+                mode: crate::payload::mode_name(summary.last.mode),
+                time: summary.last.t * ts,
+            },
         ),
         Err(RunError::Sink(SinkError::Stopped) | RunError::Sim(SimError::Cancelled { .. })) => {
             (Outcome::Stopped { steps: steps_done }, Status::Stopped { reason: "signal".into(), steps: steps_done })

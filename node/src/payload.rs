@@ -1,19 +1,25 @@
 //! The messages the node publishes, serialized with serde as JSON or CBOR.
 //!
-//! A state message is the envelope (`schema_version`, `scenario`, `seq`) followed by one entry per
-//! output of [`OUTPUTS`], in table order: adding an output to the table adds it here with no edit.
+//! Every message is a type of this module written for the wire: the core's structs and enums are
+//! copied field by field (exhaustive destructuring and matches), so that a rename or a new field
+//! in the core is a compile error here instead of a silent change of the public schema. The one
+//! deliberate exception is the output table: a state message is the envelope (`schema_version`,
+//! `scenario`, `seq`) followed by one entry per output of [`OUTPUTS`], in table order, so that
+//! adding an output to the table adds it here with no edit.
 
-use avalanche_simsol::model::Axis;
+use avalanche_simsol::model::{Axis, Scales, Tunables};
 use avalanche_simsol::outputs::{Group, Kind, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::{Form, Scenario};
-use avalanche_simsol::simulation::{Event, EventKind, Mode};
+use avalanche_simsol::simulation::{Event, EventKind, Mode, Model};
+use avalanche_simsol::solver::{Method, Tolerances};
+use avalanche_simsol::{Options, Parameters};
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
 use zenoh::bytes::Encoding;
 
-/// Version of every message schema (state, status, scenario). Bumped on any change a subscriber
-/// could notice other than an output added to the table.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Version of every message schema (state, status, scenario) and of the key layout. Bumped on
+/// any change a subscriber could notice other than an output added to the table.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The keys of the state message's envelope; no output may be named like one of them.
 pub const ENVELOPE_KEYS: [&str; 3] = ["schema_version", "scenario", "seq"];
@@ -51,6 +57,25 @@ impl Format {
     }
 }
 
+/// A mode as the wire names it.
+pub fn mode_name(m: Mode) -> &'static str {
+    match m {
+        Mode::Rest => "rest",
+        Mode::Extend => "extend",
+        Mode::Contract => "contract",
+        Mode::Stick => "stick",
+        Mode::Deposited => "deposited",
+    }
+}
+
+fn axis_name(a: Axis) -> &'static str {
+    match a {
+        Axis::Extend => "extend",
+        Axis::Contract => "contract",
+        Axis::Stick => "stick",
+    }
+}
+
 /// One output value as it appears in a payload.
 enum Value {
     Real(f64),
@@ -65,14 +90,14 @@ fn value(o: &Output, r: &Record) -> Value {
         Kind::Real => Value::Real(v),
         Kind::Integer => Value::Integer(v as i64),
         Kind::Boolean => Value::Boolean(v != 0.0),
-        Kind::Mode => Value::Mode(mode_name(v)),
+        Kind::Mode => Value::Mode(mode_of_code(v)),
     }
 }
 
-/// The name of the mode whose 1-based code is `code`.
-fn mode_name(code: f64) -> &'static str {
+/// The wire name of the mode whose 1-based code is `code`.
+fn mode_of_code(code: f64) -> &'static str {
     let i = code as usize;
-    Mode::ALL.get(i.wrapping_sub(1)).map_or("unknown", |m| m.name())
+    Mode::ALL.get(i.wrapping_sub(1)).map_or("unknown", |m| mode_name(*m))
 }
 
 impl Serialize for Value {
@@ -148,17 +173,14 @@ impl<'a> StatusMessage<'a> {
     }
 }
 
-fn axis_pair(from: Axis, to: Axis) -> (Option<&'static str>, Option<&'static str>) {
-    (Some(from.name()), Some(to.name()))
-}
-
 /// The status message of a simulation event; `time_scale` converts dimensionless time to seconds.
 pub fn event_status(e: &Event, time_scale: f64) -> Status {
+    let pair = |from, to| (Some(axis_name(from)), Some(axis_name(to)));
     let (event, (from, to)) = match e.kind {
         EventKind::Start => ("start", (None, None)),
         EventKind::Handover => ("handover", (None, None)),
-        EventKind::XSwitch { from, to } => ("x_switch", axis_pair(from, to)),
-        EventKind::YSwitch { from, to } => ("y_switch", axis_pair(from, to)),
+        EventKind::XSwitch { from, to } => ("x_switch", pair(from, to)),
+        EventKind::YSwitch { from, to } => ("y_switch", pair(from, to)),
         EventKind::Deposit => ("deposit", (None, None)),
         EventKind::RearUpslope => ("rear_upslope", (None, None)),
     };
@@ -196,6 +218,96 @@ impl OutputInfo {
     }
 }
 
+/// `None` for infinity (no drag, no step bound): `null` in JSON and CBOR alike.
+fn finite(x: f64) -> Option<f64> {
+    if x.is_infinite() { None } else { Some(x) }
+}
+
+/// The slope, bed friction and drag of the scenario reply (angles in radians).
+#[derive(Debug, Clone, Serialize)]
+pub struct TunablesInfo {
+    pub zeta: f64,
+    pub delta_front: f64,
+    pub delta_rear: f64,
+    /// `None` (`null`): no Voellmy drag.
+    pub xi: Option<f64>,
+}
+
+/// The physical scales of the scenario reply (m, m, m, m/s²).
+#[derive(Debug, Clone, Serialize)]
+pub struct ScalesInfo {
+    pub length_x: f64,
+    pub length_y: f64,
+    pub height: f64,
+    pub gravity: f64,
+}
+
+/// The validated dimensionless parameters of the scenario reply (angles in radians).
+#[derive(Debug, Clone, Serialize)]
+pub struct ParametersInfo {
+    pub eps_x: f64,
+    pub eps_xy: f64,
+    pub phi: f64,
+    pub u0: f64,
+    pub tunables: TunablesInfo,
+    pub scales: ScalesInfo,
+}
+
+impl ParametersInfo {
+    fn of(p: &Parameters) -> Self {
+        let Parameters { eps_x, eps_xy, phi, u0, tunables, scales } = *p;
+        let Tunables { zeta, delta_front, delta_rear, xi } = tunables;
+        let Scales { length_x, length_y, height, gravity } = scales;
+        ParametersInfo {
+            eps_x,
+            eps_xy,
+            phi,
+            u0,
+            tunables: TunablesInfo { zeta, delta_front, delta_rear, xi: finite(xi) },
+            scales: ScalesInfo { length_x, length_y, height, gravity },
+        }
+    }
+}
+
+/// The tolerances and step limits of the scenario reply (dimensionless time).
+#[derive(Debug, Clone, Serialize)]
+pub struct TolerancesInfo {
+    pub rtol: f64,
+    pub atol: f64,
+    pub h_fixed: f64,
+    /// `None` (`null`): no bound on the step.
+    pub h_max: Option<f64>,
+}
+
+/// The numerical options of the scenario reply.
+#[derive(Debug, Clone, Serialize)]
+pub struct OptionsInfo {
+    pub method: &'static str,
+    pub tol: TolerancesInfo,
+    pub model: &'static str,
+}
+
+impl OptionsInfo {
+    fn of(o: &Options) -> Self {
+        let Options { method, tol, model } = *o;
+        let Tolerances { rtol, atol, h_fixed, h_max } = tol;
+        OptionsInfo {
+            method: match method {
+                Method::Rk4 => "rk4",
+                Method::Dopri5 => "dopri5",
+                Method::Dop853 => "dop853",
+                Method::Rodas4 => "rodas4",
+                Method::Auto => "auto",
+            },
+            tol: TolerancesInfo { rtol, atol, h_fixed, h_max: finite(h_max) },
+            model: match model {
+                Model::Spreading => "spreading",
+                Model::Rigid => "rigid",
+            },
+        }
+    }
+}
+
 /// The reply of the scenario queryable: what runs, and the schema of the state messages.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScenarioMessage<'a> {
@@ -204,10 +316,8 @@ pub struct ScenarioMessage<'a> {
     pub name: &'a str,
     pub description: Option<&'a str>,
     pub form: &'static str,
-    /// The validated dimensionless parameters with the physical scales (angles in radians;
-    /// `xi: null` means no Voellmy drag, JSON having no infinity).
-    pub parameters: &'a avalanche_simsol::Parameters,
-    pub options: &'a avalanche_simsol::Options,
+    pub parameters: ParametersInfo,
+    pub options: OptionsInfo,
     pub t_end: f64,
     pub output_dt: f64,
     pub time_scale_s: f64,
@@ -230,8 +340,8 @@ impl<'a> ScenarioMessage<'a> {
                 Form::Physical => "physical",
                 Form::Dimensionless => "dimensionless",
             },
-            parameters: &s.params,
-            options: &s.options,
+            parameters: ParametersInfo::of(&s.params),
+            options: OptionsInfo::of(&s.options),
             t_end: s.t_end,
             output_dt: s.output_dt,
             time_scale_s: ts,
@@ -304,22 +414,60 @@ mod tests {
         assert_eq!(j, c);
     }
 
+    fn json(m: &impl Serialize) -> String {
+        String::from_utf8(Format::Json.encode(m).unwrap()).unwrap()
+    }
+
     #[test]
-    fn status_messages_are_tagged() {
-        let m = StatusMessage::new("s1", Status::Stopped { reason: "signal".into(), steps: 4 });
-        let v: serde_json::Value = serde_json::from_slice(&Format::Json.encode(&m).unwrap()).unwrap();
-        assert_eq!(
-            v,
-            serde_json::json!({"schema_version": 1, "scenario": "s1", "status": "stopped", "reason": "signal", "steps": 4})
-        );
+    fn status_messages_have_the_documented_layout() {
+        let cases = [
+            (
+                Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0 },
+                r#"{"schema_version":2,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0}"#,
+            ),
+            (
+                Status::Finished { steps: 121, mode: "stick", time: 60.0 },
+                r#"{"schema_version":2,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0}"#,
+            ),
+            (
+                Status::Failed { reason: "why".into(), steps: 3 },
+                r#"{"schema_version":2,"scenario":"s1","status":"failed","reason":"why","steps":3}"#,
+            ),
+            (
+                Status::Stopped { reason: "signal".into(), steps: 4 },
+                r#"{"schema_version":2,"scenario":"s1","status":"stopped","reason":"signal","steps":4}"#,
+            ),
+        ];
+        for (status, want) in cases {
+            assert_eq!(json(&StatusMessage::new("s1", status)), want);
+        }
         let e =
             event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
-        let v: serde_json::Value = serde_json::to_value(StatusMessage::new("s1", e)).unwrap();
-        assert_eq!(v["status"], "event");
-        assert_eq!(v["event"], "x_switch");
-        assert_eq!(v["from"], "extend");
-        assert_eq!(v["to"], "contract");
-        assert_eq!(v["time"], 6.0);
-        assert_eq!(v["t"], 2.0);
+        assert_eq!(
+            json(&StatusMessage::new("s1", e)),
+            r#"{"schema_version":2,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
+        );
+    }
+
+    #[test]
+    fn the_scenario_message_has_the_documented_layout() {
+        let s = Scenario::from_toml(
+            "name = \"golden\"\ndescription = \"layout guard\"\n[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = \"inf\"\nzeta_deg = 30.0\nphi_deg = 30.0\ndelta_front_deg = 30.0\ndelta_rear_deg = 30.0\n[run]\nt_end = 1.0\noutput_dt = 0.5\n",
+            "unit",
+        )
+        .unwrap();
+        let text = json(&ScenarioMessage::new("g", &s, 3));
+        let outputs = serde_json::to_string(&OUTPUTS.iter().map(OutputInfo::of).collect::<Vec<_>>()).unwrap();
+        let a = 30f64.to_radians();
+        let ts = s.params.scales.time();
+        let want = format!(
+            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading"}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"outputs":{outputs}}}"#,
+            0.5 * ts
+        );
+        assert_eq!(text, want);
+        // The same in CBOR: `null` for the infinities too.
+        let c: serde_json::Value =
+            ciborium::from_reader(&Format::Cbor.encode(&ScenarioMessage::new("g", &s, 3)).unwrap()[..]).unwrap();
+        assert_eq!(c, serde_json::from_str::<serde_json::Value>(&text).unwrap());
     }
 }

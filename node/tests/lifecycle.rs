@@ -70,7 +70,7 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     let last = query_one(&late, "test/late_after/a/state");
     assert_state(&last, "a", states.len() as u64 - 1, states.last().unwrap());
     let sc = query_one(&late, "test/late_after/*/scenario");
-    assert_eq!(sc["schema_version"], 1);
+    assert_eq!(sc["schema_version"], avalanche_node::payload::SCHEMA_VERSION);
     assert_eq!(sc["scenario"], "a");
     assert_eq!(sc["steps"].as_u64(), Some(states.len() as u64));
     assert_eq!(sc["form"], "dimensionless");

@@ -27,6 +27,7 @@ HANG_GUARD = 120.0  # seconds: a broken node fails the test instead of hanging i
 ENVELOPE = ["schema_version", "scenario", "seq"]
 MODES = ["rest", "extend", "contract", "stick", "deposited"]
 JSON_TYPES = {"real": "number", "integer": "integer", "boolean": "boolean"}
+SCHEMA_VERSION = 2
 
 
 @pytest.fixture(scope="module")
@@ -78,7 +79,7 @@ def query_one(session, key):
 def state_schema(outputs):
     """A JSON Schema of the state message, from the output table the node describes."""
     props = {
-        "schema_version": {"const": 1},
+        "schema_version": {"const": SCHEMA_VERSION},
         "scenario": {"type": "string"},
         "seq": {"type": "integer", "minimum": 0},
     }
@@ -201,7 +202,7 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
 
     # The schema: the envelope, then the outputs of the table in its order, each of its kind.
     sc = query_one(sub_session, "pytest/node/py/scenario")
-    assert sc["schema_version"] == 1 and sc["scenario"] == "py" and sc["steps"] == steps
+    assert sc["schema_version"] == SCHEMA_VERSION and sc["scenario"] == "py" and sc["steps"] == steps
     names = [o["name"] for o in sc["outputs"]]
     schema = state_schema(sc["outputs"])
     validator = jsonschema.Draft202012Validator(schema)

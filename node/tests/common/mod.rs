@@ -205,7 +205,7 @@ pub fn next_msg(sub: &Subscriber<FifoChannelHandler<Sample>>) -> (String, Value)
 pub fn assert_state(msg: &Value, id: &str, seq: u64, r: &Record) {
     let m = msg.as_object().expect("a state message is an object");
     assert_eq!(m.len(), 3 + OUTPUTS.len(), "envelope + one entry per output: {msg}");
-    assert_eq!(m["schema_version"], 1);
+    assert_eq!(m["schema_version"], avalanche_node::payload::SCHEMA_VERSION);
     assert_eq!(m["scenario"], id);
     assert_eq!(m["seq"].as_u64(), Some(seq), "sequence number");
     for o in OUTPUTS {
