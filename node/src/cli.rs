@@ -1,8 +1,9 @@
 //! The command line of `avalanche-node`.
 
 use crate::config::{self, Keys, SessionFlags, SessionMode};
-use crate::node::{self, Congestion, Outcome, Pace, Streams};
-use crate::payload::Format;
+use crate::history;
+use crate::node::{self, Congestion, Outcome, Pace, Settings, Settled, Streams};
+use crate::payload::{Format, LinkLoss, Status};
 use crate::say;
 use avalanche_simsol::scenario::Scenario;
 use clap::Parser;
@@ -13,11 +14,18 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
 use zenoh::Wait;
 
+/// Exit status of a run that finished while a connection of the session closed during it.
+pub const EXIT_LINK_LOST: u8 = 3;
+
 /// Exit status after a signal stopped the run (as a shell reports SIGINT).
 pub const EXIT_STOPPED: u8 = 130;
 
 /// Largest `--connect-timeout`: one day.
 const MAX_CONNECT_TIMEOUT_S: f64 = 86_400.0;
+/// Largest finite `--hold`: about 31 years.
+const MAX_HOLD_S: f64 = 1e9;
+/// Largest `--settle`.
+const MAX_SETTLE_S: f64 = 60.0;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -25,7 +33,10 @@ const MAX_CONNECT_TIMEOUT_S: f64 = 86_400.0;
     allow_negative_numbers = true,
     version,
     about = "Runs an avalanche scenario and publishes every output step over Zenoh",
-    after_help = "Keys: <prefix>/<id>/state (samples; queryable: latest), <prefix>/<id>/status (lifecycle),\n<prefix>/<id>/scenario (queryable), liveliness token <prefix>/<id>/alive.\nExit status: 0 finished, 1 error, 130 stopped by SIGINT/SIGTERM."
+    after_help = "Keys: <prefix>/<id>/state (samples; queryable: latest), <prefix>/<id>/status (lifecycle; queryable: \
+latest lifecycle status),\n<prefix>/<id>/scenario (queryable), <prefix>/<id>/history/* (queryable: states by seq=A..B),\n\
+liveliness token <prefix>/<id>/alive/<zenoh id>.\nExit status: 0 finished, 1 error, 2 usage, 3 finished but a connection \
+closed during the run,\n130 stopped by SIGINT/SIGTERM."
 )]
 pub struct Args {
     /// Scenario file (TOML), physical or dimensionless form.
@@ -63,9 +74,17 @@ pub struct Args {
     /// Wait until a subscriber matches the state key before starting the run.
     #[arg(long)]
     pub wait_subscriber: bool,
-    /// After the run, keep serving the queryables and the liveliness token until SIGINT/SIGTERM.
-    #[arg(long)]
-    pub hold: bool,
+    /// Before step 0, wait until the connections and the subscribers seen have not changed for
+    /// SECS (at most 10 × SECS), so that subscribers that exist already see step 0.
+    #[arg(long, default_value_t = 0.3, value_name = "SECS")]
+    pub settle: f64,
+    /// States the history keeps for queries (the last N; about 100 bytes each).
+    #[arg(long, default_value_t = history::DEFAULT_CAPACITY, value_name = "N")]
+    pub history: u64,
+    /// After the run, keep serving the history, the queryables and the liveliness token for SECS
+    /// seconds; `--hold` alone: until SIGINT/SIGTERM.
+    #[arg(long, value_name = "SECS", num_args = 0..=1, default_value = "10", default_missing_value = "inf")]
+    pub hold: f64,
     /// Give up opening the session (e.g. an unreachable router) after this many seconds.
     #[arg(long, default_value_t = 30.0, value_name = "SECS")]
     pub connect_timeout: f64,
@@ -78,6 +97,9 @@ struct Prepared {
     keys: Keys,
     config: zenoh::Config,
     pace: Pace,
+    settle: Duration,
+    /// `Duration::MAX`: until a signal.
+    hold: Duration,
     connect_timeout: Duration,
 }
 
@@ -100,6 +122,15 @@ fn prepare(a: &Args) -> Result<Prepared, String> {
     let keys = Keys::new(&a.prefix, &id)?;
     let pace = Pace::from_factor(a.pace)?;
     let connect_timeout = seconds("--connect-timeout", a.connect_timeout, MAX_CONNECT_TIMEOUT_S)?;
+    let settle = seconds("--settle", a.settle, MAX_SETTLE_S)?;
+    let hold = if a.hold == f64::INFINITY {
+        Duration::MAX
+    } else {
+        seconds("--hold", a.hold, MAX_HOLD_S).map_err(|e| format!("{e}, or inf (until SIGINT/SIGTERM)"))?
+    };
+    if !(1..=history::MAX_CAPACITY).contains(&a.history) {
+        return Err(format!("--history {}: give a number of states in [1, {}]", a.history, history::MAX_CAPACITY));
+    }
     let config = config::build(&SessionFlags {
         config_file: a.config.clone(),
         mode: a.mode,
@@ -107,7 +138,7 @@ fn prepare(a: &Args) -> Result<Prepared, String> {
         listen: a.listen.clone(),
         no_multicast: a.no_multicast,
     })?;
-    Ok(Prepared { scenario, id, keys, config, pace, connect_timeout })
+    Ok(Prepared { scenario, id, keys, config, pace, settle, hold, connect_timeout })
 }
 
 /// Zenoh's log (`tracing`) to stderr when `RUST_LOG` is set (e.g. `RUST_LOG=zenoh=info`). A
@@ -145,32 +176,43 @@ pub fn main_with(a: Args) -> ExitCode {
             return ExitCode::FAILURE;
         }
     };
-    let stop = Arc::new(AtomicBool::new(false));
+    let halt = Arc::new(AtomicBool::new(false));
     {
-        let stop = stop.clone();
-        if let Err(e) = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed)) {
+        let halt = halt.clone();
+        if let Err(e) = ctrlc::set_handler(move || halt.store(true, Ordering::Relaxed)) {
             say!("error: cannot install the SIGINT/SIGTERM handler: {e}");
             return ExitCode::FAILURE;
         }
     }
     say!("opening the Zenoh session");
-    let session = match node::open_with_retry(&p.config, p.connect_timeout, &stop) {
+    let session = match node::open_with_retry(&p.config, p.connect_timeout, &halt) {
         Ok(s) => s,
         Err(e) => {
             say!("error: {e}");
-            return if stop.load(Ordering::Relaxed) { ExitCode::from(EXIT_STOPPED) } else { ExitCode::FAILURE };
+            return if halt.load(Ordering::Relaxed) { ExitCode::from(EXIT_STOPPED) } else { ExitCode::FAILURE };
         }
     };
-    let code = serve(&session, &p, &a, &stop);
+    let code = serve(&session, &p, &a, halt);
     if let Err(e) = session.close().wait() {
         say!("closing the Zenoh session: {}", crate::zenoh_text(&e));
     }
     code
 }
 
-fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, stop: &AtomicBool) -> ExitCode {
+fn describe(losses: &[LinkLoss]) -> String {
+    let each: Vec<String> =
+        losses.iter().map(|l| format!("{} {} at {} states", l.whatami, l.zid, l.published)).collect();
+    each.join(", ")
+}
+
+fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, halt: Arc<AtomicBool>) -> ExitCode {
+    if let Err(e) = node::check_id_free(session, &p.keys) {
+        say!("error: {e}");
+        return ExitCode::FAILURE;
+    }
     let steps = node::steps_of(&p.scenario);
-    let mut streams = match Streams::declare(session, &p.keys, &p.id, &p.scenario, steps, a.encoding, a.congestion) {
+    let settings = Settings { format: a.encoding, congestion: a.congestion, history: a.history };
+    let mut streams = match Streams::declare(session, &p.keys, &p.id, &p.scenario, steps, settings, halt.clone()) {
         Ok(s) => s,
         Err(e) => {
             say!("error: {e}");
@@ -178,37 +220,76 @@ fn serve(session: &zenoh::Session, p: &Prepared, a: &Args, stop: &AtomicBool) ->
         }
     };
     say!("{} ({steps} states) on {} (zenoh id {})", p.scenario.name, p.keys.state, session.zid());
+    if steps > a.history {
+        say!("the history keeps the last {} of the {steps} states (--history)", a.history);
+    }
+    let halted_before_run = |streams: &Streams| {
+        if let Some(c) = streams.conflict() {
+            say!("error: {c}");
+            return ExitCode::FAILURE;
+        }
+        let stopped = Status::Stopped { reason: "signal".into(), steps: 0, link_losses: Vec::new() };
+        if let Err(e) = streams.publish_status(stopped) {
+            say!("{e}");
+        }
+        ExitCode::from(EXIT_STOPPED)
+    };
     if a.wait_subscriber {
         say!("waiting for a subscriber of {}", p.keys.state);
-        match streams.wait_for_subscriber(stop) {
+        match streams.wait_for_subscriber(&halt) {
             Ok(true) => {}
-            Ok(false) => {
-                let _ = streams.publish_status(crate::payload::Status::Stopped { reason: "signal".into(), steps: 0 });
-                return ExitCode::from(EXIT_STOPPED);
-            }
+            Ok(false) => return halted_before_run(&streams),
             Err(e) => {
                 say!("error: {e}");
                 return ExitCode::FAILURE;
             }
         }
     }
-    let outcome = node::run(&mut streams, &p.scenario, p.pace, stop);
-    match outcome {
-        Outcome::Finished { steps } => {
+    match streams.settle(p.settle, &halt) {
+        Settled::Quiet => {}
+        Settled::StillChanging => say!(
+            "connections still changing after {:.1} s (10 × --settle); starting anyway: a subscriber declared now \
+             may miss the first states (they are in the history)",
+            (p.settle * 10).as_secs_f64()
+        ),
+        Settled::Halted => return halted_before_run(&streams),
+    }
+    let outcome = node::run(&mut streams, &p.scenario, p.pace, &halt);
+    let (code, hold) = match &outcome {
+        Outcome::Finished { steps, link_losses } if link_losses.is_empty() => {
             say!("finished, {steps} states published");
-            if a.hold {
-                say!("holding (queryables and liveliness) until SIGINT/SIGTERM");
-                while !node::sleep_unless_stopped(Duration::from_secs(3600), stop) {}
-            }
-            ExitCode::SUCCESS
+            (ExitCode::SUCCESS, true)
+        }
+        Outcome::Finished { steps, link_losses } => {
+            say!(
+                "finished, {steps} states published, but {} connection(s) closed during the run ({}): subscribers \
+                 behind them may have missed states, which they can query from the history while the node holds; \
+                 exit status {EXIT_LINK_LOST}",
+                link_losses.len(),
+                describe(link_losses)
+            );
+            (ExitCode::from(EXIT_LINK_LOST), true)
         }
         Outcome::Stopped { steps } => {
             say!("stopped by a signal after {steps} states");
-            ExitCode::from(EXIT_STOPPED)
+            (ExitCode::from(EXIT_STOPPED), false)
         }
         Outcome::Failed { reason, steps } => {
             say!("error: {reason} (after {steps} states)");
-            ExitCode::FAILURE
+            (ExitCode::FAILURE, true)
         }
+        Outcome::Conflict { reason, steps } => {
+            say!("error: {reason} (stopped after {steps} states)");
+            (ExitCode::FAILURE, false)
+        }
+    };
+    if hold && !p.hold.is_zero() {
+        if p.hold == Duration::MAX {
+            say!("holding (history, queryables, liveliness) until SIGINT/SIGTERM");
+        } else {
+            say!("holding (history, queryables, liveliness) for {} s (--hold)", p.hold.as_secs_f64());
+        }
+        node::sleep_unless_stopped(p.hold, &halt);
     }
+    code
 }

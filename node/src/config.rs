@@ -244,9 +244,14 @@ fn short_digits(text: &str) -> String {
 /// The key expressions of one node.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Keys {
+    /// `<prefix>/<id>`.
+    pub base: String,
     pub state: KeyExpr<'static>,
     pub status: KeyExpr<'static>,
     pub scenario: KeyExpr<'static>,
+    /// `<prefix>/<id>/history/*`: the history queryable (one reply key per state).
+    pub history: KeyExpr<'static>,
+    /// `<prefix>/<id>/alive/*`: the liveliness tokens of the nodes under this id (one, normally).
     pub alive: KeyExpr<'static>,
 }
 
@@ -259,8 +264,8 @@ pub fn sanitize_id(name: &str) -> String {
 }
 
 impl Keys {
-    /// `<prefix>/<id>/{state,status,scenario,alive}`; the prefix is one or more chunks, the id
-    /// exactly one, neither with wildcards.
+    /// `<prefix>/<id>/{state,status,scenario,history/*,alive/*}`; the prefix is one or more
+    /// chunks, the id exactly one, neither with wildcards.
     pub fn new(prefix: &str, id: &str) -> Result<Keys, String> {
         let prefix_ke = KeyExpr::new(prefix.to_string())
             .map_err(|e| format!("--prefix `{prefix}` is not a key expression: {}", zenoh_text(&e)))?;
@@ -275,12 +280,26 @@ impl Keys {
         if id_ke.is_wild() {
             return Err(format!("--id `{id}` must not contain wildcards (`*`, `$*`)"));
         }
-        let k = |leaf: &str| -> Result<KeyExpr<'static>, String> {
-            KeyExpr::new(format!("{prefix}/{id}/{leaf}"))
-                .map_err(|e| format!("key expression {prefix}/{id}/{leaf}: {}", zenoh_text(&e)))
-        };
-        Ok(Keys { state: k("state")?, status: k("status")?, scenario: k("scenario")?, alive: k("alive")? })
+        let base = format!("{prefix}/{id}");
+        let k = |leaf: &str| key(&format!("{base}/{leaf}"));
+        Ok(Keys {
+            state: k("state")?,
+            status: k("status")?,
+            scenario: k("scenario")?,
+            history: k("history/*")?,
+            alive: k("alive/*")?,
+            base,
+        })
     }
+
+    /// The liveliness token of the node whose Zenoh id is `zid`: `<prefix>/<id>/alive/<zid>`.
+    pub fn alive_of(&self, zid: &str) -> Result<KeyExpr<'static>, String> {
+        key(&format!("{}/alive/{zid}", self.base))
+    }
+}
+
+fn key(k: &str) -> Result<KeyExpr<'static>, String> {
+    KeyExpr::new(k.to_string()).map_err(|e| format!("key expression {k}: {}", zenoh_text(&e)))
 }
 
 #[cfg(test)]
@@ -330,7 +349,9 @@ mod tests {
     fn keys_are_checked() {
         let k = Keys::new("avalanche", "fig04").unwrap();
         assert_eq!(k.state.as_str(), "avalanche/fig04/state");
-        assert_eq!(k.alive.as_str(), "avalanche/fig04/alive");
+        assert_eq!(k.alive.as_str(), "avalanche/fig04/alive/*");
+        assert_eq!(k.history.as_str(), "avalanche/fig04/history/*");
+        assert_eq!(k.alive_of("0a1b").unwrap().as_str(), "avalanche/fig04/alive/0a1b");
         assert!(Keys::new("site/a", "x").is_ok());
         assert!(Keys::new("avalanche/*", "x").unwrap_err().contains("wildcards"));
         assert!(Keys::new("avalanche", "a/b").unwrap_err().contains("one non-empty"));

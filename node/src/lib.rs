@@ -1,11 +1,16 @@
 //! avalanche-node: runs an avalanche-simsol scenario with the core solver and publishes every
-//! output step over Eclipse Zenoh (see the crate's README for key expressions and the schema).
+//! output step over Eclipse Zenoh (see the crate's README for key expressions, the schema and the
+//! delivery guarantees).
 //!
 //! The binary is a thin `main` over [`cli::main_with`]; [`config`] turns the flags into a Zenoh
-//! configuration, [`payload`] holds the messages, [`node`] the session, the publishers and the run.
+//! configuration, [`payload`] holds the messages, [`history`] the run's states and the queries
+//! that return them, [`links`] the watch over the session's connections, [`node`] the session,
+//! the publishers and the run.
 
 pub mod cli;
 pub mod config;
+pub mod history;
+pub mod links;
 pub mod node;
 pub mod payload;
 

@@ -1,22 +1,26 @@
 //! The session and what the node declares on it, and the run that publishes every step.
 
 use crate::config::Keys;
-use crate::payload::{Format, ScenarioMessage, StateMessage, Status, StatusMessage, event_status};
+use crate::history::{self, History};
+use crate::links::{self, Links};
+use crate::payload::{Format, LinkLoss, ScenarioMessage, StateMessage, Status, StatusMessage, event_status};
 use crate::{no_unwind, say, zenoh_text};
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Budget, DEFAULT_MAX_STEPS, Event, SimError};
 use std::cell::RefCell;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, RecvTimeoutError};
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, MutexGuard, PoisonError};
 use std::time::{Duration, Instant};
 use zenoh::bytes::ZBytes;
 use zenoh::liveliness::LivelinessToken;
-use zenoh::pubsub::Publisher;
+use zenoh::matching::MatchingListener;
+use zenoh::pubsub::{Publisher, Subscriber};
 use zenoh::qos::CongestionControl;
 use zenoh::query::{Query, Queryable};
+use zenoh::sample::{Sample, SampleKind};
 use zenoh::{Config, Session, Wait};
 
 /// Whether the state publisher blocks or drops when the network cannot keep up.
@@ -35,6 +39,14 @@ impl Congestion {
             Congestion::Drop => CongestionControl::Drop,
         }
     }
+}
+
+fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+fn zerr(what: &str, e: zenoh::Error) -> String {
+    format!("{what}: {}", zenoh_text(&e))
 }
 
 /// One attempt at opening the session.
@@ -126,61 +138,171 @@ pub fn sleep_unless_stopped(d: Duration, stop: &AtomicBool) -> bool {
     }
 }
 
-type Latest = Arc<Mutex<Option<ZBytes>>>;
+/// How long to wait for a liveliness query (the check that an id is free).
+const ID_CHECK_TIMEOUT: Duration = Duration::from_secs(5);
 
-/// What a node declares on its session: the state and status publishers, the state and scenario
-/// queryables and the liveliness token. Dropping it undeclares them all.
+/// Fails if another node already has the liveliness token of `keys` (the same prefix and id).
+pub fn check_id_free(session: &Session, keys: &Keys) -> Result<(), String> {
+    let replies = session
+        .liveliness()
+        .get(keys.alive.clone())
+        .timeout(ID_CHECK_TIMEOUT)
+        .wait()
+        .map_err(|e| zerr("asking whether the id is taken", e))?;
+    while let Ok(reply) = replies.recv() {
+        if let Ok(sample) = reply.result() {
+            return Err(taken(keys, sample.key_expr().as_str()));
+        }
+    }
+    Ok(())
+}
+
+fn taken(keys: &Keys, token: &str) -> String {
+    format!(
+        "another node publishes under {} (its liveliness token {token} is alive): two nodes with one id \
+         would interleave their states; give this one another --id (or --prefix)",
+        keys.base
+    )
+}
+
+/// The status publisher, shared by the run and the connection watch, with the last lifecycle
+/// message (`started` or the final one) for the status queryable and for repeating on reconnect.
+pub struct StatusOut {
+    id: String,
+    format: Format,
+    publisher: Publisher<'static>,
+    /// The last `started` or final status, and whether it is final.
+    lifecycle: Mutex<Option<(ZBytes, bool)>>,
+}
+
+impl StatusOut {
+    /// Publishes a status message.
+    pub fn publish(&self, s: Status) -> Result<(), String> {
+        let lifecycle = matches!(s, Status::Started { .. }) || s.is_final();
+        let is_final = s.is_final();
+        let bytes = ZBytes::from(self.format.encode(&StatusMessage::new(&self.id, s))?);
+        if lifecycle {
+            *lock(&self.lifecycle) = Some((bytes.clone(), is_final));
+        }
+        self.publisher.put(bytes).wait().map_err(|e| zerr("publishing a status", e))
+    }
+
+    /// Publishes the final status again, once the run is over (a subscriber that reconnects
+    /// learns how the run ended); does nothing before.
+    pub fn republish_final(&self) -> Result<(), String> {
+        match lock(&self.lifecycle).clone() {
+            Some((bytes, true)) => self.publisher.put(bytes).wait().map_err(|e| zerr("publishing a status", e)),
+            _ => Ok(()),
+        }
+    }
+
+    /// Whether a subscriber of the status key is known now.
+    pub fn has_subscriber(&self) -> bool {
+        self.publisher.matching_status().wait().is_ok_and(|m| m.matching())
+    }
+
+    fn lifecycle(&self) -> Option<ZBytes> {
+        lock(&self.lifecycle).as_ref().map(|(b, _)| b.clone())
+    }
+}
+
+/// How the node publishes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    pub format: Format,
+    pub congestion: Congestion,
+    /// States the history keeps.
+    pub history: u64,
+}
+
+/// How the wait for a settled network ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Settled {
+    /// Nothing changed for the quiet period.
+    Quiet,
+    /// Still changing at the bound; the run starts anyway.
+    StillChanging,
+    /// A signal or a conflict stopped the wait.
+    Halted,
+}
+
+/// What a node declares on its session: the state and status publishers; the state, status,
+/// scenario and history queryables; its liveliness token and the watch for another node's token
+/// under the same id; the connection watch. Dropping it undeclares them all.
 pub struct Streams {
+    // Fields drop in this order: the matching listener before the publisher it listens to.
+    _matching: MatchingListener<()>,
     id: String,
     format: Format,
     state: Publisher<'static>,
-    status: Publisher<'static>,
-    latest: Latest,
+    status: Arc<StatusOut>,
+    history: Arc<Mutex<History>>,
+    published: Arc<AtomicU64>,
+    conflict: Arc<Mutex<Option<String>>>,
+    links: Arc<Links>,
     buf: Vec<u8>,
     seq: u64,
     _state_query: Queryable<()>,
+    _status_query: Queryable<()>,
     _scenario_query: Queryable<()>,
+    _history_query: Queryable<()>,
+    _others: Subscriber<()>,
     _alive: LivelinessToken,
-}
-
-fn zerr(what: &str, e: zenoh::Error) -> String {
-    format!("{what}: {}", zenoh_text(&e))
 }
 
 impl Streams {
     /// Declares everything for `scenario` under `keys` (`steps` = number of states of the run).
+    /// Another node's liveliness token under the same id, seen at any time, records a conflict
+    /// and sets `halt`.
     pub fn declare(
         session: &Session,
         keys: &Keys,
         id: &str,
         scenario: &Scenario,
         steps: u64,
-        format: Format,
-        congestion: Congestion,
+        settings: Settings,
+        halt: Arc<AtomicBool>,
     ) -> Result<Streams, String> {
+        let format = settings.format;
         let state = session
             .declare_publisher(keys.state.clone())
             .encoding(format.encoding())
-            .congestion_control(congestion.zenoh())
+            .congestion_control(settings.congestion.zenoh())
             .wait()
             .map_err(|e| zerr("declaring the state publisher", e))?;
         // Lifecycle messages are rare and must all arrive: always blocking.
-        let status = session
-            .declare_publisher(keys.status.clone())
-            .encoding(format.encoding())
-            .congestion_control(CongestionControl::Block)
+        let status = Arc::new(StatusOut {
+            id: id.to_string(),
+            format,
+            publisher: session
+                .declare_publisher(keys.status.clone())
+                .encoding(format.encoding())
+                .congestion_control(CongestionControl::Block)
+                .wait()
+                .map_err(|e| zerr("declaring the status publisher", e))?,
+            lifecycle: Mutex::new(None),
+        });
+        let history = Arc::new(Mutex::new(History::new(settings.history)));
+        let published = Arc::new(AtomicU64::new(0));
+        let links = Arc::new(Links::start(session.clone(), published.clone(), status.clone())?);
+        let l = links.clone();
+        let matching = state
+            .matching_listener()
+            .callback(move |_| l.touch())
             .wait()
-            .map_err(|e| zerr("declaring the status publisher", e))?;
+            .map_err(|e| zerr("declaring a matching listener", e))?;
 
-        let latest: Latest = Arc::new(Mutex::new(None));
-        let (l, enc, key) = (latest.clone(), format.encoding(), keys.state.clone());
+        let (h, enc, key, sid) = (history.clone(), format.encoding(), keys.state.clone(), id.to_string());
         let state_query = session
             .declare_queryable(keys.state.clone())
             .callback(move |q: Query| {
                 no_unwind("the state queryable", || {
-                    let last = l.lock().unwrap_or_else(PoisonError::into_inner).clone();
-                    let r = match last {
-                        Some(z) => q.reply(key.clone(), z).encoding(enc.clone()).wait(),
+                    let last = lock(&h).last();
+                    let r = match last
+                        .map(|(seq, record)| format.encode(&StateMessage { scenario: &sid, seq, record: &record }))
+                    {
+                        Some(Ok(bytes)) => q.reply(key.clone(), bytes).encoding(enc.clone()).wait(),
+                        Some(Err(e)) => q.reply_err(format!("encoding the state: {e}")).wait(),
                         None => q.reply_err("no state published yet").wait(),
                     };
                     if let Err(e) = r {
@@ -191,7 +313,25 @@ impl Streams {
             .wait()
             .map_err(|e| zerr("declaring the state queryable", e))?;
 
-        let scenario_bytes = ZBytes::from(format.encode(&ScenarioMessage::new(id, scenario, steps))?);
+        let (s, enc, key) = (status.clone(), format.encoding(), keys.status.clone());
+        let status_query = session
+            .declare_queryable(keys.status.clone())
+            .callback(move |q: Query| {
+                no_unwind("the status queryable", || {
+                    let r = match s.lifecycle() {
+                        Some(bytes) => q.reply(key.clone(), bytes).encoding(enc.clone()).wait(),
+                        None => q.reply_err("the run has not started yet").wait(),
+                    };
+                    if let Err(e) = r {
+                        say!("replying to a status query: {}", zenoh_text(&e));
+                    }
+                })
+            })
+            .wait()
+            .map_err(|e| zerr("declaring the status queryable", e))?;
+
+        let scenario_bytes =
+            ZBytes::from(format.encode(&ScenarioMessage::new(id, scenario, steps, settings.history))?);
         let (enc, key) = (format.encoding(), keys.scenario.clone());
         let scenario_query = session
             .declare_queryable(keys.scenario.clone())
@@ -205,22 +345,64 @@ impl Streams {
             .wait()
             .map_err(|e| zerr("declaring the scenario queryable", e))?;
 
+        let (tx, rx) = mpsc::channel::<Query>();
+        let (h, base, sid) = (history.clone(), keys.base.clone(), id.to_string());
+        std::thread::Builder::new()
+            .name("history".into())
+            .spawn(move || history::answer(rx, h, base, sid, format))
+            .map_err(|e| format!("cannot start the history thread: {e}"))?;
+        let history_query = session
+            .declare_queryable(keys.history.clone())
+            .callback(move |q: Query| {
+                // The thread answers; it ends when this callback (and with it `tx`) is dropped.
+                let _ = tx.send(q);
+            })
+            .wait()
+            .map_err(|e| zerr("declaring the history queryable", e))?;
+
+        let own = session.zid().to_string();
+        let conflict: Arc<Mutex<Option<String>>> = Arc::new(Mutex::new(None));
+        let (c, k) = (conflict.clone(), keys.clone());
+        let others = session
+            .liveliness()
+            .declare_subscriber(keys.alive.clone())
+            .callback(move |s: Sample| {
+                no_unwind("the liveliness watch", || {
+                    let token = s.key_expr().as_str();
+                    if s.kind() == SampleKind::Put && token.rsplit('/').next() != Some(own.as_str()) {
+                        let mut c = lock(&c);
+                        if c.is_none() {
+                            *c = Some(taken(&k, token));
+                        }
+                        halt.store(true, Ordering::Relaxed);
+                    }
+                })
+            })
+            .wait()
+            .map_err(|e| zerr("declaring the liveliness watch", e))?;
         let alive = session
             .liveliness()
-            .declare_token(keys.alive.clone())
+            .declare_token(keys.alive_of(&session.zid().to_string())?)
             .wait()
             .map_err(|e| zerr("declaring the liveliness token", e))?;
 
         Ok(Streams {
+            _matching: matching,
             id: id.to_string(),
             format,
             state,
             status,
-            latest,
+            history,
+            published,
+            conflict,
+            links,
             buf: Vec::with_capacity(1024),
             seq: 0,
             _state_query: state_query,
+            _status_query: status_query,
             _scenario_query: scenario_query,
+            _history_query: history_query,
+            _others: others,
             _alive: alive,
         })
     }
@@ -230,37 +412,56 @@ impl Streams {
         self.seq
     }
 
-    /// Publishes one state with the next sequence number and keeps it for the state queryable.
+    /// Another node's token under the same id, if one was seen.
+    pub fn conflict(&self) -> Option<String> {
+        lock(&self.conflict).clone()
+    }
+
+    /// Publishes one state with the next sequence number and keeps it in the history.
     pub fn publish_state(&mut self, r: &Record) -> Result<(), String> {
         self.format.encode_into(&StateMessage { scenario: &self.id, seq: self.seq, record: r }, &mut self.buf)?;
-        let z = ZBytes::from(self.buf.as_slice());
-        // Kept before it goes out, so that whoever has received state n gets n or later by query.
-        *self.latest.lock().unwrap_or_else(PoisonError::into_inner) = Some(z.clone());
-        self.state.put(z).wait().map_err(|e| zerr("publishing a state", e))?;
+        // Kept before it goes out, so that whoever has received state n can query it and any before.
+        lock(&self.history).push(*r);
+        self.state.put(ZBytes::from(self.buf.as_slice())).wait().map_err(|e| zerr("publishing a state", e))?;
         self.seq += 1;
+        self.published.store(self.seq, Ordering::Relaxed);
         Ok(())
     }
 
     /// Publishes a lifecycle message.
     pub fn publish_status(&self, s: Status) -> Result<(), String> {
-        let bytes = self.format.encode(&StatusMessage::new(&self.id, s))?;
-        self.status.put(bytes).wait().map_err(|e| zerr("publishing a status", e))
+        self.status.publish(s)
     }
 
     /// Waits until a subscriber matches the state key; false if `stop` was set first.
     pub fn wait_for_subscriber(&self, stop: &AtomicBool) -> Result<bool, String> {
-        let listener = self.state.matching_listener().wait().map_err(|e| zerr("declaring a matching listener", e))?;
-        if self.state.matching_status().wait().map_err(|e| zerr("matching status", e))?.matching() {
-            return Ok(true);
-        }
-        while !stop.load(Ordering::Relaxed) {
-            match listener.recv_timeout(Duration::from_millis(50)) {
-                Ok(Some(m)) if m.matching() => return Ok(true),
-                Ok(_) => {}
-                Err(e) => return Err(zerr("waiting for a subscriber", e)),
+        loop {
+            if self.state.matching_status().wait().map_err(|e| zerr("matching status", e))?.matching() {
+                return Ok(true);
+            }
+            if sleep_unless_stopped(links::POLL, stop) {
+                return Ok(false);
             }
         }
-        Ok(false)
+    }
+
+    /// Waits until the session's connections and the state key's matching status have not
+    /// changed for `quiet` (at most `10 × quiet`), so that the declarations of subscribers that
+    /// exist already have reached the node before it publishes step 0.
+    pub fn settle(&self, quiet: Duration, halt: &AtomicBool) -> Settled {
+        let start = Instant::now();
+        loop {
+            if halt.load(Ordering::Relaxed) {
+                return Settled::Halted;
+            }
+            if self.links.quiet_for() >= quiet {
+                return Settled::Quiet;
+            }
+            if start.elapsed() >= quiet * 10 {
+                return Settled::StillChanging;
+            }
+            std::thread::sleep(links::POLL.min(quiet));
+        }
     }
 }
 
@@ -294,16 +495,18 @@ impl Pace {
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Outcome {
-    /// Every state was published.
-    Finished { steps: u64 },
+    /// Every state was published; `link_losses` are the connections that closed meanwhile.
+    Finished { steps: u64, link_losses: Vec<LinkLoss> },
     /// A signal stopped it.
     Stopped { steps: u64 },
     /// The simulation or a publication failed.
     Failed { reason: String, steps: u64 },
+    /// Another node appeared under the same id.
+    Conflict { reason: String, steps: u64 },
 }
 
 enum SinkError {
-    Stopped,
+    Halted,
     Publish(String),
 }
 
@@ -314,23 +517,26 @@ pub fn steps_of(s: &Scenario) -> u64 {
 
 /// Runs `scenario`, publishing a `started` status, every state (with events as status messages
 /// before the state that follows them), and a final `finished`, `stopped` or `failed` status.
-/// `stop` stops the run, also within a solver step.
-pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &AtomicBool) -> Outcome {
+/// `halt` (a signal, or another node under the same id) stops the run, also within a solver step.
+pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &AtomicBool) -> Outcome {
     let ts = scenario.params.scales.time();
     let steps = steps_of(scenario);
+    let history = lock(&streams.history).capacity();
     let started = Status::Started {
         steps,
         t_end_s: scenario.t_end * ts,
         output_dt_s: scenario.output_dt * ts,
         pace: pace.factor(),
+        history,
     };
     if let Err(reason) = streams.publish_status(started) {
         return Outcome::Failed { reason, steps: 0 };
     }
+    streams.links.begin_run();
     let t0 = Instant::now();
     let streams = RefCell::new(streams);
     let event_error: RefCell<Option<String>> = RefCell::new(None);
-    let budget = Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: Some(stop) };
+    let budget = Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: Some(halt) };
     let result = runner::run_within(
         scenario,
         &budget,
@@ -340,12 +546,12 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
             }
             if let Pace::RealTime { factor } = pace {
                 let due = Duration::try_from_secs_f64(r.t * ts / factor).unwrap_or(Duration::MAX);
-                if sleep_unless_stopped(due.saturating_sub(t0.elapsed()), stop) {
-                    return Err(SinkError::Stopped);
+                if sleep_unless_stopped(due.saturating_sub(t0.elapsed()), halt) {
+                    return Err(SinkError::Halted);
                 }
             }
-            if stop.load(Ordering::Relaxed) {
-                return Err(SinkError::Stopped);
+            if halt.load(Ordering::Relaxed) {
+                return Err(SinkError::Halted);
             }
             streams.borrow_mut().publish_state(r).map_err(SinkError::Publish)
         },
@@ -356,41 +562,48 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, stop: &Atomic
         },
     );
     let streams = streams.into_inner();
-    let steps_done = streams.published();
+    let done = streams.published();
+    let link_losses = streams.links.end_run();
     // An event after the last state whose status could not be published.
     let result = match (result, event_error.into_inner()) {
         (Ok(_), Some(e)) => Err(RunError::Sink(SinkError::Publish(e))),
         (r, _) => r,
     };
+    let halted = |l: Vec<LinkLoss>| match streams.conflict() {
+        Some(reason) => (
+            Outcome::Conflict { reason: reason.clone(), steps: done },
+            Status::Failed { reason, steps: done, link_losses: l },
+        ),
+        None => {
+            (Outcome::Stopped { steps: done }, Status::Stopped { reason: "signal".into(), steps: done, link_losses: l })
+        }
+    };
+    let failed = |reason: String, l| {
+        (
+            Outcome::Failed { reason: reason.clone(), steps: done },
+            Status::Failed { reason, steps: done, link_losses: l },
+        )
+    };
     let (outcome, status) = match result {
         Ok(summary) => (
-            Outcome::Finished { steps: steps_done },
+            Outcome::Finished { steps: done, link_losses: link_losses.clone() },
             Status::Finished {
-                steps: steps_done,
+                steps: done,
                 mode: crate::payload::mode_name(summary.last.mode),
                 time: summary.last.t * ts,
+                link_losses,
             },
         ),
-        Err(RunError::Sink(SinkError::Stopped) | RunError::Sim(SimError::Cancelled { .. })) => {
-            (Outcome::Stopped { steps: steps_done }, Status::Stopped { reason: "signal".into(), steps: steps_done })
-        }
-        Err(RunError::Sink(SinkError::Publish(reason))) => (
-            Outcome::Failed { reason: reason.clone(), steps: steps_done },
-            Status::Failed { reason, steps: steps_done },
-        ),
-        Err(RunError::Sim(e)) => {
-            let reason = format!("simulation failed: {e}");
-            (
-                Outcome::Failed { reason: reason.clone(), steps: steps_done },
-                Status::Failed { reason, steps: steps_done },
-            )
-        }
+        Err(RunError::Sink(SinkError::Halted) | RunError::Sim(SimError::Cancelled { .. })) => halted(link_losses),
+        Err(RunError::Sink(SinkError::Publish(reason))) => failed(reason, link_losses),
+        Err(RunError::Sim(e)) => failed(format!("simulation failed: {e}"), link_losses),
     };
     match streams.publish_status(status) {
         Ok(()) => outcome,
         Err(e) => match outcome {
             Outcome::Failed { reason, steps } => Outcome::Failed { reason: format!("{reason}; then {e}"), steps },
-            _ => Outcome::Failed { reason: e, steps: steps_done },
+            Outcome::Conflict { reason, steps } => Outcome::Conflict { reason: format!("{reason}; then {e}"), steps },
+            _ => Outcome::Failed { reason: e, steps: done },
         },
     }
 }

@@ -131,12 +131,23 @@ impl Serialize for StateMessage<'_> {
     }
 }
 
+/// A connection of the node's session (to a router or a peer) that closed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LinkLoss {
+    /// The Zenoh id of the router or peer.
+    pub zid: String,
+    /// `router` or `peer`.
+    pub whatami: &'static str,
+    /// States published when the node saw the connection gone (the next state's `seq`).
+    pub published: u64,
+}
+
 /// A lifecycle message on the status key.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "status", rename_all = "lowercase")]
 pub enum Status {
-    /// The session is open and the run begins; `steps` states will follow.
-    Started { steps: u64, t_end_s: f64, output_dt_s: f64, pace: f64 },
+    /// The run begins; `steps` states will follow; the history keeps the last `history` of them.
+    Started { steps: u64, t_end_s: f64, output_dt_s: f64, pace: f64, history: u64 },
     /// An event of the simulation (start, handover, mode switch, deposit, rear moving up-slope).
     Event {
         event: &'static str,
@@ -150,12 +161,22 @@ pub enum Status {
         t: f64,
         text: String,
     },
+    /// A connection came up after `lost` closed: states published meanwhile (before `published`)
+    /// may be missing behind the lost connections; they are in the history.
+    Reconnected { zid: String, whatami: &'static str, published: u64, lost: Vec<LinkLoss> },
     /// Every state was published; `steps` of them, the last with `seq = steps - 1`.
-    Finished { steps: u64, mode: &'static str, time: f64 },
+    Finished { steps: u64, mode: &'static str, time: f64, link_losses: Vec<LinkLoss> },
     /// The run could not go on; `steps` states were published before.
-    Failed { reason: String, steps: u64 },
+    Failed { reason: String, steps: u64, link_losses: Vec<LinkLoss> },
     /// Stopped by a signal (SIGINT or SIGTERM) after `steps` states.
-    Stopped { reason: String, steps: u64 },
+    Stopped { reason: String, steps: u64, link_losses: Vec<LinkLoss> },
+}
+
+impl Status {
+    /// Whether this is the last lifecycle message of a run.
+    pub fn is_final(&self) -> bool {
+        matches!(self, Status::Finished { .. } | Status::Failed { .. } | Status::Stopped { .. })
+    }
 }
 
 /// A status message with its envelope.
@@ -325,11 +346,13 @@ pub struct ScenarioMessage<'a> {
     pub output_dt_s: f64,
     /// Number of state messages of the run.
     pub steps: u64,
+    /// Number of states the history keeps (the last ones).
+    pub history: u64,
     pub outputs: Vec<OutputInfo>,
 }
 
 impl<'a> ScenarioMessage<'a> {
-    pub fn new(id: &'a str, s: &'a Scenario, steps: u64) -> Self {
+    pub fn new(id: &'a str, s: &'a Scenario, steps: u64, history: u64) -> Self {
         let ts = s.params.scales.time();
         ScenarioMessage {
             schema_version: SCHEMA_VERSION,
@@ -348,6 +371,7 @@ impl<'a> ScenarioMessage<'a> {
             t_end_s: s.t_end * ts,
             output_dt_s: s.output_dt * ts,
             steps,
+            history,
             outputs: OUTPUTS.iter().map(OutputInfo::of).collect(),
         }
     }
@@ -420,22 +444,27 @@ mod tests {
 
     #[test]
     fn status_messages_have_the_documented_layout() {
+        let loss = || vec![LinkLoss { zid: "ab12".into(), whatami: "router", published: 30 }];
         let cases = [
             (
-                Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0 },
-                r#"{"schema_version":2,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0}"#,
+                Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0, history: 100000 },
+                r#"{"schema_version":2,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
             ),
             (
-                Status::Finished { steps: 121, mode: "stick", time: 60.0 },
-                r#"{"schema_version":2,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0}"#,
+                Status::Reconnected { zid: "cd34".into(), whatami: "router", published: 57, lost: loss() },
+                r#"{"schema_version":2,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
-                Status::Failed { reason: "why".into(), steps: 3 },
-                r#"{"schema_version":2,"scenario":"s1","status":"failed","reason":"why","steps":3}"#,
+                Status::Finished { steps: 121, mode: "stick", time: 60.0, link_losses: loss() },
+                r#"{"schema_version":2,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
-                Status::Stopped { reason: "signal".into(), steps: 4 },
-                r#"{"schema_version":2,"scenario":"s1","status":"stopped","reason":"signal","steps":4}"#,
+                Status::Failed { reason: "why".into(), steps: 3, link_losses: vec![] },
+                r#"{"schema_version":2,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
+            ),
+            (
+                Status::Stopped { reason: "signal".into(), steps: 4, link_losses: vec![] },
+                r#"{"schema_version":2,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
             ),
         ];
         for (status, want) in cases {
@@ -456,18 +485,18 @@ mod tests {
             "unit",
         )
         .unwrap();
-        let text = json(&ScenarioMessage::new("g", &s, 3));
+        let text = json(&ScenarioMessage::new("g", &s, 3, 10));
         let outputs = serde_json::to_string(&OUTPUTS.iter().map(OutputInfo::of).collect::<Vec<_>>()).unwrap();
         let a = 30f64.to_radians();
         let ts = s.params.scales.time();
         let want = format!(
-            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading"}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"outputs":{outputs}}}"#,
+            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading"}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"outputs":{outputs}}}"#,
             0.5 * ts
         );
         assert_eq!(text, want);
         // The same in CBOR: `null` for the infinities too.
         let c: serde_json::Value =
-            ciborium::from_reader(&Format::Cbor.encode(&ScenarioMessage::new("g", &s, 3)).unwrap()[..]).unwrap();
+            ciborium::from_reader(&Format::Cbor.encode(&ScenarioMessage::new("g", &s, 3, 10)).unwrap()[..]).unwrap();
         assert_eq!(c, serde_json::from_str::<serde_json::Value>(&text).unwrap());
     }
 }

@@ -80,6 +80,10 @@ fn bad_keys_and_numbers() {
         &["--connect-timeout", "1e300"],
         "--connect-timeout 1e300: give a number of seconds in [0, 86400]",
     );
+    fails_with(&good(), &["--hold", "-1"], "--hold -1: give a number of seconds in [0, 1e9], or inf");
+    fails_with(&good(), &["--hold", "nan"], "--hold NaN");
+    fails_with(&good(), &["--settle", "61"], "--settle 61: give a number of seconds in [0, 60]");
+    fails_with(&good(), &["--history", "0"], "--history 0: give a number of states in [1, 100000000]");
 }
 
 /// A Zenoh config file for one test.
@@ -215,8 +219,11 @@ fn a_full_stderr_neither_panics_the_node_nor_changes_its_exit_status() {
     let good = good();
     let good = good.to_str().unwrap();
     assert_eq!(run_with_full_output(&["/nonexistent/scenario.toml"], &[]).code(), Some(1));
-    assert_eq!(run_with_full_output(&[good, "--no-multicast"], &[]).code(), Some(0));
-    assert_eq!(run_with_full_output(&[good, "--no-multicast"], &[("RUST_LOG", "zenoh=debug")]).code(), Some(0));
+    assert_eq!(run_with_full_output(&[good, "--no-multicast", "--hold", "0"], &[]).code(), Some(0));
+    assert_eq!(
+        run_with_full_output(&[good, "--no-multicast", "--hold", "0"], &[("RUST_LOG", "zenoh=debug")]).code(),
+        Some(0)
+    );
     assert_eq!(run_with_full_output(&[good, "--mode", "router"], &[]).code(), Some(2));
     assert_eq!(run_with_full_output(&["--help"], &[]).code(), Some(1), "help that cannot be written is a failure");
 }
@@ -224,7 +231,7 @@ fn a_full_stderr_neither_panics_the_node_nor_changes_its_exit_status() {
 #[test]
 fn zenohs_log_goes_to_stderr_not_stdout() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
-        .args([good().to_str().unwrap(), "--no-multicast"])
+        .args([good().to_str().unwrap(), "--no-multicast", "--hold", "0"])
         .env("RUST_LOG", "zenoh=info")
         .stdin(std::process::Stdio::null())
         .output()

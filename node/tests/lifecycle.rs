@@ -17,7 +17,7 @@ fn query_one(session: &zenoh::Session, key: &str) -> serde_json::Value {
 /// liveliness token is declared after the queryables).
 fn late_joiner(node_port: u16, alive_key: &str) -> zenoh::Session {
     let late = connected("peer", node_port);
-    let alive = late.liveliness().declare_subscriber(alive_key).history(true).wait().unwrap();
+    let alive = late.liveliness().declare_subscriber(format!("{alive_key}/*")).history(true).wait().unwrap();
     assert_eq!(next(&alive).kind(), SampleKind::Put);
     late
 }
@@ -40,7 +40,7 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     let states = native_states(&s);
     let (t, connect, listen) = setup();
     let early = t.session.declare_subscriber("test/late_after/**").wait().unwrap();
-    let alive = t.session.liveliness().declare_subscriber("test/late_after/*/alive").history(true).wait().unwrap();
+    let alive = t.session.liveliness().declare_subscriber("test/late_after/*/alive/*").history(true).wait().unwrap();
     let mut node = Node::spawn(
         &s,
         &[
@@ -58,7 +58,8 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
         ],
     );
     let token = next(&alive);
-    assert_eq!((token.kind(), token.key_expr().as_str()), (SampleKind::Put, "test/late_after/a/alive"));
+    assert_eq!(token.kind(), SampleKind::Put);
+    assert!(token.key_expr().as_str().starts_with("test/late_after/a/alive/"), "{}", token.key_expr());
     loop {
         let (leaf, msg) = next_msg(&early);
         if leaf == "status" && status_of(&msg) == "finished" {
@@ -85,7 +86,7 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     node.signal("TERM");
     assert_eq!(node.wait().code(), Some(0));
     let gone = next(&alive);
-    assert_eq!((gone.kind(), gone.key_expr().as_str()), (SampleKind::Delete, "test/late_after/a/alive"));
+    assert_eq!((gone.kind(), gone.key_expr()), (SampleKind::Delete, token.key_expr()));
 }
 
 #[test]
@@ -148,7 +149,7 @@ fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped
 fn query_before_any_state_is_answered_with_an_error() {
     let s = scenario_file("early_query", &fig4(1.0, 0.1));
     let (t, connect, listen) = setup();
-    let alive = t.session.liveliness().declare_subscriber("test/early_query/*/alive").history(true).wait().unwrap();
+    let alive = t.session.liveliness().declare_subscriber("test/early_query/*/alive/*").history(true).wait().unwrap();
     // No subscriber of the state: the node waits before publishing anything.
     let mut node = Node::spawn(
         &s,
@@ -170,6 +171,10 @@ fn query_before_any_state_is_answered_with_an_error() {
     assert_eq!(replies.len(), 1);
     let err = replies[0].result().expect_err("an error reply");
     assert_eq!(err.payload().try_to_string().unwrap(), "no state published yet");
+    let replies: Vec<Reply> = t.session.get("test/early_query/q/status").wait().unwrap().iter().collect();
+    assert_eq!(replies.len(), 1);
+    let err = replies[0].result().expect_err("an error reply");
+    assert_eq!(err.payload().try_to_string().unwrap(), "the run has not started yet");
     node.signal("INT");
     assert_eq!(node.wait().code(), Some(130));
 }
@@ -179,7 +184,7 @@ fn killed_node_liveliness_token_disappears() {
     let s = scenario_file("killed", &fig4(100.0, 0.01));
     let (t, connect, listen) = setup();
     let sub = t.session.declare_subscriber("test/killed/k/state").wait().unwrap();
-    let alive = t.session.liveliness().declare_subscriber("test/killed/*/alive").history(true).wait().unwrap();
+    let alive = t.session.liveliness().declare_subscriber("test/killed/*/alive/*").history(true).wait().unwrap();
     let mut node = Node::spawn(
         &s,
         &[
@@ -198,12 +203,13 @@ fn killed_node_liveliness_token_disappears() {
         ],
     );
     let up = next(&alive);
-    assert_eq!((up.kind(), up.key_expr().as_str()), (SampleKind::Put, "test/killed/k/alive"));
+    assert_eq!(up.kind(), SampleKind::Put);
+    assert!(up.key_expr().as_str().starts_with("test/killed/k/alive/"), "{}", up.key_expr());
     next(&sub); // mid-run
     node.child.kill().unwrap(); // SIGKILL: no chance to clean up
     node.wait();
     let gone = next(&alive);
-    assert_eq!((gone.kind(), gone.key_expr().as_str()), (SampleKind::Delete, "test/killed/k/alive"));
+    assert_eq!((gone.kind(), gone.key_expr()), (SampleKind::Delete, up.key_expr()));
 }
 
 #[test]
@@ -226,6 +232,7 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
             "--id",
             "f",
             "--wait-subscriber",
+            "--hold",
         ],
     );
     let mut states = 0;
@@ -244,7 +251,7 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     assert_eq!(failed["steps"].as_u64(), Some(states));
     let reason = failed["reason"].as_str().unwrap();
     assert!(reason.starts_with("simulation failed:") && reason.contains("unstable"), "{reason}");
-    assert_eq!(node.wait().code(), Some(1));
+    assert_eq!(node.end_hold().code(), Some(1), "a failed run holds its history, then exits with 1");
     node.wait_stderr("unstable");
 }
 

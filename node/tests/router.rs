@@ -27,10 +27,11 @@ fn node_and_subscriber_as_clients_of_a_router_deliver_every_step() {
             "--id",
             "r",
             "--wait-subscriber",
+            "--hold",
         ],
     );
     assert_whole_run(&sub, "r", &expected);
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
@@ -54,6 +55,7 @@ fn node_started_before_the_router_connects_once_the_router_is_up() {
             "--wait-subscriber",
             "--connect-timeout",
             "600",
+            "--hold",
         ],
     );
     node.wait_stderr("retrying in");
@@ -61,7 +63,7 @@ fn node_started_before_the_router_connects_once_the_router_is_up() {
     let client = connected("client", port);
     let sub = client.declare_subscriber("test/router_late/**").wait().unwrap();
     assert_whole_run(&sub, "r", &expected);
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
@@ -80,8 +82,17 @@ fn zenoh_config_file_alone_sets_up_a_client_of_the_router() {
     .unwrap();
     let mut node = Node::spawn(
         &s,
-        &["--config", cfg.to_str().unwrap(), "--prefix", "test/router_config", "--id", "c", "--wait-subscriber"],
+        &[
+            "--config",
+            cfg.to_str().unwrap(),
+            "--prefix",
+            "test/router_config",
+            "--id",
+            "c",
+            "--wait-subscriber",
+            "--hold",
+        ],
     );
     assert_whole_run(&sub, "c", &expected);
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }

@@ -16,11 +16,11 @@ fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {
     let (connect, listen) = (endpoint(port), endpoint(free_port()));
     let mut args =
         vec!["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", &prefix];
-    args.extend_from_slice(&["--id", "run", "--wait-subscriber"]);
+    args.extend_from_slice(&["--id", "run", "--wait-subscriber", "--hold"]);
     args.extend_from_slice(extra);
     let mut node = Node::spawn(scenario, &args);
     assert_whole_run(&sub, "run", &expected);
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
@@ -73,6 +73,7 @@ fn drop_congestion_publishes_valid_states_in_increasing_order() {
             "--wait-subscriber",
             "--congestion",
             "drop",
+            "--hold",
         ],
     );
     let mut last: Option<u64> = None;
@@ -91,7 +92,7 @@ fn drop_congestion_publishes_valid_states_in_increasing_order() {
         assert_state(&msg, "d", seq, &states[seq as usize]);
         last = Some(seq);
     }
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
@@ -121,6 +122,7 @@ fn slow_subscriber_with_a_small_queue_still_gets_every_state_intact() {
             "--id",
             "s",
             "--wait-subscriber",
+            "--hold",
         ],
     );
     for (seq, r) in states.iter().enumerate() {
@@ -130,5 +132,5 @@ fn slow_subscriber_with_a_small_queue_still_gets_every_state_intact() {
         let (_, msg) = next_msg(&sub);
         assert_state(&msg, "s", seq as u64, r);
     }
-    assert!(node.wait().success());
+    assert_eq!(node.end_hold().code(), Some(0));
 }

@@ -1,18 +1,21 @@
-//! Benchmark of the node's publishing path: a long run published over TCP loopback to a
-//! subscriber session in the same process (two sessions, so every message crosses the network
-//! stack). Reports states per second sustained with reliable, blocking delivery and no loss, and
-//! the latency from publish to receipt (p50, p99), at full speed and at a paced rate.
+//! Benchmark of the node's publishing path (`Streams`, with a history of the node's default size):
+//! a long run published over TCP loopback to a subscriber session in the same process (two
+//! sessions, so every message crosses the network stack). Reports states per second sustained
+//! with reliable, blocking delivery and no loss, and the latency from publish to receipt (p50,
+//! p99), at full speed and at a paced rate.
 //!
 //! `cargo run --release -p avalanche-node --bin node-bench -- [--states N] [--paced-rate R] [--encoding json|cbor]`
 
 use avalanche_node::config::Keys;
+use avalanche_node::history;
 use avalanche_node::no_unwind;
-use avalanche_node::node::{Congestion, Streams, steps_of};
+use avalanche_node::node::{Congestion, Settings, Streams, steps_of};
 use avalanche_node::payload::Format;
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
 use clap::Parser;
+use std::io::Write;
 use std::process::ExitCode;
 use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, PoisonError};
@@ -116,8 +119,9 @@ fn measure(
         })
         .wait()
         .map_err(|e| e.to_string())?;
-    let mut streams = Streams::declare(publisher, &keys, tag, s, steps, format, Congestion::Block)?;
-    let never = AtomicBool::new(false);
+    let settings = Settings { format, congestion: Congestion::Block, history: history::DEFAULT_CAPACITY };
+    let never = Arc::new(AtomicBool::new(false));
+    let mut streams = Streams::declare(publisher, &keys, tag, s, steps, settings, never.clone())?;
     streams.wait_for_subscriber(&never)?;
     let mut sent: Vec<Instant> = Vec::with_capacity(steps as usize);
     let start = Instant::now();
@@ -220,7 +224,7 @@ fn main() -> ExitCode {
     match bench(&Args::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("node-bench: error: {e}");
+            let _ = writeln!(std::io::stderr(), "node-bench: error: {e}");
             ExitCode::FAILURE
         }
     }

@@ -150,6 +150,14 @@ impl Node {
         }
     }
 
+    /// Ends a node that holds after its run (SIGTERM) once the test has what it needs from it:
+    /// a node that exits at once can lose the tail of its queue to a subscriber still reading a
+    /// backlog. Returns the exit status.
+    pub fn end_hold(&mut self) -> ExitStatus {
+        self.signal("TERM");
+        self.wait()
+    }
+
     /// Sends a signal by name (INT, TERM).
     pub fn signal(&self, sig: &str) {
         let ok =
@@ -251,4 +259,13 @@ pub fn assert_whole_run(sub: &Subscriber<FifoChannelHandler<Sample>>, id: &str, 
     let (leaf, last) = next_msg(sub);
     assert_eq!((leaf.as_str(), status_of(&last)), ("status", "finished"), "{last}");
     assert_eq!(last["steps"].as_u64(), Some(steps));
+    assert_eq!(last["link_losses"], serde_json::json!([]), "no connection lost: {last}");
+}
+
+/// The native run's state `seq` as the node publishes it (the reader's and the queries' view).
+pub fn native_message(id: &str, seq: u64, r: &Record) -> Value {
+    let bytes = avalanche_node::payload::Format::Json
+        .encode(&avalanche_node::payload::StateMessage { scenario: id, seq, record: r })
+        .unwrap();
+    serde_json::from_slice(&bytes).unwrap()
 }

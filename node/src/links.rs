@@ -1,0 +1,184 @@
+//! The watch over the session's connections: the routers and peers it is connected to, polled
+//! every [`POLL`]. A connection that closes is a [`LinkLoss`]: reported on stderr at once, kept for
+//! the final status when it happens during the run, and announced by a `reconnected` status when a
+//! connection comes up again (with the final status once more if the run is over), as soon as a
+//! subscriber of the status key is known again (at most [`ANNOUNCE_WAIT`] later). The time of
+//! the last change (a connection, or the state key's matching status) tells when the view of the
+//! network has settled.
+
+use crate::node::StatusOut;
+use crate::payload::{LinkLoss, Status};
+use crate::say;
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+use zenoh::{Session, Wait};
+
+/// How often the connections are looked at.
+pub const POLL: Duration = Duration::from_millis(20);
+
+/// zid → `router` or `peer`.
+type Connected = BTreeMap<String, &'static str>;
+
+struct State {
+    current: Connected,
+    changed: Instant,
+    during_run: bool,
+    run_losses: Vec<LinkLoss>,
+    /// Losses not yet announced by a `reconnected` status.
+    unannounced: Vec<LinkLoss>,
+    /// `reconnected` statuses waiting for a subscriber of the status key, since when.
+    pending: Vec<Status>,
+    pending_since: Instant,
+}
+
+struct Shared {
+    quit: AtomicBool,
+    state: Mutex<State>,
+}
+
+impl Shared {
+    fn state(&self) -> std::sync::MutexGuard<'_, State> {
+        self.state.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+}
+
+/// The watch; its thread ends when it is dropped.
+pub struct Links {
+    shared: Arc<Shared>,
+    thread: Option<JoinHandle<()>>,
+}
+
+fn connected(session: &Session) -> Connected {
+    let mut c = Connected::new();
+    for z in session.info().routers_zid().wait() {
+        c.insert(z.to_string(), "router");
+    }
+    for z in session.info().peers_zid().wait() {
+        c.insert(z.to_string(), "peer");
+    }
+    c
+}
+
+impl Links {
+    /// Starts watching `session`; `published` is the number of states published so far, `status`
+    /// where the `reconnected` statuses go.
+    pub fn start(session: Session, published: Arc<AtomicU64>, status: Arc<StatusOut>) -> Result<Links, String> {
+        let shared = Arc::new(Shared {
+            quit: AtomicBool::new(false),
+            state: Mutex::new(State {
+                current: connected(&session),
+                changed: Instant::now(),
+                during_run: false,
+                run_losses: Vec::new(),
+                unannounced: Vec::new(),
+                pending: Vec::new(),
+                pending_since: Instant::now(),
+            }),
+        });
+        let s = shared.clone();
+        let thread = std::thread::Builder::new()
+            .name("links".into())
+            .spawn(move || {
+                while !s.quit.load(Ordering::Relaxed) {
+                    std::thread::sleep(POLL);
+                    crate::no_unwind("the connection watch", || poll(&s, &session, &published, &status));
+                }
+            })
+            .map_err(|e| format!("cannot start the connection watch: {e}"))?;
+        Ok(Links { shared, thread: Some(thread) })
+    }
+
+    /// Records a change worth settling after (the state key's matching status changed).
+    pub fn touch(&self) {
+        self.shared.state().changed = Instant::now();
+    }
+
+    /// Time since the last change of the connections or of the matching status.
+    pub fn quiet_for(&self) -> Duration {
+        self.shared.state().changed.elapsed()
+    }
+
+    /// From now on a lost connection counts against the run.
+    pub fn begin_run(&self) {
+        self.shared.state().during_run = true;
+    }
+
+    /// The connections lost during the run.
+    pub fn end_run(&self) -> Vec<LinkLoss> {
+        let mut s = self.shared.state();
+        s.during_run = false;
+        s.run_losses.clone()
+    }
+}
+
+impl Drop for Links {
+    fn drop(&mut self) {
+        self.shared.quit.store(true, Ordering::Relaxed);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+/// How long a `reconnected` status waits for a subscriber of the status key to be known again
+/// (the subscribers reconnect on their own schedule) before it goes out anyway.
+const ANNOUNCE_WAIT: Duration = Duration::from_secs(10);
+
+fn poll(shared: &Shared, session: &Session, published: &AtomicU64, status: &StatusOut) {
+    let now = connected(session);
+    let published = published.load(Ordering::Relaxed);
+    let announce = {
+        let mut s = shared.state();
+        if now != s.current {
+            changes(&mut s, now, published);
+        }
+        let due = !s.pending.is_empty() && (status.has_subscriber() || s.pending_since.elapsed() >= ANNOUNCE_WAIT);
+        if due { std::mem::take(&mut s.pending) } else { Vec::new() }
+    };
+    for a in announce {
+        if let Err(e) = status.publish(a).and_then(|()| status.republish_final()) {
+            say!("announcing the reconnection: {e}");
+        }
+    }
+}
+
+/// Records what changed from `s.current` to `now`: losses, and connections after a loss.
+fn changes(s: &mut State, now: Connected, published: u64) {
+    let lost: Vec<LinkLoss> = s
+        .current
+        .iter()
+        .filter(|(z, _)| !now.contains_key(*z))
+        .map(|(zid, whatami)| LinkLoss { zid: zid.clone(), whatami, published })
+        .collect();
+    for l in &lost {
+        say!(
+            "lost the connection to {} {} with {published} states published: subscribers behind it may miss \
+             states from about there on; they are in the history",
+            l.whatami,
+            l.zid
+        );
+    }
+    if s.during_run {
+        s.run_losses.extend(lost.iter().cloned());
+    }
+    s.unannounced.extend(lost);
+    let gained: Vec<(&String, &&'static str)> = now.iter().filter(|(z, _)| !s.current.contains_key(*z)).collect();
+    for (zid, whatami) in gained {
+        if !s.unannounced.is_empty() {
+            let lost = std::mem::take(&mut s.unannounced);
+            say!(
+                "connected to {whatami} {zid} after losing {} connection(s): states published meanwhile are in the history",
+                lost.len()
+            );
+            if s.pending.is_empty() {
+                s.pending_since = Instant::now();
+            }
+            s.pending.push(Status::Reconnected { zid: zid.clone(), whatami, published, lost });
+        }
+    }
+    s.current = now;
+    s.changed = Instant::now();
+}
