@@ -5,7 +5,8 @@
 //! The binary is a thin `main` over [`cli::main_with`]; [`config`] turns the flags into a Zenoh
 //! configuration, [`payload`] holds the messages, [`history`] the run's states and the queries
 //! that return them, [`links`] the watch over the session's connections, [`node`] the session,
-//! the publishers and the run.
+//! the publishers and the run. [`subscriber`] is the reader side: every state of a run, in order,
+//! exactly once, gaps filled from the history.
 
 pub mod cli;
 pub mod config;
@@ -13,6 +14,7 @@ pub mod history;
 pub mod links;
 pub mod node;
 pub mod payload;
+pub mod subscriber;
 
 /// Writes one line `avalanche-node: …` to stderr, formatted like `format!`.
 #[macro_export]

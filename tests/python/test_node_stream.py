@@ -9,62 +9,19 @@ Everything runs on 127.0.0.1 with multicast scouting off, on ports found free by
 """
 
 import json
-import os
 import queue
 import signal
-import socket
 import subprocess
-import time
-from pathlib import Path
 
 import jsonschema
 import pytest
-import zenoh
 
-ROOT = Path(__file__).resolve().parents[2]
-DEFAULT_BIN = ROOT / "target" / "debug" / "avalanche-node"
-HANG_GUARD = 120.0  # seconds: a broken node fails the test instead of hanging it
+from node_support import HANG_GUARD, free_port, node_bin, scenario, session, start_zenohd  # noqa: F401
+
 ENVELOPE = ["schema_version", "scenario", "seq"]
 MODES = ["rest", "extend", "contract", "stick", "deposited"]
 JSON_TYPES = {"real": "number", "integer": "integer", "boolean": "boolean"}
 SCHEMA_VERSION = 2
-
-
-@pytest.fixture(scope="module")
-def node_bin():
-    given = os.environ.get("AVALANCHE_NODE_BIN")
-    if given:
-        path = Path(given)
-        assert path.is_file(), f"AVALANCHE_NODE_BIN={given} does not exist"
-        return path
-    if not DEFAULT_BIN.is_file():
-        subprocess.run(["cargo", "build", "-p", "avalanche-node"], cwd=ROOT, check=True)
-    return DEFAULT_BIN
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def session(mode, listen=None, connect=None):
-    conf = zenoh.Config()
-    conf.insert_json5("mode", json.dumps(mode))
-    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{listen}"] if listen else []))
-    if connect:
-        conf.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{connect}"]))
-    conf.insert_json5("scouting/multicast/enabled", "false")
-    return zenoh.open(conf)
-
-
-def scenario(tmp_path, t_end, output_dt):
-    p = tmp_path / "py_stream.toml"
-    p.write_text(
-        "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n"
-        f"delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = {t_end}\noutput_dt = {output_dt}\n"
-    )
-    return p
 
 
 def query_one(session, key):
@@ -91,28 +48,6 @@ def state_schema(outputs):
         "required": list(props),
         "additionalProperties": False,
     }
-
-
-def start_zenohd(port):
-    """The production router, zenohd from crates.io ($ZENOHD, installed by scripts/test.sh), on
-    loopback with multicast scouting off; returns the process once it accepts connections."""
-    exe = os.environ.get("ZENOHD")
-    if not exe:
-        pytest.skip("ZENOHD is not set (scripts/test.sh installs zenohd and sets it)")
-    proc = subprocess.Popen(
-        [exe, "--listen", f"tcp/127.0.0.1:{port}", "--no-multicast-scouting"],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    for _ in range(int(HANG_GUARD * 10)):
-        if proc.poll() is not None:
-            pytest.fail(f"zenohd exited with status {proc.returncode}")
-        try:
-            socket.create_connection(("127.0.0.1", port), timeout=0.1).close()
-            return proc
-        except OSError:
-            time.sleep(0.1)
-    proc.kill()
-    pytest.fail("zenohd did not listen before the hang guard")
 
 
 @pytest.fixture(params=["peer", "router", "zenohd"])

@@ -1,0 +1,121 @@
+"""Nothing lost without saying so, through the production router zenohd ($ZENOHD) with its default
+configuration: a slow reader gets every state; a router killed mid-run is reported by the node
+(stderr, a reconnected status, exit status 3) and the reader still gets every state, the gap
+filled from the node's history; a subscriber declared before the node sees step 0, start after
+start. The reader is the Python helper shipped with the node, node/python/avalanche_subscriber.py.
+"""
+
+import json
+import queue
+import time
+
+from node_support import (  # noqa: F401
+    HANG_GUARD, Node, free_port, node_bin, scenario, session, start_zenohd, stop,
+)
+from avalanche_subscriber import Reader, ReaderError
+
+import pytest
+
+
+def client_flags(port):
+    return ["--mode", "client", "--connect", f"tcp/127.0.0.1:{port}", "--no-multicast"]
+
+
+def test_a_reader_taking_10_ms_per_state_through_zenohd_gets_all_6001_states_in_order(node_bin, tmp_path):
+    port = free_port()
+    zenohd = start_zenohd(port)
+    node = None
+    try:
+        with session("client", connect=port) as s, Reader(s, "pytest/slow", "s") as reader:
+            node = Node(node_bin, [scenario(tmp_path, 60.0, 0.01), *client_flags(port), "--prefix", "pytest/slow", "--id", "s"])
+            seqs = []
+            for state in reader:
+                assert state["scenario"] == "s"
+                seqs.append(state["seq"])
+                time.sleep(0.01)
+            assert seqs == list(range(6001))
+            assert reader.final_status["status"] == "finished" and reader.final_status["steps"] == 6001
+            assert node.wait() == 0, node.text()
+    finally:
+        if node is not None:
+            stop(node.proc)
+        stop(zenohd)
+
+
+def test_a_router_killed_mid_run_is_reported_and_the_reader_still_gets_every_state(node_bin, tmp_path):
+    # 2001 states over 40 × 0.319 s / 4 ≈ 3.2 s, published in real time × 4.
+    port = free_port()
+    zenohd = start_zenohd(port)
+    node = None
+    try:
+        with session("client", connect=port) as s, Reader(s, "pytest/killed", "k") as reader:
+            node = Node(
+                node_bin,
+                [
+                    scenario(tmp_path, 40.0, 0.02), *client_flags(port), "--prefix", "pytest/killed", "--id", "k",
+                    "--pace", "4", "--hold",
+                ],
+            )
+            seqs = [next(reader)["seq"] for _ in range(100)]
+            zenohd.kill()  # SIGKILL: the router has no chance to say goodbye
+            zenohd.wait(timeout=HANG_GUARD)
+            node.wait_stderr("lost the connection to router")
+            zenohd = start_zenohd(port)
+            node.wait_stderr("connected to router")
+            seqs += [state["seq"] for state in reader]
+            assert seqs == list(range(2001)), "every state, in order, once"
+            assert reader.recovered > 0, "the gap came from the history"
+            end = reader.final_status
+            assert end["status"] == "finished" and end["steps"] == 2001
+            assert [loss["whatami"] for loss in end["link_losses"]] == ["router"], end
+            node.wait_stderr("but 1 connection(s) closed during the run")
+            assert node.end_hold() == 3, "exit status 3: finished with a lost connection"
+    finally:
+        if node is not None:
+            stop(node.proc)
+        stop(zenohd)
+
+
+def test_a_reader_of_a_node_that_never_comes_fails_naming_the_first_missing_state():
+    # No router, no node: the session is a lone peer; the reader gives up after its patience.
+    with session("peer") as s, Reader(s, "pytest/never", "n", idle=0.1, patience=0.5) as reader:
+        with pytest.raises(ReaderError, match=r"state 0 of pytest/never/n cannot be had: .* unreachable"):
+            next(reader)
+
+
+def test_a_subscriber_declared_before_the_node_sees_step_0_in_each_of_50_starts_through_zenohd(node_bin, tmp_path):
+    # The subscriber is a peer behind the router: the node, a peer too, learns of it from the
+    # router and connects to it directly; the node's first states would reach no one before that
+    # connection and its declarations are in (the start-up race).
+    port = free_port()
+    zenohd = start_zenohd(port)
+    path = scenario(tmp_path, 1.0, 0.001)
+    try:
+        with session("peer", listen=free_port(), connect=port) as s:
+            messages = queue.Queue()
+            sub = s.declare_subscriber(
+                "pytest/startup/**", lambda m: messages.put((str(m.key_expr).rsplit("/", 1)[1], json.loads(m.payload.to_bytes())))
+            )
+            for i in range(50):
+                node = Node(node_bin, [
+                    path, "--connect", f"tcp/127.0.0.1:{port}", "--listen", f"tcp/127.0.0.1:{free_port()}",
+                    "--no-multicast", "--prefix", "pytest/startup", "--id", f"s{i}", "--hold",
+                ])
+                try:
+                    got, started = [], False
+                    while True:
+                        leaf, m = messages.get(timeout=HANG_GUARD)
+                        if leaf == "state":
+                            got.append(m["seq"])
+                        elif m["status"] == "started":
+                            started = not got
+                        elif m["status"] == "finished":
+                            break
+                    assert started, f"start {i}: the started status first"
+                    assert got == list(range(1001)), f"start {i}: {len(got)} states, first {got[:1]}"
+                    assert node.end_hold() == 0, node.text()
+                finally:
+                    stop(node.proc)
+            sub.undeclare()
+    finally:
+        stop(zenohd)
