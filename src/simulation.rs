@@ -2,9 +2,10 @@
 //! located as events on the integrator's dense output, `advance_to(t)`, and snapshots (the whole
 //! simulation is plain `Copy` data, so a snapshot is a copy).
 
+use crate::model::switching::{self, After, Switch};
 use crate::model::{
-    Axis, Coefficients, Deformation, F, FD, G, GD, ParameterError, Parameters, Series, State, Tunables, UC, XC,
-    centre_closed_form, centre_stop_time, decide, jacobian, rhs, x_switch, y_switch,
+    Axis, Coefficients, Deformation, F, FD, G, GD, ParamId, ParameterError, Parameters, Series, State, Tunables, UC,
+    XC, centre_closed_form, centre_stop_time, jacobian, rhs, stiffness,
 };
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
@@ -12,8 +13,7 @@ use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-/// Below this dimensionless speed a decelerating pile counts as stopped (MODEL.md §6.3).
-pub const U_STOP: f64 = 1e-9;
+pub use crate::model::switching::U_STOP;
 
 /// Which model a scene asks for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -32,33 +32,31 @@ pub struct Options {
     pub method: Method,
     pub tol: Tolerances,
     pub model: Model,
+    /// Most integrator steps one call of [`Simulation::advance_to_with`] may take.
+    pub max_steps: u64,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { method: Method::Dopri5, tol: Tolerances::default(), model: Model::Spreading }
+        Options {
+            method: Method::Dopri5,
+            tol: Tolerances::default(),
+            model: Model::Spreading,
+            max_steps: DEFAULT_MAX_STEPS,
+        }
     }
 }
 
 impl Options {
+    /// Checks every option against the parameter table (atol > 0: a component can be exactly 0
+    /// for good, g' while the pile sticks, and a pure relative scale would divide by zero there).
     pub fn validate(&self) -> Result<(), ParameterError> {
         let t = &self.tol;
-        let bad = |name, value, allowed: &str| Err(ParameterError { name, value, allowed: allowed.into() });
-        if !(t.rtol.is_finite() && t.rtol >= 1e-15 && t.rtol < 1.0) {
-            return bad("rtol", t.rtol, "[1e-15, 1)");
-        }
-        // atol > 0: a component can be exactly 0 for good (g' while the pile sticks), and a pure
-        // relative scale would divide by zero there.
-        if !(t.atol.is_finite() && t.atol > 0.0 && t.atol < 1.0) {
-            return bad("atol", t.atol, "(0, 1): the absolute tolerance must be > 0");
-        }
-        if !(t.h_fixed.is_finite() && t.h_fixed > 0.0) {
-            return bad("h_fixed", t.h_fixed, "a finite number > 0");
-        }
-        if !(t.h_max > 0.0) {
-            return bad("h_max", t.h_max, "> 0 (infinity allowed)");
-        }
-        Ok(())
+        ParamId::Rtol.spec().check(t.rtol)?;
+        ParamId::Atol.spec().check(t.atol)?;
+        ParamId::Rk4Step.spec().check(t.h_fixed)?;
+        ParamId::HMax.spec().check(t.h_max)?;
+        ParamId::MaxSteps.spec().check(self.max_steps as f64)
     }
 }
 
@@ -279,6 +277,24 @@ pub enum SimError {
     Cancelled {
         t: f64,
     },
+    /// The integrator could not go on, and the state says why in the model's terms.
+    Stalled {
+        error: SolverError,
+        why: String,
+    },
+}
+
+impl SimError {
+    /// The error of a call that had what was left of `budget` as its own: a step limit reached
+    /// is the whole run's.
+    pub fn of_whole_run(self, budget: &Budget) -> SimError {
+        match self {
+            SimError::WorkLimit { limit: Limit::Steps(_), t } => {
+                SimError::WorkLimit { limit: Limit::Steps(budget.max_steps), t }
+            }
+            e => e,
+        }
+    }
 }
 
 impl fmt::Display for SimError {
@@ -286,6 +302,7 @@ impl fmt::Display for SimError {
         match self {
             SimError::Parameter(e) => e.fmt(f),
             SimError::Solver(e) => e.fmt(f),
+            SimError::Stalled { error, why } => write!(f, "{error}: {why}"),
             SimError::WorkLimit { limit: Limit::Steps(n), t } => write!(
                 f,
                 "stopped after {n} integrator steps at t = {t:.6} without reaching the requested time: \
@@ -326,8 +343,9 @@ impl From<SolverError> for SimError {
 enum Phase {
     /// Nothing moves.
     Still,
-    /// The early-time series from `t0` until `t0 + t_handover`.
-    Series { series: Series, t0: f64, t_handover: f64 },
+    /// The early-time series from `t0` until `t0 + t_handover`, where the integrator takes over,
+    /// or where a switch located on the series (`then`) is applied first.
+    Series { series: Series, t0: f64, t_handover: f64, then: Option<Switch> },
     /// The integrator carries the state.
     Integrating,
     /// The rigid centre in closed form from the anchor (t0, x0, u0).
@@ -348,29 +366,8 @@ impl OdeSystem for System<'_> {
     fn jacobian(&self, y: &State) -> crate::model::Jacobian {
         jacobian(self.c, self.m, y)
     }
-}
-
-/// Which switch fired.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-enum Switch {
-    X,
-    Y,
-    Stop,
-}
-
-/// The mode after a located switch of an axis in mode `from`. Leaving stick, the crossing says
-/// which way (a rose through 0: extend; else p fell through 0: contract), so a tie at the root
-/// cannot keep the pile stuck; a rate reaching 0 is decided by the rule of MODEL.md §6.
-fn leave(from: Axis, a: f64, p: f64) -> Axis {
-    match from {
-        Axis::Stick => {
-            if a >= 0.0 {
-                Axis::Extend
-            } else {
-                Axis::Contract
-            }
-        }
-        _ => decide(a, p),
+    fn stiffness(&self, y: &State) -> f64 {
+        stiffness(self.c, self.m, y)
     }
 }
 
@@ -390,6 +387,9 @@ pub struct Simulation {
     /// applied when the simulation reaches it (the integrator runs ahead of `t` and the state at
     /// `t` comes from its dense output).
     pending: Option<(f64, Switch)>,
+    /// The time, inside the integrator's last step, at which the rear began to move up-slope,
+    /// when that has not been reported yet (it is reported once the simulation reaches it).
+    pending_rear: Option<f64>,
     /// No integrator step goes beyond this time (or the requested time, if later).
     horizon: f64,
     counts: EventCounts,
@@ -407,8 +407,7 @@ impl Simulation {
         params.validate()?;
         opts.validate()?;
         let coef = Coefficients::new(&params);
-        let t = &params.tunables;
-        let eps_x_limit = (t.zeta.tan() - t.delta_mean().tan()) / (2.0 * coef.earth.kx_act);
+        let eps_x_limit = Self::eps_x_limit(&params, &coef);
         let mut sim = Simulation {
             params,
             coef,
@@ -420,6 +419,7 @@ impl Simulation {
             phase: Phase::Still,
             integ: Integrator::new(opts.method, opts.tol),
             pending: None,
+            pending_rear: None,
             horizon: f64::INFINITY,
             counts: EventCounts::default(),
             validity: Validity {
@@ -434,12 +434,18 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// The right-hand side of condition (5.2): (tan ζ − tan δ̄) / (2 k_x,act).
+    fn eps_x_limit(params: &Parameters, coef: &Coefficients) -> f64 {
+        let t = &params.tunables;
+        (t.zeta.tan() - t.delta_mean().tan()) / (2.0 * coef.earth.kx_act)
+    }
+
     /// Chooses how to go on from the current state with all rates as they are.
     fn start(&mut self, on_event: &mut dyn FnMut(&Event)) {
         let y = self.y;
         let u = y[UC];
         if self.opts.model == Model::Rigid {
-            if u > 0.0 || self.coef.u1() > 0.0 {
+            if u > 0.0 || switching::starts(&self.coef) {
                 if u == 0.0 {
                     self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
                 }
@@ -450,34 +456,70 @@ impl Simulation {
             }
             return;
         }
-        if u > 0.0 {
+        let can_start = switching::starts(&self.coef);
+        if u > U_STOP || (u > 0.0 && can_start) {
             // Moving: integrate directly; choose modes for any axis whose rate is 0.
             self.motion = Motion::Moving;
-            if y[GD] == 0.0 {
-                let (a, p) = x_switch(&self.coef, y[G], y[F]);
-                self.deform.x = decide(a, p);
-            } else {
-                self.deform.x = if y[GD] > 0.0 { Axis::Extend } else { Axis::Contract };
-            }
-            if y[FD] == 0.0 {
-                let (a, p) = y_switch(&self.coef, self.deform.x, y[G], y[F]);
-                self.deform.y = decide(a, p);
-            } else {
-                self.deform.y = if y[FD] > 0.0 { Axis::Extend } else { Axis::Contract };
-            }
+            self.deform = switching::modes(&self.coef, &y);
             self.start_integrator();
+        } else if u > 0.0 {
+            // Slower than a stopped pile, and static friction holds it: deposited at once.
+            let mut ye = y;
+            switching::apply(&self.coef, self.deform, Switch::Stop, &mut ye);
+            self.y = ye;
+            self.motion = Motion::Deposited;
+            self.phase = Phase::Still;
+            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-            let th = series.handover_time(self.opts.tol.rtol, self.opts.tol.atol, 0.5);
+            let (th, then) = Self::series_end(&self.coef, &series, self.opts.tol);
             self.motion = Motion::Moving;
             self.deform = series.mode;
-            self.phase = Phase::Series { series, t0: self.t, t_handover: th };
+            self.phase = Phase::Series { series, t0: self.t, t_handover: th, then };
+            // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
+            // when g2 > u1 (condition (5.2) broken).
+            if series.g2 > series.u1 {
+                self.note_rear(self.t, on_event);
+            }
         } else {
             // u = 0 and A ≤ C: static friction holds the pile.
             self.phase = Phase::Still;
             self.y[GD] = 0.0;
             self.y[FD] = 0.0;
         }
+    }
+
+    /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
+    /// function falls on it (the series continues the start's mode, which holds only until then).
+    fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
+        let th = series.handover_time(tol.rtol, tol.atol, 0.5);
+        let mut end = (th, None);
+        let m = series.mode;
+        // Every switching function starts at 0 and grows (or is positive) from rest: from a
+        // hair after the start to the hand-over, with the values and rates at both ends.
+        let ta = th * 1e-6;
+        let (ya, yb) = (series.eval(ta), series.eval(th));
+        let (fa, fb) = (rhs(c, m, &ya), rhs(c, m, &yb));
+        for sw in Switch::ALL.into_iter().filter(|&sw| switching::armed(c, sw)) {
+            let s = |t: f64| switching::value(c, m, sw, &series.eval(t));
+            let (sa, sb) = (switching::value(c, m, sw, &ya), switching::value(c, m, sw, &yb));
+            if !(sa > 0.0) {
+                continue;
+            }
+            let (ra, rb) = (switching::rate(c, m, sw, &ya, &fa), switching::rate(c, m, sw, &yb, &fb));
+            let turns = events::may_turn(sa, ra, sb, rb, th - ta);
+            let te = match (sb > 0.0, turns) {
+                (true, false) => None,
+                (_, true) => events::first_fall(s, ta, sa, th, sb),
+                (false, false) => Some(events::locate(s, ta, sa, th, sb)),
+            };
+            if let Some(te) = te
+                && te < end.0
+            {
+                end = (te, Some(sw));
+            }
+        }
+        end
     }
 
     /// Starts the integrator at the current state: afresh, or, when it was already integrating
@@ -491,6 +533,7 @@ impl Simulation {
             self.integ.reset(&sys, self.t, self.y);
         }
         self.pending = None;
+        self.pending_rear = None;
         self.phase = Phase::Integrating;
     }
 
@@ -520,7 +563,7 @@ impl Simulation {
 
     /// Advances to `t_target`, calling `on_event` for every event on the way.
     pub fn advance_to_with(&mut self, t_target: f64, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
-        self.advance_to_within(t_target, on_event, &Budget::default())
+        self.advance_to_within(t_target, on_event, &Budget { max_steps: self.opts.max_steps, ..Budget::default() })
     }
 
     /// Advances to `t_target` within `budget`: when it is used up (or its cancel flag is set),
@@ -540,16 +583,27 @@ impl Simulation {
                 Phase::Still => {
                     self.t = t_target;
                 }
-                Phase::Series { series, t0, t_handover } => {
+                Phase::Series { series, t0, t_handover, then } => {
                     let t_end = t0 + t_handover;
-                    if t_target < t_end {
-                        self.t = t_target;
-                        self.y = series.eval(t_target - t0);
-                    } else {
-                        self.t = t_end;
-                        self.y = series.eval(t_handover);
+                    let t_new = t_target.min(t_end);
+                    let y_new = series.eval(t_new - t0);
+                    if self.validity.rear_upslope_since.is_none() && rear(&y_new) <= 0.0 {
+                        let (ta, ra) = (self.t, rear(&self.y));
+                        let tr = if ra > 0.0 {
+                            events::locate(|t| rear(&series.eval(t - t0)), ta, ra, t_new, rear(&y_new))
+                        } else {
+                            ta
+                        };
+                        self.note_rear(tr, on_event);
+                    }
+                    self.t = t_new;
+                    self.y = y_new;
+                    if t_new == t_end {
                         self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
-                        self.start_integrator();
+                        match then {
+                            Some(sw) => self.switch_at(t_end, y_new, sw, on_event)?,
+                            None => self.start_integrator(),
+                        }
                     }
                 }
                 Phase::ClosedForm { t0, x0, u0 } => {
@@ -558,6 +612,7 @@ impl Simulation {
                     let t_stop = t0 + centre_stop_time(a, k, u0);
                     if t_stop <= t_target {
                         let (x, _) = centre_closed_form(a, k, x0, u0, t_stop - t0);
+                        self.pending_rear = None;
                         self.t = t_stop;
                         self.y[XC] = x;
                         self.y[UC] = 0.0;
@@ -574,166 +629,217 @@ impl Simulation {
                 Phase::Integrating => {
                     if let Some((te, sw)) = self.pending {
                         if te <= t_target {
-                            self.apply_switch(te, sw, on_event);
+                            self.reach(te, on_event);
+                            self.apply_switch(te, sw, on_event)?;
                         } else {
-                            self.report(t_target);
+                            self.reach(t_target, on_event);
+                            self.report(t_target)?;
                         }
                     } else if self.integ.t() >= t_target {
-                        self.report(t_target);
+                        self.reach(t_target, on_event);
+                        self.report(t_target)?;
                     } else if t_target - self.integ.t() <= h_min(t_target) {
                         // Within the time axis' resolution of the integrator (e.g. a target a
                         // rounding error past the horizon): no step can be that short.
                         let t = self.integ.t();
-                        self.report(t);
+                        self.reach(t, on_event);
+                        self.report(t)?;
                         self.t = t_target;
                     } else {
                         if let Some(e) = budget.exceeded(steps, self.t) {
                             return Err(e);
                         }
+                        // The run passes the rest of the last step before the next one.
+                        let t_step = self.integ.t();
+                        self.reach(t_step, on_event);
                         self.take_step(self.horizon.max(t_target))?;
                         steps += 1;
                     }
                 }
             }
-            self.check_rear(on_event);
         }
+        self.validity.rear_upslope_now = self.motion == Motion::Moving && rear(&self.y) < 0.0;
         Ok(())
     }
 
+    /// Reports the rear moving up-slope once the simulation reaches the time it began.
+    fn reach(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
+        if let Some(tr) = self.pending_rear
+            && tr <= t
+        {
+            self.pending_rear = None;
+            self.note_rear(tr, on_event);
+        }
+    }
+
+    /// The rear began to move up-slope at `t` (reported the first time only).
+    fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
+        if self.validity.rear_upslope_since.is_none() {
+            self.validity.rear_upslope_since = Some(t);
+            on_event(&Event { t, kind: EventKind::RearUpslope });
+        }
+    }
+
+    /// Advances to the end of the current smooth piece of the run (the end of an integrator step,
+    /// a switch, the series' hand-over, a stop), but not beyond `t_limit`, and returns that piece:
+    /// the state at any time in it, from the integrator's dense output, the series or the closed
+    /// form. The pieces of a run, one after another, give its state at every time (the field,
+    /// probes and peak maps are computed from them).
+    pub fn next_piece(
+        &mut self,
+        t_limit: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+    ) -> Result<Piece, SimError> {
+        if !(t_limit.is_finite() && t_limit > self.t) {
+            return Err(SimError::BadTime { now: self.t, requested: t_limit });
+        }
+        let t0 = self.t;
+        let (end, eval) = match self.phase {
+            Phase::Still => (t_limit, Eval::Constant(self.y)),
+            Phase::Series { series, t0: ts, t_handover, .. } => {
+                ((ts + t_handover).min(t_limit), Eval::Series { series, t0: ts })
+            }
+            Phase::ClosedForm { t0: tc, x0, u0 } => {
+                let t_stop = tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0);
+                let eval = Eval::Closed { a: self.coef.u1(), k: self.coef.drag, t0: tc, x0, u0, y: self.y };
+                (t_stop.min(t_limit), eval)
+            }
+            Phase::Integrating => {
+                if self.pending.is_none() && self.integ.t() <= self.t && t_limit - self.t > h_min(t_limit) {
+                    if let Some(e) = budget.exceeded(0, self.t) {
+                        return Err(e);
+                    }
+                    self.take_step(self.horizon.max(t_limit))?;
+                }
+                let end = self.pending.map_or(self.integ.t(), |(te, _)| te).min(t_limit).max(self.t);
+                let sys = System { c: &self.coef, m: self.deform };
+                self.integ.prepare_dense(&sys);
+                (if end > self.t { end } else { t_limit }, Eval::Dense(self.integ))
+            }
+        };
+        let (mode, mode_y) = (self.mode(), self.mode_y());
+        self.advance_to_within(end, on_event, budget)?;
+        Ok(Piece { t0, t1: end, eval, mode, mode_y })
+    }
+
     /// The state at `t` inside the integrator's last step, from its dense output.
-    fn report(&mut self, t: f64) {
-        self.y = if t == self.integ.t() {
+    fn report(&mut self, t: f64) -> Result<(), SimError> {
+        let y = if t == self.integ.t() {
             *self.integ.y()
         } else {
             let sys = System { c: &self.coef, m: self.deform };
             self.integ.prepare_dense(&sys);
             self.integ.dense(t)
         };
-        self.t = t;
+        self.accept(t, y)
     }
 
-    /// One accepted integrator step (not beyond `t_limit`); the earliest switch inside it becomes
-    /// `pending`.
-    fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
-        let y0 = *self.integ.y();
-        let t0 = self.integ.t();
-        {
-            let sys = System { c: &self.coef, m: self.deform };
-            self.integ.step(&sys, t_limit)?;
+    /// Takes `y` as the state at `t`, unless it is not finite: the last line of defence, so that
+    /// no non-finite state ever leaves the simulation with success.
+    fn accept(&mut self, t: f64, y: State) -> Result<(), SimError> {
+        if !y.iter().all(|v| v.is_finite()) {
+            return Err(SimError::Solver(SolverError::NonFinite { t }));
         }
-        let t1 = self.integ.t();
-        let y1 = *self.integ.y();
+        self.y = y;
+        self.t = t;
+        Ok(())
+    }
+
+    /// One accepted integrator step (not beyond `t_limit`). The earliest switch inside it becomes
+    /// `pending`, and the rear's first move up-slope `pending_rear`: each switching function is
+    /// located on the dense output where it falls between the step's ends, and also where its
+    /// ends (values and rates) leave room for a fall and rise inside the step that the ends hide
+    /// (a switch pair inside one step), which sampling the dense output then finds.
+    fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
+        let (t0, y0, f0) = (self.integ.t(), *self.integ.y(), *self.integ.f());
+        let (c, m) = (&self.coef, self.deform);
+        let sys = System { c, m };
+        // While the Coulomb term C f'/u_c acts faster than a step (a start from a tiny speed,
+        // near the friction threshold or a stop), its rate C/u_c must not change by more than
+        // half within a step: no error estimate of a fixed-stage method sees a stiffness that
+        // changes by orders of magnitude inside the step it judges.
+        let (u, du) = (y0[UC], f0[UC]);
+        let t_limit = if m.y != Axis::Stick && du != 0.0 && self.integ.h_next() * c.c > u {
+            t_limit.min(t0 + 0.5 * u / du.abs())
+        } else {
+            t_limit
+        };
+        if let Err(e) = self.integ.step(&sys, t_limit) {
+            return Err(explain(e, self.integ.y(), self.opts.method));
+        }
+        let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
         let mut first: Option<(f64, Switch)> = None;
-        let mut dense_ready = false;
-        for sw in [Switch::X, Switch::Y, Switch::Stop] {
-            let Some((g0, g1)) = self.crossing(sw, &y0, &y1) else { continue };
-            if !dense_ready {
-                let sys = System { c: &self.coef, m: self.deform };
-                self.integ.prepare_dense(&sys);
-                dense_ready = true;
+        for sw in Switch::ALL {
+            if !switching::armed(c, sw) {
+                continue;
             }
-            let te = if g0 == 0.0 {
+            let value = |y: &State| switching::value(c, m, sw, y);
+            let (s0, s1) = (value(&y0), value(&y1));
+            let te = if s0 == 0.0 && s1 < 0.0 {
                 // Just switched with the rate at exactly 0, and rounding put it on the wrong side
                 // at once: decide again at the end of this step (always progress).
-                t1
+                Some(t1)
             } else {
-                let integ = self.integ;
-                let this = *self;
-                events::locate(|t| this.switch_value(sw, &integ.dense(t)), t0, g0, t1, g1)
+                let (r0, r1) = (switching::rate(c, m, sw, &y0, &f0), switching::rate(c, m, sw, &y1, &f1));
+                fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1))
             };
-            if first.is_none_or(|(tf, _)| te < tf) {
+            if let Some(te) = te
+                && first.is_none_or(|(tf, _)| te < tf)
+            {
                 first = Some((te, sw));
             }
         }
         self.pending = first;
+        if self.validity.rear_upslope_since.is_none() && self.opts.model == Model::Spreading {
+            let (r0, r1) = (rear(&y0), rear(&y1));
+            self.pending_rear = if r0 <= 0.0 {
+                (r1 <= 0.0).then_some(t0)
+            } else {
+                fall_inside(&mut self.integ, &sys, rear, (t0, r0, f0[UC] - f0[GD]), (t1, r1, f1[UC] - f1[GD]))
+            };
+        }
         Ok(())
     }
 
     /// Applies the located switch `sw` at `te` (inside the integrator's last step).
-    fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) {
-        let mut ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
-        self.t = te;
+    fn apply_switch(&mut self, te: f64, sw: Switch, on_event: &mut dyn FnMut(&Event)) -> Result<(), SimError> {
+        let ye = if te == self.integ.t() { *self.integ.y() } else { self.integ.dense(te) };
+        self.switch_at(te, ye, sw, on_event)
+    }
+
+    /// Applies switch `sw` at `te`, where the state is `ye`, and goes on in the new mode.
+    fn switch_at(
+        &mut self,
+        te: f64,
+        mut ye: State,
+        sw: Switch,
+        on_event: &mut dyn FnMut(&Event),
+    ) -> Result<(), SimError> {
         self.pending = None;
-        match sw {
-            Switch::Stop => {
-                ye[UC] = 0.0;
-                ye[GD] = 0.0;
-                ye[FD] = 0.0;
-                self.y = ye;
+        let from = self.deform;
+        let after = switching::apply(&self.coef, from, sw, &mut ye);
+        self.accept(te, ye)?;
+        match after {
+            After::Deposit => {
                 self.motion = Motion::Deposited;
                 self.phase = Phase::Still;
+                self.pending_rear = None;
                 self.emit(Event { t: te, kind: EventKind::Deposit }, on_event);
-                return;
             }
-            Switch::X => {
-                ye[GD] = 0.0;
-                let (a, p) = x_switch(&self.coef, ye[G], ye[F]);
-                let from = self.deform.x;
-                let to = leave(from, a, p);
-                self.deform.x = to;
+            After::Moving(to) => {
+                self.deform = to;
                 // The same mode again (a rate touching 0 and turning back) is no switch to report.
-                if to != from {
-                    self.emit(Event { t: te, kind: EventKind::XSwitch { from, to } }, on_event);
+                if to.x != from.x {
+                    self.emit(Event { t: te, kind: EventKind::XSwitch { from: from.x, to: to.x } }, on_event);
                 }
-            }
-            Switch::Y => {
-                ye[FD] = 0.0;
-                let (a, p) = y_switch(&self.coef, self.deform.x, ye[G], ye[F]);
-                let from = self.deform.y;
-                let to = leave(from, a, p);
-                self.deform.y = to;
-                if to != from {
-                    self.emit(Event { t: te, kind: EventKind::YSwitch { from, to } }, on_event);
+                if to.y != from.y {
+                    self.emit(Event { t: te, kind: EventKind::YSwitch { from: from.y, to: to.y } }, on_event);
                 }
+                self.start_integrator();
             }
         }
-        self.y = ye;
-        self.start_integrator();
-    }
-
-    /// The switching function of `sw` in the current mode at state `y`.
-    fn switch_value(&self, sw: Switch, y: &State) -> f64 {
-        match sw {
-            Switch::Stop => y[UC] - U_STOP,
-            Switch::X => match self.deform.x {
-                Axis::Extend => y[GD],
-                Axis::Contract => -y[GD],
-                // Leaves stick when a rises through 0 or p falls through 0: min(-a, p) falls.
-                Axis::Stick => {
-                    let (a, p) = x_switch(&self.coef, y[G], y[F]);
-                    (-a).min(p)
-                }
-            },
-            Switch::Y => match self.deform.y {
-                Axis::Extend => y[FD],
-                Axis::Contract => -y[FD],
-                Axis::Stick => {
-                    let (a, p) = y_switch(&self.coef, self.deform.x, y[G], y[F]);
-                    (-a).min(p)
-                }
-            },
-        }
-    }
-
-    /// Whether switch `sw` fires over a step from y0 to y1: its values if so. Every switching
-    /// function is defined to fall from > 0 to ≤ 0; a value of exactly 0 at the start (just
-    /// switched) fires only when the end is strictly negative.
-    fn crossing(&self, sw: Switch, y0: &State, y1: &State) -> Option<(f64, f64)> {
-        if sw == Switch::Stop && self.coef.u1() > 0.0 {
-            return None;
-        }
-        let g0 = self.switch_value(sw, y0);
-        let g1 = self.switch_value(sw, y1);
-        if events::falls(g0, g1) || (g0 == 0.0 && g1 < 0.0) { Some((g0, g1)) } else { None }
-    }
-
-    fn check_rear(&mut self, on_event: &mut dyn FnMut(&Event)) {
-        let up = self.motion == Motion::Moving && self.y[UC] - self.y[GD] < 0.0;
-        if up && self.validity.rear_upslope_since.is_none() {
-            self.validity.rear_upslope_since = Some(self.t);
-            on_event(&Event { t: self.t, kind: EventKind::RearUpslope });
-        }
-        self.validity.rear_upslope_now = up;
+        Ok(())
     }
 
     /// Changes the slope, bed friction or drag from now on (a co-simulation input). A pile at
@@ -752,7 +858,7 @@ impl Simulation {
         self.coef = Coefficients::new(&self.params);
         match self.phase {
             Phase::Still => {
-                if self.coef.u1() > 0.0 {
+                if switching::starts(&self.coef) {
                     self.start(on_event);
                 }
             }
@@ -782,6 +888,90 @@ impl Simulation {
                     self.start(on_event);
                 }
             }
+        }
+        Ok(())
+    }
+
+    /// Checks a simulation that came from outside (a deserialized FMU state) as strictly as a set
+    /// of parameters: valid parameters and options, the coefficients they give, a finite time and state with positive semi-axes, modes and phase consistent
+    /// with each other, and the state equal to what its phase (series, closed form, the
+    /// integrator's dense output) gives at its time.
+    pub fn check(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())?;
+        self.opts.validate().map_err(|e| e.to_string())?;
+        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
+        if self.coef != Coefficients::new(&self.params) {
+            return fail("the coefficients are not those of its parameters");
+        }
+        if !(self.t.is_finite() && self.t >= 0.0) || self.horizon.is_nan() {
+            return fail("its time is not a finite time >= 0");
+        }
+        if !(self.y.iter().all(|v| v.is_finite()) && self.y[G] > 0.0 && self.y[F] > 0.0 && self.y[UC] >= 0.0) {
+            return fail("its state is not finite with g, f > 0 and u_c >= 0");
+        }
+        let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
+        match (self.phase, self.motion) {
+            (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
+            (Phase::Series { series, t0, t_handover, then }, Motion::Moving) => {
+                let again = Series::new(
+                    &self.coef,
+                    series.coefficient(0, XC),
+                    series.coefficient(0, G),
+                    series.coefficient(0, F),
+                );
+                let span =
+                    t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
+                let end = again.map(|s| Self::series_end(&self.coef, &s, self.opts.tol));
+                if again != Some(series)
+                    || end != Some((t_handover, then))
+                    || !span
+                    || series.mode != self.deform
+                    || series.eval(self.t - t0) != self.y
+                {
+                    return fail("its early-time series does not give its state");
+                }
+                Ok(())
+            }
+            (Phase::ClosedForm { t0, x0, u0 }, Motion::Moving) if self.opts.model == Model::Rigid => {
+                let ok = t0.is_finite() && t0 <= self.t && x0.is_finite() && u0.is_finite() && u0 >= 0.0;
+                let (x, u) = centre_closed_form(self.coef.u1(), self.coef.drag, x0, u0, self.t - t0);
+                let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
+                if !ok || !near(x, self.y[XC]) || !near(u, self.y[UC]) {
+                    return fail("its closed form does not give its state");
+                }
+                Ok(())
+            }
+            (Phase::Integrating, Motion::Moving) if self.opts.model == Model::Spreading => self.check_integrator(),
+            _ => fail("its phase and motion do not go together"),
+        }
+    }
+
+    /// The integrator's part of [`Simulation::check`].
+    fn check_integrator(&self) -> Result<(), String> {
+        let integ = &self.integ;
+        let (t0, t1, h) = (integ.t_prev(), integ.t(), integ.h_next());
+        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
+        if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && h.is_finite() && h > 0.0) {
+            return fail("its integrator's step is not finite");
+        }
+        let fresh = Integrator::new(self.opts.method, self.opts.tol);
+        if !integ.uses(&self.opts.tol) || std::mem::discriminant(integ) != std::mem::discriminant(&fresh) {
+            return fail("its integrator is not the one of its options");
+        }
+        if self.pending.is_some_and(|(te, _)| !(te >= self.t && te <= t1))
+            || self.pending_rear.is_some_and(|tr| !(tr >= t0 && tr <= t1))
+        {
+            return fail("a pending event lies outside the integrator's last step");
+        }
+        let at_t = if self.t >= t1 {
+            *integ.y()
+        } else if self.t >= t0 {
+            integ.dense(self.t)
+        } else {
+            return fail("its time lies before the integrator's last step");
+        };
+        if at_t != self.y || !integ.f().iter().all(|v| v.is_finite()) {
+            return fail("its integrator does not give its state");
         }
         Ok(())
     }
@@ -829,7 +1019,7 @@ impl Simulation {
         &self.counts
     }
     /// Integrator work so far.
-    pub fn stats(&self) -> &Stats {
+    pub fn stats(&self) -> Stats {
         self.integ.stats()
     }
     /// The early-time hand-over time in use (if the run started from rest).
@@ -838,5 +1028,130 @@ impl Simulation {
             Phase::Series { t_handover, .. } => Some(t_handover),
             _ => None,
         }
+    }
+}
+
+/// The rear's speed u_c − g': it falls through 0 when the rear begins to move up-slope.
+fn rear(y: &State) -> f64 {
+    y[UC] - y[GD]
+}
+
+/// The first time inside the integrator's last step at which `value` falls to ≤ 0, given its
+/// value and rate at both ends; `None` when it does not.
+fn fall_inside(
+    integ: &mut Integrator,
+    sys: &System,
+    value: impl Fn(&State) -> f64,
+    (t0, s0, r0): (f64, f64, f64),
+    (t1, s1, r1): (f64, f64, f64),
+) -> Option<f64> {
+    if !(s0 > 0.0) {
+        return None;
+    }
+    let turns = events::may_turn(s0, r0, s1, r1, t1 - t0);
+    if s1 > 0.0 && !turns {
+        return None;
+    }
+    integ.prepare_dense(sys);
+    let integ = &*integ;
+    let s = |t: f64| value(&integ.dense(t));
+    if turns { events::first_fall(s, t0, s0, t1, s1) } else { Some(events::locate(s, t0, s0, t1, s1)) }
+}
+
+/// How a [`Piece`] gives its state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[expect(clippy::large_enum_variant, reason = "a piece is plain Copy data: the integrator is held inline")]
+enum Eval {
+    Constant(State),
+    Series { series: Series, t0: f64 },
+    Closed { a: f64, k: f64, t0: f64, x0: f64, u0: f64, y: State },
+    Dense(Integrator),
+}
+
+/// One smooth piece `[t0, t1]` of a run (see [`Simulation::next_piece`]): its state at any time
+/// in it, and its modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub t0: f64,
+    pub t1: f64,
+    eval: Eval,
+    pub mode: Mode,
+    pub mode_y: Mode,
+}
+
+impl Piece {
+    /// The state at `t` in `[t0, t1]`.
+    pub fn state(&self, t: f64) -> State {
+        match &self.eval {
+            Eval::Constant(y) => *y,
+            Eval::Series { series, t0 } => series.eval(t - t0),
+            Eval::Closed { a, k, t0, x0, u0, y } => {
+                let (x, u) = centre_closed_form(*a, *k, *x0, *u0, t - t0);
+                let mut y = *y;
+                y[XC] = x;
+                y[UC] = u;
+                y
+            }
+            Eval::Dense(integ) => {
+                if t == integ.t() {
+                    *integ.y()
+                } else {
+                    integ.dense(t)
+                }
+            }
+        }
+    }
+}
+
+/// A solver failure with what the state says about it, when it says something: a semi-axis that
+/// has collapsed, a pile that has spread beyond measure, a pile that is stopping.
+fn explain(e: SolverError, y: &State, method: Method) -> SimError {
+    let (u, g, f) = (y[UC], y[G], y[F]);
+    let why = if matches!(e, SolverError::Unstable { .. } | SolverError::Inaccurate { .. }) {
+        return SimError::Solver(e);
+    } else if g < 1e-6 {
+        format!(
+            "the down-slope semi-axis g has fallen to {g:.1e}: the pile has contracted to a line across the slope \
+             (the friction differs too much from front to rear for its earth pressure to hold it); the similarity \
+             solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if f < 1e-6 {
+        format!(
+            "the cross-slope semi-axis f has fallen to {f:.1e}: the pile has contracted to a line down the slope; \
+             the similarity solution has no meaning beyond this point: shorten t_end"
+        )
+    } else if g * f > 1e12 {
+        format!("the pile has spread to {:.1e} times its area at release: shorten t_end", g * f)
+    } else if u > 0.0 && u < 1e-6 {
+        format!(
+            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular{}",
+            if method == Method::Rodas4 { "" } else { ": try rodas4" }
+        )
+    } else {
+        "loosen rtol, or try another method (auto, rodas4)".to_string()
+    };
+    SimError::Stalled { error: e, why }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_solver_failure_says_what_the_state_shows() {
+        let e = SolverError::StepSizeTooSmall { t: 8.42, h: 1e-17 };
+        let at = |g: f64, f: f64, u: f64| explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), Method::Dopri5).to_string();
+        assert!(
+            at(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"),
+            "{}",
+            at(3e-9, 1.0, 0.5)
+        );
+        assert!(at(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
+        assert!(at(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
+        assert!(at(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)") && at(1.0, 1.0, 1e-8).contains("rodas4"));
+        assert!(at(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
+        // rk4's own refusals already say what to do.
+        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: 0.05 };
+        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4), SimError::Solver(r));
     }
 }

@@ -28,6 +28,7 @@ fn opts(method: Method, rtol: f64) -> Options {
         method,
         tol: Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 1e-2, h_max: f64::INFINITY },
         model: Model::Spreading,
+        ..Options::default()
     }
 }
 
@@ -227,8 +228,9 @@ fn adaptive_methods_converge_with_their_order_at_fixed_steps() {
 fn fixed_step_error(method: Method, h: f64) -> f64 {
     let sc = common::scenario("stop_drag");
     let rows = common::rows("stop_drag");
-    let mut o = sc.options(method, 0.9, 1e-2);
-    o.tol.atol = 0.9;
+    // The loosest tolerances the table accepts: with h_max = h every step is accepted.
+    let mut o = sc.options(method, 0.1, 1e-2);
+    o.tol.atol = 0.1;
     o.tol.h_max = h;
     let mut sim = Simulation::new(sc.params(), o).unwrap();
     let mut worst: f64 = 0.0;
@@ -278,4 +280,38 @@ fn a_horizon_keeps_steps_from_going_past_it_without_limiting_later_targets() {
     bounded.advance_to(3.0 * (1.0 + 2.0 * f64::EPSILON)).expect("a hair past the horizon");
     bounded.advance_to(4.0).expect("a target past the horizon is still reached");
     assert_eq!(bounded.t(), 4.0);
+}
+
+#[test]
+fn the_rear_moving_up_slope_is_located_where_u_c_equals_g_dot_whatever_the_output_grid() {
+    use avalanche_simsol::simulation::EventKind;
+    // stop_drag: a pile launched at u0 = 1 on a gentle slope extends while it slows; its rear
+    // stops and turns up-slope before the pile deposits.
+    let sc = common::scenario("stop_drag");
+    let mut times = Vec::new();
+    for dt in [0.1, 1.0, 3.0] {
+        let mut sim = Simulation::new(sc.params(), sc.options(Method::Dopri5, 1e-10, 1e-2)).unwrap();
+        let mut rear = None;
+        let mut t = 0.0;
+        while t < sc.t_end {
+            t = (t + dt).min(sc.t_end);
+            sim.advance_to_with(t, &mut |e| {
+                if e.kind == EventKind::RearUpslope {
+                    rear = Some(e.t);
+                }
+            })
+            .unwrap();
+        }
+        times.push(rear.expect("the rear moves up-slope"));
+        assert_eq!(sim.validity().rear_upslope_since, rear);
+    }
+    assert!(times.iter().all(|&t| (t - times[0]).abs() < 1e-9), "{times:?}");
+    // At that time u_c − g' = 0, by the oracle's rows around it (linear interpolation).
+    let rows = common::rows("stop_drag");
+    let k = rows.iter().position(|r| r.t > times[0]).unwrap();
+    let (a, b) = (&rows[k - 1], &rows[k]);
+    let (ra, rb) = (a.y[1] - a.y[3], b.y[1] - b.y[3]);
+    assert!(ra > 0.0 && rb < 0.0, "{ra} {rb}");
+    let t_lin = a.t + (b.t - a.t) * ra / (ra - rb);
+    assert!((t_lin - times[0]).abs() < 1e-3, "{t_lin} vs {}", times[0]);
 }

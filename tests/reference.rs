@@ -31,29 +31,56 @@ fn run_against_reference(name: &str, method: Method, rtol: f64, h_fixed: f64) ->
     (worst, mode_mismatch, events, sim)
 }
 
-/// (method, rtol, fixed step, allowed error): the global error may exceed the local tolerance by
-/// the accumulation over the run, up to 10×; outputs come from the dense output between steps.
-const CASES: [(Method, f64, f64, f64); 6] = [
+/// (method, rtol, fixed step, allowed error): the promise is the tolerance at every output row,
+/// from the dense output between steps, within 10× (the global error may exceed the local
+/// tolerance by the accumulation over the run); loose tolerances are held to it too.
+const CASES: [(Method, f64, f64, f64); 14] = [
+    (Method::Dopri5, 1e-4, 0.0, 1e-3),
+    (Method::Dop853, 1e-4, 0.0, 1e-3),
+    (Method::Rodas4, 1e-4, 0.0, 1e-3),
+    (Method::Auto, 1e-4, 0.0, 1e-3),
+    (Method::Dopri5, 1e-6, 0.0, 1e-5),
+    (Method::Dop853, 1e-6, 0.0, 1e-5),
+    (Method::Rodas4, 1e-6, 0.0, 1e-5),
     (Method::Dopri5, 1e-8, 0.0, 1e-7),
     (Method::Dopri5, 1e-11, 0.0, 1e-10),
     (Method::Dop853, 1e-11, 0.0, 1e-10),
     (Method::Rodas4, 1e-8, 0.0, 1e-7),
     (Method::Auto, 1e-8, 0.0, 1e-7),
+    (Method::Auto, 1e-11, 0.0, 1e-10),
     (Method::Rk4, 1e-8, 2e-3, 2e-8),
+];
+
+/// The scenarios on which rk4's fixed step must hold the tolerance; on the others (stiff: a stop,
+/// drag, the friction threshold, a start from a tiny speed) it may refuse instead, saying so.
+const RK4_HOLDS: [&str; 10] = [
+    "fig4_stick",
+    "gentle",
+    "steep",
+    "delta_eq_phi",
+    "eps_xy_half",
+    "rest",
+    "rigid_drag",
+    "contract",
+    "stick_start",
+    "direct_contract",
 ];
 
 fn check_scenario(name: &str) {
     let refs = common::events(name);
-    let stops = refs.iter().any(|e| e.kind == "deposit");
     for (method, rtol, h, allowed) in CASES {
-        if method == Method::Rk4 && stops {
-            // The approach to a stop is stiff (C/|u_c| → ∞): a fixed explicit step must say so.
+        if method == Method::Rk4 && !RK4_HOLDS.contains(&name) {
+            // A fixed explicit step either holds the tolerance or says that it cannot, and what
+            // to use instead.
             let sc = common::scenario(name);
             let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, h)).unwrap();
-            let err = sim.advance_to(sc.t_end).expect_err("rk4 cannot reach a stop");
-            assert!(matches!(err, SimError::Solver(SolverError::Unstable { .. })), "{name}: {err}");
-            assert!(err.to_string().contains("rodas4 or auto"), "{err}");
-            continue;
+            if let Err(err) = sim.advance_to(sc.t_end) {
+                let refused =
+                    matches!(err, SimError::Solver(SolverError::Unstable { .. } | SolverError::Inaccurate { .. }));
+                assert!(refused, "{name}: {err}");
+                assert!(err.to_string().contains("auto, dop"), "{err}");
+                continue;
+            }
         }
         let (err, mism, events, _) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });
         eprintln!("{name:16} {method:7} rtol {rtol:e}: max error {err:.2e} (allowed {allowed:e})");
@@ -110,7 +137,12 @@ reference_tests!(
     rigid_drag,
     contract,
     stick_start,
-    direct_contract
+    direct_contract,
+    threshold,
+    tiny_u0,
+    moderate_drag,
+    switch_pair,
+    early_switch
 );
 
 #[test]
@@ -129,6 +161,11 @@ fn every_reference_scenario_is_tested() {
         "contract",
         "stick_start",
         "direct_contract",
+        "threshold",
+        "tiny_u0",
+        "moderate_drag",
+        "switch_pair",
+        "early_switch",
     ];
     for s in common::scenarios() {
         assert!(tested.contains(&s.name.as_str()), "reference scenario {} has no test", s.name);
@@ -170,5 +207,26 @@ fn loose_tolerances_still_find_the_stop_quickly() {
                 assert!(sim.stats().rhs_evals < 3000, "{name} {method} rtol {rtol:e}: {:?}", sim.stats());
             }
         }
+    }
+}
+
+#[test]
+fn dop853_finds_the_switch_pair_inside_one_step_at_the_tolerances_that_missed_it() {
+    // contract -> stick at t ~ 24.88 and stick -> contract at 25.14: at rtol 1e-8 and 1e-9
+    // DOP853's steps there are longer than the pair, so the ends of one step hide both.
+    let refs = common::events("switch_pair");
+    let want: Vec<f64> = refs.iter().filter(|e| e.kind == "x_switch").map(|e| e.t).collect();
+    assert_eq!(want.len(), 8);
+    for rtol in [1e-8, 1e-9] {
+        let (err, _, events, sim) = run_against_reference("switch_pair", Method::Dop853, rtol, 1e-2);
+        let got: Vec<f64> =
+            events.iter().filter(|e| matches!(e.kind, EventKind::XSwitch { .. })).map(|e| e.t).collect();
+        assert_eq!(got.len(), 8, "rtol {rtol:e}: {got:?}");
+        for (a, b) in got.iter().zip(&want) {
+            assert!((a - b).abs() < 1e-6, "rtol {rtol:e}: {a} vs {b}");
+        }
+        assert!(err < 100.0 * rtol, "rtol {rtol:e}: error {err:e}");
+        // The pair is shorter than the steps around it.
+        assert!(sim.stats().steps < 200, "{:?}", sim.stats());
     }
 }

@@ -52,7 +52,7 @@ fn native(read_all: bool) -> f64 {
         if read_all {
             let r = Record::of(&sim);
             for o in OUTPUTS.iter().filter(|o| o.kind == Kind::Real && o.name != "time") {
-                black_box((o.value)(&r));
+                black_box((o.value)(&r).number());
             }
         }
         t += H;
@@ -76,7 +76,7 @@ fn fmu(read_all: bool) -> f64 {
     let vals = [p.height_m, p.voellmy_xi_m_per_s2];
     let outs: Vec<u32> = variables()
         .iter()
-        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output(_)))
+        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output { .. }))
         .map(|v| v.vr)
         .collect();
     let mut buf = vec![0.0; outs.len()];

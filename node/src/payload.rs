@@ -8,7 +8,7 @@
 //! adding an output to the table adds it here with no edit.
 
 use avalanche_simsol::model::{Axis, Scales, Tunables};
-use avalanche_simsol::outputs::{Group, Kind, OUTPUTS, Output, Record};
+use avalanche_simsol::outputs::{self, Group, Kind, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::{Form, Scenario};
 use avalanche_simsol::simulation::{Event, EventKind, Mode, Model};
 use avalanche_simsol::solver::{Method, Tolerances};
@@ -85,19 +85,12 @@ enum Value {
 }
 
 fn value(o: &Output, r: &Record) -> Value {
-    let v = (o.value)(r);
-    match o.kind {
-        Kind::Real => Value::Real(v),
-        Kind::Integer => Value::Integer(v as i64),
-        Kind::Boolean => Value::Boolean(v != 0.0),
-        Kind::Mode => Value::Mode(mode_of_code(v)),
+    match (o.value)(r) {
+        outputs::Value::Real(v) => Value::Real(v),
+        outputs::Value::Integer(v) => Value::Integer(v),
+        outputs::Value::Boolean(v) => Value::Boolean(v),
+        outputs::Value::Mode(m) => Value::Mode(mode_name(m)),
     }
-}
-
-/// The wire name of the mode whose 1-based code is `code`.
-fn mode_of_code(code: f64) -> &'static str {
-    let i = code as usize;
-    Mode::ALL.get(i.wrapping_sub(1)).map_or("unknown", |m| mode_name(*m))
 }
 
 impl Serialize for Value {
@@ -306,11 +299,13 @@ pub struct OptionsInfo {
     pub method: &'static str,
     pub tol: TolerancesInfo,
     pub model: &'static str,
+    /// Most integrator steps one call of the simulation may take.
+    pub max_steps: u64,
 }
 
 impl OptionsInfo {
     fn of(o: &Options) -> Self {
-        let Options { method, tol, model } = *o;
+        let Options { method, tol, model, max_steps } = *o;
         let Tolerances { rtol, atol, h_fixed, h_max } = tol;
         OptionsInfo {
             method: match method {
@@ -325,6 +320,7 @@ impl OptionsInfo {
                 Model::Spreading => "spreading",
                 Model::Rigid => "rigid",
             },
+            max_steps,
         }
     }
 }
@@ -380,7 +376,7 @@ impl<'a> ScenarioMessage<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use avalanche_simsol::simulation::Simulation;
+    use avalanche_simsol::simulation::{Mode, Simulation};
 
     fn record() -> Record {
         let s = Scenario::from_toml(
@@ -419,7 +415,7 @@ mod tests {
         assert_eq!(v["scenario"], "s1");
         assert_eq!(v["seq"], 7);
         for o in OUTPUTS {
-            let x = (o.value)(&r);
+            let x = (o.value)(&r).number();
             match o.kind {
                 Kind::Real => assert_eq!(v[o.name].as_f64().unwrap(), x, "{}", o.name),
                 Kind::Integer => assert_eq!(v[o.name].as_i64().unwrap(), x as i64),
@@ -490,7 +486,7 @@ mod tests {
         let a = 30f64.to_radians();
         let ts = s.params.scales.time();
         let want = format!(
-            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading"}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"outputs":{outputs}}}"#,
+            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"outputs":{outputs}}}"#,
             0.5 * ts
         );
         assert_eq!(text, want);

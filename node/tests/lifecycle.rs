@@ -250,17 +250,17 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     };
     assert_eq!(failed["steps"].as_u64(), Some(states));
     let reason = failed["reason"].as_str().unwrap();
-    assert!(reason.starts_with("simulation failed:") && reason.contains("unstable"), "{reason}");
+    assert!(reason.starts_with("simulation failed:") && reason.contains("rk4"), "{reason}");
     assert_eq!(node.end_hold().code(), Some(1), "a failed run holds its history, then exits with 1");
-    node.wait_stderr("unstable");
+    node.wait_stderr("rk4");
 }
 
 #[test]
 fn sigterm_during_a_long_solver_step_stops_the_run_within_the_step() {
-    // RK4 with a step of 1e-7: the interval to the second output (t = 10) would take 10⁸ steps,
-    // beyond the run's budget of 10⁶; were the signal looked at only between output steps, the
-    // run would end when that budget ran out, as failed (exit 1).
-    let s = scenario_file("cancel", &(fig4(10.0, 10.0) + "method = \"rk4\"\nrk4_step = 1e-7\n"));
+    // RK4 with its smallest step, 1e-6: the interval to the second output (t = 10) would take 10⁷
+    // steps, beyond the run's budget of 10⁶; were the signal looked at only between output steps,
+    // the run would end when that budget ran out, as failed (exit 1).
+    let s = scenario_file("cancel", &(fig4(10.0, 10.0) + "method = \"rk4\"\nrk4_step = 1e-6\n"));
     let (t, connect, listen) = setup();
     let sub = t.session.declare_subscriber("test/cancel/**").wait().unwrap();
     let mut node = Node::spawn(

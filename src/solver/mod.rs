@@ -2,6 +2,18 @@
 //! state, no allocation. The error norm and step limits live here, the step-size controllers
 //! in [`control`], event location in [`events`], all apart from the right-hand side.
 
+/// The `core` and `core_mut` of a stepper that holds its [`Core`] in a field `core`.
+macro_rules! core_access {
+    () => {
+        fn core(&self) -> &Core {
+            &self.core
+        }
+        fn core_mut(&mut self) -> &mut Core {
+            &mut self.core
+        }
+    };
+}
+
 pub mod auto;
 pub mod control;
 pub mod dop853;
@@ -19,6 +31,13 @@ use std::fmt;
 pub trait OdeSystem {
     fn rhs(&self, y: &State) -> State;
     fn jacobian(&self, y: &State) -> Jacobian;
+    /// An estimate of the largest |λ| of the Jacobian at `y`: the rate that bounds the stable
+    /// step of an explicit method. By default ‖J‖∞, the largest absolute row sum (an upper bound
+    /// of the spectral radius); a system that knows its structure gives a sharper one.
+    fn stiffness(&self, y: &State) -> f64 {
+        let j = self.jacobian(y);
+        (0..6).map(|i| (0..6).map(|k| j[(i, k)].abs()).sum::<f64>()).fold(0.0, f64::max)
+    }
 }
 
 /// The integration methods.
@@ -33,7 +52,7 @@ pub enum Method {
     Dop853,
     /// RODAS4, an L-stable Rosenbrock method of order 4 with analytic Jacobian.
     Rodas4,
-    /// Dopri5 with stiffness detection, switching to Rodas4 and back.
+    /// DOPRI5 or DOP853 by the tolerance, switching to RODAS4 where the problem is stiff.
     Auto,
 }
 
@@ -47,15 +66,6 @@ impl Method {
             Method::Dop853 => "dop853",
             Method::Rodas4 => "rodas4",
             Method::Auto => "auto",
-        }
-    }
-
-    /// Order of convergence of the method's solution.
-    pub fn order(self) -> u32 {
-        match self {
-            Method::Rk4 | Method::Rodas4 => 4,
-            Method::Dopri5 | Method::Auto => 5,
-            Method::Dop853 => 8,
         }
     }
 
@@ -123,6 +133,8 @@ pub enum SolverError {
     SingularMatrix { t: f64 },
     /// A fixed-step explicit method left its stability region (h·|λ| above its limit).
     Unstable { t: f64, h: f64, h_lambda: f64, limit: f64 },
+    /// A fixed step's local error estimate is `err` times the tolerance; `h_fit` would meet it.
+    Inaccurate { t: f64, h: f64, err: f64, h_fit: f64 },
 }
 
 impl fmt::Display for SolverError {
@@ -136,11 +148,29 @@ impl fmt::Display for SolverError {
             }
             SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
             SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
-            SolverError::Unstable { t, h, h_lambda, limit } => write!(
+            SolverError::Unstable { t, h, h_lambda, limit } => {
+                let h_stable = h * limit / h_lambda;
+                write!(
+                    f,
+                    "the fixed step h = {h:e} of rk4 is unstable at t = {t:.6}: h·|λ| ≈ {h_lambda:.3e} exceeds its \
+                     stability limit {limit}: the problem is stiff here. "
+                )?;
+                if h_stable < 1e-6 {
+                    write!(f, "No practical fixed step is stable (it would take h < {h_stable:.1e}; ")?;
+                } else {
+                    write!(f, "A step below {h_stable:.1e} would be stable here (")?;
+                }
+                write!(
+                    f,
+                    "the stiffness grows without bound as a pile comes to a stop, which no fixed step passes): use \
+                     auto, dopri5, dop853 or rodas4, which hand stiff stretches to RODAS4"
+                )
+            }
+            SolverError::Inaccurate { t, h, err, h_fit } => write!(
                 f,
-                "the fixed step h = {h:e} is unstable at t = {t}: h·|λ| ≈ {h_lambda:.3} exceeds the method's stability limit {limit} \
-                 (the problem is stiff here, e.g. a pile approaching a stop); use a step below {:e}, or the method rodas4 or auto",
-                h * limit / h_lambda
+                "the fixed step h = {h:e} of rk4 misses the tolerance at t = {t:.6}: its local error estimate is \
+                 {err:.3} times rtol/atol; take a step of at most {h_fit:.1e}, loosen rtol, or use an adaptive \
+                 method (auto, dopri5, dop853, rodas4)"
             ),
         }
     }
@@ -155,17 +185,37 @@ impl std::error::Error for SolverError {}
 /// right-hand side); `step` takes exactly one accepted step that ends at or before `t_limit`,
 /// landing exactly on `t_limit` when it reaches it.
 pub trait Stepper: Copy {
+    /// The order Hairer's initial step guess assumes.
+    const ORDER: u32;
     fn new(tol: Tolerances) -> Self;
-    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    /// What the stepper keeps in common with every other.
+    fn core(&self) -> &Core;
+    fn core_mut(&mut self) -> &mut Core;
+    /// At `(t, y)` with no step taken: the common part started, then the method's own (its
+    /// stages, its controller's memory).
+    fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State);
+    /// Starts afresh at `(t, y)` with Hairer's initial step guess.
+    fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.start(sys, t, y);
+        let c = self.core_mut();
+        let (f, tol) = (c.f, c.tol);
+        c.h = initial_step(sys, &y, &f, Self::ORDER, &tol, &mut c.stats);
+    }
     /// Continues from `(t, y)` after a discontinuity of the right-hand side (a located switch, a
     /// changed input) with `h` as the first step: the step size the run had before it, instead
     /// of a fresh guess. The solution is as smooth after the switch as before, so its step size
     /// carries over (as in OrdinaryDiffEq.jl after a callback); a guess too large costs one
     /// rejected step.
-    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64);
+    fn restart<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State, h: f64) {
+        self.start(sys, t, y);
+        let c = self.core_mut();
+        c.h = h.min(c.tol.h_max);
+    }
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError>;
     /// The ends of the last accepted step.
-    fn ends(&self) -> &Ends;
+    fn ends(&self) -> &Ends {
+        &self.core().at
+    }
     fn t(&self) -> f64 {
         self.ends().t
     }
@@ -180,9 +230,53 @@ pub trait Stepper: Copy {
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {}
     /// The dense output at `t` in `[t_prev, t]`.
     fn dense(&self, t: f64) -> State;
-    fn stats(&self) -> &Stats;
+    fn stats(&self) -> Stats {
+        self.core().stats
+    }
     /// The step size the stepper would try next.
-    fn h_next(&self) -> f64;
+    fn h_next(&self) -> f64 {
+        self.core().h
+    }
+    /// The right-hand side at the end of the last accepted step (every method keeps it for its
+    /// next step).
+    fn f(&self) -> &State {
+        &self.core().f
+    }
+    /// Whether the stepper integrates with exactly these tolerances (a check of restored state).
+    fn uses(&self, tol: &Tolerances) -> bool {
+        self.core().tol == *tol
+    }
+}
+
+/// What every stepper keeps: its tolerances, the ends of its last accepted step, the right-hand
+/// side at the end (the first stage of the next step), the step it would try next, its work.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Core {
+    pub tol: Tolerances,
+    pub at: Ends,
+    pub f: State,
+    pub h: f64,
+    pub stats: Stats,
+}
+
+impl Core {
+    pub fn new(tol: Tolerances) -> Self {
+        Core { tol, at: Ends::at(0.0, State::zeros()), f: State::zeros(), h: 0.0, stats: Stats::default() }
+    }
+
+    /// At `(t, y)` with no step taken: the right-hand side there evaluated.
+    pub fn start<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
+        self.at = Ends::at(t, y);
+        self.f = sys.rhs(&y);
+        self.stats.rhs_evals += 1;
+    }
+
+    /// The next attempt from the end of the last step towards `t_limit`: the step and whether it
+    /// was clipped to land there, or the error that it has fallen below the time resolution.
+    pub fn attempt(&self, t_limit: f64) -> Result<(f64, bool), SolverError> {
+        let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
+        if h >= h_min(self.at.t) { Ok((h, clipped)) } else { Err(SolverError::StepSizeTooSmall { t: self.at.t, h }) }
+    }
 }
 
 /// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
@@ -271,12 +365,12 @@ pub fn h_min(t: f64) -> f64 {
 
 /// Any of the integrators, dispatched by match (all plain `Copy` data).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[expect(clippy::large_enum_variant, reason = "integrator state is plain Copy data held inline (snapshots are copies)")]
 pub enum Integrator {
     Rk4(rk4::Rk4),
-    Dopri5(dopri5::Dopri5),
-    Dop853(dop853::Dop853),
+    Dopri5(auto::Switching<dopri5::Dopri5>),
+    Dop853(auto::Switching<dop853::Dop853>),
     Rodas4(rodas4::Rodas4),
-    Auto(auto::Auto),
 }
 
 macro_rules! dispatch {
@@ -286,28 +380,23 @@ macro_rules! dispatch {
             Integrator::Dopri5($s) => $e,
             Integrator::Dop853($s) => $e,
             Integrator::Rodas4($s) => $e,
-            Integrator::Auto($s) => $e,
         }
     };
 }
 
 impl Integrator {
+    /// The stepper of `method`: the explicit methods inside the stiffness switch, `auto` as the
+    /// explicit method its tolerance calls for.
     pub fn new(method: Method, tol: Tolerances) -> Self {
+        let dop853 = || Integrator::Dop853(auto::Switching::new(tol));
+        let dopri5 = || Integrator::Dopri5(auto::Switching::new(tol));
         match method {
             Method::Rk4 => Integrator::Rk4(rk4::Rk4::new(tol)),
-            Method::Dopri5 => Integrator::Dopri5(dopri5::Dopri5::new(tol)),
-            Method::Dop853 => Integrator::Dop853(dop853::Dop853::new(tol)),
+            Method::Dopri5 => dopri5(),
+            Method::Dop853 => dop853(),
             Method::Rodas4 => Integrator::Rodas4(rodas4::Rodas4::new(tol)),
-            Method::Auto => Integrator::Auto(auto::Auto::new(tol)),
-        }
-    }
-    pub fn method(&self) -> Method {
-        match self {
-            Integrator::Rk4(_) => Method::Rk4,
-            Integrator::Dopri5(_) => Method::Dopri5,
-            Integrator::Dop853(_) => Method::Dop853,
-            Integrator::Rodas4(_) => Method::Rodas4,
-            Integrator::Auto(_) => Method::Auto,
+            Method::Auto if tol.rtol < auto::DOP853_BELOW => dop853(),
+            Method::Auto => dopri5(),
         }
     }
     pub fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
@@ -334,10 +423,16 @@ impl Integrator {
     pub fn dense(&self, t: f64) -> State {
         dispatch!(self, s => s.dense(t))
     }
-    pub fn stats(&self) -> &Stats {
+    pub fn stats(&self) -> Stats {
         dispatch!(self, s => s.stats())
     }
     pub fn h_next(&self) -> f64 {
         dispatch!(self, s => s.h_next())
+    }
+    pub fn f(&self) -> &State {
+        dispatch!(self, s => s.f())
+    }
+    pub fn uses(&self, tol: &Tolerances) -> bool {
+        dispatch!(self, s => s.uses(tol))
     }
 }

@@ -42,7 +42,7 @@ pub fn solve(sc: &StudyScenario, method: Method, tol: Tolerances) -> Result<Traj
         let s = sim.state();
         y.push([s[0], s[1], s[2], s[3], s[4], s[5]]);
     }
-    let st = *sim.stats();
+    let st = sim.stats();
     Ok(Traj { y, events, rhs_evals: st.rhs_evals, jac_evals: st.jac_evals, steps: st.steps })
 }
 
@@ -57,6 +57,8 @@ pub fn tolerances(rtol: f64) -> Tolerances {
     Tolerances { rtol, atol: ATOL_FACTOR * rtol, ..Tolerances::default() }
 }
 
+/// rk4 at the fixed step `h`, its per-step error check at the loosest relative tolerance the
+/// parameter table accepts (0.1): the study measures what the fixed step itself achieves.
 pub fn rk4_tolerances(h: f64) -> Tolerances {
-    Tolerances { h_fixed: h, ..Tolerances::default() }
+    Tolerances { h_fixed: h, rtol: 0.1, atol: 1e-4, ..Tolerances::default() }
 }

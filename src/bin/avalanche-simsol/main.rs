@@ -1,0 +1,335 @@
+//! The command-line program: scenario file in, CSV out, summary on stderr; the flow field's
+//! probes, rasters, peak maps and comparisons (`field.rs`).
+
+mod field;
+
+use avalanche_simsol::outputs::{self, Group, OUTPUTS, Output, Record};
+use avalanche_simsol::runner::{self, RunError};
+use avalanche_simsol::scenario::{Form, Scenario};
+use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
+use avalanche_simsol::solver::Method;
+use clap::{Parser, Subcommand};
+use std::io::{BufWriter, IsTerminal, Write};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::{Duration, Instant};
+
+#[derive(Parser)]
+#[command(
+    name = "avalanche-simsol",
+    version,
+    about = "Similarity solution of a granular avalanche on an inclined plane (Coulomb + Voellmy friction)"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a scenario and write its CSV.
+    Run(RunArgs),
+    /// Chart a scenario: g, f, x_c, u_c against t and the phase diagrams g–g', f–f', every case
+    /// of its [sweep] (PNG).
+    #[cfg(feature = "plot")]
+    Plot(PlotArgs),
+    /// Regenerate the paper's Figs. 4–12 from the example scenarios (PNGs).
+    #[cfg(feature = "plot")]
+    Figures(FiguresArgs),
+    /// Depth and velocity at points (probes) and flux through sections over time (CSV), with
+    /// located arrival, passage end and peaks (stderr, --summary JSON).
+    Probe(field::ProbeArgs),
+    /// Rasters (ESRI ASCII grids) of depth, speed and pressure at given times, the peak maps,
+    /// and pictures: contours, profiles, peak maps, an animated GIF.
+    Field(field::FieldArgs),
+    /// Compare a flow code's raster of depth or speed with the analytic field: L1, L2 and max
+    /// errors and a difference picture.
+    Compare(field::CompareArgs),
+}
+
+#[cfg(feature = "plot")]
+#[derive(clap::Args)]
+struct PlotArgs {
+    /// Scenario file (TOML).
+    scenario: PathBuf,
+    /// The PNG to write.
+    #[arg(short, long, default_value = "plot.png")]
+    output: PathBuf,
+    /// Title (default: the scenario's name).
+    #[arg(long)]
+    title: Option<String>,
+}
+
+#[cfg(feature = "plot")]
+#[derive(clap::Args)]
+struct FiguresArgs {
+    /// Where the example scenarios are.
+    #[arg(long, default_value = "examples")]
+    examples: PathBuf,
+    /// Where to write the PNGs.
+    #[arg(long, default_value = "docs/figures")]
+    out: PathBuf,
+}
+
+#[derive(clap::Args)]
+struct RunArgs {
+    /// Scenario file (TOML), physical or dimensionless form.
+    scenario: PathBuf,
+    /// Write the CSV here instead of stdout.
+    #[arg(short, long)]
+    output: Option<PathBuf>,
+    /// Write exactly the columns t,x_c,u_c,g,g_dot,f,f_dot,mode (dimensionless).
+    #[arg(long)]
+    dimensionless: bool,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// No summary on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// How a scenario is solved: the overrides every command that runs one takes.
+#[derive(clap::Args)]
+struct SolveArgs {
+    /// Integration method: rk4, dopri5, dop853, rodas4 or auto.
+    #[arg(long)]
+    method: Option<String>,
+    /// Relative tolerance (adaptive methods).
+    #[arg(long, allow_negative_numbers = true)]
+    rtol: Option<f64>,
+    /// Absolute tolerance (adaptive methods).
+    #[arg(long, allow_negative_numbers = true)]
+    atol: Option<f64>,
+    /// Output interval, in the scenario's time unit (s for the physical form).
+    #[arg(long, allow_negative_numbers = true)]
+    dt: Option<f64>,
+    /// End time, in the scenario's time unit.
+    #[arg(long = "t-end", allow_negative_numbers = true)]
+    t_end: Option<f64>,
+    /// Fixed step of rk4, in the scenario's time unit.
+    #[arg(long = "rk4-step", allow_negative_numbers = true)]
+    rk4_step: Option<f64>,
+    /// Most integrator steps the run may take (default: the scenario's max_steps, 1e6).
+    #[arg(long = "max-steps", allow_negative_numbers = true)]
+    max_steps: Option<f64>,
+    /// Run case K (0-based) of the scenario's [sweep].
+    #[arg(long)]
+    case: Option<usize>,
+    /// Stop with an error after this many seconds of wall-clock time.
+    #[arg(
+        long = "time-limit",
+        default_value_t = 600.0,
+        value_name = "SECONDS",
+        value_parser = positive_seconds,
+        allow_negative_numbers = true
+    )]
+    time_limit: f64,
+}
+
+fn positive_seconds(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 1e6 => Ok(v),
+        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, 1e6]")),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(args) => run(&args),
+        Command::Probe(args) => field::probe(&args),
+        Command::Field(args) => field::field(&args),
+        Command::Compare(args) => field::compare(&args),
+        #[cfg(feature = "plot")]
+        Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
+            let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
+            avalanche_simsol::plot::plot_scenario(&s, &title, &args.output)?;
+            say(format_args!("wrote {}", args.output.display()));
+            Ok(())
+        }),
+        #[cfg(feature = "plot")]
+        Command::Figures(args) => {
+            avalanche_simsol::plot::figures(&args.examples, &args.out, |l| say(format_args!("{l}"))).map(|w| {
+                say(format_args!("wrote {} figures into {}", w.len(), args.out.display()));
+            })
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            say(format_args!("error: {msg}"));
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn scenario_with_overrides(path: &std::path::Path, args: &SolveArgs) -> Result<Scenario, String> {
+    let base = Scenario::from_file(path).map_err(|e| e.to_string())?;
+    let mut s = match args.case {
+        Some(k) => base.case(k).map_err(|e| e.to_string())?,
+        None => base,
+    };
+    let seconds = s.form == Form::Physical;
+    let time_key = |dimless: &'static str| if seconds { format!("{dimless}_s") } else { dimless.to_string() };
+    let numbers = [
+        ("--rtol", "rtol".to_string(), args.rtol),
+        ("--atol", "atol".to_string(), args.atol),
+        ("--dt", time_key("output_dt"), args.dt),
+        ("--t-end", time_key("t_end"), args.t_end),
+        ("--rk4-step", "rk4_step".to_string(), args.rk4_step),
+        ("--max-steps", "max_steps".to_string(), args.max_steps),
+    ];
+    for (flag, key, value) in numbers {
+        if let Some(v) = value {
+            s = s.with(&key, v).map_err(|e| format!("{flag}: {e}"))?;
+        }
+    }
+    if let Some(m) = &args.method {
+        s = s.with_text("method", m).map_err(|e| format!("--method: {e}"))?;
+    }
+    Ok(s)
+}
+
+/// A line on stderr; a failed write (a full disk, a closed pipe) is not an error of the run.
+fn say(msg: std::fmt::Arguments) {
+    let _ = writeln!(std::io::stderr(), "{msg}");
+}
+
+/// Progress of a long run on a terminal: a line rewritten at most twice a second, after the
+/// first second.
+struct Progress {
+    on: bool,
+    start: Instant,
+    last: Instant,
+    shown: bool,
+}
+
+impl Progress {
+    fn new(quiet: bool) -> Self {
+        let now = Instant::now();
+        Progress { on: !quiet && std::io::stderr().is_terminal(), start: now, last: now, shown: false }
+    }
+    fn tick(&mut self, t: f64, t_end: f64, unit: &str) {
+        if !self.on || self.last.elapsed() < Duration::from_millis(500) || self.start.elapsed() < Duration::from_secs(1)
+        {
+            return;
+        }
+        self.last = Instant::now();
+        self.shown = true;
+        let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
+        let _ = write!(std::io::stderr(), "\r  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)   ");
+    }
+    fn done(&self) {
+        if self.shown {
+            let _ = writeln!(std::io::stderr());
+        }
+    }
+}
+
+fn run(args: &RunArgs) -> Result<(), String> {
+    let s = scenario_with_overrides(&args.scenario, &args.solve)?;
+    let out: Box<dyn Write> = match &args.output {
+        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("cannot create {}: {e}", p.display()))?),
+        None => Box::new(std::io::stdout().lock()),
+    };
+    let mut w = BufWriter::new(out);
+    let columns: Vec<(String, &Output)> = if args.dimensionless {
+        outputs::dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
+    } else {
+        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (outputs::csv_header(o), o)).collect()
+    };
+    let header: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
+    writeln!(w, "{}", header.join(",")).map_err(|e| format!("writing the CSV: {e}"))?;
+    let seconds = s.form == Form::Physical;
+    let ts = s.params.scales.time();
+    let time_unit = |t: f64| if seconds { format!("{:.6} s", t * ts) } else { format!("{t:.6}") };
+    let mut progress = Progress::new(args.quiet);
+    let mut line = String::new();
+    let sink = |r: &Record| -> Result<(), String> {
+        line.clear();
+        for (i, (_, o)) in columns.iter().enumerate() {
+            let v = (o.value)(r);
+            if !v.is_finite() {
+                return Err(format!(
+                    "`{}` is not finite at t = {} ({v:?}): nothing after it is written",
+                    o.name,
+                    time_unit(r.t)
+                ));
+            }
+            if i > 0 {
+                line.push(',');
+            }
+            line.push_str(&outputs::csv_value(v));
+        }
+        writeln!(w, "{line}").map_err(|e| format!("writing the CSV: {e}"))?;
+        progress.tick(
+            r.t * if seconds { ts } else { 1.0 },
+            s.t_end * if seconds { ts } else { 1.0 },
+            if seconds { " s" } else { "" },
+        );
+        Ok(())
+    };
+    let quiet = args.quiet;
+    let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
+    let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
+    let result = runner::run_within(&s, &budget, sink, |e: &Event| {
+        if !quiet {
+            say(format_args!("event: {e}  [{}]", time_unit(e.t)));
+        }
+    });
+    progress.done();
+    let summary = result.map_err(|e| match e {
+        RunError::Sim(SimError::WorkLimit { limit: Limit::Deadline, t }) => format!(
+            "{}: stopped at t = {} after the time limit of {} s (--time-limit): the run needs more time than that \
+             (raise --time-limit, or shorten t_end)",
+            s.name,
+            time_unit(t),
+            args.solve.time_limit
+        ),
+        RunError::Sim(e) => format!("{}: {e}", s.name),
+        RunError::Sink(e) => e,
+    })?;
+    w.flush().map_err(|e| format!("writing the CSV: {e}"))?;
+    if !quiet {
+        summarize(&s, &summary, &time_unit);
+    }
+    Ok(())
+}
+
+/// The summary on stderr: scenario, method, final state, work, warnings.
+fn summarize(s: &Scenario, summary: &runner::Summary, time_unit: &dyn Fn(f64) -> String) {
+    let sim = &summary.sim;
+    let st = sim.stats();
+    let model = format!("{:?}", s.options.model).to_lowercase();
+    say(format_args!("scenario: {} ({} form, {model} model)", s.name, s.form.name()));
+    let step =
+        if s.options.method == Method::Rk4 { format!("  step {:e}", s.options.tol.h_fixed) } else { String::new() };
+    say(format_args!(
+        "method: {}  rtol {:e}  atol {:e}{step}",
+        s.options.method, s.options.tol.rtol, s.options.tol.atol
+    ));
+    let y = sim.state();
+    say(format_args!(
+        "final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)",
+        time_unit(sim.t()),
+        sim.mode().name(),
+        y[0],
+        y[1],
+        y[2],
+        y[4]
+    ));
+    say(format_args!(
+        "work: {} steps, {} rejected, {} rhs, {} jacobians, {} LU, {} stiffness switches, {} events, {} rows",
+        st.steps,
+        st.rejected,
+        st.rhs_evals,
+        st.jac_evals,
+        st.lu_decompositions,
+        st.method_switches,
+        sim.event_counts().total(),
+        summary.rows
+    ));
+    for w in sim.validity().warnings() {
+        say(format_args!("warning: {w}"));
+    }
+}
