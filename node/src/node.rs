@@ -587,12 +587,7 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &Atomic
     let (outcome, status) = match result {
         Ok(summary) => (
             Outcome::Finished { steps: done, link_losses: link_losses.clone() },
-            Status::Finished {
-                steps: done,
-                mode: crate::payload::mode_name(summary.last.mode),
-                time: summary.last.t * ts,
-                link_losses,
-            },
+            Status::Finished { steps: done, mode: summary.last.mode.name(), time: summary.last.t * ts, link_losses },
         ),
         Err(RunError::Sink(SinkError::Halted) | RunError::Sim(SimError::Cancelled { .. })) => halted(link_losses),
         Err(RunError::Sink(SinkError::Publish(reason))) => failed(reason, link_losses),

@@ -2,15 +2,16 @@
 //!
 //! Every message is a type of this module written for the wire: the core's structs and enums are
 //! copied field by field (exhaustive destructuring and matches), so that a rename or a new field
-//! in the core is a compile error here instead of a silent change of the public schema. The one
-//! deliberate exception is the output table: a state message is the envelope (`schema_version`,
+//! in the core is a compile error here instead of a silent change of the public schema. The names
+//! of modes, events, output kinds and groups are the core's one name of each (every face writes
+//! them alike), pinned by a test here. The one deliberate exception is the output table: a state message is the envelope (`schema_version`,
 //! `scenario`, `seq`) followed by one entry per output of [`OUTPUTS`], in table order, so that
 //! adding an output to the table adds it here with no edit.
 
-use avalanche_simsol::model::{Axis, Scales, Tunables};
-use avalanche_simsol::outputs::{self, Group, Kind, OUTPUTS, Output, Record};
+use avalanche_simsol::model::{Scales, Tunables};
+use avalanche_simsol::outputs::{self, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::{Form, Scenario};
-use avalanche_simsol::simulation::{Event, EventKind, Mode, Model};
+use avalanche_simsol::simulation::{Event, Model};
 use avalanche_simsol::solver::{Method, Tolerances};
 use avalanche_simsol::{Options, Parameters};
 use serde::Serialize;
@@ -57,25 +58,6 @@ impl Format {
     }
 }
 
-/// A mode as the wire names it.
-pub fn mode_name(m: Mode) -> &'static str {
-    match m {
-        Mode::Rest => "rest",
-        Mode::Extend => "extend",
-        Mode::Contract => "contract",
-        Mode::Stick => "stick",
-        Mode::Deposited => "deposited",
-    }
-}
-
-fn axis_name(a: Axis) -> &'static str {
-    match a {
-        Axis::Extend => "extend",
-        Axis::Contract => "contract",
-        Axis::Stick => "stick",
-    }
-}
-
 /// One output value as it appears in a payload.
 enum Value {
     Real(f64),
@@ -89,7 +71,7 @@ fn value(o: &Output, r: &Record) -> Value {
         outputs::Value::Real(v) => Value::Real(v),
         outputs::Value::Integer(v) => Value::Integer(v),
         outputs::Value::Boolean(v) => Value::Boolean(v),
-        outputs::Value::Mode(m) => Value::Mode(mode_name(m)),
+        outputs::Value::Mode(m) => Value::Mode(m.name()),
     }
 }
 
@@ -189,16 +171,8 @@ impl<'a> StatusMessage<'a> {
 
 /// The status message of a simulation event; `time_scale` converts dimensionless time to seconds.
 pub fn event_status(e: &Event, time_scale: f64) -> Status {
-    let pair = |from, to| (Some(axis_name(from)), Some(axis_name(to)));
-    let (event, (from, to)) = match e.kind {
-        EventKind::Start => ("start", (None, None)),
-        EventKind::Handover => ("handover", (None, None)),
-        EventKind::XSwitch { from, to } => ("x_switch", pair(from, to)),
-        EventKind::YSwitch { from, to } => ("y_switch", pair(from, to)),
-        EventKind::Deposit => ("deposit", (None, None)),
-        EventKind::RearUpslope => ("rear_upslope", (None, None)),
-    };
-    Status::Event { event, from, to, time: e.t * time_scale, t: e.t, text: e.to_string() }
+    let (from, to) = e.kind.modes().map_or((None, None), |(from, to)| (Some(from.name()), Some(to.name())));
+    Status::Event { event: e.kind.name(), from, to, time: e.t * time_scale, t: e.t, text: e.to_string() }
 }
 
 /// One output as the scenario reply describes it.
@@ -216,17 +190,8 @@ impl OutputInfo {
         OutputInfo {
             name: o.name,
             unit: o.unit,
-            kind: match o.kind {
-                Kind::Real => "real",
-                Kind::Integer => "integer",
-                Kind::Boolean => "boolean",
-                Kind::Mode => "mode",
-            },
-            group: match o.group {
-                Group::Physical => "physical",
-                Group::Dimensionless => "dimensionless",
-                Group::Discrete => "discrete",
-            },
+            kind: o.kind.name(),
+            group: o.group.name(),
             description: o.description,
         }
     }
@@ -376,7 +341,39 @@ impl<'a> ScenarioMessage<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use avalanche_simsol::simulation::{Mode, Simulation};
+    use avalanche_simsol::model::Axis;
+    use avalanche_simsol::outputs::{Group, Kind};
+    use avalanche_simsol::simulation::{EventKind, Mode, Simulation};
+
+    /// The names the schema publishes come from the core's one name of each mode, event, output
+    /// kind and group; this pins them, so that a rename in the core fails here instead of changing
+    /// the wire silently.
+    #[test]
+    fn the_wire_spells_modes_events_kinds_and_groups_as_schema_2_does() {
+        let modes: Vec<&str> = Mode::ALL.iter().map(|m| m.name()).collect();
+        assert_eq!(modes, ["rest", "extend", "contract", "stick", "deposited"]);
+        let (x, c) = (Axis::Extend, Axis::Contract);
+        let events: Vec<&str> = [
+            EventKind::Start,
+            EventKind::Handover,
+            EventKind::XSwitch { from: x, to: c },
+            EventKind::YSwitch { from: x, to: c },
+            EventKind::Deposit,
+            EventKind::RearUpslope,
+        ]
+        .iter()
+        .map(|k| k.name())
+        .collect();
+        assert_eq!(events, ["start", "handover", "x_switch", "y_switch", "deposit", "rear_upslope"]);
+        let axes: Vec<&str> = [Axis::Extend, Axis::Contract, Axis::Stick].iter().map(|a| a.name()).collect();
+        assert_eq!(axes, ["extend", "contract", "stick"]);
+        let kinds: Vec<&str> =
+            [Kind::Real, Kind::Integer, Kind::Boolean, Kind::Mode].iter().map(|k| k.name()).collect();
+        assert_eq!(kinds, ["real", "integer", "boolean", "mode"]);
+        let groups: Vec<&str> =
+            [Group::Physical, Group::Dimensionless, Group::Discrete].iter().map(|g| g.name()).collect();
+        assert_eq!(groups, ["physical", "dimensionless", "discrete"]);
+    }
 
     fn record() -> Record {
         let s = Scenario::from_toml(
