@@ -7,25 +7,15 @@ use avalanche_simsol::model::DimensionlessInputs;
 use avalanche_simsol::simulation::Simulation;
 use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
 use std::hint::black_box;
-use std::time::Instant;
+
+mod support;
 
 fn params(xi: f64, front: f64, rear: f64, eps_x: f64) -> Parameters {
-    Parameters::from_dimensionless(&DimensionlessInputs {
-        eps_x,
-        eps_xy: 1.0,
-        xi,
-        zeta: 40f64.to_radians(),
-        phi: 35f64.to_radians(),
-        delta_front: front.to_radians(),
-        delta_rear: rear.to_radians(),
-        u0: 0.0,
-        length_scale_m: 1.0,
-        gravity_m_per_s2: 9.81,
-    })
-    .unwrap()
+    let d = DimensionlessInputs { eps_x, xi, ..DimensionlessInputs::FIG4 };
+    Parameters::from_dimensionless(&d.with_degrees(40.0, 35.0, front, rear)).unwrap()
 }
 
-/// Median and (min, max) seconds of one full solve to t = 10.
+/// Median and (min, max) seconds of one full solve to t = 10, and its right-hand-side calls.
 fn time_solve(p: Parameters, o: Options) -> (f64, f64, f64, u64) {
     let solve = || {
         let mut s = Simulation::new(black_box(p), o).unwrap();
@@ -33,36 +23,14 @@ fn time_solve(p: Parameters, o: Options) -> (f64, f64, f64, u64) {
         black_box(s)
     };
     let rhs = solve().stats().rhs_evals;
-    // Calibrate a batch to ~20 ms, then take 15 batches.
-    let t0 = Instant::now();
-    let mut n = 0u32;
-    while t0.elapsed().as_secs_f64() < 0.02 {
+    let (median, min, max) = support::per_call(15, || {
         solve();
-        n += 1;
-    }
-    let mut samples: Vec<f64> = (0..15)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..n {
-                solve();
-            }
-            t.elapsed().as_secs_f64() / n as f64
-        })
-        .collect();
-    samples.sort_by(f64::total_cmp);
-    (samples[samples.len() / 2], samples[0], samples[samples.len() - 1], rhs)
+    });
+    (median, min, max, rhs)
 }
 
 fn main() {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    println!("machine: {cpu}, {} logical cores", std::thread::available_parallelism().map_or(0, |n| n.get()));
+    println!("machine: {}", support::machine::machine());
     let scenarios =
         [("fig4 (stick)", params(10.0, 35.0, 25.0, 0.5)), ("strong drag Xi=1e-5", params(1e-5, 30.0, 30.0, 0.2))];
     println!(

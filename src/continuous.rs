@@ -619,19 +619,14 @@ mod tests {
     #[test]
     fn a_switch_on_the_series_ends_it_at_its_time_event_in_the_simulations_mode() {
         // The oracle's early_switch: the pile sticks down-slope at t = 0.0238, on the series.
-        let p = Parameters::from_dimensionless(&crate::model::params::DimensionlessInputs {
+        let d = crate::model::params::DimensionlessInputs {
             eps_x: 0.03476638911526655,
             eps_xy: 0.01,
             xi: f64::INFINITY,
-            zeta: 28.94980065278213f64.to_radians(),
-            phi: 24.663817913591963f64.to_radians(),
-            delta_front: 14.496775401034615f64.to_radians(),
-            delta_rear: 10.481922076034321f64.to_radians(),
-            u0: 0.0,
-            length_scale_m: 1.0,
-            gravity_m_per_s2: 9.81,
-        })
-        .unwrap();
+            ..crate::model::params::DimensionlessInputs::FIG4
+        };
+        let d = d.with_degrees(28.94980065278213, 24.663817913591963, 14.496775401034615, 10.481922076034321);
+        let p = Parameters::from_dimensionless(&d).unwrap();
         let mut c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
         let te = c.next_time_event().unwrap();
         assert!((te - 0.02384437048023057).abs() < 1e-6, "{te}");

@@ -7,18 +7,7 @@ use avalanche_simsol::simulation::{EventKind, Mode, SimError, Simulation};
 use avalanche_simsol::{Method, Options, Parameters, Tolerances, Tunables};
 
 fn dimless() -> DimensionlessInputs {
-    DimensionlessInputs {
-        eps_x: 0.2,
-        eps_xy: 1.0,
-        xi: 10.0,
-        zeta: 40f64.to_radians(),
-        phi: 35f64.to_radians(),
-        delta_front: 30f64.to_radians(),
-        delta_rear: 30f64.to_radians(),
-        u0: 0.0,
-        length_scale_m: 1.0,
-        gravity_m_per_s2: 9.81,
-    }
+    DimensionlessInputs { eps_x: 0.2, ..DimensionlessInputs::FIG4 }.with_degrees(40.0, 35.0, 30.0, 30.0)
 }
 
 fn physical() -> PhysicalInputs {

@@ -8,19 +8,8 @@ use avalanche_simsol::simulation::{EventKind, Mode, Simulation};
 use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
 
 fn params(xi: f64, zeta_deg: f64, delta_deg: f64, u0: f64) -> Parameters {
-    Parameters::from_dimensionless(&DimensionlessInputs {
-        eps_x: 0.2,
-        eps_xy: 1.0,
-        xi,
-        zeta: zeta_deg.to_radians(),
-        phi: 35f64.to_radians(),
-        delta_front: delta_deg.to_radians(),
-        delta_rear: delta_deg.to_radians(),
-        u0,
-        length_scale_m: 1.0,
-        gravity_m_per_s2: 9.81,
-    })
-    .unwrap()
+    let d = DimensionlessInputs { eps_x: 0.2, xi, u0, ..DimensionlessInputs::FIG4 };
+    Parameters::from_dimensionless(&d.with_degrees(zeta_deg, 35.0, delta_deg, delta_deg)).unwrap()
 }
 
 fn opts(method: Method, rtol: f64) -> Options {

@@ -16,19 +16,8 @@ struct P {
 const BASE: P = P { eps_x: 0.2, eps_xy: 1.0, xi: 10.0, zeta: 40.0, front: 30.0, rear: 30.0 };
 
 fn sim(p: &P) -> Simulation {
-    let params = Parameters::from_dimensionless(&DimensionlessInputs {
-        eps_x: p.eps_x,
-        eps_xy: p.eps_xy,
-        xi: p.xi,
-        zeta: p.zeta.to_radians(),
-        phi: 35f64.to_radians(),
-        delta_front: p.front.to_radians(),
-        delta_rear: p.rear.to_radians(),
-        u0: 0.0,
-        length_scale_m: 1.0,
-        gravity_m_per_s2: 9.81,
-    })
-    .unwrap();
+    let d = DimensionlessInputs { eps_x: p.eps_x, eps_xy: p.eps_xy, xi: p.xi, ..DimensionlessInputs::FIG4 };
+    let params = Parameters::from_dimensionless(&d.with_degrees(p.zeta, 35.0, p.front, p.rear)).unwrap();
     let tol = Tolerances { rtol: 1e-9, atol: 1e-11, h_fixed: 1e-2, h_max: f64::INFINITY };
     Simulation::new(params, Options { method: Method::Dopri5, tol, model: Model::Spreading, ..Options::default() })
         .unwrap()

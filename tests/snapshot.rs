@@ -5,19 +5,7 @@ use avalanche_simsol::simulation::Simulation;
 use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances, Tunables};
 
 fn fig4() -> Parameters {
-    Parameters::from_dimensionless(&DimensionlessInputs {
-        eps_x: 0.5,
-        eps_xy: 1.0,
-        xi: 10.0,
-        zeta: 40f64.to_radians(),
-        phi: 35f64.to_radians(),
-        delta_front: 35f64.to_radians(),
-        delta_rear: 25f64.to_radians(),
-        u0: 0.0,
-        length_scale_m: 1.0,
-        gravity_m_per_s2: 9.81,
-    })
-    .unwrap()
+    Parameters::from_dimensionless(&DimensionlessInputs::FIG4).unwrap()
 }
 
 fn trajectory(mut s: Simulation, from: f64) -> Vec<[u64; 7]> {

@@ -494,21 +494,8 @@ mod tests {
     use crate::model::params::{DimensionlessInputs, Parameters};
 
     fn coef(front: f64, rear: f64, xi: f64) -> Coefficients {
-        Coefficients::new(
-            &Parameters::from_dimensionless(&DimensionlessInputs {
-                eps_x: 0.3,
-                eps_xy: 0.7,
-                xi,
-                zeta: 40f64.to_radians(),
-                phi: 35f64.to_radians(),
-                delta_front: front.to_radians(),
-                delta_rear: rear.to_radians(),
-                u0: 0.0,
-                length_scale_m: 1.0,
-                gravity_m_per_s2: 9.81,
-            })
-            .unwrap(),
-        )
+        let d = DimensionlessInputs { eps_x: 0.3, eps_xy: 0.7, xi, ..DimensionlessInputs::FIG4 };
+        Coefficients::new(&Parameters::from_dimensionless(&d.with_degrees(40.0, 35.0, front, rear)).unwrap())
     }
 
     #[test]
@@ -632,19 +619,8 @@ mod tests {
 
     #[test]
     fn a_pile_on_a_slope_gentler_than_its_friction_has_no_series() {
-        let mut p = Parameters::from_dimensionless(&DimensionlessInputs {
-            eps_x: 0.3,
-            eps_xy: 0.7,
-            xi: 10.0,
-            zeta: 20f64.to_radians(),
-            phi: 35f64.to_radians(),
-            delta_front: 25f64.to_radians(),
-            delta_rear: 25f64.to_radians(),
-            u0: 0.0,
-            length_scale_m: 1.0,
-            gravity_m_per_s2: 9.81,
-        })
-        .unwrap();
+        let d = DimensionlessInputs { eps_x: 0.3, eps_xy: 0.7, ..DimensionlessInputs::FIG4 };
+        let mut p = Parameters::from_dimensionless(&d.with_degrees(20.0, 35.0, 25.0, 25.0)).unwrap();
         assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());
         p.tunables.zeta = 25f64.to_radians(); // tan ζ = tan δ̄: u1 = 0, still at rest
         assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());

@@ -107,6 +107,35 @@ pub struct DimensionlessInputs {
     pub gravity_m_per_s2: f64,
 }
 
+impl DimensionlessInputs {
+    /// The paper's Fig. 4 case: ε_x = 0.5, ε_xy = 1, Ξ = 10, ζ = 40°, φ = 35°, δ_front = 35°,
+    /// δ_rear = 25°, released at rest; L_x = 1 m, g = 9.81 m/s².
+    pub const FIG4: DimensionlessInputs = DimensionlessInputs {
+        eps_x: 0.5,
+        eps_xy: 1.0,
+        xi: 10.0,
+        zeta: 40f64.to_radians(),
+        phi: 35f64.to_radians(),
+        delta_front: 35f64.to_radians(),
+        delta_rear: 25f64.to_radians(),
+        u0: 0.0,
+        length_scale_m: 1.0,
+        gravity_m_per_s2: 9.81,
+    };
+
+    /// These inputs with the slope ζ, the internal friction φ and the bed friction angles given in
+    /// degrees.
+    pub fn with_degrees(self, zeta: f64, phi: f64, delta_front: f64, delta_rear: f64) -> Self {
+        DimensionlessInputs {
+            zeta: zeta.to_radians(),
+            phi: phi.to_radians(),
+            delta_front: delta_front.to_radians(),
+            delta_rear: delta_rear.to_radians(),
+            ..self
+        }
+    }
+}
+
 impl Tunables {
     /// Mean bed friction angle δ̄ with tan δ̄ = (tan δ_front + tan δ_rear)/2.
     pub fn delta_mean(&self) -> f64 {

@@ -213,21 +213,8 @@ mod tests {
     use crate::model::params::{DimensionlessInputs, Parameters};
 
     fn coef(zeta: f64, front: f64, rear: f64) -> Coefficients {
-        Coefficients::new(
-            &Parameters::from_dimensionless(&DimensionlessInputs {
-                eps_x: 0.5,
-                eps_xy: 0.7,
-                xi: 10.0,
-                zeta: zeta.to_radians(),
-                phi: 35f64.to_radians(),
-                delta_front: front.to_radians(),
-                delta_rear: rear.to_radians(),
-                u0: 0.0,
-                length_scale_m: 1.0,
-                gravity_m_per_s2: 9.81,
-            })
-            .unwrap(),
-        )
+        let d = DimensionlessInputs { eps_xy: 0.7, ..DimensionlessInputs::FIG4 };
+        Coefficients::new(&Parameters::from_dimensionless(&d.with_degrees(zeta, 35.0, front, rear)).unwrap())
     }
 
     #[test]

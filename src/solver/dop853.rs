@@ -15,7 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -304,20 +304,13 @@ impl Stepper for Dop853 {
             self.y_prev = y;
             self.k = k;
             self.rcont = rcont;
-            self.core.at.advance(h, clipped, t_limit, y1);
-            self.core.f = k[N_STAGES];
-            self.core.h = next_step(hnew, self.core.h, clipped);
-            self.core.stats.steps += 1;
+            self.core.accept(h, clipped, t_limit, y1, k[N_STAGES], hnew);
             return Ok(());
         }
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.core.at.t - self.core.at.t_prev;
-        if h == 0.0 {
-            return self.core.at.y;
-        }
-        contd8(&self.rcont, (t - self.core.at.t_prev) / h)
+        self.core.at.fraction(t).map_or(self.core.at.y, |s| contd8(&self.rcont, s))
     }
 }
 

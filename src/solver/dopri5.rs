@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output.
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -136,10 +136,7 @@ impl Stepper for Dopri5 {
             self.y_prev = *y;
             self.k = [k1, k3, k4, k5, k6, k7];
             self.dense_ready = false;
-            self.core.at.advance(h, clipped, t_limit, y1);
-            self.core.f = k7;
-            self.core.h = next_step(hnew, self.core.h, clipped);
-            self.core.stats.steps += 1;
+            self.core.accept(h, clipped, t_limit, y1, k7, hnew);
             return Ok(());
         }
     }
@@ -152,10 +149,9 @@ impl Stepper for Dopri5 {
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.core.at.t - self.core.at.t_prev;
-        if h == 0.0 {
+        let Some(s) = self.core.at.fraction(t) else {
             return self.core.at.y;
-        }
+        };
         let fresh;
         let r = if self.dense_ready {
             &self.rcont
@@ -163,7 +159,6 @@ impl Stepper for Dopri5 {
             fresh = self.contd5();
             &fresh
         };
-        let s = (t - self.core.at.t_prev) / h;
         let s1 = 1.0 - s;
         r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
     }

@@ -277,6 +277,16 @@ impl Core {
         let (h, clipped) = clip_step(self.at.t, self.h, t_limit);
         if h >= h_min(self.at.t) { Ok((h, clipped)) } else { Err(SolverError::StepSizeTooSmall { t: self.at.t, h }) }
     }
+
+    /// Records an accepted step of size `h` (clipped to land on `t_limit` or not) to `y1`, with
+    /// `f1` the right-hand side there; the next attempt is `h_new`, within `h_max`, and after a
+    /// clipped step no shorter than the step proposed before it.
+    pub fn accept(&mut self, h: f64, clipped: bool, t_limit: f64, y1: State, f1: State, h_new: f64) {
+        self.at.advance(h, clipped, t_limit, y1);
+        self.f = f1;
+        self.h = next_step(h_new, self.h.min(self.tol.h_max), clipped);
+        self.stats.steps += 1;
+    }
 }
 
 /// The last accepted step `[t_prev, t]` of a stepper and the state at its end.
@@ -300,12 +310,19 @@ impl Ends {
         self.t = if clipped { t_limit } else { self.t + h };
         self.y = y1;
     }
+
+    /// Where `t` lies in the last step, as a fraction of it (0 at its start, 1 at its end); None
+    /// when no step has been taken (the state is `y` at every time then).
+    pub fn fraction(&self, t: f64) -> Option<f64> {
+        let h = self.t - self.t_prev;
+        (h != 0.0).then(|| (t - self.t_prev) / h)
+    }
 }
 
 /// The step to propose after an accepted one: a step shortened to land on `t_limit` says
 /// nothing against the step `h_before` proposed before it.
 #[inline]
-pub fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
+fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
     if clipped { h_new.max(h_before) } else { h_new }
 }
 

@@ -76,9 +76,7 @@ impl Stepper for Rk4 {
         }
         self.y_prev = self.core.at.y;
         self.f_prev = self.core.f;
-        self.core.at.advance(h, clipped, t_limit, y1);
-        self.core.f = f1;
-        self.core.stats.steps += 1;
+        self.core.accept(h, clipped, t_limit, y1, f1, self.core.h);
         Ok(())
     }
 

@@ -29,9 +29,7 @@
 //! needed by the next step anyway), so that a step whose end point leaves the domain of the
 //! right-hand side is rejected and retried with a smaller step.
 
-use super::{
-    Core, OdeSystem, PredictiveController, SolverError, Stepper, Tolerances, error_weights, h_min, next_step, sum_sq,
-};
+use super::{Core, OdeSystem, PredictiveController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
 use crate::model::{Jacobian, State};
 
 // ROCOE, METH = 1.
@@ -193,21 +191,16 @@ impl Stepper for Rodas4 {
                 k1 * D21 + k2 * D22 + k3 * D23 + k4 * D24 + k5 * D25,
                 k1 * D31 + k2 * D32 + k3 * D33 + k4 * D34 + k5 * D35,
             ];
-            self.core.at.advance(h, clipped, t_limit, y1);
-            self.core.f = f1;
             self.jac = j1;
-            self.core.h = next_step(h_new, self.core.h.min(self.core.tol.h_max), clipped);
-            self.core.stats.steps += 1;
+            self.core.accept(h, clipped, t_limit, y1, f1, h_new);
             return Ok(());
         }
     }
 
     fn dense(&self, t: f64) -> State {
-        let h = self.core.at.t - self.core.at.t_prev;
-        if h == 0.0 {
+        let Some(s) = self.core.at.fraction(t) else {
             return self.core.at.y;
-        }
-        let s = (t - self.core.at.t_prev) / h;
+        };
         let s1 = 1.0 - s;
         let c = &self.cont;
         c[0] * s1 + (c[1] + (c[2] + c[3] * s) * s1) * s

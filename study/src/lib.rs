@@ -21,16 +21,6 @@ pub mod stability;
 pub use measure::{Point, Traj};
 pub use scenario::StudyScenario;
 
-/// The machine the study runs on: CPU model (from /proc/cpuinfo) and logical cores.
-pub fn machine() -> String {
-    let cpu = std::fs::read_to_string("/proc/cpuinfo")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with("model name"))
-                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
-        })
-        .unwrap_or_else(|| "unknown CPU".into());
-    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(0);
-    format!("{cpu}, {cores} logical cores available, {} {}", std::env::consts::OS, std::env::consts::ARCH)
-}
+#[path = "../../benches/support/machine.rs"]
+mod machine;
+pub use machine::machine;
