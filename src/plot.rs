@@ -136,10 +136,71 @@ pub fn parameter_line(s: &Scenario) -> String {
     .join(", ")
 }
 
-type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+/// A chart of reals against reals on an [`Area`].
+pub(crate) type Chart<'a, 'b> = ChartContext<
+    'a,
+    BitMapBackend<'b>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
 
-fn e<E: std::fmt::Display>(e: E) -> String {
+pub(crate) fn e<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
+}
+
+/// A line chart on `area` in the house style: the title, the axes over `x` and `y` with their
+/// labels, a light mesh.
+pub(crate) fn line_chart<'a, 'b>(
+    area: &'a Area<'b>,
+    title: &str,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    xlabel: &str,
+    ylabel: &str,
+) -> Result<Chart<'a, 'b>, String> {
+    let mut ch = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(42)
+        .y_label_area_size(65)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(e)?;
+    ch.configure_mesh()
+        .x_desc(xlabel)
+        .y_desc(ylabel)
+        .label_style(("sans-serif", 14))
+        .axis_desc_style(("sans-serif", 15))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()
+        .map_err(e)?;
+    Ok(ch)
+}
+
+/// Draws `points` as the `i`-th line of a chart (its palette colour), under `label` in the legend
+/// when one is given; the colour.
+pub(crate) fn line(
+    ch: &mut Chart,
+    i: usize,
+    points: impl IntoIterator<Item = (f64, f64)>,
+    label: Option<String>,
+) -> Result<RGBColor, String> {
+    let col = PALETTE[i % PALETTE.len()];
+    let s = ch.draw_series(LineSeries::new(points, col.stroke_width(2))).map_err(e)?;
+    if let Some(label) = label {
+        s.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+    }
+    Ok(col)
+}
+
+/// The legend of a chart's labelled lines at `position`.
+pub(crate) fn legend<'a, 'b: 'a>(ch: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> Result<(), String> {
+    ch.configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 14))
+        .position(position)
+        .draw()
+        .map_err(e)
 }
 
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -169,30 +230,9 @@ fn panel(
 ) -> Result<(), String> {
     let (x0, x1) = range(cases.iter().flat_map(|c| c.records.iter().map(fx)));
     let (y0, y1) = range(cases.iter().flat_map(|c| c.records.iter().map(fy)));
-    let mut ch = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 20))
-        .margin(8)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(e)?;
-    ch.configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 15))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(e)?;
+    let mut ch = line_chart(area, title, (x0, x1), (y0, y1), xlabel, ylabel)?;
     for (i, c) in cases.iter().enumerate() {
-        let col = PALETTE[i % PALETTE.len()];
-        let s = ch
-            .draw_series(LineSeries::new(c.records.iter().map(|r| (fx(r), fy(r))), col.stroke_width(2)))
-            .map_err(e)?;
-        if legend {
-            s.label(c.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
-        }
+        let col = line(&mut ch, i, c.records.iter().map(|r| (fx(r), fy(r))), legend.then(|| c.label.clone()))?;
         // Mark the down-slope switches (into stick, contract, ...) on the curve.
         for ev in &c.events {
             if let EventKind::XSwitch { .. } = ev.kind
@@ -203,13 +243,7 @@ fn panel(
         }
     }
     if legend {
-        ch.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperLeft)
-            .draw()
-            .map_err(e)?;
+        self::legend(&mut ch, SeriesLabelPosition::UpperLeft)?;
     }
     Ok(())
 }

@@ -9,13 +9,9 @@
 use crate::field::history::Timeline;
 use crate::field::map::{self, Frame, Grid};
 use crate::field::{Snapshot, Units};
-use crate::plot::{PALETTE, init_fonts};
+use crate::plot::{PALETTE, e, init_fonts, legend, line, line_chart};
 use plotters::prelude::*;
 use std::path::Path;
-
-fn e<E: std::fmt::Display>(e: E) -> String {
-    e.to_string()
-}
 
 /// A time for a label: seconds, or dimensionless.
 pub struct TimeLabel {
@@ -162,37 +158,13 @@ fn profile_panel(
     let pts = lines.iter().flatten();
     let (x0, x1) = pts.clone().fold((f64::INFINITY, f64::NEG_INFINITY), |r, p| (r.0.min(p.0), r.1.max(p.0)));
     let (y0, y1) = pts.fold((0.0f64, 0.0f64), |r, p| (r.0.min(p.1), r.1.max(p.1)));
-    let pad = 0.06 * (y1 - y0).max(1e-9);
-    let mut ch = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", 19))
-        .margin(10)
-        .x_label_area_size(42)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
-        .map_err(e)?;
-    ch.configure_mesh()
-        .x_desc(xlabel)
-        .y_desc(ylabel)
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 15))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(e)?;
+    // Headroom above the lines for the legend (upper right), so that it covers none of them.
+    let span = (y1 - y0).max(1e-9);
+    let mut ch = line_chart(area, title, (x0, x1), (y0 - 0.06 * span, y1 + 0.5 * span), xlabel, ylabel)?;
     for (i, l) in lines.into_iter().enumerate() {
-        let col = PALETTE[i % PALETTE.len()];
-        ch.draw_series(LineSeries::new(l, col.stroke_width(2)))
-            .map_err(e)?
-            .label(labels[i].clone())
-            .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 20, b)], col.stroke_width(3)));
+        line(&mut ch, i, l, Some(labels[i].clone()))?;
     }
-    ch.configure_series_labels()
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 13))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(e)?;
-    Ok(())
+    legend(&mut ch, SeriesLabelPosition::UpperRight)
 }
 
 /// Along-slope (`y = 0`) profiles of depth and down-slope velocity, and cross-slope profiles
