@@ -56,80 +56,14 @@ fn ellipse(s: &Snapshot, r: f64, units: &Units, frame: &Frame) -> Vec<(f64, f64)
         .collect()
 }
 
-/// Depth contours on the plane at `times`: each time's margin (thick) and depth levels (thin)
-/// in its colour, with the release centre marked.
-pub fn contours(
-    tl: &Timeline,
-    units: &Units,
-    frame: &Frame,
-    times: &[f64],
-    label: &TimeLabel,
-    title: &str,
-    out: &Path,
-) -> Result<(), String> {
-    init_fonts()?;
-    let snaps: Vec<Snapshot> = times.iter().map(|&t| tl.snapshot(t)).collect();
-    let top = snaps.iter().map(|s| units.depth_m(s.h0())).fold(0.0, f64::max);
-    let lv = levels(top);
-    let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
-    for s in &snaps {
-        for (px, py) in ellipse(s, 1.0, units, frame) {
-            (x.0, x.1, y.0, y.1) = (x.0.min(px), x.1.max(px), y.0.min(py), y.1.max(py));
-        }
-    }
-    let pad = 0.05 * (x.1 - x.0).max(y.1 - y.0);
-    let (w, h) = (1400u32, 800u32);
-    let (x, y) = equal_aspect((x.0 - pad, x.1 + pad), (y.0 - pad, y.1 + pad), w as f64 - 110.0, h as f64 - 130.0);
-    let root = BitMapBackend::new(out, (w, h)).into_drawing_area();
-    root.fill(&WHITE).map_err(e)?;
-    let level_text: Vec<String> = lv.iter().map(|l| format!("{l} m")).collect();
-    let mut ch = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(e)?;
-    ch.configure_mesh()
-        .x_desc("x  down-slope on the plane  [m]")
-        .y_desc("y  across  [m]")
-        .label_style(("sans-serif", 15))
-        .axis_desc_style(("sans-serif", 16))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(e)?;
-    for (i, s) in snaps.iter().enumerate() {
-        let col = PALETTE[i % PALETTE.len()];
-        let h0 = units.depth_m(s.h0());
-        ch.draw_series(LineSeries::new(ellipse(s, 1.0, units, frame), col.stroke_width(3)))
-            .map_err(e)?
-            .label(format!("{}: margin, peak {:.2} m", label.show(times[i]), h0))
-            .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 24, b)], col.stroke_width(3)));
-        for l in lv.iter().filter(|l| **l < h0) {
-            ch.draw_series(LineSeries::new(ellipse(s, (1.0 - l / h0).sqrt(), units, frame), col.stroke_width(1)))
-                .map_err(e)?;
-        }
-        let c = (frame.x0 + units.x_m(s.xc()), frame.y0);
-        ch.draw_series(std::iter::once(Cross::new(c, 5, col.stroke_width(2)))).map_err(e)?;
-    }
-    ch.draw_series(std::iter::once(Circle::new((frame.x0, frame.y0), 6, BLACK.filled())))
-        .map_err(e)?
-        .label("release centre")
-        .legend(|(a, b)| Circle::new((a + 12, b), 5, BLACK.filled()));
-    ch.configure_series_labels()
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .label_font(("sans-serif", 15))
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(e)?;
-    root.draw(&Text::new(
-        format!("thin lines: depth {} (the contours are ellipses); + the centre of mass", level_text.join(", ")),
-        (90, h as i32 - 22),
-        ("sans-serif", 15).into_font().color(&BLACK),
-    ))
-    .map_err(e)?;
-    root.present().map_err(|er| format!("writing {}: {er}", out.display()))
+/// A run's field as its pictures show it: the run's trajectory, units and raster frame, how its
+/// times are labelled, and the title the pictures' titles begin with.
+pub struct Pictures<'a> {
+    pub tl: &'a Timeline,
+    pub units: &'a Units,
+    pub frame: &'a Frame,
+    pub label: TimeLabel,
+    pub title: String,
 }
 
 /// A profile's point `(coordinate, value)` of a snapshot at a position, if it is drawn there.
@@ -165,67 +99,6 @@ fn profile_panel(
         line(&mut ch, i, l, Some(labels[i].clone()))?;
     }
     legend(&mut ch, SeriesLabelPosition::UpperRight)
-}
-
-/// Along-slope (`y = 0`) profiles of depth and down-slope velocity, and cross-slope profiles
-/// (through the centre of mass) of depth and cross-slope velocity, at `times`.
-pub fn profiles(
-    tl: &Timeline,
-    units: &Units,
-    frame: &Frame,
-    times: &[f64],
-    label: &TimeLabel,
-    title: &str,
-    out: &Path,
-) -> Result<(), String> {
-    init_fonts()?;
-    let snaps: Vec<Snapshot> = times.iter().map(|&t| tl.snapshot(t)).collect();
-    let labels: Vec<String> = times.iter().map(|&t| label.show(t)).collect();
-    let root = BitMapBackend::new(out, (1500, 1000)).into_drawing_area();
-    root.fill(&WHITE).map_err(e)?;
-    let (top, rest) = root.split_vertically(45);
-    top.draw(&Text::new(title.to_string(), (20, 10), ("sans-serif", 24).into_font().color(&BLACK))).map_err(e)?;
-    let p = rest.split_evenly((2, 2));
-    let along = |s: &Snapshot| (s.xc() - s.g(), s.xc() + s.g());
-    let across = |s: &Snapshot| (-s.f(), s.f());
-    let inside_x = |s: &Snapshot, x: f64, f: &dyn Fn(f64) -> f64| {
-        let fl = s.at(x, 0.0);
-        (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x0 + units.x_m(x), f(x)))
-    };
-    profile_panel(&p[0], &snaps, &labels, "depth along the slope (y = 0)", "x  [m]", "depth  [m]", &along, &|s, x| {
-        inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h))
-    })?;
-    profile_panel(
-        &p[1],
-        &snaps,
-        &labels,
-        "down-slope velocity along the slope (y = 0)",
-        "x  [m]",
-        "u  [m/s]",
-        &along,
-        &|s, x| inside_x(s, x, &|x| units.u_m_per_s(s.velocity_extended(x, 0.0).0)),
-    )?;
-    profile_panel(
-        &p[2],
-        &snaps,
-        &labels,
-        "depth across the slope (through the centre of mass)",
-        "y  [m]",
-        "depth  [m]",
-        &across,
-        &|s, y| Some((frame.y0 + units.y_m(y), units.depth_m(s.at(s.xc(), y).h))),
-    )?;
-    profile_panel(
-        &p[3],
-        &snaps,
-        &labels,
-        "cross-slope velocity across the slope (through the centre of mass)",
-        "y  [m]",
-        "v  [m/s]",
-        &across,
-        &|s, y| Some((frame.y0 + units.y_m(y), units.v_m_per_s(s.velocity_extended(s.xc(), y).1))),
-    )?;
-    root.present().map_err(|er| format!("writing {}: {er}", out.display()))
 }
 
 /// Draws `values` of `grid` (row by row from the top) as colours into the chart area of `area`
@@ -364,38 +237,167 @@ pub fn raster_png(
     root.present().map_err(|er| format!("writing {}: {er}", out.display()))
 }
 
-/// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
-/// colour scale (0 to the release height) for all frames.
-#[allow(clippy::too_many_arguments)]
-pub fn depth_gif(
-    tl: &Timeline,
-    units: &Units,
-    frame: &Frame,
-    grid: &Grid,
-    frames: usize,
-    label: &TimeLabel,
-    title: &str,
-    out: &Path,
-) -> Result<(), String> {
-    init_fonts()?;
-    let (t0, t1) = tl.span();
-    let top = units.depth_m(1.0);
-    let colour = viridis(0.0, top);
-    let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
-    for k in 0..frames.max(1) {
-        let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
-        let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
-        root.fill(&WHITE).map_err(e)?;
-        raster_panel(
-            &root,
-            grid,
-            &maps.depth,
-            (0.0, top),
-            &colour,
-            &format!("{title}   {}", label.show(t)),
-            "depth  [m]",
-        )?;
-        root.present().map_err(|er| format!("writing {}: {er}", out.display()))?;
+impl Pictures<'_> {
+    /// The snapshots at `times`, with the fonts ready for a picture of them.
+    fn snapshots(&self, times: &[f64]) -> Result<Vec<Snapshot>, String> {
+        init_fonts()?;
+        Ok(times.iter().map(|&t| self.tl.snapshot(t)).collect())
     }
-    Ok(())
+
+    /// Depth contours on the plane at `times`: each time's margin (thick) and depth levels (thin)
+    /// in its colour, with the release centre marked.
+    pub fn contours(&self, times: &[f64], out: &Path) -> Result<(), String> {
+        let Pictures { units, frame, label, .. } = self;
+        let title = format!("{}: depth contours on the plane", self.title);
+        let snaps = self.snapshots(times)?;
+        let top = snaps.iter().map(|s| units.depth_m(s.h0())).fold(0.0, f64::max);
+        let lv = levels(top);
+        let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
+        for s in &snaps {
+            for (px, py) in ellipse(s, 1.0, units, frame) {
+                (x.0, x.1, y.0, y.1) = (x.0.min(px), x.1.max(px), y.0.min(py), y.1.max(py));
+            }
+        }
+        let pad = 0.05 * (x.1 - x.0).max(y.1 - y.0);
+        let (w, h) = (1400u32, 800u32);
+        let (x, y) = equal_aspect((x.0 - pad, x.1 + pad), (y.0 - pad, y.1 + pad), w as f64 - 110.0, h as f64 - 130.0);
+        let root = BitMapBackend::new(out, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let level_text: Vec<String> = lv.iter().map(|l| format!("{l} m")).collect();
+        let mut ch = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 24))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(65)
+            .build_cartesian_2d(x.0..x.1, y.0..y.1)
+            .map_err(e)?;
+        ch.configure_mesh()
+            .x_desc("x  down-slope on the plane  [m]")
+            .y_desc("y  across  [m]")
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 16))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()
+            .map_err(e)?;
+        for (i, s) in snaps.iter().enumerate() {
+            let col = PALETTE[i % PALETTE.len()];
+            let h0 = units.depth_m(s.h0());
+            ch.draw_series(LineSeries::new(ellipse(s, 1.0, units, frame), col.stroke_width(3)))
+                .map_err(e)?
+                .label(format!("{}: margin, peak {:.2} m", label.show(times[i]), h0))
+                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 24, b)], col.stroke_width(3)));
+            for l in lv.iter().filter(|l| **l < h0) {
+                ch.draw_series(LineSeries::new(ellipse(s, (1.0 - l / h0).sqrt(), units, frame), col.stroke_width(1)))
+                    .map_err(e)?;
+            }
+            let c = (frame.x0 + units.x_m(s.xc()), frame.y0);
+            ch.draw_series(std::iter::once(Cross::new(c, 5, col.stroke_width(2)))).map_err(e)?;
+        }
+        ch.draw_series(std::iter::once(Circle::new((frame.x0, frame.y0), 6, BLACK.filled())))
+            .map_err(e)?
+            .label("release centre")
+            .legend(|(a, b)| Circle::new((a + 12, b), 5, BLACK.filled()));
+        ch.configure_series_labels()
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 15))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(e)?;
+        root.draw(&Text::new(
+            format!("thin lines: depth {} (the contours are ellipses); + the centre of mass", level_text.join(", ")),
+            (90, h as i32 - 22),
+            ("sans-serif", 15).into_font().color(&BLACK),
+        ))
+        .map_err(e)?;
+        root.present().map_err(|er| format!("writing {}: {er}", out.display()))
+    }
+
+    /// Along-slope (`y = 0`) profiles of depth and down-slope velocity, and cross-slope profiles
+    /// (through the centre of mass) of depth and cross-slope velocity, at `times`.
+    pub fn profiles(&self, times: &[f64], out: &Path) -> Result<(), String> {
+        let Pictures { units, frame, label, .. } = self;
+        let title = format!("{}: profiles", self.title);
+        let snaps = self.snapshots(times)?;
+        let labels: Vec<String> = times.iter().map(|&t| label.show(t)).collect();
+        let root = BitMapBackend::new(out, (1500, 1000)).into_drawing_area();
+        root.fill(&WHITE).map_err(e)?;
+        let (top, rest) = root.split_vertically(45);
+        top.draw(&Text::new(title.to_string(), (20, 10), ("sans-serif", 24).into_font().color(&BLACK))).map_err(e)?;
+        let p = rest.split_evenly((2, 2));
+        let along = |s: &Snapshot| (s.xc() - s.g(), s.xc() + s.g());
+        let across = |s: &Snapshot| (-s.f(), s.f());
+        let inside_x = |s: &Snapshot, x: f64, f: &dyn Fn(f64) -> f64| {
+            let fl = s.at(x, 0.0);
+            (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x0 + units.x_m(x), f(x)))
+        };
+        profile_panel(
+            &p[0],
+            &snaps,
+            &labels,
+            "depth along the slope (y = 0)",
+            "x  [m]",
+            "depth  [m]",
+            &along,
+            &|s, x| inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h)),
+        )?;
+        profile_panel(
+            &p[1],
+            &snaps,
+            &labels,
+            "down-slope velocity along the slope (y = 0)",
+            "x  [m]",
+            "u  [m/s]",
+            &along,
+            &|s, x| inside_x(s, x, &|x| units.u_m_per_s(s.velocity_extended(x, 0.0).0)),
+        )?;
+        profile_panel(
+            &p[2],
+            &snaps,
+            &labels,
+            "depth across the slope (through the centre of mass)",
+            "y  [m]",
+            "depth  [m]",
+            &across,
+            &|s, y| Some((frame.y0 + units.y_m(y), units.depth_m(s.at(s.xc(), y).h))),
+        )?;
+        profile_panel(
+            &p[3],
+            &snaps,
+            &labels,
+            "cross-slope velocity across the slope (through the centre of mass)",
+            "y  [m]",
+            "v  [m/s]",
+            &across,
+            &|s, y| Some((frame.y0 + units.y_m(y), units.v_m_per_s(s.velocity_extended(s.xc(), y).1))),
+        )?;
+        root.present().map_err(|er| format!("writing {}: {er}", out.display()))
+    }
+
+    /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
+    /// colour scale (0 to the release height) for all frames.
+    pub fn depth_gif(&self, grid: &Grid, frames: usize, out: &Path) -> Result<(), String> {
+        let Pictures { tl, units, frame, label, title } = self;
+        init_fonts()?;
+        let (t0, t1) = tl.span();
+        let top = units.depth_m(1.0);
+        let colour = viridis(0.0, top);
+        let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
+        for k in 0..frames.max(1) {
+            let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
+            let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
+            root.fill(&WHITE).map_err(e)?;
+            raster_panel(
+                &root,
+                grid,
+                &maps.depth,
+                (0.0, top),
+                &colour,
+                &format!("{title}   {}", label.show(t)),
+                "depth  [m]",
+            )?;
+            root.present().map_err(|er| format!("writing {}: {er}", out.display()))?;
+        }
+        Ok(())
+    }
 }

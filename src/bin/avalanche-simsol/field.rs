@@ -9,7 +9,7 @@ use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
-use avalanche_simsol::plot_field::{self, TimeLabel};
+use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
 use avalanche_simsol::raster::Raster;
 use avalanche_simsol::runner::output_times;
 use avalanche_simsol::scenario::{FieldKey, Form, Length, Scenario};
@@ -512,29 +512,14 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     write("peak_speed.asc".into(), peaks.speed.clone())?;
     write("peak_pressure.asc".into(), peaks.pressure.clone())?;
     if !args.no_plots {
-        let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
-        let u = &run.units;
+        let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
+        let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
+        let title = &pictures.title;
         let png = |n: &str| dir.join(n);
-        plot_field::contours(
-            &run.tl,
-            u,
-            &run.frame,
-            &times,
-            &label,
-            &format!("{title}: depth contours on the plane"),
-            &png("depth_contours.png"),
-        )?;
-        plot_field::profiles(
-            &run.tl,
-            u,
-            &run.frame,
-            &times,
-            &label,
-            &format!("{title}: profiles"),
-            &png("profiles.png"),
-        )?;
+        pictures.contours(&times, &png("depth_contours.png"))?;
+        pictures.profiles(&times, &png("profiles.png"))?;
         let maps = [
             ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
             ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
@@ -554,16 +539,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
             ymax: grid.yll + grid.nrows as f64 * grid.cell,
         };
         let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
-        plot_field::depth_gif(
-            &run.tl,
-            u,
-            &run.frame,
-            &gif_grid,
-            args.frames as usize,
-            &label,
-            &title,
-            &png("depth.gif"),
-        )?;
+        pictures.depth_gif(&gif_grid, args.frames as usize, &png("depth.gif"))?;
         for n in
             ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"]
         {
