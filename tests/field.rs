@@ -182,6 +182,108 @@ fn the_volume_through_a_section_is_the_pile_once_it_has_passed_and_the_cap_beyon
     assert!((sec.total - (FRAC_PI_2 - downstream(0.5))).abs() < 1e-8, "{}", sec.total);
 }
 
+/// The flux through the section `x = xs` at `t` from the field itself: `∫ h u dy` along the
+/// footprint's chord by Gauss–Legendre (exact: the integrand is quadratic in `y`).
+fn flux_across(tl: &Timeline, xs: f64, t: f64, nodes: &[(f64, f64)]) -> f64 {
+    let y = tl.state(t);
+    let nu = (xs - y[XC]) / y[G];
+    if nu.abs() >= 1.0 {
+        return 0.0;
+    }
+    let (half, snap) = (y[F] * (1.0 - nu * nu).sqrt(), Snapshot::new(&y));
+    nodes
+        .iter()
+        .map(|&(z, w)| {
+            let f = snap.at(xs, half * z);
+            w * half * f.h * f.u
+        })
+        .sum()
+}
+
+/// `∫_a^b q dt` split at the run's piece boundaries (where the dense output is smooth), each piece
+/// in 8 equal parts of 8 Gauss nodes; an end that is a root of the coverage (`root_a`, `root_b`),
+/// where `q` behaves like a 3/2 power, is smoothed by `t = t_root ± L τ²` over its piece.
+fn time_integral(tl: &Timeline, q: &dyn Fn(f64) -> f64, a: f64, b: f64, root_a: bool, root_b: bool) -> f64 {
+    let nodes = gauss(8);
+    let mut cuts = vec![a];
+    cuts.extend(tl.trajectory().pieces.iter().map(|p| p.t1).filter(|&t| t > a && t < b));
+    cuts.push(b);
+    let parts = 8;
+    let mut sum = 0.0;
+    for (k, w) in cuts.windows(2).enumerate() {
+        let (l, r) = (w[0], w[1]);
+        let len = r - l;
+        let (from_l, from_r) = (root_a && k == 0, root_b && k + 2 == cuts.len());
+        // t(τ) and dt/dτ for τ in [0, 1]: a root at the left end, at the right end, at both
+        // (split in the middle), or at neither.
+        let map = |tau: f64| -> (f64, f64) {
+            if from_l && from_r {
+                if tau < 0.5 {
+                    (l + 2.0 * len * tau * tau, 4.0 * len * tau)
+                } else {
+                    let s = 1.0 - tau;
+                    (r - 2.0 * len * s * s, 4.0 * len * s)
+                }
+            } else if from_l {
+                (l + len * tau * tau, 2.0 * len * tau)
+            } else if from_r {
+                (r - len * (1.0 - tau) * (1.0 - tau), 2.0 * len * (1.0 - tau))
+            } else {
+                (l + len * tau, len)
+            }
+        };
+        for j in 0..parts {
+            let (t0, t1) = (j as f64 / parts as f64, (j + 1) as f64 / parts as f64);
+            for &(z, wt) in &nodes {
+                let (t, dt) = map(t0 + (t1 - t0) * 0.5 * (z + 1.0));
+                sum += 0.5 * (t1 - t0) * wt * q(t) * dt;
+            }
+        }
+    }
+    sum
+}
+
+#[test]
+fn the_volume_passed_is_the_time_integral_of_the_flux_of_the_field_across_the_section() {
+    let tight = Options {
+        method: Method::Dop853,
+        tol: Tolerances { rtol: 1e-12, atol: 1e-14, h_fixed: 1e-2, h_max: f64::INFINITY },
+        ..Options::default()
+    };
+    let nodes = gauss(4);
+    // With tight tolerances the dense output moves at the state's own rates (ẋ_c = u_c, ġ = g')
+    // to far below the check; at the default ones the two differ by the solver's tolerance.
+    for (name, sections, options, tol) in [
+        ("physical_dam.toml", vec![0.75, 2.0, 4.0, 8.0, 16.0], Some(tight), 1e-11),
+        ("fig04_eps_xy_1.toml", vec![0.3, 2.0, 4.0], Some(tight), 1e-11),
+        ("fig04_eps_xy_1.toml", vec![0.3, 2.0], None, 5e-9),
+    ] {
+        let mut s = example(name);
+        if let Some(o) = options {
+            s.options = o;
+        }
+        let (_, tl) = record(&s);
+        let scan = Scan::new(&tl, 1.0).unwrap();
+        let mut work = Work::default();
+        let (t_start, t_end) = tl.span();
+        for xs in sections {
+            let sec = SectionHistory::new(&scan, xs, &mut work);
+            let first = sec.first.unwrap();
+            let q = |t: f64| flux_across(&tl, xs, t, &nodes);
+            let from_root = first > t_start;
+            let (end, end_root) = sec.last.map_or((t_end, false), |l| (l, true));
+            let whole = time_integral(&tl, &q, first, end, from_root, end_root);
+            assert!((sec.total - whole).abs() < tol, "{name} x_s = {xs}: total {} vs the integral {whole}", sec.total);
+            for k in 1..10 {
+                let t = first + (end - first) * k as f64 / 10.0;
+                let want = time_integral(&tl, &q, first, t, from_root, false);
+                let got = sec.volume(&tl, t);
+                assert!((got - want).abs() < tol, "{name} x_s = {xs}, t = {t}: volume {got} vs the integral {want}");
+            }
+        }
+    }
+}
+
 /// The maximum over the run of `f(state)` by brute force: 20 000 equal steps of the dense
 /// output, then golden sections around the best.
 fn brute_max(tl: &Timeline, f: &dyn Fn(&State) -> f64) -> f64 {

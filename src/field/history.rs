@@ -229,9 +229,9 @@ impl<'a> Scan<'a> {
         self.eps_xy
     }
 
-    /// The history of point `(x, y)` (dimensionless); its covered intervals are left in
-    /// `work.intervals`.
-    pub fn analyse(&self, x: f64, y: f64, work: &mut Work) -> PointHistory {
+    /// When point `(x, y)` (dimensionless) is covered: its arrival, passage end and passages,
+    /// without its peaks; its covered intervals are left in `work.intervals`.
+    pub fn crossings(&self, x: f64, y: f64, work: &mut Work) -> PointHistory {
         self.intervals(x, y, work);
         let mut out = PointHistory {
             arrival: work.intervals.first().map(|iv| iv.a),
@@ -242,6 +242,13 @@ impl<'a> Scan<'a> {
             out.covered_at_end = !last.b_root;
             out.passage_end = last.b_root.then_some(last.b);
         }
+        out
+    }
+
+    /// The history of point `(x, y)` (dimensionless); its covered intervals are left in
+    /// `work.intervals`.
+    pub fn analyse(&self, x: f64, y: f64, work: &mut Work) -> PointHistory {
+        let mut out = self.crossings(x, y, work);
         let tl = self.timeline;
         let eps_xy = self.eps_xy;
         let depth = |t: f64| tl.snapshot(t).depth_extended(x, y);

@@ -4,15 +4,16 @@
 //! crosses it.
 //!
 //! Material spans the section exactly while the point `(x_s, 0)` is covered, so the crossing times
-//! are that point's arrival and passage end ([`super::history`]). The volume is integrated over
-//! each covered interval, split at the run's samples (every piece boundary among them), by
-//! 8-point Gauss–Legendre on the dense output; next to a located root the flux behaves like
-//! `(t − t_root)^{3/2}`, and the substitution `t = t_root + (t₁ − t_root) τ²` makes it smooth, so
-//! the integral converges to rounding there too.
+//! are that point's arrival and passage end ([`super::history`]).
+//!
+//! The volume passed is the volume now downstream of the section less the volume downstream at
+//! the start: the field conserves mass, and the volume downstream of `ν_s`, the cap of the
+//! paraboloid `∫_{ν_s}^1 (4/3)(1 − ν²)^{3/2} dν = acos(ν_s)/2 − ν_s (5 − 2ν_s²) sqrt(1 − ν_s²)/6`,
+//! changes at the rate `Q` (with `ẋ_c = u_c`, `ġ = g'`). So the volume passed at any time costs
+//! one state, is exact to rounding for that state, and is the whole pile π/2 once it has passed.
 
 use super::Snapshot;
-use super::history::{Interval, PointHistory, Scan, Timeline, Work};
-use std::sync::OnceLock;
+use super::history::{PointHistory, Scan, Timeline, Work};
 
 impl Snapshot {
     /// The flux `Q` through the section `x = x_s` (dimensionless): `(4/3) H0 f (1 − ν²)^{3/2} u(ν)`
@@ -23,20 +24,15 @@ impl Snapshot {
         let w = 1.0 - nu * nu;
         if w > 0.0 { 4.0 / 3.0 * self.inv_g * w * w.sqrt() * (self.uc + self.gd * nu) } else { 0.0 }
     }
-}
 
-/// One stretch `[l, r]` of time inside one sample interval and one covered interval.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Segment {
-    l: f64,
-    r: f64,
-    /// `l` (or `r`) is a located root of the coverage: the flux vanishes there like a 3/2 power.
-    l_root: bool,
-    r_root: bool,
-    /// The volume passed before `l`.
-    before: f64,
-    /// The volume passed over the segment.
-    volume: f64,
+    /// The volume of the pile downstream of the section `x = x_s` (dimensionless):
+    /// `acos(ν)/2 − ν (5 − 2ν²) sqrt(1 − ν²)/6`, from π/2 (the section behind the pile) to 0 (ahead
+    /// of it).
+    #[inline]
+    pub fn volume_downstream(&self, xs: f64) -> f64 {
+        let nu = ((xs - self.xc) * self.inv_g).clamp(-1.0, 1.0);
+        0.5 * nu.acos() - nu * (5.0 - 2.0 * nu * nu) * (1.0 - nu * nu).sqrt() / 6.0
+    }
 }
 
 /// What passes through one section over a run.
@@ -52,92 +48,24 @@ pub struct SectionHistory {
     pub covered_at_end: bool,
     /// The volume passed over the whole run.
     pub total: f64,
-    segments: Vec<Segment>,
-}
-
-/// Gauss–Legendre nodes per segment: exact to degree 15, far beyond the flux's variation over
-/// a segment (the pile moves by at most 2 % of its size over one).
-const N: usize = 8;
-
-/// [`N`]-point Gauss–Legendre nodes and weights on [0, 1] (Newton on the Legendre polynomial).
-fn gauss() -> &'static [(f64, f64); N] {
-    static NODES: OnceLock<[(f64, f64); N]> = OnceLock::new();
-    NODES.get_or_init(|| {
-        let mut out = [(0.0, 0.0); N];
-        for (i, slot) in out.iter_mut().enumerate() {
-            let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (N as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=N {
-                    let k = k as f64;
-                    (p0, p1) = (p1, ((2.0 * k - 1.0) * x * p1 - (k - 1.0) * p0) / k);
-                }
-                dp = N as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            *slot = (0.5 * (1.0 - x), 1.0 / ((1.0 - x * x) * dp * dp));
-        }
-        out
-    })
-}
-
-/// `∫_a^b q dt`, with the 3/2-power root at `a` (`root_at_a`) or at `b` smoothed away.
-fn integrate(q: &impl Fn(f64) -> f64, a: f64, b: f64, root_at_a: bool, root_at_b: bool) -> f64 {
-    let nodes = gauss();
-    let len = b - a;
-    if len == 0.0 {
-        return 0.0;
-    }
-    if root_at_a && root_at_b {
-        let m = 0.5 * (a + b);
-        return integrate(q, a, m, true, false) + integrate(q, m, b, false, true);
-    }
-    let mut sum = 0.0;
-    for &(x, w) in nodes {
-        sum += if root_at_a {
-            w * 2.0 * x * q(a + len * x * x)
-        } else if root_at_b {
-            w * 2.0 * x * q(b - len * x * x)
-        } else {
-            w * q(a + len * x)
-        };
-    }
-    sum * len
+    /// The volume downstream of the section at the start of the run.
+    downstream_at_start: f64,
 }
 
 impl SectionHistory {
     /// The history of the section `x = xs` (dimensionless) over the scanned run.
     pub fn new(scan: &Scan, xs: f64, work: &mut Work) -> Self {
-        let point: PointHistory = scan.analyse(xs, 0.0, work);
-        let t = scan.times();
+        let point: PointHistory = scan.crossings(xs, 0.0, work);
         let tl = scan.timeline();
-        let q = |time: f64| tl.snapshot(time).section_flux(xs);
-        let mut segments = Vec::new();
-        let mut passed = 0.0;
-        for iv in &work.intervals {
-            let Interval { a, b, a_root, b_root, first, last } = *iv;
-            let mut cuts = vec![(a, a_root)];
-            cuts.extend(t[first..last].iter().filter(|&&ti| ti > a && ti < b).map(|&ti| (ti, false)));
-            cuts.push((b, b_root));
-            for w in cuts.windows(2) {
-                let ((l, l_root), (r, r_root)) = (w[0], w[1]);
-                let volume = integrate(&q, l, r, l_root, r_root);
-                segments.push(Segment { l, r, l_root, r_root, before: passed, volume });
-                passed += volume;
-            }
-        }
+        let (t0, t1) = tl.span();
+        let downstream_at_start = tl.snapshot(t0).volume_downstream(xs);
         SectionHistory {
             x: xs,
             first: point.arrival,
             last: point.passage_end,
             covered_at_end: point.covered_at_end,
-            total: passed,
-            segments,
+            total: tl.snapshot(t1).volume_downstream(xs) - downstream_at_start,
+            downstream_at_start,
         }
     }
 
@@ -148,35 +76,29 @@ impl SectionHistory {
 
     /// The volume passed from the start to `t` (dimensionless).
     pub fn volume(&self, timeline: &Timeline, t: f64) -> f64 {
-        let i = self.segments.partition_point(|s| s.r < t);
-        let Some(s) = self.segments.get(i) else {
-            return self.total;
-        };
-        if t <= s.l {
-            return s.before;
-        }
-        let q = |time: f64| timeline.snapshot(time).section_flux(self.x);
-        if s.r_root {
-            s.before + s.volume - integrate(&q, t, s.r, false, true)
-        } else {
-            s.before + integrate(&q, s.l, t, s.l_root, false)
-        }
+        timeline.snapshot(t).volume_downstream(self.x) - self.downstream_at_start
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::State;
 
     #[test]
-    fn gauss_legendre_integrates_polynomials_to_degree_15_and_the_substitution_a_three_halves_power() {
-        let p = |t: f64| 3.0 * t.powi(15) - t.powi(7) + 2.0;
-        let exact = 3.0 / 16.0 - 1.0 / 8.0 + 2.0;
-        assert!((integrate(&p, 0.0, 1.0, false, false) - exact).abs() < 1e-14);
-        let s = |t: f64| (t - 1.0).max(0.0).powf(1.5);
-        let exact = 2.0 / 5.0 * 2f64.powf(2.5);
-        assert!((integrate(&s, 1.0, 3.0, true, false) - exact).abs() < 1e-13);
-        let s = |t: f64| (3.0 - t).max(0.0).powf(1.5);
-        assert!((integrate(&s, 1.0, 3.0, false, true) - exact).abs() < 1e-13);
+    fn the_downstream_volume_is_the_whole_pile_behind_it_none_ahead_and_changes_at_the_flux() {
+        let y = State::from_column_slice(&[0.5, 0.3, 2.0, 0.1, 1.5, 0.05]);
+        let s = Snapshot::new(&y);
+        assert_eq!(s.volume_downstream(-1.5), std::f64::consts::FRAC_PI_2);
+        assert_eq!(s.volume_downstream(2.5), 0.0);
+        assert!((s.volume_downstream(0.5) - std::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        // d/dt at fixed x_s with ẋ_c = u_c, ġ = g' (central differences of the state's motion).
+        let d = 1e-6;
+        let moved =
+            |e: f64| Snapshot::new(&State::from_column_slice(&[0.5 + 0.3 * e, 0.3, 2.0 + 0.1 * e, 0.1, 1.5, 0.05]));
+        for xs in [-1.2, 0.0, 0.9, 2.3] {
+            let rate = (moved(d).volume_downstream(xs) - moved(-d).volume_downstream(xs)) / (2.0 * d);
+            assert!((rate - s.section_flux(xs)).abs() < 1e-9, "x_s = {xs}: {rate} vs {}", s.section_flux(xs));
+        }
     }
 }
