@@ -8,7 +8,9 @@ use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
 /// The pieces of a run from its start to its end, in time order, and its events.
 #[derive(Debug, Clone)]
 pub struct Trajectory {
-    pub pieces: Vec<Piece>,
+    pieces: Vec<Piece>,
+    /// Each piece's end time, packed, so that finding a time's piece touches one piece only.
+    ends: Vec<f64>,
     pub events: Vec<Event>,
 }
 
@@ -22,7 +24,13 @@ impl Trajectory {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
             pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left).map_err(|e| e.of_whole_run(budget))?);
         }
-        Ok(Trajectory { pieces, events })
+        let ends = pieces.iter().map(|p| p.t1).collect();
+        Ok(Trajectory { pieces, ends, events })
+    }
+
+    /// The pieces, in time order.
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces
     }
 
     /// The start and end time.
@@ -32,7 +40,7 @@ impl Trajectory {
 
     /// The piece that holds time `t` (the first or last piece outside the span).
     pub fn piece_at(&self, t: f64) -> &Piece {
-        let i = self.pieces.partition_point(|p| p.t1 < t).min(self.pieces.len().saturating_sub(1));
+        let i = self.ends.partition_point(|&t1| t1 < t).min(self.pieces.len().saturating_sub(1));
         &self.pieces[i]
     }
 
@@ -64,7 +72,7 @@ mod tests {
             let mut b = a;
             let tr = Trajectory::record(&mut a, t_end, &Budget::default()).unwrap();
             assert_eq!(tr.span(), (0.0, t_end));
-            for w in tr.pieces.windows(2) {
+            for w in tr.pieces().windows(2) {
                 assert_eq!(w[0].t1, w[1].t0, "{method}: pieces tile the run");
             }
             assert!(tr.events.iter().any(|e| matches!(e.kind, crate::simulation::EventKind::XSwitch { .. })));
@@ -80,7 +88,7 @@ mod tests {
     fn a_pile_at_rest_is_one_constant_piece() {
         let (mut s, t_end) = sim("dopri5", 20.0);
         let tr = Trajectory::record(&mut s, t_end, &Budget::default()).unwrap();
-        assert_eq!(tr.pieces.len(), 1);
+        assert_eq!(tr.pieces().len(), 1);
         assert_eq!(tr.state(3.0), State::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0));
     }
 }

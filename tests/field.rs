@@ -206,7 +206,7 @@ fn flux_across(tl: &Timeline, xs: f64, t: f64, nodes: &[(f64, f64)]) -> f64 {
 fn time_integral(tl: &Timeline, q: &dyn Fn(f64) -> f64, a: f64, b: f64, root_a: bool, root_b: bool) -> f64 {
     let nodes = gauss(8);
     let mut cuts = vec![a];
-    cuts.extend(tl.trajectory().pieces.iter().map(|p| p.t1).filter(|&t| t > a && t < b));
+    cuts.extend(tl.trajectory().pieces().iter().map(|p| p.t1).filter(|&t| t > a && t < b));
     cuts.push(b);
     let parts = 8;
     let mut sum = 0.0;

@@ -36,8 +36,6 @@ const PEAK_TOL: f64 = 1e-7;
 #[derive(Debug, Clone)]
 pub struct Timeline {
     traj: Trajectory,
-    /// Each piece's end time, packed, so that finding a time's piece touches one piece only.
-    ends: Vec<f64>,
     y0: State,
     t_end: f64,
 }
@@ -48,19 +46,12 @@ impl Timeline {
         let y0 = *sim.state();
         let t_start = sim.t();
         let traj = Trajectory::record(sim, t_end, budget)?;
-        let ends = traj.pieces.iter().map(|p| p.t1).collect();
-        Ok(Timeline { traj, ends, y0, t_end: t_end.max(t_start) })
+        Ok(Timeline { traj, y0, t_end: t_end.max(t_start) })
     }
 
-    /// The state at `t` (clamped to the run), as [`Trajectory::state`] gives it.
+    /// The state at `t` (clamped to the run).
     pub fn state(&self, t: f64) -> State {
-        let n = self.ends.len();
-        if n == 0 {
-            return self.y0;
-        }
-        let i = self.ends.partition_point(|&t1| t1 < t).min(n - 1);
-        let p = &self.traj.pieces[i];
-        p.state(t.clamp(self.traj.pieces[0].t0, self.ends[n - 1]))
+        if self.traj.pieces().is_empty() { self.y0 } else { self.traj.state(t) }
     }
 
     /// The field at `t`.
@@ -70,7 +61,7 @@ impl Timeline {
 
     /// Start and end time.
     pub fn span(&self) -> (f64, f64) {
-        if self.traj.pieces.is_empty() { (self.t_end, self.t_end) } else { self.traj.span() }
+        if self.traj.pieces().is_empty() { (self.t_end, self.t_end) } else { self.traj.span() }
     }
 
     /// The run's events.
@@ -168,7 +159,7 @@ impl<'a> Scan<'a> {
     /// velocity in the speed.
     pub fn new(timeline: &'a Timeline, eps_xy: f64) -> Result<Self, FieldError> {
         let mut t: Vec<f64> = Vec::new();
-        let pieces = &timeline.traj.pieces;
+        let pieces = timeline.traj.pieces();
         if pieces.is_empty() {
             t.push(timeline.t_end);
         }
