@@ -9,8 +9,14 @@ use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
 #[derive(Debug, Clone)]
 pub struct Trajectory {
     pieces: Vec<Piece>,
-    /// Each piece's end time, packed, so that finding a time's piece touches one piece only.
+    /// Each piece's end time, packed.
     ends: Vec<f64>,
+    /// The index that finds a time's piece in a step or two: the span cut into `first.len() - 1`
+    /// buckets of equal length, and `first[b]` the first piece that ends in bucket `b` or later.
+    first: Vec<usize>,
+    /// The start time, and buckets per unit of time.
+    start: f64,
+    per_time: f64,
     pub events: Vec<Event>,
 }
 
@@ -24,8 +30,21 @@ impl Trajectory {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
             pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left).map_err(|e| e.of_whole_run(budget))?);
         }
-        let ends = pieces.iter().map(|p| p.t1).collect();
-        Ok(Trajectory { pieces, ends, events })
+        let ends: Vec<f64> = pieces.iter().map(|p| p.t1).collect();
+        let start = pieces.first().map_or(0.0, |p| p.t0);
+        let buckets = pieces.len().max(1);
+        let len = ends.last().map_or(0.0, |&t1| t1 - start);
+        let per_time = if len > 0.0 { buckets as f64 / len } else { 0.0 };
+        let mut tr = Trajectory { pieces, ends, first: Vec::new(), start, per_time, events };
+        tr.first = (0..=buckets).map(|b| tr.ends.partition_point(|&t1| tr.bucket(t1, buckets) < b)).collect();
+        Ok(tr)
+    }
+
+    /// The bucket of time `t` among `buckets`. It does not decrease with `t` (a time before the
+    /// start or NaN is in the first, one past the end in the last), so a piece that ends in an
+    /// earlier bucket than `t` ends before `t`, and one that ends in a later bucket ends after it.
+    fn bucket(&self, t: f64, buckets: usize) -> usize {
+        (((t - self.start) * self.per_time) as usize).min(buckets - 1)
     }
 
     /// The pieces, in time order.
@@ -35,13 +54,16 @@ impl Trajectory {
 
     /// The start and end time.
     pub fn span(&self) -> (f64, f64) {
-        (self.pieces.first().map_or(0.0, |p| p.t0), self.pieces.last().map_or(0.0, |p| p.t1))
+        (self.start, self.ends.last().copied().unwrap_or(0.0))
     }
 
-    /// The piece that holds time `t` (the first or last piece outside the span).
+    /// The piece that holds time `t`: the first that ends at or after `t` (the first or last
+    /// piece outside the span).
     pub fn piece_at(&self, t: f64) -> &Piece {
-        let i = self.ends.partition_point(|&t1| t1 < t).min(self.pieces.len().saturating_sub(1));
-        &self.pieces[i]
+        let b = self.bucket(t, self.first.len() - 1);
+        let (lo, hi) = (self.first[b], self.first[b + 1]);
+        let i = lo + self.ends[lo..hi].partition_point(|&t1| t1 < t);
+        &self.pieces[i.min(self.pieces.len().saturating_sub(1))]
     }
 
     /// The state at time `t` (clamped to the span).
@@ -80,6 +102,24 @@ mod tests {
                 let t = k as f64 * 0.01;
                 b.advance_to(t).unwrap();
                 assert_eq!(tr.state(t), *b.state(), "{method} at t = {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_index_finds_the_first_piece_that_ends_at_or_after_a_time() {
+        for (method, zeta) in [("dopri5", 40.0), ("rodas4", 40.0), ("rk4", 40.0), ("dopri5", 20.0)] {
+            let (mut s, t_end) = sim(method, zeta);
+            let tr = Trajectory::record(&mut s, t_end, &Budget::default()).unwrap();
+            let last = tr.pieces().len() - 1;
+            let by_search = |t: f64| tr.pieces().partition_point(|p| p.t1 < t).min(last);
+            let mut times = vec![f64::NAN, f64::NEG_INFINITY, f64::INFINITY, -1.0, 0.0, t_end, 2.0 * t_end];
+            for p in tr.pieces() {
+                times.extend([p.t0, p.t1, p.t1.next_down(), p.t1.next_up(), 0.5 * (p.t0 + p.t1)]);
+            }
+            times.extend((0..=1000).map(|k| t_end * k as f64 / 1000.0));
+            for t in times {
+                assert!(std::ptr::eq(tr.piece_at(t), &tr.pieces()[by_search(t)]), "{method}, zeta {zeta}: t = {t}");
             }
         }
     }
