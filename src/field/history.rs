@@ -158,15 +158,13 @@ impl<'a> Scan<'a> {
     /// Samples `timeline` (see the module note); `eps_xy = L_y/L_x` weighs the cross-slope
     /// velocity in the speed.
     pub fn new(timeline: &'a Timeline, eps_xy: f64) -> Result<Self, FieldError> {
-        let mut t: Vec<f64> = Vec::new();
+        // Each sample's state comes from the piece it is taken in, the piece that holds its time.
         let pieces = timeline.traj.pieces();
-        if pieces.is_empty() {
-            t.push(timeline.t_end);
-        }
+        let (mut t, mut snap) = match pieces.first() {
+            Some(p) => (vec![p.t0], vec![Snapshot::new(&p.state(p.t0))]),
+            None => (vec![timeline.t_end], vec![Snapshot::new(&timeline.y0)]),
+        };
         for p in pieces {
-            if t.is_empty() {
-                t.push(p.t0);
-            }
             let len = p.t1 - p.t0;
             if !(len > 0.0) {
                 continue;
@@ -180,11 +178,13 @@ impl<'a> Scan<'a> {
             }
             let n = n as usize;
             for j in 1..n {
-                t.push(p.t0 + len * j as f64 / n as f64);
+                let tj = p.t0 + len * j as f64 / n as f64;
+                t.push(tj);
+                snap.push(Snapshot::new(&p.state(tj)));
             }
             t.push(p.t1);
+            snap.push(Snapshot::new(&y1));
         }
-        let snap: Vec<Snapshot> = t.iter().map(|&ti| timeline.snapshot(ti)).collect();
         let rate: Vec<f64> = snap.iter().map(Snapshot::margin_rate_bound).collect();
         let k = t.len();
         let slack = (0..k)
