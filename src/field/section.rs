@@ -30,8 +30,14 @@ impl Snapshot {
     /// of it).
     #[inline]
     pub fn volume_downstream(&self, xs: f64) -> f64 {
-        let nu = ((xs - self.xc) * self.inv_g).clamp(-1.0, 1.0);
-        0.5 * nu.acos() - nu * (5.0 - 2.0 * nu * nu) * (1.0 - nu * nu).sqrt() / 6.0
+        let nu = (xs - self.xc) * self.inv_g;
+        if nu >= 1.0 {
+            0.0
+        } else if nu <= -1.0 {
+            std::f64::consts::FRAC_PI_2
+        } else {
+            0.5 * nu.acos() - nu * (5.0 - 2.0 * nu * nu) * (1.0 - nu * nu).sqrt() / 6.0
+        }
     }
 }
 
