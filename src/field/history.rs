@@ -12,9 +12,10 @@
 //!   the spacing) is maximised on the dense output, so that a brief touch between samples is
 //!   found too;
 //! - within each covered interval, every local maximum of the sampled depth and speed (the
-//!   interval's ends included as neighbours) is refined by Brent's method on the dense output to
-//!   1e-7 of the bracket in time, so the peak value is exact to far below 1e-6 relative; a peak
-//!   of speed may lie at the interval's end (the fast front arriving).
+//!   interval's ends included as neighbours) is refined by Brent's method on the dense output,
+//!   starting from the parabola through the sample and its neighbours, to 1e-7 of the bracket in
+//!   time, so the peak value is exact to far below 1e-6 relative; a peak of speed may lie at the
+//!   interval's end (the fast front arriving).
 //!
 //! Nothing assumes one passage: a point may be covered, left and covered again (a contracting
 //! pile), or stay covered to the end (a deposit).
@@ -145,8 +146,9 @@ pub struct Work {
     row: Option<f64>,
     /// `1 − μ²` at each sample.
     lateral: Vec<f64>,
-    /// The down-slope range outside which the coverage stays below what the scan looks at.
-    reach: (f64, f64),
+    /// The down-slope range outside which the coverage stays below what the scan looks at, once
+    /// a second point of the row is asked for (a lone point is scanned as cheaply as its reach).
+    reach: Option<(f64, f64)>,
 }
 
 /// How far the pile moves from `a` to `b`, relative to its semi-axes.
@@ -270,9 +272,10 @@ impl<'a> Scan<'a> {
             }
             return best;
         }
+        // The nodes in time order: j = 0 is the interval's start, j in 1..=n the samples, j = n + 1
+        // its end (the run's start or end is a node and a sample at once).
         let n = iv.last - iv.first;
         let node = |j: usize| -> (f64, f64) {
-            // j = 0 is the interval's start, j = n + 1 its end, j in 1..=n the samples.
             if j == 0 {
                 (iv.a, fa)
             } else if j == n + 1 {
@@ -289,7 +292,10 @@ impl<'a> Scan<'a> {
             // A local maximum (the first sample of a plateau, so a deposit's constant depth is
             // refined once).
             if cur.1 > prev.1 && cur.1 >= next.1 {
-                let (t, v) = maximize(&f, prev.0, next.0);
+                // The parabola through the three nodes starts the search, unless the sample is the
+                // run's end (a maximum may lie just before it).
+                let (t, v) =
+                    if cur.0 < next.0 { maximize_bracketed(&f, prev, cur, next) } else { maximize(&f, prev.0, next.0) };
                 let p = if v > cur.1 { Peak { t, value: v } } else { Peak { t: cur.0, value: cur.1 } };
                 if p.value > best.value {
                     best = p;
@@ -307,8 +313,12 @@ impl<'a> Scan<'a> {
         work.intervals.clear();
         if work.row != Some(y) {
             self.set_row(y, work);
+        } else if work.reach.is_none() {
+            work.reach = Some(self.reach(work));
         }
-        if !(x > work.reach.0 && x < work.reach.1) {
+        if let Some((lo, hi)) = work.reach
+            && !(x > lo && x < hi)
+        {
             return;
         }
         work.s.clear();
@@ -351,16 +361,20 @@ impl<'a> Scan<'a> {
 }
 
 impl Scan<'_> {
-    /// Prepares `work` for points at `y`: `1 − μ²` at each sample, and the down-slope reach
-    /// outside which every sample's coverage is below minus its slack (so that the scan of
-    /// [`Scan::intervals`] finds nothing there).
+    /// Prepares `work` for points at `y`: `1 − μ²` at each sample.
     fn set_row(&self, y: f64, work: &mut Work) {
         work.row = Some(y);
+        work.reach = None;
         work.lateral.clear();
         work.lateral.extend(self.snap.iter().map(|sn| {
             let mu = y * sn.inv_f;
             1.0 - mu * mu
         }));
+    }
+
+    /// The down-slope reach of the row in `work`: outside it every sample's coverage is below
+    /// minus its slack, so that the scan of [`Scan::intervals`] finds nothing there.
+    fn reach(&self, work: &Work) -> (f64, f64) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..self.t.len() {
             let c = work.lateral[i] + self.slack[i];
@@ -370,7 +384,7 @@ impl Scan<'_> {
                 hi = hi.max(self.xc[i] + half);
             }
         }
-        work.reach = (lo, hi);
+        (lo, hi)
     }
 }
 
@@ -398,17 +412,32 @@ pub fn root(f: impl Fn(f64) -> (f64, f64), bare: f64, covered: f64) -> f64 {
     t
 }
 
+/// `(3 − √5)/2`, the golden section of an interval.
+const GOLDEN: f64 = 0.381_966_011_250_105_1;
+
 /// The maximum of `f` on `[a, b]` by Brent's method (golden sections and parabolic steps,
 /// Brent 1973, `fmin`), to [`PEAK_TOL`] of the bracket: `(t, f(t))`.
 pub fn maximize(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
-    const C: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
-    let (mut a, mut b) = if a <= b { (a, b) } else { (b, a) };
+    let (a, b) = if a <= b { (a, b) } else { (b, a) };
+    let x = a + GOLDEN * (b - a);
+    let fx = f(x);
+    brent(f, (a, b), [(x, fx); 3], 0.0)
+}
+
+/// The same from three points of `f` known already, `a < x < b` with `f(x)` at least `f(a)` and
+/// `f(b)` (`(t, f(t))` each): Brent's method starts from `x`, its first step the vertex of the
+/// parabola through the three, without the golden sections a start from nothing takes.
+pub fn maximize_bracketed(f: impl Fn(f64) -> f64, a: (f64, f64), x: (f64, f64), b: (f64, f64)) -> (f64, f64) {
+    let (w, v) = if a.1 >= b.1 { (a, b) } else { (b, a) };
+    brent(f, (a.0, b.0), [x, w, v], b.0 - a.0)
+}
+
+/// Brent's `fmin` for the maximum of `f` on `[a, b]`: `x` the best point so far, `w` the second
+/// best, `v` the one before (`(t, f(t))` each), `step` the length of the steps before.
+fn brent(f: impl Fn(f64) -> f64, (mut a, mut b): (f64, f64), [x, w, v]: [(f64, f64); 3], step: f64) -> (f64, f64) {
     let tol_abs = PEAK_TOL * (b - a) + 4.0 * f64::EPSILON * a.abs().max(b.abs());
-    let mut x = a + C * (b - a);
-    let (mut w, mut v) = (x, x);
-    let mut fx = -f(x);
-    let (mut fw, mut fv) = (fx, fx);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
+    let ((mut x, mut fx), (mut w, mut fw), (mut v, mut fv)) = ((x.0, -x.1), (w.0, -w.1), (v.0, -v.1));
+    let (mut d, mut e) = (step, step);
     for _ in 0..200 {
         let m = 0.5 * (a + b);
         let tol1 = tol_abs;
@@ -439,7 +468,7 @@ pub fn maximize(f: impl Fn(f64) -> f64, a: f64, b: f64) -> (f64, f64) {
         }
         if golden {
             e = if x >= m { a - x } else { b - x };
-            d = C * e;
+            d = GOLDEN * e;
         }
         let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
         let fu = -f(u);
@@ -476,6 +505,26 @@ mod tests {
         assert!((t - 0.3).abs() < 1e-6 && (v - 2.0).abs() < 1e-12, "{t} {v}");
         let (t, v) = maximize(|t| t, 0.0, 1.0);
         assert!((t - 1.0).abs() < 1e-6 && (v - 1.0).abs() < 1e-6, "{t} {v}");
+    }
+
+    #[test]
+    fn brent_from_a_bracketing_triple_finds_the_maximum_in_fewer_steps() {
+        let calls = std::cell::Cell::new(0);
+        let f = |t: f64| {
+            calls.set(calls.get() + 1);
+            (3.0 * t).sin() + 0.1 * t
+        };
+        let (a, b) = (0.3, 0.7);
+        let (t0, v0) = maximize(f, a, b);
+        let cold = calls.replace(0);
+        let (t1, v1) = maximize_bracketed(f, (a, f(a)), (0.5, f(0.5)), (b, f(b)));
+        let warm = calls.get() - 3;
+        // The maximum of sin 3t + t/10: cos 3t = -1/30.
+        let t = (-1.0f64 / 30.0).acos() / 3.0;
+        for (tt, v) in [(t0, v0), (t1, v1)] {
+            assert!((tt - t).abs() < 1e-7 && (v - f(t)).abs() < 1e-14, "{tt} {v}");
+        }
+        assert!(warm < cold, "{warm} evaluations from the triple, {cold} from the golden section");
     }
 
     #[test]
