@@ -151,14 +151,19 @@ pub const DEFAULT_DENSITY: f64 = 200.0;
 /// density `ρ` for the dynamic pressure `ρ (u² + v²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Units {
-    pub scales: Scales,
+    scales: Scales,
     /// Flow density ρ [kg/m³].
     pub density: f64,
+    /// The scales' `sqrt(g L_x)`, `L_y/T` and `T`, each taken once.
+    velocity_x: f64,
+    velocity_y: f64,
+    time: f64,
 }
 
 impl Units {
     pub fn new(scales: Scales, density: f64) -> Self {
-        Units { scales, density }
+        let (velocity_x, velocity_y, time) = (scales.velocity_x(), scales.velocity_y(), scales.time());
+        Units { scales, density, velocity_x, velocity_y, time }
     }
     /// `ε_xy = L_y/L_x`.
     pub fn eps_xy(&self) -> f64 {
@@ -186,27 +191,27 @@ impl Units {
     }
     /// Down-slope velocity [m/s].
     pub fn u_m_per_s(&self, u: f64) -> f64 {
-        u * self.scales.velocity_x()
+        u * self.velocity_x
     }
     /// Cross-slope velocity [m/s].
     pub fn v_m_per_s(&self, v: f64) -> f64 {
-        v * self.scales.velocity_y()
+        v * self.velocity_y
     }
     /// Speed [m/s] from the dimensionless squared speed `u² + (ε_xy v)²`.
     pub fn speed_m_per_s(&self, speed_sq: f64) -> f64 {
-        speed_sq.sqrt() * self.scales.velocity_x()
+        speed_sq.sqrt() * self.velocity_x
     }
     /// Dynamic pressure `ρ |u|²` [Pa] from the dimensionless squared speed.
     pub fn pressure_pa(&self, speed_sq: f64) -> f64 {
-        self.density * speed_sq * self.scales.velocity_x().powi(2)
+        self.density * speed_sq * self.velocity_x.powi(2)
     }
     /// Time [s] of dimensionless `t`.
     pub fn time_s(&self, t: f64) -> f64 {
-        t * self.scales.time()
+        t * self.time
     }
     /// Flux through a section [m³/s] from the dimensionless flux (unit `H L_y sqrt(g L_x)`).
     pub fn flux_m3_per_s(&self, q: f64) -> f64 {
-        q * self.scales.height * self.scales.length_y * self.scales.velocity_x()
+        q * self.scales.height * self.scales.length_y * self.velocity_x
     }
     /// Volume [m³] from the dimensionless volume (unit `H L_x L_y`).
     pub fn volume_m3(&self, v: f64) -> f64 {
