@@ -322,9 +322,9 @@ impl<'a> Scan<'a> {
             return;
         }
         work.s.clear();
-        work.s.extend((0..k).map(|i| {
-            let nu = (x - self.xc[i]) * self.inv_g[i];
-            work.lateral[i] - nu * nu
+        work.s.extend(self.xc.iter().zip(&self.inv_g).zip(&work.lateral).map(|((&xc, &inv_g), &lateral)| {
+            let nu = (x - xc) * inv_g;
+            lateral - nu * nu
         }));
         let s = &work.s;
         let tl = self.timeline;
