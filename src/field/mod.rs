@@ -154,7 +154,8 @@ pub struct Units {
     scales: Scales,
     /// Flow density ρ [kg/m³].
     pub density: f64,
-    /// The scales' `sqrt(g L_x)`, `L_y/T` and `T`, each taken once.
+    /// `ε_xy` and the scales' `sqrt(g L_x)`, `L_y/T` and `T`, each taken once.
+    eps_xy: f64,
     velocity_x: f64,
     velocity_y: f64,
     time: f64,
@@ -162,12 +163,13 @@ pub struct Units {
 
 impl Units {
     pub fn new(scales: Scales, density: f64) -> Self {
+        let eps_xy = scales.length_y / scales.length_x;
         let (velocity_x, velocity_y, time) = (scales.velocity_x(), scales.velocity_y(), scales.time());
-        Units { scales, density, velocity_x, velocity_y, time }
+        Units { scales, density, eps_xy, velocity_x, velocity_y, time }
     }
     /// `ε_xy = L_y/L_x`.
     pub fn eps_xy(&self) -> f64 {
-        self.scales.length_y / self.scales.length_x
+        self.eps_xy
     }
     /// Down-slope position [m] of dimensionless `x`.
     pub fn x_m(&self, x: f64) -> f64 {
