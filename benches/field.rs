@@ -4,15 +4,24 @@
 //!   stays in cache), against one solve of the Fig. 4 case;
 //! - peak maps: a 1000 × 1000-cell set (depth, speed, pressure) of the Fig. 4 case, all cores,
 //!   and its ratio to one solve;
-//! - probes and sections: what four probes and two sections add to a run that writes the default
-//!   CSV: the run kept as its pieces, the located summaries, and the field at every output time
-//!   (the probes' own CSV text is output like the run's, and costs as many numbers as it has).
+//! - probes and sections: what four probes and two sections add to a run that writes its default
+//!   CSV (101 rows of 18 columns, formatted into memory as `avalanche-simsol run` formats them;
+//!   the file writes are not timed). Counted: the run kept as its pieces instead of only stepped
+//!   to the output times; the located summaries (the sampled run, each probe's arrival, passage
+//!   end and peaks, each section's crossings and volume passed); the probes' and sections' numbers
+//!   at every output time as `probe` computes them (the field, the flux and the volume passed, in
+//!   physical units). Not counted, and printed apart: those numbers as CSV text, which is output
+//!   like the run's own and costs what formatting that many numbers costs (4040 of them, more
+//!   than the run's CSV holds), and the summary's JSON. Every part is timed in each of 101 rounds
+//!   of batches of about 2 ms, so that a change of the machine's load reaches all parts alike: the
+//!   ratio printed is the median over the rounds, with its quartiles, and the ratio of each
+//!   part's fastest round (the least disturbed).
 
 use avalanche_simsol::field::Units;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
-use avalanche_simsol::outputs::{self, OUTPUTS, Record};
+use avalanche_simsol::outputs::{self, OUTPUTS, Record, Value};
 use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Budget, Simulation};
@@ -24,25 +33,36 @@ fn fig4() -> Scenario {
     Scenario::from_toml(&text, "fig04").unwrap()
 }
 
-/// Median seconds of `f` over batches of about 20 ms (at least one call each), 11 batches.
-fn median(mut f: impl FnMut()) -> f64 {
+/// How many calls of `f` take about `secs` (at least one).
+fn calls_for(secs: f64, f: &mut dyn FnMut()) -> u32 {
     let t0 = Instant::now();
     let mut n = 0u32;
-    while t0.elapsed().as_secs_f64() < 0.02 {
+    while n == 0 || t0.elapsed().as_secs_f64() < secs {
         f();
         n += 1;
     }
-    let mut s: Vec<f64> = (0..11)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..n {
-                f();
-            }
-            t.elapsed().as_secs_f64() / n as f64
-        })
-        .collect();
-    s.sort_by(f64::total_cmp);
-    s[s.len() / 2]
+    n
+}
+
+/// Seconds per call of `f` over `n` calls.
+fn per_call(n: u32, f: &mut dyn FnMut()) -> f64 {
+    let t = Instant::now();
+    for _ in 0..n {
+        f();
+    }
+    t.elapsed().as_secs_f64() / n as f64
+}
+
+/// The median of `v`.
+fn mid(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median seconds of `f` over 11 batches of about 20 ms.
+fn median(mut f: impl FnMut()) -> f64 {
+    let n = calls_for(0.02, &mut f);
+    mid((0..11).map(|_| per_call(n, &mut f)).collect())
 }
 
 fn solve(s: &Scenario) -> Timeline {
@@ -128,60 +148,136 @@ fn main() {
         times[1] / t_solve
     );
 
-    // Probes and sections against the run with its CSV (what `avalanche-simsol run` does).
-    let t_run = median(|| {
-        black_box(run_csv(black_box(&s)));
-    });
+    // Probes and sections against the run with its CSV (what `avalanche-simsol run` does), every
+    // part timed once in each round so that a change of the machine's load reaches them alike.
     let probes = [(1.0, 0.0), (3.0, 0.2), (5.0, -0.5), (0.0, 0.0)];
     let sections = [2.0, 4.0];
     let times: Vec<f64> = runner::output_times(s.t_end, s.output_dt).collect();
-    // The work probes and sections add: the run kept as its pieces instead of only stepped,
-    // the sampled run, the located summaries, and the field at every output time (as numbers).
-    let t_record = median(|| {
-        black_box(solve(black_box(&s)));
-    });
-    let t_plain = median(|| {
-        let mut sim = Simulation::new(s.params, s.options).unwrap();
-        sim.set_horizon(s.t_end);
-        for &t in &times {
-            sim.advance_to(t).unwrap();
-            black_box(sim.state());
-        }
-    });
-    let t_located = median(|| {
-        let scan = Scan::new(&tl, units.eps_xy()).unwrap();
-        let mut work = Work::default();
-        for &(px, py) in &probes {
-            black_box(scan.analyse(px, py, &mut work));
-        }
-        for &xs in &sections {
-            black_box(SectionHistory::new(&scan, xs, &mut work));
-        }
-    });
     let scan = Scan::new(&tl, units.eps_xy()).unwrap();
     let mut work = Work::default();
     let secs: Vec<SectionHistory> = sections.iter().map(|&xs| SectionHistory::new(&scan, xs, &mut work)).collect();
-    let t_rows = median(|| {
-        for &t in &times {
-            let sn = tl.snapshot(t);
+    let rows = field_rows(&tl, &units, &probes, &secs, &times);
+    let mut parts: [Box<dyn FnMut()>; 6] = [
+        // The baseline: the run and its CSV text.
+        Box::new(|| {
+            black_box(run_csv(black_box(&s)));
+        }),
+        // The run kept as its pieces, against only stepped to the output times.
+        Box::new(|| {
+            black_box(solve(black_box(&s)));
+        }),
+        Box::new(|| {
+            let mut sim = Simulation::new(s.params, s.options).unwrap();
+            sim.set_horizon(s.t_end);
+            for &t in &times {
+                sim.advance_to(t).unwrap();
+                black_box(sim.state());
+            }
+        }),
+        // The located summaries: the sampled run, each probe's history, each section's.
+        Box::new(|| {
+            let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+            let mut work = Work::default();
             for &(px, py) in &probes {
-                black_box(sn.at(px, py));
+                black_box(scan.analyse(px, py, &mut work));
             }
-            for sec in &secs {
-                black_box((sec.flux(&tl, t), sec.volume(&tl, t)));
+            for &xs in &sections {
+                black_box(SectionHistory::new(&scan, xs, &mut work));
             }
-        }
-    });
-    let added = (t_record - t_plain).max(0.0) + t_located + t_rows;
+        }),
+        // The probes' and sections' numbers at every output time, as `probe` computes them.
+        Box::new(|| {
+            black_box(field_rows(&tl, &units, black_box(&probes), &secs, &times));
+        }),
+        // Not counted: those numbers as CSV text.
+        Box::new(|| {
+            black_box(rows_csv(black_box(&rows), PROBE_ROW * probes.len() * times.len()));
+        }),
+    ];
+    // Short batches (about 2 ms, mostly inside one time slice of a shared machine), many rounds.
+    let calls: Vec<u32> = parts.iter_mut().map(|f| calls_for(0.002, f)).collect();
+    let rounds: Vec<[f64; 6]> = (0..101)
+        .map(|_| {
+            let mut t = [0.0; 6];
+            for (k, f) in parts.iter_mut().enumerate() {
+                t[k] = per_call(calls[k], f);
+            }
+            t
+        })
+        .collect();
+    let added = |t: &[f64; 6]| (t[1] - t[2]).max(0.0) + t[3] + t[4];
+    let mut ratios: Vec<f64> = rounds.iter().map(|t| added(t) / t[0]).collect();
+    ratios.sort_by(f64::total_cmp);
+    let pct = |q: f64| 100.0 * ratios[((ratios.len() - 1) as f64 * q).round() as usize];
+    let part = |k: usize| mid(rounds.iter().map(|t| t[k]).collect());
+    let least = |k: usize| rounds.iter().map(|t| t[k]).fold(f64::INFINITY, f64::min);
+    let least_added = (least(1) - least(2)).max(0.0) + least(3) + least(4);
     println!(
-        "run with its CSV ({} rows): {:.1} us; 4 probes + 2 sections add {:.1} us = {:.1} % \
-         (trajectory kept {:.1} us over stepping, located summaries {:.1} us, field at the output times {:.1} us)",
+        "run with its CSV ({} rows): {:.1} us; 4 probes + 2 sections add {:.1} us = {:.1} % (median of {} rounds; \
+         quartiles {:.1} % and {:.1} %; the fastest round of each part: {:.1} %): trajectory kept {:.1} us over \
+         stepping, located summaries {:.1} us, field at the output times {:.1} us; not counted: their own CSV text \
+         ({} numbers) {:.1} us",
         times.len(),
-        t_run * 1e6,
-        added * 1e6,
-        100.0 * added / t_run,
-        (t_record - t_plain) * 1e6,
-        t_located * 1e6,
-        t_rows * 1e6
+        part(0) * 1e6,
+        mid(rounds.iter().map(added).collect()) * 1e6,
+        pct(0.5),
+        rounds.len(),
+        pct(0.25),
+        pct(0.75),
+        100.0 * least_added / least(0),
+        mid(rounds.iter().map(|t| t[1] - t[2]).collect()) * 1e6,
+        part(3) * 1e6,
+        part(4) * 1e6,
+        rows.len(),
+        part(5) * 1e6
     );
+}
+
+/// The numbers `avalanche-simsol probe` writes at each output time, physical: per probe
+/// `time, x, y, depth, u, v, speed, pressure`, then per section `time, x, flux, volume`.
+fn field_rows(tl: &Timeline, u: &Units, probes: &[(f64, f64)], secs: &[SectionHistory], times: &[f64]) -> Vec<f64> {
+    let mut out = Vec::with_capacity(times.len() * (PROBE_ROW * probes.len() + SECTION_ROW * secs.len()));
+    for &t in times {
+        let snap = tl.snapshot(t);
+        for &(x, y) in probes {
+            let f = snap.at(x, y);
+            let sq = f.u * f.u + (u.eps_xy() * f.v).powi(2);
+            out.extend([
+                u.time_s(t),
+                u.x_m(x),
+                u.y_m(y),
+                u.depth_m(f.h),
+                u.u_m_per_s(f.u),
+                u.v_m_per_s(f.v),
+                u.speed_m_per_s(sq),
+                u.pressure_pa(sq),
+            ]);
+        }
+    }
+    for &t in times {
+        for sec in secs {
+            let (q, v) = (sec.flux(tl, t), sec.volume(tl, t));
+            out.extend([u.time_s(t), u.x_m(sec.x), u.flux_m3_per_s(q), u.volume_m3(v)]);
+        }
+    }
+    out
+}
+
+/// Numbers in a probe's row and in a section's.
+const PROBE_ROW: usize = 8;
+const SECTION_ROW: usize = 4;
+
+/// The numbers as CSV text, each as the run's CSV writes it (a row per probe or section and time).
+fn rows_csv(numbers: &[f64], probe_numbers: usize) -> usize {
+    let mut out = String::new();
+    for (k, &v) in numbers.iter().enumerate() {
+        out.push_str(&outputs::csv_value(Value::Real(v)));
+        let end = if k < probe_numbers {
+            (k + 1).is_multiple_of(PROBE_ROW)
+        } else {
+            (k + 1 - probe_numbers).is_multiple_of(SECTION_ROW)
+        };
+        out.push(if end { '\n' } else { ',' });
+    }
+    out.len()
 }
