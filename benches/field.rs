@@ -12,10 +12,10 @@
 //!   at every output time as `probe` computes them (the field, the flux and the volume passed, in
 //!   physical units). Not counted, and printed apart: those numbers as CSV text, which is output
 //!   like the run's own and costs what formatting that many numbers costs (4040 of them, more
-//!   than the run's CSV holds), and the summary's JSON. Every part is timed in each of 101 rounds
-//!   of batches of about 2 ms, so that a change of the machine's load reaches all parts alike: the
-//!   ratio printed is the median over the rounds, with its quartiles, and the ratio of each
-//!   part's fastest round (the least disturbed).
+//!   than the run's CSV holds), and the summary's JSON. Each of 1001 rounds calls every part once
+//!   and times each call, so that a change of the machine's load reaches all parts alike and a
+//!   lost time slice spoils one round: the ratio printed is the median over the rounds, with its
+//!   quartiles, and the ratio of each part's fastest call (the least disturbed).
 
 use avalanche_simsol::field::Units;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
@@ -194,17 +194,21 @@ fn main() {
             black_box(rows_csv(black_box(&rows), PROBE_ROW * probes.len() * times.len()));
         }),
     ];
-    // Short batches (about 2 ms, mostly inside one time slice of a shared machine), many rounds.
-    let calls: Vec<u32> = parts.iter_mut().map(|f| calls_for(0.002, f)).collect();
-    let rounds: Vec<[f64; 6]> = (0..101)
-        .map(|_| {
-            let mut t = [0.0; 6];
-            for (k, f) in parts.iter_mut().enumerate() {
-                t[k] = per_call(calls[k], f);
-            }
-            t
-        })
-        .collect();
+    // Each round calls every part once, timing each call: a time slice lost to other work on a
+    // shared machine spoils one call of one round, not a part's whole measurement.
+    let mut round = || {
+        let mut t = [0.0; 6];
+        for (k, f) in parts.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            f();
+            t[k] = t0.elapsed().as_secs_f64();
+        }
+        t
+    };
+    for _ in 0..20 {
+        round();
+    }
+    let rounds: Vec<[f64; 6]> = (0..1001).map(|_| round()).collect();
     let added = |t: &[f64; 6]| (t[1] - t[2]).max(0.0) + t[3] + t[4];
     let mut ratios: Vec<f64> = rounds.iter().map(|t| added(t) / t[0]).collect();
     ratios.sort_by(f64::total_cmp);
@@ -214,7 +218,7 @@ fn main() {
     let least_added = (least(1) - least(2)).max(0.0) + least(3) + least(4);
     println!(
         "run with its CSV ({} rows): {:.1} us; 4 probes + 2 sections add {:.1} us = {:.1} % (median of {} rounds; \
-         quartiles {:.1} % and {:.1} %; the fastest round of each part: {:.1} %): trajectory kept {:.1} us over \
+         quartiles {:.1} % and {:.1} %; the fastest call of each part: {:.1} %): trajectory kept {:.1} us over \
          stepping, located summaries {:.1} us, field at the output times {:.1} us; not counted: their own CSV text \
          ({} numbers) {:.1} us",
         times.len(),
