@@ -43,6 +43,7 @@ impl Trajectory {
     /// The bucket of time `t` among `buckets`. It does not decrease with `t` (a time before the
     /// start or NaN is in the first, one past the end in the last), so a piece that ends in an
     /// earlier bucket than `t` ends before `t`, and one that ends in a later bucket ends after it.
+    #[inline]
     fn bucket(&self, t: f64, buckets: usize) -> usize {
         (((t - self.start) * self.per_time) as usize).min(buckets - 1)
     }
@@ -53,12 +54,14 @@ impl Trajectory {
     }
 
     /// The start and end time.
+    #[inline]
     pub fn span(&self) -> (f64, f64) {
         (self.start, self.ends.last().copied().unwrap_or(0.0))
     }
 
     /// The piece that holds time `t`: the first that ends at or after `t` (the first or last
     /// piece outside the span).
+    #[inline]
     pub fn piece_at(&self, t: f64) -> &Piece {
         let b = self.bucket(t, self.first.len() - 1);
         let (lo, hi) = (self.first[b], self.first[b + 1]);
@@ -67,6 +70,7 @@ impl Trajectory {
     }
 
     /// The state at time `t` (clamped to the span).
+    #[inline]
     pub fn state(&self, t: f64) -> State {
         let (a, b) = self.span();
         self.piece_at(t).state(t.clamp(a, b))

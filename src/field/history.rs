@@ -51,11 +51,13 @@ impl Timeline {
     }
 
     /// The state at `t` (clamped to the run).
+    #[inline]
     pub fn state(&self, t: f64) -> State {
         if self.traj.pieces().is_empty() { self.y0 } else { self.traj.state(t) }
     }
 
     /// The field at `t`.
+    #[inline]
     pub fn snapshot(&self, t: f64) -> Snapshot {
         Snapshot::new(&self.state(t))
     }

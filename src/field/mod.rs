@@ -44,6 +44,7 @@ pub struct Snapshot {
 
 impl Snapshot {
     /// The field of state `y = [x_c, u_c, g, g', f, f']`.
+    #[inline]
     pub fn new(y: &State) -> Self {
         let (inv_g, inv_f) = (1.0 / y[G], 1.0 / y[F]);
         Snapshot { xc: y[XC], inv_g, inv_f, h0: inv_g * inv_f, uc: y[UC], gd: y[GD], fd: y[FD] }
