@@ -162,32 +162,37 @@ impl<'a> Scan<'a> {
     /// Samples `timeline` (see the module note); `eps_xy = L_y/L_x` weighs the cross-slope
     /// velocity in the speed.
     pub fn new(timeline: &'a Timeline, eps_xy: f64) -> Result<Self, FieldError> {
-        // Each sample's state comes from the piece it is taken in, the piece that holds its time.
+        // How many sample intervals each piece needs (none for a piece of no duration), so that
+        // the samples are stored without growing.
         let pieces = timeline.traj.pieces();
-        let (mut t, mut snap) = match pieces.first() {
-            Some(p) => (vec![p.t0], vec![Snapshot::new(&p.state(p.t0))]),
-            None => (vec![timeline.t_end], vec![Snapshot::new(&timeline.y0)]),
-        };
+        let mut per_piece = Vec::with_capacity(pieces.len());
+        let mut k = 1;
         for p in pieces {
             let len = p.t1 - p.t0;
-            if !(len > 0.0) {
-                continue;
+            let n = if len > 0.0 {
+                let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
+                let moved = movement(&y0, &ym) + movement(&ym, &y1);
+                (moved / STEP).ceil().max(1.0)
+            } else {
+                0.0
+            };
+            if k as f64 + n > MAX_SAMPLES as f64 {
+                return Err(FieldError::TooLong { samples: k as f64 + n });
             }
-            let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
-            let moved = movement(&y0, &ym) + movement(&ym, &y1);
-            let n = (moved / STEP).ceil().max(1.0);
-            if t.len() as f64 + n > MAX_SAMPLES as f64 {
-                let total: f64 = t.len() as f64 + n;
-                return Err(FieldError::TooLong { samples: total });
-            }
-            let n = n as usize;
-            for j in 1..n {
-                let tj = p.t0 + len * j as f64 / n as f64;
+            k += n as usize;
+            per_piece.push(n as usize);
+        }
+        // Each sample's state comes from the piece it is taken in, the piece that holds its time.
+        let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
+        let (t0, y0) = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
+        t.push(t0);
+        snap.push(Snapshot::new(&y0));
+        for (p, &n) in pieces.iter().zip(&per_piece) {
+            for j in 1..=n {
+                let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
                 t.push(tj);
                 snap.push(Snapshot::new(&p.state(tj)));
             }
-            t.push(p.t1);
-            snap.push(Snapshot::new(&y1));
         }
         let rate: Vec<f64> = snap.iter().map(Snapshot::margin_rate_bound).collect();
         let k = t.len();
