@@ -149,7 +149,7 @@ pub struct Work {
     /// `1 − μ²` at each sample.
     lateral: Vec<f64>,
     /// The down-slope range outside which the coverage stays below what the scan looks at, once
-    /// a second point of the row is asked for (a lone point is scanned as cheaply as its reach).
+    /// a second point of the row is asked for (for a lone point it would cost what it saves).
     reach: Option<(f64, f64)>,
 }
 
