@@ -35,8 +35,14 @@ impl Trajectory {
         let buckets = pieces.len().max(1);
         let len = ends.last().map_or(0.0, |&t1| t1 - start);
         let per_time = if len > 0.0 { buckets as f64 / len } else { 0.0 };
-        let mut tr = Trajectory { pieces, ends, first: Vec::new(), start, per_time, events };
-        tr.first = (0..=buckets).map(|b| tr.ends.partition_point(|&t1| tr.bucket(t1, buckets) < b)).collect();
+        let mut tr = Trajectory { pieces, ends, first: Vec::with_capacity(buckets + 1), start, per_time, events };
+        for (i, &t1) in tr.ends.iter().enumerate() {
+            let b = tr.bucket(t1, buckets);
+            while tr.first.len() <= b {
+                tr.first.push(i);
+            }
+        }
+        tr.first.resize(buckets + 1, tr.ends.len());
         Ok(tr)
     }
 
