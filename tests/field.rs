@@ -355,6 +355,39 @@ fn peak_map_cells_match_a_brute_force_maximum_to_1e_6() {
 }
 
 #[test]
+fn probe_peaks_match_a_brute_force_maximum_also_just_after_arrival_and_before_exit() {
+    // Points near the lateral margin of a narrow pile (eps_xy = 0.5): the speed there may peak
+    // between the arrival (or the exit) and the nearest sample of the scan.
+    let s = example("fig09_eps_x_0.2_eps_xy_0.5.toml");
+    let (_, tl) = record(&s);
+    let eps_xy = Units::new(s.params.scales, 200.0).eps_xy();
+    let scan = Scan::new(&tl, eps_xy).unwrap();
+    let mut work = Work::default();
+    let mut checked = 0;
+    for (x, y) in [(1.59, -0.8), (1.59, 0.8), (1.2, -0.85), (2.0, -0.75), (0.9, 0.9), (3.0, -0.6), (1.59, -0.81)] {
+        let h = scan.analyse(x, y, &mut work);
+        let cov = |st: &State| Snapshot::new(st).coverage(x, y);
+        let speed = brute_max(&tl, &|st| {
+            if cov(st) > 0.0 { Snapshot::new(st).speed_sq_extended(x, y, eps_xy) } else { 0.0 }
+        });
+        let depth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(x, y).max(0.0));
+        let (Some(pv), Some(pd)) = (h.speed_sq, h.depth) else {
+            assert_eq!((speed, depth), (0.0, 0.0), "({x}, {y}): no peaks, but brute force finds some");
+            continue;
+        };
+        assert!(
+            pv.value >= speed * (1.0 - 1e-6) && pv.value <= speed * (1.0 + 1e-3) + 1e-12,
+            "({x}, {y}): peak speed² {} at t = {} vs brute force {speed}",
+            pv.value,
+            pv.t
+        );
+        assert!((pd.value - depth).abs() <= 1e-6 * depth.max(1e-9), "({x}, {y}): peak depth {} vs {depth}", pd.value);
+        checked += 1;
+    }
+    assert!(checked >= 5, "{checked} covered points checked");
+}
+
+#[test]
 fn a_point_on_the_centre_line_is_reached_when_the_oracles_front_reaches_it() {
     // The oracle's states (an independent SciPy solve) at 0.1 intervals, the front x_c + g
     // interpolated by cubic Hermite with its rate u_c + g': when it passes x, the margin

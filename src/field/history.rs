@@ -311,6 +311,18 @@ impl<'a> Scan<'a> {
             prev = cur;
             cur = next;
         }
+        // An end of the interval no lower than the sample beside it is the maximum of the gap
+        // between them unless `f` rises into the gap from it (the hump that lies between an
+        // arrival and the first covered sample): one look just inside tells, and a hump is refined.
+        for (end, fe, (side, fs)) in [(iv.a, fa, node(1)), (iv.b, fb, node(n))] {
+            if side == end || fe < fs || f(end + 1e-6 * (side - end)) <= fe {
+                continue;
+            }
+            let (t, v) = maximize(&f, end.min(side), end.max(side));
+            if v > best.value {
+                best = Peak { t, value: v };
+            }
+        }
         best
     }
 
