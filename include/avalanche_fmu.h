@@ -215,6 +215,8 @@ fmi2Status fmi2GetBoolean(fmi2Component c,
                           fmi2Boolean *value);
 
 /*
+ The FMU has no String variable: every value reference is an error.
+
  # Safety
  `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
  */
@@ -251,6 +253,8 @@ fmi2Status fmi2SetBoolean(fmi2Component c,
                           const fmi2Boolean *value);
 
 /*
+ The FMU has no String variable: every value reference is an error.
+
  # Safety
  `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
  */

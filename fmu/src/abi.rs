@@ -1,16 +1,18 @@
-//! What the exported functions of both versions share: every body inside `catch_unwind` (a
-//! panic becomes a fatal status with a log message and puts the instance into `fatal`), the
-//! state machine around the instance core, C arrays and strings turned into checked slices, and
-//! the allocation behind an FMU state pointer.
+//! What the exported functions of both versions share, so that each exported function is a
+//! signature and one call of a function here: every body inside `catch_unwind` (a panic becomes
+//! a fatal status with a log message and puts the instance into `fatal`), the state machine
+//! around the instance core, C arrays and strings turned into checked slices, the checks of an
+//! instantiation, the typed get and set functions over one [`Family`] per C type, the Model
+//! Exchange arrays, and the allocation behind an FMU state pointer.
 
 use crate::fmi2::{Status, fmi2Error, fmi2Fatal, fmi2Status};
 use crate::instance::{Instance, Snapshot};
-use crate::log::Category;
-use crate::model_description::token_bytes;
+use crate::log::{Callback, Category, Flags, Logger};
+use crate::model_description::{token, token_bytes};
 use crate::serialize;
-use crate::state_machine::{Access, Call, MachineState};
+use crate::state_machine::{Access, Call, Interface, MachineState, Version};
 use std::any::Any;
-use std::ffi::{CStr, c_char, c_void};
+use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
 
@@ -21,6 +23,9 @@ pub struct FmuState {
 }
 
 const STATE_MAGIC: u64 = 0x4156_5349_4d53_5431; // "AVSIMST1"
+
+/// Why the FMU refuses fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives.
+pub const NO_OUTPUT_DERIVATIVES: &str = "this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)";
 
 fn panic_text(p: &(dyn Any + Send)) -> String {
     if let Some(s) = p.downcast_ref::<&str>() {
@@ -68,58 +73,343 @@ pub fn with(c: *mut c_void, call: Call, body: impl FnOnce(&mut Instance) -> Resu
     })
 }
 
-/// Reads values of one type family into a C array of `nvalue` elements (one per value reference).
+/// A call the FMU does not provide, refused with `reason` wherever it is legal.
+pub fn refused(c: *mut c_void, call: Call, reason: &'static str) -> fmi2Status {
+    with(c, call, |_| Err(reason.into()))
+}
+
+// ---------------------------------------------------------------------------------------------
+// Instantiation
+// ---------------------------------------------------------------------------------------------
+
+/// fmi2Instantiate and the fmi3Instantiate functions: a new instance of `interface`, or NULL
+/// with the reason logged through `callback` (which also tells the version). The instance name
+/// must be given, the token be this binary's (FMI 2.0's GUID, FMI 3.0's instantiation token),
+/// and `interface` one the FMU provides (`Err`: why not).
 ///
 /// # Safety
-/// `vr` must hold `nvr` and `value` `nvalue` elements.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn get_into<T>(
-    c: *mut c_void,
-    call: Call,
-    access: Access,
-    vr: *const u32,
-    nvr: usize,
-    value: *mut T,
-    nvalue: usize,
-    conv: fn(f64) -> T,
-) -> fmi2Status {
-    with(c, call, |inst| {
-        if nvalue != nvr {
-            return Err(format!("nValues = {nvalue}, but {nvr} value references of scalar variables were given"));
+/// `instance_name` and `token_arg` must be null or NUL-terminated.
+pub unsafe fn instantiate(
+    call: &str,
+    (callback, env): (Callback, *mut c_void),
+    instance_name: *const c_char,
+    token_arg: *const c_char,
+    logging_on: bool,
+    interface: Result<Interface, String>,
+) -> *mut c_void {
+    let version = match callback {
+        Callback::Fmi2(_) => Version::Fmi2,
+        Callback::Fmi3(_) => Version::Fmi3,
+    };
+    // The token's argument, the word a refusal names it by, and the one it shows the right token with.
+    let (arg, wrong, right) = match version {
+        Version::Fmi2 => ("fmuGUID", "GUID", "GUID "),
+        Version::Fmi3 => ("instantiationToken", "instantiationToken", ""),
+    };
+    let made = catch_unwind(AssertUnwindSafe(|| {
+        // SAFETY: per the function's contract.
+        let name = unsafe { c_str(instance_name, "instanceName") };
+        // The instance name as every later message gives it (a plain string, not a format).
+        let shown = CString::new(name.as_ref().map_or("?", |n| n)).unwrap_or_default();
+        let fail = |msg: &str| {
+            Logger::send(callback, env, &shown, Status::Error, Category::StatusError, &format!("{call}: {msg}"));
+            ptr::null_mut()
+        };
+        match name {
+            Ok(n) if n.trim().is_empty() => return fail("instanceName is empty"),
+            Ok(_) => {}
+            Err(e) => return fail(&e),
         }
-        // SAFETY: per the caller's contract.
-        let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
-        // SAFETY: per the caller's contract.
-        let out = unsafe { slice_mut(value, nvalue, "value[]") }?;
-        inst.get(access, vrs, &mut |k, v| out[k] = conv(v))
+        let expected = token(version);
+        // SAFETY: per the function's contract.
+        match unsafe { c_str(token_arg, arg) } {
+            Ok(t) if t == expected => {}
+            Ok(t) => {
+                return fail(&format!(
+                    "wrong {wrong} {t}: this binary has {right}{expected} (modelDescription.xml and binary differ)"
+                ));
+            }
+            Err(e) => return fail(&e),
+        }
+        let interface = match interface {
+            Ok(i) => i,
+            Err(e) => return fail(&e),
+        };
+        let logger = Logger {
+            callback,
+            env,
+            instance_name: shown,
+            flags: Flags::at_instantiation(logging_on),
+        };
+        Box::into_raw(Box::new(Instance::new(logger, logging_on, interface))) as *mut c_void
+    }));
+    made.unwrap_or(ptr::null_mut())
+}
+
+/// fmi2FreeInstance, fmi3FreeInstance: always allowed, also in `fatal`, so that no instance
+/// leaks.
+///
+/// # Safety
+/// `c` must be null or an instance of this FMU, not used after this call.
+pub unsafe fn free_instance(c: *mut c_void) {
+    if !c.is_null() {
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: an instance from the instantiation, given back once.
+            drop(unsafe { Box::from_raw(c as *mut Instance) });
+        }));
+    }
+}
+
+/// fmi2SetDebugLogging, fmi3SetDebugLogging.
+///
+/// # Safety
+/// `categories` must hold `n` C strings.
+pub unsafe fn set_debug_logging(c: *mut c_void, on: bool, n: usize, categories: *const *const c_char) -> fmi2Status {
+    with(c, Call::SetDebugLogging, |inst| {
+        // SAFETY: per the function's contract.
+        let cats = unsafe { slice(categories, n, "categories[]") }?;
+        let mut names = Vec::with_capacity(cats.len());
+        for (k, p) in cats.iter().enumerate() {
+            // SAFETY: each entry is a C string per the contract.
+            names.push(unsafe { c_str(*p, &format!("categories[{k}]")) }?);
+        }
+        inst.set_debug_logging(on, &names)
     })
 }
 
-/// Sets values of one type family from a C array of `nvalue` elements.
+// ---------------------------------------------------------------------------------------------
+// Getting and setting variables
+// ---------------------------------------------------------------------------------------------
+
+/// A type family of the get and set functions: its C type, the [`Access`] by which the state
+/// machine and the instance core know it, and how the core's numbers become C values and back.
+pub trait Family {
+    type C: Copy;
+    const ACCESS: Access;
+    fn to_c(v: f64) -> Self::C;
+    fn to_number(v: Self::C) -> f64;
+}
+
+/// The families, one type each.
+pub mod family {
+    use super::Family;
+    use crate::fmi2::{fmi2Boolean, fmi2False, fmi2True};
+    use crate::state_machine::Access;
+    use std::ffi::c_char;
+    use std::ptr;
+
+    /// The number families with C's conversions (to the integer types saturating). `Int32` is
+    /// also FMI 2.0's Integer (both an `int`), `Float64` FMI 2.0's Real.
+    macro_rules! numbers {
+        ($($family:ident: $c:ty),* $(,)?) => {$(
+            pub struct $family;
+            impl Family for $family {
+                type C = $c;
+                const ACCESS: Access = Access::$family;
+                fn to_c(v: f64) -> $c {
+                    v as $c
+                }
+                fn to_number(v: $c) -> f64 {
+                    v as f64
+                }
+            }
+        )*};
+    }
+
+    numbers!(
+        Float64: f64,
+        Float32: f32,
+        Int8: i8,
+        UInt8: u8,
+        Int16: i16,
+        UInt16: u16,
+        Int32: i32,
+        UInt32: u32,
+        Int64: i64,
+        UInt64: u64,
+    );
+
+    /// The families of which the FMU has no variable: the instance core refuses each of their
+    /// value references before a value is converted, so these conversions only stand in.
+    macro_rules! absent {
+        ($($family:ident: $c:ty = $none:expr),* $(,)?) => {$(
+            pub struct $family;
+            impl Family for $family {
+                type C = $c;
+                const ACCESS: Access = Access::$family;
+                fn to_c(_: f64) -> $c {
+                    $none
+                }
+                fn to_number(_: $c) -> f64 {
+                    f64::NAN
+                }
+            }
+        )*};
+    }
+
+    absent!(String: *const c_char = ptr::null(), Binary: *const u8 = ptr::null(), Clock: bool = false);
+
+    /// FMI 3.0 Boolean: C's `bool`.
+    pub struct Boolean;
+
+    impl Family for Boolean {
+        type C = bool;
+        const ACCESS: Access = Access::Boolean;
+        fn to_c(v: f64) -> bool {
+            v != 0.0
+        }
+        fn to_number(v: bool) -> f64 {
+            if v { 1.0 } else { 0.0 }
+        }
+    }
+
+    /// FMI 2.0 Boolean: an `int`, fmi2True or fmi2False.
+    pub struct Fmi2Boolean;
+
+    impl Family for Fmi2Boolean {
+        type C = fmi2Boolean;
+        const ACCESS: Access = Access::Boolean;
+        fn to_c(v: f64) -> fmi2Boolean {
+            if v != 0.0 { fmi2True } else { fmi2False }
+        }
+        fn to_number(v: fmi2Boolean) -> f64 {
+            v as f64
+        }
+    }
+}
+
+/// The value references of a get or set call of `nvalue` values, one per reference.
+///
+/// # Safety
+/// `vr` must hold `nvr` elements.
+unsafe fn value_references<'a>(vr: *const u32, nvr: usize, nvalue: usize) -> Result<&'a [u32], String> {
+    if nvalue != nvr {
+        return Err(format!("nValues = {nvalue}, but {nvr} value references of scalar variables were given"));
+    }
+    // SAFETY: per the function's contract.
+    unsafe { slice(vr, nvr, "vr[]") }
+}
+
+/// fmi2Get{Real, Integer, Boolean, String}, fmi3Get{Float64, …, Clock}: the values of family
+/// `F`, one per value reference, into `value`.
 ///
 /// # Safety
 /// `vr` must hold `nvr` and `value` `nvalue` elements.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn set_from<T: Copy>(
+pub unsafe fn get<F: Family>(
     c: *mut c_void,
-    call: Call,
-    access: Access,
     vr: *const u32,
     nvr: usize,
-    value: *const T,
+    value: *mut F::C,
     nvalue: usize,
-    conv: fn(T) -> f64,
 ) -> fmi2Status {
-    with(c, call, |inst| {
-        if nvalue != nvr {
-            return Err(format!("nValues = {nvalue}, but {nvr} value references of scalar variables were given"));
-        }
-        // SAFETY: per the caller's contract.
-        let vrs = unsafe { slice(vr, nvr, "vr[]") }?;
-        // SAFETY: per the caller's contract.
-        let vals = unsafe { slice(value, nvalue, "value[]") }?;
-        inst.set(access, vrs, &|k| conv(vals[k]))
+    with(c, Call::Get(F::ACCESS), |inst| {
+        // SAFETY: per the function's contract.
+        let (vrs, out) = unsafe { (value_references(vr, nvr, nvalue)?, slice_mut(value, nvalue, "value[]")?) };
+        inst.get(F::ACCESS, vrs, &mut |k, v| out[k] = F::to_c(v))
     })
+}
+
+/// fmi2Set{Real, Integer, Boolean, String}, fmi3Set{Float64, …, Clock}: the values of family `F`,
+/// one per value reference.
+///
+/// # Safety
+/// `vr` must hold `nvr` and `value` `nvalue` elements.
+pub unsafe fn set<F: Family>(
+    c: *mut c_void,
+    vr: *const u32,
+    nvr: usize,
+    value: *const F::C,
+    nvalue: usize,
+) -> fmi2Status {
+    with(c, Call::Set(F::ACCESS), |inst| {
+        // SAFETY: per the function's contract.
+        let (vrs, vals) = unsafe { (value_references(vr, nvr, nvalue)?, slice(value, nvalue, "value[]")?) };
+        inst.set(F::ACCESS, vrs, &|k| F::to_number(vals[k]))
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// Model Exchange
+// ---------------------------------------------------------------------------------------------
+
+/// fmi2SetContinuousStates, fmi3SetContinuousStates; `what` names the array.
+///
+/// # Safety
+/// `x` must hold `nx` values.
+pub unsafe fn set_continuous_states(c: *mut c_void, x: *const f64, nx: usize, what: &str) -> fmi2Status {
+    // SAFETY: per the function's contract.
+    with(c, Call::SetContinuousStates, |inst| inst.set_continuous_states(unsafe { slice(x, nx, what) }?))
+}
+
+/// The calls that fill an array of `n` values with `fill` (the continuous states, their
+/// derivatives, the event indicators, the nominals); `what` names the array.
+///
+/// # Safety
+/// `p` must hold `n` writable values.
+pub unsafe fn fill(
+    c: *mut c_void,
+    call: Call,
+    p: *mut f64,
+    n: usize,
+    what: &str,
+    fill: fn(&Instance, &mut [f64]) -> Result<Status, String>,
+) -> fmi2Status {
+    // SAFETY: per the function's contract.
+    with(c, call, |inst| fill(inst, unsafe { slice_mut(p, n, what) }?))
+}
+
+/// fmi2CompletedIntegratorStep, fmi3CompletedIntegratorStep: the FMU has no step events, so
+/// both flags are false (in the Boolean family `B` of the version).
+///
+/// # Safety
+/// `enter_event_mode` and `terminate` must be null or writable.
+pub unsafe fn completed_integrator_step<B: Family>(
+    c: *mut c_void,
+    enter_event_mode: *mut B::C,
+    terminate: *mut B::C,
+) -> fmi2Status {
+    with(c, Call::CompletedIntegratorStep, |_| {
+        // SAFETY: per the function's contract.
+        *unsafe { out(enter_event_mode, "enterEventMode") }? = B::to_c(0.0);
+        // SAFETY: per the function's contract.
+        *unsafe { out(terminate, "terminateSimulation") }? = B::to_c(0.0);
+        Ok(Status::Ok)
+    })
+}
+
+/// The answers of fmi2NewDiscreteStates and fmi3UpdateDiscreteStates.
+pub struct DiscreteStates {
+    /// In the standard's order: the discrete states need another update, terminate the
+    /// simulation, the nominals of the continuous states changed, their values changed, the
+    /// next event time is defined.
+    pub flags: [bool; 5],
+    /// The next event time (0 when none is defined).
+    pub next_event_time: f64,
+}
+
+/// The discrete-state update of `inst`: one update is always enough, the FMU never terminates
+/// the simulation, and the nominals of its states never change.
+pub fn update_discrete_states(inst: &mut Instance) -> Result<DiscreteStates, String> {
+    let u = inst.update_discrete_states()?;
+    Ok(DiscreteStates {
+        flags: [false, false, false, u.values_changed, u.next_event_time.is_some()],
+        next_event_time: u.next_event_time.unwrap_or(0.0),
+    })
+}
+
+// ---------------------------------------------------------------------------------------------
+// C arrays, strings and out-parameters
+// ---------------------------------------------------------------------------------------------
+
+/// That a C array of `n > 0` values at `p` can be a slice.
+fn check_array<T>(p: *const T, n: usize, what: &str) -> Result<(), String> {
+    if p.is_null() {
+        return Err(format!("{what} is NULL but its length is {n}"));
+    }
+    if n > isize::MAX as usize / size_of::<T>().max(1) {
+        return Err(format!("length {n} of {what} is impossible"));
+    }
+    Ok(())
 }
 
 /// A slice from a C array; `n = 0` needs no pointer.
@@ -130,12 +420,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
     if n == 0 {
         return Ok(&[]);
     }
-    if p.is_null() {
-        return Err(format!("{what} is NULL but its length is {n}"));
-    }
-    if n > isize::MAX as usize / size_of::<T>().max(1) {
-        return Err(format!("length {n} of {what} is impossible"));
-    }
+    check_array(p, n, what)?;
     // SAFETY: non-null, length checked, validity per the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
@@ -148,12 +433,7 @@ pub unsafe fn slice_mut<'a, T>(p: *mut T, n: usize, what: &str) -> Result<&'a mu
     if n == 0 {
         return Ok(&mut []);
     }
-    if p.is_null() {
-        return Err(format!("{what} is NULL but its length is {n}"));
-    }
-    if n > isize::MAX as usize / size_of::<T>().max(1) {
-        return Err(format!("length {n} of {what} is impossible"));
-    }
+    check_array(p, n, what)?;
     // SAFETY: non-null, length checked, validity per the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
@@ -178,6 +458,10 @@ pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, String> {
     // SAFETY: per the caller's contract.
     unsafe { p.as_mut() }.ok_or_else(|| format!("{what} is NULL"))
 }
+
+// ---------------------------------------------------------------------------------------------
+// FMU states
+// ---------------------------------------------------------------------------------------------
 
 /// The FMU state behind `s`, checked to be one of ours.
 ///
@@ -204,77 +488,112 @@ fn same_interface<'a>(inst: &Instance, st: &'a mut FmuState) -> Result<&'a mut F
     Ok(st)
 }
 
+/// `model` into the state pointer `slot`: a new state when it is null, else the state it points to.
+///
+/// # Safety
+/// `*slot` must be null or a pointer this FMU returned as an FMU state.
+unsafe fn store(slot: &mut *mut c_void, model: Snapshot) -> Result<Status, String> {
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model })) as *mut c_void;
+    } else {
+        // SAFETY: per the function's contract.
+        unsafe { fmu_state(*slot) }?.model = model;
+    }
+    Ok(Status::Ok)
+}
+
 /// fmi2GetFMUstate / fmi3GetFMUState: a new state into a null slot, or an existing one updated.
 ///
 /// # Safety
 /// `slot` must be null or point to a state pointer (null, or a state of this FMU).
-pub unsafe fn get_state(inst: &mut Instance, slot: *mut *mut c_void) -> Result<Status, String> {
-    // SAFETY: per the function's contract.
-    let slot = unsafe { out(slot, "FMUstate") }?;
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model: inst.model })) as *mut c_void;
-    } else {
-        // SAFETY: a non-null state pointer must be one this FMU returned.
-        same_interface(inst, unsafe { fmu_state(*slot) }?)?.model = inst.model;
-    }
-    Ok(Status::Ok)
+pub unsafe fn get_state(c: *mut c_void, slot: *mut *mut c_void) -> fmi2Status {
+    with(c, Call::GetFMUState, |inst| {
+        // SAFETY: per the function's contract.
+        let slot = unsafe { out(slot, "FMUstate") }?;
+        if !slot.is_null() {
+            // SAFETY: a non-null state pointer must be one this FMU returned.
+            same_interface(inst, unsafe { fmu_state(*slot) }?)?;
+        }
+        // SAFETY: as above.
+        unsafe { store(slot, inst.model) }
+    })
 }
 
 /// fmi2SetFMUstate / fmi3SetFMUState.
 ///
 /// # Safety
 /// `s` must be null or a state of this FMU.
-pub unsafe fn set_state(inst: &mut Instance, s: *mut c_void) -> Result<Status, String> {
-    // SAFETY: per the function's contract.
-    inst.model = same_interface(inst, unsafe { fmu_state(s) }?)?.model;
-    Ok(Status::Ok)
+pub unsafe fn set_state(c: *mut c_void, s: *mut c_void) -> fmi2Status {
+    with(c, Call::SetFMUState, |inst| {
+        // SAFETY: per the function's contract.
+        inst.model = same_interface(inst, unsafe { fmu_state(s) }?)?.model;
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2FreeFMUstate / fmi3FreeFMUState.
 ///
 /// # Safety
 /// `slot` must be null or point to a state pointer (null, or a state of this FMU).
-pub unsafe fn free_state(slot: *mut *mut c_void) -> Result<Status, String> {
-    // SAFETY: per the function's contract.
-    let slot = unsafe { out(slot, "FMUstate") }?;
-    if slot.is_null() {
-        return Ok(Status::Ok);
-    }
-    // SAFETY: a non-null state pointer must be one this FMU returned.
-    let st = unsafe { fmu_state(*slot) }?;
-    st.magic = 0;
-    // SAFETY: allocated by Box in get_state or deserialize_state.
-    drop(unsafe { Box::from_raw(*slot as *mut FmuState) });
-    *slot = ptr::null_mut();
-    Ok(Status::Ok)
+pub unsafe fn free_state(c: *mut c_void, slot: *mut *mut c_void) -> fmi2Status {
+    with(c, Call::FreeFMUState, |_| {
+        // SAFETY: per the function's contract.
+        let slot = unsafe { out(slot, "FMUstate") }?;
+        if slot.is_null() {
+            return Ok(Status::Ok);
+        }
+        // SAFETY: a non-null state pointer must be one this FMU returned.
+        let st = unsafe { fmu_state(*slot) }?;
+        st.magic = 0;
+        // SAFETY: allocated by Box in `store`.
+        drop(unsafe { Box::from_raw(*slot as *mut FmuState) });
+        *slot = ptr::null_mut();
+        Ok(Status::Ok)
+    })
 }
 
 /// The serialized bytes of a state.
 ///
 /// # Safety
 /// `s` must be null or a state of this FMU.
-pub unsafe fn state_bytes(inst: &Instance, s: *mut c_void) -> Result<Vec<u8>, String> {
+unsafe fn state_bytes(inst: &Instance, s: *mut c_void) -> Result<Vec<u8>, String> {
     // SAFETY: per the function's contract.
     let st = unsafe { fmu_state(s) }?;
     serialize::to_bytes(&st.model, token_bytes(inst.version()))
+}
+
+/// fmi2SerializedFMUstateSize / fmi3SerializedFMUStateSize.
+///
+/// # Safety
+/// `s` must be null or a state of this FMU; `size` null or writable.
+pub unsafe fn serialized_size(c: *mut c_void, s: *mut c_void, size: *mut usize) -> fmi2Status {
+    with(c, Call::SerializedFMUStateSize, |inst| {
+        // SAFETY: per the function's contract.
+        let n = unsafe { state_bytes(inst, s) }?.len();
+        // SAFETY: per the function's contract.
+        *unsafe { out(size, "size") }? = n;
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2SerializeFMUstate / fmi3SerializeFMUState.
 ///
 /// # Safety
 /// `s` must be null or a state of this FMU; `buf` must hold `size` writable bytes.
-pub unsafe fn serialize_state(inst: &Instance, s: *mut c_void, buf: *mut u8, size: usize) -> Result<Status, String> {
-    // SAFETY: per the function's contract.
-    let bytes = unsafe { state_bytes(inst, s) }?;
-    if size != bytes.len() {
-        return Err(format!(
-            "size = {size}, but the state serializes to {} bytes (ask for the serialized state's size first)",
-            bytes.len()
-        ));
-    }
-    // SAFETY: per the function's contract.
-    unsafe { slice_mut(buf, size, "serializedState[]") }?.copy_from_slice(&bytes);
-    Ok(Status::Ok)
+pub unsafe fn serialize_state(c: *mut c_void, s: *mut c_void, buf: *mut u8, size: usize) -> fmi2Status {
+    with(c, Call::SerializeFMUState, |inst| {
+        // SAFETY: per the function's contract.
+        let bytes = unsafe { state_bytes(inst, s) }?;
+        if size != bytes.len() {
+            return Err(format!(
+                "size = {size}, but the state serializes to {} bytes (ask for the serialized state's size first)",
+                bytes.len()
+            ));
+        }
+        // SAFETY: per the function's contract.
+        unsafe { slice_mut(buf, size, "serializedState[]") }?.copy_from_slice(&bytes);
+        Ok(Status::Ok)
+    })
 }
 
 /// fmi2DeSerializeFMUstate / fmi3DeserializeFMUState.
@@ -282,29 +601,21 @@ pub unsafe fn serialize_state(inst: &Instance, s: *mut c_void, buf: *mut u8, siz
 /// # Safety
 /// `bytes` must hold `size` bytes; `slot` must be null or point to a state pointer (null, or a
 /// state of this FMU).
-pub unsafe fn deserialize_state(
-    inst: &mut Instance,
-    bytes: *const u8,
-    size: usize,
-    slot: *mut *mut c_void,
-) -> Result<Status, String> {
-    // SAFETY: per the function's contract.
-    let slot = unsafe { out(slot, "FMUstate") }?;
-    // SAFETY: per the function's contract.
-    let bytes = unsafe { slice(bytes, size, "serializedState[]") }?;
-    let model = serialize::from_bytes(bytes, token_bytes(inst.version()))?;
-    if model.interface != inst.model.interface {
-        return Err(format!(
-            "the serialized state is of an {} instance, this one is {}",
-            model.interface.name(),
-            inst.model.interface.name()
-        ));
-    }
-    if slot.is_null() {
-        *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model })) as *mut c_void;
-    } else {
-        // SAFETY: a non-null state pointer must be one this FMU returned.
-        unsafe { fmu_state(*slot) }?.model = model;
-    }
-    Ok(Status::Ok)
+pub unsafe fn deserialize_state(c: *mut c_void, bytes: *const u8, size: usize, slot: *mut *mut c_void) -> fmi2Status {
+    with(c, Call::DeserializeFMUState, |inst| {
+        // SAFETY: per the function's contract.
+        let slot = unsafe { out(slot, "FMUstate") }?;
+        // SAFETY: per the function's contract.
+        let bytes = unsafe { slice(bytes, size, "serializedState[]") }?;
+        let model = serialize::from_bytes(bytes, token_bytes(inst.version()))?;
+        if model.interface != inst.model.interface {
+            return Err(format!(
+                "the serialized state is of an {} instance, this one is {}",
+                model.interface.name(),
+                inst.model.interface.name()
+            ));
+        }
+        // SAFETY: per the function's contract.
+        unsafe { store(slot, model) }
+    })
 }

@@ -1,18 +1,17 @@
 //! The exported FMI 2.0 functions: the 27 common, 9 Co-Simulation and 10 Model Exchange functions,
-//! with the standard's names and signatures, over the one instance core. Every body runs inside
-//! `catch_unwind` ([`crate::abi::with`]); null pointers and impossible sizes are errors. One
-//! shared library serves both interfaces: `fmi2Instantiate` takes either `fmuType`.
+//! with the standard's names and signatures, over the one instance core. Every body is one call
+//! into [`crate::abi`], which runs it inside `catch_unwind` under the state machine; null
+//! pointers and impossible sizes are errors. One shared library serves both interfaces:
+//! `fmi2Instantiate` takes either `fmuType`.
 
 #![allow(non_snake_case, non_upper_case_globals)] // the standard's names
 
-use crate::abi::{self, c_str, out, slice, slice_mut, with};
+use crate::abi::{self, Family, family, out, with};
 use crate::fmi2::*;
 use crate::instance::Instance;
-use crate::log::{Callback, Category, Flags, Logger};
-use crate::model_description::guid;
-use crate::state_machine::{Access, Call, Interface};
-use std::ffi::{CString, c_char};
-use std::panic::{AssertUnwindSafe, catch_unwind};
+use crate::log::Callback;
+use crate::state_machine::{Call, Interface};
+use std::ffi::c_char;
 use std::ptr;
 
 // ---------------------------------------------------------------------------------------------
@@ -38,16 +37,8 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     nCategories: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    with(c, Call::SetDebugLogging, |inst| {
-        // SAFETY: per the function's contract.
-        let cats = unsafe { slice(categories, nCategories, "categories[]") }?;
-        let mut names = Vec::with_capacity(cats.len());
-        for (k, p) in cats.iter().enumerate() {
-            // SAFETY: each entry is a C string per the contract.
-            names.push(unsafe { c_str(*p, &format!("categories[{k}]")) }?);
-        }
-        inst.set_debug_logging(loggingOn != fmi2False, &names)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::set_debug_logging(c, loggingOn != fmi2False, nCategories, categories) }
 }
 
 /// # Safety
@@ -63,68 +54,25 @@ pub unsafe extern "C" fn fmi2Instantiate(
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
     let _ = (fmuResourceLocation, visible);
-    let made = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: per the function's contract.
-        let Some(cb) = (unsafe { functions.as_ref() }).copied() else { return ptr::null_mut() };
-        // SAFETY: per the function's contract.
-        let name = unsafe { c_str(instanceName, "instanceName") };
-        let shown = crate::log::c_message(name.as_ref().map_or("?", |n| n));
-        let fail = |msg: &str| {
-            Logger::send(
-                Callback::Fmi2(cb.logger),
-                cb.componentEnvironment,
-                &shown,
-                Status::Error,
-                Category::StatusError,
-                &format!("fmi2Instantiate: {msg}"),
-            );
-            ptr::null_mut()
-        };
-        let name = match name {
-            Ok(n) if n.trim().is_empty() => return fail("instanceName is empty"),
-            Ok(n) => n,
-            Err(e) => return fail(&e),
-        };
-        let interface = match fmuType {
-            fmi2CoSimulation => Interface::Fmi2Cs,
-            fmi2ModelExchange => Interface::Fmi2Me,
-            other => {
-                return fail(&format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"));
-            }
-        };
-        // SAFETY: per the function's contract.
-        match unsafe { c_str(fmuGUID, "fmuGUID") } {
-            Ok(g) if g == guid() => {}
-            Ok(g) => {
-                return fail(&format!(
-                    "wrong GUID {g}: this binary has GUID {} (modelDescription.xml and binary differ)",
-                    guid()
-                ));
-            }
-            Err(e) => return fail(&e),
-        }
-        let logger = Logger {
-            callback: Callback::Fmi2(cb.logger),
-            env: cb.componentEnvironment,
-            instance_name: CString::new(name).unwrap_or_default(),
-            flags: Flags::at_instantiation(loggingOn != fmi2False),
-        };
-        Box::into_raw(Box::new(Instance::new(logger, loggingOn != fmi2False, interface))) as fmi2Component
-    }));
-    made.unwrap_or(ptr::null_mut())
+    // Without callbacks there is no logger to give the reason to.
+    // SAFETY: per the function's contract.
+    let Some(cb) = (unsafe { functions.as_ref() }).copied() else { return ptr::null_mut() };
+    let interface = match fmuType {
+        fmi2CoSimulation => Ok(Interface::Fmi2Cs),
+        fmi2ModelExchange => Ok(Interface::Fmi2Me),
+        other => Err(format!("fmuType = {other} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)")),
+    };
+    let logger = (Callback::Fmi2(cb.logger), cb.componentEnvironment);
+    // SAFETY: per the function's contract.
+    unsafe { abi::instantiate("fmi2Instantiate", logger, instanceName, fmuGUID, loggingOn != fmi2False, interface) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU, not used after this call.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-    // Freeing is always allowed, also in `fatal`, so that no instance leaks.
-    if !c.is_null() {
-        let _ = catch_unwind(AssertUnwindSafe(|| {
-            // SAFETY: an instance from fmi2Instantiate, given back once.
-            drop(unsafe { Box::from_raw(c as *mut Instance) });
-        }));
-    }
+    // SAFETY: per the function's contract.
+    unsafe { abi::free_instance(c) }
 }
 
 /// # Safety
@@ -138,13 +86,9 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
     stopTimeDefined: fmi2Boolean,
     stopTime: fmi2Real,
 ) -> fmi2Status {
-    with(c, Call::SetupExperiment, |inst| {
-        inst.setup_experiment(
-            (toleranceDefined != fmi2False).then_some(tolerance),
-            startTime,
-            (stopTimeDefined != fmi2False).then_some(stopTime),
-        )
-    })
+    let tolerance = (toleranceDefined != fmi2False).then_some(tolerance);
+    let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
+    with(c, Call::SetupExperiment, |inst| inst.setup_experiment(tolerance, startTime, stop))
 }
 
 /// # Safety
@@ -185,7 +129,7 @@ pub unsafe extern "C" fn fmi2GetReal(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(c, Call::Get(Access::Float64), Access::Float64, vr, nvr, value, nvr, |v| v) }
+    unsafe { abi::get::<family::Float64>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -198,7 +142,7 @@ pub unsafe extern "C" fn fmi2GetInteger(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(c, Call::Get(Access::Int32), Access::Int32, vr, nvr, value, nvr, |v| v as fmi2Integer) }
+    unsafe { abi::get::<family::Int32>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -211,13 +155,11 @@ pub unsafe extern "C" fn fmi2GetBoolean(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(c, Call::Get(Access::Boolean), Access::Boolean, vr, nvr, value, nvr, |v| {
-            if v != 0.0 { fmi2True } else { fmi2False }
-        })
-    }
+    unsafe { abi::get::<family::Fmi2Boolean>(c, vr, nvr, value, nvr) }
 }
 
+/// The FMU has no String variable: every value reference is an error.
+///
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
@@ -227,9 +169,8 @@ pub unsafe extern "C" fn fmi2GetString(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(c, Call::Get(Access::String), Access::String, vr, nvr, value, nvr, |_| ptr::null()) }
+    unsafe { abi::get::<family::String>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -242,7 +183,7 @@ pub unsafe extern "C" fn fmi2SetReal(
     value: *const fmi2Real,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(c, Call::Set(Access::Float64), Access::Float64, vr, nvr, value, nvr, |v| v) }
+    unsafe { abi::set::<family::Float64>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -255,7 +196,7 @@ pub unsafe extern "C" fn fmi2SetInteger(
     value: *const fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(c, Call::Set(Access::Int32), Access::Int32, vr, nvr, value, nvr, |v| v as f64) }
+    unsafe { abi::set::<family::Int32>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -268,9 +209,11 @@ pub unsafe extern "C" fn fmi2SetBoolean(
     value: *const fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(c, Call::Set(Access::Boolean), Access::Boolean, vr, nvr, value, nvr, |v| v as f64) }
+    unsafe { abi::set::<family::Fmi2Boolean>(c, vr, nvr, value, nvr) }
 }
 
+/// The FMU has no String variable: every value reference is an error.
+///
 /// # Safety
 /// `c` must be null or an instance of this FMU; `vr` and `value` must hold `nvr` elements.
 #[unsafe(no_mangle)]
@@ -280,9 +223,8 @@ pub unsafe extern "C" fn fmi2SetString(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    // The FMU has no String variable: every value reference is an error.
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(c, Call::Set(Access::String), Access::String, vr, nvr, value, nvr, |_| f64::NAN) }
+    unsafe { abi::set::<family::String>(c, vr, nvr, value, nvr) }
 }
 
 /// # Safety
@@ -291,7 +233,7 @@ pub unsafe extern "C" fn fmi2SetString(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::GetFMUState, |inst| unsafe { abi::get_state(inst, FMUstate) })
+    unsafe { abi::get_state(c, FMUstate) }
 }
 
 /// # Safety
@@ -299,7 +241,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(c: fmi2Component, FMUstate: *mut fmi2FM
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::SetFMUState, |inst| unsafe { abi::set_state(inst, FMUstate) })
+    unsafe { abi::set_state(c, FMUstate) }
 }
 
 /// # Safety
@@ -308,7 +250,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2FreeFMUstate(c: fmi2Component, FMUstate: *mut fmi2FMUstate) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::FreeFMUState, |_| unsafe { abi::free_state(FMUstate) })
+    unsafe { abi::free_state(c, FMUstate) }
 }
 
 /// # Safety
@@ -320,13 +262,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     FMUstate: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    with(c, Call::SerializedFMUStateSize, |inst| {
-        // SAFETY: per the function's contract.
-        let n = unsafe { abi::state_bytes(inst, FMUstate) }?.len();
-        // SAFETY: per the function's contract.
-        *unsafe { out(size, "size") }? = n;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::serialized_size(c, FMUstate, size) }
 }
 
 /// # Safety
@@ -340,9 +277,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     size: usize,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::SerializeFMUState, |inst| unsafe {
-        abi::serialize_state(inst, FMUstate, serializedState as *mut u8, size)
-    })
+    unsafe { abi::serialize_state(c, FMUstate, serializedState as *mut u8, size) }
 }
 
 /// # Safety
@@ -356,9 +291,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::DeserializeFMUState, |inst| unsafe {
-        abi::deserialize_state(inst, serializedState as *const u8, size, FMUstate)
-    })
+    unsafe { abi::deserialize_state(c, serializedState as *const u8, size, FMUstate) }
 }
 
 /// # Safety
@@ -374,9 +307,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
-    with(c, Call::GetDirectionalDerivative, |_| {
-        Err("not provided by this FMU (providesDirectionalDerivative = false)".into())
-    })
+    abi::refused(c, Call::GetDirectionalDerivative, "not provided by this FMU (providesDirectionalDerivative = false)")
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -394,9 +325,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    with(c, Call::SetRealInputDerivatives, |_| {
-        Err("this FMU cannot interpolate inputs (canInterpolateInputs = false)".into())
-    })
+    abi::refused(c, Call::SetRealInputDerivatives, "this FMU cannot interpolate inputs (canInterpolateInputs = false)")
 }
 
 /// # Safety
@@ -410,9 +339,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    with(c, Call::GetOutputDerivatives, |_| {
-        Err("this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)".into())
-    })
+    abi::refused(c, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES)
 }
 
 /// # Safety
@@ -433,28 +360,26 @@ pub unsafe extern "C" fn fmi2DoStep(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     // Legal only in stepInProgress, which this FMU never enters: the state machine refuses it.
-    with(c, Call::CancelStep, |_| Err("no step is in progress: fmi2DoStep completes synchronously".into()))
+    abi::refused(c, Call::CancelStep, "no step is in progress: fmi2DoStep completes synchronously")
 }
 
-/// One status inquiry.
+/// One status inquiry `name`, answered in the C type of family `F`.
 ///
 /// # Safety
 /// `value` must be null or writable.
-unsafe fn status_into<T>(
+unsafe fn status_into<F: Family>(
     c: fmi2Component,
-    call: Call,
+    name: &'static str,
     s: fmi2StatusKind,
-    asked: Access,
-    value: *mut T,
-    conv: fn(f64) -> T,
+    value: *mut F::C,
 ) -> fmi2Status {
-    with(c, call, |inst| {
+    with(c, Call::GetStatus(name), |inst| {
         let kind = StatusKind::from_c(s).ok_or_else(|| format!("unknown fmi2StatusKind {s}"))?;
         // SAFETY: per the caller's contract.
         let out = unsafe { out(value, "value") }?;
-        let (status, v) = inst.status(kind, asked)?;
+        let (status, v) = inst.status(kind, F::ACCESS)?;
         if status == Status::Ok {
-            *out = conv(v);
+            *out = F::to_c(v);
         }
         Ok(status)
     })
@@ -464,8 +389,10 @@ unsafe fn status_into<T>(
 /// `c` must be null or an instance of this FMU; `value` null or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+    // The value is an fmi2Status, an `int` as an Int32 is; no status kind has one (the answer is
+    // fmi2Discard).
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStatus("fmi2GetStatus"), s, Access::Int32, value, |_| fmi2OK) }
+    unsafe { status_into::<family::Int32>(c, "fmi2GetStatus", s, value) }
 }
 
 /// # Safety
@@ -473,7 +400,7 @@ pub unsafe extern "C" fn fmi2GetStatus(c: fmi2Component, s: fmi2StatusKind, valu
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetRealStatus(c: fmi2Component, s: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStatus("fmi2GetRealStatus"), s, Access::Float64, value, |v| v) }
+    unsafe { status_into::<family::Float64>(c, "fmi2GetRealStatus", s, value) }
 }
 
 /// # Safety
@@ -485,7 +412,7 @@ pub unsafe extern "C" fn fmi2GetIntegerStatus(
     value: *mut fmi2Integer,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStatus("fmi2GetIntegerStatus"), s, Access::Int32, value, |v| v as fmi2Integer) }
+    unsafe { status_into::<family::Int32>(c, "fmi2GetIntegerStatus", s, value) }
 }
 
 /// # Safety
@@ -497,11 +424,7 @@ pub unsafe extern "C" fn fmi2GetBooleanStatus(
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe {
-        status_into(c, Call::GetStatus("fmi2GetBooleanStatus"), s, Access::Boolean, value, |v| {
-            if v != 0.0 { fmi2True } else { fmi2False }
-        })
-    }
+    unsafe { status_into::<family::Fmi2Boolean>(c, "fmi2GetBooleanStatus", s, value) }
 }
 
 /// # Safety
@@ -513,7 +436,7 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
     value: *mut fmi2String,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    unsafe { status_into(c, Call::GetStatus("fmi2GetStringStatus"), s, Access::String, value, |_| ptr::null()) }
+    unsafe { status_into::<family::String>(c, "fmi2GetStringStatus", s, value) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -534,15 +457,15 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: 
     with(c, Call::NewDiscreteStates, |inst| {
         // SAFETY: per the function's contract.
         let info = unsafe { out(fmi2eventInfo, "fmi2eventInfo") }?;
-        let u = inst.update_discrete_states()?;
-        let b = |x: bool| if x { fmi2True } else { fmi2False };
+        let u = abi::update_discrete_states(inst)?;
+        let [needed, terminate, nominals, values, defined] = u.flags.map(|b| family::Fmi2Boolean::to_c(f64::from(b)));
         *info = fmi2EventInfo {
-            newDiscreteStatesNeeded: fmi2False,
-            terminateSimulation: fmi2False,
-            nominalsOfContinuousStatesChanged: fmi2False,
-            valuesOfContinuousStatesChanged: b(u.values_changed),
-            nextEventTimeDefined: b(u.next_event_time.is_some()),
-            nextEventTime: u.next_event_time.unwrap_or(0.0),
+            newDiscreteStatesNeeded: needed,
+            terminateSimulation: terminate,
+            nominalsOfContinuousStatesChanged: nominals,
+            valuesOfContinuousStatesChanged: values,
+            nextEventTimeDefined: defined,
+            nextEventTime: u.next_event_time,
         };
         Ok(Status::Ok)
     })
@@ -568,13 +491,8 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
     terminateSimulation: *mut fmi2Boolean,
 ) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    with(c, Call::CompletedIntegratorStep, |_| {
-        // SAFETY: per the function's contract.
-        *unsafe { out(enterEventMode, "enterEventMode") }? = fmi2False;
-        // SAFETY: per the function's contract.
-        *unsafe { out(terminateSimulation, "terminateSimulation") }? = fmi2False;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::completed_integrator_step::<family::Fmi2Boolean>(c, enterEventMode, terminateSimulation) }
 }
 
 /// # Safety
@@ -588,20 +506,16 @@ pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2St
 /// `c` must be null or an instance of this FMU; `x` must hold `nx` values.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetContinuousStates(c: fmi2Component, x: *const fmi2Real, nx: usize) -> fmi2Status {
-    with(c, Call::SetContinuousStates, |inst| {
-        // SAFETY: per the function's contract.
-        inst.set_continuous_states(unsafe { slice(x, nx, "x[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::set_continuous_states(c, x, nx, "x[]") }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `derivatives` must hold `nx` writable values.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDerivatives(c: fmi2Component, derivatives: *mut fmi2Real, nx: usize) -> fmi2Status {
-    with(c, Call::GetDerivatives, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_derivatives(unsafe { slice_mut(derivatives, nx, "derivatives[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(c, Call::GetDerivatives, derivatives, nx, "derivatives[]", Instance::get_derivatives) }
 }
 
 /// # Safety
@@ -612,20 +526,18 @@ pub unsafe extern "C" fn fmi2GetEventIndicators(
     eventIndicators: *mut fmi2Real,
     ni: usize,
 ) -> fmi2Status {
-    with(c, Call::GetEventIndicators, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_event_indicators(unsafe { slice_mut(eventIndicators, ni, "eventIndicators[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::fill(c, Call::GetEventIndicators, eventIndicators, ni, "eventIndicators[]", Instance::get_event_indicators)
+    }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `x` must hold `nx` writable values.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetContinuousStates(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
-    with(c, Call::GetContinuousStates, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_continuous_states(unsafe { slice_mut(x, nx, "x[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(c, Call::GetContinuousStates, x, nx, "x[]", Instance::get_continuous_states) }
 }
 
 /// # Safety
@@ -636,16 +548,16 @@ pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
     x_nominal: *mut fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    with(c, Call::GetNominalsOfContinuousStates, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_nominals(unsafe { slice_mut(x_nominal, nx, "x_nominal[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(c, Call::GetNominalsOfContinuousStates, x_nominal, nx, "x_nominal[]", Instance::get_nominals) }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::log::{Flags, Logger};
     use crate::state_machine::MachineState;
+    use std::ffi::CString;
 
     #[test]
     fn a_panic_is_fatal_and_leaves_the_instance_fatal() {

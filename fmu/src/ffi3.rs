@@ -1,6 +1,7 @@
 //! The exported FMI 3.0 functions, with the standard's names and signatures, over the same
-//! instance core as FMI 2.0: a second thin layer. Every body runs inside `catch_unwind`
-//! ([`crate::abi::with`]); null pointers and impossible sizes are errors.
+//! instance core as FMI 2.0: a second thin layer. Every body is one call into [`crate::abi`],
+//! which runs it inside `catch_unwind` under the state machine; null pointers and impossible
+//! sizes are errors.
 //!
 //! Co-Simulation has no Event Mode (`hasEventMode = false`: `eventModeUsed` must be false) and
 //! never returns early; switches are located inside `fmi3DoStep`. Model Exchange is the FMI 2.0
@@ -9,17 +10,14 @@
 
 #![allow(non_snake_case)] // the standard's parameter names
 
-use crate::abi::{self, c_str, out, slice, slice_mut, with};
+use crate::abi::{self, family, out, with};
 use crate::fmi2::Status;
 use crate::fmi3::*;
 use crate::instance::Instance;
-use crate::log::{Callback, Category, Flags, Logger};
-use crate::model_description::token;
-use crate::state_machine::{Access, Call, Interface, Version};
+use crate::log::Callback;
+use crate::state_machine::{Call, Interface, MachineState};
 use avalanche_simsol::continuous::{INDICATORS, STATES};
-use std::ffi::{CString, c_char};
-use std::panic::{AssertUnwindSafe, catch_unwind};
-use std::ptr;
+use std::ffi::c_char;
 
 #[unsafe(no_mangle)]
 pub extern "C" fn fmi3GetVersion() -> *const c_char {
@@ -36,76 +34,8 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     nCategories: usize,
     categories: *const fmi3String,
 ) -> fmi3Status {
-    with(instance, Call::SetDebugLogging, |inst| {
-        // SAFETY: per the function's contract.
-        let cats = unsafe { slice(categories, nCategories, "categories[]") }?;
-        let mut names = Vec::with_capacity(cats.len());
-        for (k, p) in cats.iter().enumerate() {
-            // SAFETY: each entry is a C string per the contract.
-            names.push(unsafe { c_str(*p, &format!("categories[{k}]")) }?);
-        }
-        inst.set_debug_logging(loggingOn, &names)
-    })
-}
-
-/// A new instance of `interface`, or NULL with the reason logged.
-///
-/// # Safety
-/// The strings must be null or NUL-terminated.
-#[allow(clippy::too_many_arguments)] // the instantiation functions' arguments, passed on
-unsafe fn instantiate(
-    interface: Option<Interface>,
-    call: &str,
-    instanceName: fmi3String,
-    instantiationToken: fmi3String,
-    loggingOn: fmi3Boolean,
-    env: fmi3InstanceEnvironment,
-    logMessage: fmi3LogMessageCallback,
-    refusal: Option<String>,
-) -> fmi3Instance {
-    let made = catch_unwind(AssertUnwindSafe(|| {
-        // SAFETY: per the function's contract.
-        let name = unsafe { c_str(instanceName, "instanceName") };
-        let shown = CString::new(name.as_ref().map_or("?", |n| n)).unwrap_or_default();
-        let fail = |msg: &str| {
-            Logger::send(
-                Callback::Fmi3(logMessage),
-                env,
-                &shown,
-                Status::Error,
-                Category::StatusError,
-                &format!("{call}: {msg}"),
-            );
-            ptr::null_mut()
-        };
-        let name = match name {
-            Ok(n) if n.trim().is_empty() => return fail("instanceName is empty"),
-            Ok(n) => n,
-            Err(e) => return fail(&e),
-        };
-        // SAFETY: per the function's contract.
-        match unsafe { c_str(instantiationToken, "instantiationToken") } {
-            Ok(t) if t == token(Version::Fmi3) => {}
-            Ok(t) => {
-                return fail(&format!(
-                    "wrong instantiationToken {t}: this binary has {} (modelDescription.xml and binary differ)",
-                    token(Version::Fmi3)
-                ));
-            }
-            Err(e) => return fail(&e),
-        }
-        let (Some(interface), None) = (interface, &refusal) else {
-            return fail(refusal.as_deref().unwrap_or("this interface is not provided"));
-        };
-        let logger = Logger {
-            callback: Callback::Fmi3(logMessage),
-            env,
-            instance_name: CString::new(name).unwrap_or_default(),
-            flags: Flags::at_instantiation(loggingOn),
-        };
-        Box::into_raw(Box::new(Instance::new(logger, loggingOn, interface))) as fmi3Instance
-    }));
-    made.unwrap_or(ptr::null_mut())
+    // SAFETY: per the function's contract.
+    unsafe { abi::set_debug_logging(instance, loggingOn, nCategories, categories) }
 }
 
 /// # Safety
@@ -121,19 +51,9 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     logMessage: fmi3LogMessageCallback,
 ) -> fmi3Instance {
     let _ = (resourcePath, visible);
+    let (call, logger) = ("fmi3InstantiateModelExchange", (Callback::Fmi3(logMessage), instanceEnvironment));
     // SAFETY: per the function's contract.
-    unsafe {
-        instantiate(
-            Some(Interface::Fmi3Me),
-            "fmi3InstantiateModelExchange",
-            instanceName,
-            instantiationToken,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-            None,
-        )
-    }
+    unsafe { abi::instantiate(call, logger, instanceName, instantiationToken, loggingOn, Ok(Interface::Fmi3Me)) }
 }
 
 /// # Safety
@@ -156,28 +76,18 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> fmi3Instance {
     // The FMU never returns early, so an importer that allows it loses nothing.
     let _ = (resourcePath, visible, earlyReturnAllowed, requiredIntermediateVariables, intermediateUpdate);
-    let refusal = if eventModeUsed {
-        Some("eventModeUsed = fmi3True, but this FMU has no Event Mode in Co-Simulation (hasEventMode = false): it locates every switch inside fmi3DoStep; instantiate with eventModeUsed = fmi3False".to_string())
+    let interface = if eventModeUsed {
+        Err("eventModeUsed = fmi3True, but this FMU has no Event Mode in Co-Simulation (hasEventMode = false): it locates every switch inside fmi3DoStep; instantiate with eventModeUsed = fmi3False".to_string())
     } else if nRequiredIntermediateVariables > 0 {
-        Some(format!(
+        Err(format!(
             "nRequiredIntermediateVariables = {nRequiredIntermediateVariables}, but this FMU provides no intermediate update (providesIntermediateUpdate = false)"
         ))
     } else {
-        None
+        Ok(Interface::Fmi3Cs)
     };
+    let (call, logger) = ("fmi3InstantiateCoSimulation", (Callback::Fmi3(logMessage), instanceEnvironment));
     // SAFETY: per the function's contract.
-    unsafe {
-        instantiate(
-            Some(Interface::Fmi3Cs),
-            "fmi3InstantiateCoSimulation",
-            instanceName,
-            instantiationToken,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-            refusal,
-        )
-    }
+    unsafe { abi::instantiate(call, logger, instanceName, instantiationToken, loggingOn, interface) }
 }
 
 /// Scheduled Execution is not provided: always NULL, with the reason logged.
@@ -198,19 +108,10 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     unlockPreemption: fmi3UnlockPreemptionCallback,
 ) -> fmi3Instance {
     let _ = (resourcePath, visible, clockUpdate, lockPreemption, unlockPreemption);
+    let (call, logger) = ("fmi3InstantiateScheduledExecution", (Callback::Fmi3(logMessage), instanceEnvironment));
+    let interface = Err(format!("{NO_SCHEDULED_EXECUTION} (no <ScheduledExecution> element)"));
     // SAFETY: per the function's contract.
-    unsafe {
-        instantiate(
-            None,
-            "fmi3InstantiateScheduledExecution",
-            instanceName,
-            instantiationToken,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-            Some("this FMU has no Scheduled Execution interface (no <ScheduledExecution> element)".into()),
-        )
-    }
+    unsafe { abi::instantiate(call, logger, instanceName, instantiationToken, loggingOn, interface) }
 }
 
 /// # Safety
@@ -218,7 +119,7 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
     // SAFETY: per the function's contract.
-    unsafe { crate::ffi::fmi2FreeInstance(instance) }
+    unsafe { abi::free_instance(instance) }
 }
 
 /// # Safety
@@ -232,8 +133,9 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     stopTimeDefined: fmi3Boolean,
     stopTime: fmi3Float64,
 ) -> fmi3Status {
+    let (tolerance, stop) = (toleranceDefined.then_some(tolerance), stopTimeDefined.then_some(stopTime));
     with(instance, Call::EnterInitializationMode, |inst| {
-        inst.setup_experiment(toleranceDefined.then_some(tolerance), startTime, stopTimeDefined.then_some(stopTime))?;
+        inst.setup_experiment(tolerance, startTime, stop)?;
         inst.enter_initialization_mode()
     })
 }
@@ -282,9 +184,8 @@ pub unsafe extern "C" fn fmi3GetFloat64(
     values: *mut fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::Float64), Access::Float64, vr, nvr, values, nValues, |v| v) }
+    unsafe { abi::get::<family::Float64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -298,11 +199,8 @@ pub unsafe extern "C" fn fmi3GetFloat32(
     values: *mut fmi3Float32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::Float32), Access::Float32, vr, nvr, values, nValues, |v| v as f32)
-    }
+    unsafe { abi::get::<family::Float32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -316,9 +214,8 @@ pub unsafe extern "C" fn fmi3GetInt8(
     values: *mut fmi3Int8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::Int8), Access::Int8, vr, nvr, values, nValues, |v| v as i8) }
+    unsafe { abi::get::<family::Int8>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -332,9 +229,8 @@ pub unsafe extern "C" fn fmi3GetUInt8(
     values: *mut fmi3UInt8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::UInt8), Access::UInt8, vr, nvr, values, nValues, |v| v as u8) }
+    unsafe { abi::get::<family::UInt8>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -348,9 +244,8 @@ pub unsafe extern "C" fn fmi3GetInt16(
     values: *mut fmi3Int16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::Int16), Access::Int16, vr, nvr, values, nValues, |v| v as i16) }
+    unsafe { abi::get::<family::Int16>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -364,11 +259,8 @@ pub unsafe extern "C" fn fmi3GetUInt16(
     values: *mut fmi3UInt16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::UInt16), Access::UInt16, vr, nvr, values, nValues, |v| v as u16)
-    }
+    unsafe { abi::get::<family::UInt16>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -382,9 +274,8 @@ pub unsafe extern "C" fn fmi3GetInt32(
     values: *mut fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::Int32), Access::Int32, vr, nvr, values, nValues, |v| v as i32) }
+    unsafe { abi::get::<family::Int32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -398,11 +289,8 @@ pub unsafe extern "C" fn fmi3GetUInt32(
     values: *mut fmi3UInt32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::UInt32), Access::UInt32, vr, nvr, values, nValues, |v| v as u32)
-    }
+    unsafe { abi::get::<family::UInt32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -416,9 +304,8 @@ pub unsafe extern "C" fn fmi3GetInt64(
     values: *mut fmi3Int64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::get_into(instance, Call::Get(Access::Int64), Access::Int64, vr, nvr, values, nValues, |v| v as i64) }
+    unsafe { abi::get::<family::Int64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -432,11 +319,8 @@ pub unsafe extern "C" fn fmi3GetUInt64(
     values: *mut fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::UInt64), Access::UInt64, vr, nvr, values, nValues, |v| v as u64)
-    }
+    unsafe { abi::get::<family::UInt64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -450,11 +334,8 @@ pub unsafe extern "C" fn fmi3GetBoolean(
     values: *mut fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::Boolean), Access::Boolean, vr, nvr, values, nValues, |v| v != 0.0)
-    }
+    unsafe { abi::get::<family::Boolean>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -468,11 +349,8 @@ pub unsafe extern "C" fn fmi3GetString(
     values: *mut fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(instance, Call::Get(Access::String), Access::String, vr, nvr, values, nValues, |_| ptr::null())
-    }
+    unsafe { abi::get::<family::String>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -486,9 +364,8 @@ pub unsafe extern "C" fn fmi3SetFloat64(
     values: *const fmi3Float64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::Float64), Access::Float64, vr, nvr, values, nValues, |v| v) }
+    unsafe { abi::set::<family::Float64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -502,11 +379,8 @@ pub unsafe extern "C" fn fmi3SetFloat32(
     values: *const fmi3Float32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::Float32), Access::Float32, vr, nvr, values, nValues, |v| v as f64)
-    }
+    unsafe { abi::set::<family::Float32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -520,9 +394,8 @@ pub unsafe extern "C" fn fmi3SetInt8(
     values: *const fmi3Int8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::Int8), Access::Int8, vr, nvr, values, nValues, |v| v as f64) }
+    unsafe { abi::set::<family::Int8>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -536,9 +409,8 @@ pub unsafe extern "C" fn fmi3SetUInt8(
     values: *const fmi3UInt8,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::UInt8), Access::UInt8, vr, nvr, values, nValues, |v| v as f64) }
+    unsafe { abi::set::<family::UInt8>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -552,9 +424,8 @@ pub unsafe extern "C" fn fmi3SetInt16(
     values: *const fmi3Int16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::Int16), Access::Int16, vr, nvr, values, nValues, |v| v as f64) }
+    unsafe { abi::set::<family::Int16>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -568,11 +439,8 @@ pub unsafe extern "C" fn fmi3SetUInt16(
     values: *const fmi3UInt16,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::UInt16), Access::UInt16, vr, nvr, values, nValues, |v| v as f64)
-    }
+    unsafe { abi::set::<family::UInt16>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -586,9 +454,8 @@ pub unsafe extern "C" fn fmi3SetInt32(
     values: *const fmi3Int32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::Int32), Access::Int32, vr, nvr, values, nValues, |v| v as f64) }
+    unsafe { abi::set::<family::Int32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -602,11 +469,8 @@ pub unsafe extern "C" fn fmi3SetUInt32(
     values: *const fmi3UInt32,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::UInt32), Access::UInt32, vr, nvr, values, nValues, |v| v as f64)
-    }
+    unsafe { abi::set::<family::UInt32>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -620,9 +484,8 @@ pub unsafe extern "C" fn fmi3SetInt64(
     values: *const fmi3Int64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe { abi::set_from(instance, Call::Set(Access::Int64), Access::Int64, vr, nvr, values, nValues, |v| v as f64) }
+    unsafe { abi::set::<family::Int64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -636,11 +499,8 @@ pub unsafe extern "C" fn fmi3SetUInt64(
     values: *const fmi3UInt64,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::UInt64), Access::UInt64, vr, nvr, values, nValues, |v| v as f64)
-    }
+    unsafe { abi::set::<family::UInt64>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -654,13 +514,8 @@ pub unsafe extern "C" fn fmi3SetBoolean(
     values: *const fmi3Boolean,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::Boolean), Access::Boolean, vr, nvr, values, nValues, |v| {
-            if v { 1.0 } else { 0.0 }
-        })
-    }
+    unsafe { abi::set::<family::Boolean>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// # Safety
@@ -674,11 +529,8 @@ pub unsafe extern "C" fn fmi3SetString(
     values: *const fmi3String,
     nValues: usize,
 ) -> fmi3Status {
-    let (vr, nvr) = (valueReferences, nValueReferences);
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(instance, Call::Set(Access::String), Access::String, vr, nvr, values, nValues, |_| f64::NAN)
-    }
+    unsafe { abi::set::<family::String>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// The FMU has no Binary variable: every value reference is an error.
@@ -696,18 +548,7 @@ pub unsafe extern "C" fn fmi3GetBinary(
 ) -> fmi3Status {
     let _ = valueSizes;
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(
-            instance,
-            Call::Get(Access::Binary),
-            Access::Binary,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValues,
-            |_| ptr::null(),
-        )
-    }
+    unsafe { abi::get::<family::Binary>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// The FMU has no Binary variable: every value reference is an error.
@@ -725,18 +566,7 @@ pub unsafe extern "C" fn fmi3SetBinary(
 ) -> fmi3Status {
     let _ = valueSizes;
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(
-            instance,
-            Call::Set(Access::Binary),
-            Access::Binary,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValues,
-            |_| f64::NAN,
-        )
-    }
+    unsafe { abi::set::<family::Binary>(instance, valueReferences, nValueReferences, values, nValues) }
 }
 
 /// The FMU has no clocks: every value reference is an error.
@@ -751,18 +581,7 @@ pub unsafe extern "C" fn fmi3GetClock(
     values: *mut fmi3Clock,
 ) -> fmi3Status {
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::get_into(
-            instance,
-            Call::Get(Access::Clock),
-            Access::Clock,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValueReferences,
-            |_| false,
-        )
-    }
+    unsafe { abi::get::<family::Clock>(instance, valueReferences, nValueReferences, values, nValueReferences) }
 }
 
 /// The FMU has no clocks: every value reference is an error.
@@ -777,23 +596,19 @@ pub unsafe extern "C" fn fmi3SetClock(
     values: *const fmi3Clock,
 ) -> fmi3Status {
     // SAFETY: per the function's contract.
-    unsafe {
-        abi::set_from(
-            instance,
-            Call::Set(Access::Clock),
-            Access::Clock,
-            valueReferences,
-            nValueReferences,
-            values,
-            nValueReferences,
-            |_| f64::NAN,
-        )
-    }
+    unsafe { abi::set::<family::Clock>(instance, valueReferences, nValueReferences, values, nValueReferences) }
 }
 
-/// A call the FMU does not provide, refused with the reason wherever it is legal.
-fn refused(instance: fmi3Instance, call: Call, reason: &'static str) -> fmi3Status {
-    with(instance, call, |_| Err(reason.into()))
+/// Why the FMU refuses the calls of Scheduled Execution.
+const NO_SCHEDULED_EXECUTION: &str = "this FMU has no Scheduled Execution interface";
+
+/// Why the FMU refuses the calls for the dependencies of one variable.
+const NO_PER_ELEMENT_DEPENDENCIES: &str =
+    "not provided (providesPerElementDependencies = false): the dependencies are in <ModelStructure>";
+
+/// A clock function `name`, refused: the FMU has no clocks.
+fn no_clocks(instance: fmi3Instance, name: &'static str) -> fmi3Status {
+    abi::refused(instance, Call::ClockFunction(name), "this FMU has no clocks")
 }
 
 /// # Safety
@@ -805,11 +620,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     nDependencies: *mut usize,
 ) -> fmi3Status {
     let _ = (valueReference, nDependencies);
-    refused(
-        instance,
-        Call::GetNumberOfVariableDependencies,
-        "not provided (providesPerElementDependencies = false): the dependencies are in <ModelStructure>",
-    )
+    abi::refused(instance, Call::GetNumberOfVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES)
 }
 
 /// # Safety
@@ -832,11 +643,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
         dependencyKinds,
         nDependencies,
     );
-    refused(
-        instance,
-        Call::GetVariableDependencies,
-        "not provided (providesPerElementDependencies = false): the dependencies are in <ModelStructure>",
-    )
+    abi::refused(instance, Call::GetVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES)
 }
 
 /// # Safety
@@ -845,7 +652,7 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: per the function's contract.
-    with(instance, Call::GetFMUState, |inst| unsafe { abi::get_state(inst, FMUState) })
+    unsafe { abi::get_state(instance, FMUState) }
 }
 
 /// # Safety
@@ -853,7 +660,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(instance: fmi3Instance, FMUState: *mut 
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3FMUState) -> fmi3Status {
     // SAFETY: per the function's contract.
-    with(instance, Call::SetFMUState, |inst| unsafe { abi::set_state(inst, FMUState) })
+    unsafe { abi::set_state(instance, FMUState) }
 }
 
 /// # Safety
@@ -862,7 +669,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(instance: fmi3Instance, FMUState: fmi3F
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3FreeFMUState(instance: fmi3Instance, FMUState: *mut fmi3FMUState) -> fmi3Status {
     // SAFETY: per the function's contract.
-    with(instance, Call::FreeFMUState, |_| unsafe { abi::free_state(FMUState) })
+    unsafe { abi::free_state(instance, FMUState) }
 }
 
 /// # Safety
@@ -874,13 +681,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
     FMUState: fmi3FMUState,
     size: *mut usize,
 ) -> fmi3Status {
-    with(instance, Call::SerializedFMUStateSize, |inst| {
-        // SAFETY: per the function's contract.
-        let n = unsafe { abi::state_bytes(inst, FMUState) }?.len();
-        // SAFETY: per the function's contract.
-        *unsafe { out(size, "size") }? = n;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::serialized_size(instance, FMUState, size) }
 }
 
 /// # Safety
@@ -894,9 +696,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     size: usize,
 ) -> fmi3Status {
     // SAFETY: per the function's contract.
-    with(instance, Call::SerializeFMUState, |inst| unsafe {
-        abi::serialize_state(inst, FMUState, serializedState, size)
-    })
+    unsafe { abi::serialize_state(instance, FMUState, serializedState, size) }
 }
 
 /// # Safety
@@ -910,9 +710,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: per the function's contract.
-    with(instance, Call::DeserializeFMUState, |inst| unsafe {
-        abi::deserialize_state(inst, serializedState, size, FMUState)
-    })
+    unsafe { abi::deserialize_state(instance, serializedState, size, FMUState) }
 }
 
 /// # Safety
@@ -930,7 +728,7 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     nSensitivity: usize,
 ) -> fmi3Status {
     let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
-    refused(
+    abi::refused(
         instance,
         Call::GetDirectionalDerivative,
         "not provided by this FMU (providesDirectionalDerivatives = false)",
@@ -952,21 +750,25 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     nSensitivity: usize,
 ) -> fmi3Status {
     let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
-    refused(instance, Call::GetAdjointDerivative, "not provided by this FMU (providesAdjointDerivatives = false)")
+    abi::refused(instance, Call::GetAdjointDerivative, "not provided by this FMU (providesAdjointDerivatives = false)")
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    refused(instance, Call::EnterConfigurationMode, "this FMU has no structural parameters, so no Configuration Mode")
+    abi::refused(
+        instance,
+        Call::EnterConfigurationMode,
+        "this FMU has no structural parameters, so no Configuration Mode",
+    )
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    refused(instance, Call::ExitConfigurationMode, "this FMU has no Configuration Mode")
+    abi::refused(instance, Call::ExitConfigurationMode, "this FMU has no Configuration Mode")
 }
 
 /// The FMU has no clocks: refused.
@@ -982,7 +784,7 @@ pub unsafe extern "C" fn fmi3GetIntervalDecimal(
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     let _ = (vr, n, intervals, qualifiers);
-    refused(instance, Call::ClockFunction("fmi3GetIntervalDecimal"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3GetIntervalDecimal")
 }
 
 /// The FMU has no clocks: refused.
@@ -999,7 +801,7 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction(
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions, qualifiers);
-    refused(instance, Call::ClockFunction("fmi3GetIntervalFraction"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3GetIntervalFraction")
 }
 
 /// The FMU has no clocks: refused.
@@ -1014,7 +816,7 @@ pub unsafe extern "C" fn fmi3GetShiftDecimal(
     shifts: *mut fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, shifts);
-    refused(instance, Call::ClockFunction("fmi3GetShiftDecimal"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3GetShiftDecimal")
 }
 
 /// The FMU has no clocks: refused.
@@ -1030,7 +832,7 @@ pub unsafe extern "C" fn fmi3GetShiftFraction(
     resolutions: *mut fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    refused(instance, Call::ClockFunction("fmi3GetShiftFraction"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3GetShiftFraction")
 }
 
 /// The FMU has no clocks: refused.
@@ -1045,7 +847,7 @@ pub unsafe extern "C" fn fmi3SetIntervalDecimal(
     intervals: *const fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, intervals);
-    refused(instance, Call::ClockFunction("fmi3SetIntervalDecimal"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3SetIntervalDecimal")
 }
 
 /// The FMU has no clocks: refused.
@@ -1061,7 +863,7 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction(
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    refused(instance, Call::ClockFunction("fmi3SetIntervalFraction"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3SetIntervalFraction")
 }
 
 /// The FMU has no clocks: refused.
@@ -1076,7 +878,7 @@ pub unsafe extern "C" fn fmi3SetShiftDecimal(
     shifts: *const fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, shifts);
-    refused(instance, Call::ClockFunction("fmi3SetShiftDecimal"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3SetShiftDecimal")
 }
 
 /// The FMU has no clocks: refused.
@@ -1092,14 +894,14 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    refused(instance, Call::ClockFunction("fmi3SetShiftFraction"), "this FMU has no clocks")
+    no_clocks(instance, "fmi3SetShiftFraction")
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-    refused(instance, Call::EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)")
+    abi::refused(instance, Call::EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)")
 }
 
 /// # Safety
@@ -1116,23 +918,23 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 ) -> fmi3Status {
     with(instance, Call::NewDiscreteStates, |inst| {
         // SAFETY: per the function's contract.
-        let outs = unsafe {
+        let (flags, next) = unsafe {
             (
-                out(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?,
-                out(terminateSimulation, "terminateSimulation")?,
-                out(nominalsOfContinuousStatesChanged, "nominalsOfContinuousStatesChanged")?,
-                out(valuesOfContinuousStatesChanged, "valuesOfContinuousStatesChanged")?,
-                out(nextEventTimeDefined, "nextEventTimeDefined")?,
+                [
+                    out(discreteStatesNeedUpdate, "discreteStatesNeedUpdate")?,
+                    out(terminateSimulation, "terminateSimulation")?,
+                    out(nominalsOfContinuousStatesChanged, "nominalsOfContinuousStatesChanged")?,
+                    out(valuesOfContinuousStatesChanged, "valuesOfContinuousStatesChanged")?,
+                    out(nextEventTimeDefined, "nextEventTimeDefined")?,
+                ],
                 out(nextEventTime, "nextEventTime")?,
             )
         };
-        let u = inst.update_discrete_states()?;
-        *outs.0 = false;
-        *outs.1 = false;
-        *outs.2 = false;
-        *outs.3 = u.values_changed;
-        *outs.4 = u.next_event_time.is_some();
-        *outs.5 = u.next_event_time.unwrap_or(0.0);
+        let u = abi::update_discrete_states(inst)?;
+        for (flag, answer) in flags.into_iter().zip(u.flags) {
+            *flag = answer;
+        }
+        *next = u.next_event_time;
         Ok(Status::Ok)
     })
 }
@@ -1156,13 +958,8 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    with(instance, Call::CompletedIntegratorStep, |_| {
-        // SAFETY: per the function's contract.
-        *unsafe { out(enterEventMode, "enterEventMode") }? = false;
-        // SAFETY: per the function's contract.
-        *unsafe { out(terminateSimulation, "terminateSimulation") }? = false;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::completed_integrator_step::<family::Boolean>(instance, enterEventMode, terminateSimulation) }
 }
 
 /// # Safety
@@ -1181,10 +978,8 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     continuousStates: *const fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    with(instance, Call::SetContinuousStates, |inst| {
-        // SAFETY: per the function's contract.
-        inst.set_continuous_states(unsafe { slice(continuousStates, nContinuousStates, "continuousStates[]") }?)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { abi::set_continuous_states(instance, continuousStates, nContinuousStates, "continuousStates[]") }
 }
 
 /// # Safety
@@ -1196,10 +991,9 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     derivatives: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    with(instance, Call::GetDerivatives, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_derivatives(unsafe { slice_mut(derivatives, nContinuousStates, "derivatives[]") }?)
-    })
+    let (n, what) = (nContinuousStates, "derivatives[]");
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(instance, Call::GetDerivatives, derivatives, n, what, Instance::get_derivatives) }
 }
 
 /// # Safety
@@ -1211,10 +1005,9 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     eventIndicators: *mut fmi3Float64,
     nEventIndicators: usize,
 ) -> fmi3Status {
-    with(instance, Call::GetEventIndicators, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_event_indicators(unsafe { slice_mut(eventIndicators, nEventIndicators, "eventIndicators[]") }?)
-    })
+    let (n, what) = (nEventIndicators, "eventIndicators[]");
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(instance, Call::GetEventIndicators, eventIndicators, n, what, Instance::get_event_indicators) }
 }
 
 /// # Safety
@@ -1226,10 +1019,9 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     continuousStates: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    with(instance, Call::GetContinuousStates, |inst| {
-        // SAFETY: per the function's contract.
-        inst.get_continuous_states(unsafe { slice_mut(continuousStates, nContinuousStates, "continuousStates[]") }?)
-    })
+    let (x, n, what) = (continuousStates, nContinuousStates, "continuousStates[]");
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(instance, Call::GetContinuousStates, x, n, what, Instance::get_continuous_states) }
 }
 
 /// # Safety
@@ -1241,9 +1033,20 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     nominals: *mut fmi3Float64,
     nContinuousStates: usize,
 ) -> fmi3Status {
-    with(instance, Call::GetNominalsOfContinuousStates, |inst| {
+    let (n, what) = (nContinuousStates, "nominals[]");
+    // SAFETY: per the function's contract.
+    unsafe { abi::fill(instance, Call::GetNominalsOfContinuousStates, nominals, n, what, Instance::get_nominals) }
+}
+
+/// fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates: `n` into `p`, named `what`.
+///
+/// # Safety
+/// `p` must be null or writable.
+unsafe fn count(instance: fmi3Instance, call: Call, p: *mut usize, what: &str, n: usize) -> fmi3Status {
+    with(instance, call, |_| {
         // SAFETY: per the function's contract.
-        inst.get_nominals(unsafe { slice_mut(nominals, nContinuousStates, "nominals[]") }?)
+        *unsafe { out(p, what) }? = n;
+        Ok(Status::Ok)
     })
 }
 
@@ -1254,11 +1057,8 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     instance: fmi3Instance,
     nEventIndicators: *mut usize,
 ) -> fmi3Status {
-    with(instance, Call::GetNumberOfEventIndicators, |_| {
-        // SAFETY: per the function's contract.
-        *unsafe { out(nEventIndicators, "nEventIndicators") }? = INDICATORS.len();
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { count(instance, Call::GetNumberOfEventIndicators, nEventIndicators, "nEventIndicators", INDICATORS.len()) }
 }
 
 /// # Safety
@@ -1268,11 +1068,8 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     instance: fmi3Instance,
     nContinuousStates: *mut usize,
 ) -> fmi3Status {
-    with(instance, Call::GetNumberOfContinuousStates, |_| {
-        // SAFETY: per the function's contract.
-        *unsafe { out(nContinuousStates, "nContinuousStates") }? = STATES.len();
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe { count(instance, Call::GetNumberOfContinuousStates, nContinuousStates, "nContinuousStates", STATES.len()) }
 }
 
 /// # Safety
@@ -1280,7 +1077,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
     with(instance, Call::EnterStepMode, |inst| {
-        inst.model.state = crate::state_machine::MachineState::StepComplete;
+        inst.model.state = MachineState::StepComplete;
         Ok(Status::Ok)
     })
 }
@@ -1297,11 +1094,7 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     nValues: usize,
 ) -> fmi3Status {
     let _ = (valueReferences, nValueReferences, orders, values, nValues);
-    refused(
-        instance,
-        Call::GetOutputDerivatives,
-        "this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)",
-    )
+    abi::refused(instance, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES)
 }
 
 /// Steps to `currentCommunicationPoint + communicationStepSize`, locating every switch inside
@@ -1349,5 +1142,5 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
     activationTime: fmi3Float64,
 ) -> fmi3Status {
     let _ = (clockReference, activationTime);
-    refused(instance, Call::ActivateModelPartition, "this FMU has no Scheduled Execution interface")
+    abi::refused(instance, Call::ActivateModelPartition, NO_SCHEDULED_EXECUTION)
 }

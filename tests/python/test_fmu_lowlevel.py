@@ -378,6 +378,14 @@ def test_wrong_guid_and_wrong_type_are_refused(model_description, unzipdir):
     s.freeLibrary()
 
 
+def test_a_refused_instantiation_is_logged_under_the_instance_name_as_given(model_description, unzipdir):
+    # The instance name is a plain string argument of the logger, not part of the printf format:
+    # a `%` in it stays single, as in every later message of the instance.
+    with pytest.raises(Exception, match="Failed to instantiate"):
+        Fmu(model_description, unzipdir, name="100% wrong", guid="{00000000-0000-0000-0000-000000000000}")
+    assert any("wrong GUID" in m for _, _, m in _MESSAGES["100% wrong"])
+
+
 # --- values --------------------------------------------------------------------------------------
 
 BAD_REALS = [
