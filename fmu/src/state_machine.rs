@@ -234,18 +234,9 @@ const fn mask(states: &[MachineState]) -> u16 {
 /// FMI 2.0 Co-Simulation (FMI 2.0.4 section 4.2.4).
 mod cs2 {
     use super::*;
-    pub const LIVE: u16 = mask(&[
-        Instantiated,
-        InitializationMode,
-        StepComplete,
-        StepInProgress,
-        StepFailed,
-        StepCanceled,
-        Terminated,
-        Error,
-    ]);
     pub const SETTLED: u16 =
         mask(&[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
+    pub const LIVE: u16 = SETTLED | mask(&[StepInProgress]);
     pub const READABLE: u16 = mask(&[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error]);
     pub const SETTABLE: u16 = mask(&[Instantiated, InitializationMode, StepComplete]);
     pub const STATUS: u16 = mask(&[StepComplete, StepInProgress, StepFailed, Terminated]);
@@ -283,14 +274,22 @@ mod v3 {
 }
 
 impl Call {
-    /// The standard's name of the function in version `v` (`None`: not a function of `v`).
+    /// The standard's name of the function in version `v`.
     pub fn name(self, v: Version) -> String {
         let two = v == Version::Fmi2;
         let p = if two { "fmi2" } else { "fmi3" };
+        // The FMU state functions: FMI 2.0 writes `FMUstate` (and `DeSerialize`).
+        let state = |verb: &str, tail: &str| format!("{p}{verb}{}{tail}", if two { "FMUstate" } else { "FMUState" });
         let s = match self {
             Call::Get(a) => return format!("{p}Get{}", a.name(v)),
             Call::Set(a) => return format!("{p}Set{}", a.name(v)),
             Call::ClockFunction(n) | Call::GetStatus(n) => return n.to_string(),
+            Call::GetFMUState => return state("Get", ""),
+            Call::SetFMUState => return state("Set", ""),
+            Call::FreeFMUState => return state("Free", ""),
+            Call::SerializedFMUStateSize => return state("Serialized", "Size"),
+            Call::SerializeFMUState => return state("Serialize", ""),
+            Call::DeserializeFMUState => return state(if two { "DeSerialize" } else { "Deserialize" }, ""),
             Call::SetDebugLogging => "SetDebugLogging",
             Call::SetupExperiment => "SetupExperiment",
             Call::EnterInitializationMode => "EnterInitializationMode",
@@ -298,18 +297,6 @@ impl Call {
             Call::EnterEventMode => "EnterEventMode",
             Call::Terminate => "Terminate",
             Call::Reset => "Reset",
-            Call::GetFMUState if two => "GetFMUstate",
-            Call::GetFMUState => "GetFMUState",
-            Call::SetFMUState if two => "SetFMUstate",
-            Call::SetFMUState => "SetFMUState",
-            Call::FreeFMUState if two => "FreeFMUstate",
-            Call::FreeFMUState => "FreeFMUState",
-            Call::SerializedFMUStateSize if two => "SerializedFMUstateSize",
-            Call::SerializedFMUStateSize => "SerializedFMUStateSize",
-            Call::SerializeFMUState if two => "SerializeFMUstate",
-            Call::SerializeFMUState => "SerializeFMUState",
-            Call::DeserializeFMUState if two => "DeSerializeFMUstate",
-            Call::DeserializeFMUState => "DeserializeFMUState",
             Call::GetDirectionalDerivative => "GetDirectionalDerivative",
             Call::GetAdjointDerivative => "GetAdjointDerivative",
             Call::GetNumberOfVariableDependencies => "GetNumberOfVariableDependencies",
@@ -479,6 +466,41 @@ mod tests {
                 assert!(!call.legal_in(i, Fatal), "{} legal in fatal", call.name(i.version()));
             }
         }
+    }
+
+    #[test]
+    fn fmu_state_functions_are_spelled_as_each_version_spells_them() {
+        let calls = [
+            Call::GetFMUState,
+            Call::SetFMUState,
+            Call::FreeFMUState,
+            Call::SerializedFMUStateSize,
+            Call::SerializeFMUState,
+            Call::DeserializeFMUState,
+        ];
+        let names = |v| calls.map(|c| c.name(v));
+        assert_eq!(
+            names(Version::Fmi2),
+            [
+                "fmi2GetFMUstate",
+                "fmi2SetFMUstate",
+                "fmi2FreeFMUstate",
+                "fmi2SerializedFMUstateSize",
+                "fmi2SerializeFMUstate",
+                "fmi2DeSerializeFMUstate"
+            ]
+        );
+        assert_eq!(
+            names(Version::Fmi3),
+            [
+                "fmi3GetFMUState",
+                "fmi3SetFMUState",
+                "fmi3FreeFMUState",
+                "fmi3SerializedFMUStateSize",
+                "fmi3SerializeFMUState",
+                "fmi3DeserializeFMUState"
+            ]
+        );
     }
 
     #[test]
