@@ -4,32 +4,20 @@
 //!
 //! `cargo bench -p avalanche-fmu --bench me`
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use avalanche_fmu::ffi::*;
 use avalanche_fmu::fmi2::*;
 use avalanche_simsol::continuous::Continuous;
 use avalanche_simsol::model::{Coefficients, rhs};
-use std::ffi::CString;
+use common::{Fmu, median};
 use std::hint::black_box;
-use std::ptr;
 use std::time::{Duration, Instant};
 
 const N: u32 = 200_000;
 
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
-}
-
 fn main() {
-    let name = CString::new("bench").expect("name");
-    let guid = CString::new(avalanche_fmu::guid()).expect("guid");
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    };
     // The default scenario 2 s after the release: moving, past the series' hand-over.
     let settings = avalanche_fmu::variables::Settings::default();
     let (params, opts) = settings.parameters(None).expect("valid");
@@ -45,14 +33,11 @@ fn main() {
     };
     let x: Vec<f64> = y.iter().copied().collect();
     let mut dx = [0.0; 6];
-    // SAFETY: valid arguments throughout; the instance is freed once at the end.
+    let f = Fmu::new("bench", fmi2ModelExchange);
+    f.init(2.0);
+    let c = f.0;
+    // SAFETY: valid arguments throughout; `f` frees the instance.
     unsafe {
-        let c =
-            fmi2Instantiate(name.as_ptr(), fmi2ModelExchange, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, fmi2False, 0.0, 2.0, fmi2False, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
         let mut info = std::mem::zeroed::<fmi2EventInfo>();
         assert_eq!(fmi2NewDiscreteStates(c, &mut info), fmi2OK);
         assert_eq!(fmi2EnterContinuousTimeMode(c), fmi2OK);
@@ -78,7 +63,6 @@ fn main() {
             }
             trip.push(s.elapsed());
         }
-        fmi2FreeInstance(c);
         let per = |d: Duration| d.as_secs_f64() * 1e9 / N as f64;
         let (b, t) = (per(median(bare)), per(median(trip)));
         println!("Model Exchange round trip at the default scenario, t = 2 s, median of 21 runs of {N}");

@@ -7,33 +7,19 @@
 //!
 //! `cargo bench -p avalanche-fmu --bench overhead` (prints the figures; target: under 20 %).
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use avalanche_fmu::ffi::*;
 use avalanche_fmu::fmi2::*;
-use avalanche_fmu::variables::{VarType, by_name, variables};
-use avalanche_simsol::model::params::PhysicalInputs;
+use avalanche_fmu::variables::{Role, VarType, variables};
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Record};
 use avalanche_simsol::{Parameters, Simulation};
-use std::ffi::CString;
+use common::{Fmu, fig4, fig4_settings, median, points, vr};
 use std::hint::black_box;
-use std::ptr;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 const H: f64 = 0.01;
-
-fn fig4() -> PhysicalInputs {
-    PhysicalInputs {
-        semi_length_m: 100.0,
-        semi_width_m: 100.0,
-        height_m: 50.0,
-        gravity_m_per_s2: 9.81,
-        slope_rad: 40f64.to_radians(),
-        internal_friction_rad: 35f64.to_radians(),
-        bed_front_rad: 35f64.to_radians(),
-        bed_rear_rad: 25f64.to_radians(),
-        voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5,
-        u0_m_per_s: 0.0,
-    }
-}
 
 fn t_end() -> f64 {
     10.0 * (100.0f64 / 9.81).sqrt()
@@ -45,9 +31,7 @@ fn native(read_all: bool) -> f64 {
     let params = Parameters::from_physical(&fig4()).expect("valid");
     let mut sim = Simulation::new(params, Default::default()).expect("valid");
     let ts = params.scales.time();
-    let end = t_end();
-    let mut t = 0.0;
-    while t + H <= end {
+    for t in points(H, t_end()) {
         sim.advance_to((t + H) / ts).expect("advances");
         if read_all {
             let r = Record::of(&sim);
@@ -55,60 +39,35 @@ fn native(read_all: bool) -> f64 {
                 black_box((o.value)(&r).number());
             }
         }
-        t += H;
     }
     sim.state()[0]
 }
 
 /// The same through the exported FMI functions; `read_all` reads every Real output per step.
 fn fmu(read_all: bool) -> f64 {
-    let name = CString::new("bench").expect("name");
-    let guid = CString::new(avalanche_fmu::guid()).expect("guid");
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: ptr::null_mut(),
-    };
-    let p = fig4();
-    let vrs = [by_name("release_height").expect("var").vr, by_name("voellmy_xi").expect("var").vr];
-    let vals = [p.height_m, p.voellmy_xi_m_per_s2];
     let outs: Vec<u32> = variables()
         .iter()
-        .filter(|v| v.ty == VarType::Real && matches!(v.role, avalanche_fmu::variables::Role::Output { .. }))
+        .filter(|v| v.ty == VarType::Real && matches!(v.role, Role::Output { .. }))
         .map(|v| v.vr)
         .collect();
     let mut buf = vec![0.0; outs.len()];
-    let x_vr = by_name("x_c_dimless").expect("var").vr;
-    let mut x = 0.0;
-    // SAFETY: valid arguments throughout; the instance is freed once at the end.
+    let (x_vr, mut x) = (vr("x_c_dimless"), 0.0);
+    let f = Fmu::new("bench", fmi2CoSimulation);
+    let (names, values) = fig4_settings();
+    assert_eq!(f.set_real(&names, &values), fmi2OK);
+    f.init(0.0);
+    // SAFETY: valid arguments throughout; `f` frees the instance.
     unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetReal(c, vrs.as_ptr(), 2, vals.as_ptr()), fmi2OK);
-        assert_eq!(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
-        assert_eq!(fmi2EnterInitializationMode(c), fmi2OK);
-        assert_eq!(fmi2ExitInitializationMode(c), fmi2OK);
-        let end = t_end();
-        let mut t = 0.0;
-        while t + H <= end {
-            assert_eq!(fmi2DoStep(c, t, H, fmi2True), fmi2OK);
+        for t in points(H, t_end()) {
+            assert_eq!(fmi2DoStep(f.0, t, H, fmi2True), fmi2OK);
             if read_all {
-                assert_eq!(fmi2GetReal(c, outs.as_ptr(), outs.len(), buf.as_mut_ptr()), fmi2OK);
+                assert_eq!(fmi2GetReal(f.0, outs.as_ptr(), outs.len(), buf.as_mut_ptr()), fmi2OK);
                 black_box(&buf);
             }
-            t += H;
         }
-        assert_eq!(fmi2GetReal(c, &x_vr, 1, &mut x), fmi2OK);
-        fmi2FreeInstance(c);
+        assert_eq!(fmi2GetReal(f.0, &x_vr, 1, &mut x), fmi2OK);
     }
     x
-}
-
-fn median(mut v: Vec<Duration>) -> Duration {
-    v.sort();
-    v[v.len() / 2]
 }
 
 fn main() {
@@ -118,24 +77,18 @@ fn main() {
     assert_eq!(a, c);
     assert_eq!(a, native(true));
     let reps = 31;
-    let (mut tn, mut tno, mut tf, mut tr) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let runs: [fn() -> f64; 4] = [|| native(false), || native(true), || fmu(false), || fmu(true)];
+    let mut times = [(); 4].map(|_| Vec::new());
     for _ in 0..reps {
         // Interleaved, so that drift of the machine affects all alike.
-        let s = Instant::now();
-        black_box(native(false));
-        tn.push(s.elapsed());
-        let s = Instant::now();
-        black_box(native(true));
-        tno.push(s.elapsed());
-        let s = Instant::now();
-        black_box(fmu(false));
-        tf.push(s.elapsed());
-        let s = Instant::now();
-        black_box(fmu(true));
-        tr.push(s.elapsed());
+        for (run, time) in runs.iter().zip(&mut times) {
+            let s = Instant::now();
+            black_box(run());
+            time.push(s.elapsed());
+        }
     }
     let steps = (t_end() / H) as u64;
-    let (n, no, f, r) = (median(tn), median(tno), median(tf), median(tr));
+    let [n, no, f, r] = times.map(median);
     println!("Fig. 4 scenario, h = {H} s, {steps} communication steps, median of {reps} runs");
     println!("native Simulation::advance_to : {:>9.3} ms", n.as_secs_f64() * 1e3);
     println!(

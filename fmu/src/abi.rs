@@ -135,12 +135,7 @@ pub unsafe fn instantiate(
             Ok(i) => i,
             Err(e) => return fail(&e),
         };
-        let logger = Logger {
-            callback,
-            env,
-            instance_name: shown,
-            flags: Flags::at_instantiation(logging_on),
-        };
+        let logger = Logger { callback, env, instance_name: shown, flags: Flags::at_instantiation(logging_on) };
         Box::into_raw(Box::new(Instance::new(logger, logging_on, interface))) as *mut c_void
     }));
     made.unwrap_or(ptr::null_mut())
@@ -352,7 +347,7 @@ pub unsafe fn fill(
     p: *mut f64,
     n: usize,
     what: &str,
-    fill: fn(&Instance, &mut [f64]) -> Result<Status, String>,
+    fill: impl FnOnce(&Instance, &mut [f64]) -> Result<Status, String>,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
     with(c, call, |inst| fill(inst, unsafe { slice_mut(p, n, what) }?))

@@ -3,15 +3,15 @@
 //! in Rust. (The C programs of tests/c are compiled and run by tests/python/test_fmu_c_abi.py
 //! against the shared library of the packaged FMUs.)
 
-use avalanche_fmu::ffi::*;
+mod common;
+
 use avalanche_fmu::ffi3::*;
 use avalanche_fmu::fmi2::*;
 use avalanche_fmu::fmi3::{fmi3Instance, fmi3OK};
 use avalanche_fmu::state_machine::Version;
-use avalanche_fmu::variables::by_name;
-use avalanche_simsol::model::params::PhysicalInputs;
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::{Parameters, Simulation};
+use common::{Fmu, fig4, fig4_settings, points, vrs};
 use std::ffi::CString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -19,10 +19,6 @@ use std::ptr;
 
 fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn vr(name: &str) -> u32 {
-    by_name(name).unwrap_or_else(|| panic!("no variable {name}")).vr
 }
 
 #[test]
@@ -69,73 +65,24 @@ fn start_values_are_the_default_scenario() {
     assert!(md.contains("<DefaultExperiment startTime=\"0.0\" stopTime=\"60.0\" tolerance=\"1e-8\" stepSize=\"0.5\""));
 }
 
-/// The Fig. 4 scenario in physical form: eps_x = 0.5, eps_xy = 1, Xi = 10.
-fn fig4() -> PhysicalInputs {
-    PhysicalInputs {
-        semi_length_m: 100.0,
-        semi_width_m: 100.0,
-        height_m: 50.0,
-        gravity_m_per_s2: 9.81,
-        slope_rad: 40f64.to_radians(),
-        internal_friction_rad: 35f64.to_radians(),
-        bed_front_rad: 35f64.to_radians(),
-        bed_rear_rad: 25f64.to_radians(),
-        voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5,
-        u0_m_per_s: 0.0,
-    }
-}
-
-/// An instance stepped through the exported functions.
-struct Fmu(fmi2Component);
-
-impl Fmu {
-    fn new(name: &str) -> Fmu {
-        let name = CString::new(name).unwrap();
-        let guid = CString::new(avalanche_fmu::guid()).unwrap();
-        let cb = fmi2CallbackFunctions {
-            logger: None,
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: ptr::null_mut(),
-        };
-        // SAFETY: valid strings and callbacks.
-        let c = unsafe {
-            fmi2Instantiate(name.as_ptr(), fmi2CoSimulation, guid.as_ptr(), ptr::null(), &cb, fmi2False, fmi2False)
-        };
-        assert!(!c.is_null());
-        Fmu(c)
-    }
-    fn set_real(&self, names: &[&str], values: &[f64]) -> fmi2Status {
-        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
-        // SAFETY: matching lengths.
-        unsafe { fmi2SetReal(self.0, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
-    }
-    fn get_real(&self, names: &[&str]) -> Vec<f64> {
-        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
-        let mut out = vec![0.0; vrs.len()];
-        // SAFETY: matching lengths.
-        assert_eq!(unsafe { fmi2GetReal(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, fmi2OK);
-        out
-    }
-    fn init(&self) {
-        // SAFETY: a live instance.
-        unsafe {
-            assert_eq!(fmi2SetupExperiment(self.0, fmi2False, 0.0, 0.0, fmi2False, 0.0), fmi2OK);
-            assert_eq!(fmi2EnterInitializationMode(self.0), fmi2OK);
-            assert_eq!(fmi2ExitInitializationMode(self.0), fmi2OK);
-        }
-    }
-    fn step(&self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: a live instance.
-        unsafe { fmi2DoStep(self.0, t, h, fmi2False) }
-    }
-}
-
-impl Drop for Fmu {
-    fn drop(&mut self) {
-        // SAFETY: freed once.
-        unsafe { fmi2FreeInstance(self.0) };
+/// The fixture is the paper's Fig. 4 (examples/fig04_eps_xy_1.toml, eps_x = 0.5) in physical
+/// form.
+#[test]
+fn fig4_is_the_papers_figure_4() {
+    let paper = Scenario::from_file(&repo().join("examples/fig04_eps_xy_1.toml")).unwrap().params;
+    let p = Parameters::from_physical(&fig4()).unwrap();
+    let (a, b) = (p.tunables, paper.tunables);
+    for (x, y) in [
+        (p.eps_x, paper.eps_x),
+        (p.eps_xy, paper.eps_xy),
+        (p.phi, paper.phi),
+        (p.u0, paper.u0),
+        (a.zeta, b.zeta),
+        (a.delta_front, b.delta_front),
+        (a.delta_rear, b.delta_rear),
+        (a.xi, b.xi),
+    ] {
+        assert!((x - y).abs() < 1e-12, "{x} against {y}");
     }
 }
 
@@ -145,27 +92,18 @@ const STATE: [&str; 6] = ["x_c_dimless", "u_c_dimless", "g", "g_dot", "f", "f_do
 /// directly to the same points.
 #[test]
 fn fmu_steps_are_bit_identical_to_the_native_simulation() {
-    let p = fig4();
-    let fmu = Fmu::new("native-compare");
-    assert_eq!(
-        fmu.set_real(
-            &["release_semi_length", "release_height", "voellmy_xi"],
-            &[p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2]
-        ),
-        fmi2OK
-    );
-    fmu.init();
-    let params = Parameters::from_physical(&p).unwrap();
+    let fmu = Fmu::new("native-compare", fmi2CoSimulation);
+    let (names, values) = fig4_settings();
+    assert_eq!(fmu.set_real(&names, &values), fmi2OK);
+    fmu.init(0.0);
+    let params = Parameters::from_physical(&fig4()).unwrap();
     let mut sim = Simulation::new(params, Default::default()).unwrap();
     let ts = params.scales.time();
     let (h, t_end) = (0.01, 10.0 * ts);
-    let mut t = 0.0;
-    let mut steps = 0;
-    while t + h <= t_end {
+    for (k, t) in points(h, t_end).enumerate() {
         assert_eq!(fmu.step(t, h), fmi2OK);
         sim.advance_to((t + h) / ts).unwrap();
-        t += h;
-        steps += 1;
+        let steps = k + 1;
         if steps % 97 == 0 {
             let y = sim.state();
             assert_eq!(fmu.get_real(&STATE), y.iter().copied().collect::<Vec<_>>(), "at step {steps}");
@@ -204,12 +142,12 @@ impl Fmu3 {
         Fmu3(c)
     }
     fn set_real(&self, names: &[&str], values: &[f64]) {
-        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        let vrs = vrs(names);
         // SAFETY: matching lengths.
         assert_eq!(unsafe { fmi3SetFloat64(self.0, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }, fmi3OK);
     }
     fn get_real(&self, names: &[&str]) -> Vec<f64> {
-        let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+        let vrs = vrs(names);
         let mut out = vec![0.0; vrs.len()];
         // SAFETY: matching lengths.
         assert_eq!(unsafe { fmi3GetFloat64(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) }, fmi3OK);
@@ -236,12 +174,10 @@ impl Drop for Fmu3 {
 /// bits.
 #[test]
 fn fmi_3_co_simulation_is_bit_identical_to_fmi_2() {
-    let p = fig4();
-    let names = ["release_semi_length", "release_height", "voellmy_xi"];
-    let values = [p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2];
-    let two = Fmu::new("two");
+    let (names, values) = fig4_settings();
+    let two = Fmu::new("two", fmi2CoSimulation);
     assert_eq!(two.set_real(&names, &values), fmi2OK);
-    two.init();
+    two.init(0.0);
     let three = Fmu3::new("three");
     three.set_real(&names, &values);
     // SAFETY: a live instance.
