@@ -8,8 +8,7 @@
  * a serialized state in a second instance, and runs the Model Exchange start: the time event of
  * the series hand-over and finite derivatives at t = 0.
  *
- * usage: fmi3_smoke LIBRARY TOKEN VR_X_C VR_U_C VR_SEMI_LENGTH VR_MODE VR_SEMI_LENGTH_PARAM
- *                   VR_HEIGHT_PARAM VR_XI_INPUT
+ * usage: fmi3_smoke LIBRARY TOKEN and the 7 value references of smoke_common.h
  * prints lines "name value" and exits 0 when every check passed. */
 
 #include <dlfcn.h>
@@ -19,6 +18,7 @@
 #include <string.h>
 
 #include "avalanche_fmu3.h"
+#include "smoke_common.h"
 
 /* The standard's function types (FMI 3.0.2, fmi3FunctionTypes.h), written out. */
 typedef const char *fmi3GetVersionTYPE(void);
@@ -107,18 +107,7 @@ SAME(fmi3DoStep)
 
 _Static_assert(sizeof(fmi3Status) == sizeof(int), "fmi3Status is an int-sized enum");
 
-#define LOAD(name)                                                          \
-    name##TYPE *p_##name = (name##TYPE *)dlsym(lib, #name);                 \
-    if (!p_##name) {                                                        \
-        fprintf(stderr, "missing symbol %s\n", #name);                      \
-        return 2;                                                           \
-    }
-
-#define CHECK(cond)                                                         \
-    if (!(cond)) {                                                          \
-        fprintf(stderr, "check failed, line %d: %s\n", __LINE__, #cond);    \
-        return 1;                                                           \
-    }
+#define LOAD(name) LOAD_AS(name##TYPE, name)
 
 static int n_errors_logged = 0;
 
@@ -129,21 +118,8 @@ static void logger(fmi3InstanceEnvironment env, fmi3Status status, fmi3String ca
 }
 
 int main(int argc, char **argv) {
-    if (argc != 10) {
-        fprintf(stderr, "usage: fmi3_smoke LIBRARY TOKEN and 7 value references\n");
-        return 2;
-    }
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-        return 2;
-    }
-    const char *token = argv[2];
-    fmi3ValueReference out_vr[3];
-    for (int i = 0; i < 3; i++) out_vr[i] = (fmi3ValueReference)strtoul(argv[3 + i], NULL, 10);
-    fmi3ValueReference vr_mode = (fmi3ValueReference)strtoul(argv[6], NULL, 10);
-    fmi3ValueReference par_vr[3];
-    for (int i = 0; i < 3; i++) par_vr[i] = (fmi3ValueReference)strtoul(argv[7 + i], NULL, 10);
+    struct smoke_args args;
+    if (smoke_args(argc, argv, &args)) return 2;
 
     LOAD(fmi3GetVersion)
     LOAD(fmi3InstantiateModelExchange)
@@ -172,20 +148,19 @@ int main(int argc, char **argv) {
     /* Refusals: wrong token, Event Mode in Co-Simulation. */
     CHECK(p_fmi3InstantiateCoSimulation("bad", "{not-the-token}", NULL, false, false, false, false, NULL, 0, NULL,
                                         logger, NULL) == NULL);
-    CHECK(p_fmi3InstantiateCoSimulation("ev", token, NULL, false, false, true, false, NULL, 0, NULL, logger, NULL) ==
+    CHECK(p_fmi3InstantiateCoSimulation("ev", args.token, NULL, false, false, true, false, NULL, 0, NULL, logger, NULL) ==
           NULL);
     CHECK(n_errors_logged == 2);
 
-    fmi3Instance a = p_fmi3InstantiateCoSimulation("a", token, NULL, false, false, false, false, NULL, 0, NULL,
+    fmi3Instance a = p_fmi3InstantiateCoSimulation("a", args.token, NULL, false, false, false, false, NULL, 0, NULL,
                                                    logger, NULL);
     CHECK(a != NULL);
-    /* Fig. 4: eps_x = 0.5 (L_x = 100 m, H = 50 m), Xi = 10 (xi = Xi g / eps_x). */
-    fmi3Float64 par[3] = {100.0, 50.0, 10.0 * 9.81 / 0.5};
-    CHECK(p_fmi3SetFloat64(a, par_vr, 3, par, 3) == fmi3OK);
+    fmi3Float64 par[3] = FIG4_PARAMETERS;
+    CHECK(p_fmi3SetFloat64(a, args.par_vr, 3, par, 3) == fmi3OK);
     CHECK(p_fmi3EnterInitializationMode(a, false, 0.0, 0.0, false, 0.0) == fmi3OK);
     CHECK(p_fmi3ExitInitializationMode(a) == fmi3OK);
 
-    const double h = 0.01, t_end = 10.0 * sqrt(100.0 / 9.81);
+    const double h = FIG4_H, t_end = FIG4_T_END;
     double t = 0.0, t_saved = 0.0;
     int steps = 0;
     fmi3FMUState saved = NULL;
@@ -203,8 +178,8 @@ int main(int argc, char **argv) {
     }
     fmi3Float64 out[3];
     fmi3Int64 mode;
-    CHECK(p_fmi3GetFloat64(a, out_vr, 3, out, 3) == fmi3OK);
-    CHECK(p_fmi3GetInt64(a, &vr_mode, 1, &mode, 1) == fmi3OK);
+    CHECK(p_fmi3GetFloat64(a, args.out_vr, 3, out, 3) == fmi3OK);
+    CHECK(p_fmi3GetInt64(a, &args.out_vr[3], 1, &mode, 1) == fmi3OK);
     printf("steps %d\nt %.17g\nx_c %.17g\nu_c %.17g\nsemi_length %.17g\nmode %lld\n", steps, t, out[0], out[1],
            out[2], (long long)mode);
 
@@ -214,7 +189,7 @@ int main(int argc, char **argv) {
     CHECK(bytes != NULL);
     CHECK(p_fmi3SerializeFMUState(a, saved, bytes, size) == fmi3OK);
     CHECK(p_fmi3FreeFMUState(a, &saved) == fmi3OK && saved == NULL);
-    fmi3Instance b = p_fmi3InstantiateCoSimulation("b", token, NULL, false, false, false, false, NULL, 0, NULL,
+    fmi3Instance b = p_fmi3InstantiateCoSimulation("b", args.token, NULL, false, false, false, false, NULL, 0, NULL,
                                                    logger, NULL);
     CHECK(b != NULL);
     fmi3FMUState restored = NULL;
@@ -230,7 +205,7 @@ int main(int argc, char **argv) {
         tb += h;
     }
     fmi3Float64 out_b[3];
-    CHECK(p_fmi3GetFloat64(b, out_vr, 3, out_b, 3) == fmi3OK);
+    CHECK(p_fmi3GetFloat64(b, args.out_vr, 3, out_b, 3) == fmi3OK);
     CHECK(memcmp(out, out_b, sizeof out) == 0);
     printf("replay bit-exact\n");
     CHECK(p_fmi3Terminate(a) == fmi3OK);
@@ -238,7 +213,7 @@ int main(int argc, char **argv) {
     p_fmi3FreeInstance(b);
 
     /* Model Exchange: six states, the series' hand-over as a time event, finite derivatives at t = 0. */
-    fmi3Instance m = p_fmi3InstantiateModelExchange("m", token, NULL, false, false, NULL, logger);
+    fmi3Instance m = p_fmi3InstantiateModelExchange("m", args.token, NULL, false, false, NULL, logger);
     CHECK(m != NULL);
     size_t nx = 0;
     CHECK(p_fmi3GetNumberOfContinuousStates(m, &nx) == fmi3OK && nx == 6);
@@ -255,6 +230,6 @@ int main(int argc, char **argv) {
     CHECK(dx[1] > 0.0);
     printf("handover %.17g\n", next);
     p_fmi3FreeInstance(m);
-    dlclose(lib);
+    dlclose(args.lib);
     return 0;
 }

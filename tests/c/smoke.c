@@ -3,8 +3,7 @@
  * second instance and prints the final outputs, so the calling test can compare them with the
  * native run. No Rust or Python in between: only the header include/avalanche_fmu.h.
  *
- * usage: smoke LIBRARY GUID VR_X_C VR_U_C VR_SEMI_LENGTH VR_MODE VR_SEMI_LENGTH_PARAM
- *              VR_HEIGHT_PARAM VR_XI_INPUT
+ * usage: smoke LIBRARY GUID and the 7 value references of smoke_common.h
  * prints lines "name value" and exits 0 when every check passed. */
 
 #include <dlfcn.h>
@@ -14,19 +13,9 @@
 #include <string.h>
 
 #include "avalanche_fmu.h"
+#include "smoke_common.h"
 
-#define LOAD(name)                                                        \
-    __typeof__(name) *p_##name = (__typeof__(name) *)dlsym(lib, #name);   \
-    if (!p_##name) {                                                      \
-        fprintf(stderr, "missing symbol %s\n", #name);                    \
-        return 2;                                                         \
-    }
-
-#define CHECK(cond)                                                       \
-    if (!(cond)) {                                                        \
-        fprintf(stderr, "check failed, line %d: %s\n", __LINE__, #cond);  \
-        return 1;                                                         \
-    }
+#define LOAD(name) LOAD_AS(__typeof__(name), name)
 
 static int n_errors_logged = 0;
 
@@ -43,21 +32,8 @@ static void logger(fmi2ComponentEnvironment env, fmi2String name, fmi2Status sta
 }
 
 int main(int argc, char **argv) {
-    if (argc != 10) {
-        fprintf(stderr, "usage: smoke LIBRARY GUID and 7 value references\n");
-        return 2;
-    }
-    void *lib = dlopen(argv[1], RTLD_NOW | RTLD_LOCAL);
-    if (!lib) {
-        fprintf(stderr, "dlopen: %s\n", dlerror());
-        return 2;
-    }
-    const char *guid = argv[2];
-    fmi2ValueReference out_vr[4];
-    for (int i = 0; i < 4; i++) out_vr[i] = (fmi2ValueReference)strtoul(argv[3 + i], NULL, 10);
-    fmi2ValueReference vr_mode = out_vr[3];
-    fmi2ValueReference par_vr[3];
-    for (int i = 0; i < 3; i++) par_vr[i] = (fmi2ValueReference)strtoul(argv[7 + i], NULL, 10);
+    struct smoke_args args;
+    if (smoke_args(argc, argv, &args)) return 2;
 
     LOAD(fmi2GetVersion)
     LOAD(fmi2GetTypesPlatform)
@@ -86,27 +62,24 @@ int main(int argc, char **argv) {
 
     /* Refusals: wrong GUID, a type that is neither interface, no callbacks. */
     CHECK(p_fmi2Instantiate("bad", fmi2CoSimulation, "{not-the-guid}", NULL, &cb, fmi2False, fmi2False) == NULL);
-    CHECK(p_fmi2Instantiate("me", 7, guid, NULL, &cb, fmi2False, fmi2False) == NULL);
-    CHECK(p_fmi2Instantiate("nocb", fmi2CoSimulation, guid, NULL, NULL, fmi2False, fmi2False) == NULL);
+    CHECK(p_fmi2Instantiate("me", 7, args.token, NULL, &cb, fmi2False, fmi2False) == NULL);
+    CHECK(p_fmi2Instantiate("nocb", fmi2CoSimulation, args.token, NULL, NULL, fmi2False, fmi2False) == NULL);
     CHECK(n_errors_logged == 2);
 
-    fmi2Component a = p_fmi2Instantiate("a", fmi2CoSimulation, guid, NULL, &cb, fmi2False, fmi2False);
+    fmi2Component a = p_fmi2Instantiate("a", fmi2CoSimulation, args.token, NULL, &cb, fmi2False, fmi2False);
     CHECK(a != NULL);
     /* An illegal call: stepping before initialization. Then only reset helps. */
     CHECK(p_fmi2DoStep(a, 0.0, 0.01, fmi2True) == fmi2Error);
     CHECK(p_fmi2EnterInitializationMode(a) == fmi2Error);
     CHECK(p_fmi2Reset(a) == fmi2OK);
 
-    /* Fig. 4: eps_x = 0.5 (L_x = 100 m, H = 50 m), Xi = 10 (xi = Xi g / eps_x). */
-    fmi2Real par[3] = {100.0, 50.0, 10.0 * 9.81 / 0.5};
-    CHECK(p_fmi2SetReal(a, par_vr, 3, par) == fmi2OK);
-    double T = 100.0 / 9.81;
-    double t_end = 10.0 * __builtin_sqrt(T);
+    fmi2Real par[3] = FIG4_PARAMETERS;
+    CHECK(p_fmi2SetReal(a, args.par_vr, 3, par) == fmi2OK);
+    const double h = FIG4_H, t_end = FIG4_T_END;
     CHECK(p_fmi2SetupExperiment(a, fmi2False, 0.0, 0.0, fmi2False, 0.0) == fmi2OK);
     CHECK(p_fmi2EnterInitializationMode(a) == fmi2OK);
     CHECK(p_fmi2ExitInitializationMode(a) == fmi2OK);
 
-    const double h = 0.01;
     double t = 0.0;
     fmi2FMUstate saved = NULL;
     double t_saved = 0.0;
@@ -122,8 +95,8 @@ int main(int argc, char **argv) {
     }
     fmi2Real out[3];
     fmi2Integer mode;
-    CHECK(p_fmi2GetReal(a, out_vr, 3, out) == fmi2OK);
-    CHECK(p_fmi2GetInteger(a, &vr_mode, 1, &mode) == fmi2OK);
+    CHECK(p_fmi2GetReal(a, args.out_vr, 3, out) == fmi2OK);
+    CHECK(p_fmi2GetInteger(a, &args.out_vr[3], 1, &mode) == fmi2OK);
     printf("steps %d\nt %.17g\nx_c %.17g\nu_c %.17g\nsemi_length %.17g\nmode %d\n", steps, t, out[0], out[1], out[2], mode);
 
     /* Serialize the state after 1000 steps, restore it into a second instance, replay. */
@@ -134,7 +107,7 @@ int main(int argc, char **argv) {
     CHECK(p_fmi2SerializeFMUstate(a, saved, bytes, size) == fmi2OK);
     CHECK(p_fmi2FreeFMUstate(a, &saved) == fmi2OK && saved == NULL);
 
-    fmi2Component b = p_fmi2Instantiate("b", fmi2CoSimulation, guid, NULL, &cb, fmi2False, fmi2False);
+    fmi2Component b = p_fmi2Instantiate("b", fmi2CoSimulation, args.token, NULL, &cb, fmi2False, fmi2False);
     CHECK(b != NULL);
     fmi2FMUstate restored = NULL;
     CHECK(p_fmi2DeSerializeFMUstate(b, bytes, size, &restored) == fmi2OK);
@@ -153,7 +126,7 @@ int main(int argc, char **argv) {
         tb += h;
     }
     fmi2Real out_b[3];
-    CHECK(p_fmi2GetReal(b, out_vr, 3, out_b) == fmi2OK);
+    CHECK(p_fmi2GetReal(b, args.out_vr, 3, out_b) == fmi2OK);
     CHECK(memcmp(out, out_b, sizeof out) == 0);
     printf("replay bit-exact\n");
 
@@ -161,6 +134,6 @@ int main(int argc, char **argv) {
     CHECK(p_fmi2DoStep(a, t, h, fmi2False) == fmi2Error);
     p_fmi2FreeInstance(a);
     p_fmi2FreeInstance(b);
-    dlclose(lib);
+    dlclose(args.lib);
     return 0;
 }
