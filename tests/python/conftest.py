@@ -1,5 +1,6 @@
-"""Fixtures for the FMU tests (test_fmu_*.py): the packaged FMU, its extracted files, the CLI
-binary, and a small wrapper around fmpy's FMU2Slave that captures the FMU's log messages.
+"""Fixtures for the FMU tests (test_fmu_*.py): the packaged FMUs, their descriptions and extracted
+files, the CLI binary, a small wrapper around fmpy's FMU2Slave that captures the FMU's log
+messages, the Fig. 4 start values, and the walk of an instance to a state of its state machine.
 
 The FMU is target/fmu/avalanche_simsol.fmu (scripts/build-fmu.sh writes it; built here when
 missing). The CLI is $AVALANCHE_SIMSOL_BIN, by default target/debug/avalanche-simsol (built
@@ -24,6 +25,10 @@ from fmpy.logging import addLoggerProxy
 ROOT = Path(__file__).resolve().parents[2]
 FMU_PATH = ROOT / "target" / "fmu" / "avalanche_simsol.fmu"
 DEFAULT_CLI = ROOT / "target" / "debug" / "avalanche-simsol"
+
+# The paper's Fig. 4 (eps_x = 0.5, eps_xy = 1, Xi = 10): the FMU's default scenario with a 50 m
+# release height and xi = Xi g / eps_x.
+FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
 
 
 @pytest.fixture(scope="session")
@@ -164,3 +169,22 @@ FMU3_PATH = ROOT / "target" / "fmu" / "avalanche_simsol_fmi3.fmu"
 def fmu3_path(fmu_path):
     # scripts/build-fmu.sh writes both archives (fmu_path builds them when missing).
     return str(FMU3_PATH)
+
+
+@pytest.fixture(scope="session")
+def md3(fmu3_path):
+    return read_model_description(fmu3_path)
+
+
+@pytest.fixture(scope="session")
+def unzipdir3(fmu3_path, tmp_path_factory):
+    return extract(fmu3_path, unzipdir=str(tmp_path_factory.mktemp("fmu3")))
+
+
+def reach_state(state, start, routes):
+    """Takes an instance in state `start` to `state`: `routes` maps every other state to the state
+    it is entered from and the call that enters it."""
+    if state != start:
+        before, enter = routes[state]
+        reach_state(before, start, routes)
+        enter()

@@ -9,20 +9,14 @@ import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi3 import FMU3Slave
 from fmpy.validation import validate_fmu
 
-from conftest import ROOT
+from conftest import FIG4, ROOT, reach_state
 
-FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
 REALS = ["x_c", "u_c", "semi_length", "semi_width", "front", "rear", "peak_depth", "g", "g_dot", "f", "f_dot"]
-
-
-@pytest.fixture(scope="module")
-def md3(fmu3_path):
-    return read_model_description(fmu3_path)
 
 
 def test_fmpy_validation_finds_no_problem(fmu3_path):
@@ -84,13 +78,6 @@ def test_model_exchange_equals_fmi_2_to_the_cvode_tolerance(fmu_path, fmu3_path,
 def slave(md3, unzipdir3, name):
     s = FMU3Slave(guid=md3.instantiationToken, unzipDirectory=unzipdir3, modelIdentifier=md3.coSimulation.modelIdentifier, instanceName=name)
     return s
-
-
-@pytest.fixture(scope="module")
-def unzipdir3(fmu3_path, tmp_path_factory):
-    from fmpy import extract
-
-    return extract(fmu3_path, unzipdir=str(tmp_path_factory.mktemp("fmu3")))
 
 
 def test_event_mode_is_refused_at_instantiation(md3, unzipdir3):
@@ -216,19 +203,15 @@ class Inst3:
 
     def reach(self, state):
         f = self.f
-        if state == "Instantiated":
-            return
-        f.enterInitializationMode()
-        if state == "Initialization Mode":
-            return
-        f.exitInitializationMode()
-        if state in ("Event Mode", "Step Mode"):
-            return
-        if state == "Continuous-Time Mode":
-            f.updateDiscreteStates()
-            f.enterContinuousTimeMode()
-            return
-        f.terminate()
+        initialized = "Event Mode" if self.me else "Step Mode"
+        routes = {
+            "Initialization Mode": ("Instantiated", f.enterInitializationMode),
+            initialized: ("Initialization Mode", f.exitInitializationMode),
+            "Terminated": (initialized, f.terminate),
+        }
+        if self.me:
+            routes["Continuous-Time Mode"] = ("Event Mode", lambda: (f.updateDiscreteStates(), f.enterContinuousTimeMode()))
+        reach_state(state, "Instantiated", routes)
 
     def attempt(self, call):
         f, c = self.f, self.f.component

@@ -12,10 +12,9 @@ import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Slave, fmi2DoStepStatus, fmi2LastSuccessfulTime, fmi2ModelExchange, fmi2PendingStatus, fmi2Terminated
 
-from conftest import _CALLBACKS, _MESSAGES, Fmu, output_names
+from conftest import _CALLBACKS, _MESSAGES, FIG4, Fmu, output_names, reach_state
 
 ERROR, DISCARD, FATAL = 3, 2, 4
-FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
 
 
 def run(f, h, n):
@@ -217,19 +216,12 @@ LEGAL = {
 
 def reach(f, state):
     s = f.slave
-    if state == "instantiated":
-        return
-    if state == "error":
-        fails(ERROR, s.exitInitializationMode)  # illegal in instantiated
-        return
-    s.setupExperiment(startTime=0.0)
-    s.enterInitializationMode()
-    if state == "initializationMode":
-        return
-    s.exitInitializationMode()
-    if state == "stepComplete":
-        return
-    s.terminate()
+    reach_state(state, "instantiated", {
+        "error": ("instantiated", lambda: fails(ERROR, s.exitInitializationMode)),  # illegal in instantiated
+        "initializationMode": ("instantiated", lambda: (s.setupExperiment(startTime=0.0), s.enterInitializationMode())),
+        "stepComplete": ("initializationMode", s.exitInitializationMode),
+        "terminated": ("stepComplete", s.terminate),
+    })
 
 
 def attempt(f, call, saved):

@@ -14,10 +14,9 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, fmi2EventInfo
 
-from conftest import _CALLBACKS, _MESSAGES, Fmu, output_names
+from conftest import _CALLBACKS, _MESSAGES, FIG4, Fmu, output_names, reach_state
 
 ERROR = 3
-FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
 LOWERED = np.array(
     [(0.0, math.radians(40)), (20.0, math.radians(40)), (20.0, math.radians(15)), (60.0, math.radians(15))],
     dtype=[("time", float), ("slope", float)],
@@ -229,24 +228,13 @@ class Me:
 
     def reach(self, state):
         m = self.m
-        if state == "instantiated":
-            return
-        if state == "error":
-            with pytest.raises(FMICallException):
-                m.exitInitializationMode()
-            return
-        m.setupExperiment(startTime=0.0)
-        m.enterInitializationMode()
-        if state == "initializationMode":
-            return
-        m.exitInitializationMode()
-        if state == "eventMode":
-            return
-        if state == "continuousTimeMode":
-            m.newDiscreteStates()
-            m.enterContinuousTimeMode()
-            return
-        m.terminate()
+        reach_state(state, "instantiated", {
+            "error": ("instantiated", lambda: pytest.raises(FMICallException, m.exitInitializationMode)),
+            "initializationMode": ("instantiated", lambda: (m.setupExperiment(startTime=0.0), m.enterInitializationMode())),
+            "eventMode": ("initializationMode", m.exitInitializationMode),
+            "continuousTimeMode": ("eventMode", lambda: (m.newDiscreteStates(), m.enterContinuousTimeMode())),
+            "terminated": ("eventMode", m.terminate),
+        })
 
     def attempt(self, call):
         m, c = self.m, self.m.component
