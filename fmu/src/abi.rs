@@ -420,7 +420,7 @@ pub unsafe fn slice<'a, T>(p: *const T, n: usize, what: &str) -> Result<&'a [T],
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-/// As [`slice`], writable.
+/// As [`slice()`], writable.
 ///
 /// # Safety
 /// When `n > 0` and `p` is not null, `p` must point to `n` writable values.

@@ -7,9 +7,11 @@
 //!   outputs from its output table, derivatives and event indicators from its continuous view);
 //! - [`units`]: unit names and their base-unit exponents;
 //! - [`instance`]: the one instance core in safe Rust;
-//! - [`abi`]: what both versions' exports share (`catch_unwind`, slices, FMU state pointers);
-//! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0;
-//! - [`model_description`]: both `modelDescription.xml` and their tokens, generated from the table;
+//! - [`abi`]: what both versions' exports share (`catch_unwind`, the instantiation, the typed get
+//!   and set functions, checked slices, FMU states): the logic behind every exported function;
+//! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0, each its signature and one
+//!   call into [`abi`];
+//! - [`model_description`](mod@model_description): both `modelDescription.xml` and their tokens, generated from the table;
 //! - [`serialize`]: the byte format of serialized FMU states.
 //!
 //! The crate links neither Zenoh nor an async runtime.
