@@ -43,23 +43,18 @@ fn zenoh_config_file_missing() {
 
 #[test]
 fn zenoh_config_file_not_json5() {
-    let p = scenario_file("bad_config_syntax", "").with_extension("json5");
-    std::fs::write(&p, "{ mode: \"peer\", ").unwrap();
-    fails_with(&good(), &["--config", p.to_str().unwrap()], "Zenoh config");
+    fails_with(&good(), &["--config", &config_file("bad_config_syntax", "{ mode: \"peer\", ")], "Zenoh config");
 }
 
 #[test]
 fn zenoh_config_file_with_a_bad_value() {
-    let p = scenario_file("bad_config_value", "").with_extension("json5");
-    std::fs::write(&p, "{ mode: \"emperor\" }").unwrap();
-    fails_with(&good(), &["--config", p.to_str().unwrap()], "Zenoh config");
+    fails_with(&good(), &["--config", &config_file("bad_config_value", "{ mode: \"emperor\" }")], "Zenoh config");
 }
 
 #[test]
 fn zenoh_config_file_with_an_unknown_key() {
-    let p = scenario_file("bad_config_key", "").with_extension("json5");
-    std::fs::write(&p, "{ mode: \"peer\", no_such_section: { x: 1 } }").unwrap();
-    fails_with(&good(), &["--config", p.to_str().unwrap()], "Zenoh config");
+    let cfg = config_file("bad_config_key", "{ mode: \"peer\", no_such_section: { x: 1 } }");
+    fails_with(&good(), &["--config", &cfg], "Zenoh config");
 }
 
 #[test]
@@ -84,13 +79,6 @@ fn bad_keys_and_numbers() {
     fails_with(&good(), &["--hold", "nan"], "--hold NaN");
     fails_with(&good(), &["--settle", "61"], "--settle 61: give a number of seconds in [0, 60]");
     fails_with(&good(), &["--history", "0"], "--history 0: give a number of states in [1, 100000000]");
-}
-
-/// A Zenoh config file for one test.
-fn config_file(test: &str, text: &str) -> String {
-    let p = scenario_file(test, "").with_extension("json5");
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_string()
 }
 
 #[test]
@@ -150,16 +138,21 @@ fn zenoh_config_values_the_node_relies_on_are_checked_against_their_range() {
     }
 }
 
-#[test]
-fn a_config_whose_open_never_returns_is_given_up_at_the_connect_timeout() {
-    // connect/timeout_ms: -1 makes Zenoh retry inside the open for ever.
-    let cfg = config_file(
-        "cfg_forever",
+/// A client's config whose open never returns: connect/timeout_ms: -1 makes Zenoh retry inside the
+/// open for ever, towards a port where nothing listens.
+fn config_whose_open_never_returns(test: &str) -> String {
+    config_file(
+        test,
         &format!(
             "{{ mode: \"client\", connect: {{ timeout_ms: -1, endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}",
             endpoint(free_port())
         ),
-    );
+    )
+}
+
+#[test]
+fn a_config_whose_open_never_returns_is_given_up_at_the_connect_timeout() {
+    let cfg = config_whose_open_never_returns("cfg_forever");
     let (status, stderr) = Node::run_to_exit(&good(), &["--config", &cfg, "--connect-timeout", "2"]);
     assert_eq!(status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("gave up after 1 attempts") && stderr.contains("still under way"), "{stderr}");
@@ -167,13 +160,7 @@ fn a_config_whose_open_never_returns_is_given_up_at_the_connect_timeout() {
 
 #[test]
 fn a_signal_stops_a_config_whose_open_never_returns() {
-    let cfg = config_file(
-        "cfg_forever_signal",
-        &format!(
-            "{{ mode: \"client\", connect: {{ timeout_ms: -1, endpoints: [\"{}\"] }}, scouting: {{ multicast: {{ enabled: false }} }} }}",
-            endpoint(free_port())
-        ),
-    );
+    let cfg = config_whose_open_never_returns("cfg_forever_signal");
     let mut node = Node::spawn(&good(), &["--config", &cfg, "--connect-timeout", "600"]);
     node.wait_stderr("opening the Zenoh session");
     node.signal("TERM");
@@ -181,13 +168,17 @@ fn a_signal_stops_a_config_whose_open_never_returns() {
     node.wait_stderr("stopped by a signal while connecting");
 }
 
+/// The flags of a client of a router on a port where nothing listens, trying for `timeout` seconds.
+fn client_of_no_router(timeout: &str) -> Vec<String> {
+    let connect = endpoint(free_port());
+    ["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", timeout]
+        .map(String::from)
+        .to_vec()
+}
+
 #[test]
 fn our_messages_name_no_source_file_of_a_dependency() {
-    let connect = endpoint(free_port());
-    let (_, stderr) = Node::run_to_exit(
-        &good(),
-        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "1"],
-    );
+    let (_, stderr) = Node::run_to_exit(&good(), &client_of_no_router("1"));
     let ours: Vec<&str> = stderr.lines().filter(|l| l.starts_with("avalanche-node:")).collect();
     assert!(ours.iter().any(|l| l.contains("Unable to connect")), "Zenoh's reason is kept:\n{stderr}");
     assert!(ours.iter().all(|l| !l.contains(".rs:")), "{stderr}");
@@ -196,22 +187,8 @@ fn our_messages_name_no_source_file_of_a_dependency() {
 /// Runs the node with stderr (and stdout) on /dev/full, where every write fails.
 fn run_with_full_output(args: &[&str], envs: &[(&str, &str)]) -> std::process::ExitStatus {
     let full = || std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full");
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
-        .args(args)
-        .envs(envs.iter().copied())
-        .stdin(std::process::Stdio::null())
-        .stdout(full())
-        .stderr(full())
-        .spawn()
-        .unwrap();
-    let deadline = std::time::Instant::now() + HANG_GUARD;
-    loop {
-        if let Some(s) = child.try_wait().unwrap() {
-            return s;
-        }
-        assert!(std::time::Instant::now() < deadline, "the node did not exit");
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
+    let mut child = node_command().args(args).envs(envs.iter().copied()).stdout(full()).stderr(full()).spawn().unwrap();
+    wait_exit(&mut child)
 }
 
 #[test]
@@ -230,10 +207,9 @@ fn a_full_stderr_neither_panics_the_node_nor_changes_its_exit_status() {
 
 #[test]
 fn zenohs_log_goes_to_stderr_not_stdout() {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
+    let out = node_command()
         .args([good().to_str().unwrap(), "--no-multicast", "--hold", "0"])
         .env("RUST_LOG", "zenoh=info")
-        .stdin(std::process::Stdio::null())
         .output()
         .unwrap();
     assert!(out.status.success());
@@ -251,12 +227,7 @@ fn unknown_flag_value_is_a_usage_error() {
 
 #[test]
 fn unreachable_router_is_retried_with_back_off_then_given_up() {
-    let port = free_port(); // nothing listens there
-    let connect = endpoint(port);
-    let (status, stderr) = Node::run_to_exit(
-        &good(),
-        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "3"],
-    );
+    let (status, stderr) = Node::run_to_exit(&good(), &client_of_no_router("3"));
     assert_eq!(status.code(), Some(1), "{stderr}");
     let retries: Vec<&str> = stderr.lines().filter(|l| l.contains("retrying in")).collect();
     assert!(retries.len() >= 2, "at least two retries in 3 s with 0.25 s, 0.5 s back-off:\n{stderr}");
@@ -267,11 +238,7 @@ fn unreachable_router_is_retried_with_back_off_then_given_up() {
 
 #[test]
 fn signal_while_retrying_stops_the_node() {
-    let connect = endpoint(free_port());
-    let mut node = Node::spawn(
-        &good(),
-        &["--mode", "client", "--connect", &connect, "--no-multicast", "--connect-timeout", "600"],
-    );
+    let mut node = Node::spawn(&good(), &client_of_no_router("600"));
     node.wait_stderr("retrying in");
     node.signal("INT");
     assert_eq!(node.wait().code(), Some(130));
@@ -280,7 +247,6 @@ fn signal_while_retrying_stops_the_node() {
 
 #[test]
 fn bad_endpoint_in_the_config_file() {
-    let p = scenario_file("bad_config_endpoint", "").with_extension("json5");
-    std::fs::write(&p, "{ mode: \"client\", connect: { endpoints: [\"tcp/127.0.0.1\"] } }").unwrap();
-    fails_with(&good(), &["--config", p.to_str().unwrap()], "connect/endpoints of the Zenoh config");
+    let cfg = config_file("bad_config_endpoint", "{ mode: \"client\", connect: { endpoints: [\"tcp/127.0.0.1\"] } }");
+    fails_with(&good(), &["--config", &cfg], "connect/endpoints of the Zenoh config");
 }

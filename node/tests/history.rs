@@ -6,25 +6,13 @@ use common::*;
 use zenoh::Wait;
 use zenoh::query::{ConsolidationMode, Reply};
 
-/// A node that ran `scenario` through a router and now holds; a client session of the router.
-struct Held {
-    node: Node,
-    client: zenoh::Session,
-    _router: zenoh::Session,
-}
-
-fn held(test: &str, scenario: &std::path::Path, extra: &[&str]) -> Held {
-    let port = free_port();
-    let router = listening("router", port);
-    let client = connected("client", port);
-    let connect = endpoint(port);
-    let prefix = format!("test/{test}");
-    let mut args =
-        vec!["--mode", "client", "--connect", &connect, "--no-multicast", "--prefix", &prefix, "--id", "x", "--hold"];
-    args.extend_from_slice(extra);
-    let node = Node::spawn(scenario, &args);
+/// A node that ran `scenario` through a router, publishing under `test/<test>/x`, and now holds;
+/// the router and its client session.
+fn held(test: &str, scenario: &std::path::Path, extra: &[&str]) -> (Routed, Node) {
+    let r = Routed::new();
+    let node = r.node(scenario, &format!("test/{test}"), "x", &[&["--hold"][..], extra].concat());
     node.wait_stderr("holding");
-    Held { node, client, _router: router }
+    (r, node)
 }
 
 /// The replies in the order they arrive (consolidation none).
@@ -40,8 +28,8 @@ fn error_text(r: &Reply) -> String {
 fn a_range_comes_back_one_reply_per_state_in_order_with_the_published_payloads() {
     let s = scenario_file("history_range", &fig4(10.0, 0.01));
     let states = native_states(&s);
-    let mut h = held("history_range", &s, &[]);
-    let replies = get(&h.client, "test/history_range/x/history/*?seq=10..20");
+    let (r, mut node) = held("history_range", &s, &[]);
+    let replies = get(&r.client, "test/history_range/x/history/*?seq=10..20");
     assert_eq!(replies.len(), 10);
     for (k, reply) in replies.iter().enumerate() {
         let sample = reply.result().expect("a state");
@@ -53,45 +41,45 @@ fn a_range_comes_back_one_reply_per_state_in_order_with_the_published_payloads()
     // Zenoh's default consolidation keeps one reply per key: with one key per state it keeps them
     // all, handed over at the end in no particular order.
     let consolidated: Vec<Reply> =
-        h.client.get("test/history_range/x/history/*?seq=10..20").wait().unwrap().iter().collect();
+        r.client.get("test/history_range/x/history/*?seq=10..20").wait().unwrap().iter().collect();
     let mut seqs: Vec<u64> =
         consolidated.iter().map(|r| decode(r.result().unwrap())["seq"].as_u64().unwrap()).collect();
     seqs.sort();
     assert_eq!(seqs, (10..20).collect::<Vec<u64>>());
-    let one = get(&h.client, "test/history_range/x/history/5");
+    let one = get(&r.client, "test/history_range/x/history/5");
     assert_eq!(one.len(), 1);
     assert_eq!(decode(one[0].result().unwrap()), native_message("x", 5, &states[5]));
-    let tail = get(&h.client, "test/history_range/x/history/*?seq=990..");
+    let tail = get(&r.client, "test/history_range/x/history/*?seq=990..");
     assert_eq!(tail.len(), 11, "from 990 to the last, 1000");
-    let beyond = get(&h.client, "test/history_range/x/history/*?seq=995..2000");
+    let beyond = get(&r.client, "test/history_range/x/history/*?seq=995..2000");
     assert_eq!(beyond.len(), 6, "states not published are absent, with no error");
     assert!(beyond.iter().all(|r| r.result().is_ok()));
-    assert_eq!(h.node.end_hold().code(), Some(0));
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
 fn a_malformed_request_gets_an_error_reply_that_says_how_to_ask() {
     let s = scenario_file("history_bad", &fig4(1.0, 0.1));
-    let mut h = held("history_bad", &s, &[]);
+    let (r, mut node) = held("history_bad", &s, &[]);
     for selector in [
         "test/history_bad/x/history/*?seq=abc",
         "test/history_bad/x/history/*?seq=9..3",
         "test/history_bad/x/history/*",
     ] {
-        let replies = get(&h.client, selector);
+        let replies = get(&r.client, selector);
         assert_eq!(replies.len(), 1, "{selector}");
         let e = error_text(&replies[0]);
         assert!(e.starts_with("history: ") && e.contains("seq=A..B"), "{selector}: {e}");
     }
-    assert_eq!(h.node.end_hold().code(), Some(0));
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
 fn states_beyond_the_history_get_an_error_reply_that_names_them() {
     let s = scenario_file("history_short", &fig4(10.0, 0.01));
     let states = native_states(&s);
-    let mut h = held("history_short", &s, &["--history", "100"]);
-    let replies = get(&h.client, "test/history_short/x/history/*?seq=895..905");
+    let (r, mut node) = held("history_short", &s, &["--history", "100"]);
+    let replies = get(&r.client, "test/history_short/x/history/*?seq=895..905");
     assert_eq!(replies.len(), 1 + 4, "one error for 895..901, then 901..905");
     let e = error_text(&replies[0]);
     assert!(
@@ -102,16 +90,16 @@ fn states_beyond_the_history_get_an_error_reply_that_names_them() {
         let seq = 901 + k as u64;
         assert_eq!(decode(r.result().unwrap()), native_message("x", seq, &states[seq as usize]));
     }
-    assert_eq!(h.node.end_hold().code(), Some(0));
+    assert_eq!(node.end_hold().code(), Some(0));
 }
 
 #[test]
 fn the_status_queryable_answers_with_the_final_status_after_the_run() {
     let s = scenario_file("history_status", &fig4(1.0, 0.1));
-    let mut h = held("history_status", &s, &[]);
-    let replies = get(&h.client, "test/history_status/x/status");
+    let (r, mut node) = held("history_status", &s, &[]);
+    let replies = get(&r.client, "test/history_status/x/status");
     assert_eq!(replies.len(), 1);
     let m = decode(replies[0].result().unwrap());
     assert_eq!((status_of(&m), m["steps"].as_u64()), ("finished", Some(11)), "{m}");
-    assert_eq!(h.node.end_hold().code(), Some(0));
+    assert_eq!(node.end_hold().code(), Some(0));
 }

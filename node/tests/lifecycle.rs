@@ -22,50 +22,19 @@ fn late_joiner(node_port: u16, alive_key: &str) -> zenoh::Session {
     late
 }
 
-/// A node listening on a port of its own, connected to a test session listening on another.
-struct Setup {
-    session: zenoh::Session,
-    node_port: u16,
-}
-
-fn setup() -> (Setup, String, String) {
-    let port = free_port();
-    let node_port = free_port();
-    (Setup { session: listening("peer", port), node_port }, endpoint(port), endpoint(node_port))
-}
-
 #[test]
 fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     let s = scenario_file("late_after", &fig4(10.0, 0.01));
     let states = native_states(&s);
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let early = t.session.declare_subscriber("test/late_after/**").wait().unwrap();
     let alive = t.session.liveliness().declare_subscriber("test/late_after/*/alive/*").history(true).wait().unwrap();
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/late_after",
-            "--id",
-            "a",
-            "--wait-subscriber",
-            "--hold",
-        ],
-    );
+    let mut node = t.node(&s, "test/late_after", "a", &["--wait-subscriber", "--hold"]);
     let token = next(&alive);
     assert_eq!(token.kind(), SampleKind::Put);
     assert!(token.key_expr().as_str().starts_with("test/late_after/a/alive/"), "{}", token.key_expr());
-    loop {
-        let (leaf, msg) = next_msg(&early);
-        if leaf == "status" && status_of(&msg) == "finished" {
-            break;
-        }
-    }
+    let end = final_status(&early, |_| {});
+    assert_eq!(status_of(&end), "finished", "{end}");
     // The late joiner: a new session that never subscribed, connected to the node only.
     let late = late_joiner(t.node_port, "test/late_after/a/alive");
     let last = query_one(&late, "test/late_after/a/state");
@@ -94,31 +63,12 @@ fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped
     // 100 time units at real time (T = 0.319 s): 32 s, far longer than the test needs.
     let s = scenario_file("late_during", &fig4(100.0, 0.01));
     let states = native_states(&s);
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let early = t.session.declare_subscriber("test/late_during/**").wait().unwrap();
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/late_during",
-            "--id",
-            "d",
-            "--wait-subscriber",
-            "--pace",
-            "1",
-        ],
-    );
+    let mut node = t.node(&s, "test/late_during", "d", &["--wait-subscriber", "--pace", "1"]);
     let mut seen = Vec::new();
     while seen.len() < 5 {
-        let (leaf, msg) = next_msg(&early);
-        if leaf == "state" {
-            seen.push(msg["seq"].as_u64().unwrap());
-        }
+        seen.push(next_state(&early)["seq"].as_u64().unwrap());
     }
     let late = late_joiner(t.node_port, "test/late_during/d/alive");
     let got = query_one(&late, "test/late_during/d/state");
@@ -128,44 +78,25 @@ fn late_joiner_during_the_run_gets_a_recent_state_then_sigterm_publishes_stopped
     node.signal("TERM");
     assert_eq!(node.wait().code(), Some(130));
     // Everything up to the stop arrived in order, then the final status.
-    loop {
-        let (leaf, msg) = next_msg(&early);
-        if leaf == "state" {
-            let s = msg["seq"].as_u64().unwrap();
-            assert_eq!(s, seen.len() as u64, "no gap");
-            assert_state(&msg, "d", s, &states[s as usize]);
-            seen.push(s);
-        } else if status_of(&msg) != "event" {
-            assert_eq!(status_of(&msg), "stopped", "{msg}");
-            assert_eq!(msg["reason"], "signal");
-            assert_eq!(msg["steps"].as_u64(), Some(seen.len() as u64));
-            break;
-        }
-    }
+    let stopped = final_status(&early, |msg| {
+        let s = msg["seq"].as_u64().unwrap();
+        assert_eq!(s, seen.len() as u64, "no gap");
+        assert_state(&msg, "d", s, &states[s as usize]);
+        seen.push(s);
+    });
+    assert_eq!(status_of(&stopped), "stopped", "{stopped}");
+    assert_eq!(stopped["reason"], "signal");
+    assert_eq!(stopped["steps"].as_u64(), Some(seen.len() as u64));
     assert!(seen.len() < states.len());
 }
 
 #[test]
 fn query_before_any_state_is_answered_with_an_error() {
     let s = scenario_file("early_query", &fig4(1.0, 0.1));
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let alive = t.session.liveliness().declare_subscriber("test/early_query/*/alive/*").history(true).wait().unwrap();
     // No subscriber of the state: the node waits before publishing anything.
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/early_query",
-            "--id",
-            "q",
-            "--wait-subscriber",
-        ],
-    );
+    let mut node = t.node(&s, "test/early_query", "q", &["--wait-subscriber"]);
     assert_eq!(next(&alive).kind(), SampleKind::Put);
     let replies: Vec<Reply> = t.session.get("test/early_query/q/state").wait().unwrap().iter().collect();
     assert_eq!(replies.len(), 1);
@@ -182,26 +113,10 @@ fn query_before_any_state_is_answered_with_an_error() {
 #[test]
 fn killed_node_liveliness_token_disappears() {
     let s = scenario_file("killed", &fig4(100.0, 0.01));
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let sub = t.session.declare_subscriber("test/killed/k/state").wait().unwrap();
     let alive = t.session.liveliness().declare_subscriber("test/killed/*/alive/*").history(true).wait().unwrap();
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/killed",
-            "--id",
-            "k",
-            "--wait-subscriber",
-            "--pace",
-            "1",
-        ],
-    );
+    let mut node = t.node(&s, "test/killed", "k", &["--wait-subscriber", "--pace", "1"]);
     let up = next(&alive);
     assert_eq!(up.kind(), SampleKind::Put);
     assert!(up.key_expr().as_str().starts_with("test/killed/k/alive/"), "{}", up.key_expr());
@@ -217,37 +132,15 @@ fn simulation_failure_mid_run_publishes_failed_with_the_reason_and_exits_1() {
     // RK4 with a fixed step far beyond its stability limit on a strongly dragged pile.
     let toml = fig4(10.0, 0.1).replace("xi = 10.0", "xi = 0.001") + "method = \"rk4\"\nrk4_step = 0.5\n";
     let s = scenario_file("sim_fails", &toml);
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let sub = t.session.declare_subscriber("test/sim_fails/**").wait().unwrap();
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/sim_fails",
-            "--id",
-            "f",
-            "--wait-subscriber",
-            "--hold",
-        ],
-    );
+    let mut node = t.node(&s, "test/sim_fails", "f", &["--wait-subscriber", "--hold"]);
     let mut states = 0;
-    let failed = loop {
-        let (leaf, msg) = next_msg(&sub);
-        match (leaf.as_str(), msg["status"].as_str()) {
-            ("state", _) => {
-                assert_eq!(msg["seq"].as_u64(), Some(states));
-                states += 1;
-            }
-            ("status", Some("failed")) => break msg,
-            ("status", Some("started" | "event")) => {}
-            other => panic!("unexpected {other:?}: {msg}"),
-        }
-    };
+    let failed = final_status(&sub, |msg| {
+        assert_eq!(msg["seq"].as_u64(), Some(states));
+        states += 1;
+    });
+    assert_eq!(status_of(&failed), "failed", "{failed}");
     assert_eq!(failed["steps"].as_u64(), Some(states));
     let reason = failed["reason"].as_str().unwrap();
     assert!(reason.starts_with("simulation failed:") && reason.contains("rk4"), "{reason}");
@@ -261,37 +154,12 @@ fn sigterm_during_a_long_solver_step_stops_the_run_within_the_step() {
     // steps, beyond the run's budget of 10⁶; were the signal looked at only between output steps,
     // the run would end when that budget ran out, as failed (exit 1).
     let s = scenario_file("cancel", &(fig4(10.0, 10.0) + "method = \"rk4\"\nrk4_step = 1e-6\n"));
-    let (t, connect, listen) = setup();
+    let t = Direct::new();
     let sub = t.session.declare_subscriber("test/cancel/**").wait().unwrap();
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/cancel",
-            "--id",
-            "c",
-            "--wait-subscriber",
-        ],
-    );
-    loop {
-        let (leaf, msg) = next_msg(&sub);
-        if leaf == "state" {
-            assert_eq!(msg["seq"], 0);
-            break;
-        }
-    }
+    let mut node = t.node(&s, "test/cancel", "c", &["--wait-subscriber"]);
+    assert_eq!(next_state(&sub)["seq"], 0);
     node.signal("TERM");
-    let stopped = loop {
-        let (leaf, msg) = next_msg(&sub);
-        if leaf == "status" && status_of(&msg) != "event" {
-            break msg;
-        }
-    };
+    let stopped = final_status(&sub, |msg| panic!("no state after the first before the stop: {msg}"));
     assert_eq!((status_of(&stopped), stopped["steps"].as_u64()), ("stopped", Some(1)), "{stopped}");
     assert_eq!(node.wait().code(), Some(130));
 }

@@ -9,16 +9,10 @@ fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {
     let expected = native(scenario);
     let events = expected.iter().filter(|n| matches!(n, Native::Event(_))).count();
     assert!(events >= 2, "the run should switch modes on the way ({events} events)");
-    let port = free_port();
-    let session = listening("peer", port);
+    let t = Direct::new();
     let prefix = format!("test/{test}");
-    let sub = session.declare_subscriber(format!("{prefix}/**")).wait().unwrap();
-    let (connect, listen) = (endpoint(port), endpoint(free_port()));
-    let mut args =
-        vec!["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast", "--prefix", &prefix];
-    args.extend_from_slice(&["--id", "run", "--wait-subscriber", "--hold"]);
-    args.extend_from_slice(extra);
-    let mut node = Node::spawn(scenario, &args);
+    let sub = t.session.declare_subscriber(format!("{prefix}/**")).wait().unwrap();
+    let mut node = t.node(scenario, &prefix, "run", &[&["--wait-subscriber", "--hold"][..], extra].concat());
     assert_whole_run(&sub, "run", &expected);
     assert_eq!(node.end_hold().code(), Some(0));
 }
@@ -54,44 +48,17 @@ fn drop_congestion_publishes_valid_states_in_increasing_order() {
     // Whether anything is dropped depends on the machine; what arrives must be in order and exact.
     let s = scenario_file("stream_drop", &fig4(10.0, 0.001));
     let states = native_states(&s);
-    let port = free_port();
-    let session = listening("peer", port);
-    let sub = session.declare_subscriber("test/stream_drop/**").wait().unwrap();
-    let (connect, listen) = (endpoint(port), endpoint(free_port()));
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/stream_drop",
-            "--id",
-            "d",
-            "--wait-subscriber",
-            "--congestion",
-            "drop",
-            "--hold",
-        ],
-    );
+    let t = Direct::new();
+    let sub = t.session.declare_subscriber("test/stream_drop/**").wait().unwrap();
+    let mut node = t.node(&s, "test/stream_drop", "d", &["--wait-subscriber", "--congestion", "drop", "--hold"]);
     let mut last: Option<u64> = None;
-    loop {
-        let (leaf, msg) = next_msg(&sub);
-        if leaf == "status" {
-            match status_of(&msg) {
-                "started" => continue,
-                "event" => continue,
-                "finished" => break,
-                other => panic!("unexpected status {other}: {msg}"),
-            }
-        }
+    let end = final_status(&sub, |msg| {
         let seq = msg["seq"].as_u64().unwrap();
         assert!(last.is_none_or(|l| seq > l), "seq {seq} after {last:?}");
         assert_state(&msg, "d", seq, &states[seq as usize]);
         last = Some(seq);
-    }
+    });
+    assert_eq!(status_of(&end), "finished", "{end}");
     assert_eq!(node.end_hold().code(), Some(0));
 }
 
@@ -101,30 +68,14 @@ fn slow_subscriber_with_a_small_queue_still_gets_every_state_intact() {
     // nothing, garbles nothing.
     let s = scenario_file("stream_slow", &fig4(10.0, 0.0005));
     let states = native_states(&s);
-    let port = free_port();
-    let session = listening("peer", port);
-    let sub = session
+    let t = Direct::new();
+    let sub = t
+        .session
         .declare_subscriber("test/stream_slow/s/state")
         .with(zenoh::handlers::FifoChannel::new(16))
         .wait()
         .unwrap();
-    let (connect, listen) = (endpoint(port), endpoint(free_port()));
-    let mut node = Node::spawn(
-        &s,
-        &[
-            "--connect",
-            &connect,
-            "--listen",
-            &listen,
-            "--no-multicast",
-            "--prefix",
-            "test/stream_slow",
-            "--id",
-            "s",
-            "--wait-subscriber",
-            "--hold",
-        ],
-    );
+    let mut node = t.node(&s, "test/stream_slow", "s", &["--wait-subscriber", "--hold"]);
     for (seq, r) in states.iter().enumerate() {
         if seq % 500 == 0 {
             std::thread::sleep(std::time::Duration::from_millis(20));

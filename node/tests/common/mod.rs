@@ -1,5 +1,6 @@
 //! Helpers of the node's integration tests: loopback sessions on free ports with multicast
-//! scouting off, the node binary as a child process, the native run to compare with.
+//! scouting off (a test session the node connects to, or an in-process router), the node binary as
+//! a child process, reading a run as a subscriber, the native run to compare with.
 #![allow(dead_code)] // each test binary uses a subset
 
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Record};
@@ -7,6 +8,7 @@ use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Event, Mode};
 use serde_json::Value;
+use std::ffi::OsStr;
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
@@ -52,17 +54,83 @@ pub fn connected(mode: &str, port: u16) -> Session {
     zenoh::open(c).wait().expect("open a connected session")
 }
 
+/// A test session (a peer) listening on a port of its own, and the node to start as a peer
+/// connected to it and listening on another port, where a late joiner can reach the node alone.
+pub struct Direct {
+    pub session: Session,
+    pub port: u16,
+    pub node_port: u16,
+}
+
+impl Direct {
+    pub fn new() -> Direct {
+        let port = free_port();
+        Direct { session: listening("peer", port), port, node_port: free_port() }
+    }
+
+    /// The node as that peer, publishing under `<prefix>/<id>`, with the `extra` flags.
+    pub fn node(&self, scenario: &Path, prefix: &str, id: &str, extra: &[&str]) -> Node {
+        let (connect, listen) = (endpoint(self.port), endpoint(self.node_port));
+        let link = ["--mode", "peer", "--connect", &connect, "--listen", &listen, "--no-multicast"];
+        Node::spawn(scenario, &publishing(&link, prefix, id, extra))
+    }
+}
+
+/// An in-process router (a session of mode "router") on a port of its own and a client session of
+/// it; the node is to start as another client.
+pub struct Routed {
+    pub client: Session,
+    pub router: Session,
+    pub port: u16,
+}
+
+impl Routed {
+    pub fn new() -> Routed {
+        Routed::on(free_port())
+    }
+
+    pub fn on(port: u16) -> Routed {
+        let router = listening("router", port);
+        Routed { client: connected("client", port), router, port }
+    }
+
+    /// The node as a client of this router, publishing under `<prefix>/<id>`, with the `extra` flags.
+    pub fn node(&self, scenario: &Path, prefix: &str, id: &str, extra: &[&str]) -> Node {
+        Node::spawn(scenario, &client_args(self.port, prefix, id, extra))
+    }
+}
+
+/// The flags of a node that is a client of the router on `port`, publishing under `<prefix>/<id>`,
+/// then the `extra` flags.
+pub fn client_args(port: u16, prefix: &str, id: &str, extra: &[&str]) -> Vec<String> {
+    publishing(&["--mode", "client", "--connect", &endpoint(port), "--no-multicast"], prefix, id, extra)
+}
+
+fn publishing(link: &[&str], prefix: &str, id: &str, extra: &[&str]) -> Vec<String> {
+    link.iter().chain(&["--prefix", prefix, "--id", id]).chain(extra).map(|a| a.to_string()).collect()
+}
+
 pub fn scenario_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join("examples")
 }
 
-/// A scenario file written for one test (in the target's temporary directory).
-pub fn scenario_file(test: &str, toml: &str) -> PathBuf {
+/// Writes `text` to the file `name` in the target's temporary directory; returns its path.
+fn test_file(name: &str, text: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("node-scenarios");
     std::fs::create_dir_all(&dir).unwrap();
-    let p = dir.join(format!("{test}.toml"));
-    std::fs::write(&p, toml).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
     p
+}
+
+/// A scenario file written for one test.
+pub fn scenario_file(test: &str, toml: &str) -> PathBuf {
+    test_file(&format!("{test}.toml"), toml)
+}
+
+/// A Zenoh config file written for one test; returns its path.
+pub fn config_file(test: &str, json5: &str) -> String {
+    test_file(&format!("{test}.json5"), json5).to_str().unwrap().to_string()
 }
 
 /// Fig. 4's parameters (dimensionless) with the given end time and output step.
@@ -104,12 +172,30 @@ pub struct Node {
     pub stderr: mpsc::Receiver<String>,
 }
 
+/// The node binary as a command, its stdin closed.
+pub fn node_command() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_avalanche-node"));
+    c.stdin(Stdio::null());
+    c
+}
+
+/// Waits for `child` to exit (bounded by the hang guard).
+pub fn wait_exit(child: &mut Child) -> ExitStatus {
+    let deadline = std::time::Instant::now() + HANG_GUARD;
+    loop {
+        if let Some(s) = child.try_wait().unwrap() {
+            return s;
+        }
+        assert!(std::time::Instant::now() < deadline, "the node did not exit");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
 impl Node {
-    pub fn spawn(scenario: &Path, args: &[&str]) -> Node {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_avalanche-node"))
+    pub fn spawn(scenario: &Path, args: &[impl AsRef<OsStr>]) -> Node {
+        let mut child = node_command()
             .arg(scenario)
             .args(args)
-            .stdin(Stdio::null())
             .stdout(Stdio::null())
             .stderr(Stdio::piped())
             .spawn()
@@ -129,14 +215,7 @@ impl Node {
 
     /// Waits for the exit (bounded by the hang guard).
     pub fn wait(&mut self) -> ExitStatus {
-        let deadline = std::time::Instant::now() + HANG_GUARD;
-        loop {
-            if let Some(s) = self.child.try_wait().unwrap() {
-                return s;
-            }
-            assert!(std::time::Instant::now() < deadline, "the node did not exit");
-            std::thread::sleep(Duration::from_millis(10));
-        }
+        wait_exit(&mut self.child)
     }
 
     /// Waits for a stderr line containing `needle`; returns it.
@@ -166,7 +245,7 @@ impl Node {
     }
 
     /// Runs the node to completion with nothing listening; returns its exit status and stderr.
-    pub fn run_to_exit(scenario: &Path, args: &[&str]) -> (ExitStatus, String) {
+    pub fn run_to_exit(scenario: &Path, args: &[impl AsRef<OsStr>]) -> (ExitStatus, String) {
         let mut n = Node::spawn(scenario, args);
         let status = n.wait();
         let mut text = String::new();
@@ -231,6 +310,40 @@ pub fn assert_state(msg: &Value, id: &str, seq: u64, r: &Record) {
 /// The status message's `status` field.
 pub fn status_of(msg: &Value) -> &str {
     msg["status"].as_str().expect("status field")
+}
+
+/// The next message of a run on `sub` (subscribed to `<prefix>/<id>/**`) past the `started` and
+/// `event` statuses: a state (`Ok`) or a final status, `finished`, `stopped` or `failed` (`Err`).
+/// Any other status fails the test.
+fn next_past_progress(sub: &Subscriber<FifoChannelHandler<Sample>>) -> Result<Value, Value> {
+    loop {
+        let (leaf, msg) = next_msg(sub);
+        if leaf == "state" {
+            return Ok(msg);
+        }
+        match status_of(&msg) {
+            "started" | "event" => {}
+            "finished" | "stopped" | "failed" => return Err(msg),
+            _ => panic!("unexpected status: {msg}"),
+        }
+    }
+}
+
+/// The next state on `sub` (subscribed to `<prefix>/<id>/**`), past the `started` and `event`
+/// statuses; a final status fails the test.
+pub fn next_state(sub: &Subscriber<FifoChannelHandler<Sample>>) -> Value {
+    next_past_progress(sub).unwrap_or_else(|end| panic!("a state, not the end: {end}"))
+}
+
+/// Reads `sub` (subscribed to `<prefix>/<id>/**`) up to the run's final status, handing each state
+/// on the way to `on_state`; returns the final status.
+pub fn final_status(sub: &Subscriber<FifoChannelHandler<Sample>>, mut on_state: impl FnMut(Value)) -> Value {
+    loop {
+        match next_past_progress(sub) {
+            Ok(state) => on_state(state),
+            Err(end) => return end,
+        }
+    }
 }
 
 /// Receives a whole run on `sub` (subscribed to `<prefix>/<id>/**`) and checks it against the
