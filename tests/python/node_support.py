@@ -1,5 +1,6 @@
-"""What the node's Python tests share: the node binary, free ports, loopback sessions, scenarios,
-the production router zenohd, and a node process whose stderr lines can be waited for.
+"""What the node's Python tests share: the node binary, free ports, loopback sessions, the node's
+flags for them, scenarios, the production router zenohd, a node process whose stderr lines can be
+waited for, and a subscriber that reads a run up to its final status.
 
 The node binary is $AVALANCHE_NODE_BIN, by default target/debug/avalanche-node (built by
 `cargo test --workspace`; built here with `cargo build -p avalanche-node` when missing). zenohd is
@@ -46,14 +47,28 @@ def free_port():
         return s.getsockname()[1]
 
 
+def endpoint(port):
+    return f"tcp/127.0.0.1:{port}"
+
+
 def session(mode, listen=None, connect=None):
     conf = zenoh.Config()
     conf.insert_json5("mode", json.dumps(mode))
-    conf.insert_json5("listen/endpoints", json.dumps([f"tcp/127.0.0.1:{listen}"] if listen else []))
+    conf.insert_json5("listen/endpoints", json.dumps([endpoint(listen)] if listen else []))
     if connect:
-        conf.insert_json5("connect/endpoints", json.dumps([f"tcp/127.0.0.1:{connect}"]))
+        conf.insert_json5("connect/endpoints", json.dumps([endpoint(connect)]))
     conf.insert_json5("scouting/multicast/enabled", "false")
     return zenoh.open(conf)
+
+
+def client_of(port):
+    """The node's flags as a client of the router on `port`."""
+    return ["--mode", "client", "--connect", endpoint(port), "--no-multicast"]
+
+
+def peer_of(port, listen):
+    """The node's flags as a peer connected to `port` and listening on `listen`."""
+    return ["--mode", "peer", "--connect", endpoint(port), "--listen", endpoint(listen), "--no-multicast"]
 
 
 def scenario(tmp_path, t_end, output_dt, name="py_stream"):
@@ -66,29 +81,6 @@ def scenario(tmp_path, t_end, output_dt, name="py_stream"):
     return p
 
 
-def start_zenohd(port):
-    """The production router, zenohd from crates.io ($ZENOHD, installed by scripts/test.sh), on
-    loopback with multicast scouting off and otherwise its default configuration; returns the
-    process once it accepts connections."""
-    exe = os.environ.get("ZENOHD")
-    if not exe:
-        pytest.skip("ZENOHD is not set (scripts/test.sh installs zenohd and sets it)")
-    proc = subprocess.Popen(
-        [exe, "--listen", f"tcp/127.0.0.1:{port}", "--no-multicast-scouting"],
-        stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-    )
-    for _ in range(int(HANG_GUARD * 10)):
-        if proc.poll() is not None:
-            pytest.fail(f"zenohd exited with status {proc.returncode}")
-        try:
-            socket.create_connection(("127.0.0.1", port), timeout=0.1).close()
-            return proc
-        except OSError:
-            time.sleep(0.1)
-    proc.kill()
-    pytest.fail("zenohd did not listen before the hang guard")
-
-
 def stop(proc):
     """Ends a process this test started (by its handle), if it still runs."""
     if proc.poll() is None:
@@ -96,8 +88,50 @@ def stop(proc):
     proc.wait(timeout=HANG_GUARD)
 
 
+class Zenohd:
+    """The production router, zenohd from crates.io ($ZENOHD, installed by scripts/test.sh), on a
+    free loopback port with multicast scouting off and otherwise its default configuration; a
+    context manager that ends it."""
+
+    def __init__(self):
+        self.port = free_port()
+        self.start()
+
+    def start(self):
+        """Starts zenohd on its port; returns once it accepts connections."""
+        exe = os.environ.get("ZENOHD")
+        if not exe:
+            pytest.skip("ZENOHD is not set (scripts/test.sh installs zenohd and sets it)")
+        self.proc = subprocess.Popen(
+            [exe, "--listen", endpoint(self.port), "--no-multicast-scouting"],
+            stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        )
+        for _ in range(int(HANG_GUARD * 10)):
+            if self.proc.poll() is not None:
+                pytest.fail(f"zenohd exited with status {self.proc.returncode}")
+            try:
+                socket.create_connection(("127.0.0.1", self.port), timeout=0.1).close()
+                return
+            except OSError:
+                time.sleep(0.1)
+        self.proc.kill()
+        pytest.fail("zenohd did not listen before the hang guard")
+
+    def kill(self):
+        """SIGKILL: the router has no chance to say goodbye."""
+        self.proc.kill()
+        self.proc.wait(timeout=HANG_GUARD)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        stop(self.proc)
+
+
 class Node:
-    """The node as a child process; its stderr lines are echoed and kept for wait_stderr."""
+    """The node as a child process; its stderr lines are echoed and kept for wait_stderr. A context
+    manager that ends it if it still runs."""
 
     def __init__(self, node_bin, args):
         self.proc = subprocess.Popen(
@@ -136,3 +170,49 @@ class Node:
 
     def text(self):
         return "".join(self.stderr)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        stop(self.proc)
+
+
+class Subscription:
+    """A subscriber of `key_expr` on `session` whose samples wait in a queue."""
+
+    def __init__(self, session, key_expr):
+        self.samples = queue.Queue()
+        self.subscriber = session.declare_subscriber(
+            key_expr, lambda s: self.samples.put((str(s.key_expr), str(s.encoding), s.payload.to_bytes()))
+        )
+
+    def next(self):
+        """The next sample as (key, message); the node's payloads here are JSON."""
+        try:
+            key, encoding, payload = self.samples.get(timeout=HANG_GUARD)
+        except queue.Empty:
+            pytest.fail("no message from the node before the hang guard")
+        assert encoding == "application/json", f"{key}: {encoding}"
+        return key, json.loads(payload)
+
+    def read_run(self, base):
+        """Reads the run of the node that publishes under `base` (`<prefix>/<id>`): its `started`
+        status first, then its states and events up to its final status (finished, stopped or
+        failed). Returns (started, states, events, final)."""
+        key, started = self.next()
+        first = (key, started.get("status"))
+        assert first == (f"{base}/status", "started"), f"the started status first: {key} {started}"
+        states, events = [], []
+        while True:
+            key, msg = self.next()
+            if key == f"{base}/state":
+                states.append(msg)
+                continue
+            assert key == f"{base}/status", f"{key}: {msg}"
+            if msg["status"] == "event":
+                events.append(msg)
+            elif msg["status"] in ("finished", "stopped", "failed"):
+                return started, states, events, msg
+            else:
+                pytest.fail(f"unexpected status: {msg}")

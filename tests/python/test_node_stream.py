@@ -1,22 +1,18 @@
 """A Python subscriber (eclipse-zenoh from PyPI) in its own process receives every step that
 avalanche-node publishes and checks the payload schema: once with the node as a peer of the
 subscriber, once with both as clients of a router (a session opened here with mode "router"),
-once through the production router zenohd ($ZENOHD, installed by scripts/test.sh).
-
-The node binary is $AVALANCHE_NODE_BIN, by default target/debug/avalanche-node (built by
-`cargo test --workspace`; built here with `cargo build -p avalanche-node` when missing).
-Everything runs on 127.0.0.1 with multicast scouting off, on ports found free by the OS.
+once through the production router zenohd. node_support.py says where the binaries come from.
 """
 
+import contextlib
 import json
-import queue
-import signal
-import subprocess
 
 import jsonschema
 import pytest
 
-from node_support import HANG_GUARD, free_port, node_bin, scenario, session, start_zenohd  # noqa: F401
+from node_support import (  # noqa: F401
+    Node, Subscription, Zenohd, client_of, free_port, node_bin, peer_of, scenario, session,
+)
 
 ENVELOPE = ["schema_version", "scenario", "seq"]
 MODES = ["rest", "extend", "contract", "stick", "deposited"]
@@ -52,83 +48,39 @@ def state_schema(outputs):
 
 @pytest.fixture(params=["peer", "router", "zenohd"])
 def run(request, node_bin, tmp_path):
-    """Starts a node publishing to a subscriber in this process; yields (session, messages, node).
+    """Starts a node publishing to a subscriber in this process; yields (session, subscription, node).
 
     peer: the subscriber's session listens, the node (a peer) connects to it.
     router: a session opened here with mode "router" listens; the subscriber's session and the
     node are both its clients.
     zenohd: the same with the production router zenohd as a separate process.
     """
-    port = free_port()
-    zenohd = None
-    if request.param == "peer":
-        router = None
-        sub_session = session("peer", listen=port)
-        node_flags = ["--mode", "peer", "--listen", f"tcp/127.0.0.1:{free_port()}"]
-    elif request.param == "router":
-        router = session("router", listen=port)
-        sub_session = session("client", connect=port)
-        node_flags = ["--mode", "client"]
-    else:
-        router = None
-        zenohd = start_zenohd(port)
-        sub_session = session("client", connect=port)
-        node_flags = ["--mode", "client"]
-    messages = queue.Queue()
-    sub = sub_session.declare_subscriber(
-        "pytest/node/**",
-        lambda s: messages.put((str(s.key_expr), str(s.encoding), s.payload.to_bytes())),
-    )
-    path = scenario(tmp_path, 10.0, 0.005)
-    node = subprocess.Popen(
-        [
-            str(node_bin), str(path), *node_flags, "--connect", f"tcp/127.0.0.1:{port}",
-            "--no-multicast", "--prefix", "pytest/node", "--id", "py", "--wait-subscriber", "--hold",
-        ],
-        stdin=subprocess.DEVNULL,
-    )
-    try:
-        yield sub_session, messages, node
-    finally:
-        if node.poll() is None:
-            node.kill()
-            node.wait()
-        sub.undeclare()
-        sub_session.close()
-        if router is not None:
-            router.close()
-        if zenohd is not None:
-            zenohd.terminate()
-            zenohd.wait(timeout=HANG_GUARD)
-
-
-def next_message(messages):
-    try:
-        return messages.get(timeout=HANG_GUARD)
-    except queue.Empty:
-        pytest.fail("no message from the node before the hang guard")
+    with contextlib.ExitStack() as stack:
+        if request.param == "peer":
+            port = free_port()
+            sub_session = stack.enter_context(session("peer", listen=port))
+            link = peer_of(port, free_port())
+        else:
+            if request.param == "router":
+                port = free_port()
+                stack.enter_context(session("router", listen=port))
+            else:
+                port = stack.enter_context(Zenohd()).port
+            sub_session = stack.enter_context(session("client", connect=port))
+            link = client_of(port)
+        subscription = Subscription(sub_session, "pytest/node/**")
+        path = scenario(tmp_path, 10.0, 0.005)
+        node = Node(node_bin, [path, *link, "--prefix", "pytest/node", "--id", "py", "--wait-subscriber", "--hold"])
+        with node:
+            yield sub_session, subscription, node
 
 
 def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
-    sub_session, messages, node = run
-    key, enc, payload = next_message(messages)
-    started = json.loads(payload)
-    assert (key, enc, started["status"]) == ("pytest/node/py/status", "application/json", "started")
+    sub_session, subscription, node = run
+    started, states, events, end = subscription.read_run("pytest/node/py")
     steps = started["steps"]
-
-    states, events = [], []
-    while True:
-        key, enc, payload = next_message(messages)
-        assert enc == "application/json"
-        msg = json.loads(payload)
-        if key == "pytest/node/py/state":
-            states.append(msg)
-        elif msg["status"] == "event":
-            events.append(msg)
-        else:
-            assert msg["status"] == "finished", msg
-            assert msg["steps"] == steps
-            break
+    assert end["status"] == "finished", end
+    assert end["steps"] == steps
 
     # Every step, in order, no gap.
     assert len(states) == steps == 2001
@@ -157,5 +109,4 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
 
     # A late query gets the last state; SIGTERM while holding ends with exit status 0.
     assert query_one(sub_session, "pytest/node/py/state") == states[-1]
-    node.send_signal(signal.SIGTERM)
-    assert node.wait(timeout=HANG_GUARD) == 0
+    assert node.end_hold() == 0, node.text()
