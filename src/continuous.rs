@@ -246,6 +246,7 @@ impl Continuous {
             valid: self.validity.valid(),
             events: self.counts.total(),
             scales: self.params.scales,
+            stations: Default::default(),
         }
     }
 

@@ -1,6 +1,7 @@
 //! THE table of outputs. The CSV header, the FMU's variables, `modelDescription.xml` and the
 //! Zenoh payload are all built from [`OUTPUTS`]: adding an output is one line here.
 
+use crate::field::stations::{StationValues, Stations};
 use crate::model::{F, FD, G, GD, Scales, State, UC, XC};
 use crate::simulation::{Mode, Simulation};
 use serde::{Deserialize, Serialize};
@@ -18,6 +19,8 @@ pub struct Record {
     pub valid: bool,
     pub events: u64,
     pub scales: Scales,
+    /// The probes' and sections' values (zeros without [`Record::with_stations`]).
+    pub stations: StationValues,
 }
 
 impl Record {
@@ -30,7 +33,13 @@ impl Record {
             valid: sim.validity().valid(),
             events: sim.event_counts().total(),
             scales: sim.params().scales,
+            stations: StationValues::default(),
         }
+    }
+
+    /// This record with the values of `stations` in its state.
+    pub fn with_stations(self, stations: &Stations) -> Self {
+        Record { stations: stations.values(&self.y), ..self }
     }
     fn vx(&self) -> f64 {
         self.scales.velocity_x()
@@ -89,12 +98,14 @@ impl Value {
     }
 }
 
-/// Physical (SI) or dimensionless.
+/// Physical (SI) or dimensionless, discrete, or the values at a probe or a section slot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Group {
     Physical,
     Dimensionless,
     Discrete,
+    Probe,
+    Section,
 }
 
 impl Group {
@@ -104,7 +115,15 @@ impl Group {
             Group::Physical => "physical",
             Group::Dimensionless => "dimensionless",
             Group::Discrete => "discrete",
+            Group::Probe => "probe",
+            Group::Section => "section",
         }
+    }
+
+    /// Whether a run's physical CSV has the group's outputs (the probes and sections have a CSV
+    /// of their own, `avalanche-simsol probe`).
+    pub fn in_run_csv(self) -> bool {
+        matches!(self, Group::Physical | Group::Discrete)
     }
 }
 
@@ -121,6 +140,8 @@ pub struct Output {
     /// The column header in the dimensionless CSV (`t,x_c,u_c,g,g_dot,f,f_dot,mode`), if the
     /// output is one of its columns.
     pub dimensionless_column: Option<&'static str>,
+    /// The probe or section slot of a [`Group::Probe`] or [`Group::Section`] output.
+    pub slot: Option<usize>,
     pub value: fn(&Record) -> Value,
 }
 
@@ -133,8 +154,65 @@ macro_rules! out {
             kind: Kind::$kind,
             group: Group::$group,
             dimensionless_column: $col,
+            slot: None,
             value: $f,
         }
+    };
+}
+
+/// A row of a probe or section slot: `probe_K_NAME` / `section_K_NAME`.
+macro_rules! slot {
+    ($group:ident, $prefix:literal, $k:literal, $name:literal, $unit:literal, $kind:ident, $desc:literal, $f:expr) => {
+        Output {
+            name: concat!($prefix, "_", $k, "_", $name),
+            unit: $unit,
+            description: concat!($desc, " ", $prefix, " ", $k),
+            kind: Kind::$kind,
+            group: Group::$group,
+            dimensionless_column: None,
+            slot: Some($k),
+            value: $f,
+        }
+    };
+}
+
+/// The table: the rows given, then each probe slot's rows, then each section slot's.
+macro_rules! table {
+    ([$($row:expr),* $(,)?], probes [$($p:literal),*], sections [$($s:literal),*]) => {
+        &[
+            $($row,)*
+            $(
+                slot!(Probe, "probe", $p, "depth", "m", Real, "depth (0 outside the footprint) at", |r| real(
+                    r.stations.probes[$p].depth_m
+                )),
+                slot!(Probe, "probe", $p, "u", "m/s", Real, "down-slope velocity (0 outside the footprint) at", |r| {
+                    real(r.stations.probes[$p].u_m_per_s)
+                }),
+                slot!(Probe, "probe", $p, "v", "m/s", Real, "cross-slope velocity (0 outside the footprint) at", |r| {
+                    real(r.stations.probes[$p].v_m_per_s)
+                }),
+                slot!(Probe, "probe", $p, "speed", "m/s", Real, "flow speed |u| at", |r| real(
+                    r.stations.probes[$p].speed_m_per_s
+                )),
+                slot!(Probe, "probe", $p, "pressure", "Pa", Real, "dynamic pressure rho |u|^2 at", |r| real(
+                    r.stations.probes[$p].pressure_pa
+                )),
+                slot!(Probe, "probe", $p, "arrived", "", Boolean, "the margin has reached", |r| Value::Boolean(
+                    r.stations.probes[$p].arrived
+                )),
+                slot!(Probe, "probe", $p, "arrival_time", "s", Real, "time the margin reached (-1 until then)", |r| {
+                    real(r.stations.probes[$p].arrival_s)
+                }),
+            )*
+            $(
+                slot!(Section, "section", $s, "flux", "m3/s", Real, "volume flux through", |r| real(
+                    r.stations.sections[$s].flux_m3_per_s
+                )),
+                slot!(Section, "section", $s, "volume", "m3", Real, "volume passed since the start through", |r| {
+                    real(r.stations.sections[$s].volume_m3)
+                }),
+            )*
+        ]
     };
 }
 
@@ -142,8 +220,10 @@ fn real(v: f64) -> Value {
     Value::Real(v)
 }
 
-/// Every output, physical first.
-pub const OUTPUTS: &[Output] = &[
+/// Every output: physical, dimensionless, discrete, then the probe and section slots
+/// ([`crate::field::stations`]; the slot lists below are [`crate::field::stations::PROBES`] and
+/// [`crate::field::stations::SECTIONS`] long, as a test checks).
+pub const OUTPUTS: &[Output] = table!([
     out!("time", "s", Physical, Real, None, "time since release", |r| real(r.t * r.scales.time())),
     out!("x_c", "m", Physical, Real, None, "centre-of-mass position down-slope", |r| real(r.y[XC] * r.scales.length_x)),
     out!("u_c", "m/s", Physical, Real, None, "centre-of-mass speed down-slope", |r| real(r.y[UC] * r.vx())),
@@ -191,7 +271,25 @@ pub const OUTPUTS: &[Output] = &[
     out!("events", "", Discrete, Integer, None, "number of events so far (starts, switches, deposits)", |r| {
         Value::Integer(r.events as i64)
     }),
-];
+], probes [0, 1, 2, 3], sections [0, 1]);
+
+impl Output {
+    /// Whether the output has a value in `r`: every output but the probe and section slots not in
+    /// use there.
+    pub fn applies(&self, r: &Record) -> bool {
+        self.applies_with(r.stations.used)
+    }
+
+    /// Whether the output has a value when the first `probes` probe slots and the first
+    /// `sections` section slots are in use.
+    pub fn applies_with(&self, (probes, sections): (usize, usize)) -> bool {
+        match (self.group, self.slot) {
+            (Group::Probe, Some(k)) => k < probes,
+            (Group::Section, Some(k)) => k < sections,
+            _ => true,
+        }
+    }
+}
 
 /// The output named `name`.
 pub fn output(name: &str) -> Option<&'static Output> {
@@ -228,7 +326,7 @@ pub fn csv_columns(dimensionless: bool) -> Vec<(String, &'static Output)> {
     if dimensionless {
         dimensionless_columns().map(|(h, o)| (h.to_string(), o)).collect()
     } else {
-        OUTPUTS.iter().filter(|o| o.group != Group::Dimensionless).map(|o| (csv_header(o), o)).collect()
+        OUTPUTS.iter().filter(|o| o.group.in_run_csv()).map(|o| (csv_header(o), o)).collect()
     }
 }
 

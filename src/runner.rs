@@ -1,6 +1,8 @@
 //! Runs a scenario from start to end, handing one output record per output time to a sink.
 //! The CLI, the Zenoh node and the tests share this loop.
 
+use crate::field::stations::{Stations, StepError};
+use crate::field::{FieldError, Units};
 use crate::outputs::Record;
 use crate::scenario::Scenario;
 use crate::simulation::{Budget, Event, SimError, Simulation};
@@ -43,7 +45,28 @@ pub fn run_within<E>(
     on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
     let times = output_times(scenario.t_end, scenario.output_dt);
-    run_over(scenario, times, scenario.t_end, budget, sink, on_event)
+    run_over(scenario, times, scenario.t_end, false, budget, sink, on_event)
+}
+
+/// As [`run_within`], following the scenario's probes and sections (at most
+/// [`crate::field::stations::PROBES`] and [`crate::field::stations::SECTIONS`]): every record
+/// carries their values, each probe's arrival located on the dense output.
+pub fn run_following<E>(
+    scenario: &Scenario,
+    budget: &Budget,
+    sink: impl FnMut(&Record) -> Result<(), E>,
+    on_event: impl FnMut(&Event),
+) -> Result<Summary, RunError<E>> {
+    let times = output_times(scenario.t_end, scenario.output_dt);
+    run_over(scenario, times, scenario.t_end, true, budget, sink, on_event)
+}
+
+/// The probes and sections of `scenario` followed from the state of `sim`.
+pub fn stations_of(scenario: &Scenario, sim: &Simulation) -> Result<Stations, FieldError> {
+    let units = Units::new(scenario.params.scales, scenario.density);
+    let probes: Vec<(f64, f64)> = scenario.field.probes.iter().map(|p| (p.x.x(&units), p.y.y(&units))).collect();
+    let sections: Vec<f64> = scenario.field.sections.iter().map(|c| c.x.x(&units)).collect();
+    Stations::new(sim, &probes, &sections, scenario.density)
 }
 
 /// As [`run_within`] at the given dimensionless `times` instead of the scenario's output grid:
@@ -57,13 +80,14 @@ pub fn run_at<E>(
     on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
     let horizon = times.last().copied().unwrap_or(0.0);
-    run_over(scenario, times.iter().copied(), horizon, budget, sink, on_event)
+    run_over(scenario, times.iter().copied(), horizon, false, budget, sink, on_event)
 }
 
 fn run_over<E>(
     scenario: &Scenario,
     times: impl Iterator<Item = f64>,
     horizon: f64,
+    follow: bool,
     budget: &Budget,
     mut sink: impl FnMut(&Record) -> Result<(), E>,
     mut on_event: impl FnMut(&Event),
@@ -75,22 +99,30 @@ fn run_over<E>(
     })
     .map_err(RunError::Sim)?;
     sim.set_horizon(horizon);
+    let mut stations = if follow { Some(stations_of(scenario, &sim).map_err(RunError::Field)?) } else { None };
+    let record = |sim: &Simulation, stations: &Option<Stations>| match stations {
+        Some(st) => Record::of(sim).with_stations(st),
+        None => Record::of(sim),
+    };
     let mut rows = 0;
     for t in times {
         let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps), ..*budget };
-        sim.advance_to_within(
-            t,
-            &mut |e| {
-                events.push(*e);
-                on_event(e);
-            },
-            &left,
-        )
-        .map_err(|e| RunError::Sim(e.of_whole_run(budget)))?;
-        sink(&Record::of(&sim)).map_err(RunError::Sink)?;
+        let mut keep = |e: &Event| {
+            events.push(*e);
+            on_event(e);
+        };
+        let step = match &mut stations {
+            Some(st) => st.advance(&mut sim, t, &mut keep, &left),
+            None => sim.advance_to_within(t, &mut keep, &left).map_err(StepError::Sim),
+        };
+        step.map_err(|e| match e {
+            StepError::Sim(e) => RunError::Sim(e.of_whole_run(budget)),
+            StepError::Field(e) => RunError::Field(e),
+        })?;
+        sink(&record(&sim, &stations)).map_err(RunError::Sink)?;
         rows += 1;
     }
-    Ok(Summary { events, last: Record::of(&sim), sim, rows })
+    Ok(Summary { events, last: record(&sim, &stations), sim, rows })
 }
 
 /// A run failed in the simulation or in the sink.
@@ -98,6 +130,8 @@ fn run_over<E>(
 pub enum RunError<E> {
     Sim(SimError),
     Sink(E),
+    /// The probes and sections could not be followed.
+    Field(FieldError),
 }
 
 impl<E: std::fmt::Display> std::fmt::Display for RunError<E> {
@@ -105,6 +139,7 @@ impl<E: std::fmt::Display> std::fmt::Display for RunError<E> {
         match self {
             RunError::Sim(e) => write!(f, "simulation failed: {e}"),
             RunError::Sink(e) => write!(f, "writing output failed: {e}"),
+            RunError::Field(e) => write!(f, "following the probes and sections failed: {e}"),
         }
     }
 }
@@ -130,6 +165,7 @@ mod tests {
             Ok(s) => Ok((out, s)),
             Err(RunError::Sim(e)) => Err(e),
             Err(RunError::Sink(never)) => match never {},
+            Err(RunError::Field(e)) => panic!("no stations are followed here: {e}"),
         }
     }
 

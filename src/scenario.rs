@@ -49,7 +49,7 @@ impl std::error::Error for FileError {}
 
 /// The sections that hold no parameter of the run: the scenario's description, its sweep, and
 /// what the field is evaluated at (read by [`FieldSetup::from_toml`]).
-const META: &[&str] = &["name", "description", "sweep", "probe", "section", "flow", "grid"];
+const META: &[&str] = &["name", "description", "sweep", "probe", "section", "grid"];
 
 /// The values of one scenario as a user gives them: by parameter, in the display units of the
 /// table (degrees for angles, 1-based positions for a choice), in one form.
@@ -199,7 +199,7 @@ impl Inputs {
                 let sections: Vec<&str> = sections(form);
                 return Err(ScenarioError(format!(
                     "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
-                     [[section]], [flow], [grid])",
+                     [[section]], [grid])",
                     form.name(),
                     sections.join("], [")
                 )));
@@ -280,7 +280,7 @@ impl Inputs {
             max_steps: self.si(MaxSteps)? as u64,
         };
         options.validate()?;
-        Ok(Run { params, options, t_end, output_dt })
+        Ok(Run { params, options, t_end, output_dt, density: self.si(ParamId::Density)? })
     }
 }
 
@@ -367,6 +367,8 @@ pub struct Run {
     pub t_end: f64,
     /// Output interval, dimensionless.
     pub output_dt: f64,
+    /// Flow density ρ [kg/m³] of the dynamic pressure ρ|u|².
+    pub density: f64,
 }
 
 /// The family of one figure panel: `parameter` (a key of the scenario's form) takes each of
@@ -390,10 +392,12 @@ pub struct Scenario {
     pub t_end: f64,
     /// Output interval, dimensionless.
     pub output_dt: f64,
+    /// Flow density ρ [kg/m³] of the dynamic pressure ρ|u|².
+    pub density: f64,
     pub sweep: Option<Sweep>,
     /// The values it was built from.
     pub inputs: Inputs,
-    /// Probes, sections, flow density and raster frame for the field.
+    /// Probes, sections and raster frame for the field.
     pub field: FieldSetup,
 }
 
@@ -449,6 +453,7 @@ impl Scenario {
             options: run.options,
             t_end: run.t_end,
             output_dt: run.output_dt,
+            density: run.density,
             sweep,
             inputs,
             field: FieldSetup::default(),
@@ -546,6 +551,24 @@ pub enum Length {
     Scaled(f64),
 }
 
+impl Length {
+    /// Down-slope, dimensionless (unit `L_x`).
+    pub fn x(self, units: &crate::field::Units) -> f64 {
+        match self {
+            Length::Metres(v) => units.x_of_m(v),
+            Length::Scaled(v) => v,
+        }
+    }
+
+    /// Across the slope, dimensionless (unit `L_y`).
+    pub fn y(self, units: &crate::field::Units) -> f64 {
+        match self {
+            Length::Metres(v) => units.y_of_m(v),
+            Length::Scaled(v) => v,
+        }
+    }
+}
+
 /// A probe: a point on the plane, from the release centre (`x` down-slope, `y` across).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ProbeSpec {
@@ -561,14 +584,12 @@ pub struct SectionSpec {
     pub x: Length,
 }
 
-/// What a scenario asks of the field: probes `[[probe]]`, sections `[[section]]`, the flow
-/// density `[flow]` and where the release centre lies in the raster frame `[grid]`.
+/// What a scenario asks of the field: probes `[[probe]]`, sections `[[section]]` and where the
+/// release centre lies in the raster frame `[grid]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldSetup {
     pub probes: Vec<ProbeSpec>,
     pub sections: Vec<SectionSpec>,
-    /// Flow density ρ [kg/m³] of the dynamic pressure ρ|u|².
-    pub density: f64,
     /// The release centre in the raster frame [m].
     pub x0_m: f64,
     pub y0_m: f64,
@@ -576,13 +597,7 @@ pub struct FieldSetup {
 
 impl Default for FieldSetup {
     fn default() -> Self {
-        FieldSetup {
-            probes: Vec::new(),
-            sections: Vec::new(),
-            density: crate::field::DEFAULT_DENSITY,
-            x0_m: 0.0,
-            y0_m: 0.0,
-        }
+        FieldSetup { probes: Vec::new(), sections: Vec::new(), x0_m: 0.0, y0_m: 0.0 }
     }
 }
 
@@ -614,18 +629,9 @@ const fn field_key(
 const FAR_M: f64 = 1e9;
 const FAR: f64 = 1e6;
 
-/// Every key of `[flow]`, `[grid]`, `[[probe]]` and `[[section]]` (besides the probes' and
-/// sections' `name`).
+/// Every key of `[grid]`, `[[probe]]` and `[[section]]` (besides the probes' and sections'
+/// `name`).
 pub const FIELD_KEYS: &[FieldKey] = &[
-    field_key(
-        "flow",
-        "density_kg_per_m3",
-        "kg/m3",
-        1.0,
-        2e4,
-        Some(crate::field::DEFAULT_DENSITY),
-        "flow density for the dynamic pressure rho |u|^2",
-    ),
     field_key(
         "grid",
         "x0_m",
@@ -733,14 +739,14 @@ fn array_of_tables<'t>(table: &'t toml::Table, name: &str) -> Result<Vec<&'t tom
 }
 
 impl FieldSetup {
-    /// Reads `[[probe]]`, `[[section]]`, `[flow]` and `[grid]` of a scenario file.
+    /// Reads `[[probe]]`, `[[section]]` and `[grid]` of a scenario file.
     pub fn from_toml(table: &toml::Table) -> Result<Self, ScenarioError> {
         Self::read(table).map_err(ScenarioError)
     }
 
     fn read(table: &toml::Table) -> Result<Self, String> {
         let mut out = FieldSetup::default();
-        for (section, with) in [("flow", "density"), ("grid", "the raster frame")] {
+        for (section, with) in [("grid", "the raster frame")] {
             let Some(body) = table.get(section) else { continue };
             let toml::Value::Table(body) = body else {
                 return Err(format!("`{section}` must be a table [{section}] ({with})"));
@@ -749,7 +755,6 @@ impl FieldSetup {
             for k in FIELD_KEYS.iter().filter(|k| k.section == section) {
                 let v = k.read(body).map_err(|e| format!("[{section}] {e}"))?.or(k.default).unwrap_or(0.0);
                 match k.key {
-                    "density_kg_per_m3" => out.density = v,
                     "x0_m" => out.x0_m = v,
                     _ => out.y0_m = v,
                 }

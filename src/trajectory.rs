@@ -23,12 +23,26 @@ pub struct Trajectory {
 impl Trajectory {
     /// Runs `sim` to `t_end`, keeping every piece, within `budget` for the whole run.
     pub fn record(sim: &mut Simulation, t_end: f64, budget: &Budget) -> Result<Self, SimError> {
+        Self::record_with(sim, t_end, &mut |_| {}, budget)
+    }
+
+    /// As [`Trajectory::record`], calling `on_event` with each event as it happens.
+    pub fn record_with(
+        sim: &mut Simulation,
+        t_end: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+    ) -> Result<Self, SimError> {
         let mut pieces = Vec::new();
         let mut events = Vec::new();
         let steps0 = sim.stats().steps;
         while sim.t() < t_end {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
-            pieces.push(sim.next_piece(t_end, &mut |e| events.push(*e), &left).map_err(|e| e.of_whole_run(budget))?);
+            let mut keep = |e: &Event| {
+                events.push(*e);
+                on_event(e);
+            };
+            pieces.push(sim.next_piece(t_end, &mut keep, &left).map_err(|e| e.of_whole_run(budget))?);
         }
         let ends: Vec<f64> = pieces.iter().map(|p| p.t1).collect();
         let start = pieces.first().map_or(0.0, |p| p.t0);

@@ -120,7 +120,7 @@ fn bad_probes_and_field_tables_are_refused_in_one_line_naming_the_key_and_the_ra
         ("[[section]]\nname = \"s\"\n", "[[section]] 0 (`s`): give either `x_m`"),
         (
             "[flow]\ndensity_kg_per_m3 = 0.0\n",
-            "[flow] `density_kg_per_m3` = 0 kg/m3 is out of range: allowed [1, 20000] kg/m3",
+            "`density_kg_per_m3` = 0 kg/m3 is out of range: allowed [1, 20000] kg/m3",
         ),
         ("[flow]\nrho = 300.0\n", "unknown key `rho` in [flow]: its keys are density_kg_per_m3"),
         ("[grid]\nx0_m = \"left\"\n", "[grid] `x0_m` = \"left\" is not a number"),

@@ -81,6 +81,7 @@ fn probe_record() -> Record {
         valid: true,
         events: 2,
         scales: params.scales,
+        stations: Default::default(),
     }
 }
 

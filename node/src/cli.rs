@@ -5,7 +5,9 @@ use crate::history;
 use crate::node::{self, Congestion, Outcome, Pace, Settings, Settled, Streams};
 use crate::payload::{Format, LinkLoss, Status};
 use crate::say;
+use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
+use avalanche_simsol::simulation::Simulation;
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -78,7 +80,7 @@ pub struct Args {
     /// SECS (at most 10 × SECS), so that subscribers that exist already see step 0.
     #[arg(long, default_value_t = 0.3, value_name = "SECS")]
     pub settle: f64,
-    /// States the history keeps for queries (the last N; about 100 bytes each).
+    /// States the history keeps for queries (the last N; about 400 bytes each).
     #[arg(long, default_value_t = history::DEFAULT_CAPACITY, value_name = "N")]
     pub history: u64,
     /// After the run, keep serving the history, the queryables and the liveliness token for SECS
@@ -118,6 +120,9 @@ fn seconds(flag: &str, v: f64, max: f64) -> Result<Duration, String> {
 
 fn prepare(a: &Args) -> Result<Prepared, String> {
     let scenario = Scenario::from_file(&a.scenario).map_err(|e| e.to_string())?;
+    // The probes and sections the states carry, refused here if there are more than their slots.
+    let sim = Simulation::new(scenario.params, scenario.options).map_err(|e| e.to_string())?;
+    runner::stations_of(&scenario, &sim).map_err(|e| format!("{}: {e}", a.scenario.display()))?;
     let id = a.id.clone().unwrap_or_else(|| config::sanitize_id(&scenario.name));
     let keys = Keys::new(&a.prefix, &id)?;
     let pace = Pace::from_factor(a.pace)?;

@@ -21,10 +21,10 @@ use zenoh::Wait;
 use zenoh::key_expr::KeyExpr;
 use zenoh::query::Query;
 
-/// States kept by default: the whole of any run up to this length (about 10 MB).
+/// States kept by default: the whole of any run up to this length (about 40 MB).
 pub const DEFAULT_CAPACITY: u64 = 100_000;
 
-/// Largest `--history`: 10⁸ states, about 10 GB.
+/// Largest `--history`: 10⁸ states (a run has at most 10⁶, so the history holds at most that).
 pub const MAX_CAPACITY: u64 = 100_000_000;
 
 /// The last `capacity` states of the run (a ring: beyond it the oldest go).

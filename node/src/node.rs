@@ -537,7 +537,7 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &Atomic
     let streams = RefCell::new(streams);
     let event_error: RefCell<Option<String>> = RefCell::new(None);
     let budget = Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: Some(halt) };
-    let result = runner::run_within(
+    let result = runner::run_following(
         scenario,
         &budget,
         |r: &Record| -> Result<(), SinkError> {
@@ -592,6 +592,7 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &Atomic
         Err(RunError::Sink(SinkError::Halted) | RunError::Sim(SimError::Cancelled { .. })) => halted(link_losses),
         Err(RunError::Sink(SinkError::Publish(reason))) => failed(reason, link_losses),
         Err(RunError::Sim(e)) => failed(format!("simulation failed: {e}"), link_losses),
+        Err(RunError::Field(e)) => failed(format!("following the probes and sections failed: {e}"), link_losses),
     };
     match streams.publish_status(status) {
         Ok(()) => outcome,

@@ -4,10 +4,12 @@
 //! copied field by field (exhaustive destructuring and matches), so that a rename or a new field
 //! in the core is a compile error here instead of a silent change of the public schema. The names
 //! of modes, events, output kinds and groups are the core's one name of each (every face writes
-//! them alike), pinned by a test here. The one deliberate exception is the output table: a state message is the envelope (`schema_version`,
-//! `scenario`, `seq`) followed by one entry per output of [`OUTPUTS`], in table order, so that
-//! adding an output to the table adds it here with no edit.
+//! them alike), pinned by a test here. The one deliberate exception is the output table: a state
+//! message is the envelope (`schema_version`, `scenario`, `seq`) followed by one entry per output
+//! of [`OUTPUTS`] that applies to the run (the probe and section slots in use), in table order, so
+//! that adding an output to the table adds it here with no edit.
 
+use avalanche_simsol::field::Units;
 use avalanche_simsol::model::{Scales, Tunables};
 use avalanche_simsol::outputs::{self, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::{Form, Scenario};
@@ -20,7 +22,7 @@ use zenoh::bytes::Encoding;
 
 /// Version of every message schema (state, status, scenario) and of the key layout. Bumped on
 /// any change a subscriber could notice other than an output added to the table.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// The keys of the state message's envelope; no output may be named like one of them.
 pub const ENVELOPE_KEYS: [&str; 3] = ["schema_version", "scenario", "seq"];
@@ -86,7 +88,7 @@ impl Serialize for Value {
     }
 }
 
-/// A state sample: the envelope, then every output of the table by name.
+/// A state sample: the envelope, then every output of the table that applies to it by name.
 pub struct StateMessage<'a> {
     pub scenario: &'a str,
     pub seq: u64,
@@ -95,11 +97,12 @@ pub struct StateMessage<'a> {
 
 impl Serialize for StateMessage<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut m = s.serialize_map(Some(ENVELOPE_KEYS.len() + OUTPUTS.len()))?;
+        let outputs = || OUTPUTS.iter().filter(|o| o.applies(self.record));
+        let mut m = s.serialize_map(Some(ENVELOPE_KEYS.len() + outputs().count()))?;
         m.serialize_entry("schema_version", &SCHEMA_VERSION)?;
         m.serialize_entry("scenario", self.scenario)?;
         m.serialize_entry("seq", &self.seq)?;
-        for o in OUTPUTS {
+        for o in outputs() {
             m.serialize_entry(o.name, &value(o, self.record))?;
         }
         m.end()
@@ -309,12 +312,35 @@ pub struct ScenarioMessage<'a> {
     pub steps: u64,
     /// Number of states the history keeps (the last ones).
     pub history: u64,
+    /// Flow density of the probes' dynamic pressure [kg/m³].
+    pub density_kg_per_m3: f64,
+    /// The probes (`probe_K_…` in the states, K their position here) and sections
+    /// (`section_K_…`).
+    pub probes: Vec<ProbeInfo>,
+    pub sections: Vec<SectionInfo>,
+    /// The outputs a state carries, in its order.
     pub outputs: Vec<OutputInfo>,
+}
+
+/// A probe as the scenario reply describes it: its name and position from the release centre.
+#[derive(Debug, Clone, Serialize)]
+pub struct ProbeInfo {
+    pub name: String,
+    pub x_m: f64,
+    pub y_m: f64,
+}
+
+/// A section as the scenario reply describes it.
+#[derive(Debug, Clone, Serialize)]
+pub struct SectionInfo {
+    pub name: String,
+    pub x_m: f64,
 }
 
 impl<'a> ScenarioMessage<'a> {
     pub fn new(id: &'a str, s: &'a Scenario, steps: u64, history: u64) -> Self {
         let ts = s.params.scales.time();
+        let units = Units::new(s.params.scales, s.density);
         ScenarioMessage {
             schema_version: SCHEMA_VERSION,
             scenario: id,
@@ -333,7 +359,28 @@ impl<'a> ScenarioMessage<'a> {
             output_dt_s: s.output_dt * ts,
             steps,
             history,
-            outputs: OUTPUTS.iter().map(OutputInfo::of).collect(),
+            density_kg_per_m3: s.density,
+            probes: s
+                .field
+                .probes
+                .iter()
+                .map(|p| ProbeInfo {
+                    name: p.name.clone(),
+                    x_m: units.x_m(p.x.x(&units)),
+                    y_m: units.y_m(p.y.y(&units)),
+                })
+                .collect(),
+            sections: s
+                .field
+                .sections
+                .iter()
+                .map(|c| SectionInfo { name: c.name.clone(), x_m: units.x_m(c.x.x(&units)) })
+                .collect(),
+            outputs: OUTPUTS
+                .iter()
+                .filter(|o| o.applies_with((s.field.probes.len(), s.field.sections.len())))
+                .map(OutputInfo::of)
+                .collect(),
         }
     }
 }
@@ -349,7 +396,7 @@ mod tests {
     /// kind and group; this pins them, so that a rename in the core fails here instead of changing
     /// the wire silently.
     #[test]
-    fn the_wire_spells_modes_events_kinds_and_groups_as_schema_2_does() {
+    fn the_wire_spells_modes_events_kinds_and_groups_as_schema_3_does() {
         let modes: Vec<&str> = Mode::ALL.iter().map(|m| m.name()).collect();
         assert_eq!(modes, ["rest", "extend", "contract", "stick", "deposited"]);
         let (x, c) = (Axis::Extend, Axis::Contract);
@@ -370,9 +417,9 @@ mod tests {
         let kinds: Vec<&str> =
             [Kind::Real, Kind::Integer, Kind::Boolean, Kind::Mode].iter().map(|k| k.name()).collect();
         assert_eq!(kinds, ["real", "integer", "boolean", "mode"]);
-        let groups: Vec<&str> =
-            [Group::Physical, Group::Dimensionless, Group::Discrete].iter().map(|g| g.name()).collect();
-        assert_eq!(groups, ["physical", "dimensionless", "discrete"]);
+        let groups = [Group::Physical, Group::Dimensionless, Group::Discrete, Group::Probe, Group::Section];
+        let groups: Vec<&str> = groups.iter().map(|g| g.name()).collect();
+        assert_eq!(groups, ["physical", "dimensionless", "discrete", "probe", "section"]);
     }
 
     fn record() -> Record {
@@ -393,14 +440,48 @@ mod tests {
         }
     }
 
+    /// A state of the Fig. 4 case at t = 1 with two probes (one reached, one not) and a
+    /// section.
+    fn record_with_stations() -> Record {
+        let s = Scenario::from_toml(
+            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n\
+             delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 1.0\noutput_dt = 0.1\n\
+             [[probe]]\nname = \"a\"\nx = 1.2\ny = 0.0\n[[probe]]\nname = \"b\"\nx = 9.0\ny = 0.0\n\
+             [[section]]\nname = \"s\"\nx = 0.5\n",
+            "unit",
+        )
+        .unwrap();
+        let mut sim = Simulation::new(s.params, s.options).unwrap();
+        let mut st = avalanche_simsol::runner::stations_of(&s, &sim).unwrap();
+        st.advance(&mut sim, 1.0, &mut |_| {}, &avalanche_simsol::simulation::Budget::default()).unwrap();
+        Record::of(&sim).with_stations(&st)
+    }
+
     #[test]
     fn state_message_has_the_envelope_then_every_output_in_table_order() {
-        let r = record();
+        for r in [record(), record_with_stations()] {
+            state_message_holds(&r);
+        }
+        let r = record_with_stations();
+        assert!(r.stations.probes[0].arrived && !r.stations.probes[1].arrived);
+        let v: serde_json::Value =
+            serde_json::from_slice(&Format::Json.encode(&StateMessage { scenario: "s1", seq: 0, record: &r }).unwrap())
+                .unwrap();
+        for (k, present) in [("probe_1_depth", true), ("probe_2_depth", false), ("section_0_volume", true)] {
+            assert_eq!(v.get(k).is_some(), present, "{k}");
+        }
+        assert!(v["probe_0_arrived"].as_bool().unwrap() && v["probe_0_depth"].as_f64().unwrap() > 0.0);
+        assert_eq!(v["probe_1_arrival_time"], -1.0);
+    }
+
+    fn state_message_holds(r: &Record) {
+        let r = *r;
         let bytes = Format::Json.encode(&StateMessage { scenario: "s1", seq: 7, record: &r }).unwrap();
         let text = String::from_utf8(bytes).unwrap();
         let v: serde_json::Map<String, serde_json::Value> = serde_json::from_str(&text).unwrap();
         let keys: Vec<&str> = v.keys().map(String::as_str).collect();
-        let want: Vec<&str> = ENVELOPE_KEYS.iter().copied().chain(OUTPUTS.iter().map(|o| o.name)).collect();
+        let applies = || OUTPUTS.iter().filter(|o| o.applies(&r));
+        let want: Vec<&str> = ENVELOPE_KEYS.iter().copied().chain(applies().map(|o| o.name)).collect();
         assert_eq!(keys.len(), want.len());
         // serde_json's map is sorted; the text keeps the table order.
         let mut at = 0;
@@ -411,7 +492,7 @@ mod tests {
         assert_eq!(v["schema_version"], SCHEMA_VERSION);
         assert_eq!(v["scenario"], "s1");
         assert_eq!(v["seq"], 7);
-        for o in OUTPUTS {
+        for o in applies() {
             let x = (o.value)(&r).number();
             match o.kind {
                 Kind::Real => assert_eq!(v[o.name].as_f64().unwrap(), x, "{}", o.name),
@@ -441,23 +522,23 @@ mod tests {
         let cases = [
             (
                 Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0, history: 100000 },
-                r#"{"schema_version":2,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
+                r#"{"schema_version":3,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
             ),
             (
                 Status::Reconnected { zid: "cd34".into(), whatami: "router", published: 57, lost: loss() },
-                r#"{"schema_version":2,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                r#"{"schema_version":3,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Finished { steps: 121, mode: "stick", time: 60.0, link_losses: loss() },
-                r#"{"schema_version":2,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                r#"{"schema_version":3,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Failed { reason: "why".into(), steps: 3, link_losses: vec![] },
-                r#"{"schema_version":2,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
+                r#"{"schema_version":3,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
             ),
             (
                 Status::Stopped { reason: "signal".into(), steps: 4, link_losses: vec![] },
-                r#"{"schema_version":2,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
+                r#"{"schema_version":3,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
             ),
         ];
         for (status, want) in cases {
@@ -467,7 +548,7 @@ mod tests {
             event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
         assert_eq!(
             json(&StatusMessage::new("s1", e)),
-            r#"{"schema_version":2,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
+            r#"{"schema_version":3,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
         );
     }
 
@@ -479,11 +560,12 @@ mod tests {
         )
         .unwrap();
         let text = json(&ScenarioMessage::new("g", &s, 3, 10));
-        let outputs = serde_json::to_string(&OUTPUTS.iter().map(OutputInfo::of).collect::<Vec<_>>()).unwrap();
+        let outputs = OUTPUTS.iter().filter(|o| o.applies_with((0, 0))).map(OutputInfo::of).collect::<Vec<_>>();
+        let outputs = serde_json::to_string(&outputs).unwrap();
         let a = 30f64.to_radians();
         let ts = s.params.scales.time();
         let want = format!(
-            r#"{{"schema_version":2,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"outputs":{outputs}}}"#,
+            r#"{{"schema_version":3,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"density_kg_per_m3":200.0,"probes":[],"sections":[],"outputs":{outputs}}}"#,
             0.5 * ts
         );
         assert_eq!(text, want);
@@ -491,5 +573,25 @@ mod tests {
         let c: serde_json::Value =
             ciborium::from_reader(&Format::Cbor.encode(&ScenarioMessage::new("g", &s, 3, 10)).unwrap()[..]).unwrap();
         assert_eq!(c, serde_json::from_str::<serde_json::Value>(&text).unwrap());
+    }
+
+    #[test]
+    fn the_scenario_message_lists_the_probes_and_sections_and_only_their_outputs() {
+        let s = Scenario::from_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/physical_dam.toml"),
+        )
+        .unwrap();
+        let v: serde_json::Value = serde_json::from_str(&json(&ScenarioMessage::new("dam", &s, 161, 10))).unwrap();
+        assert_eq!(v["density_kg_per_m3"], 300.0);
+        assert_eq!(
+            v["probes"],
+            serde_json::json!([{"name": "dam", "x_m": 800.0, "y_m": 0.0}, {"name": "dam_east_60m", "x_m": 800.0, "y_m": 60.0}])
+        );
+        assert_eq!(v["sections"], serde_json::json!([{"name": "dam_line", "x_m": 800.0}]));
+        let names: Vec<&str> = v["outputs"].as_array().unwrap().iter().map(|o| o["name"].as_str().unwrap()).collect();
+        assert!(names.contains(&"probe_1_pressure") && names.contains(&"section_0_flux"));
+        assert!(!names.contains(&"probe_2_depth") && !names.contains(&"section_1_flux"));
+        let pressure = v["outputs"].as_array().unwrap().iter().find(|o| o["name"] == "probe_0_pressure").unwrap();
+        assert_eq!((pressure["unit"].as_str(), pressure["group"].as_str()), (Some("Pa"), Some("probe")));
     }
 }

@@ -47,8 +47,9 @@ fn late_joiner_after_the_run_gets_the_last_state_and_the_scenario_by_query() {
     assert_eq!(sc["t_end"].as_f64(), Some(10.0));
     assert_eq!(sc["parameters"]["eps_x"].as_f64(), Some(0.5));
     let names: Vec<&str> = sc["outputs"].as_array().unwrap().iter().map(|o| o["name"].as_str().unwrap()).collect();
-    let table: Vec<&str> = avalanche_simsol::outputs::OUTPUTS.iter().map(|o| o.name).collect();
-    assert_eq!(names, table);
+    // No probe or section: the table's outputs but their slots.
+    let table = avalanche_simsol::outputs::OUTPUTS.iter().filter(|o| o.applies_with((0, 0)));
+    assert_eq!(names, table.map(|o| o.name).collect::<Vec<_>>());
     // Still alive while holding; SIGTERM ends it cleanly (the run had finished: exit 0).
     let alive_now: Vec<Reply> = late.liveliness().get("test/late_after/**").wait().unwrap().iter().collect();
     assert_eq!(alive_now.len(), 1);

@@ -26,8 +26,13 @@ fn every_state_arrives_in_order_and_equals_the_native_run_json() {
 
 #[test]
 fn every_state_arrives_in_order_and_equals_the_native_run_cbor() {
-    let s = scenario_dir().join("physical_100m.toml");
+    // With two probes and a section: their values ride in every state.
+    let s = scenario_dir().join("physical_dam.toml");
     stream_whole_run("stream_cbor", &s, &["--encoding", "cbor"]);
+    let states = native_states(&s);
+    let last = states.last().unwrap().stations;
+    assert_eq!(last.used, (2, 1));
+    assert!(last.probes[0].arrived && last.sections[0].volume_m3 > 0.0, "{last:?}");
 }
 
 #[test]

@@ -68,7 +68,7 @@ impl PyRun {
     }
 
     fn units(&self) -> Units {
-        Units::new(self.scenario.params.scales, self.scenario.field.density)
+        Units::new(self.scenario.params.scales, self.scenario.density)
     }
 
     /// Dimensionless times of times in the result's unit, each within the run (a time beyond
@@ -281,6 +281,7 @@ pub(crate) fn simulate<'py>(
         let run = run.map(|summary| (summary.events, summary.sim)).map_err(|e| match e {
             RunError::Sim(e) => e,
             RunError::Sink(never) => match never {},
+            RunError::Field(e) => unreachable!("simulate follows no stations: {e}"),
         });
         let (events, sim) = run.map_err(|e| match e {
             SimError::BadTime { now, requested } => crate::value_error(format!(

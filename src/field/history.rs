@@ -44,9 +44,19 @@ pub struct Timeline {
 impl Timeline {
     /// Runs `sim` to `t_end` within `budget`, keeping every piece.
     pub fn record(sim: &mut Simulation, t_end: f64, budget: &Budget) -> Result<Self, SimError> {
+        Self::record_with(sim, t_end, &mut |_| {}, budget)
+    }
+
+    /// As [`Timeline::record`], calling `on_event` with each event as it happens.
+    pub fn record_with(
+        sim: &mut Simulation,
+        t_end: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+    ) -> Result<Self, SimError> {
         let y0 = *sim.state();
         let t_start = sim.t();
-        let traj = Trajectory::record(sim, t_end, budget)?;
+        let traj = Trajectory::record_with(sim, t_end, on_event, budget)?;
         Ok(Timeline { traj, y0, t_end: t_end.max(t_start) })
     }
 

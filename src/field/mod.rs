@@ -15,6 +15,7 @@
 pub mod history;
 pub mod map;
 pub mod section;
+pub mod stations;
 
 use crate::model::{F, FD, G, GD, Scales, State, UC, XC};
 use std::fmt;
@@ -144,9 +145,6 @@ impl Snapshot {
     }
 }
 
-/// Default flow density for the dynamic pressure (dense snow), kg/m³.
-pub const DEFAULT_DENSITY: f64 = 200.0;
-
 /// The physical units of the field: lengths `L_x`, `L_y`, depth `H`, velocities `sqrt(g L_x)`
 /// down-slope and `L_y/T = ε_xy sqrt(g L_x)` across (MODEL.md §10, from (2.12)), and the flow
 /// density `ρ` for the dynamic pressure `ρ (u² + v²)`.
@@ -232,6 +230,9 @@ pub enum FieldError {
     TooManyCells { ncols: f64, nrows: f64, cell_that_fits: f64 },
     /// A point, a cell size or an extent that is not finite or not in order.
     Bad(String),
+    /// More probes or sections than the slots a stepping run follows
+    /// ([`stations::PROBES`], [`stations::SECTIONS`]).
+    TooManyStations { what: &'static str, given: usize, slots: usize },
 }
 
 impl fmt::Display for FieldError {
@@ -255,6 +256,11 @@ impl fmt::Display for FieldError {
                 short(*cell_that_fits)
             ),
             FieldError::Bad(m) => f.write_str(m),
+            FieldError::TooManyStations { what, given, slots } => write!(
+                f,
+                "{given} {what}s given, but a stepping run (the FMU, the node) follows at most {slots}: keep at most \
+                 {slots} (the CLI's `probe` takes any number)"
+            ),
         }
     }
 }

@@ -42,6 +42,17 @@ pub enum ParamId {
     Rk4StepS,
     MaxSteps,
     HMax,
+    /// Flow density of the dynamic pressure.
+    Density,
+    /// How many probe slots ([`crate::field::stations::PROBES`]) the FMU follows.
+    ProbeCount,
+    /// A probe's position from the release centre, down-slope and across (slot `k`).
+    ProbeX(u8),
+    ProbeY(u8),
+    /// How many section slots the FMU follows.
+    SectionCount,
+    /// A section's down-slope position from the release centre (slot `k`).
+    SectionX(u8),
 }
 
 /// The two forms a scenario is written in.
@@ -157,6 +168,41 @@ const fn phys(section: &'static str, key: &'static str) -> Key {
 }
 const fn dimless(section: &'static str, key: &'static str) -> Key {
     Key { form: Form::Dimensionless, section, key }
+}
+
+/// Farthest a probe or section may lie from the release centre [m].
+const STATION_REACH_M: f64 = 1e7;
+
+/// The position parameter `$id` of probe slot `$k`: `probe_K_NAME`, in metres.
+macro_rules! probe {
+    ($id:ident, $k:literal, $name:literal, $desc:literal) => {
+        ParamSpec {
+            id: ParamId::$id($k),
+            name: concat!("probe_", $k, "_", $name),
+            keys: &[],
+            kind: metres(-STATION_REACH_M, STATION_REACH_M),
+            default: Some(0.0),
+            description: concat!($desc, " ", $k),
+            fmi: Fmi::Parameter,
+            fallback: None,
+        }
+    };
+}
+
+/// The position parameter of section slot `$k`: `section_K_x_m`, in metres.
+macro_rules! section {
+    ($k:literal) => {
+        ParamSpec {
+            id: ParamId::SectionX($k),
+            name: concat!("section_", $k, "_x_m"),
+            keys: &[],
+            kind: metres(-STATION_REACH_M, STATION_REACH_M),
+            default: Some(0.0),
+            description: concat!("down-slope position from the release centre of section ", $k),
+            fmi: Fmi::Parameter,
+            fallback: None,
+        }
+    };
 }
 
 /// The names of the integration methods, in [`crate::Method::ALL`] order.
@@ -441,6 +487,46 @@ pub const PARAMETERS: &[ParamSpec] = &[
         fmi: Fmi::No,
         fallback: None,
     },
+    ParamSpec {
+        id: ParamId::Density,
+        name: "density_kg_per_m3",
+        keys: &[phys("flow", "density_kg_per_m3"), dimless("flow", "density_kg_per_m3")],
+        kind: real("kg/m3", "kg/m3", 1.0, 1.0, 2e4),
+        default: Some(200.0),
+        description: "flow density for the dynamic pressure rho |u|^2",
+        fmi: Fmi::Parameter,
+        fallback: None,
+    },
+    ParamSpec {
+        id: ParamId::ProbeCount,
+        name: "probe_count",
+        keys: &[],
+        kind: Kind::Count { range: Range { min: 0.0, max: crate::field::stations::PROBES as f64 } },
+        default: Some(0.0),
+        description: "how many of the probe slots are in use (probes 0 .. probe_count - 1)",
+        fmi: Fmi::Parameter,
+        fallback: None,
+    },
+    probe!(ProbeX, 0, "x_m", "down-slope position from the release centre of probe"),
+    probe!(ProbeY, 0, "y_m", "cross-slope position from the release centre of probe"),
+    probe!(ProbeX, 1, "x_m", "down-slope position from the release centre of probe"),
+    probe!(ProbeY, 1, "y_m", "cross-slope position from the release centre of probe"),
+    probe!(ProbeX, 2, "x_m", "down-slope position from the release centre of probe"),
+    probe!(ProbeY, 2, "y_m", "cross-slope position from the release centre of probe"),
+    probe!(ProbeX, 3, "x_m", "down-slope position from the release centre of probe"),
+    probe!(ProbeY, 3, "y_m", "cross-slope position from the release centre of probe"),
+    ParamSpec {
+        id: ParamId::SectionCount,
+        name: "section_count",
+        keys: &[],
+        kind: Kind::Count { range: Range { min: 0.0, max: crate::field::stations::SECTIONS as f64 } },
+        default: Some(0.0),
+        description: "how many of the section slots are in use (sections 0 .. section_count - 1)",
+        fmi: Fmi::Parameter,
+        fallback: None,
+    },
+    section!(0),
+    section!(1),
 ];
 
 impl ParamId {

@@ -144,16 +144,18 @@ pub fn fig4(t_end: f64, output_dt: f64) -> String {
 #[derive(Debug, Clone)]
 pub enum Native {
     Event(Event),
-    State(Record),
+    State(Box<Record>),
 }
 
 pub fn native(path: &Path) -> Vec<Native> {
     let s = Scenario::from_file(path).unwrap();
     let out = std::cell::RefCell::new(Vec::new());
-    runner::run(
+    // The node's own loop: its states carry the scenario's probes and sections.
+    runner::run_following(
         &s,
+        &avalanche_simsol::simulation::Budget::default(),
         |r: &Record| -> Result<(), ()> {
-            out.borrow_mut().push(Native::State(*r));
+            out.borrow_mut().push(Native::State(Box::new(*r)));
             Ok(())
         },
         |e: &Event| out.borrow_mut().push(Native::Event(*e)),
@@ -163,7 +165,7 @@ pub fn native(path: &Path) -> Vec<Native> {
 }
 
 pub fn native_states(path: &Path) -> Vec<Record> {
-    native(path).into_iter().filter_map(|n| if let Native::State(r) = n { Some(r) } else { None }).collect()
+    native(path).into_iter().filter_map(|n| if let Native::State(r) = n { Some(*r) } else { None }).collect()
 }
 
 /// The node binary as a child process; killed when dropped. Its stderr lines go to a channel.
@@ -291,11 +293,12 @@ pub fn next_msg(sub: &Subscriber<FifoChannelHandler<Sample>>) -> (String, Value)
 /// output by output, exactly.
 pub fn assert_state(msg: &Value, id: &str, seq: u64, r: &Record) {
     let m = msg.as_object().expect("a state message is an object");
-    assert_eq!(m.len(), 3 + OUTPUTS.len(), "envelope + one entry per output: {msg}");
+    let outputs = || OUTPUTS.iter().filter(|o| o.applies(r));
+    assert_eq!(m.len(), 3 + outputs().count(), "envelope + one entry per output in use: {msg}");
     assert_eq!(m["schema_version"], avalanche_node::payload::SCHEMA_VERSION);
     assert_eq!(m["scenario"], id);
     assert_eq!(m["seq"].as_u64(), Some(seq), "sequence number");
-    for o in OUTPUTS {
+    for o in outputs() {
         let want = (o.value)(r).number();
         let got = &m[o.name];
         match o.kind {

@@ -136,7 +136,7 @@ impl Solved {
             ),
             e => format!("{}: {e}", s.name),
         })?;
-        let units = Units::new(s.params.scales, s.field.density);
+        let units = Units::new(s.params.scales, s.density);
         let frame = Frame { x0: s.field.x0_m, y0: s.field.y0_m };
         Ok(Solved { s, sim, tl, units, frame })
     }
@@ -157,17 +157,11 @@ impl Solved {
 
     /// A down-slope length of the scenario's form, dimensionless.
     fn x_of(&self, l: Length) -> f64 {
-        match l {
-            Length::Metres(v) => self.units.x_of_m(v),
-            Length::Scaled(v) => v,
-        }
+        l.x(&self.units)
     }
 
     fn y_of(&self, l: Length) -> f64 {
-        match l {
-            Length::Metres(v) => self.units.y_of_m(v),
-            Length::Scaled(v) => v,
-        }
+        l.y(&self.units)
     }
 
     /// A length given on the command line, in the scenario's length unit.

@@ -284,6 +284,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
         ),
         RunError::Sim(e) => format!("{}: {e}", s.name),
         RunError::Sink(e) => e,
+        RunError::Field(e) => unreachable!("`run` follows no stations: {e}"),
     })?;
     w.flush().map_err(|e| format!("writing the CSV: {e}"))?;
     if !quiet {
