@@ -321,10 +321,9 @@ class Solution(Mapping[str, np.ndarray]):
         """What happens at points ``(x, y)`` over the whole run (the core's point histories,
         located on the dense output, not on the output grid): ``arrival`` and ``passage_end``
         times, ``passages``, ``covered_at_end``, ``peak_depth``, ``peak_speed``, ``peak_pressure``
-        (``rho |u|^2`` with the scenario's flow density, 200 kg/m^3 unless its ``[flow]`` table
-        says otherwise) and the times of the depth and speed peaks. Each an array of the
-        broadcast shape of ``x`` and ``y``; NaN where there is none (a point never reached). Units
-        as for :meth:`field`."""
+        (``rho |u|^2`` with the scenario's ``density_kg_per_m3``, 200 kg/m^3 by default) and the
+        times of the depth and speed peaks. Each an array of the broadcast shape of ``x`` and ``y``;
+        NaN where there is none (a point never reached). Units as for :meth:`field`."""
         xs, ys = np.broadcast_arrays(_reals("x", x), _reals("y", y))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys)]
         out = {}

@@ -45,6 +45,7 @@ class Scenario:
         length_scale_m: float = ...,
         rk4_step: float = ...,
         model: str = ...,
+        density_kg_per_m3: float = ...,
     ) -> Scenario: ...
     @classmethod
     def physical(
@@ -68,6 +69,7 @@ class Scenario:
         voellmy_xi_m_per_s2: float | str = ...,
         rk4_step: float | None = ...,
         model: str = ...,
+        density_kg_per_m3: float = ...,
     ) -> Scenario: ...
 
     def replace(self, **values: float | str) -> Scenario: ...

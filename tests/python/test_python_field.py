@@ -1,6 +1,7 @@
 """The field of MODEL.md section 10 through the package is the core's: the CLI's probe CSV (depth
 and velocity at points over time) to the rounding of the time's round trip through seconds, and
-its located summary (arrival, passage end, peaks) exactly; it agrees with the run's own columns at the centre and the front; it broadcasts;
+its located summary (arrival, passage end, peaks) exactly; it agrees with the run's own columns at
+the centre and the front; the pressure is rho |u|^2 with the scenario's density; it broadcasts;
 times outside the run and positions that are not finite are refused."""
 
 import csv
@@ -99,3 +100,18 @@ def test_times_outside_the_run_and_positions_that_are_not_finite_are_refused():
         sol.field([1.0, 2.0], [1.0, 2.0, 3.0], 1.0)
     h, _, _ = sol.field(0.0, 0.0, sol["t"][-1])
     assert h.shape == ()
+
+
+def test_the_peak_pressure_is_rho_times_the_squared_peak_speed_with_the_scenarios_density():
+    base = av.Scenario.from_toml(PHYSICAL)
+    x, y = [p[0] for p in POINTS], [p[1] for p in POINTS]
+    light = av.simulate(base).probes(x, y)
+    heavy = av.simulate(base.replace(density_kg_per_m3=450.0)).probes(x, y)
+    assert base["density_kg_per_m3"] == 200.0
+    reached = ~np.isnan(light["peak_speed"])
+    assert reached.sum() >= 2
+    assert np.array_equal(light["peak_speed"], heavy["peak_speed"], equal_nan=True)
+    assert np.allclose(light["peak_pressure"][reached], 200.0 * light["peak_speed"][reached] ** 2, rtol=1e-12)
+    assert np.allclose(heavy["peak_pressure"][reached], 450.0 * heavy["peak_speed"][reached] ** 2, rtol=1e-12)
+    with pytest.raises(ValueError, match="density_kg_per_m3"):
+        base.replace(density_kg_per_m3=0.5)
