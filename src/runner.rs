@@ -33,32 +33,31 @@ pub fn run<E>(
     sink: impl FnMut(&Record) -> Result<(), E>,
     on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
-    run_within(scenario, &Budget::default(), sink, on_event)
+    run_within(scenario, Follow::Pile, &Budget::default(), sink, on_event)
+}
+
+/// Whether the records of a run carry the scenario's probes and sections.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Follow {
+    /// The pile only (the CLI's `run`, Python's `simulate`: any number of probes in the file).
+    Pile,
+    /// Every record carries the values of the scenario's probes and sections (at most
+    /// [`crate::field::stations::PROBES`] and [`crate::field::stations::SECTIONS`]), each
+    /// probe's arrival located on the dense output: the node's states.
+    Stations,
 }
 
 /// As [`run`], with `budget` bounding the integrator steps, the wall-clock time and cancellation
-/// of the whole run (not of each output interval).
+/// of the whole run (not of each output interval), and `follow` saying what the records carry.
 pub fn run_within<E>(
     scenario: &Scenario,
+    follow: Follow,
     budget: &Budget,
     sink: impl FnMut(&Record) -> Result<(), E>,
     on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
     let times = output_times(scenario.t_end, scenario.output_dt);
-    run_over(scenario, times, scenario.t_end, false, budget, sink, on_event)
-}
-
-/// As [`run_within`], following the scenario's probes and sections (at most
-/// [`crate::field::stations::PROBES`] and [`crate::field::stations::SECTIONS`]): every record
-/// carries their values, each probe's arrival located on the dense output.
-pub fn run_following<E>(
-    scenario: &Scenario,
-    budget: &Budget,
-    sink: impl FnMut(&Record) -> Result<(), E>,
-    on_event: impl FnMut(&Event),
-) -> Result<Summary, RunError<E>> {
-    let times = output_times(scenario.t_end, scenario.output_dt);
-    run_over(scenario, times, scenario.t_end, true, budget, sink, on_event)
+    run_over(scenario, times, scenario.t_end, follow, budget, sink, on_event)
 }
 
 /// The probes and sections of `scenario` followed from the state of `sim`.
@@ -80,14 +79,14 @@ pub fn run_at<E>(
     on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
     let horizon = times.last().copied().unwrap_or(0.0);
-    run_over(scenario, times.iter().copied(), horizon, false, budget, sink, on_event)
+    run_over(scenario, times.iter().copied(), horizon, Follow::Pile, budget, sink, on_event)
 }
 
 fn run_over<E>(
     scenario: &Scenario,
     times: impl Iterator<Item = f64>,
     horizon: f64,
-    follow: bool,
+    follow: Follow,
     budget: &Budget,
     mut sink: impl FnMut(&Record) -> Result<(), E>,
     mut on_event: impl FnMut(&Event),
@@ -99,7 +98,8 @@ fn run_over<E>(
     })
     .map_err(RunError::Sim)?;
     sim.set_horizon(horizon);
-    let mut stations = if follow { Some(stations_of(scenario, &sim).map_err(RunError::Field)?) } else { None };
+    let mut stations =
+        if follow == Follow::Stations { Some(stations_of(scenario, &sim).map_err(RunError::Field)?) } else { None };
     let record = |sim: &Simulation, stations: &Option<Stations>| match stations {
         Some(st) => Record::of(sim).with_stations(st),
         None => Record::of(sim),
@@ -175,6 +175,7 @@ mod tests {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let grid = run_within(
             &s,
+            Follow::Pile,
             &Budget::default(),
             |r| {
                 a.push(*r);

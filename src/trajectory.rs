@@ -21,13 +21,9 @@ pub struct Trajectory {
 }
 
 impl Trajectory {
-    /// Runs `sim` to `t_end`, keeping every piece, within `budget` for the whole run.
-    pub fn record(sim: &mut Simulation, t_end: f64, budget: &Budget) -> Result<Self, SimError> {
-        Self::record_with(sim, t_end, &mut |_| {}, budget)
-    }
-
-    /// As [`Trajectory::record`], calling `on_event` with each event as it happens.
-    pub fn record_with(
+    /// Runs `sim` to `t_end`, keeping every piece, within `budget` for the whole run, calling
+    /// `on_event` with each event as it happens.
+    pub fn record(
         sim: &mut Simulation,
         t_end: f64,
         on_event: &mut dyn FnMut(&Event),
@@ -116,7 +112,7 @@ mod tests {
         for method in ["dopri5", "dop853", "rodas4", "rk4", "auto"] {
             let (mut a, t_end) = sim(method, 40.0);
             let mut b = a;
-            let tr = Trajectory::record(&mut a, t_end, &Budget::default()).unwrap();
+            let tr = Trajectory::record(&mut a, t_end, &mut |_| {}, &Budget::default()).unwrap();
             assert_eq!(tr.span(), (0.0, t_end));
             for w in tr.pieces().windows(2) {
                 assert_eq!(w[0].t1, w[1].t0, "{method}: pieces tile the run");
@@ -134,7 +130,7 @@ mod tests {
     fn the_index_finds_the_first_piece_that_ends_at_or_after_a_time() {
         for (method, zeta) in [("dopri5", 40.0), ("rodas4", 40.0), ("rk4", 40.0), ("dopri5", 20.0)] {
             let (mut s, t_end) = sim(method, zeta);
-            let tr = Trajectory::record(&mut s, t_end, &Budget::default()).unwrap();
+            let tr = Trajectory::record(&mut s, t_end, &mut |_| {}, &Budget::default()).unwrap();
             let last = tr.pieces().len() - 1;
             let by_search = |t: f64| tr.pieces().partition_point(|p| p.t1 < t).min(last);
             let mut times = vec![f64::NAN, f64::NEG_INFINITY, f64::INFINITY, -1.0, 0.0, t_end, 2.0 * t_end];
@@ -151,7 +147,7 @@ mod tests {
     #[test]
     fn a_pile_at_rest_is_one_constant_piece() {
         let (mut s, t_end) = sim("dopri5", 20.0);
-        let tr = Trajectory::record(&mut s, t_end, &Budget::default()).unwrap();
+        let tr = Trajectory::record(&mut s, t_end, &mut |_| {}, &Budget::default()).unwrap();
         assert_eq!(tr.pieces().len(), 1);
         assert_eq!(tr.state(3.0), State::new(0.0, 0.0, 1.0, 0.0, 1.0, 0.0));
     }

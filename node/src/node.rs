@@ -537,8 +537,9 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &Atomic
     let streams = RefCell::new(streams);
     let event_error: RefCell<Option<String>> = RefCell::new(None);
     let budget = Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: Some(halt) };
-    let result = runner::run_following(
+    let result = runner::run_within(
         scenario,
+        runner::Follow::Stations,
         &budget,
         |r: &Record| -> Result<(), SinkError> {
             if let Some(e) = event_error.borrow_mut().take() {

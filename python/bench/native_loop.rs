@@ -54,6 +54,7 @@ fn single(s: &Scenario, calls: usize) -> Result<(), String> {
         let mut records = Vec::new();
         runner::run_within(
             black_box(s),
+            runner::Follow::Pile,
             &Budget { max_steps: s.options.max_steps, ..Budget::default() },
             |r| {
                 records.push(*r);

@@ -275,7 +275,7 @@ pub(crate) fn simulate<'py>(
             Ok::<(), Infallible>(())
         };
         let run = py.detach(|| match &times {
-            None => runner::run_within(s, &budget, sink, |_| {}),
+            None => runner::run_within(s, runner::Follow::Pile, &budget, sink, |_| {}),
             Some(t) => runner::run_at(s, t, &budget, sink, |_| {}),
         });
         let run = run.map(|summary| (summary.events, summary.sim)).map_err(|e| match e {

@@ -56,7 +56,7 @@ impl Timeline {
     ) -> Result<Self, SimError> {
         let y0 = *sim.state();
         let t_start = sim.t();
-        let traj = Trajectory::record_with(sim, t_end, on_event, budget)?;
+        let traj = Trajectory::record(sim, t_end, on_event, budget)?;
         Ok(Timeline { traj, y0, t_end: t_end.max(t_start) })
     }
 

@@ -151,8 +151,9 @@ pub fn native(path: &Path) -> Vec<Native> {
     let s = Scenario::from_file(path).unwrap();
     let out = std::cell::RefCell::new(Vec::new());
     // The node's own loop: its states carry the scenario's probes and sections.
-    runner::run_following(
+    runner::run_within(
         &s,
+        runner::Follow::Stations,
         &avalanche_simsol::simulation::Budget::default(),
         |r: &Record| -> Result<(), ()> {
             out.borrow_mut().push(Native::State(Box::new(*r)));

@@ -268,7 +268,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let quiet = args.quiet;
     let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
-    let result = runner::run_within(&s, &budget, sink, |e: &Event| {
+    let result = runner::run_within(&s, runner::Follow::Pile, &budget, sink, |e: &Event| {
         if !quiet {
             say(format_args!("event: {e}  [{}]", time_unit(e.t)));
         }
