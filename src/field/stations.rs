@@ -12,6 +12,7 @@
 
 use super::history::{Scan, Timeline, Work};
 use super::{FieldError, Snapshot, Units};
+use crate::continuous::IndicatorSpec;
 use crate::model::{Scales, State};
 use crate::simulation::{Budget, Event, SimError, Simulation};
 use serde::{Deserialize, Serialize};
@@ -21,6 +22,25 @@ use std::fmt;
 pub const PROBES: usize = 4;
 /// Section slots.
 pub const SECTIONS: usize = 2;
+
+/// The arrival indicator of probe slot `$k`.
+macro_rules! arrival {
+    ($k:literal) => {
+        IndicatorSpec {
+            name: concat!("indicator_arrival_", $k),
+            description: concat!(
+                "arrival at probe ",
+                $k,
+                ": the coverage 1 - nu^2 - mu^2 there, rising through 0 when the margin reaches it; \
+                 1 once it has, and for a slot not in use"
+            ),
+        }
+    };
+}
+
+/// The event indicators of the arrivals, one per probe slot, in the order of
+/// [`Stations::indicators`].
+pub const ARRIVAL_INDICATORS: [IndicatorSpec; PROBES] = [arrival!(0), arrival!(1), arrival!(2), arrival!(3)];
 
 /// One probe's values at one time, in SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -211,6 +231,27 @@ impl Stations {
         }
     }
 
+    /// Checks stations that came from outside (a deserialized state) against `fresh`, those the
+    /// run's settings give at its start: the same slots, positions, start volumes, scales and
+    /// density, every arrival `fresh` has, and any other arrival a finite time ≥ 0 of a probe
+    /// in use.
+    pub fn check(&self, fresh: &Stations) -> Result<(), String> {
+        if (Stations { arrival: fresh.arrival, ..*self }) != *fresh {
+            return Err("its probes and sections are not those of its settings".into());
+        }
+        for (k, (&now, &then)) in self.arrival.iter().zip(&fresh.arrival).enumerate() {
+            let ok = match (then, now) {
+                (Some(a), b) => b == Some(a),
+                (None, None) => true,
+                (None, Some(b)) => k < self.n_probes && b.is_finite() && b >= 0.0,
+            };
+            if !ok {
+                return Err(format!("the arrival {now:?} of probe {k} cannot have been located"));
+            }
+        }
+        Ok(())
+    }
+
     /// Every slot's values in state `y`.
     pub fn values(&self, y: &State) -> StationValues {
         let units = self.units();
@@ -350,6 +391,40 @@ mod tests {
         assert!(st.indicators(sim.state())[0] > 0.0);
         st.arrive(sim.t(), sim.state());
         assert_eq!(st.indicators(sim.state())[0], 1.0, "held once arrived");
+    }
+
+    #[test]
+    fn stations_from_outside_are_checked_against_those_of_their_settings() {
+        let s = dam();
+        let mut sim = Simulation::new(s.params, s.options).unwrap();
+        let fresh = Stations::new(&sim, &[(0.0, 0.0), (3.0, 0.0), (9.0, 0.5)], &[2.0], 200.0).unwrap();
+        let mut st = fresh;
+        st.advance(&mut sim, 20.0, &mut |_| {}, &Budget::default()).unwrap();
+        assert!(st.arrival[1].is_some() && st.arrival != fresh.arrival);
+        st.check(&fresh).unwrap();
+        let refused = |bad: Stations| bad.check(&fresh).unwrap_err();
+        assert!(refused(Stations { n_probes: 5, ..st }).contains("not those of its settings"));
+        let mut moved = st;
+        moved.probes[2].1 = f64::NAN;
+        assert!(refused(moved).contains("not those of its settings"));
+        assert!(refused(Stations { density: 300.0, ..st }).contains("not those of its settings"));
+        let mut a = st;
+        a.arrival[2] = Some(f64::NAN);
+        assert!(refused(a).contains("probe 2"));
+        let mut a = st;
+        a.arrival[3] = Some(1.0);
+        assert!(refused(a).contains("probe 3"), "a slot not in use has no arrival");
+        let mut a = st;
+        a.arrival[0] = None;
+        assert!(refused(a).contains("probe 0"), "an arrival at the start stays");
+    }
+
+    #[test]
+    fn there_is_an_arrival_indicator_per_probe_slot_named_by_its_slot() {
+        for (k, i) in ARRIVAL_INDICATORS.iter().enumerate() {
+            assert_eq!(i.name, format!("indicator_arrival_{k}"));
+            assert!(i.description.starts_with(&format!("arrival at probe {k}:")), "{}", i.description);
+        }
     }
 
     #[test]
