@@ -160,13 +160,17 @@ macro_rules! out {
     };
 }
 
-/// A row of a probe or section slot: `probe_K_NAME` / `section_K_NAME`.
+/// A row of a probe or section slot: `probe_K_NAME` / `section_K_NAME`, described as `$desc` the
+/// slot, with `$note` (what it holds outside the flow, and in a slot not in use) in parentheses.
 macro_rules! slot {
-    ($group:ident, $prefix:literal, $k:literal, $name:literal, $unit:literal, $kind:ident, $desc:literal, $f:expr) => {
+    (
+        $group:ident, $prefix:literal, $k:literal, $name:literal, $unit:literal, $kind:ident,
+        $desc:literal, $note:literal, $f:expr
+    ) => {
         Output {
             name: concat!($prefix, "_", $k, "_", $name),
             unit: $unit,
-            description: concat!($desc, " ", $prefix, " ", $k),
+            description: concat!($desc, " ", $prefix, " ", $k, " (", $note, ")"),
             kind: Kind::$kind,
             group: Group::$group,
             dimensionless_column: None,
@@ -182,35 +186,35 @@ macro_rules! table {
         &[
             $($row,)*
             $(
-                slot!(Probe, "probe", $p, "depth", "m", Real, "depth (0 outside the footprint) at", |r| real(
-                    r.stations.probes[$p].depth_m
-                )),
-                slot!(Probe, "probe", $p, "u", "m/s", Real, "down-slope velocity (0 outside the footprint) at", |r| {
-                    real(r.stations.probes[$p].u_m_per_s)
-                }),
-                slot!(Probe, "probe", $p, "v", "m/s", Real, "cross-slope velocity (0 outside the footprint) at", |r| {
-                    real(r.stations.probes[$p].v_m_per_s)
-                }),
-                slot!(Probe, "probe", $p, "speed", "m/s", Real, "flow speed |u| at", |r| real(
-                    r.stations.probes[$p].speed_m_per_s
-                )),
-                slot!(Probe, "probe", $p, "pressure", "Pa", Real, "dynamic pressure rho |u|^2 at", |r| real(
-                    r.stations.probes[$p].pressure_pa
-                )),
-                slot!(Probe, "probe", $p, "arrived", "", Boolean, "the margin has reached", |r| Value::Boolean(
-                    r.stations.probes[$p].arrived
-                )),
-                slot!(Probe, "probe", $p, "arrival_time", "s", Real, "time the margin reached (-1 until then)", |r| {
-                    real(r.stations.probes[$p].arrival_s)
-                }),
+                slot!(Probe, "probe", $p, "depth", "m", Real, "depth at",
+                    "0 outside the footprint and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].depth_m)),
+                slot!(Probe, "probe", $p, "u", "m/s", Real, "down-slope velocity at",
+                    "0 outside the footprint and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].u_m_per_s)),
+                slot!(Probe, "probe", $p, "v", "m/s", Real, "cross-slope velocity at",
+                    "0 outside the footprint and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].v_m_per_s)),
+                slot!(Probe, "probe", $p, "speed", "m/s", Real, "flow speed |u| at",
+                    "0 outside the footprint and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].speed_m_per_s)),
+                slot!(Probe, "probe", $p, "pressure", "Pa", Real, "dynamic pressure rho |u|^2 at",
+                    "0 outside the footprint and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].pressure_pa)),
+                slot!(Probe, "probe", $p, "arrived", "", Boolean, "the margin has reached",
+                    "false while the slot is not in use",
+                    |r| Value::Boolean(r.stations.probes[$p].arrived)),
+                slot!(Probe, "probe", $p, "arrival_time", "s", Real, "time the margin reached",
+                    "-1 until then and while the slot is not in use",
+                    |r| real(r.stations.probes[$p].arrival_s)),
             )*
             $(
-                slot!(Section, "section", $s, "flux", "m3/s", Real, "volume flux through", |r| real(
-                    r.stations.sections[$s].flux_m3_per_s
-                )),
-                slot!(Section, "section", $s, "volume", "m3", Real, "volume passed since the start through", |r| {
-                    real(r.stations.sections[$s].volume_m3)
-                }),
+                slot!(Section, "section", $s, "flux", "m3/s", Real, "volume flux through",
+                    "0 while the slot is not in use",
+                    |r| real(r.stations.sections[$s].flux_m3_per_s)),
+                slot!(Section, "section", $s, "volume", "m3", Real, "volume passed since the start through",
+                    "0 while the slot is not in use",
+                    |r| real(r.stations.sections[$s].volume_m3)),
             )*
         ]
     };
