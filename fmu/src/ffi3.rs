@@ -16,7 +16,8 @@ use crate::fmi3::*;
 use crate::instance::Instance;
 use crate::log::Callback;
 use crate::state_machine::{Call, Interface, MachineState};
-use avalanche_simsol::continuous::{INDICATORS, STATES};
+use crate::variables::N_INDICATORS;
+use avalanche_simsol::continuous::STATES;
 use std::ffi::c_char;
 
 #[unsafe(no_mangle)]
@@ -1058,7 +1059,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     nEventIndicators: *mut usize,
 ) -> fmi3Status {
     // SAFETY: per the function's contract.
-    unsafe { count(instance, Call::GetNumberOfEventIndicators, nEventIndicators, "nEventIndicators", INDICATORS.len()) }
+    unsafe { count(instance, Call::GetNumberOfEventIndicators, nEventIndicators, "nEventIndicators", N_INDICATORS) }
 }
 
 /// # Safety

@@ -1,15 +1,17 @@
 //! The one instance core behind every interface and version: the state machine applied to every
 //! call, the values an importer sets, the run it advances: a [`Simulation`] stepped by
-//! Co-Simulation, or a [`Continuous`] view whose states the importer integrates (Snapshot Exchange).
+//! Co-Simulation, or a [`Continuous`] view whose states the importer integrates (Model Exchange),
+//! each with the [`Stations`] (probes and sections) that the settings ask for.
 //! The exported C functions of [`crate::ffi`] (FMI 2.0) and [`crate::ffi3`] (FMI 3.0) only turn
 //! pointers into slices and call these methods.
 
 use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use crate::variables::{Causality, Role, Settings, VarType, Variable, by_vr, core_error, variables};
+use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error, variables};
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{Continuous, INDICATORS, STATES};
+use avalanche_simsol::field::stations::{Stations, StepError};
 use avalanche_simsol::model::table::ParamSpec;
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
@@ -29,16 +31,16 @@ impl Default for Experiment {
     }
 }
 
-/// The run of an initialized instance.
+/// The run of an initialized instance, with its probes and sections (followed from the release).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[expect(clippy::large_enum_variant, reason = "plain Copy data: an FMU state is a copy of it")]
 pub enum Run {
     /// Not initialized yet.
     None,
     /// Co-Simulation: the simulation the FMU advances itself.
-    Cs(Simulation),
+    Cs(Simulation, Stations),
     /// Model Exchange: the states the importer integrates.
-    Me(Continuous),
+    Me(Continuous, Stations),
 }
 
 /// Everything an FMU state captures: all of an instance but its name and logger.
@@ -70,8 +72,8 @@ impl Snapshot {
 
     /// Checks a model that came from outside (a deserialized FMU state) as strictly as a set of
     /// parameters: every setting in its range, a sane experiment and time, a state machine state
-    /// of its interface with the run it needs, the run's own check, and the run's fixed
-    /// parameters and options those of the settings.
+    /// of its interface with the run it needs, the run's own check, the run's fixed parameters
+    /// and options those of the settings, and its stations those the settings give.
     pub fn check(&self) -> Result<(), String> {
         self.settings.check().map_err(|e| core_error(&e))?;
         let e = &self.experiment;
@@ -98,22 +100,22 @@ impl Snapshot {
                 ));
             }
         };
-        let (params, opts, tunables) = match &self.run {
+        let (params, opts, tunables, stations) = match &self.run {
             Run::None => {
                 if needs_run == Some(true) {
                     return Err(format!("state {} needs a run", self.state.name(self.interface.version())));
                 }
                 return Ok(());
             }
-            Run::Cs(_) if me => return Err("a Co-Simulation run in a Model Exchange instance".into()),
-            Run::Me(_) if !me => return Err("a Model Exchange run in a Co-Simulation instance".into()),
-            Run::Cs(sim) => {
+            Run::Cs(..) if me => return Err("a Co-Simulation run in a Model Exchange instance".into()),
+            Run::Me(..) if !me => return Err("a Model Exchange run in a Co-Simulation instance".into()),
+            Run::Cs(sim, st) => {
                 sim.check()?;
-                (*sim.params(), *sim.options(), sim.params().tunables)
+                (*sim.params(), *sim.options(), sim.params().tunables, st)
             }
-            Run::Me(c) => {
+            Run::Me(c, st) => {
                 c.check()?;
-                (*c.params(), *c.options(), c.params().tunables)
+                (*c.params(), *c.options(), c.params().tunables, st)
             }
         };
         if needs_run == Some(false) {
@@ -123,7 +125,8 @@ impl Snapshot {
         if (avalanche_simsol::Parameters { tunables, ..p }) != params || o != opts {
             return Err("the run's parameters or options are not those of its settings".into());
         }
-        Ok(())
+        let release = Simulation::new(params, opts).map_err(|e| sim_error(&e))?;
+        stations.check(&self.settings.stations(&release)?)
     }
 }
 
@@ -179,49 +182,61 @@ impl Access {
 /// error before the run existed).
 #[expect(clippy::large_enum_variant, reason = "plain Copy data, held on the stack for one call")]
 enum View {
-    Cs(Simulation),
-    Me(Continuous),
+    Cs(Simulation, Stations),
+    Me(Continuous, Stations),
 }
 
 /// A run, borrowed.
 #[derive(Clone, Copy)]
 enum ViewRef<'a> {
-    Cs(&'a Simulation),
-    Me(&'a Continuous),
+    Cs(&'a Simulation, &'a Stations),
+    Me(&'a Continuous, &'a Stations),
 }
 
 impl View {
     fn as_ref(&self) -> ViewRef<'_> {
         match self {
-            View::Cs(sim) => ViewRef::Cs(sim),
-            View::Me(c) => ViewRef::Me(c),
+            View::Cs(sim, st) => ViewRef::Cs(sim, st),
+            View::Me(c, st) => ViewRef::Me(c, st),
         }
     }
     fn continuous(&self) -> Continuous {
         match self {
-            View::Cs(sim) => Continuous::from_simulation(sim),
-            View::Me(c) => *c,
+            View::Cs(sim, _) => Continuous::from_simulation(sim),
+            View::Me(c, _) => *c,
         }
     }
+    fn stations(&self) -> &Stations {
+        match self {
+            View::Cs(_, st) | View::Me(_, st) => st,
+        }
+    }
+}
+
+/// The FMU's event indicators of a continuous view and its stations: the switches', then the
+/// arrivals'.
+fn indicators(c: &Continuous, stations: &Stations) -> [f64; N_INDICATORS] {
+    let (switches, arrivals) = (c.indicators(), stations.indicators(c.state()));
+    std::array::from_fn(|k| if k < INDICATORS.len() { switches[k] } else { arrivals[k - INDICATORS.len()] })
 }
 
 impl ViewRef<'_> {
     fn record(self) -> Record {
         match self {
-            ViewRef::Cs(sim) => Record::of(sim),
-            ViewRef::Me(c) => c.record(),
+            ViewRef::Cs(sim, st) => Record::of(sim).with_stations(st),
+            ViewRef::Me(c, st) => c.record().with_stations(st),
         }
     }
     fn derivatives(self) -> avalanche_simsol::model::State {
         match self {
-            ViewRef::Cs(sim) => Continuous::from_simulation(sim).derivatives(),
-            ViewRef::Me(c) => c.derivatives(),
+            ViewRef::Cs(sim, _) => Continuous::from_simulation(sim).derivatives(),
+            ViewRef::Me(c, _) => c.derivatives(),
         }
     }
-    fn indicators(self) -> [f64; 4] {
+    fn indicators(self) -> [f64; N_INDICATORS] {
         match self {
-            ViewRef::Cs(sim) => Continuous::from_simulation(sim).indicators(),
-            ViewRef::Me(c) => c.indicators(),
+            ViewRef::Cs(sim, st) => indicators(&Continuous::from_simulation(sim), st),
+            ViewRef::Me(c, st) => indicators(c, st),
         }
     }
 }
@@ -241,6 +256,13 @@ fn step_error(e: &SimError, t: f64, t_end: f64, at: f64, max_steps: u64) -> Stri
 fn sim_error(e: &SimError) -> String {
     match e {
         SimError::Parameter(p) => core_error(p),
+        other => other.to_string(),
+    }
+}
+
+fn stations_error(e: &StepError) -> String {
+    match e {
+        StepError::Sim(e) => sim_error(e),
         other => other.to_string(),
     }
 }
@@ -355,31 +377,42 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// The run the current settings start, at the start time.
+    /// The run the current settings start, at the start time, with its stations followed from
+    /// the release (a probe reached before a later start has its arrival located there).
     fn build(&self, on_event: &mut dyn FnMut(&Event)) -> Result<View, String> {
-        let (params, opts) =
-            self.model.settings.parameters(self.model.experiment.tolerance).map_err(|e| core_error(&e))?;
+        let settings = &self.model.settings;
+        let (params, opts) = settings.parameters(self.model.experiment.tolerance).map_err(|e| core_error(&e))?;
         let ts = params.scales.time();
         let t0 = self.model.experiment.start / ts;
+        let budget = Budget { max_steps: opts.max_steps, ..Budget::default() };
+        let to_start = |e: StepError| format!("advancing to startTime: {}", stations_error(&e));
         if self.model.interface.model_exchange() {
             let c = Continuous::new_with(params, opts, t0, on_event)
                 .map_err(|e| format!("at startTime: {}", sim_error(&e)))?;
-            return Ok(View::Me(c));
+            let mut release = Simulation::new(params, opts).map_err(|e| sim_error(&e))?;
+            let mut stations = settings.stations(&release)?;
+            if stations.waiting() && t0 > 0.0 {
+                // The same steps as the view's to its start, for the arrivals before it (its
+                // events were reported there).
+                stations.advance(&mut release, t0, &mut |_| {}, &budget).map_err(to_start)?;
+            }
+            return Ok(View::Me(c, stations));
         }
         let mut sim = Simulation::new_with(params, opts, on_event).map_err(|e| sim_error(&e))?;
         if let Some(stop) = self.model.experiment.stop {
             // No integrator step beyond the experiment's end.
             sim.set_horizon(stop / ts);
         }
-        sim.advance_to_with(t0, on_event).map_err(|e| format!("advancing to startTime: {}", sim_error(&e)))?;
-        Ok(View::Cs(sim))
+        let mut stations = settings.stations(&sim)?;
+        stations.advance(&mut sim, t0, on_event, &budget).map_err(to_start)?;
+        Ok(View::Cs(sim, stations))
     }
 
     /// The run now, or the provisional one of the settings.
     fn view(&self) -> Result<View, String> {
         match self.model.run {
-            Run::Cs(sim) => Ok(View::Cs(sim)),
-            Run::Me(c) => Ok(View::Me(c)),
+            Run::Cs(sim, st) => Ok(View::Cs(sim, st)),
+            Run::Me(c, st) => Ok(View::Me(c, st)),
             Run::None => self.build(&mut |_| {}).map_err(|e| format!("cannot compute outputs: {e}")),
         }
     }
@@ -387,8 +420,8 @@ impl Instance {
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
     fn track_validity(&mut self, first: bool) {
         let validity = match &self.model.run {
-            Run::Cs(sim) => *sim.validity(),
-            Run::Me(c) => *c.validity(),
+            Run::Cs(sim, _) => *sim.validity(),
+            Run::Me(c, _) => *c.validity(),
             Run::None => return,
         };
         let valid = validity.valid();
@@ -410,8 +443,8 @@ impl Instance {
             me.build(&mut |e| log_event(&me.logger, e, ts))?
         };
         self.model.run = match view {
-            View::Cs(sim) => Run::Cs(sim),
-            View::Me(c) => Run::Me(c),
+            View::Cs(sim, st) => Run::Cs(sim, st),
+            View::Me(c, st) => Run::Me(c, st),
         };
         self.model.time = self.model.experiment.start;
         self.track_validity(true);
@@ -455,8 +488,8 @@ impl Instance {
         // from the run in place (or a provisional one before it exists).
         let mut provisional = None;
         let mut view: Option<ViewRef> = match &self.model.run {
-            Run::Cs(sim) => Some(ViewRef::Cs(sim)),
-            Run::Me(c) => Some(ViewRef::Me(c)),
+            Run::Cs(sim, st) => Some(ViewRef::Cs(sim, st)),
+            Run::Me(c, st) => Some(ViewRef::Me(c, st)),
             Run::None => None,
         };
         let mut record = None;
@@ -531,9 +564,9 @@ impl Instance {
         match &mut model.run {
             // Co-Simulation: the new inputs must suit the fixed parameters now; they act from the
             // next communication point on.
-            Run::Cs(sim) => s.tunables(sim.params()).validate(sim.params().phi).map_err(|e| core_error(&e))?,
+            Run::Cs(sim, _) => s.tunables(sim.params()).validate(sim.params().phi).map_err(|e| core_error(&e))?,
             // Model Exchange: they act at once.
-            Run::Me(c) => {
+            Run::Me(c, _) => {
                 let tunables = s.tunables(c.params());
                 c.set_tunables_with(tunables).map_err(|e| sim_error(&e))?;
                 let mut y = *c.state();
@@ -566,7 +599,7 @@ impl Instance {
             return Err(format!("the step from {t} s by {h} s ends at {t_end} s, past stopTime = {stop} s"));
         }
         let Instance { logger, model, .. } = self;
-        let Run::Cs(sim) = &mut model.run else {
+        let Run::Cs(sim, stations) = &mut model.run else {
             return Err("no simulation to step".into());
         };
         let ts = sim.params().scales.time();
@@ -579,10 +612,13 @@ impl Instance {
         let target = (t_end / ts).max(sim.t());
         let max_steps = sim.options().max_steps;
         // Advanced in place (a copy of the whole simulation per step would cost more than the
-        // step itself at small h): after a failure the instance is in its error state and its
-        // outputs show where the integrator stopped; restoring an FMU state or a reset goes on.
-        sim.advance_to_within(target, on_event, &Budget { max_steps, ..Budget::default() })
-            .map_err(|e| step_error(&e, t, t_end, sim.t() * ts, max_steps))?;
+        // step itself at small h), the probes' arrivals located on its steps: after a failure
+        // the instance is in its error state and its outputs show where the integrator stopped;
+        // restoring an FMU state or a reset goes on.
+        stations.advance(sim, target, on_event, &Budget { max_steps, ..Budget::default() }).map_err(|e| match e {
+            StepError::Sim(e) => step_error(&e, t, t_end, sim.t() * ts, max_steps),
+            other => format!("the step from {t} s to {t_end} s: {other}"),
+        })?;
         model.time = t_end;
         self.track_validity(false);
         Ok(Status::Ok)
@@ -611,7 +647,7 @@ impl Instance {
 
     fn continuous(&mut self) -> Result<&mut Continuous, String> {
         match &mut self.model.run {
-            Run::Me(c) => Ok(c),
+            Run::Me(c, _) => Ok(c),
             _ => Err("no Model Exchange run".into()),
         }
     }
@@ -649,18 +685,21 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// `f` of the continuous view now: the run's (borrowed: this is the integrator's inner loop),
-    /// or the provisional one before it exists.
-    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous) -> R) -> Result<R, String> {
+    /// `f` of the continuous view and the stations now: the run's (borrowed: this is the
+    /// integrator's inner loop), or the provisional one before it exists.
+    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
         match &self.model.run {
-            Run::Me(c) => Ok(f(c)),
-            _ => Ok(f(&self.view()?.continuous())),
+            Run::Me(c, st) => Ok(f(c, st)),
+            _ => {
+                let view = self.view()?;
+                Ok(f(&view.continuous(), view.stations()))
+            }
         }
     }
 
     pub fn get_continuous_states(&self, out: &mut [f64]) -> Result<Status, String> {
         Self::check_len(out.len(), STATES.len(), "the state vector")?;
-        self.with_continuous(|c| {
+        self.with_continuous(|c, _| {
             for (o, s) in out.iter_mut().zip(STATES) {
                 *o = c.state()[s.index];
             }
@@ -670,7 +709,7 @@ impl Instance {
 
     pub fn get_derivatives(&self, out: &mut [f64]) -> Result<Status, String> {
         Self::check_len(out.len(), STATES.len(), "the derivative vector")?;
-        let finite = self.with_continuous(|c| {
+        let finite = self.with_continuous(|c, _| {
             let d = c.derivatives();
             let ts = c.params().scales.time();
             for (o, s) in out.iter_mut().zip(STATES) {
@@ -690,8 +729,8 @@ impl Instance {
     }
 
     pub fn get_event_indicators(&self, out: &mut [f64]) -> Result<Status, String> {
-        Self::check_len(out.len(), INDICATORS.len(), "the event indicator vector")?;
-        let z = self.with_continuous(Continuous::indicators)?;
+        Self::check_len(out.len(), N_INDICATORS, "the event indicator vector")?;
+        let z = self.with_continuous(indicators)?;
         out.copy_from_slice(&z);
         if z.iter().any(|v| !v.is_finite()) {
             return Err(format!("the event indicators at time {} s are not finite: {z:?}", self.model.time));
@@ -716,12 +755,14 @@ impl Instance {
         Ok(Status::Ok)
     }
 
-    /// The event update at the importer's time and states.
+    /// The event update at the importer's time and states: the switches, then the arrivals at
+    /// the probes the pile covers now.
     pub fn update_discrete_states(&mut self) -> Result<EventUpdate, String> {
         let ts = self.time_scale();
         let Instance { logger, model, .. } = self;
-        let Run::Me(c) = &mut model.run else { return Err("no Model Exchange run".into()) };
+        let Run::Me(c, stations) = &mut model.run else { return Err("no Model Exchange run".into()) };
         let values_changed = c.update(&mut |e| log_event(logger, e, ts));
+        stations.arrive(c.t(), c.state());
         let next_event_time = c.next_time_event().map(|t| t * ts);
         self.track_validity(false);
         Ok(EventUpdate { values_changed, next_event_time })
@@ -760,11 +801,11 @@ mod tests {
     #[test]
     fn a_failed_step_is_an_error_and_leaves_the_instance_in_error() {
         let mut i = initialized(Interface::Fmi2Cs);
-        let Run::Cs(sim) = i.model.run else { panic!() };
+        let Run::Cs(sim, st) = i.model.run else { panic!() };
         let mut opts = *sim.options();
         // A step-size limit below the time axis' resolution: the integrator fails at its first step.
         opts.tol.h_max = 1e-20;
-        i.model.run = Run::Cs(Simulation::new(*sim.params(), opts).unwrap());
+        i.model.run = Run::Cs(Simulation::new(*sim.params(), opts).unwrap(), st);
         let mut t = 0.0;
         let mut failed = None;
         for _ in 0..60 {
@@ -831,7 +872,7 @@ mod tests {
         assert!(e.contains("`g` is an output"), "{e}");
         i.model.state = MachineState::ContinuousTimeMode;
         assert_eq!(i.set(Access::Float64, &[vr("g")], &|_| 1.5), Ok(Status::Ok));
-        let Run::Me(c) = i.model.run else { panic!() };
+        let Run::Me(c, _) = i.model.run else { panic!() };
         assert_eq!(c.state()[avalanche_simsol::model::G], 1.5);
         assert!(i.set(Access::Float64, &[vr("g")], &|_| f64::NAN).unwrap_err().contains("not a finite state"));
         let mut cs = initialized(Interface::Fmi2Cs);

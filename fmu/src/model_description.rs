@@ -10,7 +10,9 @@ use crate::log::Category;
 use crate::state_machine::Version;
 use crate::units;
 use crate::variables::{Causality, EnumType, Initial, Role, Settings, VarType, Variable, state_variables, variables};
+use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::STATES;
+use avalanche_simsol::field::stations::{PROBES, SECTIONS, Stations};
 use avalanche_simsol::model::table::Kind as ParamKind;
 use avalanche_simsol::model::{Axis, Coefficients, Deformation, State, rhs};
 use avalanche_simsol::outputs::Record;
@@ -70,10 +72,20 @@ fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
     out
 }
 
-/// A record of a moving pile with every state away from 0, to probe the outputs with.
-fn probe_record() -> Record {
-    let (params, _) = Settings::default().parameters(None).unwrap_or_else(|e| panic!("default settings: {e}"));
-    Record {
+/// A record of a moving pile with every state away from 0, to probe the outputs with, and
+/// stations with every probe and section slot in use inside its footprint (off its axes), that
+/// give the record's station values at any state.
+fn probe_record() -> (Record, Stations) {
+    let (params, opts) = Settings::default().parameters(None).unwrap_or_else(|e| panic!("default settings: {e}"));
+    let release = Simulation::new(params, opts).unwrap_or_else(|e| panic!("default settings: {e}"));
+    let probes: [(f64, f64); PROBES] = std::array::from_fn(|k| {
+        let k = k as f64;
+        (0.2 + 0.35 * k, (0.2 + 0.1 * k) * if k % 2.0 == 0.0 { 1.0 } else { -1.0 })
+    });
+    let sections: [f64; SECTIONS] = std::array::from_fn(|k| 0.4 + 0.5 * k as f64);
+    let stations = Stations::new(&release, &probes, &sections, 200.0)
+        .unwrap_or_else(|e| panic!("stations of the probe record: {e}"));
+    let r = Record {
         t: 1.3,
         y: State::new(0.7, 0.45, 1.6, 0.3, 1.2, -0.05),
         mode: avalanche_simsol::Mode::Extend,
@@ -82,20 +94,21 @@ fn probe_record() -> Record {
         events: 2,
         scales: params.scales,
         stations: Default::default(),
-    }
+    };
+    (r.with_stations(&stations), stations)
 }
 
 /// The states (positions in [`STATES`]) an output depends on.
 fn output_dependencies(v: &Variable) -> Vec<usize> {
     let Role::Output { output, state: None } = v.role else { return Vec::new() };
-    let r = probe_record();
+    let (r, stations) = probe_record();
     let base = (output.value)(&r).number();
     (0..STATES.len())
         .filter(|&k| {
             let mut q = r;
             let i = STATES[k].index;
             q.y[i] += 0.37 * (1.0 + q.y[i].abs());
-            (output.value)(&q).number() != base
+            (output.value)(&q.with_stations(&stations)).number() != base
         })
         .collect()
 }
@@ -106,7 +119,7 @@ fn derivative_dependencies(k: usize) -> (Vec<usize>, Vec<&'static Variable>) {
     let settings = Settings::default();
     let Ok((params, _)) = settings.parameters(None) else { return (Vec::new(), Vec::new()) };
     let c = Coefficients::new(&params);
-    let y = probe_record().y;
+    let y = probe_record().0.y;
     let modes = [Axis::Extend, Axis::Contract, Axis::Stick];
     let all: Vec<Deformation> =
         modes.iter().flat_map(|&x| modes.iter().map(move |&ym| Deformation { x, y: ym })).collect();
@@ -306,7 +319,7 @@ fn document(version: Version, token: &str) -> String {
     x.push_str(&interfaces(version));
     x.push_str("  <UnitDefinitions>\n");
     for (name, displays) in units_used() {
-        let e = units::parse(&name).unwrap_or([0; 3]);
+        let e = units::parse(&name).unwrap_or([0; 4]);
         let _ = write!(x, "    <Unit name=\"{}\">\n      <BaseUnit", esc(&name));
         for (attr, p) in units::BASE.iter().zip(e) {
             if p != 0 {
@@ -488,7 +501,10 @@ mod tests {
     fn units_are_those_the_variables_use_with_degrees_for_radians() {
         let u = units_used();
         let names: Vec<&str> = u.iter().map(|(n, _)| n.as_str()).collect();
-        assert_eq!(names, ["m", "m/s2", "rad", "m/s", "s", "m2", "1/s"]);
+        assert_eq!(names, ["m", "m/s2", "rad", "m/s", "kg/m3", "s", "m2", "Pa", "m3/s", "m3", "1/s"]);
+        for n in names {
+            units::parse(n).unwrap_or_else(|e| panic!("{e}"));
+        }
         let rad = &u.iter().find(|(n, _)| n == "rad").unwrap().1;
         assert_eq!(rad.len(), 1);
         assert_eq!(rad[0].0, "deg");

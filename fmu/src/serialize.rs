@@ -19,7 +19,7 @@ pub const MAGIC: &[u8; 8] = b"AVSIMFMU";
 /// The version of the byte format. The layout of the payload (every serialized type's fields and
 /// variants) is pinned per version in `fmu/tests/data/state-layout-v<N>.txt`, and a test fails
 /// when it changes: a new layout needs a new version.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 const HEADER: usize = 8 + 4 + 16 + 8;
 const TRAILER: usize = 4;
 
@@ -83,26 +83,60 @@ mod tests {
     use super::*;
     use crate::instance::Run;
     use crate::state_machine::{Interface, MachineState};
+    use crate::variables::Settings;
+    use avalanche_simsol::Simulation;
     use avalanche_simsol::continuous::Continuous;
-    use avalanche_simsol::simulation::Options;
+    use avalanche_simsol::field::stations::Stations;
+    use avalanche_simsol::model::ParamId;
+    use avalanche_simsol::simulation::{Budget, Options};
 
     const G: [u8; 16] = [7; 16];
 
+    /// Probe 1's down-slope position [m]: a value found once in a serialized sample.
+    const PROBE_1_X_M: f64 = 301.7;
+
+    /// The default settings with two probes, one under the release and one 301.7 m down-slope and
+    /// 20 m across, and a section 150 m down-slope.
+    fn followed() -> Settings {
+        use ParamId::*;
+        let mut s = Settings::default();
+        for (id, v) in
+            [(ProbeCount, 2.0), (ProbeX(1), PROBE_1_X_M), (ProbeY(1), 20.0), (SectionCount, 1.0), (SectionX(0), 150.0)]
+        {
+            s.set(id, v);
+        }
+        s
+    }
+
+    /// `sim` advanced to `t`, the stations `st` followed on the way.
+    fn follow(mut sim: Simulation, mut st: Stations, t: f64) -> (Simulation, Stations) {
+        st.advance(&mut sim, t, &mut |_| {}, &Budget::default()).unwrap();
+        (sim, st)
+    }
+
+    /// A fresh simulation of `p`, `o` with the stations of [`followed`].
+    fn released(p: avalanche_simsol::Parameters, o: Options) -> (Simulation, Stations) {
+        let sim = Simulation::new(p, o).unwrap();
+        let st = followed().stations(&sim).unwrap();
+        (sim, st)
+    }
+
     fn sample() -> Snapshot {
-        let mut m = Snapshot::initial(Interface::Fmi2Cs);
+        let mut m = Snapshot { settings: followed(), ..Snapshot::initial(Interface::Fmi2Cs) };
         let (p, o) = m.settings.parameters(None).unwrap();
-        let mut sim = avalanche_simsol::Simulation::new(p, o).unwrap();
-        sim.advance_to(1.234).unwrap();
-        m.run = Run::Cs(sim);
+        let (sim, st) = released(p, o);
+        let (sim, st) = follow(sim, st, 1.234);
+        m.run = Run::Cs(sim, st);
         m.time = 1.234 * p.scales.time();
         m.state = MachineState::StepComplete;
         m
     }
 
-    /// Snapshots of every interface, in every phase of a run and with every integrator.
+    /// Snapshots of every interface, in every phase of a run and with every integrator, with
+    /// probes reached and not.
     fn samples() -> Vec<Snapshot> {
         let mut out = Vec::new();
-        let base = Snapshot::initial(Interface::Fmi2Cs);
+        let base = Snapshot { settings: followed(), ..Snapshot::initial(Interface::Fmi2Cs) };
         out.push(Snapshot {
             experiment: crate::instance::Experiment { tolerance: Some(1e-6), start: 0.0, stop: Some(10.0) },
             ..base
@@ -110,32 +144,35 @@ mod tests {
         let (p, o) = base.settings.parameters(None).unwrap();
         for method in avalanche_simsol::Method::ALL {
             for t in [0.0, 0.05, 2.0, 12.0] {
-                let mut sim = avalanche_simsol::Simulation::new(p, Options { method, ..o }).unwrap();
-                sim.advance_to(t).unwrap();
-                out.push(Snapshot { run: Run::Cs(sim), state: MachineState::StepComplete, ..base });
+                let (sim, st) = released(p, Options { method, ..o });
+                let (sim, st) = follow(sim, st, t);
+                out.push(Snapshot { run: Run::Cs(sim, st), state: MachineState::StepComplete, ..base });
             }
         }
         let mut gentle = p;
         gentle.tunables.zeta = 20f64.to_radians();
-        out.push(Snapshot { run: Run::Cs(avalanche_simsol::Simulation::new(gentle, o).unwrap()), ..base });
-        let mut sim = avalanche_simsol::Simulation::new(p, o).unwrap();
-        sim.advance_to(2.0).unwrap();
+        let (sim, st) = released(gentle, o);
+        out.push(Snapshot { run: Run::Cs(sim, st), ..base });
+        let (sim, st) = released(p, o);
+        let (mut sim, st) = follow(sim, st, 2.0);
         sim.set_tunables(gentle.tunables).unwrap();
-        sim.advance_to(40.0).unwrap();
+        let (sim, st) = follow(sim, st, 40.0);
         assert_eq!(sim.mode(), avalanche_simsol::Mode::Deposited);
-        out.push(Snapshot { run: Run::Cs(sim), ..base });
+        out.push(Snapshot { run: Run::Cs(sim, st), ..base });
         for t in [0.0, 2.0] {
             let c = Continuous::new_with(p, o, t, &mut |_| {}).unwrap();
+            let (sim, st) = released(p, o);
+            let (_, st) = follow(sim, st, t);
             out.push(Snapshot {
                 interface: Interface::Fmi3Me,
-                run: Run::Me(c),
+                run: Run::Me(c, st),
                 state: MachineState::EventMode,
                 ..base
             });
         }
         out.push(Snapshot {
             interface: Interface::Fmi2Me,
-            run: Run::Me(Continuous::new_with(gentle, o, 0.0, &mut |_| {}).unwrap()),
+            run: Run::Me(Continuous::new_with(gentle, o, 0.0, &mut |_| {}).unwrap(), released(gentle, o).1),
             ..base
         });
         out
@@ -185,7 +222,7 @@ mod tests {
     #[test]
     fn a_state_with_a_nan_or_an_out_of_range_value_and_a_valid_checksum_is_refused() {
         let m = sample();
-        let Run::Cs(sim) = m.run else { panic!() };
+        let Run::Cs(sim, _) = m.run else { panic!() };
         // A NaN in the simulation's state: bytes patched in place, checksum recomputed.
         let good = to_bytes(&m, &G).unwrap();
         let x = sim.state()[1].to_le_bytes();
@@ -205,6 +242,47 @@ mod tests {
         // A time that is not finite.
         let e = from_bytes(&altered(&Snapshot { time: f64::INFINITY, ..m }), &G).unwrap_err();
         assert!(e.contains("inconsistent"), "{e}");
+        // Too many probes, or more than the settings ask for.
+        let mut m2 = m;
+        m2.settings.set(ParamId::ProbeCount, 5.0);
+        let e = from_bytes(&altered(&m2), &G).unwrap_err();
+        assert!(e.contains("`probe_count`") && e.contains("out of range"), "{e}");
+        m2.settings.set(ParamId::ProbeCount, 1.0);
+        let e = from_bytes(&altered(&m2), &G).unwrap_err();
+        assert!(e.contains("probes and sections are not those of its settings"), "{e}");
+    }
+
+    /// `good` with the 8 bytes `was` (found once) replaced by `now` and the checksum recomputed.
+    fn patched(good: &[u8], was: &[u8], at_offset: usize, now: &[u8]) -> Vec<u8> {
+        let hits: Vec<usize> = good.windows(was.len()).enumerate().filter(|(_, w)| *w == was).map(|(i, _)| i).collect();
+        assert_eq!(hits.len(), 1, "{was:?} once in the payload");
+        let at = hits[0] + at_offset;
+        let mut bad = good.to_vec();
+        bad[at..at + now.len()].copy_from_slice(now);
+        let n = bad.len() - TRAILER;
+        let crc = crc32fast::hash(&bad[..n]);
+        bad[n..].copy_from_slice(&crc.to_le_bytes());
+        bad
+    }
+
+    #[test]
+    fn a_state_with_stations_tampered_under_a_valid_checksum_is_refused_not_a_panic() {
+        let m = sample();
+        let good = to_bytes(&m, &G).unwrap();
+        from_bytes(&good, &G).unwrap();
+        let Run::Cs(sim, _) = m.run else { panic!() };
+        let x1 = (PROBE_1_X_M / sim.params().scales.length_x).to_le_bytes();
+        // A position that is not finite.
+        let bad = patched(&good, &x1, 0, &f64::NAN.to_le_bytes());
+        let e = from_bytes(&bad, &G).unwrap_err();
+        assert!(e.contains("inconsistent") && e.contains("probes and sections"), "{e}");
+        // The count of probes in use (after the four slots' positions, 16 bytes each; probe 1's
+        // x is the third f64) raised to 5, past the slots.
+        let count_at = 64 - 16;
+        assert_eq!(good[good.windows(8).position(|w| w == x1).unwrap() + count_at], 2, "the count, 2, as one byte");
+        let bad = patched(&good, &x1, count_at, &[5]);
+        let e = from_bytes(&bad, &G).unwrap_err();
+        assert!(e.contains("inconsistent") && e.contains("probes and sections"), "{e}");
     }
 
     #[test]

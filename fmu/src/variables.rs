@@ -1,10 +1,14 @@
 //! The table of FMU variables, for every interface and version: one parameter or input per row of
 //! the core's parameter table [`PARAMETERS`] with an FMU role, one output per line of the core's
 //! [`OUTPUTS`], one derivative per continuous state of [`STATES`] and one variable per event
-//! indicator of [`INDICATORS`]. Getters, setters, range checks, value references, both
+//! indicator: the switches' of [`INDICATORS`], then the probes' arrivals' of
+//! [`ARRIVAL_INDICATORS`]. Getters, setters, range checks, value references, both
 //! `modelDescription.xml` and their GUIDs are all derived from [`variables()`].
 
-use avalanche_simsol::continuous::{INDICATORS, STATES};
+use avalanche_simsol::Simulation;
+use avalanche_simsol::continuous::{INDICATORS, IndicatorSpec, STATES};
+use avalanche_simsol::field::Units;
+use avalanche_simsol::field::stations::{ARRIVAL_INDICATORS, PROBES, SECTIONS, Stations};
 use avalanche_simsol::model::params::{PhysicalInputs, xi_from_physical};
 use avalanche_simsol::model::table::{Fmi, Kind as ParamKind, ParamSpec, Range};
 use avalanche_simsol::model::{PARAMETERS, ParamId, ParameterError, Parameters, Tunables};
@@ -153,7 +157,7 @@ pub enum Role {
     Output { output: &'static Output, state: Option<usize> },
     /// The time derivative of the continuous state `STATES[k]`.
     Derivative(usize),
-    /// The event indicator `INDICATORS[k]`.
+    /// The event indicator `k` of [`indicators()`].
     Indicator(usize),
 }
 
@@ -201,6 +205,15 @@ impl Variable {
             _ => None,
         }
     }
+}
+
+/// How many event indicators the FMU has: the switches' and the arrivals'.
+pub const N_INDICATORS: usize = INDICATORS.len() + ARRIVAL_INDICATORS.len();
+
+/// The event indicators, in the order of the FMU's indicator vector: the switches of the
+/// continuous view, then the arrival at each probe slot.
+pub fn indicators() -> impl Iterator<Item = &'static IndicatorSpec> {
+    INDICATORS.iter().chain(&ARRIVAL_INDICATORS)
 }
 
 /// The name of the core output that becomes the FMU's independent variable.
@@ -318,7 +331,7 @@ fn build() -> Vec<Variable> {
             role: Role::Derivative(k),
         });
     }
-    for (k, i) in INDICATORS.iter().enumerate() {
+    for (k, i) in indicators().enumerate() {
         v.push(Variable {
             name: i.name,
             vr: v.len() as u32,
@@ -453,6 +466,24 @@ impl Settings {
         };
         opts.validate()?;
         Ok((params, opts))
+    }
+
+    /// The probes and sections the settings ask for (the first `probe_count` and `section_count`
+    /// slots, in metres from the release centre), followed in `sim` from its state on.
+    pub fn stations(&self, sim: &Simulation) -> Result<Stations, String> {
+        use ParamId::*;
+        for id in [Density, ProbeCount, SectionCount] {
+            id.spec().check(self.get(id)).map_err(|e| core_error(&e))?;
+        }
+        let density = self.get(Density);
+        let units = Units::new(sim.params().scales, density);
+        let slots = |count: ParamId, slots: usize| (0..slots).take(self.get(count) as usize);
+        let probes: Vec<(f64, f64)> = slots(ProbeCount, PROBES)
+            .map(|k| (units.x_of_m(self.get(ProbeX(k as u8))), units.y_of_m(self.get(ProbeY(k as u8)))))
+            .collect();
+        let sections: Vec<f64> =
+            slots(SectionCount, SECTIONS).map(|k| units.x_of_m(self.get(SectionX(k as u8)))).collect();
+        Stations::new(sim, &probes, &sections, density).map_err(|e| format!("the probes and sections: {e}"))
     }
 
     /// The tunables of the inputs, for a run whose fixed parameters are `params`.
