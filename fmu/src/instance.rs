@@ -879,6 +879,48 @@ mod tests {
         assert!(cs.set(Access::Float64, &[vr("g")], &|_| 1.5).unwrap_err().contains("`g` is an output"));
     }
 
+    /// Model Exchange: the arrival indicator of the probe in use is the coverage there (the
+    /// others 1), and an event update at states past the arrival records it at the importer's
+    /// time.
+    #[test]
+    fn model_exchange_watches_each_probe_and_records_its_arrival_at_an_event() {
+        let mut i = instance(Interface::Fmi2Me);
+        assert_eq!(i.set(Access::Int32, &[vr("probe_count")], &|_| 1.0), Ok(Status::Ok));
+        assert_eq!(i.set(Access::Float64, &[vr("probe_0_x_m")], &|_| 300.0), Ok(Status::Ok));
+        assert!(i.set(Access::Int32, &[vr("probe_count")], &|_| 5.0).unwrap_err().contains("out of range"));
+        i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
+        i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode);
+        let n = INDICATORS.len();
+        let mut z = [0.0; N_INDICATORS];
+        i.get_event_indicators(&mut z).unwrap();
+        assert!(z[n] < 0.0 && z[n + 1..].iter().all(|v| *v == 1.0), "{z:?}");
+        assert!(i.get_event_indicators(&mut [0.0; 4]).unwrap_err().contains("has 4 elements, but the FMU has 8"));
+        let reals = |i: &Instance, names: &[&str]| {
+            let mut v = vec![f64::NAN; names.len()];
+            let vrs: Vec<u32> = names.iter().map(|n| vr(n)).collect();
+            i.get(Access::Float64, &vrs, &mut |k, x| v[k] = x).unwrap();
+            v
+        };
+        assert_eq!(reals(&i, &["probe_0_arrival_time"]), [-1.0]);
+        // The importer's states at 20 s, the pile over the probe: the simulation's there.
+        let Run::Me(c, _) = i.model.run else { panic!() };
+        let mut sim = Simulation::new(*c.params(), *c.options()).unwrap();
+        sim.advance_to(20.0 / c.params().scales.time()).unwrap();
+        i.model.state = MachineState::ContinuousTimeMode;
+        i.set_time(20.0).unwrap();
+        let y: Vec<f64> = STATES.iter().map(|s| sim.state()[s.index]).collect();
+        i.set_continuous_states(&y).unwrap();
+        i.get_event_indicators(&mut z).unwrap();
+        assert!(z[n] > 0.0, "{z:?}");
+        assert_eq!(reals(&i, &["probe_0_arrival_time"]), [-1.0], "nothing discrete changes outside Event Mode");
+        i.enter_event_mode().unwrap();
+        i.update_discrete_states().unwrap();
+        let [t] = reals(&i, &["probe_0_arrival_time"])[..] else { panic!() };
+        assert!((t - 20.0).abs() < 1e-12, "{t}");
+        i.get_event_indicators(&mut z).unwrap();
+        assert_eq!(z[n], 1.0, "held once arrived");
+    }
+
     #[test]
     fn a_state_restored_from_another_interface_is_refused() {
         let mut m = initialized(Interface::Fmi2Cs).model;

@@ -1,7 +1,8 @@
 //! The FMU from outside: the shipped descriptions against the table, the dependency tree, and
 //! the FMU's exported functions of both versions against the same simulation advanced directly
-//! in Rust. (The C programs of tests/c are compiled and run by tests/python/test_fmu_c_abi.py
-//! against the shared library of the packaged FMUs.)
+//! in Rust, its probes and sections against the core's stations. (The C programs of tests/c are
+//! compiled and run by tests/python/test_fmu_c_abi.py against the shared library of the packaged
+//! FMUs.)
 
 mod common;
 
@@ -9,7 +10,12 @@ use avalanche_fmu::ffi3::*;
 use avalanche_fmu::fmi2::*;
 use avalanche_fmu::fmi3::{fmi3Instance, fmi3OK};
 use avalanche_fmu::state_machine::Version;
+use avalanche_simsol::field::Units;
+use avalanche_simsol::field::history::{Scan, Timeline, Work};
+use avalanche_simsol::field::stations::Stations;
+use avalanche_simsol::outputs::{Group, Kind, OUTPUTS, Output, Record};
 use avalanche_simsol::scenario::Scenario;
+use avalanche_simsol::simulation::Budget;
 use avalanche_simsol::{Parameters, Simulation};
 use common::{Fmu, fig4, fig4_settings, points, vrs};
 use std::ffi::CString;
@@ -201,4 +207,128 @@ fn readme_lists_every_variable_with_its_value_reference() {
         let row = format!("| {} | `{}` |", v.vr, v.name);
         assert!(readme.contains(&row), "fmu/README.md has no row {row}");
     }
+}
+
+/// The probes of examples/physical_dam.toml and a third one 300 m down-slope, 30 m across; its
+/// section and a second one 200 m down-slope; in metres from the release centre.
+const DAM_PROBES: [(f64, f64); 3] = [(800.0, 0.0), (800.0, 60.0), (300.0, -30.0)];
+const DAM_SECTIONS: [f64; 2] = [800.0, 200.0];
+
+/// An FMI 2.0 Co-Simulation instance of examples/physical_dam.toml (the FMU's default scenario
+/// with its density) following [`DAM_PROBES`] and [`DAM_SECTIONS`], initialized at 0.
+fn dam_fmu(name: &str, density: f64) -> Fmu {
+    let fmu = Fmu::new(name, fmi2CoSimulation);
+    let mut names = vec!["density_kg_per_m3".to_string()];
+    let mut values = vec![density];
+    for (k, (x, y)) in DAM_PROBES.iter().enumerate() {
+        names.extend([format!("probe_{k}_x_m"), format!("probe_{k}_y_m")]);
+        values.extend([*x, *y]);
+    }
+    for (k, x) in DAM_SECTIONS.iter().enumerate() {
+        names.push(format!("section_{k}_x_m"));
+        values.push(*x);
+    }
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    assert_eq!(fmu.set_real(&names, &values), fmi2OK);
+    let counts = [DAM_PROBES.len() as i32, DAM_SECTIONS.len() as i32];
+    assert_eq!(fmu.set_integer(&["probe_count", "section_count"], &counts), fmi2OK);
+    fmu.init(0.0);
+    fmu
+}
+
+/// Every probe and section output, in table order.
+fn station_outputs() -> Vec<&'static Output> {
+    OUTPUTS.iter().filter(|o| matches!(o.group, Group::Probe | Group::Section)).collect()
+}
+
+/// The FMU's values of `outputs` (a Boolean as 0 or 1).
+fn fmu_values(fmu: &Fmu, outputs: &[&Output]) -> Vec<f64> {
+    outputs
+        .iter()
+        .map(|o| match o.kind {
+            Kind::Boolean => fmu.get_boolean(&[o.name])[0] as i32 as f64,
+            _ => fmu.get_real(&[o.name])[0],
+        })
+        .collect()
+}
+
+/// The dam through the FMU, stepped by 0.5 s to 80 s, against the core's `Stations` followed
+/// over a plain simulation to the same points (the same steps): every probe and section output
+/// bit-identical at every point, the slot not in use at its defaults; the arrivals those the
+/// CLI's `probe` locates on the whole run; an FMU state taken before the dam is reached, restored
+/// (and serialized into another instance), replays the arrivals and every value bit-exactly.
+#[test]
+fn probes_and_sections_are_the_cores_stations_and_survive_an_fmu_state() {
+    let s = Scenario::from_file(&repo().join("examples/physical_dam.toml")).unwrap();
+    let (params, opts) = avalanche_fmu::variables::Settings::default().parameters(None).unwrap();
+    assert_eq!((params, opts), (s.params, s.options), "the dam's pile is the FMU's default one");
+    let fmu = dam_fmu("dam", s.density);
+    let units = Units::new(s.params.scales, s.density);
+    let mut sim = Simulation::new(s.params, s.options).unwrap();
+    let probes: Vec<(f64, f64)> = DAM_PROBES.iter().map(|&(x, y)| (units.x_of_m(x), units.y_of_m(y))).collect();
+    let sections: Vec<f64> = DAM_SECTIONS.iter().map(|&x| units.x_of_m(x)).collect();
+    let mut st = Stations::new(&sim, &probes, &sections, s.density).unwrap();
+    let outputs = station_outputs();
+    let ts = s.params.scales.time();
+    let (h, t_end) = (0.5, 80.0);
+    let budget = Budget { max_steps: s.options.max_steps, ..Budget::default() };
+    let mut saved = None;
+    let mut at_saved = Vec::new();
+    for t in points(h, t_end) {
+        assert_eq!(fmu.step(t, h), fmi2OK);
+        let target = ((t + h) / ts).max(sim.t());
+        st.advance(&mut sim, target, &mut |_| {}, &budget).unwrap();
+        let r = Record::of(&sim).with_stations(&st);
+        let core: Vec<f64> = outputs.iter().map(|o| (o.value)(&r).number()).collect();
+        let got = fmu_values(&fmu, &outputs);
+        for ((o, a), b) in outputs.iter().zip(&got).zip(&core) {
+            assert_eq!(a.to_bits(), b.to_bits(), "{} at {} s: FMU {a}, core {b}", o.name, t + h);
+        }
+        let unused = &r.stations.probes[DAM_PROBES.len()];
+        assert_eq!((unused.depth_m, unused.arrived, unused.arrival_s), (0.0, false, -1.0));
+        if saved.is_none() && t + h >= 20.0 {
+            assert!(r.stations.probes[2].arrived && !r.stations.probes[0].arrived, "{:?}", r.stations.probes);
+            saved = Some(fmu.get_state());
+            at_saved = got;
+        }
+    }
+    let end = fmu_values(&fmu, &outputs);
+    let arrival: Vec<f64> = fmu.get_real(&["probe_0_arrival_time", "probe_1_arrival_time", "probe_2_arrival_time"]);
+    assert!(arrival.iter().all(|a| *a > 0.0), "every probe reached: {arrival:?}");
+    let pile = units.volume_m3(std::f64::consts::FRAC_PI_2);
+    for v in fmu.get_real(&["section_0_volume", "section_1_volume"]) {
+        assert!((v - pile).abs() <= 1e-9 * pile, "the whole pile has passed by 80 s: {v} m3 of {pile} m3");
+    }
+    // The CLI's `probe`: the whole run to t_end, scanned at once.
+    let mut whole = Simulation::new(s.params, s.options).unwrap();
+    let tl = Timeline::record(&mut whole, t_end / ts, &Budget::default()).unwrap();
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let mut work = Work::default();
+    for (k, &(x, y)) in probes.iter().enumerate() {
+        let a = units.time_s(scan.crossings(x, y, &mut work).arrival.unwrap());
+        assert!((arrival[k] - a).abs() <= 1e-9, "probe {k}: FMU {} s, whole run {a} s", arrival[k]);
+    }
+    // Restored: the values at the state's time, the arrivals before it; stepped on, the same end.
+    let state = saved.unwrap();
+    let bytes = fmu.serialize(state);
+    fmu.set_state(state);
+    assert_eq!(fmu_values(&fmu, &outputs), at_saved);
+    let t_saved = fmu.get_real(&["time"])[0];
+    for t in points(h, t_end).filter(|t| *t >= t_saved - 1e-9) {
+        assert_eq!(fmu.step(t, h), fmi2OK);
+    }
+    assert_eq!(fmu_values(&fmu, &outputs), end);
+    fmu.free_state(state);
+    // Serialized and read by an instance of the default settings (no probes): the state brings
+    // its settings and stations.
+    let other = Fmu::new("other", fmi2CoSimulation);
+    other.init(0.0);
+    let state = other.deserialize(&bytes);
+    other.set_state(state);
+    assert_eq!(fmu_values(&other, &outputs), at_saved);
+    for t in points(h, t_end).filter(|t| *t >= t_saved - 1e-9) {
+        assert_eq!(other.step(t, h), fmi2OK);
+    }
+    assert_eq!(fmu_values(&other, &outputs), end);
+    other.free_state(state);
 }

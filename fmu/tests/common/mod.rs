@@ -79,6 +79,61 @@ impl Fmu {
         out
     }
 
+    pub fn set_integer(&self, names: &[&str], values: &[i32]) -> fmi2Status {
+        let vrs = vrs(names);
+        // SAFETY: matching lengths.
+        unsafe { fmi2SetInteger(self.0, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn get_boolean(&self, names: &[&str]) -> Vec<bool> {
+        let vrs = vrs(names);
+        let mut out = vec![0; vrs.len()];
+        // SAFETY: matching lengths.
+        assert_eq!(unsafe { fmi2GetBoolean(self.0, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }, fmi2OK);
+        out.into_iter().map(|b| b != fmi2False).collect()
+    }
+
+    /// A copy of the FMU state (fmi2GetFMUstate).
+    pub fn get_state(&self) -> fmi2FMUstate {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: a live instance, a null state pointer to fill.
+        assert_eq!(unsafe { fmi2GetFMUstate(self.0, &mut s) }, fmi2OK);
+        s
+    }
+
+    /// The FMU state `s` as bytes (fmi2SerializeFMUstate).
+    pub fn serialize(&self, s: fmi2FMUstate) -> Vec<u8> {
+        let mut n = 0;
+        // SAFETY: a state of this instance; the buffer holds `n` bytes.
+        unsafe {
+            assert_eq!(fmi2SerializedFMUstateSize(self.0, s, &mut n), fmi2OK);
+            let mut b = vec![0u8; n];
+            assert_eq!(fmi2SerializeFMUstate(self.0, s, b.as_mut_ptr() as *mut fmi2Byte, n), fmi2OK);
+            b
+        }
+    }
+
+    /// A new FMU state read from `bytes` (fmi2DeSerializeFMUstate).
+    pub fn deserialize(&self, bytes: &[u8]) -> fmi2FMUstate {
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        // SAFETY: `bytes` holds its length; a null state pointer to fill.
+        let status = unsafe { fmi2DeSerializeFMUstate(self.0, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut s) };
+        assert_eq!(status, fmi2OK);
+        s
+    }
+
+    /// Restores the FMU state `s` (fmi2SetFMUstate).
+    pub fn set_state(&self, s: fmi2FMUstate) {
+        // SAFETY: a state of this FMU.
+        assert_eq!(unsafe { fmi2SetFMUstate(self.0, s) }, fmi2OK);
+    }
+
+    /// Frees the FMU state `s`.
+    pub fn free_state(&self, mut s: fmi2FMUstate) {
+        // SAFETY: a state of this FMU, freed once.
+        assert_eq!(unsafe { fmi2FreeFMUstate(self.0, &mut s) }, fmi2OK);
+    }
+
     /// Through initialization, starting at `start`.
     pub fn init(&self, start: f64) {
         // SAFETY: a live instance.
