@@ -47,7 +47,10 @@ def test_description_declares_both_interfaces_units_types_and_what_is_unsupporte
     assert names["der(g)"].declaredType.unit == "1/s"
     assert names["max_steps"].type == "Int32" and names["method"].type == "Enumeration"
     assert names["mode"].declaredType.name == "Mode"
-    assert len(md3.eventIndicators) == 4 and len(md3.derivatives) == 6
+    # The switches' four indicators, then one per probe slot for its arrival.
+    switches = ["indicator_x", "indicator_y", "indicator_motion", "indicator_rear"]
+    arrivals = [f"indicator_arrival_{k}" for k in range(4)]
+    assert [u.variable.name for u in md3.eventIndicators] == switches + arrivals and len(md3.derivatives) == 6
     assert {u.name for u in md3.unitDefinitions} == {u.name for u in model_description.unitDefinitions}
 
 
@@ -200,6 +203,7 @@ class Inst3:
         self.f.instantiate(logMessage=lambda env, status, cat, msg: self.messages.append(msg.decode()))
         self.me = me
         self.vr = {v.name: v.valueReference for v in md3.modelVariables}
+        self.n_indicators = len(md3.eventIndicators)
 
     def reach(self, state):
         f = self.f
@@ -230,7 +234,7 @@ class Inst3:
         if call == "getContinuousStateDerivatives":
             return f.fmi3GetContinuousStateDerivatives(c, x6, 6)
         if call == "getEventIndicators":
-            return f.fmi3GetEventIndicators(c, (ctypes.c_double * 4)(), 4)
+            return f.fmi3GetEventIndicators(c, (ctypes.c_double * self.n_indicators)(), self.n_indicators)
         if call == "getFloat64":
             return f.getFloat64([self.vr["x_c"]])
         if call == "setFloat64":

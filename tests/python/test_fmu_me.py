@@ -220,6 +220,7 @@ class Me:
         self.name = f"me{Me.count}"
         _MESSAGES[self.name] = []
         self.vars = {v.name: v.valueReference for v in md.modelVariables}
+        self.n_indicators = md.numberOfEventIndicators
         self.m = FMU2Model(guid=md.guid, unzipDirectory=unzipdir, modelIdentifier=md.modelExchange.modelIdentifier, instanceName=self.name)
         self.m.instantiate(callbacks=_CALLBACKS)
 
@@ -260,7 +261,7 @@ class Me:
         if call == "getDerivatives":
             return m.fmi2GetDerivatives(c, x, 6)
         if call == "getEventIndicators":
-            return m.fmi2GetEventIndicators(c, (ctypes.c_double * 4)(), 4)
+            return m.fmi2GetEventIndicators(c, (ctypes.c_double * self.n_indicators)(), self.n_indicators)
         if call == "getContinuousStates":
             return m.fmi2GetContinuousStates(c, x, 6)
         if call == "getNominalsOfContinuousStates":
@@ -312,9 +313,10 @@ def test_the_start_from_rest_is_a_time_event_with_finite_derivatives_at_time_zer
     d = (ctypes.c_double * 6)()
     m.fmi2GetDerivatives(c, d, 6)
     assert all(math.isfinite(v) for v in d) and d[1] > 0  # u_c' = (A - C)/T, no 0/0
-    z = (ctypes.c_double * 4)()
-    m.fmi2GetEventIndicators(c, z, 4)
-    assert list(z) == [1.0, 1.0, 1.0, 1.0]
+    n = model_description.numberOfEventIndicators
+    z = (ctypes.c_double * n)()
+    m.fmi2GetEventIndicators(c, z, n)
+    assert list(z) == [1.0] * n  # the switches idle on the series, no probe in use
     # An importer that lands at the hand-over with wrong states is put right there.
     m.setTime(info[5])
     m.fmi2SetContinuousStates(c, (ctypes.c_double * 6)(*[9.0] * 6), 6)

@@ -93,7 +93,8 @@ def test_simulate_fmu_matches_the_native_run(fmu_path, model_description, cli, t
     assert abs(res["time"][-1] - t_end) < 1e-9
     vars_ = {v.name: v for v in model_description.modelVariables}
     reals = output_names(model_description)
-    physical = [n for n in reals if vars_[n].unit is not None]
+    # The run's CSV has no probes or sections (test_fmu_stations.py compares them with `probe`).
+    physical = [n for n in reals if vars_[n].unit is not None and not n.startswith(("probe_", "section_"))]
     compared = 0
     for row in rows:
         t = float(row["time_s"])

@@ -48,7 +48,8 @@ def test_capabilities_and_structure(model_description):
     me = md.modelExchange
     assert me.modelIdentifier == cs.modelIdentifier and not me.needsCompletedIntegratorStep
     assert me.canGetAndSetFMUstate and me.canSerializeFMUstate
-    assert md.numberOfContinuousStates == 6 and md.numberOfEventIndicators == 4
+    # The switches' four event indicators and one per probe slot for its arrival.
+    assert md.numberOfContinuousStates == 6 and md.numberOfEventIndicators == 8
     names = {v.name: v for v in md.modelVariables}
     outputs = [v for v in md.modelVariables if v.causality == "output"]
     derivatives = [names[f"der({s})"] for s in STATES]
@@ -59,12 +60,20 @@ def test_capabilities_and_structure(model_description):
     deps = {u.variable.name: [d.name for d in u.dependencies] for u in md.outputs}
     # Outputs depend on the states they are computed from (no input acts at the same instant).
     assert deps["front"] == ["x_c_dimless", "g"] and deps["mode"] == [] and deps["g"] == []
+    # A probe's depth on the footprint's position and semi-axes, its speed on every state; the
+    # volume passed through a section on the down-slope position and semi-axis; arrivals are
+    # discrete (located at events).
+    assert deps["probe_0_depth"] == ["x_c_dimless", "g", "f"] and deps["probe_3_v"] == ["f", "f_dot"]
+    assert deps["probe_2_speed"] == [s for s in STATES] and deps["probe_1_arrival_time"] == []
+    assert deps["section_0_volume"] == ["x_c_dimless", "g"] and deps["section_1_flux"] == STATES[:4]
     ders = {u.variable.name: [d.name for d in u.dependencies] for u in md.derivatives}
     assert ders["der(x_c_dimless)"] == ["u_c_dimless"]
     assert ders["der(f_dot)"] == ["slope", "bed_friction_front", "bed_friction_rear", "voellmy_xi", "u_c_dimless", "g", "f", "f_dot"]
     assert {c.name for c in md.logCategories} == {"logStatusError", "logStatusWarning", "logEvents", "logValidity"}
     units = {u.name for u in md.unitDefinitions}
-    assert units == {"m", "s", "m/s", "m/s2", "m2", "rad", "1/s"}
+    assert units == {"m", "s", "m/s", "m/s2", "m2", "rad", "1/s", "kg/m3", "Pa", "m3/s", "m3"}
+    pa = next(u for u in md.unitDefinitions if u.name == "Pa").baseUnit
+    assert (pa.kg, pa.m, pa.s) == (1, -1, -2)
     assert [d.name for u in md.unitDefinitions for d in u.displayUnits] == ["deg"]
     assert names["time"].causality == "independent"
     assert names["mode"].declaredType.name == "Mode" and names["method"].declaredType.name == "Method"
