@@ -4,7 +4,8 @@
 //! - [`fmi2`], [`fmi3`]: the standards' C types, written out;
 //! - [`state_machine`]: which call is legal in which state, per interface and version (one table);
 //! - [`variables`]: the variable table (parameters and inputs from the core's parameter table,
-//!   outputs from its output table, derivatives and event indicators from its continuous view);
+//!   outputs from its output table, derivatives and event indicators from its continuous view
+//!   and its stations);
 //! - [`units`]: unit names and their base-unit exponents;
 //! - [`instance`]: the one instance core in safe Rust;
 //! - [`abi`]: what both versions' exports share (`catch_unwind`, the instantiation, the typed get
