@@ -12,8 +12,8 @@ pub type Exponents = [i32; 4];
 const NAMED: &[(&str, Exponents)] = &[("Pa", [1, -1, -2, 0])];
 
 /// The exponents of a unit written `a b2/c d3` style (`1` for none): factors separated by `*`,
-/// one `/` at most, each factor a base unit with an optional integer power, or a named unit of
-/// [`NAMED`] alone.
+/// one `/` at most, each factor a base unit with an optional integer power; or a named unit
+/// (`Pa`) alone.
 pub fn parse(unit: &str) -> Result<Exponents, String> {
     if let Some((_, e)) = NAMED.iter().find(|(n, _)| *n == unit) {
         return Ok(*e);
