@@ -38,7 +38,7 @@ impl Explicit for Dop853 {
 /// An explicit step with h·ρ above this fraction of the stability limit is stability-limited …
 pub const STIFF_FRACTION: f64 = 0.6;
 /// … and this many of them in a row switch to RODAS4.
-pub const STIFF_STEPS: u32 = 6;
+pub const STIFF_STEPS: u32 = 15;
 /// RODAS4 hands back when its proposed step has h·ρ below this fraction of the limit …
 pub const NONSTIFF_FRACTION: f64 = 0.3;
 /// … for this many accepted steps in a row.
