@@ -1,5 +1,5 @@
 //! The stability map: the largest fixed rk4 step that stays stable and accurate as Ξ goes from
-//! 1e3 to 1e-7, against the steps the adaptive methods take (dopri5 is stability-limited, rodas4
+//! 1e3 to 1e-6 (the smallest Ξ the parameter table accepts), against the steps the adaptive methods take (dopri5 is stability-limited, rodas4
 //! is not); the behaviour approaching a stop; and a plain integrator on the chattering switch.
 
 use crate::ours;
@@ -12,7 +12,7 @@ use avalanche_simsol::{Method, Tolerances};
 use serde::Serialize;
 
 /// Ξ values of the map.
-pub const XIS: [f64; 11] = [1e3, 1e2, 1e1, 1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7];
+pub const XIS: [f64; 10] = [1e3, 1e2, 1e1, 1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6];
 
 /// The map's scenario family: the strong-drag case with Ξ varied.
 pub fn family(xi: f64) -> StudyScenario {
@@ -195,5 +195,17 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
         steps_after_switch: after,
         h_last: integ.t() - integ.t_prev(),
         outcome,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_member_of_the_family_is_a_valid_scenario() {
+        for xi in XIS {
+            let _ = family(xi);
+        }
     }
 }
