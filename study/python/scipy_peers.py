@@ -162,11 +162,7 @@ def solve(sc, method, rtol, atol, stop_at_outputs=False, max_events=2000):
             if sol.status == 0:
                 t, y = t_target, sol.y[:, -1].copy()
                 continue
-            hit = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
-            t_ev, i_ev = min(hit)
-            tag = evs[i_ev].tag
-            y = sol.y_events[i_ev][0].copy()
-            t = t_ev
+            t, tag, y = oracle.first_event(sol, evs)
             if len(events) > max_events:
                 raise Budget(f"more than {max_events} events (chattering)")
             if tag == "deposit":

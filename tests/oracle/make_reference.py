@@ -209,6 +209,14 @@ def make_event(fun, direction, tag):
     return ev
 
 
+def first_event(sol, evs):
+    """The earliest terminal event of a solve_ivp result stopped by one: its time, its tag and a
+    copy of the state there."""
+    hit = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
+    t_ev, i_ev = min(hit)
+    return t_ev, evs[i_ev].tag, sol.y_events[i_ev][0].copy()
+
+
 def apply_switch(m, tag, y, xmode, ymode):
     """The rule of MODEL.md section 6 at a located x or y switch `tag`: sets the rate to 0 in `y`
     when it reached 0, and returns the new (xmode, ymode) and the accelerations (a, p) with
@@ -312,12 +320,7 @@ def run_spreading(sc: Scenario, method="DOP853", t_s=None, max_events=2000):
             if sol.status == 0:
                 t, y = t_target, sol.y[:, -1].copy()
                 break
-            # a terminal event: find which
-            hit = [(te[0], i) for i, te in enumerate(sol.t_events) if len(te)]
-            t_ev, i_ev = min(hit)
-            tag = evs[i_ev].tag
-            y = sol.y_events[i_ev][0].copy()
-            t = t_ev
+            t, tag, y = first_event(sol, evs)
             if len(events) > max_events:
                 raise RuntimeError(f"{sc.name}: too many events (chattering?)")
             if tag == "deposit":
