@@ -71,12 +71,14 @@ def peer_of(port, listen):
     return ["--mode", "peer", "--connect", endpoint(port), "--listen", endpoint(listen), "--no-multicast"]
 
 
-def scenario(tmp_path, t_end, output_dt, name="py_stream"):
-    """Fig. 4's avalanche (dimensionless), with the given end time and output step."""
+def scenario(tmp_path, t_end, output_dt, name="py_stream", extra=""):
+    """Fig. 4's avalanche (dimensionless), with the given end time and output step; `extra` is
+    appended to the file (probe and section tables)."""
     p = tmp_path / f"{name}.toml"
     p.write_text(
         "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = 40.0\nphi_deg = 35.0\n"
         f"delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = {t_end}\noutput_dt = {output_dt}\n"
+        + extra
     )
     return p
 

@@ -17,7 +17,11 @@ from node_support import (  # noqa: F401
 ENVELOPE = ["schema_version", "scenario", "seq"]
 MODES = ["rest", "extend", "contract", "stick", "deposited"]
 JSON_TYPES = {"real": "number", "integer": "integer", "boolean": "boolean"}
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
+
+
+# One probe ahead of the release on the centre line and one section through it.
+STATIONS = '[[probe]]\nname = "gauge"\nx = 3.0\ny = 0.0\n[[section]]\nname = "line"\nx = 3.0\n'
 
 
 def query_one(session, key):
@@ -69,7 +73,7 @@ def run(request, node_bin, tmp_path):
             sub_session = stack.enter_context(session("client", connect=port))
             link = client_of(port)
         subscription = Subscription(sub_session, "pytest/node/**")
-        path = scenario(tmp_path, 10.0, 0.005)
+        path = scenario(tmp_path, 10.0, 0.005, extra=STATIONS)
         node = Node(node_bin, [path, *link, "--prefix", "pytest/node", "--id", "py", "--wait-subscriber", "--hold"])
         with node:
             yield sub_session, subscription, node
@@ -97,6 +101,20 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
         assert list(m) == ENVELOPE + names
         validator.validate(m)
         assert m["scenario"] == "py"
+
+    # The scenario's probe and section are in every state, and no other slot.
+    assert [p["name"] for p in sc["probes"]] == ["gauge"] and [c["name"] for c in sc["sections"]] == ["line"]
+    assert sc["density_kg_per_m3"] == 200.0
+    assert "probe_0_depth" in names and "section_0_flux" in names
+    assert not any(n.startswith(("probe_1_", "section_1_")) for n in names)
+    # The margin reaches the gauge once, at a time located between output times: not arrived
+    # before it, arrived from then on with that same time.
+    arrival = [m["probe_0_arrival_time"] for m in states if m["probe_0_arrived"]]
+    assert arrival and len(set(arrival)) == 1
+    for m in states:
+        assert m["probe_0_arrived"] == (m["time"] >= arrival[0])
+        assert (m["probe_0_depth"] > 0) <= m["probe_0_arrived"]
+    assert states[-1]["section_0_volume"] > 0
 
     # The values hang together: geometry and the time scale.
     ts = sc["time_scale_s"]
