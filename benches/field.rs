@@ -21,7 +21,7 @@ use avalanche_simsol::field::Units;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
-use avalanche_simsol::outputs::{self, OUTPUTS, Record, Value};
+use avalanche_simsol::outputs::{self, Record, Value};
 use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Budget, Simulation};
@@ -73,7 +73,7 @@ fn solve(s: &Scenario) -> Timeline {
 
 /// What `avalanche-simsol run` does: the run and its physical CSV, into memory.
 fn run_csv(s: &Scenario) -> usize {
-    let cols: Vec<_> = OUTPUTS.iter().filter(|o| o.group != outputs::Group::Dimensionless).collect();
+    let cols: Vec<_> = outputs::csv_columns(false).into_iter().map(|(_, o)| o).collect();
     let mut out = String::new();
     runner::run(
         s,
