@@ -1,7 +1,8 @@
 """The probes and sections of both FMUs, set from the probes of examples/physical_dam.toml: their
 Co-Simulation outputs against the CLI's `probe` of the scenario (its CSVs at the output times,
 its located arrivals, the volume passed), FMI 3.0 against FMI 2.0; Model Exchange with CVode
-against Co-Simulation (the arrivals its event indicators locate, the volume passed at the end)."""
+against Co-Simulation (the arrivals its event indicators locate, the volume passed at the end); a
+later startTime keeps the arrivals located before it."""
 
 import csv
 import json
@@ -137,3 +138,24 @@ def test_model_exchange_locates_the_arrivals_of_co_simulation(fmu_path, fmu3_pat
         worst = max(worst, max(abs(float(a[k][n]) - float(b[k][n])) for k in a) / scale)
     assert worst < 1e-6, f"{worst:.3e}"
     print(f"FMI {version} ME against CS, largest scaled difference: {worst:.3e}")
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+@pytest.mark.parametrize("kind", ["CoSimulation", "ModelExchange"])
+def test_a_later_start_time_keeps_the_arrivals_located_before_it(fmu_path, fmu3_path, cs2, version, kind):
+    # The run starts at the release whatever startTime says: at 36 s probe 0 (35.72 s) has arrived
+    # and probe 1 (36.31 s) has not; both arrivals are those of the run started at 0.
+    start = 36.0
+    arrivals = [float(cs2[f"probe_{p}_arrival_time"][-1]) for p in range(len(PROBES))]
+    assert arrivals[0] < start < arrivals[1]
+    path = fmu_path if version == "2.0" else fmu3_path
+    extra = {"solver": "CVode", "relative_tolerance": 1e-10} if kind == "ModelExchange" else {"relative_tolerance": 1e-8}
+    res = simulate(path, kind, start_time=start, **extra)
+    assert res["time"][0] == start
+    assert bool(res["probe_0_arrived"][0]) and res["probe_0_arrival_time"][0] == pytest.approx(arrivals[0], abs=1e-9)
+    assert not res["probe_1_arrived"][0] and res["probe_1_arrival_time"][0] == -1.0
+    for p, a in enumerate(arrivals):
+        got = float(res[f"probe_{p}_arrival_time"][-1])
+        assert abs(got - a) <= (1e-9 if kind == "CoSimulation" else 1e-6), f"probe {p}: {got} s against {a} s"
+    total = float(cs2["section_0_volume"][-1])
+    assert float(res["section_0_volume"][-1]) == pytest.approx(total, rel=1e-9)
