@@ -158,6 +158,17 @@ def make_fmu(model_description, unzipdir):
             pass
 
 
+def on_grid(result, step):
+    """The rows of a simulate_fmu result at the output grid k*step, by k (after an event at a grid
+    time, the later row)."""
+    rows = {}
+    for row in result:
+        k = round(row["time"] / step)
+        if abs(row["time"] - k * step) < 1e-9:
+            rows[k] = row
+    return rows
+
+
 def output_names(md, types=("Real",)):
     return [v.name for v in md.modelVariables if v.causality == "output" and v.type in types]
 

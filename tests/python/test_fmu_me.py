@@ -14,7 +14,7 @@ from fmpy import simulate_fmu
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import FMU2Model, fmi2EventInfo
 
-from conftest import _CALLBACKS, _MESSAGES, FIG4, Fmu, output_names, reach_state
+from conftest import _CALLBACKS, _MESSAGES, FIG4, Fmu, on_grid, output_names, reach_state
 
 ERROR = 3
 LOWERED = np.array(
@@ -104,16 +104,6 @@ def output_names_of(fmu_path):
     return _NAMES[fmu_path]
 
 
-def on_grid(result, step=0.5):
-    """The rows at the output grid (after an event at a grid time, the later row)."""
-    rows = {}
-    for row in result:
-        k = round(row["time"] / step)
-        if abs(row["time"] - k * step) < 1e-9:
-            rows[k] = row
-    return rows
-
-
 def modes(result):
     seq = []
     for m in result["mode"]:
@@ -123,7 +113,7 @@ def modes(result):
 
 
 def compare(cs, me, tolerance, names=None):
-    a, b = on_grid(cs), on_grid(me)
+    a, b = on_grid(cs, 0.5), on_grid(me, 0.5)
     assert sorted(a) == sorted(b)
     worst = (0.0, "")
     for name in names or cs.dtype.names[1:]:

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from fmpy import simulate_fmu
 
-from conftest import ROOT
+from conftest import ROOT, on_grid
 
 DAM = ROOT / "examples" / "physical_dam.toml"
 SCENARIO = tomllib.loads(DAM.read_text())
@@ -56,16 +56,6 @@ def simulate(path, kind="CoSimulation", **kw):
     )
 
 
-def on_grid(result):
-    """The rows at the output grid by grid index (after an event at a grid time, the later row)."""
-    rows = {}
-    for row in result:
-        k = round(row["time"] / DT)
-        if abs(row["time"] - k * DT) < 1e-9:
-            rows[k] = row
-    return rows
-
-
 @pytest.fixture(scope="module")
 def cs2(fmu_path):
     return simulate(fmu_path, relative_tolerance=1e-8)
@@ -78,7 +68,7 @@ def test_co_simulation_probes_and_sections_are_the_clis(fmu_path, fmu3_path, nat
     if version == "3.0":
         for n in OUTPUTS:
             assert np.array_equal(res[n], cs2[n]), f"FMI 3.0 {n} differs from FMI 2.0"
-    grid = on_grid(res)
+    grid = on_grid(res, DT)
     assert sorted(grid) == sorted({k for k, _ in probes}) == list(range(round(T_END / DT) + 1))
     worst = defaultdict(float)
     for (k, p), row in probes.items():
@@ -128,7 +118,7 @@ def test_model_exchange_locates_the_arrivals_of_co_simulation(fmu_path, fmu3_pat
         assert crossed["volume_total"] == pytest.approx(total, rel=1e-12), "the whole pile passes"
         assert me[f"section_{s}_volume"][-1] == pytest.approx(total, rel=1e-9)
     # Away from the margin's passage the values follow Co-Simulation to the CVode tolerance.
-    a, b = on_grid(cs2), on_grid(me)
+    a, b = on_grid(cs2, DT), on_grid(me, DT)
     assert sorted(a) == sorted(b)
     worst = 0.0
     for n in OUTPUTS:
