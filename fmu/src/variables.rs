@@ -402,8 +402,16 @@ impl Default for Settings {
 }
 
 impl Settings {
+    /// Where `id`'s value is held: its position among the rows with an FMU role, found by binary
+    /// search in those rows sorted by id (every getter and each step's inputs go through here).
     fn position(id: ParamId) -> Option<usize> {
-        fmi_rows().position(|s| s.id == id)
+        static SORTED: OnceLock<Vec<(ParamId, usize)>> = OnceLock::new();
+        let sorted = SORTED.get_or_init(|| {
+            let mut v: Vec<_> = fmi_rows().enumerate().map(|(k, s)| (s.id, k)).collect();
+            v.sort_unstable();
+            v
+        });
+        sorted.binary_search_by(|(i, _)| i.cmp(&id)).ok().map(|j| sorted[j].1)
     }
 
     /// The value of a parameter or input (NaN for a row that is not an FMU variable).
