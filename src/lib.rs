@@ -1,16 +1,15 @@
 //! avalanche-simsol: the similarity solution for a finite granular mass (a snow or rock
 //! avalanche) sliding down an inclined plane with Coulomb and Voellmy bed friction.
 //!
-//! The physics ([`model`]) and the integrators ([`solver`]) are plain Rust; [`simulation`]
-//! drives them through the mode switches; [`outputs`] is the one table of outputs that the CSV,
+//! The physics ([`model`]), the integrators ([`solver`]), the [`simulation`] that drives them
+//! through the mode switches, its [`trajectory`] and the [`continuous`]-time view live in the crate
+//! `avalanche-core` (which depends on nalgebra and serde only) and are re-exported here under the
+//! same paths. Above them: [`outputs`] is the one table of outputs that the CSV,
 //! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files; [`field`] is
 //! the flow field (depth and velocity anywhere, probes, sections, rasters, peak maps) and
-//! [`raster`] its ESRI ASCII grid files; [`continuous`] is the continuous-time view for an
-//! importer whose own integrator advances the states (the FMU's Model Exchange).
+//! [`raster`] its ESRI ASCII grid files.
 
-pub mod continuous;
 pub mod field;
-pub mod model;
 pub mod outputs;
 #[cfg(feature = "plot")]
 pub mod plot;
@@ -19,10 +18,6 @@ pub mod plot_field;
 pub mod raster;
 pub mod runner;
 pub mod scenario;
-pub mod simulation;
-pub mod solver;
-pub mod trajectory;
 
-pub use model::{Parameters, Tunables};
-pub use simulation::{Mode, Model, Options, Simulation};
-pub use solver::{Method, Tolerances};
+pub use avalanche_core::{Method, Mode, Model, Options, Parameters, Simulation, Tolerances, Tunables};
+pub use avalanche_core::{continuous, model, simulation, solver, trajectory};

@@ -1,6 +1,7 @@
 //! THE table of outputs. The CSV header, the FMU's variables, `modelDescription.xml` and the
 //! Zenoh payload are all built from [`OUTPUTS`]: adding an output is one line here.
 
+use crate::continuous::Continuous;
 use crate::field::stations::{StationValues, Stations};
 use crate::model::{F, FD, G, GD, Scales, State, UC, XC};
 use crate::simulation::{Mode, Simulation};
@@ -33,6 +34,20 @@ impl Record {
             valid: sim.validity().valid(),
             events: sim.event_counts().total(),
             scales: sim.params().scales,
+            stations: StationValues::default(),
+        }
+    }
+
+    /// The record of the continuous-time view `c` now.
+    pub fn of_continuous(c: &Continuous) -> Self {
+        Record {
+            t: c.t(),
+            y: *c.state(),
+            mode: c.mode(),
+            mode_y: c.mode_y(),
+            valid: c.validity().valid(),
+            events: c.event_counts().total(),
+            scales: c.params().scales,
             stations: StationValues::default(),
         }
     }
@@ -364,6 +379,19 @@ mod tests {
                     | (Value::Mode(_), Kind::Mode)
             );
             assert!(ok, "{}", o.name);
+        }
+    }
+
+    #[test]
+    fn every_continuous_state_is_the_output_the_table_names() {
+        let p = crate::model::Parameters::from_dimensionless(&crate::model::DimensionlessInputs::FIG4).unwrap();
+        let mut sim = Simulation::new(p, crate::simulation::Options::default()).unwrap();
+        sim.advance_to(2.0).unwrap();
+        let c = Continuous::from_simulation(&sim);
+        let r = Record::of_continuous(&c);
+        for s in crate::continuous::STATES {
+            let o = output(s.output).unwrap_or_else(|| panic!("no output {}", s.output));
+            assert_eq!((o.value)(&r).number(), c.state()[s.index], "{}", s.output);
         }
     }
 }

@@ -23,14 +23,13 @@
 
 use crate::model::switching::{self, After, Switch};
 use crate::model::{Coefficients, Deformation, F, FD, G, GD, Parameters, Series, State, Tunables, UC, XC, rhs};
-use crate::outputs::Record;
 use crate::simulation::{
     Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
 };
 use serde::{Deserialize, Serialize};
 
-/// One continuous state: its position in [`State`] and the output of [`crate::outputs::OUTPUTS`]
-/// that shows it.
+/// One continuous state: its position in [`State`] and the output of the output table
+/// (`avalanche_simsol::outputs::OUTPUTS`) that shows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateSpec {
     pub index: usize,
@@ -234,20 +233,6 @@ impl Continuous {
     /// The cross-slope mode while moving.
     pub fn mode_y(&self) -> Mode {
         Mode::of(self.motion, self.deform, Model::Spreading).1
-    }
-
-    /// The outputs' record now.
-    pub fn record(&self) -> Record {
-        Record {
-            t: self.t,
-            y: self.y,
-            mode: self.mode(),
-            mode_y: self.mode_y(),
-            valid: self.validity.valid(),
-            events: self.counts.total(),
-            scales: self.params.scales,
-            stations: Default::default(),
-        }
     }
 
     /// The time derivatives of the states (dimensionless).
@@ -495,7 +480,6 @@ mod tests {
     use super::*;
     use crate::model::Axis;
     use crate::model::params::PhysicalInputs;
-    use crate::outputs::output;
 
     fn fig4() -> Parameters {
         Parameters::from_physical(&PhysicalInputs {
@@ -559,18 +543,6 @@ mod tests {
             }
         }
         modes
-    }
-
-    #[test]
-    fn every_state_is_the_output_the_table_names() {
-        let mut sim = Simulation::new(fig4(), Options::default()).unwrap();
-        sim.advance_to(2.0).unwrap();
-        let c = Continuous::from_simulation(&sim);
-        let r = c.record();
-        for s in STATES {
-            let o = output(s.output).unwrap_or_else(|| panic!("no output {}", s.output));
-            assert_eq!((o.value)(&r).number(), c.state()[s.index], "{}", s.output);
-        }
     }
 
     #[test]

@@ -96,15 +96,16 @@ impl Trajectory {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scenario::Scenario;
+    use crate::model::{DimensionlessInputs, Parameters};
+    use crate::simulation::Options;
+    use crate::solver::Method;
 
+    /// The paper's Fig. 4 pile on a slope of `zeta` degrees, run to t = 10 with `method`.
     fn sim(method: &str, zeta: f64) -> (Simulation, f64) {
-        let text = format!(
-            "[dimensionless]\neps_x = 0.5\neps_xy = 1.0\nxi = 10.0\nzeta_deg = {zeta}\nphi_deg = 35.0\n\
-             delta_front_deg = 35.0\ndelta_rear_deg = 25.0\n[run]\nt_end = 10.0\noutput_dt = 0.1\nmethod = \"{method}\"\n"
-        );
-        let s = Scenario::from_toml(&text, "t").unwrap();
-        (Simulation::new(s.params, s.options).unwrap(), s.t_end)
+        let p =
+            Parameters::from_dimensionless(&DimensionlessInputs::FIG4.with_degrees(zeta, 35.0, 35.0, 25.0)).unwrap();
+        let method = Method::ALL.into_iter().find(|m| m.name() == method).unwrap();
+        (Simulation::new(p, Options { method, ..Options::default() }).unwrap(), 10.0)
     }
 
     #[test]

@@ -25,7 +25,7 @@ fn main() {
     let cont = Continuous::new_with(params, opts, 2.0 / ts, &mut |_| {}).expect("valid");
     let y = *cont.state();
     let coef = Coefficients::new(&params);
-    let m = cont.record().mode;
+    let m = cont.mode();
     assert_eq!(m, avalanche_simsol::Mode::Extend);
     let deform = avalanche_simsol::model::Deformation {
         x: avalanche_simsol::model::Axis::Extend,

@@ -224,7 +224,7 @@ impl ViewRef<'_> {
     fn record(self) -> Record {
         match self {
             ViewRef::Cs(sim, st) => Record::of(sim).with_stations(st),
-            ViewRef::Me(c, st) => c.record().with_stations(st),
+            ViewRef::Me(c, st) => Record::of_continuous(c).with_stations(st),
         }
     }
     fn derivatives(self) -> avalanche_simsol::model::State {

@@ -18,10 +18,7 @@ use crate::simulation::{Budget, Event, SimError, Simulation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-/// Probe slots: the FMU's parameters and outputs and the node's payload have this many.
-pub const PROBES: usize = 4;
-/// Section slots.
-pub const SECTIONS: usize = 2;
+pub use crate::model::table::{PROBES, SECTIONS};
 
 /// The arrival indicator of probe slot `$k`.
 macro_rules! arrival {

@@ -44,7 +44,7 @@ pub enum ParamId {
     HMax,
     /// Flow density of the dynamic pressure.
     Density,
-    /// How many probe slots ([`crate::field::stations::PROBES`]) the FMU follows.
+    /// How many probe slots ([`PROBES`]) the FMU follows.
     ProbeCount,
     /// A probe's position from the release centre, down-slope and across (slot `k`).
     ProbeX(u8),
@@ -169,6 +169,11 @@ const fn phys(section: &'static str, key: &'static str) -> Key {
 const fn dimless(section: &'static str, key: &'static str) -> Key {
     Key { form: Form::Dimensionless, section, key }
 }
+
+/// Probe slots: the FMU's parameters and outputs and the node's payload have this many.
+pub const PROBES: usize = 4;
+/// Section slots.
+pub const SECTIONS: usize = 2;
 
 /// Farthest a probe or section may lie from the release centre [m].
 const STATION_REACH_M: f64 = 1e7;
@@ -501,7 +506,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         id: ParamId::ProbeCount,
         name: "probe_count",
         keys: &[],
-        kind: Kind::Count { range: Range { min: 0.0, max: crate::field::stations::PROBES as f64 } },
+        kind: Kind::Count { range: Range { min: 0.0, max: PROBES as f64 } },
         default: Some(0.0),
         description: "how many of the probe slots are in use (probes 0 .. probe_count - 1)",
         fmi: Fmi::Parameter,
@@ -519,7 +524,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         id: ParamId::SectionCount,
         name: "section_count",
         keys: &[],
-        kind: Kind::Count { range: Range { min: 0.0, max: crate::field::stations::SECTIONS as f64 } },
+        kind: Kind::Count { range: Range { min: 0.0, max: SECTIONS as f64 } },
         default: Some(0.0),
         description: "how many of the section slots are in use (sections 0 .. section_count - 1)",
         fmi: Fmi::Parameter,
