@@ -19,5 +19,5 @@ pub mod raster;
 pub mod runner;
 pub mod scenario;
 
-pub use avalanche_core::{Method, Mode, Model, Options, Parameters, Simulation, Tolerances, Tunables};
+pub use avalanche_core::{Method, Mode, Model, Options, Parameters, Simulation, Tolerances, Tunables, panic_message};
 pub use avalanche_core::{continuous, model, simulation, solver, trajectory};

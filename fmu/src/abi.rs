@@ -11,7 +11,6 @@ use crate::log::{Callback, Category, Flags, Logger};
 use crate::model_description::{token, token_bytes};
 use crate::serialize;
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use std::any::Any;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
@@ -27,23 +26,13 @@ const STATE_MAGIC: u64 = 0x4156_5349_4d53_5431; // "AVSIMST1"
 /// Why the FMU refuses fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives.
 pub const NO_OUTPUT_DERIVATIVES: &str = "this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)";
 
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
 /// Runs `f`; a panic becomes the fatal status, logged, and the instance `c` (if any) goes to
 /// `fatal`.
 pub fn guard(c: *mut c_void, call: Call, f: impl FnOnce() -> fmi2Status) -> fmi2Status {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(s) => s,
         Err(p) => {
-            let text = panic_text(p.as_ref());
+            let text = avalanche_simsol::panic_message(p.as_ref());
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 // SAFETY: `c` is null or an instance from the instantiation (the standard's
                 // contract); the closure that panicked no longer borrows it.

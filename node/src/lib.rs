@@ -35,11 +35,7 @@ pub fn say_line(args: std::fmt::Arguments) {
 /// process): the panic is reported on stderr with `what` and swallowed.
 pub fn no_unwind(what: &str, f: impl FnOnce()) {
     if let Err(p) = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
-        let msg = p
-            .downcast_ref::<&str>()
-            .map(|s| s.to_string())
-            .or_else(|| p.downcast_ref::<String>().cloned())
-            .unwrap_or_else(|| "unknown panic".into());
+        let msg = avalanche_simsol::panic_message(p.as_ref());
         say!("internal error in {what} (ignored): {msg}");
     }
 }

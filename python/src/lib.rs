@@ -36,11 +36,7 @@ pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 
 /// The text of a caught panic, for an [`InternalError`] or a batch member's status.
 pub(crate) fn internal_message(payload: &(dyn Any + Send)) -> String {
-    let what = payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| "a panic without a message".into());
+    let what = avalanche_simsol::panic_message(payload);
     format!("internal error in avalanche_simsol (a bug: please report it with the inputs that caused it): {what}")
 }
 
