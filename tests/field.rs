@@ -441,3 +441,125 @@ fn a_deposit_keeps_its_cells_covered_and_their_peak_is_reached_once() {
     let truth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(y[XC], 0.0).max(0.0));
     assert!((peak.value - truth).abs() < 1e-9 * truth, "{} vs {truth}", peak.value);
 }
+
+/// A seeded stream of uniform numbers in [0, 1) (SplitMix64), for sweeps.
+fn uniforms(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    }
+}
+
+#[test]
+fn the_peak_depth_just_after_a_start_from_rest_is_the_dense_maximum() {
+    // Points inside the release thicken while the pile starts and then thin: their peak lies in
+    // the first samples, where the start from rest makes every rate 0. The issue's two points,
+    // then a seeded sweep over the release with weight at its margin.
+    let s = example("physical_dam.toml");
+    let (_, tl) = record(&s);
+    let units = Units::new(s.params.scales, 300.0);
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let mut work = Work::default();
+    let mut points = vec![(units.x_of_m(-10.0), units.y_of_m(99.0)), (units.x_of_m(20.0), units.y_of_m(15.0))];
+    let mut u = uniforms(17);
+    for _ in 0..300 {
+        let r = if u() < 0.5 { 1.0 - 0.05 * u() } else { u().sqrt() };
+        let th = 2.0 * PI * u();
+        points.push((r * th.cos(), r * th.sin()));
+    }
+    let mut after_start = 0;
+    for (x, y) in points {
+        let h = scan.analyse(x, y, &mut work);
+        let truth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(x, y).max(0.0));
+        let pd = h.depth.expect("a point of the release is covered");
+        assert!(
+            (pd.value - truth).abs() <= 1e-6 * truth,
+            "({x}, {y}): peak depth {} at t = {} vs the dense maximum {truth}",
+            pd.value,
+            pd.t
+        );
+        after_start += (pd.t > 0.0) as usize;
+    }
+    assert!(after_start > 100, "{after_start} points peak after the start");
+}
+
+#[test]
+fn a_point_is_covered_by_one_rule_at_the_release_margin_with_an_initial_speed() {
+    // With u0 > 0 the margin moves from the first instant: a point on it, or a rounding away
+    // from it, is covered at the start exactly when its depth at t = 0 is positive, and is
+    // reached later only if some later depth is.
+    let text = "[pile]\nsemi_length_m = 100.0\nsemi_width_m = 100.0\nheight_m = 10.0\ninitial_speed_m_per_s = 25.0\n[friction]\ninternal_deg = 35.0\n\
+                bed_front_deg = 35.0\nbed_rear_deg = 25.0\nvoellmy_xi_m_per_s2 = 1000.0\n[slope]\nangle_deg = 40.0\n[run]\nt_end_s = 20.0\noutput_dt_s = 0.5\n";
+    let s = Scenario::from_toml(text, "moving").unwrap();
+    let (_, tl) = record(&s);
+    let scan = Scan::new(&tl, 1.0).unwrap();
+    let mut work = Work::default();
+    let at0 = tl.snapshot(0.0);
+    let mut u = uniforms(5);
+    let (mut covered, mut bare) = (0, 0);
+    for k in 0..2000 {
+        let th = 2.0 * PI * u();
+        let (c, sn) = (th.cos(), th.sin());
+        // On the margin as rounding gives it, or an ulp or two to either side.
+        let (x, y) = match k % 5 {
+            0 => (c, sn),
+            1 => (c.next_up(), sn),
+            2 => (c, sn.next_down()),
+            3 => (c * (1.0 + 1e-15), sn),
+            _ => ((0.6f64).copysign(c), (0.8f64).copysign(sn)),
+        };
+        let h = scan.analyse(x, y, &mut work);
+        let depth0 = at0.at(x, y).h;
+        if depth0 > 0.0 {
+            covered += 1;
+            assert_eq!(h.arrival, Some(0.0), "({x}, {y}) has depth {depth0} at t = 0: {h:?}");
+            assert!(h.depth.is_some_and(|p| p.value >= depth0), "({x}, {y}): {h:?}");
+        } else if let Some(a) = h.arrival {
+            let p = h.depth.expect("a point reached has a peak depth");
+            assert!(p.value > 0.0 && tl.snapshot(p.t).at(x, y).h > 0.0, "({x}, {y}) reached at {a}: {h:?}");
+        } else {
+            bare += 1;
+            for j in 0..=400 {
+                let t = tl.span().1 * j as f64 / 400.0;
+                assert_eq!(tl.snapshot(t).at(x, y).h, 0.0, "({x}, {y}) never reached, but covered at t = {t}");
+            }
+        }
+        // A probe followed while the run steps decides the start by the same rule.
+        let sim = Simulation::new(s.params, s.options).unwrap();
+        let st = avalanche_simsol::field::stations::Stations::new(&sim, &[(x, y)], &[], 200.0).unwrap();
+        assert_eq!(st.values(sim.state()).probes[0].arrived, depth0 > 0.0, "({x}, {y}): the station at t = 0");
+    }
+    assert!(covered > 100 && bare > 100, "{covered} covered at the start, {bare} never reached");
+}
+
+#[test]
+fn a_deposit_reaches_its_peak_depth_when_it_stops() {
+    // A pile arriving on a gentler slope brakes and contracts: the depth over the place where
+    // it stops grows until it is deposited and then stays; its peak is reached at the stop.
+    let text = "[pile]\nsemi_length_m = 30.0\nsemi_width_m = 20.0\nheight_m = 2.0\ninitial_speed_m_per_s = 25.0\n[friction]\ninternal_deg = 33.0\n\
+                bed_front_deg = 24.0\nbed_rear_deg = 22.0\nvoellmy_xi_m_per_s2 = 1000.0\n[slope]\nangle_deg = 18.0\n[run]\nt_end_s = 300.0\noutput_dt_s = 1.0\n";
+    let s = Scenario::from_toml(text, "runout").unwrap();
+    let (sim, tl) = record(&s);
+    assert_eq!(sim.mode().name(), "deposited");
+    let stop = tl.events().iter().find(|e| e.kind == avalanche_simsol::simulation::EventKind::Deposit);
+    let stop = stop.expect("a deposit event").t;
+    let scan = Scan::new(&tl, s.params.eps_xy).unwrap();
+    let mut work = Work::default();
+    let y = tl.state(s.t_end);
+    let mut checked = 0;
+    for (dx, dy) in [(0.0, 0.0), (0.5, 0.0), (0.9, 0.0), (0.97, 0.0), (0.8, 0.3), (0.6, -0.6)] {
+        let (x, yy) = (y[XC] + dx * y[G], dy * y[F]);
+        let h = scan.analyse(x, yy, &mut work);
+        let p = h.depth.unwrap();
+        assert!(h.covered_at_end && p.t <= stop, "({x}, {yy}): peak depth at {} after the stop at {stop}", p.t);
+        if tl.snapshot(stop).depth_extended(x, yy) == p.value {
+            assert_eq!(p.t, stop, "({x}, {yy}): the plateau's value is reached at the stop");
+            checked += 1;
+        }
+    }
+    assert!(checked > 0, "no point peaks on the plateau");
+}

@@ -154,10 +154,10 @@ pub struct Scan<'a> {
 pub struct Work {
     s: Vec<f64>,
     pub intervals: Vec<Interval>,
-    /// The `y` that `lateral` and `reach` are for.
+    /// The `y` that `mu2` and `reach` are for.
     row: Option<f64>,
-    /// `1 − μ²` at each sample.
-    lateral: Vec<f64>,
+    /// `μ²` at each sample.
+    mu2: Vec<f64>,
     /// The down-slope range outside which the coverage stays below what the scan looks at, once
     /// a second point of the row is asked for (for a lone point it would cost what it saves).
     reach: Option<(f64, f64)>,
@@ -277,16 +277,20 @@ impl<'a> Scan<'a> {
     }
 
     /// The largest value of `f` over the covered interval `iv`: its ends, and every local
-    /// maximum of the samples (`at(k)` is `f` at sample `k`) refined on the dense output.
+    /// maximum of the samples (`at(k)` is `f` at sample `k`) refined on the dense output. Of equal
+    /// values the earliest is the peak (a deposit's depth peaks when its plateau is reached).
     fn peak_in(&self, iv: &Interval, f: impl Fn(f64) -> f64, at: impl Fn(usize) -> f64) -> Peak {
         let (fa, fb) = (f(iv.a), f(iv.b));
         let mut best = if fb > fa { Peak { t: iv.b, value: fb } } else { Peak { t: iv.a, value: fa } };
+        let mut keep = |p: Peak| {
+            if p.value > best.value || (p.value == best.value && p.t < best.t) {
+                best = p;
+            }
+        };
         if iv.first == iv.last {
             // A touch between samples: one smooth hump.
-            let (t, v) = maximize(&f, iv.a, iv.b);
-            if v > best.value {
-                best = Peak { t, value: v };
-            }
+            let (t, value) = maximize(&f, iv.a, iv.b);
+            keep(Peak { t, value });
             return best;
         }
         // The nodes in time order: j = 0 is the interval's start, j in 1..=n the samples, j = n + 1
@@ -313,25 +317,33 @@ impl<'a> Scan<'a> {
                 // run's end (a maximum may lie just before it).
                 let (t, v) =
                     if cur.0 < next.0 { maximize_bracketed(&f, prev, cur, next) } else { maximize(&f, prev.0, next.0) };
-                let p = if v > cur.1 { Peak { t, value: v } } else { Peak { t: cur.0, value: cur.1 } };
-                if p.value > best.value {
-                    best = p;
-                }
+                keep(if v > cur.1 { Peak { t, value: v } } else { Peak { t: cur.0, value: cur.1 } });
             }
             prev = cur;
             cur = next;
         }
-        // An end of the interval no lower than the sample beside it is the maximum of the gap
-        // between them unless `f` rises into the gap from it (the hump that lies between an
-        // arrival and the first covered sample): one look just inside tells, and a hump is refined.
-        for (end, fe, (side, fs)) in [(iv.a, fa, node(1)), (iv.b, fb, node(n))] {
-            if side == end || fe < fs || f(end + 1e-6 * (side - end)) <= fe {
+        // An end of the interval no lower than the nearest node of another time is the maximum of
+        // the gap between them unless `f` rises into the gap from it. At an arrival or an exit
+        // one look just inside tells (the hump between an arrival and the first covered sample);
+        // the run's start is searched whenever it is no lower: a start from rest has every rate 0
+        // there, so `f` is flat to first order and its hump just after the start (the pile
+        // thickening over a point before it thins) shows in no look.
+        let other = |end: f64, mut j: usize, step: isize| {
+            while node(j).0 == end && (1..=n).contains(&j) {
+                j = j.wrapping_add_signed(step);
+            }
+            node(j)
+        };
+        // (The run's end is a sample, treated as one by the loop above.)
+        for (end, fe, (side, fs), root) in
+            [(iv.a, fa, other(iv.a, 1, 1), iv.a_root), (iv.b, fb, other(iv.b, n, -1), iv.b_root)]
+        {
+            let search = if root { f(end + 1e-6 * (side - end)) > fe } else { end == iv.a };
+            if side == end || fe < fs || !search {
                 continue;
             }
-            let (t, v) = maximize(&f, end.min(side), end.max(side));
-            if v > best.value {
-                best = Peak { t, value: v };
-            }
+            let (t, value) = maximize(&f, end.min(side), end.max(side));
+            keep(Peak { t, value });
         }
         best
     }
@@ -351,9 +363,11 @@ impl<'a> Scan<'a> {
             return;
         }
         work.s.clear();
-        work.s.extend(self.xc.iter().zip(&self.inv_g).zip(&work.lateral).map(|((&xc, &inv_g), &lateral)| {
+        // The coverage as [`Snapshot::coverage`] computes it, to the last bit: one rule decides
+        // whether a point is covered, here, in the field's values and at the stations.
+        work.s.extend(self.xc.iter().zip(&self.inv_g).zip(&work.mu2).map(|((&xc, &inv_g), &mu2)| {
             let nu = (x - xc) * inv_g;
-            lateral - nu * nu
+            1.0 - nu * nu - mu2
         }));
         let s = &work.s;
         let tl = self.timeline;
@@ -390,14 +404,14 @@ impl<'a> Scan<'a> {
 }
 
 impl Scan<'_> {
-    /// Prepares `work` for points at `y`: `1 − μ²` at each sample.
+    /// Prepares `work` for points at `y`: `μ²` at each sample.
     fn set_row(&self, y: f64, work: &mut Work) {
         work.row = Some(y);
         work.reach = None;
-        work.lateral.clear();
-        work.lateral.extend(self.snap.iter().map(|sn| {
+        work.mu2.clear();
+        work.mu2.extend(self.snap.iter().map(|sn| {
             let mu = y * sn.inv_f;
-            1.0 - mu * mu
+            mu * mu
         }));
     }
 
@@ -406,7 +420,7 @@ impl Scan<'_> {
     fn reach(&self, work: &Work) -> (f64, f64) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..self.t.len() {
-            let c = work.lateral[i] + self.slack[i];
+            let c = 1.0 - work.mu2[i] + self.slack[i];
             if c > 0.0 {
                 let half = c.sqrt() / self.inv_g[i];
                 lo = lo.min(self.xc[i] - half);

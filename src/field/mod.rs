@@ -52,7 +52,9 @@ impl Snapshot {
     }
 
     /// `1 − ν² − μ²`: positive inside the footprint, 0 on its margin, negative outside. Smooth in
-    /// `x`, `y` and the state, so it is what arrival and exit times are roots of.
+    /// `x`, `y` and the state, so it is what arrival and exit times are roots of. A point is
+    /// covered exactly when this value, computed as here, is positive: the field's values, the
+    /// point histories' scan and the stations decide by it alone.
     #[inline(always)]
     pub fn coverage(&self, x: f64, y: f64) -> f64 {
         let nu = (x - self.xc) * self.inv_g;
@@ -64,10 +66,13 @@ impl Snapshot {
     /// linear velocity, elsewhere no material (all zero).
     #[inline(always)]
     pub fn at(&self, x: f64, y: f64) -> Flow {
-        let nu = (x - self.xc) * self.inv_g;
-        let mu = y * self.inv_f;
-        let s = 1.0 - nu * nu - mu * mu;
-        if s > 0.0 { Flow { h: self.h0 * s, u: self.uc + self.gd * nu, v: self.fd * mu } } else { Flow::default() }
+        let s = self.coverage(x, y);
+        if s > 0.0 {
+            let (u, v) = self.velocity_extended(x, y);
+            Flow { h: self.h0 * s, u, v }
+        } else {
+            Flow::default()
+        }
     }
 
     /// The flow at many points `(x[i], y[i])` into `h`, `u`, `v` (the same rule as [`Snapshot::at`],
@@ -82,13 +87,12 @@ impl Snapshot {
             "eval_many: x, y, h, u, v must have one length"
         );
         for i in 0..n {
-            let nu = (x[i] - self.xc) * self.inv_g;
-            let mu = y[i] * self.inv_f;
-            let s = 1.0 - nu * nu - mu * mu;
+            let s = self.coverage(x[i], y[i]);
+            let (ui, vi) = self.velocity_extended(x[i], y[i]);
             let inside = s > 0.0;
             h[i] = if inside { self.h0 * s } else { 0.0 };
-            u[i] = if inside { self.uc + self.gd * nu } else { 0.0 };
-            v[i] = if inside { self.fd * mu } else { 0.0 };
+            u[i] = if inside { ui } else { 0.0 };
+            v[i] = if inside { vi } else { 0.0 };
         }
     }
 
@@ -102,7 +106,9 @@ impl Snapshot {
     /// The velocity `(u_c + g' ν, f' μ)` continued from inside the footprint to any point.
     #[inline(always)]
     pub fn velocity_extended(&self, x: f64, y: f64) -> (f64, f64) {
-        (self.uc + self.gd * (x - self.xc) * self.inv_g, self.fd * y * self.inv_f)
+        let nu = (x - self.xc) * self.inv_g;
+        let mu = y * self.inv_f;
+        (self.uc + self.gd * nu, self.fd * mu)
     }
 
     /// The squared speed `u² + (ε_xy v)²` of the velocity continued from inside the footprint

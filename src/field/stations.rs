@@ -219,13 +219,14 @@ impl Stations {
     }
 
     /// Records as arrived at `t` every probe in use, not reached yet, that the pile covers in
-    /// state `y` (on the margin included): where a Model Exchange importer has located the rise
-    /// of its indicator.
+    /// state `y` (its coverage positive, the one rule of [`Snapshot::coverage`]; FMI's event
+    /// indicator domain `z > 0` is the same): at the start, and where a Model Exchange importer
+    /// has located the rise of its indicator.
     pub fn arrive(&mut self, t: f64, y: &State) {
         let snap = Snapshot::new(y);
         for k in 0..self.n_probes {
             let (x, yk) = self.probes[k];
-            if self.arrival[k].is_none() && snap.coverage(x, yk) >= 0.0 {
+            if self.arrival[k].is_none() && snap.coverage(x, yk) > 0.0 {
                 self.arrival[k] = Some(t);
             }
         }
