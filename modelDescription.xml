@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{8f57ec2a-681d-fa0b-73b5-0a73621d3485}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{f2a02ade-489c-c977-e961-3372f29a44a9}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -63,7 +63,7 @@
     <Category name="logStatusError" description="calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)"/>
     <Category name="logStatusWarning" description="calls that return fmi2Discard, with the reason"/>
     <Category name="logEvents" description="model events: start from rest, series hand-over, mode switches, deposit, with their times"/>
-    <Category name="logValidity" description="validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"/>
+    <Category name="logValidity" description="validity warnings: the similarity assumptions (docs/model.md section 7) fail, the run goes on"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-8" stepSize="0.5"/>
   <ModelVariables>
@@ -268,7 +268,7 @@
       <Boolean/>
     </ScalarVariable>
     <!-- index 51, value reference 50 -->
-    <ScalarVariable name="valid" valueReference="50" description="the similarity assumptions hold now (MODEL.md section 7)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="valid" valueReference="50" description="the similarity assumptions hold now (docs/model.md section 7)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 52, value reference 51 -->
@@ -440,7 +440,7 @@
       <Real/>
     </ScalarVariable>
     <!-- index 94, value reference 93 -->
-    <ScalarVariable name="indicator_rear" valueReference="93" description="moving: the rear's speed u_c - g_dot (MODEL.md section 7); else 1" causality="local" variability="continuous" initial="calculated">
+    <ScalarVariable name="indicator_rear" valueReference="93" description="moving: the rear's speed u_c - g_dot (docs/model.md section 7); else 1" causality="local" variability="continuous" initial="calculated">
       <Real/>
     </ScalarVariable>
     <!-- index 95, value reference 94 -->

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{09df6e94-6b62-a230-ed71-7f9569f45dfd}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{f556073f-33ee-a1f3-576c-01aaba1202f5}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode="false", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep="false"). -->
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false" canHandleVariableCommunicationStepSize="true"/>
@@ -71,7 +71,7 @@
     <Category name="logStatusError" description="calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)"/>
     <Category name="logStatusWarning" description="calls that return fmi2Discard, with the reason"/>
     <Category name="logEvents" description="model events: start from rest, series hand-over, mode switches, deposit, with their times"/>
-    <Category name="logValidity" description="validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"/>
+    <Category name="logValidity" description="validity warnings: the similarity assumptions (docs/model.md section 7) fail, the run goes on"/>
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-8" stepSize="0.5"/>
   <ModelVariables>
@@ -176,7 +176,7 @@
     <!-- index 50, value reference 49 -->
     <Boolean name="moving" valueReference="49" description="the pile moves" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 51, value reference 50 -->
-    <Boolean name="valid" valueReference="50" description="the similarity assumptions hold now (MODEL.md section 7)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="valid" valueReference="50" description="the similarity assumptions hold now (docs/model.md section 7)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 52, value reference 51 -->
     <Int32 name="events" valueReference="51" description="number of events so far (starts, switches, deposits)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 53, value reference 52 -->
@@ -262,7 +262,7 @@
     <!-- index 93, value reference 92 -->
     <Float64 name="indicator_motion" valueReference="92" description="moving: u_c - 1e-9 where static friction can hold the pile (the stop), else 1; at rest or deposited: -(A - C), the start" causality="local" variability="continuous" initial="calculated"/>
     <!-- index 94, value reference 93 -->
-    <Float64 name="indicator_rear" valueReference="93" description="moving: the rear's speed u_c - g_dot (MODEL.md section 7); else 1" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="indicator_rear" valueReference="93" description="moving: the rear's speed u_c - g_dot (docs/model.md section 7); else 1" causality="local" variability="continuous" initial="calculated"/>
     <!-- index 95, value reference 94 -->
     <Float64 name="indicator_arrival_0" valueReference="94" description="arrival at probe 0: the coverage 1 - nu^2 - mu^2 there, rising through 0 when the margin reaches it; 1 once it has, and for a slot not in use" causality="local" variability="continuous" initial="calculated"/>
     <!-- index 96, value reference 95 -->

@@ -1,11 +1,11 @@
 //! The continuous-time view of the model, for an importer whose own integrator advances the six
 //! states (a Model Exchange FMU, an ODE solver in Python): the states and their time
-//! derivatives, the event indicators, what happens at an event (the switches of MODEL.md §6,
+//! derivatives, the event indicators, what happens at an event (the switches of docs/model.md §6,
 //! the deposit, a start from rest, an input changed), and the start from rest itself. It knows no
 //! FMI type; times and rates are dimensionless.
 //!
 //! **The start from rest.** At u_c = 0 the term C f'/u_c is 0/0, and just after it the
-//! f'-equation is stiff with rate C/u_c. While the early-time series of MODEL.md §5 runs, the
+//! f'-equation is stiff with rate C/u_c. While the early-time series of docs/model.md §5 runs, the
 //! derivatives are the series' own, a function of time alone (exact, and neither singular nor
 //! stiff), and the series' hand-over time is a time event at which the states are set to the
 //! series there. Whatever the importer's integrator made of the series before, it goes on from the
@@ -13,7 +13,7 @@
 //! time event gets the right-hand side at its own state from the hand-over time on.
 //!
 //! **Events.** The indicators are the switching functions of [`crate::model::switching`], which
-//! fall through 0 when their switch fires, and the rear's speed u_c − g' (MODEL.md §7, for the
+//! fall through 0 when their switch fires, and the rear's speed u_c − g' (docs/model.md §7, for the
 //! `valid` output). [`Continuous::update`] applies, at the importer's state, every switch whose
 //! function is ≤ 0 there: each at most once per event, so a rate set to 0 that turns back (the
 //! same mode again) does not fire twice. During the early-time series the indicators are idle: a
@@ -73,7 +73,7 @@ pub const INDICATORS: [IndicatorSpec; 4] = [
     },
     IndicatorSpec {
         name: "indicator_rear",
-        description: "moving: the rear's speed u_c - g_dot (MODEL.md section 7); else 1",
+        description: "moving: the rear's speed u_c - g_dot (docs/model.md section 7); else 1",
     },
 ];
 

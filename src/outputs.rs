@@ -269,7 +269,7 @@ pub const OUTPUTS: &[Output] = table!([
     out!("moving", "", Discrete, Boolean, None, "the pile moves", |r| {
         Value::Boolean(r.mode != Mode::Rest && r.mode != Mode::Deposited)
     }),
-    out!("valid", "", Discrete, Boolean, None, "the similarity assumptions hold now (MODEL.md section 7)", |r| {
+    out!("valid", "", Discrete, Boolean, None, "the similarity assumptions hold now (docs/model.md section 7)", |r| {
         Value::Boolean(r.valid)
     }),
     out!("events", "", Discrete, Integer, None, "number of events so far (starts, switches, deposits)", |r| {

@@ -1,4 +1,4 @@
-//! The simulation: modes (rest, extend, contract, stick, deposited), the switches of MODEL.md §6
+//! The simulation: modes (rest, extend, contract, stick, deposited), the switches of docs/model.md §6
 //! located as events on the integrator's dense output, `advance_to(t)`, and snapshots (the whole
 //! simulation is plain `Copy` data, so a snapshot is a copy).
 
@@ -133,7 +133,7 @@ pub enum EventKind {
     YSwitch { from: Axis, to: Axis },
     /// The pile stopped and was deposited.
     Deposit,
-    /// The rear of the pile began to move up-slope (validity lost, MODEL.md §7).
+    /// The rear of the pile began to move up-slope (validity lost, docs/model.md §7).
     RearUpslope,
 }
 
@@ -218,7 +218,7 @@ impl EventCounts {
     }
 }
 
-/// Validity diagnostics (MODEL.md §7): reported, never refused.
+/// Validity diagnostics (docs/model.md §7): reported, never refused.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Validity {
     /// Condition (5.1)/(5.2) at the start: ε_x ≤ (tan ζ − tan δ̄)/(2 k_x,act).
@@ -909,7 +909,7 @@ impl Simulation {
     }
 
     /// Changes the slope, bed friction or drag from now on (a co-simulation input). A pile at
-    /// rest or deposited whose slope steepens until A > C starts again (MODEL.md §6.4).
+    /// rest or deposited whose slope steepens until A > C starts again (docs/model.md §6.4).
     pub fn set_tunables(&mut self, tunables: Tunables) -> Result<(), SimError> {
         self.set_tunables_with(tunables, &mut |_| {})
     }

@@ -1,4 +1,4 @@
-//! The paper's qualitative claims (MODEL.md §9) as tests.
+//! The paper's qualitative claims (docs/model.md §9) as tests.
 
 use avalanche_simsol::model::{DimensionlessInputs, FD, GD, UC, XC};
 use avalanche_simsol::simulation::{Mode, Simulation};

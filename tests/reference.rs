@@ -1,5 +1,5 @@
 //! Every method against the independent oracle (tests/oracle/make_reference.py: SciPy at
-//! rtol 1e-13 with events, written from MODEL.md alone), on every reference scenario: gentle,
+//! rtol 1e-13 with events, written from docs/model.md alone), on every reference scenario: gentle,
 //! steep, δ = φ, ε_xy = 0.5, strong drag, stick, contract, stop, rest, rigid.
 
 mod common;

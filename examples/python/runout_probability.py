@@ -19,7 +19,7 @@ Each member runs to 300 s at rtol 1e-6. A member that has not stopped by then (i
 the slope: it never stops on this plane) counts as passing every distance; a member the core
 refuses or that fails is reported and left out. The run-out is the front's position when the pile
 is deposited; the front does not move back before that in these members, which the script checks
-on a sample of dense single runs. The model's validity is reported, not enforced (MODEL.md
+on a sample of dense single runs. The model's validity is reported, not enforced (docs/model.md
 section 7): these piles contract while they brake, and their rear moves up-slope before they stop.
 """
 

@@ -14,7 +14,7 @@ pub enum Category {
     StatusWarning,
     /// Every event of the model (start, hand-over, mode switch, deposit) with its time.
     Events,
-    /// Validity warnings (MODEL.md section 7): the run goes on, but the similarity assumptions fail.
+    /// Validity warnings (docs/model.md section 7): the run goes on, but the similarity assumptions fail.
     Validity,
 }
 
@@ -41,7 +41,7 @@ impl Category {
                 "model events: start from rest, series hand-over, mode switches, deposit, with their times"
             }
             Category::Validity => {
-                "validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"
+                "validity warnings: the similarity assumptions (docs/model.md section 7) fail, the run goes on"
             }
         }
     }

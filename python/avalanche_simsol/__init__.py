@@ -261,7 +261,7 @@ class Solution(Mapping[str, np.ndarray]):
     one element per output time, named as the CLI's CSV columns (:attr:`columns`, with
     :attr:`units`), each computed from the run's output records when first asked for. Reals are float64, ``mode`` and ``mode_y`` strings, ``moving`` and ``valid``
     booleans, ``events`` integers. :attr:`events` lists the run's events, :attr:`warnings` its
-    validity warnings (MODEL.md section 7: reported, never refused)."""
+    validity warnings (docs/model.md section 7: reported, never refused)."""
 
     __slots__ = ("scenario", "dimensionless", "events", "warnings", "_run", "_index", "_cache")
 
@@ -304,7 +304,7 @@ class Solution(Mapping[str, np.ndarray]):
         return f"<Solution of {self.scenario!r}: {self._run.rows} rows, columns {', '.join(self._index)}>"
 
     def field(self, x: Any, y: Any, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The flow at points ``(x, y)`` and times ``t`` (MODEL.md section 10, the core's field):
+        """The flow at points ``(x, y)`` and times ``t`` (docs/model.md section 10, the core's field):
         ``(h, u, v)`` depth (normal to the bed), down-slope and cross-slope velocity, each 0
         outside the footprint. ``x``, ``y``, ``t`` broadcast as NumPy arrays do; the result has
         their shape. Units are the solution's: ``x`` down-slope from the release centre and ``y``
@@ -312,7 +312,7 @@ class Solution(Mapping[str, np.ndarray]):
         ``L_x``, ``L_y``, ``sqrt(L_x/g)``, ``H``, ``sqrt(g L_x)`` and ``L_y/T`` for the
         dimensionless ones. A time outside the run (``[0, last output time]``) or a position that
         is not finite is a ``ValueError``. The field is exact in the similarity model's sense:
-        :attr:`warnings` tell where the model's assumptions break (MODEL.md section 7)."""
+        :attr:`warnings` tell where the model's assumptions break (docs/model.md section 7)."""
         xs, ys, ts = np.broadcast_arrays(_reals("x", x), _reals("y", y), _reals("t", t))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys, ts)]
         return tuple(a.reshape(xs.shape) for a in self._run.field(*flat))  # type: ignore[return-value]

@@ -139,7 +139,7 @@ impl PyRun {
 
     /// The flow at points `(x[i], y[i])` at times `t[i]` (the result's units: m, m, s for the
     /// physical one): depth, down-slope and cross-slope velocity, each 0 outside the footprint
-    /// (MODEL.md section 10, the core's field).
+    /// (docs/model.md section 10, the core's field).
     fn field<'py>(
         &self,
         py: Python<'py>,

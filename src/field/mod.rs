@@ -1,4 +1,4 @@
-//! The flow field of MODEL.md §10: depth and velocity at any point of the plane from the six
+//! The flow field of docs/model.md §10: depth and velocity at any point of the plane from the six
 //! numbers, and what a hazard study derives from it (probes, sections, rasters, peak maps).
 //!
 //! Coordinates on the plane: `x` down-slope from the release centre (unit `L_x`), `y` across
@@ -60,7 +60,7 @@ impl Snapshot {
         1.0 - nu * nu - mu * mu
     }
 
-    /// The flow at `(x, y)`: inside the footprint (`ν² + μ² < 1`) MODEL.md §10's paraboloid and
+    /// The flow at `(x, y)`: inside the footprint (`ν² + μ² < 1`) docs/model.md §10's paraboloid and
     /// linear velocity, elsewhere no material (all zero).
     #[inline(always)]
     pub fn at(&self, x: f64, y: f64) -> Flow {
@@ -146,7 +146,7 @@ impl Snapshot {
 }
 
 /// The physical units of the field: lengths `L_x`, `L_y`, depth `H`, velocities `sqrt(g L_x)`
-/// down-slope and `L_y/T = ε_xy sqrt(g L_x)` across (MODEL.md §10, from (2.12)), and the flow
+/// down-slope and `L_y/T = ε_xy sqrt(g L_x)` across (docs/model.md §10, from (2.12)), and the flow
 /// density `ρ` for the dynamic pressure `ρ (u² + v²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Units {

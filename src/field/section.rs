@@ -1,5 +1,5 @@
 //! A cross-section `x = x_s` of the slope: the volume flux through it,
-//! `Q(t) = ∫ h u dy = (4/3) H0 f (1 − ν_s²)^{3/2} u(ν_s)` (MODEL.md §10; unit `H L_y sqrt(g L_x)`),
+//! `Q(t) = ∫ h u dy = (4/3) H0 f (1 − ν_s²)^{3/2} u(ν_s)` (docs/model.md §10; unit `H L_y sqrt(g L_x)`),
 //! the volume passed so far `∫ Q dt` (unit `H L_x L_y`), and the first and last time material
 //! crosses it.
 //!

@@ -1,4 +1,4 @@
-//! The equations of the similarity solution, all in one place (MODEL.md §2–§5):
+//! The equations of the similarity solution, all in one place (docs/model.md §2–§5):
 //! earth-pressure coefficients, the coefficients A..D, the right-hand side (4.14) with the
 //! `-ΔC/2` term, its analytic Jacobian and the early-time series (4.16)/(4.17) as corrected
 //! (the switching rules are in [`super::switching`]).
@@ -250,7 +250,7 @@ fn sgn(u: f64) -> f64 {
 pub const SERIES_ORDER: usize = 24;
 
 /// The early-time series of a pile starting from rest at (x0, g0, f0) with all rates zero:
-/// (4.16)/(4.17) with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2), continued to order
+/// (4.16)/(4.17) with the corrections of docs/model.md §5 (g3 = 0, ΔC in g2), continued to order
 /// [`SERIES_ORDER`] by the Taylor recurrences of (4.14). The singular term C f'/u_c is the ratio
 /// of two series that both vanish at t = 0, divided as power series, so every coefficient is
 /// exact; the higher order lets the integrator take over later, where the start's singularity no

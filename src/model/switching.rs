@@ -1,4 +1,4 @@
-//! The switching rules of MODEL.md §6, once, as pure functions of the coefficients, the
+//! The switching rules of docs/model.md §6, once, as pure functions of the coefficients, the
 //! deformation mode and the state: when a pile starts, which mode an axis takes when its rate
 //! reaches 0 (extend, contract or stick), when it leaves stick, when it stops. The simulation
 //! locates the switching functions' zeros on its integrator's dense output; the study's peers
@@ -9,10 +9,10 @@
 use super::equations::{Axis, Coefficients, Deformation, F, FD, G, GD, State, UC};
 use serde::{Deserialize, Serialize};
 
-/// Below this dimensionless speed a decelerating pile counts as stopped (MODEL.md §6.3).
+/// Below this dimensionless speed a decelerating pile counts as stopped (docs/model.md §6.3).
 pub const U_STOP: f64 = 1e-9;
 
-/// The switches of MODEL.md §6.
+/// The switches of docs/model.md §6.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Switch {
     /// The down-slope axis: g' reaching 0, or leaving stick.
@@ -40,7 +40,7 @@ pub fn start_value(c: &Coefficients) -> f64 {
     threshold(c) - c.u1()
 }
 
-/// The rear's speed u_c − g' (MODEL.md §7): it falls through 0 when the rear begins to move
+/// The rear's speed u_c − g' (docs/model.md §7): it falls through 0 when the rear begins to move
 /// up-slope, where the similarity solution's assumption u ≥ 0 breaks.
 pub fn rear_speed(y: &State) -> f64 {
     y[UC] - y[GD]
@@ -51,7 +51,7 @@ fn threshold(c: &Coefficients) -> f64 {
     16.0 * f64::EPSILON * c.a.abs().max(c.c.abs())
 }
 
-/// The rule of MODEL.md §6 for an axis whose rate is 0: the accelerations with active (`a`)
+/// The rule of docs/model.md §6 for an axis whose rate is 0: the accelerations with active (`a`)
 /// and passive (`p`) pressure decide extend, contract or stick; ties go to active.
 pub fn decide(a: f64, p: f64) -> Axis {
     if a >= 0.0 {

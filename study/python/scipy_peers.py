@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """SciPy peers of the work-precision study (solve_ivp: RK45, DOP853, Radau, LSODA).
 
-The model is the independent oracle's (tests/oracle/make_reference.py, written from MODEL.md
+The model is the independent oracle's (tests/oracle/make_reference.py, written from docs/model.md
 alone): the same equations, the same early-time series, the same switch rules and the stick mode.
 Each peer gets the events the way solve_ivp allows them: terminal events located on the dense
 output, and a restart in the new mode after each (the oracle's loop). Outputs come from

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Independent high-accuracy oracle for avalanche-simsol.
 
-Written from /work/shared/MODEL.md alone (not from the Rust sources), so that the Rust
+Written from docs/model.md alone (not from the Rust sources), so that the Rust
 implementation can be checked against data it did not produce.
 
 How to run (CI never runs this; its output is checked in under tests/data/reference/):
@@ -14,7 +14,7 @@ Versions used to produce the checked-in data: Python 3.11.7, numpy 2.4.6, scipy 
 
 What it does
 ------------
-* Coefficients of MODEL.md §2-3: A = sin ζ, C = cos ζ tan δ̄, ΔC = cos ζ (tan δf - tan δr),
+* Coefficients of docs/model.md §2-3: A = sin ζ, C = cos ζ tan δ̄, ΔC = cos ζ (tan δf - tan δr),
   B = ε_x cos ζ k_x, D = (ε_y/ε_xy) cos ζ k_y with ε_y = ε_x/ε_xy, tan δ̄ the mean of the
   tangents, k_x act/pass from δ̄ and φ, k_y built from the currently selected k_x.
 * The 6-state system (4.14) with the -ΔC/2 term in the g-equation and Voellmy drag with Ξ
@@ -162,7 +162,7 @@ def R(v):
 
 
 def decide(a, p):
-    """Rule of MODEL.md §6 at a zero of the rate."""
+    """Rule of docs/model.md §6 at a zero of the rate."""
     if a > 0.0:
         return "extend"
     if p < 0.0:
@@ -218,7 +218,7 @@ def first_event(sol, evs):
 
 
 def apply_switch(m, tag, y, xmode, ymode):
-    """The rule of MODEL.md section 6 at a located x or y switch `tag`: sets the rate to 0 in `y`
+    """The rule of docs/model.md section 6 at a located x or y switch `tag`: sets the rate to 0 in `y`
     when it reached 0, and returns the new (xmode, ymode) and the accelerations (a, p) with
     active and passive pressure that decided it."""
     if tag.startswith("x"):
@@ -413,7 +413,7 @@ SCENARIOS = [
     # pressure cannot hold the pile and it contracts down-slope at t ~ 6.47.
     Scenario("contract", 0.2, 0.5, 100.0, 40.0, 35.0, 40.0, 20.0, 0.0, "spreading", 10.0),
     # extra: g2 < 0 with k_x,act but > 0 with k_x,pass, so stick from the start (the
-    # Completion of MODEL.md §5), later contract.
+    # Completion of docs/model.md §5), later contract.
     Scenario("stick_start", 0.1, 0.5, 100.0, 40.0, 35.0, 40.0, 15.0, 0.0, "spreading", 10.0),
     # extra: Fig. 10's parameters with Xi = 100: g' falls to 0 where even k_x,pass cannot
     # hold the pile (p < 0), so it goes straight from extend to contract (t ~ 9.07).

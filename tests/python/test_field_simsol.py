@@ -1,6 +1,6 @@
-"""The flow field of MODEL.md section 10, implemented here independently in numpy on the states of
+"""The flow field of docs/model.md section 10, implemented here independently in numpy on the states of
 the independent SciPy oracle (tests/data/reference), against what the CLI's `probe` and `compare`
-give. Nothing here uses the Rust code's field: only MODEL.md's formulas and the oracle's states."""
+give. Nothing here uses the Rust code's field: only docs/model.md's formulas and the oracle's states."""
 
 import csv
 import io
@@ -24,7 +24,7 @@ def oracle(name="fig4_stick"):
 
 
 def field(state, x, y):
-    """MODEL.md section 10: h, u, v at (x, y); zero (no material, no velocity) outside."""
+    """docs/model.md section 10: h, u, v at (x, y); zero (no material, no velocity) outside."""
     xc, uc, g, gd, f, fd = state
     nu, mu = (x - xc) / g, y / f
     s = 1.0 - nu**2 - mu**2

@@ -1,4 +1,4 @@
-"""The field of MODEL.md section 10 through the package is the core's: the CLI's probe CSV (depth
+"""The field of docs/model.md section 10 through the package is the core's: the CLI's probe CSV (depth
 and velocity at points over time) to the rounding of the time's round trip through seconds, and
 its located summary (arrival, passage end, peaks) exactly; it agrees with the run's own columns at
 the centre and the front; the pressure is rho |u|^2 with the scenario's density; it broadcasts;

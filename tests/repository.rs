@@ -1,0 +1,100 @@
+//! The repository stands on its own: no file refers to a place outside it, and every relative
+//! link of its Markdown files reaches a file or directory that is tracked in it.
+
+use std::path::{Component, Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The tracked files (the repository as a clone has it).
+fn tracked() -> Vec<String> {
+    let out = Command::new("git").arg("ls-files").current_dir(root()).output().expect("git ls-files runs");
+    assert!(out.status.success(), "git ls-files: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).expect("UTF-8 paths").lines().map(str::to_string).collect()
+}
+
+/// `path` with `.` and `..` resolved lexically; `None` when it climbs above the start.
+fn normalise(path: &Path) -> Option<PathBuf> {
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                if !out.pop() {
+                    return None;
+                }
+            }
+            Component::Normal(p) => out.push(p),
+            Component::RootDir | Component::Prefix(_) => return None,
+        }
+    }
+    Some(out)
+}
+
+/// The targets of the inline links `[text](target)` and images `![alt](target)` of Markdown text.
+fn link_targets(text: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("](") {
+        rest = &rest[i + 2..];
+        if let Some(j) = rest.find(')') {
+            let target = rest[..j].split_whitespace().next().unwrap_or("").to_string();
+            out.push(target);
+            rest = &rest[j..];
+        }
+    }
+    out
+}
+
+#[test]
+fn no_file_refers_outside_the_repository() {
+    // Built here so that this file does not match itself.
+    let outside = [format!("..{}shared", '/'), format!("/work{}", '/')];
+    let mut found = Vec::new();
+    for f in tracked() {
+        let Ok(text) = std::fs::read_to_string(root().join(&f)) else { continue };
+        for (n, line) in text.lines().enumerate() {
+            if outside.iter().any(|o| line.contains(o.as_str())) {
+                found.push(format!("{f}:{}: {}", n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(found.is_empty(), "references outside the repository:\n{}", found.join("\n"));
+}
+
+#[test]
+fn every_relative_markdown_link_reaches_a_tracked_file() {
+    let files = tracked();
+    let dirs: Vec<String> =
+        files.iter().flat_map(|f| Path::new(f).ancestors().skip(1).map(|a| a.display().to_string())).collect();
+    let mut broken = Vec::new();
+    let mut checked = 0;
+    for f in files.iter().filter(|f| f.ends_with(".md")) {
+        let text = std::fs::read_to_string(root().join(f)).expect("a tracked Markdown file reads");
+        let base = Path::new(f).parent().unwrap_or(Path::new(""));
+        for target in link_targets(&text) {
+            let path = target.split('#').next().unwrap_or("");
+            if path.is_empty() || path.contains("://") || path.starts_with("mailto:") {
+                continue;
+            }
+            checked += 1;
+            let resolved = normalise(&base.join(path)).map(|p| p.display().to_string());
+            let ok = resolved.as_ref().is_some_and(|p| files.contains(p) || dirs.contains(p));
+            if !ok {
+                broken.push(format!("{f}: ({target})"));
+            }
+        }
+    }
+    assert!(checked > 50, "only {checked} relative links found: is the link parser right?");
+    assert!(broken.is_empty(), "links that reach no tracked file:\n{}", broken.join("\n"));
+}
+
+#[test]
+fn the_link_parser_finds_links_and_images() {
+    let t = "see [a](docs/model.md#x) and ![p](docs/field/depth.gif), [web](https://x.org), `[x](y)`";
+    assert_eq!(link_targets(t), ["docs/model.md#x", "docs/field/depth.gif", "https://x.org", "y"]);
+    assert_eq!(normalise(Path::new("tests/data/../../docs/model.md")), Some(PathBuf::from("docs/model.md")));
+    assert_eq!(normalise(Path::new("../elsewhere/x")), None);
+}
