@@ -98,3 +98,44 @@ fn the_link_parser_finds_links_and_images() {
     assert_eq!(normalise(Path::new("tests/data/../../docs/model.md")), Some(PathBuf::from("docs/model.md")));
     assert_eq!(normalise(Path::new("../elsewhere/x")), None);
 }
+
+/// The workspace's one version, `[workspace.package] version` of the root `Cargo.toml`.
+fn workspace_version() -> String {
+    let text = std::fs::read_to_string(root().join("Cargo.toml")).expect("Cargo.toml reads");
+    let table = text.split("[workspace.package]").nth(1).expect("a [workspace.package] table");
+    let table = table.split("\n[").next().unwrap_or_default();
+    let line = table.lines().find(|l| l.starts_with("version = ")).expect("a version in [workspace.package]");
+    line.trim_start_matches("version = ").trim_matches('"').to_string()
+}
+
+#[test]
+fn the_cli_reports_the_workspace_version() {
+    let out = Command::new(env!("CARGO_BIN_EXE_avalanche-simsol")).arg("--version").output().expect("the CLI runs");
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8_lossy(&out.stdout), format!("avalanche-simsol {}\n", workspace_version()));
+}
+
+#[test]
+fn every_crate_takes_the_workspace_version() {
+    for manifest in ["Cargo.toml", "fmu/Cargo.toml", "node/Cargo.toml", "study/Cargo.toml", "python/Cargo.toml"] {
+        let text = std::fs::read_to_string(root().join(manifest)).expect("a manifest reads");
+        let package = text.split("[package]").nth(1).expect("a [package] table");
+        let package = package.split("\n[").next().unwrap_or_default();
+        assert!(
+            package.lines().any(|l| l == "version.workspace = true"),
+            "{manifest}: [package] version.workspace = true"
+        );
+    }
+    let pyproject = std::fs::read_to_string(root().join("python/pyproject.toml")).expect("pyproject.toml reads");
+    assert!(pyproject.contains("dynamic = [\"version\"]"), "python/pyproject.toml: the version comes from Cargo");
+}
+
+#[test]
+fn the_changelog_and_the_citation_name_the_workspace_version() {
+    let version = workspace_version();
+    let changelog = std::fs::read_to_string(root().join("CHANGELOG.md")).expect("CHANGELOG.md reads");
+    let newest = changelog.lines().find(|l| l.starts_with("## [")).expect("a version heading");
+    assert!(newest.starts_with(&format!("## [{version}] - ")), "the newest CHANGELOG entry is {newest:?}");
+    let cff = std::fs::read_to_string(root().join("CITATION.cff")).expect("CITATION.cff reads");
+    assert!(cff.lines().any(|l| l == format!("version: \"{version}\"")), "CITATION.cff names version {version}");
+}
