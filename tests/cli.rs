@@ -189,3 +189,28 @@ fn plotting_into_a_directory_says_to_give_a_png_file() {
     let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "-o", "/tmp/plot.jpeg"]);
     assert!(!ok && err.contains("give a file name ending in .png"), "{err}");
 }
+
+/// The README's convention: exit status 0 on success (and for --help, --version), 1 for every
+/// error: a bad flag (the command-line parser's), a bad scenario, a run that fails.
+#[test]
+fn every_error_exits_with_status_1_and_help_and_version_with_0() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let fig4 = fig4.to_str().unwrap();
+    let status = |args: &[&str]| bin().args(args).output().unwrap().status.code();
+    for args in [
+        &["run", fig4, "--no-such-flag"][..],
+        &["run", fig4, "--rtol"],
+        &["run"],
+        &[],
+        &["no-such-command"],
+        &["field", fig4, "-o", "/tmp", "--frames", "0"],
+        &["run", fig4, "--rtol", "-1"],
+        &["run", "/nonexistent/scenario.toml"],
+        &["run", fig4, "--max-steps", "1", "-o", "/dev/null"],
+    ] {
+        assert_eq!(status(args), Some(1), "{args:?}");
+    }
+    for args in [&["--help"][..], &["--version"], &["run", "--help"], &["help", "run"]] {
+        assert_eq!(status(args), Some(0), "{args:?}");
+    }
+}
