@@ -5,11 +5,12 @@
 //! drives them through the mode switches; [`outputs`] is the one table of outputs that the CSV,
 //! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files; [`field`] is
 //! the flow field (depth and velocity anywhere, probes, sections, rasters, peak maps) and
-//! [`raster`] its ESRI ASCII grid files; [`continuous`] is the continuous-time view for an
+//! [`raster`] its ESRI ASCII grid files; [`files`] reads input files within bounds; [`continuous`] is the continuous-time view for an
 //! importer whose own integrator advances the states (the FMU's Model Exchange).
 
 pub mod continuous;
 pub mod field;
+pub mod files;
 pub mod model;
 pub mod outputs;
 #[cfg(feature = "plot")]

@@ -47,6 +47,9 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+/// The largest scenario file read (a scenario with a thousand probes is about 100 kB).
+pub const MAX_SCENARIO_BYTES: u64 = 4 << 20;
+
 /// The sections that hold no parameter of the run: the scenario's description, its sweep, and
 /// what the field is evaluated at (read by [`FieldSetup::from_toml`]).
 const META: &[&str] = &["name", "description", "sweep", "probe", "section", "grid"];
@@ -402,12 +405,11 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Reads a scenario file.
+    /// Reads a scenario file: a regular file of at most [`MAX_SCENARIO_BYTES`], refused before it
+    /// is read otherwise (a device, a pipe, a huge file).
     pub fn from_file(path: &Path) -> Result<Self, FileError> {
-        let text = std::fs::read_to_string(path).map_err(|e| FileError::Unreadable {
-            kind: e.kind(),
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
+        let text = crate::files::read_text(path, MAX_SCENARIO_BYTES, "scenario file")
+            .map_err(|e| FileError::Unreadable { kind: e.kind, message: e.message })?;
         let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
         Self::from_toml(&text, &name)
             .map_err(|e| FileError::Invalid(ScenarioError(format!("{}: {}", path.display(), e.0))))
@@ -465,6 +467,18 @@ impl Scenario {
         let mut inputs = self.inputs.clone();
         inputs.set(key, value)?;
         self.rebuilt(inputs)
+    }
+
+    /// The scenario with each `key` set to its `value` (display units), validated once, after all
+    /// are set: a new `t_end` and `output_dt` are checked together, as the run will have them. The
+    /// error says which value is out of its own range (`Some(index)`), or that the values together
+    /// make no valid run (`None`).
+    pub fn with_all(&self, values: &[(&str, f64)]) -> Result<Scenario, (Option<usize>, ScenarioError)> {
+        let mut inputs = self.inputs.clone();
+        for (i, (key, value)) in values.iter().enumerate() {
+            inputs.set(key, *value).map_err(|e| (Some(i), e))?;
+        }
+        self.rebuilt(inputs).map_err(|e| (None, e))
     }
 
     /// The scenario with `key` set from a word (a method's name, `inf`), validated again.

@@ -214,3 +214,37 @@ fn every_error_exits_with_status_1_and_help_and_version_with_0() {
         assert_eq!(status(args), Some(0), "{args:?}");
     }
 }
+
+/// `--dt` and `--t-end` are checked together on the grid that will be run, not `--dt` against the
+/// file's `t_end` first (issue 17: `--t-end 1 --dt 1e-5` on a 60 s scenario was refused as 6e6 rows).
+#[test]
+fn output_grid_flags_are_checked_together_on_the_grid_that_runs() {
+    let p = example("physical_100m.toml");
+    let out = std::env::temp_dir().join(format!("avalanche-simsol-grid-{}.csv", std::process::id()));
+    let run = bin()
+        .args(["run", p.to_str().unwrap(), "--t-end", "1", "--dt", "1e-5", "-q", "-o"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().count(), 1 + 100_001);
+    assert!(text.lines().last().unwrap().starts_with("1.000000000000000e0,"), "the last row is t = 1 s");
+    std::fs::remove_file(&out).ok();
+    let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap(), "--dt", "1e-5", "--t-end", "20"]);
+    assert!(!ok && err.contains("--dt, --t-end: ") && err.contains("2e6 output rows"), "{err}");
+    let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap(), "--dt", "-1", "--t-end", "1"]);
+    assert!(!ok && err.starts_with("error: --dt: "), "{err}");
+}
+
+/// A scenario path that is not a regular file, or a file over the bound, is refused before it is
+/// read (issue 17: `run /dev/zero` ran until out of memory).
+#[test]
+fn a_device_or_an_oversized_scenario_file_is_refused_before_it_is_read() {
+    let (ok, err, _) = stderr_of(&["run", "/dev/zero"]);
+    assert!(!ok && err.contains("cannot read /dev/zero: it is not a regular file"), "{err}");
+    let big = tmp("big.toml", &"#".repeat(5 << 20));
+    let (ok, err, _) = stderr_of(&["run", big.to_str().unwrap()]);
+    assert!(!ok && err.contains("it has 5 MB, more than a scenario file may have (4 MB)"), "{err}");
+    std::fs::remove_file(big).ok();
+}

@@ -186,10 +186,13 @@ fn scenario_with_overrides(path: &std::path::Path, args: &SolveArgs) -> Result<S
         ("--rk4-step", "rk4_step".to_string(), args.rk4_step),
         ("--max-steps", "max_steps".to_string(), args.max_steps),
     ];
-    for (flag, key, value) in numbers {
-        if let Some(v) = value {
-            s = s.with(&key, v).map_err(|e| format!("{flag}: {e}"))?;
-        }
+    let given: Vec<(&str, String, f64)> = numbers.into_iter().filter_map(|(f, k, v)| v.map(|v| (f, k, v))).collect();
+    let values: Vec<(&str, f64)> = given.iter().map(|(_, k, v)| (k.as_str(), *v)).collect();
+    if !values.is_empty() {
+        s = s.with_all(&values).map_err(|(i, e)| match i {
+            Some(i) => format!("{}: {e}", given[i].0),
+            None => format!("{}: {e}", given.iter().map(|g| g.0).collect::<Vec<_>>().join(", ")),
+        })?;
     }
     if let Some(m) = &args.method {
         s = s.with_text("method", m).map_err(|e| format!("--method: {e}"))?;
