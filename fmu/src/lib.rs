@@ -8,6 +8,8 @@
 //!   and its stations);
 //! - [`units`]: unit names and their base-unit exponents;
 //! - [`instance`]: the one instance core in safe Rust;
+//! - [`inline`]: short strings held inline: no table of the library lives on the heap, so a
+//!   host that unloads the library gets all of it back;
 //! - [`abi`]: what both versions' exports share (`catch_unwind`, the instantiation, the typed get
 //!   and set functions, checked slices, FMU states): the logic behind every exported function;
 //! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0, each its signature and one
@@ -22,6 +24,7 @@ pub mod ffi;
 pub mod ffi3;
 pub mod fmi2;
 pub mod fmi3;
+pub mod inline;
 pub mod instance;
 pub mod log;
 pub mod model_description;

@@ -6,6 +6,7 @@
 //! function on a record with one state changed at a time, each derivative's right-hand side in
 //! every deformation mode with one state or one input changed at a time.
 
+use crate::inline::InlineStr;
 use crate::log::Category;
 use crate::state_machine::Version;
 use crate::units;
@@ -54,11 +55,11 @@ pub fn real(v: f64) -> String {
 fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
     let mut out: Vec<(String, Vec<(&'static str, f64)>)> = Vec::new();
     for v in variables() {
-        let Some(u) = &v.unit else { continue };
+        let Some(u) = v.unit else { continue };
         let k = match out.iter().position(|(n, _)| n == u) {
             Some(k) => k,
             None => {
-                out.push((u.clone(), Vec::new()));
+                out.push((u.to_string(), Vec::new()));
                 out.len() - 1
             }
         };
@@ -170,12 +171,12 @@ fn state_variable(k: usize) -> Option<&'static Variable> {
 /// The FMI 3.0 type of a Real variable with a unit: `(name, unit, display unit)`, the name the
 /// unit's, with the display unit after a colon when there is one.
 fn float_type(v: &Variable) -> Option<(String, String, Option<&'static str>)> {
-    let u = v.unit.as_ref()?;
+    let u = v.unit?;
     let name = match v.display_unit {
         Some(d) => format!("{u}:{d}"),
-        None => u.clone(),
+        None => u.to_string(),
     };
-    Some((name, u.clone(), v.display_unit))
+    Some((name, u.to_string(), v.display_unit))
 }
 
 /// Every FMI 3.0 Float64Type the variables use, in table order.
@@ -202,7 +203,7 @@ fn attributes(v: &Variable, version: Version) -> String {
             let _ = write!(a, " declaredType=\"{}\"", esc(&t.0));
         }
         _ => {
-            if let Some(u) = &v.unit {
+            if let Some(u) = v.unit {
                 let _ = write!(a, " unit=\"{}\"", esc(u));
             }
             if let Some(d) = v.display_unit {
@@ -450,13 +451,18 @@ pub fn token_bytes(version: Version) -> &'static [u8; 16] {
     G[version as usize].get_or_init(|| fnv1a_128(document(version, "").as_bytes()).to_be_bytes())
 }
 
-/// The token as written in `modelDescription.xml`: `{8-4-4-4-12}` hex digits.
+/// The token as written in `modelDescription.xml`: `{8-4-4-4-12}` hex digits (held in static
+/// memory, [`crate::inline`]).
 pub fn token(version: Version) -> &'static str {
-    static G: [OnceLock<String>; 2] = [OnceLock::new(), OnceLock::new()];
-    G[version as usize].get_or_init(|| {
-        let h: String = token_bytes(version).iter().map(|b| format!("{b:02x}")).collect();
-        format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
-    })
+    type Token = InlineStr<38>;
+    static G: [OnceLock<Token>; 2] = [OnceLock::new(), OnceLock::new()];
+    G[version as usize]
+        .get_or_init(|| {
+            let h: String = token_bytes(version).iter().map(|b| format!("{b:02x}")).collect();
+            let t = format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32]);
+            Token::new(&t).unwrap_or_else(|| panic!("the token {t} has 38 characters"))
+        })
+        .as_str()
 }
 
 /// The FMI 2.0 GUID.

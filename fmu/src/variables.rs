@@ -5,6 +5,7 @@
 //! [`ARRIVAL_INDICATORS`]. Getters, setters, range checks, value references, both
 //! `modelDescription.xml` and their GUIDs are all derived from [`variables()`].
 
+use crate::inline::InlineStr;
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{INDICATORS, IndicatorSpec, STATES};
 use avalanche_simsol::field::Units;
@@ -172,7 +173,7 @@ pub struct Variable {
     pub variability: Variability,
     pub initial: Option<Initial>,
     /// SI unit as declared in `<UnitDefinitions>`; `None` for dimensionless and discrete.
-    pub unit: Option<String>,
+    pub unit: Option<&'static str>,
     pub display_unit: Option<&'static str>,
     /// Accepted values of a parameter or an input (closed; what is declared is what is accepted).
     pub range: Option<Range>,
@@ -253,10 +254,10 @@ const fn count_fmi_rows() -> usize {
 /// How many parameters and inputs the FMU has.
 pub const N_SETTINGS: usize = count_fmi_rows();
 
-fn unit_of(u: &str) -> Option<String> {
+fn unit_of(u: &'static str) -> Option<&'static str> {
     match u {
         "" | "1" => None,
-        u => Some(u.to_string()),
+        u => Some(u),
     }
 }
 
@@ -316,16 +317,16 @@ fn build() -> Vec<Variable> {
         });
     }
     for (k, s) in STATES.iter().enumerate() {
-        let state_unit = OUTPUTS.iter().find(|o| o.name == s.output).map_or("1", |o| o.unit);
+        let (name, unit) = derivative_name_and_unit(k);
         v.push(Variable {
-            name: derivative_name(s.output),
+            name,
             vr: v.len() as u32,
             description: s.derivative,
             ty: VarType::Real,
             causality: Causality::Local,
             variability: Variability::Continuous,
             initial: Some(Initial::Calculated),
-            unit: Some(crate::units::per_second(state_unit)),
+            unit: Some(unit),
             display_unit: None,
             range: None,
             role: Role::Derivative(k),
@@ -349,15 +350,32 @@ fn build() -> Vec<Variable> {
     v
 }
 
-/// `der(name)`, leaked once per state (the table is built once).
-fn derivative_name(state: &str) -> &'static str {
-    Box::leak(format!("der({state})").into_boxed_str())
+/// How many variables the FMU has.
+pub const N_VARIABLES: usize = N_SETTINGS + OUTPUTS.len() + STATES.len() + N_INDICATORS;
+
+/// `der(name)` of the state `STATES[k]` and its unit (its state's per second), formed once, held
+/// in static memory ([`crate::inline`]).
+fn derivative_name_and_unit(k: usize) -> (&'static str, &'static str) {
+    type Name = InlineStr<64>;
+    static NAMES: OnceLock<[(Name, Name); STATES.len()]> = OnceLock::new();
+    let names = NAMES.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let state = STATES[k].output;
+            let unit = OUTPUTS.iter().find(|o| o.name == state).map_or("1", |o| o.unit);
+            let fit = |s: String| Name::new(&s).unwrap_or_else(|| panic!("`{s}` is longer than a table name may be"));
+            (fit(format!("der({state})")), fit(crate::units::per_second(unit)))
+        })
+    });
+    (names[k].0.as_str(), names[k].1.as_str())
 }
 
-/// Every variable, in `<ModelVariables>` order; the value reference is the position.
+/// Every variable, in `<ModelVariables>` order; the value reference is the position. Held in
+/// static memory, not on the heap ([`crate::inline`]).
 pub fn variables() -> &'static [Variable] {
-    static TABLE: OnceLock<Vec<Variable>> = OnceLock::new();
-    TABLE.get_or_init(build)
+    static TABLE: OnceLock<[Variable; N_VARIABLES]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        build().try_into().unwrap_or_else(|v: Vec<Variable>| panic!("{} variables, not {N_VARIABLES}", v.len()))
+    })
 }
 
 /// The variable with value reference `vr`.
@@ -405,9 +423,11 @@ impl Settings {
     /// Where `id`'s value is held: its position among the rows with an FMU role, found by binary
     /// search in those rows sorted by id (every getter and each step's inputs go through here).
     fn position(id: ParamId) -> Option<usize> {
-        static SORTED: OnceLock<Vec<(ParamId, usize)>> = OnceLock::new();
+        static SORTED: OnceLock<[(ParamId, usize); N_SETTINGS]> = OnceLock::new();
         let sorted = SORTED.get_or_init(|| {
-            let mut v: Vec<_> = fmi_rows().enumerate().map(|(k, s)| (s.id, k)).collect();
+            let v: Vec<_> = fmi_rows().enumerate().map(|(k, s)| (s.id, k)).collect();
+            let mut v: [(ParamId, usize); N_SETTINGS] =
+                v.try_into().unwrap_or_else(|v: Vec<_>| panic!("{} FMU rows, not {N_SETTINGS}", v.len()));
             v.sort_unstable();
             v
         });
@@ -538,7 +558,7 @@ mod tests {
             assert_eq!(v.causality == Causality::Input, p.fmi == Fmi::Input);
         }
         let slope = by_name("slope").unwrap();
-        assert_eq!((slope.unit.as_deref(), slope.display_unit), (Some("rad"), Some("deg")));
+        assert_eq!((slope.unit, slope.display_unit), (Some("rad"), Some("deg")));
         assert_eq!(by_name("max_steps").unwrap().ty, VarType::Integer);
         assert_eq!(EnumType::Choice(ParamId::Method).name(), "Method");
     }
@@ -548,13 +568,13 @@ mod tests {
         for o in OUTPUTS {
             let var = by_name(o.name).unwrap_or_else(|| panic!("{} missing", o.name));
             assert!(matches!(var.role, Role::Output { output, .. } if output.name == o.name));
-            assert_eq!(var.unit.clone().unwrap_or("1".into()), if o.unit.is_empty() { "1" } else { o.unit });
+            assert_eq!(var.unit.unwrap_or("1"), if o.unit.is_empty() { "1" } else { o.unit });
         }
         assert_eq!(variables().iter().filter(|v| v.causality == Causality::Independent).count(), 1);
         assert_eq!(state_variables().count(), STATES.len());
         for s in STATES {
             let d = by_name(&format!("der({})", s.output)).unwrap();
-            assert_eq!(d.unit.as_deref(), Some("1/s"));
+            assert_eq!(d.unit, Some("1/s"));
         }
     }
 

@@ -12,6 +12,7 @@ from ctypes import byref
 from pathlib import Path
 
 import pytest
+import fmpy
 from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi2 import (
     FMU2Slave,
@@ -25,6 +26,9 @@ from fmpy.logging import addLoggerProxy
 ROOT = Path(__file__).resolve().parents[2]
 FMU_PATH = ROOT / "target" / "fmu" / "avalanche_simsol.fmu"
 DEFAULT_CLI = ROOT / "target" / "debug" / "avalanche-simsol"
+
+# The standard's C headers (fmi2Functions.h, fmi3Functions.h, ...) in the copy FMPy ships.
+FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
 
 # The paper's Fig. 4 (eps_x = 0.5, eps_xy = 1, Xi = 10): the FMU's default scenario with a 50 m
 # release height and xi = Xi g / eps_x.

@@ -1,7 +1,9 @@
 """The C ABI without Rust or Python in between: tests/c/smoke.c and tests/c/fmi3_smoke.c, compiled
 here with the system C compiler against include/, load the FMU's shared library with dlopen, step
 the Fig. 4 scenario with h = 0.01 s and replay a serialized state in a second instance. Their
-numbers must be those of the same steps through fmpy, and the same in both versions."""
+numbers must be those of the same steps through fmpy, and the same in both versions.
+tests/c/reload.c, compiled against the standard's fmi2Functions.h (the copy FMPy ships), loads,
+runs and unloads the library 1,000 times: the process must not grow."""
 
 import math
 import shutil
@@ -10,21 +12,21 @@ from pathlib import Path
 
 import pytest
 
-from conftest import FIG4, ROOT
+from conftest import FIG4, FMI_HEADERS, ROOT
 
 # The value references a program takes after the library and the token (tests/c/smoke_common.h).
 NAMES = ["x_c", "u_c", "semi_length", "mode", "release_semi_length", "release_height", "voellmy_xi"]
 
 
-def compile_c(tmp_path_factory, program):
-    """tests/c/PROGRAM.c, compiled. -Werror: an export whose signature differs from the standard's
-    function type does not compile."""
+def compile_c(tmp_path_factory, program, include=ROOT / "include"):
+    """tests/c/PROGRAM.c, compiled with the headers of `include`. -Werror: an export whose
+    signature differs from the standard's function type does not compile."""
     cc = shutil.which("cc")
     assert cc, "the system C compiler `cc` is needed"
     exe = tmp_path_factory.mktemp(program) / program
     source = ROOT / "tests" / "c" / f"{program}.c"
     subprocess.run(
-        [cc, "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-O1", "-I", str(ROOT / "include"), str(source), "-o", str(exe), "-ldl", "-lm"],
+        [cc, "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-O1", "-I", str(include), str(source), "-o", str(exe), "-ldl", "-lm"],
         check=True,
     )
     return exe
@@ -86,3 +88,16 @@ def test_c_program_steps_the_fmi_3_exports_with_the_standards_function_types(fmi
 def test_fmi_3_and_fmi_2_c_programs_step_to_the_same_bits(fmi2_run, fmi3_run):
     pick = lambda out: {k: v for k, v in out.items() if k in ("steps", "t", "x_c", "u_c", "semi_length", "mode")}
     assert pick(fmi2_run[1]) == pick(fmi3_run[1])
+
+
+def test_a_host_that_reloads_the_library_1000_times_does_not_grow(tmp_path_factory, unzipdir, model_description):
+    md = model_description
+    exe = compile_c(tmp_path_factory, "reload", include=FMI_HEADERS)
+    library = Path(unzipdir) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
+    run = subprocess.run([str(exe), str(library), md.guid, "1000"], capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    out = dict(line.split(" ", 1) for line in run.stdout.splitlines())
+    assert int(out["cycles"]) == 1000
+    # Each load used to keep its tables on the heap: 20.8 kB per load, 20 MB over 1,000.
+    assert int(out["heap_growth_bytes"]) <= 1 << 20, out
+    assert int(out["rss_growth_bytes"]) <= 1 << 20, out
