@@ -3,7 +3,7 @@
 //! a fatal status with a log message and puts the instance into `fatal`), the state machine
 //! around the instance core, C arrays and strings turned into checked slices, the checks of an
 //! instantiation, the typed get and set functions over one [`Family`] per C type, the Model
-//! Exchange arrays, and the allocation behind an FMU state pointer.
+//! Exchange arrays, and the registry of the FMU states alive.
 
 use crate::fmi2::{Status, fmi2Error, fmi2Fatal, fmi2Status};
 use crate::instance::{Instance, Snapshot};
@@ -15,14 +15,7 @@ use std::any::Any;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
-
-/// The allocation behind an FMU state pointer.
-pub struct FmuState {
-    magic: u64,
-    pub model: Snapshot,
-}
-
-const STATE_MAGIC: u64 = 0x4156_5349_4d53_5431; // "AVSIMST1"
+use std::sync::{Mutex, MutexGuard};
 
 /// Why the FMU refuses fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives.
 pub const NO_OUTPUT_DERIVATIVES: &str = "this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)";
@@ -39,14 +32,18 @@ fn panic_text(p: &(dyn Any + Send)) -> String {
 
 /// Runs `f`; a panic becomes the fatal status, logged, and the instance `c` (if any) goes to
 /// `fatal`.
-pub fn guard(c: *mut c_void, call: Call, f: impl FnOnce() -> fmi2Status) -> fmi2Status {
+///
+/// # Safety
+/// `c` must be null or an instance this FMU instantiated and has not freed, not in use by another
+/// call at the same time (the standard's contract for every function that takes an instance).
+pub unsafe fn guard(c: *mut c_void, call: Call, f: impl FnOnce() -> fmi2Status) -> fmi2Status {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(s) => s,
         Err(p) => {
             let text = panic_text(p.as_ref());
             let _ = catch_unwind(AssertUnwindSafe(|| {
-                // SAFETY: `c` is null or an instance from the instantiation (the standard's
-                // contract); the closure that panicked no longer borrows it.
+                // SAFETY: `c` is null or a live instance (the function's contract); the closure
+                // that panicked no longer borrows it.
                 if let Some(inst) = unsafe { (c as *mut Instance).as_mut() } {
                     inst.model.state = MachineState::Fatal;
                     let name = call.name(inst.version());
@@ -63,19 +60,32 @@ pub fn guard(c: *mut c_void, call: Call, f: impl FnOnce() -> fmi2Status) -> fmi2
 }
 
 /// Runs `body` on the instance `c` under the state machine.
-pub fn with(c: *mut c_void, call: Call, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> fmi2Status {
-    guard(c, call, || {
-        // SAFETY: as in `guard`.
+///
+/// # Safety
+/// As for [`guard`].
+pub unsafe fn with(
+    c: *mut c_void,
+    call: Call,
+    body: impl FnOnce(&mut Instance) -> Result<Status, String>,
+) -> fmi2Status {
+    let run = || {
+        // SAFETY: `c` is null or a live instance, not in use elsewhere (the function's contract).
         match unsafe { (c as *mut Instance).as_mut() } {
             None => fmi2Error,
             Some(inst) => inst.call(call, body).code(),
         }
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { guard(c, call, run) }
 }
 
 /// A call the FMU does not provide, refused with `reason` wherever it is legal.
-pub fn refused(c: *mut c_void, call: Call, reason: &'static str) -> fmi2Status {
-    with(c, call, |_| Err(reason.into()))
+///
+/// # Safety
+/// As for [`guard`].
+pub unsafe fn refused(c: *mut c_void, call: Call, reason: &'static str) -> fmi2Status {
+    // SAFETY: per the function's contract.
+    unsafe { with(c, call, |_| Err(reason.into())) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -160,7 +170,7 @@ pub unsafe fn free_instance(c: *mut c_void) {
 /// # Safety
 /// `categories` must hold `n` C strings.
 pub unsafe fn set_debug_logging(c: *mut c_void, on: bool, n: usize, categories: *const *const c_char) -> fmi2Status {
-    with(c, Call::SetDebugLogging, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let cats = unsafe { slice(categories, n, "categories[]") }?;
         let mut names = Vec::with_capacity(cats.len());
@@ -169,7 +179,9 @@ pub unsafe fn set_debug_logging(c: *mut c_void, on: bool, n: usize, categories: 
             names.push(unsafe { c_str(*p, &format!("categories[{k}]")) }?);
         }
         inst.set_debug_logging(on, &names)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SetDebugLogging, body) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -289,7 +301,7 @@ unsafe fn value_references<'a>(vr: *const u32, nvr: usize, nvalue: usize) -> Res
 /// `F`, one per value reference, into `value`.
 ///
 /// # Safety
-/// `vr` must hold `nvr` and `value` `nvalue` elements.
+/// As for [`guard`]; `vr` must hold `nvr` and `value` `nvalue` elements.
 pub unsafe fn get<F: Family>(
     c: *mut c_void,
     vr: *const u32,
@@ -297,18 +309,20 @@ pub unsafe fn get<F: Family>(
     value: *mut F::C,
     nvalue: usize,
 ) -> fmi2Status {
-    with(c, Call::Get(F::ACCESS), |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let (vrs, out) = unsafe { (value_references(vr, nvr, nvalue)?, slice_mut(value, nvalue, "value[]")?) };
         inst.get(F::ACCESS, vrs, &mut |k, v| out[k] = F::to_c(v))
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::Get(F::ACCESS), body) }
 }
 
 /// fmi2Set{Real, Integer, Boolean, String}, fmi3Set{Float64, …, Clock}: the values of family `F`,
 /// one per value reference.
 ///
 /// # Safety
-/// `vr` must hold `nvr` and `value` `nvalue` elements.
+/// As for [`guard`]; `vr` must hold `nvr` and `value` `nvalue` elements.
 pub unsafe fn set<F: Family>(
     c: *mut c_void,
     vr: *const u32,
@@ -316,11 +330,13 @@ pub unsafe fn set<F: Family>(
     value: *const F::C,
     nvalue: usize,
 ) -> fmi2Status {
-    with(c, Call::Set(F::ACCESS), |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let (vrs, vals) = unsafe { (value_references(vr, nvr, nvalue)?, slice(value, nvalue, "value[]")?) };
         inst.set(F::ACCESS, vrs, &|k| F::to_number(vals[k]))
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::Set(F::ACCESS), body) }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -330,17 +346,19 @@ pub unsafe fn set<F: Family>(
 /// fmi2SetContinuousStates, fmi3SetContinuousStates; `what` names the array.
 ///
 /// # Safety
-/// `x` must hold `nx` values.
+/// As for [`guard`]; `x` must hold `nx` values.
 pub unsafe fn set_continuous_states(c: *mut c_void, x: *const f64, nx: usize, what: &str) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, Call::SetContinuousStates, |inst| inst.set_continuous_states(unsafe { slice(x, nx, what) }?))
+    let body = |inst: &mut Instance| inst.set_continuous_states(unsafe { slice(x, nx, what) }?);
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SetContinuousStates, body) }
 }
 
 /// The calls that fill an array of `n` values with `fill` (the continuous states, their
 /// derivatives, the event indicators, the nominals); `what` names the array.
 ///
 /// # Safety
-/// `p` must hold `n` writable values.
+/// As for [`guard`]; `p` must hold `n` writable values.
 pub unsafe fn fill(
     c: *mut c_void,
     call: Call,
@@ -350,26 +368,30 @@ pub unsafe fn fill(
     fill: impl FnOnce(&Instance, &mut [f64]) -> Result<Status, String>,
 ) -> fmi2Status {
     // SAFETY: per the function's contract.
-    with(c, call, |inst| fill(inst, unsafe { slice_mut(p, n, what) }?))
+    let body = |inst: &mut Instance| fill(inst, unsafe { slice_mut(p, n, what) }?);
+    // SAFETY: per the function's contract.
+    unsafe { with(c, call, body) }
 }
 
 /// fmi2CompletedIntegratorStep, fmi3CompletedIntegratorStep: the FMU has no step events, so
 /// both flags are false (in the Boolean family `B` of the version).
 ///
 /// # Safety
-/// `enter_event_mode` and `terminate` must be null or writable.
+/// As for [`guard`]; `enter_event_mode` and `terminate` must be null or writable.
 pub unsafe fn completed_integrator_step<B: Family>(
     c: *mut c_void,
     enter_event_mode: *mut B::C,
     terminate: *mut B::C,
 ) -> fmi2Status {
-    with(c, Call::CompletedIntegratorStep, |_| {
+    let body = |_: &mut Instance| {
         // SAFETY: per the function's contract.
         *unsafe { out(enter_event_mode, "enterEventMode") }? = B::to_c(0.0);
         // SAFETY: per the function's contract.
         *unsafe { out(terminate, "terminateSimulation") }? = B::to_c(0.0);
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::CompletedIntegratorStep, body) }
 }
 
 /// The answers of fmi2NewDiscreteStates and fmi3UpdateDiscreteStates.
@@ -458,41 +480,67 @@ pub unsafe fn out<'a, T>(p: *mut T, what: &str) -> Result<&'a mut T, String> {
 // FMU states
 // ---------------------------------------------------------------------------------------------
 
-/// The FMU state behind `s`, checked to be one of ours.
-///
-/// # Safety
-/// `s` must be null or a pointer this FMU returned as an FMU state.
-pub unsafe fn fmu_state<'a>(s: *mut c_void) -> Result<&'a mut FmuState, String> {
-    // SAFETY: per the caller's contract.
-    match unsafe { (s as *mut FmuState).as_mut() } {
-        None => Err("the FMU state is NULL".into()),
-        Some(st) if st.magic == STATE_MAGIC => Ok(st),
-        Some(_) => Err("the pointer is not an FMU state of this FMU (or was freed)".into()),
+/// The FMU states alive, each under its handle: the number a host holds as its `fmi2FMUstate` /
+/// `fmi3FMUState` pointer. The FMU never reads memory through a state pointer a host gives it:
+/// it looks the number up here, so a freed state, a pointer that never was one and a state freed
+/// twice are errors, never a read of freed memory. Handles are never reused. The registry
+/// frees its storage when the last state is freed (no process-wide heap is left behind,
+/// [`crate::inline`]).
+struct LiveStates {
+    /// The handle of the next state (handles count up from 1; 0 is NULL).
+    next: usize,
+    /// The states alive, sorted by handle (each new one has the largest).
+    states: Vec<(usize, Snapshot)>,
+}
+
+static LIVE_STATES: Mutex<LiveStates> = Mutex::new(LiveStates { next: 1, states: Vec::new() });
+
+fn live_states() -> MutexGuard<'static, LiveStates> {
+    // A panic while the lock was held left the registry whole (each change is one push or remove).
+    LIVE_STATES.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+impl LiveStates {
+    fn position(&self, handle: *mut c_void) -> Result<usize, String> {
+        if handle.is_null() {
+            return Err("the FMU state is NULL".into());
+        }
+        self.states
+            .binary_search_by_key(&(handle as usize), |(h, _)| *h)
+            .map_err(|_| "the pointer is not an FMU state of this FMU that is alive (freed, or never one)".into())
+    }
+
+    /// A copy of the state `handle`.
+    fn get(&self, handle: *mut c_void) -> Result<Snapshot, String> {
+        Ok(self.states[self.position(handle)?].1)
     }
 }
 
 /// The FMU state of an instance of the same interface.
-fn same_interface<'a>(inst: &Instance, st: &'a mut FmuState) -> Result<&'a mut FmuState, String> {
-    if st.model.interface != inst.model.interface {
+fn same_interface(inst: &Instance, st: Snapshot) -> Result<Snapshot, String> {
+    if st.interface != inst.model.interface {
         return Err(format!(
             "the FMU state was taken from an {} instance, this one is {}",
-            st.model.interface.name(),
+            st.interface.name(),
             inst.model.interface.name()
         ));
     }
     Ok(st)
 }
 
-/// `model` into the state pointer `slot`: a new state when it is null, else the state it points to.
-///
-/// # Safety
-/// `*slot` must be null or a pointer this FMU returned as an FMU state.
-unsafe fn store(slot: &mut *mut c_void, model: Snapshot) -> Result<Status, String> {
+/// `model` into the state of `slot`: a new state when it is null, else the (live) state it names,
+/// which must be of `inst`'s interface.
+fn store(inst: &Instance, slot: &mut *mut c_void, model: Snapshot) -> Result<Status, String> {
+    let mut live = live_states();
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(FmuState { magic: STATE_MAGIC, model })) as *mut c_void;
+        let handle = live.next;
+        live.next += 1;
+        live.states.push((handle, model));
+        *slot = handle as *mut c_void;
     } else {
-        // SAFETY: per the function's contract.
-        unsafe { fmu_state(*slot) }?.model = model;
+        let k = live.position(*slot)?;
+        same_interface(inst, live.states[k].1)?;
+        live.states[k].1 = model;
     }
     Ok(Status::Ok)
 }
@@ -500,61 +548,58 @@ unsafe fn store(slot: &mut *mut c_void, model: Snapshot) -> Result<Status, Strin
 /// fmi2GetFMUstate / fmi3GetFMUState: a new state into a null slot, or an existing one updated.
 ///
 /// # Safety
-/// `slot` must be null or point to a state pointer (null, or a state of this FMU).
+/// As for [`guard`]; `slot` must be null or point to a writable state pointer.
 pub unsafe fn get_state(c: *mut c_void, slot: *mut *mut c_void) -> fmi2Status {
-    with(c, Call::GetFMUState, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let slot = unsafe { out(slot, "FMUstate") }?;
-        if !slot.is_null() {
-            // SAFETY: a non-null state pointer must be one this FMU returned.
-            same_interface(inst, unsafe { fmu_state(*slot) }?)?;
-        }
-        // SAFETY: as above.
-        unsafe { store(slot, inst.model) }
-    })
+        store(inst, slot, inst.model)
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::GetFMUState, body) }
 }
 
 /// fmi2SetFMUstate / fmi3SetFMUState.
 ///
 /// # Safety
-/// `s` must be null or a state of this FMU.
+/// As for [`guard`].
 pub unsafe fn set_state(c: *mut c_void, s: *mut c_void) -> fmi2Status {
-    with(c, Call::SetFMUState, |inst| {
-        // SAFETY: per the function's contract.
-        inst.model = same_interface(inst, unsafe { fmu_state(s) }?)?.model;
+    let body = |inst: &mut Instance| {
+        inst.model = same_interface(inst, live_states().get(s)?)?;
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SetFMUState, body) }
 }
 
 /// fmi2FreeFMUstate / fmi3FreeFMUState.
 ///
 /// # Safety
-/// `slot` must be null or point to a state pointer (null, or a state of this FMU).
+/// As for [`guard`]; `slot` must be null or point to a writable state pointer.
 pub unsafe fn free_state(c: *mut c_void, slot: *mut *mut c_void) -> fmi2Status {
-    with(c, Call::FreeFMUState, |_| {
+    let body = |_: &mut Instance| {
         // SAFETY: per the function's contract.
         let slot = unsafe { out(slot, "FMUstate") }?;
         if slot.is_null() {
             return Ok(Status::Ok);
         }
-        // SAFETY: a non-null state pointer must be one this FMU returned.
-        let st = unsafe { fmu_state(*slot) }?;
-        st.magic = 0;
-        // SAFETY: allocated by Box in `store`.
-        drop(unsafe { Box::from_raw(*slot as *mut FmuState) });
+        let mut live = live_states();
+        let k = live.position(*slot)?;
+        live.states.remove(k);
+        if live.states.is_empty() {
+            live.states = Vec::new();
+        }
         *slot = ptr::null_mut();
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::FreeFMUState, body) }
 }
 
-/// The serialized bytes of a state.
-///
-/// # Safety
-/// `s` must be null or a state of this FMU.
-unsafe fn state_bytes(inst: &Instance, s: *mut c_void) -> Result<Vec<u8>, String> {
-    // SAFETY: per the function's contract.
-    let st = unsafe { fmu_state(s) }?;
-    serialize::to_bytes(&st.model, token_bytes(inst.version()))
+/// The serialized bytes of the state `s`.
+fn state_bytes(inst: &Instance, s: *mut c_void) -> Result<Vec<u8>, String> {
+    let st = live_states().get(s)?;
+    serialize::to_bytes(&st, token_bytes(inst.version()))
 }
 
 /// fmi2SerializedFMUstateSize / fmi3SerializedFMUStateSize.
@@ -562,13 +607,14 @@ unsafe fn state_bytes(inst: &Instance, s: *mut c_void) -> Result<Vec<u8>, String
 /// # Safety
 /// `s` must be null or a state of this FMU; `size` null or writable.
 pub unsafe fn serialized_size(c: *mut c_void, s: *mut c_void, size: *mut usize) -> fmi2Status {
-    with(c, Call::SerializedFMUStateSize, |inst| {
-        // SAFETY: per the function's contract.
-        let n = unsafe { state_bytes(inst, s) }?.len();
+    let body = |inst: &mut Instance| {
+        let n = state_bytes(inst, s)?.len();
         // SAFETY: per the function's contract.
         *unsafe { out(size, "size") }? = n;
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SerializedFMUStateSize, body) }
 }
 
 /// fmi2SerializeFMUstate / fmi3SerializeFMUState.
@@ -576,9 +622,8 @@ pub unsafe fn serialized_size(c: *mut c_void, s: *mut c_void, size: *mut usize) 
 /// # Safety
 /// `s` must be null or a state of this FMU; `buf` must hold `size` writable bytes.
 pub unsafe fn serialize_state(c: *mut c_void, s: *mut c_void, buf: *mut u8, size: usize) -> fmi2Status {
-    with(c, Call::SerializeFMUState, |inst| {
-        // SAFETY: per the function's contract.
-        let bytes = unsafe { state_bytes(inst, s) }?;
+    let body = |inst: &mut Instance| {
+        let bytes = state_bytes(inst, s)?;
         if size != bytes.len() {
             return Err(format!(
                 "size = {size}, but the state serializes to {} bytes (ask for the serialized state's size first)",
@@ -588,7 +633,9 @@ pub unsafe fn serialize_state(c: *mut c_void, s: *mut c_void, buf: *mut u8, size
         // SAFETY: per the function's contract.
         unsafe { slice_mut(buf, size, "serializedState[]") }?.copy_from_slice(&bytes);
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SerializeFMUState, body) }
 }
 
 /// fmi2DeSerializeFMUstate / fmi3DeserializeFMUState.
@@ -597,7 +644,7 @@ pub unsafe fn serialize_state(c: *mut c_void, s: *mut c_void, buf: *mut u8, size
 /// `bytes` must hold `size` bytes; `slot` must be null or point to a state pointer (null, or a
 /// state of this FMU).
 pub unsafe fn deserialize_state(c: *mut c_void, bytes: *const u8, size: usize, slot: *mut *mut c_void) -> fmi2Status {
-    with(c, Call::DeserializeFMUState, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let slot = unsafe { out(slot, "FMUstate") }?;
         // SAFETY: per the function's contract.
@@ -610,7 +657,8 @@ pub unsafe fn deserialize_state(c: *mut c_void, bytes: *const u8, size: usize, s
                 inst.model.interface.name()
             ));
         }
-        // SAFETY: per the function's contract.
-        unsafe { store(slot, model) }
-    })
+        store(inst, slot, model)
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::DeserializeFMUState, body) }
 }

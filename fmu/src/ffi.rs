@@ -88,35 +88,40 @@ pub unsafe extern "C" fn fmi2SetupExperiment(
 ) -> fmi2Status {
     let tolerance = (toleranceDefined != fmi2False).then_some(tolerance);
     let stop = (stopTimeDefined != fmi2False).then_some(stopTime);
-    with(c, Call::SetupExperiment, |inst| inst.setup_experiment(tolerance, startTime, stop))
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SetupExperiment, |inst| inst.setup_experiment(tolerance, startTime, stop)) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-    with(c, Call::EnterInitializationMode, Instance::enter_initialization_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::EnterInitializationMode, Instance::enter_initialization_mode) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-    with(c, Call::ExitInitializationMode, Instance::exit_initialization_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::ExitInitializationMode, Instance::exit_initialization_mode) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-    with(c, Call::Terminate, Instance::terminate)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::Terminate, Instance::terminate) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-    with(c, Call::Reset, Instance::reset)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::Reset, Instance::reset) }
 }
 
 /// # Safety
@@ -307,7 +312,14 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
-    abi::refused(c, Call::GetDirectionalDerivative, "not provided by this FMU (providesDirectionalDerivative = false)")
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(
+            c,
+            Call::GetDirectionalDerivative,
+            "not provided by this FMU (providesDirectionalDerivative = false)",
+        )
+    }
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -325,7 +337,14 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     value: *const fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    abi::refused(c, Call::SetRealInputDerivatives, "this FMU cannot interpolate inputs (canInterpolateInputs = false)")
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(
+            c,
+            Call::SetRealInputDerivatives,
+            "this FMU cannot interpolate inputs (canInterpolateInputs = false)",
+        )
+    }
 }
 
 /// # Safety
@@ -339,7 +358,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     value: *mut fmi2Real,
 ) -> fmi2Status {
     let _ = (vr, nvr, order, value);
-    abi::refused(c, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES)
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(c, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES) }
 }
 
 /// # Safety
@@ -352,7 +372,8 @@ pub unsafe extern "C" fn fmi2DoStep(
     noSetFMUStatePriorToCurrentPoint: fmi2Boolean,
 ) -> fmi2Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    with(c, Call::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize))
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::DoStep, |inst| inst.do_step(currentCommunicationPoint, communicationStepSize)) }
 }
 
 /// # Safety
@@ -360,7 +381,8 @@ pub unsafe extern "C" fn fmi2DoStep(
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
     // Legal only in stepInProgress, which this FMU never enters: the state machine refuses it.
-    abi::refused(c, Call::CancelStep, "no step is in progress: fmi2DoStep completes synchronously")
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(c, Call::CancelStep, "no step is in progress: fmi2DoStep completes synchronously") }
 }
 
 /// One status inquiry `name`, answered in the C type of family `F`.
@@ -373,7 +395,7 @@ unsafe fn status_into<F: Family>(
     s: fmi2StatusKind,
     value: *mut F::C,
 ) -> fmi2Status {
-    with(c, Call::GetStatus(name), |inst| {
+    let body = |inst: &mut Instance| {
         let kind = StatusKind::from_c(s).ok_or_else(|| format!("unknown fmi2StatusKind {s}"))?;
         // SAFETY: per the caller's contract.
         let out = unsafe { out(value, "value") }?;
@@ -382,7 +404,9 @@ unsafe fn status_into<F: Family>(
             *out = F::to_c(v);
         }
         Ok(status)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::GetStatus(name), body) }
 }
 
 /// # Safety
@@ -447,14 +471,15 @@ pub unsafe extern "C" fn fmi2GetStringStatus(
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
-    with(c, Call::EnterEventMode, Instance::enter_event_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::EnterEventMode, Instance::enter_event_mode) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU; `fmi2eventInfo` null or writable.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: *mut fmi2EventInfo) -> fmi2Status {
-    with(c, Call::NewDiscreteStates, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let info = unsafe { out(fmi2eventInfo, "fmi2eventInfo") }?;
         let u = abi::update_discrete_states(inst)?;
@@ -468,14 +493,17 @@ pub unsafe extern "C" fn fmi2NewDiscreteStates(c: fmi2Component, fmi2eventInfo: 
             nextEventTime: u.next_event_time,
         };
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::NewDiscreteStates, body) }
 }
 
 /// # Safety
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
-    with(c, Call::EnterContinuousTimeMode, Instance::enter_continuous_time_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::EnterContinuousTimeMode, Instance::enter_continuous_time_mode) }
 }
 
 /// No step events: the FMU needs no call at the end of an integrator step
@@ -499,7 +527,8 @@ pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
 /// `c` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, time: fmi2Real) -> fmi2Status {
-    with(c, Call::SetTime, |inst| inst.set_time(time))
+    // SAFETY: per the function's contract.
+    unsafe { with(c, Call::SetTime, |inst| inst.set_time(time)) }
 }
 
 /// # Safety
@@ -569,7 +598,8 @@ mod tests {
         };
         let inst = Box::into_raw(Box::new(Instance::new(logger, true, Interface::Fmi2Cs)));
         let c = inst as fmi2Component;
-        let s = with(c, Call::SetupExperiment, |_| panic!("boom"));
+        // SAFETY: the instance made above.
+        let s = unsafe { with(c, Call::SetupExperiment, |_| panic!("boom")) };
         assert_eq!(s, fmi2Fatal);
         // SAFETY: the instance made above.
         assert_eq!(unsafe { (*inst).model.state }, MachineState::Fatal);
@@ -577,6 +607,54 @@ mod tests {
         assert_eq!(unsafe { fmi2EnterInitializationMode(c) }, fmi2Fatal);
         // SAFETY: as above, freed once.
         unsafe { fmi2FreeInstance(c) };
+    }
+
+    /// An FMU state handle is looked up, never read through: a freed one, one freed twice and a
+    /// forged block that looks like a state (the magic number that used to mark one, then
+    /// garbage) are errors.
+    #[test]
+    fn a_freed_or_forged_fmu_state_is_refused_without_reading_through_it() {
+        let new = || {
+            let logger = Logger {
+                callback: Callback::Fmi2(None),
+                env: ptr::null_mut(),
+                instance_name: CString::new("s").unwrap(),
+                flags: Flags::all(true),
+            };
+            Box::into_raw(Box::new(Instance::new(logger, true, Interface::Fmi2Cs))) as fmi2Component
+        };
+        let c = new();
+        let mut s: fmi2FMUstate = ptr::null_mut();
+        let forged = [0x4156_5349_4d53_5431u64; 1024];
+        // SAFETY: `c` is a live instance; the state pointers are this FMU's or a forged block
+        // the FMU must not read.
+        unsafe {
+            assert_eq!(fmi2GetFMUstate(c, &mut s), fmi2OK);
+            let taken = s;
+            assert_eq!(fmi2SetFMUstate(c, taken), fmi2OK);
+            assert_eq!(fmi2FreeFMUstate(c, &mut s), fmi2OK);
+            assert!(s.is_null());
+            // The instance is in `error` after each refusal: a fresh one each time.
+            for (k, bad) in [taken, forged.as_ptr() as fmi2FMUstate].into_iter().enumerate() {
+                let c = new();
+                assert_eq!(fmi2SetFMUstate(c, bad), fmi2Error, "{k}");
+                let c2 = new();
+                let mut slot = bad;
+                assert_eq!(fmi2FreeFMUstate(c2, &mut slot), fmi2Error, "{k}");
+                let c3 = new();
+                let mut size = 0;
+                assert_eq!(fmi2SerializedFMUstateSize(c3, bad, &mut size), fmi2Error, "{k}");
+                for i in [c, c2, c3] {
+                    fmi2FreeInstance(i);
+                }
+            }
+            // A second state gets a handle of its own, never the freed one's.
+            let mut s2: fmi2FMUstate = ptr::null_mut();
+            assert_eq!(fmi2GetFMUstate(c, &mut s2), fmi2OK);
+            assert_ne!(s2, taken);
+            assert_eq!(fmi2FreeFMUstate(c, &mut s2), fmi2OK);
+            fmi2FreeInstance(c);
+        }
     }
 
     #[test]

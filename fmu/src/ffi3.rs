@@ -135,43 +135,52 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     stopTime: fmi3Float64,
 ) -> fmi3Status {
     let (tolerance, stop) = (toleranceDefined.then_some(tolerance), stopTimeDefined.then_some(stopTime));
-    with(instance, Call::EnterInitializationMode, |inst| {
-        inst.setup_experiment(tolerance, startTime, stop)?;
-        inst.enter_initialization_mode()
-    })
+    // SAFETY: per the function's contract.
+    unsafe {
+        with(instance, Call::EnterInitializationMode, |inst| {
+            inst.setup_experiment(tolerance, startTime, stop)?;
+            inst.enter_initialization_mode()
+        })
+    }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::ExitInitializationMode, Instance::exit_initialization_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::ExitInitializationMode, Instance::exit_initialization_mode) }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::EnterEventMode, |inst| {
-        if !inst.model.interface.model_exchange() {
-            return Err("eventModeUsed is fmi3False: this FMU has no Event Mode in Co-Simulation".into());
-        }
-        inst.enter_event_mode()
-    })
+    // SAFETY: per the function's contract.
+    unsafe {
+        with(instance, Call::EnterEventMode, |inst| {
+            if !inst.model.interface.model_exchange() {
+                return Err("eventModeUsed is fmi3False: this FMU has no Event Mode in Co-Simulation".into());
+            }
+            inst.enter_event_mode()
+        })
+    }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::Terminate, Instance::terminate)
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::Terminate, Instance::terminate) }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3Reset(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::Reset, Instance::reset)
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::Reset, Instance::reset) }
 }
 
 /// # Safety
@@ -608,8 +617,12 @@ const NO_PER_ELEMENT_DEPENDENCIES: &str =
     "not provided (providesPerElementDependencies = false): the dependencies are in <ModelStructure>";
 
 /// A clock function `name`, refused: the FMU has no clocks.
-fn no_clocks(instance: fmi3Instance, name: &'static str) -> fmi3Status {
-    abi::refused(instance, Call::ClockFunction(name), "this FMU has no clocks")
+///
+/// # Safety
+/// `instance` must be null or a live instance of this FMU, as for [`abi::guard`].
+unsafe fn no_clocks(instance: fmi3Instance, name: &'static str) -> fmi3Status {
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::ClockFunction(name), "this FMU has no clocks") }
 }
 
 /// # Safety
@@ -621,7 +634,8 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     nDependencies: *mut usize,
 ) -> fmi3Status {
     let _ = (valueReference, nDependencies);
-    abi::refused(instance, Call::GetNumberOfVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES)
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::GetNumberOfVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES) }
 }
 
 /// # Safety
@@ -644,7 +658,8 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
         dependencyKinds,
         nDependencies,
     );
-    abi::refused(instance, Call::GetVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES)
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::GetVariableDependencies, NO_PER_ELEMENT_DEPENDENCIES) }
 }
 
 /// # Safety
@@ -729,11 +744,14 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     nSensitivity: usize,
 ) -> fmi3Status {
     let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
-    abi::refused(
-        instance,
-        Call::GetDirectionalDerivative,
-        "not provided by this FMU (providesDirectionalDerivatives = false)",
-    )
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(
+            instance,
+            Call::GetDirectionalDerivative,
+            "not provided by this FMU (providesDirectionalDerivatives = false)",
+        )
+    }
 }
 
 /// # Safety
@@ -751,25 +769,36 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     nSensitivity: usize,
 ) -> fmi3Status {
     let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
-    abi::refused(instance, Call::GetAdjointDerivative, "not provided by this FMU (providesAdjointDerivatives = false)")
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(
+            instance,
+            Call::GetAdjointDerivative,
+            "not provided by this FMU (providesAdjointDerivatives = false)",
+        )
+    }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    abi::refused(
-        instance,
-        Call::EnterConfigurationMode,
-        "this FMU has no structural parameters, so no Configuration Mode",
-    )
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(
+            instance,
+            Call::EnterConfigurationMode,
+            "this FMU has no structural parameters, so no Configuration Mode",
+        )
+    }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    abi::refused(instance, Call::ExitConfigurationMode, "this FMU has no Configuration Mode")
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::ExitConfigurationMode, "this FMU has no Configuration Mode") }
 }
 
 /// The FMU has no clocks: refused.
@@ -785,7 +814,8 @@ pub unsafe extern "C" fn fmi3GetIntervalDecimal(
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     let _ = (vr, n, intervals, qualifiers);
-    no_clocks(instance, "fmi3GetIntervalDecimal")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3GetIntervalDecimal") }
 }
 
 /// The FMU has no clocks: refused.
@@ -802,7 +832,8 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction(
     qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions, qualifiers);
-    no_clocks(instance, "fmi3GetIntervalFraction")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3GetIntervalFraction") }
 }
 
 /// The FMU has no clocks: refused.
@@ -817,7 +848,8 @@ pub unsafe extern "C" fn fmi3GetShiftDecimal(
     shifts: *mut fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, shifts);
-    no_clocks(instance, "fmi3GetShiftDecimal")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3GetShiftDecimal") }
 }
 
 /// The FMU has no clocks: refused.
@@ -833,7 +865,8 @@ pub unsafe extern "C" fn fmi3GetShiftFraction(
     resolutions: *mut fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    no_clocks(instance, "fmi3GetShiftFraction")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3GetShiftFraction") }
 }
 
 /// The FMU has no clocks: refused.
@@ -848,7 +881,8 @@ pub unsafe extern "C" fn fmi3SetIntervalDecimal(
     intervals: *const fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, intervals);
-    no_clocks(instance, "fmi3SetIntervalDecimal")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3SetIntervalDecimal") }
 }
 
 /// The FMU has no clocks: refused.
@@ -864,7 +898,8 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction(
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    no_clocks(instance, "fmi3SetIntervalFraction")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3SetIntervalFraction") }
 }
 
 /// The FMU has no clocks: refused.
@@ -879,7 +914,8 @@ pub unsafe extern "C" fn fmi3SetShiftDecimal(
     shifts: *const fmi3Float64,
 ) -> fmi3Status {
     let _ = (vr, n, shifts);
-    no_clocks(instance, "fmi3SetShiftDecimal")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3SetShiftDecimal") }
 }
 
 /// The FMU has no clocks: refused.
@@ -895,14 +931,18 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
     resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     let _ = (vr, n, counters, resolutions);
-    no_clocks(instance, "fmi3SetShiftFraction")
+    // SAFETY: per the function's contract.
+    unsafe { no_clocks(instance, "fmi3SetShiftFraction") }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-    abi::refused(instance, Call::EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)")
+    // SAFETY: per the function's contract.
+    unsafe {
+        abi::refused(instance, Call::EvaluateDiscreteStates, "not provided (providesEvaluateDiscreteStates = false)")
+    }
 }
 
 /// # Safety
@@ -917,7 +957,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     nextEventTimeDefined: *mut fmi3Boolean,
     nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
-    with(instance, Call::NewDiscreteStates, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let (flags, next) = unsafe {
             (
@@ -937,14 +977,17 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
         }
         *next = u.next_event_time;
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::NewDiscreteStates, body) }
 }
 
 /// # Safety
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::EnterContinuousTimeMode, Instance::enter_continuous_time_mode)
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::EnterContinuousTimeMode, Instance::enter_continuous_time_mode) }
 }
 
 /// No step events (`needsCompletedIntegratorStep = false`): answers `false` for both flags.
@@ -967,7 +1010,8 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
-    with(instance, Call::SetTime, |inst| inst.set_time(time))
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::SetTime, |inst| inst.set_time(time)) }
 }
 
 /// # Safety
@@ -1042,13 +1086,15 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
 /// fmi3GetNumberOfEventIndicators, fmi3GetNumberOfContinuousStates: `n` into `p`, named `what`.
 ///
 /// # Safety
-/// `p` must be null or writable.
+/// `instance` must be null or a live instance of this FMU; `p` must be null or writable.
 unsafe fn count(instance: fmi3Instance, call: Call, p: *mut usize, what: &str, n: usize) -> fmi3Status {
-    with(instance, call, |_| {
+    let body = |_: &mut Instance| {
         // SAFETY: per the function's contract.
         *unsafe { out(p, what) }? = n;
         Ok(Status::Ok)
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, call, body) }
 }
 
 /// # Safety
@@ -1077,10 +1123,13 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
 /// `instance` must be null or an instance of this FMU.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
-    with(instance, Call::EnterStepMode, |inst| {
-        inst.model.state = MachineState::StepComplete;
-        Ok(Status::Ok)
-    })
+    // SAFETY: per the function's contract.
+    unsafe {
+        with(instance, Call::EnterStepMode, |inst| {
+            inst.model.state = MachineState::StepComplete;
+            Ok(Status::Ok)
+        })
+    }
 }
 
 /// # Safety
@@ -1095,7 +1144,8 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     nValues: usize,
 ) -> fmi3Status {
     let _ = (valueReferences, nValueReferences, orders, values, nValues);
-    abi::refused(instance, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES)
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::GetOutputDerivatives, abi::NO_OUTPUT_DERIVATIVES) }
 }
 
 /// Steps to `currentCommunicationPoint + communicationStepSize`, locating every switch inside
@@ -1115,7 +1165,7 @@ pub unsafe extern "C" fn fmi3DoStep(
     lastSuccessfulTime: *mut fmi3Float64,
 ) -> fmi3Status {
     let _ = noSetFMUStatePriorToCurrentPoint;
-    with(instance, Call::DoStep, |inst| {
+    let body = |inst: &mut Instance| {
         // SAFETY: per the function's contract.
         let outs = unsafe {
             (
@@ -1131,7 +1181,9 @@ pub unsafe extern "C" fn fmi3DoStep(
         *outs.2 = false;
         *outs.3 = inst.model.time;
         result
-    })
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(instance, Call::DoStep, body) }
 }
 
 /// # Safety
@@ -1143,5 +1195,6 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
     activationTime: fmi3Float64,
 ) -> fmi3Status {
     let _ = (clockReference, activationTime);
-    abi::refused(instance, Call::ActivateModelPartition, NO_SCHEDULED_EXECUTION)
+    // SAFETY: per the function's contract.
+    unsafe { abi::refused(instance, Call::ActivateModelPartition, NO_SCHEDULED_EXECUTION) }
 }
