@@ -1,10 +1,8 @@
 /* C ABI smoke test of the FMI 3.0 exports of the avalanche_simsol FMU.
  *
- * The function types below are written out from the FMI 3.0.2 standard (fmi3FunctionTypes.h);
- * the basic types come from the generated include/avalanche_fmu3.h. Each exported function is
- * assigned to a pointer of its standard type, so that a signature that differs from the standard
- * fails to compile (-Werror). The program then loads the shared library with dlopen, resolves
- * every function into the standard types, steps Fig. 4 with h = 0.01 s in Co-Simulation, replays
+ * Compiled against the standard's fmi3Functions.h (the copy FMPy ships; the exports' signatures
+ * are checked against it by tests/python/test_fmu_c_abi.py). The program loads the shared library
+ * with dlopen, resolves every function into the standard's function types, steps Fig. 4 with h = 0.01 s in Co-Simulation, replays
  * a serialized state in a second instance, and runs the Model Exchange start: the time event of
  * the series hand-over and finite derivatives at t = 0.
  *
@@ -17,93 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "avalanche_fmu3.h"
+#include "fmi3Functions.h"
 #include "smoke_common.h"
-
-/* The standard's function types (FMI 3.0.2, fmi3FunctionTypes.h), written out. */
-typedef const char *fmi3GetVersionTYPE(void);
-typedef fmi3Instance fmi3InstantiateModelExchangeTYPE(fmi3String instanceName, fmi3String instantiationToken,
-                                                      fmi3String resourcePath, fmi3Boolean visible,
-                                                      fmi3Boolean loggingOn, fmi3InstanceEnvironment instanceEnvironment,
-                                                      fmi3LogMessageCallback logMessage);
-typedef fmi3Instance fmi3InstantiateCoSimulationTYPE(
-    fmi3String instanceName, fmi3String instantiationToken, fmi3String resourcePath, fmi3Boolean visible,
-    fmi3Boolean loggingOn, fmi3Boolean eventModeUsed, fmi3Boolean earlyReturnAllowed,
-    const fmi3ValueReference requiredIntermediateVariables[], size_t nRequiredIntermediateVariables,
-    fmi3InstanceEnvironment instanceEnvironment, fmi3LogMessageCallback logMessage,
-    fmi3IntermediateUpdateCallback intermediateUpdate);
-typedef void fmi3FreeInstanceTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3EnterInitializationModeTYPE(fmi3Instance instance, fmi3Boolean toleranceDefined,
-                                                   fmi3Float64 tolerance, fmi3Float64 startTime,
-                                                   fmi3Boolean stopTimeDefined, fmi3Float64 stopTime);
-typedef fmi3Status fmi3ExitInitializationModeTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3EnterEventModeTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3TerminateTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3ResetTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3GetFloat64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, fmi3Float64 values[], size_t nValues);
-typedef fmi3Status fmi3GetInt64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                    size_t nValueReferences, fmi3Int64 values[], size_t nValues);
-typedef fmi3Status fmi3SetFloat64TYPE(fmi3Instance instance, const fmi3ValueReference valueReferences[],
-                                      size_t nValueReferences, const fmi3Float64 values[], size_t nValues);
-typedef fmi3Status fmi3GetFMUStateTYPE(fmi3Instance instance, fmi3FMUState *FMUState);
-typedef fmi3Status fmi3SetFMUStateTYPE(fmi3Instance instance, fmi3FMUState FMUState);
-typedef fmi3Status fmi3FreeFMUStateTYPE(fmi3Instance instance, fmi3FMUState *FMUState);
-typedef fmi3Status fmi3SerializedFMUStateSizeTYPE(fmi3Instance instance, fmi3FMUState FMUState, size_t *size);
-typedef fmi3Status fmi3SerializeFMUStateTYPE(fmi3Instance instance, fmi3FMUState FMUState,
-                                             fmi3Byte serializedState[], size_t size);
-typedef fmi3Status fmi3DeserializeFMUStateTYPE(fmi3Instance instance, const fmi3Byte serializedState[],
-                                               size_t size, fmi3FMUState *FMUState);
-typedef fmi3Status fmi3UpdateDiscreteStatesTYPE(fmi3Instance instance, fmi3Boolean *discreteStatesNeedUpdate,
-                                                fmi3Boolean *terminateSimulation,
-                                                fmi3Boolean *nominalsOfContinuousStatesChanged,
-                                                fmi3Boolean *valuesOfContinuousStatesChanged,
-                                                fmi3Boolean *nextEventTimeDefined, fmi3Float64 *nextEventTime);
-typedef fmi3Status fmi3EnterContinuousTimeModeTYPE(fmi3Instance instance);
-typedef fmi3Status fmi3SetTimeTYPE(fmi3Instance instance, fmi3Float64 time);
-typedef fmi3Status fmi3SetContinuousStatesTYPE(fmi3Instance instance, const fmi3Float64 continuousStates[],
-                                               size_t nContinuousStates);
-typedef fmi3Status fmi3GetContinuousStateDerivativesTYPE(fmi3Instance instance, fmi3Float64 derivatives[],
-                                                         size_t nContinuousStates);
-typedef fmi3Status fmi3GetEventIndicatorsTYPE(fmi3Instance instance, fmi3Float64 eventIndicators[],
-                                              size_t nEventIndicators);
-typedef fmi3Status fmi3GetContinuousStatesTYPE(fmi3Instance instance, fmi3Float64 continuousStates[],
-                                               size_t nContinuousStates);
-typedef fmi3Status fmi3GetNumberOfContinuousStatesTYPE(fmi3Instance instance, size_t *nContinuousStates);
-typedef fmi3Status fmi3DoStepTYPE(fmi3Instance instance, fmi3Float64 currentCommunicationPoint,
-                                  fmi3Float64 communicationStepSize, fmi3Boolean noSetFMUStatePriorToCurrentPoint,
-                                  fmi3Boolean *eventHandlingNeeded, fmi3Boolean *terminateSimulation,
-                                  fmi3Boolean *earlyReturn, fmi3Float64 *lastSuccessfulTime);
-
-/* The exports have the standard's signatures (a mismatch does not compile). */
-#define SAME(name) static name##TYPE *const same_##name __attribute__((unused)) = name;
-SAME(fmi3GetVersion)
-SAME(fmi3InstantiateModelExchange)
-SAME(fmi3InstantiateCoSimulation)
-SAME(fmi3FreeInstance)
-SAME(fmi3EnterInitializationMode)
-SAME(fmi3ExitInitializationMode)
-SAME(fmi3EnterEventMode)
-SAME(fmi3Terminate)
-SAME(fmi3Reset)
-SAME(fmi3GetFloat64)
-SAME(fmi3GetInt64)
-SAME(fmi3SetFloat64)
-SAME(fmi3GetFMUState)
-SAME(fmi3SetFMUState)
-SAME(fmi3FreeFMUState)
-SAME(fmi3SerializedFMUStateSize)
-SAME(fmi3SerializeFMUState)
-SAME(fmi3DeserializeFMUState)
-SAME(fmi3UpdateDiscreteStates)
-SAME(fmi3EnterContinuousTimeMode)
-SAME(fmi3SetTime)
-SAME(fmi3SetContinuousStates)
-SAME(fmi3GetContinuousStateDerivatives)
-SAME(fmi3GetEventIndicators)
-SAME(fmi3GetContinuousStates)
-SAME(fmi3GetNumberOfContinuousStates)
-SAME(fmi3DoStep)
 
 _Static_assert(sizeof(fmi3Status) == sizeof(int), "fmi3Status is an int-sized enum");
 

@@ -1,7 +1,8 @@
 /* C ABI smoke test of the avalanche_simsol FMU: loads the shared library with dlopen, checks
  * refusals, steps the Fig. 4 scenario with h = 0.01 s, round-trips a serialized state into a
  * second instance and prints the final outputs, so the calling test can compare them with the
- * native run. No Rust or Python in between: only the header include/avalanche_fmu.h.
+ * native run. No Rust or Python in between: only the standard's fmi2Functions.h (the copy FMPy
+ * ships).
  *
  * usage: smoke LIBRARY GUID and the 7 value references of smoke_common.h
  * prints lines "name value" and exits 0 when every check passed. */
@@ -12,7 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "avalanche_fmu.h"
+#include "fmi2Functions.h"
 #include "smoke_common.h"
 
 #define LOAD(name) LOAD_AS(__typeof__(name), name)

@@ -1,11 +1,13 @@
-"""The C ABI without Rust or Python in between: tests/c/smoke.c and tests/c/fmi3_smoke.c, compiled
-here with the system C compiler against include/, load the FMU's shared library with dlopen, step
-the Fig. 4 scenario with h = 0.01 s and replay a serialized state in a second instance. Their
-numbers must be those of the same steps through fmpy, and the same in both versions.
-tests/c/reload.c, compiled against the standard's fmi2Functions.h (the copy FMPy ships), loads,
-runs and unloads the library 1,000 times: the process must not grow."""
+"""The C ABI without Rust or Python in between, against the standard's C headers (the copy FMPy
+ships, not the project's transcription): tests/c/smoke.c and tests/c/fmi3_smoke.c load the FMU's
+shared library with dlopen, step the Fig. 4 scenario with h = 0.01 s and replay a serialized state
+in a second instance; their numbers must be those of the same steps through fmpy, and the same in
+both versions. tests/c/reload.c loads, runs and unloads the library 1,000 times: the process must
+not grow. Every declaration of the generated headers include/avalanche_fmu.h and
+avalanche_fmu3.h (what the Rust exports are) is checked against the standard's header."""
 
 import math
+import re
 import shutil
 import subprocess
 from pathlib import Path
@@ -18,15 +20,14 @@ from conftest import FIG4, FMI_HEADERS, ROOT
 NAMES = ["x_c", "u_c", "semi_length", "mode", "release_semi_length", "release_height", "voellmy_xi"]
 
 
-def compile_c(tmp_path_factory, program, include=ROOT / "include"):
-    """tests/c/PROGRAM.c, compiled with the headers of `include`. -Werror: an export whose
-    signature differs from the standard's function type does not compile."""
+def compile_c(tmp_path_factory, program):
+    """tests/c/PROGRAM.c, compiled against the standard's headers, -Werror."""
     cc = shutil.which("cc")
     assert cc, "the system C compiler `cc` is needed"
     exe = tmp_path_factory.mktemp(program) / program
     source = ROOT / "tests" / "c" / f"{program}.c"
     subprocess.run(
-        [cc, "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-O1", "-I", str(include), str(source), "-o", str(exe), "-ldl", "-lm"],
+        [cc, "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-O1", "-I", str(FMI_HEADERS), str(source), "-o", str(exe), "-ldl", "-lm"],
         check=True,
     )
     return exe
@@ -92,7 +93,7 @@ def test_fmi_3_and_fmi_2_c_programs_step_to_the_same_bits(fmi2_run, fmi3_run):
 
 def test_a_host_that_reloads_the_library_1000_times_does_not_grow(tmp_path_factory, unzipdir, model_description):
     md = model_description
-    exe = compile_c(tmp_path_factory, "reload", include=FMI_HEADERS)
+    exe = compile_c(tmp_path_factory, "reload")
     library = Path(unzipdir) / "binaries" / "linux64" / f"{md.coSimulation.modelIdentifier}.so"
     run = subprocess.run([str(exe), str(library), md.guid, "1000"], capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
@@ -101,3 +102,86 @@ def test_a_host_that_reloads_the_library_1000_times_does_not_grow(tmp_path_facto
     # Each load used to keep its tables on the heap: 20.8 kB per load, 20 MB over 1,000.
     assert int(out["heap_growth_bytes"]) <= 1 << 20, out
     assert int(out["rss_growth_bytes"]) <= 1 << 20, out
+
+
+def statements(c):
+    """The top-level statements of C declarations `c`, without their `;`, whitespace folded."""
+    out, depth, start = [], 0, 0
+    for k, ch in enumerate(c):
+        depth += {"{": 1, "}": -1}.get(ch, 0)
+        if ch == ";" and depth == 0:
+            out.append(" ".join(c[start:k].split()))
+            start = k + 1
+    return [s for s in out if s]
+
+
+def signature_check(ours, official):
+    """A C translation unit that includes the standard's header `official` (fmi2Functions.h or
+    fmi3Functions.h) and then checks every declaration of the generated header `ours` against it:
+    each function prototype redeclared as written (a prototype that differs from the standard's
+    function type is a compile error), each scalar and function-pointer typedef compatible with
+    the standard's, each enumeration typedef of its size, each struct field at the standard's
+    offset with a compatible type, each constant equal to the standard's, and every function of
+    the standard declared."""
+    text = re.sub(r"/\*.*?\*/|//[^\n]*", "", Path(ours).read_text(), flags=re.S)
+    text = re.sub(r"#ifdef __cplusplus.*?#endif[^\n]*", "", text, flags=re.S)
+    headers = Path(official).parent
+    standard = "".join(p.read_text() for p in headers.glob(Path(official).name.replace("Functions.h", "*.h")))
+    enums = set(re.findall(r"typedef\s+enum\s*\{[^}]*\}\s*(\w+)\s*;", standard))
+    functions = set(re.findall(r"\w+_Export\s+\w+TYPE\s+(\w+)\s*;", standard)) or set(
+        re.findall(r"FMI\d_Export\s+\w+TYPE\s+(\w+)\s*;", standard)
+    )
+    out = [f'#include <stddef.h>\n#include "{Path(official).name}"']
+    assert_ = lambda cond, what: out.append(f'_Static_assert({cond}, "{what}");')
+    for name, value in re.findall(r"#define\s+(\w+)\s+(\S+)", text):
+        if not name.endswith("_H"):
+            assert_(f"{name} == {value}", f"{name} is {value}")
+    structs = set()
+    declared = set()
+    for stmt in statements(re.sub(r"#[^\n]*", "", text)):
+        if not stmt:
+            continue
+        m = re.fullmatch(r"typedef struct (\w+) \{(.*)\} (\w+)", stmt)
+        if m:
+            tag, body, name = m.groups()
+            structs.add(name)
+            out.append(f"struct ours_{name} {{{body};}};")
+            assert_(f"sizeof(struct ours_{name}) == sizeof({name})", f"{name}: size")
+            for field in re.findall(r"(\w+)\s*;", body + ";"):
+                assert_(f"offsetof(struct ours_{name}, {field}) == offsetof({name}, {field})", f"{name}.{field}: offset")
+                assert_(
+                    f"__builtin_types_compatible_p(__typeof__(((struct ours_{name} *)0)->{field}), __typeof__((({name} *)0)->{field}))",
+                    f"{name}.{field}: type",
+                )
+            continue
+        if stmt.startswith("typedef "):
+            name = re.search(r"\(\*(\w+)\)|(\w+)$", stmt)
+            name = name.group(1) or name.group(2)
+            out.append(re.sub(rf"\b{name}\b", f"ours_{name}", stmt, count=1) + ";")
+            if name in enums:
+                assert_(f"sizeof(ours_{name}) == sizeof({name})", f"{name}: an enumeration of its size")
+            else:
+                assert_(f"__builtin_types_compatible_p(ours_{name}, {name})", f"{name}: the standard's type")
+            continue
+        m = re.search(r"(\w+)\(", stmt)
+        assert m, stmt
+        declared.add(m.group(1))
+        # A struct parameter by its typedef name: its layout is checked above.
+        for name in structs:
+            stmt = stmt.replace(f"struct {name}", name)
+        out.append(stmt + ";")
+    assert functions and functions <= declared, f"not declared in {ours}: {sorted(functions - declared)}"
+    return "\n".join(out) + "\n"
+
+
+@pytest.mark.parametrize("ours, official", [("avalanche_fmu.h", "fmi2Functions.h"), ("avalanche_fmu3.h", "fmi3Functions.h")])
+def test_every_export_has_the_standards_signature_in_the_standards_header(tmp_path, ours, official):
+    """Against the standard's own header (FMPy's copy), not the project's transcription of it."""
+    source = tmp_path / f"check_{Path(ours).stem}.c"
+    source.write_text(signature_check(ROOT / "include" / ours, FMI_HEADERS / official))
+    run = subprocess.run(
+        ["cc", "-std=gnu11", "-Wall", "-Wextra", "-Werror", "-fsyntax-only", "-I", str(FMI_HEADERS), str(source)],
+        capture_output=True,
+        text=True,
+    )
+    assert run.returncode == 0, run.stderr + "\n" + source.read_text()
