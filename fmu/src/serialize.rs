@@ -141,6 +141,7 @@ mod tests {
             experiment: crate::instance::Experiment { tolerance: Some(1e-6), start: 0.0, stop: Some(10.0) },
             ..base
         });
+        out.push(Snapshot { interface: Interface::Fmi3Cs, ..base });
         let (p, o) = base.settings.parameters(None).unwrap();
         for method in avalanche_simsol::Method::ALL {
             for t in [0.0, 0.05, 2.0, 12.0] {
@@ -178,10 +179,15 @@ mod tests {
         out
     }
 
-    /// The formats of every type a serialized snapshot holds, traced from each sample (one
-    /// trace per sample: the formats are keyed by type name, and a generic type's instances
-    /// share one), each distinct format once.
+    /// The formats of every type a serialized snapshot holds: traced from each sample (one trace
+    /// per sample: formats are keyed by type name, and the instances of a generic type share
+    /// one), each distinct format once; and every variant of each enum the FMU can name, traced
+    /// from the type itself (serde's derive walks each variant), so that a variant no sample
+    /// reaches, reordered, renamed or changed, changes the layout too.
     fn layout() -> String {
+        use avalanche_simsol::model::Axis;
+        use avalanche_simsol::simulation::Motion;
+        use avalanche_simsol::{Method, Model};
         use serde_reflection::{Samples, Tracer, TracerConfig};
         let mut lines = std::collections::BTreeSet::new();
         for s in samples() {
@@ -190,6 +196,17 @@ mod tests {
             for (name, format) in tracer.registry_unchecked() {
                 lines.insert(format!("{name}: {format:?}\n"));
             }
+        }
+        let mut tracer = Tracer::new(TracerConfig::default());
+        tracer.trace_simple_type::<Interface>().unwrap();
+        tracer.trace_simple_type::<MachineState>().unwrap();
+        tracer.trace_simple_type::<Axis>().unwrap();
+        tracer.trace_simple_type::<Motion>().unwrap();
+        tracer.trace_simple_type::<Method>().unwrap();
+        tracer.trace_simple_type::<Model>().unwrap();
+        let registry = tracer.registry().unwrap_or_else(|e| panic!("an enum is not traced whole: {e}"));
+        for (name, format) in registry {
+            lines.insert(format!("{name}, all variants: {format:?}\n"));
         }
         lines.into_iter().collect()
     }
