@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{09df6e94-6b62-a230-ed71-7f9569f45dfd}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" generationTool="avalanche-fmu 0.1.0" version="0.1.0" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{984121a5-f288-5310-bb1a-ed743826aab7}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="flat">
   <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode="false", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep="false"). -->
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false" canHandleVariableCommunicationStepSize="true"/>
@@ -68,8 +68,8 @@
     </EnumerationType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logStatusError" description="calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)"/>
-    <Category name="logStatusWarning" description="calls that return fmi2Discard, with the reason"/>
+    <Category name="logStatusError" description="calls that return fmi3Error or fmi3Fatal, with the reason (on unless switched off)"/>
+    <Category name="logStatusWarning" description="calls that return fmi3Discard, with the reason"/>
     <Category name="logEvents" description="model events: start from rest, series hand-over, mode switches, deposit, with their times"/>
     <Category name="logValidity" description="validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"/>
   </LogCategories>

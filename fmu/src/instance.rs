@@ -473,9 +473,9 @@ impl Instance {
             let family = Access::of(var.ty, v).name(v);
             let p = if v == Version::Fmi2 { "fmi2" } else { "fmi3" };
             return Err(format!(
-                "value reference {vr} is `{}`, a {} variable: use {p}Get{family}/{p}Set{family}",
+                "value reference {vr} is `{}`, of type {}: use {p}Get{family}/{p}Set{family}",
                 var.name,
-                var.ty.name()
+                var.ty.name(v)
             ));
         }
         Ok(var)
@@ -919,6 +919,22 @@ mod tests {
         assert!((t - 20.0).abs() < 1e-12, "{t}");
         i.get_event_indicators(&mut z).unwrap();
         assert_eq!(z[n], 1.0, "held once arrived");
+    }
+
+    /// A value reference of another type is refused in the version's own type names.
+    #[test]
+    fn a_wrong_type_is_named_as_each_version_names_it() {
+        for (interface, message) in [
+            (Interface::Fmi2Cs, "`max_steps`, of type Integer: use fmi2GetInteger/fmi2SetInteger"),
+            (Interface::Fmi3Cs, "`max_steps`, of type Int32: use fmi3GetInt32/fmi3SetInt32"),
+            (Interface::Fmi3Me, "`x_c`, of type Float64: use fmi3GetFloat64/fmi3SetFloat64"),
+        ] {
+            let i = instance(interface);
+            let name = if message.contains("x_c") { "x_c" } else { "max_steps" };
+            let access = if name == "x_c" { Access::Int32 } else { Access::Float64 };
+            let e = i.get(access, &[vr(name)], &mut |_, _| {}).unwrap_err();
+            assert!(e.contains(message), "{e}");
+        }
     }
 
     #[test]

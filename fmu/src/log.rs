@@ -3,6 +3,7 @@
 
 use crate::fmi2::{Status, fmi2CallbackLogger};
 use crate::fmi3::fmi3LogMessageCallback;
+use crate::state_machine::Version;
 use std::ffi::{CStr, CString, c_void};
 
 /// The `<LogCategories>` of the FMU.
@@ -31,17 +32,22 @@ impl Category {
         }
     }
 
-    pub fn description(self) -> &'static str {
+    /// What the category logs, with the status names of version `v`.
+    pub fn description(self, v: Version) -> String {
+        let p = match v {
+            Version::Fmi2 => "fmi2",
+            Version::Fmi3 => "fmi3",
+        };
         match self {
             Category::StatusError => {
-                "calls that return fmi2Error or fmi2Fatal, with the reason (on unless switched off)"
+                format!("calls that return {p}Error or {p}Fatal, with the reason (on unless switched off)")
             }
-            Category::StatusWarning => "calls that return fmi2Discard, with the reason",
+            Category::StatusWarning => format!("calls that return {p}Discard, with the reason"),
             Category::Events => {
-                "model events: start from rest, series hand-over, mode switches, deposit, with their times"
+                "model events: start from rest, series hand-over, mode switches, deposit, with their times".into()
             }
             Category::Validity => {
-                "validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on"
+                "validity warnings: the similarity assumptions (MODEL.md section 7) fail, the run goes on".into()
             }
         }
     }

@@ -24,6 +24,33 @@ use std::sync::OnceLock;
 pub const MODEL_IDENTIFIER: &str = "avalanche_simsol";
 pub const MODEL_NAME: &str = "avalanche_simsol";
 
+/// The FMU's version: the workspace's (`[workspace.package] version` in Cargo.toml).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The licence, as Cargo declares it; both texts are in each archive's `documentation/licenses/`.
+pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
+
+/// The licence texts, `documentation/licenses/<name>` in each archive.
+pub const LICENSE_TEXTS: [(&str, &str); 2] =
+    [("LICENSE-MIT", include_str!("../../LICENSE-MIT")), ("LICENSE-APACHE", include_str!("../../LICENSE-APACHE"))];
+
+/// `generationDateAndTime` of both descriptions: a fixed time, set by hand when the version is
+/// raised, not the clock at generation, so that the shipped descriptions and the tokens hashed
+/// from them are reproducible (a test checks the form).
+pub const GENERATION_DATE_AND_TIME: &str = "2026-12-22T00:00:00Z";
+
+/// The copyright notice: the first line of LICENSE-MIT.
+pub fn copyright() -> &'static str {
+    LICENSE_TEXTS[0].1.lines().next().unwrap_or_default().trim()
+}
+
+/// The author: the holder the copyright notice names (after its year).
+pub fn author() -> &'static str {
+    let c = copyright();
+    c.find(|ch: char| ch.is_ascii_digit())
+        .map_or(c, |k| c[k..].trim_start_matches(|ch: char| ch.is_ascii_digit()).trim())
+}
+
 /// The default experiment: the default scenario `examples/physical_100m.toml`.
 pub const DEFAULT_STOP_TIME: f64 = 60.0;
 pub const DEFAULT_STEP_SIZE: f64 = 0.5;
@@ -265,18 +292,12 @@ fn variable(out: &mut String, v: &Variable, version: Version) {
                 out,
                 "    <ScalarVariable {}>\n      <{}{}/>\n    </ScalarVariable>",
                 common_attributes(v),
-                v.ty.name(),
+                v.ty.name(version),
                 attributes(v, version)
             );
         }
         Version::Fmi3 => {
-            let ty = match v.ty {
-                VarType::Real => "Float64",
-                VarType::Integer => "Int32",
-                VarType::Boolean => "Boolean",
-                VarType::Enumeration(_) => "Enumeration",
-            };
-            let _ = writeln!(out, "    <{ty} {}{}/>", common_attributes(v), attributes(v, version));
+            let _ = writeln!(out, "    <{} {}{}/>", v.ty.name(version), common_attributes(v), attributes(v, version));
         }
     }
 }
@@ -301,19 +322,25 @@ fn document(version: Version, token: &str) -> String {
     x.push_str("<!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->\n");
     let description =
         "Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction";
-    let pkg = env!("CARGO_PKG_VERSION");
+    let pkg = VERSION;
+    let about = format!(
+        "author=\"{}\" version=\"{pkg}\" copyright=\"{}\" license=\"{}\" generationTool=\"avalanche-fmu {pkg}\" generationDateAndTime=\"{GENERATION_DATE_AND_TIME}\"",
+        esc(author()),
+        esc(copyright()),
+        esc(LICENSE)
+    );
     let n_indicators = variables().iter().filter(|v| matches!(v.role, Role::Indicator(_))).count();
     match version {
         Version::Fmi2 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" generationTool=\"avalanche-fmu {pkg}\" version=\"{pkg}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"{n_indicators}\">"
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\" numberOfEventIndicators=\"{n_indicators}\">"
             );
         }
         Version::Fmi3 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" generationTool=\"avalanche-fmu {pkg}\" version=\"{pkg}\" variableNamingConvention=\"flat\">"
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\">"
             );
         }
     }
@@ -364,7 +391,7 @@ fn document(version: Version, token: &str) -> String {
     }
     x.push_str("  </TypeDefinitions>\n  <LogCategories>\n");
     for c in Category::ALL {
-        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", c.name(), esc(c.description()));
+        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", c.name(), esc(&c.description(version)));
     }
     x.push_str("  </LogCategories>\n");
     let _ = writeln!(
@@ -488,6 +515,38 @@ mod tests {
             assert!(model_description(v).contains(token(v)));
         }
         assert_ne!(token(Version::Fmi2), token(Version::Fmi3));
+    }
+
+    #[test]
+    fn log_categories_name_the_statuses_of_their_version() {
+        for (v, own, other) in [(Version::Fmi2, "fmi2Error", "fmi3"), (Version::Fmi3, "fmi3Error", "fmi2")] {
+            let md = model_description(v);
+            let cats = &md[md.find("<LogCategories>").unwrap()..md.find("</LogCategories>").unwrap()];
+            assert!(cats.contains(own) && !cats.contains(other), "{cats}");
+        }
+    }
+
+    #[test]
+    fn both_descriptions_say_who_made_it_under_which_licence_in_which_version() {
+        assert_eq!(copyright(), "Copyright (c) 2026 The avalanche-simsol developers");
+        assert_eq!(author(), "The avalanche-simsol developers");
+        assert_eq!(LICENSE, "MIT OR Apache-2.0");
+        // xs:dateTime in UTC: YYYY-MM-DDThh:mm:ssZ.
+        let t = GENERATION_DATE_AND_TIME.as_bytes();
+        assert!(t.len() == 20 && t[4] == b'-' && t[10] == b'T' && t[19] == b'Z', "{GENERATION_DATE_AND_TIME}");
+        for v in [Version::Fmi2, Version::Fmi3] {
+            let md = model_description(v);
+            let head = md.lines().find(|l| l.starts_with("<fmiModelDescription")).unwrap();
+            for attr in [
+                format!("author=\"{}\"", author()),
+                format!("version=\"{VERSION}\""),
+                format!("copyright=\"{}\"", copyright()),
+                "license=\"MIT OR Apache-2.0\"".into(),
+                format!("generationDateAndTime=\"{GENERATION_DATE_AND_TIME}\""),
+            ] {
+                assert!(head.contains(&attr), "{attr} in {head}");
+            }
+        }
     }
 
     #[test]

@@ -6,6 +6,7 @@
 //! `modelDescription.xml` and their GUIDs are all derived from [`variables()`].
 
 use crate::inline::InlineStr;
+use crate::state_machine::Version;
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{INDICATORS, IndicatorSpec, STATES};
 use avalanche_simsol::field::Units;
@@ -29,12 +30,15 @@ pub enum VarType {
 }
 
 impl VarType {
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::Enumeration(_) => "Enumeration",
+    /// The type's name in version `v`'s description and messages (FMI 3.0: `Float64`, `Int32`).
+    pub fn name(self, v: Version) -> &'static str {
+        match (self, v) {
+            (VarType::Real, Version::Fmi2) => "Real",
+            (VarType::Real, Version::Fmi3) => "Float64",
+            (VarType::Integer, Version::Fmi2) => "Integer",
+            (VarType::Integer, Version::Fmi3) => "Int32",
+            (VarType::Boolean, _) => "Boolean",
+            (VarType::Enumeration(_), _) => "Enumeration",
         }
     }
 }

@@ -480,7 +480,7 @@ def test_unknown_and_mistyped_value_references(make_fmu):
         f.slave.reset()
         f.init()
     fails(ERROR, f.slave.getInteger, [f.vr("x_c")])
-    assert "a Real variable: use fmi2GetReal" in f.last_message()
+    assert "of type Real: use fmi2GetReal" in f.last_message()
     f.slave.reset()
     f.init()
     fails(ERROR, f.slave.getReal, [f.vr("mode")])
