@@ -1,9 +1,15 @@
-//! Reading an input file whole, safely: only a regular file, and only up to a size bound, checked
-//! before anything is read (a device such as `/dev/zero`, a FIFO or a huge file is refused with a
-//! message instead of filling the memory or blocking).
+//! Files as a command reads and writes them.
+//!
+//! - Reading an input file whole, safely: only a regular file, and only up to a size bound, checked
+//!   before anything is read (a device such as `/dev/zero`, a FIFO or a huge file is refused with
+//!   a message instead of filling the memory or blocking).
+//! - Writing a command's outputs all or nothing ([`Outputs`]): each file is written under a hidden
+//!   temporary name beside it and renamed to its own name only when the whole command has
+//!   succeeded, so a command that fails leaves no file that could pass for a result (and an older
+//!   result of the same name stays as it was).
 
 use std::io::{ErrorKind, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// An input file that could not be read: the OS error's kind (a missing file, a directory, no
 /// permission, not a regular file, too large) and a message naming the file.
@@ -70,6 +76,71 @@ pub fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<String, Read
     })
 }
 
+/// The output files of one command, written under temporary names and renamed to their own
+/// names by [`Outputs::commit`] at the end; dropped without a commit (the command failed), the
+/// temporary files are removed.
+#[derive(Debug, Default)]
+pub struct Outputs {
+    /// `(final path, temporary path)` in the order the files were asked for.
+    files: Vec<(PathBuf, PathBuf)>,
+}
+
+impl Outputs {
+    pub fn new() -> Self {
+        Outputs::default()
+    }
+
+    /// The temporary path to write the output `path` into: `.NAME.partial-PID.EXT` in the same
+    /// directory, hidden, with the extension kept (the picture encoders choose the format by it).
+    /// Any file already there is removed; a directory at `path`, or the same `path` asked for
+    /// twice, is an error.
+    pub fn file(&mut self, path: &Path) -> Result<PathBuf, String> {
+        if self.files.iter().any(|(p, _)| p == path) {
+            return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
+        }
+        if path.is_dir() {
+            return Err(format!("{} is a directory: give the name of the file to write", path.display()));
+        }
+        let name = path.file_name().ok_or_else(|| format!("{}: give a file name to write", path.display()))?;
+        let name = Path::new(name);
+        let stem = name.file_stem().unwrap_or(name.as_os_str()).to_string_lossy();
+        let temp_name = match name.extension() {
+            Some(ext) => format!(".{stem}.partial-{}.{}", std::process::id(), ext.to_string_lossy()),
+            None => format!(".{stem}.partial-{}", std::process::id()),
+        };
+        let temp = path.with_file_name(temp_name);
+        let _ = std::fs::remove_file(&temp);
+        self.files.push((path.to_path_buf(), temp.clone()));
+        Ok(temp)
+    }
+
+    /// Renames every file to its own name; the paths, in order.
+    pub fn commit(mut self) -> Result<Vec<PathBuf>, String> {
+        let files = std::mem::take(&mut self.files);
+        let mut done = Vec::with_capacity(files.len());
+        let mut rest = files.into_iter();
+        while let Some((path, temp)) = rest.next() {
+            if let Err(e) = std::fs::rename(&temp, &path) {
+                let _ = std::fs::remove_file(&temp);
+                for (_, t) in rest {
+                    let _ = std::fs::remove_file(t);
+                }
+                return Err(format!("cannot write {}: {e}", path.display()));
+            }
+            done.push(path);
+        }
+        Ok(done)
+    }
+}
+
+impl Drop for Outputs {
+    fn drop(&mut self) {
+        for (_, temp) in &self.files {
+            let _ = std::fs::remove_file(temp);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -78,6 +149,43 @@ mod tests {
         let p = std::env::temp_dir().join(format!("avalanche-files-{}-{name}", std::process::id()));
         std::fs::write(&p, bytes).unwrap();
         p
+    }
+
+    #[test]
+    fn outputs_appear_under_their_names_only_when_committed() {
+        let dir = std::env::temp_dir().join(format!("avalanche-outputs-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (a, b) = (dir.join("run.csv"), dir.join("peak.png"));
+        std::fs::write(&a, "an older result").unwrap();
+        let listing = || {
+            let mut v: Vec<String> = std::fs::read_dir(&dir)
+                .unwrap()
+                .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+                .collect();
+            v.sort();
+            v
+        };
+        // A command that fails half-way: its files vanish, the older result stays as it was.
+        {
+            let mut out = Outputs::new();
+            let ta = out.file(&a).unwrap();
+            assert_eq!(ta, dir.join(format!(".run.partial-{}.csv", std::process::id())));
+            std::fs::write(&ta, "half a").unwrap();
+            let tb = out.file(&b).unwrap();
+            assert!(tb.extension().unwrap() == "png");
+            std::fs::write(&tb, "half b").unwrap();
+            assert!(out.file(&a).unwrap_err().contains("two outputs"));
+        }
+        assert_eq!(listing(), ["run.csv"]);
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "an older result");
+        // One that succeeds: both appear, complete.
+        let mut out = Outputs::new();
+        std::fs::write(out.file(&a).unwrap(), "new a").unwrap();
+        std::fs::write(out.file(&b).unwrap(), "new b").unwrap();
+        assert_eq!(out.commit().unwrap(), [a.clone(), b.clone()]);
+        assert_eq!(listing(), ["peak.png", "run.csv"]);
+        assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

@@ -359,16 +359,15 @@ pub const FIGURES: &[(&str, &str, &[&str])] = &[
 pub fn figures(examples: &Path, out: &Path, mut progress: impl FnMut(&str)) -> Result<Vec<std::path::PathBuf>, String> {
     init_fonts()?;
     std::fs::create_dir_all(out).map_err(|e| format!("cannot create {}: {e}", out.display()))?;
-    let mut written = Vec::new();
+    let mut outputs = crate::files::Outputs::new();
     for (_, title, files) in FIGURES {
         for f in *files {
             let src = examples.join(format!("{f}.toml"));
             let s = Scenario::from_file(&src).map_err(|e| e.to_string())?;
             let png = out.join(format!("{f}.png"));
-            plot_scenario(&s, title, &png)?;
+            plot_scenario(&s, title, &outputs.file(&png)?)?;
             progress(&format!("{} -> {}", src.display(), png.display()));
-            written.push(png);
         }
     }
-    Ok(written)
+    outputs.commit()
 }

@@ -248,3 +248,57 @@ fn a_device_or_an_oversized_scenario_file_is_refused_before_it_is_read() {
     assert!(!ok && err.contains("it has 5 MB, more than a scenario file may have (4 MB)"), "{err}");
     std::fs::remove_file(big).ok();
 }
+
+/// The files in `dir`, sorted.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+/// A command that fails leaves no output that could pass for a result: no CSV, raster, picture or
+/// summary of it appears, no temporary file stays, and an older result of the same name is kept
+/// (issue 23: a failed run left a partial CSV of 8,662 bytes).
+#[test]
+fn a_command_that_fails_leaves_no_output_file() {
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-failed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let csv = dir.join("fig4.csv");
+    // Fails after rows were written: the step bound is reached at t ≈ 3.
+    let out = bin().arg("run").arg(&fig4).args(["--max-steps", "20", "-q", "-o"]).arg(&csv).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("20"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    std::fs::write(&csv, "an older result\n").unwrap();
+    let out = bin().arg("run").arg(&fig4).args(["--max-steps", "20", "-q", "-o"]).arg(&csv).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(listing(&dir), ["fig4.csv"]);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an older result\n");
+    std::fs::remove_file(&csv).unwrap();
+    // probe: the probes' CSV is complete, but the summary cannot be written: neither appears.
+    let dam = example("physical_dam.toml");
+    let out = bin()
+        .arg("probe")
+        .arg(&dam)
+        .args(["--t-end", "5", "-q", "-o"])
+        .arg(dir.join("dam.csv"))
+        .arg("--summary")
+        .arg(dir.join("missing/dam.json"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    // field: the rasters are written before the pictures; a picture that cannot be written takes
+    // them all back.
+    let fdir = dir.join("field");
+    std::fs::create_dir_all(fdir.join("depth.gif")).unwrap();
+    let out =
+        bin().arg("field").arg(&dam).args(["--t-end", "5", "--cell", "20", "-q", "-o"]).arg(&fdir).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("depth.gif is a directory"), "{err}");
+    assert_eq!(listing(&fdir), ["depth.gif"]);
+    std::fs::remove_dir_all(&dir).ok();
+}

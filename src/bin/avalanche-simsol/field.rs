@@ -7,6 +7,7 @@ use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work}
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
 use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
@@ -200,8 +201,11 @@ fn numbers(text: &str, n: usize, flag: &str, what: &str) -> Result<Vec<f64>, Str
     Ok(v)
 }
 
-fn create(path: &Path) -> Result<BufWriter<std::fs::File>, String> {
-    std::fs::File::create(path).map(BufWriter::new).map_err(|e| format!("cannot create {}: {e}", path.display()))
+/// The output `path` of a command, opened under its temporary name in `files`.
+fn create(path: &Path, files: &mut Outputs) -> Result<BufWriter<std::fs::File>, String> {
+    std::fs::File::create(files.file(path)?)
+        .map(BufWriter::new)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))
 }
 
 fn real(v: f64) -> String {
@@ -255,8 +259,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     let u = &run.units;
     let times: Vec<f64> = output_times(s.t_end, s.output_dt).collect();
 
+    let mut files = Outputs::new();
     let out: Box<dyn Write> = match &args.output {
-        Some(p) => Box::new(create(p)?),
+        Some(p) => Box::new(create(p, &mut files)?),
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = BufWriter::new(out);
@@ -293,7 +298,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     if let Some(path) = &sections_out
         && !sections.is_empty()
     {
-        let mut w = create(path)?;
+        let mut w = create(path, &mut files)?;
         let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
         if dimless {
             writeln!(w, "t,section,x,q,volume").map_err(io)?;
@@ -433,8 +438,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             "sections": sections_json,
         });
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
-        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(files.file(path)?, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
+    files.commit()?;
     Ok(())
 }
 
@@ -483,12 +489,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     };
     std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let dir = &args.output;
-    let mut written: Vec<PathBuf> = Vec::new();
+    let mut files = Outputs::new();
     let mut write = |name: String, values: Vec<f64>| -> Result<(), String> {
-        let p = dir.join(name);
-        Raster { grid, nodata: None, values }.write(&p)?;
-        written.push(p);
-        Ok(())
+        Raster { grid, nodata: None, values }.write(&files.file(&dir.join(name))?)
     };
     for &t in &times {
         let m = map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units);
@@ -511,9 +514,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
         let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
         let title = &pictures.title;
-        let png = |n: &str| dir.join(n);
-        pictures.contours(&times, &png("depth_contours.png"))?;
-        pictures.profiles(&times, &png("profiles.png"))?;
+        let mut png = |n: &str| files.file(&dir.join(n));
+        pictures.contours(&times, &png("depth_contours.png")?)?;
+        pictures.profiles(&times, &png("profiles.png")?)?;
         let maps = [
             ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
             ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
@@ -522,7 +525,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         for (name, values, scale, top, what, unit) in maps {
             let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
             let t = format!("{title}: {what}");
-            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name))?;
+            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name)?)?;
         }
         // The GIF on a coarser grid of the same extent, at most 320 cells wide.
         let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
@@ -533,13 +536,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
             ymax: grid.yll + grid.nrows as f64 * grid.cell,
         };
         let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
-        pictures.depth_gif(&gif_grid, args.frames as usize, &png("depth.gif"))?;
-        for n in
-            ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"]
-        {
-            written.push(png(n));
-        }
+        pictures.depth_gif(&gif_grid, args.frames as usize, &png("depth.gif")?)?;
     }
+    let written = files.commit()?;
     if !args.quiet {
         say(format_args!(
             "raster: {} x {} cells of {} m, lower-left corner ({}, {}) m; the release centre at ({}, {}) m is a cell centre",
@@ -636,6 +635,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         short(emax)
     );
     let m = mx.max(f64::MIN_POSITIVE);
+    let mut files = Outputs::new();
     plot_field::raster_png(
         &grid,
         &diff,
@@ -643,16 +643,17 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         &plot_field::diverging(m),
         &title,
         &format!("difference  [{unit}]"),
-        &png,
+        &files.file(&png)?,
     )?;
-    say(format_args!("wrote {}", png.display()));
     if let Some(path) = &args.json {
         let doc = json!({
             "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": cells,
             "l1": e1, "l2": e2, "max": emax, "max_abs_difference": mx,
         });
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
-        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(files.file(path)?, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
+    files.commit()?;
+    say(format_args!("wrote {}", png.display()));
     Ok(())
 }

@@ -3,6 +3,7 @@
 
 mod field;
 
+use avalanche_simsol::files::Outputs;
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
@@ -150,7 +151,10 @@ fn main() -> ExitCode {
         #[cfg(feature = "plot")]
         Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
             let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
-            avalanche_simsol::plot::plot_scenario(&s, &title, &args.output)?;
+            avalanche_simsol::plot::check_png_path(&args.output)?;
+            let mut files = Outputs::new();
+            avalanche_simsol::plot::plot_scenario(&s, &title, &files.file(&args.output)?)?;
+            files.commit()?;
             say(format_args!("wrote {}", args.output.display()));
             Ok(())
         }),
@@ -238,8 +242,12 @@ impl Progress {
 
 fn run(args: &RunArgs) -> Result<(), String> {
     let s = scenario_with_overrides(&args.scenario, &args.solve)?;
+    let mut files = Outputs::new();
     let out: Box<dyn Write> = match &args.output {
-        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("cannot create {}: {e}", p.display()))?),
+        Some(p) => {
+            let temp = files.file(p)?;
+            Box::new(std::fs::File::create(&temp).map_err(|e| format!("cannot create {}: {e}", p.display()))?)
+        }
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = BufWriter::new(out);
@@ -297,6 +305,8 @@ fn run(args: &RunArgs) -> Result<(), String> {
         RunError::Field(e) => unreachable!("`run` follows no stations: {e}"),
     })?;
     w.flush().map_err(|e| format!("writing the CSV: {e}"))?;
+    drop(w);
+    files.commit()?;
     if !quiet {
         summarize(&s, &summary, &time_unit);
     }
