@@ -375,8 +375,15 @@ impl Pictures<'_> {
     }
 
     /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
-    /// colour scale (0 to the release height) for all frames.
-    pub fn depth_gif(&self, grid: &Grid, frames: usize, out: &Path) -> Result<(), String> {
+    /// colour scale (0 to the release height) for all frames; `progress(k, n)` before frame `k`
+    /// of `n`.
+    pub fn depth_gif(
+        &self,
+        grid: &Grid,
+        frames: usize,
+        out: &Path,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<(), String> {
         let Pictures { tl, units, frame, label, title } = self;
         init_fonts()?;
         let (t0, t1) = tl.span();
@@ -384,6 +391,7 @@ impl Pictures<'_> {
         let colour = viridis(0.0, top);
         let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
         for k in 0..frames.max(1) {
+            progress(k, frames.max(1));
             let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
             let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
             root.fill(&WHITE).map_err(e)?;

@@ -2,6 +2,7 @@
 //! peaks), `field` (rasters at given times, peak maps, pictures) and `compare` (a flow code's
 //! raster against the analytic field).
 
+use super::progress::Progress;
 use super::{SolveArgs, say, scenario_with_overrides};
 use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
@@ -471,6 +472,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     {
         return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
     }
+    let mut progress = Progress::new(args.quiet);
     let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
     let frame = Frame { x0: scenario.field.x0_m, y0: scenario.field.y0_m };
     // A given extent is checked before any work; the automatic one needs the run.
@@ -500,6 +502,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         write(format!("speed_{tag}.asc"), m.speed)?;
         write(format!("pressure_{tag}.asc"), m.pressure)?;
     }
+    progress.tick(|| format!("  peak maps of {} cells", grid.len()));
     let started = Instant::now();
     let peaks = map::peak_maps(&scan, &grid, &run.frame, &run.units);
     let peak_time = started.elapsed().as_secs_f64();
@@ -514,6 +517,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
         let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
         let title = &pictures.title;
+        progress.tick(|| "  pictures: contours, profiles, peak maps".into());
         let mut png = |n: &str| files.file(&dir.join(n));
         pictures.contours(&times, &png("depth_contours.png")?)?;
         pictures.profiles(&times, &png("profiles.png")?)?;
@@ -536,9 +540,13 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
             ymax: grid.yll + grid.nrows as f64 * grid.cell,
         };
         let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
-        pictures.depth_gif(&gif_grid, args.frames as usize, &png("depth.gif")?)?;
+        let gif = png("depth.gif")?;
+        pictures.depth_gif(&gif_grid, args.frames as usize, &gif, &mut |k, n| {
+            progress.tick(|| format!("  depth.gif: frame {} of {n}", k + 1))
+        })?;
     }
     let written = files.commit()?;
+    progress.clear();
     if !args.quiet {
         say(format_args!(
             "raster: {} x {} cells of {} m, lower-left corner ({}, {}) m; the release centre at ({}, {}) m is a cell centre",

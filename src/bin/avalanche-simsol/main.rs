@@ -2,6 +2,7 @@
 //! probes, rasters, peak maps and comparisons (`field.rs`).
 
 mod field;
+mod progress;
 
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::outputs::{self, Record};
@@ -10,10 +11,13 @@ use avalanche_simsol::scenario::{Form, Scenario};
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use avalanche_simsol::solver::Method;
 use clap::{Parser, Subcommand};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::cell::RefCell;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
+
+use progress::Progress;
 
 #[derive(Parser)]
 #[command(
@@ -209,37 +213,6 @@ fn say(msg: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr(), "{msg}");
 }
 
-/// Progress of a long run on a terminal: a line rewritten at most twice a second, after the
-/// first second.
-struct Progress {
-    on: bool,
-    start: Instant,
-    last: Instant,
-    shown: bool,
-}
-
-impl Progress {
-    fn new(quiet: bool) -> Self {
-        let now = Instant::now();
-        Progress { on: !quiet && std::io::stderr().is_terminal(), start: now, last: now, shown: false }
-    }
-    fn tick(&mut self, t: f64, t_end: f64, unit: &str) {
-        if !self.on || self.last.elapsed() < Duration::from_millis(500) || self.start.elapsed() < Duration::from_secs(1)
-        {
-            return;
-        }
-        self.last = Instant::now();
-        self.shown = true;
-        let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
-        let _ = write!(std::io::stderr(), "\r  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)   ");
-    }
-    fn done(&self) {
-        if self.shown {
-            let _ = writeln!(std::io::stderr());
-        }
-    }
-}
-
 fn run(args: &RunArgs) -> Result<(), String> {
     let s = scenario_with_overrides(&args.scenario, &args.solve)?;
     let mut files = Outputs::new();
@@ -257,7 +230,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let seconds = s.form == Form::Physical;
     let ts = s.params.scales.time();
     let time_unit = |t: f64| if seconds { format!("{:.6} s", t * ts) } else { format!("{t:.6}") };
-    let mut progress = Progress::new(args.quiet);
+    let progress = RefCell::new(Progress::new(args.quiet));
     let mut line = String::new();
     let sink = |r: &Record| -> Result<(), String> {
         line.clear();
@@ -276,11 +249,12 @@ fn run(args: &RunArgs) -> Result<(), String> {
             line.push_str(&outputs::csv_value(v));
         }
         writeln!(w, "{line}").map_err(|e| format!("writing the CSV: {e}"))?;
-        progress.tick(
-            r.t * if seconds { ts } else { 1.0 },
-            s.t_end * if seconds { ts } else { 1.0 },
-            if seconds { " s" } else { "" },
-        );
+        progress.borrow_mut().tick(|| {
+            let (t, t_end) = (r.t * if seconds { ts } else { 1.0 }, s.t_end * if seconds { ts } else { 1.0 });
+            let unit = if seconds { " s" } else { "" };
+            let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
+            format!("  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)")
+        });
         Ok(())
     };
     let quiet = args.quiet;
@@ -288,10 +262,10 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
     let result = runner::run_within(&s, runner::Follow::Pile, &budget, sink, |e: &Event| {
         if !quiet {
-            say(format_args!("event: {e}  [{}]", time_unit(e.t)));
+            progress.borrow_mut().say(format_args!("event: {e}  [{}]", time_unit(e.t)));
         }
     });
-    progress.done();
+    drop(progress);
     let summary = result.map_err(|e| match e {
         RunError::Sim(SimError::WorkLimit { limit: Limit::Deadline, t }) => format!(
             "{}: stopped at t = {} after the time limit of {} s (--time-limit): the run needs more time than that \
