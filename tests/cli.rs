@@ -302,3 +302,33 @@ fn a_command_that_fails_leaves_no_output_file() {
     assert_eq!(listing(&fdir), ["depth.gif"]);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `probe` on a scenario with sections works as the example file's own comment says: without
+/// `-o` the sections' CSV follows the probes' on stdout after one empty line; with `-o FILE` it
+/// goes beside it (issue 23: "the sections' CSV needs a file", exit 1).
+#[test]
+fn probe_with_sections_writes_both_tables_to_stdout_or_both_files() {
+    let dam = example("physical_dam.toml");
+    let out = bin().arg("probe").arg(&dam).args(["--dt", "10", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let (probes, sections) = text.split_once("\n\n").expect("an empty line between the two tables");
+    let probes: Vec<&str> = probes.lines().collect();
+    let sections: Vec<&str> = sections.lines().collect();
+    assert_eq!(probes[0], "time_s,probe,name,x_m,y_m,depth_m,u_m_per_s,v_m_per_s,speed_m_per_s,pressure_pa");
+    assert_eq!(probes.len(), 1 + 9 * 2, "9 times (0..80 s by 10 s), two probes");
+    assert_eq!(sections[0], "time_s,section,name,x_m,flux_m3_per_s,volume_m3");
+    assert_eq!(sections.len(), 1 + 9);
+    // The whole volume has crossed the dam line by the end: pi H Lx Ly / 2 = 157079.6 m3.
+    let volume: f64 = sections.last().unwrap().rsplit(',').next().unwrap().parse().unwrap();
+    assert!((volume - std::f64::consts::FRAC_PI_2 * 1e5).abs() < 1e-6 * volume, "{volume}");
+    // With -o, the same two tables as two files.
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-probe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = bin().arg("probe").arg(&dam).args(["--dt", "10", "-q", "-o"]).arg(dir.join("dam.csv")).output().unwrap();
+    assert!(out.status.success() && out.stdout.is_empty());
+    let file = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+    assert_eq!(file("dam.csv").lines().collect::<Vec<_>>(), probes);
+    assert_eq!(file("dam_sections.csv").lines().collect::<Vec<_>>(), sections);
+    std::fs::remove_dir_all(&dir).ok();
+}

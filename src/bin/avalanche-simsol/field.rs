@@ -250,9 +250,6 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
         }
         (None, None) => None,
     };
-    if !sections.is_empty() && sections_out.is_none() {
-        return Err("the sections' CSV needs a file: give --sections-out FILE (or --output FILE for the probes)".into());
-    }
     let scan = run.scan()?;
     let mut work = Work::default();
     let histories: Vec<PointHistory> = probes.iter().map(|(_, x, y)| scan.analyse(*x, *y, &mut work)).collect();
@@ -295,12 +292,20 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             writeln!(w, "{line}").map_err(io)?;
         }
     }
-    w.flush().map_err(io)?;
-    if let Some(path) = &sections_out
-        && !sections.is_empty()
-    {
-        let mut w = create(path, &mut files)?;
-        let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
+    // The sections' CSV: to its file, or on stdout after the probes' and an empty line.
+    if !sections.is_empty() {
+        let mut file;
+        let (w, place): (&mut dyn Write, String) = match &sections_out {
+            Some(path) => {
+                file = create(path, &mut files)?;
+                (&mut file, path.display().to_string())
+            }
+            None => {
+                writeln!(w).map_err(io)?;
+                (&mut w, "stdout".into())
+            }
+        };
+        let io = |e: std::io::Error| format!("writing the sections' CSV to {place}: {e}");
         if dimless {
             writeln!(w, "t,section,x,q,volume").map_err(io)?;
         } else {
@@ -325,6 +330,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
         }
         w.flush().map_err(io)?;
     }
+    w.flush().map_err(io)?;
 
     // The located summary, in the output's units.
     let time = |t: f64| run.time_out(t, dimless);
