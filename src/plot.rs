@@ -8,7 +8,7 @@ use crate::model::{F, FD, G, GD, UC, XC};
 use crate::outputs::Record;
 use crate::runner;
 use crate::scenario::Scenario;
-use crate::simulation::{Event, EventKind};
+use crate::simulation::{Budget, Event, EventKind};
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::OnceLock;
@@ -68,8 +68,8 @@ pub struct Case {
     pub events: Vec<Event>,
 }
 
-/// Runs every case of `s` (its `[sweep]`, or the scenario itself).
-pub fn run_cases(s: &Scenario) -> Result<Vec<Case>, String> {
+/// Runs every case of `s` (its `[sweep]`, or the scenario itself), each within `budget`.
+pub fn run_cases(s: &Scenario, budget: &Budget) -> Result<Vec<Case>, String> {
     let mut out = Vec::new();
     for k in 0..s.cases() {
         let c = s.case(k).map_err(|e| e.to_string())?;
@@ -85,8 +85,10 @@ pub fn run_cases(s: &Scenario) -> Result<Vec<Case>, String> {
             None => c.name.clone(),
         };
         let mut records = Vec::new();
-        let summary = runner::run(
+        let summary = runner::run_within(
             &c,
+            runner::Follow::Pile,
+            budget,
             |r: &Record| -> Result<(), String> {
                 records.push(*r);
                 Ok(())
@@ -249,11 +251,11 @@ fn panel(
 }
 
 /// The chart of a scenario: time series of g, f, x_c, u_c and the phase diagrams g–g', f–f',
-/// every case of its sweep, parameters in the title.
-pub fn plot_scenario(s: &Scenario, title: &str, out: &Path) -> Result<(), String> {
+/// every case of its sweep, parameters in the title; each case run within `budget`.
+pub fn plot_scenario(s: &Scenario, title: &str, out: &Path, budget: &Budget) -> Result<(), String> {
     check_png_path(out)?;
     init_fonts()?;
-    let cases = run_cases(s)?;
+    let cases = run_cases(s, budget)?;
     plot_cases(&cases, &format!("{title}\n{}", parameter_line(s)), out)
 }
 
@@ -365,7 +367,7 @@ pub fn figures(examples: &Path, out: &Path, mut progress: impl FnMut(&str)) -> R
             let src = examples.join(format!("{f}.toml"));
             let s = Scenario::from_file(&src).map_err(|e| e.to_string())?;
             let png = out.join(format!("{f}.png"));
-            plot_scenario(&s, title, &outputs.file(&png)?)?;
+            plot_scenario(&s, title, &outputs.file(&png)?, &Budget::default())?;
             progress(&format!("{} -> {}", src.display(), png.display()));
         }
     }

@@ -194,19 +194,20 @@ impl Inputs {
             if META.contains(&section.as_str()) {
                 continue;
             }
+            let here = section_keys(form, section);
+            if here.is_empty() {
+                let shown = if body.is_array() { format!("[[{section}]]") } else { format!("[{section}]") };
+                let hint = nearest_table(form, section).map_or(String::new(), |t| format!("did you mean {t}? "));
+                return Err(ScenarioError(format!(
+                    "unknown table {shown}: {hint}a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
+                     [[section]], [grid])",
+                    form.name(),
+                    sections(form).join("], [")
+                )));
+            }
             let toml::Value::Table(body) = body else {
                 return Err(ScenarioError(format!("`{section}` must be a table [{section}]")));
             };
-            let here = section_keys(form, section);
-            if here.is_empty() {
-                let sections: Vec<&str> = sections(form);
-                return Err(ScenarioError(format!(
-                    "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
-                     [[section]], [grid])",
-                    form.name(),
-                    sections.join("], [")
-                )));
-            }
             for (key, v) in body {
                 let spec = match inputs.spec(key) {
                     Ok(s) => s,
@@ -343,6 +344,36 @@ fn sections(form: Form) -> Vec<&'static str> {
         }
     }
     out
+}
+
+/// The table a misspelt table name most likely means (`[[probes]]`: `[[probe]]`): one whose name
+/// is within two edits of it, written as a scenario file writes it.
+fn nearest_table(form: Form, name: &str) -> Option<String> {
+    let tables = sections(form).into_iter().map(|t| format!("[{t}]"));
+    let meta = ["[sweep]", "[[probe]]", "[[section]]", "[grid]"].map(String::from);
+    let name = name.to_ascii_lowercase();
+    tables
+        .chain(meta)
+        .map(|t| (edits(&name, t.trim_matches(['[', ']'])), t))
+        .filter(|(d, _)| *d <= 2 && *d < name.len())
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, t)| t)
+}
+
+/// The Levenshtein distance of two short names.
+fn edits(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (row[j + 1] + 1).min(row[j] + 1).min(diag + usize::from(ca != *cb));
+            diag = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
 }
 
 /// The keys of the form other than `form`.
@@ -845,6 +876,27 @@ mod tests {
         assert!(e.starts_with("`angle_deg` is a key of the physical form"), "{e}");
         assert_eq!(s.with_text("method", "rodas4").unwrap().options.method, Method::Rodas4);
         assert!(s.with_text("xi", "Infinity").unwrap().params.tunables.xi.is_infinite());
+    }
+
+    #[test]
+    fn a_misspelt_table_is_named_as_written_with_the_table_it_most_likely_means() {
+        let cases = [
+            ("[[probes]]\nname = \"p\"\nx = 1.0\ny = 0.0\n", "unknown table [[probes]]: did you mean [[probe]]? "),
+            ("[[sections]]\nx = 1.0\n", "unknown table [[sections]]: did you mean [[section]]? "),
+            ("[runs]\nmethod = \"rk4\"\n", "unknown table [runs]: did you mean [run]? "),
+            ("[grids]\nx0_m = 1.0\n", "unknown table [grids]: did you mean [grid]? "),
+            (
+                "[weather]\nwind = 3.0\n",
+                "unknown table [weather]: a dimensionless scenario has [dimensionless], [run], ",
+            ),
+        ];
+        for (extra, want) in cases {
+            let e = Scenario::from_toml(&format!("{GOOD}{extra}"), "t").unwrap_err().0;
+            assert!(e.starts_with(want), "{extra}: {e}");
+        }
+        assert_eq!(edits("probes", "probe"), 1);
+        assert_eq!(edits("", "run"), 3);
+        assert_eq!(edits("flow", "flow"), 0);
     }
 
     #[test]

@@ -332,3 +332,21 @@ fn probe_with_sections_writes_both_tables_to_stdout_or_both_files() {
     assert_eq!(file("dam_sections.csv").lines().collect::<Vec<_>>(), sections);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `plot` takes `--case` and the run flags as `run` does (issue 23).
+#[test]
+fn plot_takes_the_case_and_the_run_flags() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let png = std::env::temp_dir().join(format!("avalanche-cli-plot-{}.png", std::process::id()));
+    let out = bin().arg("plot").arg(&fig4).args(["--case", "1", "--rtol", "1e-6", "-o"]).arg(&png).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    std::fs::remove_file(&png).ok();
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--case", "9", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.contains("case 9 does not exist"), "{err}");
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--max-steps", "20", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.contains("20"), "{err}");
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--t-end", "-1", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.starts_with("error: --t-end: "), "{err}");
+    assert!(!png.exists());
+}

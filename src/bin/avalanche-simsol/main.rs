@@ -60,9 +60,12 @@ struct PlotArgs {
     /// The PNG to write.
     #[arg(short, long, default_value = "plot.png")]
     output: PathBuf,
-    /// Title (default: the scenario's name).
+    /// Title (default: the scenario's description, else its name).
     #[arg(long)]
     title: Option<String>,
+    /// How each case is solved; --case K draws case K of the [sweep] alone.
+    #[command(flatten)]
+    solve: SolveArgs,
 }
 
 #[cfg(feature = "plot")]
@@ -153,15 +156,7 @@ fn main() -> ExitCode {
         Command::Field(args) => field::field(&args),
         Command::Compare(args) => field::compare(&args),
         #[cfg(feature = "plot")]
-        Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
-            let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
-            avalanche_simsol::plot::check_png_path(&args.output)?;
-            let mut files = Outputs::new();
-            avalanche_simsol::plot::plot_scenario(&s, &title, &files.file(&args.output)?)?;
-            files.commit()?;
-            say(format_args!("wrote {}", args.output.display()));
-            Ok(())
-        }),
+        Command::Plot(args) => plot(&args),
         #[cfg(feature = "plot")]
         Command::Figures(args) => {
             avalanche_simsol::plot::figures(&args.examples, &args.out, |l| say(format_args!("{l}"))).map(|w| {
@@ -176,6 +171,25 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The `plot` command: every case of the scenario's sweep, or the one `--case` names, solved with
+/// the run flags.
+#[cfg(feature = "plot")]
+fn plot(args: &PlotArgs) -> Result<(), String> {
+    let mut s = scenario_with_overrides(&args.scenario, &args.solve)?;
+    if args.solve.case.is_some() {
+        s.sweep = None;
+    }
+    let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
+    avalanche_simsol::plot::check_png_path(&args.output)?;
+    let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
+    let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
+    let mut files = Outputs::new();
+    avalanche_simsol::plot::plot_scenario(&s, &title, &files.file(&args.output)?, &budget)?;
+    files.commit()?;
+    say(format_args!("wrote {}", args.output.display()));
+    Ok(())
 }
 
 fn scenario_with_overrides(path: &std::path::Path, args: &SolveArgs) -> Result<Scenario, String> {
