@@ -105,17 +105,12 @@ struct Prepared {
     connect_timeout: Duration,
 }
 
-/// A number as a user would write it: `1e300`, not three hundred digits.
-fn number(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-3..1e9).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
-}
-
 /// `v` seconds as a duration, if `0 ≤ v ≤ max`.
 fn seconds(flag: &str, v: f64, max: f64) -> Result<Duration, String> {
     if !(v >= 0.0 && v <= max) {
-        return Err(format!("{flag} {}: give a number of seconds in [0, {}]", number(v), number(max)));
+        return Err(format!("{flag} {}: give a number of seconds in [0, {}]", crate::number(v), crate::number(max)));
     }
-    Duration::try_from_secs_f64(v).map_err(|e| format!("{flag} {}: {e}", number(v)))
+    Duration::try_from_secs_f64(v).map_err(|e| format!("{flag} {}: {e}", crate::number(v)))
 }
 
 fn prepare(a: &Args) -> Result<Prepared, String> {

@@ -31,6 +31,11 @@ pub fn say_line(args: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr().lock(), "avalanche-node: {args}");
 }
 
+/// A number as a user would write it: `1e300`, not three hundred digits.
+pub fn number(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-3..1e9).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
+}
+
 /// Runs `f`, catching a panic so that it cannot unwind into Zenoh (which would abort the
 /// process): the panic is reported on stderr with `what` and swallowed.
 pub fn no_unwind(what: &str, f: impl FnOnce()) {

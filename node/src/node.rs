@@ -474,12 +474,22 @@ pub enum Pace {
     RealTime { factor: f64 },
 }
 
+/// Slowest `--pace` (a thousand times slower than real time) and fastest (a million times faster;
+/// beyond it the run is as fast as possible anyway).
+pub const PACE_RANGE: (f64, f64) = (1e-3, 1e6);
+
 impl Pace {
-    /// From the `--pace` value: 0 = as fast as possible, otherwise real time × factor.
+    /// From the `--pace` value: 0 = as fast as possible, otherwise real time × factor, the factor
+    /// in [`PACE_RANGE`].
     pub fn from_factor(f: f64) -> Result<Pace, String> {
-        if !(f.is_finite() && f >= 0.0) {
+        let (lo, hi) = PACE_RANGE;
+        if !(f == 0.0 || (f >= lo && f <= hi)) {
             return Err(format!(
-                "--pace {f}: give a finite factor ≥ 0 (0 = as fast as possible, 1 = real time, 10 = ten times faster)"
+                "--pace {}: give 0 (as fast as possible) or a factor in [{}, {}] (1 = real time, 10 = ten times \
+                 faster, 0.1 = ten times slower)",
+                crate::number(f),
+                crate::number(lo),
+                crate::number(hi)
             ));
         }
         Ok(if f == 0.0 { Pace::Fast } else { Pace::RealTime { factor: f } })
@@ -613,8 +623,19 @@ mod tests {
     fn pace_factor_is_checked() {
         assert_eq!(Pace::from_factor(0.0).unwrap(), Pace::Fast);
         assert_eq!(Pace::from_factor(2.5).unwrap(), Pace::RealTime { factor: 2.5 });
-        for bad in [-1.0, f64::NAN, f64::INFINITY] {
-            assert!(Pace::from_factor(bad).unwrap_err().starts_with("--pace"));
+        assert_eq!(Pace::from_factor(1e-3).unwrap(), Pace::RealTime { factor: 1e-3 });
+        assert_eq!(Pace::from_factor(1e6).unwrap(), Pace::RealTime { factor: 1e6 });
+        for (bad, shown) in [
+            (-1.0, "-1"),
+            (f64::NAN, "NaN"),
+            (f64::INFINITY, "inf"),
+            (1e-300, "1e-300"),
+            (9.9e-4, "9.9e-4"),
+            (1.01e6, "1010000"),
+            (5e-324, "5e-324"),
+        ] {
+            let e = Pace::from_factor(bad).unwrap_err();
+            assert!(e.starts_with(&format!("--pace {shown}: ")) && e.contains("[0.001, 1000000]"), "{bad}: {e}");
         }
     }
 

@@ -69,6 +69,11 @@ fn bad_keys_and_numbers() {
     fails_with(&good(), &["--id", "a/b"], "--id `a/b`");
     fails_with(&good(), &["--prefix", "avalanche/**"], "--prefix `avalanche/**`");
     fails_with(&good(), &["--pace", "-1"], "--pace -1");
+    fails_with(
+        &good(),
+        &["--pace", "1e-300"],
+        "--pace 1e-300: give 0 (as fast as possible) or a factor in [0.001, 1000000]",
+    );
     fails_with(&good(), &["--connect-timeout", "inf"], "--connect-timeout inf");
     fails_with(
         &good(),
