@@ -194,35 +194,120 @@ fn check_endpoint(ep: &str) -> Result<(), String> {
     Ok(())
 }
 
+/// Largest Zenoh config file the node reads: a config is a few kB; anything larger is not one.
+const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// The text of the config file `p`: a regular file of at most [`MAX_CONFIG_BYTES`], checked
+/// before it is read (so that `/dev/zero` or a huge file is refused, not read until memory runs out).
+fn read_config(p: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let cannot = |e: &dyn std::fmt::Display| format!("cannot read the Zenoh config {}: {e}", p.display());
+    let meta = std::fs::metadata(p).map_err(|e| cannot(&e))?;
+    if !meta.is_file() {
+        return Err(format!("the Zenoh config {} is not a regular file: give a JSON5 file", p.display()));
+    }
+    let mut text = String::new();
+    let file = std::fs::File::open(p).map_err(|e| cannot(&e))?;
+    file.take(MAX_CONFIG_BYTES + 1).read_to_string(&mut text).map_err(|e| cannot(&e))?;
+    if text.len() as u64 > MAX_CONFIG_BYTES {
+        return Err(format!(
+            "the Zenoh config {} is larger than {} MiB: a Zenoh config is a few kB; give the right file",
+            p.display(),
+            MAX_CONFIG_BYTES >> 20
+        ));
+    }
+    Ok(text)
+}
+
 fn load_file(p: &Path) -> Result<Config, String> {
     // Read it ourselves first: Zenoh's message for a missing file does not say which.
-    let text = std::fs::read_to_string(p).map_err(|e| format!("cannot read the Zenoh config {}: {e}", p.display()))?;
-    Config::from_json5(&text).map_err(|e| {
-        let why = short_digits(&zenoh_text(&e));
-        match json5::from_str::<Value>(&text).ok().as_ref().and_then(|v| culprit(v, "")) {
-            Some((key, value)) => format!("Zenoh config {}: `{key}` = {value}: {why}", p.display()),
-            None => format!("Zenoh config {}: {why}", p.display()),
+    let text = read_config(p)?;
+    let e = match Config::from_json5(&text) {
+        Ok(c) => return Ok(c),
+        Err(e) => short_digits(&zenoh_text(&e)),
+    };
+    let file = format!("Zenoh config {}", p.display());
+    let tree = match json5::from_str::<Value>(&text) {
+        Ok(tree) => tree,
+        Err(_) => return Err(format!("{file}: {e}")),
+    };
+    if !tree.is_object() {
+        return Err(format!(
+            "{file}: the file holds {} at the top level; a Zenoh config is one JSON5 object, \
+             e.g. {{ mode: \"peer\", connect: {{ endpoints: [\"tcp/127.0.0.1:7447\"] }} }}",
+            kind_of(&tree)
+        ));
+    }
+    Err(match culprit(&tree, &mut Vec::new()) {
+        Some(Culprit { key, value, why }) => {
+            let why = match ZENOH_CHECKS.iter().find(|c| key.starts_with(c.under)) {
+                Some(c) if why.contains(INVALID) => format!("refused by Zenoh's own check: allowed {}", c.allowed),
+                _ => short_digits(&why),
+            };
+            format!("{file}: `{key}` = {value}: {why}")
         }
+        None => format!("{file}: {e}"),
     })
 }
 
-/// Whether Zenoh refuses `value` at `key` on its own, and if so whether because the key is unknown.
-fn refused(key: &str, value: &Value) -> Option<bool> {
-    let e = Config::default().insert_json5(key, &value.to_string()).err()?;
-    Some(zenoh_text(&e).contains("unknown key"))
+/// What a JSON value is, for a message.
+fn kind_of(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
 }
 
-/// The key of `v` (under `path`) that Zenoh refuses, with its value: Zenoh's message for a file
-/// names no key. Each key is tried alone on a default configuration, down to the deepest one
-/// refused for its value (a key refused as unknown ends the search: its parent holds no such
-/// key, or it cannot be set alone, like a mode-dependent value's `router`/`peer`/`client`).
-fn culprit<'a>(v: &'a Value, path: &str) -> Option<(String, &'a Value)> {
+/// Zenoh's message for a file that deserializes but fails one of its own checks (it names no key).
+const INVALID: &str = "correctly deserialized, but it is invalid";
+
+/// A check Zenoh makes after reading a config (its validators), and what it allows, for the keys
+/// under `under`: Zenoh's message names neither. Each is pinned against Zenoh by a test.
+struct ZenohCheck {
+    under: &'static str,
+    allowed: &'static str,
+}
+
+const ZENOH_CHECKS: [ZenohCheck; 3] = [
+    ZenohCheck {
+        under: "transport/link/tx/queue/size/",
+        allowed: "whole numbers in [1, 16] (the batches each priority queue holds)",
+    },
+    ZenohCheck { under: "transport/link/tx/sequence_number_resolution", allowed: "\"8bit\", \"16bit\" or \"32bit\"" },
+    ZenohCheck { under: "transport/auth/usrpwd", allowed: "`user` and `password` both, or neither" },
+];
+
+/// The key of a config file that Zenoh refuses, its value, and Zenoh's reason.
+struct Culprit<'a> {
+    key: String,
+    value: &'a Value,
+    why: String,
+}
+
+/// `value` at `path` in an otherwise empty config, as JSON5 text.
+fn alone(path: &[&str], value: &Value) -> String {
+    path.iter().rev().fold(value.clone(), |v, k| Value::Object([(k.to_string(), v)].into_iter().collect())).to_string()
+}
+
+/// The key of `v` (at `path`) that Zenoh refuses, with its value and Zenoh's reason: Zenoh's
+/// message for a file names no key. Each key is tried alone in an otherwise empty config (read
+/// and checked as Zenoh reads a file), down to the deepest one refused (a key refused as unknown
+/// ends the search: its parent has no such key).
+fn culprit<'a>(v: &'a Value, path: &mut Vec<&'a str>) -> Option<Culprit<'a>> {
     let Value::Object(m) = v else { return None };
     m.iter().find_map(|(k, child)| {
-        let key = if path.is_empty() { k.clone() } else { format!("{path}/{k}") };
-        let unknown = refused(&key, child)?;
-        let deeper = if unknown { None } else { culprit(child, &key) };
-        Some(deeper.unwrap_or((key, child)))
+        path.push(k);
+        let found = Config::from_json5(&alone(path, child)).err().map(|e| {
+            let why = zenoh_text(&e);
+            let deeper = if why.contains("unknown field") { None } else { culprit(child, path) };
+            deeper.unwrap_or_else(|| Culprit { key: path.join("/"), value: child, why })
+        });
+        path.pop();
+        found
     })
 }
 
@@ -343,6 +428,89 @@ mod tests {
         assert!(e.starts_with("--connect: endpoint `tcp/127.0.0.1`"), "{e}");
         // The defaults pass.
         build(&SessionFlags::default()).unwrap();
+    }
+
+    /// A config file written for one test, in the system's temporary directory.
+    fn config_file(name: &str, text: &str) -> std::path::PathBuf {
+        let p = std::env::temp_dir().join(format!("avalanche-node-config-{}-{name}.json5", std::process::id()));
+        std::fs::write(&p, text).unwrap();
+        p
+    }
+
+    fn load_error(name: &str, text: &str) -> String {
+        let p = config_file(name, text);
+        let e = load_file(&p).err().unwrap_or_else(|| panic!("{text} was accepted"));
+        std::fs::remove_file(&p).unwrap();
+        e
+    }
+
+    #[test]
+    fn a_value_zenohs_own_checks_refuse_is_named_with_its_key_and_range() {
+        let e = load_error("queue", "{ transport: { link: { tx: { queue: { size: { data: 1e9 } } } } } }");
+        assert!(e.contains("`transport/link/tx/queue/size/data` = 1000000000"), "{e}");
+        assert!(e.contains("allowed whole numbers in [1, 16]") && !e.contains("correctly deserialized"), "{e}");
+        let e = load_error("seq", "{ transport: { link: { tx: { sequence_number_resolution: \"64bit\" } } } }");
+        assert!(
+            e.contains("`transport/link/tx/sequence_number_resolution` = \"64bit\"") && e.contains("\"32bit\""),
+            "{e}"
+        );
+        let e = load_error("usrpwd", "{ mode: \"peer\", transport: { auth: { usrpwd: { user: \"a\" } } } }");
+        assert!(e.contains("`transport/auth/usrpwd/user` = \"a\"") && e.contains("both, or neither"), "{e}");
+        // A mode-dependent value is named down to the mode.
+        let e = load_error("mode_dep", "{ connect: { timeout_ms: { router: -1, peer: -1, client: \"x\" } } }");
+        assert!(e.contains("`connect/timeout_ms/client` = \"x\": "), "{e}");
+        // An unknown key is named, not its contents.
+        let e = load_error("unknown", "{ mode: \"peer\", no_such_section: { x: 1 } }");
+        assert!(e.contains("`no_such_section` = {\"x\":1}: unknown field"), "{e}");
+    }
+
+    /// The ranges [`ZENOH_CHECKS`] states are Zenoh's: each end accepted, one beyond refused.
+    #[test]
+    fn the_ranges_stated_for_zenohs_own_checks_are_zenohs() {
+        let ok = |text: &str| Config::from_json5(text).is_ok();
+        for q in [
+            "control",
+            "real_time",
+            "interactive_high",
+            "interactive_low",
+            "data_high",
+            "data",
+            "data_low",
+            "background",
+        ] {
+            let size =
+                |n: i64| format!("{{ transport: {{ link: {{ tx: {{ queue: {{ size: {{ {q}: {n} }} }} }} }} }} }}");
+            assert!(ok(&size(1)) && ok(&size(16)), "{q}");
+            assert!(!ok(&size(0)) && !ok(&size(17)), "{q}");
+        }
+        let bits =
+            |b: &str| format!("{{ transport: {{ link: {{ tx: {{ sequence_number_resolution: \"{b}\" }} }} }} }}");
+        assert!(["8bit", "16bit", "32bit"].iter().all(|b| ok(&bits(b))));
+        assert!(!ok(&bits("64bit")));
+        let auth = |inner: &str| format!("{{ transport: {{ auth: {{ usrpwd: {{ {inner} }} }} }} }}");
+        assert!(ok(&auth("")) && ok(&auth("user: \"a\", password: \"b\"")));
+        assert!(!ok(&auth("user: \"a\"")) && !ok(&auth("password: \"b\"")));
+    }
+
+    #[test]
+    fn a_config_that_is_not_an_object_says_so() {
+        for (text, kind) in [("[1, 2]", "an array"), ("\"x\"", "a string"), ("3", "a number")] {
+            let e = load_error("top", text);
+            assert!(e.contains(&format!("holds {kind} at the top level; a Zenoh config is one JSON5 object")), "{e}");
+            assert!(!e.contains("hex string") && !e.contains("expected struct"), "{e}");
+        }
+    }
+
+    #[test]
+    fn a_config_path_that_is_not_a_small_regular_file_is_refused_before_reading() {
+        let e = load_file(Path::new("/dev/zero")).unwrap_err();
+        assert!(e.contains("/dev/zero is not a regular file"), "{e}");
+        let e = load_file(&std::env::temp_dir()).unwrap_err();
+        assert!(e.contains("is not a regular file"), "{e}");
+        let p = config_file("huge", &" ".repeat((MAX_CONFIG_BYTES + 1) as usize));
+        let e = load_file(&p).unwrap_err();
+        std::fs::remove_file(&p).unwrap();
+        assert!(e.contains("is larger than 1 MiB"), "{e}");
     }
 
     #[test]
