@@ -7,9 +7,10 @@
 //! same paths. Above them: [`outputs`] is the one table of outputs that the CSV,
 //! the FMU and the Zenoh payloads are built from; [`scenario`] reads scenario files; [`field`] is
 //! the flow field (depth and velocity anywhere, probes, sections, rasters, peak maps) and
-//! [`raster`] its ESRI ASCII grid files.
+//! [`raster`] its ESRI ASCII grid files; [`files`] reads input files within bounds.
 
 pub mod field;
+pub mod files;
 pub mod outputs;
 #[cfg(feature = "plot")]
 pub mod plot;

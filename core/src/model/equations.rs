@@ -1,4 +1,4 @@
-//! The equations of the similarity solution, all in one place (MODEL.md §2–§5):
+//! The equations of the similarity solution, all in one place (docs/model.md §2–§5):
 //! earth-pressure coefficients, the coefficients A..D, the right-hand side (4.14) with the
 //! `-ΔC/2` term and its analytic Jacobian (the early-time series is in [`super::series`], the
 //! switching rules in [`super::switching`]).

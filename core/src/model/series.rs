@@ -1,4 +1,4 @@
-//! The early-time series of a start from rest (MODEL.md §5): (4.16)/(4.17) as corrected,
+//! The early-time series of a start from rest (docs/model.md §5): (4.16)/(4.17) as corrected,
 //! continued by the Taylor recurrences of (4.14), and its hand-over time to the integrator. It
 //! starts in the mode the switching rules ([`super::switching`]) choose for the release.
 
@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 pub const SERIES_ORDER: usize = 24;
 
 /// The early-time series of a pile starting from rest at (x0, g0, f0) with all rates zero:
-/// (4.16)/(4.17) with the corrections of MODEL.md §5 (g3 = 0, ΔC in g2), continued to order
+/// (4.16)/(4.17) with the corrections of docs/model.md §5 (g3 = 0, ΔC in g2), continued to order
 /// [`SERIES_ORDER`] by the Taylor recurrences of (4.14). The singular term C f'/u_c is the ratio
 /// of two series that both vanish at t = 0, divided as power series, so every coefficient is
 /// exact; the higher order lets the integrator take over later, where the start's singularity no
