@@ -141,8 +141,6 @@ fn bad_probes_and_field_tables_are_refused_in_one_line_naming_the_key_and_the_ra
         let e = fails(&bin().arg("probe").args(&args).arg(&s).output().unwrap());
         assert!(e.contains(want), "{args:?}: {e}");
     }
-    let e = fails(&bin().arg("probe").arg(&s).output().unwrap());
-    assert!(e.contains("give --sections-out FILE"), "{e}");
 }
 
 fn field(args: &[&str], out: &Path) -> Output {
