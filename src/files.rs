@@ -29,9 +29,22 @@ fn bytes(n: u64) -> String {
 /// The text of `path`, a regular file (a symbolic link to one is fine) of at most `max_bytes`
 /// bytes of UTF-8; `what` names it in messages ("scenario file").
 pub fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<String, ReadError> {
+    read_text_sized(path, what, 0, |_| Ok(max_bytes))
+}
+
+/// The text of `path` as [`read_text`] reads it, with the bound in bytes that `bound` gives from
+/// the file's first `head` bytes (or all of it, if shorter), before the rest is read: a format
+/// whose header says how much follows (a raster's cell count) is bounded by what the header
+/// says. An error of `bound` is the message, naming the file.
+pub fn read_text_sized(
+    path: &Path,
+    what: &str,
+    head: u64,
+    bound: impl FnOnce(&[u8]) -> Result<u64, String>,
+) -> Result<String, ReadError> {
     let fail =
         |kind: ErrorKind, why: String| ReadError { kind, message: format!("cannot read {}: {why}", path.display()) };
-    let checked = |meta: std::fs::Metadata| -> Result<(), ReadError> {
+    let regular = |meta: &std::fs::Metadata| -> Result<(), ReadError> {
         if meta.is_dir() {
             return Err(fail(ErrorKind::IsADirectory, format!("it is a directory, not a {what}")));
         }
@@ -41,26 +54,28 @@ pub fn read_text(path: &Path, max_bytes: u64, what: &str) -> Result<String, Read
                 format!("it is not a regular file (a device, a pipe or a socket): give a {what}"),
             ));
         }
-        if meta.len() > max_bytes {
-            return Err(fail(
-                ErrorKind::FileTooLarge,
-                format!("it has {}, more than a {what} may have ({})", bytes(meta.len()), bytes(max_bytes)),
-            ));
-        }
         Ok(())
     };
+    let too_large = |max_bytes: u64, len: Option<u64>| {
+        let has = len.map_or(String::new(), |n| format!(" {},", bytes(n)));
+        fail(ErrorKind::FileTooLarge, format!("it has{has} more than a {what} may have ({})", bytes(max_bytes)))
+    };
     // The path's kind first: opening a FIFO would block until something writes to it.
-    checked(std::fs::metadata(path).map_err(|e| fail(e.kind(), e.to_string()))?)?;
-    let file = std::fs::File::open(path).map_err(|e| fail(e.kind(), e.to_string()))?;
-    checked(file.metadata().map_err(|e| fail(e.kind(), e.to_string()))?)?;
-    // A file that grows while it is read is still read no further than the bound.
+    regular(&std::fs::metadata(path).map_err(|e| fail(e.kind(), e.to_string()))?)?;
+    let mut file = std::fs::File::open(path).map_err(|e| fail(e.kind(), e.to_string()))?;
+    let meta = file.metadata().map_err(|e| fail(e.kind(), e.to_string()))?;
+    regular(&meta)?;
     let mut raw = Vec::new();
-    file.take(max_bytes + 1).read_to_end(&mut raw).map_err(|e| fail(e.kind(), e.to_string()))?;
+    (&mut file).take(head).read_to_end(&mut raw).map_err(|e| fail(e.kind(), e.to_string()))?;
+    let max_bytes = bound(&raw).map_err(|why| ReadError { kind: ErrorKind::InvalidData, message: why })?;
+    if meta.len() > max_bytes {
+        return Err(too_large(max_bytes, Some(meta.len())));
+    }
+    // A file that grows while it is read is still read no further than the bound.
+    let left = (max_bytes + 1).saturating_sub(raw.len() as u64);
+    file.take(left).read_to_end(&mut raw).map_err(|e| fail(e.kind(), e.to_string()))?;
     if raw.len() as u64 > max_bytes {
-        return Err(fail(
-            ErrorKind::FileTooLarge,
-            format!("it has more than a {what} may have ({})", bytes(max_bytes)),
-        ));
+        return Err(too_large(max_bytes, None));
     }
     String::from_utf8(raw).map_err(|e| {
         fail(

@@ -115,6 +115,10 @@ fn raster_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    // A colour bar over a span that is not a number would never finish its ticks.
+    if !(range.1 - range.0).is_finite() {
+        return Err(format!("{title}: cannot draw a colour scale from {} to {}", range.0, range.1));
+    }
     let (w, h) = area.dim_in_pixel();
     let (main, bar) = area.split_horizontally(w.saturating_sub(130));
     let x = (grid.xll, grid.xll + grid.ncols as f64 * grid.cell);

@@ -68,66 +68,33 @@ impl Raster {
         std::fs::write(path, self.to_asc()).map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 
-    /// Reads `path`.
+    /// Reads `path`: a regular file, whose header is read and checked first, so that the file is
+    /// read whole only when it is no longer than the values its header declares can take.
     pub fn read(path: &Path) -> Result<Raster, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-        Raster::parse(&text, &path.display().to_string())
+        let name = path.display().to_string();
+        let text = crate::files::read_text_sized(path, "raster (ESRI ASCII grid)", HEADER_BYTES, |head| {
+            let head = String::from_utf8_lossy(head);
+            let header = Header::parse(&mut lines(&head), &name).map_err(|e| {
+                if head.len() as u64 == HEADER_BYTES {
+                    format!("{name}: the header does not end within its first {HEADER_BYTES} bytes ({e})")
+                } else {
+                    e
+                }
+            })?;
+            Ok(HEADER_BYTES + header.grid.len() as u64 * BYTES_PER_VALUE)
+        })
+        .map_err(|e| e.to_string())?;
+        Raster::parse(&text, &name)
     }
 
-    /// Parses the text of a grid; `name` names it in messages.
+    /// Parses the text of a grid; `name` names it in messages. A leading byte-order mark (some
+    /// tools write one) is skipped.
     pub fn parse(text: &str, name: &str) -> Result<Raster, String> {
-        let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty());
-        let mut next_header = |want: &[&str], optional: bool| -> Result<Option<(usize, String, f64)>, String> {
-            let mut peek = lines.clone();
-            let Some((n, line)) = peek.next() else {
-                return if optional {
-                    Ok(None)
-                } else {
-                    Err(format!("{name}: the file ends before the header line `{}`", want.join("` or `")))
-                };
-            };
-            let mut words = line.split_whitespace();
-            let key = words.next().unwrap_or("").to_ascii_lowercase();
-            if !want.contains(&key.as_str()) {
-                return if optional {
-                    Ok(None)
-                } else {
-                    Err(format!(
-                        "{name}:{n}: expected the header line `{} VALUE`, found `{}`",
-                        want.join("` or `"),
-                        line.trim()
-                    ))
-                };
-            }
-            let value = words.next().and_then(|w| w.parse::<f64>().ok()).filter(|v| v.is_finite());
-            let (Some(value), None) = (value, words.next()) else {
-                return Err(format!("{name}:{n}: `{}` needs one finite number, found `{}`", want[0], line.trim()));
-            };
-            lines = peek;
-            Ok(Some((n, key, value)))
-        };
-        let count = |h: Option<(usize, String, f64)>| -> Result<usize, String> {
-            let (n, key, v) = h.expect("a required header line");
-            if v >= 1.0 && v.fract() == 0.0 && v <= 1e9 {
-                Ok(v as usize)
-            } else {
-                Err(format!("{name}:{n}: `{key}` must be a whole number >= 1, found {v}"))
-            }
-        };
-        let ncols = count(next_header(&["ncols"], false)?)?;
-        let nrows = count(next_header(&["nrows"], false)?)?;
-        let (_, xkey, x) = next_header(&["xllcorner", "xllcenter"], false)?.expect("required");
-        let (_, ykey, y) = next_header(&["yllcorner", "yllcenter"], false)?.expect("required");
-        let (cn, _, cell) = next_header(&["cellsize"], false)?.expect("required");
-        if !(cell > 0.0) {
-            return Err(format!("{name}:{cn}: `cellsize` must be positive, found {cell}"));
-        }
-        let nodata = next_header(&["nodata_value"], true)?.map(|(_, _, v)| v);
-        let xll = if xkey == "xllcenter" { x - 0.5 * cell } else { x };
-        let yll = if ykey == "yllcenter" { y - 0.5 * cell } else { y };
-        let grid = Grid::new(ncols, nrows, xll, yll, cell).map_err(|e| format!("{name}: {e}"))?;
+        let mut lines = lines(text);
+        let Header { grid, nodata, last_line } = Header::parse(&mut lines, name)?;
+        let (ncols, nrows) = (grid.ncols, grid.nrows);
         let mut values = Vec::with_capacity(grid.len());
-        let mut last_line = cn;
+        let mut last_line = last_line;
         for row in 0..nrows {
             let Some((n, line)) = lines.next() else {
                 return Err(format!(
@@ -155,6 +122,86 @@ impl Raster {
             return Err(format!("{name}:{n}: more rows of values than nrows = {nrows}"));
         }
         Ok(Raster { grid, nodata, values })
+    }
+}
+
+/// The most bytes of a grid's header (its six lines take about 100).
+const HEADER_BYTES: u64 = 4096;
+/// The most bytes a value of a grid may take with its separator (a double written in full
+/// takes 24).
+const BYTES_PER_VALUE: u64 = 40;
+
+/// The non-blank lines of a grid's text with their numbers, a byte-order mark skipped.
+fn lines(text: &str) -> impl Iterator<Item = (usize, &str)> + Clone {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    text.lines().enumerate().map(|(i, l)| (i + 1, l)).filter(|(_, l)| !l.trim().is_empty())
+}
+
+/// A grid's header: its geometry, its no-data value and the number of its last line.
+struct Header {
+    grid: Grid,
+    nodata: Option<f64>,
+    last_line: usize,
+}
+
+impl Header {
+    /// Reads the header lines from `lines`, leaving it at the first row of values.
+    fn parse<'a>(lines: &mut (impl Iterator<Item = (usize, &'a str)> + Clone), name: &str) -> Result<Header, String> {
+        let mut next_header = |want: &[&str], optional: bool| -> Result<Option<(usize, String, f64)>, String> {
+            let mut peek = lines.clone();
+            let Some((n, line)) = peek.next() else {
+                return if optional {
+                    Ok(None)
+                } else {
+                    Err(format!("{name}: the file ends before the header line `{}`", want.join("` or `")))
+                };
+            };
+            let mut words = line.split_whitespace();
+            let key = words.next().unwrap_or("").to_ascii_lowercase();
+            if !want.contains(&key.as_str()) {
+                return if optional {
+                    Ok(None)
+                } else {
+                    Err(format!(
+                        "{name}:{n}: expected the header line `{} VALUE`, found `{}`",
+                        want.join("` or `"),
+                        line.trim().escape_debug()
+                    ))
+                };
+            }
+            let value = words.next().and_then(|w| w.parse::<f64>().ok()).filter(|v| v.is_finite());
+            let (Some(value), None) = (value, words.next()) else {
+                return Err(format!(
+                    "{name}:{n}: `{}` needs one finite number, found `{}`",
+                    want[0],
+                    line.trim().escape_debug()
+                ));
+            };
+            *lines = peek;
+            Ok(Some((n, key, value)))
+        };
+        let count = |h: Option<(usize, String, f64)>| -> Result<usize, String> {
+            let (n, key, v) = h.expect("a required header line");
+            if v >= 1.0 && v.fract() == 0.0 && v <= 1e9 {
+                Ok(v as usize)
+            } else {
+                Err(format!("{name}:{n}: `{key}` must be a whole number >= 1, found {v}"))
+            }
+        };
+        let ncols = count(next_header(&["ncols"], false)?)?;
+        let nrows = count(next_header(&["nrows"], false)?)?;
+        let (_, xkey, x) = next_header(&["xllcorner", "xllcenter"], false)?.expect("required");
+        let (_, ykey, y) = next_header(&["yllcorner", "yllcenter"], false)?.expect("required");
+        let (cn, _, cell) = next_header(&["cellsize"], false)?.expect("required");
+        if !(cell > 0.0) {
+            return Err(format!("{name}:{cn}: `cellsize` must be positive, found {cell}"));
+        }
+        let nodata = next_header(&["nodata_value"], true)?;
+        let last_line = nodata.as_ref().map_or(cn, |(n, _, _)| *n);
+        let xll = if xkey == "xllcenter" { x - 0.5 * cell } else { x };
+        let yll = if ykey == "yllcenter" { y - 0.5 * cell } else { y };
+        let grid = Grid::new(ncols, nrows, xll, yll, cell).map_err(|e| format!("{name}: {e}"))?;
+        Ok(Header { grid, nodata: nodata.map(|(_, _, v)| v), last_line })
     }
 }
 

@@ -257,3 +257,113 @@ fn compare_refuses_a_malformed_raster_naming_the_file_and_line() {
     let e = fails(&compare(&p, "30", "depth", &d.join("x.png")));
     assert!(e.contains("the raster does not overlap the pile"), "{e}");
 }
+
+/// The output of `cmd`, which must return within `secs` seconds (it is killed otherwise).
+fn within(mut cmd: Command, secs: u64) -> Output {
+    use std::process::Stdio;
+    let mut child = cmd.stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    let t0 = std::time::Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if t0.elapsed().as_secs() > secs {
+            child.kill().ok();
+            panic!("{cmd:?} did not return within {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.wait_with_output().unwrap()
+}
+
+fn compare_cmd(raster: &Path, extra: &[&str]) -> Command {
+    let mut c = bin();
+    c.arg("compare").arg(example("physical_dam.toml")).arg("--raster").arg(raster);
+    c.args(["--time", "30", "--quantity", "depth"]).args(extra);
+    c
+}
+
+#[test]
+fn compare_of_values_near_the_largest_double_returns_finite_errors_or_says_why() {
+    let d = dir("huge");
+    ok(&field(&["--times", "30", "--cell", "5", "--no-plots"], &d));
+    let r = avalanche_simsol::raster::Raster::read(&d.join("depth_t30s.asc")).unwrap();
+    for scale in [1e155, 1e300, 1.7e308] {
+        let mut big = r.clone();
+        big.values.iter_mut().for_each(|v| *v = if *v > 0.0 { scale } else { 0.0 });
+        let p = d.join(format!("big{scale:e}.asc"));
+        big.write(&p).unwrap();
+        let json = d.join("big.json");
+        let out = within(
+            compare_cmd(&p, &["--png", d.join("big.png").to_str().unwrap(), "--json", json.to_str().unwrap()]),
+            120,
+        );
+        let stderr = ok(&out);
+        assert!(!stderr.contains("inf") && !stderr.contains("NaN"), "{scale:e}: {stderr}");
+        let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&json).unwrap()).unwrap();
+        for k in ["l1", "l2", "max", "max_abs_difference"] {
+            assert!(j[k].as_f64().is_some_and(f64::is_finite), "{scale:e} {k}: {j}");
+        }
+        // Every covered cell holds `scale`: the largest difference is scale less the depth there.
+        assert!((j["max_abs_difference"].as_f64().unwrap() / scale - 1.0).abs() < 1e-12, "{j}");
+    }
+}
+
+#[test]
+fn compare_reads_only_a_regular_raster_bounded_by_its_header() {
+    let d = dir("unbounded");
+    let png = d.join("x.png");
+    let png = png.to_str().unwrap();
+    let e = fails(&within(compare_cmd(Path::new("/dev/zero"), &["--png", png]), 30));
+    assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    let fifo = d.join("fifo.asc");
+    let made = Command::new("mkfifo").arg(&fifo).status().is_ok_and(|s| s.success());
+    if made {
+        let e = fails(&within(compare_cmd(&fifo, &["--png", png]), 30));
+        assert!(e.contains("not a regular file"), "{e}");
+    }
+    // A header of 2 x 2 cells with 10 MB behind it: refused from the header, before the rest.
+    let p = d.join("long.asc");
+    let mut text = b"ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 5\n1 2\n3 4\n".to_vec();
+    text.resize(10 << 20, b' ');
+    std::fs::write(&p, text).unwrap();
+    let e = fails(&within(compare_cmd(&p, &["--png", png]), 30));
+    assert!(e.contains("long.asc") && e.contains("more than a raster (ESRI ASCII grid) may have (4256 bytes)"), "{e}");
+}
+
+#[test]
+fn field_and_compare_messages_name_the_flags_given_and_show_what_differs() {
+    let d = dir("messages");
+    for (args, want, not) in [
+        (vec!["--times", "80.0000001"], "--times 80.0000001: not a time of the run, which goes from 0 to 80 s", ""),
+        (vec!["--cell", "5e-324"], "--cell 5e-324 --extent auto:", "nan"),
+        (vec!["--extent", "-1.7e308,1.7e308,0,1"], "--extent -1.7e308,1.7e308,0,1: the extent", "--cell"),
+        (vec!["--extent", "0,0,0,0"], "--extent 0,0,0,0: the extent 0,0,0,0 is empty", "--cell"),
+    ] {
+        let e = fails(&field(&args, &d));
+        assert!(e.contains(want) && (not.is_empty() || !e.contains(not)), "{args:?}: {e}");
+    }
+    ok(&field(&["--times", "30", "--cell", "10", "--no-plots"], &d));
+    let raster = d.join("depth_t30s.asc");
+    for (png, want) in [
+        (".", "--png .: it is a directory: give a file name ending in .png"),
+        ("/nonexistent/x.png", "the directory /nonexistent does not exist: create it first"),
+        ("x.jpg", "--png x.jpg: give a file name ending in .png"),
+    ] {
+        let e = fails(&compare_cmd(&raster, &["--png", png]).output().unwrap());
+        assert!(e.contains(want), "{png}: {e}");
+    }
+    let png = d.join("x.png");
+    let png = png.to_str().unwrap();
+    // Every cell without data; and a raster behind a byte-order mark, which is read.
+    let r = avalanche_simsol::raster::Raster::read(&raster).unwrap();
+    let none =
+        avalanche_simsol::raster::Raster { nodata: Some(-9999.0), values: vec![-9999.0; r.values.len()], ..r.clone() };
+    let p = d.join("none.asc");
+    none.write(&p).unwrap();
+    let e = fails(&compare_cmd(&p, &["--png", png]).output().unwrap());
+    assert!(e.contains("every cell of the raster is without data (NODATA)"), "{e}");
+    let p = d.join("bom.asc");
+    std::fs::write(&p, format!("\u{feff}{}", r.to_asc())).unwrap();
+    ok(&compare_cmd(&p, &["--png", png]).output().unwrap());
+    // --quiet: nothing on stderr.
+    let out = compare_cmd(&raster, &["--png", png, "--quiet"]).output().unwrap();
+    assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
+}

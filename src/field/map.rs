@@ -56,7 +56,7 @@ impl Grid {
         if ncols == 0 || nrows == 0 {
             return Err(FieldError::Bad(format!("a raster of {ncols} x {nrows} cells has no cell")));
         }
-        check_cells(ncols as f64, nrows as f64, cell)?;
+        check_cells(ncols as f64, nrows as f64, ncols as f64 * cell, nrows as f64 * cell)?;
         Ok(Grid { ncols, nrows, xll, yll, cell })
     }
 
@@ -72,13 +72,21 @@ impl Grid {
                 "the extent {xmin},{xmax},{ymin},{ymax} is empty: give XMIN < XMAX and YMIN < YMAX"
             )));
         }
+        let (width, height) = (xmax - xmin, ymax - ymin);
+        if !(width.is_finite() && height.is_finite()) {
+            return Err(FieldError::Bad(format!(
+                "the extent {xmin},{xmax},{ymin},{ymax} is too large: its width or height exceeds the largest \
+                 number ({} m)",
+                f64::MAX
+            )));
+        }
         if !(cell.is_finite() && cell > 0.0) {
             return Err(FieldError::Bad(format!("the cell size {cell} m is not a positive length")));
         }
         let (i0, i1) = (((xmin - frame.x0) / cell).floor(), ((xmax - frame.x0) / cell).ceil());
         let (j0, j1) = (((ymin - frame.y0) / cell).floor(), ((ymax - frame.y0) / cell).ceil());
         let (ncols, nrows) = (i1 - i0 + 1.0, j1 - j0 + 1.0);
-        check_cells(ncols, nrows, cell)?;
+        check_cells(ncols, nrows, width, height)?;
         Grid::new(ncols as usize, nrows as usize, frame.x0 + (i0 - 0.5) * cell, frame.y0 + (j0 - 0.5) * cell, cell)
     }
 
@@ -103,19 +111,22 @@ impl Grid {
     }
 }
 
-/// Refuses more than [`MAX_CELLS`] cells, naming the cell size that would fit.
-fn check_cells(ncols: f64, nrows: f64, cell: f64) -> Result<(), FieldError> {
+/// Refuses more than [`MAX_CELLS`] cells (`ncols × nrows`, either possibly infinite) over an area
+/// `width × height` [m], naming the cell size that would fit.
+fn check_cells(ncols: f64, nrows: f64, width: f64, height: f64) -> Result<(), FieldError> {
     if ncols * nrows <= MAX_CELLS as f64 {
         return Ok(());
     }
-    // The area stays; the cell that fits is the side of the area per allowed cell, rounded up
-    // to three significant digits (and one more cell per axis for the snapping).
-    let (w, h) = ((ncols + 1.0) * cell, (nrows + 1.0) * cell);
-    let mut fit = (w * h / MAX_CELLS as f64).sqrt();
-    let p = 10f64.powf(fit.log10().floor() - 2.0);
-    fit = (fit / p).ceil() * p;
-    while (w / fit + 1.0) * (h / fit + 1.0) > MAX_CELLS as f64 {
-        fit += p;
+    // The area stays; the cell that fits is the side of the area per allowed cell (taken as a
+    // product of square roots, which does not overflow), rounded up to three significant digits,
+    // with one more cell per axis for the snapping.
+    let mut fit = width.sqrt() * height.sqrt() / (MAX_CELLS as f64).sqrt();
+    if fit.is_finite() && fit > 0.0 {
+        let p = 10f64.powf(fit.log10().floor() - 2.0);
+        fit = (fit / p).ceil() * p;
+        while (width / fit + 1.0) * (height / fit + 1.0) > MAX_CELLS as f64 {
+            fit += p;
+        }
     }
     Err(FieldError::TooManyCells { ncols, nrows, cell_that_fits: fit })
 }

@@ -12,6 +12,7 @@
 //! the time-dependent quantities through [`history`], [`section`] and [`map`]. Nothing here knows a
 //! file format.
 
+pub mod compare;
 pub mod history;
 pub mod map;
 pub mod section;

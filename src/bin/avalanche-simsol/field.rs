@@ -3,6 +3,7 @@
 //! raster against the analytic field).
 
 use super::{SolveArgs, say, scenario_with_overrides};
+use avalanche_simsol::field::compare::{self, CompareError};
 use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
@@ -108,6 +109,9 @@ pub struct CompareArgs {
     json: Option<PathBuf>,
     #[command(flatten)]
     solve: SolveArgs,
+    /// No summary on stderr (errors still go there).
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 /// A solved scenario with everything the field needs.
@@ -173,11 +177,11 @@ impl Solved {
     fn run_time(&self, t: f64, flag: &str) -> Result<f64, String> {
         let d = self.s.to_dimensionless_time(t);
         if !(d >= 0.0 && d <= self.s.t_end * (1.0 + 1e-12)) {
-            return Err(format!(
-                "{flag} {}: not a time of the run, which goes from 0 to {}",
-                short(t),
-                self.time(self.s.t_end)
-            ));
+            // Enough digits to tell the time from the end when six do not.
+            let end = self.time_out(self.s.t_end, !self.seconds());
+            let (given, last) = if short(t) == short(end) { (exact(t), exact(end)) } else { (short(t), short(end)) };
+            let unit = if self.seconds() { " s" } else { "" };
+            return Err(format!("{flag} {given}: not a time of the run, which goes from 0 to {last}{unit}"));
         }
         Ok(d.min(self.s.t_end))
     }
@@ -189,6 +193,13 @@ impl Solved {
     fn scan(&self) -> Result<Scan<'_>, String> {
         Scan::new(&self.tl, self.units.eps_xy()).map_err(|e| format!("{}: {e}", self.s.name))
     }
+}
+
+/// A number with every digit it needs to be read back the same, in the shorter of the plain and
+/// the exponent notation.
+fn exact(v: f64) -> String {
+    let (plain, exp) = (format!("{v}"), format!("{v:e}"));
+    if exp.len() < plain.len() { exp } else { plain }
 }
 
 /// Numbers `A,B,...` of a flag, each finite.
@@ -448,10 +459,35 @@ fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
 }
 
 /// The raster grid of the field command: the extent (auto: the area the pile covers) covered by
-/// cells.
+/// cells; an error names the flags given.
 fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> Result<Grid, String> {
+    let flags = match cell {
+        Some(c) => format!("--cell {} --extent {extent}", exact(c)),
+        None => format!("--extent {extent}"),
+    };
     let cell = cell.unwrap_or_else(|| map::auto_cell(ext, 400.0));
-    Grid::covering(ext, cell, frame).map_err(|e| format!("--cell {} --extent {extent}: {e}", short(cell)))
+    Grid::covering(ext, cell, frame).map_err(|e| format!("{flags}: {e}"))
+}
+
+/// Refuses, before any work, an output file that cannot be written as asked: a directory, a
+/// directory that does not exist, or a name without the extension of its format.
+fn output_file(flag: &str, path: &Path, ext: Option<&str>) -> Result<(), String> {
+    let shown = path.display();
+    let name = ext.map_or("a file name".into(), |e| format!("a file name ending in .{e}"));
+    if path.is_dir() {
+        return Err(format!("{flag} {shown}: it is a directory: give {name}"));
+    }
+    if let Some(ext) = ext
+        && !path.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
+    {
+        return Err(format!("{flag} {shown}: give {name}"));
+    }
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => {
+            Err(format!("{flag} {shown}: the directory {} does not exist: create it first", dir.display()))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// `what` in `dir`, for a time label of a file name.
@@ -569,6 +605,14 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), String> {
+    let png = args.png.clone().unwrap_or_else(|| {
+        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
+        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
+    });
+    output_file("--png", &png, Some("png"))?;
+    if let Some(path) = &args.json {
+        output_file("--json", path, None)?;
+    }
     let raster = Raster::read(&args.raster)?;
     let run = Solved::new(&args.scenario, &args.solve)?;
     let t = run.run_time(args.time, "--time")?;
@@ -579,63 +623,51 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         Quantity::Depth => (&maps.depth, "depth", "m"),
         Quantity::Speed => (&maps.speed, "speed", "m/s"),
     };
-    let (mut l1, mut l1a, mut l2, mut l2a, mut mx, mut mxa) = (0.0, 0.0, 0.0, 0.0, 0.0f64, 0.0f64);
-    let mut cells = 0usize;
-    let mut diff = vec![0.0; grid.len()];
-    for i in 0..grid.len() {
-        let Some(b) = raster.get(i) else { continue };
-        let a = analytic[i];
-        if a == 0.0 && b == 0.0 {
-            continue;
-        }
-        cells += 1;
-        let d = b - a;
-        diff[i] = d;
-        (l1, l1a) = (l1 + d.abs(), l1a + a.abs());
-        (l2, l2a) = (l2 + d * d, l2a + a * a);
-        (mx, mxa) = (mx.max(d.abs()), mxa.max(a.abs()));
-    }
-    if mxa == 0.0 {
-        return Err(format!(
-            "{}: the analytic {what} is 0 on every cell at {}: the raster does not overlap the pile \
+    let values: Vec<Option<f64>> = (0..grid.len()).map(|i| raster.get(i)).collect();
+    let (e, diff) = compare::errors(&values, analytic).map_err(|e| match e {
+        CompareError::NoOverlap => format!(
+            "{}: the analytic {what} is 0 on every cell with data at {}: the raster does not overlap the pile \
              (check the time and [grid] x0_m, y0_m = {}, {} m)",
             args.raster.display(),
             run.time(t),
             short(run.frame.x0),
             short(run.frame.y0)
+        ),
+        CompareError::OutOfScale { .. } => {
+            format!("{}: {e} (is the raster's {what} in {unit}?)", args.raster.display())
+        }
+        CompareError::NoData => format!("{}: {e}", args.raster.display()),
+    })?;
+    if !args.quiet {
+        say(format_args!(
+            "{what} at {} on {} ({} x {} cells of {} m): {} cells where either is non-zero",
+            run.time(t),
+            args.raster.display(),
+            grid.ncols,
+            grid.nrows,
+            short(grid.cell),
+            e.cells
         ));
+        say(format_args!(
+            "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
+            short(e.l1),
+            short(e.l2),
+            short(e.max),
+            short(e.max_abs_difference)
+        ));
+        for wn in run.warnings() {
+            say(format_args!("warning: {wn}"));
+        }
     }
-    let (e1, e2, emax) = (l1 / l1a, (l2 / l2a).sqrt(), mx / mxa);
-    say(format_args!(
-        "{what} at {} on {} ({} x {} cells of {} m): {cells} cells where either is non-zero",
-        run.time(t),
-        args.raster.display(),
-        grid.ncols,
-        grid.nrows,
-        short(grid.cell)
-    ));
-    say(format_args!(
-        "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
-        short(e1),
-        short(e2),
-        short(emax),
-        short(mx)
-    ));
-    for wn in run.warnings() {
-        say(format_args!("warning: {wn}"));
-    }
-    let png = args.png.clone().unwrap_or_else(|| {
-        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
-        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
-    });
     let title = format!(
         "{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})",
         run.time(t),
-        short(e1),
-        short(e2),
-        short(emax)
+        short(e.l1),
+        short(e.l2),
+        short(e.max)
     );
-    let m = mx.max(f64::MIN_POSITIVE);
+    // The colour scale spans ±max |difference|, within what a double's span holds.
+    let m = e.max_abs_difference.clamp(f64::MIN_POSITIVE, f64::MAX / 2.0);
     plot_field::raster_png(
         &grid,
         &diff,
@@ -645,11 +677,13 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         &format!("difference  [{unit}]"),
         &png,
     )?;
-    say(format_args!("wrote {}", png.display()));
+    if !args.quiet {
+        say(format_args!("wrote {}", png.display()));
+    }
     if let Some(path) = &args.json {
         let doc = json!({
-            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": cells,
-            "l1": e1, "l2": e2, "max": emax, "max_abs_difference": mx,
+            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": e.cells,
+            "l1": e.l1, "l2": e.l2, "max": e.max, "max_abs_difference": e.max_abs_difference,
         });
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
         std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
