@@ -2,17 +2,22 @@
 //! probes, rasters, peak maps and comparisons (`field.rs`).
 
 mod field;
+mod progress;
 
+use avalanche_simsol::files::Outputs;
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use avalanche_simsol::solver::Method;
 use clap::{Parser, Subcommand};
-use std::io::{BufWriter, IsTerminal, Write};
+use std::cell::RefCell;
+use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
+
+use progress::Progress;
 
 #[derive(Parser)]
 #[command(
@@ -55,9 +60,12 @@ struct PlotArgs {
     /// The PNG to write.
     #[arg(short, long, default_value = "plot.png")]
     output: PathBuf,
-    /// Title (default: the scenario's name).
+    /// Title (default: the scenario's description, else its name).
     #[arg(long)]
     title: Option<String>,
+    /// How each case is solved; --case K draws case K of the [sweep] alone.
+    #[command(flatten)]
+    solve: SolveArgs,
 }
 
 #[cfg(feature = "plot")]
@@ -148,12 +156,7 @@ fn main() -> ExitCode {
         Command::Field(args) => field::field(&args),
         Command::Compare(args) => field::compare(&args),
         #[cfg(feature = "plot")]
-        Command::Plot(args) => Scenario::from_file(&args.scenario).map_err(|e| e.to_string()).and_then(|s| {
-            let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
-            avalanche_simsol::plot::plot_scenario(&s, &title, &args.output)?;
-            say(format_args!("wrote {}", args.output.display()));
-            Ok(())
-        }),
+        Command::Plot(args) => plot(&args),
         #[cfg(feature = "plot")]
         Command::Figures(args) => {
             avalanche_simsol::plot::figures(&args.examples, &args.out, |l| say(format_args!("{l}"))).map(|w| {
@@ -168,6 +171,25 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// The `plot` command: every case of the scenario's sweep, or the one `--case` names, solved with
+/// the run flags.
+#[cfg(feature = "plot")]
+fn plot(args: &PlotArgs) -> Result<(), String> {
+    let mut s = scenario_with_overrides(&args.scenario, &args.solve)?;
+    if args.solve.case.is_some() {
+        s.sweep = None;
+    }
+    let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
+    avalanche_simsol::plot::check_png_path(&args.output)?;
+    let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
+    let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
+    let mut files = Outputs::new();
+    avalanche_simsol::plot::plot_scenario(&s, &title, &files.file(&args.output)?, &budget)?;
+    files.commit()?;
+    say(format_args!("wrote {}", args.output.display()));
+    Ok(())
 }
 
 fn scenario_with_overrides(path: &std::path::Path, args: &SolveArgs) -> Result<Scenario, String> {
@@ -205,41 +227,14 @@ fn say(msg: std::fmt::Arguments) {
     let _ = writeln!(std::io::stderr(), "{msg}");
 }
 
-/// Progress of a long run on a terminal: a line rewritten at most twice a second, after the
-/// first second.
-struct Progress {
-    on: bool,
-    start: Instant,
-    last: Instant,
-    shown: bool,
-}
-
-impl Progress {
-    fn new(quiet: bool) -> Self {
-        let now = Instant::now();
-        Progress { on: !quiet && std::io::stderr().is_terminal(), start: now, last: now, shown: false }
-    }
-    fn tick(&mut self, t: f64, t_end: f64, unit: &str) {
-        if !self.on || self.last.elapsed() < Duration::from_millis(500) || self.start.elapsed() < Duration::from_secs(1)
-        {
-            return;
-        }
-        self.last = Instant::now();
-        self.shown = true;
-        let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
-        let _ = write!(std::io::stderr(), "\r  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)   ");
-    }
-    fn done(&self) {
-        if self.shown {
-            let _ = writeln!(std::io::stderr());
-        }
-    }
-}
-
 fn run(args: &RunArgs) -> Result<(), String> {
     let s = scenario_with_overrides(&args.scenario, &args.solve)?;
+    let mut files = Outputs::new();
     let out: Box<dyn Write> = match &args.output {
-        Some(p) => Box::new(std::fs::File::create(p).map_err(|e| format!("cannot create {}: {e}", p.display()))?),
+        Some(p) => {
+            let temp = files.file(p)?;
+            Box::new(std::fs::File::create(&temp).map_err(|e| format!("cannot create {}: {e}", p.display()))?)
+        }
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = BufWriter::new(out);
@@ -249,7 +244,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let seconds = s.form == Form::Physical;
     let ts = s.params.scales.time();
     let time_unit = |t: f64| if seconds { format!("{:.6} s", t * ts) } else { format!("{t:.6}") };
-    let mut progress = Progress::new(args.quiet);
+    let progress = RefCell::new(Progress::new(args.quiet));
     let mut line = String::new();
     let sink = |r: &Record| -> Result<(), String> {
         line.clear();
@@ -268,11 +263,12 @@ fn run(args: &RunArgs) -> Result<(), String> {
             line.push_str(&outputs::csv_value(v));
         }
         writeln!(w, "{line}").map_err(|e| format!("writing the CSV: {e}"))?;
-        progress.tick(
-            r.t * if seconds { ts } else { 1.0 },
-            s.t_end * if seconds { ts } else { 1.0 },
-            if seconds { " s" } else { "" },
-        );
+        progress.borrow_mut().tick(|| {
+            let (t, t_end) = (r.t * if seconds { ts } else { 1.0 }, s.t_end * if seconds { ts } else { 1.0 });
+            let unit = if seconds { " s" } else { "" };
+            let share = if t_end > 0.0 { 100.0 * t / t_end } else { 100.0 };
+            format!("  t = {t:.3}{unit} of {t_end:.3}{unit} ({share:.0} %)")
+        });
         Ok(())
     };
     let quiet = args.quiet;
@@ -280,10 +276,10 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
     let result = runner::run_within(&s, runner::Follow::Pile, &budget, sink, |e: &Event| {
         if !quiet {
-            say(format_args!("event: {e}  [{}]", time_unit(e.t)));
+            progress.borrow_mut().say(format_args!("event: {e}  [{}]", time_unit(e.t)));
         }
     });
-    progress.done();
+    drop(progress);
     let summary = result.map_err(|e| match e {
         RunError::Sim(SimError::WorkLimit { limit: Limit::Deadline, t }) => format!(
             "{}: stopped at t = {} after the time limit of {} s (--time-limit): the run needs more time than that \
@@ -297,6 +293,8 @@ fn run(args: &RunArgs) -> Result<(), String> {
         RunError::Field(e) => unreachable!("`run` follows no stations: {e}"),
     })?;
     w.flush().map_err(|e| format!("writing the CSV: {e}"))?;
+    drop(w);
+    files.commit()?;
     if !quiet {
         summarize(&s, &summary, &time_unit);
     }
