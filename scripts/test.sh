@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every test of the project. Does all set-up itself: Rust build, Python virtual environment
-# with pinned packages (FMPy, eclipse-zenoh, pytest, maturin, Dask), zenohd for the router test, the FMU
-# archive, the Python package's wheel.
+# with pinned packages (FMPy, eclipse-zenoh, pytest, maturin, Dask, zig), zenohd for the router test,
+# cargo-zigbuild and the FMU archives, the Python package's wheel.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TERM_COLOR=never
@@ -26,7 +26,8 @@ echo "== zenohd 1.10.2 (the production Zenoh router, TCP only) into target/tools
 cargo install --quiet --locked zenohd@1.10.2 --root target/tools --no-default-features --features zenoh/transport_tcp
 export ZENOHD="$PWD/target/tools/bin/zenohd"
 
-echo "== FMU: build and package target/fmu/avalanche_simsol.fmu (FMI 2.0) and avalanche_simsol_fmi3.fmu (FMI 3.0)"
+echo "== FMU: build (glibc 2.17, cargo-zigbuild $(sed -n 's/^zigbuild_version=//p' scripts/build-fmu.sh) into target/tools) and package target/fmu/avalanche_simsol.fmu (FMI 2.0) and avalanche_simsol_fmi3.fmu (FMI 3.0)"
+cargo test --quiet --locked -p avalanche-fmu --features package --bin package-fmu
 scripts/build-fmu.sh
 
 echo "== Python package: build the abi3 wheel (maturin from requirements.txt, release, in target/) into .venv"

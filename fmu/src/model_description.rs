@@ -55,14 +55,6 @@ pub fn author() -> &'static str {
 pub const DEFAULT_STOP_TIME: f64 = 60.0;
 pub const DEFAULT_STEP_SIZE: f64 = 0.5;
 
-/// The binary's folder in the archive of each version.
-pub fn platform_folder(v: Version) -> &'static str {
-    match v {
-        Version::Fmi2 => "linux64",
-        Version::Fmi3 => "x86_64-linux",
-    }
-}
-
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
 }
