@@ -47,6 +47,9 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+/// The largest scenario file read (a scenario with a thousand probes is about 100 kB).
+pub const MAX_SCENARIO_BYTES: u64 = 4 << 20;
+
 /// The sections that hold no parameter of the run: the scenario's description, its sweep, and
 /// what the field is evaluated at (read by [`FieldSetup::from_toml`]).
 const META: &[&str] = &["name", "description", "sweep", "probe", "section", "grid"];
@@ -191,19 +194,20 @@ impl Inputs {
             if META.contains(&section.as_str()) {
                 continue;
             }
+            let here = section_keys(form, section);
+            if here.is_empty() {
+                let shown = if body.is_array() { format!("[[{section}]]") } else { format!("[{section}]") };
+                let hint = nearest_table(form, section).map_or(String::new(), |t| format!("did you mean {t}? "));
+                return Err(ScenarioError(format!(
+                    "unknown table {shown}: {hint}a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
+                     [[section]], [grid])",
+                    form.name(),
+                    sections(form).join("], [")
+                )));
+            }
             let toml::Value::Table(body) = body else {
                 return Err(ScenarioError(format!("`{section}` must be a table [{section}]")));
             };
-            let here = section_keys(form, section);
-            if here.is_empty() {
-                let sections: Vec<&str> = sections(form);
-                return Err(ScenarioError(format!(
-                    "unknown table [{section}]: a {} scenario has [{}] (and name, description, [sweep], [[probe]], \
-                     [[section]], [grid])",
-                    form.name(),
-                    sections.join("], [")
-                )));
-            }
             for (key, v) in body {
                 let spec = match inputs.spec(key) {
                     Ok(s) => s,
@@ -342,6 +346,36 @@ fn sections(form: Form) -> Vec<&'static str> {
     out
 }
 
+/// The table a misspelt table name most likely means (`[[probes]]`: `[[probe]]`): one whose name
+/// is within two edits of it, written as a scenario file writes it.
+fn nearest_table(form: Form, name: &str) -> Option<String> {
+    let tables = sections(form).into_iter().map(|t| format!("[{t}]"));
+    let meta = ["[sweep]", "[[probe]]", "[[section]]", "[grid]"].map(String::from);
+    let name = name.to_ascii_lowercase();
+    tables
+        .chain(meta)
+        .map(|t| (edits(&name, t.trim_matches(['[', ']'])), t))
+        .filter(|(d, _)| *d <= 2 && *d < name.len())
+        .min_by_key(|(d, _)| *d)
+        .map(|(_, t)| t)
+}
+
+/// The Levenshtein distance of two short names.
+fn edits(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (row[j + 1] + 1).min(row[j] + 1).min(diag + usize::from(ca != *cb));
+            diag = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
 /// The keys of the form other than `form`.
 fn keys_of_other_form(form: Form) -> Vec<&'static str> {
     keys(match form {
@@ -402,12 +436,11 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// Reads a scenario file.
+    /// Reads a scenario file: a regular file of at most [`MAX_SCENARIO_BYTES`], refused before it
+    /// is read otherwise (a device, a pipe, a huge file).
     pub fn from_file(path: &Path) -> Result<Self, FileError> {
-        let text = std::fs::read_to_string(path).map_err(|e| FileError::Unreadable {
-            kind: e.kind(),
-            message: format!("cannot read {}: {e}", path.display()),
-        })?;
+        let text = crate::files::read_text(path, MAX_SCENARIO_BYTES, "scenario file")
+            .map_err(|e| FileError::Unreadable { kind: e.kind, message: e.message })?;
         let name = path.file_stem().map_or("scenario".into(), |s| s.to_string_lossy().into_owned());
         Self::from_toml(&text, &name)
             .map_err(|e| FileError::Invalid(ScenarioError(format!("{}: {}", path.display(), e.0))))
@@ -465,6 +498,18 @@ impl Scenario {
         let mut inputs = self.inputs.clone();
         inputs.set(key, value)?;
         self.rebuilt(inputs)
+    }
+
+    /// The scenario with each `key` set to its `value` (display units), validated once, after all
+    /// are set: a new `t_end` and `output_dt` are checked together, as the run will have them. The
+    /// error says which value is out of its own range (`Some(index)`), or that the values together
+    /// make no valid run (`None`).
+    pub fn with_all(&self, values: &[(&str, f64)]) -> Result<Scenario, (Option<usize>, ScenarioError)> {
+        let mut inputs = self.inputs.clone();
+        for (i, (key, value)) in values.iter().enumerate() {
+            inputs.set(key, *value).map_err(|e| (Some(i), e))?;
+        }
+        self.rebuilt(inputs).map_err(|e| (None, e))
     }
 
     /// The scenario with `key` set from a word (a method's name, `inf`), validated again.
@@ -831,6 +876,27 @@ mod tests {
         assert!(e.starts_with("`angle_deg` is a key of the physical form"), "{e}");
         assert_eq!(s.with_text("method", "rodas4").unwrap().options.method, Method::Rodas4);
         assert!(s.with_text("xi", "Infinity").unwrap().params.tunables.xi.is_infinite());
+    }
+
+    #[test]
+    fn a_misspelt_table_is_named_as_written_with_the_table_it_most_likely_means() {
+        let cases = [
+            ("[[probes]]\nname = \"p\"\nx = 1.0\ny = 0.0\n", "unknown table [[probes]]: did you mean [[probe]]? "),
+            ("[[sections]]\nx = 1.0\n", "unknown table [[sections]]: did you mean [[section]]? "),
+            ("[runs]\nmethod = \"rk4\"\n", "unknown table [runs]: did you mean [run]? "),
+            ("[grids]\nx0_m = 1.0\n", "unknown table [grids]: did you mean [grid]? "),
+            (
+                "[weather]\nwind = 3.0\n",
+                "unknown table [weather]: a dimensionless scenario has [dimensionless], [run], ",
+            ),
+        ];
+        for (extra, want) in cases {
+            let e = Scenario::from_toml(&format!("{GOOD}{extra}"), "t").unwrap_err().0;
+            assert!(e.starts_with(want), "{extra}: {e}");
+        }
+        assert_eq!(edits("probes", "probe"), 1);
+        assert_eq!(edits("", "run"), 3);
+        assert_eq!(edits("flow", "flow"), 0);
     }
 
     #[test]
