@@ -467,7 +467,7 @@ impl Instance {
     fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
         let v = self.version();
         let var = by_vr(vr).ok_or_else(|| {
-            format!("unknown value reference {vr} (the FMU's value references are 0 to {})", variables().len() - 1)
+            format!("unknown value reference {vr}: no variable of the FMU has it (see its modelDescription.xml)")
         })?;
         if !access.fits(var.ty, v) {
             let family = Access::of(var.ty, v).name(v);

@@ -7,6 +7,7 @@
 //!   outputs from its output table, derivatives and event indicators from its continuous view
 //!   and its stations);
 //! - [`units`]: unit names and their base-unit exponents;
+//! - [`value_references`]: the value references, pinned by name in `fmu/value-references.txt`;
 //! - [`instance`]: the one instance core in safe Rust;
 //! - [`inline`]: short strings held inline: no table of the library lives on the heap, so a
 //!   host that unloads the library gets all of it back;
@@ -31,6 +32,7 @@ pub mod model_description;
 pub mod serialize;
 pub mod state_machine;
 pub mod units;
+pub mod value_references;
 pub mod variables;
 
 pub use model_description::{MODEL_IDENTIFIER, guid, model_description, token};

@@ -185,9 +185,9 @@ pub struct Variable {
 }
 
 impl Variable {
-    /// 1-based index in `<ModelVariables>` (FMI 2.0's references).
+    /// 1-based index in `<ModelVariables>` (FMI 2.0's references in `<ModelStructure>`).
     pub fn index(&self) -> usize {
-        self.vr as usize + 1
+        variables().iter().position(|v| v.name == self.name).map_or(0, |k| k + 1)
     }
     /// The start value of a parameter or input.
     pub fn start(&self) -> Option<f64> {
@@ -373,18 +373,28 @@ fn derivative_name_and_unit(k: usize) -> (&'static str, &'static str) {
     (names[k].0.as_str(), names[k].1.as_str())
 }
 
-/// Every variable, in `<ModelVariables>` order; the value reference is the position. Held in
+/// Every variable, in `<ModelVariables>` order, with its pinned value reference
+/// ([`crate::value_references`]). Held in
 /// static memory, not on the heap ([`crate::inline`]).
 pub fn variables() -> &'static [Variable] {
     static TABLE: OnceLock<[Variable; N_VARIABLES]> = OnceLock::new();
     TABLE.get_or_init(|| {
-        build().try_into().unwrap_or_else(|v: Vec<Variable>| panic!("{} variables, not {N_VARIABLES}", v.len()))
+        let mut v = build();
+        crate::value_references::assign(&mut v);
+        v.try_into().unwrap_or_else(|v: Vec<Variable>| panic!("{} variables, not {N_VARIABLES}", v.len()))
     })
 }
 
-/// The variable with value reference `vr`.
+/// The variable with value reference `vr` (binary search in the table's positions sorted by value
+/// reference: every get and set goes through here).
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {
-    variables().get(vr as usize)
+    static SORTED: OnceLock<[(u32, usize); N_VARIABLES]> = OnceLock::new();
+    let sorted = SORTED.get_or_init(|| {
+        let mut s: [(u32, usize); N_VARIABLES] = std::array::from_fn(|k| (variables()[k].vr, k));
+        s.sort_unstable();
+        s
+    });
+    sorted.binary_search_by_key(&vr, |(v, _)| *v).ok().map(|j| &variables()[sorted[j].1])
 }
 
 /// The variable named `name`.
@@ -540,14 +550,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn value_references_are_positions_and_names_unique() {
+    fn value_references_and_names_are_unique() {
         let v = variables();
-        for (i, var) in v.iter().enumerate() {
-            assert_eq!(var.vr as usize, i);
+        for var in v {
             assert_eq!(by_vr(var.vr).unwrap().name, var.name);
             assert_eq!(v.iter().filter(|w| w.name == var.name).count(), 1, "{} twice", var.name);
         }
-        assert!(by_vr(v.len() as u32).is_none());
+        assert!(by_vr(v.iter().map(|w| w.vr).max().unwrap() + 1).is_none());
     }
 
     #[test]
