@@ -1,11 +1,77 @@
-//! Runs a scenario from start to end, handing one output record per output time to a sink.
-//! The CLI, the Zenoh node and the tests share this loop.
+//! THE run builder, [`start`]: a scenario's plan and field setup made into a simulation at its
+//! start with the probes and sections it follows; the CLI, the FMU, the Zenoh node and Python
+//! all start their runs here, and no face assembles parameters or options itself. Then the
+//! output loop: a run from start to end, handing one output record per output time to a sink
+//! (the CLI, the node, Python's `simulate` and the tests share it).
 
 use crate::field::stations::{Stations, StepError};
 use crate::field::{FieldError, Units};
 use crate::outputs::Record;
-use crate::scenario::Scenario;
+use crate::scenario::{FieldSetup, Plan, Scenario};
 use crate::simulation::{Budget, Event, SimError, Simulation};
+
+/// A run at its start: the simulation (its horizon set) and, when the run follows them, the
+/// scenario's probes and sections.
+#[derive(Debug, Clone, Copy)]
+pub struct Start {
+    pub sim: Simulation,
+    pub stations: Option<Stations>,
+}
+
+/// Why a run could not start: the simulation refused the plan, or the probes and sections
+/// cannot be followed (more than the slots, a position not finite).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StartError {
+    Sim(SimError),
+    Field(FieldError),
+}
+
+impl std::fmt::Display for StartError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            StartError::Sim(e) => e.fmt(f),
+            StartError::Field(e) => write!(f, "the probes and sections: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for StartError {}
+
+impl<E> From<StartError> for RunError<E> {
+    fn from(e: StartError) -> Self {
+        match e {
+            StartError::Sim(e) => RunError::Sim(e),
+            StartError::Field(e) => RunError::Field(e),
+        }
+    }
+}
+
+/// Builds the run of a plan and its field setup: the simulation of `plan` at its start (events
+/// there to `on_event`), its horizon `horizon` (the last time it will be advanced to: the
+/// integrator never steps past it), and with `follow` = [`Follow::Stations`] the probes and
+/// sections of `field` followed from the start.
+pub fn start(
+    plan: &Plan,
+    field: &FieldSetup,
+    follow: Follow,
+    horizon: f64,
+    on_event: &mut dyn FnMut(&Event),
+) -> Result<Start, StartError> {
+    let mut sim = Simulation::new_with(plan.params, plan.options, on_event).map_err(StartError::Sim)?;
+    sim.set_horizon(horizon);
+    let stations = match follow {
+        Follow::Pile => None,
+        Follow::Stations => Some(stations(plan, field, &sim).map_err(StartError::Field)?),
+    };
+    Ok(Start { sim, stations })
+}
+
+impl Scenario {
+    /// The run of this scenario: [`start`] with its plan and field setup.
+    pub fn start(&self, follow: Follow, horizon: f64, on_event: &mut dyn FnMut(&Event)) -> Result<Start, StartError> {
+        start(&self.plan(), &self.field, follow, horizon, on_event)
+    }
+}
 
 /// The output times `k·dt` for `k = 0, 1, …` up to `t_end`, plus `t_end` itself when it is not on
 /// the grid (computed as `k·dt`, never by accumulation).
@@ -60,12 +126,12 @@ pub fn run_within<E>(
     run_over(scenario, times, scenario.t_end, follow, budget, sink, on_event)
 }
 
-/// The probes and sections of `scenario` followed from the state of `sim`.
-pub fn stations_of(scenario: &Scenario, sim: &Simulation) -> Result<Stations, FieldError> {
-    let units = Units::new(scenario.params.scales, scenario.density);
-    let probes: Vec<(f64, f64)> = scenario.field.probes.iter().map(|p| (p.x.x(&units), p.y.y(&units))).collect();
-    let sections: Vec<f64> = scenario.field.sections.iter().map(|c| c.x.x(&units)).collect();
-    Stations::new(sim, &probes, &sections, scenario.density)
+/// The probes and sections of `field` followed from the state of `sim`, a run of `plan`.
+pub fn stations(plan: &Plan, field: &FieldSetup, sim: &Simulation) -> Result<Stations, FieldError> {
+    let units = Units::new(plan.params.scales, plan.density);
+    let probes: Vec<(f64, f64)> = field.probes.iter().map(|p| (p.x.x(&units), p.y.y(&units))).collect();
+    let sections: Vec<f64> = field.sections.iter().map(|c| c.x.x(&units)).collect();
+    Stations::new(sim, &probes, &sections, plan.density)
 }
 
 /// As [`run_within`] at the given dimensionless `times` instead of the scenario's output grid:
@@ -92,14 +158,10 @@ fn run_over<E>(
     mut on_event: impl FnMut(&Event),
 ) -> Result<Summary, RunError<E>> {
     let mut events = Vec::new();
-    let mut sim = Simulation::new_with(scenario.params, scenario.options, &mut |e| {
+    let Start { mut sim, mut stations } = scenario.start(follow, horizon, &mut |e| {
         events.push(*e);
         on_event(e);
-    })
-    .map_err(RunError::Sim)?;
-    sim.set_horizon(horizon);
-    let mut stations =
-        if follow == Follow::Stations { Some(stations_of(scenario, &sim).map_err(RunError::Field)?) } else { None };
+    })?;
     let record = |sim: &Simulation, stations: &Option<Stations>| match stations {
         Some(st) => Record::of(sim).with_stations(st),
         None => Record::of(sim),

@@ -47,6 +47,9 @@ impl fmt::Display for FileError {
 
 impl std::error::Error for FileError {}
 
+/// The text of the default scenario, [`Scenario::default_physical`].
+pub const DEFAULT_SCENARIO_TOML: &str = include_str!("../examples/physical_100m.toml");
+
 /// The largest scenario file read (a scenario with a thousand probes is about 100 kB).
 pub const MAX_SCENARIO_BYTES: u64 = 4 << 20;
 
@@ -59,7 +62,31 @@ const META: &[&str] = &["name", "description", "sweep", "probe", "section", "gri
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inputs {
     pub form: Form,
-    values: BTreeMap<ParamId, f64>,
+    values: BTreeMap<ParamId, Given>,
+}
+
+/// A value as it was given: in the display unit (a file, Python, the CLI), or in SI (the FMU's
+/// variables), kept exactly so that neither is converted there and back.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Given {
+    Display(f64),
+    Si(f64),
+}
+
+impl Given {
+    fn display(self, spec: &ParamSpec) -> f64 {
+        match self {
+            Given::Display(v) => v,
+            Given::Si(v) => spec.to_display(v),
+        }
+    }
+
+    fn si(self, spec: &ParamSpec) -> f64 {
+        match self {
+            Given::Display(v) => spec.to_si(v),
+            Given::Si(v) => v,
+        }
+    }
 }
 
 impl Inputs {
@@ -107,7 +134,15 @@ impl Inputs {
     pub fn set_id(&mut self, id: ParamId, value: f64) -> Result<(), ScenarioError> {
         let spec = id.spec();
         spec.check(spec.to_si(value)).map_err(|e| self.error(&e))?;
-        self.values.insert(id, value);
+        self.values.insert(id, Given::Display(value));
+        Ok(())
+    }
+
+    /// Sets the parameter `id` to `value` in SI (an FMU variable's unit), checked against its range
+    /// and held as given.
+    pub fn set_si(&mut self, id: ParamId, value: f64) -> Result<(), ParameterError> {
+        id.spec().check(value)?;
+        self.values.insert(id, Given::Si(value));
         Ok(())
     }
 
@@ -146,13 +181,17 @@ impl Inputs {
 
     /// The value of `id` as given (display unit), or its default.
     pub fn get(&self, id: ParamId) -> Option<f64> {
-        self.values.get(&id).copied().or(id.spec().default)
+        let spec = id.spec();
+        self.values.get(&id).map(|g| g.display(spec)).or(spec.default)
     }
 
     /// The value of `id` in SI, or the error that it is missing.
-    fn si(&self, id: ParamId) -> Result<f64, ParameterError> {
+    pub fn si(&self, id: ParamId) -> Result<f64, ParameterError> {
         let spec = id.spec();
-        self.get(id).map(|v| spec.to_si(v)).ok_or(ParameterError::Missing { id })
+        match self.values.get(&id) {
+            Some(g) => Ok(g.si(spec)),
+            None => spec.default_si().ok_or(ParameterError::Missing { id }),
+        }
     }
 
     /// A parameter error in this form's words.
@@ -162,7 +201,10 @@ impl Inputs {
 
     /// Every value given, by key, in the table's order.
     pub fn given(&self) -> Vec<(&'static str, f64)> {
-        self.values.iter().filter_map(|(id, v)| id.spec().key(self.form).map(|k| (k.key, *v))).collect()
+        self.values
+            .iter()
+            .filter_map(|(id, v)| id.spec().key(self.form).map(|k| (k.key, v.display(id.spec()))))
+            .collect()
     }
 
     /// The inputs of a data row that names its values by key (a JSON object of the study or of
@@ -232,12 +274,31 @@ impl Inputs {
         Ok(inputs)
     }
 
-    /// Validates everything and forms the run.
-    pub fn build(&self) -> Result<Run, ScenarioError> {
-        self.build_run().map_err(|e| self.error(&e))
+    /// The physical inputs (SI) of a physical scenario's values.
+    pub fn physical(&self) -> Result<PhysicalInputs, ParameterError> {
+        use ParamId::*;
+        Ok(PhysicalInputs {
+            semi_length_m: self.si(SemiLength)?,
+            semi_width_m: self.si(SemiWidth)?,
+            height_m: self.si(Height)?,
+            gravity_m_per_s2: self.si(Gravity)?,
+            slope_rad: self.si(Slope)?,
+            internal_friction_rad: self.si(InternalFriction)?,
+            bed_front_rad: self.si(BedFront)?,
+            bed_rear_rad: self.si(BedRear)?,
+            voellmy_xi_m_per_s2: self.si(VoellmyXi)?,
+            u0_m_per_s: self.si(InitialSpeed)?,
+        })
     }
 
-    fn build_run(&self) -> Result<Run, ParameterError> {
+    /// Validates everything and forms the run's plan, the error in this form's words.
+    pub fn build(&self) -> Result<Plan, ScenarioError> {
+        self.plan().map_err(|e| self.error(&e))
+    }
+
+    /// Validates everything and forms the run's plan, the error typed (for a face that names the
+    /// parameters in its own words: the FMU's variables).
+    pub fn plan(&self) -> Result<Plan, ParameterError> {
         use ParamId::*;
         let params = match self.form {
             Form::Dimensionless => Parameters::from_dimensionless(&DimensionlessInputs {
@@ -252,18 +313,7 @@ impl Inputs {
                 length_scale_m: self.si(LengthScale)?,
                 gravity_m_per_s2: self.si(Gravity)?,
             })?,
-            Form::Physical => Parameters::from_physical(&PhysicalInputs {
-                semi_length_m: self.si(SemiLength)?,
-                semi_width_m: self.si(SemiWidth)?,
-                height_m: self.si(Height)?,
-                gravity_m_per_s2: self.si(Gravity)?,
-                slope_rad: self.si(Slope)?,
-                internal_friction_rad: self.si(InternalFriction)?,
-                bed_front_rad: self.si(BedFront)?,
-                bed_rear_rad: self.si(BedRear)?,
-                voellmy_xi_m_per_s2: self.si(VoellmyXi)?,
-                u0_m_per_s: self.si(InitialSpeed)?,
-            })?,
+            Form::Physical => Parameters::from_physical(&self.physical()?)?,
         };
         let time = Times { form: self.form, scales: params.scales };
         let t_end = time.dimensionless(self, TEnd, TEndS)?;
@@ -284,7 +334,7 @@ impl Inputs {
             max_steps: self.si(MaxSteps)? as u64,
         };
         options.validate()?;
-        Ok(Run { params, options, t_end, output_dt, density: self.si(ParamId::Density)? })
+        Ok(Plan { params, options, t_end, output_dt, density: self.si(ParamId::Density)? })
     }
 }
 
@@ -392,9 +442,10 @@ pub enum InputValue {
     Text(String),
 }
 
-/// The validated run a scenario's inputs make.
+/// The validated plan of the run a scenario's inputs make: what [`crate::runner::start`] builds
+/// the run from.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Run {
+pub struct Plan {
     pub params: Parameters,
     pub options: Options,
     /// End time, dimensionless.
@@ -467,7 +518,37 @@ impl Scenario {
         let form = form_of(&table)?;
         let inputs = Inputs::from_toml(form, &table)?;
         let field = FieldSetup::from_toml(&table)?;
-        Ok(Scenario { field, ..Self::new(name, description, inputs, sweep)? })
+        Self::new(name, description, inputs, sweep)?.with_field(field)
+    }
+
+    /// The default scenario, `examples/physical_100m.toml`: the FMU's start values and every
+    /// face's defaults are this scenario's values, read from that file (not copied from it).
+    pub fn default_physical() -> Scenario {
+        Scenario::from_toml(DEFAULT_SCENARIO_TOML, "physical_100m").expect("examples/physical_100m.toml is valid")
+    }
+
+    /// The validated plan of the run (what [`crate::runner::start`] builds the run from).
+    pub fn plan(&self) -> Plan {
+        Plan {
+            params: self.params,
+            options: self.options,
+            t_end: self.t_end,
+            output_dt: self.output_dt,
+            density: self.density,
+        }
+    }
+
+    /// The scenario with the probes, sections and raster frame of `field`, checked: each a
+    /// name that can name its outputs (`<name>.<quantity>`), no name twice, positions in range.
+    pub fn with_field(self, field: FieldSetup) -> Result<Scenario, ScenarioError> {
+        field.check().map_err(ScenarioError)?;
+        Ok(Scenario { field, ..self })
+    }
+
+    /// The scenario with other inputs, validated again (its name, description, sweep and field
+    /// setup kept).
+    pub fn with_inputs(&self, inputs: Inputs) -> Result<Scenario, ScenarioError> {
+        self.rebuilt(inputs)
     }
 
     /// A scenario from its inputs.
@@ -739,13 +820,26 @@ impl FieldKey {
     }
 }
 
-/// A name for a CSV field: no comma, quote or line break.
-fn csv_name(v: Option<&toml::Value>, what: &str) -> Result<String, String> {
+/// Why `name` cannot name a probe or a section, if it cannot: it names their outputs
+/// (`<name>.<quantity>`: Python's columns, CSV fields), so it is an identifier, letters, digits
+/// and `_`, not starting with a digit.
+pub fn station_name_error(name: &str) -> Option<String> {
+    let mut chars = name.chars();
+    let ok = chars.next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_');
+    (!ok).then(|| {
+        format!(
+            "`name` = \"{}\" cannot name its outputs (`<name>.<quantity>`): give a name of letters, digits and _ \
+             that does not start with a digit",
+            name.escape_debug()
+        )
+    })
+}
+
+/// The name of a probe or a section in a scenario file.
+fn station_name(v: Option<&toml::Value>, what: &str) -> Result<String, String> {
     match v {
-        Some(toml::Value::String(s)) if !s.is_empty() && !s.contains([',', '"', '\n', '\r']) => Ok(s.clone()),
-        Some(toml::Value::String(s)) => Err(format!(
-            "`name` = \"{s}\" cannot be a CSV field: give a non-empty name without commas, quotes or line breaks"
-        )),
+        Some(toml::Value::String(s)) => station_name_error(s).map_or(Ok(s.clone()), Err),
         Some(v) => Err(format!("`name` = {v} is not a string")),
         None => Err(format!("`name` is missing: give each {what} a name")),
     }
@@ -784,6 +878,49 @@ fn array_of_tables<'t>(table: &'t toml::Table, name: &str) -> Result<Vec<&'t tom
 }
 
 impl FieldSetup {
+    /// Checks a field setup however it was made: every probe's and section's name can name its
+    /// outputs, no name is given twice (probes and sections share the outputs' names), and every
+    /// position and the raster frame lie in their ranges.
+    pub fn check(&self) -> Result<(), String> {
+        let names =
+            self.probes.iter().map(|p| ("probe", &p.name)).chain(self.sections.iter().map(|c| ("section", &c.name)));
+        let mut seen: Vec<(&str, usize, &String)> = Vec::new();
+        let mut counts = (0, 0);
+        for (what, name) in names {
+            let k = if what == "probe" { &mut counts.0 } else { &mut counts.1 };
+            let place = format!("{what} {} (`{name}`)", *k);
+            *k += 1;
+            if let Some(e) = station_name_error(name) {
+                return Err(format!("{place}: {e}"));
+            }
+            if let Some((w, j, _)) = seen.iter().find(|(_, _, n)| *n == name) {
+                return Err(format!(
+                    "{place}: the name `{name}` is also {w} {j}'s: give each probe and section its own name, as it names \
+                     their outputs (`{name}.<quantity>`)"
+                ));
+            }
+            seen.push((what, *k - 1, name));
+        }
+        let key = |section: &str, key: &str| FieldKey::of(section, key).expect("a field key");
+        let length = |section: &str, axis: &str, l: Length| match l {
+            Length::Metres(v) => key(section, &format!("{axis}_m")).check(v),
+            Length::Scaled(v) => key(section, axis).check(v),
+        };
+        for (k, p) in self.probes.iter().enumerate() {
+            length("probe", "x", p.x)
+                .and(length("probe", "y", p.y))
+                .map_err(|e| format!("probe {k} (`{}`): {e}", p.name))?;
+        }
+        for (k, c) in self.sections.iter().enumerate() {
+            length("section", "x", c.x).map_err(|e| format!("section {k} (`{}`): {e}", c.name))?;
+        }
+        key("grid", "x0_m")
+            .check(self.x0_m)
+            .and(key("grid", "y0_m").check(self.y0_m))
+            .map_err(|e| format!("[grid] {e}"))?;
+        Ok(())
+    }
+
     /// Reads `[[probe]]`, `[[section]]` and `[grid]` of a scenario file.
     pub fn from_toml(table: &toml::Table) -> Result<Self, ScenarioError> {
         Self::read(table).map_err(ScenarioError)
@@ -808,7 +945,7 @@ impl FieldSetup {
         for (i, body) in array_of_tables(table, "probe")?.into_iter().enumerate() {
             let place = format!("[[probe]] {i}");
             only_known(body, "probe", true, &place)?;
-            let name = csv_name(body.get("name"), "probe").map_err(|e| format!("{place}: {e}"))?;
+            let name = station_name(body.get("name"), "probe").map_err(|e| format!("{place}: {e}"))?;
             let place = format!("{place} (`{name}`)");
             let get = |key: &str| FieldKey::of("probe", key).expect("a probe key").read(body);
             let get = |key: &str| get(key).map_err(|e| format!("{place}: {e}"));
@@ -827,7 +964,7 @@ impl FieldSetup {
         for (i, body) in array_of_tables(table, "section")?.into_iter().enumerate() {
             let place = format!("[[section]] {i}");
             only_known(body, "section", true, &place)?;
-            let name = csv_name(body.get("name"), "section").map_err(|e| format!("{place}: {e}"))?;
+            let name = station_name(body.get("name"), "section").map_err(|e| format!("{place}: {e}"))?;
             let place = format!("{place} (`{name}`)");
             let get = |key: &str| FieldKey::of("section", key).expect("a section key").read(body);
             let get = |key: &str| get(key).map_err(|e| format!("{place}: {e}"));
@@ -905,5 +1042,50 @@ mod tests {
                     bed_front_deg = 35.0\nbed_rear_deg = 25.0\n[slope]\nangle_deg = 40.0\n[run]\nt_end_s = 1e9\noutput_dt_s = 1e4\n";
         let e = Scenario::from_toml(text, "t").unwrap_err().0;
         assert!(e.starts_with("`t_end_s` and `semi_length_m` and `gravity_m_per_s2` give t_end = 3.13209e8"), "{e}");
+    }
+
+    #[test]
+    fn a_value_given_in_si_is_held_exactly_and_shown_in_the_display_unit() {
+        let mut inputs = Scenario::from_toml(GOOD, "t").unwrap().inputs;
+        let rad = 0.7; // not a whole number of degrees: 0.7 / DEG * DEG is not 0.7
+        inputs.set_si(ParamId::Slope, rad).unwrap();
+        assert_eq!(inputs.si(ParamId::Slope).unwrap().to_bits(), rad.to_bits());
+        assert_eq!(inputs.get(ParamId::Slope), Some(rad.to_degrees()));
+        assert_eq!(inputs.plan().unwrap().params.tunables.zeta.to_bits(), rad.to_bits());
+        let e = inputs.set_si(ParamId::Slope, 1.6).unwrap_err();
+        assert_eq!(inputs.error(&e).0, "`zeta_deg` = 91.6732 deg is out of range: allowed [0, 89] deg");
+    }
+
+    #[test]
+    fn the_default_scenario_is_the_example_file() {
+        let file = Scenario::from_file(Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/physical_100m.toml")))
+            .unwrap();
+        let d = Scenario::default_physical();
+        assert_eq!((d.plan(), &d.inputs, &d.field), (file.plan(), &file.inputs, &file.field));
+    }
+
+    #[test]
+    fn a_field_setup_made_elsewhere_is_checked_as_a_files() {
+        let s = Scenario::from_toml(GOOD, "t").unwrap();
+        let probe = |name: &str, x: f64| ProbeSpec { name: name.into(), x: Length::Scaled(x), y: Length::Scaled(0.0) };
+        let section = |name: &str| SectionSpec { name: name.into(), x: Length::Metres(10.0) };
+        let with = |probes: Vec<ProbeSpec>, sections: Vec<SectionSpec>| {
+            s.clone().with_field(FieldSetup { probes, sections, ..FieldSetup::default() }).map(|s| s.field)
+        };
+        let ok = with(vec![probe("dam", 1.0), probe("_east_2", 2.0)], vec![section("line")]).unwrap();
+        assert_eq!(ok.probes.len() + ok.sections.len(), 3);
+        let e = with(vec![probe("dam", 1.0), probe("dam", 2.0)], vec![]).unwrap_err().0;
+        assert!(e.starts_with("probe 1 (`dam`): the name `dam` is also probe 0's"), "{e}");
+        let e = with(vec![probe("dam", 1.0)], vec![section("dam")]).unwrap_err().0;
+        assert!(e.starts_with("section 0 (`dam`): the name `dam` is also probe 0's"), "{e}");
+        for bad in ["", "a b", "a.b", "1st", "dam-2", "é"] {
+            let e = with(vec![probe(bad, 1.0)], vec![]).unwrap_err().0;
+            assert!(e.contains("cannot name its outputs"), "{bad:?}: {e}");
+        }
+        let e = with(vec![probe("far", 2e6)], vec![]).unwrap_err().0;
+        assert_eq!(e, "probe 0 (`far`): `x` = 2e6 is out of range: allowed [-1e6, 1e6]");
+        let e = with(vec![probe("nan", f64::NAN)], vec![]).unwrap_err().0;
+        assert!(e.starts_with("probe 0 (`nan`): `x` = nan"), "{e}");
+        assert_eq!(s.with_inputs(s.inputs.clone()).unwrap().field, s.field, "new inputs keep the field");
     }
 }

@@ -112,7 +112,18 @@ fn bad_probes_and_field_tables_are_refused_in_one_line_naming_the_key_and_the_ra
         ("[[probe]]\nname = \"a\"\nx_m = 1.0\n", "[[probe]] 0 (`a`): give either `x_m` and `y_m`"),
         ("[[probe]]\nname = \"a\"\nx_m = 1.0\ny = 0.0\n", "give either `x_m` and `y_m`"),
         ("[[probe]]\nx_m = 1.0\ny_m = 0.0\n", "[[probe]] 0: `name` is missing"),
-        ("[[probe]]\nname = \"a,b\"\nx_m = 1.0\ny_m = 0.0\n", "cannot be a CSV field"),
+        (
+            "[[probe]]\nname = \"a,b\"\nx_m = 1.0\ny_m = 0.0\n",
+            "[[probe]] 0: `name` = \"a,b\" cannot name its outputs (`<name>.<quantity>`): give a name of letters, \
+             digits and _ that does not start with a digit",
+        ),
+        ("[[probe]]\nname = \"dam.1\"\nx_m = 1.0\ny_m = 0.0\n", "`name` = \"dam.1\" cannot name its outputs"),
+        ("[[section]]\nname = \"2nd\"\nx_m = 1.0\n", "[[section]] 0: `name` = \"2nd\" cannot name its outputs"),
+        (
+            "[[probe]]\nname = \"dam\"\nx_m = 1.0\ny_m = 0.0\n[[section]]\nname = \"dam\"\nx_m = 1.0\n",
+            "section 0 (`dam`): the name `dam` is also probe 0's: give each probe and section its own name, as it \
+             names their outputs (`dam.<quantity>`)",
+        ),
         (
             "[[probe]]\nname = \"a\"\nx_m = 1.0\ny_m = 0.0\nz_m = 1\n",
             "unknown key `z_m` in [[probe]] 0: its keys are name, x_m, y_m, x, y",

@@ -20,7 +20,8 @@ const N: u32 = 200_000;
 fn main() {
     // The default scenario 2 s after the release: moving, past the series' hand-over.
     let settings = avalanche_fmu::variables::Settings::default();
-    let (params, opts) = settings.parameters(None).expect("valid");
+    let plan = settings.plan(None).expect("valid");
+    let (params, opts) = (plan.params, plan.options);
     let ts = params.scales.time();
     let cont = Continuous::new_with(params, opts, 2.0 / ts, &mut |_| {}).expect("valid");
     let y = *cont.state();

@@ -8,12 +8,14 @@
 use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error, variables};
+use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error};
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{Continuous, INDICATORS, STATES};
+use avalanche_simsol::field::FieldError;
 use avalanche_simsol::field::stations::{Stations, StepError};
 use avalanche_simsol::model::table::ParamSpec;
 use avalanche_simsol::outputs::Record;
+use avalanche_simsol::runner::{self, Follow, Start, StartError};
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use serde::{Deserialize, Serialize};
 
@@ -75,7 +77,7 @@ impl Snapshot {
     /// of its interface with the run it needs, the run's own check, the run's fixed parameters
     /// and options those of the settings, and its stations those the settings give.
     pub fn check(&self) -> Result<(), String> {
-        self.settings.check().map_err(|e| core_error(&e))?;
+        self.settings.check()?;
         let e = &self.experiment;
         if !(self.time.is_finite() && e.start.is_finite() && e.start >= 0.0)
             || e.stop.is_some_and(|s| !(s.is_finite() && s >= e.start))
@@ -121,12 +123,12 @@ impl Snapshot {
         if needs_run == Some(false) {
             return Err(format!("state {} has no run", self.state.name(self.interface.version())));
         }
-        let (p, o) = self.settings.parameters(self.experiment.tolerance).map_err(|e| core_error(&e))?;
-        if (avalanche_simsol::Parameters { tunables, ..p }) != params || o != opts {
+        let plan = self.settings.plan(self.experiment.tolerance).map_err(|e| core_error(&e))?;
+        if (avalanche_simsol::Parameters { tunables, ..plan.params }) != params || plan.options != opts {
             return Err("the run's parameters or options are not those of its settings".into());
         }
         let release = Simulation::new(params, opts).map_err(|e| sim_error(&e))?;
-        stations.check(&self.settings.stations(&release)?)
+        stations.check(&runner::stations(&plan, &self.settings.field()?, &release).map_err(stations_field_error)?)
     }
 }
 
@@ -260,6 +262,18 @@ fn sim_error(e: &SimError) -> String {
     }
 }
 
+/// A run that could not start, in the FMU's words.
+fn start_error(e: StartError) -> String {
+    match e {
+        StartError::Sim(e) => sim_error(&e),
+        StartError::Field(e) => stations_field_error(e),
+    }
+}
+
+fn stations_field_error(e: FieldError) -> String {
+    format!("the probes and sections: {e}")
+}
+
 fn stations_error(e: &StepError) -> String {
     match e {
         StepError::Sim(e) => sim_error(e),
@@ -381,16 +395,18 @@ impl Instance {
     /// the release (a probe reached before a later start has its arrival located there).
     fn build(&self, on_event: &mut dyn FnMut(&Event)) -> Result<View, String> {
         let settings = &self.model.settings;
-        let (params, opts) = settings.parameters(self.model.experiment.tolerance).map_err(|e| core_error(&e))?;
-        let ts = params.scales.time();
+        let plan = settings.plan(self.model.experiment.tolerance).map_err(|e| core_error(&e))?;
+        let field = settings.field()?;
+        let ts = plan.params.scales.time();
         let t0 = self.model.experiment.start / ts;
-        let budget = Budget { max_steps: opts.max_steps, ..Budget::default() };
+        let budget = Budget { max_steps: plan.options.max_steps, ..Budget::default() };
         let to_start = |e: StepError| format!("advancing to startTime: {}", stations_error(&e));
         if self.model.interface.model_exchange() {
-            let c = Continuous::new_with(params, opts, t0, on_event)
+            let c = Continuous::new_with(plan.params, plan.options, t0, on_event)
                 .map_err(|e| format!("at startTime: {}", sim_error(&e)))?;
-            let mut release = Simulation::new(params, opts).map_err(|e| sim_error(&e))?;
-            let mut stations = settings.stations(&release)?;
+            let Start { sim: mut release, stations } =
+                runner::start(&plan, &field, Follow::Stations, f64::INFINITY, &mut |_| {}).map_err(start_error)?;
+            let mut stations = stations.expect("the stations are followed");
             if stations.waiting() && t0 > 0.0 {
                 // The same steps as the view's to its start, for the arrivals before it (its
                 // events were reported there).
@@ -398,12 +414,11 @@ impl Instance {
             }
             return Ok(View::Me(c, stations));
         }
-        let mut sim = Simulation::new_with(params, opts, on_event).map_err(|e| sim_error(&e))?;
-        if let Some(stop) = self.model.experiment.stop {
-            // No integrator step beyond the experiment's end.
-            sim.set_horizon(stop / ts);
-        }
-        let mut stations = settings.stations(&sim)?;
+        // No integrator step beyond the experiment's end.
+        let horizon = self.model.experiment.stop.map_or(f64::INFINITY, |stop| stop / ts);
+        let Start { mut sim, stations } =
+            runner::start(&plan, &field, Follow::Stations, horizon, on_event).map_err(start_error)?;
+        let mut stations = stations.expect("the stations are followed");
         stations.advance(&mut sim, t0, on_event, &budget).map_err(to_start)?;
         Ok(View::Cs(sim, stations))
     }
@@ -498,7 +513,7 @@ impl Instance {
         for (k, &vr) in vrs.iter().enumerate() {
             let var = self.variable(vr, access)?;
             if let Role::Setting(spec) = var.role {
-                out(k, self.model.settings.get(spec.id));
+                out(k, self.model.settings.get(spec.id()));
                 continue;
             }
             if view.is_none() {
@@ -544,8 +559,8 @@ impl Instance {
                             state.name(v)
                         ));
                     }
-                    spec.check(x).map_err(|e| format!("{} (the value set: {x:?})", core_error(&e)))?;
-                    s.set(spec.id, x);
+                    spec.check(x).map_err(|e| format!("{e} (the value set: {x:?})"))?;
+                    s.set(spec.id(), x);
                 }
                 Role::Output { state: Some(k), .. }
                     if self.model.interface.model_exchange() && state == MachineState::ContinuousTimeMode =>
@@ -773,6 +788,7 @@ impl Instance {
 mod tests {
     use super::*;
     use crate::log::Callback;
+    use crate::variables::variables;
     use avalanche_simsol::model::ParamId;
     use std::ffi::CString;
 

@@ -83,7 +83,7 @@ fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
             }
         };
         if let (Some(d), Some(spec)) = (v.display_unit, v.spec())
-            && let ParamKind::Real { to_si, .. } = spec.kind
+            && let ParamKind::Real { to_si, .. } = spec.kind()
             && !out[k].1.iter().any(|(n, _)| *n == d)
         {
             out[k].1.push((d, 1.0 / to_si));
@@ -96,8 +96,9 @@ fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
 /// stations with every probe and section slot in use inside its footprint (off its axes), that
 /// give the record's station values at any state.
 fn probe_record() -> (Record, Stations) {
-    let (params, opts) = Settings::default().parameters(None).unwrap_or_else(|e| panic!("default settings: {e}"));
-    let release = Simulation::new(params, opts).unwrap_or_else(|e| panic!("default settings: {e}"));
+    let plan = Settings::default().plan(None).unwrap_or_else(|e| panic!("default settings: {e}"));
+    let params = plan.params;
+    let release = Simulation::new(params, plan.options).unwrap_or_else(|e| panic!("default settings: {e}"));
     let probes: [(f64, f64); PROBES] = std::array::from_fn(|k| {
         let k = k as f64;
         (0.2 + 0.35 * k, (0.2 + 0.1 * k) * if k % 2.0 == 0.0 { 1.0 } else { -1.0 })
@@ -137,7 +138,7 @@ fn output_dependencies(v: &Variable) -> Vec<usize> {
 /// `STATES[k]` depends on, in any deformation mode.
 fn derivative_dependencies(k: usize) -> (Vec<usize>, Vec<&'static Variable>) {
     let settings = Settings::default();
-    let Ok((params, _)) = settings.parameters(None) else { return (Vec::new(), Vec::new()) };
+    let Ok(params) = settings.plan(None).map(|p| p.params) else { return (Vec::new(), Vec::new()) };
     let c = Coefficients::new(&params);
     let y = probe_record().0.y;
     let modes = [Axis::Extend, Axis::Contract, Axis::Stick];
@@ -160,9 +161,9 @@ fn derivative_dependencies(k: usize) -> (Vec<usize>, Vec<&'static Variable>) {
         .filter(|v| {
             let Some(spec) = v.spec() else { return false };
             let mut s = settings;
-            let x = s.get(spec.id);
+            let x = s.get(spec.id());
             let r = spec.si_range();
-            s.set(spec.id, if x.is_finite() && x * 0.9 >= r.min { x * 0.9 } else { r.max.min(1e4) });
+            s.set(spec.id(), if x.is_finite() && x * 0.9 >= r.min { x * 0.9 } else { r.max.min(1e4) });
             let p = avalanche_simsol::Parameters { tunables: s.tunables(&params), ..params };
             let c2 = Coefficients::new(&p);
             all.iter().any(|&m| rhs(&c2, m, &y)[i] != rhs(&c, m, &y)[i])

@@ -83,11 +83,10 @@ mod tests {
     use super::*;
     use crate::instance::Run;
     use crate::state_machine::{Interface, MachineState};
-    use crate::variables::Settings;
+    use crate::variables::{SettingId, Settings};
     use avalanche_simsol::Simulation;
     use avalanche_simsol::continuous::Continuous;
     use avalanche_simsol::field::stations::Stations;
-    use avalanche_simsol::model::ParamId;
     use avalanche_simsol::simulation::{Budget, Options};
 
     const G: [u8; 16] = [7; 16];
@@ -98,7 +97,7 @@ mod tests {
     /// The default settings with two probes, one under the release and one 301.7 m down-slope and
     /// 20 m across, and a section 150 m down-slope.
     fn followed() -> Settings {
-        use ParamId::*;
+        use SettingId::*;
         let mut s = Settings::default();
         for (id, v) in
             [(ProbeCount, 2.0), (ProbeX(1), PROBE_1_X_M), (ProbeY(1), 20.0), (SectionCount, 1.0), (SectionX(0), 150.0)]
@@ -117,13 +116,15 @@ mod tests {
     /// A fresh simulation of `p`, `o` with the stations of [`followed`].
     fn released(p: avalanche_simsol::Parameters, o: Options) -> (Simulation, Stations) {
         let sim = Simulation::new(p, o).unwrap();
-        let st = followed().stations(&sim).unwrap();
+        let plan = followed().plan(None).unwrap();
+        let st = avalanche_simsol::runner::stations(&plan, &followed().field().unwrap(), &sim).unwrap();
         (sim, st)
     }
 
     fn sample() -> Snapshot {
         let mut m = Snapshot { settings: followed(), ..Snapshot::initial(Interface::Fmi2Cs) };
-        let (p, o) = m.settings.parameters(None).unwrap();
+        let plan = m.settings.plan(None).unwrap();
+        let (p, o) = (plan.params, plan.options);
         let (sim, st) = released(p, o);
         let (sim, st) = follow(sim, st, 1.234);
         m.run = Run::Cs(sim, st);
@@ -142,7 +143,8 @@ mod tests {
             ..base
         });
         out.push(Snapshot { interface: Interface::Fmi3Cs, ..base });
-        let (p, o) = base.settings.parameters(None).unwrap();
+        let plan = base.settings.plan(None).unwrap();
+        let (p, o) = (plan.params, plan.options);
         for method in avalanche_simsol::Method::ALL {
             for t in [0.0, 0.05, 2.0, 12.0] {
                 let (sim, st) = released(p, Options { method, ..o });
@@ -261,10 +263,10 @@ mod tests {
         assert!(e.contains("inconsistent"), "{e}");
         // Too many probes, or more than the settings ask for.
         let mut m2 = m;
-        m2.settings.set(ParamId::ProbeCount, 5.0);
+        m2.settings.set(SettingId::ProbeCount, 5.0);
         let e = from_bytes(&altered(&m2), &G).unwrap_err();
         assert!(e.contains("`probe_count`") && e.contains("out of range"), "{e}");
-        m2.settings.set(ParamId::ProbeCount, 1.0);
+        m2.settings.set(SettingId::ProbeCount, 1.0);
         let e = from_bytes(&altered(&m2), &G).unwrap_err();
         assert!(e.contains("probes and sections are not those of its settings"), "{e}");
     }

@@ -1,5 +1,7 @@
 //! The table of FMU variables, for every interface and version: one parameter or input per row of
-//! the core's parameter table [`PARAMETERS`] with an FMU role, one output per line of the core's
+//! the core's parameter table [`PARAMETERS`] with an FMU role, then the FMU's own station-slot
+//! settings (how many of the [`PROBES`] and [`SECTIONS`] slots are in use, and where), one output
+//! per line of the core's
 //! [`OUTPUTS`], one derivative per continuous state of [`STATES`] and one variable per event
 //! indicator: the switches' of [`INDICATORS`], then the probes' arrivals' of
 //! [`ARRIVAL_INDICATORS`]. Getters, setters, range checks, value references, both
@@ -7,16 +9,14 @@
 
 use crate::inline::InlineStr;
 use crate::state_machine::Version;
-use avalanche_simsol::Simulation;
+use avalanche_simsol::Mode;
 use avalanche_simsol::continuous::{INDICATORS, IndicatorSpec, STATES};
-use avalanche_simsol::field::Units;
-use avalanche_simsol::field::stations::{ARRIVAL_INDICATORS, PROBES, SECTIONS, Stations};
-use avalanche_simsol::model::params::{PhysicalInputs, xi_from_physical};
+use avalanche_simsol::field::stations::{ARRIVAL_INDICATORS, PROBES, SECTIONS};
+use avalanche_simsol::model::params::xi_from_physical;
 use avalanche_simsol::model::table::{Fmi, Kind as ParamKind, ParamSpec, Range};
 use avalanche_simsol::model::{PARAMETERS, ParamId, ParameterError, Parameters, Tunables};
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Output};
-use avalanche_simsol::simulation::Options;
-use avalanche_simsol::{Method, Mode, Model, Tolerances};
+use avalanche_simsol::scenario::{FieldSetup, Form, Inputs, Length, Plan, ProbeSpec, Scenario, SectionSpec};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -152,11 +152,171 @@ impl Initial {
     }
 }
 
+/// Which setting of the FMU: a row of the core's parameter table, or one of the FMU's
+/// station-slot settings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum SettingId {
+    Param(ParamId),
+    /// How many probe slots are in use (the first ones).
+    ProbeCount,
+    /// Probe slot `k`'s position from the release centre, down-slope and across [m].
+    ProbeX(u8),
+    ProbeY(u8),
+    /// How many section slots are in use.
+    SectionCount,
+    /// Section slot `k`'s down-slope position from the release centre [m].
+    SectionX(u8),
+}
+
+impl From<ParamId> for SettingId {
+    fn from(id: ParamId) -> Self {
+        SettingId::Param(id)
+    }
+}
+
+/// A station-slot setting: the FMU follows a fixed number of probes and sections (the scenario
+/// file lists its own), so which are in use and where are FMU parameters of their own.
+#[derive(Debug, Clone, Copy)]
+pub struct SlotSpec {
+    pub id: SettingId,
+    pub name: &'static str,
+    pub description: &'static str,
+    pub kind: ParamKind,
+}
+
+/// One parameter or input of the FMU: a row of the core's parameter table or a slot setting.
+#[derive(Debug, Clone, Copy)]
+pub enum Setting {
+    Param(&'static ParamSpec),
+    Slot(&'static SlotSpec),
+}
+
+impl Setting {
+    pub fn id(self) -> SettingId {
+        match self {
+            Setting::Param(p) => SettingId::Param(p.id),
+            Setting::Slot(s) => s.id,
+        }
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Setting::Param(p) => p.name,
+            Setting::Slot(s) => s.name,
+        }
+    }
+
+    pub fn description(self) -> &'static str {
+        match self {
+            Setting::Param(p) => p.description,
+            Setting::Slot(s) => s.description,
+        }
+    }
+
+    /// The unit, range or choices.
+    pub fn kind(self) -> ParamKind {
+        match self {
+            Setting::Param(p) => p.kind,
+            Setting::Slot(s) => s.kind,
+        }
+    }
+
+    /// An input a master may change between steps, or a fixed parameter.
+    pub fn fmi(self) -> Fmi {
+        match self {
+            Setting::Param(p) => p.fmi,
+            Setting::Slot(_) => Fmi::Parameter,
+        }
+    }
+
+    /// The accepted values (SI).
+    pub fn si_range(self) -> Range {
+        self.kind().si_range()
+    }
+
+    /// Checks a value (SI): the message names the FMU variable, the value and the range.
+    pub fn check(self, v: f64) -> Result<(), String> {
+        match self {
+            Setting::Param(p) => p.check(v).map_err(|e| core_error(&e)),
+            Setting::Slot(s) if s.kind.accepts(v) => Ok(()),
+            Setting::Slot(s) => {
+                Err(format!("`{}` = {} is out of range: allowed {}", s.name, s.kind.show(v), s.kind.allowed()))
+            }
+        }
+    }
+}
+
+/// Farthest a probe or section slot may lie from the release centre [m].
+const STATION_REACH_M: f64 = 1e7;
+
+/// How many slot settings there are: a count and positions per probe and per section.
+const N_SLOT_SETTINGS: usize = 1 + 2 * PROBES + 1 + SECTIONS;
+
+/// The id of slot setting `k`, in the FMU's order: `probe_count`, each probe's x and y,
+/// `section_count`, each section's x.
+const fn slot_id(k: usize) -> SettingId {
+    let probes = 1 + 2 * PROBES;
+    if k == 0 {
+        SettingId::ProbeCount
+    } else if k < probes {
+        let j = ((k - 1) / 2) as u8;
+        if (k - 1).is_multiple_of(2) { SettingId::ProbeX(j) } else { SettingId::ProbeY(j) }
+    } else if k == probes {
+        SettingId::SectionCount
+    } else {
+        SettingId::SectionX((k - probes - 1) as u8)
+    }
+}
+
+/// The name and description of a slot setting.
+fn slot_words(id: SettingId) -> (String, String) {
+    let at = "position from the release centre of";
+    match id {
+        SettingId::ProbeCount => {
+            ("probe_count".into(), "how many of the probe slots are in use (probes 0 .. probe_count - 1)".into())
+        }
+        SettingId::ProbeX(k) => (format!("probe_{k}_x_m"), format!("down-slope {at} probe {k}")),
+        SettingId::ProbeY(k) => (format!("probe_{k}_y_m"), format!("cross-slope {at} probe {k}")),
+        SettingId::SectionCount => (
+            "section_count".into(),
+            "how many of the section slots are in use (sections 0 .. section_count - 1)".into(),
+        ),
+        SettingId::SectionX(k) => (format!("section_{k}_x_m"), format!("down-slope {at} section {k}")),
+        SettingId::Param(id) => (id.spec().name.into(), id.spec().description.into()),
+    }
+}
+
+/// The slot settings, in the FMU's order ([`slot_id`]), their names formed once and held in
+/// static memory ([`crate::inline`]).
+fn slot_settings() -> &'static [SlotSpec; N_SLOT_SETTINGS] {
+    type Name = InlineStr<96>;
+    static WORDS: OnceLock<[(Name, Name); N_SLOT_SETTINGS]> = OnceLock::new();
+    static SPECS: OnceLock<[SlotSpec; N_SLOT_SETTINGS]> = OnceLock::new();
+    let words = WORDS.get_or_init(|| {
+        let fit = |s: String| Name::new(&s).unwrap_or_else(|| panic!("`{s}` is longer than a table name may be"));
+        std::array::from_fn(|k| {
+            let (name, description) = slot_words(slot_id(k));
+            (fit(name), fit(description))
+        })
+    });
+    SPECS.get_or_init(|| {
+        std::array::from_fn(|k| {
+            let id = slot_id(k);
+            let kind = match id {
+                SettingId::ProbeCount => ParamKind::Count { range: Range { min: 0.0, max: PROBES as f64 } },
+                SettingId::SectionCount => ParamKind::Count { range: Range { min: 0.0, max: SECTIONS as f64 } },
+                _ => ParamKind::real_si("m", -STATION_REACH_M, STATION_REACH_M),
+            };
+            SlotSpec { id, name: words[k].0.as_str(), description: words[k].1.as_str(), kind }
+        })
+    })
+}
+
 /// Where a variable's value comes from.
 #[derive(Debug, Clone, Copy)]
 pub enum Role {
-    /// A parameter or an input: a row of the core's parameter table.
-    Setting(&'static ParamSpec),
+    /// A parameter or an input: a row of the core's parameter table, or a slot setting.
+    Setting(Setting),
     /// An output of the core's table; `state` is its position in [`STATES`] if it is a
     /// continuous state.
     Output { output: &'static Output, state: Option<usize> },
@@ -192,14 +352,14 @@ impl Variable {
     /// The start value of a parameter or input.
     pub fn start(&self) -> Option<f64> {
         match self.role {
-            Role::Setting(spec) => Some(Settings::default().get(spec.id)),
+            Role::Setting(setting) => Some(Settings::default().get(setting.id())),
             _ => None,
         }
     }
-    /// The row of the parameter table, for a parameter or input.
-    pub fn spec(&self) -> Option<&'static ParamSpec> {
+    /// The setting, for a parameter or input.
+    pub fn spec(&self) -> Option<Setting> {
         match self.role {
-            Role::Setting(spec) => Some(spec),
+            Role::Setting(setting) => Some(setting),
             _ => None,
         }
     }
@@ -224,21 +384,6 @@ pub fn indicators() -> impl Iterator<Item = &'static IndicatorSpec> {
 /// The name of the core output that becomes the FMU's independent variable.
 pub const INDEPENDENT: &str = "time";
 
-/// The start values the parameter table gives none for, or another one than the FMU's default
-/// scenario `examples/physical_100m.toml` (a test compares): a 100 m × 100 m pile, 10 m high, on
-/// a 40° slope, the friction angles of the paper's Fig. 4, ξ = 1000 m/s².
-const SCENARIO_STARTS: &[(ParamId, f64)] = &[
-    (ParamId::SemiLength, 100.0),
-    (ParamId::SemiWidth, 100.0),
-    (ParamId::Height, 10.0),
-    (ParamId::InternalFriction, 35.0 * DEG),
-    (ParamId::Slope, 40.0 * DEG),
-    (ParamId::BedFront, 35.0 * DEG),
-    (ParamId::BedRear, 25.0 * DEG),
-    (ParamId::VoellmyXi, 1000.0),
-];
-const DEG: f64 = std::f64::consts::PI / 180.0;
-
 /// The rows of the parameter table that are FMU variables.
 fn fmi_rows() -> impl Iterator<Item = &'static ParamSpec> {
     PARAMETERS.iter().filter(|p| p.fmi != Fmi::No)
@@ -255,8 +400,13 @@ const fn count_fmi_rows() -> usize {
     n
 }
 
-/// How many parameters and inputs the FMU has.
-pub const N_SETTINGS: usize = count_fmi_rows();
+/// How many parameters and inputs the FMU has: the table's FMU rows, then the slot settings.
+pub const N_SETTINGS: usize = count_fmi_rows() + N_SLOT_SETTINGS;
+
+/// Every parameter and input, in the FMU's order: the table's FMU rows, then the slot settings.
+pub fn settings() -> impl Iterator<Item = Setting> {
+    fmi_rows().map(Setting::Param).chain(slot_settings().iter().map(Setting::Slot))
+}
 
 fn unit_of(u: &'static str) -> Option<&'static str> {
     match u {
@@ -267,30 +417,32 @@ fn unit_of(u: &'static str) -> Option<&'static str> {
 
 fn build() -> Vec<Variable> {
     let mut v: Vec<Variable> = Vec::new();
-    for spec in fmi_rows() {
-        let (ty, unit, display_unit) = match spec.kind {
-            ParamKind::Real { unit, display, .. } => {
+    for setting in settings() {
+        let (ty, unit, display_unit) = match (setting.kind(), setting.id()) {
+            (ParamKind::Real { unit, display, .. }, _) => {
                 (VarType::Real, unit_of(unit), (display != unit && !display.is_empty()).then_some(display))
             }
-            ParamKind::Count { .. } => (VarType::Integer, None, None),
-            ParamKind::Choice { .. } => (VarType::Enumeration(EnumType::Choice(spec.id)), None, None),
+            (ParamKind::Choice { .. }, SettingId::Param(id)) => {
+                (VarType::Enumeration(EnumType::Choice(id)), None, None)
+            }
+            (ParamKind::Count { .. } | ParamKind::Choice { .. }, _) => (VarType::Integer, None, None),
         };
-        let (causality, variability, initial) = match spec.fmi {
+        let (causality, variability, initial) = match setting.fmi() {
             Fmi::Input => (Causality::Input, Variability::Continuous, None),
             _ => (Causality::Parameter, Variability::Fixed, Some(Initial::Exact)),
         };
         v.push(Variable {
-            name: spec.name,
+            name: setting.name(),
             vr: v.len() as u32,
-            description: spec.description,
+            description: setting.description(),
             ty,
             causality,
             variability,
             initial,
             unit,
             display_unit,
-            range: Some(spec.si_range()),
-            role: Role::Setting(spec),
+            range: Some(setting.si_range()),
+            role: Role::Setting(setting),
         });
     }
     for o in OUTPUTS {
@@ -402,9 +554,10 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
     variables().iter().find(|v| v.name == name)
 }
 
-/// The variable of a parameter-table row.
-pub fn of_param(id: ParamId) -> Option<&'static Variable> {
-    variables().iter().find(|v| v.spec().is_some_and(|s| s.id == id))
+/// The variable of a setting (a parameter-table row or a slot setting).
+pub fn of_param(id: impl Into<SettingId>) -> Option<&'static Variable> {
+    let id = id.into();
+    variables().iter().find(|v| v.spec().is_some_and(|s| s.id() == id))
 }
 
 /// The variables of the continuous states, in the order of [`STATES`].
@@ -412,36 +565,53 @@ pub fn state_variables() -> impl Iterator<Item = &'static Variable> {
     (0..STATES.len()).filter_map(|k| variables().iter().find(|v| v.state() == Some(k)))
 }
 
-/// The values of every parameter and input (SI), in the order of the FMU's rows of the table.
+/// The values of every parameter and input (SI), in the FMU's order of [`settings()`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Settings {
     values: [f64; N_SETTINGS],
 }
 
-impl Default for Settings {
-    fn default() -> Self {
-        let mut values = [f64::NAN; N_SETTINGS];
-        for (k, spec) in fmi_rows().enumerate() {
-            values[k] = SCENARIO_STARTS
-                .iter()
-                .find(|(id, _)| *id == spec.id)
-                .map(|(_, v)| *v)
-                .or(spec.default_si())
-                .unwrap_or(f64::NAN);
+/// What the FMU takes from the default scenario ([`Scenario::default_physical`]): its settings'
+/// start values, and the run settings the FMU has no variable for (the end time and output
+/// interval, which only make its plan whole: the master's experiment ends the run).
+struct Defaults {
+    settings: Settings,
+    t_end_s: f64,
+    output_dt_s: f64,
+}
+
+fn defaults() -> &'static Defaults {
+    static DEFAULTS: OnceLock<Defaults> = OnceLock::new();
+    DEFAULTS.get_or_init(|| {
+        let scenario = Scenario::default_physical();
+        let si = |id: ParamId| scenario.inputs.si(id).unwrap_or(f64::NAN);
+        let mut values = [0.0; N_SETTINGS];
+        for (v, setting) in values.iter_mut().zip(settings()) {
+            if let SettingId::Param(id) = setting.id() {
+                *v = si(id);
+            }
         }
-        Settings { values }
+        Defaults { settings: Settings { values }, t_end_s: si(ParamId::TEndS), output_dt_s: si(ParamId::OutputDtS) }
+    })
+}
+
+impl Default for Settings {
+    /// The default scenario's values (`examples/physical_100m.toml`, through the core's
+    /// [`Scenario::default_physical`]); no slot in use.
+    fn default() -> Self {
+        defaults().settings
     }
 }
 
 impl Settings {
-    /// Where `id`'s value is held: its position among the rows with an FMU role, found by binary
-    /// search in those rows sorted by id (every getter and each step's inputs go through here).
-    fn position(id: ParamId) -> Option<usize> {
-        static SORTED: OnceLock<[(ParamId, usize); N_SETTINGS]> = OnceLock::new();
+    /// Where `id`'s value is held: its position among the settings, found by binary search in
+    /// them sorted by id (every getter and each step's inputs go through here).
+    fn position(id: SettingId) -> Option<usize> {
+        static SORTED: OnceLock<[(SettingId, usize); N_SETTINGS]> = OnceLock::new();
         let sorted = SORTED.get_or_init(|| {
-            let v: Vec<_> = fmi_rows().enumerate().map(|(k, s)| (s.id, k)).collect();
-            let mut v: [(ParamId, usize); N_SETTINGS] =
-                v.try_into().unwrap_or_else(|v: Vec<_>| panic!("{} FMU rows, not {N_SETTINGS}", v.len()));
+            let v: Vec<_> = settings().enumerate().map(|(k, s)| (s.id(), k)).collect();
+            let mut v: [(SettingId, usize); N_SETTINGS] =
+                v.try_into().unwrap_or_else(|v: Vec<_>| panic!("{} FMU settings, not {N_SETTINGS}", v.len()));
             v.sort_unstable();
             v
         });
@@ -449,83 +619,61 @@ impl Settings {
     }
 
     /// The value of a parameter or input (NaN for a row that is not an FMU variable).
-    pub fn get(&self, id: ParamId) -> f64 {
-        Self::position(id).map_or(f64::NAN, |k| self.values[k])
+    pub fn get(&self, id: impl Into<SettingId>) -> f64 {
+        Self::position(id.into()).map_or(f64::NAN, |k| self.values[k])
     }
 
-    /// Stores a value already checked against its row's range.
-    pub fn set(&mut self, id: ParamId, v: f64) {
-        if let Some(k) = Self::position(id) {
+    /// Stores a value already checked against its setting's range.
+    pub fn set(&mut self, id: impl Into<SettingId>, v: f64) {
+        if let Some(k) = Self::position(id.into()) {
             self.values[k] = v;
         }
     }
 
-    /// Every value against its row's range (a deserialized state).
-    pub fn check(&self) -> Result<(), ParameterError> {
-        for (k, spec) in fmi_rows().enumerate() {
-            spec.check(self.values[k])?;
+    /// Every value against its setting's range (a deserialized state).
+    pub fn check(&self) -> Result<(), String> {
+        for (k, setting) in settings().enumerate() {
+            setting.check(self.values[k])?;
         }
         Ok(())
     }
 
-    /// The core's physical inputs.
-    pub fn physical(&self) -> PhysicalInputs {
-        use ParamId::*;
-        PhysicalInputs {
-            semi_length_m: self.get(SemiLength),
-            semi_width_m: self.get(SemiWidth),
-            height_m: self.get(Height),
-            gravity_m_per_s2: self.get(Gravity),
-            slope_rad: self.get(Slope),
-            internal_friction_rad: self.get(InternalFriction),
-            bed_front_rad: self.get(BedFront),
-            bed_rear_rad: self.get(BedRear),
-            voellmy_xi_m_per_s2: self.get(VoellmyXi),
-            u0_m_per_s: self.get(InitialSpeed),
+    /// The plan of the run: the FMU's values written into a physical scenario (the default
+    /// scenario's end time and output interval make it whole), `rtol` replaced by the
+    /// experiment's tolerance when one was given, validated by the core's one builder.
+    pub fn plan(&self, tolerance: Option<f64>) -> Result<Plan, ParameterError> {
+        let d = defaults();
+        let mut inputs = Inputs::new(Form::Physical);
+        for (k, spec) in fmi_rows().enumerate() {
+            inputs.set_si(spec.id, self.values[k])?;
         }
-    }
-
-    /// The integration method chosen.
-    pub fn method(&self) -> Method {
-        let code = self.get(ParamId::Method);
-        Method::ALL.get((code as usize).wrapping_sub(1)).copied().unwrap_or(Method::Dopri5)
-    }
-
-    /// Validated parameters and options, with `rtol` replaced by the experiment's tolerance when
-    /// one was given.
-    pub fn parameters(&self, tolerance: Option<f64>) -> Result<(Parameters, Options), ParameterError> {
-        let params = Parameters::from_physical(&self.physical())?;
-        let defaults = Options::default();
-        let opts = Options {
-            method: self.method(),
-            tol: Tolerances {
-                rtol: tolerance.unwrap_or(self.get(ParamId::Rtol)),
-                atol: self.get(ParamId::Atol),
-                ..defaults.tol
-            },
-            model: Model::Spreading,
-            max_steps: self.get(ParamId::MaxSteps) as u64,
-        };
-        opts.validate()?;
-        Ok((params, opts))
-    }
-
-    /// The probes and sections the settings ask for (the first `probe_count` and `section_count`
-    /// slots, in metres from the release centre), followed in `sim` from its state on.
-    pub fn stations(&self, sim: &Simulation) -> Result<Stations, String> {
-        use ParamId::*;
-        for id in [Density, ProbeCount, SectionCount] {
-            id.spec().check(self.get(id)).map_err(|e| core_error(&e))?;
+        inputs.set_si(ParamId::TEndS, d.t_end_s)?;
+        inputs.set_si(ParamId::OutputDtS, d.output_dt_s)?;
+        if let Some(t) = tolerance {
+            inputs.set_si(ParamId::Rtol, t)?;
         }
-        let density = self.get(Density);
-        let units = Units::new(sim.params().scales, density);
-        let slots = |count: ParamId, slots: usize| (0..slots).take(self.get(count) as usize);
-        let probes: Vec<(f64, f64)> = slots(ProbeCount, PROBES)
-            .map(|k| (units.x_of_m(self.get(ProbeX(k as u8))), units.y_of_m(self.get(ProbeY(k as u8)))))
+        inputs.plan()
+    }
+
+    /// The probes and sections the settings ask for: the first `probe_count` and `section_count`
+    /// slots, in metres from the release centre, named `probe_K` and `section_K`.
+    pub fn field(&self) -> Result<FieldSetup, String> {
+        use SettingId::*;
+        for id in [ProbeCount, SectionCount] {
+            let setting = of_param(id).and_then(Variable::spec).expect("a slot count is a setting");
+            setting.check(self.get(id))?;
+        }
+        let probes = (0..self.get(ProbeCount) as u8)
+            .map(|k| ProbeSpec {
+                name: format!("probe_{k}"),
+                x: Length::Metres(self.get(ProbeX(k))),
+                y: Length::Metres(self.get(ProbeY(k))),
+            })
             .collect();
-        let sections: Vec<f64> =
-            slots(SectionCount, SECTIONS).map(|k| units.x_of_m(self.get(SectionX(k as u8)))).collect();
-        Stations::new(sim, &probes, &sections, density).map_err(|e| format!("the probes and sections: {e}"))
+        let sections = (0..self.get(SectionCount) as u8)
+            .map(|k| SectionSpec { name: format!("section_{k}"), x: Length::Metres(self.get(SectionX(k))) })
+            .collect();
+        Ok(FieldSetup { probes, sections, ..FieldSetup::default() })
     }
 
     /// The tunables of the inputs, for a run whose fixed parameters are `params`.
@@ -563,7 +711,7 @@ mod tests {
     fn the_parameters_and_inputs_are_the_tables_fmu_rows_with_its_ranges_and_units() {
         let settings: Vec<&Variable> = variables().iter().filter(|v| v.spec().is_some()).collect();
         let rows: Vec<&ParamSpec> = PARAMETERS.iter().filter(|p| p.fmi != Fmi::No).collect();
-        assert_eq!(settings.len(), rows.len());
+        assert_eq!(settings.len(), rows.len() + N_SLOT_SETTINGS);
         assert_eq!(settings.len(), N_SETTINGS);
         for (v, p) in settings.iter().zip(rows) {
             assert_eq!(v.name, p.name);
@@ -599,14 +747,52 @@ mod tests {
             }
         }
         Settings::default().check().unwrap();
-        Settings::default().parameters(None).unwrap();
+        Settings::default().plan(None).unwrap();
+    }
+
+    #[test]
+    fn the_defaults_are_the_default_scenarios_and_the_plan_is_the_core_builders() {
+        let s = Scenario::default_physical();
+        let d = Settings::default();
+        for spec in fmi_rows() {
+            assert_eq!(d.get(spec.id).to_bits(), s.inputs.si(spec.id).unwrap().to_bits(), "{}", spec.name);
+        }
+        assert_eq!(d.plan(None).unwrap(), s.plan());
+        let mut m = d;
+        m.set(ParamId::Method, 4.0);
+        assert_eq!(m.plan(None).unwrap().options.method, avalanche_simsol::Method::Rodas4);
+        assert_eq!(m.plan(Some(1e-5)).unwrap().options.tol.rtol, 1e-5);
+        // A method code out of range is an error, never a silent dopri5.
+        m.set(ParamId::Method, 9.0);
+        assert!(core_error(&m.plan(None).unwrap_err()).contains("`method`"));
+    }
+
+    #[test]
+    fn there_is_a_slot_setting_per_probe_and_section_slot() {
+        for k in 0..PROBES as u8 {
+            assert_eq!(of_param(SettingId::ProbeX(k)).unwrap().name, format!("probe_{k}_x_m"));
+            assert_eq!(of_param(SettingId::ProbeY(k)).unwrap().name, format!("probe_{k}_y_m"));
+        }
+        for k in 0..SECTIONS as u8 {
+            assert_eq!(of_param(SettingId::SectionX(k)).unwrap().name, format!("section_{k}_x_m"));
+        }
+        let count = of_param(SettingId::ProbeCount).unwrap();
+        assert_eq!(count.range, Some(Range { min: 0.0, max: PROBES as f64 }));
+        let e = count.spec().unwrap().check(5.0).unwrap_err();
+        assert_eq!(e, "`probe_count` = 5 is out of range: allowed a whole number in [0, 4]");
+        let mut s = Settings::default();
+        s.set(SettingId::ProbeCount, 2.0);
+        s.set(SettingId::ProbeX(1), 800.0);
+        let f = s.field().unwrap();
+        assert_eq!((f.probes.len(), f.sections.len()), (2, 0));
+        assert_eq!((f.probes[1].name.as_str(), f.probes[1].x), ("probe_1", Length::Metres(800.0)));
     }
 
     #[test]
     fn core_errors_name_fmu_variables() {
         let mut s = Settings::default();
         s.set(ParamId::BedFront, 60f64.to_radians());
-        let e = core_error(&s.parameters(None).unwrap_err());
+        let e = core_error(&s.plan(None).unwrap_err());
         assert!(e.contains("`bed_friction_front`") && e.contains("`internal_friction`"), "{e}");
     }
 }

@@ -60,9 +60,9 @@ fn fmu_links_neither_zenoh_nor_an_async_runtime() {
 fn start_values_are_the_default_scenario() {
     let s = Scenario::from_file(&repo().join("examples/physical_100m.toml")).unwrap();
     let d = avalanche_fmu::variables::Settings::default();
-    let (params, opts) = d.parameters(None).unwrap();
-    assert_eq!(params, s.params);
-    assert_eq!(opts, s.options);
+    let plan = d.plan(None).unwrap();
+    assert_eq!(plan.params, s.params);
+    assert_eq!(plan.options, s.options);
     let md = avalanche_fmu::model_description(Version::Fmi2);
     let stop = s.t_end * s.params.scales.time();
     let step = s.output_dt * s.params.scales.time();
@@ -260,8 +260,8 @@ fn fmu_values(fmu: &Fmu, outputs: &[&Output]) -> Vec<f64> {
 #[test]
 fn probes_and_sections_are_the_cores_stations_and_survive_an_fmu_state() {
     let s = Scenario::from_file(&repo().join("examples/physical_dam.toml")).unwrap();
-    let (params, opts) = avalanche_fmu::variables::Settings::default().parameters(None).unwrap();
-    assert_eq!((params, opts), (s.params, s.options), "the dam's pile is the FMU's default one");
+    let plan = avalanche_fmu::variables::Settings::default().plan(None).unwrap();
+    assert_eq!((plan.params, plan.options), (s.params, s.options), "the dam's pile is the FMU's default one");
     let fmu = dam_fmu("dam", s.density);
     let units = Units::new(s.params.scales, s.density);
     let mut sim = Simulation::new(s.params, s.options).unwrap();

@@ -7,7 +7,6 @@ use crate::payload::{Format, LinkLoss, Status};
 use crate::say;
 use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::Simulation;
 use clap::Parser;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -116,8 +115,10 @@ fn seconds(flag: &str, v: f64, max: f64) -> Result<Duration, String> {
 fn prepare(a: &Args) -> Result<Prepared, String> {
     let scenario = Scenario::from_file(&a.scenario).map_err(|e| e.to_string())?;
     // The probes and sections the states carry, refused here if there are more than their slots.
-    let sim = Simulation::new(scenario.params, scenario.options).map_err(|e| e.to_string())?;
-    runner::stations_of(&scenario, &sim).map_err(|e| format!("{}: {e}", a.scenario.display()))?;
+    scenario.start(runner::Follow::Stations, scenario.t_end, &mut |_| {}).map_err(|e| match e {
+        runner::StartError::Sim(e) => e.to_string(),
+        runner::StartError::Field(e) => format!("{}: {e}", a.scenario.display()),
+    })?;
     let id = a.id.clone().unwrap_or_else(|| config::sanitize_id(&scenario.name));
     let keys = Keys::new(&a.prefix, &id)?;
     let pace = Pace::from_factor(a.pace)?;

@@ -452,7 +452,7 @@ mod tests {
         )
         .unwrap();
         let mut sim = Simulation::new(s.params, s.options).unwrap();
-        let mut st = avalanche_simsol::runner::stations_of(&s, &sim).unwrap();
+        let mut st = avalanche_simsol::runner::stations(&s.plan(), &s.field, &sim).unwrap();
         st.advance(&mut sim, 1.0, &mut |_| {}, &avalanche_simsol::simulation::Budget::default()).unwrap();
         Record::of(&sim).with_stations(&st)
     }

@@ -9,8 +9,9 @@ use crate::scenario::PyScenario;
 use avalanche_simsol::model::ParamId;
 use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::outputs::{self, Output, Record};
-use avalanche_simsol::scenario::Inputs;
-use avalanche_simsol::simulation::{Budget, Simulation};
+use avalanche_simsol::runner;
+use avalanche_simsol::scenario::{FieldSetup, Inputs};
+use avalanche_simsol::simulation::Budget;
 use numpy::ndarray::Array2;
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -154,8 +155,9 @@ fn member(
     let run = inputs.build().map_err(|e| e.0)?;
     let budget =
         Budget { max_steps: run.options.max_steps, deadline: limit.map(|d| Instant::now() + d), cancel: Some(cancel) };
-    let mut sim = Simulation::new(run.params, run.options).map_err(|e| e.to_string())?;
-    sim.set_horizon(run.t_end);
+    let mut sim = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
+        .map_err(|e| e.to_string())?
+        .sim;
     sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
     let record = Record::of(&sim);
     for ((header, o), slot) in outputs.iter().zip(row.iter_mut()) {

@@ -66,10 +66,7 @@ fn file_error(e: FileError) -> PyErr {
 
 impl PyScenario {
     fn with_inputs(&self, inputs: Inputs) -> PyResult<Self> {
-        let s = &self.inner;
-        Scenario::new(s.name.clone(), s.description.clone(), inputs, s.sweep.clone())
-            .map(|inner| PyScenario { inner })
-            .map_err(|e| crate::value_error(e.0))
+        self.inner.with_inputs(inputs).map(|inner| PyScenario { inner }).map_err(|e| crate::value_error(e.0))
     }
 
     /// The scenario with `values` set (keys of its form), validated again.

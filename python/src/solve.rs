@@ -7,7 +7,7 @@ use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::{Budget, SimError, Simulation};
+use avalanche_simsol::simulation::{Budget, SimError};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
@@ -57,8 +57,7 @@ impl PyRun {
         let s = &self.scenario;
         py.detach(|| {
             self.timeline.get_or_init(|| {
-                let mut sim = Simulation::new(s.params, s.options).map_err(|e| e.to_string())?;
-                sim.set_horizon(self.t_last);
+                let mut sim = s.start(runner::Follow::Pile, self.t_last, &mut |_| {}).map_err(|e| e.to_string())?.sim;
                 let budget = Budget { max_steps: s.options.max_steps, ..Budget::default() };
                 Timeline::record(&mut sim, self.t_last, &budget).map_err(|e| e.to_string())
             })

@@ -18,7 +18,12 @@ use crate::simulation::{Budget, Event, SimError, Simulation};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
-pub use crate::model::table::{PROBES, SECTIONS};
+/// Probe slots: the FMU's parameters and outputs and the node's payload have this many. The one
+/// constant of the slot count: the station outputs, the FMU's slot settings and indicators and
+/// the node's states follow it.
+pub const PROBES: usize = 4;
+/// Section slots.
+pub const SECTIONS: usize = 2;
 
 /// The arrival indicator of probe slot `$k`.
 macro_rules! arrival {
@@ -295,7 +300,6 @@ impl std::error::Error for StepError {}
 mod tests {
     use super::*;
     use crate::field::history::Timeline;
-    use crate::model::table::ParamId;
     use crate::outputs::{Group, OUTPUTS, Record};
     use crate::scenario::Scenario;
 
@@ -312,13 +316,6 @@ mod tests {
                 assert_eq!(rows, per_slot, "{group:?} slot {k}");
             }
             assert!(!OUTPUTS.iter().any(|o| o.group == group && o.slot.is_none_or(|k| k >= slots)));
-        }
-        for k in 0..PROBES as u8 {
-            assert_eq!(ParamId::ProbeX(k).spec().name, format!("probe_{k}_x_m"));
-            assert_eq!(ParamId::ProbeY(k).spec().name, format!("probe_{k}_y_m"));
-        }
-        for k in 0..SECTIONS as u8 {
-            assert_eq!(ParamId::SectionX(k).spec().name, format!("section_{k}_x_m"));
         }
     }
 

@@ -44,15 +44,6 @@ pub enum ParamId {
     HMax,
     /// Flow density of the dynamic pressure.
     Density,
-    /// How many probe slots ([`PROBES`]) the FMU follows.
-    ProbeCount,
-    /// A probe's position from the release centre, down-slope and across (slot `k`).
-    ProbeX(u8),
-    ProbeY(u8),
-    /// How many section slots the FMU follows.
-    SectionCount,
-    /// A section's down-slope position from the release centre (slot `k`).
-    SectionX(u8),
 }
 
 /// The two forms a scenario is written in.
@@ -129,6 +120,70 @@ pub enum Kind {
     Choice { names: &'static [&'static str] },
 }
 
+impl Kind {
+    /// A real in `unit` over `[min, max]` (SI = display).
+    pub const fn real_si(unit: &'static str, min: f64, max: f64) -> Kind {
+        real(unit, unit, 1.0, min, max)
+    }
+
+    /// The accepted values in SI (for a real: the display range times `to_si`).
+    pub fn si_range(&self) -> Range {
+        match *self {
+            Kind::Real { to_si, range, .. } => range.scaled(to_si),
+            Kind::Count { range } => range,
+            Kind::Choice { names } => Range { min: 1.0, max: names.len() as f64 },
+        }
+    }
+
+    /// Whether the SI value `v` is accepted (in range, and whole for a count or a choice).
+    pub fn accepts(&self, v: f64) -> bool {
+        let whole = !matches!(self, Kind::Real { .. });
+        self.si_range().contains(v) && (!whole || v.fract() == 0.0)
+    }
+
+    /// The display unit ("" for a count or a choice).
+    pub fn display_unit(&self) -> &'static str {
+        match *self {
+            Kind::Real { display, .. } => display,
+            _ => "",
+        }
+    }
+
+    /// SI → display value.
+    pub fn to_display(&self, v: f64) -> f64 {
+        match *self {
+            Kind::Real { to_si, .. } => v / to_si,
+            _ => v,
+        }
+    }
+
+    /// A value for a message: in the display unit, short, with the unit.
+    pub fn show(&self, si: f64) -> String {
+        match *self {
+            Kind::Choice { names } => {
+                let i = si as usize;
+                match names.get(i.wrapping_sub(1)) {
+                    Some(n) if si.fract() == 0.0 => format!("\"{n}\""),
+                    _ => short(si),
+                }
+            }
+            _ => with_unit(short(self.to_display(si)), self.display_unit()),
+        }
+    }
+
+    /// The accepted values for a message, in the display unit.
+    pub fn allowed(&self) -> String {
+        match *self {
+            Kind::Real { display, range, .. } => {
+                let inf = if range.max.is_infinite() { " (inf: none)" } else { "" };
+                format!("{}{inf}", with_unit(range.describe(), display))
+            }
+            Kind::Count { range } => format!("a whole number in {}", range.describe()),
+            Kind::Choice { names } => format!("one of {}", names.join(", ")),
+        }
+    }
+}
+
 /// One row of the table.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamSpec {
@@ -168,46 +223,6 @@ const fn phys(section: &'static str, key: &'static str) -> Key {
 }
 const fn dimless(section: &'static str, key: &'static str) -> Key {
     Key { form: Form::Dimensionless, section, key }
-}
-
-/// Probe slots: the FMU's parameters and outputs and the node's payload have this many.
-pub const PROBES: usize = 4;
-/// Section slots.
-pub const SECTIONS: usize = 2;
-
-/// Farthest a probe or section may lie from the release centre [m].
-const STATION_REACH_M: f64 = 1e7;
-
-/// The position parameter `$id` of probe slot `$k`: `probe_K_NAME`, in metres.
-macro_rules! probe {
-    ($id:ident, $k:literal, $name:literal, $desc:literal) => {
-        ParamSpec {
-            id: ParamId::$id($k),
-            name: concat!("probe_", $k, "_", $name),
-            keys: &[],
-            kind: metres(-STATION_REACH_M, STATION_REACH_M),
-            default: Some(0.0),
-            description: concat!($desc, " ", $k),
-            fmi: Fmi::Parameter,
-            fallback: None,
-        }
-    };
-}
-
-/// The position parameter of section slot `$k`: `section_K_x_m`, in metres.
-macro_rules! section {
-    ($k:literal) => {
-        ParamSpec {
-            id: ParamId::SectionX($k),
-            name: concat!("section_", $k, "_x_m"),
-            keys: &[],
-            kind: metres(-STATION_REACH_M, STATION_REACH_M),
-            default: Some(0.0),
-            description: concat!("down-slope position from the release centre of section ", $k),
-            fmi: Fmi::Parameter,
-            fallback: None,
-        }
-    };
 }
 
 /// The names of the integration methods, in [`crate::Method::ALL`] order.
@@ -502,36 +517,6 @@ pub const PARAMETERS: &[ParamSpec] = &[
         fmi: Fmi::Parameter,
         fallback: None,
     },
-    ParamSpec {
-        id: ParamId::ProbeCount,
-        name: "probe_count",
-        keys: &[],
-        kind: Kind::Count { range: Range { min: 0.0, max: PROBES as f64 } },
-        default: Some(0.0),
-        description: "how many of the probe slots are in use (probes 0 .. probe_count - 1)",
-        fmi: Fmi::Parameter,
-        fallback: None,
-    },
-    probe!(ProbeX, 0, "x_m", "down-slope position from the release centre of probe"),
-    probe!(ProbeY, 0, "y_m", "cross-slope position from the release centre of probe"),
-    probe!(ProbeX, 1, "x_m", "down-slope position from the release centre of probe"),
-    probe!(ProbeY, 1, "y_m", "cross-slope position from the release centre of probe"),
-    probe!(ProbeX, 2, "x_m", "down-slope position from the release centre of probe"),
-    probe!(ProbeY, 2, "y_m", "cross-slope position from the release centre of probe"),
-    probe!(ProbeX, 3, "x_m", "down-slope position from the release centre of probe"),
-    probe!(ProbeY, 3, "y_m", "cross-slope position from the release centre of probe"),
-    ParamSpec {
-        id: ParamId::SectionCount,
-        name: "section_count",
-        keys: &[],
-        kind: Kind::Count { range: Range { min: 0.0, max: SECTIONS as f64 } },
-        default: Some(0.0),
-        description: "how many of the section slots are in use (sections 0 .. section_count - 1)",
-        fmi: Fmi::Parameter,
-        fallback: None,
-    },
-    section!(0),
-    section!(1),
 ];
 
 impl ParamId {
@@ -564,19 +549,12 @@ impl ParamSpec {
 
     /// The accepted values in SI (for a real: the display range times `to_si`).
     pub fn si_range(&self) -> Range {
-        match self.kind {
-            Kind::Real { to_si, range, .. } => range.scaled(to_si),
-            Kind::Count { range } => range,
-            Kind::Choice { names } => Range { min: 1.0, max: names.len() as f64 },
-        }
+        self.kind.si_range()
     }
 
     /// The display unit ("" for a count or a choice).
     pub fn display_unit(&self) -> &'static str {
-        match self.kind {
-            Kind::Real { display, .. } => display,
-            _ => "",
-        }
+        self.kind.display_unit()
     }
 
     /// Display value → SI.
@@ -589,20 +567,12 @@ impl ParamSpec {
 
     /// SI → display value.
     pub fn to_display(&self, v: f64) -> f64 {
-        match self.kind {
-            Kind::Real { to_si, .. } => v / to_si,
-            _ => v,
-        }
+        self.kind.to_display(v)
     }
 
     /// Checks an SI value against the range (and, for a count or a choice, that it is whole).
     pub fn check(&self, v: f64) -> Result<(), ParameterError> {
-        let whole = !matches!(self.kind, Kind::Real { .. });
-        if self.si_range().contains(v) && (!whole || v.fract() == 0.0) {
-            Ok(())
-        } else {
-            Err(ParameterError::Range { id: self.id, value: v })
-        }
+        if self.kind.accepts(v) { Ok(()) } else { Err(ParameterError::Range { id: self.id, value: v }) }
     }
 
     /// The SI default.
@@ -612,28 +582,12 @@ impl ParamSpec {
 
     /// A value for a message: in the display unit, short, with the unit.
     pub fn show(&self, si: f64) -> String {
-        match self.kind {
-            Kind::Choice { names } => {
-                let i = si as usize;
-                match names.get(i.wrapping_sub(1)) {
-                    Some(n) if si.fract() == 0.0 => format!("\"{n}\""),
-                    _ => short(si),
-                }
-            }
-            _ => with_unit(short(self.to_display(si)), self.display_unit()),
-        }
+        self.kind.show(si)
     }
 
     /// The accepted values for a message, in the display unit.
     pub fn allowed(&self) -> String {
-        match self.kind {
-            Kind::Real { display, range, .. } => {
-                let inf = if range.max.is_infinite() { " (inf: none)" } else { "" };
-                format!("{}{inf}", with_unit(range.describe(), display))
-            }
-            Kind::Count { range } => format!("a whole number in {}", range.describe()),
-            Kind::Choice { names } => format!("one of {}", names.join(", ")),
-        }
+        self.kind.allowed()
     }
 
     /// The position (1-based) of `name` among a choice's names.

@@ -5,7 +5,7 @@
 
 use avalanche_fmu::ffi::*;
 use avalanche_fmu::fmi2::*;
-use avalanche_fmu::variables::{Settings, by_name};
+use avalanche_fmu::variables::by_name;
 use avalanche_simsol::model::params::PhysicalInputs;
 use std::ffi::CString;
 use std::ptr;
@@ -15,7 +15,9 @@ use std::time::Duration;
 /// scenario (L_x = L_y = 100 m, g = 9.81, zeta = 40°, phi = 35°, delta_front = 35°,
 /// delta_rear = 25°, from rest) with H = 50 m and xi = Xi g / eps_x.
 pub fn fig4() -> PhysicalInputs {
-    PhysicalInputs { height_m: 50.0, voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5, ..Settings::default().physical() }
+    let default =
+        avalanche_simsol::scenario::Scenario::default_physical().inputs.physical().expect("a physical scenario");
+    PhysicalInputs { height_m: 50.0, voellmy_xi_m_per_s2: 10.0 * 9.81 / 0.5, ..default }
 }
 
 /// The FMU's inputs and parameters that make [`fig4`] of its defaults, with their values.
