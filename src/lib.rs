@@ -19,6 +19,7 @@ pub mod plot_field;
 pub mod raster;
 pub mod runner;
 pub mod scenario;
+pub mod text;
 
 pub use avalanche_core::{Method, Mode, Model, Options, Parameters, Simulation, Tolerances, Tunables, panic_message};
 pub use avalanche_core::{continuous, model, simulation, solver, trajectory};

@@ -2,9 +2,10 @@
 //! Zenoh payload are all built from [`OUTPUTS`]: adding an output is one line here.
 
 use crate::continuous::Continuous;
-use crate::field::stations::{StationValues, Stations};
+use crate::field::stations::{PROBES, ProbeValues, SECTIONS, SectionValues, StationValues, Stations};
 use crate::model::{F, FD, G, GD, Scales, State, UC, XC};
 use crate::simulation::{Mode, Simulation};
+use crate::text::{Part, Text};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -142,6 +143,14 @@ impl Group {
     }
 }
 
+/// How an output is computed: from the whole record, or from one probe's or section's values.
+#[derive(Debug, Clone, Copy)]
+pub enum Compute {
+    Record(fn(&Record) -> Value),
+    Probe(fn(&ProbeValues) -> Value),
+    Section(fn(&SectionValues) -> Value),
+}
+
 /// One output.
 #[derive(Debug, Clone, Copy)]
 pub struct Output {
@@ -157,7 +166,7 @@ pub struct Output {
     pub dimensionless_column: Option<&'static str>,
     /// The probe or section slot of a [`Group::Probe`] or [`Group::Section`] output.
     pub slot: Option<usize>,
-    pub value: fn(&Record) -> Value,
+    pub compute: Compute,
 }
 
 macro_rules! out {
@@ -170,79 +179,112 @@ macro_rules! out {
             group: Group::$group,
             dimensionless_column: $col,
             slot: None,
-            value: $f,
+            compute: Compute::Record($f),
         }
     };
 }
 
-/// A row of a probe or section slot: `probe_K_NAME` / `section_K_NAME`, described as `$desc` the
-/// slot, with `$note` (what it holds outside the flow, and in a slot not in use) in parentheses.
-macro_rules! slot {
-    (
-        $group:ident, $prefix:literal, $k:literal, $name:literal, $unit:literal, $kind:ident,
-        $desc:literal, $note:literal, $f:expr
-    ) => {
-        Output {
-            name: concat!($prefix, "_", $k, "_", $name),
-            unit: $unit,
-            description: concat!($desc, " ", $prefix, " ", $k, " (", $note, ")"),
-            kind: Kind::$kind,
-            group: Group::$group,
-            dimensionless_column: None,
-            slot: Some($k),
-            value: $f,
-        }
-    };
+/// One quantity of every probe or section slot: the output `PREFIX_K_STEM` of slot `K`,
+/// described as `description` the slot, with `note` (what it holds outside the flow, and in a
+/// slot not in use) in parentheses.
+#[derive(Debug, Clone, Copy)]
+pub struct SlotQuantity<V: 'static> {
+    pub stem: &'static str,
+    pub unit: &'static str,
+    pub kind: Kind,
+    pub description: &'static str,
+    pub note: &'static str,
+    pub value: fn(&V) -> Value,
 }
 
-/// The table: the rows given, then each probe slot's rows, then each section slot's.
-macro_rules! table {
-    ([$($row:expr),* $(,)?], probes [$($p:literal),*], sections [$($s:literal),*]) => {
-        &[
-            $($row,)*
-            $(
-                slot!(Probe, "probe", $p, "depth", "m", Real, "depth at",
-                    "0 outside the footprint and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].depth_m)),
-                slot!(Probe, "probe", $p, "u", "m/s", Real, "down-slope velocity at",
-                    "0 outside the footprint and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].u_m_per_s)),
-                slot!(Probe, "probe", $p, "v", "m/s", Real, "cross-slope velocity at",
-                    "0 outside the footprint and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].v_m_per_s)),
-                slot!(Probe, "probe", $p, "speed", "m/s", Real, "flow speed |u| at",
-                    "0 outside the footprint and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].speed_m_per_s)),
-                slot!(Probe, "probe", $p, "pressure", "Pa", Real, "dynamic pressure rho |u|^2 at",
-                    "0 outside the footprint and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].pressure_pa)),
-                slot!(Probe, "probe", $p, "arrived", "", Boolean, "the margin has reached",
-                    "false while the slot is not in use",
-                    |r| Value::Boolean(r.stations.probes[$p].arrived)),
-                slot!(Probe, "probe", $p, "arrival_time", "s", Real, "time the margin reached",
-                    "-1 until then and while the slot is not in use",
-                    |r| real(r.stations.probes[$p].arrival_s)),
-            )*
-            $(
-                slot!(Section, "section", $s, "flux", "m3/s", Real, "volume flux through",
-                    "0 while the slot is not in use",
-                    |r| real(r.stations.sections[$s].flux_m3_per_s)),
-                slot!(Section, "section", $s, "volume", "m3", Real, "volume passed since the start through",
-                    "0 while the slot is not in use",
-                    |r| real(r.stations.sections[$s].volume_m3)),
-            )*
-        ]
-    };
-}
+const FLOW: &str = "0 outside the footprint and while the slot is not in use";
+
+/// The quantities of each probe slot.
+pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
+    SlotQuantity {
+        stem: "depth",
+        unit: "m",
+        kind: Kind::Real,
+        description: "depth at",
+        note: FLOW,
+        value: |p| real(p.depth_m),
+    },
+    SlotQuantity {
+        stem: "u",
+        unit: "m/s",
+        kind: Kind::Real,
+        description: "down-slope velocity at",
+        note: FLOW,
+        value: |p| real(p.u_m_per_s),
+    },
+    SlotQuantity {
+        stem: "v",
+        unit: "m/s",
+        kind: Kind::Real,
+        description: "cross-slope velocity at",
+        note: FLOW,
+        value: |p| real(p.v_m_per_s),
+    },
+    SlotQuantity {
+        stem: "speed",
+        unit: "m/s",
+        kind: Kind::Real,
+        description: "flow speed |u| at",
+        note: FLOW,
+        value: |p| real(p.speed_m_per_s),
+    },
+    SlotQuantity {
+        stem: "pressure",
+        unit: "Pa",
+        kind: Kind::Real,
+        description: "dynamic pressure rho |u|^2 at",
+        note: FLOW,
+        value: |p| real(p.pressure_pa),
+    },
+    SlotQuantity {
+        stem: "arrived",
+        unit: "",
+        kind: Kind::Boolean,
+        description: "the margin has reached",
+        note: "false while the slot is not in use",
+        value: |p| Value::Boolean(p.arrived),
+    },
+    SlotQuantity {
+        stem: "arrival_time",
+        unit: "s",
+        kind: Kind::Real,
+        description: "time the margin reached",
+        note: "-1 until then and while the slot is not in use",
+        value: |p| real(p.arrival_s),
+    },
+];
+
+/// The quantities of each section slot.
+pub const SECTION_QUANTITIES: &[SlotQuantity<SectionValues>] = &[
+    SlotQuantity {
+        stem: "flux",
+        unit: "m3/s",
+        kind: Kind::Real,
+        description: "volume flux through",
+        note: "0 while the slot is not in use",
+        value: |s| real(s.flux_m3_per_s),
+    },
+    SlotQuantity {
+        stem: "volume",
+        unit: "m3",
+        kind: Kind::Real,
+        description: "volume passed since the start through",
+        note: "0 while the slot is not in use",
+        value: |s| real(s.volume_m3),
+    },
+];
 
 fn real(v: f64) -> Value {
     Value::Real(v)
 }
 
-/// Every output: physical, dimensionless, discrete, then the probe and section slots
-/// ([`crate::field::stations`]; the slot lists below are [`crate::field::stations::PROBES`] and
-/// [`crate::field::stations::SECTIONS`] long, as a test checks).
-pub const OUTPUTS: &[Output] = table!([
+/// The outputs of the pile: physical, dimensionless, discrete.
+const PILE: &[Output] = &[
     out!("time", "s", Physical, Real, None, "time since release", |r| real(r.t * r.scales.time())),
     out!("x_c", "m", Physical, Real, None, "centre-of-mass position down-slope", |r| real(r.y[XC] * r.scales.length_x)),
     out!("u_c", "m/s", Physical, Real, None, "centre-of-mass speed down-slope", |r| real(r.y[UC] * r.vx())),
@@ -290,9 +332,134 @@ pub const OUTPUTS: &[Output] = table!([
     out!("events", "", Discrete, Integer, None, "number of events so far (starts, switches, deposits)", |r| {
         Value::Integer(r.events as i64)
     }),
-], probes [0, 1, 2, 3], sections [0, 1]);
+];
+
+/// How many outputs there are: the pile's, then each probe slot's, then each section slot's.
+pub const N_OUTPUTS: usize = PILE.len() + PROBES * PROBE_QUANTITIES.len() + SECTIONS * SECTION_QUANTITIES.len();
+
+type Name = Text<32>;
+type Description = Text<128>;
+
+/// The names and descriptions of the slot outputs, formed for every slot.
+static SLOT_WORDS: [(Name, Description); N_OUTPUTS - PILE.len()] = {
+    let mut words = [(Name::EMPTY, Description::EMPTY); N_OUTPUTS - PILE.len()];
+    let mut i = 0;
+    let mut k = 0;
+    while k < PROBES {
+        let mut q = 0;
+        while q < PROBE_QUANTITIES.len() {
+            let r = &PROBE_QUANTITIES[q];
+            words[i] = slot_words("probe", k, r.stem, r.description, r.note);
+            i += 1;
+            q += 1;
+        }
+        k += 1;
+    }
+    k = 0;
+    while k < SECTIONS {
+        let mut q = 0;
+        while q < SECTION_QUANTITIES.len() {
+            let r = &SECTION_QUANTITIES[q];
+            words[i] = slot_words("section", k, r.stem, r.description, r.note);
+            i += 1;
+            q += 1;
+        }
+        k += 1;
+    }
+    words
+};
+
+const fn slot_words(
+    prefix: &'static str,
+    k: usize,
+    stem: &'static str,
+    description: &'static str,
+    note: &'static str,
+) -> (Name, Description) {
+    use Part::{Num, Str};
+    (
+        Name::join(&[Str(prefix), Str("_"), Num(k), Str("_"), Str(stem)]),
+        Description::join(&[Str(description), Str(" "), Str(prefix), Str(" "), Num(k), Str(" ("), Str(note), Str(")")]),
+    )
+}
+
+static TABLE: [Output; N_OUTPUTS] = {
+    let blank = Output {
+        name: "",
+        unit: "",
+        description: "",
+        kind: Kind::Real,
+        group: Group::Physical,
+        dimensionless_column: None,
+        slot: None,
+        compute: Compute::Record(|_| Value::Real(0.0)),
+    };
+    let mut t = [blank; N_OUTPUTS];
+    let mut i = 0;
+    while i < PILE.len() {
+        t[i] = PILE[i];
+        i += 1;
+    }
+    let mut k = 0;
+    while k < PROBES {
+        let mut q = 0;
+        while q < PROBE_QUANTITIES.len() {
+            let r = &PROBE_QUANTITIES[q];
+            let w = &SLOT_WORDS[i - PILE.len()];
+            t[i] = Output {
+                name: w.0.as_str(),
+                unit: r.unit,
+                description: w.1.as_str(),
+                kind: r.kind,
+                group: Group::Probe,
+                dimensionless_column: None,
+                slot: Some(k),
+                compute: Compute::Probe(r.value),
+            };
+            i += 1;
+            q += 1;
+        }
+        k += 1;
+    }
+    k = 0;
+    while k < SECTIONS {
+        let mut q = 0;
+        while q < SECTION_QUANTITIES.len() {
+            let r = &SECTION_QUANTITIES[q];
+            let w = &SLOT_WORDS[i - PILE.len()];
+            t[i] = Output {
+                name: w.0.as_str(),
+                unit: r.unit,
+                description: w.1.as_str(),
+                kind: r.kind,
+                group: Group::Section,
+                dimensionless_column: None,
+                slot: Some(k),
+                compute: Compute::Section(r.value),
+            };
+            i += 1;
+            q += 1;
+        }
+        k += 1;
+    }
+    t
+};
+
+/// Every output: the pile's (physical, dimensionless, discrete), then each probe slot's
+/// [`PROBE_QUANTITIES`], then each section slot's [`SECTION_QUANTITIES`], for the
+/// [`PROBES`] and [`SECTIONS`] slots of [`crate::field::stations`].
+pub const OUTPUTS: &[Output] = &TABLE;
 
 impl Output {
+    /// The output's value in `r`.
+    pub fn value(&self, r: &Record) -> Value {
+        match self.compute {
+            Compute::Record(f) => f(r),
+            Compute::Probe(f) => f(&r.stations.probes[self.slot.unwrap_or(0)]),
+            Compute::Section(f) => f(&r.stations.sections[self.slot.unwrap_or(0)]),
+        }
+    }
+
     /// Whether the output has a value in `r`: every output but the probe and section slots not in
     /// use there.
     pub fn applies(&self, r: &Record) -> bool {
@@ -372,7 +539,7 @@ mod tests {
         let r = Record::of(&sim);
         for o in OUTPUTS {
             let ok = matches!(
-                ((o.value)(&r), o.kind),
+                (o.value(&r), o.kind),
                 (Value::Real(_), Kind::Real)
                     | (Value::Integer(_), Kind::Integer)
                     | (Value::Boolean(_), Kind::Boolean)
@@ -391,7 +558,7 @@ mod tests {
         let r = Record::of_continuous(&c);
         for s in crate::continuous::STATES {
             let o = output(s.output).unwrap_or_else(|| panic!("no output {}", s.output));
-            assert_eq!((o.value)(&r).number(), c.state()[s.index], "{}", s.output);
+            assert_eq!(o.value(&r).number(), c.state()[s.index], "{}", s.output);
         }
     }
 }

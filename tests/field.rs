@@ -106,11 +106,11 @@ fn the_velocity_at_the_front_is_the_front_speed_and_the_front_moves_with_it() {
         let snap = Snapshot::new(&y);
         let x_front = y[XC] + y[G] * (1.0 - 1e-12);
         let u = snap.at(x_front, 0.0).u * s.params.scales.velocity_x();
-        let want = (front_speed.value)(&r).number();
+        let want = front_speed.value(&r).number();
         assert!((u - want).abs() <= 1e-9 * want.abs().max(1.0), "t = {t}: u {u} vs front speed {want}");
         // The front position's rate by central differences of the dense output.
         let d = 1e-4;
-        let at = |t: f64| (front.value)(&Record { t, y: tl.state(t), ..r }).number();
+        let at = |t: f64| front.value(&Record { t, y: tl.state(t), ..r }).number();
         let rate = (at(t + d) - at(t - d)) / (2.0 * d * s.params.scales.time());
         assert!((rate - want).abs() < 1e-5 * want.abs().max(1.0), "t = {t}: d(front)/dt {rate} vs {want}");
     }

@@ -36,7 +36,7 @@ fn native(read_all: bool) -> f64 {
         if read_all {
             let r = Record::of(&sim);
             for o in OUTPUTS.iter().filter(|o| o.kind == Kind::Real && o.name != "time") {
-                black_box((o.value)(&r).number());
+                black_box(o.value(&r).number());
             }
         }
     }

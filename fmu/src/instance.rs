@@ -521,7 +521,7 @@ impl Instance {
             }
             let Some(v) = view else { continue };
             let value = match var.role {
-                Role::Output { output, .. } => (output.value)(record.get_or_insert_with(|| v.record())).number(),
+                Role::Output { output, .. } => output.value(record.get_or_insert_with(|| v.record())).number(),
                 Role::Derivative(s) => {
                     let d = rates.get_or_insert_with(|| v.derivatives());
                     d[STATES[s].index] / self.time_scale()

@@ -123,13 +123,13 @@ fn probe_record() -> (Record, Stations) {
 fn output_dependencies(v: &Variable) -> Vec<usize> {
     let Role::Output { output, state: None } = v.role else { return Vec::new() };
     let (r, stations) = probe_record();
-    let base = (output.value)(&r).number();
+    let base = output.value(&r).number();
     (0..STATES.len())
         .filter(|&k| {
             let mut q = r;
             let i = STATES[k].index;
             q.y[i] += 0.37 * (1.0 + q.y[i].abs());
-            (output.value)(&q.with_stations(&stations)).number() != base
+            output.value(&q.with_stations(&stations)).number() != base
         })
         .collect()
 }

@@ -279,7 +279,7 @@ fn probes_and_sections_are_the_cores_stations_and_survive_an_fmu_state() {
         let target = ((t + h) / ts).max(sim.t());
         st.advance(&mut sim, target, &mut |_| {}, &budget).unwrap();
         let r = Record::of(&sim).with_stations(&st);
-        let core: Vec<f64> = outputs.iter().map(|o| (o.value)(&r).number()).collect();
+        let core: Vec<f64> = outputs.iter().map(|o| o.value(&r).number()).collect();
         let got = fmu_values(&fmu, &outputs);
         for ((o, a), b) in outputs.iter().zip(&got).zip(&core) {
             assert_eq!(a.to_bits(), b.to_bits(), "{} at {} s: FMU {a}, core {b}", o.name, t + h);

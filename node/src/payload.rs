@@ -69,7 +69,7 @@ enum Value {
 }
 
 fn value(o: &Output, r: &Record) -> Value {
-    match (o.value)(r) {
+    match o.value(r) {
         outputs::Value::Real(v) => Value::Real(v),
         outputs::Value::Integer(v) => Value::Integer(v),
         outputs::Value::Boolean(v) => Value::Boolean(v),
@@ -493,7 +493,7 @@ mod tests {
         assert_eq!(v["scenario"], "s1");
         assert_eq!(v["seq"], 7);
         for o in applies() {
-            let x = (o.value)(&r).number();
+            let x = o.value(&r).number();
             match o.kind {
                 Kind::Real => assert_eq!(v[o.name].as_f64().unwrap(), x, "{}", o.name),
                 Kind::Integer => assert_eq!(v[o.name].as_i64().unwrap(), x as i64),

@@ -161,7 +161,7 @@ fn member(
     sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
     let record = Record::of(&sim);
     for ((header, o), slot) in outputs.iter().zip(row.iter_mut()) {
-        let v = (o.value)(&record);
+        let v = o.value(&record);
         if !v.is_finite() {
             return Err(format!("`{header}` is not finite at the end time ({v:?})"));
         }

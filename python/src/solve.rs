@@ -122,7 +122,7 @@ impl PyRun {
                 .ok_or_else(|| crate::value_error(format!("column {j} does not exist: there are {}", columns.len())))?;
             let mut values = Vec::with_capacity(self.records.len());
             for r in &self.records {
-                let v = (o.value)(r);
+                let v = o.value(r);
                 if !v.is_finite() {
                     return Err(crate::SimulationError::new_err(format!(
                         "{}: `{header}` is not finite at t = {} ({v:?})",

@@ -15,6 +15,7 @@ use super::{FieldError, Snapshot, Units};
 use crate::continuous::IndicatorSpec;
 use crate::model::{Scales, State};
 use crate::simulation::{Budget, Event, SimError, Simulation};
+use crate::text::{Part, Text};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 
@@ -25,24 +26,37 @@ pub const PROBES: usize = 4;
 /// Section slots.
 pub const SECTIONS: usize = 2;
 
-/// The arrival indicator of probe slot `$k`.
-macro_rules! arrival {
-    ($k:literal) => {
-        IndicatorSpec {
-            name: concat!("indicator_arrival_", $k),
-            description: concat!(
-                "arrival at probe ",
-                $k,
-                ": the coverage 1 - nu^2 - mu^2 there, rising through 0 when the margin reaches it; \
-                 1 once it has, and for a slot not in use"
-            ),
-        }
-    };
-}
+/// The names and descriptions of the arrival indicators, formed for every probe slot.
+static ARRIVAL_WORDS: [(Text<32>, Text<192>); PROBES] = {
+    use Part::{Num, Str};
+    let mut w = [(Text::EMPTY, Text::EMPTY); PROBES];
+    let mut k = 0;
+    while k < PROBES {
+        w[k] = (
+            Text::join(&[Str("indicator_arrival_"), Num(k)]),
+            Text::join(&[
+                Str("arrival at probe "),
+                Num(k),
+                Str(": the coverage 1 - nu^2 - mu^2 there, rising through 0 when the margin reaches it; \
+                     1 once it has, and for a slot not in use"),
+            ]),
+        );
+        k += 1;
+    }
+    w
+};
 
 /// The event indicators of the arrivals, one per probe slot, in the order of
 /// [`Stations::indicators`].
-pub const ARRIVAL_INDICATORS: [IndicatorSpec; PROBES] = [arrival!(0), arrival!(1), arrival!(2), arrival!(3)];
+pub static ARRIVAL_INDICATORS: [IndicatorSpec; PROBES] = {
+    let mut v = [IndicatorSpec { name: "", description: "" }; PROBES];
+    let mut k = 0;
+    while k < PROBES {
+        v[k] = IndicatorSpec { name: ARRIVAL_WORDS[k].0.as_str(), description: ARRIVAL_WORDS[k].1.as_str() };
+        k += 1;
+    }
+    v
+};
 
 /// One probe's values at one time, in SI.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -300,7 +300,7 @@ pub fn assert_state(msg: &Value, id: &str, seq: u64, r: &Record) {
     assert_eq!(m["scenario"], id);
     assert_eq!(m["seq"].as_u64(), Some(seq), "sequence number");
     for o in outputs() {
-        let want = (o.value)(r).number();
+        let want = o.value(r).number();
         let got = &m[o.name];
         match o.kind {
             Kind::Real => assert_eq!(got.as_f64(), Some(want), "seq {seq}: {}", o.name),

@@ -249,7 +249,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let sink = |r: &Record| -> Result<(), String> {
         line.clear();
         for (i, (_, o)) in columns.iter().enumerate() {
-            let v = (o.value)(r);
+            let v = o.value(r);
             if !v.is_finite() {
                 return Err(format!(
                     "`{}` is not finite at t = {} ({v:?}): nothing after it is written",
