@@ -2,6 +2,9 @@
 //! Zenoh payload are all built from [`OUTPUTS`]: adding an output is one line here.
 
 use crate::continuous::Continuous;
+use crate::field::Units;
+use crate::field::history::PointHistory;
+use crate::field::section::SectionHistory;
 use crate::field::stations::{PROBES, ProbeValues, SECTIONS, SectionValues, StationValues, Stations};
 use crate::model::{F, FD, G, GD, Scales, State, UC, XC};
 use crate::simulation::{Mode, Simulation};
@@ -194,6 +197,9 @@ pub struct SlotQuantity<V: 'static> {
     pub kind: Kind,
     pub description: &'static str,
     pub note: &'static str,
+    /// A value of the flow at the probe's point (not of its located arrival): a column of the
+    /// CLI's `probe` CSV.
+    pub flow: bool,
     pub value: fn(&V) -> Value,
 }
 
@@ -207,6 +213,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "depth at",
         note: FLOW,
+        flow: true,
         value: |p| real(p.depth_m),
     },
     SlotQuantity {
@@ -215,6 +222,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "down-slope velocity at",
         note: FLOW,
+        flow: true,
         value: |p| real(p.u_m_per_s),
     },
     SlotQuantity {
@@ -223,6 +231,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "cross-slope velocity at",
         note: FLOW,
+        flow: true,
         value: |p| real(p.v_m_per_s),
     },
     SlotQuantity {
@@ -231,6 +240,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "flow speed |u| at",
         note: FLOW,
+        flow: true,
         value: |p| real(p.speed_m_per_s),
     },
     SlotQuantity {
@@ -239,6 +249,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "dynamic pressure rho |u|^2 at",
         note: FLOW,
+        flow: true,
         value: |p| real(p.pressure_pa),
     },
     SlotQuantity {
@@ -247,6 +258,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Boolean,
         description: "the margin has reached",
         note: "false while the slot is not in use",
+        flow: false,
         value: |p| Value::Boolean(p.arrived),
     },
     SlotQuantity {
@@ -255,6 +267,7 @@ pub const PROBE_QUANTITIES: &[SlotQuantity<ProbeValues>] = &[
         kind: Kind::Real,
         description: "time the margin reached",
         note: "-1 until then and while the slot is not in use",
+        flow: false,
         value: |p| real(p.arrival_s),
     },
 ];
@@ -267,6 +280,7 @@ pub const SECTION_QUANTITIES: &[SlotQuantity<SectionValues>] = &[
         kind: Kind::Real,
         description: "volume flux through",
         note: "0 while the slot is not in use",
+        flow: true,
         value: |s| real(s.flux_m3_per_s),
     },
     SlotQuantity {
@@ -275,6 +289,7 @@ pub const SECTION_QUANTITIES: &[SlotQuantity<SectionValues>] = &[
         kind: Kind::Real,
         description: "volume passed since the start through",
         note: "0 while the slot is not in use",
+        flow: true,
         value: |s| real(s.volume_m3),
     },
 ];
@@ -477,6 +492,162 @@ impl Output {
     }
 }
 
+/// What a located value measures, and so how it is shown: in SI for a physical scenario, in the
+/// field's units for a dimensionless one (time `sqrt(L_x/g)`, depth `H`, speed `sqrt(g L_x)`,
+/// pressure `rho g L_x`, volume `H L_x L_y`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Measure {
+    Time,
+    Depth,
+    /// From a squared speed `u² + (ε_xy v)²`.
+    Speed,
+    /// From a squared speed: `ρ |u|²`.
+    Pressure,
+    Volume,
+}
+
+impl Measure {
+    /// The SI unit.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Measure::Time => "s",
+            Measure::Depth => "m",
+            Measure::Speed => "m/s",
+            Measure::Pressure => "Pa",
+            Measure::Volume => "m3",
+        }
+    }
+
+    /// The dimensionless value `v` as shown: in SI (`physical`) or in the field's units.
+    pub fn show(self, v: f64, units: &Units, physical: bool) -> f64 {
+        match (self, physical) {
+            (Measure::Time, true) => units.time_s(v),
+            (Measure::Depth, true) => units.depth_m(v),
+            (Measure::Speed, true) => units.speed_m_per_s(v),
+            (Measure::Pressure, true) => units.pressure_pa(v),
+            (Measure::Volume, true) => units.volume_m3(v),
+            (Measure::Speed, false) => v.sqrt(),
+            (_, false) => v,
+        }
+    }
+}
+
+/// A value located over a whole run at one probe ([`PointHistory`]) or section
+/// ([`SectionHistory`]): the hazard question's numbers, named `<station>.<stem>` plus the unit
+/// suffix of a physical scenario ([`located_name`]) in every face that reports them (Python's
+/// `simulate_many` outputs, `sol.probes()` / `sol.sections()`).
+#[derive(Debug, Clone, Copy)]
+pub struct Located {
+    pub stem: &'static str,
+    pub measure: Measure,
+    pub description: &'static str,
+    pub value: LocatedValue,
+}
+
+/// How a located value is read off a probe's or a section's history (dimensionless); `None`
+/// when it does not occur in the run (a probe never reached, a section nothing crosses).
+#[derive(Debug, Clone, Copy)]
+pub enum LocatedValue {
+    Probe(fn(&PointHistory) -> Option<f64>),
+    Section(fn(&SectionHistory) -> Option<f64>),
+}
+
+impl Located {
+    /// Whether it is a probe's value (else a section's).
+    pub fn of_probe(&self) -> bool {
+        matches!(self.value, LocatedValue::Probe(_))
+    }
+}
+
+/// Every located value: a probe's, then a section's.
+pub const LOCATED: &[Located] = &[
+    Located {
+        stem: "arrival_time",
+        measure: Measure::Time,
+        description: "first time the margin reaches the probe",
+        value: LocatedValue::Probe(|h| h.arrival),
+    },
+    Located {
+        stem: "passage_end",
+        measure: Measure::Time,
+        description: "time the last material leaves the probe (none while still covered at the end)",
+        value: LocatedValue::Probe(|h| h.passage_end),
+    },
+    Located {
+        stem: "peak_depth",
+        measure: Measure::Depth,
+        description: "largest depth at the probe",
+        value: LocatedValue::Probe(|h| h.depth.map(|p| p.value)),
+    },
+    Located {
+        stem: "peak_depth_time",
+        measure: Measure::Time,
+        description: "time of the largest depth at the probe",
+        value: LocatedValue::Probe(|h| h.depth.map(|p| p.t)),
+    },
+    Located {
+        stem: "peak_speed",
+        measure: Measure::Speed,
+        description: "largest flow speed |u| at the probe",
+        value: LocatedValue::Probe(|h| h.speed_sq.map(|p| p.value)),
+    },
+    Located {
+        stem: "peak_speed_time",
+        measure: Measure::Time,
+        description: "time of the largest flow speed at the probe",
+        value: LocatedValue::Probe(|h| h.speed_sq.map(|p| p.t)),
+    },
+    Located {
+        stem: "peak_pressure",
+        measure: Measure::Pressure,
+        description: "largest dynamic pressure rho |u|^2 at the probe",
+        value: LocatedValue::Probe(|h| h.speed_sq.map(|p| p.value)),
+    },
+    Located {
+        stem: "peak_pressure_time",
+        measure: Measure::Time,
+        description: "time of the largest dynamic pressure at the probe",
+        value: LocatedValue::Probe(|h| h.speed_sq.map(|p| p.t)),
+    },
+    Located {
+        stem: "first",
+        measure: Measure::Time,
+        description: "time the first material crosses the section",
+        value: LocatedValue::Section(|h| h.first),
+    },
+    Located {
+        stem: "last",
+        measure: Measure::Time,
+        description: "time the last material has crossed the section (none while material is on it at the end)",
+        value: LocatedValue::Section(|h| h.last),
+    },
+    Located {
+        stem: "volume_passed",
+        measure: Measure::Volume,
+        description: "volume that has crossed the section by the end of the run",
+        value: LocatedValue::Section(|h| Some(h.total)),
+    },
+];
+
+/// The name of the located value `q` of the station `station`: `dam.arrival_time_s` for a
+/// physical scenario, `dam.arrival_time` for a dimensionless one.
+pub fn located_name(station: &str, q: &Located, physical: bool) -> String {
+    if physical {
+        format!("{station}.{}{}", q.stem, unit_suffix(q.measure.unit()))
+    } else {
+        format!("{station}.{}", q.stem)
+    }
+}
+
+/// The suffix a unit adds to a name in a file or a column: `_m`, `_m_per_s`, `_pa`, `_m3`
+/// (none for a dimensionless or discrete value).
+pub fn unit_suffix(unit: &str) -> String {
+    match unit {
+        "" | "1" => String::new(),
+        u => format!("_{}", u.to_ascii_lowercase().replace('/', "_per_")),
+    }
+}
+
 /// The output named `name`.
 pub fn output(name: &str) -> Option<&'static Output> {
     OUTPUTS.iter().find(|o| o.name == name)
@@ -484,10 +655,7 @@ pub fn output(name: &str) -> Option<&'static Output> {
 
 /// A CSV column header with its unit: `x_c_m`, `u_c_m_per_s`, `footprint_area_m2`.
 pub fn csv_header(o: &Output) -> String {
-    match o.unit {
-        "" | "1" => o.name.to_string(),
-        u => format!("{}_{}", o.name, u.replace('/', "_per_")),
-    }
+    format!("{}{}", o.name, unit_suffix(o.unit))
 }
 
 /// Formats a value for CSV (a mode by its name).

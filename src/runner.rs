@@ -4,9 +4,12 @@
 //! output loop: a run from start to end, handing one output record per output time to a sink
 //! (the CLI, the node, Python's `simulate` and the tests share it).
 
+use crate::field::history::{PointHistory, Scan, Timeline, Work};
+use crate::field::section::SectionHistory;
 use crate::field::stations::{Stations, StepError};
 use crate::field::{FieldError, Units};
-use crate::outputs::Record;
+use crate::model::{G, XC};
+use crate::outputs::{LOCATED, Located, LocatedValue, Record};
 use crate::scenario::{FieldSetup, Plan, Scenario};
 use crate::simulation::{Budget, Event, SimError, Simulation};
 
@@ -124,6 +127,104 @@ pub fn run_within<E>(
 ) -> Result<Summary, RunError<E>> {
     let times = output_times(scenario.t_end, scenario.output_dt);
     run_over(scenario, times, scenario.t_end, follow, budget, sink, on_event)
+}
+
+/// A whole run of a plan, recorded, with what it located at each probe and section of its field
+/// (arrival, passage, peaks; first and last material, volume passed): the values of
+/// [`LOCATED`], the same the CLI's `probe` reports.
+#[derive(Debug, Clone)]
+pub struct Findings {
+    /// The simulation at the end of the run.
+    pub sim: Simulation,
+    pub timeline: Timeline,
+    pub units: Units,
+    /// In the order of the field's probes and sections.
+    pub probes: Vec<PointHistory>,
+    pub sections: Vec<SectionHistory>,
+}
+
+impl Findings {
+    /// The located value `q` of the `k`-th probe (or section, by `q`'s kind), shown in SI
+    /// (`physical`) or in the field's units; `None` when it does not occur in the run.
+    pub fn value(&self, q: &Located, k: usize, physical: bool) -> Option<f64> {
+        let v = match q.value {
+            LocatedValue::Probe(f) => f(self.probes.get(k)?),
+            LocatedValue::Section(f) => f(self.sections.get(k)?),
+        };
+        v.map(|v| q.measure.show(v, &self.units, physical))
+    }
+
+    /// The run-out: the front of the deposit, `(x_c + g) L_x` [m] (`physical`) or in `L_x`,
+    /// when the pile has stopped by the end of the run.
+    pub fn runout(&self, physical: bool) -> Option<f64> {
+        let y = self.sim.state();
+        let front = y[XC] + y[G];
+        (self.sim.mode() == crate::simulation::Mode::Deposited)
+            .then(|| if physical { self.units.x_m(front) } else { front })
+    }
+}
+
+/// A located value of one station of a field setup, by the name it has in every face.
+#[derive(Debug, Clone, Copy)]
+pub struct LocatedColumn {
+    pub quantity: &'static Located,
+    /// The station's position among the field's probes (or sections, by the quantity's kind).
+    pub station: usize,
+}
+
+/// Every located value of the stations of `field`, with its name (`dam.arrival_time_s`, or
+/// `dam.arrival_time` for a dimensionless scenario): each probe's, then each section's, in
+/// the order of [`LOCATED`].
+pub fn located_columns(field: &FieldSetup, physical: bool) -> Vec<(String, LocatedColumn)> {
+    let mut out = Vec::new();
+    for (k, p) in field.probes.iter().enumerate() {
+        for q in LOCATED.iter().filter(|q| q.of_probe()) {
+            out.push((crate::outputs::located_name(&p.name, q, physical), LocatedColumn { quantity: q, station: k }));
+        }
+    }
+    for (k, c) in field.sections.iter().enumerate() {
+        for q in LOCATED.iter().filter(|q| !q.of_probe()) {
+            out.push((crate::outputs::located_name(&c.name, q, physical), LocatedColumn { quantity: q, station: k }));
+        }
+    }
+    out
+}
+
+/// Why a run could not be located: the run failed, or it travels too far to scan.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LocateError {
+    Sim(SimError),
+    Field(FieldError),
+}
+
+impl std::fmt::Display for LocateError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            LocateError::Sim(e) => e.fmt(f),
+            LocateError::Field(e) => write!(f, "locating the probes and sections: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for LocateError {}
+
+/// Runs `plan` to its end time within `budget`, recording the whole run, and locates on it the
+/// values of every probe and section of `field` ([`Findings`]).
+pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findings, LocateError> {
+    let Start { mut sim, .. } = start(plan, field, Follow::Pile, plan.t_end, &mut |_| {}).map_err(|e| match e {
+        StartError::Sim(e) => LocateError::Sim(e),
+        StartError::Field(e) => LocateError::Field(e),
+    })?;
+    let timeline = Timeline::record(&mut sim, plan.t_end, budget).map_err(LocateError::Sim)?;
+    let units = Units::new(plan.params.scales, plan.density);
+    let (probes, sections) = {
+        let scan = Scan::new(&timeline, units.eps_xy()).map_err(LocateError::Field)?;
+        let mut work = Work::default();
+        let probes = field.probes.iter().map(|p| scan.analyse(p.x.x(&units), p.y.y(&units), &mut work)).collect();
+        let sections = field.sections.iter().map(|c| SectionHistory::new(&scan, c.x.x(&units), &mut work)).collect();
+        (probes, sections)
+    };
+    Ok(Findings { sim, timeline, units, probes, sections })
 }
 
 /// The probes and sections of `field` followed from the state of `sim`, a run of `plan`.
@@ -300,5 +401,138 @@ mod tests {
         assert_eq!(*t.last().unwrap(), 1.05);
         let t: Vec<f64> = output_times(0.0, 0.1).collect();
         assert_eq!(t, vec![0.0]);
+    }
+
+    /// The faces' code outside their tests, each file up to its test module.
+    fn face_sources() -> Vec<(String, String)> {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut out = Vec::new();
+        for dir in ["src/bin/avalanche-simsol", "fmu/src", "node/src", "python/src"] {
+            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+                let path = entry.unwrap().path();
+                if path.extension().is_some_and(|e| e == "rs") {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    let code = text.split("#[cfg(test)]\nmod tests").next().unwrap_or_default().to_string();
+                    out.push((path.strip_prefix(root).unwrap().display().to_string(), code));
+                }
+            }
+        }
+        out
+    }
+
+    /// No face assembles a run itself: parameters, options and the simulation come from the one
+    /// builder (Inputs::plan, runner::start); the FMU's Model Exchange view is made from the
+    /// builder's plan.
+    #[test]
+    fn every_face_starts_its_runs_with_the_one_builder() {
+        let assembly = [
+            "Simulation::new(",
+            "Simulation::new_with(",
+            "Parameters::from_physical(",
+            "Parameters::from_dimensionless(",
+            "Options {",
+            "Method::ALL[",
+            "Method::ALL.get(",
+            "Tolerances {",
+        ];
+        let sources = face_sources();
+        assert!(sources.len() > 20, "the faces' sources are found");
+        for (file, code) in sources {
+            for a in assembly {
+                // A pattern (`let Options { method, .. } = …`) reads one; it does not make one.
+                let word = |i: usize| !code[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_');
+                let made = code.match_indices(a).any(|(i, _)| word(i) && !code[..i].ends_with("let "));
+                assert!(!made, "{file} assembles a run itself (`{a}`): build it with runner::start");
+            }
+        }
+    }
+
+    #[test]
+    fn located_values_are_named_by_station_and_stem_with_the_forms_unit_suffix() {
+        let s =
+            Scenario::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/physical_dam.toml"))
+                .unwrap();
+        let names: Vec<String> = located_columns(&s.field, true).into_iter().map(|(n, _)| n).collect();
+        let want: Vec<String> = ["dam", "dam_east_60m"]
+            .iter()
+            .flat_map(|p| {
+                [
+                    "arrival_time_s",
+                    "passage_end_s",
+                    "peak_depth_m",
+                    "peak_depth_time_s",
+                    "peak_speed_m_per_s",
+                    "peak_speed_time_s",
+                    "peak_pressure_pa",
+                    "peak_pressure_time_s",
+                ]
+                .map(|q| format!("{p}.{q}"))
+            })
+            .chain(["first_s", "last_s", "volume_passed_m3"].map(|q| format!("dam_line.{q}")))
+            .collect();
+        assert_eq!(names, want);
+        let dimless: Vec<String> = located_columns(&s.field, false).into_iter().map(|(n, _)| n).collect();
+        assert_eq!(dimless[0], "dam.arrival_time");
+        assert_eq!(dimless.last().unwrap(), "dam_line.volume_passed");
+    }
+
+    /// The located values are the probe histories' and the stations' (an independent path:
+    /// located step by step on the dense output): arrivals agree, peaks are the largest values
+    /// sampled densely, and a probe never reached has none.
+    #[test]
+    fn located_values_agree_with_the_stations_and_dense_sampling() {
+        let mut s =
+            Scenario::from_file(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/physical_dam.toml"))
+                .unwrap();
+        s.field.probes.push(crate::scenario::ProbeSpec {
+            name: "far".into(),
+            x: crate::scenario::Length::Metres(1e6),
+            y: crate::scenario::Length::Metres(0.0),
+        });
+        let found = locate(&s.plan(), &s.field, &Budget::default()).unwrap();
+        let arrival = LOCATED.iter().find(|q| q.stem == "arrival_time").unwrap();
+        let peak = LOCATED.iter().find(|q| q.stem == "peak_pressure").unwrap();
+        assert_eq!(found.value(arrival, 2, true), None, "never reached");
+        assert_eq!(found.value(peak, 2, true), None);
+        // The stations of the first two probes, followed to the end step by step.
+        let probes = crate::scenario::FieldSetup { probes: s.field.probes[..2].to_vec(), ..s.field.clone() };
+        let mut last = None;
+        run_within(
+            &Scenario { field: probes, ..s.clone() },
+            Follow::Stations,
+            &Budget::default(),
+            |r| {
+                last = Some(*r);
+                Ok::<(), std::convert::Infallible>(())
+            },
+            |_| {},
+        )
+        .unwrap();
+        let last = last.unwrap();
+        let mut densest = [0.0f64; 2];
+        for k in 0..=20_000 {
+            let t = s.t_end * k as f64 / 20_000.0;
+            let snap = found.timeline.snapshot(t);
+            for (j, p) in s.field.probes[..2].iter().enumerate() {
+                let v = crate::field::stations::ProbeValues::at(
+                    &snap,
+                    p.x.x(&found.units),
+                    p.y.y(&found.units),
+                    &found.units,
+                );
+                densest[j] = densest[j].max(v.pressure_pa);
+            }
+        }
+        for (k, &sampled) in densest.iter().enumerate() {
+            let a = found.value(arrival, k, true).unwrap();
+            assert!((a - last.stations.probes[k].arrival_s).abs() <= 1e-9 * a, "probe {k}: {a} vs the stations'");
+            let p = found.value(peak, k, true).unwrap();
+            // The peak is at the arrival, between two samples 4 ms apart.
+            assert!(p >= sampled && p <= sampled * (1.0 + 1e-4), "probe {k}: peak {p} vs sampled {sampled}");
+        }
+        let passed = LOCATED.iter().find(|q| q.stem == "volume_passed").unwrap();
+        let v = found.value(passed, 0, true).unwrap();
+        assert!((v - last.stations.sections[0].volume_m3).abs() <= 1e-9 * v, "{v} vs the station's");
+        assert_eq!(found.runout(true), None, "the dam scenario is still moving at its end");
     }
 }

@@ -97,6 +97,35 @@ fn the_physical_probe_csv_sections_and_summary_carry_units_and_located_times() {
     assert!((pp - 300.0 * sp * sp).abs() < 1e-9 * pp);
     assert_eq!(j["sections"][0]["first"], dam["arrival"], "the front reaches the section's axis point first");
     assert_eq!(j["units"]["pressure"], "Pa");
+    // The summary's numbers are the core's located values (what Python's station outputs read).
+    use avalanche_simsol::runner::{locate, located_columns};
+    let s = avalanche_simsol::scenario::Scenario::from_file(&example("physical_dam.toml")).unwrap();
+    let found = locate(&s.plan(), &s.field, &avalanche_simsol::simulation::Budget::default()).unwrap();
+    let columns = located_columns(&s.field, true);
+    let value = |name: &str| {
+        let (_, c) = columns.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no {name}"));
+        found.value(c.quantity, c.station, true)
+    };
+    for (k, p) in ["dam", "dam_east_60m"].iter().enumerate() {
+        let json = &j["probes"][k];
+        for (name, key) in [
+            ("arrival_time_s", &json["arrival"]),
+            ("passage_end_s", &json["passage_end"]),
+            ("peak_depth_m", &json["peak_depth"]["value"]),
+            ("peak_depth_time_s", &json["peak_depth"]["time"]),
+            ("peak_speed_m_per_s", &json["peak_speed"]["value"]),
+            ("peak_pressure_pa", &json["peak_pressure"]["value"]),
+            ("peak_pressure_time_s", &json["peak_pressure"]["time"]),
+        ] {
+            assert_eq!(value(&format!("{p}.{name}")), key.as_f64(), "{p}.{name}");
+        }
+    }
+    let line = &j["sections"][0];
+    for (name, key) in
+        [("first_s", &line["first"]), ("last_s", &line["last"]), ("volume_passed_m3", &line["volume_passed"])]
+    {
+        assert_eq!(value(&format!("dam_line.{name}")), key.as_f64(), "dam_line.{name}");
+    }
 }
 
 #[test]

@@ -16,6 +16,7 @@ use avalanche_simsol::field::stations::{Stations, StepError};
 use avalanche_simsol::model::table::ParamSpec;
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, Follow, Start, StartError};
+use avalanche_simsol::scenario::Plan;
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use serde::{Deserialize, Serialize};
 
@@ -127,8 +128,15 @@ impl Snapshot {
         if (avalanche_simsol::Parameters { tunables, ..plan.params }) != params || plan.options != opts {
             return Err("the run's parameters or options are not those of its settings".into());
         }
-        let release = Simulation::new(params, opts).map_err(|e| sim_error(&e))?;
-        stations.check(&runner::stations(&plan, &self.settings.field()?, &release).map_err(stations_field_error)?)
+        let release = runner::start(
+            &Plan { params, ..plan },
+            &self.settings.field()?,
+            Follow::Stations,
+            f64::INFINITY,
+            &mut |_| {},
+        )
+        .map_err(start_error)?;
+        stations.check(&release.stations.expect("the stations are followed"))
     }
 }
 

@@ -11,7 +11,6 @@ use crate::log::Category;
 use crate::state_machine::Version;
 use crate::units;
 use crate::variables::{Causality, EnumType, Initial, Role, Settings, VarType, Variable, state_variables, variables};
-use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::STATES;
 use avalanche_simsol::field::stations::{PROBES, SECTIONS, Stations};
 use avalanche_simsol::model::table::Kind as ParamKind;
@@ -98,7 +97,15 @@ fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
 fn probe_record() -> (Record, Stations) {
     let plan = Settings::default().plan(None).unwrap_or_else(|e| panic!("default settings: {e}"));
     let params = plan.params;
-    let release = Simulation::new(params, plan.options).unwrap_or_else(|e| panic!("default settings: {e}"));
+    let release = avalanche_simsol::runner::start(
+        &plan,
+        &Default::default(),
+        avalanche_simsol::runner::Follow::Pile,
+        f64::INFINITY,
+        &mut |_| {},
+    )
+    .unwrap_or_else(|e| panic!("default settings: {e}"))
+    .sim;
     let probes: [(f64, f64); PROBES] = std::array::from_fn(|k| {
         let k = k as f64;
         (0.2 + 0.35 * k, (0.2 + 0.1 * k) * if k % 2.0 == 0.0 { 1.0 } else { -1.0 })

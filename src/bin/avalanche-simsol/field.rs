@@ -8,13 +8,14 @@ use avalanche_simsol::field::compare::{self, CompareError};
 use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
+use avalanche_simsol::field::stations::ProbeValues;
 use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
-use avalanche_simsol::outputs::{Value, csv_value};
+use avalanche_simsol::outputs::{PROBE_QUANTITIES, Value, csv_value, unit_suffix};
 use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
 use avalanche_simsol::raster::Raster;
-use avalanche_simsol::runner::output_times;
+use avalanche_simsol::runner::{Follow, output_times};
 use avalanche_simsol::scenario::{FieldKey, Form, Length, Scenario};
 use avalanche_simsol::simulation::{Budget, Limit, SimError, Simulation};
 use serde_json::json;
@@ -131,8 +132,7 @@ impl Solved {
     }
 
     fn solve(s: Scenario, args: &SolveArgs) -> Result<Solved, String> {
-        let mut sim = Simulation::new(s.params, s.options).map_err(|e| format!("{}: {e}", s.name))?;
-        sim.set_horizon(s.t_end);
+        let mut sim = s.start(Follow::Pile, s.t_end, &mut |_| {}).map_err(|e| format!("{}: {e}", s.name))?.sim;
         let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
         let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
         let tl = Timeline::record(&mut sim, s.t_end, &budget).map_err(|e| match e {
@@ -275,30 +275,24 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     };
     let mut w = BufWriter::new(out);
     let io = |e: std::io::Error| format!("writing the probes' CSV: {e}");
+    // The physical columns are the flow rows of the output table's probe quantities.
+    let flow: Vec<_> = PROBE_QUANTITIES.iter().filter(|q| q.flow).collect();
     if dimless {
         writeln!(w, "t,probe,x,y,h,u,v").map_err(io)?;
     } else {
-        writeln!(w, "time_s,probe,name,x_m,y_m,depth_m,u_m_per_s,v_m_per_s,speed_m_per_s,pressure_pa").map_err(io)?;
+        let columns: Vec<String> = flow.iter().map(|q| format!("{}{}", q.stem, unit_suffix(q.unit))).collect();
+        writeln!(w, "time_s,probe,name,x_m,y_m,{}", columns.join(",")).map_err(io)?;
     }
     for &t in &times {
         let snap = run.tl.snapshot(t);
         for (k, (name, x, y)) in probes.iter().enumerate() {
-            let f = snap.at(*x, *y);
             let line = if dimless {
+                let f = snap.at(*x, *y);
                 format!("{},{k},{},{},{},{},{}", real(t), real(*x), real(*y), real(f.h), real(f.u), real(f.v))
             } else {
-                let sq = f.u * f.u + (u.eps_xy() * f.v).powi(2);
-                format!(
-                    "{},{k},{name},{},{},{},{},{},{},{}",
-                    real(u.time_s(t)),
-                    real(u.x_m(*x)),
-                    real(u.y_m(*y)),
-                    real(u.depth_m(f.h)),
-                    real(u.u_m_per_s(f.u)),
-                    real(u.v_m_per_s(f.v)),
-                    real(u.speed_m_per_s(sq)),
-                    real(u.pressure_pa(sq))
-                )
+                let at = ProbeValues::at(&snap, *x, *y, u);
+                let values: Vec<String> = flow.iter().map(|q| csv_value((q.value)(&at))).collect();
+                format!("{},{k},{name},{},{},{}", real(u.time_s(t)), real(u.x_m(*x)), real(u.y_m(*y)), values.join(","))
             };
             writeln!(w, "{line}").map_err(io)?;
         }
