@@ -108,13 +108,18 @@ impl Outputs {
     /// The temporary path to write the output `path` into: `.NAME.partial-PID.EXT` in the same
     /// directory, hidden, with the extension kept (the picture encoders choose the format by it).
     /// Any file already there is removed; a directory at `path`, or the same `path` asked for
-    /// twice, is an error.
+    /// twice, is an error. An existing `path` that is not a regular file (`/dev/null`, a pipe) is
+    /// written directly: renaming onto it would replace the device or pipe with a file.
     pub fn file(&mut self, path: &Path) -> Result<PathBuf, String> {
         if self.files.iter().any(|(p, _)| p == path) {
             return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
         }
         if path.is_dir() {
             return Err(format!("{} is a directory: give the name of the file to write", path.display()));
+        }
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            self.files.push((path.to_path_buf(), path.to_path_buf()));
+            return Ok(path.to_path_buf());
         }
         let name = path.file_name().ok_or_else(|| format!("{}: give a file name to write", path.display()))?;
         let name = Path::new(name);
@@ -135,10 +140,16 @@ impl Outputs {
         let mut done = Vec::with_capacity(files.len());
         let mut rest = files.into_iter();
         while let Some((path, temp)) = rest.next() {
+            if temp == path {
+                done.push(path);
+                continue;
+            }
             if let Err(e) = std::fs::rename(&temp, &path) {
                 let _ = std::fs::remove_file(&temp);
-                for (_, t) in rest {
-                    let _ = std::fs::remove_file(t);
+                for (p, t) in rest {
+                    if t != p {
+                        let _ = std::fs::remove_file(t);
+                    }
                 }
                 return Err(format!("cannot write {}: {e}", path.display()));
             }
@@ -150,8 +161,10 @@ impl Outputs {
 
 impl Drop for Outputs {
     fn drop(&mut self) {
-        for (_, temp) in &self.files {
-            let _ = std::fs::remove_file(temp);
+        for (path, temp) in &self.files {
+            if temp != path {
+                let _ = std::fs::remove_file(temp);
+            }
         }
     }
 }
@@ -229,5 +242,27 @@ mod tests {
         assert_eq!(e.kind, ErrorKind::InvalidData);
         assert!(e.message.contains("byte 1"), "{e}");
         std::fs::remove_file(p).ok();
+    }
+
+    /// Renaming onto `/dev/null` would replace the device for every process of the machine: an
+    /// output that exists and is not a regular file (here a socket) is written in place, and
+    /// neither a commit nor a failure moves or removes it.
+    #[test]
+    fn an_output_that_is_not_a_regular_file_is_written_in_place_and_never_replaced() {
+        let dir = std::env::temp_dir().join(format!("avalanche-outputs-special-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let sock = dir.join("out.sock");
+        let _ = std::fs::remove_file(&sock);
+        let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
+        let special = || std::fs::symlink_metadata(&sock).is_ok_and(|m| !m.is_file() && !m.is_dir());
+        let mut files = Outputs::new();
+        assert_eq!(files.file(&sock).unwrap(), sock, "written in place");
+        files.commit().unwrap();
+        assert!(special(), "a commit leaves it as it was");
+        let mut files = Outputs::new();
+        files.file(&sock).unwrap();
+        drop(files);
+        assert!(special(), "a failure leaves it as it was");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
