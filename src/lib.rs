@@ -22,4 +22,4 @@ pub mod scenario;
 pub mod text;
 
 pub use avalanche_core::{Method, Mode, Model, Options, Parameters, Simulation, Tolerances, Tunables, panic_message};
-pub use avalanche_core::{continuous, model, simulation, solver, trajectory};
+pub use avalanche_core::{clock, continuous, model, simulation, solver, trajectory};

@@ -4,6 +4,7 @@
 //! Text is drawn with plotters' pure-Rust `ab_glyph` path from DejaVu Sans (the machine's
 //! fonts-dejavu-core); nothing here is used by the physics.
 
+use crate::model::table::short;
 use crate::model::{F, FD, G, GD, UC, XC};
 use crate::outputs::Record;
 use crate::runner;
@@ -119,23 +120,31 @@ pub fn pretty_param(p: &str) -> String {
 
 /// The parameters of a scenario in one line (the swept one says "varied").
 pub fn parameter_line(s: &Scenario) -> String {
+    parameter_parts(s).join(", ")
+}
+
+/// The dimensionless groups ε_x, ε_xy, Ξ of a scenario in one line.
+pub fn groups_line(s: &Scenario) -> String {
+    parameter_parts(s)[..3].join(", ")
+}
+
+fn parameter_parts(s: &Scenario) -> [String; 7] {
     let p = &s.params;
     let t = &p.tunables;
     let swept = s.sweep.as_ref().map(|w| w.parameter.rsplit('.').next().unwrap_or("").to_string()).unwrap_or_default();
     let v = |key: &str, text: String| {
         if swept == key { format!("{} varied", pretty_param(key).split(' ').next().unwrap_or(key)) } else { text }
     };
-    let xi = if t.xi.is_infinite() { "∞".to_string() } else { format!("{}", t.xi) };
+    let xi = if t.xi.is_infinite() { "∞".to_string() } else { short(t.xi) };
     [
-        v("eps_x", format!("ε_x = {}", p.eps_x)),
-        v("eps_xy", format!("ε_xy = {}", p.eps_xy)),
+        v("eps_x", format!("ε_x = {}", short(p.eps_x))),
+        v("eps_xy", format!("ε_xy = {}", short(p.eps_xy))),
         v("xi", format!("Ξ = {xi}")),
         v("zeta_deg", format!("ζ = {:.0}°", t.zeta.to_degrees())),
         format!("φ = {:.0}°", p.phi.to_degrees()),
         v("delta_front_deg", format!("δ_front = {:.0}°", t.delta_front.to_degrees())),
         v("delta_rear_deg", format!("δ_rear = {:.0}°", t.delta_rear.to_degrees())),
     ]
-    .join(", ")
 }
 
 pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
@@ -256,7 +265,53 @@ pub fn plot_scenario(s: &Scenario, title: &str, out: &Path, budget: &Budget) -> 
     check_png_path(out)?;
     init_fonts()?;
     let cases = run_cases(s, budget)?;
-    plot_cases(&cases, &format!("{title}\n{}", parameter_line(s)), out)
+    let physical = s.form == crate::scenario::Form::Physical;
+    let head = if physical {
+        format!("{title}\n{}\n{}", physical_line(s), groups_line(s))
+    } else {
+        format!("{title}\n{}", parameter_line(s))
+    };
+    plot_cases(&cases, &head, out, if physical { Axes::Physical } else { Axes::Dimensionless })
+}
+
+/// The pile, friction and slope of a physical scenario with their units, as the paper's symbols
+/// (the swept one says "varied"): `L_x = 100 m, L_y = 100 m, H = 10 m, ζ = 40°, …`.
+pub fn physical_line(s: &Scenario) -> String {
+    use crate::model::ParamId::*;
+    let swept = s.sweep.as_ref().map(|w| w.parameter.rsplit('.').next().unwrap_or("").to_string()).unwrap_or_default();
+    let shown = |symbol: &str, id: crate::model::ParamId| {
+        let spec = id.spec();
+        let varied = spec.key(s.form).is_some_and(|k| k.key == swept);
+        match s.inputs.si(id) {
+            _ if varied => format!("{symbol} varied"),
+            Ok(v) if v.is_infinite() => format!("{symbol} = ∞"),
+            Ok(v) => format!("{symbol} = {}", spec.show(v)),
+            Err(_) => format!("{symbol} = ?"),
+        }
+    };
+    let mut parts = vec![
+        shown("L_x", SemiLength),
+        shown("L_y", SemiWidth),
+        shown("H", Height),
+        shown("ζ", Slope),
+        shown("φ", InternalFriction),
+        shown("δ_front", BedFront),
+        shown("δ_rear", BedRear),
+        shown("ξ", VoellmyXi),
+    ];
+    if s.inputs.si(InitialSpeed).is_ok_and(|u| u != 0.0) {
+        parts.push(shown("u0", InitialSpeed));
+    }
+    parts.join(", ")
+}
+
+/// The units of a chart's axes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Axes {
+    /// The paper's: dimensionless, in the units the labels name.
+    Dimensionless,
+    /// Metres and seconds, from the output table's physical outputs.
+    Physical,
 }
 
 /// Checks that `out` names a PNG file that can be written: not a directory, ending in `.png`, in
@@ -280,8 +335,8 @@ pub fn check_png_path(out: &Path) -> Result<(), String> {
     }
 }
 
-/// Draws already-run cases (see [`plot_scenario`]).
-pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String> {
+/// Draws already-run cases (see [`plot_scenario`]) with `axes`.
+pub fn plot_cases(cases: &[Case], title: &str, out: &Path, axes: Axes) -> Result<(), String> {
     check_png_path(out)?;
     init_fonts()?;
     let root = BitMapBackend::new(out, (1500, 1500)).into_drawing_area();
@@ -289,13 +344,40 @@ pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String>
     let mut lines = title.lines();
     let head = lines.next().unwrap_or("");
     let sub: Vec<&str> = lines.collect();
-    let (top, rest) = root.split_vertically(if sub.is_empty() { 50 } else { 80 });
+    let (top, rest) =
+        root.split_vertically(50 + 30 * sub.len().min(1) as u32 + 22 * sub.len().saturating_sub(1) as u32);
     top.draw(&Text::new(head.to_string(), (20, 10), ("sans-serif", 28).into_font().color(&BLACK))).map_err(e)?;
     for (i, l) in sub.iter().enumerate() {
         top.draw(&Text::new(l.to_string(), (20, 44 + 22 * i as i32), ("sans-serif", 18).into_font().color(&BLACK)))
             .map_err(e)?;
     }
     let areas = rest.split_evenly((3, 2));
+    if axes == Axes::Physical {
+        let out_of = |name: &'static str| {
+            let o = crate::outputs::output(name).expect("an output of the table");
+            (move |r: &Record| o.value(r).number(), format!("{name}  [{}]", o.unit))
+        };
+        let (t, tl) = out_of("time");
+        let panels = [
+            ("down-slope semi-axis against its rate", "semi_length_rate", "semi_length", true),
+            ("cross-slope semi-axis against its rate", "semi_width_rate", "semi_width", false),
+        ];
+        for (k, (title, x, y, legend)) in panels.into_iter().enumerate() {
+            let ((fx, xl), (fy, yl)) = (out_of(x), out_of(y));
+            panel(&areas[k], cases, title, &xl, &yl, &fx, &fy, legend)?;
+        }
+        let series = [
+            ("down-slope semi-axis", "semi_length"),
+            ("cross-slope semi-axis", "semi_width"),
+            ("centre position", "x_c"),
+            ("centre speed", "u_c"),
+        ];
+        for (k, (title, y)) in series.into_iter().enumerate() {
+            let (fy, yl) = out_of(y);
+            panel(&areas[2 + k], cases, &format!("{title} {y}(time)"), &tl, &yl, &t, &fy, false)?;
+        }
+        return root.present().map_err(|e| format!("writing {}: {e}", out.display()));
+    }
     let t = |r: &Record| r.t;
     let tl = "t  [dimensionless, unit √(L_x/g)]";
     panel(

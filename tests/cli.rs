@@ -53,6 +53,34 @@ fn physical_csv_has_units_in_the_header_and_one_row_per_output_step() {
     assert!(stderr.contains("final:") && stderr.contains("work:") && stderr.contains("event:"), "{stderr}");
 }
 
+/// A physical run speaks metres and seconds: its final line (the groups after it), its events
+/// (dimensionless time after them) and a bound's error; a dimensionless run keeps its numbers.
+#[test]
+fn a_physical_run_reports_in_metres_and_seconds() {
+    let csv = std::env::temp_dir().join(format!("avalanche-cli-units-{}.csv", std::process::id()));
+    let run = |args: &[&str], file: &str| {
+        bin().arg("run").arg("-o").arg(&csv).args(args).arg(example(file)).output().unwrap()
+    };
+    let out = run(&[], "physical_100m.toml");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let line =
+        |start: &str| stderr.lines().find(|l| l.starts_with(start)).unwrap_or_else(|| panic!("{stderr}")).to_string();
+    let fin = line("final:");
+    assert!(fin.starts_with("final: t = 60.000000 s, mode stick, x_c = 1199."), "{fin}");
+    assert!(fin.contains(" m, u_c = ") && fin.contains(" m/s, semi_length = ") && fin.ends_with(")"), "{fin}");
+    assert!(fin.contains("(dimensionless: x_c = 11.994200, "), "{fin}");
+    let switch = line("event: t = 20.4");
+    assert!(switch.contains(" s: down-slope extend -> stick  [dimensionless t = 6.40197"), "{switch}");
+    let out = run(&["--max-steps", "10"], "physical_100m.toml");
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("stopped after 10 integrator steps at t = ") && e.contains(" s without reaching"), "{e}");
+    let out = run(&[], "fig04_eps_xy_1.toml");
+    let _ = std::fs::remove_file(&csv);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.contains("x_c = 4.182477, u_c = 0.462174, g = 3.002635, f = 1.571796 (dimensionless)"), "{stderr}");
+    assert!(stderr.contains("from t = 0.000000: the similarity"), "{stderr}");
+}
+
 #[test]
 fn dimensionless_csv_has_exactly_the_paper_columns() {
     let out = bin().args(["run", "--dimensionless", "--quiet"]).arg(example("fig04_eps_xy_1.toml")).output().unwrap();

@@ -6,12 +6,13 @@
 //! switching rules) and the integrators ([`solver`]) are plain Rust; [`simulation`] drives them
 //! through the mode switches; [`trajectory`] keeps a run's dense output; [`continuous`] is the
 //! continuous-time view for an importer whose own integrator advances the states (the FMU's Model
-//! Exchange); [`panic_message`] is the text of a caught panic for the faces that must not unwind.
+//! Exchange); [`clock`] shows times in seconds or dimensionless; [`panic_message`] is the text of a caught panic for the faces that must not unwind.
 //!
 //! This crate depends on `nalgebra` and `serde` only (a test checks it with `cargo tree`): it
 //! knows no file format, FMI, Zenoh, Python or command-line type. The root crate
 //! `avalanche-simsol` re-exports these modules under the same paths.
 
+pub mod clock;
 pub mod continuous;
 pub mod model;
 pub mod simulation;

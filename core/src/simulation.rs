@@ -175,20 +175,7 @@ pub struct Event {
 
 impl fmt::Display for Event {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self.kind {
-            EventKind::Start => write!(f, "t = {:.12}: start from rest", self.t),
-            EventKind::Handover => write!(f, "t = {:.12}: early-time series handed over to the integrator", self.t),
-            EventKind::XSwitch { from, to } => {
-                write!(f, "t = {:.12}: down-slope {} -> {}", self.t, from.name(), to.name())
-            }
-            EventKind::YSwitch { from, to } => {
-                write!(f, "t = {:.12}: cross-slope {} -> {}", self.t, from.name(), to.name())
-            }
-            EventKind::Deposit => write!(f, "t = {:.12}: stopped, deposited", self.t),
-            EventKind::RearUpslope => {
-                write!(f, "t = {:.12}: rear moves up-slope (similarity assumption u >= 0 broken)", self.t)
-            }
-        }
+        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
     }
 }
 
@@ -248,24 +235,10 @@ impl Validity {
         self.aspect && !self.rear_upslope_now
     }
 
-    /// Human-readable warnings.
+    /// Human-readable warnings (times dimensionless; [`Validity::warnings_in`] shows them in
+    /// seconds).
     pub fn warnings(&self) -> Vec<String> {
-        let mut w = Vec::new();
-        if !self.initial_condition {
-            w.push(format!(
-                "condition (5.2) fails: eps_x exceeds (tan zeta - tan delta)/(2 k_x,act) = {:.4}; the rear may move up-slope at the start",
-                self.eps_x_limit
-            ));
-        }
-        if !self.aspect {
-            w.push("eps_xy > 1: the model assumes L_y <= L_x".into());
-        }
-        if let Some(t) = self.rear_upslope_since {
-            w.push(format!(
-                "the rear moved up-slope (u_c - g' < 0) from t = {t:.6}: the similarity solution assumes u >= 0"
-            ));
-        }
-        w
+        self.warnings_in(&crate::clock::Clock::DIMENSIONLESS)
     }
 }
 
@@ -360,28 +333,7 @@ impl SimError {
 
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SimError::Parameter(e) => e.fmt(f),
-            SimError::Solver(e) => e.fmt(f),
-            SimError::Stalled { error, why } => write!(f, "{error}: {why}"),
-            SimError::WorkLimit { limit: Limit::Steps(n), t } => write!(
-                f,
-                "stopped after {n} integrator steps at t = {t:.6} without reaching the requested time: \
-                 the run needs more work than its step limit allows (raise max_steps, or shorten t_end)"
-            ),
-            SimError::WorkLimit { limit: Limit::Deadline, t } => write!(
-                f,
-                "stopped at t = {t:.6}: the wall-clock time limit was reached before the requested time \
-                 (raise the time limit, or shorten t_end)"
-            ),
-            SimError::Cancelled { t } => write!(f, "cancelled at t = {t:.6}"),
-            SimError::BadTime { now, requested } => {
-                write!(
-                    f,
-                    "cannot advance to t = {requested}: the simulation is at t = {now} and only moves forward to finite times"
-                )
-            }
-        }
+        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
     }
 }
 

@@ -4,6 +4,7 @@
 mod field;
 mod progress;
 
+use avalanche_simsol::clock::Clock;
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
@@ -243,7 +244,8 @@ fn run(args: &RunArgs) -> Result<(), String> {
     writeln!(w, "{}", header.join(",")).map_err(|e| format!("writing the CSV: {e}"))?;
     let seconds = s.form == Form::Physical;
     let ts = s.params.scales.time();
-    let time_unit = |t: f64| if seconds { format!("{:.6} s", t * ts) } else { format!("{t:.6}") };
+    let clock = clock_of(&s);
+    let time_unit = |t: f64| clock.show(t);
     let progress = RefCell::new(Progress::new(args.quiet));
     let mut line = String::new();
     let sink = |r: &Record| -> Result<(), String> {
@@ -276,7 +278,15 @@ fn run(args: &RunArgs) -> Result<(), String> {
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
     let result = runner::run_within(&s, runner::Follow::Pile, &budget, sink, |e: &Event| {
         if !quiet {
-            progress.borrow_mut().say(format_args!("event: {e}  [{}]", time_unit(e.t)));
+            if seconds {
+                progress.borrow_mut().say(format_args!(
+                    "event: {}  [dimensionless t = {:.12}]",
+                    e.describe(&clock),
+                    e.t
+                ));
+            } else {
+                progress.borrow_mut().say(format_args!("event: {e}  [{}]", time_unit(e.t)));
+            }
         }
     });
     drop(progress);
@@ -288,7 +298,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
             time_unit(t),
             args.solve.time_limit
         ),
-        RunError::Sim(e) => format!("{}: {e}", s.name),
+        RunError::Sim(e) => format!("{}: {}", s.name, e.describe(&clock)),
         RunError::Sink(e) => e,
         RunError::Field(e) => unreachable!("`run` follows no stations: {e}"),
     })?;
@@ -296,13 +306,18 @@ fn run(args: &RunArgs) -> Result<(), String> {
     drop(w);
     files.commit()?;
     if !quiet {
-        summarize(&s, &summary, &time_unit);
+        summarize(&s, &summary, &clock);
     }
     Ok(())
 }
 
+/// How a scenario's times are shown: in seconds for the physical form.
+fn clock_of(s: &Scenario) -> Clock {
+    if s.form == Form::Physical { Clock::seconds(s.params.scales.time()) } else { Clock::DIMENSIONLESS }
+}
+
 /// The summary on stderr: scenario, method, final state, work, warnings.
-fn summarize(s: &Scenario, summary: &runner::Summary, time_unit: &dyn Fn(f64) -> String) {
+fn summarize(s: &Scenario, summary: &runner::Summary, clock: &Clock) {
     let sim = &summary.sim;
     let st = sim.stats();
     let model = format!("{:?}", s.options.model).to_lowercase();
@@ -314,15 +329,30 @@ fn summarize(s: &Scenario, summary: &runner::Summary, time_unit: &dyn Fn(f64) ->
         s.options.method, s.options.tol.rtol, s.options.tol.atol
     ));
     let y = sim.state();
-    say(format_args!(
-        "final: t = {}, mode {}, x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6} (dimensionless)",
-        time_unit(sim.t()),
-        sim.mode().name(),
-        y[0],
-        y[1],
-        y[2],
-        y[4]
-    ));
+    let dimensionless = format!("x_c = {:.6}, u_c = {:.6}, g = {:.6}, f = {:.6}", y[0], y[1], y[2], y[4]);
+    if clock.physical() {
+        // The pile's physical outputs by their table names and units, the groups after them.
+        let last = &summary.last;
+        let shown: Vec<String> = ["x_c", "u_c", "semi_length", "semi_width"]
+            .iter()
+            .map(|name| {
+                let o = outputs::output(name).expect("an output of the table");
+                format!("{name} = {:.6} {}", o.value(last).number(), o.unit)
+            })
+            .collect();
+        say(format_args!(
+            "final: t = {}, mode {}, {} (dimensionless: {dimensionless})",
+            clock.show(sim.t()),
+            sim.mode().name(),
+            shown.join(", ")
+        ));
+    } else {
+        say(format_args!(
+            "final: t = {}, mode {}, {dimensionless} (dimensionless)",
+            clock.show(sim.t()),
+            sim.mode().name()
+        ));
+    }
     say(format_args!(
         "work: {} steps, {} rejected, {} rhs, {} jacobians, {} LU, {} stiffness switches, {} events, {} rows",
         st.steps,
@@ -334,7 +364,7 @@ fn summarize(s: &Scenario, summary: &runner::Summary, time_unit: &dyn Fn(f64) ->
         sim.event_counts().total(),
         summary.rows
     ));
-    for w in sim.validity().warnings() {
+    for w in sim.validity().warnings_in(clock) {
         say(format_args!("warning: {w}"));
     }
 }
