@@ -166,6 +166,7 @@ impl Continuous {
             {
                 let ends_in_switch = series_end(&c.coef, &series, opts.tol).1.is_some();
                 c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th, ends_in_switch });
+                c.series_rear(&series, 0.0, on_event);
             }
         }
         Ok(c)
@@ -400,18 +401,25 @@ impl Continuous {
                 let start = Start { series, t0: self.t, t_handover, ends_in_switch: then.is_some() };
                 self.phase = Regime::Series(start);
                 self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-                // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
-                // when g2 > u1, and the series keeps that direction until its hand-over.
-                self.validity.rear_upslope_now = series.g2 > series.u1;
-                if self.validity.rear_upslope_now {
-                    self.note_rear(self.t, on_event);
-                }
+                self.series_rear(&series, self.t, on_event);
             }
             None => {
                 self.y[UC] = 0.0;
                 self.y[GD] = 0.0;
                 self.y[FD] = 0.0;
             }
+        }
+    }
+
+    /// The rear's direction while the series that starts at `t0` runs: from rest
+    /// u_c − g' = (u1 − g2) t + O(t³), so the rear moves up-slope from the start when g2 > u1,
+    /// and the series keeps that direction until its hand-over. Set at the start, the event the
+    /// series' interval begins with (`valid` is discrete: it changes at events only), for the
+    /// release as for a restart.
+    fn series_rear(&mut self, series: &Series, t0: f64, on_event: &mut dyn FnMut(&Event)) {
+        self.validity.rear_upslope_now = series.g2 > series.u1;
+        if self.validity.rear_upslope_now {
+            self.note_rear(t0, on_event);
         }
     }
 
@@ -661,6 +669,35 @@ mod tests {
         assert!(c.state()[XC] > x);
         assert_eq!(c.event_counts().starts, 2);
         assert_eq!(c.event_counts().deposits, 1);
+    }
+
+    /// Just above the friction threshold the rear moves up-slope from the release on (g2 > u1):
+    /// the continuous view says so from its start, as the simulation does from its first step,
+    /// not only at the series' hand-over.
+    #[test]
+    fn the_rear_moving_up_slope_during_the_release_series_is_known_from_the_start() {
+        let mut p = fig4();
+        let t = &p.tunables;
+        p.tunables.zeta = (0.5 * (t.delta_front.tan() + t.delta_rear.tan())).atan() + 1e-4;
+        let c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        let th = c.next_time_event().expect("a series");
+        let mut sim = Simulation::new(p, Options::default()).unwrap();
+        for k in 1..=4 {
+            sim.advance_to(th * k as f64 / 5.0).unwrap();
+            assert!(!sim.validity().valid(), "the simulation at {}", sim.t());
+            assert_eq!(c.validity().valid(), sim.validity().valid());
+        }
+        assert_eq!(c.validity().rear_upslope_since, Some(0.0));
+        // A lower pile (ε_x = 0.1), whose rear moves down-slope on the series, and Fig. 4.
+        let low = Parameters { eps_x: 0.1, ..fig4() };
+        for p in [low, fig4()] {
+            let c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+            let mut sim = Simulation::new(p, Options::default()).unwrap();
+            sim.advance_to(0.5 * c.next_time_event().unwrap()).unwrap();
+            assert_eq!(c.validity().valid(), sim.validity().valid(), "eps_x = {}", p.eps_x);
+        }
+        let c = Continuous::new_with(low, Options::default(), 0.0, &mut |_| {}).unwrap();
+        assert!(c.validity().valid(), "the low pile's rear moves down-slope");
     }
 
     #[test]
