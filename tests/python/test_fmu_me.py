@@ -165,15 +165,18 @@ def test_cvode_copes_near_the_friction_threshold_where_the_start_stays_stiff(fmu
     assert me["x_c"][-1] == pytest.approx(cs["x_c"][-1], rel=1e-6)
     # The rear moves up-slope from the release on, on the early-time series: `valid` is 0 from
     # the start in both (Model Exchange: from the event at t = 0, as a discrete variable holds
-    # from its event on; Co-Simulation reports t = 0 itself, where the rear is still at rest).
+    # from its event on; Co-Simulation reports t = 0 itself, where the rear is still at rest),
+    # until the pile sticks at 26.5 s; the same at every output time after t = 0.
     cs, me = on_grid(cs, 0.5), on_grid(me, 0.5)
     assert sorted(me) == sorted(cs) == list(range(121))
-    assert [bool(me[k]["valid"]) for k in cs if k > 0] == [bool(cs[k]["valid"]) for k in cs if k > 0] == [False] * 120
+    valid = [bool(cs[k]["valid"]) for k in range(1, 121)]
+    assert [bool(me[k]["valid"]) for k in range(1, 121)] == valid
+    assert valid[:3] == [False] * 3 and not all(valid) and any(valid)
 
 
 def test_explicit_euler_near_the_friction_threshold_loses_accuracy_as_fmu_readme_says(fmu_path):
     # fmu/README.md, "Explicit Euler near the friction threshold": FMPy's Euler at its default
-    # step (stopTime / 500 = 0.12 s) gives x_c(60 s) = 2.036 m, CVode and Co-Simulation 2.039 m.
+    # step (10^(round(log10 stopTime) - 3) = 0.1 s) gives x_c(60 s) = 2.036 m, CVode and Co-Simulation 2.039 m.
     euler = simulate_fmu(fmu_path, fmi_type="ModelExchange", solver="Euler", start_values=THRESHOLD, output=["x_c"])
     cvode = simulate_fmu(fmu_path, fmi_type="ModelExchange", start_values=THRESHOLD, relative_tolerance=1e-10, output=["x_c"])
     assert round(euler["x_c"][-1], 3) == 2.036
