@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{ee5e6b92-b225-abf0-f636-d1de7f384383}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="flat">
-  <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
+<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{c59047e7-1c22-120f-5442-0353aa4f515e}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode="false", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep="false"). -->
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false" canHandleVariableCommunicationStepSize="true"/>
   <UnitDefinitions>
@@ -286,12 +286,12 @@
     <Output valueReference="38" dependencies="43 45"/>
     <Output valueReference="39" dependencies="43 45"/>
     <Output valueReference="40" dependencies=""/>
-    <Output valueReference="41" dependencies=""/>
-    <Output valueReference="42" dependencies=""/>
-    <Output valueReference="43" dependencies=""/>
-    <Output valueReference="44" dependencies=""/>
-    <Output valueReference="45" dependencies=""/>
-    <Output valueReference="46" dependencies=""/>
+    <Output valueReference="41" dependencies="41"/>
+    <Output valueReference="42" dependencies="42"/>
+    <Output valueReference="43" dependencies="43"/>
+    <Output valueReference="44" dependencies="44"/>
+    <Output valueReference="45" dependencies="45"/>
+    <Output valueReference="46" dependencies="46"/>
     <Output valueReference="47" dependencies=""/>
     <Output valueReference="48" dependencies=""/>
     <Output valueReference="49" dependencies=""/>

@@ -22,7 +22,9 @@
 //! location of a switch on a series is private to the simulation.)
 
 use crate::model::switching::{self, After, Switch};
-use crate::model::{Coefficients, Deformation, F, FD, G, GD, Parameters, Series, State, Tunables, UC, XC, rhs};
+use crate::model::{
+    Coefficients, Deformation, F, FD, G, GD, Jacobian, Parameters, Series, State, Tunables, UC, XC, jacobian, rhs,
+};
 use crate::outputs::Record;
 use crate::simulation::{
     Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
@@ -257,6 +259,18 @@ impl Continuous {
             Regime::Still => State::zeros(),
             Regime::Series(s) if self.t - s.t0 < s.t_handover => s.series.rate(self.t - s.t0),
             Regime::Series(_) | Regime::Moving => moving_rates(&self.coef, self.deform, &self.y),
+        }
+    }
+
+    /// The Jacobian of [`Continuous::derivatives`] with respect to the state (dimensionless), in
+    /// the regime now: zero at rest, deposited and while the early-time series runs (its rates
+    /// are a function of time alone), else the analytic Jacobian of the right-hand side in the
+    /// current deformation mode.
+    pub fn jacobian(&self) -> Jacobian {
+        match self.phase {
+            Regime::Still => Jacobian::zeros(),
+            Regime::Series(s) if self.t - s.t0 < s.t_handover => Jacobian::zeros(),
+            Regime::Series(_) | Regime::Moving => jacobian(&self.coef, self.deform, &self.y),
         }
     }
 

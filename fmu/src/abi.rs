@@ -394,6 +394,57 @@ pub unsafe fn completed_integrator_step<B: Family>(
     unsafe { with(c, Call::CompletedIntegratorStep, body) }
 }
 
+/// fmi2GetDirectionalDerivative and fmi3GetDirectionalDerivative (`adjoint` false:
+/// `out = J seed`, with `seed` per known and `out` per unknown) and fmi3GetAdjointDerivative
+/// (`adjoint` true: `out = seedᵀ J`, `seed` per unknown, `out` per known), J the partial
+/// derivatives of the unknowns by the knowns ([`Instance::partials`]).
+///
+/// # Safety
+/// As for [`guard`]; the arrays must hold as many elements as their lengths say.
+#[expect(clippy::too_many_arguments, reason = "the standard's arguments, each checked here")]
+pub unsafe fn partial_derivatives(
+    c: *mut c_void,
+    call: Call,
+    (unknowns, n_unknowns): (*const u32, usize),
+    (knowns, n_knowns): (*const u32, usize),
+    (seed, n_seed): (*const f64, usize),
+    (out, n_out): (*mut f64, usize),
+    adjoint: bool,
+) -> fmi2Status {
+    let body = |inst: &mut Instance| {
+        let (rows, cols) = (n_unknowns, n_knowns);
+        let (n_in, n_res) = if adjoint { (rows, cols) } else { (cols, rows) };
+        if n_seed != n_in || n_out != n_res {
+            return Err(format!(
+                "{n_unknowns} unknowns and {n_knowns} knowns need {n_in} seed values and {n_res} results, not {n_seed} and {n_out}"
+            ));
+        }
+        // SAFETY: per the function's contract.
+        let (u, k, seed, out) = unsafe {
+            (
+                slice(unknowns, n_unknowns, "unknowns[]")?,
+                slice(knowns, n_knowns, "knowns[]")?,
+                slice(seed, n_seed, "seed[]")?,
+                slice_mut(out, n_out, "sensitivity[]")?,
+            )
+        };
+        if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(format!("seed[{i}] = {} is not finite", seed[i]));
+        }
+        let j = inst.partials(u, k)?;
+        for (r, o) in out.iter_mut().enumerate() {
+            *o = if adjoint {
+                (0..rows).map(|i| seed[i] * j[i * cols + r]).sum()
+            } else {
+                (0..cols).map(|l| j[r * cols + l] * seed[l]).sum()
+            };
+        }
+        Ok(Status::Ok)
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, call, body) }
+}
+
 /// The answers of fmi2NewDiscreteStates and fmi3UpdateDiscreteStates.
 pub struct DiscreteStates {
     /// In the standard's order: the discrete states need another update, terminate the

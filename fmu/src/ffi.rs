@@ -299,8 +299,12 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     unsafe { abi::deserialize_state(c, serializedState as *const u8, size, FMUstate) }
 }
 
+/// Model Exchange: the partial derivatives of the unknowns by the knowns times `dvKnown`
+/// (fmu/src/partials.rs).
+///
 /// # Safety
-/// `c` must be null or an instance of this FMU.
+/// `c` must be null or an instance of this FMU; the value references and `dvKnown` must hold
+/// `nKnown` and `nUnknown` elements as named, `dvUnknown` `nUnknown` writable ones.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
@@ -311,13 +315,16 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     dvKnown: *const fmi2Real,
     dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    let _ = (vUnknown_ref, nUnknown, vKnown_ref, nKnown, dvKnown, dvUnknown);
     // SAFETY: per the function's contract.
     unsafe {
-        abi::refused(
+        abi::partial_derivatives(
             c,
             Call::GetDirectionalDerivative,
-            "not provided by this FMU (providesDirectionalDerivative = false)",
+            (vUnknown_ref, nUnknown),
+            (vKnown_ref, nKnown),
+            (dvKnown, nKnown),
+            (dvUnknown, nUnknown),
+            false,
         )
     }
 }

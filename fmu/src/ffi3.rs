@@ -729,8 +729,11 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
     unsafe { abi::deserialize_state(instance, serializedState, size, FMUState) }
 }
 
+/// Model Exchange: the partial derivatives of the unknowns by the knowns times `seed` (fmu/src/partials.rs).
+///
 /// # Safety
-/// `instance` must be null or an instance of this FMU.
+/// `instance` must be null or an instance of this FMU; each array must hold the number of
+/// elements its length argument says (`sensitivity` writable).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     instance: fmi3Instance,
@@ -743,19 +746,25 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
     // SAFETY: per the function's contract.
     unsafe {
-        abi::refused(
+        abi::partial_derivatives(
             instance,
             Call::GetDirectionalDerivative,
-            "not provided by this FMU (providesDirectionalDerivatives = false)",
+            (unknowns, nUnknowns),
+            (knowns, nKnowns),
+            (seed, nSeed),
+            (sensitivity, nSensitivity),
+            false,
         )
     }
 }
 
+/// Model Exchange: `seed` times the partial derivatives of the unknowns by the knowns (fmu/src/partials.rs).
+///
 /// # Safety
-/// `instance` must be null or an instance of this FMU.
+/// `instance` must be null or an instance of this FMU; each array must hold the number of
+/// elements its length argument says (`sensitivity` writable).
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     instance: fmi3Instance,
@@ -768,13 +777,16 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     sensitivity: *mut fmi3Float64,
     nSensitivity: usize,
 ) -> fmi3Status {
-    let _ = (unknowns, nUnknowns, knowns, nKnowns, seed, nSeed, sensitivity, nSensitivity);
     // SAFETY: per the function's contract.
     unsafe {
-        abi::refused(
+        abi::partial_derivatives(
             instance,
             Call::GetAdjointDerivative,
-            "not provided by this FMU (providesAdjointDerivatives = false)",
+            (unknowns, nUnknowns),
+            (knowns, nKnowns),
+            (seed, nSeed),
+            (sensitivity, nSensitivity),
+            true,
         )
     }
 }

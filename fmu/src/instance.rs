@@ -8,7 +8,7 @@
 use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error, variables};
+use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error};
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{Continuous, INDICATORS, STATES};
 use avalanche_simsol::field::stations::{Stations, StepError};
@@ -464,7 +464,7 @@ impl Instance {
     }
 
     /// The variable of `vr`, checked to be reachable by `access`.
-    fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
+    pub(crate) fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
         let v = self.version();
         let var = by_vr(vr).ok_or_else(|| {
             format!("unknown value reference {vr}: no variable of the FMU has it (see its modelDescription.xml)")
@@ -687,7 +687,7 @@ impl Instance {
 
     /// `f` of the continuous view and the stations now: the run's (borrowed: this is the
     /// integrator's inner loop), or the provisional one before it exists.
-    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
+    pub(crate) fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
         match &self.model.run {
             Run::Me(c, st) => Ok(f(c, st)),
             _ => {
@@ -773,6 +773,7 @@ impl Instance {
 mod tests {
     use super::*;
     use crate::log::Callback;
+    use crate::variables::variables;
     use avalanche_simsol::model::ParamId;
     use std::ffi::CString;
 

@@ -16,6 +16,7 @@
 //! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0, each its signature and one
 //!   call into [`abi`];
 //! - [`model_description`](mod@model_description): both `modelDescription.xml` and their tokens, generated from the table;
+//! - [`partials`]: partial derivatives for Model Exchange (directional and adjoint);
 //! - [`serialize`]: the byte format of serialized FMU states.
 //!
 //! The crate links neither Zenoh nor an async runtime.
@@ -29,6 +30,7 @@ pub mod inline;
 pub mod instance;
 pub mod log;
 pub mod model_description;
+pub mod partials;
 pub mod serialize;
 pub mod state_machine;
 pub mod units;

@@ -120,7 +120,7 @@ fn probe_record() -> (Record, Stations) {
 
 /// The states (positions in [`STATES`]) an output depends on.
 fn output_dependencies(v: &Variable) -> Vec<usize> {
-    let Role::Output { output, state: None } = v.role else { return Vec::new() };
+    let Role::Output { output, .. } = v.role else { return Vec::new() };
     let (r, stations) = probe_record();
     let base = (output.value)(&r).number();
     (0..STATES.len())
@@ -299,10 +299,10 @@ fn interfaces(version: Version) -> String {
     let id = MODEL_IDENTIFIER;
     match version {
         Version::Fmi2 => format!(
-            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
+            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
         ),
         Version::Fmi3 => format!(
-            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" needsCompletedIntegratorStep=\"false\" providesEvaluateDiscreteStates=\"false\"/>\n  <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode=\"false\", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep=\"false\"). -->\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\" canHandleVariableCommunicationStepSize=\"true\"/>\n"
+            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\" providesPerElementDependencies=\"false\" needsCompletedIntegratorStep=\"false\" providesEvaluateDiscreteStates=\"false\"/>\n  <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode=\"false\", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep=\"false\"). -->\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\" canHandleVariableCommunicationStepSize=\"true\"/>\n"
         ),
     }
 }
@@ -575,7 +575,9 @@ mod tests {
         };
         assert_eq!(states("front"), ["x_c_dimless", "g"]);
         assert_eq!(states("peak_depth"), ["g", "f"]);
-        assert!(states("mode").is_empty() && states("x_c_dimless").is_empty());
+        assert!(states("mode").is_empty());
+        // A state output is the state: it depends on itself.
+        assert_eq!(states("x_c_dimless"), ["x_c_dimless"]);
         let names = |k: usize| {
             let (s, i) = derivative_dependencies(k);
             let mut n: Vec<&str> = s.iter().map(|&k| STATES[k].output).collect();

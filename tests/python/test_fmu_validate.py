@@ -58,8 +58,9 @@ def test_capabilities_and_structure(model_description):
     assert [d.derivative for d in derivatives] == [names[s] for s in STATES]
     assert [u.variable for u in md.initialUnknowns] == outputs + derivatives
     deps = {u.variable.name: [d.name for d in u.dependencies] for u in md.outputs}
-    # Outputs depend on the states they are computed from (no input acts at the same instant).
-    assert deps["front"] == ["x_c_dimless", "g"] and deps["mode"] == [] and deps["g"] == []
+    # Outputs depend on the states they are computed from (no input acts at the same instant);
+    # a state output is its state.
+    assert deps["front"] == ["x_c_dimless", "g"] and deps["mode"] == [] and deps["g"] == ["g"]
     # A probe's depth on the footprint's position and semi-axes, its speed on every state; the
     # volume passed through a section on the down-slope position and semi-axis; arrivals are
     # discrete (located at events).
