@@ -401,7 +401,6 @@ pub unsafe fn completed_integrator_step<B: Family>(
 ///
 /// # Safety
 /// As for [`guard`]; the arrays must hold as many elements as their lengths say.
-#[expect(clippy::too_many_arguments, reason = "the standard's arguments, each checked here")]
 pub unsafe fn partial_derivatives(
     c: *mut c_void,
     call: Call,

@@ -56,3 +56,39 @@ def test_the_licences_and_the_documentation_are_in_each_archive(archive):
     for value, name in [(1, "rk4"), (5, "auto"), (1, "rest"), (5, "deposited")]:
         assert f"<tr><td>{value}</td><td><code>{name}</code></td>" in page, name
     assert "modelDescription.xml" in names
+
+
+def test_the_model_icon_is_a_png_where_each_version_looks_for_it(archive):
+    name = "model.png" if archive.filename.endswith("simsol.fmu") else "terminalsAndIcons/icon.png"
+    png = archive.read(name)
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and png[12:16] == b"IHDR"
+    assert int.from_bytes(png[16:20], "big") == int.from_bytes(png[20:24], "big") == 128
+
+
+def test_the_reference_results_are_what_the_fmu_computes_for_its_default_experiment(archive):
+    """extra/org.fmi-standard.fmi-ls-ref/: the layered standard's manifest, and reference.csv
+    (from the native simulation) against the FMU's own run of the default experiment."""
+    import xml.etree.ElementTree as ET
+
+    import numpy as np
+    from fmpy import simulate_fmu
+
+    folder = "extra/org.fmi-standard.fmi-ls-ref"
+    manifest = ET.fromstring(archive.read(f"{folder}/fmi-ls-manifest.xml"))
+    ls = "{http://fmi-standard.org/fmi-ls-manifest}"
+    assert manifest.tag == "fmiLayeredStandardManifest"
+    assert manifest.get(f"{ls}fmi-ls-name") == "org.fmi-standard.fmi-ls-ref"
+    assert manifest.get(f"{ls}fmi-ls-version") and manifest.get(f"{ls}fmi-ls-description")
+    lines = archive.read(f"{folder}/reference.csv").decode().splitlines()
+    header = lines[0].split(",")
+    reference = np.array([[float(v) for v in line.split(",")] for line in lines[1:]])
+    assert header[0] == "time" and len(reference) == 121 and reference[-1, 0] == 60.0
+    run = simulate_fmu(archive.filename, fmi_type="CoSimulation", output=header[1:])
+    assert list(run["time"]) == list(reference[:, 0])
+    # The same integrator on the same steps: equal, but for the last row, where the FMU's run stops
+    # its steps at the experiment's stop time (within 10 x rtol; measured 1.0e-9 of the scale).
+    for k, name in enumerate(header[1:], start=1):
+        got, want = np.asarray(run[name], dtype=float), reference[:, k]
+        scale = max(1.0, np.abs(want).max())
+        assert np.array_equal(got[:-1], want[:-1]), name
+        assert abs(got[-1] - want[-1]) <= 1e-7 * scale, name

@@ -1,7 +1,8 @@
 //! Packages the shared library into both archives, `<MODEL_IDENTIFIER>.fmu` (FMI 2.0) and
 //! `<MODEL_IDENTIFIER>_fmi3.fmu` (FMI 3.0): each with its `modelDescription.xml` from the
 //! generator, the library under its version's platform folder, `documentation/index.html` (with
-//! the version and every enumeration's values) and the licence texts in `documentation/licenses/`.
+//! the version and every enumeration's values), the licence texts in `documentation/licenses/`,
+//! the model icon ([`icon`]) and the reference results of the default experiment ([`reference`]).
 //!
 //! `package-fmu LIBRARY OUT_DIR [--binary PLATFORM=FILE]...` (scripts/build-fmu.sh runs it after
 //! the release build). LIBRARY is the x86_64 Linux library; each `--binary` adds one built
@@ -18,7 +19,10 @@ use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use zip::write::SimpleFileOptions;
 
-const DOCUMENTATION: &str = include_str!("../../documentation/index.html");
+mod icon;
+mod reference;
+
+const DOCUMENTATION: &str = include_str!("../../../documentation/index.html");
 
 /// Where the generated part of the documentation goes.
 const GENERATED: &str = "<!-- generated: version and enumerations -->";
@@ -140,6 +144,15 @@ fn write_archive(version: Version, binaries: &[(String, Vec<u8>)], out: &Path) -
     for (name, text) in LICENSE_TEXTS {
         entries.push((format!("documentation/licenses/{name}"), text.as_bytes()));
     }
+    let icon = icon::png()?;
+    let icon_path = match version {
+        Version::Fmi2 => "model.png",
+        Version::Fmi3 => "terminalsAndIcons/icon.png",
+    };
+    entries.push((icon_path.into(), &icon));
+    let (manifest, results) = (reference::manifest(), reference::csv()?);
+    entries.push((format!("{}/fmi-ls-manifest.xml", reference::FOLDER), manifest.as_bytes()));
+    entries.push((format!("{}/reference.csv", reference::FOLDER), results.as_bytes()));
     entries.extend(binaries.iter().map(|(name, bytes)| (name.clone(), bytes.as_slice())));
     for (name, bytes) in entries {
         z.start_file(name.as_str(), options).map_err(|e| format!("{name}: {e}"))?;
