@@ -63,8 +63,16 @@ impl Raster {
         s
     }
 
-    /// Writes the raster to `path`.
+    /// Writes the raster to `path`: a GeoTIFF when its extension is `.tif` or `.tiff` (with the
+    /// `geotiff` feature), else an ESRI ASCII grid.
     pub fn write(&self, path: &Path) -> Result<(), String> {
+        #[cfg(feature = "geotiff")]
+        if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("tif") || e.eq_ignore_ascii_case("tiff")) {
+            let file = std::fs::File::create(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+            return self
+                .write_tif(std::io::BufWriter::new(file))
+                .map_err(|e| format!("writing {}: {e}", path.display()));
+        }
         std::fs::write(path, self.to_asc()).map_err(|e| format!("cannot write {}: {e}", path.display()))
     }
 
@@ -158,6 +166,64 @@ impl Raster {
     }
 }
 
+/// GeoTIFF output (the `geotiff` feature).
+#[cfg(feature = "geotiff")]
+mod geotiff {
+    use super::{NODATA, Raster};
+    use tiff::encoder::{Compression, DeflateLevel, TiffEncoder, colortype::Gray64Float};
+    use tiff::tags::Tag;
+
+    // GeoTIFF 1.1 keys and codes (OGC 19-008r4): the model type, the raster type, the citation,
+    // the projected coordinate system and its linear unit; the tag holding ASCII key values; a
+    // user-defined value; the metre.
+    const GT_MODEL_TYPE: u16 = 1024;
+    const GT_RASTER_TYPE: u16 = 1025;
+    const GT_CITATION: u16 = 1026;
+    const PROJECTED_CS_TYPE: u16 = 3072;
+    const PROJ_LINEAR_UNITS: u16 = 3076;
+    const GEO_ASCII_PARAMS: u16 = 34737;
+    const USER_DEFINED: u16 = 32767;
+    const LINEAR_METRE: u16 = 9001;
+
+    impl Raster {
+        /// The raster as a GeoTIFF: one band of 64-bit floats, deflate-compressed, the top row first,
+        /// georeferenced by the GeoTIFF tags ModelPixelScale (the cell size), ModelTiepoint (the
+        /// upper-left corner of the upper-left cell) and GeoKeyDirectory: a projected frame in metres
+        /// whose coordinate system is user-defined (the raster frame of [`crate::field::map`]: `X`
+        /// down-slope, `Y` across, on the inclined plane), cells as areas; the no-data value in GDAL's
+        /// tag.
+        pub fn write_tif<W: std::io::Write + std::io::Seek>(&self, out: W) -> Result<(), String> {
+            let g = &self.grid;
+            let e = |e: tiff::TiffError| e.to_string();
+            let (w, h) = (
+                u32::try_from(g.ncols).map_err(|e| e.to_string())?,
+                u32::try_from(g.nrows).map_err(|e| e.to_string())?,
+            );
+            let mut enc =
+                TiffEncoder::new(out).map_err(e)?.with_compression(Compression::Deflate(DeflateLevel::Balanced));
+            let mut image = enc.new_image::<Gray64Float>(w, h).map_err(e)?;
+            let dir = image.encoder();
+            let top = g.yll + g.nrows as f64 * g.cell;
+            dir.write_tag(Tag::ModelPixelScaleTag, &[g.cell, g.cell, 0.0][..]).map_err(e)?;
+            dir.write_tag(Tag::ModelTiepointTag, &[0.0, 0.0, 0.0, g.xll, top, 0.0][..]).map_err(e)?;
+            let citation = "avalanche-simsol raster frame: X down-slope, Y across, metres on the inclined plane|";
+            #[rustfmt::skip]
+            let keys: [u16; 24] = [
+                1, 1, 0, 5,                                        // version 1.1.0, five keys
+                GT_MODEL_TYPE, 0, 1, 1,                            // projected
+                GT_RASTER_TYPE, 0, 1, 1,                           // a pixel is an area
+                GT_CITATION, GEO_ASCII_PARAMS, citation.len() as u16, 0,
+                PROJECTED_CS_TYPE, 0, 1, USER_DEFINED,             // no registered coordinate system
+                PROJ_LINEAR_UNITS, 0, 1, LINEAR_METRE,
+            ];
+            dir.write_tag(Tag::GeoKeyDirectoryTag, &keys[..]).map_err(e)?;
+            dir.write_tag(Tag::GeoAsciiParamsTag, citation).map_err(e)?;
+            dir.write_tag(Tag::GdalNodata, format!("{}", self.nodata.unwrap_or(NODATA)).as_str()).map_err(e)?;
+            image.write_data(&self.values).map_err(e)
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -174,6 +240,77 @@ mod tests {
     fn a_written_grid_reads_back_the_same() {
         let r = raster();
         assert_eq!(Raster::parse(&r.to_asc(), "t.asc").unwrap(), r);
+    }
+
+    #[test]
+    fn header_numbers_are_the_short_decimals_of_the_grid_and_read_back_exactly() {
+        use crate::field::map::{Extent, Frame};
+        // The dimensionless Fig. 4 raster: cells of 0.05 from x = -1.75; the corner was written
+        // as -1.7750000000000001.
+        let ext = Extent { xmin: -1.74, xmax: 7.2, ymin: -1.64, ymax: 1.64 };
+        let g = Grid::covering(&ext, 0.05, &Frame::default()).unwrap();
+        let r = Raster { grid: g, nodata: None, values: vec![0.0; g.len()] };
+        let text = r.to_asc();
+        assert!(text.contains("\nxllcorner    -1.775\n") && text.contains("\nyllcorner    -1.675\n"), "{text:.120}");
+        assert_eq!(Raster::parse(&text, "t.asc").unwrap().grid, g);
+        // A seeded sweep of short-decimal frames and cells: every header number is the short
+        // decimal (at most 12 significant digits), the grid reads back exactly and the release
+        // centre stays a cell centre.
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = |n: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % n
+        };
+        for _ in 0..500 {
+            let cell = [0.01, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 20.0][next(9) as usize];
+            let frame =
+                Frame { x0: (next(200_000) as f64 - 100_000.0) / 100.0, y0: (next(2_000) as f64 - 1000.0) / 10.0 };
+            let lo = next(1000) as f64 / 7.0 * cell;
+            let ext =
+                Extent { xmin: frame.x0 - lo, xmax: frame.x0 + 3.0 * cell, ymin: frame.y0 - lo, ymax: frame.y0 + cell };
+            let Ok(g) = Grid::covering(&ext, cell, &frame) else { continue };
+            let r = Raster { grid: g, nodata: None, values: vec![0.0; g.len()] };
+            let text = r.to_asc();
+            for line in text.lines().take(5) {
+                let v = line.split_whitespace().nth(1).unwrap();
+                let digits = v.trim_start_matches('-').replace('.', "").trim_start_matches('0').len();
+                assert!(digits <= 12, "{line} (cell {cell}, frame {frame:?})");
+            }
+            assert_eq!(Raster::parse(&text, "t.asc").unwrap().grid, g);
+            let i = (frame.x0 - g.xll) / g.cell - 0.5;
+            assert!((i - i.round()).abs() < 1e-9, "{i}");
+        }
+    }
+
+    /// The GeoTIFF read back by the tiff crate's decoder: the same values bit for bit, row by row
+    /// from the top, the cell size, the upper-left corner, the GeoKeys and the no-data value.
+    #[cfg(feature = "geotiff")]
+    #[test]
+    fn a_geotiff_reads_back_with_its_values_and_georeferencing() {
+        use tiff::decoder::{Decoder, DecodingResult};
+        use tiff::tags::Tag;
+        let grid = Grid::new(7, 3, -1.775, 250.5, 0.05).unwrap();
+        let values: Vec<f64> =
+            (0..grid.len()).map(|i| if i % 5 == 0 { 0.0 } else { (i as f64).sqrt() * 1e-3 }).collect();
+        let r = Raster { grid, nodata: None, values: values.clone() };
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        r.write_tif(&mut bytes).unwrap();
+        let mut d = Decoder::new(std::io::Cursor::new(bytes.into_inner())).unwrap();
+        assert_eq!(d.dimensions().unwrap(), (7, 3));
+        match d.read_image().unwrap() {
+            DecodingResult::F64(v) => assert_eq!(v, values),
+            _ => panic!("not 64-bit floats"),
+        }
+        assert_eq!(d.get_tag_f64_vec(Tag::ModelPixelScaleTag).unwrap(), [0.05, 0.05, 0.0]);
+        assert_eq!(d.get_tag_f64_vec(Tag::ModelTiepointTag).unwrap(), [0.0, 0.0, 0.0, -1.775, 250.5 + 3.0 * 0.05, 0.0]);
+        let keys = d.get_tag_u16_vec(Tag::GeoKeyDirectoryTag).unwrap();
+        assert_eq!(keys[..4], [1, 1, 0, 5]);
+        let key = |id: u16| keys[4..].chunks(4).find(|k| k[0] == id).map(|k| k[3]);
+        assert_eq!((key(1024), key(1025), key(3072), key(3076)), (Some(1), Some(1), Some(32767), Some(9001)));
+        assert!(d.get_tag_ascii_string(Tag::GeoAsciiParamsTag).unwrap().starts_with("avalanche-simsol raster frame"));
+        assert_eq!(d.get_tag_ascii_string(Tag::GdalNodata).unwrap(), "-9999");
     }
 
     #[test]

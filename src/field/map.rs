@@ -43,6 +43,24 @@ pub struct Extent {
     pub ymax: f64,
 }
 
+/// `x0 + (i − ½)·cell`, the lower edge of cell `i` of the lattice of cells centred on
+/// `x0 + k·cell`. When `x0` and `cell` are short decimals the edge is one too, and it is returned
+/// as the double nearest to that decimal (`-1.775`, not the `-1.7750000000000001` the
+/// floating-point product gives for `i = −35`, `cell = 0.05`), so that a raster's header shows
+/// it as a person would write it; the two differ by an ulp.
+fn lattice_corner(x0: f64, i: f64, cell: f64) -> f64 {
+    let edge = x0 + (i - 0.5) * cell;
+    let decimals = |v: f64| format!("{}", v.abs()).split_once('.').map_or(0, |(_, f)| f.len());
+    let d = decimals(x0).max(decimals(cell) + 1);
+    if d > 15 {
+        return edge;
+    }
+    match format!("{edge:.d$}").parse::<f64>() {
+        Ok(r) if (r - edge).abs() <= 1e-9 * cell => r,
+        _ => edge,
+    }
+}
+
 impl Grid {
     /// A grid, refused when a number is not finite, the cell not positive, or the cells more
     /// than [`MAX_CELLS`] (the error names the cell size that would fit).
@@ -79,7 +97,13 @@ impl Grid {
         let (j0, j1) = (((ymin - frame.y0) / cell).floor(), ((ymax - frame.y0) / cell).ceil());
         let (ncols, nrows) = (i1 - i0 + 1.0, j1 - j0 + 1.0);
         check_cells(ncols, nrows, cell)?;
-        Grid::new(ncols as usize, nrows as usize, frame.x0 + (i0 - 0.5) * cell, frame.y0 + (j0 - 0.5) * cell, cell)
+        Grid::new(
+            ncols as usize,
+            nrows as usize,
+            lattice_corner(frame.x0, i0, cell),
+            lattice_corner(frame.y0, j0, cell),
+            cell,
+        )
     }
 
     /// Number of cells.

@@ -73,6 +73,10 @@ pub struct FieldArgs {
     /// Rasters only, no PNG or GIF.
     #[arg(long = "no-plots")]
     no_plots: bool,
+    /// The rasters' format: `asc` (ESRI ASCII grid) or `tif` (GeoTIFF: 64-bit floats, deflate,
+    /// georeferenced in the raster frame, metres).
+    #[arg(long, value_enum, default_value = "asc")]
+    format: RasterFormat,
     /// The directory to write into (made if missing).
     #[arg(short, long)]
     output: PathBuf,
@@ -81,6 +85,12 @@ pub struct FieldArgs {
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum RasterFormat {
+    Asc,
+    Tif,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -498,15 +508,19 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let dir = &args.output;
     let mut files = Outputs::new();
+    let ext = match args.format {
+        RasterFormat::Asc => "asc",
+        RasterFormat::Tif => "tif",
+    };
     let mut write = |name: String, values: Vec<f64>| -> Result<(), String> {
-        Raster { grid, nodata: None, values }.write(&files.file(&dir.join(name))?)
+        Raster { grid, nodata: None, values }.write(&files.file(&dir.join(format!("{name}.{ext}")))?)
     };
     for &t in &times {
         let m = map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units);
         let tag = time_tag(&run, t);
-        write(format!("depth_{tag}.asc"), m.depth)?;
-        write(format!("speed_{tag}.asc"), m.speed)?;
-        write(format!("pressure_{tag}.asc"), m.pressure)?;
+        write(format!("depth_{tag}"), m.depth)?;
+        write(format!("speed_{tag}"), m.speed)?;
+        write(format!("pressure_{tag}"), m.pressure)?;
     }
     progress.tick(|| format!("  peak maps of {} cells", grid.len()));
     let started = Instant::now();
@@ -514,9 +528,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     let peak_time = started.elapsed().as_secs_f64();
     let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
     let (pd, ps, pp) = (max(&peaks.depth), max(&peaks.speed), max(&peaks.pressure));
-    write("peak_depth.asc".into(), peaks.depth.clone())?;
-    write("peak_speed.asc".into(), peaks.speed.clone())?;
-    write("peak_pressure.asc".into(), peaks.pressure.clone())?;
+    write("peak_depth".into(), peaks.depth.clone())?;
+    write("peak_speed".into(), peaks.speed.clone())?;
+    write("peak_pressure".into(), peaks.pressure.clone())?;
     if !args.no_plots {
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
