@@ -7,7 +7,10 @@
 //!   outputs from its output table, derivatives and event indicators from its continuous view
 //!   and its stations);
 //! - [`units`]: unit names and their base-unit exponents;
+//! - [`value_references`]: the value references, pinned by name in `fmu/value-references.txt`;
 //! - [`instance`]: the one instance core in safe Rust;
+//! - [`inline`]: short strings held inline: no table of the library lives on the heap, so a
+//!   host that unloads the library gets all of it back;
 //! - [`abi`]: what both versions' exports share (`catch_unwind`, the instantiation, the typed get
 //!   and set functions, checked slices, FMU states): the logic behind every exported function;
 //! - [`ffi`], [`ffi3`]: the exported C functions of FMI 2.0 and FMI 3.0, each its signature and one
@@ -22,12 +25,14 @@ pub mod ffi;
 pub mod ffi3;
 pub mod fmi2;
 pub mod fmi3;
+pub mod inline;
 pub mod instance;
 pub mod log;
 pub mod model_description;
 pub mod serialize;
 pub mod state_machine;
 pub mod units;
+pub mod value_references;
 pub mod variables;
 
 pub use model_description::{MODEL_IDENTIFIER, guid, model_description, token};
