@@ -311,8 +311,12 @@ fmi2Status fmi2DeSerializeFMUstate(fmi2Component c,
                                    fmi2FMUstate *FMUstate);
 
 /*
+ Model Exchange: the partial derivatives of the unknowns by the knowns times `dvKnown`
+ (fmu/src/partials.rs).
+
  # Safety
- `c` must be null or an instance of this FMU.
+ `c` must be null or an instance of this FMU; the value references and `dvKnown` must hold
+ `nKnown` and `nUnknown` elements as named, `dvUnknown` `nUnknown` writable ones.
  */
 fmi2Status fmi2GetDirectionalDerivative(fmi2Component c,
                                         const fmi2ValueReference *vUnknown_ref,

@@ -590,8 +590,11 @@ fmi3Status fmi3DeserializeFMUState(fmi3Instance instance,
                                    fmi3FMUState *FMUState);
 
 /*
+ Model Exchange: the partial derivatives of the unknowns by the knowns times `seed` (fmu/src/partials.rs).
+
  # Safety
- `instance` must be null or an instance of this FMU.
+ `instance` must be null or an instance of this FMU; each array must hold the number of
+ elements its length argument says (`sensitivity` writable).
  */
 fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance,
                                         const fmi3ValueReference *unknowns,
@@ -604,8 +607,11 @@ fmi3Status fmi3GetDirectionalDerivative(fmi3Instance instance,
                                         size_t nSensitivity);
 
 /*
+ Model Exchange: `seed` times the partial derivatives of the unknowns by the knowns (fmu/src/partials.rs).
+
  # Safety
- `instance` must be null or an instance of this FMU.
+ `instance` must be null or an instance of this FMU; each array must hold the number of
+ elements its length argument says (`sensitivity` writable).
  */
 fmi3Status fmi3GetAdjointDerivative(fmi3Instance instance,
                                     const fmi3ValueReference *unknowns,
