@@ -487,7 +487,7 @@ impl Instance {
     }
 
     /// The variable of `vr`, checked to be reachable by `access`.
-    fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
+    pub(crate) fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
         let v = self.version();
         let var = by_vr(vr).ok_or_else(|| {
             format!("unknown value reference {vr}: no variable of the FMU has it (see its modelDescription.xml)")
@@ -710,7 +710,7 @@ impl Instance {
 
     /// `f` of the continuous view and the stations now: the run's (borrowed: this is the
     /// integrator's inner loop), or the provisional one before it exists.
-    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
+    pub(crate) fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
         match &self.model.run {
             Run::Me(c, st) => Ok(f(c, st)),
             _ => {
