@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{f324d34a-aa8b-8d75-1473-5c2c65c849e0}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="flat" numberOfEventIndicators="8">
+<fmiModelDescription fmiVersion="2.0" modelName="avalanche_simsol" guid="{0a6185f3-d470-8496-2e0d-767784d3f6c6}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="structured" numberOfEventIndicators="8">
   <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" completedIntegratorStepNotNeeded="true" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
@@ -68,63 +68,63 @@
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-8" stepSize="0.5"/>
   <ModelVariables>
     <!-- index 1, value reference 0 -->
-    <ScalarVariable name="release_semi_length" valueReference="0" description="L_x: down-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pile.semi_length" valueReference="0" description="L_x: down-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.001" max="10000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 2, value reference 1 -->
-    <ScalarVariable name="release_semi_width" valueReference="1" description="L_y: cross-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pile.semi_width" valueReference="1" description="L_y: cross-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="0.001" max="10000000.0" start="100.0"/>
     </ScalarVariable>
     <!-- index 3, value reference 2 -->
-    <ScalarVariable name="release_height" valueReference="2" description="H: height of the pile at its centre at release" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pile.height" valueReference="2" description="H: height of the pile at its centre at release" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="1e-6" max="1000000.0" start="10.0"/>
     </ScalarVariable>
     <!-- index 4, value reference 3 -->
-    <ScalarVariable name="gravity" valueReference="3" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pile.gravity" valueReference="3" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s2" min="0.001" max="1000.0" start="9.81"/>
     </ScalarVariable>
     <!-- index 5, value reference 4 -->
-    <ScalarVariable name="internal_friction" valueReference="4" description="internal friction angle phi (the mean bed friction must not exceed it)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="friction.internal" valueReference="4" description="internal friction angle phi (the mean bed friction must not exceed it)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
     </ScalarVariable>
     <!-- index 6, value reference 5 -->
-    <ScalarVariable name="initial_speed" valueReference="5" description="initial down-slope speed of the centre of mass" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="pile.initial_speed" valueReference="5" description="initial down-slope speed of the centre of mass" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m/s" min="0.0" max="100000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 7, value reference 6 -->
-    <ScalarVariable name="method" valueReference="6" description="integration method" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="run.method" valueReference="6" description="integration method" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Method" min="1" max="5" start="2"/>
     </ScalarVariable>
     <!-- index 8, value reference 7 -->
-    <ScalarVariable name="rtol" valueReference="7" description="relative tolerance of the adaptive integrators (and of rk4's step check)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="run.rtol" valueReference="7" description="relative tolerance of the adaptive integrators (and of rk4's step check)" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-13" max="0.1" start="1e-8"/>
     </ScalarVariable>
     <!-- index 9, value reference 8 -->
-    <ScalarVariable name="atol" valueReference="8" description="absolute tolerance of the integrators on the dimensionless state" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="run.atol" valueReference="8" description="absolute tolerance of the integrators on the dimensionless state" causality="parameter" variability="fixed" initial="exact">
       <Real min="1e-20" max="0.1" start="1e-10"/>
     </ScalarVariable>
     <!-- index 10, value reference 9 -->
-    <ScalarVariable name="max_steps" valueReference="9" description="most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="run.max_steps" valueReference="9" description="most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="1000000000" start="1000000"/>
     </ScalarVariable>
     <!-- index 11, value reference 10 -->
-    <ScalarVariable name="slope" valueReference="10" description="slope angle zeta of the plane" causality="input" variability="continuous">
+    <ScalarVariable name="slope.angle" valueReference="10" description="slope angle zeta of the plane" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="0.0" max="1.5533430342749532" start="0.6981317007977318"/>
     </ScalarVariable>
     <!-- index 12, value reference 11 -->
-    <ScalarVariable name="bed_friction_front" valueReference="11" description="bed friction angle at the front of the pile" causality="input" variability="continuous">
+    <ScalarVariable name="friction.bed_front" valueReference="11" description="bed friction angle at the front of the pile" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
     </ScalarVariable>
     <!-- index 13, value reference 12 -->
-    <ScalarVariable name="bed_friction_rear" valueReference="12" description="bed friction angle at the rear of the pile" causality="input" variability="continuous">
+    <ScalarVariable name="friction.bed_rear" valueReference="12" description="bed friction angle at the rear of the pile" causality="input" variability="continuous">
       <Real unit="rad" displayUnit="deg" min="0.0" max="1.5533430342749532" start="0.4363323129985824"/>
     </ScalarVariable>
     <!-- index 14, value reference 13 -->
-    <ScalarVariable name="voellmy_xi" valueReference="13" description="Voellmy drag coefficient xi (inf: no drag)" causality="input" variability="continuous">
+    <ScalarVariable name="friction.voellmy_xi" valueReference="13" description="Voellmy drag coefficient xi (inf: no drag)" causality="input" variability="continuous">
       <Real unit="m/s2" min="0.001" start="1000.0"/>
     </ScalarVariable>
     <!-- index 15, value reference 14 -->
-    <ScalarVariable name="density_kg_per_m3" valueReference="14" description="flow density for the dynamic pressure rho |u|^2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="flow.density" valueReference="14" description="flow density for the dynamic pressure rho |u|^2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" min="1.0" max="20000.0" start="200.0"/>
     </ScalarVariable>
     <!-- index 16, value reference 15 -->
@@ -132,35 +132,35 @@
       <Integer min="0" max="4" start="0"/>
     </ScalarVariable>
     <!-- index 17, value reference 16 -->
-    <ScalarVariable name="probe_0_x_m" valueReference="16" description="down-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[0].x" valueReference="16" description="down-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 18, value reference 17 -->
-    <ScalarVariable name="probe_0_y_m" valueReference="17" description="cross-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[0].y" valueReference="17" description="cross-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 19, value reference 18 -->
-    <ScalarVariable name="probe_1_x_m" valueReference="18" description="down-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[1].x" valueReference="18" description="down-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 20, value reference 19 -->
-    <ScalarVariable name="probe_1_y_m" valueReference="19" description="cross-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[1].y" valueReference="19" description="cross-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 21, value reference 20 -->
-    <ScalarVariable name="probe_2_x_m" valueReference="20" description="down-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[2].x" valueReference="20" description="down-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 22, value reference 21 -->
-    <ScalarVariable name="probe_2_y_m" valueReference="21" description="cross-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[2].y" valueReference="21" description="cross-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 23, value reference 22 -->
-    <ScalarVariable name="probe_3_x_m" valueReference="22" description="down-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[3].x" valueReference="22" description="down-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 24, value reference 23 -->
-    <ScalarVariable name="probe_3_y_m" valueReference="23" description="cross-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="probe[3].y" valueReference="23" description="cross-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 25, value reference 24 -->
@@ -168,11 +168,11 @@
       <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <!-- index 26, value reference 25 -->
-    <ScalarVariable name="section_0_x_m" valueReference="25" description="down-slope position from the release centre of section 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="section[0].x" valueReference="25" description="down-slope position from the release centre of section 0" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 27, value reference 26 -->
-    <ScalarVariable name="section_1_x_m" valueReference="26" description="down-slope position from the release centre of section 1" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="section[1].x" valueReference="26" description="down-slope position from the release centre of section 1" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     </ScalarVariable>
     <!-- index 28, value reference 27 -->
@@ -276,131 +276,131 @@
       <Integer/>
     </ScalarVariable>
     <!-- index 53, value reference 52 -->
-    <ScalarVariable name="probe_0_depth" valueReference="52" description="depth at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].depth" valueReference="52" description="depth at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 54, value reference 53 -->
-    <ScalarVariable name="probe_0_u" valueReference="53" description="down-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].u" valueReference="53" description="down-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 55, value reference 54 -->
-    <ScalarVariable name="probe_0_v" valueReference="54" description="cross-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].v" valueReference="54" description="cross-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 56, value reference 55 -->
-    <ScalarVariable name="probe_0_speed" valueReference="55" description="flow speed |u| at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].speed" valueReference="55" description="flow speed |u| at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 57, value reference 56 -->
-    <ScalarVariable name="probe_0_pressure" valueReference="56" description="dynamic pressure rho |u|^2 at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].pressure" valueReference="56" description="dynamic pressure rho |u|^2 at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 58, value reference 57 -->
-    <ScalarVariable name="probe_0_arrived" valueReference="57" description="the margin has reached probe 0 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="probe[0].arrived" valueReference="57" description="the margin has reached probe 0 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 59, value reference 58 -->
-    <ScalarVariable name="probe_0_arrival_time" valueReference="58" description="time the margin reached probe 0 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[0].arrival_time" valueReference="58" description="time the margin reached probe 0 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 60, value reference 59 -->
-    <ScalarVariable name="probe_1_depth" valueReference="59" description="depth at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].depth" valueReference="59" description="depth at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 61, value reference 60 -->
-    <ScalarVariable name="probe_1_u" valueReference="60" description="down-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].u" valueReference="60" description="down-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 62, value reference 61 -->
-    <ScalarVariable name="probe_1_v" valueReference="61" description="cross-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].v" valueReference="61" description="cross-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 63, value reference 62 -->
-    <ScalarVariable name="probe_1_speed" valueReference="62" description="flow speed |u| at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].speed" valueReference="62" description="flow speed |u| at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 64, value reference 63 -->
-    <ScalarVariable name="probe_1_pressure" valueReference="63" description="dynamic pressure rho |u|^2 at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].pressure" valueReference="63" description="dynamic pressure rho |u|^2 at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 65, value reference 64 -->
-    <ScalarVariable name="probe_1_arrived" valueReference="64" description="the margin has reached probe 1 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="probe[1].arrived" valueReference="64" description="the margin has reached probe 1 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 66, value reference 65 -->
-    <ScalarVariable name="probe_1_arrival_time" valueReference="65" description="time the margin reached probe 1 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[1].arrival_time" valueReference="65" description="time the margin reached probe 1 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 67, value reference 66 -->
-    <ScalarVariable name="probe_2_depth" valueReference="66" description="depth at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].depth" valueReference="66" description="depth at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 68, value reference 67 -->
-    <ScalarVariable name="probe_2_u" valueReference="67" description="down-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].u" valueReference="67" description="down-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 69, value reference 68 -->
-    <ScalarVariable name="probe_2_v" valueReference="68" description="cross-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].v" valueReference="68" description="cross-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 70, value reference 69 -->
-    <ScalarVariable name="probe_2_speed" valueReference="69" description="flow speed |u| at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].speed" valueReference="69" description="flow speed |u| at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 71, value reference 70 -->
-    <ScalarVariable name="probe_2_pressure" valueReference="70" description="dynamic pressure rho |u|^2 at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].pressure" valueReference="70" description="dynamic pressure rho |u|^2 at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 72, value reference 71 -->
-    <ScalarVariable name="probe_2_arrived" valueReference="71" description="the margin has reached probe 2 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="probe[2].arrived" valueReference="71" description="the margin has reached probe 2 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 73, value reference 72 -->
-    <ScalarVariable name="probe_2_arrival_time" valueReference="72" description="time the margin reached probe 2 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[2].arrival_time" valueReference="72" description="time the margin reached probe 2 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 74, value reference 73 -->
-    <ScalarVariable name="probe_3_depth" valueReference="73" description="depth at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].depth" valueReference="73" description="depth at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m"/>
     </ScalarVariable>
     <!-- index 75, value reference 74 -->
-    <ScalarVariable name="probe_3_u" valueReference="74" description="down-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].u" valueReference="74" description="down-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 76, value reference 75 -->
-    <ScalarVariable name="probe_3_v" valueReference="75" description="cross-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].v" valueReference="75" description="cross-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 77, value reference 76 -->
-    <ScalarVariable name="probe_3_speed" valueReference="76" description="flow speed |u| at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].speed" valueReference="76" description="flow speed |u| at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m/s"/>
     </ScalarVariable>
     <!-- index 78, value reference 77 -->
-    <ScalarVariable name="probe_3_pressure" valueReference="77" description="dynamic pressure rho |u|^2 at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].pressure" valueReference="77" description="dynamic pressure rho |u|^2 at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
     <!-- index 79, value reference 78 -->
-    <ScalarVariable name="probe_3_arrived" valueReference="78" description="the margin has reached probe 3 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
+    <ScalarVariable name="probe[3].arrived" valueReference="78" description="the margin has reached probe 3 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
     </ScalarVariable>
     <!-- index 80, value reference 79 -->
-    <ScalarVariable name="probe_3_arrival_time" valueReference="79" description="time the margin reached probe 3 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="probe[3].arrival_time" valueReference="79" description="time the margin reached probe 3 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="s"/>
     </ScalarVariable>
     <!-- index 81, value reference 80 -->
-    <ScalarVariable name="section_0_flux" valueReference="80" description="volume flux through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="section[0].flux" valueReference="80" description="volume flux through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
     </ScalarVariable>
     <!-- index 82, value reference 81 -->
-    <ScalarVariable name="section_0_volume" valueReference="81" description="volume passed since the start through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="section[0].volume" valueReference="81" description="volume passed since the start through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3"/>
     </ScalarVariable>
     <!-- index 83, value reference 82 -->
-    <ScalarVariable name="section_1_flux" valueReference="82" description="volume flux through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="section[1].flux" valueReference="82" description="volume flux through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3/s"/>
     </ScalarVariable>
     <!-- index 84, value reference 83 -->
-    <ScalarVariable name="section_1_volume" valueReference="83" description="volume passed since the start through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="section[1].volume" valueReference="83" description="volume passed since the start through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated">
       <Real unit="m3"/>
     </ScalarVariable>
     <!-- index 85, value reference 84 -->

@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 <!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->
-<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{c59047e7-1c22-120f-5442-0353aa4f515e}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="avalanche_simsol" instantiationToken="{54d1987b-e3e8-8e20-6cc1-1b19cebed7b8}" description="Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction" author="The avalanche-simsol developers" version="0.1.0" copyright="Copyright (c) 2026 The avalanche-simsol developers" license="MIT OR Apache-2.0" generationTool="avalanche-fmu 0.1.0" generationDateAndTime="2026-12-22T00:00:00Z" variableNamingConvention="structured">
   <ModelExchange modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" needsCompletedIntegratorStep="false" providesEvaluateDiscreteStates="false"/>
   <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode="false", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep="false"). -->
   <CoSimulation modelIdentifier="avalanche_simsol" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false" canHandleVariableCommunicationStepSize="true"/>
@@ -76,59 +76,59 @@
   <DefaultExperiment startTime="0.0" stopTime="60.0" tolerance="1e-8" stepSize="0.5"/>
   <ModelVariables>
     <!-- index 1, value reference 0 -->
-    <Float64 name="release_semi_length" valueReference="0" description="L_x: down-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.001" max="10000000.0" start="100.0"/>
+    <Float64 name="pile.semi_length" valueReference="0" description="L_x: down-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.001" max="10000000.0" start="100.0"/>
     <!-- index 2, value reference 1 -->
-    <Float64 name="release_semi_width" valueReference="1" description="L_y: cross-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.001" max="10000000.0" start="100.0"/>
+    <Float64 name="pile.semi_width" valueReference="1" description="L_y: cross-slope semi-axis of the pile at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="0.001" max="10000000.0" start="100.0"/>
     <!-- index 3, value reference 2 -->
-    <Float64 name="release_height" valueReference="2" description="H: height of the pile at its centre at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="1e-6" max="1000000.0" start="10.0"/>
+    <Float64 name="pile.height" valueReference="2" description="H: height of the pile at its centre at release" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="1e-6" max="1000000.0" start="10.0"/>
     <!-- index 4, value reference 3 -->
-    <Float64 name="gravity" valueReference="3" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0.001" max="1000.0" start="9.81"/>
+    <Float64 name="pile.gravity" valueReference="3" description="gravitational acceleration" causality="parameter" variability="fixed" initial="exact" declaredType="m/s2" min="0.001" max="1000.0" start="9.81"/>
     <!-- index 5, value reference 4 -->
-    <Float64 name="internal_friction" valueReference="4" description="internal friction angle phi (the mean bed friction must not exceed it)" causality="parameter" variability="fixed" initial="exact" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
+    <Float64 name="friction.internal" valueReference="4" description="internal friction angle phi (the mean bed friction must not exceed it)" causality="parameter" variability="fixed" initial="exact" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
     <!-- index 6, value reference 5 -->
-    <Float64 name="initial_speed" valueReference="5" description="initial down-slope speed of the centre of mass" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="0.0" max="100000.0" start="0.0"/>
+    <Float64 name="pile.initial_speed" valueReference="5" description="initial down-slope speed of the centre of mass" causality="parameter" variability="fixed" initial="exact" declaredType="m/s" min="0.0" max="100000.0" start="0.0"/>
     <!-- index 7, value reference 6 -->
-    <Enumeration name="method" valueReference="6" description="integration method" causality="parameter" variability="fixed" initial="exact" declaredType="Method" min="1" max="5" start="2"/>
+    <Enumeration name="run.method" valueReference="6" description="integration method" causality="parameter" variability="fixed" initial="exact" declaredType="Method" min="1" max="5" start="2"/>
     <!-- index 8, value reference 7 -->
-    <Float64 name="rtol" valueReference="7" description="relative tolerance of the adaptive integrators (and of rk4's step check)" causality="parameter" variability="fixed" initial="exact" min="1e-13" max="0.1" start="1e-8"/>
+    <Float64 name="run.rtol" valueReference="7" description="relative tolerance of the adaptive integrators (and of rk4's step check)" causality="parameter" variability="fixed" initial="exact" min="1e-13" max="0.1" start="1e-8"/>
     <!-- index 9, value reference 8 -->
-    <Float64 name="atol" valueReference="8" description="absolute tolerance of the integrators on the dimensionless state" causality="parameter" variability="fixed" initial="exact" min="1e-20" max="0.1" start="1e-10"/>
+    <Float64 name="run.atol" valueReference="8" description="absolute tolerance of the integrators on the dimensionless state" causality="parameter" variability="fixed" initial="exact" min="1e-20" max="0.1" start="1e-10"/>
     <!-- index 10, value reference 9 -->
-    <Int32 name="max_steps" valueReference="9" description="most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error" causality="parameter" variability="fixed" initial="exact" min="1" max="1000000000" start="1000000"/>
+    <Int32 name="run.max_steps" valueReference="9" description="most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error" causality="parameter" variability="fixed" initial="exact" min="1" max="1000000000" start="1000000"/>
     <!-- index 11, value reference 10 -->
-    <Float64 name="slope" valueReference="10" description="slope angle zeta of the plane" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6981317007977318"/>
+    <Float64 name="slope.angle" valueReference="10" description="slope angle zeta of the plane" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6981317007977318"/>
     <!-- index 12, value reference 11 -->
-    <Float64 name="bed_friction_front" valueReference="11" description="bed friction angle at the front of the pile" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
+    <Float64 name="friction.bed_front" valueReference="11" description="bed friction angle at the front of the pile" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.6108652381980153"/>
     <!-- index 13, value reference 12 -->
-    <Float64 name="bed_friction_rear" valueReference="12" description="bed friction angle at the rear of the pile" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.4363323129985824"/>
+    <Float64 name="friction.bed_rear" valueReference="12" description="bed friction angle at the rear of the pile" causality="input" variability="continuous" declaredType="rad:deg" min="0.0" max="1.5533430342749532" start="0.4363323129985824"/>
     <!-- index 14, value reference 13 -->
-    <Float64 name="voellmy_xi" valueReference="13" description="Voellmy drag coefficient xi (inf: no drag)" causality="input" variability="continuous" declaredType="m/s2" min="0.001" start="1000.0"/>
+    <Float64 name="friction.voellmy_xi" valueReference="13" description="Voellmy drag coefficient xi (inf: no drag)" causality="input" variability="continuous" declaredType="m/s2" min="0.001" start="1000.0"/>
     <!-- index 15, value reference 14 -->
-    <Float64 name="density_kg_per_m3" valueReference="14" description="flow density for the dynamic pressure rho |u|^2" causality="parameter" variability="fixed" initial="exact" declaredType="kg/m3" min="1.0" max="20000.0" start="200.0"/>
+    <Float64 name="flow.density" valueReference="14" description="flow density for the dynamic pressure rho |u|^2" causality="parameter" variability="fixed" initial="exact" declaredType="kg/m3" min="1.0" max="20000.0" start="200.0"/>
     <!-- index 16, value reference 15 -->
     <Int32 name="probe_count" valueReference="15" description="how many of the probe slots are in use (probes 0 .. probe_count - 1)" causality="parameter" variability="fixed" initial="exact" min="0" max="4" start="0"/>
     <!-- index 17, value reference 16 -->
-    <Float64 name="probe_0_x_m" valueReference="16" description="down-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[0].x" valueReference="16" description="down-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 18, value reference 17 -->
-    <Float64 name="probe_0_y_m" valueReference="17" description="cross-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[0].y" valueReference="17" description="cross-slope position from the release centre of probe 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 19, value reference 18 -->
-    <Float64 name="probe_1_x_m" valueReference="18" description="down-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[1].x" valueReference="18" description="down-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 20, value reference 19 -->
-    <Float64 name="probe_1_y_m" valueReference="19" description="cross-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[1].y" valueReference="19" description="cross-slope position from the release centre of probe 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 21, value reference 20 -->
-    <Float64 name="probe_2_x_m" valueReference="20" description="down-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[2].x" valueReference="20" description="down-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 22, value reference 21 -->
-    <Float64 name="probe_2_y_m" valueReference="21" description="cross-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[2].y" valueReference="21" description="cross-slope position from the release centre of probe 2" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 23, value reference 22 -->
-    <Float64 name="probe_3_x_m" valueReference="22" description="down-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[3].x" valueReference="22" description="down-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 24, value reference 23 -->
-    <Float64 name="probe_3_y_m" valueReference="23" description="cross-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="probe[3].y" valueReference="23" description="cross-slope position from the release centre of probe 3" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 25, value reference 24 -->
     <Int32 name="section_count" valueReference="24" description="how many of the section slots are in use (sections 0 .. section_count - 1)" causality="parameter" variability="fixed" initial="exact" min="0" max="2" start="0"/>
     <!-- index 26, value reference 25 -->
-    <Float64 name="section_0_x_m" valueReference="25" description="down-slope position from the release centre of section 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="section[0].x" valueReference="25" description="down-slope position from the release centre of section 0" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 27, value reference 26 -->
-    <Float64 name="section_1_x_m" valueReference="26" description="down-slope position from the release centre of section 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
+    <Float64 name="section[1].x" valueReference="26" description="down-slope position from the release centre of section 1" causality="parameter" variability="fixed" initial="exact" declaredType="m" min="-10000000.0" max="10000000.0" start="0.0"/>
     <!-- index 28, value reference 27 -->
     <Float64 name="time" valueReference="27" description="time since release" causality="independent" variability="continuous" declaredType="s"/>
     <!-- index 29, value reference 28 -->
@@ -180,69 +180,69 @@
     <!-- index 52, value reference 51 -->
     <Int32 name="events" valueReference="51" description="number of events so far (starts, switches, deposits)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 53, value reference 52 -->
-    <Float64 name="probe_0_depth" valueReference="52" description="depth at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="probe[0].depth" valueReference="52" description="depth at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <!-- index 54, value reference 53 -->
-    <Float64 name="probe_0_u" valueReference="53" description="down-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[0].u" valueReference="53" description="down-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 55, value reference 54 -->
-    <Float64 name="probe_0_v" valueReference="54" description="cross-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[0].v" valueReference="54" description="cross-slope velocity at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 56, value reference 55 -->
-    <Float64 name="probe_0_speed" valueReference="55" description="flow speed |u| at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[0].speed" valueReference="55" description="flow speed |u| at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 57, value reference 56 -->
-    <Float64 name="probe_0_pressure" valueReference="56" description="dynamic pressure rho |u|^2 at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
+    <Float64 name="probe[0].pressure" valueReference="56" description="dynamic pressure rho |u|^2 at probe 0 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
     <!-- index 58, value reference 57 -->
-    <Boolean name="probe_0_arrived" valueReference="57" description="the margin has reached probe 0 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="probe[0].arrived" valueReference="57" description="the margin has reached probe 0 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 59, value reference 58 -->
-    <Float64 name="probe_0_arrival_time" valueReference="58" description="time the margin reached probe 0 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
+    <Float64 name="probe[0].arrival_time" valueReference="58" description="time the margin reached probe 0 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
     <!-- index 60, value reference 59 -->
-    <Float64 name="probe_1_depth" valueReference="59" description="depth at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="probe[1].depth" valueReference="59" description="depth at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <!-- index 61, value reference 60 -->
-    <Float64 name="probe_1_u" valueReference="60" description="down-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[1].u" valueReference="60" description="down-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 62, value reference 61 -->
-    <Float64 name="probe_1_v" valueReference="61" description="cross-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[1].v" valueReference="61" description="cross-slope velocity at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 63, value reference 62 -->
-    <Float64 name="probe_1_speed" valueReference="62" description="flow speed |u| at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[1].speed" valueReference="62" description="flow speed |u| at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 64, value reference 63 -->
-    <Float64 name="probe_1_pressure" valueReference="63" description="dynamic pressure rho |u|^2 at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
+    <Float64 name="probe[1].pressure" valueReference="63" description="dynamic pressure rho |u|^2 at probe 1 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
     <!-- index 65, value reference 64 -->
-    <Boolean name="probe_1_arrived" valueReference="64" description="the margin has reached probe 1 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="probe[1].arrived" valueReference="64" description="the margin has reached probe 1 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 66, value reference 65 -->
-    <Float64 name="probe_1_arrival_time" valueReference="65" description="time the margin reached probe 1 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
+    <Float64 name="probe[1].arrival_time" valueReference="65" description="time the margin reached probe 1 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
     <!-- index 67, value reference 66 -->
-    <Float64 name="probe_2_depth" valueReference="66" description="depth at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="probe[2].depth" valueReference="66" description="depth at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <!-- index 68, value reference 67 -->
-    <Float64 name="probe_2_u" valueReference="67" description="down-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[2].u" valueReference="67" description="down-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 69, value reference 68 -->
-    <Float64 name="probe_2_v" valueReference="68" description="cross-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[2].v" valueReference="68" description="cross-slope velocity at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 70, value reference 69 -->
-    <Float64 name="probe_2_speed" valueReference="69" description="flow speed |u| at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[2].speed" valueReference="69" description="flow speed |u| at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 71, value reference 70 -->
-    <Float64 name="probe_2_pressure" valueReference="70" description="dynamic pressure rho |u|^2 at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
+    <Float64 name="probe[2].pressure" valueReference="70" description="dynamic pressure rho |u|^2 at probe 2 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
     <!-- index 72, value reference 71 -->
-    <Boolean name="probe_2_arrived" valueReference="71" description="the margin has reached probe 2 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="probe[2].arrived" valueReference="71" description="the margin has reached probe 2 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 73, value reference 72 -->
-    <Float64 name="probe_2_arrival_time" valueReference="72" description="time the margin reached probe 2 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
+    <Float64 name="probe[2].arrival_time" valueReference="72" description="time the margin reached probe 2 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
     <!-- index 74, value reference 73 -->
-    <Float64 name="probe_3_depth" valueReference="73" description="depth at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
+    <Float64 name="probe[3].depth" valueReference="73" description="depth at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m"/>
     <!-- index 75, value reference 74 -->
-    <Float64 name="probe_3_u" valueReference="74" description="down-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[3].u" valueReference="74" description="down-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 76, value reference 75 -->
-    <Float64 name="probe_3_v" valueReference="75" description="cross-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[3].v" valueReference="75" description="cross-slope velocity at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 77, value reference 76 -->
-    <Float64 name="probe_3_speed" valueReference="76" description="flow speed |u| at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
+    <Float64 name="probe[3].speed" valueReference="76" description="flow speed |u| at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m/s"/>
     <!-- index 78, value reference 77 -->
-    <Float64 name="probe_3_pressure" valueReference="77" description="dynamic pressure rho |u|^2 at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
+    <Float64 name="probe[3].pressure" valueReference="77" description="dynamic pressure rho |u|^2 at probe 3 (0 outside the footprint and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="Pa"/>
     <!-- index 79, value reference 78 -->
-    <Boolean name="probe_3_arrived" valueReference="78" description="the margin has reached probe 3 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
+    <Boolean name="probe[3].arrived" valueReference="78" description="the margin has reached probe 3 (false while the slot is not in use)" causality="output" variability="discrete" initial="calculated"/>
     <!-- index 80, value reference 79 -->
-    <Float64 name="probe_3_arrival_time" valueReference="79" description="time the margin reached probe 3 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
+    <Float64 name="probe[3].arrival_time" valueReference="79" description="time the margin reached probe 3 (-1 until then and while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="s"/>
     <!-- index 81, value reference 80 -->
-    <Float64 name="section_0_flux" valueReference="80" description="volume flux through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3/s"/>
+    <Float64 name="section[0].flux" valueReference="80" description="volume flux through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3/s"/>
     <!-- index 82, value reference 81 -->
-    <Float64 name="section_0_volume" valueReference="81" description="volume passed since the start through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3"/>
+    <Float64 name="section[0].volume" valueReference="81" description="volume passed since the start through section 0 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3"/>
     <!-- index 83, value reference 82 -->
-    <Float64 name="section_1_flux" valueReference="82" description="volume flux through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3/s"/>
+    <Float64 name="section[1].flux" valueReference="82" description="volume flux through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3/s"/>
     <!-- index 84, value reference 83 -->
-    <Float64 name="section_1_volume" valueReference="83" description="volume passed since the start through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3"/>
+    <Float64 name="section[1].volume" valueReference="83" description="volume passed since the start through section 1 (0 while the slot is not in use)" causality="output" variability="continuous" initial="calculated" declaredType="m3"/>
     <!-- index 85, value reference 84 -->
     <Float64 name="der(x_c_dimless)" valueReference="84" description="rate of the dimensionless centre position" causality="local" variability="continuous" initial="calculated" declaredType="1/s" derivative="41"/>
     <!-- index 86, value reference 85 -->

@@ -187,7 +187,8 @@ macro_rules! out {
     };
 }
 
-/// One quantity of every probe or section slot: the output `PREFIX_K_STEM` of slot `K`,
+/// One quantity of every probe or section slot: the output `PREFIX[K].STEM` of slot `K` (FMI's
+/// structured name of an array of records, `probe[0].depth`),
 /// described as `description` the slot, with `note` (what it holds outside the flow, and in a
 /// slot not in use) in parentheses.
 #[derive(Debug, Clone, Copy)]
@@ -393,7 +394,7 @@ const fn slot_words(
 ) -> (Name, Description) {
     use Part::{Num, Str};
     (
-        Name::join(&[Str(prefix), Str("_"), Num(k), Str("_"), Str(stem)]),
+        Name::join(&[Str(prefix), Str("["), Num(k), Str("]."), Str(stem)]),
         Description::join(&[Str(description), Str(" "), Str(prefix), Str(" "), Num(k), Str(" ("), Str(note), Str(")")]),
     )
 }
@@ -639,14 +640,7 @@ pub fn located_name(station: &str, q: &Located, physical: bool) -> String {
     }
 }
 
-/// The suffix a unit adds to a name in a file or a column: `_m`, `_m_per_s`, `_pa`, `_m3`
-/// (none for a dimensionless or discrete value).
-pub fn unit_suffix(unit: &str) -> String {
-    match unit {
-        "" | "1" => String::new(),
-        u => format!("_{}", u.to_ascii_lowercase().replace('/', "_per_")),
-    }
-}
+pub use crate::model::table::unit_suffix;
 
 /// The output named `name`.
 pub fn output(name: &str) -> Option<&'static Output> {

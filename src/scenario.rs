@@ -793,6 +793,12 @@ pub const FIELD_KEYS: &[FieldKey] = &[
 ];
 
 impl FieldKey {
+    /// The key without its unit's suffix (`x` of `x_m`): the stem of the quantity's name in
+    /// every face (the FMU's slot setting `probe[0].x`).
+    pub fn stem(&self) -> &'static str {
+        self.key.strip_suffix(&crate::model::table::unit_suffix(self.unit)).unwrap_or(self.key)
+    }
+
     /// The row of `key` in `section`.
     pub fn of(section: &str, key: &str) -> Option<&'static FieldKey> {
         FIELD_KEYS.iter().find(|k| k.section == section && k.key == key)

@@ -1,5 +1,5 @@
 //! Names formed at compile time: the rows the output table and the event indicators repeat for
-//! every probe and section slot (`probe_0_depth`, `indicator_arrival_3`) are written once, per
+//! every probe and section slot (`probe[0].depth`, `indicator_arrival_3`) are written once, per
 //! quantity, and formed for each slot of [`crate::field::stations::PROBES`] and
 //! [`crate::field::stations::SECTIONS`] into static memory, so that the tables stay `'static`
 //! slices of `&'static str` names (the FMU's variables, the node's wire, Python's columns).

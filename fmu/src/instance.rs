@@ -256,7 +256,7 @@ fn step_error(e: &SimError, t: f64, t_end: f64, at: f64, max_steps: u64) -> Stri
     match e {
         SimError::WorkLimit { limit: Limit::Steps(n), .. } => format!(
             "the step from {t} s to {t_end} s stopped after {n} integrator steps at t = {at} s: the work bound \
-             `max_steps` = {max_steps} per step is used up; raise `max_steps` or take shorter communication steps"
+             `run.max_steps` = {max_steps} per step is used up; raise `run.max_steps` or take shorter communication steps"
         ),
         SimError::Parameter(p) => core_error(p),
         other => format!("the step from {t} s to {t_end} s failed at t = {at} s: {other}"),
@@ -374,7 +374,7 @@ impl Instance {
             let spec = avalanche_simsol::model::ParamId::Rtol.spec();
             if spec.check(tol).is_err() {
                 return Err(format!(
-                    "tolerance = {tol} is out of range: allowed {} (a relative tolerance, as the parameter `rtol`)",
+                    "tolerance = {tol} is out of range: allowed {} (a relative tolerance, as the parameter `run.rtol`)",
                     spec.allowed()
                 ));
             }
@@ -851,13 +851,13 @@ mod tests {
     #[test]
     fn a_long_step_with_a_small_max_steps_is_an_error_that_names_the_bound() {
         let mut i = instance(Interface::Fmi2Cs);
-        assert_eq!(i.set(Access::Int32, &[vr("max_steps")], &|_| 5.0), Ok(Status::Ok));
+        assert_eq!(i.set(Access::Int32, &[vr("run.max_steps")], &|_| 5.0), Ok(Status::Ok));
         i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
         i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode);
         let mut msg = String::new();
         let s = i.call(Call::DoStep, |inst| inst.do_step(0.0, 60.0).inspect_err(|e| msg = e.clone()));
         assert_eq!(s, Status::Error);
-        assert!(msg.contains("stopped after 5 integrator steps") && msg.contains("raise `max_steps`"), "{msg}");
+        assert!(msg.contains("stopped after 5 integrator steps") && msg.contains("raise `run.max_steps`"), "{msg}");
     }
 
     #[test]
@@ -868,7 +868,7 @@ mod tests {
             let vrs: Vec<u32> = variables().iter().filter(|v| v.ty == VarType::Real).map(|v| v.vr).collect();
             let mut got = vec![f64::NAN; vrs.len()];
             assert_eq!(i.get(Access::Float64, &vrs, &mut |k, v| got[k] = v), Ok(Status::Ok));
-            let xi = vrs.iter().position(|v| *v == vr("voellmy_xi")).unwrap();
+            let xi = vrs.iter().position(|v| *v == vr("friction.voellmy_xi")).unwrap();
             assert!(got.iter().enumerate().all(|(k, v)| v.is_finite() || k == xi), "{got:?}");
             assert!(matches!(i.model.run, Run::None));
         }
@@ -877,15 +877,15 @@ mod tests {
     #[test]
     fn declared_bounds_are_accepted_and_a_tiny_gravity_is_refused_at_set_time() {
         let mut i = instance(Interface::Fmi2Cs);
-        for name in ["slope", "release_height", "gravity", "max_steps"] {
+        for name in ["slope.angle", "pile.height", "pile.gravity", "run.max_steps"] {
             let var = crate::variables::by_name(name).unwrap();
             let r = var.range.unwrap();
             let a = if var.ty == VarType::Integer { Access::Int32 } else { Access::Float64 };
             assert_eq!(i.set(a, &[var.vr], &|_| r.max), Ok(Status::Ok), "{name} max");
             assert_eq!(i.set(a, &[var.vr], &|_| r.min), Ok(Status::Ok), "{name} min");
         }
-        let e = i.set(Access::Float64, &[vr("gravity")], &|_| 1e-308).unwrap_err();
-        assert!(e.contains("`gravity`") && e.contains("out of range") && e.contains("1e-308"), "{e}");
+        let e = i.set(Access::Float64, &[vr("pile.gravity")], &|_| 1e-308).unwrap_err();
+        assert!(e.contains("`pile.gravity`") && e.contains("out of range") && e.contains("1e-308"), "{e}");
         assert_eq!(i.model.settings.get(ParamId::Gravity), 0.001);
     }
 
@@ -910,7 +910,7 @@ mod tests {
     fn model_exchange_watches_each_probe_and_records_its_arrival_at_an_event() {
         let mut i = instance(Interface::Fmi2Me);
         assert_eq!(i.set(Access::Int32, &[vr("probe_count")], &|_| 1.0), Ok(Status::Ok));
-        assert_eq!(i.set(Access::Float64, &[vr("probe_0_x_m")], &|_| 300.0), Ok(Status::Ok));
+        assert_eq!(i.set(Access::Float64, &[vr("probe[0].x")], &|_| 300.0), Ok(Status::Ok));
         assert!(i.set(Access::Int32, &[vr("probe_count")], &|_| 5.0).unwrap_err().contains("out of range"));
         i.call(Call::EnterInitializationMode, Instance::enter_initialization_mode);
         i.call(Call::ExitInitializationMode, Instance::exit_initialization_mode);
@@ -925,7 +925,7 @@ mod tests {
             i.get(Access::Float64, &vrs, &mut |k, x| v[k] = x).unwrap();
             v
         };
-        assert_eq!(reals(&i, &["probe_0_arrival_time"]), [-1.0]);
+        assert_eq!(reals(&i, &["probe[0].arrival_time"]), [-1.0]);
         // The importer's states at 20 s, the pile over the probe: the simulation's there.
         let Run::Me(c, _) = i.model.run else { panic!() };
         let mut sim = Simulation::new(*c.params(), *c.options()).unwrap();
@@ -936,10 +936,10 @@ mod tests {
         i.set_continuous_states(&y).unwrap();
         i.get_event_indicators(&mut z).unwrap();
         assert!(z[n] > 0.0, "{z:?}");
-        assert_eq!(reals(&i, &["probe_0_arrival_time"]), [-1.0], "nothing discrete changes outside Event Mode");
+        assert_eq!(reals(&i, &["probe[0].arrival_time"]), [-1.0], "nothing discrete changes outside Event Mode");
         i.enter_event_mode().unwrap();
         i.update_discrete_states().unwrap();
-        let [t] = reals(&i, &["probe_0_arrival_time"])[..] else { panic!() };
+        let [t] = reals(&i, &["probe[0].arrival_time"])[..] else { panic!() };
         assert!((t - 20.0).abs() < 1e-12, "{t}");
         i.get_event_indicators(&mut z).unwrap();
         assert_eq!(z[n], 1.0, "held once arrived");
@@ -949,12 +949,12 @@ mod tests {
     #[test]
     fn a_wrong_type_is_named_as_each_version_names_it() {
         for (interface, message) in [
-            (Interface::Fmi2Cs, "`max_steps`, of type Integer: use fmi2GetInteger/fmi2SetInteger"),
-            (Interface::Fmi3Cs, "`max_steps`, of type Int32: use fmi3GetInt32/fmi3SetInt32"),
+            (Interface::Fmi2Cs, "`run.max_steps`, of type Integer: use fmi2GetInteger/fmi2SetInteger"),
+            (Interface::Fmi3Cs, "`run.max_steps`, of type Int32: use fmi3GetInt32/fmi3SetInt32"),
             (Interface::Fmi3Me, "`x_c`, of type Float64: use fmi3GetFloat64/fmi3SetFloat64"),
         ] {
             let i = instance(interface);
-            let name = if message.contains("x_c") { "x_c" } else { "max_steps" };
+            let name = if message.contains("x_c") { "x_c" } else { "run.max_steps" };
             let access = if name == "x_c" { Access::Int32 } else { Access::Float64 };
             let e = i.get(access, &[vr(name)], &mut |_, _| {}).unwrap_err();
             assert!(e.contains(message), "{e}");

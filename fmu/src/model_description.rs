@@ -334,13 +334,13 @@ fn document(version: Version, token: &str) -> String {
         Version::Fmi2 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\" numberOfEventIndicators=\"{n_indicators}\">"
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"structured\" numberOfEventIndicators=\"{n_indicators}\">"
             );
         }
         Version::Fmi3 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\">"
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"structured\">"
             );
         }
     }
@@ -596,7 +596,16 @@ mod tests {
         assert_eq!(names(2), ["g_dot"]);
         assert_eq!(
             names(5),
-            ["u_c_dimless", "g", "f", "f_dot", "slope", "bed_friction_front", "bed_friction_rear", "voellmy_xi"]
+            [
+                "u_c_dimless",
+                "g",
+                "f",
+                "f_dot",
+                "slope.angle",
+                "friction.bed_front",
+                "friction.bed_rear",
+                "friction.voellmy_xi"
+            ]
         );
     }
 }

@@ -390,7 +390,7 @@ mod tests {
         i.model.interface = Interface::Fmi3Me;
         let vr = |n: &str| by_name(n).unwrap().vr;
         let unknowns = [vr("der(u_c_dimless)"), vr("der(f_dot)"), vr("front")];
-        let knowns = [vr("u_c_dimless"), vr("g"), vr("f_dot"), vr("slope")];
+        let knowns = [vr("u_c_dimless"), vr("g"), vr("f_dot"), vr("slope.angle")];
         let j = i.partials(&unknowns, &knowns).unwrap();
         let c = Box::into_raw(Box::new(i)) as *mut std::ffi::c_void;
         let seed = [0.3, -1.1, 2.0, 0.7];
@@ -451,7 +451,7 @@ mod tests {
         assert!(cs.partials(&unknowns, &knowns).unwrap_err().contains("Co-Simulation provides no partial derivatives"));
         let (me, _) = at(&[], 1.0);
         assert!(
-            me.partials(&[vr("front")], &[vr("gravity")])
+            me.partials(&[vr("front")], &[vr("pile.gravity")])
                 .unwrap_err()
                 .contains("neither a continuous state nor an input")
         );

@@ -257,7 +257,7 @@ mod tests {
         let mut m2 = m;
         m2.settings.set(avalanche_simsol::model::ParamId::Slope, 1.6);
         let e = from_bytes(&altered(&m2), &G).unwrap_err();
-        assert!(e.contains("`slope`") && e.contains("out of range"), "{e}");
+        assert!(e.contains("`slope.angle`") && e.contains("out of range"), "{e}");
         // A time that is not finite.
         let e = from_bytes(&altered(&Snapshot { time: f64::INFINITY, ..m }), &G).unwrap_err();
         assert!(e.contains("inconsistent"), "{e}");
@@ -345,6 +345,6 @@ mod tests {
         assert!(e.contains("inconsistent"), "{e}");
         let mut m = sample();
         m.settings.set(avalanche_simsol::model::ParamId::Gravity, -1.0);
-        assert!(from_bytes(&to_bytes(&m, &G).unwrap(), &G).unwrap_err().contains("gravity"));
+        assert!(from_bytes(&to_bytes(&m, &G).unwrap(), &G).unwrap_err().contains("pile.gravity"));
     }
 }

@@ -120,7 +120,8 @@ mod tests {
     /// are the pinned ones: saved configurations of those versions stay valid.
     #[test]
     fn the_first_pinned_numbers_are_the_positions_they_had() {
-        for (name, vr) in [("release_semi_length", 0), ("slope", 10), ("section_1_x_m", 26), ("time", 27), ("x_c", 28)]
+        for (name, vr) in
+            [("pile.semi_length", 0), ("slope.angle", 10), ("section[1].x", 26), ("time", 27), ("x_c", 28)]
         {
             assert_eq!(pinned(name), Some(vr), "{name}");
         }
@@ -134,10 +135,13 @@ mod tests {
         let e = check(&names).unwrap_err();
         assert!(e.contains("`brand_new` has no line: add `98 brand_new`"), "{e}");
         names.pop();
-        names.retain(|n| *n != "slope");
+        names.retain(|n| *n != "slope.angle");
         names.push("slope_angle");
         let e = check(&names).unwrap_err();
-        assert!(e.contains("`slope` (10) is no variable: if it was renamed, put the new name on its line"), "{e}");
+        assert!(
+            e.contains("`slope.angle` (10) is no variable: if it was renamed, put the new name on its line"),
+            "{e}"
+        );
         assert!(e.contains("`slope_angle` has no line"), "{e}");
     }
 }

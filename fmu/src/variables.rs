@@ -16,7 +16,7 @@ use avalanche_simsol::model::params::xi_from_physical;
 use avalanche_simsol::model::table::{Fmi, Kind as ParamKind, ParamSpec, Range};
 use avalanche_simsol::model::{PARAMETERS, ParamId, ParameterError, Parameters, Tunables};
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Output};
-use avalanche_simsol::scenario::{FieldSetup, Form, Inputs, Length, Plan, ProbeSpec, Scenario, SectionSpec};
+use avalanche_simsol::scenario::{FieldKey, FieldSetup, Form, Inputs, Length, Plan, ProbeSpec, Scenario, SectionSpec};
 use serde::{Deserialize, Serialize};
 use std::sync::OnceLock;
 
@@ -69,7 +69,8 @@ impl EnumType {
         match self {
             EnumType::Mode => "Mode".into(),
             EnumType::Choice(id) => {
-                let mut c = id.spec().name.chars();
+                let name = id.spec().name;
+                let mut c = name.rsplit('.').next().unwrap_or(name).chars();
                 c.next().map(|f| f.to_uppercase().chain(c).collect()).unwrap_or_default()
             }
         }
@@ -268,20 +269,25 @@ const fn slot_id(k: usize) -> SettingId {
     }
 }
 
-/// The name and description of a slot setting.
+/// The name and description of a slot setting: a position is named as the scenario file's key
+/// of it, FMI's structured way (`[[probe]] x_m` of slot 1: `probe[1].x`, in metres).
 fn slot_words(id: SettingId) -> (String, String) {
     let at = "position from the release centre of";
+    let key = |table: &str, key: &str, k: u8| {
+        let stem = FieldKey::of(table, key).expect("a key of the scenario's probes and sections").stem();
+        format!("{table}[{k}].{stem}")
+    };
     match id {
         SettingId::ProbeCount => {
             ("probe_count".into(), "how many of the probe slots are in use (probes 0 .. probe_count - 1)".into())
         }
-        SettingId::ProbeX(k) => (format!("probe_{k}_x_m"), format!("down-slope {at} probe {k}")),
-        SettingId::ProbeY(k) => (format!("probe_{k}_y_m"), format!("cross-slope {at} probe {k}")),
+        SettingId::ProbeX(k) => (key("probe", "x_m", k), format!("down-slope {at} probe {k}")),
+        SettingId::ProbeY(k) => (key("probe", "y_m", k), format!("cross-slope {at} probe {k}")),
         SettingId::SectionCount => (
             "section_count".into(),
             "how many of the section slots are in use (sections 0 .. section_count - 1)".into(),
         ),
-        SettingId::SectionX(k) => (format!("section_{k}_x_m"), format!("down-slope {at} section {k}")),
+        SettingId::SectionX(k) => (key("section", "x_m", k), format!("down-slope {at} section {k}")),
         SettingId::Param(id) => (id.spec().name.into(), id.spec().description.into()),
     }
 }
@@ -639,7 +645,7 @@ impl Settings {
     }
 
     /// The plan of the run: the FMU's values written into a physical scenario (the default
-    /// scenario's end time and output interval make it whole), `rtol` replaced by the
+    /// scenario's end time and output interval make it whole), `run.rtol` replaced by the
     /// experiment's tolerance when one was given, validated by the core's one builder.
     pub fn plan(&self, tolerance: Option<f64>) -> Result<Plan, ParameterError> {
         let d = defaults();
@@ -718,9 +724,9 @@ mod tests {
             assert_eq!(v.range, Some(p.si_range()));
             assert_eq!(v.causality == Causality::Input, p.fmi == Fmi::Input);
         }
-        let slope = by_name("slope").unwrap();
+        let slope = by_name("slope.angle").unwrap();
         assert_eq!((slope.unit, slope.display_unit), (Some("rad"), Some("deg")));
-        assert_eq!(by_name("max_steps").unwrap().ty, VarType::Integer);
+        assert_eq!(by_name("run.max_steps").unwrap().ty, VarType::Integer);
         assert_eq!(EnumType::Choice(ParamId::Method).name(), "Method");
     }
 
@@ -764,17 +770,42 @@ mod tests {
         assert_eq!(m.plan(Some(1e-5)).unwrap().options.tol.rtol, 1e-5);
         // A method code out of range is an error, never a silent dopri5.
         m.set(ParamId::Method, 9.0);
-        assert!(core_error(&m.plan(None).unwrap_err()).contains("`method`"));
+        assert!(core_error(&m.plan(None).unwrap_err()).contains("`run.method`"));
+    }
+
+    /// Every parameter, input and output of the FMU is a name of the one names table (the
+    /// README's), a slot's with its index as `[K]`.
+    #[test]
+    fn every_variable_is_named_as_the_names_table_says() {
+        let table = avalanche_simsol::names::name_table();
+        let generic = |name: &str| {
+            let mut out = String::new();
+            let mut rest = name;
+            while let Some(i) = rest.find('[') {
+                let j = rest[i..].find(']').map_or(rest.len(), |j| i + j);
+                out.push_str(&rest[..i]);
+                out.push_str("[K]");
+                rest = &rest[(j + 1).min(rest.len())..];
+            }
+            out + rest
+        };
+        for v in variables().iter().filter(|v| matches!(v.role, Role::Setting(_) | Role::Output { .. })) {
+            if matches!(v.name, "probe_count" | "section_count") {
+                continue; // the FMU's own: how many slots are in use
+            }
+            let cell = format!("| `{}`", generic(v.name));
+            assert!(table.contains(&cell), "{} is not in the names table", v.name);
+        }
     }
 
     #[test]
     fn there_is_a_slot_setting_per_probe_and_section_slot() {
         for k in 0..PROBES as u8 {
-            assert_eq!(of_param(SettingId::ProbeX(k)).unwrap().name, format!("probe_{k}_x_m"));
-            assert_eq!(of_param(SettingId::ProbeY(k)).unwrap().name, format!("probe_{k}_y_m"));
+            assert_eq!(of_param(SettingId::ProbeX(k)).unwrap().name, format!("probe[{k}].x"));
+            assert_eq!(of_param(SettingId::ProbeY(k)).unwrap().name, format!("probe[{k}].y"));
         }
         for k in 0..SECTIONS as u8 {
-            assert_eq!(of_param(SettingId::SectionX(k)).unwrap().name, format!("section_{k}_x_m"));
+            assert_eq!(of_param(SettingId::SectionX(k)).unwrap().name, format!("section[{k}].x"));
         }
         let count = of_param(SettingId::ProbeCount).unwrap();
         assert_eq!(count.range, Some(Range { min: 0.0, max: PROBES as f64 }));
@@ -793,6 +824,6 @@ mod tests {
         let mut s = Settings::default();
         s.set(ParamId::BedFront, 60f64.to_radians());
         let e = core_error(&s.plan(None).unwrap_err());
-        assert!(e.contains("`bed_friction_front`") && e.contains("`internal_friction`"), "{e}");
+        assert!(e.contains("`friction.bed_front`") && e.contains("`friction.internal`"), "{e}");
     }
 }

@@ -218,14 +218,14 @@ const DAM_SECTIONS: [f64; 2] = [800.0, 200.0];
 /// with its density) following [`DAM_PROBES`] and [`DAM_SECTIONS`], initialized at 0.
 fn dam_fmu(name: &str, density: f64) -> Fmu {
     let fmu = Fmu::new(name, fmi2CoSimulation);
-    let mut names = vec!["density_kg_per_m3".to_string()];
+    let mut names = vec!["flow.density".to_string()];
     let mut values = vec![density];
     for (k, (x, y)) in DAM_PROBES.iter().enumerate() {
-        names.extend([format!("probe_{k}_x_m"), format!("probe_{k}_y_m")]);
+        names.extend([format!("probe[{k}].x"), format!("probe[{k}].y")]);
         values.extend([*x, *y]);
     }
     for (k, x) in DAM_SECTIONS.iter().enumerate() {
-        names.push(format!("section_{k}_x_m"));
+        names.push(format!("section[{k}].x"));
         values.push(*x);
     }
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
@@ -293,10 +293,10 @@ fn probes_and_sections_are_the_cores_stations_and_survive_an_fmu_state() {
         }
     }
     let end = fmu_values(&fmu, &outputs);
-    let arrival: Vec<f64> = fmu.get_real(&["probe_0_arrival_time", "probe_1_arrival_time", "probe_2_arrival_time"]);
+    let arrival: Vec<f64> = fmu.get_real(&["probe[0].arrival_time", "probe[1].arrival_time", "probe[2].arrival_time"]);
     assert!(arrival.iter().all(|a| *a > 0.0), "every probe reached: {arrival:?}");
     let pile = units.volume_m3(std::f64::consts::FRAC_PI_2);
-    for v in fmu.get_real(&["section_0_volume", "section_1_volume"]) {
+    for v in fmu.get_real(&["section[0].volume", "section[1].volume"]) {
         assert!((v - pile).abs() <= 1e-9 * pile, "the whole pile has passed by 80 s: {v} m3 of {pile} m3");
     }
     // The CLI's `probe`: the whole run to t_end, scanned at once.

@@ -22,7 +22,7 @@ use zenoh::bytes::Encoding;
 
 /// Version of every message schema (state, status, scenario) and of the key layout. Bumped on
 /// any change a subscriber could notice other than an output added to the table.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// The keys of the state message's envelope; no output may be named like one of them.
 pub const ENVELOPE_KEYS: [&str; 3] = ["schema_version", "scenario", "seq"];
@@ -205,22 +205,30 @@ fn finite(x: f64) -> Option<f64> {
     if x.is_infinite() { None } else { Some(x) }
 }
 
-/// The slope, bed friction and drag of the scenario reply (angles in radians).
+/// The slope, bed friction and drag of the scenario reply (angles in radians), each quantity by
+/// its name in the parameter table (the FMU's variable, the scenario key's stem).
 #[derive(Debug, Clone, Serialize)]
 pub struct TunablesInfo {
+    #[serde(rename = "slope.angle")]
     pub zeta: f64,
+    #[serde(rename = "friction.bed_front")]
     pub delta_front: f64,
+    #[serde(rename = "friction.bed_rear")]
     pub delta_rear: f64,
     /// `None` (`null`): no Voellmy drag.
     pub xi: Option<f64>,
 }
 
-/// The physical scales of the scenario reply (m, m, m, m/s²).
+/// The physical scales of the scenario reply (m, m, m, m/s²), by the parameter table's names.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScalesInfo {
+    #[serde(rename = "pile.semi_length")]
     pub length_x: f64,
+    #[serde(rename = "pile.semi_width")]
     pub length_y: f64,
+    #[serde(rename = "pile.height")]
     pub height: f64,
+    #[serde(rename = "pile.gravity")]
     pub gravity: f64,
 }
 
@@ -229,6 +237,7 @@ pub struct ScalesInfo {
 pub struct ParametersInfo {
     pub eps_x: f64,
     pub eps_xy: f64,
+    #[serde(rename = "friction.internal")]
     pub phi: f64,
     pub u0: f64,
     pub tunables: TunablesInfo,
@@ -314,8 +323,8 @@ pub struct ScenarioMessage<'a> {
     pub history: u64,
     /// Flow density of the probes' dynamic pressure [kg/m³].
     pub density_kg_per_m3: f64,
-    /// The probes (`probe_K_…` in the states, K their position here) and sections
-    /// (`section_K_…`).
+    /// The probes (`probe[K].…` in the states, K their position here) and sections
+    /// (`section[K].…`).
     pub probes: Vec<ProbeInfo>,
     pub sections: Vec<SectionInfo>,
     /// The outputs a state carries, in its order.
@@ -467,11 +476,11 @@ mod tests {
         let v: serde_json::Value =
             serde_json::from_slice(&Format::Json.encode(&StateMessage { scenario: "s1", seq: 0, record: &r }).unwrap())
                 .unwrap();
-        for (k, present) in [("probe_1_depth", true), ("probe_2_depth", false), ("section_0_volume", true)] {
+        for (k, present) in [("probe[1].depth", true), ("probe[2].depth", false), ("section[0].volume", true)] {
             assert_eq!(v.get(k).is_some(), present, "{k}");
         }
-        assert!(v["probe_0_arrived"].as_bool().unwrap() && v["probe_0_depth"].as_f64().unwrap() > 0.0);
-        assert_eq!(v["probe_1_arrival_time"], -1.0);
+        assert!(v["probe[0].arrived"].as_bool().unwrap() && v["probe[0].depth"].as_f64().unwrap() > 0.0);
+        assert_eq!(v["probe[1].arrival_time"], -1.0);
     }
 
     fn state_message_holds(r: &Record) {
@@ -522,23 +531,23 @@ mod tests {
         let cases = [
             (
                 Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0, history: 100000 },
-                r#"{"schema_version":3,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
             ),
             (
                 Status::Reconnected { zid: "cd34".into(), whatami: "router", published: 57, lost: loss() },
-                r#"{"schema_version":3,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Finished { steps: 121, mode: "stick", time: 60.0, link_losses: loss() },
-                r#"{"schema_version":3,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Failed { reason: "why".into(), steps: 3, link_losses: vec![] },
-                r#"{"schema_version":3,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
             ),
             (
                 Status::Stopped { reason: "signal".into(), steps: 4, link_losses: vec![] },
-                r#"{"schema_version":3,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
             ),
         ];
         for (status, want) in cases {
@@ -548,7 +557,7 @@ mod tests {
             event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
         assert_eq!(
             json(&StatusMessage::new("s1", e)),
-            r#"{"schema_version":3,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
+            r#"{"schema_version":4,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
         );
     }
 
@@ -565,7 +574,7 @@ mod tests {
         let a = 30f64.to_radians();
         let ts = s.params.scales.time();
         let want = format!(
-            r#"{{"schema_version":3,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"density_kg_per_m3":200.0,"probes":[],"sections":[],"outputs":{outputs}}}"#,
+            r#"{{"schema_version":4,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"friction.internal":{a:?},"u0":0.0,"tunables":{{"slope.angle":{a:?},"friction.bed_front":{a:?},"friction.bed_rear":{a:?},"xi":null}},"scales":{{"pile.semi_length":1.0,"pile.semi_width":1.0,"pile.height":0.5,"pile.gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"density_kg_per_m3":200.0,"probes":[],"sections":[],"outputs":{outputs}}}"#,
             0.5 * ts
         );
         assert_eq!(text, want);
@@ -589,9 +598,34 @@ mod tests {
         );
         assert_eq!(v["sections"], serde_json::json!([{"name": "dam_line", "x_m": 800.0}]));
         let names: Vec<&str> = v["outputs"].as_array().unwrap().iter().map(|o| o["name"].as_str().unwrap()).collect();
-        assert!(names.contains(&"probe_1_pressure") && names.contains(&"section_0_flux"));
-        assert!(!names.contains(&"probe_2_depth") && !names.contains(&"section_1_flux"));
-        let pressure = v["outputs"].as_array().unwrap().iter().find(|o| o["name"] == "probe_0_pressure").unwrap();
+        assert!(names.contains(&"probe[1].pressure") && names.contains(&"section[0].flux"));
+        assert!(!names.contains(&"probe[2].depth") && !names.contains(&"section[1].flux"));
+        let pressure = v["outputs"].as_array().unwrap().iter().find(|o| o["name"] == "probe[0].pressure").unwrap();
         assert_eq!((pressure["unit"].as_str(), pressure["group"].as_str()), (Some("Pa"), Some("probe")));
+    }
+
+    /// The scenario reply names each parameter as the parameter table does (the FMU's variable,
+    /// the stem of its scenario key): one name per quantity.
+    #[test]
+    fn the_scenario_reply_names_parameters_by_the_tables_names() {
+        use avalanche_simsol::model::ParamId::*;
+        let s = Scenario::from_file(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/physical_100m.toml"),
+        )
+        .unwrap();
+        let v: serde_json::Value = serde_json::from_str(&json(&ScenarioMessage::new("n", &s, 1, 1))).unwrap();
+        let p = &v["parameters"];
+        for (place, id) in [
+            (&p["tunables"], Slope),
+            (&p["tunables"], BedFront),
+            (&p["tunables"], BedRear),
+            (p, InternalFriction),
+            (&p["scales"], SemiLength),
+            (&p["scales"], SemiWidth),
+            (&p["scales"], Height),
+            (&p["scales"], Gravity),
+        ] {
+            assert!(place[id.spec().name].is_number(), "{} missing from {place}", id.spec().name);
+        }
     }
 }

@@ -32,7 +32,7 @@ FMI_HEADERS = Path(fmpy.__file__).parent / "c-code"
 
 # The paper's Fig. 4 (eps_x = 0.5, eps_xy = 1, Xi = 10): the FMU's default scenario with a 50 m
 # release height and xi = Xi g / eps_x.
-FIG4 = {"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}
+FIG4 = {"pile.height": 50.0, "friction.voellmy_xi": 10 * 9.81 / 0.5}
 
 
 @pytest.fixture(scope="session")

@@ -17,7 +17,7 @@ import pytest
 from conftest import FIG4, FMI_HEADERS, ROOT
 
 # The value references a program takes after the library and the token (tests/c/smoke_common.h).
-NAMES = ["x_c", "u_c", "semi_length", "mode", "release_semi_length", "release_height", "voellmy_xi"]
+NAMES = ["x_c", "u_c", "semi_length", "mode", "pile.semi_length", "pile.height", "friction.voellmy_xi"]
 
 
 def compile_c(tmp_path_factory, program):

@@ -42,10 +42,10 @@ def test_description_declares_both_interfaces_units_types_and_what_is_unsupporte
     names = {v.name: v for v in md3.modelVariables}
     assert [v.name for v in md3.modelVariables] == [v.name for v in model_description.modelVariables]
     # Units by declared Float64Types (what FMI 3 importers such as fmi-sim read).
-    slope = names["slope"].declaredType
-    assert names["slope"].type == "Float64" and slope.unit == "rad" and slope.displayUnit == "deg"
+    slope = names["slope.angle"].declaredType
+    assert names["slope.angle"].type == "Float64" and slope.unit == "rad" and slope.displayUnit == "deg"
     assert names["der(g)"].declaredType.unit == "1/s"
-    assert names["max_steps"].type == "Int32" and names["method"].type == "Enumeration"
+    assert names["run.max_steps"].type == "Int32" and names["run.method"].type == "Enumeration"
     assert names["mode"].declaredType.name == "Mode"
     # The switches' four indicators, then one per probe slot for its arrival.
     switches = ["indicator_x", "indicator_y", "indicator_motion", "indicator_rear"]
@@ -94,7 +94,7 @@ def test_serialized_state_replays_bit_exactly_and_foreign_bytes_are_refused(md3,
     vr = {v.name: v.valueReference for v in md3.modelVariables}
     s = slave(md3, unzipdir3, "ser")
     s.instantiate()
-    s.setFloat64([vr["release_height"], vr["voellmy_xi"]], [FIG4["release_height"], FIG4["voellmy_xi"]])
+    s.setFloat64([vr["pile.height"], vr["friction.voellmy_xi"]], [FIG4["pile.height"], FIG4["friction.voellmy_xi"]])
     s.enterInitializationMode()
     s.exitInitializationMode()
     t = 0.0
@@ -134,9 +134,9 @@ def test_refused_calls_say_why_and_types_of_other_widths_have_no_variables(md3, 
     c = s.component
     # An Int32 variable is not a Float64 one, and Enumerations are read with fmi3GetInt64.
     with pytest.raises(FMICallException):
-        s.getFloat64([vr["max_steps"]])
+        s.getFloat64([vr["run.max_steps"]])
     s.reset()
-    assert list(s.getInt64([vr["method"]])) == [2]
+    assert list(s.getInt64([vr["run.method"]])) == [2]
     with pytest.raises(FMICallException):
         s.getFloat32([vr["x_c"]])
     s.reset()
@@ -238,7 +238,7 @@ class Inst3:
         if call == "getFloat64":
             return f.getFloat64([self.vr["x_c"]])
         if call == "setFloat64":
-            return f.setFloat64([self.vr["slope"]], [math.radians(39)])
+            return f.setFloat64([self.vr["slope.angle"]], [math.radians(39)])
         if call == "enterStepMode":
             return f.fmi3EnterStepMode(c)
         if call == "doStep":

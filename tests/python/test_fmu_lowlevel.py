@@ -105,7 +105,7 @@ def test_serialized_state_replays_in_another_instance(make_fmu):
 
 def test_state_taken_before_initialization_restores_instantiated(make_fmu):
     f = make_fmu()
-    f.set(release_height=20.0)
+    f.set(**{"pile.height": 20.0})
     s = f.slave.getFMUstate()
     f.init()
     run(f, 1.0, 5)
@@ -115,7 +115,7 @@ def test_state_taken_before_initialization_restores_instantiated(make_fmu):
     assert "illegal call in state instantiated" in f.last_message()
     f.slave.reset()
     f.slave.enterInitializationMode()
-    assert f.get("release_height") == 10.0  # reset gives start values
+    assert f.get("pile.height") == 10.0  # reset gives start values
 
 
 def garbage_cases(data):
@@ -227,7 +227,7 @@ def reach(f, state):
 def attempt(f, call, saved):
     """Makes `call` with arguments that are valid wherever the call is legal."""
     s, c = f.slave, f.slave.component
-    vr_slope, vr_method, vr_moving = f.vr("slope"), f.vr("method"), f.vr("moving")
+    vr_slope, vr_method, vr_moving = f.vr("slope.angle"), f.vr("run.method"), f.vr("moving")
     vr_x = f.vr("x_c")
     arr = lambda t, *v: (t * len(v))(*v)
     VR = ctypes.c_uint
@@ -381,18 +381,18 @@ def test_a_refused_instantiation_is_logged_under_the_instance_name_as_given(mode
 # --- values --------------------------------------------------------------------------------------
 
 BAD_REALS = [
-    ("release_semi_length", [math.nan, math.inf, -math.inf, 0.0, -1.0]),
-    ("release_semi_width", [math.nan, math.inf, 0.0]),
-    ("release_height", [math.nan, -math.inf, -5.0]),
-    ("gravity", [math.nan, math.inf, 0.0]),
-    ("internal_friction", [math.nan, -1e-9, math.pi / 2, 2.0]),
-    ("initial_speed", [math.nan, math.inf, -0.1]),
-    ("rtol", [math.nan, 0.0, 1e-16, 1.0, math.inf]),
-    ("atol", [math.nan, -1e-12, 0.0, 1.0]),
-    ("slope", [math.nan, math.inf, -0.01, math.pi / 2]),
-    ("bed_friction_front", [math.nan, -math.inf, -0.1, 1.6]),
-    ("bed_friction_rear", [math.nan, math.inf, -1e-9]),
-    ("voellmy_xi", [math.nan, -math.inf, 0.0, -3.0]),
+    ("pile.semi_length", [math.nan, math.inf, -math.inf, 0.0, -1.0]),
+    ("pile.semi_width", [math.nan, math.inf, 0.0]),
+    ("pile.height", [math.nan, -math.inf, -5.0]),
+    ("pile.gravity", [math.nan, math.inf, 0.0]),
+    ("friction.internal", [math.nan, -1e-9, math.pi / 2, 2.0]),
+    ("pile.initial_speed", [math.nan, math.inf, -0.1]),
+    ("run.rtol", [math.nan, 0.0, 1e-16, 1.0, math.inf]),
+    ("run.atol", [math.nan, -1e-12, 0.0, 1.0]),
+    ("slope.angle", [math.nan, math.inf, -0.01, math.pi / 2]),
+    ("friction.bed_front", [math.nan, -math.inf, -0.1, 1.6]),
+    ("friction.bed_rear", [math.nan, math.inf, -1e-9]),
+    ("friction.voellmy_xi", [math.nan, -math.inf, 0.0, -3.0]),
 ]
 
 
@@ -414,8 +414,8 @@ def test_bad_real_values_are_errors_naming_variable_value_and_range(make_fmu, na
 def test_bad_value_in_a_batch_changes_nothing(make_fmu):
     f = make_fmu()
     f.slave.enterInitializationMode()
-    fails(ERROR, f.slave.setReal, [f.vr("release_height"), f.vr("gravity")], [20.0, -1.0])
-    assert f.get("release_height") == 10.0
+    fails(ERROR, f.slave.setReal, [f.vr("pile.height"), f.vr("pile.gravity")], [20.0, -1.0])
+    assert f.get("pile.height") == 10.0
 
 
 def test_bad_inputs_while_running_leave_the_run_unchanged(make_fmu):
@@ -423,18 +423,18 @@ def test_bad_inputs_while_running_leave_the_run_unchanged(make_fmu):
     run(f, 0.5, 10)
     state = f.slave.getFMUstate()
     before = snapshot(f)
-    for name, v in [("slope", math.nan), ("slope", 2.0), ("voellmy_xi", -1.0), ("bed_friction_rear", math.inf)]:
+    for name, v in [("slope.angle", math.nan), ("slope.angle", 2.0), ("friction.voellmy_xi", -1.0), ("friction.bed_rear", math.inf)]:
         fails(ERROR, f.slave.setReal, [f.vr(name)], [v])
         assert f"`{name}`" in f.last_message()
         assert snapshot(f) == before
         f.slave.setFMUstate(state)
     # Each angle in range, together too rough for the internal friction: named jointly.
-    fails(ERROR, f.slave.setReal, [f.vr("bed_friction_front")], [math.radians(50)])
+    fails(ERROR, f.slave.setReal, [f.vr("friction.bed_front")], [math.radians(50)])
     msg = f.last_message()
-    assert "mean bed friction angle" in msg and "`bed_friction_front`" in msg and "`internal_friction` = 35" in msg, msg
+    assert "mean bed friction angle" in msg and "`friction.bed_front`" in msg and "`friction.internal` = 35" in msg, msg
     f.slave.setFMUstate(state)
     # A fixed parameter cannot change while running.
-    fails(ERROR, f.slave.setReal, [f.vr("gravity")], [9.8])
+    fails(ERROR, f.slave.setReal, [f.vr("pile.gravity")], [9.8])
     assert "fixed parameter" in f.last_message() and "stepComplete" in f.last_message()
     f.slave.setFMUstate(state)
     f.step(0.5)
@@ -443,18 +443,18 @@ def test_bad_inputs_while_running_leave_the_run_unchanged(make_fmu):
 
 def test_joint_parameter_check_at_exit_initialization(make_fmu):
     f = make_fmu()
-    f.set(internal_friction=math.radians(20))  # below the mean bed friction of 30.3 degrees
+    f.set(**{"friction.internal": math.radians(20)})  # below the mean bed friction of 30.3 degrees
     f.slave.setupExperiment()
     f.slave.enterInitializationMode()
     fails(ERROR, f.slave.exitInitializationMode)
-    assert "`internal_friction`" in f.last_message()
+    assert "`friction.internal`" in f.last_message()
 
 
 def test_bad_integers_booleans_and_strings(make_fmu):
     f = make_fmu()
     for v in [0, 6, -1]:
-        fails(ERROR, f.slave.setInteger, [f.vr("method")], [v])
-        assert "`method`" in f.last_message() and "one of rk4, dopri5, dop853, rodas4, auto" in f.last_message()
+        fails(ERROR, f.slave.setInteger, [f.vr("run.method")], [v])
+        assert "`run.method`" in f.last_message() and "one of rk4, dopri5, dop853, rodas4, auto" in f.last_message()
         f.slave.reset()
     fails(ERROR, f.slave.setBoolean, [f.vr("moving")], [True])
     assert "`moving` is an output" in f.last_message()
@@ -540,11 +540,11 @@ def test_a_step_past_stop_time_is_an_error(make_fmu):
 
 def test_a_step_that_needs_more_than_max_steps_is_an_error_that_says_what_to_do(make_fmu):
     f = make_fmu()
-    f.set(max_steps=5)
+    f.set(**{"run.max_steps": 5})
     f.init()
     fails(ERROR, f.slave.doStep, 0.0, 60.0)
     msg = f.last_message()
-    assert "stopped after 5 integrator steps" in msg and "raise `max_steps`" in msg, msg
+    assert "stopped after 5 integrator steps" in msg and "raise `run.max_steps`" in msg, msg
     # The instance keeps what it reached, readable in the error state.
     assert math.isfinite(f.get("x_c"))
 
@@ -571,11 +571,11 @@ def test_experiment_tolerance_replaces_rtol(make_fmu):
 
 def test_reset_returns_to_start_values(make_fmu):
     f = make_fmu()
-    f.init(release_height=30.0, slope=math.radians(45))
+    f.init(**{"pile.height": 30.0, "slope.angle": math.radians(45)})
     run(f, 1.0, 5)
     f.slave.reset()
     f.slave.enterInitializationMode()
-    assert f.get("release_height") == 10.0 and f.get("slope") == math.radians(40)
+    assert f.get("pile.height") == 10.0 and f.get("slope.angle") == math.radians(40)
     fresh = make_fmu()
     fresh.slave.enterInitializationMode()
     assert snapshot(f) == snapshot(fresh)
@@ -603,7 +603,7 @@ def test_debug_logging_categories(make_fmu):
 
 
 def test_validity_warnings_are_logged(make_fmu):
-    f = make_fmu(logging_on=True).init(release_semi_width=150.0)  # eps_xy > 1
+    f = make_fmu(logging_on=True).init(**{"pile.semi_width": 150.0})  # eps_xy > 1
     assert f.get("valid") is False
     warnings = [(s, m) for s, cat, m in f.messages if cat == "logValidity"]
     assert warnings and all(s == 1 for s, _ in warnings) and any("eps_xy > 1" in m for _, m in warnings)
@@ -617,7 +617,7 @@ def test_lowering_the_slope_deposits_the_pile_and_raising_it_restarts(make_fmu):
     run(f, 0.5, 40)
     assert f.get("mode") in (2, 3, 4) and f.get("moving") is True
     events_before = f.get("events")
-    f.set(slope=math.radians(15))  # tan 15° < tan of the mean bed friction: it decelerates
+    f.set(**{"slope.angle": math.radians(15)})  # tan 15° < tan of the mean bed friction: it decelerates
     deposited_at = None
     for _ in range(200):
         f.step(0.5)
@@ -632,7 +632,7 @@ def test_lowering_the_slope_deposits_the_pile_and_raising_it_restarts(make_fmu):
     x = f.get("x_c")
     run(f, 1.0, 10)
     assert f.get("x_c") == x and f.get("mode") == 5
-    f.set(slope=math.radians(45))  # steep again: it starts from rest
+    f.set(**{"slope.angle": math.radians(45)})  # steep again: it starts from rest
     f.step(0.5)
     assert f.get("moving") is True and f.get("mode") in (2, 3, 4)
     assert f.get("x_c") > x

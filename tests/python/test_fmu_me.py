@@ -19,30 +19,30 @@ from conftest import _CALLBACKS, _MESSAGES, FIG4, Fmu, on_grid, output_names, re
 ERROR = 3
 LOWERED = np.array(
     [(0.0, math.radians(40)), (20.0, math.radians(40)), (20.0, math.radians(15)), (60.0, math.radians(15))],
-    dtype=[("time", float), ("slope", float)],
+    dtype=[("time", float), ("slope.angle", float)],
 )
 
 RESTARTED = np.array(
     [(0.0, math.radians(40)), (20.0, math.radians(40)), (20.0, math.radians(15)), (40.0, math.radians(15)),
      (40.0, math.radians(45)), (60.0, math.radians(45))],
-    dtype=[("time", float), ("slope", float)],
+    dtype=[("time", float), ("slope.angle", float)],
 )
 
 EARLY_SWITCH = {
-    "release_height": 0.03476638911526655 * 100,
-    "release_semi_width": 1.0,
-    "voellmy_xi": math.inf,
-    "slope": math.radians(28.94980065278213),
-    "internal_friction": math.radians(24.663817913591963),
-    "bed_friction_front": math.radians(14.496775401034615),
-    "bed_friction_rear": math.radians(10.481922076034321),
+    "pile.height": 0.03476638911526655 * 100,
+    "pile.semi_width": 1.0,
+    "friction.voellmy_xi": math.inf,
+    "slope.angle": math.radians(28.94980065278213),
+    "friction.internal": math.radians(24.663817913591963),
+    "friction.bed_front": math.radians(14.496775401034615),
+    "friction.bed_rear": math.radians(10.481922076034321),
 }
 
 # name: (start values, input signal, stop time [s], the mode sequence)
 CASES = {
     "default": ({}, None, 60.0, [2, 4]),
     "stick_fig4": (FIG4, None, 31.9, [2, 4]),
-    "deposit": ({"slope": math.radians(25), "initial_speed": 15.0, "voellmy_xi": 500.0}, None, 30.0, [2, 5]),
+    "deposit": ({"slope.angle": math.radians(25), "pile.initial_speed": 15.0, "friction.voellmy_xi": 500.0}, None, 30.0, [2, 5]),
     "slope_lowered": ({}, LOWERED, 60.0, [2, 4, 5]),
     "deposited_then_steepened": ({}, RESTARTED, 60.0, [2, 4, 5, 4]),
     # The oracle's early_switch (eps_xy = 0.01): the pile sticks down-slope at t = 0.0238 T, on
@@ -74,7 +74,7 @@ def cs_events(md, unzipdir, case):
     while f.time < stop - 1e-9:
         if signal is not None:
             # The value after the last jump at or before this communication point.
-            f.set(slope=float(signal["slope"][np.searchsorted(signal["time"], f.time + 1e-9, side="right") - 1]))
+            f.set(**{"slope.angle": float(signal["slope.angle"][np.searchsorted(signal["time"], f.time + 1e-9, side="right") - 1])})
         f.step(min(0.5, stop - f.time))
     out = []
     for _, cat, m in f.messages:
@@ -154,7 +154,7 @@ def test_explicit_euler_follows_co_simulation_to_its_first_order_on_the_default_
     assert me["g_dot"][-1] == 0.0  # stuck: g' held at 0 by the derivatives
 
 
-THRESHOLD = {"slope": math.atan(0.5 * (math.tan(math.radians(35)) + math.tan(math.radians(25)))) + 1e-4}
+THRESHOLD = {"slope.angle": math.atan(0.5 * (math.tan(math.radians(35)) + math.tan(math.radians(25)))) + 1e-4}
 
 
 def test_cvode_copes_near_the_friction_threshold_where_the_start_stays_stiff(fmu_path):
@@ -256,7 +256,7 @@ class Me:
         if call == "getReal":
             return m.getReal([self.vars["x_c"]])
         if call == "setReal":
-            return m.setReal([self.vars["slope"]], [math.radians(39)])
+            return m.setReal([self.vars["slope.angle"]], [math.radians(39)])
         if call == "setInteger":
             return m.fmi2SetInteger(c, (ctypes.c_uint * 0)(), 0, (ctypes.c_int * 0)())
         if call == "newDiscreteStates":

@@ -17,44 +17,44 @@ MODES = ["rest", "extend", "contract", "stick", "deposited"]
 # name: (FMU start values, t_end [s], output_dt [s], CLI run options)
 SCENARIOS = {
     "default": ({}, 60.0, 0.5, {}),
-    "fig4": ({"release_height": 50.0, "voellmy_xi": 10 * 9.81 / 0.5}, 31.9, 0.25, {}),
-    "narrow": ({"release_semi_width": 50.0, "slope": math.radians(35.0)}, 40.0, 0.5, {}),
-    "no_drag_dop853": ({"voellmy_xi": math.inf, "method": 3, "rtol": 1e-10}, 20.0, 0.5, {"method": "dop853", "rtol": 1e-10}),
-    "rodas4": ({"method": 4}, 30.0, 1.0, {"method": "rodas4"}),
-    "gentle_rest": ({"slope": math.radians(28.0)}, 10.0, 1.0, {}),
-    "run_out_deposit": ({"slope": math.radians(25.0), "initial_speed": 15.0, "voellmy_xi": 500.0}, 30.0, 0.5, {}),
+    "fig4": ({"pile.height": 50.0, "friction.voellmy_xi": 10 * 9.81 / 0.5}, 31.9, 0.25, {}),
+    "narrow": ({"pile.semi_width": 50.0, "slope.angle": math.radians(35.0)}, 40.0, 0.5, {}),
+    "no_drag_dop853": ({"friction.voellmy_xi": math.inf, "run.method": 3, "run.rtol": 1e-10}, 20.0, 0.5, {"method": "dop853", "rtol": 1e-10}),
+    "rodas4": ({"run.method": 4}, 30.0, 1.0, {"method": "rodas4"}),
+    "gentle_rest": ({"slope.angle": math.radians(28.0)}, 10.0, 1.0, {}),
+    "run_out_deposit": ({"slope.angle": math.radians(25.0), "pile.initial_speed": 15.0, "friction.voellmy_xi": 500.0}, 30.0, 0.5, {}),
 }
 
 
 def scenario_toml(values, t_end, dt, run):
     v = {
-        "release_semi_length": 100.0,
-        "release_semi_width": 100.0,
-        "release_height": 10.0,
-        "gravity": 9.81,
-        "internal_friction": math.radians(35),
-        "initial_speed": 0.0,
-        "slope": math.radians(40),
-        "bed_friction_front": math.radians(35),
-        "bed_friction_rear": math.radians(25),
-        "voellmy_xi": 1000.0,
+        "pile.semi_length": 100.0,
+        "pile.semi_width": 100.0,
+        "pile.height": 10.0,
+        "pile.gravity": 9.81,
+        "friction.internal": math.radians(35),
+        "pile.initial_speed": 0.0,
+        "slope.angle": math.radians(40),
+        "friction.bed_front": math.radians(35),
+        "friction.bed_rear": math.radians(25),
+        "friction.voellmy_xi": 1000.0,
     }
     v.update({k: x for k, x in values.items() if k in v})
-    xi = '"inf"' if math.isinf(v["voellmy_xi"]) else repr(v["voellmy_xi"])
+    xi = '"inf"' if math.isinf(v["friction.voellmy_xi"]) else repr(v["friction.voellmy_xi"])
     lines = [
         "[pile]",
-        f"semi_length_m = {v['release_semi_length']!r}",
-        f"semi_width_m = {v['release_semi_width']!r}",
-        f"height_m = {v['release_height']!r}",
-        f"initial_speed_m_per_s = {v['initial_speed']!r}",
-        f"gravity_m_per_s2 = {v['gravity']!r}",
+        f"semi_length_m = {v['pile.semi_length']!r}",
+        f"semi_width_m = {v['pile.semi_width']!r}",
+        f"height_m = {v['pile.height']!r}",
+        f"initial_speed_m_per_s = {v['pile.initial_speed']!r}",
+        f"gravity_m_per_s2 = {v['pile.gravity']!r}",
         "[friction]",
-        f"internal_deg = {math.degrees(v['internal_friction'])!r}",
-        f"bed_front_deg = {math.degrees(v['bed_friction_front'])!r}",
-        f"bed_rear_deg = {math.degrees(v['bed_friction_rear'])!r}",
+        f"internal_deg = {math.degrees(v['friction.internal'])!r}",
+        f"bed_front_deg = {math.degrees(v['friction.bed_front'])!r}",
+        f"bed_rear_deg = {math.degrees(v['friction.bed_rear'])!r}",
         f"voellmy_xi_m_per_s2 = {xi}",
         "[slope]",
-        f"angle_deg = {math.degrees(v['slope'])!r}",
+        f"angle_deg = {math.degrees(v['slope.angle'])!r}",
         "[run]",
         f"t_end_s = {t_end!r}",
         f"output_dt_s = {dt!r}",
@@ -88,13 +88,13 @@ def test_simulate_fmu_matches_the_native_run(fmu_path, model_description, cli, t
     rows = run_cli(cli, tmp_path, name)
     h = dt * factor
     # The tolerance given to fmi2SetupExperiment replaces the rtol parameter: give the same one.
-    rtol = values.get("rtol", 1e-8)
+    rtol = values.get("run.rtol", 1e-8)
     res = simulate_fmu(fmu_path, start_values=dict(values), stop_time=t_end, output_interval=h, relative_tolerance=rtol)
     assert abs(res["time"][-1] - t_end) < 1e-9
     vars_ = {v.name: v for v in model_description.modelVariables}
     reals = output_names(model_description)
     # The run's CSV has no probes or sections (test_fmu_stations.py compares them with `probe`).
-    physical = [n for n in reals if vars_[n].unit is not None and not n.startswith(("probe_", "section_"))]
+    physical = [n for n in reals if vars_[n].unit is not None and not n.startswith(("probe[", "section["))]
     compared = 0
     for row in rows:
         t = float(row["time_s"])

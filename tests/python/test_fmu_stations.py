@@ -24,17 +24,17 @@ T_END, DT = SCENARIO["run"]["t_end_s"], SCENARIO["run"]["output_dt_s"]
 SLOTS = (4, 2)
 
 # The scenario's pile is the FMU's default one: only the flow and the stations are set.
-START = {"density_kg_per_m3": SCENARIO["flow"]["density_kg_per_m3"], "probe_count": len(PROBES), "section_count": len(SECTIONS)}
+START = {"flow.density": SCENARIO["flow"]["density_kg_per_m3"], "probe_count": len(PROBES), "section_count": len(SECTIONS)}
 for k, (x, y) in enumerate(PROBES):
-    START |= {f"probe_{k}_x_m": x, f"probe_{k}_y_m": y}
+    START |= {f"probe[{k}].x": x, f"probe[{k}].y": y}
 for k, x in enumerate(SECTIONS):
-    START[f"section_{k}_x_m"] = x
+    START[f"section[{k}].x"] = x
 
 # CLI CSV column -> FMU output of a probe / a section.
 PROBE_COLUMNS = {"depth_m": "depth", "u_m_per_s": "u", "v_m_per_s": "v", "speed_m_per_s": "speed", "pressure_pa": "pressure"}
 SECTION_COLUMNS = {"flux_m3_per_s": "flux", "volume_m3": "volume"}
-OUTPUTS = [f"probe_{k}_{q}" for k in range(SLOTS[0]) for q in [*PROBE_COLUMNS.values(), "arrived", "arrival_time"]]
-OUTPUTS += [f"section_{k}_{q}" for k in range(SLOTS[1]) for q in SECTION_COLUMNS.values()]
+OUTPUTS = [f"probe[{k}].{q}" for k in range(SLOTS[0]) for q in [*PROBE_COLUMNS.values(), "arrived", "arrival_time"]]
+OUTPUTS += [f"section[{k}].{q}" for k in range(SLOTS[1]) for q in SECTION_COLUMNS.values()]
 
 
 @pytest.fixture(scope="module")
@@ -74,35 +74,35 @@ def test_co_simulation_probes_and_sections_are_the_clis(fmu_path, fmu3_path, nat
     for (k, p), row in probes.items():
         for col, q in PROBE_COLUMNS.items():
             scale = max(1.0, max(abs(float(r[col])) for (_, pp), r in probes.items() if pp == p))
-            d = abs(grid[k][f"probe_{p}_{q}"] - float(row[col])) / scale
-            worst[f"probe_{p}_{q}"] = max(worst[f"probe_{p}_{q}"], d)
+            d = abs(grid[k][f"probe[{p}].{q}"] - float(row[col])) / scale
+            worst[f"probe[{p}].{q}"] = max(worst[f"probe[{p}].{q}"], d)
     for (k, s), row in sections.items():
         for col, q in SECTION_COLUMNS.items():
             scale = max(1.0, max(abs(float(r[col])) for (_, ss), r in sections.items() if ss == s))
-            d = abs(grid[k][f"section_{s}_{q}"] - float(row[col])) / scale
-            worst[f"section_{s}_{q}"] = max(worst[f"section_{s}_{q}"], d)
+            d = abs(grid[k][f"section[{s}].{q}"] - float(row[col])) / scale
+            worst[f"section[{s}].{q}"] = max(worst[f"section[{s}].{q}"], d)
     assert len(worst) == len(PROBES) * len(PROBE_COLUMNS) + len(SECTIONS) * len(SECTION_COLUMNS)
     assert max(worst.values()) <= 1e-9, dict(worst)
     print(f"FMI {version} CS against the CLI, largest scaled difference: {max(worst.values()):.3e}")
     for p, located in enumerate(summary["probes"]):
         arrival = located["arrival"]
         assert arrival is not None
-        got = res[f"probe_{p}_arrival_time"].astype(float)
+        got = res[f"probe[{p}].arrival_time"].astype(float)
         assert abs(got[-1] - arrival) <= 1e-6, f"probe {p}: FMU {got[-1]} s, CLI {arrival} s"
         print(f"probe {p}: arrival FMU {float(got[-1])!r} s, CLI {arrival!r} s, difference {got[-1] - arrival:.3e} s")
         # Arrived from the first output time at or after the arrival; -1 before.
         after = res["time"] >= arrival
-        assert np.array_equal(res[f"probe_{p}_arrived"].astype(bool), after)
+        assert np.array_equal(res[f"probe[{p}].arrived"].astype(bool), after)
         assert np.all(got[~after] == -1.0) and np.all(got[after] == got[-1])
     for s, crossed in enumerate(summary["sections"]):
-        assert res[f"section_{s}_volume"][-1] == pytest.approx(crossed["volume_passed"], rel=1e-12)
+        assert res[f"section[{s}].volume"][-1] == pytest.approx(crossed["volume_passed"], rel=1e-12)
     # The slots not in use hold zeros and an arrival time of -1.
     for p in range(len(PROBES), SLOTS[0]):
         for q in PROBE_COLUMNS.values():
-            assert np.all(res[f"probe_{p}_{q}"] == 0.0), f"probe_{p}_{q}"
-        assert not np.any(res[f"probe_{p}_arrived"]) and np.all(res[f"probe_{p}_arrival_time"] == -1.0)
+            assert np.all(res[f"probe[{p}].{q}"] == 0.0), f"probe[{p}].{q}"
+        assert not np.any(res[f"probe[{p}].arrived"]) and np.all(res[f"probe[{p}].arrival_time"] == -1.0)
     for s in range(len(SECTIONS), SLOTS[1]):
-        assert np.all(res[f"section_{s}_flux"] == 0.0) and np.all(res[f"section_{s}_volume"] == 0.0)
+        assert np.all(res[f"section[{s}].flux"] == 0.0) and np.all(res[f"section[{s}].volume"] == 0.0)
 
 
 @pytest.mark.parametrize("version", ["2.0", "3.0"])
@@ -110,13 +110,13 @@ def test_model_exchange_locates_the_arrivals_of_co_simulation(fmu_path, fmu3_pat
     _, _, summary = native
     me = simulate(fmu_path if version == "2.0" else fmu3_path, "ModelExchange", solver="CVode", relative_tolerance=1e-10)
     for p in range(len(PROBES)):
-        a, b = float(cs2[f"probe_{p}_arrival_time"][-1]), float(me[f"probe_{p}_arrival_time"][-1])
+        a, b = float(cs2[f"probe[{p}].arrival_time"][-1]), float(me[f"probe[{p}].arrival_time"][-1])
         assert b > 0 and abs(a - b) <= 1e-6, f"probe {p}: Co-Simulation {a} s, Model Exchange {b} s"
         print(f"FMI {version} probe {p}: arrival ME {b!r} s, CS {a!r} s, difference {b - a:.3e} s")
     for s, crossed in enumerate(summary["sections"]):
         total = crossed["volume_passed"]
         assert crossed["volume_total"] == pytest.approx(total, rel=1e-12), "the whole pile passes"
-        assert me[f"section_{s}_volume"][-1] == pytest.approx(total, rel=1e-9)
+        assert me[f"section[{s}].volume"][-1] == pytest.approx(total, rel=1e-9)
     # Away from the margin's passage the values follow Co-Simulation to the CVode tolerance.
     a, b = on_grid(cs2, DT), on_grid(me, DT)
     assert sorted(a) == sorted(b)
@@ -136,16 +136,16 @@ def test_a_later_start_time_keeps_the_arrivals_located_before_it(fmu_path, fmu3_
     # The run starts at the release whatever startTime says: at 36 s probe 0 (35.72 s) has arrived
     # and probe 1 (36.31 s) has not; both arrivals are those of the run started at 0.
     start = 36.0
-    arrivals = [float(cs2[f"probe_{p}_arrival_time"][-1]) for p in range(len(PROBES))]
+    arrivals = [float(cs2[f"probe[{p}].arrival_time"][-1]) for p in range(len(PROBES))]
     assert arrivals[0] < start < arrivals[1]
     path = fmu_path if version == "2.0" else fmu3_path
     extra = {"solver": "CVode", "relative_tolerance": 1e-10} if kind == "ModelExchange" else {"relative_tolerance": 1e-8}
     res = simulate(path, kind, start_time=start, **extra)
     assert res["time"][0] == start
-    assert bool(res["probe_0_arrived"][0]) and res["probe_0_arrival_time"][0] == pytest.approx(arrivals[0], abs=1e-9)
-    assert not res["probe_1_arrived"][0] and res["probe_1_arrival_time"][0] == -1.0
+    assert bool(res["probe[0].arrived"][0]) and res["probe[0].arrival_time"][0] == pytest.approx(arrivals[0], abs=1e-9)
+    assert not res["probe[1].arrived"][0] and res["probe[1].arrival_time"][0] == -1.0
     for p, a in enumerate(arrivals):
-        got = float(res[f"probe_{p}_arrival_time"][-1])
+        got = float(res[f"probe[{p}].arrival_time"][-1])
         assert abs(got - a) <= (1e-9 if kind == "CoSimulation" else 1e-6), f"probe {p}: {got} s against {a} s"
-    total = float(cs2["section_0_volume"][-1])
-    assert float(res["section_0_volume"][-1]) == pytest.approx(total, rel=1e-9)
+    total = float(cs2["section[0].volume"][-1])
+    assert float(res["section[0].volume"][-1]) == pytest.approx(total, rel=1e-9)

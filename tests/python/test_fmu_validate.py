@@ -64,12 +64,12 @@ def test_capabilities_and_structure(model_description):
     # A probe's depth on the footprint's position and semi-axes, its speed on every state; the
     # volume passed through a section on the down-slope position and semi-axis; arrivals are
     # discrete (located at events).
-    assert deps["probe_0_depth"] == ["x_c_dimless", "g", "f"] and deps["probe_3_v"] == ["f", "f_dot"]
-    assert deps["probe_2_speed"] == [s for s in STATES] and deps["probe_1_arrival_time"] == []
-    assert deps["section_0_volume"] == ["x_c_dimless", "g"] and deps["section_1_flux"] == STATES[:4]
+    assert deps["probe[0].depth"] == ["x_c_dimless", "g", "f"] and deps["probe[3].v"] == ["f", "f_dot"]
+    assert deps["probe[2].speed"] == [s for s in STATES] and deps["probe[1].arrival_time"] == []
+    assert deps["section[0].volume"] == ["x_c_dimless", "g"] and deps["section[1].flux"] == STATES[:4]
     ders = {u.variable.name: [d.name for d in u.dependencies] for u in md.derivatives}
     assert ders["der(x_c_dimless)"] == ["u_c_dimless"]
-    assert ders["der(f_dot)"] == ["slope", "bed_friction_front", "bed_friction_rear", "voellmy_xi", "u_c_dimless", "g", "f", "f_dot"]
+    assert ders["der(f_dot)"] == ["slope.angle", "friction.bed_front", "friction.bed_rear", "friction.voellmy_xi", "u_c_dimless", "g", "f", "f_dot"]
     assert {c.name for c in md.logCategories} == {"logStatusError", "logStatusWarning", "logEvents", "logValidity"}
     units = {u.name for u in md.unitDefinitions}
     assert units == {"m", "s", "m/s", "m/s2", "m2", "rad", "1/s", "kg/m3", "Pa", "m3/s", "m3"}
@@ -77,18 +77,18 @@ def test_capabilities_and_structure(model_description):
     assert (pa.kg, pa.m, pa.s) == (1, -1, -2)
     assert [d.name for u in md.unitDefinitions for d in u.displayUnits] == ["deg"]
     assert names["time"].causality == "independent"
-    assert names["mode"].declaredType.name == "Mode" and names["method"].declaredType.name == "Method"
-    for p in ["release_semi_length", "release_semi_width", "release_height", "gravity", "internal_friction", "initial_speed", "method", "rtol", "atol", "max_steps"]:
+    assert names["mode"].declaredType.name == "Mode" and names["run.method"].declaredType.name == "Method"
+    for p in ["pile.semi_length", "pile.semi_width", "pile.height", "pile.gravity", "friction.internal", "pile.initial_speed", "run.method", "run.rtol", "run.atol", "run.max_steps"]:
         assert names[p].causality == "parameter" and names[p].variability == "fixed"
-    for i in ["slope", "bed_friction_front", "bed_friction_rear", "voellmy_xi"]:
+    for i in ["slope.angle", "friction.bed_front", "friction.bed_rear", "friction.voellmy_xi"]:
         assert names[i].causality == "input"
     for o in ["x_c", "u_c", "front", "rear", "front_speed", "rear_speed", "peak_depth", "footprint_area", "g", "f_dot"]:
         assert o in output_names(md)
     assert names["moving"].type == "Boolean" and names["valid"].type == "Boolean" and names["events"].type == "Integer"
     # Declared ranges are the parameter table's: slope in [0, 89] degrees, in radians.
-    assert float(names["slope"].max) == 89 * (3.141592653589793 / 180) and float(names["slope"].min) == 0.0
-    assert names["slope"].unit == "rad" and names["slope"].displayUnit == "deg"
-    assert float(names["gravity"].min) == 1e-3 and float(names["max_steps"].max) == 1e9
+    assert float(names["slope.angle"].max) == 89 * (3.141592653589793 / 180) and float(names["slope.angle"].min) == 0.0
+    assert names["slope.angle"].unit == "rad" and names["slope.angle"].displayUnit == "deg"
+    assert float(names["pile.gravity"].min) == 1e-3 and float(names["run.max_steps"].max) == 1e9
     exp = md.defaultExperiment
     assert (float(exp.startTime), float(exp.stopTime), float(exp.stepSize), float(exp.tolerance)) == (0.0, 60.0, 0.5, 1e-8)
 

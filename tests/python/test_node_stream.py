@@ -17,7 +17,7 @@ from node_support import (  # noqa: F401
 ENVELOPE = ["schema_version", "scenario", "seq"]
 MODES = ["rest", "extend", "contract", "stick", "deposited"]
 JSON_TYPES = {"real": "number", "integer": "integer", "boolean": "boolean"}
-SCHEMA_VERSION = 3
+SCHEMA_VERSION = 4
 
 
 # One probe ahead of the release on the centre line and one section through it.
@@ -105,16 +105,16 @@ def test_python_subscriber_receives_every_step_with_the_documented_schema(run):
     # The scenario's probe and section are in every state, and no other slot.
     assert [p["name"] for p in sc["probes"]] == ["gauge"] and [c["name"] for c in sc["sections"]] == ["line"]
     assert sc["density_kg_per_m3"] == 200.0
-    assert "probe_0_depth" in names and "section_0_flux" in names
+    assert "probe[0].depth" in names and "section[0].flux" in names
     assert not any(n.startswith(("probe_1_", "section_1_")) for n in names)
     # The margin reaches the gauge once, at a time located between output times: not arrived
     # before it, arrived from then on with that same time.
-    arrival = [m["probe_0_arrival_time"] for m in states if m["probe_0_arrived"]]
+    arrival = [m["probe[0].arrival_time"] for m in states if m["probe[0].arrived"]]
     assert arrival and len(set(arrival)) == 1
     for m in states:
-        assert m["probe_0_arrived"] == (m["time"] >= arrival[0])
-        assert (m["probe_0_depth"] > 0) <= m["probe_0_arrived"]
-    assert states[-1]["section_0_volume"] > 0
+        assert m["probe[0].arrived"] == (m["time"] >= arrival[0])
+        assert (m["probe[0].depth"] > 0) <= m["probe[0].arrived"]
+    assert states[-1]["section[0].volume"] > 0
 
     # The values hang together: geometry and the time scale.
     ts = sc["time_scale_s"]

@@ -184,11 +184,23 @@ impl Kind {
     }
 }
 
+/// The suffix a unit adds to a name in a file or a column: `_m`, `_m_per_s`, `_deg`, `_pa`,
+/// `_m3` (none for a dimensionless or discrete value): a quantity's stem plus its unit's suffix
+/// is its name in the scenario files, the CSV headers and Python's columns.
+pub fn unit_suffix(unit: &str) -> String {
+    match unit {
+        "" | "1" => String::new(),
+        u => format!("_{}", u.to_ascii_lowercase().replace('/', "_per_")),
+    }
+}
+
 /// One row of the table.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamSpec {
     pub id: ParamId,
-    /// The canonical name: the FMU variable's name and the name in messages without a form.
+    /// The canonical name: the FMU variable's name and the name in messages without a form. For
+    /// a parameter of the physical form, `TABLE.STEM` of its key there (`slope.angle` for
+    /// `[slope] angle_deg`): the stem is the key without its unit's suffix.
     pub name: &'static str,
     /// The scenario-file keys of the forms the parameter belongs to.
     pub keys: &'static [Key],
@@ -239,7 +251,7 @@ pub const MAX_ROWS: f64 = 1e6;
 pub const PARAMETERS: &[ParamSpec] = &[
     ParamSpec {
         id: ParamId::SemiLength,
-        name: "release_semi_length",
+        name: "pile.semi_length",
         keys: &[phys("pile", "semi_length_m")],
         kind: metres(1e-3, 1e7),
         default: None,
@@ -249,7 +261,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::SemiWidth,
-        name: "release_semi_width",
+        name: "pile.semi_width",
         keys: &[phys("pile", "semi_width_m")],
         kind: metres(1e-3, 1e7),
         default: None,
@@ -259,7 +271,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Height,
-        name: "release_height",
+        name: "pile.height",
         keys: &[phys("pile", "height_m")],
         kind: metres(1e-6, 1e6),
         default: None,
@@ -269,7 +281,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Gravity,
-        name: "gravity",
+        name: "pile.gravity",
         keys: &[phys("pile", "gravity_m_per_s2"), dimless("dimensionless", "gravity_m_per_s2")],
         kind: real("m/s2", "m/s2", 1.0, 1e-3, 1e3),
         default: Some(9.81),
@@ -279,7 +291,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::InternalFriction,
-        name: "internal_friction",
+        name: "friction.internal",
         keys: &[phys("friction", "internal_deg"), dimless("dimensionless", "phi_deg")],
         kind: ANGLE,
         default: None,
@@ -289,7 +301,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::InitialSpeed,
-        name: "initial_speed",
+        name: "pile.initial_speed",
         keys: &[phys("pile", "initial_speed_m_per_s")],
         kind: real("m/s", "m/s", 1.0, 0.0, 1e5),
         default: Some(0.0),
@@ -299,7 +311,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Method,
-        name: "method",
+        name: "run.method",
         keys: &[phys("run", "method"), dimless("run", "method")],
         kind: Kind::Choice { names: METHOD_NAMES },
         default: Some(2.0),
@@ -309,7 +321,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Rtol,
-        name: "rtol",
+        name: "run.rtol",
         keys: &[phys("run", "rtol"), dimless("run", "rtol")],
         kind: group(1e-13, 1e-1),
         default: Some(1e-8),
@@ -319,7 +331,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Atol,
-        name: "atol",
+        name: "run.atol",
         keys: &[phys("run", "atol"), dimless("run", "atol")],
         kind: group(1e-20, 1e-1),
         default: Some(1e-10),
@@ -329,7 +341,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::MaxSteps,
-        name: "max_steps",
+        name: "run.max_steps",
         keys: &[phys("run", "max_steps"), dimless("run", "max_steps")],
         kind: Kind::Count { range: Range { min: 1.0, max: 1e9 } },
         default: Some(1e6),
@@ -339,7 +351,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Slope,
-        name: "slope",
+        name: "slope.angle",
         keys: &[phys("slope", "angle_deg"), dimless("dimensionless", "zeta_deg")],
         kind: ANGLE,
         default: None,
@@ -349,7 +361,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::BedFront,
-        name: "bed_friction_front",
+        name: "friction.bed_front",
         keys: &[phys("friction", "bed_front_deg"), dimless("dimensionless", "delta_front_deg")],
         kind: ANGLE,
         default: None,
@@ -359,7 +371,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::BedRear,
-        name: "bed_friction_rear",
+        name: "friction.bed_rear",
         keys: &[phys("friction", "bed_rear_deg"), dimless("dimensionless", "delta_rear_deg")],
         kind: ANGLE,
         default: None,
@@ -369,7 +381,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::VoellmyXi,
-        name: "voellmy_xi",
+        name: "friction.voellmy_xi",
         keys: &[phys("friction", "voellmy_xi_m_per_s2")],
         kind: real("m/s2", "m/s2", 1.0, 1e-3, f64::INFINITY),
         default: Some(f64::INFINITY),
@@ -509,7 +521,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
     ParamSpec {
         id: ParamId::Density,
-        name: "density_kg_per_m3",
+        name: "flow.density",
         keys: &[phys("flow", "density_kg_per_m3"), dimless("flow", "density_kg_per_m3")],
         kind: real("kg/m3", "kg/m3", 1.0, 1.0, 2e4),
         default: Some(200.0),
@@ -779,6 +791,21 @@ mod tests {
         }
     }
 
+    /// One name per quantity: an FMU parameter or input is named `TABLE.STEM` by its physical
+    /// key (the key without its unit's suffix); its unit and display unit carry the rest.
+    #[test]
+    fn an_fmu_parameter_is_named_by_its_physical_key() {
+        for p in PARAMETERS.iter().filter(|p| p.fmi != Fmi::No) {
+            let key =
+                p.key(Form::Physical).unwrap_or_else(|| panic!("{}: an FMU parameter has a physical key", p.name));
+            let stem = key.key.strip_suffix(&unit_suffix(p.display_unit())).unwrap_or(key.key);
+            assert_eq!(p.name, format!("{}.{stem}", key.section), "{}", key.key);
+        }
+        assert_eq!(ParamId::Slope.spec().name, "slope.angle");
+        assert_eq!(unit_suffix("m/s2"), "_m_per_s2");
+        assert_eq!(unit_suffix("Pa"), "_pa");
+    }
+
     #[test]
     fn defaults_lie_in_their_ranges() {
         for p in PARAMETERS {
@@ -805,7 +832,7 @@ mod tests {
         let e = ParameterError::Range { id: ParamId::Slope, value: -1f64.to_radians() };
         assert_eq!(e.render(&|_| "zeta_deg".into()), "`zeta_deg` = -1 deg is out of range: allowed [0, 89] deg");
         let e = ParameterError::Range { id: ParamId::SemiLength, value: 1e308 };
-        assert_eq!(e.to_string(), "`release_semi_length` = 1e308 m is out of range: allowed [0.001, 1e7] m");
+        assert_eq!(e.to_string(), "`pile.semi_length` = 1e308 m is out of range: allowed [0.001, 1e7] m");
         assert_eq!(short(0.1 + 0.2), "0.3");
         assert_eq!(short(123456.7), "123457");
         assert_eq!(short(1.5e-9), "1.5e-9");

@@ -23,7 +23,7 @@ pub fn fig4() -> PhysicalInputs {
 /// The FMU's inputs and parameters that make [`fig4`] of its defaults, with their values.
 pub fn fig4_settings() -> ([&'static str; 3], [f64; 3]) {
     let p = fig4();
-    (["release_semi_length", "release_height", "voellmy_xi"], [p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2])
+    (["pile.semi_length", "pile.height", "friction.voellmy_xi"], [p.semi_length_m, p.height_m, p.voellmy_xi_m_per_s2])
 }
 
 /// The communication points from 0 in steps of `h` whose step ends by `t_end`, the time summed
