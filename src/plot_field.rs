@@ -51,7 +51,7 @@ fn ellipse(s: &Snapshot, r: f64, units: &Units, frame: &Frame) -> Vec<(f64, f64)
     (0..=180)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 180.0;
-            (frame.x0 + units.x_m(s.xc() + s.g() * r * a.cos()), frame.y0 + units.y_m(s.f() * r * a.sin()))
+            (frame.x_raster(units.x_m(s.xc() + s.g() * r * a.cos())), frame.y0 + units.y_m(s.f() * r * a.sin()))
         })
         .collect()
 }
@@ -103,9 +103,11 @@ fn profile_panel(
 
 /// Draws `values` of `grid` (row by row from the top) as colours into the chart area of `area`
 /// with axes in metres and a colour bar; cells at 0 (no material) stay white.
+#[allow(clippy::too_many_arguments)]
 fn raster_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     grid: &Grid,
+    frame: &Frame,
     values: &[f64],
     range: (f64, f64),
     colour: &dyn Fn(f64) -> RGBColor,
@@ -150,7 +152,7 @@ where
     }
     let mut ch = ch;
     ch.configure_mesh()
-        .x_desc("x  down-slope on the plane  [m]")
+        .x_desc(x_description(frame))
         .y_desc("y  across  [m]")
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 16))
@@ -224,9 +226,19 @@ pub fn diverging(m: f64) -> impl Fn(f64) -> RGBColor {
     }
 }
 
-/// A raster map with a colour bar: `values` (row by row from the top) of `grid`.
+/// The down-slope axis of a raster in `frame`.
+fn x_description(frame: &Frame) -> &'static str {
+    match frame.projection {
+        map::Projection::Plane => "x  down-slope on the plane  [m]",
+        map::Projection::Horizontal => "x  down-slope, horizontal projection  [m]",
+    }
+}
+
+/// A raster map with a colour bar: `values` (row by row from the top) of `grid` in `frame`.
+#[allow(clippy::too_many_arguments)]
 pub fn raster_png(
     grid: &Grid,
+    frame: &Frame,
     values: &[f64],
     range: (f64, f64),
     colour: &dyn Fn(f64) -> RGBColor,
@@ -237,7 +249,7 @@ pub fn raster_png(
     init_fonts()?;
     let root = BitMapBackend::new(out, (1400, 800)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    raster_panel(&root, grid, values, range, colour, title, unit)?;
+    raster_panel(&root, grid, frame, values, range, colour, title, unit)?;
     root.present().map_err(|er| format!("writing {}: {er}", out.display()))
 }
 
@@ -276,7 +288,7 @@ impl Pictures<'_> {
             .build_cartesian_2d(x.0..x.1, y.0..y.1)
             .map_err(e)?;
         ch.configure_mesh()
-            .x_desc("x  down-slope on the plane  [m]")
+            .x_desc(x_description(frame))
             .y_desc("y  across  [m]")
             .label_style(("sans-serif", 15))
             .axis_desc_style(("sans-serif", 16))
@@ -294,7 +306,7 @@ impl Pictures<'_> {
                 ch.draw_series(LineSeries::new(ellipse(s, (1.0 - l / h0).sqrt(), units, frame), col.stroke_width(1)))
                     .map_err(e)?;
             }
-            let c = (frame.x0 + units.x_m(s.xc()), frame.y0);
+            let c = (frame.x_raster(units.x_m(s.xc())), frame.y0);
             ch.draw_series(std::iter::once(Cross::new(c, 5, col.stroke_width(2)))).map_err(e)?;
         }
         ch.draw_series(std::iter::once(Circle::new((frame.x0, frame.y0), 6, BLACK.filled())))
@@ -333,7 +345,7 @@ impl Pictures<'_> {
         let across = |s: &Snapshot| (-s.f(), s.f());
         let inside_x = |s: &Snapshot, x: f64, f: &dyn Fn(f64) -> f64| {
             let fl = s.at(x, 0.0);
-            (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x0 + units.x_m(x), f(x)))
+            (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x_raster(units.x_m(x)), f(x)))
         };
         profile_panel(
             &p[0],
@@ -343,7 +355,7 @@ impl Pictures<'_> {
             "x  [m]",
             "depth  [m]",
             &along,
-            &|s, x| inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h)),
+            &|s, x| inside_x(s, x, &|x| frame.depth(units.depth_m(s.at(x, 0.0).h))),
         )?;
         profile_panel(
             &p[1],
@@ -363,7 +375,7 @@ impl Pictures<'_> {
             "y  [m]",
             "depth  [m]",
             &across,
-            &|s, y| Some((frame.y0 + units.y_m(y), units.depth_m(s.at(s.xc(), y).h))),
+            &|s, y| Some((frame.y0 + units.y_m(y), frame.depth(units.depth_m(s.at(s.xc(), y).h)))),
         )?;
         profile_panel(
             &p[3],
@@ -391,7 +403,7 @@ impl Pictures<'_> {
         let Pictures { tl, units, frame, label, title } = self;
         init_fonts()?;
         let (t0, t1) = tl.span();
-        let top = units.depth_m(1.0);
+        let top = frame.depth(units.depth_m(1.0));
         let colour = viridis(0.0, top);
         let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
         for k in 0..frames.max(1) {
@@ -402,6 +414,7 @@ impl Pictures<'_> {
             raster_panel(
                 &root,
                 grid,
+                frame,
                 &maps.depth,
                 (0.0, top),
                 &colour,

@@ -142,6 +142,10 @@ pub struct Scan<'a> {
     snap: Vec<Snapshot>,
     /// How far the coverage can rise near the margin from each sample to its neighbours.
     slack: Vec<f64>,
+    /// The depth below which a point counts as bare (unit `H`; 0: covered is `h > 0`), and
+    /// `min_depth · g f` at each sample, what the coverage must exceed.
+    min_depth: f64,
+    floor: Vec<f64>,
     /// `x_c` and `1/g` of each sample, packed for the scan of a point's coverage.
     xc: Vec<f64>,
     inv_g: Vec<f64>,
@@ -172,6 +176,17 @@ impl<'a> Scan<'a> {
     /// Samples `timeline` (see the module note); `eps_xy = L_y/L_x` weighs the cross-slope
     /// velocity in the speed.
     pub fn new(timeline: &'a Timeline, eps_xy: f64) -> Result<Self, FieldError> {
+        Self::with_min_depth(timeline, eps_xy, 0.0)
+    }
+
+    /// As [`Scan::new`], a point counting as covered only where its depth exceeds `min_depth`
+    /// (unit `H`): its arrival is when the depth first rises above it, its peaks are taken where
+    /// the depth is above it (hazard practice takes peak speed and pressure only where the flow
+    /// has some depth). The coverage `1 − ν² − μ²` is then compared with `min_depth · g f`.
+    pub fn with_min_depth(timeline: &'a Timeline, eps_xy: f64, min_depth: f64) -> Result<Self, FieldError> {
+        if !(min_depth.is_finite() && min_depth >= 0.0) {
+            return Err(FieldError::Bad(format!("the minimum depth {min_depth} is not a depth >= 0")));
+        }
         // How many sample intervals each piece needs (none for a piece of no duration), so that
         // the samples are stored without growing.
         let pieces = timeline.traj.pieces();
@@ -204,7 +219,7 @@ impl<'a> Scan<'a> {
                 snap.push(Snapshot::new(&p.state(tj)));
             }
         }
-        let rate: Vec<f64> = snap.iter().map(Snapshot::margin_rate_bound).collect();
+        let rate: Vec<f64> = snap.iter().map(|s| s.margin_rate_bound() + min_depth * s.area_rate().abs()).collect();
         let k = t.len();
         let slack = (0..k)
             .map(|i| {
@@ -216,7 +231,8 @@ impl<'a> Scan<'a> {
             .collect();
         let xc = snap.iter().map(|s| s.xc).collect();
         let inv_g = snap.iter().map(|s| s.inv_g).collect();
-        Ok(Scan { timeline, t, snap, slack, xc, inv_g, eps_xy })
+        let floor = snap.iter().map(|s| min_depth * s.g() * s.f()).collect();
+        Ok(Scan { timeline, t, snap, slack, min_depth, floor, xc, inv_g, eps_xy })
     }
 
     /// The sample times.
@@ -237,6 +253,16 @@ impl<'a> Scan<'a> {
     /// `ε_xy`.
     pub fn eps_xy(&self) -> f64 {
         self.eps_xy
+    }
+
+    /// The depth a point must exceed to count as covered (unit `H`).
+    pub fn min_depth(&self) -> f64 {
+        self.min_depth
+    }
+
+    /// How far the coverage can rise near the margin from each sample to its neighbours.
+    pub fn slack(&self) -> &[f64] {
+        &self.slack
     }
 
     /// When point `(x, y)` (dimensionless) is covered: its arrival, passage end and passages,
@@ -269,9 +295,10 @@ impl<'a> Scan<'a> {
             let s = self.peak_in(iv, speed, |k| self.snap[k].speed_sq_extended(x, y, eps_xy));
             Peak::keep_larger(&mut out.speed_sq, s);
         }
-        // The extended depth is 0 on the margin: a covered point has a positive peak.
+        // The extended depth is the minimum depth (0 by default) where a covered interval
+        // begins or ends: a covered point has a peak at least that.
         if let Some(d) = &mut out.depth {
-            d.value = d.value.max(0.0);
+            d.value = d.value.max(self.min_depth);
         }
         out
     }
@@ -365,15 +392,18 @@ impl<'a> Scan<'a> {
         work.s.clear();
         // The coverage as [`Snapshot::coverage`] computes it, to the last bit: one rule decides
         // whether a point is covered, here, in the field's values and at the stations.
-        work.s.extend(self.xc.iter().zip(&self.inv_g).zip(&work.mu2).map(|((&xc, &inv_g), &mu2)| {
-            let nu = (x - xc) * inv_g;
-            1.0 - nu * nu - mu2
-        }));
+        work.s.extend(self.xc.iter().zip(&self.inv_g).zip(&work.mu2).zip(&self.floor).map(
+            |(((&xc, &inv_g), &mu2), &floor)| {
+                let nu = (x - xc) * inv_g;
+                1.0 - nu * nu - mu2 - floor
+            },
+        ));
         let s = &work.s;
         let tl = self.timeline;
+        let d = self.min_depth;
         let cov = |t: f64| {
             let sn = tl.snapshot(t);
-            (sn.coverage(x, y), sn.coverage_rate(x, y))
+            (sn.coverage(x, y) - d * sn.g() * sn.f(), sn.coverage_rate(x, y) - d * sn.area_rate())
         };
         let mut i = 0;
         while i < k {
@@ -420,7 +450,7 @@ impl Scan<'_> {
     fn reach(&self, work: &Work) -> (f64, f64) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for i in 0..self.t.len() {
-            let c = 1.0 - work.mu2[i] + self.slack[i];
+            let c = 1.0 - work.mu2[i] - self.floor[i] + self.slack[i];
             if c > 0.0 {
                 let half = c.sqrt() / self.inv_g[i];
                 lo = lo.min(self.xc[i] - half);

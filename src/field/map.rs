@@ -27,11 +27,89 @@ pub struct Grid {
     pub cell: f64,
 }
 
-/// Where the release centre lies in the raster frame [m].
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+/// The raster's down-slope axis: distance on the inclined plane, or its horizontal projection
+/// (the map frame of the flow codes and GIS), `X = x cos ζ`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Projection {
+    #[default]
+    Plane,
+    Horizontal,
+}
+
+/// How a raster measures the depth: normal to the bed (the model's `h`), or vertically,
+/// `h / cos ζ`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Thickness {
+    #[default]
+    Normal,
+    Vertical,
+}
+
+/// The raster frame of a run: where the release centre lies in it [m], whether its down-slope
+/// axis is on the plane or projected onto the horizontal, and how its depth is measured.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
     pub x0: f64,
     pub y0: f64,
+    pub projection: Projection,
+    pub thickness: Thickness,
+    /// Raster `X` per metre down the plane: 1, or cos ζ projected.
+    x_scale: f64,
+    /// Raster depth per metre of depth normal to the bed: 1, or 1/cos ζ measured vertically.
+    depth_scale: f64,
+}
+
+impl Default for Frame {
+    fn default() -> Self {
+        Frame::plane(0.0, 0.0)
+    }
+}
+
+impl Frame {
+    /// Coordinates on the plane, depth normal to the bed, the release centre at `(x0, y0)`.
+    pub fn plane(x0: f64, y0: f64) -> Frame {
+        Frame::new(x0, y0, Projection::Plane, Thickness::Normal, 0.0)
+    }
+
+    /// The frame of a run on a slope of `slope` [rad].
+    pub fn new(x0: f64, y0: f64, projection: Projection, thickness: Thickness, slope: f64) -> Frame {
+        let cos = slope.cos();
+        let x_scale = if projection == Projection::Horizontal { cos } else { 1.0 };
+        let depth_scale = if thickness == Thickness::Vertical { 1.0 / cos } else { 1.0 };
+        Frame { x0, y0, projection, thickness, x_scale, depth_scale }
+    }
+
+    /// The raster `X` [m] of a point `x` metres down the plane from the release centre.
+    #[inline]
+    pub fn x_raster(&self, x_m: f64) -> f64 {
+        self.x0 + self.x_scale * x_m
+    }
+
+    /// Metres down the plane from the release centre of the raster's `X` [m].
+    #[inline]
+    pub fn x_on_plane(&self, x_raster: f64) -> f64 {
+        (x_raster - self.x0) / self.x_scale
+    }
+
+    /// The raster's depth [m] of a depth normal to the bed [m].
+    #[inline]
+    pub fn depth(&self, normal_m: f64) -> f64 {
+        self.depth_scale * normal_m
+    }
+
+    /// The depth normal to the bed [m] of the raster's depth [m].
+    #[inline]
+    pub fn normal_depth(&self, raster_m: f64) -> f64 {
+        raster_m / self.depth_scale
+    }
+
+    /// What a raster cell's area and depth sum to relative to the pile's volume: the volume is
+    /// `Σ depth × cell area × volume_factor()`. On the plane with the depth normal to the bed it
+    /// is 1; each of the projection (area × 1/cos ζ) and the vertical depth (× cos ζ) brings its
+    /// factor, so the horizontal frame with vertical thickness is 1 again.
+    pub fn volume_factor(&self) -> f64 {
+        1.0 / (self.x_scale * self.depth_scale)
+    }
 }
 
 /// An extent `[xmin, xmax] × [ymin, ymax]` in the raster frame [m].
@@ -146,8 +224,8 @@ pub fn footprint_extent(scan: &Scan, units: &Units, frame: &Frame) -> Extent {
     }
     let (px, py) = (0.02 * gmax, 0.02 * fmax);
     Extent {
-        xmin: frame.x0 + units.x_m(xmin - px),
-        xmax: frame.x0 + units.x_m(xmax + px),
+        xmin: frame.x_raster(units.x_m(xmin - px)),
+        xmax: frame.x_raster(units.x_m(xmax + px)),
         ymin: frame.y0 - units.y_m(ymax + py),
         ymax: frame.y0 + units.y_m(ymax + py),
     }
@@ -193,14 +271,14 @@ fn per_cell<W: Default>(
                 for (r, d, s) in mine {
                     let y = units.y_of_m(grid.y_centre(r) - frame.y0);
                     for i in 0..grid.ncols {
-                        let x = units.x_of_m(grid.x_centre(i) - frame.x0);
+                        let x = units.x_of_m(frame.x_on_plane(grid.x_centre(i)));
                         (d[i], s[i]) = cell(x, y, &mut work);
                     }
                 }
             });
         }
     });
-    let depth_m = depth.iter().map(|&h| units.depth_m(h)).collect();
+    let depth_m = depth.iter().map(|&h| frame.depth(units.depth_m(h))).collect();
     let speed = speed_sq.iter().map(|&s| units.speed_m_per_s(s)).collect();
     let pressure = speed_sq.iter().map(|&s| units.pressure_pa(s)).collect();
     Maps { grid: *grid, depth: depth_m, speed, pressure }
@@ -230,7 +308,7 @@ mod tests {
 
     #[test]
     fn the_release_centre_is_a_cell_centre_of_a_covering_grid() {
-        let frame = Frame { x0: 1000.0, y0: -50.0 };
+        let frame = Frame::plane(1000.0, -50.0);
         let ext = Extent { xmin: 890.0, xmax: 1333.0, ymin: -160.0, ymax: 61.0 };
         let g = Grid::covering(&ext, 5.0, &frame).unwrap();
         let i = ((frame.x0 - g.xll) / g.cell - 0.5).round() as usize;

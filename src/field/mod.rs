@@ -13,6 +13,7 @@
 //! file format.
 
 pub mod compare;
+pub mod hazard;
 pub mod history;
 pub mod map;
 pub mod section;
@@ -127,6 +128,13 @@ impl Snapshot {
         let nu = (x - self.xc) * self.inv_g;
         let mu = y * self.inv_f;
         2.0 * nu * (self.uc + self.gd * nu) * self.inv_g + 2.0 * mu * mu * self.fd * self.inv_f
+    }
+
+    /// The rate `g' f + g f'` of `g f` (the footprint's area over π): the rate of
+    /// `min_depth · g f`, which the coverage must exceed where a minimum depth is asked for.
+    #[inline(always)]
+    pub fn area_rate(&self) -> f64 {
+        self.gd * self.f() + self.g() * self.fd
     }
 
     /// A bound on `|d(coverage)/dt|` near the margin (`|ν|, |μ| ≤ 1.1`).

@@ -143,7 +143,7 @@ impl Solved {
             e => format!("{}: {e}", s.name),
         })?;
         let units = Units::new(s.params.scales, s.density);
-        let frame = Frame { x0: s.field.x0_m, y0: s.field.y0_m };
+        let frame = Frame::plane(s.field.x0_m, s.field.y0_m);
         Ok(Solved { s, sim, tl, units, frame })
     }
 
@@ -516,7 +516,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     }
     let mut progress = Progress::new(args.quiet);
     let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
-    let frame = Frame { x0: scenario.field.x0_m, y0: scenario.field.y0_m };
+    let frame = Frame::plane(scenario.field.x0_m, scenario.field.y0_m);
     // A given extent is checked before any work; the automatic one needs the run.
     let given = explicit_extent(&args.extent)?;
     let early = given.map(|ext| field_grid(&ext, args.cell, &frame, &args.extent)).transpose()?;
@@ -571,7 +571,16 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         for (name, values, scale, top, what, unit) in maps {
             let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
             let t = format!("{title}: {what}");
-            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name)?)?;
+            plot_field::raster_png(
+                &grid,
+                &run.frame,
+                &v,
+                (0.0, top),
+                &plot_field::viridis(0.0, top),
+                &t,
+                unit,
+                &png(name)?,
+            )?;
         }
         // The GIF on a coarser grid of the same extent, at most 320 cells wide.
         let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
@@ -684,6 +693,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
     let mut files = Outputs::new();
     plot_field::raster_png(
         &grid,
+        &run.frame,
         &diff,
         (-m, m),
         &plot_field::diverging(m),

@@ -1,0 +1,487 @@
+//! Exceedance maps of an ensemble: per cell and threshold, how many members' peak depth, speed or
+//! pressure at the cell centre exceeds the threshold (the peaks as [`super::history`] locates
+//! them), accumulated member by member into counts whose memory does not depend on the number of
+//! members.
+//!
+//! A member's map does not cost a point history per cell. Along a raster row `y` the set of
+//! points whose peak exceeds a threshold is the union over time of the set that exceeds it at
+//! that time, and at one time that set is at most two intervals of `x` with closed-form ends:
+//! - depth: `h > θ` where `ν² < 1 − μ² − θ g f`, one interval around `x_c`;
+//! - speed (and pressure, `ρ |u|²`): `u² + (ε_xy v)² > σ` with `v = f' μ` fixed along the row,
+//!   so `|u| > s = sqrt(σ − (ε_xy f' μ)²)`, and `u = u_c + g' ν` is linear in `ν`: the part
+//!   moving down-slope faster than `s` and the part moving up-slope faster than `s`, each an
+//!   interval of the footprint's chord (a minimum depth shortens the chord).
+//!
+//! Each of these intervals moves continuously in time while it exists, so the union over a
+//! stretch of time in which it exists is one interval, from the least left end to the greatest
+//! right end. Those extremes are taken over the samples of the run ([`Scan`]) and refined on the
+//! dense output (Brent's method, as the peaks are), the stretch's own ends located as roots of the
+//! interval's margin (positive exactly while it exists); a brief existence between two samples is
+//! found as a touch is for a point (a sample maximum of the margin that the neighbouring samples'
+//! change could lift above 0 is maximised on the dense output). A row costs a pass over the
+//! samples and a few refinements; the cells of the row then take their counts from the intervals'
+//! ends (a difference array per row, summed once at the end).
+
+use super::history::{Scan, maximize};
+use super::map::{Extent, Frame, Grid, MAX_CELLS, Projection, Thickness};
+use super::{FieldError, Snapshot, Units};
+use crate::model::Parameters;
+use std::fmt;
+
+/// What a map counts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Quantity {
+    /// Peak depth [m], in the frame's thickness (normal to the bed or vertical).
+    Depth,
+    /// Peak speed [m/s].
+    Speed,
+    /// Peak dynamic pressure `ρ |u|²` [Pa].
+    Pressure,
+}
+
+impl Quantity {
+    pub const ALL: [Quantity; 3] = [Quantity::Depth, Quantity::Speed, Quantity::Pressure];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Depth => "depth",
+            Quantity::Speed => "speed",
+            Quantity::Pressure => "pressure",
+        }
+    }
+
+    /// The unit of its thresholds.
+    pub fn unit(self) -> &'static str {
+        match self {
+            Quantity::Depth => "m",
+            Quantity::Speed => "m/s",
+            Quantity::Pressure => "Pa",
+        }
+    }
+
+    /// The quantity called `name`.
+    pub fn parse(name: &str) -> Option<Quantity> {
+        Quantity::ALL.into_iter().find(|q| q.name() == name)
+    }
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Most thresholds of one map.
+pub const MAX_THRESHOLDS: usize = 64;
+
+/// What an exceedance map is of: the quantity and its thresholds, the minimum depth below which
+/// a cell counts as bare, the raster and its frame (the frame's slope is each member's own).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Spec {
+    pub quantity: Quantity,
+    /// In the quantity's unit ([`Quantity::unit`]; a depth in the frame's thickness), finite,
+    /// positive and increasing.
+    pub thresholds: Vec<f64>,
+    /// [m] in the frame's thickness, ≥ 0: peaks are taken only where the depth exceeds it.
+    pub min_depth: f64,
+    pub grid: Grid,
+    /// The release centre in the raster frame [m].
+    pub x0: f64,
+    pub y0: f64,
+    pub projection: Projection,
+    pub thickness: Thickness,
+}
+
+impl Spec {
+    /// The spec if every value is in range, else the error naming it.
+    pub fn check(&self) -> Result<(), FieldError> {
+        let t = &self.thresholds;
+        let unit = self.quantity.unit();
+        if t.is_empty() || t.len() > MAX_THRESHOLDS {
+            return Err(FieldError::Bad(format!(
+                "{} thresholds given: give 1 to {MAX_THRESHOLDS} thresholds of the {} [{unit}]",
+                t.len(),
+                self.quantity
+            )));
+        }
+        if let Some(v) = t.iter().find(|v| !(v.is_finite() && **v > 0.0)) {
+            return Err(FieldError::Bad(format!(
+                "the threshold {v} {unit} is not a positive {}: give finite thresholds > 0",
+                self.quantity
+            )));
+        }
+        if let Some(w) = t.windows(2).find(|w| !(w[0] < w[1])) {
+            return Err(FieldError::Bad(format!(
+                "the thresholds {} {unit} and {} {unit} are not increasing: give them from the smallest up, each once",
+                w[0], w[1]
+            )));
+        }
+        if !(self.min_depth.is_finite() && self.min_depth >= 0.0) {
+            return Err(FieldError::Bad(format!("the minimum depth {} m is not a depth >= 0", self.min_depth)));
+        }
+        let cells = self.grid.len() as f64 * t.len() as f64;
+        if cells > MAX_CELLS as f64 {
+            return Err(FieldError::Bad(format!(
+                "{} thresholds on {} cells are {} counts, more than {MAX_CELLS}: give fewer thresholds or a coarser \
+                 raster",
+                t.len(),
+                self.grid.len(),
+                cells
+            )));
+        }
+        Ok(())
+    }
+
+    /// The raster frame of a member on a slope of `slope` [rad].
+    pub fn frame(&self, slope: f64) -> Frame {
+        Frame::new(self.x0, self.y0, self.projection, self.thickness, slope)
+    }
+}
+
+/// One of the at most two intervals of a row that exceed a threshold at one time.
+#[derive(Debug, Clone, Copy)]
+enum Piece {
+    /// `h > θ` (dimensionless θ).
+    Depth { theta: f64 },
+    /// `h > floor` and `u > s`, or `u < −s` (`up`), with `s² = σ − (ε_xy f' μ)²`.
+    Speed { sigma: f64, floor: f64, eps_xy: f64, up: bool },
+}
+
+impl Piece {
+    /// At snapshot `s` and row `y`: the margin (positive exactly while the piece exists, and
+    /// continuous in the state) and, when it is positive, the piece's ends `x` (dimensionless).
+    #[inline]
+    fn eval(&self, s: &Snapshot, y: f64) -> (f64, f64, f64) {
+        let mu = y * s.inv_f;
+        let g = 1.0 / s.inv_g;
+        match *self {
+            Piece::Depth { theta } => {
+                let a = 1.0 - mu * mu - theta / s.h0;
+                if a > 0.0 {
+                    let half = g * a.sqrt();
+                    (a, s.xc - half, s.xc + half)
+                } else {
+                    (a, 0.0, 0.0)
+                }
+            }
+            Piece::Speed { sigma, floor, eps_xy, up } => {
+                let chord = 1.0 - mu * mu - floor / s.h0;
+                let w = chord.max(0.0).sqrt();
+                let v = eps_xy * s.fd * mu;
+                let sl = (sigma - v * v).max(0.0).sqrt();
+                let (uc, gd) = (s.uc, s.gd);
+                // The largest |u| of the chord in the piece's direction, less s.
+                let reach = if up { gd.abs() * w - uc - sl } else { uc + gd.abs() * w - sl };
+                let m = chord.min(reach);
+                if m <= 0.0 {
+                    return (m, 0.0, 0.0);
+                }
+                // u = u_c + g' ν crosses ±s at ν = (±s − u_c)/g'.
+                let cut = if up { (-sl - uc) / gd } else { (sl - uc) / gd };
+                let (lo, hi) = if gd == 0.0 {
+                    (-w, w)
+                } else if (gd > 0.0) != up {
+                    (cut.max(-w), w)
+                } else {
+                    (-w, cut.min(w))
+                };
+                (m, s.xc + g * lo, s.xc + g * hi)
+            }
+        }
+    }
+}
+
+/// Buffers of one member's rows.
+#[derive(Debug, Clone, Default)]
+pub struct RowWork {
+    m: Vec<f64>,
+    l: Vec<f64>,
+    r: Vec<f64>,
+    /// The row's intervals of each threshold, dimensionless `x`.
+    intervals: Vec<Vec<(f64, f64)>>,
+}
+
+/// The counts of an ensemble: for each threshold and cell, how many members exceed it there;
+/// kept as a difference array along each row until read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Counts {
+    spec: Spec,
+    /// `[threshold][row][column]`, `ncols + 1` entries a row.
+    diff: Vec<i32>,
+    members: u64,
+    /// Members whose footprint reaches beyond the raster at some time.
+    outside: u64,
+}
+
+/// Most members one map counts.
+pub const MAX_MEMBERS: u64 = i32::MAX as u64;
+
+impl Counts {
+    /// No member yet.
+    pub fn new(spec: Spec) -> Result<Counts, FieldError> {
+        spec.check()?;
+        let n = spec.thresholds.len() * spec.grid.nrows * (spec.grid.ncols + 1);
+        Ok(Counts { spec, diff: vec![0; n], members: 0, outside: 0 })
+    }
+
+    pub fn spec(&self) -> &Spec {
+        &self.spec
+    }
+
+    /// The members counted.
+    pub fn members(&self) -> u64 {
+        self.members
+    }
+
+    /// The members counted whose footprint reaches beyond the raster: the map misses what they
+    /// exceed outside it.
+    pub fn outside(&self) -> u64 {
+        self.outside
+    }
+
+    /// Adds `other`'s members (the same spec).
+    ///
+    /// # Panics
+    /// When the specs differ, or the members would be more than [`MAX_MEMBERS`].
+    pub fn merge(&mut self, other: &Counts) {
+        assert_eq!(self.spec, other.spec, "counts of one map");
+        assert!(self.members + other.members <= MAX_MEMBERS, "at most {MAX_MEMBERS} members");
+        for (a, b) in self.diff.iter_mut().zip(&other.diff) {
+            *a += b;
+        }
+        self.members += other.members;
+        self.outside += other.outside;
+    }
+
+    /// The count of each threshold and cell, `[threshold][row][column]` (row 0 the top).
+    pub fn counts(&self) -> Vec<u32> {
+        let g = &self.spec.grid;
+        let mut out = Vec::with_capacity(self.spec.thresholds.len() * g.len());
+        for row in self.diff.chunks(g.ncols + 1) {
+            let mut c = 0i64;
+            out.extend(row[..g.ncols].iter().map(|d| {
+                c += *d as i64;
+                c as u32
+            }));
+        }
+        out
+    }
+
+    /// Adds one member: its scanned run (a minimum depth of 0), its parameters and its flow
+    /// density [kg/m³].
+    ///
+    /// # Panics
+    /// When the members would be more than [`MAX_MEMBERS`].
+    pub fn add(&mut self, scan: &Scan, params: &Parameters, density: f64, work: &mut RowWork) {
+        assert!(self.members < MAX_MEMBERS, "at most {MAX_MEMBERS} members");
+        let units = Units::new(params.scales, density);
+        let frame = self.spec.frame(params.tunables.zeta);
+        let grid = self.spec.grid;
+        let pieces = self.pieces(&units, &frame);
+        work.intervals.resize_with(self.spec.thresholds.len(), Vec::new);
+        // Rows the pile cannot cover (beyond every sample's reach plus its slack) are skipped.
+        let snaps = scan.snapshots();
+        let reach = snaps.iter().zip(scan.slack()).map(|(s, sl)| (1.0 + sl).sqrt() / s.inv_f).fold(0.0, f64::max);
+        let (mut xmin, mut xmax, mut ymax) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+        for s in snaps {
+            let g = 1.0 / s.inv_g;
+            (xmin, xmax, ymax) = (xmin.min(s.xc - g), xmax.max(s.xc + g), ymax.max(1.0 / s.inv_f));
+        }
+        let (xa, xb) = (frame.x_raster(units.x_m(xmin)), frame.x_raster(units.x_m(xmax)));
+        let (ya, yb) = (frame.y0 - units.y_m(ymax), frame.y0 + units.y_m(ymax));
+        let within = |a: f64, b: f64, lo: f64, n: usize| a >= lo && b <= lo + n as f64 * grid.cell;
+        if !(within(xa, xb, grid.xll, grid.ncols) && within(ya, yb, grid.yll, grid.nrows)) {
+            self.outside += 1;
+        }
+        let per_threshold = grid.nrows * (grid.ncols + 1);
+        for r in 0..grid.nrows {
+            let y = units.y_of_m(grid.y_centre(r) - frame.y0);
+            if !(y.abs() < reach) {
+                continue;
+            }
+            for iv in &mut work.intervals {
+                iv.clear();
+            }
+            for (j, piece) in pieces.iter() {
+                let mut out = std::mem::take(&mut work.intervals[*j]);
+                piece_union(scan, piece, y, work, &mut out);
+                work.intervals[*j] = out;
+            }
+            for (j, iv) in work.intervals.iter_mut().enumerate() {
+                iv.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let row = &mut self.diff[j * per_threshold + r * (grid.ncols + 1)..][..grid.ncols + 1];
+                let mut k = 0;
+                while k < iv.len() {
+                    let (a, mut b) = iv[k];
+                    k += 1;
+                    while k < iv.len() && iv[k].0 <= b {
+                        b = b.max(iv[k].1);
+                        k += 1;
+                    }
+                    // The cells whose centres lie strictly inside (a, b).
+                    let (xa, xb) = (frame.x_raster(units.x_m(a)), frame.x_raster(units.x_m(b)));
+                    let lo = ((xa - grid.xll) / grid.cell - 0.5).floor() + 1.0;
+                    let hi = ((xb - grid.xll) / grid.cell - 0.5).ceil() - 1.0;
+                    let (lo, hi) = (lo.max(0.0), hi.min(grid.ncols as f64 - 1.0));
+                    if lo <= hi {
+                        row[lo as usize] += 1;
+                        row[hi as usize + 1] -= 1;
+                    }
+                }
+            }
+        }
+        self.members += 1;
+    }
+
+    /// The pieces of each threshold, dimensionless, for a member of `units` in `frame`.
+    fn pieces(&self, units: &Units, frame: &Frame) -> Vec<(usize, Piece)> {
+        let h = units.depth_m(1.0);
+        let floor = frame.normal_depth(self.spec.min_depth) / h;
+        let v2 = units.u_m_per_s(1.0).powi(2);
+        let mut out = Vec::with_capacity(2 * self.spec.thresholds.len());
+        for (j, &t) in self.spec.thresholds.iter().enumerate() {
+            let sigma = match self.spec.quantity {
+                Quantity::Depth => {
+                    out.push((j, Piece::Depth { theta: (frame.normal_depth(t) / h).max(floor) }));
+                    continue;
+                }
+                Quantity::Speed => t * t / v2,
+                Quantity::Pressure => t / (units.density * v2),
+            };
+            for up in [false, true] {
+                out.push((j, Piece::Speed { sigma, floor, eps_xy: units.eps_xy(), up }));
+            }
+        }
+        out
+    }
+}
+
+/// The union over the run of `piece` along row `y`, as intervals of `x` into `out`.
+fn piece_union(scan: &Scan, piece: &Piece, y: f64, work: &mut RowWork, out: &mut Vec<(f64, f64)>) {
+    let (t, snaps) = (scan.times(), scan.snapshots());
+    let n = t.len();
+    work.m.clear();
+    work.l.clear();
+    work.r.clear();
+    for s in snaps {
+        let (m, l, r) = piece.eval(s, y);
+        work.m.push(m);
+        work.l.push(l);
+        work.r.push(r);
+    }
+    let (m, l, r) = (&work.m, &work.l, &work.r);
+    let tl = scan.timeline();
+    let at = |tt: f64| piece.eval(&tl.snapshot(tt), y);
+    // The time in (bare, covered) where the margin rises through 0 (derivative-free, the
+    // Illinois variant of regula falsi, to 1e-13 of the run's time).
+    let margin_root = |bare: f64, covered: f64| -> f64 {
+        let tol = 1e-13 * (1.0 + t[n - 1].abs());
+        let (mut a, mut fa, mut b, mut fb) = (bare, at(bare).0, covered, at(covered).0);
+        let mut side = 0;
+        for _ in 0..100 {
+            if (b - a).abs() <= tol {
+                break;
+            }
+            let c = if fb != fa { b - fb * (b - a) / (fb - fa) } else { 0.5 * (a + b) };
+            let c = if c.is_finite() && (c - a) * (c - b) < 0.0 { c } else { 0.5 * (a + b) };
+            let fc = at(c).0;
+            if fc > 0.0 {
+                (b, fb) = (c, fc);
+                if side == 1 {
+                    fa *= 0.5;
+                }
+                side = 1;
+            } else {
+                (a, fa) = (c, fc);
+                if side == -1 {
+                    fb *= 0.5;
+                }
+                side = -1;
+            }
+        }
+        b
+    };
+    // The least of `f` (a piece's left end, or minus its right end) over [a, b], where the piece
+    // exists, found from a sample's value `v0`.
+    let least = |f: &dyn Fn(f64) -> f64, a: f64, b: f64, v0: f64| -> f64 {
+        if !(b > a) {
+            return v0;
+        }
+        let (_, v) = maximize(|tt| -f(tt), a, b);
+        v0.min(-v)
+    };
+    let left = |tt: f64| {
+        let (mm, lo, _) = at(tt);
+        if mm > 0.0 { lo } else { f64::INFINITY }
+    };
+    let right = |tt: f64| {
+        let (mm, _, hi) = at(tt);
+        if mm > 0.0 { -hi } else { f64::INFINITY }
+    };
+    // The extreme of samples `k1..=k2` of `v` (the left ends, or minus the right ends) over the
+    // stretch (te, tv): every sample minimum within the change to its neighbours of the least
+    // sample is refined between its neighbours (the stretch's ends for the end samples).
+    let extreme = |v: &dyn Fn(usize) -> f64, f: &dyn Fn(f64) -> f64, k1: usize, k2: usize, te: f64, tv: f64| {
+        let best = (k1..=k2).map(v).fold(f64::INFINITY, f64::min);
+        let mut out = best;
+        for k in k1..=k2 {
+            let (prev, next) = ((k > k1).then(|| v(k - 1)), (k < k2).then(|| v(k + 1)));
+            let vk = v(k);
+            if prev.is_some_and(|p| p < vk) || next.is_some_and(|q| q < vk) {
+                continue;
+            }
+            let spread = prev.map_or(0.0, |p| (p - vk).abs()).max(next.map_or(0.0, |q| (q - vk).abs()));
+            let end = k == k1 || k == k2;
+            if vk - spread > best && !end {
+                continue;
+            }
+            let a = if k > k1 { t[k - 1] } else { te };
+            let b = if k < k2 { t[k + 1] } else { tv };
+            out = out.min(least(f, a, b, vk));
+        }
+        out
+    };
+    let mut k = 0;
+    while k < n {
+        if m[k] > 0.0 {
+            let k1 = k;
+            while k + 1 < n && m[k + 1] > 0.0 {
+                k += 1;
+            }
+            let k2 = k;
+            let te = if k1 == 0 { t[0] } else { margin_root(t[k1 - 1], t[k1]) };
+            let tv = if k2 + 1 == n { t[n - 1] } else { margin_root(t[k2 + 1], t[k2]) };
+            let lo = extreme(&|i| l[i], &left, k1, k2, te, tv);
+            let hi = -extreme(&|i| -r[i], &right, k1, k2, te, tv);
+            out.push((lo, hi));
+        } else if n > 1 {
+            // A sample maximum of the margin that its neighbours' change could lift above 0: the
+            // piece may exist briefly between the samples.
+            let (prev, next) = ((k > 0).then(|| m[k - 1]), (k + 1 < n).then(|| m[k + 1]));
+            let top = prev.is_none_or(|p| m[k] >= p) && next.is_none_or(|q| m[k] >= q);
+            let change = prev.map_or(0.0, |p| (m[k] - p).abs()).max(next.map_or(0.0, |q| (q - m[k]).abs()));
+            if top && m[k] + change > 0.0 {
+                let (a, b) = (t[k.saturating_sub(1)], t[(k + 1).min(n - 1)]);
+                let (tm, mm) = maximize(|tt| at(tt).0, a, b);
+                if mm > 0.0 {
+                    let (te, tv) = (margin_root(a, tm), margin_root(b, tm));
+                    let (_, lm, rm) = at(tm);
+                    out.push((least(&left, te, tv, lm), -least(&right, te, tv, -rm)));
+                }
+            }
+        }
+        k += 1;
+    }
+}
+
+/// The extent of a member's footprint over the run in `frame` [m], padded as
+/// [`super::map::footprint_extent`] pads it: what an automatic extent of an ensemble is the union
+/// of.
+pub fn member_extent(scan: &Scan, units: &Units, frame: &Frame) -> Extent {
+    super::map::footprint_extent(scan, units, frame)
+}
+
+/// The union of two extents.
+pub fn union(a: &Extent, b: &Extent) -> Extent {
+    Extent { xmin: a.xmin.min(b.xmin), xmax: a.xmax.max(b.xmax), ymin: a.ymin.min(b.ymin), ymax: a.ymax.max(b.ymax) }
+}
