@@ -138,65 +138,128 @@ impl Spec {
     }
 }
 
+/// A sample of a member's run as the rows need it.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sample {
+    xc: f64,
+    g: f64,
+    inv_f: f64,
+    /// `g f`.
+    gf: f64,
+    uc: f64,
+    gd: f64,
+    /// `ε_xy f'`.
+    efd: f64,
+}
+
+impl Sample {
+    #[inline]
+    fn of(s: &Snapshot, eps_xy: f64) -> Sample {
+        Sample { xc: s.xc, g: 1.0 / s.inv_g, inv_f: s.inv_f, gf: 1.0 / s.h0, uc: s.uc, gd: s.gd, efd: eps_xy * s.fd }
+    }
+}
+
 /// One of the at most two intervals of a row that exceed a threshold at one time.
 #[derive(Debug, Clone, Copy)]
 enum Piece {
-    /// `h > θ` (dimensionless θ).
+    /// `h > θ` (dimensionless θ, at least the minimum depth).
     Depth { theta: f64 },
-    /// `h > floor` and `u > s`, or `u < −s` (`up`), with `s² = σ − (ε_xy f' μ)²`.
-    Speed { sigma: f64, floor: f64, eps_xy: f64, up: bool },
+    /// `h > floor` and `u > s` (`up` false), or `u < −s` (`up`), with `s² = σ − (ε_xy f' μ)²`.
+    Speed { sigma: f64, floor: f64, up: bool },
+}
+
+/// The chord of row `y` at sample `p` where the depth exceeds `floor`: `μ`, and
+/// `1 − μ² − floor · g f` (positive where the row has such depth; `ν²` less than it there).
+#[inline(always)]
+fn chord(p: &Sample, y: f64, floor: f64) -> (f64, f64) {
+    let mu = y * p.inv_f;
+    (mu, 1.0 - mu * mu - floor * p.gf)
+}
+
+/// The half-width in `ν` of a chord `c` (0 where the row has no such depth).
+#[inline(always)]
+fn half_width(c: f64) -> f64 {
+    c.max(0.0).sqrt()
+}
+
+/// The speed `s` that `|u|` must exceed at `μ` for the squared speed to exceed `sigma`:
+/// `sqrt(σ − (ε_xy f' μ)²)`, 0 where the cross-slope part alone exceeds it.
+#[inline(always)]
+fn cut_speed(p: &Sample, mu: f64, sigma: f64) -> f64 {
+    let v = p.efd * mu;
+    (sigma - v * v).max(0.0).sqrt()
+}
+
+/// A speed piece's margin at sample `p`, chord `c` of half-width `w`, cut speed `sl`: the least of
+/// the chord and how far the largest `u` (or `−u`, `up`) of the chord exceeds `sl`; positive
+/// exactly while the piece exists, and continuous in the state.
+#[inline(always)]
+fn speed_margin(p: &Sample, c: f64, w: f64, sl: f64, up: bool) -> f64 {
+    let reach = if up { p.gd.abs() * w - p.uc - sl } else { p.uc + p.gd.abs() * w - sl };
+    c.min(reach)
 }
 
 impl Piece {
-    /// At snapshot `s` and row `y`: the margin (positive exactly while the piece exists, and
-    /// continuous in the state) and, when it is positive, the piece's ends `x` (dimensionless).
+    /// The margin at sample `p` of row `y`: positive exactly while the piece exists (the row
+    /// pass of [`Counts::add`] computes the same numbers, sharing the chord among pieces).
+    #[inline(always)]
+    fn margin(&self, p: &Sample, y: f64) -> f64 {
+        match *self {
+            Piece::Depth { theta } => chord(p, y, theta).1,
+            Piece::Speed { sigma, floor, up } => {
+                let (mu, c) = chord(p, y, floor);
+                speed_margin(p, c, half_width(c), cut_speed(p, mu, sigma), up)
+            }
+        }
+    }
+
+    /// The piece's ends `x` (dimensionless) at sample `p` of row `y`, where its margin is
+    /// positive.
     #[inline]
-    fn eval(&self, s: &Snapshot, y: f64) -> (f64, f64, f64) {
-        let mu = y * s.inv_f;
-        let g = 1.0 / s.inv_g;
+    fn ends(&self, p: &Sample, y: f64) -> (f64, f64) {
         match *self {
             Piece::Depth { theta } => {
-                let a = 1.0 - mu * mu - theta / s.h0;
-                if a > 0.0 {
-                    let half = g * a.sqrt();
-                    (a, s.xc - half, s.xc + half)
-                } else {
-                    (a, 0.0, 0.0)
-                }
+                let half = p.g * chord(p, y, theta).1.sqrt();
+                (p.xc - half, p.xc + half)
             }
-            Piece::Speed { sigma, floor, eps_xy, up } => {
-                let chord = 1.0 - mu * mu - floor / s.h0;
-                let w = chord.max(0.0).sqrt();
-                let v = eps_xy * s.fd * mu;
-                let sl = (sigma - v * v).max(0.0).sqrt();
-                let (uc, gd) = (s.uc, s.gd);
-                // The largest |u| of the chord in the piece's direction, less s.
-                let reach = if up { gd.abs() * w - uc - sl } else { uc + gd.abs() * w - sl };
-                let m = chord.min(reach);
-                if m <= 0.0 {
-                    return (m, 0.0, 0.0);
-                }
-                // u = u_c + g' ν crosses ±s at ν = (±s − u_c)/g'.
-                let cut = if up { (-sl - uc) / gd } else { (sl - uc) / gd };
-                let (lo, hi) = if gd == 0.0 {
-                    (-w, w)
-                } else if (gd > 0.0) != up {
-                    (cut.max(-w), w)
-                } else {
-                    (-w, cut.min(w))
-                };
-                (m, s.xc + g * lo, s.xc + g * hi)
+            Piece::Speed { sigma, floor, up } => {
+                let (mu, c) = chord(p, y, floor);
+                speed_ends(p, half_width(c), cut_speed(p, mu, sigma), up)
             }
         }
     }
 }
 
+/// A speed piece's ends `x` at sample `p`, its chord of half-width `w` and cut speed `sl`: where
+/// `u = u_c + g' ν` crosses `±s`, `ν = (±s − u_c)/g'`, within the chord.
+#[inline(always)]
+fn speed_ends(p: &Sample, w: f64, sl: f64, up: bool) -> (f64, f64) {
+    let cut = if up { (-sl - p.uc) / p.gd } else { (sl - p.uc) / p.gd };
+    let (lo, hi) = if p.gd == 0.0 {
+        (-w, w)
+    } else if (p.gd > 0.0) != up {
+        (cut.max(-w), w)
+    } else {
+        (-w, cut.min(w))
+    };
+    (p.xc + p.g * lo, p.xc + p.g * hi)
+}
+
 /// Buffers of one member's rows.
 #[derive(Debug, Clone, Default)]
 pub struct RowWork {
+    samples: Vec<Sample>,
+    /// Each piece's margin at each sample of the row, piece by piece.
     m: Vec<f64>,
-    l: Vec<f64>,
-    r: Vec<f64>,
+    /// The row's chord half-width at each sample, and each threshold's cut speed (speed pieces).
+    w: Vec<f64>,
+    sl: Vec<f64>,
+    /// The row's `μ` and chord at each sample (speed pieces).
+    mu: Vec<f64>,
+    c: Vec<f64>,
+    /// A stretch's nodes `(t, x)` of its left ends and of (minus) its right ends.
+    lefts: Vec<(f64, f64)>,
+    rights: Vec<(f64, f64)>,
     /// The row's intervals of each threshold, dimensionless `x`.
     intervals: Vec<Vec<(f64, f64)>>,
 }
@@ -278,7 +341,10 @@ impl Counts {
         let frame = self.spec.frame(params.tunables.zeta);
         let grid = self.spec.grid;
         let pieces = self.pieces(&units, &frame);
+        let floor = frame.normal_depth(self.spec.min_depth) / units.depth_m(1.0);
         work.intervals.resize_with(self.spec.thresholds.len(), Vec::new);
+        work.samples.clear();
+        work.samples.extend(scan.snapshots().iter().map(|s| Sample::of(s, units.eps_xy())));
         // Rows the pile cannot cover (beyond every sample's reach plus its slack) are skipped.
         let snaps = scan.snapshots();
         let reach = snaps.iter().zip(scan.slack()).map(|(s, sl)| (1.0 + sl).sqrt() / s.inv_f).fold(0.0, f64::max);
@@ -302,10 +368,62 @@ impl Counts {
             for iv in &mut work.intervals {
                 iv.clear();
             }
-            for (j, piece) in pieces.iter() {
-                let mut out = std::mem::take(&mut work.intervals[*j]);
-                piece_union(scan, piece, y, work, &mut out);
-                work.intervals[*j] = out;
+            // Every piece's margin at every sample in one pass, the chord shared by all pieces and
+            // the cut speed by the two directions of a threshold.
+            let n = work.samples.len();
+            work.m.resize(pieces.len() * n, 0.0);
+            let m = &mut work.m;
+            match self.spec.quantity {
+                Quantity::Depth => {
+                    for (q, (_, piece)) in pieces.iter().enumerate() {
+                        let Piece::Depth { theta } = *piece else { unreachable!("depth pieces") };
+                        for (mk, p) in m[q * n..(q + 1) * n].iter_mut().zip(&work.samples) {
+                            *mk = chord(p, y, theta).1;
+                        }
+                    }
+                }
+                Quantity::Speed | Quantity::Pressure => {
+                    let (mus, cs, ws) = (&mut work.mu, &mut work.c, &mut work.w);
+                    mus.clear();
+                    cs.clear();
+                    ws.clear();
+                    for p in &work.samples {
+                        let (mu, c) = chord(p, y, floor);
+                        mus.push(mu);
+                        cs.push(c);
+                        ws.push(half_width(c));
+                    }
+                    work.sl.resize(pieces.len() / 2 * n, 0.0);
+                    for (q, pair) in pieces.chunks_exact(2).enumerate() {
+                        let Piece::Speed { sigma, .. } = pair[0].1 else { unreachable!("speed pieces") };
+                        let sl = &mut work.sl[q * n..(q + 1) * n];
+                        let (dn, up) = m[2 * q * n..(2 * q + 2) * n].split_at_mut(n);
+                        for k in 0..n {
+                            let p = &work.samples[k];
+                            let s = cut_speed(p, mus[k], sigma);
+                            sl[k] = s;
+                            dn[k] = speed_margin(p, cs[k], ws[k], s, false);
+                            up[k] = speed_margin(p, cs[k], ws[k], s, true);
+                        }
+                    }
+                }
+            }
+            for (q, (j, piece)) in pieces.iter().enumerate() {
+                let m = &work.m[q * n..(q + 1) * n];
+                // The piece's ends at a sample where it exists, from the pass's chord and cut.
+                let (samples, w, sl) = (&work.samples, &work.w, &work.sl);
+                let ends = |k: usize| -> (f64, f64) {
+                    let p = &samples[k];
+                    match *piece {
+                        Piece::Depth { .. } => {
+                            let half = p.g * m[k].sqrt();
+                            (p.xc - half, p.xc + half)
+                        }
+                        Piece::Speed { up, .. } => speed_ends(p, w[k], sl[q / 2 * n + k], up),
+                    }
+                };
+                let nodes = (&mut work.lefts, &mut work.rights);
+                piece_union(scan, piece, y, m, &ends, nodes, &mut work.intervals[*j]);
             }
             for (j, iv) in work.intervals.iter_mut().enumerate() {
                 iv.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -349,29 +467,41 @@ impl Counts {
                 Quantity::Pressure => t / (units.density * v2),
             };
             for up in [false, true] {
-                out.push((j, Piece::Speed { sigma, floor, eps_xy: units.eps_xy(), up }));
+                out.push((j, Piece::Speed { sigma, floor, up }));
             }
         }
         out
     }
 }
 
-/// The union over the run of `piece` along row `y`, as intervals of `x` into `out`.
-fn piece_union(scan: &Scan, piece: &Piece, y: f64, work: &mut RowWork, out: &mut Vec<(f64, f64)>) {
-    let (t, snaps) = (scan.times(), scan.snapshots());
+/// A stretch's nodes `(t, value)`.
+type Nodes = Vec<(f64, f64)>;
+
+/// The union over the run of `piece` along row `y`, as intervals of `x` into `out`, from the
+/// piece's margin `m` at each of the run's `samples`.
+fn piece_union(
+    scan: &Scan,
+    piece: &Piece,
+    y: f64,
+    m: &[f64],
+    ends: &dyn Fn(usize) -> (f64, f64),
+    (lefts, rights): (&mut Nodes, &mut Nodes),
+    out: &mut Vec<(f64, f64)>,
+) {
+    let t = scan.times();
     let n = t.len();
-    work.m.clear();
-    work.l.clear();
-    work.r.clear();
-    for s in snaps {
-        let (m, l, r) = piece.eval(s, y);
-        work.m.push(m);
-        work.l.push(l);
-        work.r.push(r);
-    }
-    let (m, l, r) = (&work.m, &work.l, &work.r);
+    let eps_xy = scan.eps_xy();
     let tl = scan.timeline();
-    let at = |tt: f64| piece.eval(&tl.snapshot(tt), y);
+    let at = |tt: f64| {
+        let p = Sample::of(&tl.snapshot(tt), eps_xy);
+        let mm = piece.margin(&p, y);
+        if mm > 0.0 {
+            let (lo, hi) = piece.ends(&p, y);
+            (mm, lo, hi)
+        } else {
+            (mm, 0.0, 0.0)
+        }
+    };
     // The time in (bare, covered) where the margin rises through 0 (derivative-free, the
     // Illinois variant of regula falsi, to 1e-13 of the run's time).
     let margin_root = |bare: f64, covered: f64| -> f64 {
@@ -418,29 +548,44 @@ fn piece_union(scan: &Scan, piece: &Piece, y: f64, work: &mut RowWork, out: &mut
         let (mm, _, hi) = at(tt);
         if mm > 0.0 { -hi } else { f64::INFINITY }
     };
-    // The extreme of samples `k1..=k2` of `v` (the left ends, or minus the right ends) over the
-    // stretch (te, tv): every sample minimum within the change to its neighbours of the least
-    // sample is refined between its neighbours (the stretch's ends for the end samples).
-    let extreme = |v: &dyn Fn(usize) -> f64, f: &dyn Fn(f64) -> f64, k1: usize, k2: usize, te: f64, tv: f64| {
-        let best = (k1..=k2).map(v).fold(f64::INFINITY, f64::min);
+    // The least of `f` (a piece's left end, or minus its right end) over a stretch, from its
+    // nodes in time order (the stretch's own ends where they lie between samples, then its
+    // samples; `(t, value)` each): every node that is a local minimum within the change to its
+    // neighbours of the least node is refined between its neighbours. An end node is refined
+    // only at the run's start, where a start from rest makes every rate 0 (a stretch's end
+    // between samples is where the piece is a point: a dip beyond it would take two extrema
+    // in one gap between samples).
+    let extreme = |nodes: &[(f64, f64)], f: &dyn Fn(f64) -> f64| -> f64 {
+        let best = nodes.iter().map(|n| n.1).fold(f64::INFINITY, f64::min);
         let mut out = best;
-        for k in k1..=k2 {
-            let (prev, next) = ((k > k1).then(|| v(k - 1)), (k < k2).then(|| v(k + 1)));
-            let vk = v(k);
-            if prev.is_some_and(|p| p < vk) || next.is_some_and(|q| q < vk) {
+        let last = nodes.len() - 1;
+        for (i, &(ti, vi)) in nodes.iter().enumerate() {
+            let (prev, next) = ((i > 0).then(|| nodes[i - 1]), (i < last).then(|| nodes[i + 1]));
+            if prev.is_some_and(|p| p.1 < vi) || next.is_some_and(|q| q.1 < vi) {
                 continue;
             }
-            let spread = prev.map_or(0.0, |p| (p - vk).abs()).max(next.map_or(0.0, |q| (q - vk).abs()));
-            let end = k == k1 || k == k2;
-            if vk - spread > best && !end {
+            let spread = prev.map_or(0.0, |p| (p.1 - vi).abs()).max(next.map_or(0.0, |q| (q.1 - vi).abs()));
+            if vi - spread > best {
                 continue;
             }
-            let a = if k > k1 { t[k - 1] } else { te };
-            let b = if k < k2 { t[k + 1] } else { tv };
-            out = out.min(least(f, a, b, vk));
+            match (prev, next) {
+                (Some(p), Some(q)) => out = out.min(least(f, p.0, q.0, vi)),
+                (None, Some(q)) if ti == t[0] => out = out.min(least(f, ti, q.0, vi)),
+                _ => {}
+            }
         }
         out
     };
+    // Most rows of a piece have no sample that exists or could exist between samples (by the
+    // rule of the touches below): one pass over the margins tells.
+    let lift = |k: usize| {
+        let before = if k > 0 { (m[k] - m[k - 1]).abs() } else { 0.0 };
+        let after = if k + 1 < n { (m[k + 1] - m[k]).abs() } else { 0.0 };
+        m[k] + before.max(after)
+    };
+    if !(0..n).any(|k| lift(k) > 0.0) {
+        return;
+    }
     let mut k = 0;
     while k < n {
         if m[k] > 0.0 {
@@ -449,18 +594,32 @@ fn piece_union(scan: &Scan, piece: &Piece, y: f64, work: &mut RowWork, out: &mut
                 k += 1;
             }
             let k2 = k;
-            let te = if k1 == 0 { t[0] } else { margin_root(t[k1 - 1], t[k1]) };
-            let tv = if k2 + 1 == n { t[n - 1] } else { margin_root(t[k2 + 1], t[k2]) };
-            let lo = extreme(&|i| l[i], &left, k1, k2, te, tv);
-            let hi = -extreme(&|i| -r[i], &right, k1, k2, te, tv);
-            out.push((lo, hi));
+            // The stretch's ends where they lie between samples, located, with the piece there.
+            let te = (k1 > 0).then(|| margin_root(t[k1 - 1], t[k1]));
+            let tv = (k2 + 1 < n).then(|| margin_root(t[k2 + 1], t[k2]));
+            let node = |tt: f64| at(tt).0.gt(&0.0).then(|| (tt, at(tt)));
+            let (first, last) = (te.and_then(node), tv.and_then(node));
+            lefts.clear();
+            rights.clear();
+            if let Some((tt, (_, lo, hi))) = first {
+                lefts.push((tt, lo));
+                rights.push((tt, -hi));
+            }
+            for (i, &ti) in t.iter().enumerate().take(k2 + 1).skip(k1) {
+                let (lo, hi) = ends(i);
+                lefts.push((ti, lo));
+                rights.push((ti, -hi));
+            }
+            if let Some((tt, (_, lo, hi))) = last {
+                lefts.push((tt, lo));
+                rights.push((tt, -hi));
+            }
+            out.push((extreme(lefts, &left), -extreme(rights, &right)));
         } else if n > 1 {
             // A sample maximum of the margin that its neighbours' change could lift above 0: the
             // piece may exist briefly between the samples.
-            let (prev, next) = ((k > 0).then(|| m[k - 1]), (k + 1 < n).then(|| m[k + 1]));
-            let top = prev.is_none_or(|p| m[k] >= p) && next.is_none_or(|q| m[k] >= q);
-            let change = prev.map_or(0.0, |p| (m[k] - p).abs()).max(next.map_or(0.0, |q| (q - m[k]).abs()));
-            if top && m[k] + change > 0.0 {
+            let top = (k == 0 || m[k] >= m[k - 1]) && (k + 1 == n || m[k] >= m[k + 1]);
+            if top && lift(k) > 0.0 {
                 let (a, b) = (t[k.saturating_sub(1)], t[(k + 1).min(n - 1)]);
                 let (tm, mm) = maximize(|tt| at(tt).0, a, b);
                 if mm > 0.0 {
