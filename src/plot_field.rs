@@ -234,6 +234,20 @@ fn x_description(frame: &Frame) -> &'static str {
     }
 }
 
+/// Probability zones on `[0, 1]`: white below 1 %, then a band each to 10 %, 33 %, 67 % and 90 %
+/// and above (a colour scale with steps, so that the zones' boundaries show as contours).
+pub fn zones() -> impl Fn(f64) -> RGBColor {
+    const BANDS: [(f64, RGBColor); 6] = [
+        (0.9, RGBColor(165, 0, 38)),
+        (0.67, RGBColor(236, 92, 59)),
+        (0.33, RGBColor(253, 174, 97)),
+        (0.1, RGBColor(254, 224, 144)),
+        (0.01, RGBColor(224, 243, 248)),
+        (0.0, RGBColor(255, 255, 255)),
+    ];
+    |v| BANDS.iter().find(|(lo, _)| v >= *lo).map_or(WHITE, |b| b.1)
+}
+
 /// A raster map with a colour bar: `values` (row by row from the top) of `grid` in `frame`.
 #[allow(clippy::too_many_arguments)]
 pub fn raster_png(

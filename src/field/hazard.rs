@@ -22,7 +22,7 @@
 //! samples and a few refinements; the cells of the row then take their counts from the intervals'
 //! ends (a difference array per row, summed once at the end).
 
-use super::history::{Scan, maximize};
+use super::history::{Scan, Timeline, maximize};
 use super::map::{Extent, Frame, Grid, MAX_CELLS, Projection, Thickness};
 use super::{FieldError, Snapshot, Units};
 use crate::model::Parameters;
@@ -643,4 +643,144 @@ pub fn member_extent(scan: &Scan, units: &Units, frame: &Frame) -> Extent {
 /// The union of two extents.
 pub fn union(a: &Extent, b: &Extent) -> Extent {
     Extent { xmin: a.xmin.min(b.xmin), xmax: a.xmax.max(b.xmax), ymin: a.ymin.min(b.ymin), ymax: a.ymax.max(b.ymax) }
+}
+
+/// A member's run, as the scenario's builder gives it.
+pub type Member = crate::scenario::Run;
+
+/// How an ensemble's members run: on how many threads, each within how many steps (its own
+/// `max_steps`) and how long, stopped by `cancel`, counting into `done`.
+#[derive(Debug, Clone, Copy)]
+pub struct Drive<'a> {
+    pub threads: usize,
+    /// Wall-clock seconds one member may take.
+    pub time_limit: Option<std::time::Duration>,
+    pub cancel: Option<&'a std::sync::atomic::AtomicBool>,
+    /// Members finished so far (for progress).
+    pub done: Option<&'a std::sync::atomic::AtomicUsize>,
+}
+
+/// What an ensemble gave: each thread's result, and the members that failed (index, why).
+pub struct Driven<S> {
+    pub parts: Vec<S>,
+    pub failed: Vec<(usize, String)>,
+    /// Whether `cancel` stopped it before every member had run.
+    pub cancelled: bool,
+}
+
+/// Runs members `0..n` on `drive.threads` threads: each thread takes the next members in turn
+/// (so the load balances), builds member `i` by `member(i)`, records its run and hands the
+/// scanned run to `each` with the thread's state (made by `init`). A member that cannot be
+/// built, fails or cannot be scanned is listed in `failed` and counts nowhere. The result does
+/// not depend on the order the members ran in as long as `each` only adds up.
+pub fn drive<S: Send>(
+    n: usize,
+    drive: Drive,
+    init: impl Fn() -> S + Sync,
+    member: impl Fn(usize) -> Result<Member, String> + Sync,
+    each: impl Fn(&mut S, &Member, &Scan) + Sync,
+) -> Driven<S> {
+    use crate::simulation::{Budget, Simulation};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let next = AtomicUsize::new(0);
+    let failed = std::sync::Mutex::new(Vec::new());
+    let cancelled = |d: &Drive| d.cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+    let threads = drive.threads.clamp(1, n.max(1));
+    // Members a thread takes at once: few enough to balance, enough to make the counter cheap.
+    let chunk = (n / (threads * 16)).clamp(1, 64);
+    let parts = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|_| {
+                scope.spawn(|| {
+                    let mut state = init();
+                    loop {
+                        let start = next.fetch_add(chunk, Ordering::Relaxed);
+                        if start >= n || cancelled(&drive) {
+                            break;
+                        }
+                        for i in start..(start + chunk).min(n) {
+                            if cancelled(&drive) {
+                                break;
+                            }
+                            let run = member(i).and_then(|run| {
+                                let mut sim = Simulation::new(run.params, run.options).map_err(|e| e.to_string())?;
+                                sim.set_horizon(run.t_end);
+                                let budget = Budget {
+                                    max_steps: run.options.max_steps,
+                                    deadline: drive.time_limit.map(|d| std::time::Instant::now() + d),
+                                    cancel: drive.cancel,
+                                };
+                                let tl = Timeline::record(&mut sim, run.t_end, &budget).map_err(|e| e.to_string())?;
+                                Ok((run, tl))
+                            });
+                            let result = run.and_then(|(run, tl)| {
+                                let eps_xy = run.params.eps_xy;
+                                let scan = Scan::new(&tl, eps_xy).map_err(|e| e.to_string())?;
+                                each(&mut state, &run, &scan);
+                                Ok(())
+                            });
+                            if let Err(e) = result
+                                && !cancelled(&drive)
+                            {
+                                failed.lock().unwrap_or_else(|p| p.into_inner()).push((i, e));
+                            }
+                            if let Some(d) = drive.done {
+                                d.fetch_add(1, Ordering::Relaxed);
+                            }
+                        }
+                    }
+                    state
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|p| std::panic::resume_unwind(p))).collect()
+    });
+    let mut failed = failed.into_inner().unwrap_or_else(|p| p.into_inner());
+    failed.sort_by_key(|f| f.0);
+    Driven { parts, failed, cancelled: cancelled(&drive) }
+}
+
+/// The exceedance counts of members `0..n` (see [`drive`]).
+pub fn exceedance(
+    spec: &Spec,
+    n: usize,
+    d: Drive,
+    member: impl Fn(usize) -> Result<Member, String> + Sync,
+) -> Result<(Counts, Driven<()>), FieldError> {
+    let empty = Counts::new(spec.clone())?;
+    let driven = drive(
+        n,
+        d,
+        || (empty.clone(), RowWork::default()),
+        member,
+        |(counts, work), run, scan| counts.add(scan, &run.params, run.density, work),
+    );
+    let mut total = empty;
+    for (part, _) in &driven.parts {
+        total.merge(part);
+    }
+    Ok((total, Driven { parts: Vec::new(), failed: driven.failed, cancelled: driven.cancelled }))
+}
+
+/// The extent every member's footprint covers over its run, in the frame of `spec` (its grid
+/// unused), for an automatic raster extent; None when no member ran.
+pub fn ensemble_extent(
+    spec: &Spec,
+    n: usize,
+    d: Drive,
+    member: impl Fn(usize) -> Result<Member, String> + Sync,
+) -> (Option<Extent>, Driven<()>) {
+    let driven = drive(
+        n,
+        d,
+        || None::<Extent>,
+        member,
+        |ext, run, scan| {
+            let units = Units::new(run.params.scales, run.density);
+            let e = member_extent(scan, &units, &spec.frame(run.params.tunables.zeta));
+            *ext = Some(ext.map_or(e, |a| union(&a, &e)));
+        },
+    );
+    let ext = driven.parts.iter().flatten().copied().reduce(|a, b| union(&a, &b));
+    (ext, Driven { parts: Vec::new(), failed: driven.failed, cancelled: driven.cancelled })
 }

@@ -22,6 +22,60 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+/// The raster frame of the flow codes: `--frame`, `--thickness`.
+#[derive(clap::Args, Clone, Copy)]
+pub struct FrameArgs {
+    /// Down-slope coordinate of rasters and points: on the plane (as the model measures it), or
+    /// its horizontal projection X = x cos(slope) (the flow codes' and GIS map frame).
+    #[arg(long, value_enum, default_value = "plane")]
+    pub frame: FrameKind,
+    /// Depth measured normal to the bed (the model's h), or vertically (h / cos(slope)).
+    #[arg(long, value_enum, default_value = "normal")]
+    pub thickness: ThicknessKind,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrameKind {
+    Plane,
+    Horizontal,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ThicknessKind {
+    Normal,
+    Vertical,
+}
+
+impl FrameArgs {
+    pub fn projection(&self) -> map::Projection {
+        match self.frame {
+            FrameKind::Plane => map::Projection::Plane,
+            FrameKind::Horizontal => map::Projection::Horizontal,
+        }
+    }
+
+    pub fn thickness(&self) -> map::Thickness {
+        match self.thickness {
+            ThicknessKind::Normal => map::Thickness::Normal,
+            ThicknessKind::Vertical => map::Thickness::Vertical,
+        }
+    }
+
+    /// The frame of scenario `s`: its [grid] origin, these options, its slope.
+    pub fn of(&self, s: &Scenario) -> Frame {
+        Frame::new(s.field.x0_m, s.field.y0_m, self.projection(), self.thickness(), s.params.tunables.zeta)
+    }
+}
+
+/// `--min-depth`: checked as a depth in metres.
+pub fn min_depth(d: f64) -> Result<f64, String> {
+    if d.is_finite() && d >= 0.0 {
+        Ok(d)
+    } else {
+        Err(format!("--min-depth {d}: give a depth in metres >= 0 (0: every covered point counts)"))
+    }
+}
+
 #[derive(clap::Args)]
 pub struct ProbeArgs {
     /// Scenario file (TOML); its [[probe]] and [[section]] tables are used.
@@ -463,7 +517,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
 }
 
 /// The extent of `--extent`: `None` for auto.
-fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
+pub fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
     if extent == "auto" {
         return Ok(None);
     }
@@ -473,7 +527,7 @@ fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
 
 /// The raster grid of the field command: the extent (auto: the area the pile covers) covered by
 /// cells; an error names the flags given.
-fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> Result<Grid, String> {
+pub fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> Result<Grid, String> {
     let flags = match cell {
         Some(c) => format!("--cell {} --extent {extent}", exact(c)),
         None => format!("--extent {extent}"),
@@ -484,7 +538,7 @@ fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> R
 
 /// Refuses, before any work, an output file that cannot be written as asked: a directory, a
 /// directory that does not exist, or a name without the extension of its format.
-fn output_file(flag: &str, path: &Path, ext: Option<&str>) -> Result<(), String> {
+pub fn output_file(flag: &str, path: &Path, ext: Option<&str>) -> Result<(), String> {
     let shown = path.display();
     let name = ext.map_or("a file name".into(), |e| format!("a file name ending in .{e}"));
     if path.is_dir() {

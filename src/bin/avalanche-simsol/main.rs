@@ -2,6 +2,7 @@
 //! probes, rasters, peak maps and comparisons (`field.rs`).
 
 mod field;
+mod hazard;
 mod progress;
 
 use avalanche_simsol::files::Outputs;
@@ -50,6 +51,9 @@ enum Command {
     /// Compare a flow code's raster of depth or speed with the analytic field: L1, L2 and max
     /// errors and a difference picture.
     Compare(field::CompareArgs),
+    /// Exceedance maps of an ensemble drawn from a scenario: per cell, the probability that the
+    /// peak depth, speed or pressure exceeds each threshold (ESRI grids, PNGs, a JSON summary).
+    Hazard(hazard::HazardArgs),
 }
 
 #[cfg(feature = "plot")]
@@ -155,6 +159,7 @@ fn main() -> ExitCode {
         Command::Probe(args) => field::probe(&args),
         Command::Field(args) => field::field(&args),
         Command::Compare(args) => field::compare(&args),
+        Command::Hazard(args) => hazard::hazard(&args),
         #[cfg(feature = "plot")]
         Command::Plot(args) => plot(&args),
         #[cfg(feature = "plot")]
