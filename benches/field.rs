@@ -4,6 +4,10 @@
 //!   stays in cache), against one solve of the Fig. 4 case;
 //! - peak maps: a 1000 × 1000-cell set (depth, speed, pressure) of the Fig. 4 case, all cores,
 //!   and its ratio to one solve;
+//! - exceedance maps: 10⁴ members of the dam scenario (rear friction and Voellmy ξ varied) on a
+//!   500 × 500 raster over the area the base covers, all cores, against the baseline of today's
+//!   per-member peak maps on the same raster (timed on a few members in the same run, all cores,
+//!   and multiplied by the members);
 //! - probes and sections: what four probes and two sections add to a run that writes its default
 //!   CSV (101 rows of 18 columns, formatted into memory as `avalanche-simsol run` formats them;
 //!   the file writes are not timed). Counted: the run kept as its pieces instead of only stepped
@@ -18,6 +22,7 @@
 //!   quartiles, and the ratio of each part's fastest call (the least disturbed).
 
 use avalanche_simsol::field::Units;
+use avalanche_simsol::field::hazard::{self, Drive, Quantity, Spec};
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
@@ -147,6 +152,8 @@ fn main() {
         t_first,
         times[1] / t_solve
     );
+
+    exceedance();
 
     // Probes and sections against the run with its CSV (what `avalanche-simsol run` does), every
     // part timed once in each round so that a change of the machine's load reaches them alike.
@@ -284,4 +291,75 @@ fn rows_csv(numbers: &[f64], probe_numbers: usize) -> usize {
         out.push(if end { '\n' } else { ',' });
     }
     out.len()
+}
+
+/// The exceedance maps of 10⁴ members against the per-member peak maps of the same raster.
+fn exceedance() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/examples/physical_dam.toml")).unwrap();
+    let dam = Scenario::from_toml(&text, "dam").unwrap();
+    let n: usize = std::env::var("BENCH_MEMBERS").ok().and_then(|v| v.parse().ok()).unwrap_or(10_000);
+    let member = |i: usize| -> Result<hazard::Member, String> {
+        // A deterministic spread: rear friction 23..27 deg, xi 500..2000 m/s² (log-spaced).
+        let a = (i as f64 + 0.5) / n as f64;
+        let b = ((i * 7919) % n) as f64 / n as f64;
+        let s =
+            dam.with("bed_rear_deg", 23.0 + 4.0 * a).and_then(|s| s.with("voellmy_xi_m_per_s2", 500.0 * 4f64.powf(b)));
+        let s = s.map_err(|e| e.0)?;
+        Ok(hazard::Member {
+            params: s.params,
+            options: s.options,
+            t_end: s.t_end,
+            output_dt: s.output_dt,
+            density: s.density,
+        })
+    };
+    let tl = solve(&dam);
+    let units = Units::new(dam.params.scales, dam.density);
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let frame = Frame::default();
+    let ext = map::footprint_extent(&scan, &units, &frame);
+    let cell = (ext.xmax - ext.xmin).max(ext.ymax - ext.ymin) / 500.0;
+    let grid = Grid::new(500, 500, ext.xmin, 0.5 * (ext.ymin + ext.ymax) - 250.0 * cell, cell).unwrap();
+    let spec = Spec {
+        quantity: Quantity::Pressure,
+        thresholds: vec![1e3, 3e4],
+        min_depth: 0.0,
+        grid,
+        x0: 0.0,
+        y0: 0.0,
+        projection: map::Projection::Plane,
+        thickness: map::Thickness::Normal,
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    // The baseline: a member's run, its scan and its peak maps on the raster, as `field` makes them.
+    let base: Vec<f64> = (0..3)
+        .map(|k| {
+            let t = Instant::now();
+            let m = member(k * n / 3).unwrap();
+            let mut sim = Simulation::new(m.params, m.options).unwrap();
+            sim.set_horizon(m.t_end);
+            let tl = Timeline::record(&mut sim, m.t_end, &Budget::default()).unwrap();
+            let scan = Scan::new(&tl, m.params.eps_xy).unwrap();
+            let u = Units::new(m.params.scales, m.density);
+            black_box(map::peak_maps(&scan, &grid, &frame, &u));
+            t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let per_member = mid(base);
+    let drive = Drive { threads, time_limit: None, cancel: None, done: None };
+    let t = Instant::now();
+    let (counts, driven) = hazard::exceedance(&spec, n, drive, member).unwrap();
+    let secs = t.elapsed().as_secs_f64();
+    assert!(driven.failed.is_empty(), "{:?}", driven.failed.first());
+    black_box(counts.counts());
+    println!(
+        "exceedance maps of {n} members (dam, pressure > 1 and 30 kPa, 500 x 500 cells of {:.2} m, {threads} \
+         threads): {secs:.2} s = {:.0} members/s; baseline, the per-member peak maps on the same raster: {:.3} s a \
+         member = {:.0} s for the ensemble ({:.0} x the exceedance maps' time)",
+        grid.cell,
+        n as f64 / secs,
+        per_member,
+        per_member * n as f64,
+        per_member * n as f64 / secs
+    );
 }

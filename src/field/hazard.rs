@@ -583,7 +583,12 @@ fn piece_union(
         let after = if k + 1 < n { (m[k + 1] - m[k]).abs() } else { 0.0 };
         m[k] + before.max(after)
     };
-    if !(0..n).any(|k| lift(k) > 0.0) {
+    let top = m.iter().fold(f64::NEG_INFINITY, |a, &b| if b > a { b } else { a });
+    let step = m.windows(2).fold(0.0f64, |a, w| {
+        let d = (w[1] - w[0]).abs();
+        if d > a { d } else { a }
+    });
+    if !(top + step > 0.0) || !(0..n).any(|k| lift(k) > 0.0) {
         return;
     }
     let mut k = 0;
