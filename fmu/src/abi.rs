@@ -11,7 +11,6 @@ use crate::log::{Callback, Category, Flags, Logger};
 use crate::model_description::{token, token_bytes};
 use crate::serialize;
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use std::any::Any;
 use std::ffi::{CStr, CString, c_char, c_void};
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::ptr;
@@ -19,16 +18,6 @@ use std::sync::{Mutex, MutexGuard};
 
 /// Why the FMU refuses fmi2GetRealOutputDerivatives and fmi3GetOutputDerivatives.
 pub const NO_OUTPUT_DERIVATIVES: &str = "this FMU provides no output derivatives (maxOutputDerivativeOrder = 0)";
-
-fn panic_text(p: &(dyn Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        (*s).to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
 
 /// Runs `f`; a panic becomes the fatal status, logged, and the instance `c` (if any) goes to
 /// `fatal`.
@@ -40,7 +29,7 @@ pub unsafe fn guard(c: *mut c_void, call: Call, f: impl FnOnce() -> fmi2Status) 
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(s) => s,
         Err(p) => {
-            let text = panic_text(p.as_ref());
+            let text = avalanche_simsol::panic_message(p.as_ref());
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 // SAFETY: `c` is null or a live instance (the function's contract); the closure
                 // that panicked no longer borrows it.
@@ -392,6 +381,56 @@ pub unsafe fn completed_integrator_step<B: Family>(
     };
     // SAFETY: per the function's contract.
     unsafe { with(c, Call::CompletedIntegratorStep, body) }
+}
+
+/// fmi2GetDirectionalDerivative and fmi3GetDirectionalDerivative (`adjoint` false:
+/// `out = J seed`, with `seed` per known and `out` per unknown) and fmi3GetAdjointDerivative
+/// (`adjoint` true: `out = seedᵀ J`, `seed` per unknown, `out` per known), J the partial
+/// derivatives of the unknowns by the knowns ([`Instance::partials`]).
+///
+/// # Safety
+/// As for [`guard`]; the arrays must hold as many elements as their lengths say.
+pub unsafe fn partial_derivatives(
+    c: *mut c_void,
+    call: Call,
+    (unknowns, n_unknowns): (*const u32, usize),
+    (knowns, n_knowns): (*const u32, usize),
+    (seed, n_seed): (*const f64, usize),
+    (out, n_out): (*mut f64, usize),
+    adjoint: bool,
+) -> fmi2Status {
+    let body = |inst: &mut Instance| {
+        let (rows, cols) = (n_unknowns, n_knowns);
+        let (n_in, n_res) = if adjoint { (rows, cols) } else { (cols, rows) };
+        if n_seed != n_in || n_out != n_res {
+            return Err(format!(
+                "{n_unknowns} unknowns and {n_knowns} knowns need {n_in} seed values and {n_res} results, not {n_seed} and {n_out}"
+            ));
+        }
+        // SAFETY: per the function's contract.
+        let (u, k, seed, out) = unsafe {
+            (
+                slice(unknowns, n_unknowns, "unknowns[]")?,
+                slice(knowns, n_knowns, "knowns[]")?,
+                slice(seed, n_seed, "seed[]")?,
+                slice_mut(out, n_out, "sensitivity[]")?,
+            )
+        };
+        if let Some(i) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(format!("seed[{i}] = {} is not finite", seed[i]));
+        }
+        let j = inst.partials(u, k)?;
+        for (r, o) in out.iter_mut().enumerate() {
+            *o = if adjoint {
+                (0..rows).map(|i| seed[i] * j[i * cols + r]).sum()
+            } else {
+                (0..cols).map(|l| j[r * cols + l] * seed[l]).sum()
+            };
+        }
+        Ok(Status::Ok)
+    };
+    // SAFETY: per the function's contract.
+    unsafe { with(c, call, body) }
 }
 
 /// The answers of fmi2NewDiscreteStates and fmi3UpdateDiscreteStates.

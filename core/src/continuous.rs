@@ -22,15 +22,16 @@
 //! location of a switch on a series is private to the simulation.)
 
 use crate::model::switching::{self, After, Switch};
-use crate::model::{Coefficients, Deformation, F, FD, G, GD, Parameters, Series, State, Tunables, UC, XC, rhs};
-use crate::outputs::Record;
+use crate::model::{
+    Coefficients, Deformation, F, FD, G, GD, Jacobian, Parameters, Series, State, Tunables, UC, XC, jacobian, rhs,
+};
 use crate::simulation::{
     Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
 };
 use serde::{Deserialize, Serialize};
 
-/// One continuous state: its position in [`State`] and the output of [`crate::outputs::OUTPUTS`]
-/// that shows it.
+/// One continuous state: its position in [`State`] and the output of the output table
+/// (`avalanche_simsol::outputs::OUTPUTS`) that shows it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateSpec {
     pub index: usize,
@@ -166,6 +167,7 @@ impl Continuous {
             {
                 let ends_in_switch = series_end(&c.coef, &series, opts.tol).1.is_some();
                 c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th, ends_in_switch });
+                c.series_rear(&series, 0.0, on_event);
             }
         }
         Ok(c)
@@ -236,26 +238,24 @@ impl Continuous {
         Mode::of(self.motion, self.deform, Model::Spreading).1
     }
 
-    /// The outputs' record now.
-    pub fn record(&self) -> Record {
-        Record {
-            t: self.t,
-            y: self.y,
-            mode: self.mode(),
-            mode_y: self.mode_y(),
-            valid: self.validity.valid(),
-            events: self.counts.total(),
-            scales: self.params.scales,
-            stations: Default::default(),
-        }
-    }
-
     /// The time derivatives of the states (dimensionless).
     pub fn derivatives(&self) -> State {
         match self.phase {
             Regime::Still => State::zeros(),
             Regime::Series(s) if self.t - s.t0 < s.t_handover => s.series.rate(self.t - s.t0),
             Regime::Series(_) | Regime::Moving => moving_rates(&self.coef, self.deform, &self.y),
+        }
+    }
+
+    /// The Jacobian of [`Continuous::derivatives`] with respect to the state (dimensionless), in
+    /// the regime now: zero at rest, deposited and while the early-time series runs (its rates
+    /// are a function of time alone), else the analytic Jacobian of the right-hand side in the
+    /// current deformation mode.
+    pub fn jacobian(&self) -> Jacobian {
+        match self.phase {
+            Regime::Still => Jacobian::zeros(),
+            Regime::Series(s) if self.t - s.t0 < s.t_handover => Jacobian::zeros(),
+            Regime::Series(_) | Regime::Moving => jacobian(&self.coef, self.deform, &self.y),
         }
     }
 
@@ -400,18 +400,25 @@ impl Continuous {
                 let start = Start { series, t0: self.t, t_handover, ends_in_switch: then.is_some() };
                 self.phase = Regime::Series(start);
                 self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-                // From rest u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
-                // when g2 > u1, and the series keeps that direction until its hand-over.
-                self.validity.rear_upslope_now = series.g2 > series.u1;
-                if self.validity.rear_upslope_now {
-                    self.note_rear(self.t, on_event);
-                }
+                self.series_rear(&series, self.t, on_event);
             }
             None => {
                 self.y[UC] = 0.0;
                 self.y[GD] = 0.0;
                 self.y[FD] = 0.0;
             }
+        }
+    }
+
+    /// The rear's direction while the series that starts at `t0` runs: from rest
+    /// u_c − g' = (u1 − g2) t + O(t³), so the rear moves up-slope from the start when g2 > u1,
+    /// and the series keeps that direction until its hand-over. Set at the start, the event the
+    /// series' interval begins with (`valid` is discrete: it changes at events only), for the
+    /// release as for a restart.
+    fn series_rear(&mut self, series: &Series, t0: f64, on_event: &mut dyn FnMut(&Event)) {
+        self.validity.rear_upslope_now = series.g2 > series.u1;
+        if self.validity.rear_upslope_now {
+            self.note_rear(t0, on_event);
         }
     }
 
@@ -495,7 +502,6 @@ mod tests {
     use super::*;
     use crate::model::Axis;
     use crate::model::params::PhysicalInputs;
-    use crate::outputs::output;
 
     fn fig4() -> Parameters {
         Parameters::from_physical(&PhysicalInputs {
@@ -559,18 +565,6 @@ mod tests {
             }
         }
         modes
-    }
-
-    #[test]
-    fn every_state_is_the_output_the_table_names() {
-        let mut sim = Simulation::new(fig4(), Options::default()).unwrap();
-        sim.advance_to(2.0).unwrap();
-        let c = Continuous::from_simulation(&sim);
-        let r = c.record();
-        for s in STATES {
-            let o = output(s.output).unwrap_or_else(|| panic!("no output {}", s.output));
-            assert_eq!((o.value)(&r).number(), c.state()[s.index], "{}", s.output);
-        }
     }
 
     #[test]
@@ -661,6 +655,35 @@ mod tests {
         assert!(c.state()[XC] > x);
         assert_eq!(c.event_counts().starts, 2);
         assert_eq!(c.event_counts().deposits, 1);
+    }
+
+    /// Just above the friction threshold the rear moves up-slope from the release on (g2 > u1):
+    /// the continuous view says so from its start, as the simulation does from its first step,
+    /// not only at the series' hand-over.
+    #[test]
+    fn the_rear_moving_up_slope_during_the_release_series_is_known_from_the_start() {
+        let mut p = fig4();
+        let t = &p.tunables;
+        p.tunables.zeta = (0.5 * (t.delta_front.tan() + t.delta_rear.tan())).atan() + 1e-4;
+        let c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+        let th = c.next_time_event().expect("a series");
+        let mut sim = Simulation::new(p, Options::default()).unwrap();
+        for k in 1..=4 {
+            sim.advance_to(th * k as f64 / 5.0).unwrap();
+            assert!(!sim.validity().valid(), "the simulation at {}", sim.t());
+            assert_eq!(c.validity().valid(), sim.validity().valid());
+        }
+        assert_eq!(c.validity().rear_upslope_since, Some(0.0));
+        // A lower pile (ε_x = 0.1), whose rear moves down-slope on the series, and Fig. 4.
+        let low = Parameters { eps_x: 0.1, ..fig4() };
+        for p in [low, fig4()] {
+            let c = Continuous::new_with(p, Options::default(), 0.0, &mut |_| {}).unwrap();
+            let mut sim = Simulation::new(p, Options::default()).unwrap();
+            sim.advance_to(0.5 * c.next_time_event().unwrap()).unwrap();
+            assert_eq!(c.validity().valid(), sim.validity().valid(), "eps_x = {}", p.eps_x);
+        }
+        let c = Continuous::new_with(low, Options::default(), 0.0, &mut |_| {}).unwrap();
+        assert!(c.validity().valid(), "the low pile's rear moves down-slope");
     }
 
     #[test]
