@@ -312,8 +312,7 @@ mod tests {
         };
         for _ in 0..500 {
             let cell = [0.01, 0.05, 0.1, 0.25, 0.5, 1.0, 2.5, 5.0, 20.0][next(9) as usize];
-            let frame =
-                Frame { x0: (next(200_000) as f64 - 100_000.0) / 100.0, y0: (next(2_000) as f64 - 1000.0) / 10.0 };
+            let frame = Frame::plane((next(200_000) as f64 - 100_000.0) / 100.0, (next(2_000) as f64 - 1000.0) / 10.0);
             let lo = next(1000) as f64 / 7.0 * cell;
             let ext =
                 Extent { xmin: frame.x0 - lo, xmax: frame.x0 + 3.0 * cell, ymin: frame.y0 - lo, ymax: frame.y0 + cell };

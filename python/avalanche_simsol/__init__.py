@@ -38,6 +38,7 @@ __version__: str = _native.__version__
 
 __all__ = [
     "Batch",
+    "ExceedanceMap",
     "Event",
     "InternalError",
     "MemberFailureWarning",
@@ -45,6 +46,7 @@ __all__ = [
     "SimulationError",
     "Solution",
     "columns",
+    "exceedance_map",
     "parameters",
     "simulate",
     "simulate_many",
@@ -628,3 +630,6 @@ def simulate_many(
         if bar is not None:
             bar.close()
     return _batch(names, dimensionless, values, ok, errors)
+
+
+from .hazard import ExceedanceMap, exceedance_map  # noqa: E402  (needs the helpers above)

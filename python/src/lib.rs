@@ -6,6 +6,7 @@
 //! around it (`avalanche_simsol/__init__.py`).
 
 mod batch;
+mod hazard;
 mod scenario;
 mod solve;
 mod tables;
@@ -69,5 +70,6 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_member_panics_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    hazard::register(m)?;
     Ok(())
 }

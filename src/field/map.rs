@@ -91,6 +91,18 @@ impl Frame {
         (x_raster - self.x0) / self.x_scale
     }
 
+    /// The frame's down-slope distance from the release centre of `x_m` metres down the plane.
+    #[inline]
+    pub fn along(&self, x_m: f64) -> f64 {
+        self.x_scale * x_m
+    }
+
+    /// Metres down the plane of the frame's down-slope distance `d` from the release centre.
+    #[inline]
+    pub fn plane_of(&self, d: f64) -> f64 {
+        d / self.x_scale
+    }
+
     /// The raster's depth [m] of a depth normal to the bed [m].
     #[inline]
     pub fn depth(&self, normal_m: f64) -> f64 {

@@ -4,11 +4,11 @@
 
 use super::progress::Progress;
 use super::{SolveArgs, say, scenario_with_overrides};
+use avalanche_simsol::field::Units;
 use avalanche_simsol::field::compare::{self, CompareError};
 use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
-use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
@@ -101,6 +101,11 @@ pub struct ProbeArgs {
     /// Write the located summary (arrival, passage, peaks; section crossings) as JSON.
     #[arg(long)]
     summary: Option<PathBuf>,
+    #[command(flatten)]
+    frame: FrameArgs,
+    /// Peaks and arrivals only where the depth exceeds this [m] (default 0: every covered point).
+    #[arg(long = "min-depth", default_value_t = 0.0, allow_negative_numbers = true)]
+    min_depth: f64,
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
@@ -137,9 +142,25 @@ pub struct FieldArgs {
     output: PathBuf,
     #[command(flatten)]
     solve: SolveArgs,
+    #[command(flatten)]
+    frame: FrameArgs,
+    /// Peaks and arrivals only where the depth exceeds this [m] (default 0: every covered point).
+    #[arg(long = "min-depth", default_value_t = 0.0, allow_negative_numbers = true)]
+    min_depth: f64,
+    /// File names and units: `plain` (depth_t*, peak_depth, ..., pressure in Pa) or `avaframe`
+    /// (the flow codes' NAME_pft, NAME_pfv, NAME_ppr peak files and NAME_FT_t*, NAME_FV_t*,
+    /// NAME_P_t* rasters, pressure in kPa).
+    #[arg(long, value_enum, default_value = "plain")]
+    names: Names,
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum Names {
+    Plain,
+    Avaframe,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -148,29 +169,51 @@ enum RasterFormat {
     Tif,
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum Quantity {
     Depth,
     Speed,
+    Pressure,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+enum PressureUnit {
+    Pa,
+    Kpa,
 }
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
     /// Scenario file (TOML); its [grid] x0_m, y0_m place the release centre in the raster.
     scenario: PathBuf,
-    /// The flow code's raster (ESRI ASCII grid, metres on the plane: x down-slope, y across).
-    #[arg(long)]
-    raster: PathBuf,
-    /// The raster's time, in the scenario's time unit.
+    /// A flow code's raster (ESRI ASCII grid, metres of the raster frame: x down-slope, y
+    /// across). Repeat for more, each with its --time (or all peak maps, --peak).
+    #[arg(long, required = true)]
+    raster: Vec<PathBuf>,
+    /// The time of each raster, in the scenario's time unit, in the order of --raster.
     #[arg(long, allow_negative_numbers = true)]
-    time: f64,
-    /// What the raster holds: depth [m] or speed [m/s].
-    #[arg(long, value_enum)]
-    quantity: Quantity,
-    /// The difference picture (default: beside the raster, as NAME_vs_analytic.png).
+    time: Vec<f64>,
+    /// The rasters are peak maps over the whole run (the flow codes' pft, pfv, ppr), not the
+    /// field at a time.
+    #[arg(long)]
+    peak: bool,
+    /// What the rasters hold: depth [m, in --thickness], speed [m/s] or pressure [--pressure-unit];
+    /// once for all, or once per raster.
+    #[arg(long, value_enum, required = true)]
+    quantity: Vec<Quantity>,
+    /// The unit of a pressure raster: Pa, or kPa (the flow codes' ppr).
+    #[arg(long = "pressure-unit", value_enum, default_value = "pa")]
+    pressure_unit: PressureUnit,
+    #[command(flatten)]
+    frame: FrameArgs,
+    /// Peaks only where the depth exceeds this [m] (default 0), as the flow code took them.
+    #[arg(long = "min-depth", default_value_t = 0.0, allow_negative_numbers = true)]
+    min_depth: f64,
+    /// The difference picture (one raster only; default: beside each raster, as
+    /// NAME_vs_analytic.png).
     #[arg(long)]
     png: Option<PathBuf>,
-    /// Write the errors as JSON.
+    /// Write the errors as JSON (every comparison under "comparisons"; one comparison's also at the top).
     #[arg(long)]
     json: Option<PathBuf>,
     #[command(flatten)]
@@ -187,14 +230,18 @@ struct Solved {
     tl: Timeline,
     units: Units,
     frame: Frame,
+    /// The depth a point must exceed to count as covered, normal to the bed (unit `H`).
+    min_depth: f64,
 }
 
 impl Solved {
-    fn new(path: &Path, args: &SolveArgs) -> Result<Solved, String> {
-        Solved::solve(scenario_with_overrides(path, args)?, args)
+    fn new(path: &Path, args: &SolveArgs, frame: &FrameArgs, min_depth_m: f64) -> Result<Solved, String> {
+        Solved::solve(scenario_with_overrides(path, args)?, args, frame, min_depth_m)
     }
 
-    fn solve(s: Scenario, args: &SolveArgs) -> Result<Solved, String> {
+    /// The run of `s`, its rasters and points in `frame`, covered where the depth (in the
+    /// frame's thickness) exceeds `min_depth_m`.
+    fn solve(s: Scenario, args: &SolveArgs, frame: &FrameArgs, min_depth_m: f64) -> Result<Solved, String> {
         let mut sim = Simulation::new(s.params, s.options).map_err(|e| format!("{}: {e}", s.name))?;
         sim.set_horizon(s.t_end);
         let deadline = Instant::now() + Duration::from_secs_f64(args.time_limit);
@@ -207,8 +254,9 @@ impl Solved {
             e => format!("{}: {e}", s.name),
         })?;
         let units = Units::new(s.params.scales, s.density);
-        let frame = Frame::plane(s.field.x0_m, s.field.y0_m);
-        Ok(Solved { s, sim, tl, units, frame })
+        let frame = frame.of(&s);
+        let min_depth = frame.normal_depth(min_depth_m) / units.depth_m(1.0);
+        Ok(Solved { s, sim, tl, units, frame, min_depth })
     }
 
     fn seconds(&self) -> bool {
@@ -257,7 +305,7 @@ impl Solved {
     }
 
     fn scan(&self) -> Result<Scan<'_>, String> {
-        Scan::new(&self.tl, self.units.eps_xy()).map_err(|e| format!("{}: {e}", self.s.name))
+        Scan::with_min_depth(&self.tl, self.units.eps_xy(), self.min_depth).map_err(|e| format!("{}: {e}", self.s.name))
     }
 }
 
@@ -294,7 +342,7 @@ fn peak_json(p: Option<Peak>, value: &dyn Fn(f64) -> f64, time: &dyn Fn(f64) -> 
 }
 
 pub fn probe(args: &ProbeArgs) -> Result<(), String> {
-    let run = Solved::new(&args.scenario, &args.solve)?;
+    let run = Solved::new(&args.scenario, &args.solve, &args.frame, min_depth(args.min_depth)?)?;
     let s = &run.s;
     let dimless = args.dimensionless;
     let key_x = if run.seconds() { "x_m" } else { "x" };
@@ -306,7 +354,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
         for (key, val) in [(key_x, v[0]), (key_y, v[1])] {
             FieldKey::of("probe", key).expect("a probe key").check(val).map_err(|e| format!("--at {at}: {e}"))?;
         }
-        probes.push((format!("at{k}"), run.x_of(run.length(v[0])), run.y_of(run.length(v[1]))));
+        // In the frame: a horizontal distance with --frame horizontal.
+        let x = run.frame.plane_of(v[0]);
+        probes.push((format!("at{k}"), run.x_of(run.length(x)), run.y_of(run.length(v[1]))));
     }
     let mut sections: Vec<(String, f64)> = s.field.sections.iter().map(|c| (c.name.clone(), run.x_of(c.x))).collect();
     for (k, at) in args.section.iter().enumerate() {
@@ -315,7 +365,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             .expect("a section key")
             .check(v[0])
             .map_err(|e| format!("--section {at}: {e}"))?;
-        sections.push((format!("section{k}"), run.x_of(run.length(v[0]))));
+        sections.push((format!("section{k}"), run.x_of(run.length(run.frame.plane_of(v[0])))));
     }
     let sections_out = match (&args.sections_out, &args.output) {
         (Some(p), _) => Some(p.clone()),
@@ -355,9 +405,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
                 format!(
                     "{},{k},{name},{},{},{},{},{},{},{}",
                     real(u.time_s(t)),
-                    real(u.x_m(*x)),
+                    real(run.frame.along(u.x_m(*x))),
                     real(u.y_m(*y)),
-                    real(u.depth_m(f.h)),
+                    real(run.frame.depth(u.depth_m(f.h))),
                     real(u.u_m_per_s(f.u)),
                     real(u.v_m_per_s(f.v)),
                     real(u.speed_m_per_s(sq)),
@@ -395,7 +445,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
                     format!(
                         "{},{k},{name},{},{},{}",
                         real(u.time_s(t)),
-                        real(u.x_m(*x)),
+                        real(run.frame.along(u.x_m(*x))),
                         real(u.flux_m3_per_s(q)),
                         real(u.volume_m3(v))
                     )
@@ -409,7 +459,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
 
     // The located summary, in the output's units.
     let time = |t: f64| run.time_out(t, dimless);
-    let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
+    let depth = |h: f64| if dimless { h } else { run.frame.depth(u.depth_m(h)) };
     let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
     let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
     let volume = |v: f64| if dimless { v } else { u.volume_m3(v) };
@@ -418,7 +468,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     if !args.quiet {
         say(format_args!("scenario: {} ({} form), density {} kg/m3", s.name, s.form.name(), short(u.density)));
         for (k, ((name, x, y), h)) in probes.iter().zip(&histories).enumerate() {
-            let (px, py) = if dimless { (*x, *y) } else { (u.x_m(*x), u.y_m(*y)) };
+            let (px, py) = if dimless { (*x, *y) } else { (run.frame.along(u.x_m(*x)), u.y_m(*y)) };
             let at = format!("probe {k} `{name}` at x = {}{lu}, y = {}{lu}", short(px), short(py));
             let Some(a) = h.arrival else {
                 say(format_args!("{at}: never reached"));
@@ -442,7 +492,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             ));
         }
         for (k, ((name, x), h)) in sections.iter().zip(&passes).enumerate() {
-            let px = if dimless { *x } else { u.x_m(*x) };
+            let px = if dimless { *x } else { run.frame.along(u.x_m(*x)) };
             let at = format!("section {k} `{name}` at x = {}{lu}", short(px));
             let Some(first) = h.first else {
                 say(format_args!("{at}: no material crosses it"));
@@ -473,7 +523,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
                 json!({
                     "probe": k,
                     "name": name,
-                    "x": if dimless { *x } else { u.x_m(*x) },
+                    "x": if dimless { *x } else { run.frame.along(u.x_m(*x)) },
                     "y": if dimless { *y } else { u.y_m(*y) },
                     "arrival": h.arrival.map(time),
                     "passage_end": h.passage_end.map(time),
@@ -493,7 +543,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
                 json!({
                     "section": k,
                     "name": name,
-                    "x": if dimless { *x } else { u.x_m(*x) },
+                    "x": if dimless { *x } else { run.frame.along(u.x_m(*x)) },
                     "first": h.first.map(time),
                     "last": h.last.map(time),
                     "covered_at_end": h.covered_at_end,
@@ -578,13 +628,14 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     {
         return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
     }
+    let min_depth_m = min_depth(args.min_depth)?;
     let mut progress = Progress::new(args.quiet);
     let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
-    let frame = Frame::plane(scenario.field.x0_m, scenario.field.y0_m);
+    let frame = args.frame.of(&scenario);
     // A given extent is checked before any work; the automatic one needs the run.
     let given = explicit_extent(&args.extent)?;
     let early = given.map(|ext| field_grid(&ext, args.cell, &frame, &args.extent)).transpose()?;
-    let run = Solved::solve(scenario, &args.solve)?;
+    let run = Solved::solve(scenario, &args.solve, &args.frame, min_depth_m)?;
     let s = &run.s;
     let times: Vec<f64> = match &args.times {
         Some(ts) => ts.iter().map(|&t| run.run_time(t, "--times")).collect::<Result<_, _>>()?,
@@ -595,6 +646,10 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         Some(g) => g,
         None => field_grid(&map::footprint_extent(&scan, &run.units, &frame), args.cell, &frame, &args.extent)?,
     };
+    // The flow codes' names (NAME_FT_t*, NAME_pft, ...) with the pressure in kPa, or the plain ones.
+    let avaframe = args.names == Names::Avaframe;
+    let pressure_unit = if avaframe { 1e-3 } else { 1.0 };
+    let named = |plain: &str, code: &str| if avaframe { format!("{}_{code}", s.name) } else { plain.to_string() };
     std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let dir = &args.output;
     let mut files = Outputs::new();
@@ -608,9 +663,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     for &t in &times {
         let m = map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units);
         let tag = time_tag(&run, t);
-        write(format!("depth_{tag}"), m.depth)?;
-        write(format!("speed_{tag}"), m.speed)?;
-        write(format!("pressure_{tag}"), m.pressure)?;
+        write(format!("{}_{tag}", named("depth", "FT")), m.depth)?;
+        write(format!("{}_{tag}", named("speed", "FV")), m.speed)?;
+        write(format!("{}_{tag}", named("pressure", "P")), m.pressure.iter().map(|p| p * pressure_unit).collect())?;
     }
     progress.tick(|| format!("  peak maps of {} cells", grid.len()));
     let started = Instant::now();
@@ -618,9 +673,9 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     let peak_time = started.elapsed().as_secs_f64();
     let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
     let (pd, ps, pp) = (max(&peaks.depth), max(&peaks.speed), max(&peaks.pressure));
-    write("peak_depth".into(), peaks.depth.clone())?;
-    write("peak_speed".into(), peaks.speed.clone())?;
-    write("peak_pressure".into(), peaks.pressure.clone())?;
+    write(named("peak_depth", "pft"), peaks.depth.clone())?;
+    write(named("peak_speed", "pfv"), peaks.speed.clone())?;
+    write(named("peak_pressure", "ppr"), peaks.pressure.iter().map(|p| p * pressure_unit).collect())?;
     if !args.no_plots {
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
@@ -695,91 +750,142 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), String> {
-    let png = args.png.clone().unwrap_or_else(|| {
-        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
-        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
-    });
-    output_file("--png", &png, Some("png"))?;
+    let n = args.raster.len();
+    // Every flag checked, and every raster read, before the run.
+    if args.peak && !args.time.is_empty() {
+        return Err("--peak compares peak maps over the whole run: give no --time".into());
+    }
+    if !args.peak && args.time.len() != n {
+        return Err(format!(
+            "{n} --raster but {} --time: give each raster its time, in order (or --peak for peak maps)",
+            args.time.len()
+        ));
+    }
+    if args.quantity.len() != 1 && args.quantity.len() != n {
+        return Err(format!(
+            "{n} --raster but {} --quantity: give one quantity for all, or one per raster",
+            args.quantity.len()
+        ));
+    }
+    if args.png.is_some() && n > 1 {
+        return Err("--png names the picture of one raster: with several, each picture goes beside its raster".into());
+    }
+    let min_depth_m = min_depth(args.min_depth)?;
+    let pngs: Vec<PathBuf> = args
+        .raster
+        .iter()
+        .map(|r| {
+            args.png.clone().unwrap_or_else(|| {
+                let stem = r.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
+                r.with_file_name(format!("{stem}_vs_analytic.png"))
+            })
+        })
+        .collect();
+    for png in &pngs {
+        output_file("--png", png, Some("png"))?;
+    }
     if let Some(path) = &args.json {
         output_file("--json", path, None)?;
     }
-    let raster = Raster::read(&args.raster)?;
-    let run = Solved::new(&args.scenario, &args.solve)?;
-    let t = run.run_time(args.time, "--time")?;
-    let snap: Snapshot = run.tl.snapshot(t);
-    let grid = raster.grid;
-    let maps = map::snapshot_maps(&snap, &grid, &run.frame, &run.units);
-    let (analytic, what, unit) = match args.quantity {
-        Quantity::Depth => (&maps.depth, "depth", "m"),
-        Quantity::Speed => (&maps.speed, "speed", "m/s"),
+    let rasters: Vec<Raster> = args.raster.iter().map(|p| Raster::read(p)).collect::<Result<_, _>>()?;
+    let run = Solved::new(&args.scenario, &args.solve, &args.frame, min_depth_m)?;
+    let times: Vec<Option<f64>> = if args.peak {
+        vec![None; n]
+    } else {
+        args.time.iter().map(|&t| run.run_time(t, "--time").map(Some)).collect::<Result<_, _>>()?
     };
-    let values: Vec<Option<f64>> = (0..grid.len()).map(|i| raster.get(i)).collect();
-    let (e, diff) = compare::errors(&values, analytic).map_err(|e| match e {
-        CompareError::NoOverlap => format!(
-            "{}: the analytic {what} is 0 on every cell with data at {}: the raster does not overlap the pile \
-             (check the time and [grid] x0_m, y0_m = {}, {} m)",
-            args.raster.display(),
-            run.time(t),
-            short(run.frame.x0),
-            short(run.frame.y0)
-        ),
-        CompareError::OutOfScale { .. } => {
-            format!("{}: {e} (is the raster's {what} in {unit}?)", args.raster.display())
+    let scan = if args.peak { Some(run.scan()?) } else { None };
+    let mut files = Outputs::new();
+    let mut docs = Vec::new();
+    for (k, raster) in rasters.iter().enumerate() {
+        let path = &args.raster[k];
+        let q = args.quantity[if args.quantity.len() == 1 { 0 } else { k }];
+        let grid = raster.grid;
+        let maps = match (times[k], &scan) {
+            (Some(t), _) => map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units),
+            (None, Some(scan)) => map::peak_maps(scan, &grid, &run.frame, &run.units),
+            (None, None) => unreachable!("a scan for peak maps"),
+        };
+        let kpa = args.pressure_unit == PressureUnit::Kpa;
+        let (analytic, what, unit): (Vec<f64>, &str, &str) = match q {
+            Quantity::Depth => (maps.depth, "depth", "m"),
+            Quantity::Speed => (maps.speed, "speed", "m/s"),
+            Quantity::Pressure if kpa => (maps.pressure.iter().map(|p| p * 1e-3).collect(), "pressure", "kPa"),
+            Quantity::Pressure => (maps.pressure, "pressure", "Pa"),
+        };
+        let when = match times[k] {
+            Some(t) => format!("at {}", run.time(t)),
+            None => "peak over the run".to_string(),
+        };
+        let values: Vec<Option<f64>> = (0..grid.len()).map(|i| raster.get(i)).collect();
+        let (e, diff) = compare::errors(&values, &analytic).map_err(|e| match e {
+            CompareError::NoOverlap => format!(
+                "{}: the analytic {what} ({when}) is 0 on every cell with data: the raster does not overlap the pile \
+                 (check the time, --frame and [grid] x0_m, y0_m = {}, {} m)",
+                path.display(),
+                short(run.frame.x0),
+                short(run.frame.y0)
+            ),
+            CompareError::OutOfScale { .. } => format!("{}: {e} (is the raster's {what} in {unit}?)", path.display()),
+            CompareError::NoData => format!("{}: {e}", path.display()),
+        })?;
+        if !args.quiet {
+            say(format_args!(
+                "{what} {when} on {} ({} x {} cells of {} m): {} cells where either is non-zero",
+                path.display(),
+                grid.ncols,
+                grid.nrows,
+                short(grid.cell),
+                e.cells
+            ));
+            say(format_args!(
+                "  errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
+                short(e.l1),
+                short(e.l2),
+                short(e.max),
+                short(e.max_abs_difference)
+            ));
         }
-        CompareError::NoData => format!("{}: {e}", args.raster.display()),
-    })?;
-    if !args.quiet {
-        say(format_args!(
-            "{what} at {} on {} ({} x {} cells of {} m): {} cells where either is non-zero",
-            run.time(t),
-            args.raster.display(),
-            grid.ncols,
-            grid.nrows,
-            short(grid.cell),
-            e.cells
-        ));
-        say(format_args!(
-            "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
+        let title = format!(
+            "{what}: raster minus analytic, {when}  (L1 {}, L2 {}, max {})",
             short(e.l1),
             short(e.l2),
-            short(e.max),
-            short(e.max_abs_difference)
-        ));
+            short(e.max)
+        );
+        // The colour scale spans ±max |difference|, within what a double's span holds.
+        let m = e.max_abs_difference.clamp(f64::MIN_POSITIVE, f64::MAX / 2.0);
+        plot_field::raster_png(
+            &grid,
+            &run.frame,
+            &diff,
+            (-m, m),
+            &plot_field::diverging(m),
+            &title,
+            &format!("difference  [{unit}]"),
+            &files.file(&pngs[k])?,
+        )?;
+        docs.push(json!({
+            "raster": path.display().to_string(), "quantity": what, "unit": unit,
+            "time": times[k].map(|t| run.time_out(t, !run.seconds())), "peak": times[k].is_none(),
+            "cells": e.cells, "l1": e.l1, "l2": e.l2, "max": e.max, "max_abs_difference": e.max_abs_difference,
+        }));
+    }
+    if !args.quiet {
         for wn in run.warnings() {
             say(format_args!("warning: {wn}"));
         }
     }
-    let title = format!(
-        "{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})",
-        run.time(t),
-        short(e.l1),
-        short(e.l2),
-        short(e.max)
-    );
-    // The colour scale spans ±max |difference|, within what a double's span holds.
-    let m = e.max_abs_difference.clamp(f64::MIN_POSITIVE, f64::MAX / 2.0);
-    let mut files = Outputs::new();
-    plot_field::raster_png(
-        &grid,
-        &run.frame,
-        &diff,
-        (-m, m),
-        &plot_field::diverging(m),
-        &title,
-        &format!("difference  [{unit}]"),
-        &files.file(&png)?,
-    )?;
     if let Some(path) = &args.json {
-        let doc = json!({
-            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": e.cells,
-            "l1": e.l1, "l2": e.l2, "max": e.max, "max_abs_difference": e.max_abs_difference,
-        });
+        let mut doc = if docs.len() == 1 { docs[0].clone() } else { json!({}) };
+        doc["comparisons"] = serde_json::Value::Array(docs);
+        doc["frame"] = json!(format!("{:?}", run.frame.projection).to_lowercase());
+        doc["thickness"] = json!(format!("{:?}", run.frame.thickness).to_lowercase());
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
         std::fs::write(files.file(path)?, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
-    files.commit()?;
+    let written = files.commit()?;
     if !args.quiet {
-        say(format_args!("wrote {}", png.display()));
+        say(format_args!("wrote {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")));
     }
     Ok(())
 }
