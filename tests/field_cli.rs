@@ -365,3 +365,61 @@ fn field_and_compare_messages_name_the_flags_given_and_show_what_differs() {
     let out = compare_cmd(&raster, &["--png", png, "--quiet"]).output().unwrap();
     assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn hazard_refuses_bad_input_before_any_work_and_maps_an_ensemble() {
+    let d = dir("hazard");
+    let hazard = |args: &[&str]| {
+        bin().arg("hazard").arg(example("physical_dam.toml")).args(args).arg("-o").arg(&d).output().unwrap()
+    };
+    let vary = ["--vary", "bed_rear_deg=normal(25,1)"];
+    for (args, want) in [
+        (vec!["--members", "0", "--thresholds", "1000"], "--members 0: give 1 to"),
+        (vec!["--members", "10", "--thresholds", "1000,nan"], "the threshold NaN Pa is not a positive pressure"),
+        (vec!["--members", "10", "--thresholds", "30000,1000"], "are not increasing"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "friction=normal(25,1)"], "unknown key `friction`"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg=normal(25,-1)"], "must be > 0"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg=gamma(1,2)"], "not a distribution"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg"], "give KEY=DIST"),
+        (
+            vec!["--members", "50", "--thresholds", "1000", "--vary", "bed_rear_deg=uniform(20,40)"],
+            "members are not valid scenarios",
+        ),
+        (
+            vec!["--members", "10", "--thresholds", "1000", "--cell", "0.1", "--extent", "-200,2000,-300,300"],
+            "more than 10000000",
+        ),
+        (vec!["--members", "10", "--thresholds", "1000", "--min-depth", "-1"], "--min-depth -1"),
+    ] {
+        let e = fails(&hazard(&args));
+        assert!(e.contains(want), "{args:?}: {e}");
+        assert!(!d.join("hazard.json").exists(), "{args:?}: nothing written");
+    }
+    let stderr = ok(&hazard(
+        &[
+            &["--members", "200", "--seed", "4", "--thresholds", "1000,30000", "--cell", "20", "--no-plots"][..],
+            &vary[..],
+        ]
+        .concat(),
+    ));
+    assert!(stderr.contains("from 200 members"), "{stderr}");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("hazard.json")).unwrap()).unwrap();
+    assert_eq!((j["members"].as_u64(), j["failed_count"].as_u64()), (Some(200), Some(0)), "{j}");
+    let p = avalanche_simsol::raster::Raster::read(&d.join("exceedance_pressure_1000Pa.asc")).unwrap();
+    let q = avalanche_simsol::raster::Raster::read(&d.join("exceedance_pressure_30000Pa.asc")).unwrap();
+    assert!(p.values.iter().zip(&q.values).all(|(a, b)| a >= b && (0.0..=1.0).contains(a)));
+    assert!(p.values.iter().any(|&v| v > 0.0 && v < 1.0), "a cell in between");
+    // The same seed gives the same map on one thread.
+    let again = dir("hazard-again");
+    let args = [&["--members", "200", "--seed", "4", "--thresholds", "1000,30000", "--cell", "20"][..], &vary[..]];
+    ok(&bin()
+        .arg("hazard")
+        .arg(example("physical_dam.toml"))
+        .args(args.concat())
+        .args(["--threads", "1", "--no-plots", "-o"])
+        .arg(&again)
+        .output()
+        .unwrap());
+    let p1 = std::fs::read(again.join("exceedance_pressure_1000Pa.asc")).unwrap();
+    assert_eq!(p1, std::fs::read(d.join("exceedance_pressure_1000Pa.asc")).unwrap());
+}
