@@ -423,3 +423,38 @@ fn hazard_refuses_bad_input_before_any_work_and_maps_an_ensemble() {
     let p1 = std::fs::read(again.join("exceedance_pressure_1000Pa.asc")).unwrap();
     assert_eq!(p1, std::fs::read(d.join("exceedance_pressure_1000Pa.asc")).unwrap());
 }
+
+#[test]
+fn dem_writes_the_plane_and_the_release_in_the_horizontal_frame() {
+    let d = dir("dem");
+    for thickness in ["normal", "vertical"] {
+        let out = bin()
+            .arg("dem")
+            .arg(example("physical_dam.toml"))
+            .args(["--cell", "2", "--extent", "-150,150,-120,120", "--thickness", thickness, "-o"])
+            .arg(&d)
+            .output()
+            .unwrap();
+        ok(&out);
+        let z = avalanche_simsol::raster::Raster::read(&d.join("dem.asc")).unwrap();
+        let h = avalanche_simsol::raster::Raster::read(&d.join("release.asc")).unwrap();
+        assert_eq!(z.grid, h.grid);
+        let g = z.grid;
+        // The plane of the dam example (40 deg): the elevation falls by tan 40 deg per metre of X.
+        let tan = 40f64.to_radians().tan();
+        for row in z.values.chunks(g.ncols) {
+            for w in row.windows(2) {
+                assert!((w[0] - w[1] - g.cell * tan).abs() < 1e-5, "{w:?}");
+            }
+        }
+        // The release is 10 m at its centre (normal), its footprint X/cos(zeta) by 100 m, and its
+        // volume pi H Lx Ly / 2 (the horizontal frame's identity: normal thickness over the
+        // horizontal area is the volume times cos zeta).
+        let cos = 40f64.to_radians().cos();
+        let v: f64 = h.values.iter().sum::<f64>() * g.cell * g.cell;
+        let want = std::f64::consts::PI * 10.0 * 100.0 * 100.0 / 2.0 * if thickness == "normal" { cos } else { 1.0 };
+        assert!((v - want).abs() < 1e-3 * want, "{thickness}: {v} vs {want}");
+        let top = h.values.iter().copied().fold(0.0, f64::max);
+        assert!((top - if thickness == "normal" { 10.0 } else { 10.0 / cos }).abs() < 1e-2, "{top}");
+    }
+}

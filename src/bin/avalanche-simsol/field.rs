@@ -889,3 +889,93 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
     }
     Ok(())
 }
+
+#[derive(clap::Args)]
+pub struct DemArgs {
+    /// Scenario file (TOML); its [grid] x0_m, y0_m place the release centre in the raster.
+    scenario: PathBuf,
+    /// Cell size [m] (default: 1, 2 or 5 times a power of ten, at most 400 cells along the
+    /// longer side of the extent).
+    #[arg(long, allow_negative_numbers = true)]
+    cell: Option<f64>,
+    /// `auto` (the area the pile covers over the run) or XMIN,XMAX,YMIN,YMAX in metres of the
+    /// horizontal raster frame.
+    #[arg(long, default_value = "auto", allow_hyphen_values = true)]
+    extent: String,
+    /// The release thickness normal to the bed, or vertical (h / cos(slope)).
+    #[arg(long, value_enum, default_value = "normal")]
+    thickness: ThicknessKind,
+    /// The directory to write into (made if missing).
+    #[arg(short, long)]
+    output: PathBuf,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// No summary on stderr.
+    #[arg(short, long)]
+    quiet: bool,
+}
+
+/// `dem`: what a flow code needs to run the scenario, in the horizontal frame on one grid: the
+/// inclined plane as an elevation raster and the release thickness.
+pub fn dem(args: &DemArgs) -> Result<(), String> {
+    if let Some(c) = args.cell
+        && !(c.is_finite() && c > 0.0)
+    {
+        return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
+    }
+    let frame_args = FrameArgs { frame: FrameKind::Horizontal, thickness: args.thickness };
+    let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
+    let frame = frame_args.of(&scenario);
+    let given = explicit_extent(&args.extent)?;
+    let early = given.map(|ext| field_grid(&ext, args.cell, &frame, &args.extent)).transpose()?;
+    let grid = match early {
+        Some(g) => g,
+        None => {
+            let run = Solved::solve(scenario.clone(), &args.solve, &frame_args, 0.0)?;
+            let scan = run.scan()?;
+            field_grid(&map::footprint_extent(&scan, &run.units, &frame), args.cell, &frame, &args.extent)?
+        }
+    };
+    let s = &scenario;
+    let units = Units::new(s.params.scales, s.density);
+    let tan = s.params.tunables.zeta.tan();
+    let right = grid.xll + grid.ncols as f64 * grid.cell;
+    let (mut z, mut release) = (Vec::with_capacity(grid.len()), Vec::with_capacity(grid.len()));
+    for r in 0..grid.nrows {
+        let y = units.y_of_m(grid.y_centre(r) - frame.y0);
+        for i in 0..grid.ncols {
+            let xr = grid.x_centre(i);
+            // The plane falls by tan ζ per horizontal metre down-slope; 0 at the raster's edge.
+            z.push((right - xr) * tan);
+            let x = units.x_of_m(frame.x_on_plane(xr));
+            let h = (1.0 - x * x - y * y).max(0.0);
+            release.push(frame.depth(units.depth_m(h)));
+        }
+    }
+    std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
+    let mut files = Outputs::new();
+    for (name, values) in [("dem.asc", z), ("release.asc", release)] {
+        Raster { grid, nodata: None, values }.write(&files.file(&args.output.join(name))?)?;
+    }
+    let written = files.commit()?;
+    if !args.quiet {
+        say(format_args!(
+            "dem: {} x {} cells of {} m in the horizontal frame, lower-left corner ({}, {}) m, the release centre at \
+             ({}, {}) m; the plane falls {} m per metre down-slope (slope {} deg), 0 m at the raster's down-slope edge; \
+             release thickness {} ({} m at the centre)",
+            grid.ncols,
+            grid.nrows,
+            short(grid.cell),
+            short(grid.xll),
+            short(grid.yll),
+            short(frame.x0),
+            short(frame.y0),
+            short(tan),
+            short(s.params.tunables.zeta.to_degrees()),
+            if args.thickness == ThicknessKind::Vertical { "vertical" } else { "normal to the bed" },
+            short(frame.depth(units.depth_m(1.0)))
+        ));
+        say(format_args!("wrote {} files into {}", written.len(), args.output.display()));
+    }
+    Ok(())
+}

@@ -54,6 +54,9 @@ enum Command {
     /// Exceedance maps of an ensemble drawn from a scenario: per cell, the probability that the
     /// peak depth, speed or pressure exceeds each threshold (ESRI grids, PNGs, a JSON summary).
     Hazard(hazard::HazardArgs),
+    /// What a flow code needs to run a scenario, on one grid in the horizontal frame: the
+    /// inclined plane as an elevation raster (dem.asc) and the release thickness (release.asc).
+    Dem(field::DemArgs),
 }
 
 #[cfg(feature = "plot")]
@@ -160,6 +163,7 @@ fn main() -> ExitCode {
         Command::Field(args) => field::field(&args),
         Command::Compare(args) => field::compare(&args),
         Command::Hazard(args) => hazard::hazard(&args),
+        Command::Dem(args) => field::dem(&args),
         #[cfg(feature = "plot")]
         Command::Plot(args) => plot(&args),
         #[cfg(feature = "plot")]
