@@ -563,3 +563,42 @@ fn a_deposit_reaches_its_peak_depth_when_it_stops() {
     }
     assert!(checked > 0, "no point peaks on the plateau");
 }
+
+#[test]
+fn with_a_minimum_depth_a_point_is_covered_and_peaks_only_where_the_depth_exceeds_it() {
+    let s = example("physical_dam.toml");
+    let (_, tl) = record(&s);
+    let eps_xy = s.params.eps_xy;
+    let d = 0.1; // 1 m of the dam's 10 m
+    let scan = Scan::with_min_depth(&tl, eps_xy, d).unwrap();
+    let mut work = Work::default();
+    let mut u = uniforms(11);
+    let mut reached = 0;
+    for _ in 0..60 {
+        let (x, y) = (-1.0 + 9.0 * u(), 1.8 * (u() - 0.5));
+        let h = scan.analyse(x, y, &mut work);
+        let deep = |st: &State| Snapshot::new(st).depth_extended(x, y) > d;
+        let speed =
+            brute_max(&tl, &|st| if deep(st) { Snapshot::new(st).speed_sq_extended(x, y, eps_xy) } else { 0.0 });
+        let depth = brute_max(&tl, &|st| Snapshot::new(st).depth_extended(x, y));
+        match (h.arrival, h.speed_sq) {
+            (None, _) => assert!(depth <= d * (1.0 + 1e-9), "({x}, {y}) never deeper than {d}, but {depth}"),
+            (Some(a), Some(p)) => {
+                reached += 1;
+                assert!((Snapshot::new(&tl.state(a)).depth_extended(x, y) - d).abs() < 1e-9 || a == tl.span().0);
+                // The brute force samples the deep stretch only: below a peak at its end by up to its
+                // step times the rate there.
+                assert!(
+                    p.value >= speed * (1.0 - 1e-6) && p.value <= speed * (1.0 + 3e-3) + 1e-12,
+                    "({x}, {y}): {} vs {speed}",
+                    p.value
+                );
+                let end = h.passage_end.map_or(0.0, |e| Snapshot::new(&tl.state(e)).depth_extended(x, y) - d);
+                assert!(end.abs() < 1e-9, "({x}, {y}): the depth at the passage end is {d} + {end}");
+                assert!((h.depth.unwrap().value - depth).abs() <= 1e-6 * depth, "({x}, {y})");
+            }
+            (Some(_), None) => panic!("({x}, {y}): reached without a peak speed"),
+        }
+    }
+    assert!(reached > 15, "{reached} points reached");
+}
