@@ -66,7 +66,7 @@ def test_probe_values_match_section_10_on_the_oracle_states(cli):
     assert worst < 1e-9, worst
 
 
-def test_the_volume_and_the_section_flux_of_section_10_integrate_to_the_pile(cli):
+def test_the_volume_and_the_section_flux_of_section_10_integrate_to_the_pile(cli, tmp_path):
     """The depth integrates to pi/2 on a fine grid, and the flux the CLI reports through a section
     is the numerical integral of h u across it (midpoint sums here)."""
     t_ref, states = oracle()
@@ -78,10 +78,10 @@ def test_the_volume_and_the_section_flux_of_section_10_integrate_to_the_pile(cli
         X, Y = np.meshgrid(xs, ys)
         h, _, _ = field(s, X, Y)
         assert abs(h.sum() * (2 * g / n) * (2 * f / n) - np.pi / 2) < 2e-5
-    out = run(cli, "probe", SCENARIO, "--dimensionless", "--quiet", *TIGHT, "--section", "2.0",
-              "--sections-out", "/dev/stdout")
-    rows = [r for r in csv.DictReader(io.StringIO(out.stdout.split("t,section,x,q,volume\n", 1)[1],),
-                                      fieldnames=["t", "section", "x", "q", "volume"])]
+    sections = tmp_path / "sections.csv"
+    run(cli, "probe", SCENARIO, "--dimensionless", "--quiet", *TIGHT, "--section", "2.0",
+        "--sections-out", sections)
+    rows = list(csv.DictReader(io.StringIO(sections.read_text())))
     by_t = {round(t, 9): s for t, s in zip(t_ref, states)}
     checked = 0
     for r in rows:
