@@ -250,3 +250,81 @@ fn exceedance_counts_are_the_brute_force_peaks_thresholded_cell_by_cell() {
         "{compared} compared, {skipped} within 1e-6 of a threshold"
     );
 }
+
+#[test]
+fn a_zone_touched_between_two_samples_is_found() {
+    // The row where the 3 m depth zone of the dam reaches farthest across: there the zone exists
+    // for a moment only, between two samples of the run (its margin peaks at 1e-8 above 0).
+    let s = example("physical_dam.toml");
+    let tl = record(&s);
+    let units = Units::new(s.params.scales, s.density);
+    let scan = Scan::new(&tl, units.eps_xy()).unwrap();
+    let theta = 0.3; // 3 m of the 10 m pile, dimensionless
+    let (t0, t1) = tl.span();
+    let margin = |t: f64, y: f64| {
+        let st = tl.state(t);
+        let (g, f) = (st[avalanche_simsol::model::G], st[avalanche_simsol::model::F]);
+        1.0 - (y / f).powi(2) - theta * g * f
+    };
+    let best = |y: f64| {
+        let (mut bt, mut bm) = (t0, f64::NEG_INFINITY);
+        for k in 0..=20_000 {
+            let t = t0 + (t1 - t0) * k as f64 / 20_000.0;
+            if margin(t, y) > bm {
+                (bt, bm) = (t, margin(t, y));
+            }
+        }
+        let h = (t1 - t0) / 20_000.0;
+        let (mut a, mut b) = (bt - h, bt + h);
+        for _ in 0..100 {
+            let (c, d) = (b - 0.618 * (b - a), a + 0.618 * (b - a));
+            if margin(c, y) > margin(d, y) { b = d } else { a = c }
+        }
+        (0.5 * (a + b), margin(0.5 * (a + b), y))
+    };
+    // Bisect for the row whose margin peaks at 1e-5.
+    let (mut lo, mut hi) = (0.0, 2.0);
+    for _ in 0..80 {
+        let m = 0.5 * (lo + hi);
+        if best(m).1 > 1e-8 { lo = m } else { hi = m }
+    }
+    let y = lo;
+    let (tm, mm) = best(y);
+    assert!(mm > 0.0 && mm < 2e-8, "{mm}");
+    let samples_inside = scan.times().iter().filter(|&&t| margin(t, y) > 0.0).count();
+    assert_eq!(samples_inside, 0, "the zone must lie between samples for this test");
+    // A one-row raster through it, 41 cells across the zone's length.
+    let st = tl.state(tm);
+    let (xc, g) = (st[avalanche_simsol::model::XC], st[avalanche_simsol::model::G]);
+    let half = g * mm.sqrt();
+    let cell = units.x_m(4.0 * half) / 41.0;
+    let grid = Grid::new(41, 1, units.x_m(xc - 2.0 * half), units.y_m(y) - 0.5 * cell, cell).unwrap();
+    let spec = Spec {
+        quantity: Quantity::Depth,
+        thresholds: vec![units.depth_m(theta)],
+        min_depth: 0.0,
+        grid,
+        x0: 0.0,
+        y0: 0.0,
+        projection: Projection::Plane,
+        thickness: Thickness::Normal,
+    };
+    let mut counts = Counts::new(spec).unwrap();
+    counts.add(&scan, &s.params, s.density, &mut RowWork::default());
+    let got = counts.counts();
+    let mut inside = 0;
+    for (i, &c) in got.iter().enumerate() {
+        let x = units.x_of_m(grid.x_centre(i));
+        let yy = units.y_of_m(grid.y_centre(0));
+        // The peak depth there by brute force, about the touch.
+        let peak = (0..=4000)
+            .map(|k| tm - 0.01 + 0.02 * k as f64 / 4000.0)
+            .map(|t| avalanche_simsol::field::Snapshot::new(&tl.state(t)).depth_extended(x, yy))
+            .fold(f64::NEG_INFINITY, f64::max);
+        if (peak - theta).abs() > 1e-11 {
+            assert_eq!(c, (peak > theta) as u32, "cell {i}: peak {peak} vs {theta}");
+        }
+        inside += (peak > theta) as usize;
+    }
+    assert!(inside > 10, "{inside} cells inside the touched zone");
+}
