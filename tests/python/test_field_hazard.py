@@ -95,3 +95,16 @@ def test_bad_input_is_refused_before_any_work():
     with pytest.raises(ValueError, match=r"member 1: .* 2 of 3 members are not valid"):
         av.exceedance_map(base, {"bed_rear_deg": np.array([25.0, 95.0, -3.0])}, thresholds=[1e3])
     assert math.isfinite(av.exceedance_map(base, p, thresholds=[1e3], cell=50.0).probability.max())
+
+
+def test_the_hazard_example_draws_its_zones(tmp_path):
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("hazard_zones", ROOT / "examples" / "python" / "hazard_zones.py")
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    out = tmp_path / "zones.png"
+    m = example.main(["--members", "200", "--cell", "4", "--out", str(out)])
+    assert out.read_bytes()[1:4] == b"PNG" and m.members == 200 and not m.failed
+    # The 1 kPa zone holds the 30 kPa zone.
+    assert np.all(m.counts[0] >= m.counts[1]) and m.counts[0].max() == 200
