@@ -246,6 +246,8 @@ pub struct Streams {
     _status_query: Queryable<()>,
     _scenario_query: Queryable<()>,
     _history_query: Queryable<()>,
+    /// After the queryable that admits to it.
+    _answerer: Arc<history::Answerer>,
     _others: Subscriber<()>,
     _alive: LivelinessToken,
 }
@@ -345,18 +347,11 @@ impl Streams {
             .wait()
             .map_err(|e| zerr("declaring the scenario queryable", e))?;
 
-        let (tx, rx) = mpsc::channel::<Query>();
-        let (h, base, sid) = (history.clone(), keys.base.clone(), id.to_string());
-        std::thread::Builder::new()
-            .name("history".into())
-            .spawn(move || history::answer(rx, h, base, sid, format))
-            .map_err(|e| format!("cannot start the history thread: {e}"))?;
+        let answerer = Arc::new(history::Answerer::start(history.clone(), keys.base.clone(), id.to_string(), format)?);
+        let a = answerer.clone();
         let history_query = session
             .declare_queryable(keys.history.clone())
-            .callback(move |q: Query| {
-                // The thread answers; it ends when this callback (and with it `tx`) is dropped.
-                let _ = tx.send(q);
-            })
+            .callback(move |q: Query| no_unwind("the history queryable", || a.admit(q)))
             .wait()
             .map_err(|e| zerr("declaring the history queryable", e))?;
 
@@ -402,6 +397,7 @@ impl Streams {
             _status_query: status_query,
             _scenario_query: scenario_query,
             _history_query: history_query,
+            _answerer: answerer,
             _others: others,
             _alive: alive,
         })
@@ -421,7 +417,7 @@ impl Streams {
     pub fn publish_state(&mut self, r: &Record) -> Result<(), String> {
         self.format.encode_into(&StateMessage { scenario: &self.id, seq: self.seq, record: r }, &mut self.buf)?;
         // Kept before it goes out, so that whoever has received state n can query it and any before.
-        lock(&self.history).push(*r);
+        lock(&self.history).push(r)?;
         self.state.put(ZBytes::from(self.buf.as_slice())).wait().map_err(|e| zerr("publishing a state", e))?;
         self.seq += 1;
         self.published.store(self.seq, Ordering::Relaxed);

@@ -103,3 +103,48 @@ fn the_status_queryable_answers_with_the_final_status_after_the_run() {
     assert_eq!((status_of(&m), m["steps"].as_u64()), ("finished", Some(11)), "{m}");
     assert_eq!(node.end_hold().code(), Some(0));
 }
+
+/// Queries are answered in turn, a chunk of each at a time: a short one sent after long ones is
+/// complete before any of them (answered one after the other, it came last).
+#[test]
+fn a_short_query_is_not_held_up_by_long_ones_sent_before_it() {
+    let s = scenario_file("history_turns", &fig4(30.0, 0.01));
+    let (r, mut node) = held("history_turns", &s, &[]);
+    let done = std::sync::Arc::new(std::sync::Mutex::new(Vec::<&str>::new()));
+    // Records its query's name when Zenoh drops the callback: after the query's last reply.
+    struct Finished(&'static str, std::sync::Arc<std::sync::Mutex<Vec<&'static str>>>);
+    impl Drop for Finished {
+        fn drop(&mut self) {
+            self.1.lock().unwrap().push(self.0);
+        }
+    }
+    let counts = std::sync::Arc::new(std::sync::Mutex::new(std::collections::BTreeMap::<&str, u64>::new()));
+    let ask = |name: &'static str, selector: &str| {
+        let (finished, counts) = (Finished(name, done.clone()), counts.clone());
+        r.client
+            .get(selector)
+            .consolidation(ConsolidationMode::None)
+            .timeout(HANG_GUARD)
+            .callback(move |reply: Reply| {
+                let _ = &finished;
+                assert!(reply.result().is_ok());
+                *counts.lock().unwrap().entry(finished.0).or_default() += 1;
+            })
+            .wait()
+            .unwrap();
+    };
+    for name in ["long0", "long1", "long2", "long3"] {
+        ask(name, "test/history_turns/x/history/*?seq=0..");
+    }
+    ask("short", "test/history_turns/x/history/*?seq=2000..2010");
+    let deadline = std::time::Instant::now() + HANG_GUARD;
+    while done.lock().unwrap().len() < 5 {
+        assert!(std::time::Instant::now() < deadline, "queries not answered: {:?}", done.lock().unwrap());
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+    assert_eq!(done.lock().unwrap()[0], "short", "order of completion: {:?}", done.lock().unwrap());
+    let counts = counts.lock().unwrap();
+    assert_eq!(counts["short"], 10);
+    assert!(["long0", "long1", "long2", "long3"].iter().all(|n| counts[n] == 3001), "{counts:?}");
+    assert_eq!(node.end_hold().code(), Some(0));
+}

@@ -4,7 +4,14 @@
 //! with reliable, blocking delivery and no loss, and the latency from publish to receipt (p50,
 //! p99), at full speed and at a paced rate.
 //!
+//! With `--history`: the history queryable instead. A run of `--history-states` states is kept
+//! (a history of that size), then its memory is reported (resident set before and after, and the
+//! peak while one query asks for the whole range); then `--big` queries for the first 10⁵ states
+//! each and `--small` queries for 1000 states each are sent at once, and the time each takes to
+//! complete (its last reply) is reported, with the states per second the history served.
+//!
 //! `cargo run --release -p avalanche-node --bin node-bench -- [--states N] [--paced-rate R] [--encoding json|cbor]`
+//! `cargo run --release -p avalanche-node --bin node-bench -- --history [--history-states N] [--big N] [--small N]`
 
 use avalanche_node::config::Keys;
 use avalanche_node::history;
@@ -37,6 +44,21 @@ struct Args {
     paced_states: u64,
     #[arg(long, value_enum, default_value = "json")]
     encoding: Format,
+    /// Benchmark the history queryable instead of the publishing path.
+    #[arg(long)]
+    history: bool,
+    /// States the history holds (the run's length) for `--history`.
+    #[arg(long, default_value_t = 1_000_000)]
+    history_states: u64,
+    /// Queries for 10⁵ states each, sent at once with the small ones.
+    #[arg(long, default_value_t = 20)]
+    big: u64,
+    /// Queries for 1000 states each.
+    #[arg(long, default_value_t = 500)]
+    small: u64,
+    /// Timeout of every query [s].
+    #[arg(long, default_value_t = 60.0)]
+    query_timeout: f64,
 }
 
 /// Fig. 4's avalanche over 100 time units, sampled `states` times.
@@ -220,8 +242,176 @@ fn bench(a: &Args) -> Result<(), String> {
     Ok(())
 }
 
+/// A line of `/proc/self/status` in MB (`VmRSS`, `VmHWM`).
+fn proc_mb(field: &str) -> f64 {
+    let status = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let kb = status
+        .lines()
+        .find_map(|l| l.strip_prefix(field).and_then(|r| r.trim_start_matches(':').trim().strip_suffix("kB")))
+        .and_then(|n| n.trim().parse::<f64>().ok());
+    kb.map_or(f64::NAN, |kb| kb / 1024.0)
+}
+
+/// The resident set's largest value while `f` runs, sampled every 5 ms [MB].
+fn peak_rss_during<T>(f: impl FnOnce() -> T) -> (T, f64) {
+    let stop = Arc::new(AtomicBool::new(false));
+    let s = stop.clone();
+    let sampler = std::thread::spawn(move || {
+        let mut peak = proc_mb("VmRSS");
+        while !s.load(std::sync::atomic::Ordering::Relaxed) {
+            peak = peak.max(proc_mb("VmRSS"));
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        peak.max(proc_mb("VmRSS"))
+    });
+    let out = f();
+    stop.store(true, std::sync::atomic::Ordering::Relaxed);
+    (out, sampler.join().unwrap_or(f64::NAN))
+}
+
+/// One query's outcome: replies received, and when its last reply came (its callback was dropped).
+struct Done {
+    states: u64,
+    errors: u64,
+    took: Option<Duration>,
+}
+
+/// Counts the replies of one query and records its completion when Zenoh drops it.
+struct Counter {
+    start: Instant,
+    done: Arc<Mutex<Done>>,
+}
+
+impl Drop for Counter {
+    fn drop(&mut self) {
+        self.done.lock().unwrap_or_else(PoisonError::into_inner).took = Some(self.start.elapsed());
+    }
+}
+
+/// Sends a history query for `seq=from..to` whose replies are counted, not kept.
+fn query(session: &Session, keys: &Keys, from: u64, to: u64, timeout: Duration) -> Result<Arc<Mutex<Done>>, String> {
+    let done = Arc::new(Mutex::new(Done { states: 0, errors: 0, took: None }));
+    let counter = Counter { start: Instant::now(), done: done.clone() };
+    session
+        .get(format!("{}/history/*?seq={from}..{to}", keys.base))
+        .consolidation(zenoh::query::ConsolidationMode::None)
+        .timeout(timeout)
+        .callback(move |r: zenoh::query::Reply| {
+            let mut d = counter.done.lock().unwrap_or_else(PoisonError::into_inner);
+            match r.result() {
+                Ok(_) => d.states += 1,
+                Err(_) => d.errors += 1,
+            }
+        })
+        .wait()
+        .map_err(|e| e.to_string())?;
+    Ok(done)
+}
+
+/// Waits until every query has completed (or timed out, which completes it too).
+fn wait_all(done: &[Arc<Mutex<Done>>], timeout: Duration) -> Result<(), String> {
+    let deadline = Instant::now() + timeout + Duration::from_secs(30);
+    while done.iter().any(|d| d.lock().unwrap_or_else(PoisonError::into_inner).took.is_none()) {
+        if Instant::now() > deadline {
+            return Err("queries still open 30 s after their timeout".into());
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Ok(())
+}
+
+fn summary(what: &str, done: &[Arc<Mutex<Done>>], want: u64, timeout: Duration) {
+    let mut complete = 0;
+    let mut took: Vec<f64> = Vec::new();
+    for d in done {
+        let d = d.lock().unwrap_or_else(PoisonError::into_inner);
+        let t = d.took.unwrap_or(timeout);
+        if d.states == want && d.errors == 0 && t < timeout {
+            complete += 1;
+        }
+        took.push(t.as_secs_f64());
+    }
+    took.sort_by(f64::total_cmp);
+    println!(
+        "{what}: {complete} of {} complete within {:.0} s; completion p50 {:.2} s, p99 {:.2} s, max {:.2} s",
+        done.len(),
+        timeout.as_secs_f64(),
+        percentile(&took, 0.5),
+        percentile(&took, 0.99),
+        took.last().unwrap_or(&0.0)
+    );
+}
+
+fn history_bench(a: &Args) -> Result<(), String> {
+    let port =
+        std::net::TcpListener::bind("127.0.0.1:0").and_then(|l| l.local_addr()).map_err(|e| e.to_string())?.port();
+    let querier = session(&format!("listen/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
+    let node = session(&format!("connect/endpoints=[\"tcp/127.0.0.1:{port}\"]"))?;
+    let s = scenario(a.history_states)?;
+    let steps = steps_of(&s);
+    let keys = Keys::new("bench", "history")?;
+    let settings = Settings { format: a.encoding, congestion: Congestion::Block, history: steps };
+    let never = Arc::new(AtomicBool::new(false));
+    let rss_before = proc_mb("VmRSS");
+    let mut streams = Streams::declare(&node, &keys, "history", &s, steps, settings, never)?;
+    runner::run(&s, |rec: &Record| -> Result<(), String> { streams.publish_state(rec) }, |_| {})
+        .map_err(|e| e.to_string())?;
+    std::thread::sleep(Duration::from_millis(500));
+    let rss_held = proc_mb("VmRSS");
+    let timeout = Duration::from_secs_f64(a.query_timeout);
+    let (full, peak) = peak_rss_during(|| -> Result<Arc<Mutex<Done>>, String> {
+        let d = query(&querier, &keys, 0, steps, timeout)?;
+        wait_all(std::slice::from_ref(&d), timeout)?;
+        Ok(d)
+    });
+    let full = full?;
+    let full = full.lock().unwrap_or_else(PoisonError::into_inner);
+    println!(
+        "history of {steps} states ({:?}): resident {rss_before:.0} MB before, {rss_held:.0} MB holding them \
+         ({:.0} bytes per state), peak {peak:.0} MB while one query took all of them ({} replies in {:.1} s: {:.0} \
+         states/s)",
+        a.encoding,
+        (rss_held - rss_before) * 1024.0 * 1024.0 / steps as f64,
+        full.states,
+        full.took.unwrap_or_default().as_secs_f64(),
+        full.states as f64 / full.took.unwrap_or_default().as_secs_f64()
+    );
+    drop(full);
+
+    let big_len = 100_000.min(steps);
+    let small_len = 1000.min(steps);
+    let start = Instant::now();
+    let mut big = Vec::new();
+    for _ in 0..a.big {
+        big.push(query(&querier, &keys, 0, big_len, timeout)?);
+    }
+    let mut small = Vec::new();
+    for k in 0..a.small {
+        let from = (k * 7919 * small_len) % (steps - small_len + 1);
+        small.push(query(&querier, &keys, from, from + small_len, timeout)?);
+    }
+    wait_all(&big, timeout)?;
+    wait_all(&small, timeout)?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let served: u64 = big.iter().chain(&small).map(|d| d.lock().unwrap_or_else(PoisonError::into_inner).states).sum();
+    println!(
+        "{} queries of {big_len} states and {} of {small_len} sent at once: {served} states served in {elapsed:.1} s \
+         ({:.0} states/s)",
+        a.big,
+        a.small,
+        served as f64 / elapsed
+    );
+    summary(&format!("  queries of {small_len} states"), &small, small_len, timeout);
+    summary(&format!("  queries of {big_len} states"), &big, big_len, timeout);
+    drop(streams);
+    node.close().wait().map_err(|e| e.to_string())?;
+    querier.close().wait().map_err(|e| e.to_string())?;
+    Ok(())
+}
+
 fn main() -> ExitCode {
-    match bench(&Args::parse()) {
+    let a = Args::parse();
+    match if a.history { history_bench(&a) } else { bench(&a) } {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "node-bench: error: {e}");
