@@ -1,6 +1,8 @@
 //! The watch over the session's connections: the routers and peers it is connected to, polled
-//! every [`POLL`]. A connection that closes is a [`LinkLoss`]: reported on stderr at once, kept for
-//! the final status when it happens during the run, and announced by a `reconnected` status when a
+//! every [`POLL`]. A connection that closes is a [`LinkLoss`]: reported on stderr at once, by what
+//! it means at that point of the run (before it nothing was published; during it subscribers
+//! behind it may miss states; after it, it is most often a subscriber that has read the run and
+//! left), kept for the final status when it happens during the run, and announced by a `reconnected` status when a
 //! connection comes up again (with the final status once more if the run is over), as soon as a
 //! subscriber of the status key is known again (at most [`ANNOUNCE_WAIT`] later). The time of
 //! the last change (a connection, or the state key's matching status) tells when the view of the
@@ -22,10 +24,18 @@ pub const POLL: Duration = Duration::from_millis(20);
 /// zid → `router` or `peer`.
 type Connected = BTreeMap<String, &'static str>;
 
+/// Where the run is, for what a closed connection means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Before,
+    During,
+    After,
+}
+
 struct State {
     current: Connected,
     changed: Instant,
-    during_run: bool,
+    phase: Phase,
     run_losses: Vec<LinkLoss>,
     /// Losses not yet announced by a `reconnected` status.
     unannounced: Vec<LinkLoss>,
@@ -71,7 +81,7 @@ impl Links {
             state: Mutex::new(State {
                 current: connected(&session),
                 changed: Instant::now(),
-                during_run: false,
+                phase: Phase::Before,
                 run_losses: Vec::new(),
                 unannounced: Vec::new(),
                 pending: Vec::new(),
@@ -103,13 +113,13 @@ impl Links {
 
     /// From now on a lost connection counts against the run.
     pub fn begin_run(&self) {
-        self.shared.state().during_run = true;
+        self.shared.state().phase = Phase::During;
     }
 
     /// The connections lost during the run.
     pub fn end_run(&self) -> Vec<LinkLoss> {
         let mut s = self.shared.state();
-        s.during_run = false;
+        s.phase = Phase::After;
         s.run_losses.clone()
     }
 }
@@ -154,14 +164,9 @@ fn changes(s: &mut State, now: Connected, published: u64) {
         .map(|(zid, whatami)| LinkLoss { zid: zid.clone(), whatami, published })
         .collect();
     for l in &lost {
-        say!(
-            "lost the connection to {} {} with {published} states published: subscribers behind it may miss \
-             states from about there on; they are in the history",
-            l.whatami,
-            l.zid
-        );
+        say!("{}", loss_text(s.phase, l));
     }
-    if s.during_run {
+    if s.phase == Phase::During {
         s.run_losses.extend(lost.iter().cloned());
     }
     s.unannounced.extend(lost);
@@ -181,4 +186,42 @@ fn changes(s: &mut State, now: Connected, published: u64) {
     }
     s.current = now;
     s.changed = Instant::now();
+}
+
+/// The stderr line of a connection that closed: what it means depends on where the run is.
+fn loss_text(phase: Phase, l: &LinkLoss) -> String {
+    let LinkLoss { zid, whatami, published } = l;
+    match phase {
+        Phase::Before => {
+            format!("the connection to {whatami} {zid} closed before the run: nothing was published to miss")
+        }
+        Phase::During => format!(
+            "lost the connection to {whatami} {zid} during the run, with {published} states published: subscribers \
+             behind it may miss states from about there on; they are in the history (the reader fetches them), and \
+             the node will exit with status 3"
+        ),
+        Phase::After => format!(
+            "the connection to {whatami} {zid} closed after the run ({published} states published): that is how a \
+             subscriber that has read the run leaves, nothing to do; only one cut off before it had read every \
+             state misses some, and it can still query them from the history while the node holds"
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_closed_connection_is_reported_by_what_it_means_at_that_point_of_the_run() {
+        let l = LinkLoss { zid: "ab12".into(), whatami: "peer", published: 30 };
+        let during = loss_text(Phase::During, &l);
+        assert!(during.starts_with("lost the connection to peer ab12 during the run, with 30 states published"));
+        assert!(during.contains("may miss") && during.contains("status 3"), "{during}");
+        for phase in [Phase::Before, Phase::After] {
+            let t = loss_text(phase, &l);
+            assert!(!t.contains("lost") && !t.contains("may miss") && !t.contains("status 3"), "{t}");
+        }
+        assert!(loss_text(Phase::After, &l).contains("closed after the run (30 states published)"));
+    }
 }

@@ -164,3 +164,20 @@ fn sigterm_during_a_long_solver_step_stops_the_run_within_the_step() {
     assert_eq!((status_of(&stopped), stopped["steps"].as_u64()), ("stopped", Some(1)), "{stopped}");
     assert_eq!(node.wait().code(), Some(130));
 }
+
+#[test]
+fn a_subscriber_leaving_after_the_run_is_reported_as_such_not_as_a_loss() {
+    let s = scenario_file("leave_after", &fig4(1.0, 0.01));
+    let t = Direct::new();
+    let sub = t.session.declare_subscriber("test/leave_after/**").wait().unwrap();
+    let mut node = t.node(&s, "test/leave_after", "l", &["--wait-subscriber", "--hold"]);
+    assert_eq!(status_of(&final_status(&sub, |_| {})), "finished");
+    node.wait_stderr("holding");
+    // The subscriber has read the run and leaves.
+    drop(sub);
+    t.session.close().wait().unwrap();
+    let line = node.wait_stderr("closed after the run");
+    assert!(line.contains("(101 states published)") && !line.contains("may miss"), "{line}");
+    node.signal("TERM");
+    assert_eq!(node.wait().code(), Some(0), "a loss after the run is no loss of the run");
+}
