@@ -25,9 +25,6 @@ ROOT = Path(__file__).resolve().parents[2]
 DEFAULT_BIN = ROOT / "target" / "debug" / "avalanche-node"
 HANG_GUARD = 120.0  # seconds: a broken node fails the test instead of hanging it
 
-# The Python reader ships with the node.
-sys.path.insert(0, str(ROOT / "node" / "python"))
-
 
 @pytest.fixture(scope="module")
 def node_bin():

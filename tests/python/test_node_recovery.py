@@ -2,7 +2,7 @@
 configuration: a slow reader gets every state; a router killed mid-run is reported by the node
 (stderr, a reconnected status, exit status 3) and the reader still gets every state, the gap
 filled from the node's history; a subscriber declared before the node sees step 0, start after
-start. The reader is the Python helper shipped with the node, node/python/avalanche_subscriber.py.
+start. The reader is the one the package ships, avalanche_simsol.stream.
 """
 
 import contextlib
@@ -11,7 +11,7 @@ import time
 from node_support import (  # noqa: F401
     Node, Subscription, Zenohd, client_of, free_port, node_bin, peer_of, scenario, session,
 )
-from avalanche_subscriber import Reader, ReaderError
+from avalanche_simsol.stream import Reader, ReaderError
 
 import pytest
 

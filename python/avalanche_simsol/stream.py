@@ -2,8 +2,12 @@
 network lost on the way. The same algorithm as the Rust reader ``avalanche_node::subscriber``;
 node/README.md ("Recovering what was missed") describes the protocol.
 
+Install with the ``stream`` extra, which brings eclipse-zenoh and cbor2::
+
+    pip install 'avalanche-simsol[stream]'
+
     import zenoh
-    from avalanche_subscriber import Reader
+    from avalanche_simsol.stream import Reader
 
     with zenoh.open(config) as session, Reader(session, "avalanche", "fig04") as reader:
         for state in reader:              # dicts: the state messages, seq 0, 1, 2, ...
@@ -22,7 +26,9 @@ once; states are kept until the consumer reads them. A state that cannot be had 
 node's ``--history``, or the node gone: it holds ``--hold`` seconds after the run) raises
 ReaderError, after every state before it; a gap is never silent.
 
-Needs only eclipse-zenoh; decodes the node's JSON encoding (the default, ``--encoding json``).
+Both of the node's encodings are read, each message by its Zenoh encoding: JSON
+(``application/json``, ``--encoding json``, the default) and CBOR (``application/cbor``,
+``--encoding cbor``). ``decode(payload, encoding)`` is the decoder, for a subscriber of its own.
 """
 
 import json
@@ -30,25 +36,37 @@ import queue
 import threading
 import time
 
-import zenoh
+try:
+    import cbor2
+    import zenoh
+except ImportError as e:  # pragma: no cover -- the message is the point
+    raise ImportError(
+        f"avalanche_simsol.stream needs eclipse-zenoh and cbor2 ({e.name} is missing): "
+        "pip install 'avalanche-simsol[stream]'"
+    ) from e
 
-__all__ = ["Reader", "ReaderError"]
+__all__ = ["Reader", "ReaderError", "decode"]
 
 
 class ReaderError(Exception):
     """A state of the run cannot be had, or a message of the node cannot be read."""
 
 
-def _decode(payload, encoding):
-    if encoding != "application/json":
-        raise ReaderError(
-            f"a payload of encoding {encoding}: the Python reader decodes application/json "
-            "(run the node with --encoding json, the default)"
-        )
+def decode(payload, encoding):
+    """A message of the node as a dict: ``payload`` (bytes) decoded by its Zenoh ``encoding``
+    (``application/json`` or ``application/cbor``); ReaderError for anything else."""
+    encoding = str(encoding)
     try:
-        return json.loads(payload)
-    except ValueError as e:
-        raise ReaderError(f"a JSON payload: {e}") from e
+        if encoding == "application/json":
+            return json.loads(payload)
+        if encoding == "application/cbor":
+            return cbor2.loads(payload)
+    except (ValueError, cbor2.CBORDecodeError) as e:
+        raise ReaderError(f"a {encoding} payload that does not decode: {e}") from e
+    raise ReaderError(
+        f"a payload of encoding {encoding!r}: the node writes application/json or application/cbor "
+        "(is this key published by avalanche-node?)"
+    )
 
 
 def _seq(message):
@@ -209,7 +227,7 @@ class Reader:
     def _handle(self, event):
         kind = event[0]
         if kind == "state":
-            message = _decode(event[1], event[2])
+            message = decode(event[1], event[2])
             seq = _seq(message)
             first_missing = self._first_missing()
             g = self._gap_fetched
@@ -218,7 +236,7 @@ class Reader:
                 self._gap_fetched = (first_missing, time.monotonic())
                 self._fetch(first_missing, seq)
         elif kind == "status":
-            self._status(_decode(event[1], event[2]))
+            self._status(decode(event[1], event[2]))
         elif event[1]:
             self._alive.add(event[2])
             self._unreachable_since = None
@@ -243,7 +261,7 @@ class Reader:
         """Asks how the run stands (the status queryable) and for every state not received yet."""
         for reply in self._session.get(f"{self._base}/status", timeout=self._query_timeout):
             if reply.ok is not None:
-                self._status(_decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding)))
+                self._status(decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding)))
         with self._changed:
             end = self._end[1] if self._end else None
         self._fetch(self._first_missing(), end)
@@ -268,7 +286,7 @@ class Reader:
         )
         for reply in replies:
             if reply.ok is not None:
-                message = _decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding))
+                message = decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding))
                 got += 1
                 if self._keep(_seq(message), message):
                     with self._changed:
