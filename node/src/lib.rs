@@ -16,6 +16,10 @@ pub mod node;
 pub mod payload;
 pub mod subscriber;
 
+/// The node's version: the workspace version (`[workspace.package]` in the root Cargo.toml), the
+/// one every face reports.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
 /// Writes one line `avalanche-node: …` to stderr, formatted like `format!`.
 #[macro_export]
 macro_rules! say {

@@ -9,7 +9,7 @@
 //! network has settled.
 
 use crate::node::StatusOut;
-use crate::payload::{LinkLoss, Status};
+use crate::payload::{LinkLoss, Status, Whatami};
 use crate::say;
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -22,7 +22,7 @@ use zenoh::{Session, Wait};
 pub const POLL: Duration = Duration::from_millis(20);
 
 /// zid → `router` or `peer`.
-type Connected = BTreeMap<String, &'static str>;
+type Connected = BTreeMap<String, Whatami>;
 
 /// Where the run is, for what a closed connection means.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -64,10 +64,10 @@ pub struct Links {
 fn connected(session: &Session) -> Connected {
     let mut c = Connected::new();
     for z in session.info().routers_zid().wait() {
-        c.insert(z.to_string(), "router");
+        c.insert(z.to_string(), Whatami::Router);
     }
     for z in session.info().peers_zid().wait() {
-        c.insert(z.to_string(), "peer");
+        c.insert(z.to_string(), Whatami::Peer);
     }
     c
 }
@@ -161,7 +161,7 @@ fn changes(s: &mut State, now: Connected, published: u64) {
         .current
         .iter()
         .filter(|(z, _)| !now.contains_key(*z))
-        .map(|(zid, whatami)| LinkLoss { zid: zid.clone(), whatami, published })
+        .map(|(zid, &whatami)| LinkLoss { zid: zid.clone(), whatami, published })
         .collect();
     for l in &lost {
         say!("{}", loss_text(s.phase, l));
@@ -170,7 +170,7 @@ fn changes(s: &mut State, now: Connected, published: u64) {
         s.run_losses.extend(lost.iter().cloned());
     }
     s.unannounced.extend(lost);
-    let gained: Vec<(&String, &&'static str)> = now.iter().filter(|(z, _)| !s.current.contains_key(*z)).collect();
+    let gained: Vec<(&String, &Whatami)> = now.iter().filter(|(z, _)| !s.current.contains_key(*z)).collect();
     for (zid, whatami) in gained {
         if !s.unannounced.is_empty() {
             let lost = std::mem::take(&mut s.unannounced);
@@ -181,7 +181,7 @@ fn changes(s: &mut State, now: Connected, published: u64) {
             if s.pending.is_empty() {
                 s.pending_since = Instant::now();
             }
-            s.pending.push(Status::Reconnected { zid: zid.clone(), whatami, published, lost });
+            s.pending.push(Status::Reconnected { zid: zid.clone(), whatami: *whatami, published, lost });
         }
     }
     s.current = now;
@@ -214,7 +214,7 @@ mod tests {
 
     #[test]
     fn a_closed_connection_is_reported_by_what_it_means_at_that_point_of_the_run() {
-        let l = LinkLoss { zid: "ab12".into(), whatami: "peer", published: 30 };
+        let l = LinkLoss { zid: "ab12".into(), whatami: Whatami::Peer, published: 30 };
         let during = loss_text(Phase::During, &l);
         assert!(during.starts_with("lost the connection to peer ab12 during the run, with 30 states published"));
         assert!(during.contains("may miss") && during.contains("status 3"), "{during}");

@@ -529,6 +529,7 @@ pub fn run(streams: &mut Streams, scenario: &Scenario, pace: Pace, halt: &Atomic
     let steps = steps_of(scenario);
     let history = lock(&streams.history).capacity();
     let started = Status::Started {
+        version: crate::VERSION,
         steps,
         t_end_s: scenario.t_end * ts,
         output_dt_s: scenario.output_dt * ts,

@@ -8,21 +8,31 @@
 //! message is the envelope (`schema_version`, `scenario`, `seq`) followed by one entry per output
 //! of [`OUTPUTS`] that applies to the run (the probe and section slots in use), in table order, so
 //! that adding an output to the table adds it here with no edit.
+//!
+//! [`schema`] is the JSON Schema of every message, generated from these types (their doc comments
+//! are its descriptions) and from the output table; `node/messages.schema.json` is its output,
+//! checked by a test.
 
 use avalanche_simsol::field::Units;
+use avalanche_simsol::model::Axis;
 use avalanche_simsol::model::{Scales, Tunables};
 use avalanche_simsol::outputs::{self, OUTPUTS, Output, Record};
+use avalanche_simsol::outputs::{Group, Kind};
 use avalanche_simsol::scenario::{Form, Scenario};
-use avalanche_simsol::simulation::{Event, Model};
+use avalanche_simsol::simulation::{Event, EventKind, Mode, Model};
 use avalanche_simsol::solver::{Method, Tolerances};
 use avalanche_simsol::{Options, Parameters};
+use schemars::generate::SchemaSettings;
+use schemars::{JsonSchema, Schema, SchemaGenerator, json_schema};
 use serde::Serialize;
 use serde::ser::{SerializeMap, Serializer};
+use serde_json::Value as Json;
+use std::borrow::Cow;
 use zenoh::bytes::Encoding;
 
 /// Version of every message schema (state, status, scenario) and of the key layout. Bumped on
 /// any change a subscriber could notice other than an output added to the table.
-pub const SCHEMA_VERSION: u32 = 3;
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// The keys of the state message's envelope; no output may be named like one of them.
 pub const ENVELOPE_KEYS: [&str; 3] = ["schema_version", "scenario", "seq"];
@@ -109,41 +119,83 @@ impl Serialize for StateMessage<'_> {
     }
 }
 
+/// What the other end of a connection of the node's session is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum Whatami {
+    Router,
+    Peer,
+}
+
+impl std::fmt::Display for Whatami {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Whatami::Router => "router",
+            Whatami::Peer => "peer",
+        })
+    }
+}
+
 /// A connection of the node's session (to a router or a peer) that closed.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct LinkLoss {
     /// The Zenoh id of the router or peer.
     pub zid: String,
-    /// `router` or `peer`.
-    pub whatami: &'static str,
+    pub whatami: Whatami,
     /// States published when the node saw the connection gone (the next state's `seq`).
     pub published: u64,
 }
 
 /// A lifecycle message on the status key.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 #[serde(tag = "status", rename_all = "lowercase")]
 pub enum Status {
     /// The run begins; `steps` states will follow; the history keeps the last `history` of them.
-    Started { steps: u64, t_end_s: f64, output_dt_s: f64, pace: f64, history: u64 },
+    Started {
+        /// The node's version: the workspace version, as `avalanche-node --version` and
+        /// `avalanche_simsol.__version__` report it.
+        version: &'static str,
+        /// States the run will publish.
+        steps: u64,
+        /// End time of the run [s].
+        t_end_s: f64,
+        /// Output step [s].
+        output_dt_s: f64,
+        /// The `--pace` factor (0: as fast as possible).
+        pace: f64,
+        /// States the history keeps (the last ones).
+        history: u64,
+    },
     /// An event of the simulation (start, handover, mode switch, deposit, rear moving up-slope).
     Event {
+        #[schemars(schema_with = "event_names")]
         event: &'static str,
-        /// Mode before and after, for the switches.
+        /// Deformation of the axis before and after, for the switches.
         #[serde(skip_serializing_if = "Option::is_none")]
+        #[schemars(schema_with = "axis_names")]
         from: Option<&'static str>,
         #[serde(skip_serializing_if = "Option::is_none")]
+        #[schemars(schema_with = "axis_names")]
         to: Option<&'static str>,
-        /// Time of the event in seconds and dimensionless.
+        /// Time of the event [s].
         time: f64,
+        /// Time of the event, dimensionless.
         t: f64,
+        /// The event as a sentence.
         text: String,
     },
     /// A connection came up after `lost` closed: states published meanwhile (before `published`)
     /// may be missing behind the lost connections; they are in the history.
-    Reconnected { zid: String, whatami: &'static str, published: u64, lost: Vec<LinkLoss> },
-    /// Every state was published; `steps` of them, the last with `seq = steps - 1`.
-    Finished { steps: u64, mode: &'static str, time: f64, link_losses: Vec<LinkLoss> },
+    Reconnected { zid: String, whatami: Whatami, published: u64, lost: Vec<LinkLoss> },
+    /// Every state was published; `steps` of them, the last with `seq = steps - 1`; `mode` is the
+    /// final mode, `time` the end time [s].
+    Finished {
+        steps: u64,
+        #[schemars(schema_with = "mode_names")]
+        mode: &'static str,
+        time: f64,
+        link_losses: Vec<LinkLoss>,
+    },
     /// The run could not go on; `steps` states were published before.
     Failed { reason: String, steps: u64, link_losses: Vec<LinkLoss> },
     /// Stopped by a signal (SIGINT or SIGTERM) after `steps` states.
@@ -158,8 +210,9 @@ impl Status {
 }
 
 /// A status message with its envelope.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 pub struct StatusMessage<'a> {
+    #[schemars(schema_with = "schema_version")]
     pub schema_version: u32,
     pub scenario: &'a str,
     #[serde(flatten)]
@@ -179,7 +232,7 @@ pub fn event_status(e: &Event, time_scale: f64) -> Status {
 }
 
 /// One output as the scenario reply describes it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct OutputInfo {
     pub name: &'static str,
     pub unit: &'static str,
@@ -206,7 +259,7 @@ fn finite(x: f64) -> Option<f64> {
 }
 
 /// The slope, bed friction and drag of the scenario reply (angles in radians).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct TunablesInfo {
     pub zeta: f64,
     pub delta_front: f64,
@@ -216,7 +269,7 @@ pub struct TunablesInfo {
 }
 
 /// The physical scales of the scenario reply (m, m, m, m/s²).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ScalesInfo {
     pub length_x: f64,
     pub length_y: f64,
@@ -225,7 +278,7 @@ pub struct ScalesInfo {
 }
 
 /// The validated dimensionless parameters of the scenario reply (angles in radians).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ParametersInfo {
     pub eps_x: f64,
     pub eps_xy: f64,
@@ -252,7 +305,7 @@ impl ParametersInfo {
 }
 
 /// The tolerances and step limits of the scenario reply (dimensionless time).
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct TolerancesInfo {
     pub rtol: f64,
     pub atol: f64,
@@ -262,7 +315,7 @@ pub struct TolerancesInfo {
 }
 
 /// The numerical options of the scenario reply.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct OptionsInfo {
     pub method: &'static str,
     pub tol: TolerancesInfo,
@@ -294,8 +347,9 @@ impl OptionsInfo {
 }
 
 /// The reply of the scenario queryable: what runs, and the schema of the state messages.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ScenarioMessage<'a> {
+    #[schemars(schema_with = "schema_version")]
     pub schema_version: u32,
     pub scenario: &'a str,
     pub name: &'a str,
@@ -323,7 +377,7 @@ pub struct ScenarioMessage<'a> {
 }
 
 /// A probe as the scenario reply describes it: its name and position from the release centre.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ProbeInfo {
     pub name: String,
     pub x_m: f64,
@@ -331,7 +385,7 @@ pub struct ProbeInfo {
 }
 
 /// A section as the scenario reply describes it.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SectionInfo {
     pub name: String,
     pub x_m: f64,
@@ -385,6 +439,136 @@ impl<'a> ScenarioMessage<'a> {
     }
 }
 
+/// `{"const": SCHEMA_VERSION}`.
+fn schema_version(_: &mut SchemaGenerator) -> Schema {
+    json_schema!({ "type": "integer", "const": SCHEMA_VERSION })
+}
+
+fn names(names: impl IntoIterator<Item = &'static str>) -> Schema {
+    json_schema!({ "type": "string", "enum": names.into_iter().collect::<Vec<_>>() })
+}
+
+/// The modes, by the core's names.
+fn mode_names(_: &mut SchemaGenerator) -> Schema {
+    names(Mode::ALL.map(Mode::name))
+}
+
+/// Every deformation of an axis.
+const AXES: [Axis; 3] = [Axis::Extend, Axis::Contract, Axis::Stick];
+
+/// Every kind of event, one of each.
+const EVENT_KINDS: [EventKind; 6] = [
+    EventKind::Start,
+    EventKind::Handover,
+    EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract },
+    EventKind::YSwitch { from: Axis::Extend, to: Axis::Contract },
+    EventKind::Deposit,
+    EventKind::RearUpslope,
+];
+
+/// An axis's deformations, by the core's names (the match makes a new one a compile error here).
+fn axis_names(_: &mut SchemaGenerator) -> Schema {
+    for a in AXES {
+        match a {
+            Axis::Extend | Axis::Contract | Axis::Stick => {}
+        }
+    }
+    names(AXES.map(Axis::name))
+}
+
+/// The events, by the core's names (the match makes a new kind a compile error here).
+fn event_names(_: &mut SchemaGenerator) -> Schema {
+    for k in EVENT_KINDS {
+        match k {
+            EventKind::Start
+            | EventKind::Handover
+            | EventKind::XSwitch { .. }
+            | EventKind::YSwitch { .. }
+            | EventKind::Deposit
+            | EventKind::RearUpslope => {}
+        }
+    }
+    names(EVENT_KINDS.map(EventKind::name))
+}
+
+/// The schema of one output's value.
+fn output_schema(o: &Output) -> Json {
+    let mut v = match o.kind {
+        // JSON has no infinity: a non-finite value is `null` there.
+        Kind::Real => json_schema!({ "type": ["number", "null"] }),
+        Kind::Integer => json_schema!({ "type": "integer" }),
+        Kind::Boolean => json_schema!({ "type": "boolean" }),
+        Kind::Mode => names(Mode::ALL.map(Mode::name)),
+    };
+    let unit = if o.unit.is_empty() { String::new() } else { format!(" [{}]", o.unit) };
+    v.insert("description".into(), Json::String(format!("{}{unit}", o.description)));
+    v.to_value()
+}
+
+/// The state message: the envelope, then the outputs of the table. The probe and section outputs
+/// of every slot are listed, not required: a state carries those of the slots in use (the
+/// scenario reply lists them).
+impl JsonSchema for StateMessage<'_> {
+    fn schema_name() -> Cow<'static, str> {
+        "StateMessage".into()
+    }
+
+    fn json_schema(g: &mut SchemaGenerator) -> Schema {
+        let mut properties = serde_json::Map::new();
+        properties.insert("schema_version".into(), schema_version(g).to_value());
+        properties.insert(
+            "scenario".into(),
+            serde_json::json!({ "type": "string", "description": "The scenario id (the key's <id>)." }),
+        );
+        properties.insert(
+            "seq".into(),
+            serde_json::json!({
+                "type": "integer",
+                "minimum": 0,
+                "description": "The state's number: 0, 1, 2, ... without gaps."
+            }),
+        );
+        let mut required: Vec<&str> = ENVELOPE_KEYS.to_vec();
+        let every = (avalanche_simsol::field::stations::PROBES, avalanche_simsol::field::stations::SECTIONS);
+        for o in OUTPUTS.iter().filter(|o| o.applies_with(every)) {
+            properties.insert(o.name.into(), output_schema(o));
+            if !matches!(o.group, Group::Probe | Group::Section) {
+                required.push(o.name);
+            }
+        }
+        json_schema!({
+            "description": "A state on <prefix>/<id>/state, and each reply of <prefix>/<id>/history/*.",
+            "type": "object",
+            "properties": properties,
+            "required": required,
+            "additionalProperties": false
+        })
+    }
+}
+
+/// The JSON Schema (draft 2020-12) of every message of the node: a state, a status, the scenario
+/// reply (each under `$defs`, the document any one of them). CBOR payloads carry the same values.
+pub fn schema() -> Json {
+    let mut g = SchemaGenerator::new(SchemaSettings::draft2020_12().for_serialize());
+    let one_of: Vec<Json> =
+        [g.subschema_for::<StateMessage>(), g.subschema_for::<StatusMessage>(), g.subschema_for::<ScenarioMessage>()]
+            .into_iter()
+            .map(Schema::to_value)
+            .collect();
+    serde_json::json!({
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "title": format!("avalanche-node messages, schema_version {SCHEMA_VERSION}"),
+        "description": "What avalanche-node publishes: StateMessage on <prefix>/<id>/state (and the history's \
+    replies), StatusMessage on <prefix>/<id>/status, ScenarioMessage as the reply of <prefix>/<id>/scenario. \
+    Generated from the node's wire types (node/src/payload.rs); see node/README.md.",
+        "oneOf": one_of,
+        "$defs": g.take_definitions(true),
+    })
+}
+
+/// The checked-in output of [`schema`], relative to the node crate.
+pub const SCHEMA_FILE: &str = "messages.schema.json";
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -396,23 +580,12 @@ mod tests {
     /// kind and group; this pins them, so that a rename in the core fails here instead of changing
     /// the wire silently.
     #[test]
-    fn the_wire_spells_modes_events_kinds_and_groups_as_schema_3_does() {
+    fn the_wire_spells_modes_events_kinds_and_groups_as_schema_4_does() {
         let modes: Vec<&str> = Mode::ALL.iter().map(|m| m.name()).collect();
         assert_eq!(modes, ["rest", "extend", "contract", "stick", "deposited"]);
-        let (x, c) = (Axis::Extend, Axis::Contract);
-        let events: Vec<&str> = [
-            EventKind::Start,
-            EventKind::Handover,
-            EventKind::XSwitch { from: x, to: c },
-            EventKind::YSwitch { from: x, to: c },
-            EventKind::Deposit,
-            EventKind::RearUpslope,
-        ]
-        .iter()
-        .map(|k| k.name())
-        .collect();
+        let events: Vec<&str> = EVENT_KINDS.iter().map(|k| k.name()).collect();
         assert_eq!(events, ["start", "handover", "x_switch", "y_switch", "deposit", "rear_upslope"]);
-        let axes: Vec<&str> = [Axis::Extend, Axis::Contract, Axis::Stick].iter().map(|a| a.name()).collect();
+        let axes: Vec<&str> = AXES.iter().map(|a| a.name()).collect();
         assert_eq!(axes, ["extend", "contract", "stick"]);
         let kinds: Vec<&str> =
             [Kind::Real, Kind::Integer, Kind::Boolean, Kind::Mode].iter().map(|k| k.name()).collect();
@@ -518,27 +691,34 @@ mod tests {
 
     #[test]
     fn status_messages_have_the_documented_layout() {
-        let loss = || vec![LinkLoss { zid: "ab12".into(), whatami: "router", published: 30 }];
+        let loss = || vec![LinkLoss { zid: "ab12".into(), whatami: Whatami::Router, published: 30 }];
         let cases = [
             (
-                Status::Started { steps: 121, t_end_s: 60.0, output_dt_s: 0.5, pace: 0.0, history: 100000 },
-                r#"{"schema_version":3,"scenario":"s1","status":"started","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
+                Status::Started {
+                    version: "0.1.0",
+                    steps: 121,
+                    t_end_s: 60.0,
+                    output_dt_s: 0.5,
+                    pace: 0.0,
+                    history: 100000,
+                },
+                r#"{"schema_version":4,"scenario":"s1","status":"started","version":"0.1.0","steps":121,"t_end_s":60.0,"output_dt_s":0.5,"pace":0.0,"history":100000}"#,
             ),
             (
-                Status::Reconnected { zid: "cd34".into(), whatami: "router", published: 57, lost: loss() },
-                r#"{"schema_version":3,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                Status::Reconnected { zid: "cd34".into(), whatami: Whatami::Router, published: 57, lost: loss() },
+                r#"{"schema_version":4,"scenario":"s1","status":"reconnected","zid":"cd34","whatami":"router","published":57,"lost":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Finished { steps: 121, mode: "stick", time: 60.0, link_losses: loss() },
-                r#"{"schema_version":3,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"finished","steps":121,"mode":"stick","time":60.0,"link_losses":[{"zid":"ab12","whatami":"router","published":30}]}"#,
             ),
             (
                 Status::Failed { reason: "why".into(), steps: 3, link_losses: vec![] },
-                r#"{"schema_version":3,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"failed","reason":"why","steps":3,"link_losses":[]}"#,
             ),
             (
                 Status::Stopped { reason: "signal".into(), steps: 4, link_losses: vec![] },
-                r#"{"schema_version":3,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
+                r#"{"schema_version":4,"scenario":"s1","status":"stopped","reason":"signal","steps":4,"link_losses":[]}"#,
             ),
         ];
         for (status, want) in cases {
@@ -548,7 +728,7 @@ mod tests {
             event_status(&Event { t: 2.0, kind: EventKind::XSwitch { from: Axis::Extend, to: Axis::Contract } }, 3.0);
         assert_eq!(
             json(&StatusMessage::new("s1", e)),
-            r#"{"schema_version":3,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
+            r#"{"schema_version":4,"scenario":"s1","status":"event","event":"x_switch","from":"extend","to":"contract","time":6.0,"t":2.0,"text":"t = 2.000000000000: down-slope extend -> contract"}"#
         );
     }
 
@@ -565,7 +745,7 @@ mod tests {
         let a = 30f64.to_radians();
         let ts = s.params.scales.time();
         let want = format!(
-            r#"{{"schema_version":3,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"density_kg_per_m3":200.0,"probes":[],"sections":[],"outputs":{outputs}}}"#,
+            r#"{{"schema_version":4,"scenario":"g","name":"golden","description":"layout guard","form":"dimensionless","parameters":{{"eps_x":0.5,"eps_xy":1.0,"phi":{a:?},"u0":0.0,"tunables":{{"zeta":{a:?},"delta_front":{a:?},"delta_rear":{a:?},"xi":null}},"scales":{{"length_x":1.0,"length_y":1.0,"height":0.5,"gravity":9.81}}}},"options":{{"method":"dopri5","tol":{{"rtol":1e-8,"atol":1e-10,"h_fixed":0.01,"h_max":null}},"model":"spreading","max_steps":1000000}},"t_end":1.0,"output_dt":0.5,"time_scale_s":{ts:?},"t_end_s":{ts:?},"output_dt_s":{:?},"steps":3,"history":10,"density_kg_per_m3":200.0,"probes":[],"sections":[],"outputs":{outputs}}}"#,
             0.5 * ts
         );
         assert_eq!(text, want);
@@ -593,5 +773,48 @@ mod tests {
         assert!(!names.contains(&"probe_2_depth") && !names.contains(&"section_1_flux"));
         let pressure = v["outputs"].as_array().unwrap().iter().find(|o| o["name"] == "probe_0_pressure").unwrap();
         assert_eq!((pressure["unit"].as_str(), pressure["group"].as_str()), (Some("Pa"), Some("probe")));
+    }
+    /// The schema checked in beside the crate is what [`schema`] generates (write it anew with
+    /// `AVALANCHE_NODE_WRITE_SCHEMA=1 cargo test -p avalanche-node --lib schema`).
+    #[test]
+    fn the_checked_in_schema_is_the_generators_output() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(SCHEMA_FILE);
+        let text = serde_json::to_string_pretty(&schema()).unwrap() + "\n";
+        if std::env::var_os("AVALANCHE_NODE_WRITE_SCHEMA").is_some() {
+            std::fs::write(&path, &text).unwrap();
+        }
+        let file = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            file == text,
+            "node/{SCHEMA_FILE} is not the output of payload::schema(): write it anew with \
+             AVALANCHE_NODE_WRITE_SCHEMA=1 cargo test -p avalanche-node --lib schema"
+        );
+    }
+
+    /// The schema describes what the types write: every key of every status and of the state and
+    /// scenario messages is a property of its definition, and the required ones are there.
+    #[test]
+    fn the_schema_lists_every_key_the_messages_carry() {
+        let s = schema();
+        let defs = &s["$defs"];
+        let keys = |v: &serde_json::Value| v.as_object().unwrap().keys().cloned().collect::<Vec<_>>();
+        let r = record_with_stations();
+        let state: serde_json::Value =
+            serde_json::from_slice(&Format::Json.encode(&StateMessage { scenario: "s", seq: 1, record: &r }).unwrap())
+                .unwrap();
+        let props = &defs["StateMessage"]["properties"];
+        for k in keys(&state) {
+            assert!(props.get(&k).is_some(), "state key {k} not in the schema");
+        }
+        for k in defs["StateMessage"]["required"].as_array().unwrap() {
+            assert!(state.get(k.as_str().unwrap()).is_some(), "{k} required but absent");
+        }
+        assert_eq!(props["mode"]["enum"], serde_json::json!(["rest", "extend", "contract", "stick", "deposited"]));
+        assert_eq!(props["schema_version"]["const"], SCHEMA_VERSION);
+        let text = serde_json::to_string(defs).unwrap();
+        for word in ["x_switch", "rear_upslope", "\"router\"", "\"peer\"", "\"started\"", "\"reconnected\"", "version"]
+        {
+            assert!(text.contains(word), "{word} not in the schema");
+        }
     }
 }

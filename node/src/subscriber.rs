@@ -1,5 +1,5 @@
 //! The reader of a node's run: every state, in order of `seq`, exactly once, whatever the
-//! network lost on the way (the same algorithm as `node/python/avalanche_subscriber.py`).
+//! network lost on the way (the same algorithm as the Python reader, `python/avalanche_simsol/stream.py`).
 //!
 //! A [`Reader`] subscribes to the node's state and status keys and to its liveliness tokens. A
 //! thread of its own handles what arrives, at the pace of the network (not of the consumer), and
