@@ -255,3 +255,11 @@ fn bad_endpoint_in_the_config_file() {
     let cfg = config_file("bad_config_endpoint", "{ mode: \"client\", connect: { endpoints: [\"tcp/127.0.0.1\"] } }");
     fails_with(&good(), &["--config", &cfg], "connect/endpoints of the Zenoh config");
 }
+
+#[test]
+fn version_is_the_workspace_version() {
+    let out = node_command().arg("--version").output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(String::from_utf8(out.stdout).unwrap().trim(), format!("avalanche-node {}", workspace_version()));
+    assert_eq!(avalanche_node::VERSION, workspace_version());
+}

@@ -350,6 +350,13 @@ pub fn final_status(sub: &Subscriber<FifoChannelHandler<Sample>>, mut on_state: 
     }
 }
 
+/// `[workspace.package] version` of the root Cargo.toml: the one version of every face.
+pub fn workspace_version() -> String {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../Cargo.toml")).unwrap();
+    let manifest: toml::Table = text.parse().unwrap();
+    manifest["workspace"]["package"]["version"].as_str().expect("[workspace.package] version").to_string()
+}
+
 /// Receives a whole run on `sub` (subscribed to `<prefix>/<id>/**`) and checks it against the
 /// native run: `started`, then every event and state in the native order, then `finished`.
 pub fn assert_whole_run(sub: &Subscriber<FifoChannelHandler<Sample>>, id: &str, expected: &[Native]) {
@@ -357,6 +364,7 @@ pub fn assert_whole_run(sub: &Subscriber<FifoChannelHandler<Sample>>, id: &str, 
     let (leaf, first) = next_msg(sub);
     assert_eq!((leaf.as_str(), status_of(&first)), ("status", "started"), "{first}");
     assert_eq!(first["steps"].as_u64(), Some(steps));
+    assert_eq!(first["version"], workspace_version(), "started reports the workspace version");
     let mut seq = 0;
     for n in expected {
         let (leaf, msg) = next_msg(sub);
