@@ -115,6 +115,10 @@ fn raster_panel<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    // A colour bar over a span that is not a number would never finish its ticks.
+    if !(range.1 - range.0).is_finite() {
+        return Err(format!("{title}: cannot draw a colour scale from {} to {}", range.0, range.1));
+    }
     let (w, h) = area.dim_in_pixel();
     let (main, bar) = area.split_horizontally(w.saturating_sub(130));
     let x = (grid.xll, grid.xll + grid.ncols as f64 * grid.cell);
@@ -375,8 +379,15 @@ impl Pictures<'_> {
     }
 
     /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
-    /// colour scale (0 to the release height) for all frames.
-    pub fn depth_gif(&self, grid: &Grid, frames: usize, out: &Path) -> Result<(), String> {
+    /// colour scale (0 to the release height) for all frames; `progress(k, n)` before frame `k`
+    /// of `n`.
+    pub fn depth_gif(
+        &self,
+        grid: &Grid,
+        frames: usize,
+        out: &Path,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<(), String> {
         let Pictures { tl, units, frame, label, title } = self;
         init_fonts()?;
         let (t0, t1) = tl.span();
@@ -384,6 +395,7 @@ impl Pictures<'_> {
         let colour = viridis(0.0, top);
         let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
         for k in 0..frames.max(1) {
+            progress(k, frames.max(1));
             let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
             let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
             root.fill(&WHITE).map_err(e)?;

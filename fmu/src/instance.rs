@@ -8,7 +8,7 @@
 use crate::fmi2::{Status, StatusKind};
 use crate::log::{Category, Flags, Logger};
 use crate::state_machine::{Access, Call, Interface, MachineState, Version};
-use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error, variables};
+use crate::variables::{Causality, N_INDICATORS, Role, Settings, VarType, Variable, by_vr, core_error};
 use avalanche_simsol::Simulation;
 use avalanche_simsol::continuous::{Continuous, INDICATORS, STATES};
 use avalanche_simsol::field::stations::{Stations, StepError};
@@ -224,7 +224,7 @@ impl ViewRef<'_> {
     fn record(self) -> Record {
         match self {
             ViewRef::Cs(sim, st) => Record::of(sim).with_stations(st),
-            ViewRef::Me(c, st) => c.record().with_stations(st),
+            ViewRef::Me(c, st) => Record::of_continuous(c).with_stations(st),
         }
     }
     fn derivatives(self) -> avalanche_simsol::model::State {
@@ -464,18 +464,18 @@ impl Instance {
     }
 
     /// The variable of `vr`, checked to be reachable by `access`.
-    fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
+    pub(crate) fn variable(&self, vr: u32, access: Access) -> Result<&'static Variable, String> {
         let v = self.version();
         let var = by_vr(vr).ok_or_else(|| {
-            format!("unknown value reference {vr} (the FMU's value references are 0 to {})", variables().len() - 1)
+            format!("unknown value reference {vr}: no variable of the FMU has it (see its modelDescription.xml)")
         })?;
         if !access.fits(var.ty, v) {
             let family = Access::of(var.ty, v).name(v);
             let p = if v == Version::Fmi2 { "fmi2" } else { "fmi3" };
             return Err(format!(
-                "value reference {vr} is `{}`, a {} variable: use {p}Get{family}/{p}Set{family}",
+                "value reference {vr} is `{}`, of type {}: use {p}Get{family}/{p}Set{family}",
                 var.name,
-                var.ty.name()
+                var.ty.name(v)
             ));
         }
         Ok(var)
@@ -687,7 +687,7 @@ impl Instance {
 
     /// `f` of the continuous view and the stations now: the run's (borrowed: this is the
     /// integrator's inner loop), or the provisional one before it exists.
-    fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
+    pub(crate) fn with_continuous<R>(&self, f: impl FnOnce(&Continuous, &Stations) -> R) -> Result<R, String> {
         match &self.model.run {
             Run::Me(c, st) => Ok(f(c, st)),
             _ => {
@@ -773,6 +773,7 @@ impl Instance {
 mod tests {
     use super::*;
     use crate::log::Callback;
+    use crate::variables::variables;
     use avalanche_simsol::model::ParamId;
     use std::ffi::CString;
 
@@ -919,6 +920,22 @@ mod tests {
         assert!((t - 20.0).abs() < 1e-12, "{t}");
         i.get_event_indicators(&mut z).unwrap();
         assert_eq!(z[n], 1.0, "held once arrived");
+    }
+
+    /// A value reference of another type is refused in the version's own type names.
+    #[test]
+    fn a_wrong_type_is_named_as_each_version_names_it() {
+        for (interface, message) in [
+            (Interface::Fmi2Cs, "`max_steps`, of type Integer: use fmi2GetInteger/fmi2SetInteger"),
+            (Interface::Fmi3Cs, "`max_steps`, of type Int32: use fmi3GetInt32/fmi3SetInt32"),
+            (Interface::Fmi3Me, "`x_c`, of type Float64: use fmi3GetFloat64/fmi3SetFloat64"),
+        ] {
+            let i = instance(interface);
+            let name = if message.contains("x_c") { "x_c" } else { "max_steps" };
+            let access = if name == "x_c" { Access::Int32 } else { Access::Float64 };
+            let e = i.get(access, &[vr(name)], &mut |_, _| {}).unwrap_err();
+            assert!(e.contains(message), "{e}");
+        }
     }
 
     #[test]

@@ -2,11 +2,14 @@
 //! peaks), `field` (rasters at given times, peak maps, pictures) and `compare` (a flow code's
 //! raster against the analytic field).
 
+use super::progress::Progress;
 use super::{SolveArgs, say, scenario_with_overrides};
+use avalanche_simsol::field::compare::{self, CompareError};
 use avalanche_simsol::field::history::{Peak, PointHistory, Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
 use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
@@ -71,6 +74,10 @@ pub struct FieldArgs {
     /// Rasters only, no PNG or GIF.
     #[arg(long = "no-plots")]
     no_plots: bool,
+    /// The rasters' format: `asc` (ESRI ASCII grid) or `tif` (GeoTIFF: 64-bit floats, deflate,
+    /// georeferenced in the raster frame, metres).
+    #[arg(long, value_enum, default_value = "asc")]
+    format: RasterFormat,
     /// The directory to write into (made if missing).
     #[arg(short, long)]
     output: PathBuf,
@@ -79,6 +86,12 @@ pub struct FieldArgs {
     /// No summary on stderr.
     #[arg(short, long)]
     quiet: bool,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum RasterFormat {
+    Asc,
+    Tif,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -108,6 +121,9 @@ pub struct CompareArgs {
     json: Option<PathBuf>,
     #[command(flatten)]
     solve: SolveArgs,
+    /// No summary on stderr (errors still go there).
+    #[arg(short, long)]
+    quiet: bool,
 }
 
 /// A solved scenario with everything the field needs.
@@ -173,11 +189,11 @@ impl Solved {
     fn run_time(&self, t: f64, flag: &str) -> Result<f64, String> {
         let d = self.s.to_dimensionless_time(t);
         if !(d >= 0.0 && d <= self.s.t_end * (1.0 + 1e-12)) {
-            return Err(format!(
-                "{flag} {}: not a time of the run, which goes from 0 to {}",
-                short(t),
-                self.time(self.s.t_end)
-            ));
+            // Enough digits to tell the time from the end when six do not.
+            let end = self.time_out(self.s.t_end, !self.seconds());
+            let (given, last) = if short(t) == short(end) { (exact(t), exact(end)) } else { (short(t), short(end)) };
+            let unit = if self.seconds() { " s" } else { "" };
+            return Err(format!("{flag} {given}: not a time of the run, which goes from 0 to {last}{unit}"));
         }
         Ok(d.min(self.s.t_end))
     }
@@ -191,6 +207,13 @@ impl Solved {
     }
 }
 
+/// A number with every digit it needs to be read back the same, in the shorter of the plain and
+/// the exponent notation.
+fn exact(v: f64) -> String {
+    let (plain, exp) = (format!("{v}"), format!("{v:e}"));
+    if exp.len() < plain.len() { exp } else { plain }
+}
+
 /// Numbers `A,B,...` of a flag, each finite.
 fn numbers(text: &str, n: usize, flag: &str, what: &str) -> Result<Vec<f64>, String> {
     let v: Vec<f64> = text.split(',').filter_map(|w| w.trim().parse::<f64>().ok()).collect();
@@ -200,8 +223,11 @@ fn numbers(text: &str, n: usize, flag: &str, what: &str) -> Result<Vec<f64>, Str
     Ok(v)
 }
 
-fn create(path: &Path) -> Result<BufWriter<std::fs::File>, String> {
-    std::fs::File::create(path).map(BufWriter::new).map_err(|e| format!("cannot create {}: {e}", path.display()))
+/// The output `path` of a command, opened under its temporary name in `files`.
+fn create(path: &Path, files: &mut Outputs) -> Result<BufWriter<std::fs::File>, String> {
+    std::fs::File::create(files.file(path)?)
+        .map(BufWriter::new)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))
 }
 
 fn real(v: f64) -> String {
@@ -245,9 +271,6 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
         }
         (None, None) => None,
     };
-    if !sections.is_empty() && sections_out.is_none() {
-        return Err("the sections' CSV needs a file: give --sections-out FILE (or --output FILE for the probes)".into());
-    }
     let scan = run.scan()?;
     let mut work = Work::default();
     let histories: Vec<PointHistory> = probes.iter().map(|(_, x, y)| scan.analyse(*x, *y, &mut work)).collect();
@@ -255,8 +278,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
     let u = &run.units;
     let times: Vec<f64> = output_times(s.t_end, s.output_dt).collect();
 
+    let mut files = Outputs::new();
     let out: Box<dyn Write> = match &args.output {
-        Some(p) => Box::new(create(p)?),
+        Some(p) => Box::new(create(p, &mut files)?),
         None => Box::new(std::io::stdout().lock()),
     };
     let mut w = BufWriter::new(out);
@@ -289,12 +313,20 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             writeln!(w, "{line}").map_err(io)?;
         }
     }
-    w.flush().map_err(io)?;
-    if let Some(path) = &sections_out
-        && !sections.is_empty()
-    {
-        let mut w = create(path)?;
-        let io = |e: std::io::Error| format!("writing {}: {e}", path.display());
+    // The sections' CSV: to its file, or on stdout after the probes' and an empty line.
+    if !sections.is_empty() {
+        let mut file;
+        let (w, place): (&mut dyn Write, String) = match &sections_out {
+            Some(path) => {
+                file = create(path, &mut files)?;
+                (&mut file, path.display().to_string())
+            }
+            None => {
+                writeln!(w).map_err(io)?;
+                (&mut w, "stdout".into())
+            }
+        };
+        let io = |e: std::io::Error| format!("writing the sections' CSV to {place}: {e}");
         if dimless {
             writeln!(w, "t,section,x,q,volume").map_err(io)?;
         } else {
@@ -319,6 +351,7 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
         }
         w.flush().map_err(io)?;
     }
+    w.flush().map_err(io)?;
 
     // The located summary, in the output's units.
     let time = |t: f64| run.time_out(t, dimless);
@@ -433,8 +466,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             "sections": sections_json,
         });
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
-        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(files.file(path)?, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
     }
+    files.commit()?;
     Ok(())
 }
 
@@ -448,10 +482,35 @@ fn explicit_extent(extent: &str) -> Result<Option<Extent>, String> {
 }
 
 /// The raster grid of the field command: the extent (auto: the area the pile covers) covered by
-/// cells.
+/// cells; an error names the flags given.
 fn field_grid(ext: &Extent, cell: Option<f64>, frame: &Frame, extent: &str) -> Result<Grid, String> {
+    let flags = match cell {
+        Some(c) => format!("--cell {} --extent {extent}", exact(c)),
+        None => format!("--extent {extent}"),
+    };
     let cell = cell.unwrap_or_else(|| map::auto_cell(ext, 400.0));
-    Grid::covering(ext, cell, frame).map_err(|e| format!("--cell {} --extent {extent}: {e}", short(cell)))
+    Grid::covering(ext, cell, frame).map_err(|e| format!("{flags}: {e}"))
+}
+
+/// Refuses, before any work, an output file that cannot be written as asked: a directory, a
+/// directory that does not exist, or a name without the extension of its format.
+fn output_file(flag: &str, path: &Path, ext: Option<&str>) -> Result<(), String> {
+    let shown = path.display();
+    let name = ext.map_or("a file name".into(), |e| format!("a file name ending in .{e}"));
+    if path.is_dir() {
+        return Err(format!("{flag} {shown}: it is a directory: give {name}"));
+    }
+    if let Some(ext) = ext
+        && !path.extension().is_some_and(|e| e.eq_ignore_ascii_case(ext))
+    {
+        return Err(format!("{flag} {shown}: give {name}"));
+    }
+    match path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        Some(dir) if !dir.is_dir() => {
+            Err(format!("{flag} {shown}: the directory {} does not exist: create it first", dir.display()))
+        }
+        _ => Ok(()),
+    }
 }
 
 /// `what` in `dir`, for a time label of a file name.
@@ -465,6 +524,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     {
         return Err(format!("--cell {c}: give the cell size as a positive length in metres"));
     }
+    let mut progress = Progress::new(args.quiet);
     let scenario = scenario_with_overrides(&args.scenario, &args.solve)?;
     let frame = Frame { x0: scenario.field.x0_m, y0: scenario.field.y0_m };
     // A given extent is checked before any work; the automatic one needs the run.
@@ -483,37 +543,40 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
     };
     std::fs::create_dir_all(&args.output).map_err(|e| format!("cannot create {}: {e}", args.output.display()))?;
     let dir = &args.output;
-    let mut written: Vec<PathBuf> = Vec::new();
+    let mut files = Outputs::new();
+    let ext = match args.format {
+        RasterFormat::Asc => "asc",
+        RasterFormat::Tif => "tif",
+    };
     let mut write = |name: String, values: Vec<f64>| -> Result<(), String> {
-        let p = dir.join(name);
-        Raster { grid, nodata: None, values }.write(&p)?;
-        written.push(p);
-        Ok(())
+        Raster { grid, nodata: None, values }.write(&files.file(&dir.join(format!("{name}.{ext}")))?)
     };
     for &t in &times {
         let m = map::snapshot_maps(&run.tl.snapshot(t), &grid, &run.frame, &run.units);
         let tag = time_tag(&run, t);
-        write(format!("depth_{tag}.asc"), m.depth)?;
-        write(format!("speed_{tag}.asc"), m.speed)?;
-        write(format!("pressure_{tag}.asc"), m.pressure)?;
+        write(format!("depth_{tag}"), m.depth)?;
+        write(format!("speed_{tag}"), m.speed)?;
+        write(format!("pressure_{tag}"), m.pressure)?;
     }
+    progress.tick(|| format!("  peak maps of {} cells", grid.len()));
     let started = Instant::now();
     let peaks = map::peak_maps(&scan, &grid, &run.frame, &run.units);
     let peak_time = started.elapsed().as_secs_f64();
     let max = |v: &[f64]| v.iter().copied().fold(0.0, f64::max);
     let (pd, ps, pp) = (max(&peaks.depth), max(&peaks.speed), max(&peaks.pressure));
-    write("peak_depth.asc".into(), peaks.depth.clone())?;
-    write("peak_speed.asc".into(), peaks.speed.clone())?;
-    write("peak_pressure.asc".into(), peaks.pressure.clone())?;
+    write("peak_depth".into(), peaks.depth.clone())?;
+    write("peak_speed".into(), peaks.speed.clone())?;
+    write("peak_pressure".into(), peaks.pressure.clone())?;
     if !args.no_plots {
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
         let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
         let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
         let title = &pictures.title;
-        let png = |n: &str| dir.join(n);
-        pictures.contours(&times, &png("depth_contours.png"))?;
-        pictures.profiles(&times, &png("profiles.png"))?;
+        progress.tick(|| "  pictures: contours, profiles, peak maps".into());
+        let mut png = |n: &str| files.file(&dir.join(n));
+        pictures.contours(&times, &png("depth_contours.png")?)?;
+        pictures.profiles(&times, &png("profiles.png")?)?;
         let maps = [
             ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
             ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
@@ -522,7 +585,7 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         for (name, values, scale, top, what, unit) in maps {
             let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
             let t = format!("{title}: {what}");
-            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name))?;
+            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name)?)?;
         }
         // The GIF on a coarser grid of the same extent, at most 320 cells wide.
         let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
@@ -533,13 +596,13 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
             ymax: grid.yll + grid.nrows as f64 * grid.cell,
         };
         let gif_grid = Grid::covering(&ext, coarse, &run.frame).map_err(|e| e.to_string())?;
-        pictures.depth_gif(&gif_grid, args.frames as usize, &png("depth.gif"))?;
-        for n in
-            ["depth_contours.png", "profiles.png", "peak_depth.png", "peak_speed.png", "peak_pressure.png", "depth.gif"]
-        {
-            written.push(png(n));
-        }
+        let gif = png("depth.gif")?;
+        pictures.depth_gif(&gif_grid, args.frames as usize, &gif, &mut |k, n| {
+            progress.tick(|| format!("  depth.gif: frame {} of {n}", k + 1))
+        })?;
     }
+    let written = files.commit()?;
+    progress.clear();
     if !args.quiet {
         say(format_args!(
             "raster: {} x {} cells of {} m, lower-left corner ({}, {}) m; the release centre at ({}, {}) m is a cell centre",
@@ -569,6 +632,14 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
 }
 
 pub fn compare(args: &CompareArgs) -> Result<(), String> {
+    let png = args.png.clone().unwrap_or_else(|| {
+        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
+        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
+    });
+    output_file("--png", &png, Some("png"))?;
+    if let Some(path) = &args.json {
+        output_file("--json", path, None)?;
+    }
     let raster = Raster::read(&args.raster)?;
     let run = Solved::new(&args.scenario, &args.solve)?;
     let t = run.run_time(args.time, "--time")?;
@@ -579,63 +650,52 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         Quantity::Depth => (&maps.depth, "depth", "m"),
         Quantity::Speed => (&maps.speed, "speed", "m/s"),
     };
-    let (mut l1, mut l1a, mut l2, mut l2a, mut mx, mut mxa) = (0.0, 0.0, 0.0, 0.0, 0.0f64, 0.0f64);
-    let mut cells = 0usize;
-    let mut diff = vec![0.0; grid.len()];
-    for i in 0..grid.len() {
-        let Some(b) = raster.get(i) else { continue };
-        let a = analytic[i];
-        if a == 0.0 && b == 0.0 {
-            continue;
-        }
-        cells += 1;
-        let d = b - a;
-        diff[i] = d;
-        (l1, l1a) = (l1 + d.abs(), l1a + a.abs());
-        (l2, l2a) = (l2 + d * d, l2a + a * a);
-        (mx, mxa) = (mx.max(d.abs()), mxa.max(a.abs()));
-    }
-    if mxa == 0.0 {
-        return Err(format!(
-            "{}: the analytic {what} is 0 on every cell at {}: the raster does not overlap the pile \
+    let values: Vec<Option<f64>> = (0..grid.len()).map(|i| raster.get(i)).collect();
+    let (e, diff) = compare::errors(&values, analytic).map_err(|e| match e {
+        CompareError::NoOverlap => format!(
+            "{}: the analytic {what} is 0 on every cell with data at {}: the raster does not overlap the pile \
              (check the time and [grid] x0_m, y0_m = {}, {} m)",
             args.raster.display(),
             run.time(t),
             short(run.frame.x0),
             short(run.frame.y0)
+        ),
+        CompareError::OutOfScale { .. } => {
+            format!("{}: {e} (is the raster's {what} in {unit}?)", args.raster.display())
+        }
+        CompareError::NoData => format!("{}: {e}", args.raster.display()),
+    })?;
+    if !args.quiet {
+        say(format_args!(
+            "{what} at {} on {} ({} x {} cells of {} m): {} cells where either is non-zero",
+            run.time(t),
+            args.raster.display(),
+            grid.ncols,
+            grid.nrows,
+            short(grid.cell),
+            e.cells
         ));
+        say(format_args!(
+            "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
+            short(e.l1),
+            short(e.l2),
+            short(e.max),
+            short(e.max_abs_difference)
+        ));
+        for wn in run.warnings() {
+            say(format_args!("warning: {wn}"));
+        }
     }
-    let (e1, e2, emax) = (l1 / l1a, (l2 / l2a).sqrt(), mx / mxa);
-    say(format_args!(
-        "{what} at {} on {} ({} x {} cells of {} m): {cells} cells where either is non-zero",
-        run.time(t),
-        args.raster.display(),
-        grid.ncols,
-        grid.nrows,
-        short(grid.cell)
-    ));
-    say(format_args!(
-        "errors relative to the analytic field's norms: L1 {}, L2 {}, max {} (max |difference| {} {unit})",
-        short(e1),
-        short(e2),
-        short(emax),
-        short(mx)
-    ));
-    for wn in run.warnings() {
-        say(format_args!("warning: {wn}"));
-    }
-    let png = args.png.clone().unwrap_or_else(|| {
-        let stem = args.raster.file_stem().map_or("raster".into(), |s| s.to_string_lossy().into_owned());
-        args.raster.with_file_name(format!("{stem}_vs_analytic.png"))
-    });
     let title = format!(
         "{what}: raster minus analytic at {}  (L1 {}, L2 {}, max {})",
         run.time(t),
-        short(e1),
-        short(e2),
-        short(emax)
+        short(e.l1),
+        short(e.l2),
+        short(e.max)
     );
-    let m = mx.max(f64::MIN_POSITIVE);
+    // The colour scale spans ±max |difference|, within what a double's span holds.
+    let m = e.max_abs_difference.clamp(f64::MIN_POSITIVE, f64::MAX / 2.0);
+    let mut files = Outputs::new();
     plot_field::raster_png(
         &grid,
         &diff,
@@ -643,16 +703,19 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         &plot_field::diverging(m),
         &title,
         &format!("difference  [{unit}]"),
-        &png,
+        &files.file(&png)?,
     )?;
-    say(format_args!("wrote {}", png.display()));
     if let Some(path) = &args.json {
         let doc = json!({
-            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": cells,
-            "l1": e1, "l2": e2, "max": emax, "max_abs_difference": mx,
+            "quantity": what, "unit": unit, "time": run.time_out(t, !run.seconds()), "cells": e.cells,
+            "l1": e.l1, "l2": e.l2, "max": e.max, "max_abs_difference": e.max_abs_difference,
         });
         let text = serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())?;
-        std::fs::write(path, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+        std::fs::write(files.file(path)?, text + "\n").map_err(|e| format!("cannot write {}: {e}", path.display()))?;
+    }
+    files.commit()?;
+    if !args.quiet {
+        say(format_args!("wrote {}", png.display()));
     }
     Ok(())
 }
