@@ -1,13 +1,15 @@
 //! The watch over the session's connections: the routers and peers it is connected to, polled
-//! every [`POLL`]. A connection that closes is a [`LinkLoss`]: reported on stderr at once, kept for
-//! the final status when it happens during the run, and announced by a `reconnected` status when a
+//! every [`POLL`]. A connection that closes is a [`LinkLoss`]: reported on stderr at once, by what
+//! it means at that point of the run (before it nothing was published; during it subscribers
+//! behind it may miss states; after it, it is most often a subscriber that has read the run and
+//! left), kept for the final status when it happens during the run, and announced by a `reconnected` status when a
 //! connection comes up again (with the final status once more if the run is over), as soon as a
 //! subscriber of the status key is known again (at most [`ANNOUNCE_WAIT`] later). The time of
 //! the last change (a connection, or the state key's matching status) tells when the view of the
 //! network has settled.
 
 use crate::node::StatusOut;
-use crate::payload::{LinkLoss, Status};
+use crate::payload::{LinkLoss, Status, Whatami};
 use crate::say;
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -20,12 +22,20 @@ use zenoh::{Session, Wait};
 pub const POLL: Duration = Duration::from_millis(20);
 
 /// zid → `router` or `peer`.
-type Connected = BTreeMap<String, &'static str>;
+type Connected = BTreeMap<String, Whatami>;
+
+/// Where the run is, for what a closed connection means.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Phase {
+    Before,
+    During,
+    After,
+}
 
 struct State {
     current: Connected,
     changed: Instant,
-    during_run: bool,
+    phase: Phase,
     run_losses: Vec<LinkLoss>,
     /// Losses not yet announced by a `reconnected` status.
     unannounced: Vec<LinkLoss>,
@@ -54,10 +64,10 @@ pub struct Links {
 fn connected(session: &Session) -> Connected {
     let mut c = Connected::new();
     for z in session.info().routers_zid().wait() {
-        c.insert(z.to_string(), "router");
+        c.insert(z.to_string(), Whatami::Router);
     }
     for z in session.info().peers_zid().wait() {
-        c.insert(z.to_string(), "peer");
+        c.insert(z.to_string(), Whatami::Peer);
     }
     c
 }
@@ -71,7 +81,7 @@ impl Links {
             state: Mutex::new(State {
                 current: connected(&session),
                 changed: Instant::now(),
-                during_run: false,
+                phase: Phase::Before,
                 run_losses: Vec::new(),
                 unannounced: Vec::new(),
                 pending: Vec::new(),
@@ -103,13 +113,13 @@ impl Links {
 
     /// From now on a lost connection counts against the run.
     pub fn begin_run(&self) {
-        self.shared.state().during_run = true;
+        self.shared.state().phase = Phase::During;
     }
 
     /// The connections lost during the run.
     pub fn end_run(&self) -> Vec<LinkLoss> {
         let mut s = self.shared.state();
-        s.during_run = false;
+        s.phase = Phase::After;
         s.run_losses.clone()
     }
 }
@@ -151,21 +161,16 @@ fn changes(s: &mut State, now: Connected, published: u64) {
         .current
         .iter()
         .filter(|(z, _)| !now.contains_key(*z))
-        .map(|(zid, whatami)| LinkLoss { zid: zid.clone(), whatami, published })
+        .map(|(zid, &whatami)| LinkLoss { zid: zid.clone(), whatami, published })
         .collect();
     for l in &lost {
-        say!(
-            "lost the connection to {} {} with {published} states published: subscribers behind it may miss \
-             states from about there on; they are in the history",
-            l.whatami,
-            l.zid
-        );
+        say!("{}", loss_text(s.phase, l));
     }
-    if s.during_run {
+    if s.phase == Phase::During {
         s.run_losses.extend(lost.iter().cloned());
     }
     s.unannounced.extend(lost);
-    let gained: Vec<(&String, &&'static str)> = now.iter().filter(|(z, _)| !s.current.contains_key(*z)).collect();
+    let gained: Vec<(&String, &Whatami)> = now.iter().filter(|(z, _)| !s.current.contains_key(*z)).collect();
     for (zid, whatami) in gained {
         if !s.unannounced.is_empty() {
             let lost = std::mem::take(&mut s.unannounced);
@@ -176,9 +181,47 @@ fn changes(s: &mut State, now: Connected, published: u64) {
             if s.pending.is_empty() {
                 s.pending_since = Instant::now();
             }
-            s.pending.push(Status::Reconnected { zid: zid.clone(), whatami, published, lost });
+            s.pending.push(Status::Reconnected { zid: zid.clone(), whatami: *whatami, published, lost });
         }
     }
     s.current = now;
     s.changed = Instant::now();
+}
+
+/// The stderr line of a connection that closed: what it means depends on where the run is.
+fn loss_text(phase: Phase, l: &LinkLoss) -> String {
+    let LinkLoss { zid, whatami, published } = l;
+    match phase {
+        Phase::Before => {
+            format!("the connection to {whatami} {zid} closed before the run: nothing was published to miss")
+        }
+        Phase::During => format!(
+            "lost the connection to {whatami} {zid} during the run, with {published} states published: subscribers \
+             behind it may miss states from about there on; they are in the history (the reader fetches them), and \
+             the node will exit with status 3"
+        ),
+        Phase::After => format!(
+            "the connection to {whatami} {zid} closed after the run ({published} states published): that is how a \
+             subscriber that has read the run leaves, nothing to do; only one cut off before it had read every \
+             state misses some, and it can still query them from the history while the node holds"
+        ),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_closed_connection_is_reported_by_what_it_means_at_that_point_of_the_run() {
+        let l = LinkLoss { zid: "ab12".into(), whatami: Whatami::Peer, published: 30 };
+        let during = loss_text(Phase::During, &l);
+        assert!(during.starts_with("lost the connection to peer ab12 during the run, with 30 states published"));
+        assert!(during.contains("may miss") && during.contains("status 3"), "{during}");
+        for phase in [Phase::Before, Phase::After] {
+            let t = loss_text(phase, &l);
+            assert!(!t.contains("lost") && !t.contains("may miss") && !t.contains("status 3"), "{t}");
+        }
+        assert!(loss_text(Phase::After, &l).contains("closed after the run (30 states published)"));
+    }
 }
