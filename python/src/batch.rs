@@ -11,7 +11,7 @@ use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::outputs::{self, Output, Record};
 use avalanche_simsol::scenario::Inputs;
 use avalanche_simsol::simulation::{Budget, Simulation};
-use numpy::ndarray::Array2;
+use numpy::ndarray::{Array2, ArrayView1};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
 use rayon::prelude::*;
@@ -20,13 +20,11 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Mutex, mpsc};
 use std::time::{Duration, Instant};
 
-/// How often the calling thread looks at Ctrl-C and the progress while members run.
-const POLL: Duration = Duration::from_millis(100);
+/// How often the calling thread looks at Ctrl-C and the progress while members run: Ctrl-C
+/// stops a batch within about this time (plus the few steps a running member takes to see it).
+const POLL: Duration = Duration::from_millis(25);
 /// Most members one task of the pool runs with one copy of the inputs.
 const CHUNK_MAX: usize = 4096;
-
-/// The status text of a member that was not run because the batch was interrupted.
-const NOT_RUN: &str = "not run: the batch was interrupted";
 
 /// What a batch computed: `values[[k, i]]` is output `k` of member `i` (NaN if it failed), `ok[i]`
 /// whether member `i` succeeded, `errors` the failed members' indices and texts.
@@ -36,18 +34,21 @@ struct Outcome {
     errors: Vec<(usize, String)>,
 }
 
-/// The members `range` of a batch, run by one task.
-struct Chunk {
+/// The members `start..start + ok.len()` of a batch, run by one task: `columns[k]` is output `k`
+/// of these members, a slice of the batch's result (each task writes its own part in place).
+struct Chunk<'a> {
     start: usize,
-    /// Member-major: `values[(i - start) * width + k]`.
-    values: Vec<f64>,
-    errors: Vec<(usize, String)>,
+    columns: Vec<&'a mut [f64]>,
+    ok: &'a mut [bool],
 }
 
 /// Runs members `0..n` on the pool, each by `member(state, i, cancel, row)` writing its `width`
 /// values into `row`; `init` makes a task's state (made again after a member panicked). Ctrl-C
 /// (or an error raised by `progress`, called with the number of members done) stops the batch
-/// and is raised.
+/// and is raised: no member starts after it, and the members running stop within their next few
+/// steps, so that the time it takes does not depend on the size of the batch. The results are
+/// written in place into the one array returned: a member costs its outputs, its `ok` flag and
+/// its error text if it failed, nothing else.
 fn drive<S, I, F>(
     py: Python<'_>,
     n: usize,
@@ -63,37 +64,56 @@ where
     let cancel = AtomicBool::new(false);
     let done = AtomicUsize::new(0);
     let chunk = (n / (rayon::current_num_threads() * 8)).clamp(1, CHUNK_MAX);
-    let run_chunk = |c: usize| -> Chunk {
-        let start = c * chunk;
-        let end = (start + chunk).min(n);
-        let mut state = init();
-        let mut values = vec![f64::NAN; (end - start) * width];
-        let mut errors = Vec::new();
-        for (i, row) in (start..end).zip(values.chunks_mut(width.max(1))) {
-            let result = if cancel.load(Ordering::Relaxed) {
-                Err(NOT_RUN.to_string())
-            } else {
-                catch_unwind(AssertUnwindSafe(|| member(&mut state, i, &cancel, row))).unwrap_or_else(|p| {
-                    state = init();
-                    Err(crate::internal_message(p.as_ref()))
-                })
-            };
-            if let Err(e) = result {
-                row.fill(f64::NAN);
-                errors.push((i, e));
+    let mut values = vec![f64::NAN; width * n];
+    let mut ok = vec![false; n];
+    let mut chunks: Vec<Chunk> = ok
+        .chunks_mut(chunk)
+        .enumerate()
+        .map(|(c, ok)| Chunk { start: c * chunk, columns: Vec::with_capacity(width), ok })
+        .collect();
+    if n > 0 {
+        for column in values.chunks_mut(n) {
+            for (c, part) in chunks.iter_mut().zip(column.chunks_mut(chunk)) {
+                c.columns.push(part);
             }
         }
-        done.fetch_add(end - start, Ordering::Relaxed);
-        Chunk { start, values, errors }
+    }
+    let run_chunk = |mut c: Chunk| -> Vec<(usize, String)> {
+        let mut state = init();
+        let mut errors = Vec::new();
+        let mut row = vec![f64::NAN; width];
+        for j in 0..c.ok.len() {
+            if cancel.load(Ordering::Relaxed) {
+                break;
+            }
+            let i = c.start + j;
+            row.fill(f64::NAN);
+            let result =
+                catch_unwind(AssertUnwindSafe(|| member(&mut state, i, &cancel, &mut row))).unwrap_or_else(|p| {
+                    state = init();
+                    Err(crate::internal_message(p.as_ref()))
+                });
+            match result {
+                Ok(()) => {
+                    c.ok[j] = true;
+                    for (column, v) in c.columns.iter_mut().zip(&row) {
+                        column[j] = *v;
+                    }
+                }
+                Err(e) => errors.push((i, e)),
+            }
+        }
+        done.fetch_add(c.ok.len(), Ordering::Relaxed);
+        errors
     };
     let (tx, rx) = mpsc::channel::<()>();
     // A receiver is not Sync; the waits happen with the GIL released, on this thread only.
     let rx = Mutex::new(rx);
-    let (chunks, interrupted) = std::thread::scope(|scope| {
+    let (errors, interrupted) = std::thread::scope(|scope| {
         let worker = scope.spawn(move || {
-            let chunks: Vec<Chunk> = (0..n.div_ceil(chunk)).into_par_iter().map(run_chunk).collect();
+            let errors: Vec<Vec<(usize, String)>> = chunks.into_par_iter().map(run_chunk).collect();
             let _ = tx.send(());
-            chunks
+            errors
         });
         let mut interrupted: Option<PyErr> = None;
         // Disconnected (the worker ended without a word) counts as finished: join says how.
@@ -113,35 +133,23 @@ where
         }
         (worker.join(), interrupted)
     });
-    let chunks = chunks.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))?;
+    let errors = errors.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))?;
     if let Some(e) = interrupted {
         return Err(e);
     }
     if let Some(p) = progress {
         p.call1((n,))?;
     }
-    let mut values = Array2::<f64>::from_elem((width, n), f64::NAN);
-    let mut ok = vec![true; n];
-    let mut errors = Vec::new();
-    for c in chunks {
-        for (j, row) in c.values.chunks(width.max(1)).enumerate() {
-            for (k, v) in row.iter().enumerate().take(width) {
-                values[[k, c.start + j]] = *v;
-            }
-        }
-        for (i, e) in c.errors {
-            ok[i] = false;
-            errors.push((i, e));
-        }
-    }
-    Ok(Outcome { values, ok, errors })
+    let values = Array2::from_shape_vec((width, n), values)
+        .map_err(|e| crate::InternalError::new_err(format!("the batch's result has the wrong shape: {e}")))?;
+    Ok(Outcome { values, ok, errors: errors.into_iter().flatten().collect() })
 }
 
 /// One member: the base's inputs with the member's values set, validated, run to its end time
 /// within its bound; its outputs at the end time into `row`.
 fn member(
     inputs: &mut Inputs,
-    overrides: &[(ParamId, Vec<f64>)],
+    overrides: &[(ParamId, ArrayView1<'_, f64>)],
     outputs: &[(String, &'static Output)],
     limit: Option<Duration>,
     i: usize,
@@ -208,7 +216,7 @@ pub(crate) fn simulate_many<'py>(
                     names.join(", ")
                 )));
             }
-            let column = v.as_array().to_vec();
+            let column = v.as_array();
             match n {
                 Some((first, len)) if len != column.len() => {
                     return Err(crate::value_error(format!(

@@ -4,6 +4,7 @@
 use crate::scenario::PyScenario;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::model::table::{MAX_ROWS, TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
@@ -24,15 +25,21 @@ pub(crate) fn sim_error(name: &str, e: SimError) -> PyErr {
     }
 }
 
-/// A wall-clock time limit of `seconds`; `None`: none. Anything but a positive number of seconds
-/// is a `ValueError`.
+/// A wall-clock time limit of `seconds`; `None`: none. Anything but seconds in
+/// (0, [`TIME_LIMIT_MAX_S`]] (the CLI's `--time-limit` range) is a `ValueError`.
 pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
     seconds
         .map(|s| {
-            Duration::try_from_secs_f64(s)
-                .ok()
-                .filter(|d| !d.is_zero())
-                .ok_or_else(|| crate::value_error(format!("time_limit = {s} is not a time limit: give seconds > 0")))
+            Some(s)
+                .filter(|s| *s > 0.0 && *s <= TIME_LIMIT_MAX_S)
+                .and_then(|s| Duration::try_from_secs_f64(s).ok())
+                .ok_or_else(|| {
+                    crate::value_error(format!(
+                        "time_limit = {} is not a time limit: give seconds in (0, {}]",
+                        short(s),
+                        short(TIME_LIMIT_MAX_S)
+                    ))
+                })
         })
         .transpose()
 }
@@ -139,7 +146,7 @@ impl PyRun {
 
     /// The flow at points `(x[i], y[i])` at times `t[i]` (the result's units: m, m, s for the
     /// physical one): depth, down-slope and cross-slope velocity, each 0 outside the footprint
-    /// (MODEL.md section 10, the core's field).
+    /// (docs/model.md, the field).
     fn field<'py>(
         &self,
         py: Python<'py>,
@@ -181,7 +188,8 @@ impl PyRun {
 
     /// What happens at points `(x[i], y[i])` over the run (the core's point histories): arrival
     /// and passage-end times, passages, whether covered at the end, and the peaks of depth, speed
-    /// and dynamic pressure with their times, in the result's units; NaN where there is none.
+    /// and dynamic pressure (rho |u|^2: its peak is the speed's) with their times, in the result's
+    /// units; NaN where there is none.
     fn probes<'py>(
         &self,
         py: Python<'py>,
@@ -203,7 +211,7 @@ impl PyRun {
             let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
             let columns = py.detach(|| {
                 let mut work = Work::default();
-                let mut c: [Vec<f64>; 9] = Default::default();
+                let mut c: [Vec<f64>; 10] = Default::default();
                 for (&xi, &yi) in x.iter().zip(&y) {
                     let h = scan.analyse(xi, yi, &mut work);
                     let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
@@ -217,6 +225,7 @@ impl PyRun {
                         h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
                         time(h.speed_sq.map(|p| p.t)),
                         h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
+                        time(h.speed_sq.map(|p| p.t)),
                     ];
                     for (col, v) in c.iter_mut().zip(row) {
                         col.push(v);
@@ -233,7 +242,7 @@ impl PyRun {
 type Array<'py> = Bound<'py, PyArray1<f64>>;
 
 /// The columns of `Run.probes`, in order.
-const PROBE_COLUMNS: [&str; 9] = [
+const PROBE_COLUMNS: [&str; 10] = [
     "arrival",
     "passage_end",
     "passages",
@@ -243,6 +252,7 @@ const PROBE_COLUMNS: [&str; 9] = [
     "peak_speed",
     "peak_speed_time",
     "peak_pressure",
+    "peak_pressure_time",
 ];
 
 /// The result of one run for Python: the run, its events and its validity warnings.
@@ -263,6 +273,16 @@ pub(crate) fn simulate<'py>(
     crate::guard(|| {
         let s = &scenario.inner;
         let unit = time_unit(s, dimensionless);
+        if let Some(t) = &times
+            && t.as_array().len() as f64 > MAX_ROWS
+        {
+            return Err(crate::value_error(format!(
+                "t has {} times, more than the {} output rows a run writes (the CLI's bound): give at most {}",
+                t.as_array().len(),
+                short(MAX_ROWS),
+                short(MAX_ROWS)
+            )));
+        }
         let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| v / unit).collect());
         let budget = Budget {
             max_steps: s.options.max_steps,

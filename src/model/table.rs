@@ -214,6 +214,9 @@ pub const MODEL_NAMES: &[&str] = &["spreading", "rigid"];
 pub const T_END_MAX: f64 = 1e6;
 /// Most output rows a run writes (t_end / output_dt + 1); about 350 MB of physical CSV.
 pub const MAX_ROWS: f64 = 1e6;
+/// Longest wall-clock time limit a run accepts, in seconds (11.6 days): a limit is a number of
+/// seconds in (0, TIME_LIMIT_MAX_S].
+pub const TIME_LIMIT_MAX_S: f64 = 1e6;
 
 /// Every parameter. The order is the order of the FMU's parameters and inputs.
 pub const PARAMETERS: &[ParamSpec] = &[

@@ -4,6 +4,8 @@ becomes an exception (never a crash), also inside one member of a batch."""
 
 import os
 import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,9 @@ import pytest
 
 import avalanche_simsol as av
 from avalanche_simsol import _native
+
+# Most runs here leave the model's validity conditions: test_python_api.py tests the warnings.
+pytestmark = pytest.mark.filterwarnings("ignore::avalanche_simsol.ValidityWarning")
 
 ROOT = Path(__file__).resolve().parents[2]
 FIG4 = dict(eps_x=0.5, eps_xy=1.0, xi=10.0, zeta_deg=40.0, phi_deg=35.0, delta_front_deg=35.0, delta_rear_deg=25.0, t_end=10.0, output_dt=0.1)
@@ -192,3 +197,53 @@ def test_ctrl_c_stops_a_batch_and_is_raised(fig4):
 
     with pytest.raises(KeyboardInterrupt):
         _native.simulate_many(fig4._s, ["eps_x"], [np.full(200_000, 0.3)], ["x_c"], True, None, interrupt)
+
+
+def test_a_time_limit_is_seconds_in_the_clis_range_for_a_run_and_a_batch(fig4):
+    message = r"time_limit = .* is not a time limit: give seconds in \(0, 1e6\]"
+    for bad in (0.0, -1.0, float("nan"), float("inf"), 1e19, 9.3e18, 1e6 * (1 + 1e-15), 2e6):
+        with pytest.raises(ValueError, match=message):
+            av.simulate(fig4, time_limit=bad)
+        with pytest.raises(ValueError, match=message):
+            av.simulate_many(fig4, {"eps_x": [0.3]}, outputs=["x_c"], dimensionless=True, time_limit=bad)
+    for good in (0.5, 1e6):
+        assert av.simulate(fig4, time_limit=good)["x_c_m"].size == 101
+        assert av.simulate_many(fig4, {"eps_x": [0.3]}, outputs=["x_c"], dimensionless=True, time_limit=good).ok.all()
+
+
+def test_a_run_writes_at_most_the_clis_number_of_output_rows_on_its_grid_or_at_given_times(fig4):
+    with pytest.raises(ValueError, match=r"^t has 1000001 times, more than the 1e6 output rows a run writes"):
+        av.simulate(fig4, t=np.linspace(0.0, 1.0, 1_000_001))
+    with pytest.raises(ValueError, match=r"asks for 1e7 output rows, more than 1e6"):
+        fig4.replace(output_dt=1e-6)
+    assert av.simulate(fig4, t=np.linspace(0.0, 1.0, 100_000))["time_s"].size == 100_000
+
+
+def test_chunk_without_a_client_is_refused(fig4):
+    with pytest.raises(TypeError, match="chunk = 100 is the members per Dask task: give it with client="):
+        av.simulate_many(fig4, {"eps_x": [0.3]}, outputs=["x_c"], dimensionless=True, chunk=100)
+
+
+def test_a_huge_batch_stopped_at_once_costs_its_outputs_only(tmp_path):
+    """Memory per member is bounded by the member's outputs: 10^7 members stopped at the first
+    look at Ctrl-C (the work left is not visited) hold their outputs (8 bytes each) and their flags,
+    no copy of the inputs and no text per member."""
+    code = f"""
+import resource
+import numpy as np
+import avalanche_simsol as av
+from avalanche_simsol import _native
+
+s = av.Scenario.dimensionless(**{FIG4!r})
+n = 10_000_000
+eps = np.full(n, 0.3)
+before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+def stop(done):
+    raise KeyboardInterrupt
+try:
+    _native.simulate_many(s._s, ["eps_x"], [eps], ["x_c"], True, None, stop)
+except KeyboardInterrupt:
+    print((resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024 / n)
+"""
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True).stdout
+    assert float(out) < 16.0, f"{float(out):.1f} bytes per member"

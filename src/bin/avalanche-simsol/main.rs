@@ -3,6 +3,7 @@
 
 mod field;
 
+use avalanche_simsol::model::table::{TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
@@ -128,8 +129,8 @@ struct SolveArgs {
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(v) if v > 0.0 && v <= 1e6 => Ok(v),
-        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, 1e6]")),
+        Ok(v) if v > 0.0 && v <= TIME_LIMIT_MAX_S => Ok(v),
+        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, {}]", short(TIME_LIMIT_MAX_S))),
     }
 }
 
