@@ -2,8 +2,9 @@
 run-out zone, and the distribution of the deposit's front position, from an ensemble of 10^6
 similarity solutions with uncertain friction, Voellmy drag and flow height.
 
-    python examples/python/runout_probability.py                      # all cores of this machine
+    python examples/python/runout_probability.py                          # all cores of this machine
     python examples/python/runout_probability.py --dask tcp://HOST:8786   # a dask.distributed cluster
+    python examples/python/runout_probability.py --out python/docs/runout_probability.png  # the README's picture
 
 The track: the avalanche arrives at the top of its run-out zone, a plane inclined at 18 degrees,
 at 25 m/s, as an elliptic pile 60 m long and 40 m wide (semi-axes 30 m and 20 m). Distances are
@@ -19,13 +20,14 @@ Each member runs to 300 s at rtol 1e-6. A member that has not stopped by then (i
 the slope: it never stops on this plane) counts as passing every distance; a member the core
 refuses or that fails is reported and left out. The run-out is the front's position when the pile
 is deposited; the front does not move back before that in these members, which the script checks
-on a sample of dense single runs. The model's validity is reported, not enforced (MODEL.md
-section 7): these piles contract while they brake, and their rear moves up-slope before they stop.
+on a sample of dense single runs. The model's validity is reported, not enforced (docs/model.md,
+validity): these piles contract while they brake, and their rear moves up-slope before they stop.
 """
 
 import argparse
 import sys
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -68,7 +70,9 @@ def front_never_retreats(params, sample=200):
     worst = 0.0
     for i in range(min(sample, len(params["height_m"]))):
         try:
-            front = av.simulate(TRACK.replace(output_dt_s=0.05, **{k: float(v[i]) for k, v in params.items()}))["front_m"]
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", av.ValidityWarning)  # reported in the docstring
+                front = av.simulate(TRACK.replace(output_dt_s=0.05, **{k: float(v[i]) for k, v in params.items()}))["front_m"]
         except ValueError:
             continue
         worst = max(worst, float(front.max() - front[-1]))
@@ -76,11 +80,11 @@ def front_never_retreats(params, sample=200):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--members", type=int, default=1_000_000)
-    ap.add_argument("--seed", type=int, default=2026)
-    ap.add_argument("--dask", metavar="SCHEDULER", help="address of a dask.distributed scheduler (tcp://host:8786)")
-    ap.add_argument("--out", type=Path, default=Path(__file__).resolve().parents[2] / "python" / "docs" / "runout_probability.png")
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--members", type=int, default=1_000_000, metavar="N", help="members of the ensemble (default: %(default)s)")
+    ap.add_argument("--seed", type=int, default=2026, help="seed of the members' random draws (default: %(default)s)")
+    ap.add_argument("--dask", metavar="SCHEDULER", help="address of a dask.distributed scheduler (tcp://host:8786); default: this machine's cores")
+    ap.add_argument("--out", type=Path, default=Path("runout_probability.png"), metavar="PNG", help="the picture to write (default: %(default)s in the current directory)")
     args = ap.parse_args()
 
     params = members(args.members, args.seed)
@@ -88,10 +92,8 @@ def main():
     if args.dask:
         from distributed import Client
 
-        import avalanche_simsol.dask as avd
-
         with Client(args.dask) as client:
-            batch = avd.simulate_many(TRACK, params, outputs=["front_m", "mode"], rtol=RTOL, client=client, progress=True)
+            batch = av.simulate_many(TRACK, params, outputs=["front_m", "mode"], rtol=RTOL, client=client, progress=True)
     else:
         batch = av.simulate_many(TRACK, params, outputs=["front_m", "mode"], rtol=RTOL, progress=True)
     seconds = time.perf_counter() - start

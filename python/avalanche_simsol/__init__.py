@@ -25,9 +25,10 @@ import inspect
 import math
 import os
 import sys
+import time
 import warnings
 from collections.abc import Iterator, Mapping
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
 
@@ -44,6 +45,7 @@ __all__ = [
     "Scenario",
     "SimulationError",
     "Solution",
+    "ValidityWarning",
     "columns",
     "parameters",
     "simulate",
@@ -60,6 +62,12 @@ _INDEX = {d: {h: (j, c[2]) for j, (h, c) in enumerate(_COLUMNS[d].items())} for 
 
 class MemberFailureWarning(UserWarning):
     """Some members of a batch failed: their values are missing (NaN) and their status says why."""
+
+
+class ValidityWarning(UserWarning):
+    """A run left the similarity model's assumptions (docs/model.md, validity): its numbers are the
+    model's, but the model may not describe the avalanche there. :func:`simulate` warns once per
+    problem; :attr:`Solution.warnings` lists them and the ``valid`` column says when."""
 
 
 def parameters(form: str) -> list[dict[str, Any]]:
@@ -113,6 +121,59 @@ class Scenario:
 
     def __delattr__(self, name: str) -> None:
         raise AttributeError("a Scenario is immutable")
+
+    if TYPE_CHECKING:
+        # The constructors' keywords for type checkers and editors. At run time both are made from
+        # the core's parameter table (after the class); tests/python/test_python_api.py checks that
+        # these are the table's keys.
+        @classmethod
+        def dimensionless(
+            cls,
+            *,
+            phi_deg: float,
+            zeta_deg: float,
+            delta_front_deg: float,
+            delta_rear_deg: float,
+            eps_x: float,
+            eps_xy: float,
+            xi: float | str,
+            t_end: float,
+            output_dt: float,
+            gravity_m_per_s2: float = ...,
+            method: str = ...,
+            rtol: float = ...,
+            atol: float = ...,
+            max_steps: int = ...,
+            u0: float = ...,
+            length_scale_m: float = ...,
+            rk4_step: float = ...,
+            model: str = ...,
+            density_kg_per_m3: float = ...,
+        ) -> Scenario: ...
+        @classmethod
+        def physical(
+            cls,
+            *,
+            semi_length_m: float,
+            semi_width_m: float,
+            height_m: float,
+            internal_deg: float,
+            angle_deg: float,
+            bed_front_deg: float,
+            bed_rear_deg: float,
+            t_end_s: float,
+            output_dt_s: float,
+            gravity_m_per_s2: float = ...,
+            initial_speed_m_per_s: float = ...,
+            method: str = ...,
+            rtol: float = ...,
+            atol: float = ...,
+            max_steps: int = ...,
+            voellmy_xi_m_per_s2: float | str = ...,
+            rk4_step: float | None = ...,
+            model: str = ...,
+            density_kg_per_m3: float = ...,
+        ) -> Scenario: ...
 
     @staticmethod
     def from_toml(path: str | os.PathLike[str]) -> Scenario:
@@ -223,16 +284,17 @@ def _form_constructor(form: str, summary: str) -> classmethod:
     return classmethod(make)
 
 
-Scenario.dimensionless = _form_constructor(  # type: ignore[method-assign]
-    "dimensionless",
-    "A scenario in the paper's dimensionless form (the [dimensionless] and [run] tables of a file). "
-    'xi=float("inf") (or "inf") is no Voellmy drag; times are in units of sqrt(L_x/g).',
-)
-Scenario.physical = _form_constructor(  # type: ignore[method-assign]
-    "physical",
-    "A scenario in SI units (the [pile], [friction], [slope] and [run] tables of a file). "
-    "voellmy_xi_m_per_s2 defaults to infinity (no drag); times are in seconds.",
-)
+if not TYPE_CHECKING:
+    Scenario.dimensionless = _form_constructor(
+        "dimensionless",
+        "A scenario in the paper's dimensionless form (the [dimensionless] and [run] tables of a file). "
+        'xi=float("inf") (or "inf") is no Voellmy drag; times are in units of sqrt(L_x/g).',
+    )
+    Scenario.physical = _form_constructor(
+        "physical",
+        "A scenario in SI units (the [pile], [friction], [slope] and [run] tables of a file). "
+        "voellmy_xi_m_per_s2 defaults to infinity (no drag); times are in seconds.",
+    )
 
 
 class Event(NamedTuple):
@@ -261,7 +323,9 @@ class Solution(Mapping[str, np.ndarray]):
     one element per output time, named as the CLI's CSV columns (:attr:`columns`, with
     :attr:`units`), each computed from the run's output records when first asked for. Reals are float64, ``mode`` and ``mode_y`` strings, ``moving`` and ``valid``
     booleans, ``events`` integers. :attr:`events` lists the run's events, :attr:`warnings` its
-    validity warnings (MODEL.md section 7: reported, never refused)."""
+    validity warnings (docs/model.md, validity: reported, never refused; :func:`simulate` also
+    warns them as :class:`ValidityWarning`). :meth:`to_pandas` and :meth:`to_xarray` give the
+    columns indexed by time."""
 
     __slots__ = ("scenario", "dimensionless", "events", "warnings", "_run", "_index", "_cache")
 
@@ -304,7 +368,7 @@ class Solution(Mapping[str, np.ndarray]):
         return f"<Solution of {self.scenario!r}: {self._run.rows} rows, columns {', '.join(self._index)}>"
 
     def field(self, x: Any, y: Any, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The flow at points ``(x, y)`` and times ``t`` (MODEL.md section 10, the core's field):
+        """The flow at points ``(x, y)`` and times ``t`` (docs/model.md, the field; the core's field):
         ``(h, u, v)`` depth (normal to the bed), down-slope and cross-slope velocity, each 0
         outside the footprint. ``x``, ``y``, ``t`` broadcast as NumPy arrays do; the result has
         their shape. Units are the solution's: ``x`` down-slope from the release centre and ``y``
@@ -312,7 +376,7 @@ class Solution(Mapping[str, np.ndarray]):
         ``L_x``, ``L_y``, ``sqrt(L_x/g)``, ``H``, ``sqrt(g L_x)`` and ``L_y/T`` for the
         dimensionless ones. A time outside the run (``[0, last output time]``) or a position that
         is not finite is a ``ValueError``. The field is exact in the similarity model's sense:
-        :attr:`warnings` tell where the model's assumptions break (MODEL.md section 7)."""
+        :attr:`warnings` tell where the model's assumptions break (docs/model.md, validity)."""
         xs, ys, ts = np.broadcast_arrays(_reals("x", x), _reals("y", y), _reals("t", t))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys, ts)]
         return tuple(a.reshape(xs.shape) for a in self._run.field(*flat))  # type: ignore[return-value]
@@ -322,7 +386,8 @@ class Solution(Mapping[str, np.ndarray]):
         located on the dense output, not on the output grid): ``arrival`` and ``passage_end``
         times, ``passages``, ``covered_at_end``, ``peak_depth``, ``peak_speed``, ``peak_pressure``
         (``rho |u|^2`` with the scenario's ``density_kg_per_m3``, 200 kg/m^3 by default) and the
-        times of the depth and speed peaks. Each an array of the broadcast shape of ``x`` and ``y``;
+        peaks' times ``peak_depth_time``, ``peak_speed_time``, ``peak_pressure_time`` (the
+        pressure peaks with the speed). Each an array of the broadcast shape of ``x`` and ``y``;
         NaN where there is none (a point never reached). Units as for :meth:`field`."""
         xs, ys = np.broadcast_arrays(_reals("x", x), _reals("y", y))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys)]
@@ -332,10 +397,37 @@ class Solution(Mapping[str, np.ndarray]):
             out[name] = column.astype(np.int64) if name == "passages" else column != 0 if name == "covered_at_end" else column
         return out
 
+    @property
+    def _time(self) -> str:
+        # The output table's first column is the time (``time_s``, or ``t`` dimensionless).
+        return next(iter(self._index))
+
     def to_pandas(self) -> Any:
-        """The columns as a ``pandas.DataFrame`` (needs pandas)."""
+        """The columns as a ``pandas.DataFrame`` indexed by time (the index is the time column,
+        ``time_s`` or ``t``), one row per output time (needs pandas)."""
         pd = _import("pandas", "to_pandas()", "pandas")
-        return pd.DataFrame({h: self[h] for h in self._index})
+        t = self._time
+        return pd.DataFrame({h: self[h] for h in self._index if h != t}, index=pd.Index(self[t], name=t))
+
+    def to_xarray(self) -> Any:
+        """The columns as an ``xarray.Dataset`` with the time as its coordinate (``time_s``, or ``t``
+        dimensionless) and each variable's ``units`` (SI, ``"1"`` dimensionless; none for the
+        discrete columns) and ``long_name`` as attributes; the dataset's attributes are the
+        scenario (``scenario``: the call that makes it), its ``name`` and the validity warnings
+        (``validity_warnings``, one per line). Needs xarray (``avalanche-simsol[xarray]``)."""
+        xr = _import("xarray", "to_xarray()", "xarray")
+        t = self._time
+        table = _COLUMNS[self.dimensionless]
+
+        def variable(h: str) -> tuple[tuple[str], np.ndarray, dict[str, str]]:
+            _, unit, _, description = table[h]
+            return (t,), self[h], {"long_name": description, **({"units": unit} if unit else {})}
+
+        return xr.Dataset(
+            {h: variable(h) for h in self._index if h != t},
+            coords={t: variable(t)},
+            attrs={"name": self.scenario.name, "scenario": repr(self.scenario), "validity_warnings": "\n".join(self.warnings)},
+        )
 
 
 def _import(module: str, what: str, extra: str) -> Any:
@@ -407,26 +499,35 @@ def simulate(
         physical columns, units of sqrt(L_x/g) for the dimensionless ones). None: the scenario's
         grid ``k * output_dt`` up to ``t_end``, exactly as the CLI writes it.
     time_limit : float, optional
-        Wall-clock seconds the run may take (None: bounded by its ``max_steps`` only).
+        Wall-clock seconds the run may take, in (0, 1e6] (None: bounded by its ``max_steps`` only).
 
     Returns
     -------
     Solution
         ``sol["x_c_m"]``, ``sol.columns``, ``sol.units``, ``sol.events``, ``sol.warnings``,
-        ``sol.field(x, y, t)``, ``sol.probes(x, y)``, ``sol.to_pandas()``.
+        ``sol.field(x, y, t)``, ``sol.probes(x, y)``, ``sol.to_pandas()``, ``sol.to_xarray()``.
 
     Raises
     ------
     ValueError
-        A method or tolerance out of the table's range; times that go backwards or are not finite.
+        A method or tolerance out of the table's range; times that go backwards or are not finite,
+        or more than 10^6 of them (the most rows a run writes, as for the CLI); a ``time_limit``
+        that is not seconds in (0, 1e6].
     SimulationError
         The run used up its ``max_steps`` or ``time_limit``, or its integrator failed (rk4 on a stiff
         stop); the message says where and what to change.
+
+    Warns
+    -----
+    ValidityWarning
+        Once per validity problem of the run (:attr:`Solution.warnings`).
     """
     s = _run_scenario(scenario, method, rtol, atol)
     dimensionless = _check_flag("dimensionless", dimensionless)
     times = None if t is None else _numbers("t", np.atleast_1d(np.asarray(t)))
     run, events, warns = _native.simulate(s._s, dimensionless, times, time_limit)
+    for w in warns:
+        warnings.warn(f"{s.name}: {w}", ValidityWarning, stacklevel=2)
     return Solution(s, dimensionless, run, [Event(*e) for e in events], warns)
 
 
@@ -533,18 +634,60 @@ def _outputs(outputs: Any) -> list[str]:
     return names
 
 
+def _on_terminal(stream: Any) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError, OSError):
+        return False
+
+
 class _Progress:
-    """A tqdm bar on stderr, shown once the batch has run for a second."""
+    """The progress of a batch on stderr. On a terminal a tqdm bar (when tqdm is installed: the
+    ``progress`` extra), shown once the batch has run for a second; elsewhere (a file, a SLURM
+    job's log, a notebook) and without tqdm one line every :attr:`every` seconds with the members
+    done, the time so far and the time left, and a last line with the total time."""
+
+    every = 5.0
 
     def __init__(self, total: int, label: str) -> None:
-        tqdm = _import("tqdm", "progress=True", "progress")
-        self.bar = tqdm.tqdm(total=total, unit=" members", unit_scale=True, delay=1.0, file=sys.stderr, desc=label)
+        self.total, self.label = total, label
+        self.start = time.monotonic()
+        self.next = self.start + self.every
+        self.done, self.lines = 0, 0
+        self.bar = None
+        if _on_terminal(sys.stderr):
+            try:
+                import tqdm
+            except ImportError:
+                pass
+            else:
+                self.bar = tqdm.tqdm(total=total, unit=" members", unit_scale=True, delay=1.0, file=sys.stderr, desc=label)
 
     def __call__(self, done: int) -> None:
-        self.bar.update(done - self.bar.n)
+        self.done = done
+        if self.bar is not None:
+            self.bar.update(done - self.bar.n)
+            return
+        now = time.monotonic()
+        if now >= self.next and done < self.total:
+            self.next = now + self.every
+            elapsed = now - self.start
+            left = f", about {_seconds(elapsed * (self.total - done) / done)} left" if done else ""
+            self._line(f"{done:,} of {self.total:,} members ({done / max(self.total, 1):.0%}) in {_seconds(elapsed)}{left}")
+
+    def _line(self, text: str) -> None:
+        print(f"{self.label}: {text}", file=sys.stderr, flush=True)
+        self.lines += 1
 
     def close(self) -> None:
-        self.bar.close()
+        if self.bar is not None:
+            self.bar.close()
+        elif self.lines and self.done == self.total:
+            self._line(f"{self.total:,} members in {_seconds(time.monotonic() - self.start)}")
+
+
+def _seconds(s: float) -> str:
+    return f"{s:.0f} s" if s < 120 else f"{s / 60:.1f} min"
 
 
 def _prepare(
@@ -579,8 +722,11 @@ def simulate_many(
     atol: float | None = None,
     time_limit: float | None = 10.0,
     progress: bool = False,
+    client: Any = None,
+    chunk: int | None = None,
 ) -> Batch:
-    """Runs an ensemble on all cores: member ``i`` is ``base`` with ``params[key][i]`` for each key.
+    """Runs an ensemble on all cores, or on a Dask cluster: member ``i`` is ``base`` with
+    ``params[key][i]`` for each key.
 
     Parameters
     ----------
@@ -596,11 +742,20 @@ def simulate_many(
     method, rtol, atol : optional
         As for :func:`simulate`, for every member.
     time_limit : float or None, default 10
-        Wall-clock seconds one member may take; with the member's ``max_steps`` (default 1e6
-        steps) it bounds each member, so one pathological member cannot stall the batch. None: the
-        step limit only.
+        Wall-clock seconds one member may take, in (0, 1e6]; with the member's ``max_steps``
+        (default 1e6 steps) it bounds each member, so one pathological member cannot stall the
+        batch. None: the step limit only.
     progress : bool, default False
-        A progress bar (tqdm, on stderr) once the batch has run for a second.
+        Progress on stderr: a tqdm bar on a terminal (once the batch has run for a second), else
+        (a log file, a SLURM job's output) a line every few seconds.
+    client : dask.distributed.Client, optional
+        Run on this Dask cluster (:mod:`avalanche_simsol.dask`): the members are split into
+        chunks, each chunk runs on a worker with all its cores, the results are joined in member
+        order, bit for bit the local result. Every worker needs this package, the same version.
+        None: on this machine's cores.
+    chunk : int, optional
+        With ``client``: members per task. None: about four tasks per worker thread, at least 1000
+        members a task.
 
     Returns
     -------
@@ -613,18 +768,29 @@ def simulate_many(
     Raises
     ------
     TypeError
-        A key the base's form does not have, arrays that are not numbers.
+        A key the base's form does not have, arrays that are not numbers, ``chunk`` without
+        ``client``.
     ValueError
         Arrays of different lengths, an output that is not a column, a method or tolerance out of
-        range.
+        range, a ``time_limit`` that is not seconds in (0, 1e6].
+    RuntimeError
+        A Dask worker runs another version of avalanche_simsol.
     KeyboardInterrupt
-        Ctrl-C stops the batch within a tenth of a second.
+        Ctrl-C stops the batch within a tenth of a second, however many members it has.
     """
     s, keys, arrays, names, dimensionless = _prepare(base, params, outputs, dimensionless, method, rtol, atol)
-    bar = _Progress(len(arrays[0]), "simulate_many") if _check_flag("progress", progress) else None
-    try:
-        values, ok, errors = _run_members(s, keys, arrays, names, dimensionless, time_limit, bar)
-    finally:
-        if bar is not None:
-            bar.close()
+    show = _check_flag("progress", progress)
+    if client is not None:
+        from . import dask
+
+        values, ok, errors = dask._on_cluster(client, chunk, s, keys, arrays, names, dimensionless, time_limit, show)
+    elif chunk is not None:
+        raise TypeError(f"chunk = {chunk!r} is the members per Dask task: give it with client=, or leave it out")
+    else:
+        bar = _Progress(len(arrays[0]), "simulate_many") if show else None
+        try:
+            values, ok, errors = _run_members(s, keys, arrays, names, dimensionless, time_limit, bar)
+        finally:
+            if bar is not None:
+                bar.close()
     return _batch(names, dimensionless, values, ok, errors)

@@ -1,7 +1,8 @@
-"""An ensemble over a ``dask.distributed`` cluster: :func:`simulate_many` splits the members into
-chunks, runs each chunk on a worker with the local batch (all the worker's cores), and joins the
-results in member order. A member's result depends on its own inputs only, so the result is bit
-for bit the local :func:`avalanche_simsol.simulate_many`'s, on any cluster.
+"""Ensembles over a ``dask.distributed`` cluster: :func:`simulate_many` is
+:func:`avalanche_simsol.simulate_many` (the one function), whose ``client=`` runs it here. The
+members are split into chunks, each chunk runs on a worker with the local batch (all the worker's
+cores), and the results are joined in member order. A member's result depends on its own inputs
+only, so the result is bit for bit the local one's, on any cluster.
 
 Every worker needs this package, the same version as the client (it is checked)::
 
@@ -11,7 +12,7 @@ Every worker needs this package, the same version as the client (it is checked):
     cluster = SLURMCluster(cores=32, processes=1, memory="16GB", walltime="01:00:00")
     cluster.scale(jobs=8)                           # 8 nodes, one worker process each
     client = Client(cluster)
-    batch = avalanche_simsol.dask.simulate_many(base, params, outputs=["front_m"], client=client)
+    batch = avalanche_simsol.simulate_many(base, params, outputs=["front_m"], client=client)
 
 One worker process per node (``processes=1``) is best: inside a task the members run on all the
 node's cores (rayon; ``RAYON_NUM_THREADS`` limits them), and the worker's threads share that pool.
@@ -20,14 +21,19 @@ node's cores (rayon; ``RAYON_NUM_THREADS`` limits them), and the worker's thread
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 import avalanche_simsol as _av
+from avalanche_simsol import simulate_many
 
 __all__ = ["simulate_many"]
+
+# The members of a batch without a chunk size: about this many tasks per worker thread, each of
+# at least MIN_CHUNK members, so that the tasks balance and each amortizes its overhead.
+TASKS_PER_THREAD = 4
+MIN_CHUNK = 1000
 
 
 def _chunk(
@@ -42,51 +48,24 @@ def _chunk(
     return (_av.__version__, *_av._run_members(scenario, keys, arrays, outputs, dimensionless, time_limit))
 
 
-def simulate_many(
-    base: _av.Scenario,
-    params: Mapping[str, Any],
-    *,
-    outputs: list[str] | str,
+def _on_cluster(
     client: Any,
-    chunk: int | None = None,
-    dimensionless: bool = False,
-    method: str | None = None,
-    rtol: float | None = None,
-    atol: float | None = None,
-    time_limit: float | None = 10.0,
-    progress: bool = False,
-) -> _av.Batch:
-    """:func:`avalanche_simsol.simulate_many` on a ``dask.distributed`` cluster.
-
-    Parameters
-    ----------
-    base, params, outputs, dimensionless, method, rtol, atol, time_limit
-        As for :func:`avalanche_simsol.simulate_many`; checked on the client before anything is
-        sent.
-    client : dask.distributed.Client
-        The cluster to run on.
-    chunk : int, optional
-        Members per task. None: the members split into about four tasks per worker thread (at
-        least 1000 members a task), so that the tasks balance and each amortizes its overhead.
-    progress : bool, default False
-        A progress bar (tqdm, on stderr) over the finished chunks.
-
-    Returns
-    -------
-    Batch
-        The same values, status and errors as the local batch, bit for bit.
-
-    Raises
-    ------
-    RuntimeError
-        A worker runs another version of avalanche_simsol.
-    """
-    s, keys, arrays, names, dimensionless = _av._prepare(base, params, outputs, dimensionless, method, rtol, atol)
+    chunk: Any,
+    s: _av.Scenario,
+    keys: list[str],
+    arrays: list[np.ndarray],
+    names: list[str],
+    dimensionless: bool,
+    time_limit: float | None,
+    progress: bool,
+) -> tuple[np.ndarray, np.ndarray, list[tuple[int, str]]]:
+    """The batch on ``client``'s cluster, ``(values, ok, errors)`` as the local batch gives them;
+    everything is checked here (a batch of no members) before anything is sent."""
     _av._run_members(s, keys, [a[:0] for a in arrays], names, dimensionless, time_limit)
     n = len(arrays[0])
     if chunk is None:
         threads = max(1, sum(client.nthreads().values()))
-        chunk = max(1000, math.ceil(n / (4 * threads)))
+        chunk = max(MIN_CHUNK, math.ceil(n / (TASKS_PER_THREAD * threads)))
     if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)):
         raise TypeError(f"chunk must be a number of members (int), not {chunk!r}")
     if chunk < 1:
@@ -96,7 +75,7 @@ def simulate_many(
         client.submit(_chunk, s, keys, [a[lo:hi] for a in arrays], names, dimensionless, time_limit, pure=False)
         for lo, hi in bounds
     ]
-    bar = _av._Progress(n, "dask simulate_many") if _av._check_flag("progress", progress) else None
+    bar = _av._Progress(n, "dask simulate_many") if progress else None
     try:
         if bar is None:
             parts = client.gather(futures)
@@ -118,7 +97,7 @@ def simulate_many(
         if bar is not None:
             bar.close()
     versions = {p[0] for p in parts}
-    if versions != {_av.__version__}:
+    if versions - {_av.__version__}:
         raise RuntimeError(
             f"the workers run avalanche_simsol {', '.join(sorted(versions))}, this client {_av.__version__}: "
             "install the same version on every worker"
@@ -127,4 +106,4 @@ def simulate_many(
     values = np.concatenate([p[1] for p in parts], axis=1) if parts else np.empty((width, 0))
     ok = np.concatenate([p[2] for p in parts]) if parts else np.empty(0, dtype=bool)
     errors = [(lo + i, e) for (lo, _), p in zip(bounds, parts) for i, e in p[3]]
-    return _av._batch(names, dimensionless, values, ok, errors)
+    return values, ok, errors

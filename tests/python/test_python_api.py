@@ -3,14 +3,20 @@ times of one's choice; scenarios that print as the call that makes them, pickle 
 the batch's progress bar; signatures, docstrings and type stubs that say the same as the table."""
 
 import ast
+import importlib.metadata
 import inspect
+import io
 import math
 import pickle
+import tomllib
+import warnings
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pytest
+import tqdm
+import xarray as xr
 
 import avalanche_simsol as av
 import avalanche_simsol.dask as avd
@@ -19,6 +25,8 @@ ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "python" / "avalanche_simsol"
 FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"
 PHYSICAL = ROOT / "examples" / "physical_100m.toml"
+# Fig. 4 breaks condition (5.2): its runs warn (test_validity_problems_are_also_validity_warnings).
+pytestmark = pytest.mark.filterwarnings("ignore::avalanche_simsol.ValidityWarning")
 
 
 def test_the_columns_and_units_are_the_clis_csv_headers():
@@ -86,12 +94,102 @@ def test_a_scenario_prints_as_the_call_that_makes_it_and_pickles_and_hashes_as_i
 
 def test_to_pandas_gives_the_columns_and_the_batch_with_its_status():
     s = av.Scenario.from_toml(FIG4)
-    df = av.simulate(s, dimensionless=True).to_pandas()
-    assert isinstance(df, pd.DataFrame) and list(df.columns) == ["t", "x_c", "u_c", "g", "g_dot", "f", "f_dot", "mode"]
+    sol = av.simulate(s, dimensionless=True)
+    df = sol.to_pandas()
+    assert isinstance(df, pd.DataFrame) and list(df.columns) == ["x_c", "u_c", "g", "g_dot", "f", "f_dot", "mode"]
+    assert df.index.name == "t" and np.array_equal(df.index.to_numpy(), sol["t"]) and np.array_equal(df["g"].to_numpy(), sol["g"])
+    phys_sol = av.simulate(av.Scenario.from_toml(PHYSICAL))
+    phys = phys_sol.to_pandas()
+    assert phys.index.name == "time_s" and np.array_equal(phys.index.to_numpy(), phys_sol["time_s"]) and "time_s" not in phys.columns
     with pytest.warns(av.MemberFailureWarning):
         batch = av.simulate_many(s, {"eps_x": [0.1, 20.0]}, outputs="x_c", dimensionless=True)
     frame = batch.to_pandas()
     assert list(frame.columns) == ["x_c", "status"] and frame["status"][0] == "ok" and frame["status"][1].startswith("`eps_x` = 20")
+
+
+def test_to_xarray_has_the_time_as_coordinate_and_the_units_as_attributes():
+    s = av.Scenario.from_toml(PHYSICAL)
+    sol = av.simulate(s)
+    ds = sol.to_xarray()
+    assert isinstance(ds, xr.Dataset) and list(ds.coords) == ["time_s"] and list(ds.data_vars) == sol.columns[1:]
+    for name, column in av.columns().items():
+        var = ds[name]
+        assert var.dims == ("time_s",) and np.array_equal(var.values, sol[name]), name
+        assert var.attrs["long_name"] == column["description"] and var.attrs.get("units", "") == column["unit"], name
+    assert ds["x_c_m"].attrs["units"] == "m" and "units" not in ds["mode"].attrs and ds["time_s"].attrs["units"] == "s"
+    assert ds.attrs["scenario"] == repr(s) and ds.attrs["name"] == "physical_100m"
+    assert ds.attrs["validity_warnings"] == "\n".join(sol.warnings)
+    assert float(ds["x_c_m"].sel(time_s=ds["time_s"][-1])) == sol["x_c_m"][-1]
+    dim = av.simulate(av.Scenario.from_toml(FIG4), dimensionless=True).to_xarray()
+    assert list(dim.coords) == ["t"] and dim["g"].attrs["units"] == "1" and dim["mode"].dims == ("t",)
+
+
+def test_validity_problems_are_also_validity_warnings():
+    s = av.Scenario.from_toml(FIG4)  # condition (5.2) fails and the rear moves up-slope
+    with pytest.warns(av.ValidityWarning) as caught:
+        sol = av.simulate(s)
+    ours = [str(w.message) for w in caught if w.category is av.ValidityWarning]
+    assert len(sol.warnings) == 2 and ours == [f"fig04_eps_xy_1: {w}" for w in sol.warnings]
+    assert caught[0].filename == __file__  # the warning points at the caller's line
+    assert issubclass(av.ValidityWarning, UserWarning) and "ValidityWarning" in av.__all__
+    valid = av.Scenario.from_toml(PHYSICAL).replace(t_end_s=5.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", av.ValidityWarning)
+        assert av.simulate(valid).warnings == []
+
+
+class FakeStderr(io.StringIO):
+    def __init__(self, terminal):
+        super().__init__()
+        self.terminal = terminal
+
+    def isatty(self):
+        return self.terminal
+
+
+def test_progress_draws_a_bar_only_on_a_terminal_and_logs_lines_elsewhere(monkeypatch):
+    s = av.Scenario.from_toml(FIG4)
+    params = {"eps_x": np.linspace(0.1, 0.5, 20_000)}
+    monkeypatch.setattr(av._Progress, "every", 0.0)  # a line at every report, not every few seconds
+    log = FakeStderr(terminal=False)
+    monkeypatch.setattr("sys.stderr", log)
+    p = av._Progress(1000, "simulate_many")
+    assert p.bar is None  # no bar off a terminal, with tqdm installed
+    p(250)
+    p(1000)
+    p.close()
+    assert log.getvalue().splitlines() == [
+        "simulate_many: 250 of 1,000 members (25%) in 0 s, about 0 s left",
+        "simulate_many: 1,000 members in 0 s",
+    ]
+    log = FakeStderr(terminal=False)
+    monkeypatch.setattr("sys.stderr", log)
+    batch = av.simulate_many(s, params, outputs=["x_c"], dimensionless=True, progress=True)
+    assert batch.ok.all() and "\r" not in log.getvalue()
+    assert all(line.startswith("simulate_many: ") for line in log.getvalue().splitlines())
+    terminal = FakeStderr(terminal=True)
+    monkeypatch.setattr("sys.stderr", terminal)
+    monkeypatch.setattr(av._Progress, "every", 3600.0)
+    bar = av._Progress(100, "simulate_many")
+    assert isinstance(bar.bar, tqdm.tqdm) and bar.bar.delay == 1.0  # a bar on the terminal, after a second
+    bar(100)
+    bar.close()
+    assert bar.lines == 0
+    quiet = FakeStderr(terminal=False)
+    monkeypatch.setattr("sys.stderr", quiet)
+    av.simulate_many(s, params, outputs=["x_c"], dimensionless=True, progress=True)
+    assert quiet.getvalue() == ""  # a batch shorter than the interval logs nothing
+
+
+def test_the_version_is_the_workspace_version_and_the_wheel_carries_the_licences():
+    workspace = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
+    assert av.__version__ == workspace == importlib.metadata.version("avalanche-simsol")
+    dist = importlib.metadata.distribution("avalanche-simsol")
+    licences = {f.name: f for f in dist.files if f.name.startswith("LICENSE")}
+    assert sorted(licences) == ["LICENSE-APACHE", "LICENSE-MIT"]
+    for name, f in licences.items():
+        assert f.read_text() == (ROOT / name).read_text(), name
+    assert dist.metadata["License-Expression"] == "MIT OR Apache-2.0"
 
 
 def test_a_batch_with_a_progress_bar_gives_the_same_numbers(capsys):
@@ -127,17 +225,12 @@ def test_the_constructors_signatures_and_docstrings_are_the_parameter_table():
     assert "Raises" in av.simulate.__doc__ and "time_limit" in av.simulate_many.__doc__
 
 
-def stub_functions(path):
-    tree = ast.parse(path.read_text())
-    out = {}
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ClassDef):
-            for item in node.body:
-                if isinstance(item, ast.FunctionDef):
-                    out[f"{node.name}.{item.name}"] = item
-        elif isinstance(node, ast.FunctionDef) and node in tree.body:
-            out[node.name] = node
-    return out, tree
+def typed_constructors():
+    """The Scenario constructors as type checkers see them: the TYPE_CHECKING block of the class."""
+    tree = ast.parse((PACKAGE / "__init__.py").read_text())
+    scenario = next(n for n in tree.body if isinstance(n, ast.ClassDef) and n.name == "Scenario")
+    block = next(n for n in scenario.body if isinstance(n, ast.If) and ast.unparse(n.test) == "TYPE_CHECKING")
+    return {f.name: f for f in block.body if isinstance(f, ast.FunctionDef)}
 
 
 def names(fn):
@@ -146,17 +239,16 @@ def names(fn):
     return [x.arg for x in every if x.arg not in ("self", "cls")]
 
 
-def test_the_type_stubs_have_every_public_name_with_the_runtimes_parameters():
-    stubs, tree = stub_functions(PACKAGE / "__init__.pyi")
-    declared = {n.name for n in tree.body if isinstance(n, (ast.ClassDef, ast.FunctionDef))}
-    assert set(av.__all__) <= declared
+def test_the_typed_constructors_are_the_parameter_tables_and_each_signature_is_written_once():
+    typed = typed_constructors()
     for form in ("dimensionless", "physical"):
-        assert names(stubs[f"Scenario.{form}"]) == list(inspect.signature(getattr(av.Scenario, form)).parameters)
-    for name in ("simulate", "simulate_many", "parameters", "columns"):
-        assert names(stubs[name]) == list(inspect.signature(getattr(av, name)).parameters), name
-    for name in ("from_toml", "replace", "keys"):
-        assert names(stubs[f"Scenario.{name}"]) == [p for p in inspect.signature(getattr(av.Scenario, name)).parameters if p != "self"]
-    dask_stubs, _ = stub_functions(PACKAGE / "dask.pyi")
-    assert names(dask_stubs["simulate_many"]) == list(inspect.signature(avd.simulate_many).parameters)
+        fn = typed[form]
+        assert names(fn) == list(inspect.signature(getattr(av.Scenario, form)).parameters)
+        required = [a.arg for a, d in zip(fn.args.kwonlyargs, fn.args.kw_defaults) if d is None]
+        assert required == [p["key"] for p in av.parameters(form) if p["required"]], form
+    # No stub repeats the package's signatures: type checkers read the annotated modules, and the
+    # Dask path is simulate_many itself (client=).
+    assert sorted(p.name for p in PACKAGE.glob("*.pyi")) == ["_native.pyi"]
+    assert avd.simulate_many is av.simulate_many and "client" in inspect.signature(av.simulate_many).parameters
     for public in av.__all__:
         assert getattr(av, public).__doc__, public

@@ -9,6 +9,9 @@ from distributed import Client, LocalCluster
 import avalanche_simsol as av
 import avalanche_simsol.dask as avd
 
+# Most runs here leave the model's validity conditions: test_python_api.py tests the warnings.
+pytestmark = pytest.mark.filterwarnings("ignore::avalanche_simsol.ValidityWarning")
+
 FIG4 = dict(eps_x=0.5, eps_xy=1.0, xi=10.0, zeta_deg=40.0, phi_deg=35.0, delta_front_deg=35.0, delta_rear_deg=25.0, t_end=10.0, output_dt=0.1)
 OUTPUTS = ["t", "x_c", "u_c", "g", "g_dot", "f", "f_dot", "mode"]
 

@@ -36,3 +36,15 @@ def test_the_example_answers_the_same_locally_and_on_a_dask_cluster(tmp_path, sc
     assert local == remote
     assert "failed or refused: 0" in local[0] and "retreat of the front before deposit in 200 dense runs: 0 m" in local[1]
     assert len([line for line in local if "with probability" in line]) == 4
+
+
+def test_the_examples_help_is_whole_and_its_picture_goes_to_the_current_directory(tmp_path):
+    text = subprocess.run([sys.executable, str(EXAMPLE), "--help"], check=True, capture_output=True, text=True).stdout
+    assert "uniform 30..36 deg" in text and "before they stop." in text  # the whole description
+    options = text.split("\noptions:\n", 1)[1]
+    for flag, words in (("--members N", "members of the ensemble"), ("--seed SEED", "seed"), ("--out PNG", "the picture")):
+        assert words in options.split(flag, 1)[1].split("\n  -", 1)[0], flag
+    tracked = (ROOT / "python" / "docs" / "runout_probability.png").read_bytes()
+    subprocess.run([sys.executable, str(EXAMPLE), "--members", "300"], cwd=tmp_path, check=True, capture_output=True)
+    assert (tmp_path / "runout_probability.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (ROOT / "python" / "docs" / "runout_probability.png").read_bytes() == tracked

@@ -15,6 +15,9 @@ import pytest
 
 import avalanche_simsol as av
 
+# Most runs here leave the model's validity conditions: test_python_api.py tests the warnings.
+pytestmark = pytest.mark.filterwarnings("ignore::avalanche_simsol.ValidityWarning")
+
 ROOT = Path(__file__).resolve().parents[2]
 PHYSICAL = ROOT / "examples" / "physical_100m.toml"
 FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"

@@ -13,6 +13,9 @@ import pytest
 
 import avalanche_simsol as av
 
+# Most runs here leave the model's validity conditions: test_python_api.py tests the warnings.
+pytestmark = pytest.mark.filterwarnings("ignore::avalanche_simsol.ValidityWarning")
+
 ROOT = Path(__file__).resolve().parents[2]
 REFERENCE = ROOT / "tests" / "data" / "reference"
 SCENARIOS = json.loads((REFERENCE / "scenarios.json").read_text())
