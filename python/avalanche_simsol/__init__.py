@@ -65,7 +65,7 @@ class MemberFailureWarning(UserWarning):
 
 
 class ValidityWarning(UserWarning):
-    """A run left the similarity model's assumptions (docs/model.md, validity): its numbers are the
+    """A run left the similarity model's assumptions (docs/model.md section 7): its numbers are the
     model's, but the model may not describe the avalanche there. :func:`simulate` warns once per
     problem; :attr:`Solution.warnings` lists them and the ``valid`` column says when."""
 
@@ -323,7 +323,7 @@ class Solution(Mapping[str, np.ndarray]):
     one element per output time, named as the CLI's CSV columns (:attr:`columns`, with
     :attr:`units`), each computed from the run's output records when first asked for. Reals are float64, ``mode`` and ``mode_y`` strings, ``moving`` and ``valid``
     booleans, ``events`` integers. :attr:`events` lists the run's events, :attr:`warnings` its
-    validity warnings (docs/model.md, validity: reported, never refused; :func:`simulate` also
+    validity warnings (docs/model.md section 7: reported, never refused; :func:`simulate` also
     warns them as :class:`ValidityWarning`). :meth:`to_pandas` and :meth:`to_xarray` give the
     columns indexed by time."""
 
@@ -368,7 +368,7 @@ class Solution(Mapping[str, np.ndarray]):
         return f"<Solution of {self.scenario!r}: {self._run.rows} rows, columns {', '.join(self._index)}>"
 
     def field(self, x: Any, y: Any, t: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The flow at points ``(x, y)`` and times ``t`` (docs/model.md, the field; the core's field):
+        """The flow at points ``(x, y)`` and times ``t`` (docs/model.md section 10, the core's field):
         ``(h, u, v)`` depth (normal to the bed), down-slope and cross-slope velocity, each 0
         outside the footprint. ``x``, ``y``, ``t`` broadcast as NumPy arrays do; the result has
         their shape. Units are the solution's: ``x`` down-slope from the release centre and ``y``
@@ -376,7 +376,7 @@ class Solution(Mapping[str, np.ndarray]):
         ``L_x``, ``L_y``, ``sqrt(L_x/g)``, ``H``, ``sqrt(g L_x)`` and ``L_y/T`` for the
         dimensionless ones. A time outside the run (``[0, last output time]``) or a position that
         is not finite is a ``ValueError``. The field is exact in the similarity model's sense:
-        :attr:`warnings` tell where the model's assumptions break (docs/model.md, validity)."""
+        :attr:`warnings` tell where the model's assumptions break (docs/model.md section 7)."""
         xs, ys, ts = np.broadcast_arrays(_reals("x", x), _reals("y", y), _reals("t", t))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys, ts)]
         return tuple(a.reshape(xs.shape) for a in self._run.field(*flat))  # type: ignore[return-value]

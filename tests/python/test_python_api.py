@@ -181,15 +181,10 @@ def test_progress_draws_a_bar_only_on_a_terminal_and_logs_lines_elsewhere(monkey
     assert quiet.getvalue() == ""  # a batch shorter than the interval logs nothing
 
 
-def test_the_version_is_the_workspace_version_and_the_wheel_carries_the_licences():
+def test_the_version_is_the_workspace_version():
+    # The wheel's metadata and its licence texts: tests/python/test_repository.py.
     workspace = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["version"]
     assert av.__version__ == workspace == importlib.metadata.version("avalanche-simsol")
-    dist = importlib.metadata.distribution("avalanche-simsol")
-    licences = {f.name: f for f in dist.files if f.name.startswith("LICENSE")}
-    assert sorted(licences) == ["LICENSE-APACHE", "LICENSE-MIT"]
-    for name, f in licences.items():
-        assert f.read_text() == (ROOT / name).read_text(), name
-    assert dist.metadata["License-Expression"] == "MIT OR Apache-2.0"
 
 
 def test_a_batch_with_a_progress_bar_gives_the_same_numbers(capsys):
