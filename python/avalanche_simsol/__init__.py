@@ -67,7 +67,8 @@ class MemberFailureWarning(UserWarning):
 class ValidityWarning(UserWarning):
     """A run left the similarity model's assumptions (docs/model.md section 7): its numbers are the
     model's, but the model may not describe the avalanche there. :func:`simulate` warns once per
-    problem; :attr:`Solution.warnings` lists them and the ``valid`` column says when."""
+    run, naming each problem; :attr:`Solution.warnings` lists them and the ``valid`` column says
+    when."""
 
 
 def parameters(form: str) -> list[dict[str, Any]]:
@@ -327,16 +328,23 @@ class Solution(Mapping[str, np.ndarray]):
     warns them as :class:`ValidityWarning`). :meth:`to_pandas` and :meth:`to_xarray` give the
     columns indexed by time."""
 
-    __slots__ = ("scenario", "dimensionless", "events", "warnings", "_run", "_index", "_cache")
+    __slots__ = ("scenario", "dimensionless", "warnings", "_run", "_index", "_cache", "_events")
 
-    def __init__(self, scenario: Scenario, dimensionless: bool, run: _native.Run, events: list[Event], warnings: list[str]) -> None:
+    def __init__(self, scenario: Scenario, dimensionless: bool, run: _native.Run, warnings: list[str]) -> None:
         self.scenario = scenario
         self.dimensionless = dimensionless
-        self.events = events
         self.warnings = warnings
         self._run = run
         self._index = _INDEX[dimensionless]
         self._cache: dict[str, np.ndarray] = {}
+        self._events: list[Event] | None = None
+
+    @property
+    def events(self) -> list[Event]:
+        """The run's events in order (made when first asked for)."""
+        if self._events is None:
+            self._events = [Event(*e) for e in self._run.events()]
+        return self._events
 
     @property
     def columns(self) -> list[str]:
@@ -453,8 +461,10 @@ def _run_scenario(scenario: Any, method: str | None, rtol: float | None, atol: f
     """The scenario with the run options given (None: the scenario's own, whose default is the
     core's table's)."""
     s = _check_scenario(scenario)
+    if method is None and rtol is None and atol is None:
+        return s
     options = {k: v for k, v in (("method", method), ("rtol", rtol), ("atol", atol)) if v is not None}
-    return s.replace(**options) if options else s
+    return s.replace(**options)
 
 
 def _reals(name: str, values: Any) -> np.ndarray:
@@ -520,15 +530,16 @@ def simulate(
     Warns
     -----
     ValidityWarning
-        Once per validity problem of the run (:attr:`Solution.warnings`).
+        Once per run that leaves the model's assumptions, naming each problem
+        (:attr:`Solution.warnings`).
     """
     s = _run_scenario(scenario, method, rtol, atol)
     dimensionless = _check_flag("dimensionless", dimensionless)
     times = None if t is None else _numbers("t", np.atleast_1d(np.asarray(t)))
-    run, events, warns = _native.simulate(s._s, dimensionless, times, time_limit)
-    for w in warns:
-        warnings.warn(f"{s.name}: {w}", ValidityWarning, stacklevel=2)
-    return Solution(s, dimensionless, run, [Event(*e) for e in events], warns)
+    run, warns = _native.simulate(s._s, dimensionless, times, time_limit)
+    if warns:
+        warnings.warn(f"{s.name}: {'; '.join(warns)}", ValidityWarning, stacklevel=2)
+    return Solution(s, dimensionless, run, warns)
 
 
 class Batch(Mapping[str, np.ndarray]):

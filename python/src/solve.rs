@@ -8,7 +8,7 @@ use avalanche_simsol::model::table::{MAX_ROWS, TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::{Budget, SimError, Simulation};
+use avalanche_simsol::simulation::{Budget, Event, SimError, Simulation};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
@@ -48,20 +48,26 @@ pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
 /// and (made on the first question about the field) its whole trajectory.
 #[pyclass(frozen, name = "Run", module = "avalanche_simsol._native")]
 pub(crate) struct PyRun {
-    scenario: Scenario,
+    /// The scenario run (shared with the caller's object, not copied).
+    scenario: Py<PyScenario>,
     dimensionless: bool,
     time_unit: f64,
     records: Vec<Record>,
+    events: Vec<Event>,
     /// The time the run reached (dimensionless).
     t_last: f64,
     timeline: OnceLock<Result<Timeline, String>>,
 }
 
 impl PyRun {
+    fn scenario(&self) -> &Scenario {
+        &self.scenario.get().inner
+    }
+
     /// The run's trajectory from its start to its last output time, recorded once (the same
     /// steps as the run itself: a trajectory is bit-identical to `advance_to`).
     fn timeline(&self, py: Python<'_>) -> PyResult<&Timeline> {
-        let s = &self.scenario;
+        let s = self.scenario();
         py.detach(|| {
             self.timeline.get_or_init(|| {
                 let mut sim = Simulation::new(s.params, s.options).map_err(|e| e.to_string())?;
@@ -75,7 +81,7 @@ impl PyRun {
     }
 
     fn units(&self) -> Units {
-        Units::new(self.scenario.params.scales, self.scenario.density)
+        Units::new(self.scenario().params.scales, self.scenario().density)
     }
 
     /// Dimensionless times of times in the result's unit, each within the run (a time beyond
@@ -119,6 +125,11 @@ impl PyRun {
         self.records.len()
     }
 
+    /// The run's events `(time, kind, detail)`, times in the unit of the time column.
+    fn events(&self) -> Vec<(f64, &'static str, String)> {
+        self.events.iter().map(|e| (e.t * self.time_unit, e.kind.name(), e.kind.detail())).collect()
+    }
+
     /// Column `j` of the result (in the order of `columns(dimensionless)`) as numbers: reals as
     /// they are, a mode by its 1-based code, a boolean as 0/1, an integer as a real. A value that
     /// is not finite is a `SimulationError` (as the CLI refuses to write it).
@@ -134,7 +145,7 @@ impl PyRun {
                 if !v.is_finite() {
                     return Err(crate::SimulationError::new_err(format!(
                         "{}: `{header}` is not finite at t = {} ({v:?})",
-                        self.scenario.name,
+                        self.scenario().name,
                         r.t * self.time_unit
                     )));
                 }
@@ -255,23 +266,23 @@ const PROBE_COLUMNS: [&str; 10] = [
     "peak_pressure_time",
 ];
 
-/// The result of one run for Python: the run, its events and its validity warnings.
-type Finished = (PyRun, Vec<(f64, &'static str, String)>, Vec<String>);
+/// The result of one run for Python: the run and its validity warnings.
+type Finished = (PyRun, Vec<String>);
 
-/// Runs `scenario` and returns the run (its columns on demand), its events `(time, kind,
-/// detail)` with times in the unit of the time column, and its validity warnings. `times` are in
-/// the unit of the time column too (s for the physical columns); None: the scenario's output grid.
+/// Runs `scenario` and returns the run (its columns and events on demand) and its validity
+/// warnings. `times` are in the unit of the time column (s for the physical columns); None: the
+/// scenario's output grid.
 #[pyfunction]
 #[pyo3(signature = (scenario, dimensionless, times = None, time_limit = None))]
 pub(crate) fn simulate<'py>(
     py: Python<'py>,
-    scenario: &PyScenario,
+    scenario: Bound<'py, PyScenario>,
     dimensionless: bool,
     times: Option<PyReadonlyArray1<'py, f64>>,
     time_limit: Option<f64>,
 ) -> PyResult<Finished> {
     crate::guard(|| {
-        let s = &scenario.inner;
+        let s = &scenario.get().inner;
         let unit = time_unit(s, dimensionless);
         if let Some(t) = &times
             && t.as_array().len() as f64 > MAX_ROWS
@@ -313,16 +324,17 @@ pub(crate) fn simulate<'py>(
             )),
             e => sim_error(&s.name, e),
         })?;
-        let events = events.iter().map(|e| (e.t * unit, e.kind.name(), e.kind.detail())).collect();
+        let warnings = sim.validity().warnings();
         let run = PyRun {
-            scenario: s.clone(),
+            scenario: scenario.clone().unbind(),
             dimensionless,
             time_unit: unit,
             t_last: sim.t(),
             records,
+            events,
             timeline: OnceLock::new(),
         };
-        Ok((run, events, sim.validity().warnings()))
+        Ok((run, warnings))
     })
 }
 

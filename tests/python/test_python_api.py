@@ -129,7 +129,7 @@ def test_validity_problems_are_also_validity_warnings():
     with pytest.warns(av.ValidityWarning) as caught:
         sol = av.simulate(s)
     ours = [str(w.message) for w in caught if w.category is av.ValidityWarning]
-    assert len(sol.warnings) == 2 and ours == [f"fig04_eps_xy_1: {w}" for w in sol.warnings]
+    assert len(sol.warnings) == 2 and ours == ["fig04_eps_xy_1: " + "; ".join(sol.warnings)]
     assert caught[0].filename == __file__  # the warning points at the caller's line
     assert issubclass(av.ValidityWarning, UserWarning) and "ValidityWarning" in av.__all__
     valid = av.Scenario.from_toml(PHYSICAL).replace(t_end_s=5.0)
