@@ -1,39 +1,56 @@
-"""Speed of the Python package against the native Rust loops, every ratio measured in this run.
+"""Speed of the Python package against the native Rust loops and against an earlier revision of
+the package, every ratio measured in this run.
 
-    .venv/bin/python python/bench/bench.py [--members N] [--dask-members N] [--million N]
+    .venv/bin/python python/bench/bench.py [--members N] [--dask-members N] [--million N] [--baseline REV]
 
 1. Batch throughput: simulate_many on all cores against the native Rust loop (one thread, the
    same members, python/bench/native_loop.rs) times the number of cores (target >= 80 %); both
    sum the members' x_c, which must agree bit for bit.
-2. A loop of single simulate calls against the native solve per call, the same run over the same
-   output grid (target < 3x).
-3. avalanche_simsol.dask on a LocalCluster of 2 worker processes against the local batch on the
-   same members (target >= 70 %).
-4. 10^6 Fig. 4-like members at rtol 1e-6 (target < 10 s).
+2. A loop of single simulate calls against the native solve per call (runner::run_within keeping
+   every record), the same run over the same output grid (target <= 1.3x), and the baseline
+   revision's simulate.
+3. simulate_many(client=...) on a LocalCluster of 2 worker processes against the local batch on
+   the same members (target >= 70 %), bit for bit.
+4. 10^6 Fig. 4-like members at rtol 1e-6 (target <= 1.5 s on 2 cores), against the baseline
+   revision's package on the same members, interleaved; every member bit-identical to its single
+   run (checked on a sample).
+5. Ctrl-C: the time from SIGINT to KeyboardInterrupt in batches of 3e5, 1e6 and 1e7 members, and
+   the memory a batch stopped at once holds per member, this package and the baseline's.
 
-Each time is the best of a few repetitions after a warm-up. Fig. 4-like members: the paper's
-Fig. 4 scenario (dimensionless, t_end = 10) with eps_x, xi, zeta and the bed friction angles drawn
-per member.
+The baseline (default 65a3df0, the package before the work of issues 17, 19, 20 and 23) is built
+once from `git archive REV` into target/bench-baseline/ (its own cargo target directory, a cold
+release build of some minutes the first time) and imported by child processes through
+PYTHONPATH. Each time is the best of a few repetitions after a warm-up. Fig. 4-like members: the
+paper's Fig. 4 scenario (dimensionless, t_end = 10) with eps_x, xi, zeta and the bed friction
+angles drawn per member.
 """
 
 import argparse
+import io
 import math
 import os
 import platform
+import resource
+import shutil
+import signal
 import subprocess
 import sys
+import tarfile
 import tempfile
+import threading
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 import avalanche_simsol as av
-import avalanche_simsol.dask as avd
+from avalanche_simsol import _native
 
 ROOT = Path(__file__).resolve().parents[2]
 FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"
 NATIVE = ROOT / "target" / "release" / "examples" / "native_loop"
+BASELINES = ROOT / "target" / "bench-baseline"
 RTOL = 1e-6
 
 
@@ -73,24 +90,131 @@ def cpu():
     return platform.processor() or "unknown CPU"
 
 
+def baseline_site(rev):
+    """The baseline revision's package, built once: a directory to put first on PYTHONPATH."""
+    home = BASELINES / rev
+    site = home / "site"
+    if (site / "avalanche_simsol").is_dir():
+        return site
+    src = home / "src"
+    if not (src / "python" / "pyproject.toml").exists():
+        src.mkdir(parents=True, exist_ok=True)
+        archive = subprocess.run(["git", "archive", rev], cwd=ROOT, check=True, capture_output=True).stdout
+        tarfile.open(fileobj=io.BytesIO(archive)).extractall(src, filter="tar")
+    print(f"building the baseline {rev} into {home} (once; a cold release build) ...", flush=True)
+    wheels = home / "wheels"
+    maturin = Path(sys.executable).parent / "maturin"
+    env = {**os.environ, "CARGO_TARGET_DIR": str(BASELINES / "target")}
+    subprocess.run([str(maturin), "build", "--release", "--locked", "--quiet", "-m", str(src / "python" / "Cargo.toml"), "-o", str(wheels)], env=env, check=True)
+    wheel = next(wheels.glob("*.whl"))
+    subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps", "--target", str(site), str(wheel)], check=True)
+    return site
+
+
+def child(site, *args):
+    """Runs `bench.py --child ARGS` with the package of `site` (None: this one); its last line."""
+    env = dict(os.environ)
+    if site is not None:
+        env["PYTHONPATH"] = f"{site}{os.pathsep}{env.get('PYTHONPATH', '')}"
+    out = subprocess.run([sys.executable, __file__, "--child", *map(str, args)], env=env, check=True, capture_output=True, text=True)
+    return out.stdout.strip().splitlines()[-1]
+
+
+def instructions(cmd, env=None):
+    """Instructions a command executes, counted by callgrind (repeatable under any load)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        out = subprocess.run(
+            ["valgrind", "--tool=callgrind", f"--callgrind-out-file={tmp}/cg.out", *map(str, cmd)],
+            env=env,
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stderr
+    return int(next(line for line in out.splitlines() if "refs:" in line).split()[-1].replace(",", ""))
+
+
+def per_call(cmd_of, calls=500, env=None):
+    """Instructions per call: the difference of runs with `calls` and with 0 more calls."""
+    return (instructions(cmd_of(calls + 1), env) - instructions(cmd_of(1), env)) / calls
+
+
+def run_child(kind, args):
+    """The measurements made in a child process, printed as one line."""
+    base = av.Scenario.from_toml(FIG4)
+    if kind == "version":
+        print(av.__version__, Path(av.__file__).parent)
+    elif kind == "rate":  # members per second of one batch (run with RAYON_NUM_THREADS=1)
+        params = members(int(args[0]))
+        print(int(args[0]) / best(lambda: av.simulate_many(base, params, outputs=["x_c"], dimensionless=True, rtol=RTOL), repeat=1))
+    elif kind == "single":  # microseconds per simulate call, each result dropped as the native loop drops its own
+        calls = int(args[0])
+
+        def loop():
+            for _ in range(calls):
+                av.simulate(base, dimensionless=True)
+
+        print(best(loop, repeat=1) / calls * 1e6)
+    elif kind == "calls":  # exactly this many simulate calls (counted by callgrind)
+        for _ in range(int(args[0])):
+            av.simulate(base, dimensionless=True)
+        print(0)
+    elif kind == "million":  # seconds for the batch, and the members' x_c written to a file
+        params = members(int(args[0]), seed=6)
+        out = {}
+
+        def once():
+            out["batch"] = av.simulate_many(base, params, outputs=["x_c", "g"], dimensionless=True, rtol=RTOL)
+
+        seconds = best(once, repeat=1)
+        np.save(args[1], out["batch"]["x_c"])
+        print(seconds)
+    elif kind == "interrupt":  # latency of Ctrl-C and the memory held per member
+        # SIGINT from another thread half a second after the batch's first look at the signals
+        # (so it arrives while the batch runs, as a user's Ctrl-C does).
+        n = int(args[0])
+        eps = np.full(n, 0.3)
+        before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+        fired = []
+
+        def fire():
+            time.sleep(0.5)
+            fired.append(time.perf_counter())
+            os.kill(os.getpid(), signal.SIGINT)
+
+        def started(done):
+            if not fired and threading.active_count() == 1:
+                threading.Thread(target=fire, daemon=True).start()
+
+        try:
+            _native.simulate_many(base.replace(rtol=RTOL)._s, ["eps_x"], [eps], ["x_c"], True, None, started)
+            print("nan nan")
+        except KeyboardInterrupt:
+            latency = time.perf_counter() - fired[0]
+            print(latency, (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before) * 1024 / n)
+
+
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--members", type=int, default=200_000, help="members for the throughput comparison")
-    ap.add_argument("--dask-members", type=int, default=100_000)
-    ap.add_argument("--million", type=int, default=1_000_000, help="members of the last target")
-    ap.add_argument("--one-thread-batch", type=int, help=argparse.SUPPRESS)
+    ap.add_argument("--dask-members", type=int, default=100_000, help="members for the Dask comparison")
+    ap.add_argument("--million", type=int, default=1_000_000, help="members of the ensemble target")
+    ap.add_argument("--baseline", default="65a3df0", metavar="REV", help="the revision to compare against (default %(default)s)")
+    ap.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args()
-    if args.one_thread_batch:  # a child: the batch's members per second (run with RAYON_NUM_THREADS=1)
-        base, params = av.Scenario.from_toml(FIG4), members(args.one_thread_batch)
-        print(args.one_thread_batch / best(lambda: av.simulate_many(base, params, outputs=["x_c"], dimensionless=True, rtol=RTOL), repeat=1))
+    warnings.simplefilter("ignore", av.MemberFailureWarning)
+    if args.child:
+        run_child(args.child[0], args.child[1:])
         return
     subprocess.run(
         ["cargo", "build", "--release", "--quiet", "--locked", "-p", "avalanche-simsol-python", "--example", "native_loop"],
         cwd=ROOT,
         check=True,
     )
+    site = baseline_site(args.baseline)
     cores = os.cpu_count()
-    print(f"machine: {cpu()}, {cores} logical cores; Python {sys.version.split()[0]}, avalanche_simsol {av.__version__}")
+    load = os.getloadavg()[0]
+    print(f"machine: {cpu()}, {cores} logical cores, load {load:.1f}; Python {sys.version.split()[0]}")
+    print(f"package: {child(None, 'version')}; baseline {args.baseline}: {child(site, 'version')}")
     base = av.Scenario.from_toml(FIG4)
 
     # 1. Batch throughput against the native loop, the runs interleaved so that all see the same load.
@@ -99,7 +223,6 @@ def main():
         f.write(np.concatenate(list(params.values())).astype(np.float64).tobytes())
         f.flush()
         cmd = [str(NATIVE), "batch", str(FIG4), str(RTOL), f.name, ",".join(params)]
-        one_thread = [sys.executable, __file__, "--one-thread-batch", str(args.members)]
         native_rate = parallel_rate = rate = rate_1 = 0.0
         run_batch = lambda: av.simulate_many(base, params, outputs=["x_c"], dimensionless=True, rtol=RTOL)
         batch = run_batch()
@@ -113,8 +236,14 @@ def main():
             t = time.perf_counter()
             run_batch()
             rate = max(rate, args.members / (time.perf_counter() - t))
-            out = subprocess.run(one_thread, env={**os.environ, "RAYON_NUM_THREADS": "1"}, check=True, capture_output=True, text=True)
-            rate_1 = max(rate_1, float(out.stdout))
+            one = subprocess.run(
+                [sys.executable, __file__, "--child", "rate", str(args.members)],
+                env={**os.environ, "RAYON_NUM_THREADS": "1"},
+                check=True,
+                capture_output=True,
+                text=True,
+            )
+            rate_1 = max(rate_1, float(one.stdout))
     print(f"\n1. batch of {args.members} Fig. 4-like members, rtol {RTOL:g} (best of 3, interleaved)")
     print(f"   native Rust loop, 1 thread:          {native_rate:12.0f} members/s")
     print(f"   native Rust loops, {cores} at once:        {parallel_rate:12.0f} members/s ({parallel_rate / native_rate:.2f}x one: what the cores give now)")
@@ -124,18 +253,23 @@ def main():
     print(f"   ratio to the {cores} native loops at once: {rate / parallel_rate:12.1%}")
     print(f"   same numbers as the native loop:     {'yes' if same else 'NO'} (sum of x_c, bit for bit)")
 
-    # 2. Single simulate calls against the native solve.
+    # 2. Single simulate calls against the native solve and the baseline's simulate.
     calls = 5000
-    native_us, us = math.inf, {True: math.inf, False: math.inf}
+    native_us = ours = theirs = math.inf
     for _ in range(5):
         native_us = min(native_us, float(native("single", FIG4, calls)["us_per_call"]))
-        for dim in (True, False):
-            us[dim] = min(us[dim], best(lambda: [av.simulate(base, dimensionless=dim) for _ in range(calls)], repeat=1) / calls * 1e6)
+        ours = min(ours, float(child(None, "single", calls)))
+        theirs = min(theirs, float(child(site, "single", calls)))
     print(f"\n2. single runs of {FIG4.name} (dopri5, rtol 1e-8, 101 output rows; best of 5, interleaved)")
     print(f"   native solve (runner::run_within, records kept): {native_us:8.2f} us/call")
-    for dim in (True, False):
-        label = "dimensionless" if dim else "physical"
-        print(f"   simulate(dimensionless={dim!s:5}) loop ({label:13}): {us[dim]:8.2f} us/call, {us[dim] / native_us:.2f}x native (target < 3x)")
+    print(f"   simulate(dimensionless=True) loop:                {ours:8.2f} us/call, {ours / native_us:.2f}x native (target <= 1.3x)")
+    print(f"   the baseline's simulate loop:                     {theirs:8.2f} us/call, {theirs / native_us:.2f}x native")
+    if shutil.which("valgrind"):
+        env_of = lambda where: {**os.environ, "PYTHONPATH": str(where)} if where else None
+        n_native = per_call(lambda k: [NATIVE, "single", FIG4, k])
+        n_ours, n_theirs = (per_call(lambda k: [sys.executable, __file__, "--child", "calls", k], env=env_of(w)) for w in (None, site))
+        print(f"   instructions per call (callgrind): native {n_native:,.0f}; simulate {n_ours:,.0f} ({n_ours / n_native:.2f}x);")
+        print(f"   the baseline's simulate {n_theirs:,.0f} ({n_theirs / n_native:.2f}x)")
 
     # 3. Dask on a LocalCluster of 2 worker processes.
     from distributed import Client, LocalCluster
@@ -145,7 +279,7 @@ def main():
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, Client(
         cluster
     ) as client:
-        there = lambda: avd.simulate_many(base, dparams, outputs=["x_c"], dimensionless=True, rtol=RTOL, client=client)
+        there = lambda: av.simulate_many(base, dparams, outputs=["x_c"], dimensionless=True, rtol=RTOL, client=client)
         same = np.array_equal(here()["x_c"].view(np.uint64), there()["x_c"].view(np.uint64))
         local = remote = math.inf
         for _ in range(3):
@@ -156,10 +290,32 @@ def main():
     print(f"   dask simulate_many:   {args.dask_members / remote:12.0f} members/s")
     print(f"   ratio dask / local:   {local / remote:12.1%}   (target >= 70 %), bit-identical: {'yes' if same else 'NO'}")
 
-    # 4. A million members.
+    # 4. A million members, against the baseline, interleaved; bit-identical to single runs.
+    with tempfile.TemporaryDirectory() as tmp:
+        ours = theirs = math.inf
+        for _ in range(3):
+            ours = min(ours, float(child(None, "million", args.million, f"{tmp}/ours.npy")))
+            theirs = min(theirs, float(child(site, "million", args.million, f"{tmp}/theirs.npy")))
+        x_ours, x_theirs = np.load(f"{tmp}/ours.npy"), np.load(f"{tmp}/theirs.npy")
     mparams = members(args.million, seed=6)
-    t = best(lambda: av.simulate_many(base, mparams, outputs=["x_c", "g"], dimensionless=True, rtol=RTOL), repeat=1)
-    print(f"\n4. {args.million} Fig. 4-like members at rtol {RTOL:g} on {cores} cores: {t:.2f} s (target < 10 s)")
+    sample = np.random.default_rng(1).choice(args.million, 200, replace=False)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", av.ValidityWarning)
+        singles = [av.simulate(base.replace(**{k: float(v[i]) for k, v in mparams.items()}), dimensionless=True, rtol=RTOL)["x_c"][-1] for i in sample]
+    alone = np.array_equal(np.array(singles).view(np.uint64), x_ours[sample].view(np.uint64))
+    same = np.array_equal(x_ours.view(np.uint64), x_theirs.view(np.uint64))
+    print(f"\n4. {args.million} Fig. 4-like members at rtol {RTOL:g} on {cores} cores (best of 3, interleaved)")
+    print(f"   this package:  {ours:6.2f} s (target <= 1.5 s)")
+    print(f"   the baseline:  {theirs:6.2f} s; ratio {theirs / ours:.2f}x")
+    print(f"   200 members bit-identical to their single runs: {'yes' if alone else 'NO'}; to the baseline's: {'yes' if same else 'no (the core changed)'}")
+
+    # 5. Ctrl-C latency and memory per member of a batch stopped at once.
+    print("\n5. Ctrl-C half a second into a batch: latency to KeyboardInterrupt (worst of 3), memory held per member")
+    for n in (300_000, 1_000_000, 10_000_000):
+        for label, where in (("this package", None), ("the baseline", site)):
+            runs = [tuple(map(float, child(where, "interrupt", n).split())) for _ in range(3)]
+            latency, per_member = max(r[0] for r in runs), max(r[1] for r in runs)
+            print(f"   {n:>10} members, {label}: {latency:6.3f} s, {per_member:6.1f} bytes/member")
 
 
 if __name__ == "__main__":
