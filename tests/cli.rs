@@ -248,3 +248,105 @@ fn a_device_or_an_oversized_scenario_file_is_refused_before_it_is_read() {
     assert!(!ok && err.contains("it has 5 MB, more than a scenario file may have (4 MB)"), "{err}");
     std::fs::remove_file(big).ok();
 }
+
+/// The files in `dir`, sorted.
+fn listing(dir: &std::path::Path) -> Vec<String> {
+    let mut v: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    v.sort();
+    v
+}
+
+/// A command that fails leaves no output that could pass for a result: no CSV, raster, picture or
+/// summary of it appears, no temporary file stays, and an older result of the same name is kept
+/// (issue 23: a failed run left a partial CSV of 8,662 bytes).
+#[test]
+fn a_command_that_fails_leaves_no_output_file() {
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-failed-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let csv = dir.join("fig4.csv");
+    // Fails after rows were written: the step bound is reached at t ≈ 3.
+    let out = bin().arg("run").arg(&fig4).args(["--max-steps", "20", "-q", "-o"]).arg(&csv).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("20"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    std::fs::write(&csv, "an older result\n").unwrap();
+    let out = bin().arg("run").arg(&fig4).args(["--max-steps", "20", "-q", "-o"]).arg(&csv).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(listing(&dir), ["fig4.csv"]);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), "an older result\n");
+    std::fs::remove_file(&csv).unwrap();
+    // probe: the probes' CSV is complete, but the summary cannot be written: neither appears.
+    let dam = example("physical_dam.toml");
+    let out = bin()
+        .arg("probe")
+        .arg(&dam)
+        .args(["--t-end", "5", "-q", "-o"])
+        .arg(dir.join("dam.csv"))
+        .arg("--summary")
+        .arg(dir.join("missing/dam.json"))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(listing(&dir), Vec::<String>::new());
+    // field: the rasters are written before the pictures; a picture that cannot be written takes
+    // them all back.
+    let fdir = dir.join("field");
+    std::fs::create_dir_all(fdir.join("depth.gif")).unwrap();
+    let out =
+        bin().arg("field").arg(&dam).args(["--t-end", "5", "--cell", "20", "-q", "-o"]).arg(&fdir).output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("depth.gif is a directory"), "{err}");
+    assert_eq!(listing(&fdir), ["depth.gif"]);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `probe` on a scenario with sections works as the example file's own comment says: without
+/// `-o` the sections' CSV follows the probes' on stdout after one empty line; with `-o FILE` it
+/// goes beside it (issue 23: "the sections' CSV needs a file", exit 1).
+#[test]
+fn probe_with_sections_writes_both_tables_to_stdout_or_both_files() {
+    let dam = example("physical_dam.toml");
+    let out = bin().arg("probe").arg(&dam).args(["--dt", "10", "-q"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let (probes, sections) = text.split_once("\n\n").expect("an empty line between the two tables");
+    let probes: Vec<&str> = probes.lines().collect();
+    let sections: Vec<&str> = sections.lines().collect();
+    assert_eq!(probes[0], "time_s,probe,name,x_m,y_m,depth_m,u_m_per_s,v_m_per_s,speed_m_per_s,pressure_pa");
+    assert_eq!(probes.len(), 1 + 9 * 2, "9 times (0..80 s by 10 s), two probes");
+    assert_eq!(sections[0], "time_s,section,name,x_m,flux_m3_per_s,volume_m3");
+    assert_eq!(sections.len(), 1 + 9);
+    // The whole volume has crossed the dam line by the end: pi H Lx Ly / 2 = 157079.6 m3.
+    let volume: f64 = sections.last().unwrap().rsplit(',').next().unwrap().parse().unwrap();
+    assert!((volume - std::f64::consts::FRAC_PI_2 * 1e5).abs() < 1e-6 * volume, "{volume}");
+    // With -o, the same two tables as two files.
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-probe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = bin().arg("probe").arg(&dam).args(["--dt", "10", "-q", "-o"]).arg(dir.join("dam.csv")).output().unwrap();
+    assert!(out.status.success() && out.stdout.is_empty());
+    let file = |n: &str| std::fs::read_to_string(dir.join(n)).unwrap();
+    assert_eq!(file("dam.csv").lines().collect::<Vec<_>>(), probes);
+    assert_eq!(file("dam_sections.csv").lines().collect::<Vec<_>>(), sections);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `plot` takes `--case` and the run flags as `run` does (issue 23).
+#[test]
+fn plot_takes_the_case_and_the_run_flags() {
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let png = std::env::temp_dir().join(format!("avalanche-cli-plot-{}.png", std::process::id()));
+    let out = bin().arg("plot").arg(&fig4).args(["--case", "1", "--rtol", "1e-6", "-o"]).arg(&png).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    std::fs::remove_file(&png).ok();
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--case", "9", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.contains("case 9 does not exist"), "{err}");
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--max-steps", "20", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.contains("20"), "{err}");
+    let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--t-end", "-1", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.starts_with("error: --t-end: "), "{err}");
+    assert!(!png.exists());
+}

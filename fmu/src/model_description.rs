@@ -6,6 +6,7 @@
 //! function on a record with one state changed at a time, each derivative's right-hand side in
 //! every deformation mode with one state or one input changed at a time.
 
+use crate::inline::InlineStr;
 use crate::log::Category;
 use crate::state_machine::Version;
 use crate::units;
@@ -23,17 +24,36 @@ use std::sync::OnceLock;
 pub const MODEL_IDENTIFIER: &str = "avalanche_simsol";
 pub const MODEL_NAME: &str = "avalanche_simsol";
 
+/// The FMU's version: the workspace's (`[workspace.package] version` in Cargo.toml).
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// The licence, as Cargo declares it; both texts are in each archive's `documentation/licenses/`.
+pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
+
+/// The licence texts, `documentation/licenses/<name>` in each archive.
+pub const LICENSE_TEXTS: [(&str, &str); 2] =
+    [("LICENSE-MIT", include_str!("../../LICENSE-MIT")), ("LICENSE-APACHE", include_str!("../../LICENSE-APACHE"))];
+
+/// `generationDateAndTime` of both descriptions: a fixed time, set by hand when the version is
+/// raised, not the clock at generation, so that the shipped descriptions and the tokens hashed
+/// from them are reproducible (a test checks the form).
+pub const GENERATION_DATE_AND_TIME: &str = "2026-12-22T00:00:00Z";
+
+/// The copyright notice: the first line of LICENSE-MIT.
+pub fn copyright() -> &'static str {
+    LICENSE_TEXTS[0].1.lines().next().unwrap_or_default().trim()
+}
+
+/// The author: the holder the copyright notice names (after its year).
+pub fn author() -> &'static str {
+    let c = copyright();
+    c.find(|ch: char| ch.is_ascii_digit())
+        .map_or(c, |k| c[k..].trim_start_matches(|ch: char| ch.is_ascii_digit()).trim())
+}
+
 /// The default experiment: the default scenario `examples/physical_100m.toml`.
 pub const DEFAULT_STOP_TIME: f64 = 60.0;
 pub const DEFAULT_STEP_SIZE: f64 = 0.5;
-
-/// The binary's folder in the archive of each version.
-pub fn platform_folder(v: Version) -> &'static str {
-    match v {
-        Version::Fmi2 => "linux64",
-        Version::Fmi3 => "x86_64-linux",
-    }
-}
 
 fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
@@ -54,11 +74,11 @@ pub fn real(v: f64) -> String {
 fn units_used() -> Vec<(String, Vec<(&'static str, f64)>)> {
     let mut out: Vec<(String, Vec<(&'static str, f64)>)> = Vec::new();
     for v in variables() {
-        let Some(u) = &v.unit else { continue };
+        let Some(u) = v.unit else { continue };
         let k = match out.iter().position(|(n, _)| n == u) {
             Some(k) => k,
             None => {
-                out.push((u.clone(), Vec::new()));
+                out.push((u.to_string(), Vec::new()));
                 out.len() - 1
             }
         };
@@ -100,7 +120,7 @@ fn probe_record() -> (Record, Stations) {
 
 /// The states (positions in [`STATES`]) an output depends on.
 fn output_dependencies(v: &Variable) -> Vec<usize> {
-    let Role::Output { output, state: None } = v.role else { return Vec::new() };
+    let Role::Output { output, .. } = v.role else { return Vec::new() };
     let (r, stations) = probe_record();
     let base = (output.value)(&r).number();
     (0..STATES.len())
@@ -170,12 +190,12 @@ fn state_variable(k: usize) -> Option<&'static Variable> {
 /// The FMI 3.0 type of a Real variable with a unit: `(name, unit, display unit)`, the name the
 /// unit's, with the display unit after a colon when there is one.
 fn float_type(v: &Variable) -> Option<(String, String, Option<&'static str>)> {
-    let u = v.unit.as_ref()?;
+    let u = v.unit?;
     let name = match v.display_unit {
         Some(d) => format!("{u}:{d}"),
-        None => u.clone(),
+        None => u.to_string(),
     };
-    Some((name, u.clone(), v.display_unit))
+    Some((name, u.to_string(), v.display_unit))
 }
 
 /// Every FMI 3.0 Float64Type the variables use, in table order.
@@ -202,7 +222,7 @@ fn attributes(v: &Variable, version: Version) -> String {
             let _ = write!(a, " declaredType=\"{}\"", esc(&t.0));
         }
         _ => {
-            if let Some(u) = &v.unit {
+            if let Some(u) = v.unit {
                 let _ = write!(a, " unit=\"{}\"", esc(u));
             }
             if let Some(d) = v.display_unit {
@@ -264,18 +284,12 @@ fn variable(out: &mut String, v: &Variable, version: Version) {
                 out,
                 "    <ScalarVariable {}>\n      <{}{}/>\n    </ScalarVariable>",
                 common_attributes(v),
-                v.ty.name(),
+                v.ty.name(version),
                 attributes(v, version)
             );
         }
         Version::Fmi3 => {
-            let ty = match v.ty {
-                VarType::Real => "Float64",
-                VarType::Integer => "Int32",
-                VarType::Boolean => "Boolean",
-                VarType::Enumeration(_) => "Enumeration",
-            };
-            let _ = writeln!(out, "    <{ty} {}{}/>", common_attributes(v), attributes(v, version));
+            let _ = writeln!(out, "    <{} {}{}/>", v.ty.name(version), common_attributes(v), attributes(v, version));
         }
     }
 }
@@ -285,10 +299,10 @@ fn interfaces(version: Version) -> String {
     let id = MODEL_IDENTIFIER;
     match version {
         Version::Fmi2 => format!(
-            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
+            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" completedIntegratorStepNotNeeded=\"true\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"true\"/>\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canHandleVariableCommunicationStepSize=\"true\" canInterpolateInputs=\"false\" maxOutputDerivativeOrder=\"0\" canRunAsynchronuously=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canNotUseMemoryManagementFunctions=\"true\" canGetAndSetFMUstate=\"true\" canSerializeFMUstate=\"true\" providesDirectionalDerivative=\"false\"/>\n"
         ),
         Version::Fmi3 => format!(
-            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" needsCompletedIntegratorStep=\"false\" providesEvaluateDiscreteStates=\"false\"/>\n  <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode=\"false\", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep=\"false\"). -->\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\" canHandleVariableCommunicationStepSize=\"true\"/>\n"
+            "  <ModelExchange modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"true\" providesAdjointDerivatives=\"true\" providesPerElementDependencies=\"false\" needsCompletedIntegratorStep=\"false\" providesEvaluateDiscreteStates=\"false\"/>\n  <!-- Events are located inside fmi3DoStep: no Event Mode (hasEventMode=\"false\", so eventModeUsed must be fmi3False), and no early return (mightReturnEarlyFromDoStep=\"false\"). -->\n  <CoSimulation modelIdentifier=\"{id}\" needsExecutionTool=\"false\" canBeInstantiatedOnlyOncePerProcess=\"false\" canGetAndSetFMUState=\"true\" canSerializeFMUState=\"true\" providesDirectionalDerivatives=\"false\" providesAdjointDerivatives=\"false\" providesPerElementDependencies=\"false\" maxOutputDerivativeOrder=\"0\" providesIntermediateUpdate=\"false\" mightReturnEarlyFromDoStep=\"false\" canReturnEarlyAfterIntermediateUpdate=\"false\" hasEventMode=\"false\" providesEvaluateDiscreteStates=\"false\" canHandleVariableCommunicationStepSize=\"true\"/>\n"
         ),
     }
 }
@@ -300,19 +314,25 @@ fn document(version: Version, token: &str) -> String {
     x.push_str("<!-- Generated from the variable table of fmu/src/variables.rs by the binary gen-model-description of the crate avalanche-fmu (a test fails when this file differs from it). Do not edit. -->\n");
     let description =
         "Similarity solution of a finite granular avalanche on an inclined plane with Coulomb and Voellmy bed friction";
-    let pkg = env!("CARGO_PKG_VERSION");
+    let pkg = VERSION;
+    let about = format!(
+        "author=\"{}\" version=\"{pkg}\" copyright=\"{}\" license=\"{}\" generationTool=\"avalanche-fmu {pkg}\" generationDateAndTime=\"{GENERATION_DATE_AND_TIME}\"",
+        esc(author()),
+        esc(copyright()),
+        esc(LICENSE)
+    );
     let n_indicators = variables().iter().filter(|v| matches!(v.role, Role::Indicator(_))).count();
     match version {
         Version::Fmi2 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" generationTool=\"avalanche-fmu {pkg}\" version=\"{pkg}\" variableNamingConvention=\"flat\" numberOfEventIndicators=\"{n_indicators}\">"
+                "<fmiModelDescription fmiVersion=\"2.0\" modelName=\"{MODEL_NAME}\" guid=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\" numberOfEventIndicators=\"{n_indicators}\">"
             );
         }
         Version::Fmi3 => {
             let _ = writeln!(
                 x,
-                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" generationTool=\"avalanche-fmu {pkg}\" version=\"{pkg}\" variableNamingConvention=\"flat\">"
+                "<fmiModelDescription fmiVersion=\"3.0\" modelName=\"{MODEL_NAME}\" instantiationToken=\"{token}\" description=\"{description}\" {about} variableNamingConvention=\"flat\">"
             );
         }
     }
@@ -363,7 +383,7 @@ fn document(version: Version, token: &str) -> String {
     }
     x.push_str("  </TypeDefinitions>\n  <LogCategories>\n");
     for c in Category::ALL {
-        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", c.name(), esc(c.description()));
+        let _ = writeln!(x, "    <Category name=\"{}\" description=\"{}\"/>", c.name(), esc(&c.description(version)));
     }
     x.push_str("  </LogCategories>\n");
     let _ = writeln!(
@@ -450,13 +470,18 @@ pub fn token_bytes(version: Version) -> &'static [u8; 16] {
     G[version as usize].get_or_init(|| fnv1a_128(document(version, "").as_bytes()).to_be_bytes())
 }
 
-/// The token as written in `modelDescription.xml`: `{8-4-4-4-12}` hex digits.
+/// The token as written in `modelDescription.xml`: `{8-4-4-4-12}` hex digits (held in static
+/// memory, [`crate::inline`]).
 pub fn token(version: Version) -> &'static str {
-    static G: [OnceLock<String>; 2] = [OnceLock::new(), OnceLock::new()];
-    G[version as usize].get_or_init(|| {
-        let h: String = token_bytes(version).iter().map(|b| format!("{b:02x}")).collect();
-        format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32])
-    })
+    type Token = InlineStr<38>;
+    static G: [OnceLock<Token>; 2] = [OnceLock::new(), OnceLock::new()];
+    G[version as usize]
+        .get_or_init(|| {
+            let h: String = token_bytes(version).iter().map(|b| format!("{b:02x}")).collect();
+            let t = format!("{{{}-{}-{}-{}-{}}}", &h[0..8], &h[8..12], &h[12..16], &h[16..20], &h[20..32]);
+            Token::new(&t).unwrap_or_else(|| panic!("the token {t} has 38 characters"))
+        })
+        .as_str()
 }
 
 /// The FMI 2.0 GUID.
@@ -482,6 +507,38 @@ mod tests {
             assert!(model_description(v).contains(token(v)));
         }
         assert_ne!(token(Version::Fmi2), token(Version::Fmi3));
+    }
+
+    #[test]
+    fn log_categories_name_the_statuses_of_their_version() {
+        for (v, own, other) in [(Version::Fmi2, "fmi2Error", "fmi3"), (Version::Fmi3, "fmi3Error", "fmi2")] {
+            let md = model_description(v);
+            let cats = &md[md.find("<LogCategories>").unwrap()..md.find("</LogCategories>").unwrap()];
+            assert!(cats.contains(own) && !cats.contains(other), "{cats}");
+        }
+    }
+
+    #[test]
+    fn both_descriptions_say_who_made_it_under_which_licence_in_which_version() {
+        assert_eq!(copyright(), "Copyright (c) 2026 The avalanche-simsol developers");
+        assert_eq!(author(), "The avalanche-simsol developers");
+        assert_eq!(LICENSE, "MIT OR Apache-2.0");
+        // xs:dateTime in UTC: YYYY-MM-DDThh:mm:ssZ.
+        let t = GENERATION_DATE_AND_TIME.as_bytes();
+        assert!(t.len() == 20 && t[4] == b'-' && t[10] == b'T' && t[19] == b'Z', "{GENERATION_DATE_AND_TIME}");
+        for v in [Version::Fmi2, Version::Fmi3] {
+            let md = model_description(v);
+            let head = md.lines().find(|l| l.starts_with("<fmiModelDescription")).unwrap();
+            for attr in [
+                format!("author=\"{}\"", author()),
+                format!("version=\"{VERSION}\""),
+                format!("copyright=\"{}\"", copyright()),
+                "license=\"MIT OR Apache-2.0\"".into(),
+                format!("generationDateAndTime=\"{GENERATION_DATE_AND_TIME}\""),
+            ] {
+                assert!(head.contains(&attr), "{attr} in {head}");
+            }
+        }
     }
 
     #[test]
@@ -518,7 +575,9 @@ mod tests {
         };
         assert_eq!(states("front"), ["x_c_dimless", "g"]);
         assert_eq!(states("peak_depth"), ["g", "f"]);
-        assert!(states("mode").is_empty() && states("x_c_dimless").is_empty());
+        assert!(states("mode").is_empty());
+        // A state output is the state: it depends on itself.
+        assert_eq!(states("x_c_dimless"), ["x_c_dimless"]);
         let names = |k: usize| {
             let (s, i) = derivative_dependencies(k);
             let mut n: Vec<&str> = s.iter().map(|&k| STATES[k].output).collect();
