@@ -27,7 +27,7 @@ import os
 import sys
 import time
 import warnings
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterator, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, NamedTuple
 
 import numpy as np
@@ -45,6 +45,7 @@ __all__ = [
     "Scenario",
     "SimulationError",
     "Solution",
+    "Stations",
     "ValidityWarning",
     "columns",
     "parameters",
@@ -150,6 +151,9 @@ class Scenario:
             rk4_step: float = ...,
             model: str = ...,
             density_kg_per_m3: float = ...,
+            probes: Sequence[tuple[float, float] | Mapping[str, Any]] | None = ...,
+            sections: Sequence[float | Mapping[str, Any]] | None = ...,
+            grid: Mapping[str, float] | None = ...,
         ) -> Scenario: ...
         @classmethod
         def physical(
@@ -174,6 +178,9 @@ class Scenario:
             rk4_step: float | None = ...,
             model: str = ...,
             density_kg_per_m3: float = ...,
+            probes: Sequence[tuple[float, float] | Mapping[str, Any]] | None = ...,
+            sections: Sequence[float | Mapping[str, Any]] | None = ...,
+            grid: Mapping[str, float] | None = ...,
         ) -> Scenario: ...
 
     @staticmethod
@@ -181,13 +188,11 @@ class Scenario:
         """Reads a scenario file (TOML, physical or dimensionless form, as the CLI reads it).
 
         A missing file is a ``FileNotFoundError``; a file that is not a valid scenario a
-        ``ValueError`` naming the file, the key, the value and the allowed range. A ``[sweep]``
-        table is accepted and not used: run families with :func:`simulate_many`."""
+        ``ValueError`` naming the file, the key, the value and the allowed range. The file's
+        ``[[probe]]``, ``[[section]]`` and ``[grid]`` are kept (:attr:`probes`, :attr:`sections`,
+        :attr:`grid`). A ``[sweep]`` table is accepted and not used: run families with
+        :func:`simulate_many`."""
         return Scenario._wrap(_native.Scenario.from_file(os.fspath(path)))
-
-    @classmethod
-    def _from_values(cls, form: str, values: dict[str, Any]) -> Scenario:
-        return cls._wrap(_native.Scenario.from_values(form, list(values.items())))
 
     def replace(self, **values: Any) -> Scenario:
         """This scenario with some values changed (keys of its form), validated again."""
@@ -226,8 +231,33 @@ class Scenario:
     def __getitem__(self, key: str) -> Any:
         return self._s.get(key)
 
+    @property
+    def probes(self) -> list[dict[str, Any]]:
+        """The probes, as a scenario file's ``[[probe]]`` tables: ``{"name", "x_m", "y_m"}`` (metres
+        from the release centre, down-slope and across) or ``{"name", "x", "y"}`` (semi-axes)."""
+        return self._s.field()[0]
+
+    @property
+    def sections(self) -> list[dict[str, Any]]:
+        """The sections (lines across the slope), as ``[[section]]`` tables: ``{"name", "x_m"}`` or
+        ``{"name", "x"}``."""
+        return self._s.field()[1]
+
+    @property
+    def grid(self) -> dict[str, float]:
+        """Where the release centre lies in the raster frame, ``[grid]``: ``{"x0_m", "y0_m"}``."""
+        return self._s.field()[2]
+
+    def _field_args(self) -> dict[str, Any]:
+        probes, sections, grid = self._s.field()
+        args: dict[str, Any] = {"probes": probes, "sections": sections}
+        if any(grid.values()):
+            args["grid"] = grid
+        return {k: v for k, v in args.items() if v}
+
     def __repr__(self) -> str:
-        args = ", ".join(f"{k}={_show(v)}" for k, v in self._s.given())
+        values = [*self._s.given(), *self._field_args().items()]
+        args = ", ".join(f"{k}={_show(v)}" for k, v in values)
         return f"Scenario.{self.form}({args})"
 
     def __eq__(self, other: object) -> bool:
@@ -237,11 +267,44 @@ class Scenario:
         return hash(self._s)
 
     def __reduce__(self) -> tuple[Any, ...]:
-        return (_restore, (self.form, self._s.given(), self.name, self.description))
+        probes, sections, grid = self._s.field()
+        return (_restore, (self.form, self._s.given(), self.name, self.description, probes, sections, grid))
 
 
-def _restore(form: str, values: list[tuple[str, Any]], name: str, description: str | None) -> Scenario:
-    return Scenario._wrap(_native.Scenario.from_values(form, values, name, description))
+def _restore(
+    form: str,
+    values: list[tuple[str, Any]],
+    name: str,
+    description: str | None,
+    probes: list[dict[str, Any]] = [],  # noqa: B006 (read, never changed)
+    sections: list[dict[str, Any]] = [],  # noqa: B006
+    grid: dict[str, float] | None = None,
+) -> Scenario:
+    return Scenario._wrap(_native.Scenario.from_values(form, values, name, description, probes, sections, grid))
+
+
+def _stations(form: str, what: str, items: Any) -> list[dict[str, Any]]:
+    """Probes (``what="probe"``) or sections as the file's tables: a dict of its keys as it is; a
+    probe ``(x, y)`` or a section ``x`` in the form's unit (metres for a physical scenario,
+    semi-axes for a dimensionless one), named ``probe1``, ``probe2``, ... (``section1``, ...)."""
+    if items is None:
+        return []
+    if isinstance(items, (str, Mapping)) or not isinstance(items, (list, tuple)):
+        raise TypeError(f"{what}s must be a list, not {type(items).__name__}: give [{'(x, y)' if what == 'probe' else 'x'}, ...]")
+    unit = "_m" if form == "physical" else ""
+    axes = ("x", "y") if what == "probe" else ("x",)
+    out = []
+    for k, item in enumerate(items, start=1):
+        if isinstance(item, Mapping):
+            out.append(dict(item))
+            continue
+        number = isinstance(item, (int, float, np.integer, np.floating)) and not isinstance(item, bool)
+        position = item if what == "probe" else (item,) if number else None
+        if isinstance(position, (str, bytes)) or not isinstance(position, (list, tuple, np.ndarray)) or len(position) != len(axes):
+            shape = '(x, y) or {"name": ..., "x%s": ..., "y%s": ...}' % (unit, unit) if what == "probe" else 'x or {"name": ..., "x%s": ...}' % unit
+            raise TypeError(f"{what} {k} = {item!r} is not a {what}: give {shape}")
+        out.append({"name": f"{what}{k}", **{f"{a}{unit}": v for a, v in zip(axes, position)}})
+    return out
 
 
 def _parameter_doc(p: dict[str, Any]) -> str:
@@ -255,14 +318,33 @@ def _parameter_doc(p: dict[str, Any]) -> str:
     return f"{p['key']} : {kind}, {default}\n    {p['description']}; {p['allowed']}."
 
 
+_FIELD_DOC = """probes : list, optional
+    Points whose arrival, passage and peaks the run reports (Solution.probes(), and the outputs
+    "<name>.<quantity>" of simulate_many): each (x, y) in the form's unit (metres from the release
+    centre, down-slope and across, for a physical scenario; semi-axes for a dimensionless one),
+    named probe1, probe2, ..., or a dict of a scenario file's [[probe]] keys: {"name": "dam",
+    "x_m": 99.0, "y_m": -10.0} (or "x", "y" in semi-axes). A name is an identifier, each once.
+sections : list, optional
+    Lines across the slope whose crossing times and volume passed the run reports
+    (Solution.sections()): each x, named section1, ..., or a dict {"name": "road", "x_m": 40.0}.
+grid : dict, optional
+    Where the release centre lies in the raster frame: {"x0_m": ..., "y0_m": ...} (default 0, 0)."""
+
+
 def _form_constructor(form: str, summary: str) -> classmethod:
     # Required keys first, then the others, each in the table's order.
     table = sorted(_native.parameters(form), key=lambda p: not p["required"])
     derived = {p["key"] for p in table if not p["required"] and p["default"] is None}
 
-    def make(cls: type[Scenario], **values: Any) -> Scenario:
+    def make(cls: type[Scenario], *, probes: Any = None, sections: Any = None, grid: Any = None, **values: Any) -> Scenario:
         # None for a key another parameter stands in for (rk4_step in seconds) is not giving it.
-        return cls._from_values(form, {k: v for k, v in values.items() if not (v is None and k in derived)})
+        given = [(k, v) for k, v in values.items() if not (v is None and k in derived)]
+        if grid is not None and not isinstance(grid, Mapping):
+            raise TypeError(f'grid must be a dict {{"x0_m": ..., "y0_m": ...}}, not {grid!r}')
+        native = _native.Scenario.from_values(
+            form, given, None, None, _stations(form, "probe", probes), _stations(form, "section", sections), None if grid is None else dict(grid)
+        )
+        return cls._wrap(native)
 
     make.__name__ = make.__qualname__ = form
     make.__signature__ = inspect.Signature(  # type: ignore[attr-defined]
@@ -275,12 +357,13 @@ def _form_constructor(form: str, summary: str) -> classmethod:
             )
             for p in table
         ]
+        + [inspect.Parameter(k, inspect.Parameter.KEYWORD_ONLY, default=None) for k in ("probes", "sections", "grid")]
     )
     make.__doc__ = (
         f"{summary}\n\nEvery key is the scenario file's key, in the unit it names (angles in degrees); a value is "
         "checked against the core's parameter table: out of range is a ValueError naming the key, the value and "
         "the allowed range, a key of the other form or a value of the wrong type a TypeError.\n\nParameters\n"
-        "----------\n" + "\n".join(_parameter_doc(p) for p in table)
+        "----------\n" + "\n".join(_parameter_doc(p) for p in table) + "\n" + _FIELD_DOC
     )
     return classmethod(make)
 
@@ -317,6 +400,47 @@ def _column(kind: str, values: np.ndarray) -> np.ndarray:
     if kind == "integer":
         return values.astype(np.int64)
     return values
+
+
+def _station_column(name: str, column: np.ndarray) -> np.ndarray:
+    if name == "passages":
+        return column.astype(np.int64)
+    if name == "covered_at_end":
+        return column != 0
+    return column
+
+
+class Stations(Mapping[str, np.ndarray]):
+    """The values at probes or sections (:meth:`Solution.probes`, :meth:`Solution.sections`): a
+    mapping from quantity to an array with one value per station; :attr:`names` the stations'
+    names (None for points given by position)."""
+
+    __slots__ = ("names", "_columns")
+
+    def __init__(self, names: list[str] | None, columns: dict[str, np.ndarray]) -> None:
+        self.names = names
+        self._columns = columns
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        if name not in self._columns:
+            raise KeyError(f"{name!r} is not a quantity here: they are {', '.join(self._columns)}")
+        return self._columns[name]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._columns)
+
+    def __len__(self) -> int:
+        return len(self._columns)
+
+    def __repr__(self) -> str:
+        where = f"stations {', '.join(self.names)}" if self.names is not None else "points"
+        return f"<Stations at {where}: {', '.join(self._columns)}>"
+
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame``, one row per station, indexed by name (needs pandas)."""
+        pd = _import("pandas", "to_pandas()", "pandas")
+        index = pd.Index(self.names, name="name") if self.names is not None else None
+        return pd.DataFrame({k: np.ravel(v) for k, v in self._columns.items()}, index=index)
 
 
 class Solution(Mapping[str, np.ndarray]):
@@ -389,21 +513,34 @@ class Solution(Mapping[str, np.ndarray]):
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys, ts)]
         return tuple(a.reshape(xs.shape) for a in self._run.field(*flat))  # type: ignore[return-value]
 
-    def probes(self, x: Any, y: Any) -> dict[str, np.ndarray]:
-        """What happens at points ``(x, y)`` over the whole run (the core's point histories,
-        located on the dense output, not on the output grid): ``arrival`` and ``passage_end``
-        times, ``passages``, ``covered_at_end``, ``peak_depth``, ``peak_speed``, ``peak_pressure``
+    def probes(self, x: Any = None, y: Any = None) -> Stations:
+        """What happens at points over the whole run (the core's point histories, located on the
+        dense output, not on the output grid): ``arrival`` and ``passage_end`` times,
+        ``passages``, ``covered_at_end``, ``peak_depth``, ``peak_speed``, ``peak_pressure``
         (``rho |u|^2`` with the scenario's ``density_kg_per_m3``, 200 kg/m^3 by default) and the
         peaks' times ``peak_depth_time``, ``peak_speed_time``, ``peak_pressure_time`` (the
-        pressure peaks with the speed). Each an array of the broadcast shape of ``x`` and ``y``;
-        NaN where there is none (a point never reached). Units as for :meth:`field`."""
+        pressure peaks with the speed); NaN where there is none (a point never reached).
+
+        Without arguments: at the scenario's probes (:attr:`Scenario.probes`), one row each,
+        named (``to_pandas()`` is indexed by name). With ``x`` and ``y``: at those points, each
+        column of their broadcast shape. Units as for :meth:`field`."""
+        if x is None and y is None:
+            names, columns = self._run.scenario_probes()
+            return Stations(names, {name: _station_column(name, c) for name, c in columns})
+        if x is None or y is None:
+            raise TypeError("give both x and y, or neither (the scenario's probes)")
         xs, ys = np.broadcast_arrays(_reals("x", x), _reals("y", y))
         flat = [np.ascontiguousarray(a).ravel() for a in (xs, ys)]
-        out = {}
-        for name, column in self._run.probes(*flat):
-            column = column.reshape(xs.shape)
-            out[name] = column.astype(np.int64) if name == "passages" else column != 0 if name == "covered_at_end" else column
-        return out
+        return Stations(None, {name: _station_column(name, c.reshape(xs.shape)) for name, c in self._run.probes(*flat)})
+
+    def sections(self) -> Stations:
+        """What passes through the scenario's sections (:attr:`Scenario.sections`) over the whole
+        run, one row each, named: ``first`` and ``last`` (when the first and the last material
+        crosses; NaN: not within the run), ``covered_at_end``, ``volume_passed`` (over the run) and
+        ``volume_total`` (the pile's volume), in s and m^3 for the physical columns (units of
+        ``sqrt(L_x/g)`` and ``H L_x L_y`` for the dimensionless ones)."""
+        names, columns = self._run.sections()
+        return Stations(names, {name: _station_column(name, c) for name, c in columns})
 
     @property
     def _time(self) -> str:

@@ -4,10 +4,10 @@
 
 use avalanche_simsol::model::ParamSpec;
 use avalanche_simsol::model::table::Kind;
-use avalanche_simsol::scenario::{FileError, Inputs, Scenario};
+use avalanche_simsol::scenario::{FieldSetup, FileError, Inputs, Length, Scenario};
 use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyString};
+use pyo3::types::{PyBool, PyDict, PyString};
 use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::io::ErrorKind;
@@ -64,11 +64,70 @@ fn file_error(e: FileError) -> PyErr {
     }
 }
 
+/// A value of a probe, section or grid table from Python, as a scenario file writes it: a name,
+/// or a number.
+fn toml_value(place: &str, key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.to_str()?.to_string()));
+    }
+    let number = if v.is_instance_of::<PyBool>() { None } else { v.extract::<f64>().ok() };
+    number.map(toml::Value::Float).ok_or_else(|| {
+        crate::type_error(format!(
+            "{place}: `{key}` = {} is not a number or a name",
+            v.repr().map_or_else(|_| "?".into(), |r| r.to_string())
+        ))
+    })
+}
+
+/// A table of a scenario file from a Python dict of its keys.
+fn toml_table(place: &str, d: &Bound<'_, PyDict>) -> PyResult<toml::Table> {
+    let mut t = toml::Table::new();
+    for (k, v) in d.iter() {
+        let k: String = k.extract().map_err(|_| crate::type_error(format!("{place}: the keys must be names (str)")))?;
+        t.insert(k.clone(), toml_value(place, &k, &v)?);
+    }
+    Ok(t)
+}
+
+/// The probes, sections and grid given as Python dicts of a scenario file's keys
+/// (`{"name": "dam", "x_m": 99.0, "y_m": -10.0}`), read by the file's reader: the same keys, ranges,
+/// name rules and messages as `[[probe]]`, `[[section]]` and `[grid]` of a file.
+fn field_of(
+    probes: &[Bound<'_, PyDict>],
+    sections: &[Bound<'_, PyDict>],
+    grid: Option<&Bound<'_, PyDict>>,
+) -> PyResult<FieldSetup> {
+    let mut table = toml::Table::new();
+    for (key, items) in [("probe", probes), ("section", sections)] {
+        let list = items
+            .iter()
+            .enumerate()
+            .map(|(i, d)| toml_table(&format!("[[{key}]] {i}"), d).map(toml::Value::Table))
+            .collect::<PyResult<Vec<_>>>()?;
+        if !list.is_empty() {
+            table.insert(key.into(), toml::Value::Array(list));
+        }
+    }
+    if let Some(g) = grid {
+        table.insert("grid".into(), toml::Value::Table(toml_table("[grid]", g)?));
+    }
+    FieldSetup::from_toml(&table).map_err(|e| crate::value_error(e.0))
+}
+
+/// A position of a probe or section as the file's key it is written with: `x_m` (metres) or `x`
+/// (semi-axes).
+fn length_item(d: &Bound<'_, PyDict>, axis: &str, l: Length) -> PyResult<()> {
+    match l {
+        Length::Metres(v) => d.set_item(format!("{axis}_m"), v),
+        Length::Scaled(v) => d.set_item(axis, v),
+    }
+}
+
 impl PyScenario {
     fn with_inputs(&self, inputs: Inputs) -> PyResult<Self> {
         let s = &self.inner;
         Scenario::new(s.name.clone(), s.description.clone(), inputs, s.sweep.clone())
-            .map(|inner| PyScenario { inner })
+            .map(|inner| PyScenario { inner: Scenario { field: s.field.clone(), ..inner } })
             .map_err(|e| crate::value_error(e.0))
     }
 
@@ -90,21 +149,56 @@ impl PyScenario {
     }
 
     #[staticmethod]
-    #[pyo3(signature = (form, values, name = None, description = None))]
+    #[pyo3(signature = (form, values, name = None, description = None, probes = Vec::new(), sections = Vec::new(), grid = None))]
     fn from_values(
         form: &str,
         values: Vec<(String, Bound<'_, PyAny>)>,
         name: Option<String>,
         description: Option<String>,
+        probes: Vec<Bound<'_, PyDict>>,
+        sections: Vec<Bound<'_, PyDict>>,
+        grid: Option<Bound<'_, PyDict>>,
     ) -> PyResult<Self> {
         crate::guard(|| {
             let mut inputs = Inputs::new(crate::tables::form(form)?);
             for (k, v) in &values {
                 set_value(&mut inputs, k, v)?;
             }
+            let field = field_of(&probes, &sections, grid.as_ref())?;
             Scenario::new(name.unwrap_or_else(|| "scenario".into()), description, inputs, None)
-                .map(|inner| PyScenario { inner })
+                .map(|inner| PyScenario { inner: Scenario { field, ..inner } })
                 .map_err(|e| crate::value_error(e.0))
+        })
+    }
+
+    /// The probes, sections and grid as dicts of a scenario file's keys: `([{"name", "x_m" or
+    /// "x", "y_m" or "y"}], [{"name", "x_m" or "x"}], {"x0_m", "y0_m"})`.
+    #[expect(clippy::type_complexity, reason = "the three lists of the Python call")]
+    fn field<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Vec<Bound<'py, PyDict>>, Vec<Bound<'py, PyDict>>, Bound<'py, PyDict>)> {
+        crate::guard(|| {
+            let f = &self.inner.field;
+            let mut probes = Vec::new();
+            for p in &f.probes {
+                let d = PyDict::new(py);
+                d.set_item("name", &p.name)?;
+                length_item(&d, "x", p.x)?;
+                length_item(&d, "y", p.y)?;
+                probes.push(d);
+            }
+            let mut sections = Vec::new();
+            for c in &f.sections {
+                let d = PyDict::new(py);
+                d.set_item("name", &c.name)?;
+                length_item(&d, "x", c.x)?;
+                sections.push(d);
+            }
+            let grid = PyDict::new(py);
+            grid.set_item("x0_m", f.x0_m)?;
+            grid.set_item("y0_m", f.y0_m)?;
+            Ok((probes, sections, grid))
         })
     }
 
@@ -159,7 +253,7 @@ impl PyScenario {
 
     fn __eq__(&self, other: &Self) -> bool {
         let (a, b) = (&self.inner, &other.inner);
-        a.inputs == b.inputs && a.name == b.name && a.description == b.description
+        a.inputs == b.inputs && a.name == b.name && a.description == b.description && a.field == b.field
     }
 
     fn __hash__(&self) -> u64 {

@@ -3,6 +3,7 @@
 
 use crate::scenario::PyScenario;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
+use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::model::table::{MAX_ROWS, TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
@@ -213,30 +214,47 @@ impl PyRun {
                 return Err(crate::value_error("x and y must have one length".into()));
             }
             let (x, y) = self.positions(&x, &y)?;
+            self.probe_columns(py, &x, &y)
+        })
+    }
+
+    /// As `probes` at the scenario's probes: their names and the columns.
+    fn scenario_probes<'py>(&self, py: Python<'py>) -> PyResult<Named<'py>> {
+        crate::guard(|| {
+            let u = self.units();
+            let field = &self.scenario().field;
+            let x: Vec<f64> = field.probes.iter().map(|p| p.x.x(&u)).collect();
+            let y: Vec<f64> = field.probes.iter().map(|p| p.y.y(&u)).collect();
+            let names = field.probes.iter().map(|p| p.name.clone()).collect();
+            Ok((names, self.probe_columns(py, &x, &y)?))
+        })
+    }
+
+    /// What passes through the scenario's sections over the run: their names and the columns
+    /// `first` and `last` (the times the first and the last material crosses; NaN: not in the
+    /// run), `covered_at_end`, `volume_passed` (over the run) and `volume_total` (the pile's), in
+    /// the result's units (s and m^3 for the physical one; sqrt(L_x/g) and H L_x L_y).
+    fn sections<'py>(&self, py: Python<'py>) -> PyResult<Named<'py>> {
+        crate::guard(|| {
             let tl = self.timeline(py)?;
             let u = self.units();
+            let field = &self.scenario().field;
             let scan = Scan::new(tl, u.eps_xy()).map_err(|e| crate::SimulationError::new_err(e.to_string()))?;
             let (unit, dimless) = (self.time_unit, self.dimensionless);
-            let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
-            let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
-            let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+            let volume = |v: f64| if dimless { v } else { u.volume_m3(v) };
+            let xs: Vec<f64> = field.sections.iter().map(|c| c.x.x(&u)).collect();
             let columns = py.detach(|| {
                 let mut work = Work::default();
-                let mut c: [Vec<f64>; 10] = Default::default();
-                for (&xi, &yi) in x.iter().zip(&y) {
-                    let h = scan.analyse(xi, yi, &mut work);
+                let mut c: [Vec<f64>; 5] = Default::default();
+                for &xs in &xs {
+                    let h = SectionHistory::new(&scan, xs, &mut work);
                     let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
                     let row = [
-                        time(h.arrival),
-                        time(h.passage_end),
-                        h.passages as f64,
+                        time(h.first),
+                        time(h.last),
                         h.covered_at_end as u8 as f64,
-                        h.depth.map_or(f64::NAN, |p| depth(p.value)),
-                        time(h.depth.map(|p| p.t)),
-                        h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
-                        time(h.speed_sq.map(|p| p.t)),
-                        h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
-                        time(h.speed_sq.map(|p| p.t)),
+                        volume(h.total),
+                        volume(std::f64::consts::FRAC_PI_2),
                     ];
                     for (col, v) in c.iter_mut().zip(row) {
                         col.push(v);
@@ -244,13 +262,61 @@ impl PyRun {
                 }
                 c
             });
-            Ok(PROBE_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect())
+            let names = field.sections.iter().map(|c| c.name.clone()).collect();
+            Ok((
+                names,
+                SECTION_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect(),
+            ))
         })
     }
 }
 
+impl PyRun {
+    /// The point histories at dimensionless positions, as the columns of `Run.probes`.
+    fn probe_columns<'py>(&self, py: Python<'py>, x: &[f64], y: &[f64]) -> PyResult<Vec<(&'static str, Array<'py>)>> {
+        let tl = self.timeline(py)?;
+        let u = self.units();
+        let scan = Scan::new(tl, u.eps_xy()).map_err(|e| crate::SimulationError::new_err(e.to_string()))?;
+        let (unit, dimless) = (self.time_unit, self.dimensionless);
+        let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
+        let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
+        let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+        let columns = py.detach(|| {
+            let mut work = Work::default();
+            let mut c: [Vec<f64>; 10] = Default::default();
+            for (&xi, &yi) in x.iter().zip(y) {
+                let h = scan.analyse(xi, yi, &mut work);
+                let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
+                let row = [
+                    time(h.arrival),
+                    time(h.passage_end),
+                    h.passages as f64,
+                    h.covered_at_end as u8 as f64,
+                    h.depth.map_or(f64::NAN, |p| depth(p.value)),
+                    time(h.depth.map(|p| p.t)),
+                    h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
+                    time(h.speed_sq.map(|p| p.t)),
+                    h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
+                    time(h.speed_sq.map(|p| p.t)),
+                ];
+                for (col, v) in c.iter_mut().zip(row) {
+                    col.push(v);
+                }
+            }
+            c
+        });
+        Ok(PROBE_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect())
+    }
+}
+
+/// The columns of `Run.sections`, in order.
+const SECTION_COLUMNS: [&str; 5] = ["first", "last", "covered_at_end", "volume_passed", "volume_total"];
+
 /// A NumPy array of numbers.
 type Array<'py> = Bound<'py, PyArray1<f64>>;
+
+/// Named stations' values: their names and `(quantity, one value per station)`.
+type Named<'py> = (Vec<String>, Vec<(&'static str, Array<'py>)>);
 
 /// The columns of `Run.probes`, in order.
 const PROBE_COLUMNS: [&str; 10] = [

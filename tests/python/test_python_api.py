@@ -202,7 +202,8 @@ def test_the_constructors_signatures_and_docstrings_are_the_parameter_table():
     for form in ("dimensionless", "physical"):
         table = av.parameters(form)
         sig = inspect.signature(getattr(av.Scenario, form))
-        assert sorted(sig.parameters) == sorted(p["key"] for p in table)
+        assert list(sig.parameters)[-3:] == ["probes", "sections", "grid"]  # the stations, not the table's
+        assert sorted(sig.parameters) == sorted([p["key"] for p in table] + ["probes", "sections", "grid"])
         for p in table:
             param = sig.parameters[p["key"]]
             assert param.kind == inspect.Parameter.KEYWORD_ONLY
