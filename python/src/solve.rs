@@ -3,11 +3,13 @@
 
 use crate::scenario::PyScenario;
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
+use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::model::table::{MAX_ROWS, TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::Scenario;
-use avalanche_simsol::simulation::{Budget, SimError};
+use avalanche_simsol::simulation::{Budget, Event, SimError};
 use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::prelude::*;
 use std::convert::Infallible;
@@ -24,15 +26,21 @@ pub(crate) fn sim_error(name: &str, e: SimError) -> PyErr {
     }
 }
 
-/// A wall-clock time limit of `seconds`; `None`: none. Anything but a positive number of seconds
-/// is a `ValueError`.
+/// A wall-clock time limit of `seconds`; `None`: none. Anything but seconds in
+/// (0, [`TIME_LIMIT_MAX_S`]] (the CLI's `--time-limit` range) is a `ValueError`.
 pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
     seconds
         .map(|s| {
-            Duration::try_from_secs_f64(s)
-                .ok()
-                .filter(|d| !d.is_zero())
-                .ok_or_else(|| crate::value_error(format!("time_limit = {s} is not a time limit: give seconds > 0")))
+            Some(s)
+                .filter(|s| *s > 0.0 && *s <= TIME_LIMIT_MAX_S)
+                .and_then(|s| Duration::try_from_secs_f64(s).ok())
+                .ok_or_else(|| {
+                    crate::value_error(format!(
+                        "time_limit = {} is not a time limit: give seconds in (0, {}]",
+                        short(s),
+                        short(TIME_LIMIT_MAX_S)
+                    ))
+                })
         })
         .transpose()
 }
@@ -41,20 +49,26 @@ pub(crate) fn time_limit(seconds: Option<f64>) -> PyResult<Option<Duration>> {
 /// and (made on the first question about the field) its whole trajectory.
 #[pyclass(frozen, name = "Run", module = "avalanche_simsol._native")]
 pub(crate) struct PyRun {
-    scenario: Scenario,
+    /// The scenario run (shared with the caller's object, not copied).
+    scenario: Py<PyScenario>,
     dimensionless: bool,
     time_unit: f64,
     records: Vec<Record>,
+    events: Vec<Event>,
     /// The time the run reached (dimensionless).
     t_last: f64,
     timeline: OnceLock<Result<Timeline, String>>,
 }
 
 impl PyRun {
+    fn scenario(&self) -> &Scenario {
+        &self.scenario.get().inner
+    }
+
     /// The run's trajectory from its start to its last output time, recorded once (the same
     /// steps as the run itself: a trajectory is bit-identical to `advance_to`).
     fn timeline(&self, py: Python<'_>) -> PyResult<&Timeline> {
-        let s = &self.scenario;
+        let s = self.scenario();
         py.detach(|| {
             self.timeline.get_or_init(|| {
                 let mut sim = s.start(runner::Follow::Pile, self.t_last, &mut |_| {}).map_err(|e| e.to_string())?.sim;
@@ -67,7 +81,7 @@ impl PyRun {
     }
 
     fn units(&self) -> Units {
-        Units::new(self.scenario.params.scales, self.scenario.density)
+        Units::new(self.scenario().params.scales, self.scenario().density)
     }
 
     /// Dimensionless times of times in the result's unit, each within the run (a time beyond
@@ -111,6 +125,11 @@ impl PyRun {
         self.records.len()
     }
 
+    /// The run's events `(time, kind, detail)`, times in the unit of the time column.
+    fn events(&self) -> Vec<(f64, &'static str, String)> {
+        self.events.iter().map(|e| (e.t * self.time_unit, e.kind.name(), e.kind.detail())).collect()
+    }
+
     /// Column `j` of the result (in the order of `columns(dimensionless)`) as numbers: reals as
     /// they are, a mode by its 1-based code, a boolean as 0/1, an integer as a real. A value that
     /// is not finite is a `SimulationError` (as the CLI refuses to write it).
@@ -126,7 +145,7 @@ impl PyRun {
                 if !v.is_finite() {
                     return Err(crate::SimulationError::new_err(format!(
                         "{}: `{header}` is not finite at t = {} ({v:?})",
-                        self.scenario.name,
+                        self.scenario().name,
                         r.t * self.time_unit
                     )));
                 }
@@ -180,7 +199,8 @@ impl PyRun {
 
     /// What happens at points `(x[i], y[i])` over the run (the core's point histories): arrival
     /// and passage-end times, passages, whether covered at the end, and the peaks of depth, speed
-    /// and dynamic pressure with their times, in the result's units; NaN where there is none.
+    /// and dynamic pressure (rho |u|^2: its peak is the speed's) with their times, in the result's
+    /// units; NaN where there is none.
     fn probes<'py>(
         &self,
         py: Python<'py>,
@@ -193,29 +213,47 @@ impl PyRun {
                 return Err(crate::value_error("x and y must have one length".into()));
             }
             let (x, y) = self.positions(&x, &y)?;
+            self.probe_columns(py, &x, &y)
+        })
+    }
+
+    /// As `probes` at the scenario's probes: their names and the columns.
+    fn scenario_probes<'py>(&self, py: Python<'py>) -> PyResult<Named<'py>> {
+        crate::guard(|| {
+            let u = self.units();
+            let field = &self.scenario().field;
+            let x: Vec<f64> = field.probes.iter().map(|p| p.x.x(&u)).collect();
+            let y: Vec<f64> = field.probes.iter().map(|p| p.y.y(&u)).collect();
+            let names = field.probes.iter().map(|p| p.name.clone()).collect();
+            Ok((names, self.probe_columns(py, &x, &y)?))
+        })
+    }
+
+    /// What passes through the scenario's sections over the run: their names and the columns
+    /// `first` and `last` (the times the first and the last material crosses; NaN: not in the
+    /// run), `covered_at_end`, `volume_passed` (over the run) and `volume_total` (the pile's), in
+    /// the result's units (s and m^3 for the physical one; sqrt(L_x/g) and H L_x L_y).
+    fn sections<'py>(&self, py: Python<'py>) -> PyResult<Named<'py>> {
+        crate::guard(|| {
             let tl = self.timeline(py)?;
             let u = self.units();
+            let field = &self.scenario().field;
             let scan = Scan::new(tl, u.eps_xy()).map_err(|e| crate::SimulationError::new_err(e.to_string()))?;
             let (unit, dimless) = (self.time_unit, self.dimensionless);
-            let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
-            let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
-            let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+            let volume = |v: f64| if dimless { v } else { u.volume_m3(v) };
+            let xs: Vec<f64> = field.sections.iter().map(|c| c.x.x(&u)).collect();
             let columns = py.detach(|| {
                 let mut work = Work::default();
-                let mut c: [Vec<f64>; 9] = Default::default();
-                for (&xi, &yi) in x.iter().zip(&y) {
-                    let h = scan.analyse(xi, yi, &mut work);
+                let mut c: [Vec<f64>; 5] = Default::default();
+                for &xs in &xs {
+                    let h = SectionHistory::new(&scan, xs, &mut work);
                     let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
                     let row = [
-                        time(h.arrival),
-                        time(h.passage_end),
-                        h.passages as f64,
+                        time(h.first),
+                        time(h.last),
                         h.covered_at_end as u8 as f64,
-                        h.depth.map_or(f64::NAN, |p| depth(p.value)),
-                        time(h.depth.map(|p| p.t)),
-                        h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
-                        time(h.speed_sq.map(|p| p.t)),
-                        h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
+                        volume(h.total),
+                        volume(std::f64::consts::FRAC_PI_2),
                     ];
                     for (col, v) in c.iter_mut().zip(row) {
                         col.push(v);
@@ -223,16 +261,64 @@ impl PyRun {
                 }
                 c
             });
-            Ok(PROBE_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect())
+            let names = field.sections.iter().map(|c| c.name.clone()).collect();
+            Ok((
+                names,
+                SECTION_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect(),
+            ))
         })
     }
 }
 
+impl PyRun {
+    /// The point histories at dimensionless positions, as the columns of `Run.probes`.
+    fn probe_columns<'py>(&self, py: Python<'py>, x: &[f64], y: &[f64]) -> PyResult<Vec<(&'static str, Array<'py>)>> {
+        let tl = self.timeline(py)?;
+        let u = self.units();
+        let scan = Scan::new(tl, u.eps_xy()).map_err(|e| crate::SimulationError::new_err(e.to_string()))?;
+        let (unit, dimless) = (self.time_unit, self.dimensionless);
+        let depth = |h: f64| if dimless { h } else { u.depth_m(h) };
+        let speed = |sq: f64| if dimless { sq.sqrt() } else { u.speed_m_per_s(sq) };
+        let pressure = |sq: f64| if dimless { sq } else { u.pressure_pa(sq) };
+        let columns = py.detach(|| {
+            let mut work = Work::default();
+            let mut c: [Vec<f64>; 10] = Default::default();
+            for (&xi, &yi) in x.iter().zip(y) {
+                let h = scan.analyse(xi, yi, &mut work);
+                let time = |t: Option<f64>| t.map_or(f64::NAN, |t| t * unit);
+                let row = [
+                    time(h.arrival),
+                    time(h.passage_end),
+                    h.passages as f64,
+                    h.covered_at_end as u8 as f64,
+                    h.depth.map_or(f64::NAN, |p| depth(p.value)),
+                    time(h.depth.map(|p| p.t)),
+                    h.speed_sq.map_or(f64::NAN, |p| speed(p.value)),
+                    time(h.speed_sq.map(|p| p.t)),
+                    h.speed_sq.map_or(f64::NAN, |p| pressure(p.value)),
+                    time(h.speed_sq.map(|p| p.t)),
+                ];
+                for (col, v) in c.iter_mut().zip(row) {
+                    col.push(v);
+                }
+            }
+            c
+        });
+        Ok(PROBE_COLUMNS.iter().zip(columns).map(|(name, c)| (*name, PyArray1::from_vec(py, c))).collect())
+    }
+}
+
+/// The columns of `Run.sections`, in order.
+const SECTION_COLUMNS: [&str; 5] = ["first", "last", "covered_at_end", "volume_passed", "volume_total"];
+
 /// A NumPy array of numbers.
 type Array<'py> = Bound<'py, PyArray1<f64>>;
 
+/// Named stations' values: their names and `(quantity, one value per station)`.
+type Named<'py> = (Vec<String>, Vec<(&'static str, Array<'py>)>);
+
 /// The columns of `Run.probes`, in order.
-const PROBE_COLUMNS: [&str; 9] = [
+const PROBE_COLUMNS: [&str; 10] = [
     "arrival",
     "passage_end",
     "passages",
@@ -242,26 +328,37 @@ const PROBE_COLUMNS: [&str; 9] = [
     "peak_speed",
     "peak_speed_time",
     "peak_pressure",
+    "peak_pressure_time",
 ];
 
-/// The result of one run for Python: the run, its events and its validity warnings.
-type Finished = (PyRun, Vec<(f64, &'static str, String)>, Vec<String>);
+/// The result of one run for Python: the run and its validity warnings.
+type Finished = (PyRun, Vec<String>);
 
-/// Runs `scenario` and returns the run (its columns on demand), its events `(time, kind,
-/// detail)` with times in the unit of the time column, and its validity warnings. `times` are in
-/// the unit of the time column too (s for the physical columns); None: the scenario's output grid.
+/// Runs `scenario` and returns the run (its columns and events on demand) and its validity
+/// warnings. `times` are in the unit of the time column (s for the physical columns); None: the
+/// scenario's output grid.
 #[pyfunction]
 #[pyo3(signature = (scenario, dimensionless, times = None, time_limit = None))]
 pub(crate) fn simulate<'py>(
     py: Python<'py>,
-    scenario: &PyScenario,
+    scenario: Bound<'py, PyScenario>,
     dimensionless: bool,
     times: Option<PyReadonlyArray1<'py, f64>>,
     time_limit: Option<f64>,
 ) -> PyResult<Finished> {
     crate::guard(|| {
-        let s = &scenario.inner;
+        let s = &scenario.get().inner;
         let unit = time_unit(s, dimensionless);
+        if let Some(t) = &times
+            && t.as_array().len() as f64 > MAX_ROWS
+        {
+            return Err(crate::value_error(format!(
+                "t has {} times, more than the {} output rows a run writes (the CLI's bound): give at most {}",
+                t.as_array().len(),
+                short(MAX_ROWS),
+                short(MAX_ROWS)
+            )));
+        }
         let times: Option<Vec<f64>> = times.map(|t| t.as_array().iter().map(|&v| v / unit).collect());
         let budget = Budget {
             max_steps: s.options.max_steps,
@@ -292,16 +389,17 @@ pub(crate) fn simulate<'py>(
             )),
             e => sim_error(&s.name, e),
         })?;
-        let events = events.iter().map(|e| (e.t * unit, e.kind.name(), e.kind.detail())).collect();
+        let warnings = sim.validity().warnings();
         let run = PyRun {
-            scenario: s.clone(),
+            scenario: scenario.clone().unbind(),
             dimensionless,
             time_unit: unit,
             t_last: sim.t(),
             records,
+            events,
             timeline: OnceLock::new(),
         };
-        Ok((run, events, sim.validity().warnings()))
+        Ok((run, warnings))
     })
 }
 
