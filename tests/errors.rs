@@ -61,7 +61,7 @@ fn invalid_dimensionless_parameters_are_named_with_value_and_range() {
     }
     let (ids, msg) = dimless_err(|d| d.delta_front = 40f64.to_radians());
     assert_eq!(ids, vec![BedFront, BedRear, InternalFriction]);
-    assert!(msg.contains("exceeds `internal_friction` = 35"), "{msg}");
+    assert!(msg.contains("exceeds `friction.internal` = 35"), "{msg}");
 }
 
 #[test]
