@@ -407,10 +407,14 @@ mod tests {
     fn face_sources() -> Vec<(String, String)> {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut out = Vec::new();
-        for dir in ["src/bin/avalanche-simsol", "fmu/src", "node/src", "python/src"] {
-            for entry in std::fs::read_dir(root.join(dir)).unwrap() {
+        let mut dirs: Vec<std::path::PathBuf> =
+            ["src/bin/avalanche-simsol", "fmu/src", "node/src", "python/src"].iter().map(|d| root.join(d)).collect();
+        while let Some(dir) = dirs.pop() {
+            for entry in std::fs::read_dir(&dir).unwrap() {
                 let path = entry.unwrap().path();
-                if path.extension().is_some_and(|e| e == "rs") {
+                if path.is_dir() {
+                    dirs.push(path);
+                } else if path.extension().is_some_and(|e| e == "rs") {
                     let text = std::fs::read_to_string(&path).unwrap();
                     let code = text.split("#[cfg(test)]\nmod tests").next().unwrap_or_default().to_string();
                     out.push((path.strip_prefix(root).unwrap().display().to_string(), code));

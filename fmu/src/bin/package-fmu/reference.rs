@@ -6,7 +6,6 @@
 
 use avalanche_fmu::model_description::{DEFAULT_STEP_SIZE, DEFAULT_STOP_TIME};
 use avalanche_fmu::variables::Settings;
-use avalanche_simsol::Simulation;
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Record};
 
 /// The folder in the archive.
@@ -30,9 +29,12 @@ pub fn manifest() -> String {
 /// its FMU name, at each output time of the default experiment; reals as they read back
 /// exactly, modes by their enumeration value, booleans 0 or 1.
 pub fn csv() -> Result<String, String> {
-    let (params, opts) = Settings::default().parameters(None).map_err(|e| format!("the default scenario: {e}"))?;
-    let mut sim = Simulation::new(params, opts).map_err(|e| format!("the default scenario: {e}"))?;
-    let ts = params.scales.time();
+    let plan = Settings::default().plan(None).map_err(|e| format!("the default scenario: {e}"))?;
+    let follow = avalanche_simsol::runner::Follow::Pile;
+    let mut sim = avalanche_simsol::runner::start(&plan, &Default::default(), follow, f64::INFINITY, &mut |_| {})
+        .map_err(|e| format!("the default scenario: {e}"))?
+        .sim;
+    let ts = plan.params.scales.time();
     let columns: Vec<_> = OUTPUTS.iter().filter(|o| o.name != "time" && o.group.in_run_csv()).collect();
     let mut out = String::from("time");
     for o in &columns {
@@ -47,7 +49,7 @@ pub fn csv() -> Result<String, String> {
         let r = Record::of(&sim);
         out.push_str(&format!("{t:?}"));
         for o in &columns {
-            let v = (o.value)(&r).number();
+            let v = o.value(&r).number();
             match o.kind {
                 Kind::Real => out.push_str(&format!(",{v:?}")),
                 _ => out.push_str(&format!(",{}", v as i64)),
