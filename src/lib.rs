@@ -14,6 +14,8 @@ pub mod files;
 pub mod model;
 pub mod outputs;
 #[cfg(feature = "plot")]
+pub mod picture;
+#[cfg(feature = "plot")]
 pub mod plot;
 #[cfg(feature = "plot")]
 pub mod plot_field;

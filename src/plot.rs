@@ -6,6 +6,7 @@
 
 use crate::model::{F, FD, G, GD, UC, XC};
 use crate::outputs::Record;
+use crate::picture::{Chart, Line, Pen, Picture, PixelMap, save, tick};
 use crate::runner;
 use crate::scenario::Scenario;
 use crate::simulation::{Budget, Event, EventKind};
@@ -138,28 +139,26 @@ pub fn parameter_line(s: &Scenario) -> String {
     .join(", ")
 }
 
-pub(crate) type Area<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
-/// A chart of reals against reals on an [`Area`].
-pub(crate) type Chart<'a, 'b> = ChartContext<
-    'a,
-    BitMapBackend<'b>,
-    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
->;
+/// A drawing area of any backend.
+pub(crate) type Area<DB> = DrawingArea<DB, plotters::coord::Shift>;
 
 pub(crate) fn e<E: std::fmt::Display>(e: E) -> String {
     e.to_string()
 }
 
 /// A line chart on `area` in the house style: the title, the axes over `x` and `y` with their
-/// labels, a light mesh.
-pub(crate) fn line_chart<'a, 'b>(
-    area: &'a Area<'b>,
+/// labels (numbers as [`tick`] writes them), a light mesh.
+pub(crate) fn line_chart<'a, DB: DrawingBackend>(
+    area: &'a Area<DB>,
     title: &str,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     xlabel: &str,
     ylabel: &str,
-) -> Result<Chart<'a, 'b>, String> {
+) -> Result<Chart<'a, DB>, String>
+where
+    DB::ErrorType: 'static,
+{
     let mut ch = ChartBuilder::on(area)
         .caption(title, ("sans-serif", 20))
         .margin(10)
@@ -170,6 +169,8 @@ pub(crate) fn line_chart<'a, 'b>(
     ch.configure_mesh()
         .x_desc(xlabel)
         .y_desc(ylabel)
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
         .light_line_style(RGBColor(235, 235, 235))
@@ -180,22 +181,33 @@ pub(crate) fn line_chart<'a, 'b>(
 
 /// Draws `points` as the `i`-th line of a chart (its palette colour), under `label` in the legend
 /// when one is given; the colour.
-pub(crate) fn line(
-    ch: &mut Chart,
+pub(crate) fn line<DB: DrawingBackend>(
+    ch: &mut Chart<DB>,
     i: usize,
     points: impl IntoIterator<Item = (f64, f64)>,
     label: Option<String>,
-) -> Result<RGBColor, String> {
+    pen: Pen,
+) -> Result<RGBColor, String>
+where
+    DB::ErrorType: 'static,
+{
     let col = PALETTE[i % PALETTE.len()];
-    let s = ch.draw_series(LineSeries::new(points, col.stroke_width(2))).map_err(e)?;
+    let map = PixelMap::of(ch);
+    let s = ch.draw_series(std::iter::once(Line::on(&map, points, col, 2.0, pen))).map_err(e)?;
     if let Some(label) = label {
-        s.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(3)));
+        s.label(label).legend(move |(x, y)| Line::new([(x, y), (x + 20, y)], col, 3.0, pen));
     }
     Ok(col)
 }
 
 /// The legend of a chart's labelled lines at `position`.
-pub(crate) fn legend<'a, 'b: 'a>(ch: &mut Chart<'a, 'b>, position: SeriesLabelPosition) -> Result<(), String> {
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a>(
+    ch: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     ch.configure_series_labels()
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
@@ -220,8 +232,8 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
 
 /// One panel: y(x) for every case.
 #[allow(clippy::too_many_arguments)]
-fn panel(
-    area: &Area,
+fn panel<DB: DrawingBackend>(
+    area: &Area<DB>,
     cases: &[Case],
     title: &str,
     xlabel: &str,
@@ -229,12 +241,16 @@ fn panel(
     fx: &dyn Fn(&Record) -> f64,
     fy: &dyn Fn(&Record) -> f64,
     legend: bool,
-) -> Result<(), String> {
+    pen: Pen,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     let (x0, x1) = range(cases.iter().flat_map(|c| c.records.iter().map(fx)));
     let (y0, y1) = range(cases.iter().flat_map(|c| c.records.iter().map(fy)));
     let mut ch = line_chart(area, title, (x0, x1), (y0, y1), xlabel, ylabel)?;
     for (i, c) in cases.iter().enumerate() {
-        let col = line(&mut ch, i, c.records.iter().map(|r| (fx(r), fy(r))), legend.then(|| c.label.clone()))?;
+        let col = line(&mut ch, i, c.records.iter().map(|r| (fx(r), fy(r))), legend.then(|| c.label.clone()), pen)?;
         // Mark the down-slope switches (into stick, contract, ...) on the curve.
         for ev in &c.events {
             if let EventKind::XSwitch { .. } = ev.kind
@@ -251,27 +267,26 @@ fn panel(
 }
 
 /// The chart of a scenario: time series of g, f, x_c, u_c and the phase diagrams g–g', f–f',
-/// every case of its sweep, parameters in the title; each case run within `budget`.
+/// every case of its sweep, parameters in the title; each case run within `budget`. PNG or SVG by
+/// the extension of `out`.
 pub fn plot_scenario(s: &Scenario, title: &str, out: &Path, budget: &Budget) -> Result<(), String> {
-    check_png_path(out)?;
+    check_picture_path(out)?;
     init_fonts()?;
     let cases = run_cases(s, budget)?;
     plot_cases(&cases, &format!("{title}\n{}", parameter_line(s)), out)
 }
 
-/// Checks that `out` names a PNG file that can be written: not a directory, ending in `.png`, in
-/// a directory that exists.
-pub fn check_png_path(out: &Path) -> Result<(), String> {
+/// Checks that `out` names a picture file that can be written: not a directory, ending in `.png`
+/// or `.svg`, in a directory that exists.
+pub fn check_picture_path(out: &Path) -> Result<(), String> {
     if out.is_dir() {
         return Err(format!(
-            "{} is a directory: give the PNG file to write, e.g. {}",
+            "{} is a directory: give the picture file to write, e.g. {}",
             out.display(),
             out.join("plot.png").display()
         ));
     }
-    if !out.extension().is_some_and(|e| e.eq_ignore_ascii_case("png")) {
-        return Err(format!("{}: the chart is a PNG image, give a file name ending in .png", out.display()));
-    }
+    crate::picture::Format::of(out)?;
     match out.parent() {
         Some(d) if !d.as_os_str().is_empty() && !d.is_dir() => {
             Err(format!("{}: the directory {} does not exist", out.display(), d.display()))
@@ -280,50 +295,68 @@ pub fn check_png_path(out: &Path) -> Result<(), String> {
     }
 }
 
+/// The six panels of [`plot_cases`].
+struct CasesChart<'a> {
+    cases: &'a [Case],
+    title: &'a str,
+}
+
+impl Picture for CasesChart<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Area<DB>, pen: Pen) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let cases = self.cases;
+        let mut lines = self.title.lines();
+        let head = lines.next().unwrap_or("");
+        let sub: Vec<&str> = lines.collect();
+        let (top, rest) = root.split_vertically(if sub.is_empty() { 50 } else { 80 });
+        top.draw(&Text::new(head.to_string(), (20, 10), ("sans-serif", 28).into_font().color(&BLACK))).map_err(e)?;
+        for (i, l) in sub.iter().enumerate() {
+            top.draw(&Text::new(l.to_string(), (20, 44 + 22 * i as i32), ("sans-serif", 18).into_font().color(&BLACK)))
+                .map_err(e)?;
+        }
+        let areas = rest.split_evenly((3, 2));
+        let t = |r: &Record| r.t;
+        let tl = "t  [dimensionless, unit √(L_x/g)]";
+        panel(
+            &areas[0],
+            cases,
+            "phase diagram g – g'",
+            "g'  [dimensionless, unit √(g L_x)]",
+            "g  [dimensionless, unit L_x]",
+            &|r| r.y[GD],
+            &|r| r.y[G],
+            true,
+            pen,
+        )?;
+        panel(
+            &areas[1],
+            cases,
+            "phase diagram f – f'",
+            "f'  [dimensionless, unit L_y/√(L_x/g)]",
+            "f  [dimensionless, unit L_y]",
+            &|r| r.y[FD],
+            &|r| r.y[F],
+            false,
+            pen,
+        )?;
+        let g = |r: &Record| r.y[G];
+        let f = |r: &Record| r.y[F];
+        let xc = |r: &Record| r.y[XC];
+        let uc = |r: &Record| r.y[UC];
+        panel(&areas[2], cases, "down-slope semi-axis g(t)", tl, "g  [dimensionless, unit L_x]", &t, &g, false, pen)?;
+        panel(&areas[3], cases, "cross-slope semi-axis f(t)", tl, "f  [dimensionless, unit L_y]", &t, &f, false, pen)?;
+        panel(&areas[4], cases, "centre position x_c(t)", tl, "x_c  [dimensionless, unit L_x]", &t, &xc, false, pen)?;
+        panel(&areas[5], cases, "centre speed u_c(t)", tl, "u_c  [dimensionless, unit √(g L_x)]", &t, &uc, false, pen)
+    }
+}
+
 /// Draws already-run cases (see [`plot_scenario`]).
 pub fn plot_cases(cases: &[Case], title: &str, out: &Path) -> Result<(), String> {
-    check_png_path(out)?;
+    check_picture_path(out)?;
     init_fonts()?;
-    let root = BitMapBackend::new(out, (1500, 1500)).into_drawing_area();
-    root.fill(&WHITE).map_err(e)?;
-    let mut lines = title.lines();
-    let head = lines.next().unwrap_or("");
-    let sub: Vec<&str> = lines.collect();
-    let (top, rest) = root.split_vertically(if sub.is_empty() { 50 } else { 80 });
-    top.draw(&Text::new(head.to_string(), (20, 10), ("sans-serif", 28).into_font().color(&BLACK))).map_err(e)?;
-    for (i, l) in sub.iter().enumerate() {
-        top.draw(&Text::new(l.to_string(), (20, 44 + 22 * i as i32), ("sans-serif", 18).into_font().color(&BLACK)))
-            .map_err(e)?;
-    }
-    let areas = rest.split_evenly((3, 2));
-    let t = |r: &Record| r.t;
-    let tl = "t  [dimensionless, unit √(L_x/g)]";
-    panel(
-        &areas[0],
-        cases,
-        "phase diagram g – g'",
-        "g'  [dimensionless, unit √(g L_x)]",
-        "g  [dimensionless, unit L_x]",
-        &|r| r.y[GD],
-        &|r| r.y[G],
-        true,
-    )?;
-    panel(
-        &areas[1],
-        cases,
-        "phase diagram f – f'",
-        "f'  [dimensionless, unit L_y/√(L_x/g)]",
-        "f  [dimensionless, unit L_y]",
-        &|r| r.y[FD],
-        &|r| r.y[F],
-        false,
-    )?;
-    panel(&areas[2], cases, "down-slope semi-axis g(t)", tl, "g  [dimensionless, unit L_x]", &t, &|r| r.y[G], false)?;
-    panel(&areas[3], cases, "cross-slope semi-axis f(t)", tl, "f  [dimensionless, unit L_y]", &t, &|r| r.y[F], false)?;
-    panel(&areas[4], cases, "centre position x_c(t)", tl, "x_c  [dimensionless, unit L_x]", &t, &|r| r.y[XC], false)?;
-    panel(&areas[5], cases, "centre speed u_c(t)", tl, "u_c  [dimensionless, unit √(g L_x)]", &t, &|r| r.y[UC], false)?;
-    root.present().map_err(|e| format!("writing {}: {e}", out.display()))?;
-    Ok(())
+    save(&CasesChart { cases, title }, (1500, 1500), out)
 }
 
 /// The paper's figures: which example files make which figure.

@@ -4,12 +4,17 @@
 //! [`crate::field`]; this module only draws.
 //!
 //! The depth of the similarity solution is an elliptic paraboloid, so its contours are exactly
-//! the ellipses `ν² + μ² = 1 − h/H0` and are drawn as such.
+//! the ellipses `ν² + μ² = 1 − h/H0` and are drawn as such. Every picture but the GIF is PNG or SVG
+//! by its file's extension ([`crate::picture`]); the maps and the GIF are sized to their raster, so
+//! that their axes span it and nothing else, and the contours, the maps and the GIF show the
+//! scenario's probes and sections ([`Marks`]).
 
 use crate::field::history::Timeline;
 use crate::field::map::{self, Frame, Grid};
 use crate::field::{Snapshot, Units};
-use crate::plot::{PALETTE, e, init_fonts, legend, line, line_chart};
+pub use crate::picture::Marks;
+use crate::picture::{Chart, Line, Pen, Picture, PixelMap, fitted, save, tick};
+use crate::plot::{Area, PALETTE, e, init_fonts, legend, line, line_chart};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -22,21 +27,6 @@ pub struct TimeLabel {
 impl TimeLabel {
     pub fn show(&self, t: f64) -> String {
         if self.seconds { format!("t = {:.1} s", t * self.scale) } else { format!("t = {t:.2}") }
-    }
-}
-
-/// `lo..hi` widened so that `x` and `y` spans have the aspect of a `w × h` pixel area (equal
-/// scales on both axes: the plane is not distorted).
-fn equal_aspect(x: (f64, f64), y: (f64, f64), w: f64, h: f64) -> ((f64, f64), (f64, f64)) {
-    let (dx, dy) = (x.1 - x.0, y.1 - y.0);
-    if dx / dy > w / h {
-        let want = dx * h / w;
-        let m = 0.5 * (y.0 + y.1);
-        (x, (m - want / 2.0, m + want / 2.0))
-    } else {
-        let want = dy * w / h;
-        let m = 0.5 * (x.0 + x.1);
-        ((m - want / 2.0, m + want / 2.0), y)
     }
 }
 
@@ -57,13 +47,15 @@ fn ellipse(s: &Snapshot, r: f64, units: &Units, frame: &Frame) -> Vec<(f64, f64)
 }
 
 /// A run's field as its pictures show it: the run's trajectory, units and raster frame, how its
-/// times are labelled, and the title the pictures' titles begin with.
+/// times are labelled, the title the pictures' titles begin with, and the probes and sections to
+/// mark.
 pub struct Pictures<'a> {
     pub tl: &'a Timeline,
     pub units: &'a Units,
     pub frame: &'a Frame,
     pub label: TimeLabel,
     pub title: String,
+    pub marks: &'a Marks,
 }
 
 /// A profile's point `(coordinate, value)` of a snapshot at a position, if it is drawn there.
@@ -72,8 +64,8 @@ type Profile<'a> = dyn Fn(&Snapshot, f64) -> Option<(f64, f64)> + 'a;
 /// One profile panel: `f(s, p)` against the coordinate `p` for each snapshot, inside the
 /// footprint only.
 #[allow(clippy::too_many_arguments)]
-fn profile_panel(
-    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+fn profile_panel<DB: DrawingBackend>(
+    area: &Area<DB>,
     snaps: &[Snapshot],
     labels: &[String],
     title: &str,
@@ -81,7 +73,11 @@ fn profile_panel(
     ylabel: &str,
     along: &dyn Fn(&Snapshot) -> (f64, f64),
     value: &Profile,
-) -> Result<(), String> {
+    pen: Pen,
+) -> Result<(), String>
+where
+    DB::ErrorType: 'static,
+{
     let lines: Vec<Vec<(f64, f64)>> = snaps
         .iter()
         .map(|s| {
@@ -96,93 +92,129 @@ fn profile_panel(
     let span = (y1 - y0).max(1e-9);
     let mut ch = line_chart(area, title, (x0, x1), (y0 - 0.06 * span, y1 + 0.5 * span), xlabel, ylabel)?;
     for (i, l) in lines.into_iter().enumerate() {
-        line(&mut ch, i, l, Some(labels[i].clone()))?;
+        line(&mut ch, i, l, Some(labels[i].clone()), pen)?;
     }
     legend(&mut ch, SeriesLabelPosition::UpperRight)
 }
 
-/// Draws `values` of `grid` (row by row from the top) as colours into the chart area of `area`
-/// with axes in metres and a colour bar; cells at 0 (no material) stay white.
-fn raster_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    grid: &Grid,
-    values: &[f64],
+/// A raster map's picture: the chart's margins around the plotting area (the colour bar, the
+/// axes' labels, the title), and the bounds of its height.
+const MAP_MARGINS: (u32, u32) = (225, 110);
+
+/// The height of a raster map `width` pixels wide whose plotting area shows `grid` at equal
+/// scales, and the spans it shows (the grid's, unless the height bounds widened one).
+fn map_size(grid: &Grid, width: u32) -> (u32, (f64, f64), (f64, f64)) {
+    let x = (grid.xll, grid.xll + grid.ncols as f64 * grid.cell);
+    let y = (grid.yll, grid.yll + grid.nrows as f64 * grid.cell);
+    fitted(x, y, width, MAP_MARGINS, (240, 1600))
+}
+
+/// A raster map: `values` of `grid` (row by row from the top) as colours, axes in metres, a colour
+/// bar, the marks.
+struct RasterMap<'a> {
+    grid: &'a Grid,
+    values: &'a [f64],
     range: (f64, f64),
-    colour: &dyn Fn(f64) -> RGBColor,
-    title: &str,
-    unit: &str,
+    colour: &'a dyn Fn(f64) -> RGBColor,
+    title: &'a str,
+    unit: &'a str,
+    marks: &'a Marks,
+    /// The spans the plotting area shows.
+    span: ((f64, f64), (f64, f64)),
+}
+
+impl Picture for RasterMap<'_> {
+    /// The map into the chart area of `area`; cells at 0 (no material) stay white, the area
+    /// outside the grid (a pixel at most, unless the height was bounded) light grey.
+    fn draw<DB: DrawingBackend>(&self, area: &Area<DB>, pen: Pen) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let (grid, (x, y)) = (self.grid, self.span);
+        let (w, _) = area.dim_in_pixel();
+        let (main, bar) = area.split_horizontally(w.saturating_sub(130));
+        let mut ch = ChartBuilder::on(&main)
+            .caption(self.title, ("sans-serif", 22))
+            .margin(12)
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d(x.0..x.1, y.0..y.1)
+            .map_err(e)?;
+        let (px, py) = ch.plotting_area().get_pixel_range();
+        let (pw, ph) = ((px.end - px.start).max(1) as usize, (py.end - py.start).max(1) as usize);
+        let top = grid.yll + grid.nrows as f64 * grid.cell;
+        let mut rgb = Vec::with_capacity(pw * ph * 3);
+        for j in 0..ph {
+            let yy = y.1 - (j as f64 + 0.5) / ph as f64 * (y.1 - y.0);
+            let r = ((top - yy) / grid.cell).floor();
+            for i in 0..pw {
+                let xx = x.0 + (i as f64 + 0.5) / pw as f64 * (x.1 - x.0);
+                let c = ((xx - grid.xll) / grid.cell).floor();
+                let RGBColor(cr, cg, cb) =
+                    if r >= 0.0 && c >= 0.0 && (r as usize) < grid.nrows && (c as usize) < grid.ncols {
+                        let v = self.values[r as usize * grid.ncols + c as usize];
+                        if v == 0.0 { WHITE } else { (self.colour)(v) }
+                    } else {
+                        RGBColor(245, 245, 245)
+                    };
+                rgb.extend_from_slice(&[cr, cg, cb]);
+            }
+        }
+        let image = plotters::element::BitMapElement::with_owned_buffer((x.0, y.1), (pw as u32, ph as u32), rgb)
+            .ok_or("the raster's picture has the wrong size")?;
+        ch.plotting_area().draw(&image).map_err(e)?;
+        mesh(&mut ch, RGBColor(200, 200, 200).mix(0.5), TRANSPARENT)?;
+        self.marks.draw(&mut ch, pen)?;
+        let range = self.range;
+        let mut cb = ChartBuilder::on(&bar)
+            .margin_top(50)
+            .margin_bottom(60)
+            .margin_right(55)
+            .y_label_area_size(0)
+            .right_y_label_area_size(55)
+            .build_cartesian_2d(0.0..1.0, range.0..range.1)
+            .map_err(e)?;
+        let steps = 200;
+        cb.draw_series((0..steps).map(|k| {
+            let a = range.0 + (range.1 - range.0) * k as f64 / steps as f64;
+            let b = range.0 + (range.1 - range.0) * (k + 1) as f64 / steps as f64;
+            Rectangle::new([(0.0, a), (1.0, b)], (self.colour)(0.5 * (a + b)).filled())
+        }))
+        .map_err(e)?;
+        cb.configure_mesh()
+            .disable_x_mesh()
+            .disable_x_axis()
+            .y_desc(self.unit)
+            .y_label_formatter(&tick)
+            .label_style(("sans-serif", 14))
+            .axis_desc_style(("sans-serif", 15))
+            .light_line_style(TRANSPARENT)
+            .draw()
+            .map_err(e)?;
+        Ok(())
+    }
+}
+
+/// The axes of a chart of the plane, in metres, with a mesh of `bold` and `light` lines.
+fn mesh<DB: DrawingBackend>(
+    ch: &mut Chart<DB>,
+    bold: impl Into<ShapeStyle>,
+    light: impl Into<ShapeStyle>,
 ) -> Result<(), String>
 where
     DB::ErrorType: 'static,
 {
-    // A colour bar over a span that is not a number would never finish its ticks.
-    if !(range.1 - range.0).is_finite() {
-        return Err(format!("{title}: cannot draw a colour scale from {} to {}", range.0, range.1));
-    }
-    let (w, h) = area.dim_in_pixel();
-    let (main, bar) = area.split_horizontally(w.saturating_sub(130));
-    let x = (grid.xll, grid.xll + grid.ncols as f64 * grid.cell);
-    let y = (grid.yll, grid.yll + grid.nrows as f64 * grid.cell);
-    let (x, y) = equal_aspect(x, y, w as f64 - 130.0 - 95.0, h as f64 - 110.0);
-    let ch = ChartBuilder::on(&main)
-        .caption(title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x.0..x.1, y.0..y.1)
-        .map_err(e)?;
-    let (px, py) = ch.plotting_area().get_pixel_range();
-    let pa = ch.plotting_area();
-    for j in py.clone() {
-        let yy = y.1 - (j - py.start) as f64 / (py.end - py.start) as f64 * (y.1 - y.0);
-        let r = ((grid.yll + grid.nrows as f64 * grid.cell - yy) / grid.cell).floor();
-        for i in px.clone() {
-            let xx = x.0 + (i - px.start) as f64 / (px.end - px.start) as f64 * (x.1 - x.0);
-            let c = ((xx - grid.xll) / grid.cell).floor();
-            let col = if r >= 0.0 && c >= 0.0 && (r as usize) < grid.nrows && (c as usize) < grid.ncols {
-                let v = values[r as usize * grid.ncols + c as usize];
-                if v == 0.0 { WHITE } else { colour(v) }
-            } else {
-                RGBColor(245, 245, 245)
-            };
-            pa.draw(&Pixel::new((xx, yy), col)).map_err(e)?;
-        }
-    }
-    let mut ch = ch;
     ch.configure_mesh()
         .x_desc("x  down-slope on the plane  [m]")
         .y_desc("y  across  [m]")
+        .x_label_formatter(&tick)
+        .y_label_formatter(&tick)
         .label_style(("sans-serif", 15))
         .axis_desc_style(("sans-serif", 16))
-        .light_line_style(TRANSPARENT)
-        .bold_line_style(RGBColor(200, 200, 200).mix(0.5))
+        .light_line_style(light)
+        .bold_line_style(bold)
         .draw()
-        .map_err(e)?;
-    let mut cb = ChartBuilder::on(&bar)
-        .margin_top(50)
-        .margin_bottom(60)
-        .margin_right(55)
-        .y_label_area_size(0)
-        .right_y_label_area_size(55)
-        .build_cartesian_2d(0.0..1.0, range.0..range.1)
-        .map_err(e)?;
-    let steps = 200;
-    cb.draw_series((0..steps).map(|k| {
-        let a = range.0 + (range.1 - range.0) * k as f64 / steps as f64;
-        let b = range.0 + (range.1 - range.0) * (k + 1) as f64 / steps as f64;
-        Rectangle::new([(0.0, a), (1.0, b)], colour(0.5 * (a + b)).filled())
-    }))
-    .map_err(e)?;
-    cb.configure_mesh()
-        .disable_x_mesh()
-        .disable_x_axis()
-        .y_desc(unit)
-        .label_style(("sans-serif", 14))
-        .axis_desc_style(("sans-serif", 15))
-        .light_line_style(TRANSPARENT)
-        .draw()
-        .map_err(e)?;
-    Ok(())
+        .map_err(e)
 }
 
 /// Viridis (matplotlib's perceptually uniform map) at 9 equally spaced anchors.
@@ -224,7 +256,10 @@ pub fn diverging(m: f64) -> impl Fn(f64) -> RGBColor {
     }
 }
 
-/// A raster map with a colour bar: `values` (row by row from the top) of `grid`.
+/// A raster map with a colour bar, 1400 pixels wide and as high as the raster's aspect asks:
+/// `values` (row by row from the top) of `grid`, the scenario's probes and sections marked; PNG or
+/// SVG by the extension of `out`.
+#[allow(clippy::too_many_arguments)]
 pub fn raster_png(
     grid: &Grid,
     values: &[f64],
@@ -232,70 +267,65 @@ pub fn raster_png(
     colour: &dyn Fn(f64) -> RGBColor,
     title: &str,
     unit: &str,
+    marks: &Marks,
     out: &Path,
 ) -> Result<(), String> {
     init_fonts()?;
-    let root = BitMapBackend::new(out, (1400, 800)).into_drawing_area();
-    root.fill(&WHITE).map_err(e)?;
-    raster_panel(&root, grid, values, range, colour, title, unit)?;
-    root.present().map_err(|er| format!("writing {}: {er}", out.display()))
+    let (height, x, y) = map_size(grid, 1400);
+    let map = RasterMap { grid, values, range, colour, title, unit, marks, span: (x, y) };
+    save(&map, (1400, height), out)
 }
 
-impl Pictures<'_> {
-    /// The snapshots at `times`, with the fonts ready for a picture of them.
-    fn snapshots(&self, times: &[f64]) -> Result<Vec<Snapshot>, String> {
-        init_fonts()?;
-        Ok(times.iter().map(|&t| self.tl.snapshot(t)).collect())
-    }
+/// The depth contours of [`Pictures::contours`].
+struct Contours<'a> {
+    pictures: &'a Pictures<'a>,
+    times: &'a [f64],
+    snaps: Vec<Snapshot>,
+    span: ((f64, f64), (f64, f64)),
+    height: u32,
+}
 
-    /// Depth contours on the plane at `times`: each time's margin (thick) and depth levels (thin)
-    /// in its colour, with the release centre marked.
-    pub fn contours(&self, times: &[f64], out: &Path) -> Result<(), String> {
-        let Pictures { units, frame, label, .. } = self;
-        let title = format!("{}: depth contours on the plane", self.title);
-        let snaps = self.snapshots(times)?;
+/// The contours' margins around the plotting area (the axes' labels, the title, the footnote).
+const CONTOUR_MARGINS: (u32, u32) = (110, 130);
+
+impl Picture for Contours<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Area<DB>, pen: Pen) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let Pictures { units, frame, label, .. } = self.pictures;
+        let (snaps, times) = (&self.snaps, self.times);
+        let title = format!("{}: depth contours on the plane", self.pictures.title);
         let top = snaps.iter().map(|s| units.depth_m(s.h0())).fold(0.0, f64::max);
         let lv = levels(top);
-        let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
-        for s in &snaps {
-            for (px, py) in ellipse(s, 1.0, units, frame) {
-                (x.0, x.1, y.0, y.1) = (x.0.min(px), x.1.max(px), y.0.min(py), y.1.max(py));
-            }
-        }
-        let pad = 0.05 * (x.1 - x.0).max(y.1 - y.0);
-        let (w, h) = (1400u32, 800u32);
-        let (x, y) = equal_aspect((x.0 - pad, x.1 + pad), (y.0 - pad, y.1 + pad), w as f64 - 110.0, h as f64 - 130.0);
-        let root = BitMapBackend::new(out, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(e)?;
-        let level_text: Vec<String> = lv.iter().map(|l| format!("{l} m")).collect();
-        let mut ch = ChartBuilder::on(&root)
+        let ((x0, x1), (y0, y1)) = self.span;
+        let (main, foot) = root.split_vertically(self.height.saturating_sub(34));
+        let mut ch = ChartBuilder::on(&main)
             .caption(title, ("sans-serif", 24))
             .margin(15)
             .x_label_area_size(45)
             .y_label_area_size(65)
-            .build_cartesian_2d(x.0..x.1, y.0..y.1)
+            .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(e)?;
-        ch.configure_mesh()
-            .x_desc("x  down-slope on the plane  [m]")
-            .y_desc("y  across  [m]")
-            .label_style(("sans-serif", 15))
-            .axis_desc_style(("sans-serif", 16))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()
-            .map_err(e)?;
+        mesh(&mut ch, RGBColor(200, 200, 200), RGBColor(235, 235, 235))?;
+        self.pictures.marks.draw(&mut ch, pen)?;
+        let map = PixelMap::of(&ch);
         for (i, s) in snaps.iter().enumerate() {
             let col = PALETTE[i % PALETTE.len()];
             let h0 = units.depth_m(s.h0());
-            ch.draw_series(LineSeries::new(ellipse(s, 1.0, units, frame), col.stroke_width(3)))
+            ch.draw_series(std::iter::once(Line::on(&map, ellipse(s, 1.0, units, frame), col, 3.0, pen)))
                 .map_err(e)?
                 .label(format!("{}: margin, peak {:.2} m", label.show(times[i]), h0))
-                .legend(move |(a, b)| PathElement::new(vec![(a, b), (a + 24, b)], col.stroke_width(3)));
+                .legend(move |(a, b)| Line::new([(a, b), (a + 24, b)], col, 3.0, pen));
             for l in lv.iter().filter(|l| **l < h0) {
-                ch.draw_series(LineSeries::new(ellipse(s, (1.0 - l / h0).sqrt(), units, frame), col.stroke_width(1)))
+                let contour = ellipse(s, (1.0 - l / h0).sqrt(), units, frame);
+                ch.draw_series(std::iter::once(Line::on(&map, contour, col, 1.2, pen))).map_err(e)?;
+            }
+            let centre = (frame.x0 + units.x_m(s.xc()), frame.y0);
+            for stroke in [[(-5, -5), (5, 5)], [(-5, 5), (5, -5)]] {
+                ch.draw_series(std::iter::once(EmptyElement::at(centre) + Line::new(stroke, col, 2.0, pen)))
                     .map_err(e)?;
             }
-            let c = (frame.x0 + units.x_m(s.xc()), frame.y0);
-            ch.draw_series(std::iter::once(Cross::new(c, 5, col.stroke_width(2)))).map_err(e)?;
         }
         ch.draw_series(std::iter::once(Circle::new((frame.x0, frame.y0), 6, BLACK.filled())))
             .map_err(e)?
@@ -308,26 +338,118 @@ impl Pictures<'_> {
             .position(SeriesLabelPosition::UpperRight)
             .draw()
             .map_err(e)?;
-        root.draw(&Text::new(
-            format!("thin lines: depth {} (the contours are ellipses); + the centre of mass", level_text.join(", ")),
-            (90, h as i32 - 22),
+        let level_text: Vec<String> = lv.iter().map(|l| format!("{} m", tick(l))).collect();
+        let marks = if self.pictures.marks.probes.is_empty() && self.pictures.marks.sections.is_empty() {
+            ""
+        } else {
+            "; ◇ a probe, dashed a section"
+        };
+        foot.draw(&Text::new(
+            format!(
+                "thin lines: depth {} (the contours are ellipses); × the centre of mass{marks}",
+                level_text.join(", ")
+            ),
+            (90, 6),
             ("sans-serif", 15).into_font().color(&BLACK),
         ))
-        .map_err(e)?;
-        root.present().map_err(|er| format!("writing {}: {er}", out.display()))
+        .map_err(e)
+    }
+}
+
+impl Pictures<'_> {
+    /// The snapshots at `times`, with the fonts ready for a picture of them.
+    fn snapshots(&self, times: &[f64]) -> Result<Vec<Snapshot>, String> {
+        init_fonts()?;
+        Ok(times.iter().map(|&t| self.tl.snapshot(t)).collect())
+    }
+
+    /// Depth contours on the plane at `times`: each time's margin (thick) and depth levels (thin)
+    /// in its colour, the centre of mass marked ×, the release centre, the probes and the sections;
+    /// 1400 pixels wide and as high as what it shows asks. PNG or SVG by the extension of `out`.
+    pub fn contours(&self, times: &[f64], out: &Path) -> Result<(), String> {
+        let Pictures { units, frame, marks, .. } = self;
+        let snaps = self.snapshots(times)?;
+        let (mut x, mut y) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
+        let ellipses = snaps.iter().flat_map(|s| ellipse(s, 1.0, units, frame));
+        let probes = marks.probes.iter().map(|(_, px, py)| (*px, *py));
+        for (px, py) in ellipses.chain(probes) {
+            (x.0, x.1, y.0, y.1) = (x.0.min(px), x.1.max(px), y.0.min(py), y.1.max(py));
+        }
+        for (_, sx) in &marks.sections {
+            (x.0, x.1) = (x.0.min(*sx), x.1.max(*sx));
+        }
+        let pad = 0.05 * (x.1 - x.0).max(y.1 - y.0);
+        let (height, x, y) = fitted((x.0 - pad, x.1 + pad), (y.0 - pad, y.1 + pad), 1400, CONTOUR_MARGINS, (500, 1400));
+        save(&Contours { pictures: self, times, snaps, span: (x, y), height }, (1400, height), out)
     }
 
     /// Along-slope (`y = 0`) profiles of depth and down-slope velocity, and cross-slope profiles
-    /// (through the centre of mass) of depth and cross-slope velocity, at `times`.
+    /// (through the centre of mass) of depth and cross-slope velocity, at `times`. PNG or SVG by the
+    /// extension of `out`.
     pub fn profiles(&self, times: &[f64], out: &Path) -> Result<(), String> {
-        let Pictures { units, frame, label, .. } = self;
-        let title = format!("{}: profiles", self.title);
         let snaps = self.snapshots(times)?;
-        let labels: Vec<String> = times.iter().map(|&t| label.show(t)).collect();
-        let root = BitMapBackend::new(out, (1500, 1000)).into_drawing_area();
-        root.fill(&WHITE).map_err(e)?;
+        save(&Profiles { pictures: self, times, snaps }, (1500, 1000), out)
+    }
+
+    /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
+    /// colour scale (0 to the release height) for all frames, the probes and sections marked, 960
+    /// pixels wide and as high as the raster's aspect asks; `progress(k, n)` before frame `k` of
+    /// `n`.
+    pub fn depth_gif(
+        &self,
+        grid: &Grid,
+        frames: usize,
+        out: &Path,
+        progress: &mut dyn FnMut(usize, usize),
+    ) -> Result<(), String> {
+        let Pictures { tl, units, frame, label, title, marks } = self;
+        init_fonts()?;
+        let (t0, t1) = tl.span();
+        let top = units.depth_m(1.0);
+        let colour = viridis(0.0, top);
+        let (height, x, y) = map_size(grid, 960);
+        let root = BitMapBackend::gif(out, (960, height), 100).map_err(e)?.into_drawing_area();
+        for k in 0..frames.max(1) {
+            progress(k, frames.max(1));
+            let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
+            let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
+            root.fill(&WHITE).map_err(e)?;
+            let title = format!("{title}   {}", label.show(t));
+            let map = RasterMap {
+                grid,
+                values: &maps.depth,
+                range: (0.0, top),
+                colour: &colour,
+                title: &title,
+                unit: "depth  [m]",
+                marks,
+                span: (x, y),
+            };
+            map.draw(&root, Pen { smooth: true })?;
+            root.present().map_err(|er| format!("writing {}: {er}", out.display()))?;
+        }
+        Ok(())
+    }
+}
+
+/// The profiles of [`Pictures::profiles`].
+struct Profiles<'a> {
+    pictures: &'a Pictures<'a>,
+    times: &'a [f64],
+    snaps: Vec<Snapshot>,
+}
+
+impl Picture for Profiles<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &Area<DB>, pen: Pen) -> Result<(), String>
+    where
+        DB::ErrorType: 'static,
+    {
+        let Pictures { units, frame, label, .. } = self.pictures;
+        let snaps = &self.snaps;
+        let title = format!("{}: profiles", self.pictures.title);
+        let labels: Vec<String> = self.times.iter().map(|&t| label.show(t)).collect();
         let (top, rest) = root.split_vertically(45);
-        top.draw(&Text::new(title.to_string(), (20, 10), ("sans-serif", 24).into_font().color(&BLACK))).map_err(e)?;
+        top.draw(&Text::new(title, (20, 10), ("sans-serif", 24).into_font().color(&BLACK))).map_err(e)?;
         let p = rest.split_evenly((2, 2));
         let along = |s: &Snapshot| (s.xc() - s.g(), s.xc() + s.g());
         let across = |s: &Snapshot| (-s.f(), s.f());
@@ -337,79 +459,47 @@ impl Pictures<'_> {
         };
         profile_panel(
             &p[0],
-            &snaps,
+            snaps,
             &labels,
             "depth along the slope (y = 0)",
             "x  [m]",
             "depth  [m]",
             &along,
             &|s, x| inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h)),
+            pen,
         )?;
         profile_panel(
             &p[1],
-            &snaps,
+            snaps,
             &labels,
             "down-slope velocity along the slope (y = 0)",
             "x  [m]",
             "u  [m/s]",
             &along,
             &|s, x| inside_x(s, x, &|x| units.u_m_per_s(s.velocity_extended(x, 0.0).0)),
+            pen,
         )?;
         profile_panel(
             &p[2],
-            &snaps,
+            snaps,
             &labels,
             "depth across the slope (through the centre of mass)",
             "y  [m]",
             "depth  [m]",
             &across,
             &|s, y| Some((frame.y0 + units.y_m(y), units.depth_m(s.at(s.xc(), y).h))),
+            pen,
         )?;
         profile_panel(
             &p[3],
-            &snaps,
+            snaps,
             &labels,
             "cross-slope velocity across the slope (through the centre of mass)",
             "y  [m]",
             "v  [m/s]",
             &across,
             &|s, y| Some((frame.y0 + units.y_m(y), units.v_m_per_s(s.velocity_extended(s.xc(), y).1))),
-        )?;
-        root.present().map_err(|er| format!("writing {}: {er}", out.display()))
-    }
-
-    /// An animated GIF of the depth over the run: `frames` equally spaced times, on `grid`, one
-    /// colour scale (0 to the release height) for all frames; `progress(k, n)` before frame `k`
-    /// of `n`.
-    pub fn depth_gif(
-        &self,
-        grid: &Grid,
-        frames: usize,
-        out: &Path,
-        progress: &mut dyn FnMut(usize, usize),
-    ) -> Result<(), String> {
-        let Pictures { tl, units, frame, label, title } = self;
-        init_fonts()?;
-        let (t0, t1) = tl.span();
-        let top = units.depth_m(1.0);
-        let colour = viridis(0.0, top);
-        let root = BitMapBackend::gif(out, (960, 540), 100).map_err(e)?.into_drawing_area();
-        for k in 0..frames.max(1) {
-            progress(k, frames.max(1));
-            let t = if frames > 1 { t0 + (t1 - t0) * k as f64 / (frames - 1) as f64 } else { t1 };
-            let maps = map::snapshot_maps(&tl.snapshot(t), grid, frame, units);
-            root.fill(&WHITE).map_err(e)?;
-            raster_panel(
-                &root,
-                grid,
-                &maps.depth,
-                (0.0, top),
-                &colour,
-                &format!("{title}   {}", label.show(t)),
-                "depth  [m]",
-            )?;
-            root.present().map_err(|er| format!("writing {}: {er}", out.display()))?;
-        }
-        Ok(())
+            pen,
+        )
     }
 }

@@ -181,13 +181,13 @@ fn a_full_stderr_never_panics_the_program() {
 }
 
 #[test]
-fn plotting_into_a_directory_says_to_give_a_png_file() {
+fn plotting_into_a_directory_says_to_give_a_picture_file() {
     let fig4 = example("fig04_eps_xy_1.toml");
     let dir = std::env::temp_dir();
     let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "-o", dir.to_str().unwrap()]);
-    assert!(!ok && err.contains("is a directory: give the PNG file to write"), "{err}");
+    assert!(!ok && err.contains("is a directory: give the picture file to write"), "{err}");
     let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "-o", "/tmp/plot.jpeg"]);
-    assert!(!ok && err.contains("give a file name ending in .png"), "{err}");
+    assert!(!ok && err.contains("a picture is a .png or an .svg file"), "{err}");
 }
 
 /// The README's convention: exit status 0 on success (and for --help, --version), 1 for every
@@ -349,4 +349,68 @@ fn plot_takes_the_case_and_the_run_flags() {
     let (ok, err, _) = stderr_of(&["plot", fig4.to_str().unwrap(), "--t-end", "-1", "-o", png.to_str().unwrap()]);
     assert!(!ok && err.starts_with("error: --t-end: "), "{err}");
     assert!(!png.exists());
+}
+
+/// The texts of an SVG's `<text>` elements.
+fn svg_texts(svg: &str) -> Vec<String> {
+    svg.split("<text")
+        .skip(1)
+        .filter_map(|t| t.split_once('>').and_then(|(_, r)| r.split_once("</text>")))
+        .map(|(t, _)| t.trim().to_string())
+        .collect()
+}
+
+/// Every picture can be an SVG (`plot -o x.svg`, `field --svg`); the maps and the contours mark
+/// the scenario's probes and sections; a map's picture is as high as its raster asks, so its axes
+/// span the raster (not ±550 m around a ±177.5 m raster); tick labels are short numbers ("200",
+/// never "200.0"); the contours' footnote names the × marker it draws.
+#[test]
+fn pictures_are_png_or_svg_with_the_scenarios_marks_and_short_ticks() {
+    let dir = std::env::temp_dir().join(format!("avalanche-cli-pictures-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fig4 = example("fig04_eps_xy_1.toml");
+    let out = bin().arg("plot").arg(&fig4).arg("-o").arg(dir.join("fig4.svg")).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let svg = std::fs::read_to_string(dir.join("fig4.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("<polyline"));
+    let dam = example("physical_dam.toml");
+    let fdir = dir.join("field");
+    let out = bin()
+        .arg("field")
+        .arg(&dam)
+        .args(["--svg", "--cell", "10", "--frames", "2", "-q", "-o"])
+        .arg(&fdir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for name in
+        ["depth_contours.svg", "profiles.svg", "peak_depth.svg", "peak_speed.svg", "peak_pressure.svg", "depth.gif"]
+    {
+        assert!(fdir.join(name).is_file(), "{name}");
+    }
+    for name in ["depth_contours.svg", "peak_pressure.svg"] {
+        let svg = std::fs::read_to_string(fdir.join(name)).unwrap();
+        let texts = svg_texts(&svg);
+        for mark in ["dam", "dam_east_60m", "dam_line"] {
+            assert!(texts.iter().any(|t| t == mark), "{name}: no mark {mark}");
+        }
+        assert!(texts.iter().any(|t| t == "200"), "{name}: {texts:?}");
+        assert!(!texts.iter().any(|t| t.ends_with(".0") && t.parse::<f64>().is_ok()), "{name}: {texts:?}");
+    }
+    let contours = svg_texts(&std::fs::read_to_string(fdir.join("depth_contours.svg")).unwrap());
+    assert!(contours.iter().any(|t| t.contains("× the centre of mass")), "{contours:?}");
+    // The peak map's picture is 1400 px wide and as high as its plotting area (1175 px for the
+    // raster's width) and 110 px of margins ask.
+    let asc = std::fs::read_to_string(fdir.join("peak_depth.asc")).unwrap();
+    let header: Vec<f64> = asc.lines().take(5).map(|l| l.split_whitespace().nth(1).unwrap().parse().unwrap()).collect();
+    let (ncols, nrows) = (header[0], header[1]);
+    let map = std::fs::read_to_string(fdir.join("peak_depth.svg")).unwrap();
+    let height: f64 = map.split("height=\"").nth(1).unwrap().split('"').next().unwrap().parse().unwrap();
+    let ticks: Vec<f64> = svg_texts(&map).iter().filter_map(|t| t.parse().ok()).collect();
+    assert!((height - (110.0 + 1175.0 * nrows / ncols)).abs() <= 1.0, "height {height}, {ncols} x {nrows} cells");
+    assert!(
+        ticks.iter().all(|t| t.abs() <= 1800.0) && !ticks.contains(&-550.0) && !ticks.contains(&300.0),
+        "{ticks:?}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -12,7 +12,7 @@ use avalanche_simsol::field::{Snapshot, Units};
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
-use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
+use avalanche_simsol::plot_field::{self, Marks, Pictures, TimeLabel};
 use avalanche_simsol::raster::Raster;
 use avalanche_simsol::runner::output_times;
 use avalanche_simsol::scenario::{FieldKey, Form, Length, Scenario};
@@ -71,9 +71,12 @@ pub struct FieldArgs {
     /// Frames of the animated GIF of the depth.
     #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
-    /// Rasters only, no PNG or GIF.
+    /// Rasters only, no pictures or GIF.
     #[arg(long = "no-plots")]
     no_plots: bool,
+    /// The pictures as SVG instead of PNG (the animation stays a GIF).
+    #[arg(long)]
+    svg: bool,
     /// The rasters' format: `asc` (ESRI ASCII grid) or `tif` (GeoTIFF: 64-bit floats, deflate,
     /// georeferenced in the raster frame, metres).
     #[arg(long, value_enum, default_value = "asc")]
@@ -113,7 +116,8 @@ pub struct CompareArgs {
     /// What the raster holds: depth [m] or speed [m/s].
     #[arg(long, value_enum)]
     quantity: Quantity,
-    /// The difference picture (default: beside the raster, as NAME_vs_analytic.png).
+    /// The difference picture, PNG or SVG by its extension (default: beside the raster, as
+    /// NAME_vs_analytic.png).
     #[arg(long)]
     png: Option<PathBuf>,
     /// Write the errors as JSON.
@@ -571,21 +575,33 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
         let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
-        let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
+        let (u, f) = (&run.units, &run.frame);
+        let marks = Marks {
+            probes: s
+                .field
+                .probes
+                .iter()
+                .map(|p| (p.name.clone(), f.x0 + u.x_m(run.x_of(p.x)), f.y0 + u.y_m(run.y_of(p.y))))
+                .collect(),
+            sections: s.field.sections.iter().map(|c| (c.name.clone(), f.x0 + u.x_m(run.x_of(c.x)))).collect(),
+        };
+        let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title, marks: &marks };
         let title = &pictures.title;
         progress.tick(|| "  pictures: contours, profiles, peak maps".into());
+        let ext = if args.svg { "svg" } else { "png" };
         let mut png = |n: &str| files.file(&dir.join(n));
-        pictures.contours(&times, &png("depth_contours.png")?)?;
-        pictures.profiles(&times, &png("profiles.png")?)?;
+        pictures.contours(&times, &png(&format!("depth_contours.{ext}"))?)?;
+        pictures.profiles(&times, &png(&format!("profiles.{ext}"))?)?;
         let maps = [
-            ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
-            ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
-            ("peak_pressure.png", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
+            ("peak_depth", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
+            ("peak_speed", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
+            ("peak_pressure", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
         ];
         for (name, values, scale, top, what, unit) in maps {
             let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
             let t = format!("{title}: {what}");
-            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &png(name)?)?;
+            let out = png(&format!("{name}.{ext}"))?;
+            plot_field::raster_png(&grid, &v, (0.0, top), &plot_field::viridis(0.0, top), &t, unit, &marks, &out)?;
         }
         // The GIF on a coarser grid of the same extent, at most 320 cells wide.
         let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
@@ -703,6 +719,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
         &plot_field::diverging(m),
         &title,
         &format!("difference  [{unit}]"),
+        &Marks::default(),
         &files.file(&png)?,
     )?;
     if let Some(path) = &args.json {

@@ -57,7 +57,7 @@ enum Command {
 struct PlotArgs {
     /// Scenario file (TOML).
     scenario: PathBuf,
-    /// The PNG to write.
+    /// The picture to write: PNG or SVG by its extension.
     #[arg(short, long, default_value = "plot.png")]
     output: PathBuf,
     /// Title (default: the scenario's description, else its name).
@@ -182,7 +182,7 @@ fn plot(args: &PlotArgs) -> Result<(), String> {
         s.sweep = None;
     }
     let title = args.title.clone().unwrap_or_else(|| s.description.clone().unwrap_or_else(|| s.name.clone()));
-    avalanche_simsol::plot::check_png_path(&args.output)?;
+    avalanche_simsol::plot::check_picture_path(&args.output)?;
     let deadline = Instant::now() + Duration::from_secs_f64(args.solve.time_limit);
     let budget = Budget { max_steps: s.options.max_steps, deadline: Some(deadline), cancel: None };
     let mut files = Outputs::new();
