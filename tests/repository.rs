@@ -117,8 +117,13 @@ fn the_cli_reports_the_workspace_version() {
 
 #[test]
 fn every_crate_takes_the_workspace_version() {
-    for manifest in ["Cargo.toml", "fmu/Cargo.toml", "node/Cargo.toml", "study/Cargo.toml", "python/Cargo.toml"] {
-        let text = std::fs::read_to_string(root().join(manifest)).expect("a manifest reads");
+    let workspace = std::fs::read_to_string(root().join("Cargo.toml")).expect("Cargo.toml reads");
+    let members = workspace.split("members = [").nth(1).and_then(|m| m.split(']').next()).expect("workspace members");
+    let members: Vec<&str> = members.split(',').map(|m| m.trim().trim_matches('"')).filter(|m| !m.is_empty()).collect();
+    assert!(members.len() >= 6, "{members:?}");
+    for member in members {
+        let manifest = format!("{member}/Cargo.toml");
+        let text = std::fs::read_to_string(root().join(&manifest)).expect("a manifest reads");
         let package = text.split("[package]").nth(1).expect("a [package] table");
         let package = package.split("\n[").next().unwrap_or_default();
         assert!(
