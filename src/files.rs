@@ -109,12 +109,26 @@ impl Outputs {
     /// directory, hidden, with the extension kept (the picture encoders choose the format by it).
     /// Any file already there is removed; a directory at `path`, or the same `path` asked for
     /// twice, is an error.
+    ///
+    /// A `path` that exists and is not a regular file (`/dev/null`, `/dev/stdout`, a pipe) is
+    /// written to directly, never replaced: it holds no file that could pass for a result. A
+    /// symbolic link is followed: the file it points to is the one replaced, the link stays.
     pub fn file(&mut self, path: &Path) -> Result<PathBuf, String> {
-        if self.files.iter().any(|(p, _)| p == path) {
-            return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
-        }
         if path.is_dir() {
             return Err(format!("{} is a directory: give the name of the file to write", path.display()));
+        }
+        match std::fs::metadata(path) {
+            Ok(m) if !m.is_file() => return Ok(path.to_path_buf()),
+            _ => {}
+        }
+        let linked = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+        let path = if linked {
+            &std::fs::canonicalize(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?
+        } else {
+            path
+        };
+        if self.files.iter().any(|(p, _)| p == path) {
+            return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
         }
         let name = path.file_name().ok_or_else(|| format!("{}: give a file name to write", path.display()))?;
         let name = Path::new(name);
@@ -200,6 +214,30 @@ mod tests {
         assert_eq!(out.commit().unwrap(), [a.clone(), b.clone()]);
         assert_eq!(listing(), ["peak.png", "run.csv"]);
         assert_eq!(std::fs::read_to_string(&a).unwrap(), "new a");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// A device is written to, never replaced by a renamed file (`run -o /dev/null` replaced the
+    /// machine's /dev/null with a regular file); a symbolic link's target is replaced, not the link.
+    #[test]
+    fn devices_are_written_to_directly_and_links_are_followed() {
+        use std::os::unix::fs::FileTypeExt;
+        let mut out = Outputs::new();
+        assert_eq!(out.file(Path::new("/dev/null")).unwrap(), Path::new("/dev/null"));
+        std::fs::write("/dev/null", "written through").unwrap();
+        out.commit().unwrap();
+        assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+        let dir = std::env::temp_dir().join(format!("avalanche-outputs-link-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let (target, link) = (dir.join("result.csv"), dir.join("latest.csv"));
+        std::fs::write(&target, "old").unwrap();
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let mut out = Outputs::new();
+        std::fs::write(out.file(&link).unwrap(), "new").unwrap();
+        assert!(out.file(&target).unwrap_err().contains("two outputs"), "the link and its target are one file");
+        out.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
         std::fs::remove_dir_all(&dir).ok();
     }
 

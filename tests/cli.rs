@@ -414,3 +414,17 @@ fn pictures_are_png_or_svg_with_the_scenarios_marks_and_short_ticks() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// `-o /dev/null` (or any device) is written to, not replaced: staging the output under a
+/// temporary name and renaming it over the device replaced the machine's /dev/null with a
+/// regular file.
+#[test]
+fn an_output_to_a_device_writes_to_it_and_leaves_it_a_device() {
+    use std::os::unix::fs::FileTypeExt;
+    let out = bin().arg("run").arg(example("physical_100m.toml")).args(["-q", "-o", "/dev/null"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device(), "/dev/null is no longer a device");
+    assert!(
+        !std::fs::read_dir("/dev").unwrap().any(|e| e.unwrap().file_name().to_string_lossy().contains(".partial-"))
+    );
+}
