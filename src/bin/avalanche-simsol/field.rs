@@ -317,7 +317,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             writeln!(w, "{line}").map_err(io)?;
         }
     }
-    // The sections' CSV: to its file, or on stdout after the probes' and an empty line.
+    // The sections' CSV: to its file, or on stdout after the probes' and an empty line. The
+    // probes' go out first, also when the sections' file is the same stream (/dev/stdout).
+    w.flush().map_err(io)?;
     if !sections.is_empty() {
         let mut file;
         let (w, place): (&mut dyn Write, String) = match &sections_out {
