@@ -41,7 +41,7 @@ fn ellipse(s: &Snapshot, r: f64, units: &Units, frame: &Frame) -> Vec<(f64, f64)
     (0..=180)
         .map(|k| {
             let a = k as f64 * std::f64::consts::TAU / 180.0;
-            (frame.x0 + units.x_m(s.xc() + s.g() * r * a.cos()), frame.y0 + units.y_m(s.f() * r * a.sin()))
+            (frame.x_raster(units.x_m(s.xc() + s.g() * r * a.cos())), frame.y0 + units.y_m(s.f() * r * a.sin()))
         })
         .collect()
 }
@@ -113,6 +113,7 @@ fn map_size(grid: &Grid, width: u32) -> (u32, (f64, f64), (f64, f64)) {
 /// bar, the marks.
 struct RasterMap<'a> {
     grid: &'a Grid,
+    frame: &'a Frame,
     values: &'a [f64],
     range: (f64, f64),
     colour: &'a dyn Fn(f64) -> RGBColor,
@@ -163,7 +164,7 @@ impl Picture for RasterMap<'_> {
         let image = plotters::element::BitMapElement::with_owned_buffer((x.0, y.1), (pw as u32, ph as u32), rgb)
             .ok_or("the raster's picture has the wrong size")?;
         ch.plotting_area().draw(&image).map_err(e)?;
-        mesh(&mut ch, RGBColor(200, 200, 200).mix(0.5), TRANSPARENT)?;
+        mesh(&mut ch, self.frame, RGBColor(200, 200, 200).mix(0.5), TRANSPARENT)?;
         self.marks.draw(&mut ch, pen)?;
         let range = self.range;
         let mut cb = ChartBuilder::on(&bar)
@@ -195,9 +196,11 @@ impl Picture for RasterMap<'_> {
     }
 }
 
-/// The axes of a chart of the plane, in metres, with a mesh of `bold` and `light` lines.
+/// The axes of a chart of the plane in `frame`, in metres, with a mesh of `bold` and `light`
+/// lines.
 fn mesh<DB: DrawingBackend>(
     ch: &mut Chart<DB>,
+    frame: &Frame,
     bold: impl Into<ShapeStyle>,
     light: impl Into<ShapeStyle>,
 ) -> Result<(), String>
@@ -205,7 +208,7 @@ where
     DB::ErrorType: 'static,
 {
     ch.configure_mesh()
-        .x_desc("x  down-slope on the plane  [m]")
+        .x_desc(x_description(frame))
         .y_desc("y  across  [m]")
         .x_label_formatter(&tick)
         .y_label_formatter(&tick)
@@ -256,12 +259,35 @@ pub fn diverging(m: f64) -> impl Fn(f64) -> RGBColor {
     }
 }
 
+/// The down-slope axis of a raster in `frame`.
+fn x_description(frame: &Frame) -> &'static str {
+    match frame.projection {
+        map::Projection::Plane => "x  down-slope on the plane  [m]",
+        map::Projection::Horizontal => "x  down-slope, horizontal projection  [m]",
+    }
+}
+
+/// Probability zones on `[0, 1]`: white below 1 %, then a band each to 10 %, 33 %, 67 % and 90 %
+/// and above (a colour scale with steps, so that the zones' boundaries show as contours).
+pub fn zones() -> impl Fn(f64) -> RGBColor {
+    const BANDS: [(f64, RGBColor); 6] = [
+        (0.9, RGBColor(165, 0, 38)),
+        (0.67, RGBColor(236, 92, 59)),
+        (0.33, RGBColor(253, 174, 97)),
+        (0.1, RGBColor(254, 224, 144)),
+        (0.01, RGBColor(224, 243, 248)),
+        (0.0, RGBColor(255, 255, 255)),
+    ];
+    |v| BANDS.iter().find(|(lo, _)| v >= *lo).map_or(WHITE, |b| b.1)
+}
+
 /// A raster map with a colour bar, 1400 pixels wide and as high as the raster's aspect asks:
 /// `values` (row by row from the top) of `grid`, the scenario's probes and sections marked; PNG or
 /// SVG by the extension of `out`.
 #[allow(clippy::too_many_arguments)]
 pub fn raster_png(
     grid: &Grid,
+    frame: &Frame,
     values: &[f64],
     range: (f64, f64),
     colour: &dyn Fn(f64) -> RGBColor,
@@ -272,7 +298,7 @@ pub fn raster_png(
 ) -> Result<(), String> {
     init_fonts()?;
     let (height, x, y) = map_size(grid, 1400);
-    let map = RasterMap { grid, values, range, colour, title, unit, marks, span: (x, y) };
+    let map = RasterMap { grid, frame, values, range, colour, title, unit, marks, span: (x, y) };
     save(&map, (1400, height), out)
 }
 
@@ -307,7 +333,7 @@ impl Picture for Contours<'_> {
             .y_label_area_size(65)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(e)?;
-        mesh(&mut ch, RGBColor(200, 200, 200), RGBColor(235, 235, 235))?;
+        mesh(&mut ch, frame, RGBColor(200, 200, 200), RGBColor(235, 235, 235))?;
         self.pictures.marks.draw(&mut ch, pen)?;
         let map = PixelMap::of(&ch);
         for (i, s) in snaps.iter().enumerate() {
@@ -321,7 +347,7 @@ impl Picture for Contours<'_> {
                 let contour = ellipse(s, (1.0 - l / h0).sqrt(), units, frame);
                 ch.draw_series(std::iter::once(Line::on(&map, contour, col, 1.2, pen))).map_err(e)?;
             }
-            let centre = (frame.x0 + units.x_m(s.xc()), frame.y0);
+            let centre = (frame.x_raster(units.x_m(s.xc())), frame.y0);
             for stroke in [[(-5, -5), (5, 5)], [(-5, 5), (5, -5)]] {
                 ch.draw_series(std::iter::once(EmptyElement::at(centre) + Line::new(stroke, col, 2.0, pen)))
                     .map_err(e)?;
@@ -405,7 +431,7 @@ impl Pictures<'_> {
         let Pictures { tl, units, frame, label, title, marks } = self;
         init_fonts()?;
         let (t0, t1) = tl.span();
-        let top = units.depth_m(1.0);
+        let top = frame.depth(units.depth_m(1.0));
         let colour = viridis(0.0, top);
         let (height, x, y) = map_size(grid, 960);
         let root = BitMapBackend::gif(out, (960, height), 100).map_err(e)?.into_drawing_area();
@@ -417,6 +443,7 @@ impl Pictures<'_> {
             let title = format!("{title}   {}", label.show(t));
             let map = RasterMap {
                 grid,
+                frame,
                 values: &maps.depth,
                 range: (0.0, top),
                 colour: &colour,
@@ -455,7 +482,7 @@ impl Picture for Profiles<'_> {
         let across = |s: &Snapshot| (-s.f(), s.f());
         let inside_x = |s: &Snapshot, x: f64, f: &dyn Fn(f64) -> f64| {
             let fl = s.at(x, 0.0);
-            (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x0 + units.x_m(x), f(x)))
+            (fl.h > 0.0 || s.coverage(x, 0.0) >= 0.0).then(|| (frame.x_raster(units.x_m(x)), f(x)))
         };
         profile_panel(
             &p[0],
@@ -465,7 +492,7 @@ impl Picture for Profiles<'_> {
             "x  [m]",
             "depth  [m]",
             &along,
-            &|s, x| inside_x(s, x, &|x| units.depth_m(s.at(x, 0.0).h)),
+            &|s, x| inside_x(s, x, &|x| frame.depth(units.depth_m(s.at(x, 0.0).h))),
             pen,
         )?;
         profile_panel(
@@ -487,7 +514,7 @@ impl Picture for Profiles<'_> {
             "y  [m]",
             "depth  [m]",
             &across,
-            &|s, y| Some((frame.y0 + units.y_m(y), units.depth_m(s.at(s.xc(), y).h))),
+            &|s, y| Some((frame.y0 + units.y_m(y), frame.depth(units.depth_m(s.at(s.xc(), y).h)))),
             pen,
         )?;
         profile_panel(

@@ -365,3 +365,96 @@ fn field_and_compare_messages_name_the_flags_given_and_show_what_differs() {
     let out = compare_cmd(&raster, &["--png", png, "--quiet"]).output().unwrap();
     assert!(out.status.success() && out.stderr.is_empty(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn hazard_refuses_bad_input_before_any_work_and_maps_an_ensemble() {
+    let d = dir("hazard");
+    let hazard = |args: &[&str]| {
+        bin().arg("hazard").arg(example("physical_dam.toml")).args(args).arg("-o").arg(&d).output().unwrap()
+    };
+    let vary = ["--vary", "bed_rear_deg=normal(25,1)"];
+    for (args, want) in [
+        (vec!["--members", "0", "--thresholds", "1000"], "--members 0: give 1 to"),
+        (vec!["--members", "10", "--thresholds", "1000,nan"], "the threshold NaN Pa is not a positive pressure"),
+        (vec!["--members", "10", "--thresholds", "30000,1000"], "are not increasing"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "friction=normal(25,1)"], "unknown key `friction`"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg=normal(25,-1)"], "must be > 0"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg=gamma(1,2)"], "not a distribution"),
+        (vec!["--members", "10", "--thresholds", "1000", "--vary", "bed_rear_deg"], "give KEY=DIST"),
+        (
+            vec!["--members", "50", "--thresholds", "1000", "--vary", "bed_rear_deg=uniform(20,40)"],
+            "members are not valid scenarios",
+        ),
+        (
+            vec!["--members", "10", "--thresholds", "1000", "--cell", "0.1", "--extent", "-200,2000,-300,300"],
+            "more than 10000000",
+        ),
+        (vec!["--members", "10", "--thresholds", "1000", "--min-depth", "-1"], "--min-depth -1"),
+    ] {
+        let e = fails(&hazard(&args));
+        assert!(e.contains(want), "{args:?}: {e}");
+        assert!(!d.join("hazard.json").exists(), "{args:?}: nothing written");
+    }
+    let stderr = ok(&hazard(
+        &[
+            &["--members", "200", "--seed", "4", "--thresholds", "1000,30000", "--cell", "20", "--no-plots"][..],
+            &vary[..],
+        ]
+        .concat(),
+    ));
+    assert!(stderr.contains("from 200 members"), "{stderr}");
+    let j: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(d.join("hazard.json")).unwrap()).unwrap();
+    assert_eq!((j["members"].as_u64(), j["failed_count"].as_u64()), (Some(200), Some(0)), "{j}");
+    let p = avalanche_simsol::raster::Raster::read(&d.join("exceedance_pressure_1000Pa.asc")).unwrap();
+    let q = avalanche_simsol::raster::Raster::read(&d.join("exceedance_pressure_30000Pa.asc")).unwrap();
+    assert!(p.values.iter().zip(&q.values).all(|(a, b)| a >= b && (0.0..=1.0).contains(a)));
+    assert!(p.values.iter().any(|&v| v > 0.0 && v < 1.0), "a cell in between");
+    // The same seed gives the same map on one thread.
+    let again = dir("hazard-again");
+    let args = [&["--members", "200", "--seed", "4", "--thresholds", "1000,30000", "--cell", "20"][..], &vary[..]];
+    ok(&bin()
+        .arg("hazard")
+        .arg(example("physical_dam.toml"))
+        .args(args.concat())
+        .args(["--threads", "1", "--no-plots", "-o"])
+        .arg(&again)
+        .output()
+        .unwrap());
+    let p1 = std::fs::read(again.join("exceedance_pressure_1000Pa.asc")).unwrap();
+    assert_eq!(p1, std::fs::read(d.join("exceedance_pressure_1000Pa.asc")).unwrap());
+}
+
+#[test]
+fn dem_writes_the_plane_and_the_release_in_the_horizontal_frame() {
+    let d = dir("dem");
+    for thickness in ["normal", "vertical"] {
+        let out = bin()
+            .arg("dem")
+            .arg(example("physical_dam.toml"))
+            .args(["--cell", "2", "--extent", "-150,150,-120,120", "--thickness", thickness, "-o"])
+            .arg(&d)
+            .output()
+            .unwrap();
+        ok(&out);
+        let z = avalanche_simsol::raster::Raster::read(&d.join("dem.asc")).unwrap();
+        let h = avalanche_simsol::raster::Raster::read(&d.join("release.asc")).unwrap();
+        assert_eq!(z.grid, h.grid);
+        let g = z.grid;
+        // The plane of the dam example (40 deg): the elevation falls by tan 40 deg per metre of X.
+        let tan = 40f64.to_radians().tan();
+        for row in z.values.chunks(g.ncols) {
+            for w in row.windows(2) {
+                assert!((w[0] - w[1] - g.cell * tan).abs() < 1e-5, "{w:?}");
+            }
+        }
+        // The release is 10 m at its centre (normal), its footprint X/cos(zeta) by 100 m, and its
+        // volume pi H Lx Ly / 2 (the horizontal frame's identity: normal thickness over the
+        // horizontal area is the volume times cos zeta).
+        let cos = 40f64.to_radians().cos();
+        let v: f64 = h.values.iter().sum::<f64>() * g.cell * g.cell;
+        let want = std::f64::consts::PI * 10.0 * 100.0 * 100.0 / 2.0 * if thickness == "normal" { cos } else { 1.0 };
+        assert!((v - want).abs() < 1e-3 * want, "{thickness}: {v} vs {want}");
+        let top = h.values.iter().copied().fold(0.0, f64::max);
+        assert!((top - if thickness == "normal" { 10.0 } else { 10.0 / cos }).abs() < 1e-2, "{top}");
+    }
+}

@@ -2,9 +2,11 @@
 //! probes, rasters, peak maps and comparisons (`field.rs`).
 
 mod field;
+mod hazard;
 mod progress;
 
 use avalanche_simsol::files::Outputs;
+use avalanche_simsol::model::table::{TIME_LIMIT_MAX_S, short};
 use avalanche_simsol::outputs::{self, Record};
 use avalanche_simsol::runner::{self, RunError};
 use avalanche_simsol::scenario::{Form, Scenario};
@@ -50,6 +52,12 @@ enum Command {
     /// Compare a flow code's raster of depth or speed with the analytic field: L1, L2 and max
     /// errors and a difference picture.
     Compare(field::CompareArgs),
+    /// Exceedance maps of an ensemble drawn from a scenario: per cell, the probability that the
+    /// peak depth, speed or pressure exceeds each threshold (ESRI grids, PNGs, a JSON summary).
+    Hazard(hazard::HazardArgs),
+    /// What a flow code needs to run a scenario, on one grid in the horizontal frame: the
+    /// inclined plane as an elevation raster (dem.asc) and the release thickness (release.asc).
+    Dem(field::DemArgs),
 }
 
 #[cfg(feature = "plot")]
@@ -136,8 +144,8 @@ struct SolveArgs {
 
 fn positive_seconds(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
-        Ok(v) if v > 0.0 && v <= 1e6 => Ok(v),
-        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, 1e6]")),
+        Ok(v) if v > 0.0 && v <= TIME_LIMIT_MAX_S => Ok(v),
+        _ => Err(format!("`{s}` is not a time limit: give seconds in (0, {}]", short(TIME_LIMIT_MAX_S))),
     }
 }
 
@@ -155,6 +163,8 @@ fn main() -> ExitCode {
         Command::Probe(args) => field::probe(&args),
         Command::Field(args) => field::field(&args),
         Command::Compare(args) => field::compare(&args),
+        Command::Hazard(args) => hazard::hazard(&args),
+        Command::Dem(args) => field::dem(&args),
         #[cfg(feature = "plot")]
         Command::Plot(args) => plot(&args),
         #[cfg(feature = "plot")]
