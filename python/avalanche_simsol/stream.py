@@ -31,10 +31,14 @@ Both of the node's encodings are read, each message by its Zenoh encoding: JSON
 ``--encoding cbor``). ``decode(payload, encoding)`` is the decoder, for a subscriber of its own.
 """
 
+from __future__ import annotations
+
 import json
 import queue
 import threading
 import time
+from collections.abc import Iterator
+from typing import Any
 
 try:
     import cbor2
@@ -52,7 +56,7 @@ class ReaderError(Exception):
     """A state of the run cannot be had, or a message of the node cannot be read."""
 
 
-def decode(payload, encoding):
+def decode(payload: bytes, encoding: str | zenoh.Encoding) -> dict[str, Any]:
     """A message of the node as a dict: ``payload`` (bytes) decoded by its Zenoh ``encoding``
     (``application/json`` or ``application/cbor``); ReaderError for anything else."""
     encoding = str(encoding)
@@ -76,7 +80,7 @@ def _seq(message):
     return seq
 
 
-class Reader:
+class Reader(Iterator[dict[str, Any]]):
     """Reads the run of node ``<prefix>/<id>`` on ``session``; iterate over it for the states.
 
     chunk: states per history query; query_timeout: seconds per query (a query sent while a
@@ -86,7 +90,17 @@ class Reader:
     be unreachable (no liveliness token) before the reader gives up.
     """
 
-    def __init__(self, session, prefix, id, *, chunk=1000, query_timeout=2.0, idle=1.0, patience=60.0):
+    def __init__(
+        self,
+        session: zenoh.Session,
+        prefix: str,
+        id: str,
+        *,
+        chunk: int = 1000,
+        query_timeout: float = 2.0,
+        idle: float = 1.0,
+        patience: float = 60.0,
+    ) -> None:
         for name, value in (("prefix", prefix), ("id", id)):
             if not value or any(c in value for c in "*$?#"):
                 raise ValueError(f"{name} {value!r}: give a key expression without wildcards")
@@ -128,34 +142,34 @@ class Reader:
         self._thread.start()
 
     @property
-    def final_status(self):
+    def final_status(self) -> dict[str, Any] | None:
         """The final status message (finished, stopped or failed), once received; else None."""
         with self._changed:
             return self._end[0] if self._end else None
 
     @property
-    def recovered(self):
+    def recovered(self) -> int:
         """How many states came from the history rather than live."""
         with self._changed:
             return self._recovered
 
-    def close(self):
+    def close(self) -> None:
         with self._changed:
             self._quit = True
         for s in self._subscribers:
             s.undeclare()
         self._subscribers = []
 
-    def __enter__(self):
+    def __enter__(self) -> Reader:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def __iter__(self):
+    def __iter__(self) -> Reader:
         return self
 
-    def __next__(self):
+    def __next__(self) -> dict[str, Any]:
         with self._changed:
             while True:
                 message = self._pending.pop(self._next, None)
