@@ -217,18 +217,28 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
-    /// A device is written to, never replaced by a renamed file (`run -o /dev/null` replaced the
-    /// machine's /dev/null with a regular file); a symbolic link's target is replaced, not the link.
+    /// A path that is not a regular file (a device such as `/dev/null`, a pipe) is written to,
+    /// never replaced by a renamed file; a symbolic link's target is replaced, not the link. The
+    /// pipe is made here, so the test does not depend on what the machine's `/dev` holds.
     #[test]
-    fn devices_are_written_to_directly_and_links_are_followed() {
+    fn pipes_and_devices_are_written_to_directly_and_links_are_followed() {
         use std::os::unix::fs::FileTypeExt;
-        let mut out = Outputs::new();
-        assert_eq!(out.file(Path::new("/dev/null")).unwrap(), Path::new("/dev/null"));
-        std::fs::write("/dev/null", "written through").unwrap();
-        out.commit().unwrap();
-        assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
         let dir = std::env::temp_dir().join(format!("avalanche-outputs-link-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("pipe.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+        assert!(made.success(), "mkfifo {}", fifo.display());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut out = Outputs::new();
+        assert_eq!(out.file(&fifo).unwrap(), fifo);
+        std::fs::write(&fifo, "written through").unwrap();
+        out.commit().unwrap();
+        assert_eq!(reader.join().unwrap(), "written through");
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the pipe is still a pipe");
+        std::fs::remove_file(&fifo).unwrap();
         let (target, link) = (dir.join("result.csv"), dir.join("latest.csv"));
         std::fs::write(&target, "old").unwrap();
         std::os::unix::fs::symlink(&target, &link).unwrap();
