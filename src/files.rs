@@ -108,18 +108,27 @@ impl Outputs {
     /// The temporary path to write the output `path` into: `.NAME.partial-PID.EXT` in the same
     /// directory, hidden, with the extension kept (the picture encoders choose the format by it).
     /// Any file already there is removed; a directory at `path`, or the same `path` asked for
-    /// twice, is an error. An existing `path` that is not a regular file (`/dev/null`, a pipe) is
-    /// written directly: renaming onto it would replace the device or pipe with a file.
+    /// twice, is an error.
+    ///
+    /// A `path` that exists and is not a regular file (`/dev/null`, `/dev/stdout`, a pipe) is
+    /// written to directly, never replaced: it holds no file that could pass for a result. A
+    /// symbolic link is followed: the file it points to is the one replaced, the link stays.
     pub fn file(&mut self, path: &Path) -> Result<PathBuf, String> {
-        if self.files.iter().any(|(p, _)| p == path) {
-            return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
-        }
         if path.is_dir() {
             return Err(format!("{} is a directory: give the name of the file to write", path.display()));
         }
-        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
-            self.files.push((path.to_path_buf(), path.to_path_buf()));
-            return Ok(path.to_path_buf());
+        match std::fs::metadata(path) {
+            Ok(m) if !m.is_file() => return Ok(path.to_path_buf()),
+            _ => {}
+        }
+        let linked = std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+        let path = if linked {
+            &std::fs::canonicalize(path).map_err(|e| format!("cannot write {}: {e}", path.display()))?
+        } else {
+            path
+        };
+        if self.files.iter().any(|(p, _)| p == path) {
+            return Err(format!("{}: two outputs of the command would go to this one file", path.display()));
         }
         let name = path.file_name().ok_or_else(|| format!("{}: give a file name to write", path.display()))?;
         let name = Path::new(name);
@@ -140,16 +149,10 @@ impl Outputs {
         let mut done = Vec::with_capacity(files.len());
         let mut rest = files.into_iter();
         while let Some((path, temp)) = rest.next() {
-            if temp == path {
-                done.push(path);
-                continue;
-            }
             if let Err(e) = std::fs::rename(&temp, &path) {
                 let _ = std::fs::remove_file(&temp);
-                for (p, t) in rest {
-                    if t != p {
-                        let _ = std::fs::remove_file(t);
-                    }
+                for (_, t) in rest {
+                    let _ = std::fs::remove_file(t);
                 }
                 return Err(format!("cannot write {}: {e}", path.display()));
             }
@@ -161,10 +164,8 @@ impl Outputs {
 
 impl Drop for Outputs {
     fn drop(&mut self) {
-        for (path, temp) in &self.files {
-            if temp != path {
-                let _ = std::fs::remove_file(temp);
-            }
+        for (_, temp) in &self.files {
+            let _ = std::fs::remove_file(temp);
         }
     }
 }
@@ -216,6 +217,40 @@ mod tests {
         std::fs::remove_dir_all(&dir).ok();
     }
 
+    /// A path that is not a regular file (a device such as `/dev/null`, a pipe) is written to,
+    /// never replaced by a renamed file; a symbolic link's target is replaced, not the link. The
+    /// pipe is made here, so the test does not depend on what the machine's `/dev` holds.
+    #[test]
+    fn pipes_and_devices_are_written_to_directly_and_links_are_followed() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = std::env::temp_dir().join(format!("avalanche-outputs-link-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let fifo = dir.join("pipe.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status().expect("mkfifo runs");
+        assert!(made.success(), "mkfifo {}", fifo.display());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+        };
+        let mut out = Outputs::new();
+        assert_eq!(out.file(&fifo).unwrap(), fifo);
+        std::fs::write(&fifo, "written through").unwrap();
+        out.commit().unwrap();
+        assert_eq!(reader.join().unwrap(), "written through");
+        assert!(std::fs::metadata(&fifo).unwrap().file_type().is_fifo(), "the pipe is still a pipe");
+        std::fs::remove_file(&fifo).unwrap();
+        let (target, link) = (dir.join("result.csv"), dir.join("latest.csv"));
+        std::fs::write(&target, "old").unwrap();
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        let mut out = Outputs::new();
+        std::fs::write(out.file(&link).unwrap(), "new").unwrap();
+        assert!(out.file(&target).unwrap_err().contains("two outputs"), "the link and its target are one file");
+        out.commit().unwrap();
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
     #[test]
     fn a_regular_file_within_the_bound_is_read() {
         let p = tmp("ok.toml", b"[run]\nt_end = 1\n");
@@ -242,27 +277,5 @@ mod tests {
         assert_eq!(e.kind, ErrorKind::InvalidData);
         assert!(e.message.contains("byte 1"), "{e}");
         std::fs::remove_file(p).ok();
-    }
-
-    /// Renaming onto `/dev/null` would replace the device for every process of the machine: an
-    /// output that exists and is not a regular file (here a socket) is written in place, and
-    /// neither a commit nor a failure moves or removes it.
-    #[test]
-    fn an_output_that_is_not_a_regular_file_is_written_in_place_and_never_replaced() {
-        let dir = std::env::temp_dir().join(format!("avalanche-outputs-special-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let sock = dir.join("out.sock");
-        let _ = std::fs::remove_file(&sock);
-        let _listener = std::os::unix::net::UnixListener::bind(&sock).unwrap();
-        let special = || std::fs::symlink_metadata(&sock).is_ok_and(|m| !m.is_file() && !m.is_dir());
-        let mut files = Outputs::new();
-        assert_eq!(files.file(&sock).unwrap(), sock, "written in place");
-        files.commit().unwrap();
-        assert!(special(), "a commit leaves it as it was");
-        let mut files = Outputs::new();
-        files.file(&sock).unwrap();
-        drop(files);
-        assert!(special(), "a failure leaves it as it was");
-        std::fs::remove_dir_all(&dir).unwrap();
     }
 }
