@@ -8,6 +8,7 @@
 //! [`raster`] its ESRI ASCII grid files; [`continuous`] is the continuous-time view for an
 //! importer whose own integrator advances the states (the FMU's Model Exchange).
 
+pub mod conditioning;
 pub mod continuous;
 pub mod field;
 pub mod model;

@@ -4,8 +4,8 @@
 
 use crate::model::switching::{self, After, Switch};
 use crate::model::{
-    Axis, Coefficients, Deformation, F, FD, G, GD, ParamId, ParameterError, Parameters, Series, State, Tunables, UC,
-    XC, centre_closed_form, centre_stop_time, jacobian, rhs, stiffness,
+    Axis, Coefficients, Deformation, F, FD, G, GD, POSITIVE, ParamId, ParameterError, Parameters, Series, State,
+    Tunables, UC, XC, centre_closed_form, centre_stop_time, jacobian, rhs, semi_axes_positive, stiffness,
 };
 use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
@@ -13,6 +13,7 @@ use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
+pub use crate::conditioning::{Cause, Conditioning, PROMISE};
 pub use crate::model::switching::U_STOP;
 
 /// Which model a scene asks for.
@@ -231,6 +232,8 @@ pub struct Validity {
     pub rear_upslope_since: Option<f64>,
     /// Whether the rear moves up-slope now.
     pub rear_upslope_now: bool,
+    /// How much the run's switches amplify errors of the state: where the accuracy promise holds.
+    pub conditioning: Conditioning,
 }
 
 impl Validity {
@@ -265,6 +268,7 @@ impl Validity {
                 "the rear moved up-slope (u_c - g' < 0) from t = {t:.6}: the similarity solution assumes u >= 0"
             ));
         }
+        w.extend(self.conditioning.warning());
         w
     }
 }
@@ -430,6 +434,7 @@ impl OdeSystem for System<'_> {
     fn stiffness(&self, y: &State) -> f64 {
         stiffness(self.c, self.m, y)
     }
+    const POSITIVE: [bool; 6] = POSITIVE;
 }
 
 /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
@@ -522,6 +527,7 @@ impl Simulation {
                 aspect: params.eps_xy <= 1.0,
                 rear_upslope_since: None,
                 rear_upslope_now: false,
+                conditioning: Conditioning::default(),
             },
         };
         sim.start(on_event);
@@ -795,11 +801,15 @@ impl Simulation {
         self.accept(t, y)
     }
 
-    /// Takes `y` as the state at `t`, unless it is not finite: the last line of defence, so that
-    /// no non-finite state ever leaves the simulation with success.
+    /// Takes `y` as the state at `t`, unless it is not finite or has a semi-axis at or below 0:
+    /// the last line of defence, so that no such state ever leaves the simulation with success.
     fn accept(&mut self, t: f64, y: State) -> Result<(), SimError> {
         if !y.iter().all(|v| v.is_finite()) {
             return Err(SimError::Solver(SolverError::NonFinite { t }));
+        }
+        if !semi_axes_positive(&y) {
+            let h = self.integ.t() - self.integ.t_prev();
+            return Err(explain(SolverError::OutOfDomain { t, h }, &y, self.opts.method, self.integ.implicit()));
         }
         self.y = y;
         self.t = t;
@@ -825,10 +835,24 @@ impl Simulation {
         } else {
             t_limit
         };
-        if let Err(e) = self.integ.step(&sys, t_limit) {
-            return Err(explain(e, self.integ.y(), self.opts.method));
+        loop {
+            if let Err(e) = self.integ.step(&sys, t_limit) {
+                return Err(explain(e, self.integ.y(), self.opts.method, self.integ.implicit()));
+            }
+            // A mode that begins and ends inside the step, too short for its samples to show:
+            // the step again, a sixteenth as long, while that is above the time resolution.
+            let h = (self.integ.t() - t0) / 16.0;
+            let unresolved = Switch::ALL.into_iter().any(|sw| {
+                switching::armed(c, sw)
+                    && rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) == Some(RiseAndFall::Unresolved)
+            });
+            if !(unresolved && h >= h_min(t0)) {
+                break;
+            }
+            self.integ.restart(&sys, t0, y0, h);
         }
         let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
+        self.validity.conditioning.observe(m, t1, &y1);
         let mut first: Option<(f64, Switch)> = None;
         for sw in Switch::ALL {
             if !switching::armed(c, sw) {
@@ -836,13 +860,21 @@ impl Simulation {
             }
             let value = |y: &State| switching::value(c, m, sw, y);
             let (s0, s1) = (value(&y0), value(&y1));
-            let te = if s0 == 0.0 && s1 < 0.0 {
-                // Just switched with the rate at exactly 0, and rounding put it on the wrong side
-                // at once: decide again at the end of this step (always progress).
-                Some(t1)
+            let te = if let Some(fall) = rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) {
+                match fall {
+                    RiseAndFall::Resolved(te) => Some(te),
+                    // Just switched, and it fell below 0 at once (by rounding, or faster than the
+                    // shortest step shows): decide again at the end of this step (always progress).
+                    RiseAndFall::Unresolved => Some(t1),
+                }
             } else {
                 let (r0, r1) = (switching::rate(c, m, sw, &y0, &f0), switching::rate(c, m, sw, &y1, &f1));
-                fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1))
+                let te = fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1));
+                if te.is_none() {
+                    let ends = (s0, r0, s1, r1, t1 - t0);
+                    self.validity.conditioning.no_switch(c, (m, sw, &self.opts.tol), ends, (t1, &y1));
+                }
+                te
             };
             if let Some(te) = te
                 && first.is_none_or(|(tf, _)| te < tf)
@@ -884,7 +916,13 @@ impl Simulation {
     ) -> Result<(), SimError> {
         self.pending = None;
         let from = self.deform;
+        let before = ye;
         let after = switching::apply(&self.coef, from, sw, &mut ye);
+        let to = match after {
+            After::Moving(to) => Some(to),
+            After::Deposit => None,
+        };
+        self.validity.conditioning.switch(&self.coef, &self.opts.tol, te, sw, (from, &before), (to, &ye));
         self.accept(te, ye)?;
         match after {
             After::Deposit => {
@@ -1089,6 +1127,42 @@ impl Simulation {
     }
 }
 
+/// Where switch `sw`'s function, exactly 0 at the start `(t0, y0)` of the integrator's last step
+/// (where it was just switched, with right-hand side `f0` there), falls below 0 again by the
+/// step's end: None when it does not; resolved when it rose first and the dense output's samples
+/// show where it fell (a whole mode inside one step); unresolved when it is below 0 from the
+/// first sample on (or did not rise at all).
+fn rise_and_fall(
+    integ: &mut Integrator,
+    sys: &System,
+    sw: Switch,
+    (t0, y0, f0): (f64, &State, &State),
+) -> Option<RiseAndFall> {
+    let (c, m) = (sys.c, sys.m);
+    let value = |y: &State| switching::value(c, m, sw, y);
+    let (t1, s1) = (integ.t(), value(integ.y()));
+    if !(value(y0) == 0.0 && s1 < 0.0) {
+        return None;
+    }
+    if !(switching::rate(c, m, sw, y0, f0) > 0.0) {
+        return Some(RiseAndFall::Unresolved);
+    }
+    integ.prepare_dense(sys);
+    let integ = &*integ;
+    let first_sample = t0 + (t1 - t0) / (events::SAMPLES + 1) as f64;
+    match events::first_fall(|t| value(&integ.dense(t)), t0, f64::MIN_POSITIVE, t1, s1) {
+        Some(te) if te > first_sample => Some(RiseAndFall::Resolved(te)),
+        _ => Some(RiseAndFall::Unresolved),
+    }
+}
+
+/// What [`rise_and_fall`] finds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum RiseAndFall {
+    Resolved(f64),
+    Unresolved,
+}
+
 /// The first time inside the integrator's last step at which `value` falls to ≤ 0, given its
 /// value and rate at both ends; `None` when it does not.
 fn fall_inside(
@@ -1156,12 +1230,25 @@ impl Piece {
     }
 }
 
-/// A solver failure with what the state says about it, when it says something: a semi-axis that
-/// has collapsed, a pile that has spread beyond measure, a pile that is stopping.
-fn explain(e: SolverError, y: &State, method: Method) -> SimError {
+/// A solver failure with what the state says about it, when it says something (a semi-axis
+/// that has collapsed, a pile that has spread beyond measure, a pile that is stopping), and what
+/// to do that differs from what failed: `method`, with RODAS4 taking its steps at the failure
+/// when `implicit`.
+fn explain(e: SolverError, y: &State, method: Method, implicit: bool) -> SimError {
     let (u, g, f) = (y[UC], y[G], y[F]);
+    let others = || {
+        let names: Vec<&str> =
+            Method::ALL.iter().filter(|&&m| m != method && m != Method::Rk4).map(|m| m.name()).collect();
+        names.join(", ")
+    };
     let why = if matches!(e, SolverError::Unstable { .. } | SolverError::Inaccurate { .. }) {
         return SimError::Solver(e);
+    } else if let (SolverError::OutOfDomain { t, h }, Method::Rk4) = (e, method) {
+        format!(
+            "the fixed step h = {h:e} of rk4 takes a semi-axis to 0 or below from t = {t:.6}: take a smaller step \
+             (rk4_step), or an adaptive method ({}), which shortens its steps there",
+            others()
+        )
     } else if g < 1e-6 {
         format!(
             "the down-slope semi-axis g has fallen to {g:.1e}: the pile has contracted to a line across the slope \
@@ -1177,11 +1264,11 @@ fn explain(e: SolverError, y: &State, method: Method) -> SimError {
         format!("the pile has spread to {:.1e} times its area at release: shorten t_end", g * f)
     } else if u > 0.0 && u < 1e-6 {
         format!(
-            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular{}",
-            if method == Method::Rodas4 { "" } else { ": try rodas4" }
+            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular: {}",
+            if implicit { "loosen rtol, or raise atol".to_string() } else { "try rodas4".to_string() }
         )
     } else {
-        "loosen rtol, or try another method (auto, rodas4)".to_string()
+        format!("loosen rtol, or try another method ({})", others())
     };
     SimError::Stalled { error: e, why }
 }
@@ -1191,20 +1278,40 @@ mod tests {
     use super::*;
 
     #[test]
-    fn a_solver_failure_says_what_the_state_shows() {
+    fn a_solver_failure_says_what_the_state_shows_and_what_else_to_try() {
         let e = SolverError::StepSizeTooSmall { t: 8.42, h: 1e-17 };
-        let at = |g: f64, f: f64, u: f64| explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), Method::Dopri5).to_string();
+        let at = |g: f64, f: f64, u: f64, m: Method, implicit: bool| {
+            explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), m, implicit).to_string()
+        };
+        let dopri5 = |g, f, u| at(g, f, u, Method::Dopri5, false);
+        assert!(dopri5(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"));
+        assert!(dopri5(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
+        assert!(dopri5(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
         assert!(
-            at(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"),
-            "{}",
-            at(3e-9, 1.0, 0.5)
+            dopri5(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)")
+                && dopri5(1.0, 1.0, 1e-8).contains("try rodas4")
         );
-        assert!(at(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
-        assert!(at(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
-        assert!(at(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)") && at(1.0, 1.0, 1e-8).contains("rodas4"));
-        assert!(at(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
-        // rk4's own refusals already say what to do.
+        assert!(dopri5(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
+        // What else to try is never what failed.
+        assert!(
+            dopri5(1.0, 1.0, 0.5).ends_with("try another method (dop853, rodas4, auto)"),
+            "{}",
+            dopri5(1.0, 1.0, 0.5)
+        );
+        let rodas4 = at(1.0, 1.0, 0.5, Method::Rodas4, true);
+        assert!(rodas4.ends_with("try another method (dopri5, dop853, auto)"), "{rodas4}");
+        for (m, implicit) in [(Method::Rodas4, true), (Method::Auto, true), (Method::Dopri5, true)] {
+            let near_rest = at(1.0, 1.0, 1e-8, m, implicit);
+            assert!(near_rest.contains("almost at rest") && !near_rest.contains("rodas4"), "{m}: {near_rest}");
+        }
+        // rk4's own refusals already say what to do; its step out of the domain says it too.
         let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: 0.05 };
-        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4), SimError::Solver(r));
+        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4, false), SimError::Solver(r));
+        let d = SolverError::OutOfDomain { t: 0.0, h: 0.01 };
+        let out = explain(d, &State::new(0.0, 0.5, -0.01, -1.0, 1.0, 0.0), Method::Rk4, false).to_string();
+        assert!(
+            out.contains("fixed step h = 1e-2 of rk4 takes a semi-axis to 0 or below") && out.contains("smaller step"),
+            "{out}"
+        );
     }
 }

@@ -66,6 +66,10 @@ const RK4_HOLDS: [&str; 10] = [
     "direct_contract",
 ];
 
+/// The reference scenarios whose runs warn that their switches amplify errors: `contract`
+/// (A ≈ 3.4, the stick ending as f grows), `switch_pair` (A ≈ 20, four slow stick exits).
+const SENSITIVE: [&str; 2] = ["contract", "switch_pair"];
+
 fn check_scenario(name: &str) {
     let refs = common::events(name);
     for (method, rtol, h, allowed) in CASES {
@@ -82,8 +86,20 @@ fn check_scenario(name: &str) {
                 continue;
             }
         }
-        let (err, mism, events, _) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });
-        eprintln!("{name:16} {method:7} rtol {rtol:e}: max error {err:.2e} (allowed {allowed:e})");
+        let (err, mism, events, sim) = run_against_reference(name, method, rtol, if h > 0.0 { h } else { 1e-2 });
+        let a = sim.validity().conditioning.amplification;
+        eprintln!(
+            "{name:16} {method:7} rtol {rtol:e}: max error {err:.2e} (allowed {allowed:e}), amplification {a:.2}"
+        );
+        // The estimate of how much a run's switches amplify errors is a property of the problem,
+        // not of the method: the same warning (or none) with every method and tolerance. It is
+        // conservative: the two scenarios that warn keep the promise all the same.
+        assert_eq!(
+            sim.validity().conditioning.holds(),
+            !SENSITIVE.contains(&name),
+            "{name} {method} rtol {rtol:e}: {:?}",
+            sim.validity().warnings()
+        );
         assert!(err <= allowed, "{name} {method} rtol {rtol:e}: max error {err:e} > {allowed:e}");
         assert_eq!(mism, 0, "{name} {method}: {mism} rows with a mode other than the reference's");
         // The same switches at the same times.

@@ -22,6 +22,15 @@ pub const GD: usize = 3;
 pub const F: usize = 4;
 pub const FD: usize = 5;
 
+/// The components positive by definition: the semi-axes g and f.
+pub const POSITIVE: [bool; 6] = [false, false, true, false, true, false];
+
+/// Whether both semi-axes are positive: the invariant of every state of a run.
+#[inline]
+pub fn semi_axes_positive(y: &State) -> bool {
+    y[G] > 0.0 && y[F] > 0.0
+}
+
 /// Dimensionless volume V = π/2 (H0(0) = g = f = 1).
 pub const VOLUME: f64 = PI / 2.0;
 

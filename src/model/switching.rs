@@ -140,31 +140,51 @@ pub fn value(c: &Coefficients, m: Deformation, sw: Switch, y: &State) -> f64 {
     }
 }
 
-/// The time derivative of [`value`] at `y`, where `dy` is the right-hand side at `y`.
-pub fn rate(c: &Coefficients, m: Deformation, sw: Switch, y: &State, dy: &State) -> f64 {
+/// The gradient of [`value`] with respect to the state at `y`: how an error of the state moves
+/// the switching function (and so the switch's time, by the error over [`rate`]).
+pub fn gradient(c: &Coefficients, m: Deformation, sw: Switch, y: &State) -> State {
+    let unit = |i: usize, sign: f64| State::from_fn(|k, _| if k == i { sign } else { 0.0 });
     let (g, f) = (y[G], y[F]);
-    // d/dt of P/(g^i f^j) is −P/(g^i f^j) (i g'/g + j f'/f).
-    let shrink = |v: f64, i: f64, j: f64| -v * (i * dy[G] / g + j * dy[F] / f);
+    // ∇ of P/(g^i f^j) is −P/(g^i f^j) (i/g, j/f) in (g, f).
+    let pressure = |v: f64, i: f64, j: f64, sign: f64| {
+        let mut d = State::zeros();
+        d[G] = -sign * v * i / g;
+        d[F] = -sign * v * j / f;
+        d
+    };
     match sw {
-        Switch::Stop => dy[UC],
+        Switch::Stop => unit(UC, 1.0),
         Switch::X => match m.x {
-            Axis::Extend => dy[GD],
-            Axis::Contract => -dy[GD],
+            Axis::Extend => unit(GD, 1.0),
+            Axis::Contract => unit(GD, -1.0),
             Axis::Stick => {
                 let (a, p) = x_accel(c, g, f);
                 // a + ΔC/2 and p + ΔC/2 are the pressure terms P/(g² f).
                 let half = 0.5 * c.dc;
-                if -a <= p { -shrink(a + half, 2.0, 1.0) } else { shrink(p + half, 2.0, 1.0) }
+                if -a <= p { pressure(a + half, 2.0, 1.0, -1.0) } else { pressure(p + half, 2.0, 1.0, 1.0) }
             }
         },
         Switch::Y => match m.y {
-            Axis::Extend => dy[FD],
-            Axis::Contract => -dy[FD],
+            Axis::Extend => unit(FD, 1.0),
+            Axis::Contract => unit(FD, -1.0),
             Axis::Stick => {
                 let (a, p) = y_accel(c, m.x, g, f);
-                if -a <= p { -shrink(a, 1.0, 2.0) } else { shrink(p, 1.0, 2.0) }
+                if -a <= p { pressure(a, 1.0, 2.0, -1.0) } else { pressure(p, 1.0, 2.0, 1.0) }
             }
         },
+    }
+}
+
+/// The time derivative of [`value`] at `y`, where `dy` is the right-hand side at `y`: its
+/// [`gradient`] times `dy` (taken directly where the gradient is a unit vector).
+pub fn rate(c: &Coefficients, m: Deformation, sw: Switch, y: &State, dy: &State) -> f64 {
+    match (sw, m.x, m.y) {
+        (Switch::Stop, _, _) => dy[UC],
+        (Switch::X, Axis::Extend, _) => dy[GD],
+        (Switch::X, Axis::Contract, _) => -dy[GD],
+        (Switch::Y, _, Axis::Extend) => dy[FD],
+        (Switch::Y, _, Axis::Contract) => -dy[FD],
+        _ => gradient(c, m, sw, y).dot(dy),
     }
 }
 
@@ -237,7 +257,7 @@ mod tests {
     }
 
     #[test]
-    fn rates_are_the_time_derivatives_of_the_switching_functions() {
+    fn rates_and_gradients_are_the_derivatives_of_the_switching_functions() {
         let c = coef(40.0, 35.0, 25.0);
         let y = State::new(0.7, 0.45, 1.6, 0.3, 1.2, -0.05);
         for x in [Axis::Extend, Axis::Contract, Axis::Stick] {
@@ -256,6 +276,15 @@ mod tests {
                     let fd = (value(&c, m, sw, &(y + dy * h)) - value(&c, m, sw, &(y - dy * h))) / (2.0 * h);
                     let r = rate(&c, m, sw, &y, &dy);
                     assert!((r - fd).abs() < 1e-6 * fd.abs().max(1.0), "{m:?} {sw:?}: {r} vs {fd}");
+                    let along = gradient(&c, m, sw, &y).dot(&dy);
+                    assert!((along - r).abs() <= 1e-14 * r.abs().max(1.0), "{m:?} {sw:?}: {along} vs {r}");
+                    for k in 0..6 {
+                        let mut e = State::zeros();
+                        e[k] = 1e-7 * y[k].abs().max(1e-3);
+                        let fd = (value(&c, m, sw, &(y + e)) - value(&c, m, sw, &(y - e))) / (2.0 * e[k]);
+                        let d = gradient(&c, m, sw, &y)[k];
+                        assert!((d - fd).abs() < 1e-6 * fd.abs().max(1.0), "{m:?} {sw:?} d/dy{k}: {d} vs {fd}");
+                    }
                 }
             }
         }

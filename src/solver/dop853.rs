@@ -15,7 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -213,20 +213,6 @@ pub struct Dop853 {
     rcont: [State; 8],
 }
 
-impl Dop853 {
-    /// Shrinks the step after a non-finite stage or error estimate; an error once the step has
-    /// fallen below the time resolution.
-    fn shrink_non_finite(&mut self, h: f64) -> Result<(), SolverError> {
-        self.core.stats.rejected += 1;
-        self.core.h = h * 0.25;
-        self.ctrl.last_rejected = true;
-        if !(self.core.h >= h_min(self.core.at.t)) {
-            return Err(SolverError::NonFinite { t: self.core.at.t });
-        }
-        Ok(())
-    }
-}
-
 impl Stepper for Dop853 {
     const ORDER: u32 = 8;
 
@@ -264,14 +250,15 @@ impl Stepper for Dop853 {
             let e3 = (incr - k[0] * BHH1 - k[8] * BHH2 - k[11] * BHH3) * h;
             // With the sums of squares s5, s3 of the weighted estimates, err = s5 / sqrt(6 deno),
             // deno = s5 + 0.01 s3 (dop853.f); the controller takes its square, which needs no root.
-            let w = error_weights(&y, &y1, &self.core.tol);
+            let w = error_weights::<S>(&y, &y1, &self.core.tol);
             let s5 = sum_sq(&e5.component_mul(&w));
             let s3 = sum_sq(&e3.component_mul(&w));
             let deno = s5 + 0.01 * s3;
             let err_sq = if deno > 0.0 { s5 * s5 / (6.0 * deno) } else { 0.0 };
-            if !err_sq.is_finite() || !all_finite(&k[N_STAGES]) {
-                // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
-                self.shrink_non_finite(h)?;
+            if !err_sq.is_finite() || !all_finite(&k[N_STAGES]) || !sys.admits(&y1) {
+                // A value not finite, or the step's end outside the domain: shrink and retry.
+                self.ctrl.last_rejected = true;
+                self.core.retry_shorter(sys, h, &y1)?;
                 continue;
             }
             let mut ctrl = self.ctrl;

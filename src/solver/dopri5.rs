@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output.
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
+use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -114,17 +114,13 @@ impl Stepper for Dopri5 {
             let k7 = sys.rhs(&y1);
             self.core.stats.rhs_evals += 6;
             // The weighted error (e6 + k7 hE7)·w with everything but k7 formed first.
-            let w = error_weights(y, &y1, &self.core.tol);
+            let w = error_weights::<S>(y, &y1, &self.core.tol);
             let e6w = (k1 * (h * E1) + k3 * (h * E3) + k4 * (h * E4) + k5 * (h * E5) + k6 * (h * E6)).component_mul(&w);
             let err_sq = sum_sq(&(e6w + k7.component_mul(&(w * (h * E7))))) * (1.0 / 6.0);
-            if !err_sq.is_finite() {
-                // A stage left the domain (e.g. a speed crossing zero): shrink and retry.
-                self.core.stats.rejected += 1;
-                self.core.h = h * 0.25;
+            if !err_sq.is_finite() || !sys.admits(&y1) {
+                // A value not finite, or the step's end outside the domain: shrink and retry.
                 self.ctrl.last_rejected = true;
-                if !(self.core.h >= h_min(self.core.at.t)) {
-                    return Err(SolverError::NonFinite { t: self.core.at.t });
-                }
+                self.core.retry_shorter(sys, h, &y1)?;
                 continue;
             }
             let (accept, hnew) = self.ctrl.control_sq(err_sq, h, self.core.tol.h_max);

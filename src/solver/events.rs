@@ -54,7 +54,7 @@ pub const SAMPLES: usize = 16;
 /// The cubic Hermite interpolant of a function with values `s0`, `s1` and rates `r0`, `r1` at the
 /// ends of a step of length `h`, at the fraction `x` of the step.
 #[inline]
-fn hermite(s0: f64, r0: f64, s1: f64, r1: f64, h: f64, x: f64) -> f64 {
+pub fn hermite(s0: f64, r0: f64, s1: f64, r1: f64, h: f64, x: f64) -> f64 {
     let (x2, x3) = (x * x, x * x * x);
     (2.0 * x3 - 3.0 * x2 + 1.0) * s0 + (x3 - 2.0 * x2 + x) * h * r0 + (-2.0 * x3 + 3.0 * x2) * s1 + (x3 - x2) * h * r1
 }

@@ -38,6 +38,19 @@ pub trait OdeSystem {
         let j = self.jacobian(y);
         (0..6).map(|i| (0..6).map(|k| j[(i, k)].abs()).sum::<f64>()).fold(0.0, f64::max)
     }
+    /// The components that are positive by definition (the model's semi-axes), and the invariant
+    /// every method holds for them: a step that ends with one of them at or below 0 is never
+    /// accepted; it is retried shorter, like a step with a non-finite value, and when that falls
+    /// below the time resolution the method fails with [`SolverError::OutOfDomain`]. Their error
+    /// is measured relative to their size alone, without the absolute floor `atol`: such a
+    /// quantity acts through ratios (1/g² in the model), so a small one needs its relative
+    /// accuracy kept. None by default.
+    const POSITIVE: [bool; 6] = [false; 6];
+    /// Whether `y` lies in the system's domain: every [`OdeSystem::POSITIVE`] component > 0.
+    #[inline]
+    fn admits(&self, y: &State) -> bool {
+        (0..6).all(|i| !Self::POSITIVE[i] || y[i] > 0.0)
+    }
 }
 
 /// The integration methods.
@@ -129,6 +142,9 @@ pub enum SolverError {
     StepSizeTooSmall { t: f64, h: f64 },
     /// The right-hand side or the solution became NaN or infinite.
     NonFinite { t: f64 },
+    /// Every step from `t`, down to `h`, ends outside the system's domain
+    /// ([`OdeSystem::admits`]): the solution reaches the domain's edge there.
+    OutOfDomain { t: f64, h: f64 },
     /// The Rosenbrock matrix I − γhJ was singular.
     SingularMatrix { t: f64 },
     /// A fixed-step explicit method left its stability region (h·|λ| above its limit).
@@ -140,13 +156,13 @@ pub enum SolverError {
 impl fmt::Display for SolverError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            SolverError::StepSizeTooSmall { t, h } => {
-                write!(
-                    f,
-                    "step size {h:e} too small at t = {t} (the problem may need another method or a looser tolerance)"
-                )
-            }
+            SolverError::StepSizeTooSmall { t, h } => write!(f, "step size {h:e} too small at t = {t}"),
             SolverError::NonFinite { t } => write!(f, "the solution became NaN or infinite at t = {t}"),
+            SolverError::OutOfDomain { t, h } => write!(
+                f,
+                "every step from t = {t}, down to {h:e}, ends with a semi-axis at or below 0, which no state of the \
+                 model has"
+            ),
             SolverError::SingularMatrix { t } => write!(f, "singular iteration matrix at t = {t}"),
             SolverError::Unstable { t, h, h_lambda, limit } => {
                 let h_stable = h * limit / h_lambda;
@@ -278,6 +294,21 @@ impl Core {
         if h >= h_min(self.at.t) { Ok((h, clipped)) } else { Err(SolverError::StepSizeTooSmall { t: self.at.t, h }) }
     }
 
+    /// After an attempt of size `h` to `y1` that cannot be accepted whatever its error (a value
+    /// not finite, or `y1` outside the domain): the next attempt a quarter as long, or the error
+    /// once that falls below the time resolution.
+    pub fn retry_shorter<S: OdeSystem>(&mut self, sys: &S, h: f64, y1: &State) -> Result<(), SolverError> {
+        self.stats.rejected += 1;
+        self.h = h * 0.25;
+        if self.h >= h_min(self.at.t) {
+            Ok(())
+        } else if y1.iter().all(|v| v.is_finite()) && !sys.admits(y1) {
+            Err(SolverError::OutOfDomain { t: self.at.t, h: self.h })
+        } else {
+            Err(SolverError::NonFinite { t: self.at.t })
+        }
+    }
+
     /// Records an accepted step of size `h` (clipped to land on `t_limit` or not) to `y1`, with
     /// `f1` the right-hand side there; the next attempt is `h_new`, within `h_max`, and after a
     /// clipped step no shorter than the step proposed before it.
@@ -326,13 +357,22 @@ fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
     if clipped { h_new.max(h_before) } else { h_new }
 }
 
-/// The weights w_i = 1/(atol + rtol max(|y0_i|, |y1_i|)) of Hairer's RMS error norm
-/// err = sqrt(Σ (e_i w_i)² / 6) (the methods take err² = [`sum_sq`](e·w)/6 and no root). They
-/// need only the ends of a step, which are known before its error estimate, so a method can form
-/// them (and their divisions) off the path from its last stage to the next step size.
+/// The error scale of component `i` of size `v`: atol + rtol |v|, without atol for a component
+/// that is positive by definition ([`OdeSystem::POSITIVE`]).
 #[inline]
-pub fn error_weights(y0: &State, y1: &State, tol: &Tolerances) -> State {
-    State::from_fn(|i, _| 1.0 / (tol.atol + tol.rtol * y0[i].abs().max(y1[i].abs())))
+fn scale<S: OdeSystem>(i: usize, v: f64, tol: &Tolerances) -> f64 {
+    let atol = if S::POSITIVE[i] { 0.0 } else { tol.atol };
+    atol + tol.rtol * v.abs()
+}
+
+/// The weights w_i = 1/(atol + rtol max(|y0_i|, |y1_i|)) of Hairer's RMS error norm
+/// err = sqrt(Σ (e_i w_i)² / 6) (the methods take err² = [`sum_sq`](e·w)/6 and no root), with no
+/// atol for the positive components. They need only the ends of a step, which are known before
+/// its error estimate, so a method can form them (and their divisions) off the path from its
+/// last stage to the next step size.
+#[inline]
+pub fn error_weights<S: OdeSystem>(y0: &State, y1: &State, tol: &Tolerances) -> State {
+    State::from_fn(|i, _| 1.0 / scale::<S>(i, y0[i].abs().max(y1[i].abs()), tol))
 }
 
 /// Σ v_i², summed in pairs (a shorter chain of dependent additions than one running sum).
@@ -351,7 +391,7 @@ pub fn initial_step<S: OdeSystem>(
     tol: &Tolerances,
     stats: &mut Stats,
 ) -> f64 {
-    let sk = y.map(|v| tol.atol + tol.rtol * v.abs());
+    let sk = State::from_fn(|i, _| scale::<S>(i, y[i], tol));
     let dnf = (f0.component_div(&sk)).norm_squared() / 6.0;
     let dny = (y.component_div(&sk)).norm_squared() / 6.0;
     let mut h = if dnf <= 1e-10 || dny <= 1e-10 { 1e-6 } else { (dny / dnf).sqrt() * 0.01 };
@@ -451,5 +491,72 @@ impl Integrator {
     }
     pub fn uses(&self, tol: &Tolerances) -> bool {
         dispatch!(self, s => s.uses(tol))
+    }
+    /// Whether RODAS4 takes the steps now (rodas4, or an explicit method in a stiff stretch).
+    pub fn implicit(&self) -> bool {
+        match self {
+            Integrator::Rk4(_) => false,
+            Integrator::Dopri5(s) => s.active() == auto::Active::Implicit,
+            Integrator::Dop853(s) => s.active() == auto::Active::Implicit,
+            Integrator::Rodas4(_) => true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Jacobian;
+
+    /// y2' = −1 with y2 positive by definition: it reaches its domain's edge at t = 1 and would
+    /// go on below 0; the other components move freely (y0 = cos t, y1 = sin t).
+    struct Edge;
+
+    impl OdeSystem for Edge {
+        const POSITIVE: [bool; 6] = [false, false, true, false, false, false];
+        fn rhs(&self, y: &State) -> State {
+            State::new(-y[1], y[0], -1.0, 0.0, 0.0, 0.0)
+        }
+        fn jacobian(&self, _y: &State) -> Jacobian {
+            let mut j = Jacobian::zeros();
+            j[(0, 1)] = -1.0;
+            j[(1, 0)] = 1.0;
+            j
+        }
+    }
+
+    #[test]
+    fn no_method_accepts_a_step_out_of_the_domain_and_each_says_where_its_edge_is() {
+        for method in Method::ALL {
+            // (rk4's fixed step of 0.3 holds a loose tolerance only.)
+            let rtol = if method == Method::Rk4 { 1e-1 } else { 1e-6 };
+            let tol = Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 0.3, ..Tolerances::default() };
+            let mut s = Integrator::new(method, tol);
+            s.reset(&Edge, 0.0, State::new(1.0, 0.0, 1.0, 0.0, 0.0, 0.0));
+            let err = loop {
+                match s.step(&Edge, 10.0) {
+                    Ok(()) => assert!(s.y()[2] > 0.0, "{method}: accepted y2 = {} at t = {}", s.y()[2], s.t()),
+                    Err(e) => break e,
+                }
+            };
+            // Adaptive methods shorten their steps up to the edge (t = 1, to the time
+            // resolution); the fixed step stops at the first that would leave the domain.
+            match (method, err) {
+                (Method::Rk4, SolverError::OutOfDomain { t, h }) => {
+                    assert!((t - 0.9).abs() < 1e-12 && h == 0.3, "{t} {h}")
+                }
+                (_, SolverError::OutOfDomain { t, .. }) => assert!((t - 1.0).abs() < 1e-9, "{method}: {t}"),
+                (_, e) => panic!("{method}: {e}"),
+            }
+        }
+    }
+
+    #[test]
+    fn a_positive_component_is_measured_relative_to_its_size_alone() {
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-3, ..Tolerances::default() };
+        let (y0, y1) = (State::new(1e-4, 0.0, 1e-4, 0.0, 0.0, 0.0), State::new(1e-4, 0.0, 2e-4, 0.0, 0.0, 0.0));
+        let w = error_weights::<Edge>(&y0, &y1, &tol);
+        assert_eq!(w[0], 1.0 / (1e-3 + 1e-6 * 1e-4), "atol and rtol for a free component");
+        assert_eq!(w[2], 1.0 / (1e-6 * 2e-4), "rtol alone for a positive one");
     }
 }

@@ -64,11 +64,15 @@ impl Stepper for Rk4 {
         if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
             return Err(SolverError::NonFinite { t: self.core.at.t });
         }
+        if !sys.admits(&y1) {
+            // The fixed step cannot be shortened: it refuses.
+            return Err(SolverError::OutOfDomain { t: self.core.at.t, h });
+        }
         let h_lambda = h * sys.stiffness(y).max(sys.stiffness(&y1));
         if h_lambda > STABILITY_LIMIT {
             return Err(SolverError::Unstable { t: self.core.at.t, h, h_lambda, limit: STABILITY_LIMIT });
         }
-        let w = error_weights(y, &y1, &self.core.tol);
+        let w = error_weights::<S>(y, &y1, &self.core.tol);
         let err_sq = sum_sq(&((k4 - f1) * (h / 6.0)).component_mul(&w)) * (1.0 / 6.0);
         if err_sq > 1.0 {
             let err = err_sq.sqrt();

@@ -159,10 +159,11 @@ impl Stepper for Rodas4 {
             let y1 = y_emb + k6;
             self.core.stats.rhs_evals += 5;
 
-            let err_sq = sum_sq(&k6.component_mul(&error_weights(&y, &y1, &self.core.tol))) * (1.0 / 6.0);
-            if !err_sq.is_finite() || !finite(&y1) {
-                // A stage left the domain of the right-hand side: shrink and retry.
-                self.shrink(h * 0.25, SolverError::NonFinite { t: self.core.at.t })?;
+            let err_sq = sum_sq(&k6.component_mul(&error_weights::<S>(&y, &y1, &self.core.tol))) * (1.0 / 6.0);
+            if !err_sq.is_finite() || !finite(&y1) || !sys.admits(&y1) {
+                // A value not finite, or the step's end outside the domain: shrink and retry.
+                self.ctrl.last_rejected = true;
+                self.core.retry_shorter(sys, h, &y1)?;
                 continue;
             }
             if err_sq > 1.0 {
