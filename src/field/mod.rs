@@ -1,4 +1,4 @@
-//! The flow field of MODEL.md §10: depth and velocity at any point of the plane from the six
+//! The flow field of docs/model.md §10: depth and velocity at any point of the plane from the six
 //! numbers, and what a hazard study derives from it (probes, sections, rasters, peak maps).
 //!
 //! Coordinates on the plane: `x` down-slope from the release centre (unit `L_x`), `y` across
@@ -12,6 +12,7 @@
 //! the time-dependent quantities through [`history`], [`section`] and [`map`]. Nothing here knows a
 //! file format.
 
+pub mod compare;
 pub mod history;
 pub mod map;
 pub mod section;
@@ -52,7 +53,9 @@ impl Snapshot {
     }
 
     /// `1 − ν² − μ²`: positive inside the footprint, 0 on its margin, negative outside. Smooth in
-    /// `x`, `y` and the state, so it is what arrival and exit times are roots of.
+    /// `x`, `y` and the state, so it is what arrival and exit times are roots of. A point is
+    /// covered exactly when this value, computed as here, is positive: the field's values, the
+    /// point histories' scan and the stations decide by it alone.
     #[inline(always)]
     pub fn coverage(&self, x: f64, y: f64) -> f64 {
         let nu = (x - self.xc) * self.inv_g;
@@ -60,14 +63,17 @@ impl Snapshot {
         1.0 - nu * nu - mu * mu
     }
 
-    /// The flow at `(x, y)`: inside the footprint (`ν² + μ² < 1`) MODEL.md §10's paraboloid and
+    /// The flow at `(x, y)`: inside the footprint (`ν² + μ² < 1`) docs/model.md §10's paraboloid and
     /// linear velocity, elsewhere no material (all zero).
     #[inline(always)]
     pub fn at(&self, x: f64, y: f64) -> Flow {
-        let nu = (x - self.xc) * self.inv_g;
-        let mu = y * self.inv_f;
-        let s = 1.0 - nu * nu - mu * mu;
-        if s > 0.0 { Flow { h: self.h0 * s, u: self.uc + self.gd * nu, v: self.fd * mu } } else { Flow::default() }
+        let s = self.coverage(x, y);
+        if s > 0.0 {
+            let (u, v) = self.velocity_extended(x, y);
+            Flow { h: self.h0 * s, u, v }
+        } else {
+            Flow::default()
+        }
     }
 
     /// The flow at many points `(x[i], y[i])` into `h`, `u`, `v` (the same rule as [`Snapshot::at`],
@@ -82,13 +88,12 @@ impl Snapshot {
             "eval_many: x, y, h, u, v must have one length"
         );
         for i in 0..n {
-            let nu = (x[i] - self.xc) * self.inv_g;
-            let mu = y[i] * self.inv_f;
-            let s = 1.0 - nu * nu - mu * mu;
+            let s = self.coverage(x[i], y[i]);
+            let (ui, vi) = self.velocity_extended(x[i], y[i]);
             let inside = s > 0.0;
             h[i] = if inside { self.h0 * s } else { 0.0 };
-            u[i] = if inside { self.uc + self.gd * nu } else { 0.0 };
-            v[i] = if inside { self.fd * mu } else { 0.0 };
+            u[i] = if inside { ui } else { 0.0 };
+            v[i] = if inside { vi } else { 0.0 };
         }
     }
 
@@ -102,7 +107,9 @@ impl Snapshot {
     /// The velocity `(u_c + g' ν, f' μ)` continued from inside the footprint to any point.
     #[inline(always)]
     pub fn velocity_extended(&self, x: f64, y: f64) -> (f64, f64) {
-        (self.uc + self.gd * (x - self.xc) * self.inv_g, self.fd * y * self.inv_f)
+        let nu = (x - self.xc) * self.inv_g;
+        let mu = y * self.inv_f;
+        (self.uc + self.gd * nu, self.fd * mu)
     }
 
     /// The squared speed `u² + (ε_xy v)²` of the velocity continued from inside the footprint
@@ -146,7 +153,7 @@ impl Snapshot {
 }
 
 /// The physical units of the field: lengths `L_x`, `L_y`, depth `H`, velocities `sqrt(g L_x)`
-/// down-slope and `L_y/T = ε_xy sqrt(g L_x)` across (MODEL.md §10, from (2.12)), and the flow
+/// down-slope and `L_y/T = ε_xy sqrt(g L_x)` across (docs/model.md §10, from (2.12)), and the flow
 /// density `ρ` for the dynamic pressure `ρ (u² + v²)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Units {
