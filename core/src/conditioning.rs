@@ -31,7 +31,7 @@
 //! with what and when. The rows converge to the exact ones as rtol is tightened all the same.
 
 use crate::model::switching::{self, Switch};
-use crate::model::{Axis, Coefficients, Deformation, FD, GD, POSITIVE, State, UC, rhs};
+use crate::model::{Axis, Coefficients, Deformation, F, FD, G, GD, POSITIVE, State, UC, rhs};
 use crate::solver::Tolerances;
 use crate::solver::events;
 use serde::{Deserialize, Serialize};
@@ -148,6 +148,26 @@ fn spread(c: &Coefficients, m: Deformation, sw: Switch, y: &State, scale: &State
     switching::gradient(c, m, sw, y).abs().dot(scale)
 }
 
+impl Conditioning {
+    /// The near-miss band of switch `sw` in modes `m` at `y`: [`PROMISE`] × rtol × [`spread`] in
+    /// the run's error scale, taken directly where the function is ± a rate (its gradient a unit
+    /// vector).
+    #[inline(always)]
+    fn band(&self, c: &Coefficients, (m, sw, tol): (Deformation, Switch, &Tolerances), y: &State) -> f64 {
+        let unit = |i: usize| PROMISE * (tol.rtol * self.size[i] + tol.atol);
+        match (sw, m.x, m.y) {
+            (Switch::Stop, _, _) => unit(UC),
+            (Switch::X, Axis::Extend | Axis::Contract, _) => unit(GD),
+            (Switch::Y, _, Axis::Extend | Axis::Contract) => unit(FD),
+            // A stick's function is a pressure term, of g and f alone (positive: no atol).
+            _ => {
+                let d = switching::gradient(c, m, sw, y);
+                PROMISE * tol.rtol * (d[G].abs() * self.size[G] + d[F].abs() * self.size[F])
+            }
+        }
+    }
+}
+
 /// The rates switch `sw` sets to 0: they carry no error after it.
 fn zeroed(sw: Switch) -> &'static [usize] {
     match sw {
@@ -226,7 +246,9 @@ impl Conditioning {
         if t > LONG_RUN && self.long_since.is_none() {
             self.long_since = Some(LONG_RUN);
         }
-        self.size = self.size.zip_map(y, |a, b| a.max(b.abs()));
+        for i in 0..6 {
+            self.size[i] = self.size[i].max(y[i].abs());
+        }
         for (k, (r, axis)) in [(GD, m.x), (FD, m.y)].into_iter().enumerate() {
             if axis == Axis::Contract {
                 self.contraction[k] = self.contraction[k].max(-y[r]);
@@ -279,15 +301,34 @@ impl Conditioning {
     /// (after being farther) and turns back, or stays within it (a switch the tolerances do not
     /// resolve), the switch may have fired in the exact solution: κ = 1 + (the jump it would
     /// make) × (the time the function was within the band) / rtol.
+    #[inline]
     pub fn no_switch(
         &mut self,
         c: &Coefficients,
         (m, sw, tol): (Deformation, Switch, &Tolerances),
-        (s0, r0, s1, r1, h): (f64, f64, f64, f64, f64),
+        (s0, r0, s1, r1, h, turns): (f64, f64, f64, f64, f64, bool),
         (t1, y1): (f64, &State),
     ) {
         let i = index(sw);
-        let band = PROMISE * tol.rtol * spread(c, m, sw, y1, &error_scale(&self.size, tol));
+        let band = self.band(c, (m, sw, tol), y1);
+        if s0 > band && s1 > band && !turns && self.inside[i].is_none() {
+            // Away from 0 all through the step (the usual case).
+            self.away[i] = true;
+        } else {
+            self.near(c, (m, sw, tol, band), (s0, r0, s1, r1, h, turns), (t1, y1));
+        }
+    }
+
+    /// [`Conditioning::no_switch`] where the function comes near 0 (within `band`) or may turn.
+    #[inline(never)]
+    fn near(
+        &mut self,
+        c: &Coefficients,
+        (m, sw, tol, band): (Deformation, Switch, &Tolerances, f64),
+        (s0, r0, s1, r1, h, turns): (f64, f64, f64, f64, f64, bool),
+        (t1, y1): (f64, &State),
+    ) {
+        let i = index(sw);
         if s0 > band || s1 > band {
             // Out of the band again without firing: whether it would have is what counts.
             if let Some((since, kappa)) = self.inside[i].take() {
@@ -302,7 +343,7 @@ impl Conditioning {
             self.inside[i] = Some((since, kappa));
             return;
         }
-        if s0 > band && s1 > band && !events::may_turn(s0, r0, s1, r1, h) {
+        if s0 > band && s1 > band && !turns {
             self.away[i] = true;
             return;
         }
@@ -350,6 +391,21 @@ impl Conditioning {
             (Some(a), Some(b)) => Some(a.min(b)),
             (a, b) => a.or(b),
         }
+    }
+
+    /// Checks a conditioning that came from outside (a deserialized FMU state): every number finite
+    /// and in its range (an amplification and its factors ≥ 1, or infinite; times ≥ 0; sizes and
+    /// speeds ≥ 0).
+    pub fn check(&self) -> Result<(), &'static str> {
+        let time = |t: &Option<f64>| t.is_none_or(|t| t.is_finite() && t >= 0.0);
+        let factor = |k: f64| k >= 1.0;
+        let ok = factor(self.amplification)
+            && [self.amplified_since, self.long_since, self.undecided_since].iter().all(time)
+            && self.worst.is_none_or(|w| w.t.is_finite() && w.t >= 0.0 && factor(w.factor))
+            && self.size.iter().chain(&self.contraction).all(|v| v.is_finite() && *v >= 0.0)
+            && self.inside.iter().flatten().all(|(t, k)| t.is_finite() && *t >= 0.0 && factor(*k))
+            && self.segment.iter().all(|t| t.is_finite() && *t >= 0.0);
+        if ok { Ok(()) } else { Err("its conditioning is not a set of finite amplifications >= 1 at times >= 0") }
     }
 
     /// Whether the promise holds for the whole run so far.
@@ -446,7 +502,8 @@ mod tests {
             let (a, b) = (t0 + i as f64 * h, t0 + (i + 1) as f64 * h);
             let y = State::new(1.0, 0.5, 2.0, s(b), 1.5, 0.1);
             k.observe(EXTEND, b, &y);
-            k.no_switch(&c, (EXTEND, Switch::X, &TOL), (s(a), r(a), s(b), r(b), h), (b, &y));
+            let turns = events::may_turn(s(a), r(a), s(b), r(b), h);
+            k.no_switch(&c, (EXTEND, Switch::X, &TOL), (s(a), r(a), s(b), r(b), h, turns), (b, &y));
         }
     }
 
@@ -533,5 +590,19 @@ mod tests {
         long.observe(EXTEND, 101.0, &State::zeros());
         assert_eq!(long.since(), Some(LONG_RUN));
         assert!(long.warning().unwrap().contains("past t = 100"));
+    }
+
+    #[test]
+    fn a_restored_conditioning_is_checked() {
+        let mut k = Conditioning::default();
+        assert_eq!(k.check(), Ok(()));
+        k.add(1.0, f64::INFINITY, Cause::NearMiss(Switch::Y));
+        assert_eq!(k.check(), Ok(()), "an unbounded amplification is one");
+        for bad in [f64::NAN, 0.5] {
+            let k = Conditioning { amplification: bad, ..Conditioning::default() };
+            assert!(k.check().is_err(), "{bad}");
+        }
+        let k = Conditioning { long_since: Some(-1.0), ..Conditioning::default() };
+        assert!(k.check().is_err());
     }
 }

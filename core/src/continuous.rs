@@ -24,6 +24,7 @@
 use crate::model::switching::{self, After, Switch};
 use crate::model::{
     Coefficients, Deformation, F, FD, G, GD, Jacobian, Parameters, Series, State, Tunables, UC, XC, jacobian, rhs,
+    semi_axes_positive,
 };
 use crate::simulation::{
     Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
@@ -223,9 +224,19 @@ impl Continuous {
         self.t = t;
     }
 
-    /// The importer's states.
-    pub fn set_state(&mut self, y: State) {
+    /// The importer's states. The semi-axes g and f are positive by definition (the invariant
+    /// every integrator of the core keeps): a state with one at or below 0 is refused, and the
+    /// view keeps the one it had (the importer's step went too far: a shorter one does not).
+    pub fn set_state(&mut self, y: State) -> Result<(), String> {
+        if !semi_axes_positive(&y) {
+            return Err(format!(
+                "the semi-axes g = {} and f = {} must be > 0 (they are by definition): the integrator's step went \
+                 past where the pile turns; take a shorter step",
+                y[G], y[F]
+            ));
+        }
         self.y = y;
+        Ok(())
     }
 
     /// The mode a user sees (down-slope while moving).
@@ -534,7 +545,7 @@ mod tests {
                 let dt = t1 - t0;
                 let f = |t: f64, y: State, c: &mut Continuous| {
                     c.set_time(t);
-                    c.set_state(y);
+                    c.set_state(y).unwrap();
                     c.derivatives()
                 };
                 let k1 = f(t0, y0, c);
@@ -542,7 +553,7 @@ mod tests {
                 let k3 = f(t0 + dt / 2.0, y0 + k2 * (dt / 2.0), c);
                 let k4 = f(t1, y0 + k3 * dt, c);
                 c.set_time(t1);
-                c.set_state(y0 + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0));
+                c.set_state(y0 + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)).unwrap();
             };
             step(c, t1);
             let crossed = |z: [f64; 4]| z0.iter().zip(z).any(|(a, b)| (*a > 0.0) != (b > 0.0));
@@ -579,7 +590,7 @@ mod tests {
         let th = c.next_time_event().expect("a start from rest has a time event");
         // An importer that got the series badly wrong before the hand-over...
         c.set_time(th);
-        c.set_state(State::new(9.0, 9.0, 9.0, 9.0, 9.0, 9.0));
+        c.set_state(State::new(9.0, 9.0, 9.0, 9.0, 9.0, 9.0)).unwrap();
         assert!(c.update(&mut |_| {}));
         // ...goes on from exactly the simulation's state there.
         let mut sim = Simulation::new(p, Options::default()).unwrap();
@@ -587,6 +598,18 @@ mod tests {
         assert_eq!(c.state(), sim.state());
         assert_eq!(c.next_time_event(), None);
         assert_eq!(c.derivatives(), rhs(c.coefficients(), sim.deformation(), sim.state()));
+    }
+
+    #[test]
+    fn a_state_with_a_semi_axis_at_or_below_zero_is_refused_and_the_view_keeps_its_own() {
+        let mut c = Continuous::new_with(fig4(), Options::default(), 1.0, &mut |_| {}).unwrap();
+        let before = *c.state();
+        for (g, f) in [(0.0, 1.0), (-0.5, 1.0), (1.0, 0.0), (1.0, -1e-300), (f64::NAN, 1.0)] {
+            let y = State::new(1.0, 0.5, g, 0.1, f, 0.1);
+            let e = c.set_state(y).unwrap_err();
+            assert!(e.contains("must be > 0") && e.contains("shorter step"), "{e}");
+            assert_eq!(*c.state(), before);
+        }
     }
 
     #[test]

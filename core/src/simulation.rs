@@ -842,11 +842,14 @@ impl Simulation {
             // A mode that begins and ends inside the step, too short for its samples to show:
             // the step again, a sixteenth as long, while that is above the time resolution.
             let h = (self.integ.t() - t0) / 16.0;
-            let unresolved = Switch::ALL.into_iter().any(|sw| {
-                switching::armed(c, sw)
-                    && rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) == Some(RiseAndFall::Unresolved)
-            });
-            if !(unresolved && h >= h_min(t0)) {
+            let y1 = *self.integ.y();
+            let unresolved = h >= h_min(t0)
+                && Switch::ALL.into_iter().any(|sw| {
+                    switching::armed(c, sw)
+                        && just_switched_and_fell(c, m, sw, &y0, &y1)
+                        && rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) == RiseAndFall::Unresolved
+                });
+            if !unresolved {
                 break;
             }
             self.integ.restart(&sys, t0, y0, h);
@@ -860,8 +863,8 @@ impl Simulation {
             }
             let value = |y: &State| switching::value(c, m, sw, y);
             let (s0, s1) = (value(&y0), value(&y1));
-            let te = if let Some(fall) = rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) {
-                match fall {
+            let te = if s1 < 0.0 && s0 == 0.0 {
+                match rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) {
                     RiseAndFall::Resolved(te) => Some(te),
                     // Just switched, and it fell below 0 at once (by rounding, or faster than the
                     // shortest step shows): decide again at the end of this step (always progress).
@@ -869,9 +872,10 @@ impl Simulation {
                 }
             } else {
                 let (r0, r1) = (switching::rate(c, m, sw, &y0, &f0), switching::rate(c, m, sw, &y1, &f1));
-                let te = fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1));
+                let turns = events::may_turn(s0, r0, s1, r1, t1 - t0);
+                let te = fall_inside(&mut self.integ, &sys, value, (t0, s0, r0), (t1, s1, r1), turns);
                 if te.is_none() {
-                    let ends = (s0, r0, s1, r1, t1 - t0);
+                    let ends = (s0, r0, s1, r1, t1 - t0, turns);
                     self.validity.conditioning.no_switch(c, (m, sw, &self.opts.tol), ends, (t1, &y1));
                 }
                 te
@@ -888,13 +892,9 @@ impl Simulation {
             self.pending_rear = if r0 <= 0.0 {
                 (r1 <= 0.0).then_some(t0)
             } else {
-                fall_inside(
-                    &mut self.integ,
-                    &sys,
-                    switching::rear_speed,
-                    (t0, r0, f0[UC] - f0[GD]),
-                    (t1, r1, f1[UC] - f1[GD]),
-                )
+                let (d0, d1) = (f0[UC] - f0[GD], f1[UC] - f1[GD]);
+                let turns = events::may_turn(r0, d0, r1, d1, t1 - t0);
+                fall_inside(&mut self.integ, &sys, switching::rear_speed, (t0, r0, d0), (t1, r1, d1), turns)
             };
         }
         Ok(())
@@ -1013,6 +1013,7 @@ impl Simulation {
         if !(self.y.iter().all(|v| v.is_finite()) && self.y[G] > 0.0 && self.y[F] > 0.0 && self.y[UC] >= 0.0) {
             return fail("its state is not finite with g, f > 0 and u_c >= 0");
         }
+        self.validity.conditioning.check().or_else(&fail)?;
         let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
         match (self.phase, self.motion) {
             (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
@@ -1127,32 +1128,31 @@ impl Simulation {
     }
 }
 
-/// Where switch `sw`'s function, exactly 0 at the start `(t0, y0)` of the integrator's last step
-/// (where it was just switched, with right-hand side `f0` there), falls below 0 again by the
-/// step's end: None when it does not; resolved when it rose first and the dense output's samples
+/// Whether switch `sw`'s function was exactly 0 at the start `y0` of a step (it was just switched
+/// there) and is below 0 at its end `y1`.
+#[inline]
+fn just_switched_and_fell(c: &Coefficients, m: Deformation, sw: Switch, y0: &State, y1: &State) -> bool {
+    switching::value(c, m, sw, y1) < 0.0 && switching::value(c, m, sw, y0) == 0.0
+}
+
+/// Where switch `sw`'s function, just switched to 0 at the start `(t0, y0)` of the integrator's
+/// last step (with right-hand side `f0` there) and below 0 at its end
+/// ([`just_switched_and_fell`]), fell: resolved when it rose first and the dense output's samples
 /// show where it fell (a whole mode inside one step); unresolved when it is below 0 from the
 /// first sample on (or did not rise at all).
-fn rise_and_fall(
-    integ: &mut Integrator,
-    sys: &System,
-    sw: Switch,
-    (t0, y0, f0): (f64, &State, &State),
-) -> Option<RiseAndFall> {
+fn rise_and_fall(integ: &mut Integrator, sys: &System, sw: Switch, (t0, y0, f0): (f64, &State, &State)) -> RiseAndFall {
     let (c, m) = (sys.c, sys.m);
     let value = |y: &State| switching::value(c, m, sw, y);
     let (t1, s1) = (integ.t(), value(integ.y()));
-    if !(value(y0) == 0.0 && s1 < 0.0) {
-        return None;
-    }
     if !(switching::rate(c, m, sw, y0, f0) > 0.0) {
-        return Some(RiseAndFall::Unresolved);
+        return RiseAndFall::Unresolved;
     }
     integ.prepare_dense(sys);
     let integ = &*integ;
     let first_sample = t0 + (t1 - t0) / (events::SAMPLES + 1) as f64;
     match events::first_fall(|t| value(&integ.dense(t)), t0, f64::MIN_POSITIVE, t1, s1) {
-        Some(te) if te > first_sample => Some(RiseAndFall::Resolved(te)),
-        _ => Some(RiseAndFall::Unresolved),
+        Some(te) if te > first_sample => RiseAndFall::Resolved(te),
+        _ => RiseAndFall::Unresolved,
     }
 }
 
@@ -1164,18 +1164,19 @@ enum RiseAndFall {
 }
 
 /// The first time inside the integrator's last step at which `value` falls to ≤ 0, given its
-/// value and rate at both ends; `None` when it does not.
+/// value and rate at both ends and whether they leave room for it to turn inside the step
+/// ([`events::may_turn`]); `None` when it does not.
 fn fall_inside(
     integ: &mut Integrator,
     sys: &System,
     value: impl Fn(&State) -> f64,
-    (t0, s0, r0): (f64, f64, f64),
-    (t1, s1, r1): (f64, f64, f64),
+    (t0, s0, _): (f64, f64, f64),
+    (t1, s1, _): (f64, f64, f64),
+    turns: bool,
 ) -> Option<f64> {
     if !(s0 > 0.0) {
         return None;
     }
-    let turns = events::may_turn(s0, r0, s1, r1, t1 - t0);
     if s1 > 0.0 && !turns {
         return None;
     }

@@ -573,7 +573,7 @@ impl Instance {
                 for (i, x) in states {
                     y[i] = x;
                 }
-                c.set_state(y);
+                c.set_state(y)?;
             }
             Run::None => {}
         }
@@ -681,7 +681,7 @@ impl Instance {
         for (s, v) in STATES.iter().zip(x) {
             y[s.index] = *v;
         }
-        c.set_state(y);
+        c.set_state(y)?;
         Ok(Status::Ok)
     }
 

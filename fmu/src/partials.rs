@@ -146,7 +146,7 @@ fn partials(
                     let mut c = *c;
                     let mut y = *c.state();
                     y[i] = v;
-                    c.set_state(y);
+                    c.set_state(y).ok()?;
                     Some(values(&c, st, unknowns))
                 };
                 // Only the outputs that are not states need the difference.

@@ -361,8 +361,7 @@ fn next_step(h_new: f64, h_before: f64, clipped: bool) -> f64 {
 /// that is positive by definition ([`OdeSystem::POSITIVE`]).
 #[inline]
 fn scale<S: OdeSystem>(i: usize, v: f64, tol: &Tolerances) -> f64 {
-    let atol = if S::POSITIVE[i] { 0.0 } else { tol.atol };
-    atol + tol.rtol * v.abs()
+    if S::POSITIVE[i] { tol.rtol * v.abs() } else { tol.atol + tol.rtol * v.abs() }
 }
 
 /// The weights w_i = 1/(atol + rtol max(|y0_i|, |y1_i|)) of Hairer's RMS error norm
