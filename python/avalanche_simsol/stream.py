@@ -2,8 +2,12 @@
 network lost on the way. The same algorithm as the Rust reader ``avalanche_node::subscriber``;
 node/README.md ("Recovering what was missed") describes the protocol.
 
+Install with the ``stream`` extra, which brings eclipse-zenoh and cbor2::
+
+    pip install 'avalanche-simsol[stream]'
+
     import zenoh
-    from avalanche_subscriber import Reader
+    from avalanche_simsol.stream import Reader
 
     with zenoh.open(config) as session, Reader(session, "avalanche", "fig04") as reader:
         for state in reader:              # dicts: the state messages, seq 0, 1, 2, ...
@@ -22,33 +26,51 @@ once; states are kept until the consumer reads them. A state that cannot be had 
 node's ``--history``, or the node gone: it holds ``--hold`` seconds after the run) raises
 ReaderError, after every state before it; a gap is never silent.
 
-Needs only eclipse-zenoh; decodes the node's JSON encoding (the default, ``--encoding json``).
+Both of the node's encodings are read, each message by its Zenoh encoding: JSON
+(``application/json``, ``--encoding json``, the default) and CBOR (``application/cbor``,
+``--encoding cbor``). ``decode(payload, encoding)`` is the decoder, for a subscriber of its own.
 """
+
+from __future__ import annotations
 
 import json
 import queue
 import threading
 import time
+from collections.abc import Iterator
+from typing import Any
 
-import zenoh
+try:
+    import cbor2
+    import zenoh
+except ImportError as e:  # pragma: no cover -- the message is the point
+    raise ImportError(
+        f"avalanche_simsol.stream needs eclipse-zenoh and cbor2 ({e.name} is missing): "
+        "pip install 'avalanche-simsol[stream]'"
+    ) from e
 
-__all__ = ["Reader", "ReaderError"]
+__all__ = ["Reader", "ReaderError", "decode"]
 
 
 class ReaderError(Exception):
     """A state of the run cannot be had, or a message of the node cannot be read."""
 
 
-def _decode(payload, encoding):
-    if encoding != "application/json":
-        raise ReaderError(
-            f"a payload of encoding {encoding}: the Python reader decodes application/json "
-            "(run the node with --encoding json, the default)"
-        )
+def decode(payload: bytes, encoding: str | zenoh.Encoding) -> dict[str, Any]:
+    """A message of the node as a dict: ``payload`` (bytes) decoded by its Zenoh ``encoding``
+    (``application/json`` or ``application/cbor``); ReaderError for anything else."""
+    encoding = str(encoding)
     try:
-        return json.loads(payload)
-    except ValueError as e:
-        raise ReaderError(f"a JSON payload: {e}") from e
+        if encoding == "application/json":
+            return json.loads(payload)
+        if encoding == "application/cbor":
+            return cbor2.loads(payload)
+    except (ValueError, cbor2.CBORDecodeError) as e:
+        raise ReaderError(f"a {encoding} payload that does not decode: {e}") from e
+    raise ReaderError(
+        f"a payload of encoding {encoding!r}: the node writes application/json or application/cbor "
+        "(is this key published by avalanche-node?)"
+    )
 
 
 def _seq(message):
@@ -58,7 +80,7 @@ def _seq(message):
     return seq
 
 
-class Reader:
+class Reader(Iterator[dict[str, Any]]):
     """Reads the run of node ``<prefix>/<id>`` on ``session``; iterate over it for the states.
 
     chunk: states per history query; query_timeout: seconds per query (a query sent while a
@@ -68,7 +90,17 @@ class Reader:
     be unreachable (no liveliness token) before the reader gives up.
     """
 
-    def __init__(self, session, prefix, id, *, chunk=1000, query_timeout=2.0, idle=1.0, patience=60.0):
+    def __init__(
+        self,
+        session: zenoh.Session,
+        prefix: str,
+        id: str,
+        *,
+        chunk: int = 1000,
+        query_timeout: float = 2.0,
+        idle: float = 1.0,
+        patience: float = 60.0,
+    ) -> None:
         for name, value in (("prefix", prefix), ("id", id)):
             if not value or any(c in value for c in "*$?#"):
                 raise ValueError(f"{name} {value!r}: give a key expression without wildcards")
@@ -110,34 +142,34 @@ class Reader:
         self._thread.start()
 
     @property
-    def final_status(self):
+    def final_status(self) -> dict[str, Any] | None:
         """The final status message (finished, stopped or failed), once received; else None."""
         with self._changed:
             return self._end[0] if self._end else None
 
     @property
-    def recovered(self):
+    def recovered(self) -> int:
         """How many states came from the history rather than live."""
         with self._changed:
             return self._recovered
 
-    def close(self):
+    def close(self) -> None:
         with self._changed:
             self._quit = True
         for s in self._subscribers:
             s.undeclare()
         self._subscribers = []
 
-    def __enter__(self):
+    def __enter__(self) -> Reader:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
 
-    def __iter__(self):
+    def __iter__(self) -> Reader:
         return self
 
-    def __next__(self):
+    def __next__(self) -> dict[str, Any]:
         with self._changed:
             while True:
                 message = self._pending.pop(self._next, None)
@@ -209,7 +241,7 @@ class Reader:
     def _handle(self, event):
         kind = event[0]
         if kind == "state":
-            message = _decode(event[1], event[2])
+            message = decode(event[1], event[2])
             seq = _seq(message)
             first_missing = self._first_missing()
             g = self._gap_fetched
@@ -218,7 +250,7 @@ class Reader:
                 self._gap_fetched = (first_missing, time.monotonic())
                 self._fetch(first_missing, seq)
         elif kind == "status":
-            self._status(_decode(event[1], event[2]))
+            self._status(decode(event[1], event[2]))
         elif event[1]:
             self._alive.add(event[2])
             self._unreachable_since = None
@@ -243,7 +275,7 @@ class Reader:
         """Asks how the run stands (the status queryable) and for every state not received yet."""
         for reply in self._session.get(f"{self._base}/status", timeout=self._query_timeout):
             if reply.ok is not None:
-                self._status(_decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding)))
+                self._status(decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding)))
         with self._changed:
             end = self._end[1] if self._end else None
         self._fetch(self._first_missing(), end)
@@ -268,7 +300,7 @@ class Reader:
         )
         for reply in replies:
             if reply.ok is not None:
-                message = _decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding))
+                message = decode(reply.ok.payload.to_bytes(), str(reply.ok.encoding))
                 got += 1
                 if self._keep(_seq(message), message):
                     with self._changed:
