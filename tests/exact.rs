@@ -133,7 +133,7 @@ fn series_matches_the_oracle_up_to_the_hand_over() {
         for rtol in [1e-6, 1e-8, 1e-10] {
             let p = sc.params();
             let sim = Simulation::new(p, opts(Method::Dopri5, rtol)).unwrap();
-            let ts = sim.handover_time().expect("starts from rest");
+            let ts = sim.series().expect("starts from rest").2;
             let series = Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).unwrap();
             assert!(ts >= 0.05 || name == "strong_drag", "{name} rtol {rtol:e}: hand-over only at {ts}");
             let mut checked = 0;
@@ -303,4 +303,40 @@ fn the_rear_moving_up_slope_is_located_where_u_c_equals_g_dot_whatever_the_outpu
     assert!(ra > 0.0 && rb < 0.0, "{ra} {rb}");
     let t_lin = a.t + (b.t - a.t) * ra / (ra - rb);
     assert!((t_lin - times[0]).abs() < 1e-3, "{t_lin} vs {}", times[0]);
+}
+
+/// Issue 17: a pile released barely moving (u0 in (0, 1e-13], down to the smallest subnormal) was
+/// refused by every method ("step size too small", and "try rodas4" when rodas4 had failed). It
+/// behaves like one at rest: it starts as the series from rest at the time that series moves at
+/// u0, and its run is the run from rest shifted by that time, with every method.
+#[test]
+fn a_pile_released_barely_moving_runs_with_every_method_as_one_from_rest() {
+    let fig4 = |u0: f64| {
+        let d = DimensionlessInputs { u0, ..DimensionlessInputs::FIG4 };
+        Parameters::from_dimensionless(&d.with_degrees(40.0, 35.0, 35.0, 25.0)).unwrap()
+    };
+    for method in Method::ALL {
+        let o = opts(method, 1e-8);
+        let mut rest = Simulation::new(fig4(0.0), o).unwrap();
+        for u0 in [1e-13, 1e-16, 1e-300, f64::MIN_POSITIVE, 5e-324] {
+            let mut events = Vec::new();
+            let mut sim = Simulation::new_with(fig4(u0), o, &mut |e| events.push(e.kind)).unwrap();
+            // Its state at release is the one given, to within the tolerances.
+            let y = *sim.state();
+            assert!(y[UC] > 0.0 && (y[UC] - u0).abs() <= 1e-15 * u0, "{method} u0 {u0:e}: u_c {:e}", y[UC]);
+            assert!((0..6).all(|i| i == UC || (y[i] - [0.0, 0.0, 1.0, 0.0, 1.0, 0.0][i]).abs() <= 1e-12), "{y:?}");
+            for k in 1..=20 {
+                let t = 0.5 * k as f64;
+                sim.advance_to_with(t, &mut |e| events.push(e.kind)).unwrap_or_else(|e| panic!("{method} {u0:e}: {e}"));
+                rest.advance_to(t).unwrap();
+                let (a, b) = (sim.state(), rest.state());
+                let off = (0..6).map(|i| (a[i] - b[i]).abs() / b[i].abs().max(1.0)).fold(0.0, f64::max);
+                assert!(off <= 1e-7, "{method} u0 {u0:e} at t = {t}: off the run from rest by {off:e}");
+            }
+            rest = Simulation::new(fig4(0.0), o).unwrap();
+            // No start from rest (it was moving): the series hands over, and the stick follows.
+            assert!(!events.contains(&EventKind::Start) && events.contains(&EventKind::Handover), "{events:?}");
+            assert_eq!(sim.mode(), Mode::Stick, "{method} u0 {u0:e}");
+        }
+    }
 }

@@ -1,6 +1,6 @@
 //! A seeded sweep over the whole valid parameter space, with extra weight at its edges: the
 //! friction threshold tan ζ ≈ tan δ̄ (to rounding and just above and below it), δ̄ ≈ φ, and tiny
-//! and huge Ξ, ε_x (down to 1e-6), ε_xy (1e-2 and 1e2) and u0, and long runs that stop slowly or
+//! and huge Ξ, ε_x (down to 1e-6), ε_xy (1e-2 and 1e2) and u0 (1e-300 to 100), and long runs that stop slowly or
 //! chatter between stick and contract. Every method must finish every case within its work
 //! bound, with finite values and positive semi-axes, and keep the accuracy promise against RODAS4
 //! at rtol 1e-11 — every output row within 10 × rtol (relative, floor 1) and the same switches —
@@ -105,7 +105,7 @@ fn draw(r: &mut Rng) -> Case {
         0.0
     } else if r.chance(0.15) {
         edge = "u0 extreme";
-        r.pick(&[1e-9, 1e-4, 50.0, 100.0])
+        r.pick(&[1e-300, 1e-16, 1e-9, 1e-4, 50.0, 100.0])
     } else {
         r.log_uniform(0.01, 3.0)
     };

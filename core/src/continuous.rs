@@ -159,17 +159,12 @@ impl Continuous {
         let mut sim = Simulation::new_with(params, opts, on_event)?;
         sim.advance_to_with(t_start, on_event)?;
         let mut c = Self::from_simulation(&sim);
-        if let Some(th) = sim.handover_time() {
-            // The series of a fresh simulation is the release's: from rest at (0, 1, 1), t = 0; it
-            // ends where the simulation's does, earlier than its tolerances' hand-over when a
-            // switch falls on it.
-            if let Some(series) = Series::new(&c.coef, 0.0, 1.0, 1.0)
-                && series.eval(sim.t()) == *sim.state()
-            {
-                let ends_in_switch = series_end(&c.coef, &series, opts.tol).1.is_some();
-                c.phase = Regime::Series(Start { series, t0: 0.0, t_handover: th, ends_in_switch });
-                c.series_rear(&series, 0.0, on_event);
-            }
+        if let Some((series, t0, t_handover, ends_in_switch)) = sim.series() {
+            // The simulation's series: the release's from rest (or a hair before the start for a
+            // pile released barely moving), ending where the simulation's does, earlier than its
+            // tolerances' hand-over when a switch falls on it.
+            c.phase = Regime::Series(Start { series, t0, t_handover, ends_in_switch });
+            c.series_rear(&series, t0.max(0.0), on_event);
         }
         Ok(c)
     }

@@ -557,7 +557,17 @@ impl Simulation {
             return;
         }
         let can_start = switching::starts(&self.coef);
-        if u > U_STOP || (u > 0.0 && can_start) {
+        let barely = (u > 0.0 && y[GD] == 0.0 && y[FD] == 0.0)
+            .then(|| Series::new(&self.coef, y[XC], y[G], y[F]))
+            .flatten()
+            .and_then(|s| s.at_speed(u, self.opts.tol.rtol, self.opts.tol.atol, slowest(&s, self.t)).map(|ts| (s, ts)));
+        if let Some((series, ts)) = barely {
+            // Barely moving, with both rates 0: a pile at rest a hair after its start (the series
+            // from rest at the time it moves at u), to within the tolerances or the integrators'
+            // resolution. No start event: it was moving.
+            self.start_series(series, self.t - ts, on_event);
+            self.y = series.eval(ts);
+        } else if u > U_STOP || (u > 0.0 && can_start) {
             // Moving: integrate directly; choose modes for any axis whose rate is 0.
             self.motion = Motion::Moving;
             self.deform = switching::modes(&self.coef, &y);
@@ -572,20 +582,25 @@ impl Simulation {
             self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
             self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
-            let (th, then) = series_end(&self.coef, &series, self.opts.tol);
-            self.motion = Motion::Moving;
-            self.deform = series.mode;
-            self.phase = Phase::Series { series, t0: self.t, t_handover: th, then };
-            // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start
-            // when g2 > u1 (condition (5.2) broken).
-            if series.g2 > series.u1 {
-                self.note_rear(self.t, on_event);
-            }
+            self.start_series(series, self.t, on_event);
         } else {
             // u = 0 and A ≤ C: static friction holds the pile.
             self.phase = Phase::Still;
             self.y[GD] = 0.0;
             self.y[FD] = 0.0;
+        }
+    }
+
+    /// Goes on along `series`, a start from rest at `t0` (at or before now).
+    fn start_series(&mut self, series: Series, t0: f64, on_event: &mut dyn FnMut(&Event)) {
+        let (th, then) = series_end(&self.coef, &series, self.opts.tol);
+        self.motion = Motion::Moving;
+        self.deform = series.mode;
+        self.phase = Phase::Series { series, t0, t_handover: th, then };
+        // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start when
+        // g2 > u1 (condition (5.2) broken).
+        if series.g2 > series.u1 {
+            self.note_rear(self.t, on_event);
         }
     }
 
@@ -1119,10 +1134,12 @@ impl Simulation {
     pub fn stats(&self) -> Stats {
         self.integ.stats()
     }
-    /// The early-time hand-over time in use (if the run started from rest).
-    pub fn handover_time(&self) -> Option<f64> {
+    /// The early-time series the state follows now, if it does: the series, when it started (at
+    /// or before the simulation's start for a pile that was barely moving), how long after that
+    /// it hands over to the integrator, and whether a switch located on it ends it there.
+    pub fn series(&self) -> Option<(Series, f64, f64, bool)> {
         match self.phase {
-            Phase::Series { t_handover, .. } => Some(t_handover),
+            Phase::Series { series, t0, t_handover, then } => Some((series, t0, t_handover, then.is_some())),
             _ => None,
         }
     }
@@ -1154,6 +1171,13 @@ fn rise_and_fall(integ: &mut Integrator, sys: &System, sw: Switch, (t0, y0, f0):
         Some(te) if te > first_sample => RiseAndFall::Resolved(te),
         _ => RiseAndFall::Unresolved,
     }
+}
+
+/// The slowest start at time `t` an integrator resolves: the shortest admissible step ([`h_min`])
+/// has to let the speed double over a few steps (the Coulomb term's rate C/u_c may not change by
+/// more than half in one), u ≥ 8 h_min u1.
+fn slowest(series: &Series, t: f64) -> f64 {
+    8.0 * h_min(t) * series.u1
 }
 
 /// What [`rise_and_fall`] finds.
@@ -1306,7 +1330,7 @@ mod tests {
             assert!(near_rest.contains("almost at rest") && !near_rest.contains("rodas4"), "{m}: {near_rest}");
         }
         // rk4's own refusals already say what to do; its step out of the domain says it too.
-        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: 0.05 };
+        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: Some(0.05) };
         assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4, false), SimError::Solver(r));
         let d = SolverError::OutOfDomain { t: 0.0, h: 0.01 };
         let out = explain(d, &State::new(0.0, 0.5, -0.01, -1.0, 1.0, 0.0), Method::Rk4, false).to_string();

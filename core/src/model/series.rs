@@ -2,7 +2,7 @@
 //! continued by the Taylor recurrences of (4.14), and its hand-over time to the integrator. It
 //! starts in the mode the switching rules ([`super::switching`]) choose for the release.
 
-use super::equations::{Axis, Coefficients, Deformation, FD, GD, State, UC};
+use super::equations::{Axis, Coefficients, Deformation, F, FD, G, GD, State, UC, XC};
 use super::switching;
 use serde::{Deserialize, Serialize};
 
@@ -86,6 +86,22 @@ impl Series {
         let tn1 = pow_by_squaring(t, n - 1);
         let tn = tn1 * t;
         State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
+    }
+
+    /// The time after its start at which this series from rest moves at speed `u` > 0, when a pile
+    /// moving at `u` with both rates 0 (at the series' start position and semi-axes) is the series
+    /// there to within the tolerances — every component within `0.01 (atol + rtol |y|)` of it, as
+    /// at the hand-over — or is slower than `slowest` (too slow for an integrator to resolve its
+    /// start): a pile barely moving behaves like one at rest, and starts as one. None otherwise.
+    pub fn at_speed(&self, u: f64, rtol: f64, atol: f64, slowest: f64) -> Option<f64> {
+        let t = u / self.u1;
+        if !(t.is_finite() && t > 0.0) {
+            return None;
+        }
+        let y = self.eval(t);
+        let given = State::new(self.coef[0][XC], u, self.coef[0][G], 0.0, self.coef[0][F], 0.0);
+        let close = (0..6).all(|i| (y[i] - given[i]).abs() <= 0.01 * (atol + rtol * given[i].abs()));
+        (close || u <= slowest).then_some(t)
     }
 
     /// The hand-over time: the largest `t ≤ t_max` (to within 2 %) at which every component's

@@ -149,8 +149,9 @@ pub enum SolverError {
     SingularMatrix { t: f64 },
     /// A fixed-step explicit method left its stability region (h·|λ| above its limit).
     Unstable { t: f64, h: f64, h_lambda: f64, limit: f64 },
-    /// A fixed step's local error estimate is `err` times the tolerance; `h_fit` would meet it.
-    Inaccurate { t: f64, h: f64, err: f64, h_fit: f64 },
+    /// A fixed step's local error estimate is `err` times the tolerance; `h_fit`, tried from the
+    /// same point, meets it there (None: no smaller step does).
+    Inaccurate { t: f64, h: f64, err: f64, h_fit: Option<f64> },
 }
 
 impl fmt::Display for SolverError {
@@ -182,12 +183,27 @@ impl fmt::Display for SolverError {
                      auto, dopri5, dop853 or rodas4, which hand stiff stretches to RODAS4"
                 )
             }
-            SolverError::Inaccurate { t, h, err, h_fit } => write!(
-                f,
-                "the fixed step h = {h:e} of rk4 misses the tolerance at t = {t:.6}: its local error estimate is \
-                 {err:.3} times rtol/atol; take a step of at most {h_fit:.1e}, loosen rtol, or use an adaptive \
-                 method (auto, dopri5, dop853, rodas4)"
-            ),
+            SolverError::Inaccurate { t, h, err, h_fit } => {
+                write!(
+                    f,
+                    "the fixed step h = {h:e} of rk4 misses the tolerance at t = {t:.6}: its local error estimate is \
+                     {err:.3} times rtol/atol; "
+                )?;
+                match h_fit {
+                    Some(h_fit) => write!(
+                        f,
+                        "a step of {h_fit:.1e} meets it there (tried; later stretches may need smaller still): set \
+                         rk4_step to it or less, loosen rtol, or use an adaptive method (auto, dopri5, dop853, rodas4)"
+                    ),
+                    None => write!(
+                        f,
+                        "no smaller step meets it there either (tried down to {:.1e}: the problem is stiff here, as \
+                         where a pile comes to a stop): loosen rtol, or use an adaptive method (auto, dopri5, dop853, \
+                         rodas4), which hand stiff stretches to RODAS4",
+                        h * 1e-6
+                    ),
+                }
+            }
         }
     }
 }

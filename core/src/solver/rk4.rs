@@ -15,12 +15,70 @@ use crate::model::State;
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
 pub const STABILITY_LIMIT: f64 = 2.785;
 
+/// One RK4 step of some size from the current point, judged.
+enum Trial {
+    /// Stable and in the domain; `err_sq` the square of its local error estimate over the tolerance.
+    Fits {
+        y1: State,
+        f1: State,
+        err_sq: f64,
+    },
+    NonFinite,
+    OutOfDomain,
+    Unstable {
+        h_lambda: f64,
+    },
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Rk4 {
     /// Its step `h` is the fixed one.
     core: Core,
     y_prev: State,
     f_prev: State,
+}
+
+impl Rk4 {
+    /// The step of size `h` from the current point: its end, the right-hand side there and its
+    /// error estimate, or why it cannot be taken.
+    fn trial<S: OdeSystem>(&mut self, sys: &S, h: f64) -> Trial {
+        let y = &self.core.at.y;
+        let k1 = self.core.f;
+        let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
+        let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
+        let k4 = sys.rhs(&(y + k3 * h));
+        let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
+        let f1 = sys.rhs(&y1);
+        self.core.stats.rhs_evals += 4;
+        if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
+            return Trial::NonFinite;
+        }
+        if !sys.admits(&y1) {
+            return Trial::OutOfDomain;
+        }
+        let h_lambda = h * sys.stiffness(y).max(sys.stiffness(&y1));
+        if h_lambda > STABILITY_LIMIT {
+            return Trial::Unstable { h_lambda };
+        }
+        let w = error_weights::<S>(y, &y1, &self.core.tol);
+        Trial::Fits { y1, f1, err_sq: sum_sq(&((k4 - f1) * (h / 6.0)).component_mul(&w)) * (1.0 / 6.0) }
+    }
+
+    /// After the step `h` missed the tolerance by `err_sq`: the largest step that meets it from
+    /// here, tried (the fourth-order guess first, then halving, down to h/1e6), or None when none
+    /// does — a stiff stretch, where a smaller fixed step is no remedy.
+    fn step_that_fits<S: OdeSystem>(&mut self, sys: &S, h: f64, err_sq: f64) -> Option<f64> {
+        let mut h_try = 0.9 * h * err_sq.powf(-0.125);
+        while h_try >= h * 1e-6 {
+            if let Trial::Fits { err_sq, .. } = self.trial(sys, h_try)
+                && err_sq <= 1.0
+            {
+                return Some(h_try);
+            }
+            h_try *= 0.5;
+        }
+        None
+    }
 }
 
 impl Stepper for Rk4 {
@@ -53,30 +111,23 @@ impl Stepper for Rk4 {
 
     fn step<S: OdeSystem>(&mut self, sys: &S, t_limit: f64) -> Result<(), SolverError> {
         let (h, clipped) = self.core.attempt(t_limit)?;
-        let y = &self.core.at.y;
-        let k1 = self.core.f;
-        let k2 = sys.rhs(&(y + k1 * (0.5 * h)));
-        let k3 = sys.rhs(&(y + k2 * (0.5 * h)));
-        let k4 = sys.rhs(&(y + k3 * h));
-        let y1 = y + (k1 + (k2 + k3) * 2.0 + k4) * (h / 6.0);
-        let f1 = sys.rhs(&y1);
-        self.core.stats.rhs_evals += 4;
-        if !(y1.iter().all(|v| v.is_finite()) && f1.iter().all(|v| v.is_finite())) {
-            return Err(SolverError::NonFinite { t: self.core.at.t });
-        }
-        if !sys.admits(&y1) {
+        let t = self.core.at.t;
+        let (y1, f1, err_sq) = match self.trial(sys, h) {
+            Trial::Fits { y1, f1, err_sq } => (y1, f1, err_sq),
+            Trial::NonFinite => return Err(SolverError::NonFinite { t }),
             // The fixed step cannot be shortened: it refuses.
-            return Err(SolverError::OutOfDomain { t: self.core.at.t, h });
-        }
-        let h_lambda = h * sys.stiffness(y).max(sys.stiffness(&y1));
-        if h_lambda > STABILITY_LIMIT {
-            return Err(SolverError::Unstable { t: self.core.at.t, h, h_lambda, limit: STABILITY_LIMIT });
-        }
-        let w = error_weights::<S>(y, &y1, &self.core.tol);
-        let err_sq = sum_sq(&((k4 - f1) * (h / 6.0)).component_mul(&w)) * (1.0 / 6.0);
+            Trial::OutOfDomain => return Err(SolverError::OutOfDomain { t, h }),
+            Trial::Unstable { h_lambda } => {
+                return Err(SolverError::Unstable { t, h, h_lambda, limit: STABILITY_LIMIT });
+            }
+        };
         if err_sq > 1.0 {
-            let err = err_sq.sqrt();
-            return Err(SolverError::Inaccurate { t: self.core.at.t, h, err, h_fit: 0.9 * h * err.powf(-0.25) });
+            return Err(SolverError::Inaccurate {
+                t,
+                h,
+                err: err_sq.sqrt(),
+                h_fit: self.step_that_fits(sys, h, err_sq),
+            });
         }
         self.y_prev = self.core.at.y;
         self.f_prev = self.core.f;
@@ -103,4 +154,60 @@ pub fn hermite(t0: f64, y0: &State, f0: &State, t1: f64, y1: &State, f1: &State,
     let h01 = -2.0 * s3 + 3.0 * s2;
     let h11 = s3 - s2;
     y0 * h00 + f0 * (h10 * h) + y1 * h01 + f1 * (h11 * h)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::Jacobian;
+    use crate::solver::Tolerances;
+
+    /// y' = −λ y in every component, its stiffness hidden from the stability check (so that the
+    /// error estimate alone judges the step).
+    struct Decay(f64);
+
+    impl OdeSystem for Decay {
+        fn rhs(&self, y: &State) -> State {
+            y * -self.0
+        }
+        fn jacobian(&self, _y: &State) -> Jacobian {
+            Jacobian::identity() * -self.0
+        }
+        fn stiffness(&self, _y: &State) -> f64 {
+            0.0
+        }
+    }
+
+    fn refusal(lambda: f64, h: f64) -> (SolverError, Rk4) {
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-8, h_fixed: h, ..Tolerances::default() };
+        let mut s = Rk4::new(tol);
+        s.reset(&Decay(lambda), 0.0, State::repeat(1.0));
+        (s.step(&Decay(lambda), 10.0).unwrap_err(), s)
+    }
+
+    #[test]
+    fn the_step_rk4_advises_meets_the_tolerance_where_it_refused() {
+        let (e, _) = refusal(10.0, 0.1);
+        let Some(h_fit) = (match e {
+            SolverError::Inaccurate { h_fit, .. } => h_fit,
+            e => panic!("{e}"),
+        }) else {
+            panic!("no step advised")
+        };
+        assert!(h_fit < 0.1);
+        let tol = Tolerances { rtol: 1e-6, atol: 1e-8, h_fixed: h_fit, ..Tolerances::default() };
+        let mut s = Rk4::new(tol);
+        s.reset(&Decay(10.0), 0.0, State::repeat(1.0));
+        s.step(&Decay(10.0), 10.0).unwrap();
+        assert!(e.to_string().contains("meets it there (tried"), "{e}");
+    }
+
+    #[test]
+    fn where_no_smaller_step_meets_the_tolerance_rk4_says_so_instead_of_advising_one() {
+        // λ h = 1 even at a millionth of the step: every step down to it misses.
+        let (e, s) = refusal(1e8, 0.01);
+        assert!(matches!(e, SolverError::Inaccurate { h_fit: None, .. }), "{e:?}");
+        assert!(e.to_string().contains("no smaller step meets it there either"), "{e}");
+        assert_eq!(s.t(), 0.0, "no step was taken");
+    }
 }
