@@ -13,6 +13,8 @@ pub mod field;
 pub mod files;
 pub mod outputs;
 #[cfg(feature = "plot")]
+pub mod picture;
+#[cfg(feature = "plot")]
 pub mod plot;
 #[cfg(feature = "plot")]
 pub mod plot_field;

@@ -12,7 +12,7 @@ use avalanche_simsol::field::section::SectionHistory;
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::model::table::short;
 use avalanche_simsol::outputs::{Value, csv_value};
-use avalanche_simsol::plot_field::{self, Pictures, TimeLabel};
+use avalanche_simsol::plot_field::{self, Marks, Pictures, TimeLabel};
 use avalanche_simsol::raster::Raster;
 use avalanche_simsol::runner::output_times;
 use avalanche_simsol::scenario::{FieldKey, Form, Length, Scenario};
@@ -130,9 +130,12 @@ pub struct FieldArgs {
     /// Frames of the animated GIF of the depth.
     #[arg(long, default_value_t = 60, value_parser = clap::value_parser!(u32).range(1..=1000))]
     frames: u32,
-    /// Rasters only, no PNG or GIF.
+    /// Rasters only, no pictures or GIF.
     #[arg(long = "no-plots")]
     no_plots: bool,
+    /// The pictures as SVG instead of PNG (the animation stays a GIF).
+    #[arg(long)]
+    svg: bool,
     /// The rasters' format: `asc` (ESRI ASCII grid) or `tif` (GeoTIFF: 64-bit floats, deflate,
     /// georeferenced in the raster frame, metres).
     #[arg(long, value_enum, default_value = "asc")]
@@ -209,7 +212,8 @@ pub struct CompareArgs {
     /// Peaks only where the depth exceeds this [m] (default 0), as the flow code took them.
     #[arg(long = "min-depth", default_value_t = 0.0, allow_negative_numbers = true)]
     min_depth: f64,
-    /// The difference picture (one raster only; default: beside each raster, as
+    /// The difference picture, PNG or SVG by its extension (one raster only; default: beside each
+    /// raster, as
     /// NAME_vs_analytic.png).
     #[arg(long)]
     png: Option<PathBuf>,
@@ -417,7 +421,9 @@ pub fn probe(args: &ProbeArgs) -> Result<(), String> {
             writeln!(w, "{line}").map_err(io)?;
         }
     }
-    // The sections' CSV: to its file, or on stdout after the probes' and an empty line.
+    // The sections' CSV: to its file, or on stdout after the probes' and an empty line. The
+    // probes' go out first, also when the sections' file is the same stream (/dev/stdout).
+    w.flush().map_err(io)?;
     if !sections.is_empty() {
         let mut file;
         let (w, place): (&mut dyn Write, String) = match &sections_out {
@@ -617,6 +623,20 @@ pub fn output_file(flag: &str, path: &Path, ext: Option<&str>) -> Result<(), Str
     }
 }
 
+/// The probes and sections of `s` as its pictures mark them, in the raster frame `frame` [m].
+pub(super) fn marks_of(s: &Scenario, frame: &Frame) -> Marks {
+    let u = Units::new(s.params.scales, s.density);
+    Marks {
+        probes: s
+            .field
+            .probes
+            .iter()
+            .map(|p| (p.name.clone(), frame.x_raster(u.x_m(p.x.x(&u))), frame.y0 + u.y_m(p.y.y(&u))))
+            .collect(),
+        sections: s.field.sections.iter().map(|c| (c.name.clone(), frame.x_raster(u.x_m(c.x.x(&u))))).collect(),
+    }
+}
+
 /// `what` in `dir`, for a time label of a file name.
 fn time_tag(run: &Solved, t: f64) -> String {
     if run.seconds() { format!("t{}s", short(run.units.time_s(t))) } else { format!("t{}", short(t)) }
@@ -680,30 +700,25 @@ pub fn field(args: &FieldArgs) -> Result<(), String> {
         let title = s.description.clone().map_or(s.name.clone(), |d| d.lines().next().unwrap_or("").to_string());
         let title = if title.len() > 70 { s.name.clone() } else { title };
         let label = TimeLabel { seconds: run.seconds(), scale: s.params.scales.time() };
-        let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title };
+        let marks = marks_of(s, &run.frame);
+        let pictures = Pictures { tl: &run.tl, units: &run.units, frame: &run.frame, label, title, marks: &marks };
         let title = &pictures.title;
         progress.tick(|| "  pictures: contours, profiles, peak maps".into());
+        let ext = if args.svg { "svg" } else { "png" };
         let mut png = |n: &str| files.file(&dir.join(n));
-        pictures.contours(&times, &png("depth_contours.png")?)?;
-        pictures.profiles(&times, &png("profiles.png")?)?;
+        pictures.contours(&times, &png(&format!("depth_contours.{ext}"))?)?;
+        pictures.profiles(&times, &png(&format!("profiles.{ext}"))?)?;
         let maps = [
-            ("peak_depth.png", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
-            ("peak_speed.png", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
-            ("peak_pressure.png", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
+            ("peak_depth", &peaks.depth, 1.0, pd, "peak depth over the run", "depth  [m]"),
+            ("peak_speed", &peaks.speed, 1.0, ps, "peak speed over the run", "speed  [m/s]"),
+            ("peak_pressure", &peaks.pressure, 1e-3, pp * 1e-3, "peak pressure over the run", "pressure  [kPa]"),
         ];
         for (name, values, scale, top, what, unit) in maps {
             let v: Vec<f64> = values.iter().map(|x| x * scale).collect();
             let t = format!("{title}: {what}");
-            plot_field::raster_png(
-                &grid,
-                &run.frame,
-                &v,
-                (0.0, top),
-                &plot_field::viridis(0.0, top),
-                &t,
-                unit,
-                &png(name)?,
-            )?;
+            let out = png(&format!("{name}.{ext}"))?;
+            let colour = plot_field::viridis(0.0, top);
+            plot_field::raster_png(&grid, &run.frame, &v, (0.0, top), &colour, &t, unit, &marks, &out)?;
         }
         // The GIF on a coarser grid of the same extent, at most 320 cells wide.
         let coarse = (grid.ncols.max(grid.nrows) as f64 * grid.cell / 320.0).max(grid.cell);
@@ -862,6 +877,7 @@ pub fn compare(args: &CompareArgs) -> Result<(), String> {
             &plot_field::diverging(m),
             &title,
             &format!("difference  [{unit}]"),
+            &Marks::default(),
             &files.file(&pngs[k])?,
         )?;
         docs.push(json!({

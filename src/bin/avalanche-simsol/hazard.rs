@@ -348,6 +348,7 @@ fn write_outputs(
                 &plot_field::zones(),
                 &title,
                 "probability",
+                &super::field::marks_of(&ensemble.base, &frame),
                 &files.file(&png)?,
             )?;
         }
