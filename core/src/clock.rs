@@ -12,6 +12,7 @@ impl SolverError {
         match *self {
             SolverError::StepSizeTooSmall { t, .. }
             | SolverError::NonFinite { t }
+            | SolverError::OutOfDomain { t, .. }
             | SolverError::SingularMatrix { t }
             | SolverError::Unstable { t, .. }
             | SolverError::Inaccurate { t, .. } => Some(t),
@@ -96,6 +97,7 @@ impl Validity {
                 clock.show(t)
             ));
         }
+        w.extend(self.conditioning.warning(clock));
         w
     }
 }
@@ -163,6 +165,7 @@ mod tests {
             aspect: true,
             rear_upslope_since: Some(0.25),
             rear_upslope_now: false,
+            conditioning: Default::default(),
         };
         assert_eq!(
             v.warnings_in(&s),

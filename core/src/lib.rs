@@ -4,7 +4,8 @@
 //!
 //! The physics ([`model`]: the parameter table, the equations, the early-time series and the
 //! switching rules) and the integrators ([`solver`]) are plain Rust; [`simulation`] drives them
-//! through the mode switches; [`trajectory`] keeps a run's dense output; [`continuous`] is the
+//! through the mode switches, with [`conditioning`] saying where its accuracy promise holds;
+//! [`trajectory`] keeps a run's dense output; [`continuous`] is the
 //! continuous-time view for an importer whose own integrator advances the states (the FMU's Model
 //! Exchange); [`clock`] shows times in seconds or dimensionless; [`panic_message`] is the text of a caught panic for the faces that must not unwind.
 //!
@@ -13,6 +14,7 @@
 //! `avalanche-simsol` re-exports these modules under the same paths.
 
 pub mod clock;
+pub mod conditioning;
 pub mod continuous;
 pub mod model;
 pub mod simulation;
