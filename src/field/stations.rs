@@ -178,11 +178,6 @@ impl Stations {
         Ok(st)
     }
 
-    /// No probe or section.
-    pub fn none(sim: &Simulation) -> Stations {
-        Stations::new(sim, &[], &[], 200.0).expect("no stations are always accepted")
-    }
-
     /// The number of probes and of sections in use.
     pub fn counts(&self) -> (usize, usize) {
         (self.n_probes, self.n_sections)

@@ -203,9 +203,14 @@ mod tests {
     use super::*;
 
     #[test]
-    fn every_member_of_the_family_is_a_valid_scenario() {
+    fn every_member_of_the_family_is_the_fig4_pile_with_its_own_drag() {
         for xi in XIS {
-            let _ = family(xi);
+            let s = family(xi);
+            let p = &s.scenario.params;
+            assert_eq!(p.tunables.xi, xi, "{}", s.name);
+            assert_eq!((p.eps_x, p.eps_xy, p.u0), (0.2, 1.0, 0.0), "{}", s.name);
+            assert!((p.tunables.zeta.to_degrees() - 40.0).abs() < 1e-12, "{}", s.name);
+            assert_eq!((s.t_end, s.output_dt), (10.0, 0.1), "{}", s.name);
         }
     }
 }

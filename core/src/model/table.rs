@@ -736,7 +736,9 @@ impl std::error::Error for ParameterError {}
 pub struct MaybeInf(pub f64);
 
 impl MaybeInf {
-    /// The value of a word: `inf`/`infinity` in any case, or a number written as a string.
+    /// The value of a word: `inf` or `infinity` (any case, an optional `+`) is infinity; any
+    /// other word, a number written as a string included, is `None` (a number is written as a
+    /// number).
     pub fn parse(s: &str) -> Option<f64> {
         let t = s.trim().to_ascii_lowercase();
         match t.as_str() {
@@ -782,6 +784,16 @@ impl<'de> Deserialize<'de> for MaybeInf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn maybe_inf_reads_infinity_as_a_word_and_numbers_only_as_numbers() {
+        for w in ["inf", "INF", " +Infinity ", "infinity"] {
+            assert_eq!(MaybeInf::parse(w), Some(f64::INFINITY), "{w}");
+        }
+        for w in ["1e3", "-inf", "nan", "", "infinite"] {
+            assert_eq!(MaybeInf::parse(w), None, "{w}");
+        }
+    }
 
     #[test]
     fn every_id_has_exactly_one_row_and_keys_are_unique_per_form() {

@@ -39,10 +39,8 @@ enum Command {
     Run(RunArgs),
     /// Chart a scenario: g, f, x_c, u_c against t and the phase diagrams g–g', f–f', every case
     /// of its [sweep] (PNG).
-    #[cfg(feature = "plot")]
     Plot(PlotArgs),
     /// Regenerate the paper's Figs. 4–12 from the example scenarios (PNGs).
-    #[cfg(feature = "plot")]
     Figures(FiguresArgs),
     /// Depth and velocity at points (probes) and flux through sections over time (CSV), with
     /// located arrival, passage end and peaks (stderr, --summary JSON).
@@ -61,7 +59,6 @@ enum Command {
     Dem(field::DemArgs),
 }
 
-#[cfg(feature = "plot")]
 #[derive(clap::Args)]
 struct PlotArgs {
     /// Scenario file (TOML).
@@ -77,7 +74,6 @@ struct PlotArgs {
     solve: SolveArgs,
 }
 
-#[cfg(feature = "plot")]
 #[derive(clap::Args)]
 struct FiguresArgs {
     /// Where the example scenarios are.
@@ -166,9 +162,7 @@ fn main() -> ExitCode {
         Command::Compare(args) => field::compare(&args),
         Command::Hazard(args) => hazard::hazard(&args),
         Command::Dem(args) => field::dem(&args),
-        #[cfg(feature = "plot")]
         Command::Plot(args) => plot(&args),
-        #[cfg(feature = "plot")]
         Command::Figures(args) => {
             avalanche_simsol::plot::figures(&args.examples, &args.out, |l| say(format_args!("{l}"))).map(|w| {
                 say(format_args!("wrote {} figures into {}", w.len(), args.out.display()));
@@ -186,7 +180,6 @@ fn main() -> ExitCode {
 
 /// The `plot` command: every case of the scenario's sweep, or the one `--case` names, solved with
 /// the run flags.
-#[cfg(feature = "plot")]
 fn plot(args: &PlotArgs) -> Result<(), String> {
     let mut s = scenario_with_overrides(&args.scenario, &args.solve)?;
     if args.solve.case.is_some() {
