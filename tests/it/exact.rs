@@ -1,7 +1,7 @@
 //! Exact checks: closed forms, the stopping distance, the series at the hand-over, and the
 //! measured convergence order of every method against the independent oracle.
 
-mod common;
+use crate::common;
 
 use avalanche_simsol::model::{Coefficients, DimensionlessInputs, Series, UC, XC, centre_closed_form};
 use avalanche_simsol::simulation::{EventKind, Mode, Simulation};

@@ -2,7 +2,7 @@
 //! rtol 1e-13 with events, written from docs/model.md alone), on every reference scenario: gentle,
 //! steep, δ = φ, ε_xy = 0.5, strong drag, stick, contract, stop, rest, rigid.
 
-mod common;
+use crate::common;
 
 use avalanche_simsol::Method;
 use avalanche_simsol::simulation::{Event, EventKind, SimError, Simulation};

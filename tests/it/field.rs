@@ -2,7 +2,7 @@
 //! kinematics of its front, mass balance through a section and in the PDE, the geometry of the
 //! volume downstream of a section, brute-force maxima, and the independent oracle's states.
 
-mod common;
+use crate::common;
 
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Frame, Grid};
