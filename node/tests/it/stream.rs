@@ -1,8 +1,7 @@
 //! A subscriber in the test receives every state of a run, in order, with no loss, each equal to
 //! the native run's state for that step, with the events as status messages where they belong.
 
-mod common;
-use common::*;
+use crate::common::*;
 use zenoh::Wait;
 
 fn stream_whole_run(test: &str, scenario: &std::path::Path, extra: &[&str]) {

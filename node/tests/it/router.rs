@@ -1,8 +1,7 @@
 //! The node and a subscriber, both in client mode, connected to a Zenoh router on loopback (a
 //! session opened with mode "router"): every step still arrives, exactly.
 
-mod common;
-use common::*;
+use crate::common::*;
 use zenoh::Wait;
 
 #[test]

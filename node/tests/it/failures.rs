@@ -1,8 +1,7 @@
 //! A bad scenario, a bad config or bad flags: a clear message and a non-zero exit before the
 //! session is opened. An unreachable router: reported, retried with back-off, given up on.
 
-mod common;
-use common::*;
+use crate::common::*;
 
 fn fails_with(scenario: &std::path::Path, args: &[&str], needle: &str) {
     let (status, stderr) = Node::run_to_exit(scenario, args);

@@ -1,8 +1,7 @@
 //! The history queryable (`<prefix>/<id>/history/*?seq=A..B`) and the status queryable, as a
 //! subscriber without the reader uses them.
 
-mod common;
-use common::*;
+use crate::common::*;
 use zenoh::Wait;
 use zenoh::query::{ConsolidationMode, Reply};
 

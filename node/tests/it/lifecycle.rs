@@ -1,8 +1,7 @@
 //! Late joiners catch up by query; signals stop a run with a final status; a killed node's
 //! liveliness token disappears.
 
-mod common;
-use common::*;
+use crate::common::*;
 use zenoh::Wait;
 use zenoh::query::Reply;
 use zenoh::sample::SampleKind;

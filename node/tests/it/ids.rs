@@ -1,8 +1,7 @@
 //! Two nodes under one id would interleave their states: the second is refused before it
 //! publishes anything, and a run that sees another node's token appear stops with `failed`.
 
-mod common;
-use common::*;
+use crate::common::*;
 use zenoh::Wait;
 
 #[test]

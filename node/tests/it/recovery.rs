@@ -2,10 +2,9 @@
 //! exactly once, filling what it missed from the node's history: joining mid-run, joining after
 //! the run, and across a router that went away and came back.
 
-mod common;
+use crate::common::*;
 use avalanche_node::subscriber::{Reader, ReaderOptions};
 use avalanche_simsol::outputs::Record;
-use common::*;
 use serde_json::Value;
 use zenoh::Wait;
 
