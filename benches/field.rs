@@ -84,7 +84,7 @@ fn run_csv(s: &Scenario) -> usize {
         s,
         |r: &Record| -> Result<(), ()> {
             for o in &cols {
-                out.push_str(&outputs::csv_value(o.value(r)));
+                outputs::push_csv_value(&mut out, o.value(r));
                 out.push(',');
             }
             out.push('\n');

@@ -652,13 +652,25 @@ pub fn csv_header(o: &Output) -> String {
     format!("{}{}", o.name, unit_suffix(o.unit))
 }
 
-/// Formats a value for CSV (a mode by its name).
+/// Formats a value for CSV (see [`push_csv_value`]).
 pub fn csv_value(v: Value) -> String {
+    let mut s = String::new();
+    push_csv_value(&mut s, v);
+    s
+}
+
+/// Appends a value as CSV writes it: a mode by its name, a boolean as 0 or 1, a real number in
+/// the shortest form that reads back as the same `f64` (`0.25`, `-3.0`, `1.5e-7`, `6.02e23`: the
+/// `ryu` crate's shortest round-trip digits, exponent notation below 1e-5 and from 1e16).
+pub fn push_csv_value(out: &mut String, v: Value) {
     match v {
-        Value::Mode(m) => m.name().to_string(),
-        Value::Boolean(b) => format!("{}", b as i32),
-        Value::Integer(i) => format!("{i}"),
-        Value::Real(x) => format!("{x:.15e}"),
+        Value::Mode(m) => out.push_str(m.name()),
+        Value::Boolean(b) => out.push(if b { '1' } else { '0' }),
+        Value::Integer(i) => {
+            use std::fmt::Write;
+            let _ = write!(out, "{i}");
+        }
+        Value::Real(x) => out.push_str(ryu::Buffer::new().format(x)),
     }
 }
 
@@ -681,6 +693,32 @@ pub fn csv_columns(dimensionless: bool) -> Vec<(String, &'static Output)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every real reads back as the same bits, in a few characters: a seeded sweep over all
+    /// exponents (subnormals, the extremes, signed zeros) and the values a run writes.
+    #[test]
+    fn a_real_in_the_csv_reads_back_exactly_in_its_shortest_form() {
+        let mut bits = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            bits ^= bits << 13;
+            bits ^= bits >> 7;
+            bits ^= bits << 17;
+            bits
+        };
+        let edges = [0.0, -0.0, 1.0, -3.0, 0.1, 1e-5, 9.999999999999999e-6, 1e16, f64::MIN_POSITIVE, 5e-324, f64::MAX];
+        let random = (0..200_000).map(|_| f64::from_bits(next())).filter(|x| x.is_finite());
+        for x in edges.into_iter().chain(random) {
+            let s = csv_value(Value::Real(x));
+            assert_eq!(s.parse::<f64>().unwrap().to_bits(), x.to_bits(), "{x:e} written {s}");
+            assert!(s.len() <= 24, "{s}");
+        }
+        assert_eq!(csv_value(Value::Real(0.25)), "0.25");
+        assert_eq!(csv_value(Value::Real(1.0)), "1.0");
+        assert_eq!(csv_value(Value::Real(1.5e-7)), "1.5e-7");
+        assert_eq!(csv_value(Value::Real(6.02e23)), "6.02e23");
+        assert_eq!(csv_value(Value::Boolean(true)), "1");
+        assert_eq!(csv_value(Value::Integer(-7)), "-7");
+    }
 
     #[test]
     fn the_dimensionless_columns_are_exactly_the_papers() {

@@ -257,7 +257,7 @@ fn output_grid_flags_are_checked_together_on_the_grid_that_runs() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     assert_eq!(text.lines().count(), 1 + 100_001);
-    assert!(text.lines().last().unwrap().starts_with("1.000000000000000e0,"), "the last row is t = 1 s");
+    assert!(text.lines().last().unwrap().starts_with("1.0,"), "the last row is t = 1 s");
     std::fs::remove_file(&out).ok();
     let (ok, err, _) = stderr_of(&["run", p.to_str().unwrap(), "--dt", "1e-5", "--t-end", "20"]);
     assert!(!ok && err.contains("--dt, --t-end: ") && err.contains("2e6 output rows"), "{err}");

@@ -230,7 +230,8 @@ class Inst3:
         if call == "setTime":
             return f.fmi3SetTime(c, 0.1)
         if call == "setContinuousStates":
-            return f.fmi3SetContinuousStates(c, x6, 6)
+            # A state of the model (both semi-axes positive): a legal call succeeds.
+            return f.fmi3SetContinuousStates(c, (ctypes.c_double * 6)(*[1.0] * 6), 6)
         if call == "getContinuousStateDerivatives":
             return f.fmi3GetContinuousStateDerivatives(c, x6, 6)
         if call == "getEventIndicators":

@@ -266,7 +266,8 @@ class Me:
         if call == "setTime":
             return m.setTime(0.1)
         if call == "setContinuousStates":
-            return m.fmi2SetContinuousStates(c, x, 6)
+            # A state of the model (both semi-axes positive): a legal call succeeds.
+            return m.fmi2SetContinuousStates(c, (ctypes.c_double * 6)(*[1.0] * 6), 6)
         if call == "getDerivatives":
             return m.fmi2GetDerivatives(c, x, 6)
         if call == "getEventIndicators":

@@ -1,6 +1,6 @@
 """The Python package against the project's oracle data (tests/data/reference) and the CLI: the
-same core with the same settings, so a single run and a batch give the CLI's CSV to its rounding
-(16 significant digits), and every reference scenario within the tolerance the Rust suite allows."""
+same core with the same settings, so a single run and a batch give the CLI's CSV exactly (its
+reals are written in the shortest form that reads back as the same number), and every reference scenario within the tolerance the Rust suite allows."""
 
 import csv
 import json
@@ -52,14 +52,14 @@ def written(tmp_path_factory):
 
 
 @pytest.mark.parametrize("ref", SCENARIOS, ids=[r["name"] for r in SCENARIOS])
-def test_a_single_run_is_the_clis_csv_to_its_rounding_and_meets_the_oracle(ref, cli, written):
+def test_a_single_run_is_the_clis_csv_exactly_and_meets_the_oracle(ref, cli, written):
     scenario = av.Scenario.from_toml(written[ref["name"]])
     assert scenario.values == av.Scenario.dimensionless(**values(ref)).values
     sol = av.simulate(scenario, dimensionless=True)
     rows = cli_csv(cli, written[ref["name"]], "--dimensionless")
     assert len(rows) == len(sol["t"])
     for c in DIMENSIONLESS:
-        assert [float(r[c]) for r in rows] == [float(f"{v:.15e}") for v in sol[c]], c
+        assert [float(r[c]) for r in rows] == list(sol[c]), c
     assert [r["mode"] for r in rows] == list(sol["mode"])
     with open(REFERENCE / f"{ref['name']}.csv") as f:
         oracle = list(csv.DictReader(f))
@@ -69,16 +69,16 @@ def test_a_single_run_is_the_clis_csv_to_its_rounding_and_meets_the_oracle(ref, 
         assert np.max(np.abs(sol[c] - want) / np.maximum(1.0, np.abs(want))) <= 1e-7, c
 
 
-def test_the_physical_columns_are_the_clis_csv_to_its_rounding(cli):
+def test_the_physical_columns_are_the_clis_csv_exactly(cli):
     path = ROOT / "examples" / "physical_100m.toml"
     sol = av.simulate(av.Scenario.from_toml(path))
     rows = cli_csv(cli, path)
     assert list(rows[0]) == sol.columns
     for c in sol.columns:
         kind = av.columns()[c]["kind"]
-        got = [f"{v:.15e}" if kind == "real" else str(v) for v in sol[c]]
+        got = [str(v) for v in sol[c]]
         if kind == "real":
-            assert [float(r[c]) for r in rows] == [float(g) for g in got], c
+            assert [float(r[c]) for r in rows] == list(sol[c]), c
         elif kind == "boolean":
             assert [r[c] for r in rows] == [str(int(v)) for v in sol[c]], c
         else:
@@ -95,6 +95,6 @@ def test_a_batch_of_the_reference_scenarios_ends_where_the_cli_and_single_runs_e
         last = cli_csv(cli, written[ref["name"]], "--dimensionless")[-1]
         single = av.simulate(av.Scenario.from_toml(written[ref["name"]]), dimensionless=True)
         for c in DIMENSIONLESS:
-            assert float(f"{batch[c][i]:.15e}") == float(last[c]), (ref["name"], c)
+            assert batch[c][i] == float(last[c]), (ref["name"], c)
             assert batch[c][i] == single[c][-1], (ref["name"], c)
         assert batch["mode"][i] == last["mode"] == single["mode"][-1]

@@ -265,7 +265,7 @@ fn run(args: &RunArgs) -> Result<(), String> {
             if i > 0 {
                 line.push(',');
             }
-            line.push_str(&outputs::csv_value(v));
+            outputs::push_csv_value(&mut line, v);
         }
         writeln!(w, "{line}").map_err(|e| format!("writing the CSV: {e}"))?;
         progress.borrow_mut().tick(|| {
