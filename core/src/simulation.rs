@@ -7,7 +7,7 @@ use crate::model::{
     Axis, Coefficients, Deformation, F, FD, G, GD, POSITIVE, ParamId, ParameterError, Parameters, Series, State,
     Tunables, UC, XC, centre_closed_form, centre_stop_time, jacobian, rhs, semi_axes_positive, stiffness,
 };
-use crate::solver::{Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
+use crate::solver::{DenseStep, Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -730,7 +730,7 @@ impl Simulation {
         let (end, eval) = match self.phase {
             Phase::Still => (t_limit, Eval::Constant(self.y)),
             Phase::Series { series, t0: ts, t_handover, .. } => {
-                ((ts + t_handover).min(t_limit), Eval::Series { series, t0: ts })
+                ((ts + t_handover).min(t_limit), Eval::Series { series: Box::new(series), t0: ts })
             }
             Phase::ClosedForm { t0: tc, x0, u0 } => {
                 let t_stop = tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0);
@@ -747,7 +747,7 @@ impl Simulation {
                 let end = self.pending.map_or(self.integ.t(), |(te, _)| te).min(t_limit).max(self.t);
                 let sys = System { c: &self.coef, m: self.deform };
                 self.integ.prepare_dense(&sys);
-                (if end > self.t { end } else { t_limit }, Eval::Dense(self.integ))
+                (if end > self.t { end } else { t_limit }, Eval::Dense(self.integ.dense_step()))
             }
         };
         let (mode, mode_y) = (self.mode(), self.mode_y());
@@ -1161,19 +1161,24 @@ fn fall_inside(
     if turns { events::first_fall(s, t0, s0, t1, s1) } else { Some(events::locate(s, t0, s0, t1, s1)) }
 }
 
-/// How a [`Piece`] gives its state.
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[expect(clippy::large_enum_variant, reason = "a piece is plain Copy data: the integrator is held inline")]
+/// How a [`Piece`] gives its state: a trajectory holds one per step, so the common kind, a step's
+/// dense output, is its coefficients alone, and the early-time series (one piece of a run, with
+/// its 25 Taylor coefficients per component) is kept on the heap.
+#[derive(Debug, Clone, PartialEq)]
+#[expect(
+    clippy::large_enum_variant,
+    reason = "the dense step is the common piece; boxing it would cost an allocation a step"
+)]
 enum Eval {
     Constant(State),
-    Series { series: Series, t0: f64 },
+    Series { series: Box<Series>, t0: f64 },
     Closed { a: f64, k: f64, t0: f64, x0: f64, u0: f64, y: State },
-    Dense(Integrator),
+    Dense(DenseStep),
 }
 
 /// One smooth piece `[t0, t1]` of a run (see [`Simulation::next_piece`]): its state at any time
 /// in it, and its modes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Piece {
     pub t0: f64,
     pub t1: f64,
@@ -1195,11 +1200,11 @@ impl Piece {
                 y[UC] = u;
                 y
             }
-            Eval::Dense(integ) => {
-                if t == integ.t() {
-                    *integ.y()
+            Eval::Dense(step) => {
+                if t == step.t() {
+                    *step.y()
                 } else {
-                    integ.dense(t)
+                    step.dense(t)
                 }
             }
         }

@@ -17,7 +17,7 @@
 use super::dop853::Dop853;
 use super::dopri5::Dopri5;
 use super::rodas4::Rodas4;
-use super::{Core, OdeSystem, SolverError, Stats, Stepper, Tolerances};
+use super::{Core, DenseStep, OdeSystem, SolverError, Stats, Stepper, Tolerances};
 use crate::model::State;
 
 /// An explicit method the switch can drive.
@@ -183,6 +183,12 @@ impl<E: Explicit> Stepper for Switching<E> {
         match self.active {
             Active::Implicit => self.rodas.dense(t),
             Active::Explicit => self.explicit.dense(t),
+        }
+    }
+    fn dense_step(&self) -> DenseStep {
+        match self.active {
+            Active::Implicit => self.rodas.dense_step(),
+            Active::Explicit => self.explicit.dense_step(),
         }
     }
     /// Both methods' work, and the switches between them.

@@ -15,7 +15,7 @@
 // The coefficients are kept with all the digits of the source, for checking against it.
 #![allow(clippy::excessive_precision)]
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
+use super::{Core, DenseStep, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 /// Number of stages of the method proper.
@@ -181,9 +181,15 @@ fn dense_coefficients(y: &State, y1: &State, h: f64, k: &[State; N_STAGES_EXT]) 
 /// contd8 of dop853.f: the dense output at the fraction s of the step.
 #[inline]
 fn contd8(r: &[State; 8], s: f64) -> State {
+    contd8_split(&r[1], r, s)
+}
+
+/// [`contd8`] with `ydiff` as `r[1]` (the coefficients' `r[1]` unused).
+#[inline]
+pub(super) fn contd8_split(ydiff: &State, r: &[State; 8], s: f64) -> State {
     let s1 = 1.0 - s;
     let conpar = r[4] + (r[5] + (r[6] + r[7] * s) * s1) * s;
-    r[0] + (r[1] + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
+    r[0] + (ydiff + (r[2] + (r[3] + conpar * s1) * s) * s1) * s
 }
 
 /// [`contd8`] and its derivative with respect to s, by carrying the derivative through each
@@ -298,6 +304,13 @@ impl Stepper for Dop853 {
 
     fn dense(&self, t: f64) -> State {
         self.core.at.fraction(t).map_or(self.core.at.y, |s| contd8(&self.rcont, s))
+    }
+
+    fn dense_step(&self) -> DenseStep {
+        let at = &self.core.at;
+        let mut r = self.rcont;
+        r[1] = at.y;
+        DenseStep::Contd8 { t_prev: at.t_prev, t: at.t, r }
     }
 }
 

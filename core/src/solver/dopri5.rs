@@ -1,6 +1,6 @@
 //! Dormand–Prince 5(4) (Hairer's DOPRI5): FSAL, PI step-size control, 4th-order dense output.
 
-use super::{Core, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
+use super::{Core, DenseStep, OdeSystem, PiController, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 const A21: f64 = 1.0 / 5.0;
@@ -155,7 +155,19 @@ impl Stepper for Dopri5 {
             fresh = self.contd5();
             &fresh
         };
-        let s1 = 1.0 - s;
-        r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
+        contd5(r, s)
     }
+
+    fn dense_step(&self) -> DenseStep {
+        let at = &self.core.at;
+        let r = if self.dense_ready { self.rcont } else { self.contd5() };
+        DenseStep::Contd5 { t_prev: at.t_prev, t: at.t, y1: at.y, r }
+    }
+}
+
+/// contd5 of dopri5.f: the dense output at the fraction s of the step from its coefficients.
+#[inline]
+pub(super) fn contd5(r: &[State; 5], s: f64) -> State {
+    let s1 = 1.0 - s;
+    r[0] + (r[1] + (r[2] + (r[3] + r[4] * s1) * s) * s1) * s
 }

@@ -262,6 +262,9 @@ pub trait Stepper: Copy {
     fn prepare_dense<S: OdeSystem>(&mut self, _sys: &S) {}
     /// The dense output at `t` in `[t_prev, t]`.
     fn dense(&self, t: f64) -> State;
+    /// The dense output of the last accepted step as a value of its own (after
+    /// [`Stepper::prepare_dense`]): what [`Stepper::dense`] gives, without the integrator.
+    fn dense_step(&self) -> DenseStep;
     fn stats(&self) -> Stats {
         self.core().stats
     }
@@ -361,8 +364,66 @@ impl Ends {
     /// Where `t` lies in the last step, as a fraction of it (0 at its start, 1 at its end); None
     /// when no step has been taken (the state is `y` at every time then).
     pub fn fraction(&self, t: f64) -> Option<f64> {
-        let h = self.t - self.t_prev;
-        (h != 0.0).then(|| (t - self.t_prev) / h)
+        fraction(self.t_prev, self.t, t)
+    }
+}
+
+/// Where `t` lies in the step `[t_prev, t1]`, as a fraction of it; None for a step of no length.
+#[inline]
+fn fraction(t_prev: f64, t1: f64, t: f64) -> Option<f64> {
+    let h = t1 - t_prev;
+    (h != 0.0).then(|| (t - t_prev) / h)
+}
+
+/// The dense output of one accepted step `[t_prev, t]`, alone: the coefficients of its
+/// interpolant and its end value, without the rest of the integrator (stages, step-size control,
+/// Jacobian). A trajectory keeps one per step. Each variant is evaluated by the same function of
+/// the same coefficients as its stepper's [`Stepper::dense`], so the two agree bit for bit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DenseStep {
+    /// DOPRI5's CONTD5 coefficients `r` and the end value.
+    Contd5 { t_prev: f64, t: f64, y1: State, r: [State; 5] },
+    /// DOP853's CONTD8 coefficients with the end value `y1` in place of `r[1] = y1 − r[0]`
+    /// (recomputed from them, to the same bits, when evaluated).
+    Contd8 { t_prev: f64, t: f64, r: [State; 8] },
+    /// RODAS4's third-order interpolant `c` (`c[1]` is the end value).
+    Rodas4 { t_prev: f64, t: f64, c: [State; 4] },
+    /// The cubic Hermite interpolant of RK4 from both ends' values and rates.
+    Hermite { t_prev: f64, t: f64, y0: State, f0: State, y1: State, f1: State },
+}
+
+impl DenseStep {
+    /// The step's end time.
+    pub fn t(&self) -> f64 {
+        match *self {
+            DenseStep::Contd5 { t, .. }
+            | DenseStep::Contd8 { t, .. }
+            | DenseStep::Rodas4 { t, .. }
+            | DenseStep::Hermite { t, .. } => t,
+        }
+    }
+
+    /// The state at the step's end.
+    pub fn y(&self) -> &State {
+        match self {
+            DenseStep::Contd5 { y1, .. } | DenseStep::Hermite { y1, .. } => y1,
+            DenseStep::Contd8 { r, .. } => &r[1],
+            DenseStep::Rodas4 { c, .. } => &c[1],
+        }
+    }
+
+    /// The dense output at `t` in the step, as the stepper's [`Stepper::dense`] gives it.
+    pub fn dense(&self, t: f64) -> State {
+        match self {
+            DenseStep::Contd5 { t_prev, t: t1, y1, r } => {
+                fraction(*t_prev, *t1, t).map_or(*y1, |s| dopri5::contd5(r, s))
+            }
+            DenseStep::Contd8 { t_prev, t: t1, r } => {
+                fraction(*t_prev, *t1, t).map_or(r[1], |s| dop853::contd8_split(&(r[1] - r[0]), r, s))
+            }
+            DenseStep::Rodas4 { t_prev, t: t1, c } => fraction(*t_prev, *t1, t).map_or(c[1], |s| rodas4::cont(c, s)),
+            DenseStep::Hermite { t_prev, t: t1, y0, f0, y1, f1 } => rk4::hermite(*t_prev, y0, f0, *t1, y1, f1, t),
+        }
     }
 }
 
@@ -494,6 +555,9 @@ impl Integrator {
     }
     pub fn dense(&self, t: f64) -> State {
         dispatch!(self, s => s.dense(t))
+    }
+    pub fn dense_step(&self) -> DenseStep {
+        dispatch!(self, s => s.dense_step())
     }
     pub fn stats(&self) -> Stats {
         dispatch!(self, s => s.stats())

@@ -9,7 +9,7 @@
 //! a step outside the stability region (h·ρ above 2.785, ρ the system's largest rate) is refused
 //! as unstable. Neither costs a right-hand side evaluation.
 
-use super::{Core, OdeSystem, SolverError, Stepper, Tolerances, error_weights, sum_sq};
+use super::{Core, DenseStep, OdeSystem, SolverError, Stepper, Tolerances, error_weights, sum_sq};
 use crate::model::State;
 
 /// RK4's stability interval on the negative real axis is h·|λ| < 2.785.
@@ -137,6 +137,11 @@ impl Stepper for Rk4 {
 
     fn dense(&self, t: f64) -> State {
         hermite(self.core.at.t_prev, &self.y_prev, &self.f_prev, self.core.at.t, &self.core.at.y, &self.core.f, t)
+    }
+
+    fn dense_step(&self) -> DenseStep {
+        let at = &self.core.at;
+        DenseStep::Hermite { t_prev: at.t_prev, t: at.t, y0: self.y_prev, f0: self.f_prev, y1: at.y, f1: self.core.f }
     }
 }
 

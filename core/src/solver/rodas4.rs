@@ -29,7 +29,9 @@
 //! needed by the next step anyway), so that a step whose end point leaves the domain of the
 //! right-hand side is rejected and retried with a smaller step.
 
-use super::{Core, OdeSystem, PredictiveController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq};
+use super::{
+    Core, DenseStep, OdeSystem, PredictiveController, SolverError, Stepper, Tolerances, error_weights, h_min, sum_sq,
+};
 use crate::model::{Jacobian, State};
 
 // ROCOE, METH = 1.
@@ -202,10 +204,19 @@ impl Stepper for Rodas4 {
         let Some(s) = self.core.at.fraction(t) else {
             return self.core.at.y;
         };
-        let s1 = 1.0 - s;
-        let c = &self.cont;
-        c[0] * s1 + (c[1] + (c[2] + c[3] * s) * s1) * s
+        cont(&self.cont, s)
     }
+
+    fn dense_step(&self) -> DenseStep {
+        DenseStep::Rodas4 { t_prev: self.core.at.t_prev, t: self.core.at.t, c: self.cont }
+    }
+}
+
+/// The third-order dense output at the fraction s of the step from its coefficients.
+#[inline]
+pub(super) fn cont(c: &[State; 4], s: f64) -> State {
+    let s1 = 1.0 - s;
+    c[0] * s1 + (c[1] + (c[2] + c[3] * s) * s1) * s
 }
 
 #[cfg(test)]
