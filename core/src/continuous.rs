@@ -27,7 +27,8 @@ use crate::model::{
     semi_axes_positive,
 };
 use crate::simulation::{
-    Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, series_end,
+    Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, check_settings,
+    series_end, series_of_start,
 };
 use serde::{Deserialize, Serialize};
 
@@ -313,7 +314,7 @@ impl Continuous {
                     self.y = s.series.eval(s.t_handover);
                 }
                 self.phase = Regime::Moving;
-                self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
+                self.counts.report(Event { t: t_end, kind: EventKind::Handover }, on_event);
                 if s.ends_in_switch {
                     self.apply_located_switch(on_event);
                 }
@@ -339,7 +340,7 @@ impl Continuous {
                 if self.motion == Motion::Moving && inputs_changed && self.y[UC] > 0.0 {
                     let old = self.deform;
                     self.deform = switching::modes(&self.coef, &self.y);
-                    self.emit_mode_change(old, on_event);
+                    self.counts.report_switches(self.t, old, self.deform, on_event);
                 }
             }
         }
@@ -357,7 +358,7 @@ impl Continuous {
             switching::apply(&self.coef, self.deform, Switch::Stop, &mut self.y);
             self.motion = Motion::Deposited;
             self.phase = Regime::Still;
-            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
+            self.counts.report(Event { t: self.t, kind: EventKind::Deposit }, on_event);
             return;
         }
         for sw in [Switch::X, Switch::Y] {
@@ -365,7 +366,7 @@ impl Continuous {
                 let old = self.deform;
                 if let After::Moving(to) = switching::apply(&self.coef, old, sw, &mut self.y) {
                     self.deform = to;
-                    self.emit_mode_change(old, on_event);
+                    self.counts.report_switches(self.t, old, self.deform, on_event);
                 }
             }
         }
@@ -384,11 +385,11 @@ impl Continuous {
             After::Deposit => {
                 self.motion = Motion::Deposited;
                 self.phase = Regime::Still;
-                self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
+                self.counts.report(Event { t: self.t, kind: EventKind::Deposit }, on_event);
             }
             After::Moving(to) => {
                 self.deform = to;
-                self.emit_mode_change(m, on_event);
+                self.counts.report_switches(self.t, m, self.deform, on_event);
             }
         }
     }
@@ -405,7 +406,7 @@ impl Continuous {
                 self.deform = series.mode;
                 let start = Start { series, t0: self.t, t_handover, ends_in_switch: then.is_some() };
                 self.phase = Regime::Series(start);
-                self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
+                self.counts.report(Event { t: self.t, kind: EventKind::Start }, on_event);
                 self.series_rear(&series, self.t, on_event);
             }
             None => {
@@ -424,7 +425,7 @@ impl Continuous {
     fn series_rear(&mut self, series: &Series, t0: f64, on_event: &mut dyn FnMut(&Event)) {
         self.validity.rear_upslope_now = series.g2 > series.u1;
         if self.validity.rear_upslope_now {
-            self.note_rear(t0, on_event);
+            self.validity.report_rear(t0, on_event);
         }
     }
 
@@ -434,7 +435,7 @@ impl Continuous {
             Regime::Moving => {
                 self.validity.rear_upslope_now = switching::rear_speed(&self.y) < 0.0;
                 if self.validity.rear_upslope_now {
-                    self.note_rear(self.t, on_event);
+                    self.validity.report_rear(self.t, on_event);
                 }
             }
             Regime::Still => self.validity.rear_upslope_now = false,
@@ -442,37 +443,12 @@ impl Continuous {
         }
     }
 
-    fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
-        if let Some(e) = self.validity.rear_upslope_at(t) {
-            on_event(&e);
-        }
-    }
-
-    fn emit_mode_change(&mut self, old: Deformation, on_event: &mut dyn FnMut(&Event)) {
-        let t = self.t;
-        if old.x != self.deform.x {
-            self.emit(Event { t, kind: EventKind::XSwitch { from: old.x, to: self.deform.x } }, on_event);
-        }
-        if old.y != self.deform.y {
-            self.emit(Event { t, kind: EventKind::YSwitch { from: old.y, to: self.deform.y } }, on_event);
-        }
-    }
-
-    fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
-        self.counts.count(&e);
-        on_event(&e);
-    }
-
     /// Checks a continuous view that came from outside (a deserialized state) as strictly as a
     /// set of parameters: valid parameters and options, the coefficients they give, a finite
     /// time and state, motion and phase consistent, a series that is the one of its start.
     pub fn check(&self) -> Result<(), String> {
-        self.params.validate().map_err(|e| e.to_string())?;
-        self.opts.validate().map_err(|e| e.to_string())?;
         let fail = |what: &str| Err(format!("inconsistent continuous state: {what}"));
-        if self.coef != Coefficients::new(&self.params) {
-            return fail("the coefficients are not those of its parameters");
-        }
+        check_settings(&self.params, &self.opts, &self.coef).or_else(|what| fail(&what))?;
         if !(self.t.is_finite() && self.y.iter().all(|v| v.is_finite())) {
             return fail("its time or state is not finite");
         }
@@ -484,12 +460,7 @@ impl Continuous {
             }
             (Regime::Moving, Motion::Moving) => Ok(()),
             (Regime::Series(s), Motion::Moving) => {
-                let again = Series::new(
-                    &self.coef,
-                    s.series.coefficient(0, XC),
-                    s.series.coefficient(0, G),
-                    s.series.coefficient(0, F),
-                );
+                let again = series_of_start(&self.coef, &s.series);
                 if again != Some(s.series)
                     || s.series.mode != self.deform
                     || !(s.t0.is_finite() && s.t_handover > 0.0 && s.t_handover <= 0.5)

@@ -1,357 +1,36 @@
 //! The simulation: modes (rest, extend, contract, stick, deposited), the switches of docs/model.md §6
 //! located as events on the integrator's dense output, `advance_to(t)`, and snapshots (the whole
 //! simulation is plain `Copy` data, so a snapshot is a copy).
+//!
+//! The rooms: this file is the driver (the phases of a run, steps, switches, inputs changed
+//! mid-run); [`settings`](Options) what a run is asked for; `modes` its modes, events and
+//! validity; `budget` its bounds and errors; `piece` one smooth piece of it for a trajectory;
+//! `checks` the consistency checks of a simulation restored from outside.
 
 use crate::model::switching::{self, After, Switch};
 use crate::model::{
-    Axis, Coefficients, Deformation, F, FD, G, GD, POSITIVE, ParamId, ParameterError, Parameters, Series, State,
-    Tunables, UC, XC, centre_closed_form, centre_stop_time, jacobian, rhs, semi_axes_positive, stiffness,
+    Axis, Coefficients, Deformation, F, FD, G, GD, POSITIVE, Parameters, Series, State, Tunables, UC, XC,
+    centre_closed_form, centre_stop_time, jacobian, rhs, semi_axes_positive, stiffness,
 };
-use crate::solver::{DenseStep, Integrator, Method, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
+use crate::solver::{Integrator, OdeSystem, SolverError, Stats, Tolerances, events, h_min};
 use serde::{Deserialize, Serialize};
-use std::fmt;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
 
 pub use crate::conditioning::{Cause, Conditioning, PROMISE};
 pub use crate::model::switching::U_STOP;
 
-/// Which model a scene asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-pub enum Model {
-    /// The similarity solution: centre of mass and both spreads (six states).
-    #[default]
-    Spreading,
-    /// The classical Voellmy point mass: the centre only, spreads frozen (closed form).
-    Rigid,
-}
+mod budget;
+mod checks;
+mod modes;
+mod piece;
+mod settings;
 
-/// Numerical options.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Options {
-    pub method: Method,
-    pub tol: Tolerances,
-    pub model: Model,
-    /// Most integrator steps one call of [`Simulation::advance_to_with`] may take.
-    pub max_steps: u64,
-}
-
-impl Default for Options {
-    fn default() -> Self {
-        Options {
-            method: Method::Dopri5,
-            tol: Tolerances::default(),
-            model: Model::Spreading,
-            max_steps: DEFAULT_MAX_STEPS,
-        }
-    }
-}
-
-impl Options {
-    /// Checks every option against the parameter table (atol > 0: a component can be exactly 0
-    /// for good, g' while the pile sticks, and a pure relative scale would divide by zero there).
-    pub fn validate(&self) -> Result<(), ParameterError> {
-        let t = &self.tol;
-        ParamId::Rtol.spec().check(t.rtol)?;
-        ParamId::Atol.spec().check(t.atol)?;
-        ParamId::Rk4Step.spec().check(t.h_fixed)?;
-        ParamId::HMax.spec().check(t.h_max)?;
-        ParamId::MaxSteps.spec().check(self.max_steps as f64)
-    }
-}
-
-/// The mode a user sees.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Mode {
-    /// Released but not moving: the slope is too gentle to start it (tan ζ ≤ tan δ̄).
-    Rest,
-    /// Moving and extending down-slope (active pressure).
-    Extend,
-    /// Moving and contracting down-slope (passive pressure).
-    Contract,
-    /// Moving, rigid down-slope (g' held at 0).
-    Stick,
-    /// Stopped after moving; static friction holds it.
-    Deposited,
-}
-
-impl Mode {
-    pub const ALL: [Mode; 5] = [Mode::Rest, Mode::Extend, Mode::Contract, Mode::Stick, Mode::Deposited];
-    pub fn name(self) -> &'static str {
-        match self {
-            Mode::Rest => "rest",
-            Mode::Extend => "extend",
-            Mode::Contract => "contract",
-            Mode::Stick => "stick",
-            Mode::Deposited => "deposited",
-        }
-    }
-    /// 1-based code (the FMU's Enumeration value).
-    pub fn code(self) -> i32 {
-        Mode::ALL.iter().position(|m| *m == self).unwrap_or(0) as i32 + 1
-    }
-    /// The modes a user sees, down-slope and cross-slope: the axes' while a spreading pile
-    /// moves; stick for the rigid pile while it moves; rest or deposited otherwise.
-    pub fn of(motion: Motion, deform: Deformation, model: Model) -> (Mode, Mode) {
-        match (motion, model) {
-            (Motion::Rest, _) => (Mode::Rest, Mode::Rest),
-            (Motion::Deposited, _) => (Mode::Deposited, Mode::Deposited),
-            (Motion::Moving, Model::Rigid) => (Mode::Stick, Mode::Stick),
-            (Motion::Moving, Model::Spreading) => (Mode::from_axis(deform.x), Mode::from_axis(deform.y)),
-        }
-    }
-
-    /// The mode of a moving axis.
-    pub fn from_axis(a: Axis) -> Mode {
-        match a {
-            Axis::Extend => Mode::Extend,
-            Axis::Contract => Mode::Contract,
-            Axis::Stick => Mode::Stick,
-        }
-    }
-}
-
-/// Whether the pile moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Motion {
-    Rest,
-    Moving,
-    Deposited,
-}
-
-/// What happened at an event.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub enum EventKind {
-    /// The pile started from rest (series start).
-    Start,
-    /// The early-time series handed over to the integrator.
-    Handover,
-    /// The down-slope deformation mode changed.
-    XSwitch { from: Axis, to: Axis },
-    /// The cross-slope deformation mode changed.
-    YSwitch { from: Axis, to: Axis },
-    /// The pile stopped and was deposited.
-    Deposit,
-    /// The rear of the pile began to move up-slope (validity lost, docs/model.md §7).
-    RearUpslope,
-}
-
-impl EventKind {
-    /// The event's name as every output writes it: `start`, `handover`, `x_switch`, `y_switch`,
-    /// `deposit`, `rear_upslope`.
-    pub fn name(self) -> &'static str {
-        match self {
-            EventKind::Start => "start",
-            EventKind::Handover => "handover",
-            EventKind::XSwitch { .. } => "x_switch",
-            EventKind::YSwitch { .. } => "y_switch",
-            EventKind::Deposit => "deposit",
-            EventKind::RearUpslope => "rear_upslope",
-        }
-    }
-
-    /// The modes a switch goes from and to; None for the other events.
-    pub fn modes(self) -> Option<(Axis, Axis)> {
-        match self {
-            EventKind::XSwitch { from, to } | EventKind::YSwitch { from, to } => Some((from, to)),
-            _ => None,
-        }
-    }
-
-    /// The event's detail as the event files and Python write it: `"{from}->{to}"` for a switch
-    /// (`compression->expansion`), empty for the other events.
-    pub fn detail(self) -> String {
-        self.modes().map_or_else(String::new, |(from, to)| format!("{}->{}", from.name(), to.name()))
-    }
-}
-
-/// One event with its (dimensionless) time.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Event {
-    pub t: f64,
-    pub kind: EventKind,
-}
-
-impl fmt::Display for Event {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
-    }
-}
-
-/// Event counters.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-pub struct EventCounts {
-    pub x_switches: u64,
-    pub y_switches: u64,
-    pub deposits: u64,
-    pub starts: u64,
-}
-
-impl EventCounts {
-    /// Counts an event.
-    pub fn count(&mut self, e: &Event) {
-        match e.kind {
-            EventKind::XSwitch { .. } => self.x_switches += 1,
-            EventKind::YSwitch { .. } => self.y_switches += 1,
-            EventKind::Deposit => self.deposits += 1,
-            EventKind::Start => self.starts += 1,
-            EventKind::Handover | EventKind::RearUpslope => {}
-        }
-    }
-
-    pub fn total(&self) -> u64 {
-        self.x_switches + self.y_switches + self.deposits + self.starts
-    }
-}
-
-/// Validity diagnostics (docs/model.md §7): reported, never refused.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Validity {
-    /// Condition (5.1)/(5.2) at the start: ε_x ≤ (tan ζ − tan δ̄)/(2 k_x,act).
-    pub initial_condition: bool,
-    /// The right-hand side of (5.2), for reference.
-    pub eps_x_limit: f64,
-    /// ε_xy ≤ 1.
-    pub aspect: bool,
-    /// First time the rear moved up-slope (u_c − g' < 0), if ever.
-    pub rear_upslope_since: Option<f64>,
-    /// Whether the rear moves up-slope now.
-    pub rear_upslope_now: bool,
-    /// How much the run's switches amplify errors of the state: where the accuracy promise holds.
-    pub conditioning: Conditioning,
-}
-
-impl Validity {
-    /// The rear began to move up-slope at `t`: its event, the first time only.
-    pub fn rear_upslope_at(&mut self, t: f64) -> Option<Event> {
-        if self.rear_upslope_since.is_some() {
-            return None;
-        }
-        self.rear_upslope_since = Some(t);
-        Some(Event { t, kind: EventKind::RearUpslope })
-    }
-
-    /// Everything holds now.
-    pub fn valid(&self) -> bool {
-        self.aspect && !self.rear_upslope_now
-    }
-
-    /// Human-readable warnings (times dimensionless; [`Validity::warnings_in`] shows them in
-    /// seconds).
-    pub fn warnings(&self) -> Vec<String> {
-        self.warnings_in(&crate::clock::Clock::DIMENSIONLESS)
-    }
-}
-
-/// The integrator steps one call of [`Simulation::advance_to_within`] may take by default.
-/// Every valid scenario needs far fewer (the sweep in `tests/sweep.rs` measures it); the bound
-/// turns a run that would not finish into an error that says so.
-pub const DEFAULT_MAX_STEPS: u64 = 1_000_000;
-
-/// How often (in integrator steps) the deadline and the cancel flag are looked at.
-const BUDGET_CHECK_EVERY: u64 = 64;
-
-/// The work one call may do: a number of integrator steps, a wall-clock deadline, and a flag
-/// another thread sets to stop it (a signal handler, an FMU's terminate).
-#[derive(Debug, Clone, Copy)]
-pub struct Budget<'a> {
-    pub max_steps: u64,
-    pub deadline: Option<Instant>,
-    pub cancel: Option<&'a AtomicBool>,
-}
-
-impl Default for Budget<'_> {
-    fn default() -> Self {
-        Budget { max_steps: DEFAULT_MAX_STEPS, deadline: None, cancel: None }
-    }
-}
-
-impl Budget<'_> {
-    /// Why the call must stop now, after `steps` steps of it, if it must.
-    fn exceeded(&self, steps: u64, t: f64) -> Option<SimError> {
-        if steps >= self.max_steps {
-            return Some(SimError::WorkLimit { limit: Limit::Steps(self.max_steps), t });
-        }
-        if steps.is_multiple_of(BUDGET_CHECK_EVERY) {
-            if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                return Some(SimError::Cancelled { t });
-            }
-            if let Some(d) = self.deadline
-                && Instant::now() >= d
-            {
-                return Some(SimError::WorkLimit { limit: Limit::Deadline, t });
-            }
-        }
-        None
-    }
-}
-
-/// Which bound of a [`Budget`] was reached.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Limit {
-    Steps(u64),
-    Deadline,
-}
-
-/// Why a simulation could not go on.
-#[derive(Debug, Clone, PartialEq)]
-pub enum SimError {
-    Parameter(ParameterError),
-    Solver(SolverError),
-    /// `advance_to` asked for a time before the current one, or not a finite time.
-    BadTime {
-        now: f64,
-        requested: f64,
-    },
-    /// The call used up its [`Budget`] at (dimensionless) time `t`.
-    WorkLimit {
-        limit: Limit,
-        t: f64,
-    },
-    /// The budget's cancel flag was set; the simulation stopped at `t`.
-    Cancelled {
-        t: f64,
-    },
-    /// The integrator could not go on, and the state says why in the model's terms.
-    Stalled {
-        error: SolverError,
-        why: String,
-    },
-}
-
-impl SimError {
-    /// The error of a call that had what was left of `budget` as its own: a step limit reached
-    /// is the whole run's.
-    pub fn of_whole_run(self, budget: &Budget) -> SimError {
-        match self {
-            SimError::WorkLimit { limit: Limit::Steps(_), t } => {
-                SimError::WorkLimit { limit: Limit::Steps(budget.max_steps), t }
-            }
-            e => e,
-        }
-    }
-}
-
-impl fmt::Display for SimError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
-    }
-}
-
-impl std::error::Error for SimError {}
-
-impl From<ParameterError> for SimError {
-    fn from(e: ParameterError) -> Self {
-        SimError::Parameter(e)
-    }
-}
-impl From<SolverError> for SimError {
-    fn from(e: SolverError) -> Self {
-        SimError::Solver(e)
-    }
-}
+use budget::explain;
+pub use budget::{Budget, DEFAULT_MAX_STEPS, Limit, SimError};
+pub(crate) use checks::{check_settings, series_of_start};
+pub use modes::{Event, EventCounts, EventKind, Mode, Motion, Validity};
+use piece::Eval;
+pub use piece::Piece;
+pub use settings::{Model, Options};
 
 /// How the state is computed now.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -498,7 +177,7 @@ impl Simulation {
         if self.opts.model == Model::Rigid {
             if u > 0.0 || switching::starts(&self.coef) {
                 if u == 0.0 {
-                    self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
+                    self.counts.report(Event { t: self.t, kind: EventKind::Start }, on_event);
                 }
                 self.motion = Motion::Moving;
                 self.phase = Phase::ClosedForm { t0: self.t, x0: y[XC], u0: u };
@@ -530,9 +209,9 @@ impl Simulation {
             self.y = ye;
             self.motion = Motion::Deposited;
             self.phase = Phase::Still;
-            self.emit(Event { t: self.t, kind: EventKind::Deposit }, on_event);
+            self.counts.report(Event { t: self.t, kind: EventKind::Deposit }, on_event);
         } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F]) {
-            self.emit(Event { t: self.t, kind: EventKind::Start }, on_event);
+            self.counts.report(Event { t: self.t, kind: EventKind::Start }, on_event);
             self.start_series(series, self.t, on_event);
         } else {
             // u = 0 and A ≤ C: static friction holds the pile.
@@ -551,7 +230,7 @@ impl Simulation {
         // From rest, u_c − g' = (u1 − g2) t + O(t³): the rear moves up-slope from the start when
         // g2 > u1 (condition (5.2) broken).
         if series.g2 > series.u1 {
-            self.note_rear(self.t, on_event);
+            self.validity.report_rear(self.t, on_event);
         }
     }
 
@@ -574,11 +253,6 @@ impl Simulation {
     /// of the run (the CLI) or the experiment's stop time (the FMU) so that no work is done past it.
     pub fn set_horizon(&mut self, t: f64) {
         self.horizon = t;
-    }
-
-    fn emit(&mut self, e: Event, on_event: &mut dyn FnMut(&Event)) {
-        self.counts.count(&e);
-        on_event(&e);
     }
 
     /// Advances to `t_target` (dimensionless), landing exactly on it: the integrator keeps its
@@ -627,12 +301,12 @@ impl Simulation {
                         } else {
                             ta
                         };
-                        self.note_rear(tr, on_event);
+                        self.validity.report_rear(tr, on_event);
                     }
                     self.t = t_new;
                     self.y = y_new;
                     if t_new == t_end {
-                        self.emit(Event { t: t_end, kind: EventKind::Handover }, on_event);
+                        self.counts.report(Event { t: t_end, kind: EventKind::Handover }, on_event);
                         match then {
                             Some(sw) => self.switch_at(t_end, y_new, sw, on_event)?,
                             None => self.start_integrator(),
@@ -651,7 +325,7 @@ impl Simulation {
                         self.y[UC] = 0.0;
                         self.motion = Motion::Deposited;
                         self.phase = Phase::Still;
-                        self.emit(Event { t: t_stop, kind: EventKind::Deposit }, on_event);
+                        self.counts.report(Event { t: t_stop, kind: EventKind::Deposit }, on_event);
                     } else {
                         let (x, u) = centre_closed_form(a, k, x0, u0, t_target - t0);
                         self.t = t_target;
@@ -701,14 +375,7 @@ impl Simulation {
             && tr <= t
         {
             self.pending_rear = None;
-            self.note_rear(tr, on_event);
-        }
-    }
-
-    /// The rear began to move up-slope at `t` (reported the first time only).
-    fn note_rear(&mut self, t: f64, on_event: &mut dyn FnMut(&Event)) {
-        if let Some(e) = self.validity.rear_upslope_at(t) {
-            on_event(&e);
+            self.validity.report_rear(tr, on_event);
         }
     }
 
@@ -895,17 +562,12 @@ impl Simulation {
                 self.motion = Motion::Deposited;
                 self.phase = Phase::Still;
                 self.pending_rear = None;
-                self.emit(Event { t: te, kind: EventKind::Deposit }, on_event);
+                self.counts.report(Event { t: te, kind: EventKind::Deposit }, on_event);
             }
             After::Moving(to) => {
                 self.deform = to;
                 // The same mode again (a rate touching 0 and turning back) is no switch to report.
-                if to.x != from.x {
-                    self.emit(Event { t: te, kind: EventKind::XSwitch { from: from.x, to: to.x } }, on_event);
-                }
-                if to.y != from.y {
-                    self.emit(Event { t: te, kind: EventKind::YSwitch { from: from.y, to: to.y } }, on_event);
-                }
+                self.counts.report_switches(te, from, to, on_event);
                 self.start_integrator();
             }
         }
@@ -938,18 +600,7 @@ impl Simulation {
                     let old = self.deform;
                     self.start(on_event);
                     if self.opts.model == Model::Spreading {
-                        if old.x != self.deform.x {
-                            self.emit(
-                                Event { t: self.t, kind: EventKind::XSwitch { from: old.x, to: self.deform.x } },
-                                on_event,
-                            );
-                        }
-                        if old.y != self.deform.y {
-                            self.emit(
-                                Event { t: self.t, kind: EventKind::YSwitch { from: old.y, to: self.deform.y } },
-                                on_event,
-                            );
-                        }
+                        self.counts.report_switches(self.t, old, self.deform, on_event);
                     }
                 } else {
                     // Still at the very start of a series (u = 0): restart it with the new slope.
@@ -958,91 +609,6 @@ impl Simulation {
                     self.start(on_event);
                 }
             }
-        }
-        Ok(())
-    }
-
-    /// Checks a simulation that came from outside (a deserialized FMU state) as strictly as a set
-    /// of parameters: valid parameters and options, the coefficients they give, a finite time and state with positive semi-axes, modes and phase consistent
-    /// with each other, and the state equal to what its phase (series, closed form, the
-    /// integrator's dense output) gives at its time.
-    pub fn check(&self) -> Result<(), String> {
-        self.params.validate().map_err(|e| e.to_string())?;
-        self.opts.validate().map_err(|e| e.to_string())?;
-        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
-        if self.coef != Coefficients::new(&self.params) {
-            return fail("the coefficients are not those of its parameters");
-        }
-        if !(self.t.is_finite() && self.t >= 0.0) || self.horizon.is_nan() {
-            return fail("its time is not a finite time >= 0");
-        }
-        if !(self.y.iter().all(|v| v.is_finite()) && self.y[G] > 0.0 && self.y[F] > 0.0 && self.y[UC] >= 0.0) {
-            return fail("its state is not finite with g, f > 0 and u_c >= 0");
-        }
-        self.validity.conditioning.check().or_else(&fail)?;
-        let still_rates = self.y[GD] == 0.0 && self.y[FD] == 0.0;
-        match (self.phase, self.motion) {
-            (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
-            (Phase::Series { series, t0, t_handover, then }, Motion::Moving) => {
-                let again = Series::new(
-                    &self.coef,
-                    series.coefficient(0, XC),
-                    series.coefficient(0, G),
-                    series.coefficient(0, F),
-                );
-                let span =
-                    t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
-                let end = again.map(|s| series_end(&self.coef, &s, self.opts.tol));
-                if again != Some(series)
-                    || end != Some((t_handover, then))
-                    || !span
-                    || series.mode != self.deform
-                    || series.eval(self.t - t0) != self.y
-                {
-                    return fail("its early-time series does not give its state");
-                }
-                Ok(())
-            }
-            (Phase::ClosedForm { t0, x0, u0 }, Motion::Moving) if self.opts.model == Model::Rigid => {
-                let ok = t0.is_finite() && t0 <= self.t && x0.is_finite() && u0.is_finite() && u0 >= 0.0;
-                let (x, u) = centre_closed_form(self.coef.u1(), self.coef.drag, x0, u0, self.t - t0);
-                let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1.0);
-                if !ok || !near(x, self.y[XC]) || !near(u, self.y[UC]) {
-                    return fail("its closed form does not give its state");
-                }
-                Ok(())
-            }
-            (Phase::Integrating, Motion::Moving) if self.opts.model == Model::Spreading => self.check_integrator(),
-            _ => fail("its phase and motion do not go together"),
-        }
-    }
-
-    /// The integrator's part of [`Simulation::check`].
-    fn check_integrator(&self) -> Result<(), String> {
-        let integ = &self.integ;
-        let (t0, t1, h) = (integ.t_prev(), integ.t(), integ.h_next());
-        let fail = |what: &str| Err(format!("inconsistent simulation: {what}"));
-        if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && h.is_finite() && h > 0.0) {
-            return fail("its integrator's step is not finite");
-        }
-        let fresh = Integrator::new(self.opts.method, self.opts.tol);
-        if !integ.uses(&self.opts.tol) || std::mem::discriminant(integ) != std::mem::discriminant(&fresh) {
-            return fail("its integrator is not the one of its options");
-        }
-        if self.pending.is_some_and(|(te, _)| !(te >= self.t && te <= t1))
-            || self.pending_rear.is_some_and(|tr| !(tr >= t0 && tr <= t1))
-        {
-            return fail("a pending event lies outside the integrator's last step");
-        }
-        let at_t = if self.t >= t1 {
-            *integ.y()
-        } else if self.t >= t0 {
-            integ.dense(self.t)
-        } else {
-            return fail("its time lies before the integrator's last step");
-        };
-        if at_t != self.y || !integ.f().iter().all(|v| v.is_finite()) {
-            return fail("its integrator does not give its state");
         }
         Ok(())
     }
@@ -1159,140 +725,4 @@ fn fall_inside(
     let integ = &*integ;
     let s = |t: f64| value(&integ.dense(t));
     if turns { events::first_fall(s, t0, s0, t1, s1) } else { Some(events::locate(s, t0, s0, t1, s1)) }
-}
-
-/// How a [`Piece`] gives its state: a trajectory holds one per step, so the common kind, a step's
-/// dense output, is its coefficients alone, and the early-time series (one piece of a run, with
-/// its 25 Taylor coefficients per component) is kept on the heap.
-#[derive(Debug, Clone, PartialEq)]
-#[expect(
-    clippy::large_enum_variant,
-    reason = "the dense step is the common piece; boxing it would cost an allocation a step"
-)]
-enum Eval {
-    Constant(State),
-    Series { series: Box<Series>, t0: f64 },
-    Closed { a: f64, k: f64, t0: f64, x0: f64, u0: f64, y: State },
-    Dense(DenseStep),
-}
-
-/// One smooth piece `[t0, t1]` of a run (see [`Simulation::next_piece`]): its state at any time
-/// in it, and its modes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Piece {
-    pub t0: f64,
-    pub t1: f64,
-    eval: Eval,
-    pub mode: Mode,
-    pub mode_y: Mode,
-}
-
-impl Piece {
-    /// The state at `t` in `[t0, t1]`.
-    pub fn state(&self, t: f64) -> State {
-        match &self.eval {
-            Eval::Constant(y) => *y,
-            Eval::Series { series, t0 } => series.eval(t - t0),
-            Eval::Closed { a, k, t0, x0, u0, y } => {
-                let (x, u) = centre_closed_form(*a, *k, *x0, *u0, t - t0);
-                let mut y = *y;
-                y[XC] = x;
-                y[UC] = u;
-                y
-            }
-            Eval::Dense(step) => {
-                if t == step.t() {
-                    *step.y()
-                } else {
-                    step.dense(t)
-                }
-            }
-        }
-    }
-}
-
-/// A solver failure with what the state says about it, when it says something (a semi-axis
-/// that has collapsed, a pile that has spread beyond measure, a pile that is stopping), and what
-/// to do that differs from what failed: `method`, with RODAS4 taking its steps at the failure
-/// when `implicit`.
-fn explain(e: SolverError, y: &State, method: Method, implicit: bool) -> SimError {
-    let (u, g, f) = (y[UC], y[G], y[F]);
-    let others = || {
-        let names: Vec<&str> =
-            Method::ALL.iter().filter(|&&m| m != method && m != Method::Rk4).map(|m| m.name()).collect();
-        names.join(", ")
-    };
-    let why = if matches!(e, SolverError::Unstable { .. } | SolverError::Inaccurate { .. }) {
-        return SimError::Solver(e);
-    } else if let (SolverError::OutOfDomain { t, h }, Method::Rk4) = (e, method) {
-        format!(
-            "the fixed step h = {h:e} of rk4 takes a semi-axis to 0 or below from t = {t:.6}: take a smaller step \
-             (rk4_step), or an adaptive method ({}), which shortens its steps there",
-            others()
-        )
-    } else if g < 1e-6 {
-        format!(
-            "the down-slope semi-axis g has fallen to {g:.1e}: the pile has contracted to a line across the slope \
-             (the friction differs too much from front to rear for its earth pressure to hold it); the similarity \
-             solution has no meaning beyond this point: shorten t_end"
-        )
-    } else if f < 1e-6 {
-        format!(
-            "the cross-slope semi-axis f has fallen to {f:.1e}: the pile has contracted to a line down the slope; \
-             the similarity solution has no meaning beyond this point: shorten t_end"
-        )
-    } else if g * f > 1e12 {
-        format!("the pile has spread to {:.1e} times its area at release: shorten t_end", g * f)
-    } else if u > 0.0 && u < 1e-6 {
-        format!(
-            "the pile is almost at rest (u_c = {u:.1e}), where the friction term C f'/u_c is singular: {}",
-            if implicit { "loosen rtol, or raise atol".to_string() } else { "try rodas4".to_string() }
-        )
-    } else {
-        format!("loosen rtol, or try another method ({})", others())
-    };
-    SimError::Stalled { error: e, why }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_solver_failure_says_what_the_state_shows_and_what_else_to_try() {
-        let e = SolverError::StepSizeTooSmall { t: 8.42, h: 1e-17 };
-        let at = |g: f64, f: f64, u: f64, m: Method, implicit: bool| {
-            explain(e, &State::new(1.0, u, g, -0.1, f, 0.0), m, implicit).to_string()
-        };
-        let dopri5 = |g, f, u| at(g, f, u, Method::Dopri5, false);
-        assert!(dopri5(3e-9, 1.0, 0.5).contains("g has fallen to 3.0e-9: the pile has contracted to a line"));
-        assert!(dopri5(1.0, 2e-7, 0.5).contains("f has fallen to 2.0e-7"));
-        assert!(dopri5(1e7, 1e6, 0.5).contains("spread to 1.0e13 times its area"));
-        assert!(
-            dopri5(1.0, 1.0, 1e-8).contains("almost at rest (u_c = 1.0e-8)")
-                && dopri5(1.0, 1.0, 1e-8).contains("try rodas4")
-        );
-        assert!(dopri5(1.0, 1.0, 0.5).starts_with("step size 1e-17 too small at t = 8.42"));
-        // What else to try is never what failed.
-        assert!(
-            dopri5(1.0, 1.0, 0.5).ends_with("try another method (dop853, rodas4, auto)"),
-            "{}",
-            dopri5(1.0, 1.0, 0.5)
-        );
-        let rodas4 = at(1.0, 1.0, 0.5, Method::Rodas4, true);
-        assert!(rodas4.ends_with("try another method (dopri5, dop853, auto)"), "{rodas4}");
-        for (m, implicit) in [(Method::Rodas4, true), (Method::Auto, true), (Method::Dopri5, true)] {
-            let near_rest = at(1.0, 1.0, 1e-8, m, implicit);
-            assert!(near_rest.contains("almost at rest") && !near_rest.contains("rodas4"), "{m}: {near_rest}");
-        }
-        // rk4's own refusals already say what to do; its step out of the domain says it too.
-        let r = SolverError::Inaccurate { t: 1.0, h: 0.1, err: 3.0, h_fit: Some(0.05) };
-        assert_eq!(explain(r, &State::new(0.0, 0.5, 1e-9, 0.0, 1.0, 0.0), Method::Rk4, false), SimError::Solver(r));
-        let d = SolverError::OutOfDomain { t: 0.0, h: 0.01 };
-        let out = explain(d, &State::new(0.0, 0.5, -0.01, -1.0, 1.0, 0.0), Method::Rk4, false).to_string();
-        assert!(
-            out.contains("fixed step h = 1e-2 of rk4 takes a semi-axis to 0 or below") && out.contains("smaller step"),
-            "{out}"
-        );
-    }
 }
