@@ -157,11 +157,22 @@ impl Findings {
     /// The run-out: the front of the deposit, `(x_c + g) L_x` [m] (`physical`) or in `L_x`,
     /// when the pile has stopped by the end of the run.
     pub fn runout(&self, physical: bool) -> Option<f64> {
-        let y = self.sim.state();
-        let front = y[XC] + y[G];
-        (self.sim.mode() == crate::simulation::Mode::Deposited)
-            .then(|| if physical { self.units.x_m(front) } else { front })
+        runout(&self.sim, &self.units, physical)
     }
+}
+
+/// The run-out of a run at its end, `sim`: the front of the deposit, `(x_c + g) L_x` [m]
+/// (`physical`) or in `L_x`, when the pile has stopped.
+pub fn runout(sim: &Simulation, units: &Units, physical: bool) -> Option<f64> {
+    let y = sim.state();
+    let front = y[XC] + y[G];
+    (sim.mode() == crate::simulation::Mode::Deposited).then(|| if physical { units.x_m(front) } else { front })
+}
+
+/// The run-out's name among the values of a run ([`runout`]): `runout_m`, or `runout` in `L_x`
+/// (a dimensionless result), named as the located values are.
+pub fn runout_name(physical: bool) -> String {
+    if physical { format!("runout{}", crate::outputs::unit_suffix("m")) } else { "runout".into() }
 }
 
 /// A located value of one station of a field setup, by the name it has in every face.

@@ -683,28 +683,42 @@ def simulate(
 
 class Batch(Mapping[str, np.ndarray]):
     """The result of :func:`simulate_many`: a mapping from each requested output to an array with
-    its value at each member's end time, and ``"status"``: ``"ok"``, or the member's error text.
+    one value per member, and ``"status"``: ``"ok"``, ``"ok: ..."`` (an output that does not occur
+    in the member's run, NaN: ``"ok: probe `dam` is never reached (NaN)"``), or the member's error
+    text.
 
     A failed member (invalid values, a run that used up its step or time limit, a bug) does not
     stop the others; its real outputs are NaN, ``mode``/``mode_y`` are ``""``, ``moving``/``valid``
     False, ``events`` -1: select members with :attr:`ok`. :attr:`errors` maps each failed member's
-    index to its error text.
+    index to its error text, :attr:`notes` each succeeded member with a NaN output to what it is
+    (such a member is ok: a probe the avalanche never reaches has no arrival time).
     """
 
-    __slots__ = ("outputs", "ok", "errors", "_arrays", "_status")
+    __slots__ = ("outputs", "ok", "errors", "notes", "_arrays", "_status")
 
-    def __init__(self, outputs: list[str], arrays: dict[str, np.ndarray], ok: np.ndarray, errors: dict[int, str]):
+    def __init__(
+        self,
+        outputs: list[str],
+        arrays: dict[str, np.ndarray],
+        ok: np.ndarray,
+        errors: dict[int, str],
+        notes: dict[int, str] | None = None,
+    ):
         self.outputs = outputs
         self.ok = ok
         self.errors = errors
+        self.notes = notes if notes is not None else {}
         self._arrays = arrays
         self._status: np.ndarray | None = None
 
     @property
     def status(self) -> np.ndarray:
-        """Per member: ``"ok"`` or its error text (an object array of str)."""
+        """Per member: ``"ok"``, ``"ok: ..."`` saying which outputs do not occur in its run, or its
+        error text (an object array of str)."""
         if self._status is None:
             status = np.full(len(self.ok), "ok", dtype=object)
+            for i, e in self.notes.items():
+                status[i] = e
             for i, e in self.errors.items():
                 status[i] = e
             self._status = status
@@ -740,18 +754,27 @@ class Batch(Mapping[str, np.ndarray]):
 _MISSING = {"mode": "", "boolean": False, "integer": -1}
 
 
-def _batch(outputs: list[str], dimensionless: bool, values: np.ndarray, ok: np.ndarray, errors: list[tuple[int, str]]) -> Batch:
-    """A :class:`Batch` from the native result (``outputs x members`` numbers, NaN where failed)."""
+def _batch(
+    outputs: list[str],
+    dimensionless: bool,
+    values: np.ndarray,
+    ok: np.ndarray,
+    errors: list[tuple[int, str]],
+    notes: list[tuple[int, str]],
+) -> Batch:
+    """A :class:`Batch` from the native result (``outputs x members`` numbers, NaN where failed or
+    where an output does not occur)."""
     arrays = {}
     for name, row in zip(outputs, values):
-        kind = _COLUMNS[dimensionless][name][2]
+        # The run's columns have their kinds; the stations' values and the run-out are reals.
+        kind = _COLUMNS[dimensionless][name][2] if name in _COLUMNS[dimensionless] else "real"
         if kind == "real":
             arrays[name] = row
         else:
             column = np.full(len(ok), _MISSING[kind], dtype=_MODES.dtype if kind == "mode" else type(_MISSING[kind]))
             column[ok] = _column(kind, row[ok])
             arrays[name] = column
-    batch = Batch(list(outputs), arrays, ok, dict(errors))
+    batch = Batch(list(outputs), arrays, ok, dict(errors), dict(notes))
     if errors:
         first = min(batch.errors)
         warnings.warn(
@@ -780,7 +803,7 @@ def _outputs(outputs: Any) -> list[str]:
     names = [outputs] if isinstance(outputs, str) else list(outputs)
     for n in names:
         if not isinstance(n, str):
-            raise TypeError(f"outputs must be column names (str), not {n!r}")
+            raise TypeError(f"outputs must be output names (str: columns, \"<station>.<quantity>\", runout_m), not {n!r}")
     return names
 
 
@@ -856,8 +879,8 @@ def _run_members(
     dimensionless: bool,
     time_limit: float | None,
     progress: Any = None,
-) -> tuple[np.ndarray, np.ndarray, list[tuple[int, str]]]:
-    """The native batch: ``(values, ok, errors)``."""
+) -> tuple[np.ndarray, np.ndarray, list[tuple[int, str]], list[tuple[int, str]]]:
+    """The native batch: ``(values, ok, errors, notes)``."""
     return _native.simulate_many(s._s, keys, arrays, outputs, dimensionless, time_limit, progress)
 
 
@@ -887,8 +910,23 @@ def simulate_many(
         one; a key of the other form is a TypeError that lists the base's keys), one value per
         member, in the key's unit (angles in degrees).
     outputs : list of str
-        Columns of :func:`simulate`'s result (physical ones, or with ``dimensionless=True`` the
-        dimensionless ones) to return at each member's end time.
+        What to return per member:
+
+        - columns of :func:`simulate`'s result (physical ones, or with ``dimensionless=True`` the
+          dimensionless ones) at the member's end time;
+        - the values located over the whole run at the base's probes and sections
+          (:attr:`Scenario.probes`, :attr:`Scenario.sections`), named ``"<station>.<quantity>"``:
+          for a probe ``arrival_time_s``, ``passage_end_s``, ``peak_depth_m``,
+          ``peak_depth_time_s``, ``peak_speed_m_per_s``, ``peak_speed_time_s``,
+          ``peak_pressure_pa``, ``peak_pressure_time_s``; for a section ``first_s``, ``last_s``,
+          ``volume_passed_m3`` (``"dam.peak_pressure_pa"``), the same values as
+          :meth:`Solution.probes` and :meth:`Solution.sections` and the CLI's ``probe``; with
+          ``dimensionless=True`` the same names without the unit suffix, in the field's units;
+        - ``runout_m`` (``runout``): the front of the deposit ``(x_c + g) L_x`` at the end time.
+
+        A value that does not occur in a member's run (a probe never reached, no deposit yet) is
+        NaN, the member ok and its status saying so (:attr:`Batch.notes`). An unknown name is a
+        ValueError that lists the valid ones.
     method, rtol, atol : optional
         As for :func:`simulate`, for every member.
     time_limit : float or None, default 10
@@ -933,17 +971,17 @@ def simulate_many(
     if client is not None:
         from . import dask
 
-        values, ok, errors = dask._on_cluster(client, chunk, s, keys, arrays, names, dimensionless, time_limit, show)
+        values, ok, errors, notes = dask._on_cluster(client, chunk, s, keys, arrays, names, dimensionless, time_limit, show)
     elif chunk is not None:
         raise TypeError(f"chunk = {chunk!r} is the members per Dask task: give it with client=, or leave it out")
     else:
         bar = _Progress(len(arrays[0]), "simulate_many") if show else None
         try:
-            values, ok, errors = _run_members(s, keys, arrays, names, dimensionless, time_limit, bar)
+            values, ok, errors, notes = _run_members(s, keys, arrays, names, dimensionless, time_limit, bar)
         finally:
             if bar is not None:
                 bar.close()
-    return _batch(names, dimensionless, values, ok, errors)
+    return _batch(names, dimensionless, values, ok, errors, notes)
 
 
 from .hazard import ExceedanceMap, exceedance_map  # noqa: E402  (needs the helpers above)

@@ -43,7 +43,7 @@ def _chunk(
     outputs: list[str],
     dimensionless: bool,
     time_limit: float | None,
-) -> tuple[str, np.ndarray, np.ndarray, list[tuple[int, str]]]:
+) -> tuple[str, np.ndarray, np.ndarray, list[tuple[int, str]], list[tuple[int, str]]]:
     """One task: the local batch of some members (indices from 0 within the chunk)."""
     return (_av.__version__, *_av._run_members(scenario, keys, arrays, outputs, dimensionless, time_limit))
 
@@ -58,8 +58,8 @@ def _on_cluster(
     dimensionless: bool,
     time_limit: float | None,
     progress: bool,
-) -> tuple[np.ndarray, np.ndarray, list[tuple[int, str]]]:
-    """The batch on ``client``'s cluster, ``(values, ok, errors)`` as the local batch gives them;
+) -> tuple[np.ndarray, np.ndarray, list[tuple[int, str]], list[tuple[int, str]]]:
+    """The batch on ``client``'s cluster, ``(values, ok, errors, notes)`` as the local batch gives them;
     everything is checked here (a batch of no members) before anything is sent."""
     _av._run_members(s, keys, [a[:0] for a in arrays], names, dimensionless, time_limit)
     n = len(arrays[0])
@@ -106,7 +106,8 @@ def _on_cluster(
     values = np.concatenate([p[1] for p in parts], axis=1) if parts else np.empty((width, 0))
     ok = np.concatenate([p[2] for p in parts]) if parts else np.empty(0, dtype=bool)
     errors = [(lo + i, e) for (lo, _), p in zip(bounds, parts) for i, e in p[3]]
-    return values, ok, errors
+    notes = [(lo + i, e) for (lo, _), p in zip(bounds, parts) for i, e in p[4]]
+    return values, ok, errors, notes
 
 
 def _extent_chunk(scenario: _av.Scenario, keys: list[str], arrays: list[np.ndarray], frame: str, thickness: str,

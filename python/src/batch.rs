@@ -6,12 +6,13 @@
 //! chunks). While the members run, the calling thread checks for Ctrl-C and reports progress.
 
 use crate::scenario::PyScenario;
+use avalanche_simsol::field::Units;
 use avalanche_simsol::model::ParamId;
 use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::outputs::{self, Output, Record};
-use avalanche_simsol::runner;
+use avalanche_simsol::runner::{self, Findings, LocatedColumn};
 use avalanche_simsol::scenario::{FieldSetup, Inputs};
-use avalanche_simsol::simulation::Budget;
+use avalanche_simsol::simulation::{Budget, Mode, Simulation};
 use numpy::ndarray::{Array2, ArrayView1};
 use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
 use pyo3::prelude::*;
@@ -28,12 +29,18 @@ const POLL: Duration = Duration::from_millis(25);
 const CHUNK_MAX: usize = 4096;
 
 /// What a batch computed: `values[[k, i]]` is output `k` of member `i` (NaN if it failed), `ok[i]`
-/// whether member `i` succeeded, `errors` the failed members' indices and texts.
+/// whether member `i` succeeded, `errors` the failed members' indices and texts, `notes` the
+/// succeeded members' with an output that does not occur in their run (NaN: a probe never
+/// reached) and what it is.
 struct Outcome {
     values: Array2<f64>,
     ok: Vec<bool>,
     errors: Vec<(usize, String)>,
+    notes: Vec<(usize, String)>,
 }
+
+/// What one task of the pool gives back besides its values: its members' errors and notes.
+type Said = (Vec<(usize, String)>, Vec<(usize, String)>);
 
 /// The members `start..start + ok.len()` of a batch, run by one task: `columns[k]` is output `k`
 /// of these members, a slice of the batch's result (each task writes its own part in place).
@@ -44,7 +51,7 @@ struct Chunk<'a> {
 }
 
 /// Runs members `0..n` on the pool, each by `member(state, i, cancel, row)` writing its `width`
-/// values into `row`; `init` makes a task's state (made again after a member panicked). Ctrl-C
+/// values into `row` (and saying, if so, which of them do not occur in its run); `init` makes a task's state (made again after a member panicked). Ctrl-C
 /// (or an error raised by `progress`, called with the number of members done) stops the batch
 /// and is raised: no member starts after it, and the members running stop within their next few
 /// steps, so that the time it takes does not depend on the size of the batch. The results are
@@ -60,7 +67,7 @@ fn drive<S, I, F>(
 ) -> PyResult<Outcome>
 where
     I: Fn() -> S + Sync,
-    F: Fn(&mut S, usize, &AtomicBool, &mut [f64]) -> Result<(), String> + Sync,
+    F: Fn(&mut S, usize, &AtomicBool, &mut [f64]) -> Result<Option<String>, String> + Sync,
 {
     let cancel = AtomicBool::new(false);
     let done = AtomicUsize::new(0);
@@ -79,9 +86,9 @@ where
             }
         }
     }
-    let run_chunk = |mut c: Chunk| -> Vec<(usize, String)> {
+    let run_chunk = |mut c: Chunk| -> Said {
         let mut state = init();
-        let mut errors = Vec::new();
+        let (mut errors, mut notes) = (Vec::new(), Vec::new());
         let mut row = vec![f64::NAN; width];
         for j in 0..c.ok.len() {
             if cancel.load(Ordering::Relaxed) {
@@ -95,8 +102,11 @@ where
                     Err(crate::internal_message(p.as_ref()))
                 });
             match result {
-                Ok(()) => {
+                Ok(note) => {
                     c.ok[j] = true;
+                    if let Some(note) = note {
+                        notes.push((i, note));
+                    }
                     for (column, v) in c.columns.iter_mut().zip(&row) {
                         column[j] = *v;
                     }
@@ -105,16 +115,16 @@ where
             }
         }
         done.fetch_add(c.ok.len(), Ordering::Relaxed);
-        errors
+        (errors, notes)
     };
     let (tx, rx) = mpsc::channel::<()>();
     // A receiver is not Sync; the waits happen with the GIL released, on this thread only.
     let rx = Mutex::new(rx);
-    let (errors, interrupted) = std::thread::scope(|scope| {
+    let (said, interrupted) = std::thread::scope(|scope| {
         let worker = scope.spawn(move || {
-            let errors: Vec<Vec<(usize, String)>> = chunks.into_par_iter().map(run_chunk).collect();
+            let said: Vec<Said> = chunks.into_par_iter().map(run_chunk).collect();
             let _ = tx.send(());
-            errors
+            said
         });
         let mut interrupted: Option<PyErr> = None;
         // Disconnected (the worker ended without a word) counts as finished: join says how.
@@ -134,7 +144,7 @@ where
         }
         (worker.join(), interrupted)
     });
-    let errors = errors.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))?;
+    let said = said.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))?;
     if let Some(e) = interrupted {
         return Err(e);
     }
@@ -143,47 +153,161 @@ where
     }
     let values = Array2::from_shape_vec((width, n), values)
         .map_err(|e| crate::InternalError::new_err(format!("the batch's result has the wrong shape: {e}")))?;
-    Ok(Outcome { values, ok, errors: errors.into_iter().flatten().collect() })
+    let (errors, notes): (Vec<_>, Vec<_>) = said.into_iter().unzip();
+    Ok(Outcome {
+        values,
+        ok,
+        errors: errors.into_iter().flatten().collect(),
+        notes: notes.into_iter().flatten().collect(),
+    })
+}
+
+/// An output a member computes.
+#[derive(Debug, Clone, Copy)]
+enum Want {
+    /// A column of `simulate`'s result, at the end time.
+    Column(&'static Output),
+    /// A value located over the whole run at one of the scenario's probes or sections.
+    Located(LocatedColumn),
+    /// The front of the deposit at the end time.
+    Runout,
+}
+
+/// What every member of a batch computes: `outputs` (name, what) in the result's order, of the
+/// physical result or the dimensionless one (`physical`), at the stations of `field`.
+struct Ask<'a> {
+    outputs: Vec<(String, Want)>,
+    physical: bool,
+    field: &'a FieldSetup,
+    /// Whether a located value is asked for, so that the whole run is recorded and scanned.
+    locate: bool,
+}
+
+impl<'a> Ask<'a> {
+    /// Every output a member of the physical result (or the dimensionless one) can give, by
+    /// name: the result's columns, each station's located values, the run-out.
+    fn choices(physical: bool, field: &FieldSetup) -> Vec<(String, Want)> {
+        let columns = outputs::csv_columns(!physical).into_iter().map(|(h, o)| (h, Want::Column(o)));
+        let located = runner::located_columns(field, physical).into_iter().map(|(n, c)| (n, Want::Located(c)));
+        columns.chain(located).chain([(runner::runout_name(physical), Want::Runout)]).collect()
+    }
+
+    /// The outputs named `names`; a name that is not one is a `ValueError` listing them (or
+    /// saying which result has it).
+    fn new(names: &[String], dimensionless: bool, field: &'a FieldSetup) -> PyResult<Ask<'a>> {
+        let physical = !dimensionless;
+        let choices = Self::choices(physical, field);
+        let outputs = names
+            .iter()
+            .map(|name| {
+                choices.iter().find(|(n, _)| n == name).cloned().ok_or_else(|| {
+                    let other = Self::choices(!physical, field).into_iter().find(|(n, _)| n == name);
+                    let all: Vec<&str> = choices.iter().map(|(n, _)| n.as_str()).collect();
+                    crate::value_error(if let Some((_, want)) = other {
+                        format!(
+                            "`{name}` is {} of the {} results: pass dimensionless={}, or ask for one of {}",
+                            if matches!(want, Want::Column(_)) { "a column" } else { "an output" },
+                            if dimensionless { "physical" } else { "dimensionless" },
+                            if dimensionless { "False" } else { "True" },
+                            all.join(", ")
+                        )
+                    } else {
+                        format!("`{name}` is not an output: the outputs are {}", all.join(", "))
+                    })
+                })
+            })
+            .collect::<PyResult<Vec<_>>>()?;
+        let locate = outputs.iter().any(|(_, w)| matches!(w, Want::Located(_)));
+        Ok(Ask { outputs, physical, field, locate })
+    }
 }
 
 /// One member: the base's inputs with the member's values set, validated, run to its end time
-/// within its bound; its outputs at the end time into `row`.
+/// within its bound (recorded and its stations located when `ask` needs them); its outputs into
+/// `row`, and a note naming those that do not occur in its run (NaN).
 fn member(
     inputs: &mut Inputs,
     overrides: &[(ParamId, ArrayView1<'_, f64>)],
-    outputs: &[(String, &'static Output)],
+    ask: &Ask,
     limit: Option<Duration>,
     i: usize,
     cancel: &AtomicBool,
     row: &mut [f64],
-) -> Result<(), String> {
+) -> Result<Option<String>, String> {
     for (id, column) in overrides {
         inputs.set_id(*id, column[i]).map_err(|e| e.0)?;
     }
     let run = inputs.build().map_err(|e| e.0)?;
     let budget =
         Budget { max_steps: run.options.max_steps, deadline: limit.map(|d| Instant::now() + d), cancel: Some(cancel) };
-    let mut sim = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
-        .map_err(|e| e.to_string())?
-        .sim;
-    sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
+    let (sim, found) = if ask.locate {
+        let found = runner::locate(&run, ask.field, &budget).map_err(|e| e.to_string())?;
+        (found.sim, Some(found))
+    } else {
+        let mut sim = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
+            .map_err(|e| e.to_string())?
+            .sim;
+        sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
+        (sim, None)
+    };
     let record = Record::of(&sim);
-    for ((header, o), slot) in outputs.iter().zip(row.iter_mut()) {
-        let v = o.value(&record);
-        if !v.is_finite() {
-            return Err(format!("`{header}` is not finite at the end time ({v:?})"));
+    let mut missing = Vec::new();
+    for ((name, want), slot) in ask.outputs.iter().zip(row.iter_mut()) {
+        let v = match want {
+            Want::Column(o) => {
+                let v = o.value(&record);
+                if !v.is_finite() {
+                    return Err(format!("`{name}` is not finite at the end time ({v:?})"));
+                }
+                Some(v.number())
+            }
+            Want::Located(c) => found.as_ref().and_then(|f| f.value(c.quantity, c.station, ask.physical)),
+            Want::Runout => runner::runout(&sim, &Units::new(run.params.scales, run.density), ask.physical),
+        };
+        match v {
+            Some(v) => *slot = v,
+            None => missing.push((name.as_str(), *want)),
         }
-        *slot = v.number();
     }
-    Ok(())
+    Ok((!missing.is_empty()).then(|| note(&missing, ask.field, found.as_ref(), &sim)))
+}
+
+/// Why the outputs `missing` of a member do not occur in its run: a probe never reached, a
+/// section nothing crosses, a located value the table says may be absent, no deposit yet.
+fn note(missing: &[(&str, Want)], field: &FieldSetup, found: Option<&Findings>, sim: &Simulation) -> String {
+    let mut said: Vec<String> = Vec::new();
+    let mut say = |s: String| {
+        if !said.contains(&s) {
+            said.push(s);
+        }
+    };
+    for (name, want) in missing {
+        match want {
+            Want::Located(c)
+                if c.quantity.of_probe() && found.is_some_and(|f| f.probes[c.station].arrival.is_none()) =>
+            {
+                say(format!("probe `{}` is never reached", field.probes[c.station].name))
+            }
+            Want::Located(c)
+                if !c.quantity.of_probe() && found.is_some_and(|f| f.sections[c.station].first.is_none()) =>
+            {
+                say(format!("no material crosses section `{}`", field.sections[c.station].name))
+            }
+            Want::Located(c) => say(format!("no `{name}` in the run ({})", c.quantity.description)),
+            Want::Runout if sim.mode() == Mode::Rest => say(format!("no `{name}`: the pile never moves")),
+            Want::Runout => say(format!("no `{name}`: the pile still moves at the end time (give a later end time)")),
+            Want::Column(_) => say(format!("no `{name}` in the run")),
+        }
+    }
+    format!("ok: {} (NaN)", said.join("; "))
 }
 
 /// The result of a batch for Python: the values (`outputs × members`), whether each member
 /// succeeded, and the failed members' `(index, error text)`.
-type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>, Vec<(usize, String)>);
+type Batch<'py> = (Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<bool>>, Vec<(usize, String)>, Vec<(usize, String)>);
 
 fn to_python(py: Python<'_>, o: Outcome) -> Batch<'_> {
-    (PyArray2::from_owned_array(py, o.values), PyArray1::from_vec(py, o.ok), o.errors)
+    (PyArray2::from_owned_array(py, o.values), PyArray1::from_vec(py, o.ok), o.errors, o.notes)
 }
 
 /// Runs one member per element of the `values` arrays (all of one length), member `i` being
@@ -232,34 +356,16 @@ pub(crate) fn simulate_many<'py>(
             overrides.push((spec.id, column));
         }
         let n = n.map_or(0, |(_, len)| len);
-        let columns = outputs::csv_columns(dimensionless);
-        let wanted = outputs
-            .iter()
-            .map(|name| {
-                columns.iter().find(|(h, _)| h == name).cloned().ok_or_else(|| {
-                    let other = outputs::csv_columns(!dimensionless).iter().any(|(h, _)| h == name);
-                    let names: Vec<&str> = columns.iter().map(|(h, _)| h.as_str()).collect();
-                    crate::value_error(if other {
-                        format!(
-                            "`{name}` is a column of the {} results: pass dimensionless={}, or ask for one of {}",
-                            if dimensionless { "physical" } else { "dimensionless" },
-                            if dimensionless { "False" } else { "True" },
-                            names.join(", ")
-                        )
-                    } else {
-                        format!("`{name}` is not an output: the outputs are {}", names.join(", "))
-                    })
-                })
-            })
-            .collect::<PyResult<Vec<_>>>()?;
+        let field = &base.inner.field;
+        let ask = Ask::new(&outputs, dimensionless, field)?;
         let limit = crate::solve::time_limit(time_limit)?;
         let outcome = drive(
             py,
             n,
-            wanted.len(),
+            ask.outputs.len(),
             progress.as_ref(),
             || inputs.clone(),
-            |state, i, cancel, row| member(state, &overrides, &wanted, limit, i, cancel, row),
+            |state, i, cancel, row| member(state, &overrides, &ask, limit, i, cancel, row),
         )?;
         Ok(to_python(py, outcome))
     })
@@ -280,7 +386,7 @@ pub(crate) fn _member_panics_for_test(py: Python<'_>, n: usize, panicking: usize
             |_, i, _, row| {
                 assert!(i != panicking, "member {i} panics");
                 row[0] = i as f64;
-                Ok(())
+                Ok(None)
             },
         )?;
         Ok(to_python(py, outcome))

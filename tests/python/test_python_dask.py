@@ -2,6 +2,8 @@
 (values, status, errors), also with failing members and uneven chunks, and says so when a worker
 runs another version of the package."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from distributed import Client, LocalCluster
@@ -62,6 +64,24 @@ def test_the_dask_batch_with_the_default_chunks_is_the_local_batch(client, membe
         local = av.simulate_many(base, small, outputs=["x_c"], dimensionless=True)
         remote = avd.simulate_many(base, small, outputs=["x_c"], dimensionless=True, client=client)
     assert np.array_equal(bits(local["x_c"]), bits(remote["x_c"]))
+
+
+def test_the_dask_batch_of_station_outputs_is_the_local_batch_bit_for_bit(client):
+    dam = av.Scenario.from_toml(Path(__file__).resolve().parents[2] / "examples" / "physical_dam.toml")
+    rng = np.random.default_rng(21)
+    n = 600
+    # Some members stop short of the dam (never reached: NaN, ok, noted), some fail (invalid).
+    params = {"angle_deg": rng.uniform(30.0, 45.0, n), "voellmy_xi_m_per_s2": rng.uniform(300.0, 3000.0, n)}
+    params["angle_deg"][::101] = 95.0
+    outputs = ["dam.arrival_time_s", "dam.peak_pressure_pa", "dam_east_60m.peak_depth_m", "dam_line.volume_passed_m3", "runout_m", "front_m", "mode"]
+    with pytest.warns(av.MemberFailureWarning):
+        local = av.simulate_many(dam, params, outputs=outputs)
+    with pytest.warns(av.MemberFailureWarning):
+        remote = avd.simulate_many(dam, params, outputs=outputs, client=client, chunk=97)
+    assert local.errors and local.notes and any("never reached" in v for v in local.notes.values())
+    for name in outputs:
+        assert np.array_equal(bits(local[name]), bits(remote[name])), name
+    assert list(local.status) == list(remote.status) and local.errors == remote.errors and local.notes == remote.notes
 
 
 def test_the_dask_batch_checks_its_arguments_on_the_client(client, members):

@@ -157,7 +157,7 @@ def test_a_batch_refuses_wrong_keys_types_lengths_and_outputs(fig4):
         run({"eps_x": [0.1]}, outputs=["x_c_m"])
     with pytest.raises(ValueError, match="`speed` is not an output: the outputs are t, x_c"):
         run({"eps_x": [0.1]}, outputs=["speed"])
-    with pytest.raises(TypeError, match="outputs must be column names"):
+    with pytest.raises(TypeError, match="outputs must be output names"):
         run({"eps_x": [0.1]}, outputs=[1])
 
 
@@ -174,8 +174,9 @@ def test_a_panic_in_the_core_is_an_internal_error_not_a_crash():
 
 
 def test_a_panicking_member_is_that_members_status_and_the_others_are_computed():
-    values, ok, errors = _native._member_panics_for_test(10_000, 4321)
+    values, ok, errors, notes = _native._member_panics_for_test(10_000, 4321)
     assert [i for i, _ in errors] == [4321] and "internal error in avalanche_simsol" in errors[0][1]
+    assert notes == []
     assert "member 4321 panics" in errors[0][1]
     assert not ok[4321] and ok.sum() == 9_999 and np.isnan(values[0, 4321])
     others = np.delete(np.arange(10_000.0), 4321)
