@@ -245,6 +245,13 @@ class Scenario:
         ``{"name", "x"}``."""
         return self._s.field()[1]
 
+    def station_outputs(self, dimensionless: bool = False) -> list[str]:
+        """The values located over a run at this scenario's probes and sections, by the names
+        :func:`simulate_many` takes as outputs: ``"<station>.<quantity>"`` (``dam.arrival_time_s``,
+        ``dam.peak_pressure_pa``, ``dam_line.volume_passed_m3``; without the unit suffix with
+        ``dimensionless=True``), each probe's then each section's."""
+        return _native.station_outputs(self._s, _check_flag("dimensionless", dimensionless))
+
     @property
     def grid(self) -> dict[str, float]:
         """Where the release centre lies in the raster frame, ``[grid]``: ``{"x0_m", "y0_m"}``."""

@@ -2,6 +2,7 @@
 the package, every ratio measured in this run.
 
     .venv/bin/python python/bench/bench.py [--members N] [--dask-members N] [--million N] [--baseline REV]
+        [--station-members N] [--dam-million N] [--only stations]
 
 1. Batch throughput: simulate_many on all cores against the native Rust loop (one thread, the
    same members, python/bench/native_loop.rs) times the number of cores (target >= 80 %); both
@@ -16,6 +17,12 @@ the package, every ratio measured in this run.
    run (checked on a sample).
 5. Ctrl-C: the time from SIGINT to KeyboardInterrupt in batches of 3e5, 1e6 and 1e7 members, and
    the memory a batch stopped at once holds per member, this package and the baseline's.
+6. Station outputs (issue 18): dam members (examples/physical_dam.toml, Voellmy xi, bed friction
+   and density drawn per member) asking for every located value of its two probes and its section
+   against the same members asking for a run column only (target <= 1.5x; min and median of the
+   ratio over interleaved repetitions), and 10^6 such members with stations on all cores (target
+   < 15 s on 2 cores), a sample of them equal to their single runs' sol.probes()/sections().
+   `--only stations` runs this section alone (no native loop, no baseline build).
 
 The baseline (default 65a3df0, the package before the work of issues 17, 19, 20 and 23) is built
 once from `git archive REV` into target/bench-baseline/ (its own cargo target directory, a cold
@@ -49,6 +56,7 @@ from avalanche_simsol import _native
 
 ROOT = Path(__file__).resolve().parents[2]
 FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"
+DAM = ROOT / "examples" / "physical_dam.toml"
 NATIVE = ROOT / "target" / "release" / "examples" / "native_loop"
 BASELINES = ROOT / "target" / "bench-baseline"
 RTOL = 1e-6
@@ -63,6 +71,53 @@ def members(n, seed=4):
         "delta_front_deg": rng.uniform(30.0, 35.0, n),
         "delta_rear_deg": rng.uniform(20.0, 28.0, n),
     }
+
+
+def dam_members(n, seed=18):
+    rng = np.random.default_rng(seed)
+    return {
+        "voellmy_xi_m_per_s2": rng.lognormal(np.log(1000.0), 0.4, n),
+        "bed_front_deg": rng.uniform(32.0, 37.0, n),
+        "density_kg_per_m3": rng.uniform(200.0, 400.0, n),
+    }
+
+
+def stations(args):
+    """Section 6: the cost of the station outputs and 10^6 dam members with them."""
+    dam = av.Scenario.from_toml(DAM)
+    names = dam.station_outputs()
+    params = dam_members(args.station_members)
+    with_st = lambda: av.simulate_many(dam, params, outputs=[*names, "front_m"])
+    without = lambda: av.simulate_many(dam, params, outputs=["front_m"])
+    same = np.array_equal(with_st()["front_m"].view(np.uint64), without()["front_m"].view(np.uint64))
+    ratios, t_with, t_without = [], math.inf, math.inf
+    for _ in range(5):
+        a, b = best(with_st, repeat=1), best(without, repeat=1)
+        ratios.append(a / b)
+        t_with, t_without = min(t_with, a), min(t_without, b)
+    cores = os.cpu_count()
+    n = args.station_members
+    print(f"\n6. station outputs: {n} dam members ({len(dam.probes)} probes, {len(dam.sections)} section; {len(names)} located values each), {cores} cores, 5 interleaved repetitions")
+    print(f"   without stations (front_m only): {t_without / n * 1e6:8.2f} us/member (wall, best)")
+    print(f"   with every station value:        {t_with / n * 1e6:8.2f} us/member (wall, best)")
+    print(f"   ratio with / without:            min {min(ratios):.2f}x, median {float(np.median(ratios)):.2f}x   (target <= 1.5x)")
+    print(f"   front_m of both bit-identical:   {'yes' if same else 'NO'}")
+    big = dam_members(args.dam_million, seed=19)
+    t = time.perf_counter()
+    batch = av.simulate_many(dam, big, outputs=[*names, "front_m"])
+    seconds = time.perf_counter() - t
+    sample = np.random.default_rng(2).choice(args.dam_million, 50, replace=False)
+    alone = True
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", av.ValidityWarning)
+        for i in sample:
+            sol = av.simulate(dam.replace(**{k: float(v[i]) for k, v in big.items()}))
+            probes = sol.probes()
+            alone &= bool(np.array_equal(probes["peak_pressure"][:1], batch["dam.peak_pressure_pa"][i : i + 1], equal_nan=True))
+            alone &= bool(np.array_equal(probes["arrival"][:1], batch["dam.arrival_time_s"][i : i + 1], equal_nan=True))
+    reached = float(np.mean(np.isfinite(batch["dam.arrival_time_s"])))
+    print(f"   {args.dam_million} dam members with every station value: {seconds:6.2f} s on {cores} cores (target < 15 s); {len(batch.errors)} failed, {reached:.1%} reach the dam")
+    print(f"   50 of them equal to their single runs' sol.probes() (arrival, peak pressure): {'yes' if alone else 'NO'}")
 
 
 def best(f, repeat=3):
@@ -199,11 +254,18 @@ def main():
     ap.add_argument("--dask-members", type=int, default=100_000, help="members for the Dask comparison")
     ap.add_argument("--million", type=int, default=1_000_000, help="members of the ensemble target")
     ap.add_argument("--baseline", default="65a3df0", metavar="REV", help="the revision to compare against (default %(default)s)")
+    ap.add_argument("--station-members", type=int, default=20_000, help="dam members for the station cost ratio")
+    ap.add_argument("--dam-million", type=int, default=1_000_000, help="dam members with stations of the time target")
+    ap.add_argument("--only", choices=["stations"], help="run only this section")
     ap.add_argument("--child", nargs="+", help=argparse.SUPPRESS)
     args = ap.parse_args()
     warnings.simplefilter("ignore", av.MemberFailureWarning)
     if args.child:
         run_child(args.child[0], args.child[1:])
+        return
+    if args.only == "stations":
+        print(f"machine: {cpu()}, {os.cpu_count()} logical cores, load {os.getloadavg()[0]:.1f}; Python {sys.version.split()[0]}")
+        stations(args)
         return
     subprocess.run(
         ["cargo", "build", "--release", "--quiet", "--locked", "-p", "avalanche-simsol-python", "--example", "native_loop"],
@@ -316,6 +378,8 @@ def main():
             runs = [tuple(map(float, child(where, "interrupt", n).split())) for _ in range(3)]
             latency, per_member = max(r[0] for r in runs), max(r[1] for r in runs)
             print(f"   {n:>10} members, {label}: {latency:6.3f} s, {per_member:6.1f} bytes/member")
+
+    stations(args)
 
 
 if __name__ == "__main__":

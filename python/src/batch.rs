@@ -371,6 +371,13 @@ pub(crate) fn simulate_many<'py>(
     })
 }
 
+/// The names of the values located at the probes and sections of `base` (`dam.arrival_time_s`;
+/// `dam.arrival_time` with `dimensionless`), in the core's order: outputs `simulate_many` takes.
+#[pyfunction]
+pub(crate) fn station_outputs(base: &PyScenario, dimensionless: bool) -> Vec<String> {
+    runner::located_columns(&base.inner.field, !dimensionless).into_iter().map(|(name, _)| name).collect()
+}
+
 /// Runs the batch machinery on `n` members of which member `panicking` panics (the others
 /// return their index), to prove that a panicking member becomes that member's status
 /// (tests/python/test_python_errors.py). Not part of the API.

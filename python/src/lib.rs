@@ -68,6 +68,7 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tables::mode_names, m)?)?;
     m.add_function(wrap_pyfunction!(solve::simulate, m)?)?;
     m.add_function(wrap_pyfunction!(batch::simulate_many, m)?)?;
+    m.add_function(wrap_pyfunction!(batch::station_outputs, m)?)?;
     m.add_function(wrap_pyfunction!(batch::_member_panics_for_test, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     hazard::register(m)?;

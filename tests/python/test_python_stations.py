@@ -128,6 +128,8 @@ def stem(name):
 def test_simulate_many_station_outputs_of_the_base_are_the_runs_and_the_clis_summary(dam_summary):
     s = av.Scenario.from_toml(DAM)
     names = located_names(s)
+    assert s.station_outputs() == names and s.station_outputs(dimensionless=True) == located_names(s, True)
+    assert av.Scenario.physical(**TRACK).station_outputs() == []
     run_columns = ["x_c_m", "front_m", "u_c_m_per_s", "mode"]
     batch = av.simulate_many(s, {"height_m": [s["height_m"]]}, outputs=[*names, *run_columns])
     assert batch.ok.all() and list(batch.outputs) == [*names, *run_columns]
