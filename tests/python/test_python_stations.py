@@ -7,6 +7,7 @@ import json
 import math
 import pickle
 import subprocess
+import sys
 import tomllib
 from pathlib import Path
 
@@ -216,3 +217,15 @@ def test_an_unknown_output_lists_the_valid_ones_with_the_scenarios_stations():
     # Without stations, no station outputs (the scenario's own list).
     with pytest.raises(ValueError, match=r"`dam.arrival_time_s` is not an output: the outputs are time_s, .*events, runout_m$"):
         av.simulate_many(av.Scenario.physical(**TRACK), {"height_m": [2.0]}, outputs=["dam.arrival_time_s"])
+
+
+def test_the_readmes_hazard_question_runs_and_prints_what_the_readme_says():
+    text = (ROOT / "python" / "README.md").read_text()
+    part = text.split("## The hazard question", 1)[1]
+    code = part.split("```python\n", 1)[1].split("```", 1)[0]
+    printed = " ".join(part.split("```", 2)[2].split("`", 2)[1].split())
+    out = subprocess.run([sys.executable, "-W", "ignore", "-c", code], cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    assert " ".join(out.split()) == printed
+    # The root README asks the same question with the same call.
+    root = (ROOT / "README.md").read_text()
+    assert code.split("b = ", 1)[1].split(")\n", 1)[0] in root
