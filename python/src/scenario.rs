@@ -163,7 +163,8 @@ impl PyScenario {
             }
             let field = field_of(&probes, &sections, grid.as_ref())?;
             Scenario::new(name.unwrap_or_else(|| "scenario".into()), description, inputs, None)
-                .map(|inner| PyScenario { inner: Scenario { field, ..inner } })
+                .and_then(|inner| inner.with_field(field))
+                .map(|inner| PyScenario { inner })
                 .map_err(|e| crate::value_error(e.0))
         })
     }

@@ -62,6 +62,10 @@ def test_bad_stations_are_refused_before_any_work_with_the_files_messages():
         (dict(probes=[{"name": "dam", "x_m": [1.0], "y_m": 0.0}]), TypeError, r"\[\[probe\]\] 0: `x_m` = \[1.0\] is not a number or a name"),
         (dict(sections=[{"name": "road", "x_m": float("nan")}]), ValueError, r"`x_m` = nan m is out of range"),
         (dict(grid=[1.0, 2.0]), TypeError, "grid must be a dict"),
+        # One name names one station's outputs (`dam.<quantity>`): twice the same is refused.
+        (dict(probes=[{"name": "dam", "x_m": 1.0, "y_m": 0.0}, {"name": "dam", "x_m": 2.0, "y_m": 0.0}]), ValueError, r"probe 1 \(`dam`\): the name `dam` is also probe 0's: give each probe and section its own name"),
+        (dict(probes=[(1.0, 0.0)], sections=[{"name": "probe1", "x_m": 5.0}]), ValueError, r"section 0 \(`probe1`\): the name `probe1` is also probe 0's"),
+        (dict(probes=[{"name": "a b", "x_m": 1.0, "y_m": 0.0}]), ValueError, r"`name` = \"a b\" cannot name its outputs"),
     ]
     for kwargs, error, message in bad:
         with pytest.raises(error, match=message):
