@@ -293,7 +293,7 @@ fn note(missing: &[(&str, Want)], field: &FieldSetup, found: Option<&Findings>, 
             {
                 say(format!("no material crosses section `{}`", field.sections[c.station].name))
             }
-            Want::Located(c) => say(format!("no `{name}` in the run ({})", c.quantity.description)),
+            Want::Located(c) => say(format!("no `{name}` in the run, the {}", c.quantity.description)),
             Want::Runout if sim.mode() == Mode::Rest => say(format!("no `{name}`: the pile never moves")),
             Want::Runout => say(format!("no `{name}`: the pile still moves at the end time (give a later end time)")),
             Want::Column(_) => say(format!("no `{name}` in the run")),

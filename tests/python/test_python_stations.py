@@ -197,6 +197,20 @@ def test_a_member_the_pile_never_reaches_is_ok_with_nan_and_its_status_says_so()
     assert "MemberFailure" not in repr(batch) and list(batch.to_pandas()["status"]) == list(batch.status)
 
 
+def test_a_value_absent_from_a_run_whose_station_is_reached_is_named_in_the_status():
+    d = av.Scenario.dimensionless(eps_x=0.5, eps_xy=1.0, xi=10.0, zeta_deg=40.0, phi_deg=35.0, delta_front_deg=35.0, delta_rear_deg=25.0, t_end=10.0, output_dt=0.1, probes=[(3.0, 0.5)], sections=[4.0])
+    sol = av.simulate(d, dimensionless=True)
+    # Still covered at the end: the probe has no passage end, the section no last crossing.
+    assert sol.probes()["covered_at_end"][0] and sol.sections()["covered_at_end"][0]
+    b = av.simulate_many(d, {"xi": [10.0]}, outputs=["probe1.arrival_time", "probe1.passage_end", "section1.last"], dimensionless=True)
+    assert b.ok.all() and b["probe1.arrival_time"][0] == sol.probes()["arrival"][0]
+    assert math.isnan(b["probe1.passage_end"][0]) and math.isnan(b["section1.last"][0])
+    assert b.status[0] == (
+        "ok: no `probe1.passage_end` in the run, the time the last material leaves the probe (none while still covered at the end); "
+        "no `section1.last` in the run, the time the last material has crossed the section (none while material is on it at the end) (NaN)"
+    )
+
+
 def test_the_runout_is_the_deposits_front_and_nan_while_the_pile_moves():
     s = av.Scenario.physical(**TRACK)
     batch = av.simulate_many(s, {"angle_deg": [18.0, 60.0]}, outputs=["runout_m", "front_m", "mode", "x_c_m", "semi_length_m"], time_limit=None)
