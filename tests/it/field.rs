@@ -442,18 +442,6 @@ fn a_deposit_keeps_its_cells_covered_and_their_peak_is_reached_once() {
     assert!((peak.value - truth).abs() < 1e-9 * truth, "{} vs {truth}", peak.value);
 }
 
-/// A seeded stream of uniform numbers in [0, 1) (SplitMix64), for sweeps.
-fn uniforms(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
-}
-
 #[test]
 fn the_peak_depth_just_after_a_start_from_rest_is_the_dense_maximum() {
     // Points inside the release thicken while the pile starts and then thin: their peak lies in
@@ -465,7 +453,7 @@ fn the_peak_depth_just_after_a_start_from_rest_is_the_dense_maximum() {
     let scan = Scan::new(&tl, units.eps_xy()).unwrap();
     let mut work = Work::default();
     let mut points = vec![(units.x_of_m(-10.0), units.y_of_m(99.0)), (units.x_of_m(20.0), units.y_of_m(15.0))];
-    let mut u = uniforms(17);
+    let mut u = common::uniforms(17);
     for _ in 0..300 {
         let r = if u() < 0.5 { 1.0 - 0.05 * u() } else { u().sqrt() };
         let th = 2.0 * PI * u();
@@ -499,7 +487,7 @@ fn a_point_is_covered_by_one_rule_at_the_release_margin_with_an_initial_speed() 
     let scan = Scan::new(&tl, 1.0).unwrap();
     let mut work = Work::default();
     let at0 = tl.snapshot(0.0);
-    let mut u = uniforms(5);
+    let mut u = common::uniforms(5);
     let (mut covered, mut bare) = (0, 0);
     for k in 0..2000 {
         let th = 2.0 * PI * u();
@@ -572,7 +560,7 @@ fn with_a_minimum_depth_a_point_is_covered_and_peaks_only_where_the_depth_exceed
     let d = 0.1; // 1 m of the dam's 10 m
     let scan = Scan::with_min_depth(&tl, eps_xy, d).unwrap();
     let mut work = Work::default();
-    let mut u = uniforms(11);
+    let mut u = common::uniforms(11);
     let mut reached = 0;
     for _ in 0..60 {
         let (x, y) = (-1.0 + 9.0 * u(), 1.8 * (u() - 0.5));

@@ -21,18 +21,6 @@ fn record(s: &Scenario) -> Timeline {
     Timeline::record(&mut sim, s.t_end, &Budget::default()).unwrap()
 }
 
-/// A seeded stream of uniform numbers in [0, 1) (SplitMix64).
-fn uniforms(seed: u64) -> impl FnMut() -> f64 {
-    let mut s = seed;
-    move || {
-        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = s;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
-    }
-}
-
 /// A member's peak of `quantity` at the point `(x, y)` (dimensionless) by brute force, in the
 /// quantity's unit: dimensionless depth `h` or squared speed, taken where `h > floor`; None
 /// where the depth never exceeds the floor.
@@ -139,7 +127,7 @@ fn exceedance_counts_are_the_brute_force_peaks_thresholded_cell_by_cell() {
             min_depth: 0.2,
         },
     ];
-    let mut u = uniforms(2024);
+    let mut u = crate::common::uniforms(2024);
     let (mut compared, mut skipped) = (0usize, 0usize);
     for (c, case) in cases.iter().enumerate() {
         let base = example(case.base);

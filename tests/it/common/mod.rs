@@ -1,4 +1,5 @@
-//! Loading the oracle's reference data (tests/data/reference, made by tests/oracle/make_reference.py).
+//! What the integration tests share: the oracle's reference data (tests/data/reference, made by
+//! tests/oracle/make_reference.py) and a seeded stream of uniform numbers for sweeps.
 #![allow(dead_code)]
 
 use avalanche_simsol::model::Form;
@@ -97,4 +98,16 @@ pub fn events(name: &str) -> Vec<RefEvent> {
             }
         })
         .collect()
+}
+
+/// A seeded stream of uniform numbers in [0, 1) (SplitMix64), for sweeps.
+pub fn uniforms(seed: u64) -> impl FnMut() -> f64 {
+    let mut s = seed;
+    move || {
+        s = s.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = s;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        (z ^ (z >> 31)) as f64 / 2f64.powi(64)
+    }
 }
