@@ -229,7 +229,10 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
     let timeline = Timeline::record(&mut sim, plan.t_end, budget).map_err(LocateError::Sim)?;
     let units = Units::new(plan.params.scales, plan.density);
     let (probes, sections) = {
-        let scan = Scan::new(&timeline, units.eps_xy()).map_err(LocateError::Field)?;
+        // Only the part of the run in which the pile can reach a station is sampled.
+        let xs: Vec<f64> =
+            field.probes.iter().map(|p| p.x.x(&units)).chain(field.sections.iter().map(|c| c.x.x(&units))).collect();
+        let scan = Scan::around(&timeline, units.eps_xy(), &xs).map_err(LocateError::Field)?;
         let mut work = Work::default();
         let probes = field.probes.iter().map(|p| scan.analyse(p.x.x(&units), p.y.y(&units), &mut work)).collect();
         let sections = field.sections.iter().map(|c| SectionHistory::new(&scan, c.x.x(&units), &mut work)).collect();

@@ -17,12 +17,17 @@
 //!   time, so the peak value is exact to far below 1e-6 relative; a peak of speed may lie at the
 //!   interval's end (the fast front arriving).
 //!
+//! Points at a few down-slope positions (the stations of a run, [`Scan::around`]) are scanned
+//! only in the pieces of the run in which the pile can reach them, by a bound from the model (the
+//! centre never moves up-slope, the semi-axis is monotone within a piece: `piece_reach`); what
+//! they are given is what the scan of the whole run gives them, bit for bit.
+//!
 //! Nothing assumes one passage: a point may be covered, left and covered again (a contracting
 //! pile), or stay covered to the end (a deposit).
 
 use super::{FieldError, Snapshot};
 use crate::model::{F, G, State, XC};
-use crate::simulation::{Budget, Event, SimError, Simulation};
+use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
 use crate::trajectory::Trajectory;
 
 /// Largest movement of the pile between two samples, relative to its semi-axes.
@@ -150,8 +155,55 @@ pub struct Scan<'a> {
     xc: Vec<f64>,
     inv_g: Vec<f64>,
     eps_xy: f64,
+    /// The stretches of the run that are sampled, in time order (one, the whole run, unless the
+    /// scan is [`Scan::around`] some positions).
+    segments: Vec<Segment>,
+    /// The run has more than one sample (it has a duration).
+    has_duration: bool,
 }
 
+/// A stretch of consecutive samples of the run, `lo..hi` in the scan's arrays. Its first sample
+/// is the run's first (`start`) or a sample only its neighbour's rates and values are taken from
+/// (it lies in a piece the pile cannot cover any of the scan's positions in); its last likewise
+/// with the run's end (`end`).
+#[derive(Debug, Clone, Copy)]
+struct Segment {
+    lo: usize,
+    hi: usize,
+    start: bool,
+    end: bool,
+}
+
+impl Segment {
+    /// The samples the scan looks at: all but a first or last that is only a neighbour.
+    fn looked_at(&self) -> std::ops::Range<usize> {
+        (self.lo + usize::from(!self.start))..(self.hi - usize::from(!self.end))
+    }
+}
+
+/// The margin, relative to the pile's down-slope semi-axis, by which a position must lie outside
+/// the bound of a piece's footprint ([`piece_reach`]) for [`Scan::around`] to leave the piece
+/// unsampled. The bound holds for the model's solution; the margin takes up the departure of the
+/// dense output from it, the integration error, which the tolerances hold to a small fraction of
+/// the state (`rtol` ≤ 0.1), far below a quarter of a semi-axis.
+const BARE_MARGIN: f64 = 0.25;
+
+/// The down-slope range `(rear, front)` the footprint can reach during a piece whose ends are the
+/// states `y0` and `y1`: `[x_c(t0) − max g, x_c(t1) + max g]`, with `max g = max(g(t0), g(t1))`.
+///
+/// The bound is the model's (docs/model.md §4, §6): the centre never moves up-slope (`u_c ≥ 0`:
+/// it starts at `u0 ≥ 0`, `u_c' = A − C − drag` pushes it down-slope while it moves, and when it
+/// stops static friction holds it, the pile deposited), so `x_c` does not decrease; and the
+/// down-slope semi-axis `g` is monotone within a piece, because a piece has one mode down-slope
+/// (extend: `g' ≥ 0`; contract: `g' ≤ 0`; stick, rest, deposit: `g' = 0`), every change of the
+/// sign of `g'` being a switch that ends a piece (docs/model.md §6). So at every time of the piece
+/// `x_c − g ≥ x_c(t0) − max g` and `x_c + g ≤ x_c(t1) + max g`, and a point `(x, y)` is covered
+/// only where `|x − x_c| < g`.
+fn piece_reach(y0: &State, y1: &State) -> (f64, f64) {
+    let g = y0[G].max(y1[G]);
+    let margin = BARE_MARGIN * g;
+    (y0[XC] - g - margin, y1[XC] + g + margin)
+}
 /// Buffers reused from point to point, and what is common to the points of one cross-slope
 /// position `y` (a raster row).
 #[derive(Debug, Clone, Default)]
@@ -184,19 +236,78 @@ impl<'a> Scan<'a> {
     /// the depth is above it (hazard practice takes peak speed and pressure only where the flow
     /// has some depth). The coverage `1 − ν² − μ²` is then compared with `min_depth · g f`.
     pub fn with_min_depth(timeline: &'a Timeline, eps_xy: f64, min_depth: f64) -> Result<Self, FieldError> {
+        Self::sampled(timeline, eps_xy, min_depth, None)
+    }
+
+    /// As [`Scan::new`] for points at the down-slope positions `xs` (dimensionless) alone: the
+    /// pieces of the run in which the pile cannot cover any point of these positions (by the
+    /// model's bound of `piece_reach`) are not sampled, so a run that reaches its stations in a
+    /// short part of it is scanned in that part. Every point at one of `xs` has the history it has
+    /// in the scan of the whole run, bit for bit: the samples taken are the same (each piece is
+    /// cut as in the whole run), a sample the scan looks at has its neighbours, and nothing is
+    /// covered in the pieces left out.
+    pub fn around(timeline: &'a Timeline, eps_xy: f64, xs: &[f64]) -> Result<Self, FieldError> {
+        let scan = Self::sampled(timeline, eps_xy, 0.0, Some(xs))?;
+        // The first and last sample of a stretch (other than the run's) are taken as neighbours
+        // only: each must be bare at every point of `xs` (`|ν| ≥ 1`), as the bound says. Should it
+        // not be, the whole run is scanned.
+        let bare = |i: usize| {
+            xs.iter().all(|&x| {
+                let nu = (x - scan.xc[i]) * scan.inv_g[i];
+                nu * nu >= 1.0
+            })
+        };
+        let edges_bare = scan.segments.iter().all(|seg| (seg.start || bare(seg.lo)) && (seg.end || bare(seg.hi - 1)));
+        if edges_bare { Ok(scan) } else { Self::new(timeline, eps_xy) }
+    }
+
+    fn sampled(timeline: &'a Timeline, eps_xy: f64, min_depth: f64, xs: Option<&[f64]>) -> Result<Self, FieldError> {
         if !(min_depth.is_finite() && min_depth >= 0.0) {
             return Err(FieldError::Bad(format!("the minimum depth {min_depth} is not a depth >= 0")));
         }
-        // How many sample intervals each piece needs (none for a piece of no duration), so that
-        // the samples are stored without growing.
         let pieces = timeline.traj.pieces();
+        let lasting = |p: &Piece| p.t1 > p.t0;
+        // The states at each piece's ends, and which pieces are sampled: all of them, or those
+        // the pile can cover a point of `xs` in, each with the nearest piece of some duration on
+        // either side (so that each sample looked at has its neighbours, and the first and last
+        // of a stretch lie where nothing is covered).
+        let ends: Vec<(State, State)> = pieces.iter().map(|p| (p.state(p.t0), p.state(p.t1))).collect();
+        let keep = match xs {
+            None => vec![true; pieces.len()],
+            Some(xs) => {
+                let near: Vec<bool> = ends
+                    .iter()
+                    .map(|(y0, y1)| {
+                        let (rear, front) = piece_reach(y0, y1);
+                        xs.iter().any(|&x| !(x <= rear || x >= front))
+                    })
+                    .collect();
+                let mut keep = near.clone();
+                for i in (0..pieces.len()).filter(|&i| near[i]) {
+                    for j in (0..i).rev() {
+                        keep[j] = true;
+                        if lasting(&pieces[j]) {
+                            break;
+                        }
+                    }
+                    for j in i + 1..pieces.len() {
+                        keep[j] = true;
+                        if lasting(&pieces[j]) {
+                            break;
+                        }
+                    }
+                }
+                keep
+            }
+        };
+        // How many sample intervals each sampled piece needs (none for a piece of no duration),
+        // so that the samples are stored without growing.
         let mut per_piece = Vec::with_capacity(pieces.len());
         let mut k = 1;
-        for p in pieces {
-            let len = p.t1 - p.t0;
-            let n = if len > 0.0 {
-                let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
-                let moved = movement(&y0, &ym) + movement(&ym, &y1);
+        for ((p, (y0, y1)), &kept) in pieces.iter().zip(&ends).zip(&keep) {
+            let n = if kept && lasting(p) {
+                let ym = p.state(p.t0 + 0.5 * (p.t1 - p.t0));
+                let moved = movement(y0, &ym) + movement(&ym, y1);
                 (moved / STEP).ceil().max(1.0)
             } else {
                 0.0
@@ -207,32 +318,58 @@ impl<'a> Scan<'a> {
             k += n as usize;
             per_piece.push(n as usize);
         }
-        // Each sample's state comes from the piece it is taken in, the piece that holds its time.
+        // Each sample's state comes from the piece it is taken in, the piece that holds its time;
+        // a stretch starts with the sample before its first piece (the run's first, or the last
+        // of the piece of some duration before).
         let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
-        let (t0, y0) = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
-        t.push(t0);
-        snap.push(Snapshot::new(&y0));
-        for (p, &n) in pieces.iter().zip(&per_piece) {
-            for j in 1..=n {
-                let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
-                t.push(tj);
-                snap.push(Snapshot::new(&p.state(tj)));
+        let mut segments = Vec::new();
+        let mut before = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, ends[0].0));
+        let (mut at_start, mut open) = (true, None);
+        let last_lasting = pieces.iter().rposition(lasting);
+        for (i, p) in pieces.iter().enumerate() {
+            if keep[i] {
+                if open.is_none() {
+                    open = Some((t.len(), at_start));
+                    t.push(before.0);
+                    snap.push(Snapshot::new(&before.1));
+                }
+                let n = per_piece[i];
+                for j in 1..=n {
+                    let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
+                    t.push(tj);
+                    snap.push(Snapshot::new(&if j < n { p.state(tj) } else { ends[i].1 }));
+                }
+            } else if let Some((lo, start)) = open.take() {
+                let end = last_lasting.is_none_or(|l| l < i);
+                segments.push(Segment { lo, hi: t.len(), start, end });
+            }
+            if lasting(p) {
+                (before, at_start) = ((p.t1, ends[i].1), false);
             }
         }
+        if let Some((lo, start)) = open {
+            segments.push(Segment { lo, hi: t.len(), start, end: true });
+        }
+        if pieces.is_empty() {
+            t.push(before.0);
+            snap.push(Snapshot::new(&before.1));
+            segments.push(Segment { lo: 0, hi: 1, start: true, end: true });
+        }
         let rate: Vec<f64> = snap.iter().map(|s| s.margin_rate_bound() + min_depth * s.area_rate().abs()).collect();
-        let k = t.len();
-        let slack = (0..k)
-            .map(|i| {
-                let lo = i.saturating_sub(1);
-                let hi = (i + 1).min(k - 1);
+        let mut slack = vec![0.0; t.len()];
+        for seg in &segments {
+            for (i, sl) in slack.iter_mut().enumerate().take(seg.hi).skip(seg.lo) {
+                let lo = if i > seg.lo { i - 1 } else { i };
+                let hi = if i + 1 < seg.hi { i + 1 } else { i };
                 let r = rate[lo].max(rate[i]).max(rate[hi]);
-                2.0 * r * (t[i] - t[lo]).max(t[hi] - t[i])
-            })
-            .collect();
+                *sl = 2.0 * r * (t[i] - t[lo]).max(t[hi] - t[i]);
+            }
+        }
         let xc = snap.iter().map(|s| s.xc).collect();
         let inv_g = snap.iter().map(|s| s.inv_g).collect();
         let floor = snap.iter().map(|s| min_depth * s.g() * s.f()).collect();
-        Ok(Scan { timeline, t, snap, slack, min_depth, floor, xc, inv_g, eps_xy })
+        let has_duration = last_lasting.is_some();
+        Ok(Scan { timeline, t, snap, slack, min_depth, floor, xc, inv_g, eps_xy, segments, has_duration })
     }
 
     /// The sample times.
@@ -377,7 +514,6 @@ impl<'a> Scan<'a> {
 
     /// The intervals during which `(x, y)` is covered, in time order, into `work.intervals`.
     pub fn intervals(&self, x: f64, y: f64, work: &mut Work) {
-        let k = self.t.len();
         work.intervals.clear();
         if work.row != Some(y) {
             self.set_row(y, work);
@@ -405,30 +541,39 @@ impl<'a> Scan<'a> {
             let sn = tl.snapshot(t);
             (sn.coverage(x, y) - d * sn.g() * sn.f(), sn.coverage_rate(x, y) - d * sn.area_rate())
         };
-        let mut i = 0;
-        while i < k {
-            if s[i] > 0.0 {
-                let start = i;
-                while i + 1 < k && s[i + 1] > 0.0 {
-                    i += 1;
+        for seg in &self.segments {
+            let (lo, hi) = (seg.lo, seg.hi);
+            // The run's first and last sample are their own neighbours.
+            let before = |i: usize| if seg.start && i == lo { i } else { i - 1 };
+            let after = |i: usize| if seg.end && i + 1 == hi { i } else { i + 1 };
+            let looked = seg.looked_at();
+            let mut i = looked.start;
+            while i < looked.end {
+                if s[i] > 0.0 {
+                    let start = i;
+                    while i + 1 < hi && s[i + 1] > 0.0 {
+                        i += 1;
+                    }
+                    let (a, a_root) = if before(start) == start {
+                        (self.t[start], false)
+                    } else {
+                        (root(cov, self.t[start - 1], self.t[start]), true)
+                    };
+                    let (b, b_root) =
+                        if i + 1 == hi { (self.t[i], false) } else { (root(cov, self.t[i + 1], self.t[i]), true) };
+                    work.intervals.push(Interval { a, b, a_root, b_root, first: start, last: i + 1 });
+                } else if s[i] > -self.slack[i] && s[i] >= s[before(i)] && s[i] >= s[after(i)] && self.has_duration {
+                    // A sample maximum just below 0: the point may be touched between samples.
+                    let (lo, hi) = (self.t[before(i)], self.t[after(i)]);
+                    let (tm, sm) = maximize(|t| cov(t).0, lo, hi);
+                    if sm > 0.0 {
+                        // Both neighbours are bare samples (they are no higher than this one).
+                        let (a, b) = (root(cov, lo, tm), root(cov, hi, tm));
+                        work.intervals.push(Interval { a, b, a_root: true, b_root: true, first: 0, last: 0 });
+                    }
                 }
-                let (a, a_root) =
-                    if start == 0 { (self.t[0], false) } else { (root(cov, self.t[start - 1], self.t[start]), true) };
-                let (b, b_root) =
-                    if i + 1 == k { (self.t[k - 1], false) } else { (root(cov, self.t[i + 1], self.t[i]), true) };
-                work.intervals.push(Interval { a, b, a_root, b_root, first: start, last: i + 1 });
-            } else if s[i] > -self.slack[i] && (i == 0 || s[i] >= s[i - 1]) && (i + 1 == k || s[i] >= s[i + 1]) && k > 1
-            {
-                // A sample maximum just below 0: the point may be touched between samples.
-                let (lo, hi) = (self.t[i.saturating_sub(1)], self.t[(i + 1).min(k - 1)]);
-                let (tm, sm) = maximize(|t| cov(t).0, lo, hi);
-                if sm > 0.0 {
-                    // Both neighbours are bare samples (they are no higher than this one).
-                    let (a, b) = (root(cov, lo, tm), root(cov, hi, tm));
-                    work.intervals.push(Interval { a, b, a_root: true, b_root: true, first: 0, last: 0 });
-                }
+                i += 1;
             }
-            i += 1;
         }
     }
 }

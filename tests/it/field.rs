@@ -590,3 +590,182 @@ fn with_a_minimum_depth_a_point_is_covered_and_peaks_only_where_the_depth_exceed
     }
     assert!(reached > 15, "{reached} points reached");
 }
+
+/// A dam-like scenario of the sweep below: `kind` 0 a flow down a steep slope from rest, 1 a pile
+/// launched on a gentle slope that deposits, 2 a pile whose front brakes harder than its rear
+/// (it contracts down-slope); the friction, drag, size, method and tolerance drawn from `u`.
+fn swept_scenario(kind: usize, u: &mut impl FnMut() -> f64) -> Scenario {
+    let mut pick = |lo: f64, hi: f64| lo + (hi - lo) * u();
+    let (slope, front, rear, speed) = match kind {
+        0 => (pick(32.0, 45.0), pick(30.0, 36.0), pick(20.0, 30.0), 0.0),
+        1 => (pick(18.0, 26.0), pick(30.0, 34.0), pick(28.0, 33.0), pick(10.0, 35.0)),
+        _ => (pick(35.0, 45.0), pick(20.0, 27.0), pick(28.0, 34.0), pick(0.0, 10.0)),
+    };
+    let (length, width, height) = (pick(30.0, 150.0), pick(20.0, 150.0), pick(2.0, 12.0));
+    let xi = 10f64.powf(pick(2.3, 3.7));
+    let t_end = pick(30.0, 100.0);
+    let method = ["dopri5", "dop853", "rodas4", "auto"][(pick(0.0, 4.0) as usize).min(3)];
+    let rtol = 10f64.powf(pick(-9.0, -4.0));
+    let toml = format!(
+        "[pile]\nsemi_length_m = {length}\nsemi_width_m = {width}\nheight_m = {height}\ninitial_speed_m_per_s = {speed}\n\
+         [friction]\ninternal_deg = 38.0\nbed_front_deg = {front}\nbed_rear_deg = {rear}\nvoellmy_xi_m_per_s2 = {xi}\n\
+         [slope]\nangle_deg = {slope}\n[run]\nt_end_s = {t_end}\noutput_dt_s = 1.0\nmethod = \"{method}\"\nrtol = {rtol}\n"
+    );
+    Scenario::from_toml(&toml, "swept").unwrap_or_else(|e| panic!("{toml}: {e}"))
+}
+
+/// The scan `runner::locate` makes, which samples only the pieces of the run in which the pile
+/// can reach a station (`Scan::around`), gives every station the history the scan of the whole
+/// run gives (bit for bit), and both agree with a brute force on the dense output: 20,000
+/// samples of the run, every covered sample inside a located interval, every interval covered, the
+/// peaks the largest values sampled. Random dam-like runs (a flow, a deposit, a contracting pile;
+/// each adaptive method), with stations at the edges: on the release margin, just inside and beyond the
+/// front at the end (the run-out of a deposit, reached at the last instant), at the rear at the end,
+/// just inside and beyond the farthest the front ever gets, and at random.
+#[test]
+fn a_scan_around_the_stations_is_the_scan_of_the_whole_run_and_agrees_with_brute_force() {
+    use avalanche_simsol::field::history::PointHistory;
+    use avalanche_simsol::runner::locate;
+    use avalanche_simsol::scenario::{FieldSetup, Length, ProbeSpec, SectionSpec};
+    let mut u = common::uniforms(1818);
+    let (mut windowed, mut reached, mut missed, mut cases) = (0, 0, 0, 0);
+    for case in 0..30 {
+        let s = swept_scenario(case % 3, &mut u);
+        let units = Units::new(s.params.scales, 300.0);
+        let (_, tl) = record(&s);
+        let (t0, t1) = tl.span();
+        // The brute force's samples, and the farthest the front gets.
+        let m = 20_000;
+        let dense: Vec<(f64, Snapshot)> = (0..=m)
+            .map(|k| {
+                let t = if k == m { t1 } else { t0 + (t1 - t0) * k as f64 / m as f64 };
+                (t, tl.snapshot(t))
+            })
+            .collect();
+        let reach = dense.iter().map(|(_, sn)| sn.xc() + sn.g()).fold(f64::NEG_INFINITY, f64::max);
+        let f_max = dense.iter().map(|(_, sn)| sn.f()).fold(0.0, f64::max);
+        let end = tl.snapshot(t1);
+        let (front, rear, g) = (end.xc() + end.g(), end.xc() - end.g(), end.g());
+        // Even cases: every edge and random points over the whole run. Odd ones: a dam somewhere
+        // down the track (its probes, its section), with the front at the end or the farthest
+        // the front gets, so that most of the run is left unsampled.
+        let edges = [
+            (1.0, 0.0),
+            (-1.0, 0.0),
+            (0.0, 1.0),
+            (front - 1e-7 * g, 0.0),
+            (front + 1e-7 * g, 0.0),
+            (rear + 1e-7 * g, 0.0),
+            (rear - 1e-7 * g, 0.3 * end.f()),
+            (reach - 1e-6 * g, 0.0),
+            (reach + 1e-6 * g, 0.0),
+        ];
+        let mut points = Vec::new();
+        if case % 2 == 0 {
+            points.extend(edges);
+            for _ in 0..5 {
+                points.push((-1.5 + (reach + 2.5) * u(), f_max * (2.4 * u() - 1.2)));
+            }
+        } else {
+            let dam = 2.0 + (reach - 2.0).max(0.0) * (0.2 + 0.6 * u());
+            points.extend([(dam, 0.0), (dam, f_max * (2.4 * u() - 1.2)), (dam + 0.1 * u(), f_max * u())]);
+            points.extend(if case % 4 == 1 { &edges[3..5] } else { &edges[7..9] });
+        }
+        let field = FieldSetup {
+            probes: points
+                .iter()
+                .enumerate()
+                .map(|(k, &(x, y))| ProbeSpec { name: format!("p{k}"), x: Length::Scaled(x), y: Length::Scaled(y) })
+                .collect(),
+            sections: [points[0].0, front - 1e-7 * g, reach + 1e-6 * g, points[2].0]
+                .iter()
+                .enumerate()
+                .map(|(k, &x)| SectionSpec { name: format!("s{k}"), x: Length::Scaled(x) })
+                .collect(),
+            ..FieldSetup::default()
+        };
+        let found = locate(&s.plan(), &field, &Budget::default()).unwrap();
+        assert_eq!(found.timeline.span(), tl.span(), "case {case}: the same run");
+        let whole = Scan::new(&tl, units.eps_xy()).unwrap();
+        let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
+        windowed += usize::from(Scan::around(&tl, units.eps_xy(), &xs).unwrap().times().len() < whole.times().len());
+        let mut work = Work::default();
+        for (k, &(x, y)) in points.iter().enumerate() {
+            let full: PointHistory = whole.analyse(x, y, &mut work);
+            assert_eq!(found.probes[k], full, "case {case}, probe ({x}, {y}): around the stations vs the whole run");
+            // The brute force: every covered sample in a located interval, each interval covered.
+            let cov = |t: f64| tl.snapshot(t).coverage(x, y);
+            let eps = 1e-9 * (1.0 + t1.abs());
+            let inside = |t: f64| work.intervals.iter().any(|iv| t >= iv.a - eps && t <= iv.b + eps);
+            let (mut depth, mut speed) = (None::<f64>, None::<f64>);
+            let mut keep = |sn: &Snapshot| {
+                depth = Some(depth.unwrap_or(0.0).max(sn.depth_extended(x, y)));
+                speed = Some(speed.unwrap_or(0.0).max(sn.speed_sq_extended(x, y, units.eps_xy())));
+            };
+            for (k, (t, sn)) in dense.iter().enumerate() {
+                if sn.coverage(x, y) > 0.0 {
+                    assert!(inside(*t), "case {case}, ({x}, {y}): covered at t = {t}, outside {:?}", work.intervals);
+                    keep(sn);
+                }
+                // Where the point is reached or left between two samples, the crossing by bisection
+                // (the speed peaks there when the front arrives fast).
+                if let Some((tp, sp)) = k.checked_sub(1).map(|j| &dense[j])
+                    && (sp.coverage(x, y) > 0.0) != (sn.coverage(x, y) > 0.0)
+                {
+                    let (mut bare, mut covered) = if sn.coverage(x, y) > 0.0 { (*tp, *t) } else { (*t, *tp) };
+                    for _ in 0..100 {
+                        let mid = 0.5 * (bare + covered);
+                        if cov(mid) > 0.0 { covered = mid } else { bare = mid }
+                    }
+                    keep(&tl.snapshot(covered));
+                }
+            }
+            for iv in &work.intervals {
+                assert!(cov(0.5 * (iv.a + iv.b)) > 0.0, "case {case}, ({x}, {y}): {iv:?} is not covered");
+                for (end, root) in [(iv.a, iv.a_root), (iv.b, iv.b_root)] {
+                    assert!(!root || cov(end).abs() < 1e-9, "case {case}, ({x}, {y}): coverage {} at {end}", cov(end));
+                }
+            }
+            match (full.depth, full.speed_sq, depth, speed) {
+                (Some(pd), Some(pv), Some(d), Some(v)) => {
+                    // The largest sampled depth refined by golden sections between its neighbours.
+                    let best = dense.iter().position(|(_, sn)| sn.depth_extended(x, y) == d).unwrap_or(0);
+                    let at = |t: f64| tl.snapshot(t).depth_extended(x, y);
+                    let (mut a, mut b) = (dense[best.saturating_sub(1)].0, dense[(best + 1).min(m)].0);
+                    for _ in 0..80 {
+                        let (c, e) = (b - 0.618 * (b - a), a + 0.618 * (b - a));
+                        if at(c) > at(e) { b = e } else { a = c }
+                    }
+                    let d = d.max(at(0.5 * (a + b)));
+                    assert!(
+                        pd.value >= d - 1e-12 && pd.value <= d + 1e-9 * d.max(1e-3),
+                        "case {case}: depth {pd:?} vs {d}"
+                    );
+                    assert!(
+                        pv.value >= v - 1e-12 && pv.value <= v * (1.0 + 1e-3) + 1e-9,
+                        "case {case}: speed {pv:?} vs {v}"
+                    );
+                    reached += 1;
+                }
+                // A touch between the brute force's samples, found (and checked covered) above.
+                (Some(_), Some(_), None, None) => assert!(!work.intervals.is_empty()),
+                (None, None, None, None) => missed += 1,
+                other => panic!("case {case}, ({x}, {y}): peaks {other:?}"),
+            }
+        }
+        for (k, sec) in field.sections.iter().enumerate() {
+            let xs = sec.x.x(&units);
+            let full = SectionHistory::new(&whole, xs, &mut work);
+            let got = &found.sections[k];
+            assert_eq!(
+                (got.first, got.last, got.covered_at_end, got.total),
+                (full.first, full.last, full.covered_at_end, full.total),
+                "case {case}, section {xs}"
+            );
+        }
+        cases += 1;
+    }
+    assert_eq!(cases, 30);
+    assert!(windowed >= 12, "{windowed} of 30 runs scanned around their stations only");
+    assert!(reached >= 120 && missed >= 50, "{reached} probes reached, {missed} never");
+}
