@@ -267,18 +267,16 @@ impl<'a> Scan<'a> {
         }
         let pieces = timeline.traj.pieces();
         let lasting = |p: &Piece| p.t1 > p.t0;
-        // The states at each piece's ends, and which pieces are sampled: all of them, or those
-        // the pile can cover a point of `xs` in, each with the nearest piece of some duration on
-        // either side (so that each sample looked at has its neighbours, and the first and last
-        // of a stretch lie where nothing is covered).
-        let ends: Vec<(State, State)> = pieces.iter().map(|p| (p.state(p.t0), p.state(p.t1))).collect();
+        // Which pieces are sampled: all of them, or those the pile can cover a point of `xs` in,
+        // each with the nearest piece of some duration on either side (so that each sample looked
+        // at has its neighbours, and the first and last of a stretch lie where nothing is covered).
         let keep = match xs {
             None => vec![true; pieces.len()],
             Some(xs) => {
-                let near: Vec<bool> = ends
+                let near: Vec<bool> = pieces
                     .iter()
-                    .map(|(y0, y1)| {
-                        let (rear, front) = piece_reach(y0, y1);
+                    .map(|p| {
+                        let (rear, front) = piece_reach(&p.state(p.t0), &p.state(p.t1));
                         xs.iter().any(|&x| !(x <= rear || x >= front))
                     })
                     .collect();
@@ -304,10 +302,11 @@ impl<'a> Scan<'a> {
         // so that the samples are stored without growing.
         let mut per_piece = Vec::with_capacity(pieces.len());
         let mut k = 1;
-        for ((p, (y0, y1)), &kept) in pieces.iter().zip(&ends).zip(&keep) {
+        for (p, &kept) in pieces.iter().zip(&keep) {
             let n = if kept && lasting(p) {
-                let ym = p.state(p.t0 + 0.5 * (p.t1 - p.t0));
-                let moved = movement(y0, &ym) + movement(&ym, y1);
+                let len = p.t1 - p.t0;
+                let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
+                let moved = movement(&y0, &ym) + movement(&ym, &y1);
                 (moved / STEP).ceil().max(1.0)
             } else {
                 0.0
@@ -323,36 +322,37 @@ impl<'a> Scan<'a> {
         // of the piece of some duration before).
         let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
         let mut segments = Vec::new();
-        let mut before = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, ends[0].0));
-        let (mut at_start, mut open) = (true, None);
+        let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
+        let (mut before, mut open) = (None::<&Piece>, None);
         let last_lasting = pieces.iter().rposition(lasting);
         for (i, p) in pieces.iter().enumerate() {
             if keep[i] {
                 if open.is_none() {
-                    open = Some((t.len(), at_start));
-                    t.push(before.0);
-                    snap.push(Snapshot::new(&before.1));
+                    open = Some((t.len(), before.is_none()));
+                    let (tb, yb) = before.map_or(first, |q| (q.t1, q.state(q.t1)));
+                    t.push(tb);
+                    snap.push(Snapshot::new(&yb));
                 }
                 let n = per_piece[i];
                 for j in 1..=n {
                     let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
                     t.push(tj);
-                    snap.push(Snapshot::new(&if j < n { p.state(tj) } else { ends[i].1 }));
+                    snap.push(Snapshot::new(&p.state(tj)));
                 }
             } else if let Some((lo, start)) = open.take() {
                 let end = last_lasting.is_none_or(|l| l < i);
                 segments.push(Segment { lo, hi: t.len(), start, end });
             }
             if lasting(p) {
-                (before, at_start) = ((p.t1, ends[i].1), false);
+                before = Some(p);
             }
         }
         if let Some((lo, start)) = open {
             segments.push(Segment { lo, hi: t.len(), start, end: true });
         }
         if pieces.is_empty() {
-            t.push(before.0);
-            snap.push(Snapshot::new(&before.1));
+            t.push(first.0);
+            snap.push(Snapshot::new(&first.1));
             segments.push(Segment { lo: 0, hi: 1, start: true, end: true });
         }
         let rate: Vec<f64> = snap.iter().map(|s| s.margin_rate_bound() + min_depth * s.area_rate().abs()).collect();
