@@ -71,37 +71,8 @@ def _on_cluster(
     if chunk < 1:
         raise ValueError(f"chunk = {chunk} is not a number of members: give 1 or more")
     bounds = [(lo, min(n, lo + int(chunk))) for lo in range(0, n, int(chunk))]
-    futures = [
-        client.submit(_chunk, s, keys, [a[lo:hi] for a in arrays], names, dimensionless, time_limit, pure=False)
-        for lo, hi in bounds
-    ]
-    bar = _av._Progress(n, "dask simulate_many") if progress else None
-    try:
-        if bar is None:
-            parts = client.gather(futures)
-        else:
-            from distributed import as_completed
-
-            where = {f.key: i for i, f in enumerate(futures)}
-            parts = [None] * len(futures)
-            done = 0
-            for future in as_completed(futures):
-                i = where[future.key]
-                parts[i] = future.result()
-                done += bounds[i][1] - bounds[i][0]
-                bar(done)
-    except BaseException:
-        client.cancel(futures)
-        raise
-    finally:
-        if bar is not None:
-            bar.close()
-    versions = {p[0] for p in parts}
-    if versions - {_av.__version__}:
-        raise RuntimeError(
-            f"the workers run avalanche_simsol {', '.join(sorted(versions))}, this client {_av.__version__}: "
-            "install the same version on every worker"
-        )
+    parts = _run_chunks(client, _chunk, bounds, arrays, ((s, keys), (names, dimensionless, time_limit)),
+                        "dask simulate_many", progress)
     width = len(names)
     values = np.concatenate([p[1] for p in parts], axis=1) if parts else np.empty((width, 0))
     ok = np.concatenate([p[2] for p in parts]) if parts else np.empty(0, dtype=bool)

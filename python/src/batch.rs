@@ -50,81 +50,25 @@ struct Chunk<'a> {
     ok: &'a mut [bool],
 }
 
-/// Runs members `0..n` on the pool, each by `member(state, i, cancel, row)` writing its `width`
-/// values into `row` (and saying, if so, which of them do not occur in its run); `init` makes a task's state (made again after a member panicked). Ctrl-C
-/// (or an error raised by `progress`, called with the number of members done) stops the batch
-/// and is raised: no member starts after it, and the members running stop within their next few
-/// steps, so that the time it takes does not depend on the size of the batch. The results are
-/// written in place into the one array returned: a member costs its outputs, its `ok` flag and
-/// its error text if it failed, nothing else.
-fn drive<S, I, F>(
+/// Runs `work` on a thread with the GIL released while this thread, every [`POLL`], checks
+/// Ctrl-C (which sets `cancel` for the work to stop and is raised) and reports the members done
+/// (`done`, which the work counts) to `progress` (an error it raises stops the work too). A panic
+/// of the work is an `InternalError`.
+pub(crate) fn with_signals<T: Send>(
     py: Python<'_>,
-    n: usize,
-    width: usize,
     progress: Option<&Bound<'_, PyAny>>,
-    init: I,
-    member: F,
-) -> PyResult<Outcome>
-where
-    I: Fn() -> S + Sync,
-    F: Fn(&mut S, usize, &AtomicBool, &mut [f64]) -> Result<Option<String>, String> + Sync,
-{
-    let cancel = AtomicBool::new(false);
-    let done = AtomicUsize::new(0);
-    let chunk = (n / (rayon::current_num_threads() * 8)).clamp(1, CHUNK_MAX);
-    let mut values = vec![f64::NAN; width * n];
-    let mut ok = vec![false; n];
-    let mut chunks: Vec<Chunk> = ok
-        .chunks_mut(chunk)
-        .enumerate()
-        .map(|(c, ok)| Chunk { start: c * chunk, columns: Vec::with_capacity(width), ok })
-        .collect();
-    if n > 0 {
-        for column in values.chunks_mut(n) {
-            for (c, part) in chunks.iter_mut().zip(column.chunks_mut(chunk)) {
-                c.columns.push(part);
-            }
-        }
-    }
-    let run_chunk = |mut c: Chunk| -> Said {
-        let mut state = init();
-        let (mut errors, mut notes) = (Vec::new(), Vec::new());
-        let mut row = vec![f64::NAN; width];
-        for j in 0..c.ok.len() {
-            if cancel.load(Ordering::Relaxed) {
-                break;
-            }
-            let i = c.start + j;
-            row.fill(f64::NAN);
-            let result =
-                catch_unwind(AssertUnwindSafe(|| member(&mut state, i, &cancel, &mut row))).unwrap_or_else(|p| {
-                    state = init();
-                    Err(crate::internal_message(p.as_ref()))
-                });
-            match result {
-                Ok(note) => {
-                    c.ok[j] = true;
-                    if let Some(note) = note {
-                        notes.push((i, note));
-                    }
-                    for (column, v) in c.columns.iter_mut().zip(&row) {
-                        column[j] = *v;
-                    }
-                }
-                Err(e) => errors.push((i, e)),
-            }
-        }
-        done.fetch_add(c.ok.len(), Ordering::Relaxed);
-        (errors, notes)
-    };
+    work: impl FnOnce(&AtomicBool, &AtomicUsize) -> T + Send,
+) -> PyResult<T> {
+    let (cancel, done) = (AtomicBool::new(false), AtomicUsize::new(0));
     let (tx, rx) = mpsc::channel::<()>();
     // A receiver is not Sync; the waits happen with the GIL released, on this thread only.
     let rx = Mutex::new(rx);
-    let (said, interrupted) = std::thread::scope(|scope| {
+    let (result, interrupted) = std::thread::scope(|scope| {
+        let (cancel, done) = (&cancel, &done);
         let worker = scope.spawn(move || {
-            let said: Vec<Said> = chunks.into_par_iter().map(run_chunk).collect();
+            let result = work(cancel, done);
             let _ = tx.send(());
-            said
+            result
         });
         let mut interrupted: Option<PyErr> = None;
         // Disconnected (the worker ended without a word) counts as finished: join says how.
@@ -144,10 +88,80 @@ where
         }
         (worker.join(), interrupted)
     });
-    let said = said.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))?;
     if let Some(e) = interrupted {
         return Err(e);
     }
+    result.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))
+}
+
+/// Runs members `0..n` on the pool, each by `member(state, i, cancel, row)` writing its `width`
+/// values into `row` (and saying, if so, which of them do not occur in its run); `init` makes a task's state (made again after a member panicked). Ctrl-C
+/// (or an error raised by `progress`, called with the number of members done) stops the batch
+/// and is raised: no member starts after it, and the members running stop within their next few
+/// steps, so that the time it takes does not depend on the size of the batch. The results are
+/// written in place into the one array returned: a member costs its outputs, its `ok` flag and
+/// its error text if it failed, nothing else.
+fn drive<S, I, F>(
+    py: Python<'_>,
+    n: usize,
+    width: usize,
+    progress: Option<&Bound<'_, PyAny>>,
+    init: I,
+    member: F,
+) -> PyResult<Outcome>
+where
+    I: Fn() -> S + Sync,
+    F: Fn(&mut S, usize, &AtomicBool, &mut [f64]) -> Result<Option<String>, String> + Sync,
+{
+    let chunk = (n / (rayon::current_num_threads() * 8)).clamp(1, CHUNK_MAX);
+    let mut values = vec![f64::NAN; width * n];
+    let mut ok = vec![false; n];
+    let mut chunks: Vec<Chunk> = ok
+        .chunks_mut(chunk)
+        .enumerate()
+        .map(|(c, ok)| Chunk { start: c * chunk, columns: Vec::with_capacity(width), ok })
+        .collect();
+    if n > 0 {
+        for column in values.chunks_mut(n) {
+            for (c, part) in chunks.iter_mut().zip(column.chunks_mut(chunk)) {
+                c.columns.push(part);
+            }
+        }
+    }
+    let said = with_signals(py, progress, |cancel, done| {
+        let run_chunk = |mut c: Chunk| -> Said {
+            let mut state = init();
+            let (mut errors, mut notes) = (Vec::new(), Vec::new());
+            let mut row = vec![f64::NAN; width];
+            for j in 0..c.ok.len() {
+                if cancel.load(Ordering::Relaxed) {
+                    break;
+                }
+                let i = c.start + j;
+                row.fill(f64::NAN);
+                let result =
+                    catch_unwind(AssertUnwindSafe(|| member(&mut state, i, cancel, &mut row))).unwrap_or_else(|p| {
+                        state = init();
+                        Err(crate::internal_message(p.as_ref()))
+                    });
+                match result {
+                    Ok(note) => {
+                        c.ok[j] = true;
+                        if let Some(note) = note {
+                            notes.push((i, note));
+                        }
+                        for (column, v) in c.columns.iter_mut().zip(&row) {
+                            column[j] = *v;
+                        }
+                    }
+                    Err(e) => errors.push((i, e)),
+                }
+            }
+            done.fetch_add(c.ok.len(), Ordering::Relaxed);
+            (errors, notes)
+        };
+        chunks.into_par_iter().map(run_chunk).collect::<Vec<Said>>()
+    })?;
     if let Some(p) = progress {
         p.call1((n,))?;
     }

@@ -2,6 +2,7 @@
 //! the base scenario with each member's values of some keys), with the GIL released, Ctrl-C and
 //! progress checked on the calling thread; and the automatic extent and raster it starts from.
 
+use crate::batch::with_signals;
 use crate::scenario::PyScenario;
 use avalanche_simsol::field::hazard::{self, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::field::map::{Extent, Frame, Grid, Projection, Thickness};
@@ -11,8 +12,6 @@ use avalanche_simsol::scenario::Inputs;
 use numpy::ndarray::Array3;
 use numpy::{PyArray3, PyReadonlyArray1};
 use pyo3::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::Duration;
 
 /// The members of an ensemble: the base's inputs, and per key its parameter and one value per
 /// member.
@@ -100,39 +99,6 @@ fn choices(quantity: &str, frame: &str, thickness: &str) -> PyResult<(Quantity, 
         _ => return Err(crate::value_error(format!("thickness = {thickness:?}: give \"normal\" or \"vertical\""))),
     };
     Ok((q, p, t))
-}
-
-/// Runs `work` on a thread with the GIL released while this thread checks Ctrl-C (which sets
-/// `cancel` and is raised) and reports the members done to `progress`.
-fn with_signals<T: Send>(
-    py: Python<'_>,
-    progress: Option<&Bound<'_, PyAny>>,
-    work: impl FnOnce(&AtomicBool, &AtomicUsize) -> T + Send,
-) -> PyResult<T> {
-    let (cancel, done) = (AtomicBool::new(false), AtomicUsize::new(0));
-    let (result, interrupted) = std::thread::scope(|scope| {
-        let h = scope.spawn(|| work(&cancel, &done));
-        let mut interrupted = None;
-        while !h.is_finished() {
-            py.detach(|| std::thread::sleep(Duration::from_millis(50)));
-            if interrupted.is_some() {
-                continue;
-            }
-            let checked = py.check_signals().and_then(|()| match progress {
-                Some(p) => p.call1((done.load(Ordering::Relaxed),)).map(|_| ()),
-                None => Ok(()),
-            });
-            if let Err(e) = checked {
-                cancel.store(true, Ordering::Relaxed);
-                interrupted = Some(e);
-            }
-        }
-        (h.join(), interrupted)
-    });
-    if let Some(e) = interrupted {
-        return Err(e);
-    }
-    result.map_err(|p| crate::InternalError::new_err(crate::internal_message(p.as_ref())))
 }
 
 /// The union of the members' footprints over their runs in the frame (`(xmin, xmax, ymin,
