@@ -413,8 +413,9 @@ impl Conditioning {
         self.since().is_none()
     }
 
-    /// What a user is told when the promise does not hold: from when, and why.
-    pub fn warning(&self, clock: &crate::clock::Clock) -> Option<String> {
+    /// What a user is told when the promise does not hold: from when, and why, with its times
+    /// written by `show` (seconds or dimensionless, as the run is shown).
+    pub fn warning(&self, show: &dyn Fn(f64) -> String) -> Option<String> {
         let since = self.since()?;
         let mut why = Vec::new();
         let (a, _) = self.now();
@@ -426,10 +427,10 @@ impl Conditioning {
                 .fold(None, |w: Option<(f64, Switch)>, x| if w.is_some_and(|w| w.0 >= x.0) { w } else { Some(x) });
             let most = match (self.worst, waiting) {
                 (Some(w), Some((k, _))) if w.factor >= k => {
-                    format!("most at t = {}: {}", clock.show(w.t), w.cause.describe())
+                    format!("most at t = {}: {}", show(w.t), w.cause.describe())
                 }
                 (_, Some((_, sw))) => format!("most now: {}", Cause::Unresolved(sw).describe()),
-                (Some(w), None) => format!("most at t = {}: {}", clock.show(w.t), w.cause.describe()),
+                (Some(w), None) => format!("most at t = {}: {}", show(w.t), w.cause.describe()),
                 (None, None) => "with no single cause".to_string(),
             };
             why.push(format!("the run's switches amplify errors of the state {size} ({most})"));
@@ -437,13 +438,13 @@ impl Conditioning {
         if self.long_since.is_some() {
             why.push(format!(
                 "the integration ran past t = {}, and integrators' errors grow with the length of a run",
-                clock.show(LONG_RUN)
+                show(LONG_RUN)
             ));
         }
         Some(format!(
             "accuracy: rows after t = {} may be off by more than {PROMISE} x rtol: {}; to see how much they \
              move, run again with rtol 100 times smaller",
-            clock.show(since),
+            show(since),
             why.join("; and ")
         ))
     }
@@ -577,12 +578,12 @@ mod tests {
     #[test]
     fn the_warning_says_from_when_and_why_and_is_there_exactly_when_the_promise_may_not_hold() {
         let mut k = Conditioning::default();
-        assert!(k.holds() && k.warning(&crate::clock::Clock::DIMENSIONLESS).is_none());
+        assert!(k.holds() && k.warning(&|t| format!("{t:.6}")).is_none());
         k.add(2.0, 2.0, Cause::SlowCrossing(Switch::Y));
         assert!(k.holds(), "A = 2 is within the promise");
         k.add(3.0, 5.0, Cause::Bounce(Switch::X));
         assert_eq!(k.since(), Some(0.0), "from the switch before the amplifier (the start here)");
-        let w = k.warning(&crate::clock::Clock::DIMENSIONLESS).unwrap();
+        let w = k.warning(&|t| format!("{t:.6}")).unwrap();
         assert!(
             w.contains("rows after t = 0.000000") && w.contains("by about 6x") && w.contains("at t = 3.000000"),
             "{w}"
@@ -593,7 +594,7 @@ mod tests {
         assert!(long.holds());
         long.observe(EXTEND, 101.0, &State::zeros());
         assert_eq!(long.since(), Some(LONG_RUN));
-        assert!(long.warning(&crate::clock::Clock::DIMENSIONLESS).unwrap().contains("past t = 100"));
+        assert!(long.warning(&|t| format!("{t:.6}")).unwrap().contains("past t = 100"));
     }
 
     #[test]

@@ -98,7 +98,7 @@ impl SimError {
 
 impl fmt::Display for SimError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
+        f.write_str(&self.describe(&super::clock::Clock::DIMENSIONLESS))
     }
 }
 

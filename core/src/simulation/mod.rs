@@ -20,6 +20,7 @@ pub use crate::model::switching::U_STOP;
 
 mod budget;
 mod checks;
+pub mod clock;
 mod modes;
 mod piece;
 mod settings;

@@ -122,7 +122,7 @@ pub struct Event {
 
 impl fmt::Display for Event {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.describe(&crate::clock::Clock::DIMENSIONLESS))
+        f.write_str(&self.describe(&super::clock::Clock::DIMENSIONLESS))
     }
 }
 
@@ -210,7 +210,7 @@ impl Validity {
     /// Human-readable warnings (times dimensionless; [`Validity::warnings_in`] shows them in
     /// seconds).
     pub fn warnings(&self) -> Vec<String> {
-        self.warnings_in(&crate::clock::Clock::DIMENSIONLESS)
+        self.warnings_in(&super::clock::Clock::DIMENSIONLESS)
     }
 }
 

@@ -97,7 +97,7 @@ impl Validity {
                 clock.show(t)
             ));
         }
-        w.extend(self.conditioning.warning(clock));
+        w.extend(self.conditioning.warning(&|t| clock.show(t)));
         w
     }
 }
