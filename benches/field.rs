@@ -22,10 +22,10 @@
 //!   quartiles, and the ratio of each part's fastest call (the least disturbed).
 
 use avalanche_simsol::field::Units;
-use avalanche_simsol::field::hazard::{self, Drive, Quantity, Spec};
 use avalanche_simsol::field::history::{Scan, Timeline, Work};
 use avalanche_simsol::field::map::{self, Frame, Grid};
 use avalanche_simsol::field::section::SectionHistory;
+use avalanche_simsol::hazard::{self, Drive, Quantity, Spec};
 use avalanche_simsol::outputs::{self, Record, Value};
 use avalanche_simsol::runner;
 use avalanche_simsol::scenario::Scenario;

@@ -11,6 +11,7 @@
 
 pub mod field;
 pub mod files;
+pub mod hazard;
 pub mod names;
 pub mod outputs;
 #[cfg(feature = "plot")]

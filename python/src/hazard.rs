@@ -4,8 +4,8 @@
 
 use crate::batch::with_signals;
 use crate::scenario::PyScenario;
-use avalanche_simsol::field::hazard::{self, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::field::map::{Extent, Frame, Grid, Projection, Thickness};
+use avalanche_simsol::hazard::{self, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::model::ParamId;
 use avalanche_simsol::model::table::Kind;
 use avalanche_simsol::scenario::Inputs;

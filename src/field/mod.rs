@@ -13,7 +13,6 @@
 //! file format.
 
 pub mod compare;
-pub mod hazard;
 pub mod history;
 pub mod map;
 pub mod section;
@@ -35,14 +34,15 @@ pub struct Flow {
 /// handful of multiplications.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Snapshot {
-    xc: f64,
-    inv_g: f64,
-    inv_f: f64,
+    // The crate's ensemble maps (`crate::hazard`) read the numbers directly in their inner loops.
+    pub(crate) xc: f64,
+    pub(crate) inv_g: f64,
+    pub(crate) inv_f: f64,
     /// Centre depth `H0 = 1/(g f)` (the volume is π/2).
-    h0: f64,
-    uc: f64,
-    gd: f64,
-    fd: f64,
+    pub(crate) h0: f64,
+    pub(crate) uc: f64,
+    pub(crate) gd: f64,
+    pub(crate) fd: f64,
 }
 
 impl Snapshot {

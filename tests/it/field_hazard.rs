@@ -4,10 +4,10 @@
 //! with weight at the edges: starts from rest and with an initial speed, narrow piles, piles that
 //! contract and stop, both frames and thicknesses, a minimum depth.
 
-use avalanche_simsol::field::hazard::{Counts, Quantity, RowWork, Spec};
 use avalanche_simsol::field::history::{Scan, Timeline};
 use avalanche_simsol::field::map::{self, Extent, Frame, Grid, Projection, Thickness};
 use avalanche_simsol::field::{Snapshot, Units};
+use avalanche_simsol::hazard::{Counts, Quantity, RowWork, Spec};
 use avalanche_simsol::scenario::Scenario;
 use avalanche_simsol::simulation::{Budget, Simulation};
 
@@ -158,7 +158,7 @@ fn exceedance_counts_are_the_brute_force_peaks_thresholded_cell_by_cell() {
             let scan = Scan::new(tl, units.eps_xy()).unwrap();
             let frame = Frame::new(0.0, 0.0, case.projection, case.thickness, s.params.tunables.zeta);
             let e = map::footprint_extent(&scan, &units, &frame);
-            ext = Some(ext.map_or(e, |a| avalanche_simsol::field::hazard::union(&a, &e)));
+            ext = Some(ext.map_or(e, |a| avalanche_simsol::hazard::union(&a, &e)));
         }
         let ext = ext.unwrap();
         let cell = (ext.xmax - ext.xmin).max(ext.ymax - ext.ymin) / 48.0;

@@ -1,5 +1,6 @@
 //! The repository stands on its own: no file refers to a place outside it, and every relative
-//! link of its Markdown files reaches a file or directory that is tracked in it.
+//! link of its Markdown files reaches a file or directory that is tracked in it. Its crates' rooms
+//! import each other without a circle.
 
 use std::path::{Component, Path, PathBuf};
 use std::process::Command;
@@ -143,4 +144,95 @@ fn the_changelog_and_the_citation_name_the_workspace_version() {
     assert!(newest.starts_with(&format!("## [{version}] - ")), "the newest CHANGELOG entry is {newest:?}");
     let cff = std::fs::read_to_string(root().join("CITATION.cff")).expect("CITATION.cff reads");
     assert!(cff.lines().any(|l| l == format!("version: \"{version}\"")), "CITATION.cff names version {version}");
+}
+
+/// The imports between the rooms of the crate whose sources are under `src` (a room: a top-level
+/// module, a folder or a file; `skip` rooms left out, such as the command-line program): each
+/// `crate::ROOM` that the code of another room names, its doc comments and its unit tests (after
+/// `#[cfg(test)]`) aside.
+fn room_imports(src: &Path, skip: &[&str]) -> std::collections::BTreeSet<(String, String)> {
+    let room = |p: &Path| {
+        let first = p.strip_prefix(src).unwrap().components().next().unwrap();
+        first.as_os_str().to_string_lossy().trim_end_matches(".rs").to_string()
+    };
+    let mut files = Vec::new();
+    let mut stack = vec![src.to_path_buf()];
+    while let Some(dir) = stack.pop() {
+        for e in std::fs::read_dir(&dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else if p.extension().is_some_and(|x| x == "rs") && !skip.contains(&room(&p).as_str()) {
+                files.push(p);
+            }
+        }
+    }
+    let rooms: std::collections::BTreeSet<String> = files.iter().map(|f| room(f)).collect();
+    let mut edges = std::collections::BTreeSet::new();
+    for f in &files {
+        let from = room(f);
+        let text = std::fs::read_to_string(f).unwrap();
+        for line in text.lines().take_while(|l| l.trim() != "#[cfg(test)]") {
+            let code = line.trim_start();
+            if code.starts_with("//") {
+                continue;
+            }
+            for (i, _) in code.match_indices("crate::") {
+                let to: String = code[i + 7..].chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+                if to != from && rooms.contains(&to) {
+                    edges.insert((from.clone(), to));
+                }
+            }
+        }
+    }
+    edges
+}
+
+/// A circle among `edges`, as the rooms along it; `None` if there is none.
+fn circle(edges: &std::collections::BTreeSet<(String, String)>) -> Option<Vec<String>> {
+    fn visit(
+        r: &str,
+        edges: &std::collections::BTreeSet<(String, String)>,
+        path: &mut Vec<String>,
+        done: &mut std::collections::BTreeSet<String>,
+    ) -> Option<Vec<String>> {
+        if let Some(k) = path.iter().position(|p| p == r) {
+            let mut c = path[k..].to_vec();
+            c.push(r.to_string());
+            return Some(c);
+        }
+        if done.contains(r) {
+            return None;
+        }
+        path.push(r.to_string());
+        for (_, to) in edges.iter().filter(|(f, _)| f == r) {
+            if let Some(c) = visit(to, edges, path, done) {
+                return Some(c);
+            }
+        }
+        path.pop();
+        done.insert(r.to_string());
+        None
+    }
+    let mut done = std::collections::BTreeSet::new();
+    edges.iter().find_map(|(from, _)| visit(from, edges, &mut Vec::new(), &mut done))
+}
+
+/// Each room can be read knowing only the rooms below it: in the physics crate (model, solver,
+/// simulation, conditioning, trajectory, continuous) and in the root crate (the field, the
+/// outputs, the scenario, the runner, the ensembles' maps, the pictures; the program in `src/bin`
+/// sits above them all).
+#[test]
+fn the_rooms_of_each_crate_import_each_other_without_a_circle() {
+    for (src, skip) in [(root().join("core/src"), &[][..]), (root().join("src"), &["bin"][..])] {
+        let edges = room_imports(&src, skip);
+        assert!(edges.len() >= 5, "{}: the test reads the imports ({edges:?})", src.display());
+        if let Some(c) = circle(&edges) {
+            panic!("{}: the rooms import each other in a circle: {}", src.display(), c.join(" -> "));
+        }
+    }
+    let mut with_circle = std::collections::BTreeSet::new();
+    with_circle.insert(("a".to_string(), "b".to_string()));
+    with_circle.insert(("b".to_string(), "a".to_string()));
+    assert!(circle(&with_circle).is_some(), "a circle is found");
 }

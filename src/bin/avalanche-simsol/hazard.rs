@@ -5,9 +5,9 @@
 use super::field::{FrameArgs, min_depth, output_file};
 use super::progress::Progress;
 use super::{SolveArgs, say, scenario_with_overrides};
-use avalanche_simsol::field::hazard::{self, Counts, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::field::map::{Extent, Grid};
 use avalanche_simsol::files::Outputs;
+use avalanche_simsol::hazard::{self, Counts, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::model::table::{Kind, short};
 use avalanche_simsol::plot_field;
 use avalanche_simsol::raster::Raster;

@@ -1,5 +1,5 @@
 //! Exceedance maps of an ensemble: per cell and threshold, how many members' peak depth, speed or
-//! pressure at the cell centre exceeds the threshold (the peaks as [`super::history`] locates
+//! pressure at the cell centre exceeds the threshold (the peaks as [`crate::field::history`] locates
 //! them), accumulated member by member into counts whose memory does not depend on the number of
 //! members.
 //!
@@ -22,9 +22,9 @@
 //! samples and a few refinements; the cells of the row then take their counts from the intervals'
 //! ends (a difference array per row, summed once at the end).
 
-use super::history::{Scan, Timeline, maximize};
-use super::map::{Extent, Frame, Grid, MAX_CELLS, Projection, Thickness};
-use super::{FieldError, Snapshot, Units};
+use crate::field::history::{Scan, Timeline, maximize};
+use crate::field::map::{Extent, Frame, Grid, MAX_CELLS, Projection, Thickness};
+use crate::field::{FieldError, Snapshot, Units};
 use crate::model::Parameters;
 use std::fmt;
 
@@ -639,10 +639,10 @@ fn piece_union(
 }
 
 /// The extent of a member's footprint over the run in `frame` [m], padded as
-/// [`super::map::footprint_extent`] pads it: what an automatic extent of an ensemble is the union
+/// [`crate::field::map::footprint_extent`] pads it: what an automatic extent of an ensemble is the union
 /// of.
 pub fn member_extent(scan: &Scan, units: &Units, frame: &Frame) -> Extent {
-    super::map::footprint_extent(scan, units, frame)
+    crate::field::map::footprint_extent(scan, units, frame)
 }
 
 /// The union of two extents.
