@@ -38,7 +38,7 @@ pub fn name_table() -> String {
             Fmi::No => dash(),
             _ => {
                 let (unit, display) = match p.kind {
-                    crate::model::table::Kind::Real { unit, display, .. } => (unit, display),
+                    crate::model::table::ParamKind::Real { unit, display, .. } => (unit, display),
                     _ => ("", ""),
                 };
                 with_unit(p.name, unit, display)

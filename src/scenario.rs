@@ -3,7 +3,7 @@
 //! study's and the tests' JSON data, the CLI's overrides and the Python package; every value goes
 //! through the table's ranges, and every message names the key the user wrote.
 
-use crate::model::table::{Kind, MAX_ROWS};
+use crate::model::table::{MAX_ROWS, ParamKind};
 use crate::model::{
     DimensionlessInputs, MaybeInf, ParamId, ParamSpec, ParameterError, Parameters, PhysicalInputs, Scales,
 };
@@ -151,11 +151,11 @@ impl Inputs {
     pub fn set_text(&mut self, key: &str, text: &str) -> Result<(), ScenarioError> {
         let spec = self.spec(key)?;
         match spec.kind {
-            Kind::Choice { names } => match spec.choice(text) {
+            ParamKind::Choice { names } => match spec.choice(text) {
                 Some(v) => self.set_id(spec.id, v),
                 None => Err(ScenarioError(format!("`{key}` = \"{text}\" is not one of {}", names.join(", ")))),
             },
-            Kind::Real { range, .. } if range.max.is_infinite() => match MaybeInf::parse(text) {
+            ParamKind::Real { range, .. } if range.max.is_infinite() => match MaybeInf::parse(text) {
                 Some(v) => self.set_id(spec.id, v),
                 None => Err(ScenarioError(format!(
                     "`{key}` = \"{text}\" is not a number: give a number in {}, or \"inf\"",

@@ -6,7 +6,7 @@
 //! Exchange arrays, and the registry of the FMU states alive.
 
 use crate::fmi2::{Status, fmi2Error, fmi2Fatal, fmi2Status};
-use crate::instance::{Instance, Snapshot};
+use crate::instance::{FmuState, Instance};
 use crate::log::{Callback, Category, Flags, Logger};
 use crate::model_description::{token, token_bytes};
 use crate::serialize;
@@ -529,7 +529,7 @@ struct LiveStates {
     /// The handle of the next state (handles count up from 1; 0 is NULL).
     next: usize,
     /// The states alive, sorted by handle (each new one has the largest).
-    states: Vec<(usize, Snapshot)>,
+    states: Vec<(usize, FmuState)>,
 }
 
 static LIVE_STATES: Mutex<LiveStates> = Mutex::new(LiveStates { next: 1, states: Vec::new() });
@@ -550,13 +550,13 @@ impl LiveStates {
     }
 
     /// A copy of the state `handle`.
-    fn get(&self, handle: *mut c_void) -> Result<Snapshot, String> {
+    fn get(&self, handle: *mut c_void) -> Result<FmuState, String> {
         Ok(self.states[self.position(handle)?].1)
     }
 }
 
 /// The FMU state of an instance of the same interface.
-fn same_interface(inst: &Instance, st: Snapshot) -> Result<Snapshot, String> {
+fn same_interface(inst: &Instance, st: FmuState) -> Result<FmuState, String> {
     if st.interface != inst.model.interface {
         return Err(format!(
             "the FMU state was taken from an {} instance, this one is {}",
@@ -569,7 +569,7 @@ fn same_interface(inst: &Instance, st: Snapshot) -> Result<Snapshot, String> {
 
 /// `model` into the state of `slot`: a new state when it is null, else the (live) state it names,
 /// which must be of `inst`'s interface.
-fn store(inst: &Instance, slot: &mut *mut c_void, model: Snapshot) -> Result<Status, String> {
+fn store(inst: &Instance, slot: &mut *mut c_void, model: FmuState) -> Result<Status, String> {
     let mut live = live_states();
     if slot.is_null() {
         let handle = live.next;

@@ -48,7 +48,7 @@ pub enum Run {
 
 /// Everything an FMU state captures: all of an instance but its name and logger.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Snapshot {
+pub struct FmuState {
     pub interface: Interface,
     pub state: MachineState,
     pub settings: Settings,
@@ -60,9 +60,9 @@ pub struct Snapshot {
     pub valid: bool,
 }
 
-impl Snapshot {
-    pub fn initial(interface: Interface) -> Snapshot {
-        Snapshot {
+impl FmuState {
+    pub fn initial(interface: Interface) -> FmuState {
+        FmuState {
             interface,
             state: MachineState::Instantiated,
             settings: Settings::default(),
@@ -146,7 +146,7 @@ pub struct Instance {
     pub logger: Logger,
     /// `loggingOn` of the instantiation, for reset.
     logging_on_at_start: bool,
-    pub model: Snapshot,
+    pub model: FmuState,
 }
 
 /// What an event update found (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
@@ -295,7 +295,7 @@ fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
 
 impl Instance {
     pub fn new(logger: Logger, logging_on: bool, interface: Interface) -> Instance {
-        Instance { logger, logging_on_at_start: logging_on, model: Snapshot::initial(interface) }
+        Instance { logger, logging_on_at_start: logging_on, model: FmuState::initial(interface) }
     }
 
     pub fn version(&self) -> Version {
@@ -481,7 +481,7 @@ impl Instance {
     }
 
     pub fn reset(&mut self) -> Result<Status, String> {
-        self.model = Snapshot::initial(self.model.interface);
+        self.model = FmuState::initial(self.model.interface);
         self.logger.flags = Flags::at_instantiation(self.logging_on_at_start);
         Ok(Status::Ok)
     }

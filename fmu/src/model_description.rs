@@ -13,7 +13,7 @@ use crate::units;
 use crate::variables::{Causality, EnumType, Initial, Role, Settings, VarType, Variable, state_variables, variables};
 use avalanche_simsol::continuous::STATES;
 use avalanche_simsol::field::stations::{PROBES, SECTIONS, Stations};
-use avalanche_simsol::model::table::Kind as ParamKind;
+use avalanche_simsol::model::table::ParamKind;
 use avalanche_simsol::model::{Axis, Coefficients, Deformation, State, rhs};
 use avalanche_simsol::outputs::Record;
 use std::fmt::Write;

@@ -6,25 +6,25 @@
 //!      8     4  format version, u32 little-endian
 //!     12    16  GUID of the FMU (binary form of the modelDescription guid): foreign states fail
 //!     28     8  payload length n, u64 little-endian
-//!     36     n  payload: the instance's `Snapshot` in postcard
+//!     36     n  payload: the instance's `FmuState` in postcard
 //!   36+n     4  CRC-32 (IEEE) of bytes 0 .. 36+n, u32 little-endian
 //! ```
 //!
 //! Reading checks every field, decodes the payload to its exact end and then checks the model's
 //! values, so garbage, truncated, foreign or tampered bytes are an error, never a crash.
 
-use crate::instance::Snapshot;
+use crate::instance::FmuState;
 
 pub const MAGIC: &[u8; 8] = b"AVSIMFMU";
 /// The version of the byte format. The layout of the payload (every serialized type's fields and
 /// variants) is pinned per version in `fmu/tests/data/state-layout-v<N>.txt`, and a test fails
 /// when it changes: a new layout needs a new version.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 const HEADER: usize = 8 + 4 + 16 + 8;
 const TRAILER: usize = 4;
 
 /// Serializes `model` for the FMU of GUID `guid`.
-pub fn to_bytes(model: &Snapshot, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
+pub fn to_bytes(model: &FmuState, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
     let payload = postcard::to_allocvec(model).map_err(|e| format!("cannot encode the FMU state: {e}"))?;
     let mut out = Vec::with_capacity(HEADER + payload.len() + TRAILER);
     out.extend_from_slice(MAGIC);
@@ -38,7 +38,7 @@ pub fn to_bytes(model: &Snapshot, guid: &[u8; 16]) -> Result<Vec<u8>, String> {
 }
 
 /// Reads a model serialized by [`to_bytes`] for the FMU of GUID `guid`.
-pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Snapshot, String> {
+pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<FmuState, String> {
     if bytes.len() < HEADER + TRAILER {
         return Err(format!(
             "{} bytes are too few for a serialized FMU state (at least {})",
@@ -69,7 +69,7 @@ pub fn from_bytes(bytes: &[u8], guid: &[u8; 16]) -> Result<Snapshot, String> {
     if crc32fast::hash(&bytes[..body_end]) != crc {
         return Err("the serialized state's checksum does not match: the bytes were changed".into());
     }
-    let (model, rest): (Snapshot, &[u8]) = postcard::take_from_bytes(&bytes[HEADER..body_end])
+    let (model, rest): (FmuState, &[u8]) = postcard::take_from_bytes(&bytes[HEADER..body_end])
         .map_err(|e| format!("cannot decode the serialized state: {e}"))?;
     if !rest.is_empty() {
         return Err(format!("the serialized state has {} bytes after its end", rest.len()));
@@ -121,8 +121,8 @@ mod tests {
         (sim, st)
     }
 
-    fn sample() -> Snapshot {
-        let mut m = Snapshot { settings: followed(), ..Snapshot::initial(Interface::Fmi2Cs) };
+    fn sample() -> FmuState {
+        let mut m = FmuState { settings: followed(), ..FmuState::initial(Interface::Fmi2Cs) };
         let plan = m.settings.plan(None).unwrap();
         let (p, o) = (plan.params, plan.options);
         let (sim, st) = released(p, o);
@@ -135,45 +135,45 @@ mod tests {
 
     /// Snapshots of every interface, in every phase of a run and with every integrator, with
     /// probes reached and not.
-    fn samples() -> Vec<Snapshot> {
+    fn samples() -> Vec<FmuState> {
         let mut out = Vec::new();
-        let base = Snapshot { settings: followed(), ..Snapshot::initial(Interface::Fmi2Cs) };
-        out.push(Snapshot {
+        let base = FmuState { settings: followed(), ..FmuState::initial(Interface::Fmi2Cs) };
+        out.push(FmuState {
             experiment: crate::instance::Experiment { tolerance: Some(1e-6), start: 0.0, stop: Some(10.0) },
             ..base
         });
-        out.push(Snapshot { interface: Interface::Fmi3Cs, ..base });
+        out.push(FmuState { interface: Interface::Fmi3Cs, ..base });
         let plan = base.settings.plan(None).unwrap();
         let (p, o) = (plan.params, plan.options);
         for method in avalanche_simsol::Method::ALL {
             for t in [0.0, 0.05, 2.0, 12.0] {
                 let (sim, st) = released(p, Options { method, ..o });
                 let (sim, st) = follow(sim, st, t);
-                out.push(Snapshot { run: Run::Cs(sim, st), state: MachineState::StepComplete, ..base });
+                out.push(FmuState { run: Run::Cs(sim, st), state: MachineState::StepComplete, ..base });
             }
         }
         let mut gentle = p;
         gentle.tunables.zeta = 20f64.to_radians();
         let (sim, st) = released(gentle, o);
-        out.push(Snapshot { run: Run::Cs(sim, st), ..base });
+        out.push(FmuState { run: Run::Cs(sim, st), ..base });
         let (sim, st) = released(p, o);
         let (mut sim, st) = follow(sim, st, 2.0);
         sim.set_tunables(gentle.tunables).unwrap();
         let (sim, st) = follow(sim, st, 40.0);
         assert_eq!(sim.mode(), avalanche_simsol::Mode::Deposited);
-        out.push(Snapshot { run: Run::Cs(sim, st), ..base });
+        out.push(FmuState { run: Run::Cs(sim, st), ..base });
         for t in [0.0, 2.0] {
             let c = Continuous::new_with(p, o, t, &mut |_| {}).unwrap();
             let (sim, st) = released(p, o);
             let (_, st) = follow(sim, st, t);
-            out.push(Snapshot {
+            out.push(FmuState {
                 interface: Interface::Fmi3Me,
                 run: Run::Me(c, st),
                 state: MachineState::EventMode,
                 ..base
             });
         }
-        out.push(Snapshot {
+        out.push(FmuState {
             interface: Interface::Fmi2Me,
             run: Run::Me(Continuous::new_with(gentle, o, 0.0, &mut |_| {}).unwrap(), released(gentle, o).1),
             ..base
@@ -234,7 +234,7 @@ mod tests {
 
     /// A state altered after serialization, its checksum recomputed so that only the values'
     /// validation can notice.
-    fn altered(m: &Snapshot) -> Vec<u8> {
+    fn altered(m: &FmuState) -> Vec<u8> {
         to_bytes(m, &G).unwrap()
     }
 
@@ -259,7 +259,7 @@ mod tests {
         let e = from_bytes(&altered(&m2), &G).unwrap_err();
         assert!(e.contains("`slope.angle`") && e.contains("out of range"), "{e}");
         // A time that is not finite.
-        let e = from_bytes(&altered(&Snapshot { time: f64::INFINITY, ..m }), &G).unwrap_err();
+        let e = from_bytes(&altered(&FmuState { time: f64::INFINITY, ..m }), &G).unwrap_err();
         assert!(e.contains("inconsistent"), "{e}");
         // Too many probes, or more than the settings ask for.
         let mut m2 = m;

@@ -13,7 +13,7 @@ use avalanche_simsol::Mode;
 use avalanche_simsol::continuous::{INDICATORS, IndicatorSpec, STATES};
 use avalanche_simsol::field::stations::{ARRIVAL_INDICATORS, PROBES, SECTIONS};
 use avalanche_simsol::model::params::xi_from_physical;
-use avalanche_simsol::model::table::{Fmi, Kind as ParamKind, ParamSpec, Range};
+use avalanche_simsol::model::table::{Fmi, ParamKind, ParamSpec, Range};
 use avalanche_simsol::model::{PARAMETERS, ParamId, ParameterError, Parameters, Tunables};
 use avalanche_simsol::outputs::{Kind, OUTPUTS, Output};
 use avalanche_simsol::scenario::{FieldKey, FieldSetup, Form, Inputs, Length, Plan, ProbeSpec, Scenario, SectionSpec};

@@ -8,7 +8,7 @@
 use crate::scenario::PyScenario;
 use avalanche_simsol::field::Units;
 use avalanche_simsol::model::ParamId;
-use avalanche_simsol::model::table::Kind;
+use avalanche_simsol::model::table::ParamKind;
 use avalanche_simsol::outputs::{self, Output, Record};
 use avalanche_simsol::runner::{self, Findings, LocatedColumn};
 use avalanche_simsol::scenario::{FieldSetup, Inputs};
@@ -350,7 +350,7 @@ pub(crate) fn simulate_many<'py>(
         let mut n = None;
         for (key, v) in keys.iter().zip(&values) {
             let spec = inputs.spec(key).map_err(|e| crate::type_error(e.0))?;
-            if let Kind::Choice { names } = spec.kind {
+            if let ParamKind::Choice { names } = spec.kind {
                 return Err(crate::type_error(format!(
                     "`{key}` takes a name ({}), not numbers per member: set it on the base scenario",
                     names.join(", ")

@@ -7,7 +7,7 @@ use crate::scenario::PyScenario;
 use avalanche_simsol::field::map::{Extent, Frame, Grid, Projection, Thickness};
 use avalanche_simsol::hazard::{self, Drive, MAX_MEMBERS, Member, Quantity, Spec};
 use avalanche_simsol::model::ParamId;
-use avalanche_simsol::model::table::Kind;
+use avalanche_simsol::model::table::ParamKind;
 use avalanche_simsol::scenario::Inputs;
 use numpy::ndarray::Array3;
 use numpy::{PyArray3, PyReadonlyArray1};
@@ -33,7 +33,7 @@ impl Members {
         let mut out = Vec::with_capacity(keys.len());
         for (key, v) in keys.iter().zip(values) {
             let spec = inputs.spec(key).map_err(|e| crate::type_error(e.0))?;
-            if matches!(spec.kind, Kind::Choice { .. }) {
+            if matches!(spec.kind, ParamKind::Choice { .. }) {
                 return Err(crate::type_error(format!(
                     "`{key}` takes a name, not numbers per member: set it on the base scenario"
                 )));

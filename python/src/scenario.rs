@@ -3,7 +3,7 @@
 //! ranges and messages).
 
 use avalanche_simsol::model::ParamSpec;
-use avalanche_simsol::model::table::Kind;
+use avalanche_simsol::model::table::ParamKind;
 use avalanche_simsol::scenario::{FieldSetup, FileError, Inputs, Length, Scenario};
 use pyo3::exceptions::{PyFileNotFoundError, PyIsADirectoryError, PyOSError, PyPermissionError};
 use pyo3::prelude::*;
@@ -41,10 +41,10 @@ pub(crate) fn set_value(inputs: &mut Inputs, key: &str, v: &Bound<'_, PyAny>) ->
 /// A value of the table as Python shows it: a choice by its name, a count as an int.
 pub(crate) fn to_python<'py>(py: Python<'py>, spec: &ParamSpec, v: f64) -> PyResult<Bound<'py, PyAny>> {
     match spec.kind {
-        Kind::Choice { names } if v.fract() == 0.0 && v >= 1.0 && (v as usize) <= names.len() => {
+        ParamKind::Choice { names } if v.fract() == 0.0 && v >= 1.0 && (v as usize) <= names.len() => {
             Ok(names[v as usize - 1].into_pyobject(py)?.into_any())
         }
-        Kind::Count { .. } => Ok((v as i64).into_pyobject(py)?.into_any()),
+        ParamKind::Count { .. } => Ok((v as i64).into_pyobject(py)?.into_any()),
         _ => Ok(v.into_pyobject(py)?.into_any()),
     }
 }

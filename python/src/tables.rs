@@ -3,7 +3,7 @@
 //! them) and the output columns (names, units, kinds).
 
 use avalanche_simsol::Mode;
-use avalanche_simsol::model::table::Kind as ParamKind;
+use avalanche_simsol::model::table::ParamKind;
 use avalanche_simsol::model::{Form, PARAMETERS};
 use avalanche_simsol::outputs;
 use pyo3::prelude::*;

@@ -110,7 +110,7 @@ impl Range {
 
 /// What kind of value a parameter takes.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kind {
+pub enum ParamKind {
     /// A real number. `unit` is the SI unit ("1" for a dimensionless group), `display` the unit
     /// a user writes and reads (degrees for angles), `to_si` the factor from display to SI.
     Real { unit: &'static str, display: &'static str, to_si: f64, range: Range },
@@ -120,31 +120,31 @@ pub enum Kind {
     Choice { names: &'static [&'static str] },
 }
 
-impl Kind {
+impl ParamKind {
     /// A real in `unit` over `[min, max]` (SI = display).
-    pub const fn real_si(unit: &'static str, min: f64, max: f64) -> Kind {
+    pub const fn real_si(unit: &'static str, min: f64, max: f64) -> ParamKind {
         real(unit, unit, 1.0, min, max)
     }
 
     /// The accepted values in SI (for a real: the display range times `to_si`).
     pub fn si_range(&self) -> Range {
         match *self {
-            Kind::Real { to_si, range, .. } => range.scaled(to_si),
-            Kind::Count { range } => range,
-            Kind::Choice { names } => Range { min: 1.0, max: names.len() as f64 },
+            ParamKind::Real { to_si, range, .. } => range.scaled(to_si),
+            ParamKind::Count { range } => range,
+            ParamKind::Choice { names } => Range { min: 1.0, max: names.len() as f64 },
         }
     }
 
     /// Whether the SI value `v` is accepted (in range, and whole for a count or a choice).
     pub fn accepts(&self, v: f64) -> bool {
-        let whole = !matches!(self, Kind::Real { .. });
+        let whole = !matches!(self, ParamKind::Real { .. });
         self.si_range().contains(v) && (!whole || v.fract() == 0.0)
     }
 
     /// The display unit ("" for a count or a choice).
     pub fn display_unit(&self) -> &'static str {
         match *self {
-            Kind::Real { display, .. } => display,
+            ParamKind::Real { display, .. } => display,
             _ => "",
         }
     }
@@ -152,7 +152,7 @@ impl Kind {
     /// SI → display value.
     pub fn to_display(&self, v: f64) -> f64 {
         match *self {
-            Kind::Real { to_si, .. } => v / to_si,
+            ParamKind::Real { to_si, .. } => v / to_si,
             _ => v,
         }
     }
@@ -160,7 +160,7 @@ impl Kind {
     /// A value for a message: in the display unit, short, with the unit.
     pub fn show(&self, si: f64) -> String {
         match *self {
-            Kind::Choice { names } => {
+            ParamKind::Choice { names } => {
                 let i = si as usize;
                 match names.get(i.wrapping_sub(1)) {
                     Some(n) if si.fract() == 0.0 => format!("\"{n}\""),
@@ -174,12 +174,12 @@ impl Kind {
     /// The accepted values for a message, in the display unit.
     pub fn allowed(&self) -> String {
         match *self {
-            Kind::Real { display, range, .. } => {
+            ParamKind::Real { display, range, .. } => {
                 let inf = if range.max.is_infinite() { " (inf: none)" } else { "" };
                 format!("{}{inf}", with_unit(range.describe(), display))
             }
-            Kind::Count { range } => format!("a whole number in {}", range.describe()),
-            Kind::Choice { names } => format!("one of {}", names.join(", ")),
+            ParamKind::Count { range } => format!("a whole number in {}", range.describe()),
+            ParamKind::Choice { names } => format!("one of {}", names.join(", ")),
         }
     }
 }
@@ -204,7 +204,7 @@ pub struct ParamSpec {
     pub name: &'static str,
     /// The scenario-file keys of the forms the parameter belongs to.
     pub keys: &'static [Key],
-    pub kind: Kind,
+    pub kind: ParamKind,
     /// The value when none is given, in the display unit; `None`: the key is required unless it
     /// has a `fallback`.
     pub default: Option<f64>,
@@ -216,20 +216,20 @@ pub struct ParamSpec {
 }
 
 const DEG: f64 = std::f64::consts::PI / 180.0;
-const fn real(unit: &'static str, display: &'static str, to_si: f64, min: f64, max: f64) -> Kind {
-    Kind::Real { unit, display, to_si, range: Range { min, max } }
+const fn real(unit: &'static str, display: &'static str, to_si: f64, min: f64, max: f64) -> ParamKind {
+    ParamKind::Real { unit, display, to_si, range: Range { min, max } }
 }
-const fn metres(min: f64, max: f64) -> Kind {
+const fn metres(min: f64, max: f64) -> ParamKind {
     real("m", "m", 1.0, min, max)
 }
-const fn group(min: f64, max: f64) -> Kind {
+const fn group(min: f64, max: f64) -> ParamKind {
     real("1", "1", 1.0, min, max)
 }
-const fn seconds(min: f64, max: f64) -> Kind {
+const fn seconds(min: f64, max: f64) -> ParamKind {
     real("s", "s", 1.0, min, max)
 }
 /// Angles are written in degrees and held in radians.
-const ANGLE: Kind = real("rad", "deg", DEG, 0.0, 89.0);
+const ANGLE: ParamKind = real("rad", "deg", DEG, 0.0, 89.0);
 const fn phys(section: &'static str, key: &'static str) -> Key {
     Key { form: Form::Physical, section, key }
 }
@@ -316,7 +316,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         id: ParamId::Method,
         name: "run.method",
         keys: &[phys("run", "method"), dimless("run", "method")],
-        kind: Kind::Choice { names: METHOD_NAMES },
+        kind: ParamKind::Choice { names: METHOD_NAMES },
         default: Some(2.0),
         description: "integration method",
         fmi: Fmi::Parameter,
@@ -346,7 +346,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         id: ParamId::MaxSteps,
         name: "run.max_steps",
         keys: &[phys("run", "max_steps"), dimless("run", "max_steps")],
-        kind: Kind::Count { range: Range { min: 1.0, max: 1e9 } },
+        kind: ParamKind::Count { range: Range { min: 1.0, max: 1e9 } },
         default: Some(1e6),
         description: "most integrator steps a run (the FMU: one fmi2DoStep) may take before it stops with an error",
         fmi: Fmi::Parameter,
@@ -506,7 +506,7 @@ pub const PARAMETERS: &[ParamSpec] = &[
         id: ParamId::Model,
         name: "model",
         keys: &[phys("run", "model"), dimless("run", "model")],
-        kind: Kind::Choice { names: MODEL_NAMES },
+        kind: ParamKind::Choice { names: MODEL_NAMES },
         default: Some(1.0),
         description: "spreading (the similarity solution) or rigid (the Voellmy point mass)",
         fmi: Fmi::No,
@@ -575,7 +575,7 @@ impl ParamSpec {
     /// Display value → SI.
     pub fn to_si(&self, v: f64) -> f64 {
         match self.kind {
-            Kind::Real { to_si, .. } => v * to_si,
+            ParamKind::Real { to_si, .. } => v * to_si,
             _ => v,
         }
     }
@@ -608,7 +608,7 @@ impl ParamSpec {
     /// The position (1-based) of `name` among a choice's names.
     pub fn choice(&self, name: &str) -> Option<f64> {
         match self.kind {
-            Kind::Choice { names } => names.iter().position(|n| *n == name).map(|i| i as f64 + 1.0),
+            ParamKind::Choice { names } => names.iter().position(|n| *n == name).map(|i| i as f64 + 1.0),
             _ => None,
         }
     }

@@ -8,7 +8,7 @@ use super::{SolveArgs, say, scenario_with_overrides};
 use avalanche_simsol::field::map::{Extent, Grid};
 use avalanche_simsol::files::Outputs;
 use avalanche_simsol::hazard::{self, Counts, Drive, MAX_MEMBERS, Member, Quantity, Spec};
-use avalanche_simsol::model::table::{Kind, short};
+use avalanche_simsol::model::table::{ParamKind, short};
 use avalanche_simsol::plot_field;
 use avalanche_simsol::raster::Raster;
 use avalanche_simsol::scenario::Scenario;
@@ -194,7 +194,7 @@ pub fn hazard(args: &HazardArgs) -> Result<(), String> {
             v.split_once('=').ok_or_else(|| format!("--vary `{v}`: give KEY=DIST, e.g. bed_rear_deg=normal(25,1)"))?;
         let key = key.trim();
         let spec = base.inputs.spec(key).map_err(|e| format!("--vary {v}: {}", e.0))?;
-        if matches!(spec.kind, Kind::Choice { .. }) {
+        if matches!(spec.kind, ParamKind::Choice { .. }) {
             return Err(format!("--vary {v}: `{key}` takes a name, not numbers: set it in the scenario file"));
         }
         if vary.iter().any(|(k, _, _): &(String, String, Dist)| k == key) {
