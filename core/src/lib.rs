@@ -7,17 +7,18 @@
 //! through the mode switches, with [`conditioning`] saying where its accuracy promise holds;
 //! [`trajectory`] keeps a run's dense output; [`continuous`] is the
 //! continuous-time view for an importer whose own integrator advances the states (the FMU's Model
-//! Exchange); [`clock`] shows times in seconds or dimensionless; [`panic_message`] is the text of a caught panic for the faces that must not unwind.
+//! Exchange); [`clock`] (of the simulation) shows times in seconds or dimensionless; [`panic_message`] is
+//! the text of a caught panic for the faces that must not unwind.
 //!
 //! This crate depends on `nalgebra` and `serde` only (a test checks it with `cargo tree`): it
 //! knows no file format, FMI, Zenoh, Python or command-line type. The root crate
 //! `avalanche-simsol` re-exports these modules under the same paths.
 
-pub mod clock;
 pub mod conditioning;
 pub mod continuous;
 pub mod model;
 pub mod simulation;
+pub use simulation::clock;
 pub mod solver;
 pub mod trajectory;
 
