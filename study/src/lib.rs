@@ -6,9 +6,11 @@
 //!   event-time error; wall-time statistics of repeated runs.
 //! - [`ours`]: our methods through `Simulation` (as a user calls them).
 //! - [`peers`]: the Rust peers (`ode_solvers`, `diffsol`) on the same model and events.
+//! - [`baseline`]: the same full solves against a build of the baseline commit, in turns.
 //! - [`chart`]: the PNG charts (plotters).
 //! - [`report`]: CSV, markdown tables, the headline.
 
+pub mod baseline;
 pub mod chart;
 pub mod measure;
 pub mod ours;

@@ -6,7 +6,7 @@ use avalanche_study::measure::{self, Errors, Point, Repeat, Timing, Traj};
 use avalanche_study::peers::{self, OdeSolversDopri5, PeerSegment};
 use avalanche_study::progress::Progress;
 use avalanche_study::scenario::{self, Reference, StudyScenario};
-use avalanche_study::{chart, ours, report, stability};
+use avalanche_study::{baseline, chart, ours, report, stability};
 use clap::Parser;
 use serde::Deserialize;
 use std::fmt::Write as _;
@@ -33,6 +33,16 @@ struct Cli {
     /// Skip the stability map.
     #[arg(long)]
     no_stability: bool,
+    /// The timing program built against this tree (`study-timing`), for the comparison with
+    /// the baseline commit; with `--baseline-timing`.
+    #[arg(long, requires = "baseline_timing")]
+    timing: Option<PathBuf>,
+    /// The timing program built against the baseline commit (see `scripts/study.sh`).
+    #[arg(long, requires = "timing")]
+    baseline_timing: Option<PathBuf>,
+    /// The baseline commit's name, as the report shows it.
+    #[arg(long, default_value = "0a1601a")]
+    baseline: String,
 }
 
 #[derive(Deserialize)]
@@ -132,9 +142,10 @@ fn real_main() -> Result<(), String> {
     let refs: Vec<Reference> =
         scenarios.iter().map(|s| scenario::load_reference(&cli.root, s)).collect::<Result<_, _>>()?;
     let mut points = measure_rust(&cli, &scenarios, &refs);
+    let against = against_baseline(&cli, &scenarios)?;
     let scipy_versions = read_scipy(&cli, &scenarios, &refs, &mut points)?;
     eprintln!("peers: {scipy_versions}");
-    write_report(&cli, &scenarios, &points, &machine, &scipy_versions)?;
+    write_report(&cli, &scenarios, &points, &machine, &scipy_versions, &against)?;
     if !cli.quick && !cli.no_stability {
         stability_map(&cli.root, &cli.out)?;
     }
@@ -184,6 +195,29 @@ fn measure_rust(cli: &Cli, scenarios: &[StudyScenario], refs: &[Reference]) -> V
     }
     prog.finish();
     points
+}
+
+/// The comparison with the baseline commit (markdown), if both timing programs are given.
+fn against_baseline(cli: &Cli, scenarios: &[StudyScenario]) -> Result<String, String> {
+    let (Some(now), Some(before)) = (&cli.timing, &cli.baseline_timing) else {
+        return Ok(
+            "Not measured in this run (`--timing` and `--baseline-timing` not given; `scripts/study.sh` gives them).\n"
+                .to_string(),
+        );
+    };
+    let mut now = baseline::Timer::spawn(now)?;
+    let mut before = baseline::Timer::spawn(before)?;
+    let rtols: Vec<f64> = if cli.quick { vec![1e-3, 1e-6] } else { ours::RTOLS.to_vec() };
+    let methods = [Method::Dopri5, Method::Dop853, Method::Rodas4, Method::Auto];
+    let mut prog = Progress::new((scenarios.len() * rtols.len() * methods.len()) as u64, "baseline");
+    let rows = baseline::compare(&mut now, &mut before, scenarios, &methods, &rtols, |r| {
+        prog.tick(&format!(
+            "{:14} {:7} rtol {:.0e}  now/{} {:.2} (min {:.2})  {}",
+            r.scenario, r.method, r.rtol, cli.baseline, r.ratio_median.median, r.ratio_median.min, r.status
+        ))
+    });
+    prog.finish();
+    Ok(baseline::section(&rows, &cli.baseline))
 }
 
 /// The SciPy peers' points from the file `scripts/study.sh` wrote; returns their versions.
@@ -239,6 +273,7 @@ fn write_report(
     points: &[Point],
     machine: &str,
     scipy_versions: &str,
+    against: &str,
 ) -> Result<(), String> {
     std::fs::create_dir_all(cli.out.join("study")).map_err(|e| e.to_string())?;
     let csv_path = cli.out.join("study/points.csv");
@@ -261,6 +296,12 @@ fn write_report(
     let _ = writeln!(md, "\n## Headline\n\n![Fig. 4 work-precision](study/wp_fig4_stick.png)\n");
     let _ = writeln!(md, "{}", report::headline(points, &titles));
     let _ = writeln!(md, "\n## Targets\n{}", report::targets(points, &titles));
+    let _ = writeln!(md, "\n## Against the baseline commit {} (same run)\n\n{against}", cli.baseline);
+    let _ = writeln!(
+        md,
+        "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no dense output, so it cannot locate the events of a full solve and is not in this table.\n\n{}",
+        report::peer_ratios(points, "ours/dopri5", "ode_solvers/dopri5")
+    );
     let _ = writeln!(md, "\n## Charts\n");
     for sc in scenarios {
         let _ = writeln!(md, "### {}: {}\n\n![{}](study/wp_{}.png)\n", sc.name, sc.title, sc.name, sc.name);

@@ -213,3 +213,34 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
     let _ = writeln!(out, "\nTarget 3 overall: {}.", if all3 { "met" } else { "**missed**" });
     out
 }
+
+/// Ours against the peer on identical work: the same right-hand side, the same tolerances and
+/// the same events, per scenario and tolerance; ratio = peer / ours (> 1: we are faster).
+pub fn peer_ratios(points: &[Point], ours: &str, peer: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "| scenario | ratio {peer} / {ours} (medians): min | median | max | per rtol 1e-3 … 1e-12 | RHS evaluations ours / peer at rtol 1e-6 |"
+    );
+    let _ = writeln!(out, "|---|---|---|---|---|---|");
+    let scenarios: Vec<&str> =
+        points.iter().map(|p| p.scenario.as_str()).collect::<BTreeSet<_>>().into_iter().collect();
+    for sc in scenarios {
+        let at = |solver: &str, rtol: f64| {
+            points.iter().find(|p| p.scenario == sc && p.solver == solver && p.ok() && p.rtol == rtol)
+        };
+        let rtols: Vec<f64> = crate::ours::RTOLS.to_vec();
+        let pairs: Vec<(f64, Option<f64>)> = rtols
+            .iter()
+            .map(|&r| (r, at(ours, r).zip(at(peer, r)).map(|(o, p)| p.wall.median / o.wall.median)))
+            .collect();
+        let t = crate::measure::Timing::of(pairs.iter().filter_map(|p| p.1).collect());
+        let each: Vec<String> = pairs.iter().map(|(_, v)| v.map_or("–".into(), |v| format!("{v:.2}"))).collect();
+        let rhs = match at(ours, 1e-6).zip(at(peer, 1e-6)) {
+            Some((o, p)) => format!("{} / {}", o.rhs_evals, p.rhs_evals),
+            None => "–".into(),
+        };
+        let _ = writeln!(out, "| {sc} | {:.2} | {:.2} | {:.2} | {} | {rhs} |", t.min, t.median, t.max, each.join(" "));
+    }
+    out
+}
