@@ -10,7 +10,6 @@ use crate::model::{
 use crate::simulation::Options;
 use crate::solver::Tolerances;
 use serde::{Deserialize, Serialize};
-use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
 
@@ -62,7 +61,9 @@ const META: &[&str] = &["name", "description", "sweep", "probe", "section", "gri
 #[derive(Debug, Clone, PartialEq)]
 pub struct Inputs {
     pub form: Form,
-    values: BTreeMap<ParamId, Given>,
+    /// The value given of each parameter, at its [`ParamId::index`] (a flat array: an ensemble
+    /// member sets and reads its values without a map's look-ups or allocation).
+    values: [Option<Given>; ParamId::COUNT],
 }
 
 /// A value as it was given: in the display unit (a file, Python, the CLI), or in SI (the FMU's
@@ -91,7 +92,7 @@ impl Given {
 
 impl Inputs {
     pub fn new(form: Form) -> Self {
-        Inputs { form, values: BTreeMap::new() }
+        Inputs { form, values: [None; ParamId::COUNT] }
     }
 
     /// The key of `id` in this form (the name users see in messages).
@@ -134,7 +135,7 @@ impl Inputs {
     pub fn set_id(&mut self, id: ParamId, value: f64) -> Result<(), ScenarioError> {
         let spec = id.spec();
         spec.check(spec.to_si(value)).map_err(|e| self.error(&e))?;
-        self.values.insert(id, Given::Display(value));
+        self.values[id.index()] = Some(Given::Display(value));
         Ok(())
     }
 
@@ -142,7 +143,7 @@ impl Inputs {
     /// and held as given.
     pub fn set_si(&mut self, id: ParamId, value: f64) -> Result<(), ParameterError> {
         id.spec().check(value)?;
-        self.values.insert(id, Given::Si(value));
+        self.values[id.index()] = Some(Given::Si(value));
         Ok(())
     }
 
@@ -182,13 +183,13 @@ impl Inputs {
     /// The value of `id` as given (display unit), or its default.
     pub fn get(&self, id: ParamId) -> Option<f64> {
         let spec = id.spec();
-        self.values.get(&id).map(|g| g.display(spec)).or(spec.default)
+        self.values[id.index()].map(|g| g.display(spec)).or(spec.default)
     }
 
     /// The value of `id` in SI, or the error that it is missing.
     pub fn si(&self, id: ParamId) -> Result<f64, ParameterError> {
         let spec = id.spec();
-        match self.values.get(&id) {
+        match self.values[id.index()] {
             Some(g) => Ok(g.si(spec)),
             None => spec.default_si().ok_or(ParameterError::Missing { id }),
         }
@@ -199,11 +200,15 @@ impl Inputs {
         ScenarioError(e.render(&|id| self.key_of(id)))
     }
 
-    /// Every value given, by key, in the table's order.
+    /// Every value given, by key, in `ParamId`'s order.
     pub fn given(&self) -> Vec<(&'static str, f64)> {
-        self.values
+        ParamId::ALL
             .iter()
-            .filter_map(|(id, v)| id.spec().key(self.form).map(|k| (k.key, v.display(id.spec()))))
+            .zip(&self.values)
+            .filter_map(|(id, v)| {
+                let spec = id.spec();
+                v.and_then(|v| spec.key(self.form).map(|k| (k.key, v.display(spec))))
+            })
             .collect()
     }
 
@@ -349,7 +354,7 @@ impl Times {
     fn dimensionless(&self, inputs: &Inputs, dimless: ParamId, seconds: ParamId) -> Result<f64, ParameterError> {
         match self.form {
             Form::Dimensionless => inputs.si(dimless),
-            Form::Physical if seconds.spec().fallback == Some(dimless) && !inputs.values.contains_key(&seconds) => {
+            Form::Physical if seconds.spec().fallback == Some(dimless) && inputs.values[seconds.index()].is_none() => {
                 inputs.si(dimless)
             }
             Form::Physical => {

@@ -534,10 +534,44 @@ pub const PARAMETERS: &[ParamSpec] = &[
     },
 ];
 
+/// The row in [`PARAMETERS`] of each parameter, at the parameter's place in `ParamId`'s order
+/// (checked when compiled: each parameter has exactly one row).
+const ROW_OF: [usize; ParamId::COUNT] = {
+    let mut row = [usize::MAX; ParamId::COUNT];
+    let mut i = 0;
+    while i < ParamId::COUNT {
+        let id = PARAMETERS[i].id as usize;
+        assert!(row[id] == usize::MAX, "a ParamId has two rows in PARAMETERS");
+        row[id] = i;
+        i += 1;
+    }
+    row
+};
+
 impl ParamId {
-    /// The row of this parameter.
+    /// How many parameters there are (one row of [`PARAMETERS`] each).
+    pub const COUNT: usize = PARAMETERS.len();
+
+    /// Every parameter in `ParamId`'s order: `ALL[id.index()] == id`.
+    pub const ALL: [ParamId; ParamId::COUNT] = {
+        let mut all = [ParamId::SemiLength; ParamId::COUNT];
+        let mut k = 0;
+        while k < ParamId::COUNT {
+            all[k] = PARAMETERS[ROW_OF[k]].id;
+            k += 1;
+        }
+        all
+    };
+
+    /// The parameter's place in `ParamId`'s order, 0 ≤ index < [`ParamId::COUNT`].
+    pub const fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The row of this parameter (an index, not a search: a member of an ensemble asks for it
+    /// once per value).
     pub fn spec(self) -> &'static ParamSpec {
-        PARAMETERS.iter().find(|p| p.id == self).expect("every ParamId has a row in PARAMETERS")
+        &PARAMETERS[ROW_OF[self.index()]]
     }
 }
 
@@ -784,6 +818,21 @@ impl<'de> Deserialize<'de> for MaybeInf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn each_parameter_finds_its_own_row_by_index() {
+        // Against a search of the table (the brute force the index replaces).
+        assert_eq!(ParamId::ALL.len(), PARAMETERS.len());
+        for (k, &id) in ParamId::ALL.iter().enumerate() {
+            assert_eq!(id.index(), k);
+            let searched = PARAMETERS.iter().find(|p| p.id == id).expect("a row");
+            let found = id.spec();
+            assert!(found.id == id && found.name == searched.name, "{id:?}: {}", found.name);
+        }
+        for p in PARAMETERS {
+            assert_eq!(ParamId::ALL[p.id.index()], p.id);
+        }
+    }
 
     #[test]
     fn maybe_inf_reads_infinity_as_a_word_and_numbers_only_as_numbers() {
