@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates every chart and table of the study into docs/:
 #   docs/study.md, docs/study/points.csv, docs/study/wp_<scenario>.png   (work-precision)
+#   docs/study/profile.md                                                (scripts/profile.sh)
 #   docs/stability.md, docs/stability.png                                (stability map)
 #   docs/figures/*.png                                                   (the paper's Figs 4-12)
 # It makes its own Python environment (study/out/venv, pinned numpy/scipy) for the SciPy peers, and
@@ -64,7 +65,10 @@ fi
 echo "== SciPy peers (RK45, DOP853, Radau, LSODA)"
 study/out/venv/bin/python study/python/scipy_peers.py --out study/out/scipy.json
 
-echo "== Rust study: our methods, ode_solvers, the baseline commit, the stability map"
+echo "== instruction profile of a Fig. 4 solve (callgrind) into docs/study/profile.md"
+scripts/profile.sh dopri5 1e-8
+
+echo "== Rust study: our methods, ode_solvers, the baseline commit, the floor, the stability map"
 target/release/avalanche-study --scipy study/out/scipy.json --out docs "${TIMING[@]}"
 
 echo "== the paper's figures"

@@ -8,10 +8,12 @@
 //! - [`peers`]: the Rust peers (`ode_solvers`, `diffsol`) on the same model and events.
 //! - [`baseline`]: the same full solves against a build of the baseline commit, in turns.
 //! - [`chart`]: the PNG charts (plotters).
+//! - [`floor`]: the cost of one right-hand-side evaluation, the floor of a full solve.
 //! - [`report`]: CSV, markdown tables, the headline.
 
 pub mod baseline;
 pub mod chart;
+pub mod floor;
 pub mod measure;
 pub mod ours;
 pub mod peers;

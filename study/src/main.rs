@@ -6,7 +6,7 @@ use avalanche_study::measure::{self, Errors, Point, Repeat, Timing, Traj};
 use avalanche_study::peers::{self, OdeSolversDopri5, PeerSegment};
 use avalanche_study::progress::Progress;
 use avalanche_study::scenario::{self, Reference, StudyScenario};
-use avalanche_study::{baseline, chart, ours, report, stability};
+use avalanche_study::{baseline, chart, floor, ours, report, stability};
 use clap::Parser;
 use serde::Deserialize;
 use std::fmt::Write as _;
@@ -143,9 +143,10 @@ fn real_main() -> Result<(), String> {
         scenarios.iter().map(|s| scenario::load_reference(&cli.root, s)).collect::<Result<_, _>>()?;
     let mut points = measure_rust(&cli, &scenarios, &refs);
     let against = against_baseline(&cli, &scenarios)?;
+    let near_floor = near_floor(&cli, &scenarios, &points)?;
     let scipy_versions = read_scipy(&cli, &scenarios, &refs, &mut points)?;
     eprintln!("peers: {scipy_versions}");
-    write_report(&cli, &scenarios, &points, &machine, &scipy_versions, &against)?;
+    write_report(&cli, &scenarios, &points, &machine, &scipy_versions, &[&against, &near_floor])?;
     if !cli.quick && !cli.no_stability {
         stability_map(&cli.root, &cli.out)?;
     }
@@ -220,6 +221,59 @@ fn against_baseline(cli: &Cli, scenarios: &[StudyScenario]) -> Result<String, St
     Ok(baseline::section(&rows, &cli.baseline))
 }
 
+/// The full Fig. 4 solves against their floor (RHS evaluations × the chained cost of one, measured
+/// here), and the instruction profile `scripts/profile.sh` wrote (docs/study/profile.md), markdown.
+fn near_floor(cli: &Cli, scenarios: &[StudyScenario], points: &[measure::Point]) -> Result<String, String> {
+    let Some(fig4) = scenarios.iter().find(|s| s.name == "fig4_stick") else {
+        return Ok("Not measured (scenario fig4_stick not in this run).\n".into());
+    };
+    let cost = floor::rhs_cost(fig4, 3.0)?;
+    let mut md = String::new();
+    let _ = writeln!(
+        md,
+        "One evaluation of the right-hand side on the Fig. 4 coefficients at the state of t = 3: **{:.1} ns chained** (each waiting for the one before, as an explicit step's stages do; min {:.1}) and {:.1} ns independent (min {:.1}), medians of {} repeats. Floor = RHS evaluations × the chained cost; a full solve is the median of the study's repeats above.\n",
+        cost.chained_ns.median,
+        cost.chained_ns.min,
+        cost.independent_ns.median,
+        cost.independent_ns.min,
+        cost.chained_ns.repeats
+    );
+    let _ = writeln!(
+        md,
+        "| method | rtol | RHS | steps | full solve | floor | full / floor |\n|---|---|---|---|---|---|---|"
+    );
+    for solver in ["ours/dopri5", "ours/dop853"] {
+        for rtol in [1e-6, 1e-8, 1e-10] {
+            let Some(p) =
+                points.iter().find(|p| p.scenario == fig4.name && p.solver == solver && p.rtol == rtol && p.ok())
+            else {
+                continue;
+            };
+            let floor_s = p.rhs_evals as f64 * cost.chained_ns.median * 1e-9;
+            let _ = writeln!(
+                md,
+                "| {} | {rtol:.0e} | {} | {} | {} | {} | {:.2} |",
+                solver.trim_start_matches("ours/"),
+                p.rhs_evals,
+                p.steps,
+                report::fmt_time(p.wall.median),
+                report::fmt_time(floor_s),
+                p.wall.median / floor_s
+            );
+        }
+    }
+    let profile = cli.out.join("study/profile.md");
+    match std::fs::read_to_string(&profile) {
+        Ok(text) => {
+            let _ = writeln!(md, "\n{text}");
+        }
+        Err(_) => {
+            let _ = writeln!(md, "\nNo instruction profile ({} not written: `scripts/profile.sh`).", profile.display());
+        }
+    }
+    Ok(md)
+}
+
 /// The SciPy peers' points from the file `scripts/study.sh` wrote; returns their versions.
 fn read_scipy(
     cli: &Cli,
@@ -273,7 +327,7 @@ fn write_report(
     points: &[Point],
     machine: &str,
     scipy_versions: &str,
-    against: &str,
+    [against, near_floor]: &[&str; 2],
 ) -> Result<(), String> {
     std::fs::create_dir_all(cli.out.join("study")).map_err(|e| e.to_string())?;
     let csv_path = cli.out.join("study/points.csv");
@@ -297,6 +351,7 @@ fn write_report(
     let _ = writeln!(md, "{}", report::headline(points, &titles));
     let _ = writeln!(md, "\n## Targets\n{}", report::targets(points, &titles));
     let _ = writeln!(md, "\n## Against the baseline commit {} (same run)\n\n{against}", cli.baseline);
+    let _ = writeln!(md, "\n## Near the floor: the Fig. 4 solve against its right-hand side\n\n{near_floor}");
     let _ = writeln!(
         md,
         "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no dense output, so it cannot locate the events of a full solve and is not in this table.\n\n{}",
