@@ -6,11 +6,13 @@
 //!   event-time error; wall-time statistics of repeated runs.
 //! - [`ours`]: our methods through `Simulation` (as a user calls them).
 //! - [`peers`]: the Rust peers (`ode_solvers`, `diffsol`) on the same model and events.
+//! - [`bare`]: the bare Dopri5 and Dop853 steppers against ode_solvers' on identical work.
 //! - [`baseline`]: the same full solves against a build of the baseline commit, in turns.
 //! - [`chart`]: the PNG charts (plotters).
 //! - [`floor`]: the cost of one right-hand-side evaluation, the floor of a full solve.
 //! - [`report`]: CSV, markdown tables, the headline.
 
+pub mod bare;
 pub mod baseline;
 pub mod chart;
 pub mod floor;

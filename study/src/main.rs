@@ -6,7 +6,7 @@ use avalanche_study::measure::{self, Errors, Point, Repeat, Timing, Traj};
 use avalanche_study::peers::{self, OdeSolversDopri5, PeerSegment};
 use avalanche_study::progress::Progress;
 use avalanche_study::scenario::{self, Reference, StudyScenario};
-use avalanche_study::{baseline, chart, floor, ours, report, stability};
+use avalanche_study::{bare, baseline, chart, floor, ours, report, stability};
 use clap::Parser;
 use serde::Deserialize;
 use std::fmt::Write as _;
@@ -144,9 +144,10 @@ fn real_main() -> Result<(), String> {
     let mut points = measure_rust(&cli, &scenarios, &refs);
     let against = against_baseline(&cli, &scenarios)?;
     let near_floor = near_floor(&cli, &scenarios, &points)?;
+    let bare_steppers = bare_steppers(&cli, &scenarios)?;
     let scipy_versions = read_scipy(&cli, &scenarios, &refs, &mut points)?;
     eprintln!("peers: {scipy_versions}");
-    write_report(&cli, &scenarios, &points, &machine, &scipy_versions, &[&against, &near_floor])?;
+    write_report(&cli, &scenarios, &points, &machine, &scipy_versions, &[&against, &near_floor, &bare_steppers])?;
     if !cli.quick && !cli.no_stability {
         stability_map(&cli.root, &cli.out)?;
     }
@@ -274,6 +275,22 @@ fn near_floor(cli: &Cli, scenarios: &[StudyScenario], points: &[measure::Point])
     Ok(md)
 }
 
+/// The bare steppers against ode_solvers' (markdown).
+fn bare_steppers(cli: &Cli, scenarios: &[StudyScenario]) -> Result<String, String> {
+    let Some(fig4) = scenarios.iter().find(|s| s.name == "fig4_stick") else {
+        return Ok("Not measured (scenario fig4_stick not in this run).\n".into());
+    };
+    let rtols: Vec<f64> = if cli.quick { vec![1e-3, 1e-6] } else { ours::RTOLS.to_vec() };
+    let rows = bare::compare(fig4, &rtols)?;
+    for r in &rows {
+        eprintln!(
+            "bare {} rtol {:.0e}: ode_solvers/ours {:.2} (min {:.2})",
+            r.method, r.rtol, r.ratio.median, r.ratio.min
+        );
+    }
+    Ok(bare::section(&rows))
+}
+
 /// The SciPy peers' points from the file `scripts/study.sh` wrote; returns their versions.
 fn read_scipy(
     cli: &Cli,
@@ -327,7 +344,7 @@ fn write_report(
     points: &[Point],
     machine: &str,
     scipy_versions: &str,
-    [against, near_floor]: &[&str; 2],
+    [against, near_floor, bare_steppers]: &[&str; 3],
 ) -> Result<(), String> {
     std::fs::create_dir_all(cli.out.join("study")).map_err(|e| e.to_string())?;
     let csv_path = cli.out.join("study/points.csv");
@@ -354,9 +371,10 @@ fn write_report(
     let _ = writeln!(md, "\n## Near the floor: the Fig. 4 solve against its right-hand side\n\n{near_floor}");
     let _ = writeln!(
         md,
-        "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no dense output, so it cannot locate the events of a full solve and is not in this table.\n\n{}",
+        "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no dense output, so it cannot locate the events of a full solve and is not in this table; both are compared as bare steppers below.\n\n{}",
         report::peer_ratios(points, "ours/dopri5", "ode_solvers/dopri5")
     );
+    let _ = writeln!(md, "\n### The bare steppers, Dopri5 and Dop853\n\n{bare_steppers}");
     let _ = writeln!(md, "\n## Charts\n");
     for sc in scenarios {
         let _ = writeln!(md, "### {}: {}\n\n![{}](study/wp_{}.png)\n", sc.name, sc.title, sc.name, sc.name);
