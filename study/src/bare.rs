@@ -90,6 +90,7 @@ pub struct Row {
     pub method: &'static str,
     pub rtol: f64,
     pub ratio: Timing,
+    /// Seconds per solve: the minimum over the rounds of each side.
     pub ours_s: f64,
     pub theirs_s: f64,
     pub ours: Work,
@@ -139,8 +140,8 @@ pub fn compare(sc: &StudyScenario, rtols: &[f64]) -> Result<Vec<Row>, String> {
                 method: name,
                 rtol,
                 ratio: Timing::of(ratios),
-                ours_s: Timing::of(to).median,
-                theirs_s: Timing::of(tt).median,
+                ours_s: Timing::of(to).min,
+                theirs_s: Timing::of(tt).min,
                 ours: wo,
                 theirs: wt,
             });
@@ -155,21 +156,22 @@ pub fn section(rows: &[Row]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "The Fig. 4 case from t = {T0} (the early-time series' state, in its mode) to t = {T1} in that one mode: the bare stepper (`step` until t = {T1}; no events, no output grid), the same right-hand side and tolerances (atol = 1e-3 · rtol) for both. Ours keeps its dense output (DOP853: and the check that it holds the tolerance inside each step); ode_solvers' Dop853 has none. {ROUNDS} rounds in turns, each a batch of about 10 ms per side; **ratio = ode_solvers / ours** (> 1: ours is faster), the median and the minimum of the rounds.\n"
+        "The Fig. 4 case from t = {T0} (the early-time series' state, in its mode) to t = {T1} in that one mode: the bare stepper (`step` until t = {T1}; no events, no output grid), the same right-hand side and tolerances (atol = 1e-3 · rtol) for both. Ours keeps its dense output (DOP853: and the check that it holds the tolerance inside each step); ode_solvers' Dop853 has none. {ROUNDS} rounds in turns, each a batch of about 10 ms per side; **ratio = ode_solvers / ours** (> 1: ours is faster): of the two sides' fastest rounds (the least each costs, which other work on the machine can only raise), and the median and minimum of the rounds' ratios.\n"
     );
     let _ = writeln!(
         md,
-        "| method | rtol | ours | ode_solvers | ratio: median | min | RHS ours / theirs | steps ours / theirs |"
+        "| method | rtol | ours (fastest round) | ode_solvers (fastest round) | ratio of the fastest | ratio per round: median | min | RHS ours / theirs | steps ours / theirs |"
     );
-    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(md, "|---|---|---|---|---|---|---|---|---|");
     for r in rows {
         let _ = writeln!(
             md,
-            "| {} | {:.0e} | {} | {} | {:.2} | {:.2} | {} / {} | {} / {} |",
+            "| {} | {:.0e} | {} | {} | **{:.2}** | {:.2} | {:.2} | {} / {} | {} / {} |",
             r.method,
             r.rtol,
             crate::report::fmt_time(r.ours_s),
             crate::report::fmt_time(r.theirs_s),
+            r.theirs_s / r.ours_s,
             r.ratio.median,
             r.ratio.min,
             r.ours.0,

@@ -232,16 +232,16 @@ fn near_floor(cli: &Cli, scenarios: &[StudyScenario], points: &[measure::Point])
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "One evaluation of the right-hand side on the Fig. 4 coefficients at the state of t = 3: **{:.1} ns chained** (each waiting for the one before, as an explicit step's stages do; min {:.1}) and {:.1} ns independent (min {:.1}), medians of {} repeats. Floor = RHS evaluations × the chained cost; a full solve is the median of the study's repeats above.\n",
-        cost.chained_ns.median,
+        "One evaluation of the right-hand side on the Fig. 4 coefficients at the state of t = 3: **{:.1} ns chained** (each waiting for the one before, as an explicit step's stages do; median {:.1}) and {:.1} ns independent (median {:.1}), the minimum of {} repeats. Floor = RHS evaluations × the chained minimum; the full solve is the minimum of the study's repeats above (minima on both sides: the least each costs, which other work on the machine can only raise), its median beside it.\n",
         cost.chained_ns.min,
-        cost.independent_ns.median,
+        cost.chained_ns.median,
         cost.independent_ns.min,
+        cost.independent_ns.median,
         cost.chained_ns.repeats
     );
     let _ = writeln!(
         md,
-        "| method | rtol | RHS | steps | full solve | floor | full / floor |\n|---|---|---|---|---|---|---|"
+        "| method | rtol | RHS | steps | full solve: min | median | floor | full (min) / floor |\n|---|---|---|---|---|---|---|---|"
     );
     for solver in ["ours/dopri5", "ours/dop853"] {
         for rtol in [1e-6, 1e-8, 1e-10] {
@@ -250,16 +250,17 @@ fn near_floor(cli: &Cli, scenarios: &[StudyScenario], points: &[measure::Point])
             else {
                 continue;
             };
-            let floor_s = p.rhs_evals as f64 * cost.chained_ns.median * 1e-9;
+            let floor_s = p.rhs_evals as f64 * cost.chained_ns.min * 1e-9;
             let _ = writeln!(
                 md,
-                "| {} | {rtol:.0e} | {} | {} | {} | {} | {:.2} |",
+                "| {} | {rtol:.0e} | {} | {} | {} | {} | {} | {:.2} |",
                 solver.trim_start_matches("ours/"),
                 p.rhs_evals,
                 p.steps,
+                report::fmt_time(p.wall.min),
                 report::fmt_time(p.wall.median),
                 report::fmt_time(floor_s),
-                p.wall.median / floor_s
+                p.wall.min / floor_s
             );
         }
     }
