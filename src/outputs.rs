@@ -356,32 +356,35 @@ pub const N_OUTPUTS: usize = PILE.len() + PROBES * PROBE_QUANTITIES.len() + SECT
 type Name = Text<32>;
 type Description = Text<128>;
 
+/// Runs `body` for each slot `k` of `slots` and each row `r` of `quantities`, slot by slot: the
+/// order of the station rows in every table formed per slot (at compile time, hence no iterator).
+macro_rules! each_slot {
+    ($slots:expr, $quantities:expr, |$k:ident, $r:ident| $body:block) => {{
+        let mut $k = 0;
+        while $k < $slots {
+            let mut q = 0;
+            while q < $quantities.len() {
+                let $r = &$quantities[q];
+                $body
+                q += 1;
+            }
+            $k += 1;
+        }
+    }};
+}
+
 /// The names and descriptions of the slot outputs, formed for every slot.
 static SLOT_WORDS: [(Name, Description); N_OUTPUTS - PILE.len()] = {
     let mut words = [(Name::EMPTY, Description::EMPTY); N_OUTPUTS - PILE.len()];
     let mut i = 0;
-    let mut k = 0;
-    while k < PROBES {
-        let mut q = 0;
-        while q < PROBE_QUANTITIES.len() {
-            let r = &PROBE_QUANTITIES[q];
-            words[i] = slot_words("probe", k, r.stem, r.description, r.note);
-            i += 1;
-            q += 1;
-        }
-        k += 1;
-    }
-    k = 0;
-    while k < SECTIONS {
-        let mut q = 0;
-        while q < SECTION_QUANTITIES.len() {
-            let r = &SECTION_QUANTITIES[q];
-            words[i] = slot_words("section", k, r.stem, r.description, r.note);
-            i += 1;
-            q += 1;
-        }
-        k += 1;
-    }
+    each_slot!(PROBES, PROBE_QUANTITIES, |k, r| {
+        words[i] = slot_words("probe", k, r.stem, r.description, r.note);
+        i += 1;
+    });
+    each_slot!(SECTIONS, SECTION_QUANTITIES, |k, r| {
+        words[i] = slot_words("section", k, r.stem, r.description, r.note);
+        i += 1;
+    });
     words
 };
 
@@ -416,48 +419,34 @@ static TABLE: [Output; N_OUTPUTS] = {
         t[i] = PILE[i];
         i += 1;
     }
-    let mut k = 0;
-    while k < PROBES {
-        let mut q = 0;
-        while q < PROBE_QUANTITIES.len() {
-            let r = &PROBE_QUANTITIES[q];
-            let w = &SLOT_WORDS[i - PILE.len()];
-            t[i] = Output {
-                name: w.0.as_str(),
-                unit: r.unit,
-                description: w.1.as_str(),
-                kind: r.kind,
-                group: Group::Probe,
-                dimensionless_column: None,
-                slot: Some(k),
-                compute: Compute::Probe(r.value),
-            };
-            i += 1;
-            q += 1;
-        }
-        k += 1;
-    }
-    k = 0;
-    while k < SECTIONS {
-        let mut q = 0;
-        while q < SECTION_QUANTITIES.len() {
-            let r = &SECTION_QUANTITIES[q];
-            let w = &SLOT_WORDS[i - PILE.len()];
-            t[i] = Output {
-                name: w.0.as_str(),
-                unit: r.unit,
-                description: w.1.as_str(),
-                kind: r.kind,
-                group: Group::Section,
-                dimensionless_column: None,
-                slot: Some(k),
-                compute: Compute::Section(r.value),
-            };
-            i += 1;
-            q += 1;
-        }
-        k += 1;
-    }
+    each_slot!(PROBES, PROBE_QUANTITIES, |k, r| {
+        let w = &SLOT_WORDS[i - PILE.len()];
+        t[i] = Output {
+            name: w.0.as_str(),
+            unit: r.unit,
+            description: w.1.as_str(),
+            kind: r.kind,
+            group: Group::Probe,
+            dimensionless_column: None,
+            slot: Some(k),
+            compute: Compute::Probe(r.value),
+        };
+        i += 1;
+    });
+    each_slot!(SECTIONS, SECTION_QUANTITIES, |k, r| {
+        let w = &SLOT_WORDS[i - PILE.len()];
+        t[i] = Output {
+            name: w.0.as_str(),
+            unit: r.unit,
+            description: w.1.as_str(),
+            kind: r.kind,
+            group: Group::Section,
+            dimensionless_column: None,
+            slot: Some(k),
+            compute: Compute::Section(r.value),
+        };
+        i += 1;
+    });
     t
 };
 
