@@ -186,21 +186,7 @@ pub(crate) fn exceedance_counts<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Bound<'py, PyArray3<u32>>, u64, u64, Failed)> {
     crate::guard(|| {
-        let (quantity, projection, thick) = choices(quantity, frame, thickness)?;
-        let (ncols, nrows, xll, yll, cell) = grid;
-        let grid = Grid::new(ncols, nrows, xll, yll, cell).map_err(|e| crate::value_error(e.to_string()))?;
-        let s = &base.inner;
-        let spec = Spec {
-            quantity,
-            thresholds,
-            min_depth,
-            grid,
-            x0: s.field.x0_m,
-            y0: s.field.y0_m,
-            projection,
-            thickness: thick,
-        };
-        spec.check().map_err(|e| crate::value_error(e.to_string()))?;
+        let spec = map_spec(base, quantity, thresholds, grid, frame, thickness, min_depth)?;
         let members = Members::new(base, &keys, &values)?;
         let limit = crate::solve::time_limit(time_limit)?;
         let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
@@ -209,10 +195,29 @@ pub(crate) fn exceedance_counts<'py>(
             hazard::exceedance(&spec, members.n, d, |i| members.member(i))
         })?
         .map_err(|e| crate::value_error(e.to_string()))?;
-        let shape = (spec.thresholds.len(), nrows, ncols);
+        let shape = (spec.thresholds.len(), spec.grid.nrows, spec.grid.ncols);
         let array = Array3::from_shape_vec(shape, counts.counts()).expect("the counts of the grid");
         Ok((PyArray3::from_owned_array(py, array), counts.members(), counts.outside(), driven.failed))
     })
+}
+
+/// The map's spec from the Python arguments, checked: the quantity, frame and thickness by name,
+/// the grid `(ncols, nrows, xll, yll, cell)`, the release centre of `base`'s field.
+fn map_spec(
+    base: &PyScenario,
+    quantity: &str,
+    thresholds: Vec<f64>,
+    (ncols, nrows, xll, yll, cell): (usize, usize, f64, f64, f64),
+    frame: &str,
+    thickness: &str,
+    min_depth: f64,
+) -> PyResult<Spec> {
+    let (quantity, projection, thickness) = choices(quantity, frame, thickness)?;
+    let grid = Grid::new(ncols, nrows, xll, yll, cell).map_err(|e| crate::value_error(e.to_string()))?;
+    let field = &base.inner.field;
+    let spec = Spec { quantity, thresholds, min_depth, grid, x0: field.x0_m, y0: field.y0_m, projection, thickness };
+    spec.check().map_err(|e| crate::value_error(e.to_string()))?;
+    Ok(spec)
 }
 
 /// Checks a map's arguments as [`exceedance_counts`] does (the spec, every member built), without
@@ -231,21 +236,7 @@ pub(crate) fn exceedance_check<'py>(
     min_depth: f64,
 ) -> PyResult<()> {
     crate::guard(|| {
-        let (quantity, projection, thick) = choices(quantity, frame, thickness)?;
-        let (ncols, nrows, xll, yll, cell) = grid;
-        let grid = Grid::new(ncols, nrows, xll, yll, cell).map_err(|e| crate::value_error(e.to_string()))?;
-        let s = &base.inner;
-        let spec = Spec {
-            quantity,
-            thresholds,
-            min_depth,
-            grid,
-            x0: s.field.x0_m,
-            y0: s.field.y0_m,
-            projection,
-            thickness: thick,
-        };
-        spec.check().map_err(|e| crate::value_error(e.to_string()))?;
+        map_spec(base, quantity, thresholds, grid, frame, thickness, min_depth)?;
         Members::new(base, &keys, &values).map(|_| ())
     })
 }
