@@ -62,15 +62,7 @@ def _on_cluster(
     """The batch on ``client``'s cluster, ``(values, ok, errors, notes)`` as the local batch gives them;
     everything is checked here (a batch of no members) before anything is sent."""
     _av._run_members(s, keys, [a[:0] for a in arrays], names, dimensionless, time_limit)
-    n = len(arrays[0])
-    if chunk is None:
-        threads = max(1, sum(client.nthreads().values()))
-        chunk = max(MIN_CHUNK, math.ceil(n / (TASKS_PER_THREAD * threads)))
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)):
-        raise TypeError(f"chunk must be a number of members (int), not {chunk!r}")
-    if chunk < 1:
-        raise ValueError(f"chunk = {chunk} is not a number of members: give 1 or more")
-    bounds = [(lo, min(n, lo + int(chunk))) for lo in range(0, n, int(chunk))]
+    bounds = _bounds(client, len(arrays[0]), chunk)
     parts = _run_chunks(client, _chunk, bounds, arrays, ((s, keys), (names, dimensionless, time_limit)),
                         "dask simulate_many", progress)
     width = len(names)
@@ -93,6 +85,19 @@ def _counts_chunk(scenario: _av.Scenario, keys: list[str], arrays: list[np.ndarr
     """One task of the map: some members' exceedance counts."""
     return (_av.__version__, *_av._native.exceedance_counts(scenario._s, keys, arrays, quantity, thresholds, grid,
                                                             frame, thickness, min_depth, time_limit))
+
+
+def _bounds(client: Any, n: int, chunk: Any) -> list[tuple[int, int]]:
+    """The members ``0..n`` cut into chunks of ``chunk`` members (None: ``TASKS_PER_THREAD`` tasks
+    per worker thread of ``client``, at least ``MIN_CHUNK`` members a task), as ``(lo, hi)``."""
+    if chunk is None:
+        threads = max(1, sum(client.nthreads().values()))
+        chunk = max(MIN_CHUNK, math.ceil(n / (TASKS_PER_THREAD * threads)))
+    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)):
+        raise TypeError(f"chunk must be a number of members (int), not {chunk!r}")
+    if chunk < 1:
+        raise ValueError(f"chunk = {chunk} is not a number of members: give 1 or more")
+    return [(lo, min(n, lo + int(chunk))) for lo in range(0, n, int(chunk))]
 
 
 def _run_chunks(client: Any, task: Any, bounds: list[tuple[int, int]], arrays: list[np.ndarray], args: tuple,
@@ -173,15 +178,7 @@ def exceedance_map(
     # Every member is built on the client first (a ValueError names an invalid one), and the
     # thresholds and raster are checked, before any task is sent.
     ext = hazard._extent(extent)
-    n = len(arrays[0])
-    if chunk is None:
-        threads = max(1, sum(client.nthreads().values()))
-        chunk = max(1000, math.ceil(n / (4 * threads)))
-    if isinstance(chunk, bool) or not isinstance(chunk, (int, np.integer)):
-        raise TypeError(f"chunk must be a number of members (int), not {chunk!r}")
-    if chunk < 1:
-        raise ValueError(f"chunk = {chunk} is not a number of members: give 1 or more")
-    bounds = [(lo, min(n, lo + int(chunk))) for lo in range(0, n, int(chunk))]
+    bounds = _bounds(client, len(arrays[0]), chunk)
     check_grid = _av._native.exceedance_grid(s._s, ext if ext is not None else (-1.0, 1.0, -1.0, 1.0), cell)
     _av._native.exceedance_check(s._s, keys, arrays, quantity, t, check_grid, frame, thickness, min_depth)
     if ext is None:
