@@ -117,23 +117,10 @@ pub(crate) fn exceedance_extent<'py>(
     progress: Option<Bound<'py, PyAny>>,
 ) -> PyResult<(Option<Bounds>, Failed)> {
     crate::guard(|| {
-        let (_, projection, thick) = choices("depth", frame, thickness)?;
+        // The extent needs the frame and the release only: a spec of one cell, any quantity.
+        let spec = map_spec(base, "depth", vec![1.0], (1, 1, 0.0, 0.0, 1.0), frame, thickness, 0.0)?;
         let members = Members::new(base, &keys, &values)?;
-        let limit = crate::solve::time_limit(time_limit)?;
-        let s = &base.inner;
-        let spec = Spec {
-            quantity: Quantity::Depth,
-            thresholds: vec![1.0],
-            min_depth: 0.0,
-            grid: Grid::new(1, 1, 0.0, 0.0, 1.0).map_err(|e| crate::value_error(e.to_string()))?,
-            x0: s.field.x0_m,
-            y0: s.field.y0_m,
-            projection,
-            thickness: thick,
-        };
-        let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-        let (ext, driven) = with_signals(py, progress.as_ref(), |cancel, done| {
-            let d = Drive { threads, time_limit: limit, cancel: Some(cancel), done: Some(done) };
+        let (ext, driven) = on_all_cores(py, progress.as_ref(), time_limit, |d| {
             hazard::ensemble_extent(&spec, members.n, d, |i| members.member(i))
         })?;
         Ok((ext.map(|e| (e.xmin, e.xmax, e.ymin, e.ymax)), driven.failed))
@@ -188,16 +175,28 @@ pub(crate) fn exceedance_counts<'py>(
     crate::guard(|| {
         let spec = map_spec(base, quantity, thresholds, grid, frame, thickness, min_depth)?;
         let members = Members::new(base, &keys, &values)?;
-        let limit = crate::solve::time_limit(time_limit)?;
-        let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
-        let (counts, driven) = with_signals(py, progress.as_ref(), |cancel, done| {
-            let d = Drive { threads, time_limit: limit, cancel: Some(cancel), done: Some(done) };
+        let (counts, driven) = on_all_cores(py, progress.as_ref(), time_limit, |d| {
             hazard::exceedance(&spec, members.n, d, |i| members.member(i))
         })?
         .map_err(|e| crate::value_error(e.to_string()))?;
         let shape = (spec.thresholds.len(), spec.grid.nrows, spec.grid.ncols);
         let array = Array3::from_shape_vec(shape, counts.counts()).expect("the counts of the grid");
         Ok((PyArray3::from_owned_array(py, array), counts.members(), counts.outside(), driven.failed))
+    })
+}
+
+/// Runs `work` with the members' drive on every core, each member bounded by `time_limit` [s]
+/// (checked first), while this thread takes Ctrl-C and reports progress ([`with_signals`]).
+fn on_all_cores<T: Send>(
+    py: Python<'_>,
+    progress: Option<&Bound<'_, PyAny>>,
+    time_limit: Option<f64>,
+    work: impl FnOnce(Drive<'_>) -> T + Send,
+) -> PyResult<T> {
+    let limit = crate::solve::time_limit(time_limit)?;
+    let threads = std::thread::available_parallelism().map_or(1, |t| t.get());
+    with_signals(py, progress, |cancel, done| {
+        work(Drive { threads, time_limit: limit, cancel: Some(cancel), done: Some(done) })
     })
 }
 
