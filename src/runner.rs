@@ -129,14 +129,13 @@ pub fn run_within<E>(
     run_over(scenario, times, scenario.t_end, follow, budget, sink, on_event)
 }
 
-/// A whole run of a plan, recorded, with what it located at each probe and section of its field
+/// A run of a plan to its end, with what it located at each probe and section of its field
 /// (arrival, passage, peaks; first and last material, volume passed): the values of
 /// [`LOCATED`], the same the CLI's `probe` reports.
 #[derive(Debug, Clone)]
 pub struct Findings {
     /// The simulation at the end of the run.
     pub sim: Simulation,
-    pub timeline: Timeline,
     pub units: Units,
     /// In the order of the field's probes and sections.
     pub probes: Vec<PointHistory>,
@@ -219,26 +218,34 @@ impl std::fmt::Display for LocateError {
 
 impl std::error::Error for LocateError {}
 
-/// Runs `plan` to its end time within `budget`, recording the whole run, and locates on it the
-/// values of every probe and section of `field` ([`Findings`]).
+/// Runs `plan` to its end time within `budget` and locates the values of every probe and section
+/// of `field` on its dense output ([`Findings`]). Only the part of the run in which the pile can
+/// reach a station is kept and scanned ([`Timeline::record_around`]); should the bound that
+/// decides it be found not to hold, the run is made again, kept whole and scanned whole.
 pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findings, LocateError> {
-    let Start { mut sim, .. } = start(plan, field, Follow::Pile, plan.t_end, &mut |_| {}).map_err(|e| match e {
-        StartError::Sim(e) => LocateError::Sim(e),
-        StartError::Field(e) => LocateError::Field(e),
-    })?;
-    let timeline = Timeline::record(&mut sim, plan.t_end, budget).map_err(LocateError::Sim)?;
-    let units = Units::new(plan.params.scales, plan.density);
-    let (probes, sections) = {
-        // Only the part of the run in which the pile can reach a station is sampled.
-        let xs: Vec<f64> =
-            field.probes.iter().map(|p| p.x.x(&units)).chain(field.sections.iter().map(|c| c.x.x(&units))).collect();
-        let scan = Scan::around(&timeline, units.eps_xy(), &xs).map_err(LocateError::Field)?;
-        let mut work = Work::default();
-        let probes = field.probes.iter().map(|p| scan.analyse(p.x.x(&units), p.y.y(&units), &mut work)).collect();
-        let sections = field.sections.iter().map(|c| SectionHistory::new(&scan, c.x.x(&units), &mut work)).collect();
-        (probes, sections)
+    let begin = || {
+        start(plan, field, Follow::Pile, plan.t_end, &mut |_| {}).map(|s| s.sim).map_err(|e| match e {
+            StartError::Sim(e) => LocateError::Sim(e),
+            StartError::Field(e) => LocateError::Field(e),
+        })
     };
-    Ok(Findings { sim, timeline, units, probes, sections })
+    let mut sim = begin()?;
+    let units = Units::new(plan.params.scales, plan.density);
+    let xs: Vec<f64> =
+        field.probes.iter().map(|p| p.x.x(&units)).chain(field.sections.iter().map(|c| c.x.x(&units))).collect();
+    let around = Timeline::record_around(&mut sim, plan.t_end, budget, &xs).map_err(LocateError::Sim)?;
+    let whole;
+    let scan = match Scan::around_only(&around, units.eps_xy(), &xs).map_err(LocateError::Field)? {
+        Some(scan) => scan,
+        None => {
+            whole = Timeline::record(&mut begin()?, plan.t_end, budget).map_err(LocateError::Sim)?;
+            Scan::new(&whole, units.eps_xy()).map_err(LocateError::Field)?
+        }
+    };
+    let mut work = Work::default();
+    let probes = field.probes.iter().map(|p| scan.analyse(p.x.x(&units), p.y.y(&units), &mut work)).collect();
+    let sections = field.sections.iter().map(|c| SectionHistory::new(&scan, c.x.x(&units), &mut work)).collect();
+    Ok(Findings { sim, units, probes, sections })
 }
 
 /// The probes and sections of `field` followed from the state of `sim`, a run of `plan`.
@@ -508,6 +515,10 @@ mod tests {
             y: crate::scenario::Length::Metres(0.0),
         });
         let found = locate(&s.plan(), &s.field, &Budget::default()).unwrap();
+        let timeline = {
+            let mut sim = start(&s.plan(), &s.field, Follow::Pile, s.t_end, &mut |_| {}).unwrap().sim;
+            Timeline::record(&mut sim, s.t_end, &Budget::default()).unwrap()
+        };
         let arrival = LOCATED.iter().find(|q| q.stem == "arrival_time").unwrap();
         let peak = LOCATED.iter().find(|q| q.stem == "peak_pressure").unwrap();
         assert_eq!(found.value(arrival, 2, true), None, "never reached");
@@ -530,7 +541,7 @@ mod tests {
         let mut densest = [0.0f64; 2];
         for k in 0..=20_000 {
             let t = s.t_end * k as f64 / 20_000.0;
-            let snap = found.timeline.snapshot(t);
+            let snap = timeline.snapshot(t);
             for (j, p) in s.field.probes[..2].iter().enumerate() {
                 let v = crate::field::stations::ProbeValues::at(
                     &snap,

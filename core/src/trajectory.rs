@@ -5,6 +5,16 @@
 use crate::model::State;
 use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
 
+/// Integrator steps a run recorded with [`Trajectory::record_passing`] passed without keeping
+/// them: those just before kept piece `next`, the last ending at `t1` in state `y1` (as
+/// [`Piece::state`] gives it at the end of the step).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Passed {
+    pub next: usize,
+    pub t1: f64,
+    pub y1: State,
+}
+
 /// The pieces of a run from its start to its end, in time order, and its events.
 #[derive(Debug, Clone)]
 pub struct Trajectory {
@@ -29,8 +39,20 @@ impl Trajectory {
         on_event: &mut dyn FnMut(&Event),
         budget: &Budget,
     ) -> Result<Self, SimError> {
-        let mut pieces = Vec::new();
-        let mut events = Vec::new();
+        Self::record_passing(sim, t_end, on_event, budget, |_, _| false).map(|(tr, _)| tr)
+    }
+
+    /// As [`Trajectory::record`], passing without keeping the integrator steps that
+    /// [`Simulation::advance_while`] passes with `far` (never the run's first piece): the
+    /// trajectory of the pieces kept, and what was passed, in time order.
+    pub fn record_passing(
+        sim: &mut Simulation,
+        t_end: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+        far: impl Fn(&State, &State) -> bool,
+    ) -> Result<(Self, Vec<Passed>), SimError> {
+        let (mut pieces, mut events, mut passed) = (Vec::new(), Vec::new(), Vec::<Passed>::new());
         let steps0 = sim.stats().steps;
         while sim.t() < t_end {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };
@@ -38,8 +60,25 @@ impl Trajectory {
                 events.push(*e);
                 on_event(e);
             };
+            if !pieces.is_empty()
+                && let Some((t1, y1)) =
+                    sim.advance_while(t_end, &mut keep, &left, &far).map_err(|e| e.of_whole_run(budget))?
+            {
+                match passed.last_mut() {
+                    Some(p) if p.next == pieces.len() => (p.t1, p.y1) = (t1, y1),
+                    _ => passed.push(Passed { next: pieces.len(), t1, y1 }),
+                }
+                continue;
+            }
             pieces.push(sim.next_piece(t_end, &mut keep, &left).map_err(|e| e.of_whole_run(budget))?);
         }
+        Ok((Self::of_pieces(pieces, events), passed))
+    }
+
+    /// The pieces `pieces` (in time order, each starting where one before ends or later) with
+    /// the run's `events`: the state at every time the pieces cover. A time between two pieces
+    /// that do not meet belongs to none: [`Trajectory::state`] there is not the run's state.
+    pub fn of_pieces(pieces: Vec<Piece>, events: Vec<Event>) -> Self {
         let ends: Vec<f64> = pieces.iter().map(|p| p.t1).collect();
         let start = pieces.first().map_or(0.0, |p| p.t0);
         let buckets = pieces.len().max(1);
@@ -53,7 +92,7 @@ impl Trajectory {
             }
         }
         tr.first.resize(buckets + 1, tr.ends.len());
-        Ok(tr)
+        tr
     }
 
     /// The bucket of time `t` among `buckets`. It does not decrease with `t` (a time before the
@@ -155,6 +194,54 @@ mod tests {
         eprintln!("piece {piece} B, integrator {integrator} B");
         assert!(piece * 5 <= 2168, "a piece takes {piece} bytes");
         assert!(piece * 4 <= integrator, "a piece takes {piece} bytes, an integrator {integrator}");
+    }
+
+    /// A record that passes steps (`record_passing`) is the whole record's run: the same steps,
+    /// events and end, each piece it keeps one of the whole record's, bit for bit, and each
+    /// stretch it passes whole steps of the whole record's, ending in the state those end in. The
+    /// first piece is never passed, nor a step with a switch inside it or one ending the run.
+    #[test]
+    fn a_record_passing_steps_is_the_whole_record_without_them() {
+        use crate::model::XC;
+        for (method, zeta) in [("dopri5", 40.0), ("dop853", 40.0), ("rodas4", 40.0), ("rk4", 40.0), ("auto", 40.0)] {
+            let (mut a, t_end) = sim(method, zeta);
+            let mut b = a;
+            let whole = Trajectory::record(&mut a, t_end, &mut |_| {}, &Budget::default()).unwrap();
+            // Pass the steps while the centre is between 0.5 and 2, and after 4.
+            let far = |y0: &State, y1: &State| (y0[XC] > 0.5 && y1[XC] < 2.0) || y0[XC] > 4.0;
+            let (part, passed) =
+                Trajectory::record_passing(&mut b, t_end, &mut |_| {}, &Budget::default(), far).unwrap();
+            assert!(!passed.is_empty() && part.pieces().len() < whole.pieces().len(), "{method}: something passed");
+            assert_eq!(
+                (b.t(), b.state(), b.stats().steps),
+                (a.t(), a.state(), a.stats().steps),
+                "{method}: the same run"
+            );
+            assert_eq!(part.events, whole.events, "{method}");
+            assert_eq!(part.pieces()[0], whole.pieces()[0], "{method}: the first piece is kept");
+            assert_eq!(part.pieces().last(), whole.pieces().last(), "{method}: the last piece is kept");
+            let mut gaps = passed.iter().peekable();
+            let mut w = whole.pieces().iter();
+            for (i, p) in part.pieces().iter().enumerate() {
+                if let Some(g) = gaps.next_if(|g| g.next == i) {
+                    // The whole record's pieces up to the gap's end are passed, whole steps far
+                    // from the centre's window, none with a switch inside.
+                    let mut last = None;
+                    for q in w.by_ref() {
+                        assert!(far(&q.state(q.t0), &q.state(q.t1)), "{method}: a passed piece at {}", q.t0);
+                        if q.t1 == g.t1 {
+                            last = Some(q);
+                            break;
+                        }
+                    }
+                    let q = last.unwrap_or_else(|| panic!("{method}: no piece ends at the gap's end {}", g.t1));
+                    assert_eq!(q.state(q.t1), g.y1, "{method}: the state at the gap's end");
+                    assert!(whole.events.iter().all(|e| e.t <= q.t0 || e.t >= g.t1), "{method}: an event in a gap");
+                }
+                assert_eq!(Some(p), w.next(), "{method}: kept piece {i}");
+            }
+            assert!(gaps.next().is_none() && w.next().is_none(), "{method}: every piece accounted for");
+        }
     }
 
     #[test]

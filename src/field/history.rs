@@ -28,7 +28,7 @@
 use super::{FieldError, Snapshot};
 use crate::model::{F, G, State, XC};
 use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
-use crate::trajectory::Trajectory;
+use crate::trajectory::{Passed, Trajectory};
 
 /// Largest movement of the pile between two samples, relative to its semi-axes.
 pub const STEP: f64 = 0.02;
@@ -44,6 +44,9 @@ pub struct Timeline {
     traj: Trajectory,
     y0: State,
     t_end: f64,
+    /// The steps passed without their dense output by a record around some positions
+    /// ([`Timeline::record_around`]); none in the record of a whole run.
+    passed: Vec<Passed>,
 }
 
 impl Timeline {
@@ -62,7 +65,25 @@ impl Timeline {
         let y0 = *sim.state();
         let t_start = sim.t();
         let traj = Trajectory::record(sim, t_end, on_event, budget)?;
-        Ok(Timeline { traj, y0, t_end: t_end.max(t_start) })
+        Ok(Timeline { traj, y0, t_end: t_end.max(t_start), passed: Vec::new() })
+    }
+
+    /// Runs `sim` to `t_end` within `budget`, keeping only the pieces in which the pile may
+    /// cover a point at one of the down-slope positions `xs` (by the bound of `piece_reach`) and
+    /// those the simulation cannot pass (the run's first and last, the series, a switch inside a
+    /// step): what [`Scan::around`] these positions samples, at the cost of stepping alone for
+    /// the rest. Only a scan around `xs` may read it (the crate's stations, `runner::locate`).
+    pub(crate) fn record_around(
+        sim: &mut Simulation,
+        t_end: f64,
+        budget: &Budget,
+        xs: &[f64],
+    ) -> Result<Self, SimError> {
+        let y0 = *sim.state();
+        let t_start = sim.t();
+        let far = |a: &State, b: &State| !reaches(a, b, xs);
+        let (traj, passed) = Trajectory::record_passing(sim, t_end, &mut |_| {}, budget, far)?;
+        Ok(Timeline { traj, y0, t_end: t_end.max(t_start), passed })
     }
 
     /// The state at `t` (clamped to the run).
@@ -204,6 +225,13 @@ fn piece_reach(y0: &State, y1: &State) -> (f64, f64) {
     let margin = BARE_MARGIN * g;
     (y0[XC] - g - margin, y1[XC] + g + margin)
 }
+
+/// Whether the pile may cover a point at one of the down-slope positions `xs` during a piece
+/// whose ends are the states `y0` and `y1` ([`piece_reach`]).
+fn reaches(y0: &State, y1: &State, xs: &[f64]) -> bool {
+    let (rear, front) = piece_reach(y0, y1);
+    xs.iter().any(|&x| !(x <= rear || x >= front))
+}
 /// Buffers reused from point to point, and what is common to the points of one cross-slope
 /// position `y` (a raster row).
 #[derive(Debug, Clone, Default)]
@@ -247,10 +275,19 @@ impl<'a> Scan<'a> {
     /// cut as in the whole run), a sample the scan looks at has its neighbours, and nothing is
     /// covered in the pieces left out.
     pub fn around(timeline: &'a Timeline, eps_xy: f64, xs: &[f64]) -> Result<Self, FieldError> {
+        match Self::around_only(timeline, eps_xy, xs)? {
+            Some(scan) => Ok(scan),
+            None => Self::new(timeline, eps_xy),
+        }
+    }
+
+    /// As [`Scan::around`], for a timeline of the whole run or one recorded around `xs`
+    /// ([`Timeline::record_around`]); `None` where the bound is found not to hold (the whole run
+    /// is to be scanned).
+    pub(crate) fn around_only(timeline: &'a Timeline, eps_xy: f64, xs: &[f64]) -> Result<Option<Self>, FieldError> {
         let scan = Self::sampled(timeline, eps_xy, 0.0, Some(xs))?;
         // The first and last sample of a stretch (other than the run's) are taken as neighbours
-        // only: each must be bare at every point of `xs` (`|ν| ≥ 1`), as the bound says. Should it
-        // not be, the whole run is scanned.
+        // only: each must be bare at every point of `xs` (`|ν| ≥ 1`), as the bound says.
         let bare = |i: usize| {
             xs.iter().all(|&x| {
                 let nu = (x - scan.xc[i]) * scan.inv_g[i];
@@ -258,7 +295,7 @@ impl<'a> Scan<'a> {
             })
         };
         let edges_bare = scan.segments.iter().all(|seg| (seg.start || bare(seg.lo)) && (seg.end || bare(seg.hi - 1)));
-        if edges_bare { Ok(scan) } else { Self::new(timeline, eps_xy) }
+        Ok(edges_bare.then_some(scan))
     }
 
     fn sampled(timeline: &'a Timeline, eps_xy: f64, min_depth: f64, xs: Option<&[f64]>) -> Result<Self, FieldError> {
@@ -266,37 +303,17 @@ impl<'a> Scan<'a> {
             return Err(FieldError::Bad(format!("the minimum depth {min_depth} is not a depth >= 0")));
         }
         let pieces = timeline.traj.pieces();
+        let passed = &timeline.passed;
+        debug_assert!(xs.is_some() || passed.is_empty(), "a record around some positions is scanned around them only");
         let lasting = |p: &Piece| p.t1 > p.t0;
-        // Which pieces are sampled: all of them, or those the pile can cover a point of `xs` in,
-        // each with the nearest piece of some duration on either side (so that each sample looked
-        // at has its neighbours, and the first and last of a stretch lie where nothing is covered).
-        let keep = match xs {
+        // Which pieces are sampled: all of them, or those the pile can cover a point of `xs` in.
+        // A stretch of them starts with the sample the whole run's scan has before them and ends
+        // with their last: both lie where nothing at `xs` is covered (the pieces on either side
+        // do not reach `xs`), so that each sample looked at has the neighbours it has in the
+        // scan of the whole run.
+        let keep: Vec<bool> = match xs {
             None => vec![true; pieces.len()],
-            Some(xs) => {
-                let near: Vec<bool> = pieces
-                    .iter()
-                    .map(|p| {
-                        let (rear, front) = piece_reach(&p.state(p.t0), &p.state(p.t1));
-                        xs.iter().any(|&x| !(x <= rear || x >= front))
-                    })
-                    .collect();
-                let mut keep = near.clone();
-                for i in (0..pieces.len()).filter(|&i| near[i]) {
-                    for j in (0..i).rev() {
-                        keep[j] = true;
-                        if lasting(&pieces[j]) {
-                            break;
-                        }
-                    }
-                    for j in i + 1..pieces.len() {
-                        keep[j] = true;
-                        if lasting(&pieces[j]) {
-                            break;
-                        }
-                    }
-                }
-                keep
-            }
+            Some(xs) => pieces.iter().map(|p| reaches(&p.state(p.t0), &p.state(p.t1), xs)).collect(),
         };
         // How many sample intervals each sampled piece needs (none for a piece of no duration),
         // so that the samples are stored without growing.
@@ -318,18 +335,28 @@ impl<'a> Scan<'a> {
             per_piece.push(n as usize);
         }
         // Each sample's state comes from the piece it is taken in, the piece that holds its time;
-        // a stretch starts with the sample before its first piece (the run's first, or the last
-        // of the piece of some duration before).
+        // a stretch starts with the sample before its first piece (the run's first, or the end
+        // of the last piece of some duration before, kept or passed).
         let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
         let mut segments = Vec::new();
         let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
-        let (mut before, mut open) = (None::<&Piece>, None);
+        let (mut before, mut open) = (None::<(f64, State)>, None);
         let last_lasting = pieces.iter().rposition(lasting);
+        // Whether the run has a sample after piece `i` begins: a piece of some duration from
+        // `i` on, or steps passed after it.
+        let later = |i: usize| last_lasting.is_some_and(|l| l >= i) || passed.last().is_some_and(|g| g.next > i);
+        let mut gaps = passed.iter().peekable();
         for (i, p) in pieces.iter().enumerate() {
+            if let Some(g) = gaps.next_if(|g| g.next == i) {
+                if let Some((lo, start)) = open.take() {
+                    segments.push(Segment { lo, hi: t.len(), start, end: false });
+                }
+                before = Some((g.t1, g.y1));
+            }
             if keep[i] {
                 if open.is_none() {
                     open = Some((t.len(), before.is_none()));
-                    let (tb, yb) = before.map_or(first, |q| (q.t1, q.state(q.t1)));
+                    let (tb, yb) = before.unwrap_or(first);
                     t.push(tb);
                     snap.push(Snapshot::new(&yb));
                 }
@@ -340,11 +367,10 @@ impl<'a> Scan<'a> {
                     snap.push(Snapshot::new(&p.state(tj)));
                 }
             } else if let Some((lo, start)) = open.take() {
-                let end = last_lasting.is_none_or(|l| l < i);
-                segments.push(Segment { lo, hi: t.len(), start, end });
+                segments.push(Segment { lo, hi: t.len(), start, end: !later(i) });
             }
             if lasting(p) {
-                before = Some(p);
+                before = Some((p.t1, p.state(p.t1)));
             }
         }
         if let Some((lo, start)) = open {
@@ -368,7 +394,7 @@ impl<'a> Scan<'a> {
         let xc = snap.iter().map(|s| s.xc).collect();
         let inv_g = snap.iter().map(|s| s.inv_g).collect();
         let floor = snap.iter().map(|s| min_depth * s.g() * s.f()).collect();
-        let has_duration = last_lasting.is_some();
+        let has_duration = last_lasting.is_some() || !passed.is_empty();
         Ok(Scan { timeline, t, snap, slack, min_depth, floor, xc, inv_g, eps_xy, segments, has_duration })
     }
 

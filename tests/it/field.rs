@@ -685,7 +685,11 @@ fn a_scan_around_the_stations_is_the_scan_of_the_whole_run_and_agrees_with_brute
             ..FieldSetup::default()
         };
         let found = locate(&s.plan(), &field, &Budget::default()).unwrap();
-        assert_eq!(found.timeline.span(), tl.span(), "case {case}: the same run");
+        assert_eq!(
+            (found.sim.t(), found.sim.state()),
+            (tl.span().1, &tl.state(tl.span().1)),
+            "case {case}: the same run"
+        );
         let whole = Scan::new(&tl, units.eps_xy()).unwrap();
         let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
         windowed += usize::from(Scan::around(&tl, units.eps_xy(), &xs).unwrap().times().len() < whole.times().len());

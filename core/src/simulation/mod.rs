@@ -423,6 +423,46 @@ impl Simulation {
         Ok(Piece { t0, t1: end, eval, mode, mode_y })
     }
 
+    /// Advances over whole integrator steps, one after another, while each ends before `t_limit`
+    /// with no switch inside it and `far(y0, y1)` holds for the states at its ends, and returns
+    /// where the last of them ended, if any did: the time and the state there (as
+    /// [`Piece::state`] gives it at the end of the step, before a switch there acts). The first
+    /// step taken that does not qualify is kept for [`Simulation::next_piece`], the simulation
+    /// left at its start. Outside the integrator's phase, or inside a step, it does nothing. A run
+    /// made of these and `next_piece` is, step for step, the run of `next_piece` alone, without
+    /// the dense output of the steps passed.
+    pub fn advance_while(
+        &mut self,
+        t_limit: f64,
+        on_event: &mut dyn FnMut(&Event),
+        budget: &Budget,
+        far: impl Fn(&State, &State) -> bool,
+    ) -> Result<Option<(f64, State)>, SimError> {
+        let mut passed = None;
+        let mut steps = 0u64;
+        while matches!(self.phase, Phase::Integrating)
+            && self.pending.is_none()
+            && self.integ.t() == self.t
+            && t_limit - self.t > h_min(t_limit)
+        {
+            if let Some(e) = budget.exceeded(steps, self.t) {
+                return Err(e);
+            }
+            let y0 = self.y;
+            self.take_step(self.horizon.max(t_limit))?;
+            steps += 1;
+            let (t1, y1) = (self.integ.t(), *self.integ.y());
+            if self.pending.is_some() || t1 >= t_limit || !far(&y0, &y1) {
+                break;
+            }
+            self.reach(t1, on_event);
+            self.accept(t1, y1)?;
+            passed = Some((t1, y1));
+        }
+        self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
+        Ok(passed)
+    }
+
     /// The state at `t` inside the integrator's last step, from its dense output.
     fn report(&mut self, t: f64) -> Result<(), SimError> {
         let y = if t == self.integ.t() {
