@@ -243,8 +243,28 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
         }
     };
     let mut work = Work::default();
-    let probes = field.probes.iter().map(|p| scan.analyse(p.x.x(&units), p.y.y(&units), &mut work)).collect();
-    let sections = field.sections.iter().map(|c| SectionHistory::new(&scan, c.x.x(&units), &mut work)).collect();
+    let at = |p: &crate::scenario::ProbeSpec| (p.x.x(&units), p.y.y(&units));
+    let probes: Vec<PointHistory> = field
+        .probes
+        .iter()
+        .map(|p| {
+            let (x, y) = at(p);
+            scan.analyse(x, y, &mut work)
+        })
+        .collect();
+    // A section through a probe on the track's axis (a dam's line and its probe) has that
+    // probe's crossings.
+    let sections = field
+        .sections
+        .iter()
+        .map(|c| {
+            let xs = c.x.x(&units);
+            match field.probes.iter().position(|p| at(p) == (xs, 0.0)) {
+                Some(k) => SectionHistory::of_axis_point(&scan, xs, &probes[k]),
+                None => SectionHistory::new(&scan, xs, &mut work),
+            }
+        })
+        .collect();
     Ok(Findings { sim, units, probes, sections })
 }
 

@@ -311,19 +311,20 @@ impl<'a> Scan<'a> {
         // with their last: both lie where nothing at `xs` is covered (the pieces on either side
         // do not reach `xs`), so that each sample looked at has the neighbours it has in the
         // scan of the whole run.
+        // The states at each piece's ends.
+        let ends: Vec<(State, State)> = pieces.iter().map(|p| (p.state(p.t0), p.state(p.t1))).collect();
         let keep: Vec<bool> = match xs {
             None => vec![true; pieces.len()],
-            Some(xs) => pieces.iter().map(|p| reaches(&p.state(p.t0), &p.state(p.t1), xs)).collect(),
+            Some(xs) => ends.iter().map(|(y0, y1)| reaches(y0, y1, xs)).collect(),
         };
         // How many sample intervals each sampled piece needs (none for a piece of no duration),
         // so that the samples are stored without growing.
         let mut per_piece = Vec::with_capacity(pieces.len());
         let mut k = 1;
-        for (p, &kept) in pieces.iter().zip(&keep) {
+        for ((p, &kept), (y0, y1)) in pieces.iter().zip(&keep).zip(&ends) {
             let n = if kept && lasting(p) {
-                let len = p.t1 - p.t0;
-                let (y0, ym, y1) = (p.state(p.t0), p.state(p.t0 + 0.5 * len), p.state(p.t1));
-                let moved = movement(&y0, &ym) + movement(&ym, &y1);
+                let ym = p.state(p.t0 + 0.5 * (p.t1 - p.t0));
+                let moved = movement(y0, &ym) + movement(&ym, y1);
                 (moved / STEP).ceil().max(1.0)
             } else {
                 0.0
@@ -339,7 +340,7 @@ impl<'a> Scan<'a> {
         // of the last piece of some duration before, kept or passed).
         let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
         let mut segments = Vec::new();
-        let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
+        let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, ends[0].0));
         let (mut before, mut open) = (None::<(f64, State)>, None);
         let last_lasting = pieces.iter().rposition(lasting);
         // Whether the run has a sample after piece `i` begins: a piece of some duration from
@@ -361,16 +362,20 @@ impl<'a> Scan<'a> {
                     snap.push(Snapshot::new(&yb));
                 }
                 let n = per_piece[i];
-                for j in 1..=n {
-                    let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
+                for j in 1..n {
+                    let tj = p.t0 + (p.t1 - p.t0) * j as f64 / n as f64;
                     t.push(tj);
                     snap.push(Snapshot::new(&p.state(tj)));
+                }
+                if n > 0 {
+                    t.push(p.t1);
+                    snap.push(Snapshot::new(&ends[i].1));
                 }
             } else if let Some((lo, start)) = open.take() {
                 segments.push(Segment { lo, hi: t.len(), start, end: !later(i) });
             }
             if lasting(p) {
-                before = Some((p.t1, p.state(p.t1)));
+                before = Some((p.t1, ends[i].1));
             }
         }
         if let Some((lo, start)) = open {
@@ -381,7 +386,13 @@ impl<'a> Scan<'a> {
             snap.push(Snapshot::new(&first.1));
             segments.push(Segment { lo: 0, hi: 1, start: true, end: true });
         }
-        let rate: Vec<f64> = snap.iter().map(|s| s.margin_rate_bound() + min_depth * s.area_rate().abs()).collect();
+        // Without a minimum depth the terms it weighs are 0 (the semi-axes and rates are finite),
+        // and their divisions are not made.
+        let deep = min_depth > 0.0;
+        let rate: Vec<f64> = snap
+            .iter()
+            .map(|s| s.margin_rate_bound() + if deep { min_depth * s.area_rate().abs() } else { 0.0 })
+            .collect();
         let mut slack = vec![0.0; t.len()];
         for seg in &segments {
             for (i, sl) in slack.iter_mut().enumerate().take(seg.hi).skip(seg.lo) {
@@ -393,7 +404,7 @@ impl<'a> Scan<'a> {
         }
         let xc = snap.iter().map(|s| s.xc).collect();
         let inv_g = snap.iter().map(|s| s.inv_g).collect();
-        let floor = snap.iter().map(|s| min_depth * s.g() * s.f()).collect();
+        let floor = if deep { snap.iter().map(|s| min_depth * s.g() * s.f()).collect() } else { vec![0.0; snap.len()] };
         let has_duration = last_lasting.is_some() || !passed.is_empty();
         Ok(Scan { timeline, t, snap, slack, min_depth, floor, xc, inv_g, eps_xy, segments, has_duration })
     }
@@ -565,7 +576,11 @@ impl<'a> Scan<'a> {
         let d = self.min_depth;
         let cov = |t: f64| {
             let sn = tl.snapshot(t);
-            (sn.coverage(x, y) - d * sn.g() * sn.f(), sn.coverage_rate(x, y) - d * sn.area_rate())
+            if d > 0.0 {
+                (sn.coverage(x, y) - d * sn.g() * sn.f(), sn.coverage_rate(x, y) - d * sn.area_rate())
+            } else {
+                (sn.coverage(x, y), sn.coverage_rate(x, y))
+            }
         };
         for seg in &self.segments {
             let (lo, hi) = (seg.lo, seg.hi);

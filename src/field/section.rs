@@ -61,7 +61,12 @@ pub struct SectionHistory {
 impl SectionHistory {
     /// The history of the section `x = xs` (dimensionless) over the scanned run.
     pub fn new(scan: &Scan, xs: f64, work: &mut Work) -> Self {
-        let point: PointHistory = scan.crossings(xs, 0.0, work);
+        Self::of_axis_point(scan, xs, &scan.crossings(xs, 0.0, work))
+    }
+
+    /// The same from `point`, the history of `(xs, 0)` on the track's axis over `scan` (as a
+    /// probe there has it, peaks or none): the section's material arrives and leaves with it.
+    pub fn of_axis_point(scan: &Scan, xs: f64, point: &PointHistory) -> Self {
         let tl = scan.timeline();
         let (t0, t1) = tl.span();
         let downstream_at_start = tl.snapshot(t0).volume_downstream(xs);

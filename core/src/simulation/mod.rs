@@ -438,17 +438,17 @@ impl Simulation {
         budget: &Budget,
         far: impl Fn(&State, &State) -> bool,
     ) -> Result<Option<(f64, State)>, SimError> {
-        let mut passed = None;
+        if !(matches!(self.phase, Phase::Integrating) && self.pending.is_none() && self.integ.t() == self.t) {
+            return Ok(None);
+        }
+        // The state at the start of each step is the integrator's; the simulation's is set once,
+        // where it stops.
+        let (mut t0, mut y0) = (self.t, self.y);
         let mut steps = 0u64;
-        while matches!(self.phase, Phase::Integrating)
-            && self.pending.is_none()
-            && self.integ.t() == self.t
-            && t_limit - self.t > h_min(t_limit)
-        {
-            if let Some(e) = budget.exceeded(steps, self.t) {
+        while t_limit - t0 > h_min(t_limit) {
+            if let Some(e) = budget.exceeded(steps, t0) {
                 return Err(e);
             }
-            let y0 = self.y;
             self.take_step(self.horizon.max(t_limit))?;
             steps += 1;
             let (t1, y1) = (self.integ.t(), *self.integ.y());
@@ -456,11 +456,14 @@ impl Simulation {
                 break;
             }
             self.reach(t1, on_event);
-            self.accept(t1, y1)?;
-            passed = Some((t1, y1));
+            (t0, y0) = (t1, y1);
         }
+        if t0 == self.t {
+            return Ok(None);
+        }
+        self.accept(t0, y0)?;
         self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
-        Ok(passed)
+        Ok(Some((t0, y0)))
     }
 
     /// The state at `t` inside the integrator's last step, from its dense output.
