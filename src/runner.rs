@@ -229,11 +229,12 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
             StartError::Field(e) => LocateError::Field(e),
         })
     };
-    let mut sim = begin()?;
     let units = Units::new(plan.params.scales, plan.density);
+    // The findings are made first, so that the simulation (4 kB) is run where it is returned.
+    let mut found = Findings { sim: begin()?, units, probes: Vec::new(), sections: Vec::new() };
     let xs: Vec<f64> =
         field.probes.iter().map(|p| p.x.x(&units)).chain(field.sections.iter().map(|c| c.x.x(&units))).collect();
-    let around = Timeline::record_around(&mut sim, plan.t_end, budget, &xs).map_err(LocateError::Sim)?;
+    let around = Timeline::record_around(&mut found.sim, plan.t_end, budget, &xs).map_err(LocateError::Sim)?;
     let whole;
     let scan = match Scan::around_only(&around, units.eps_xy(), &xs).map_err(LocateError::Field)? {
         Some(scan) => scan,
@@ -244,7 +245,7 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
     };
     let mut work = Work::default();
     let at = |p: &crate::scenario::ProbeSpec| (p.x.x(&units), p.y.y(&units));
-    let probes: Vec<PointHistory> = field
+    found.probes = field
         .probes
         .iter()
         .map(|p| {
@@ -254,18 +255,18 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
         .collect();
     // A section through a probe on the track's axis (a dam's line and its probe) has that
     // probe's crossings.
-    let sections = field
+    found.sections = field
         .sections
         .iter()
         .map(|c| {
             let xs = c.x.x(&units);
             match field.probes.iter().position(|p| at(p) == (xs, 0.0)) {
-                Some(k) => SectionHistory::of_axis_point(&scan, xs, &probes[k]),
+                Some(k) => SectionHistory::of_axis_point(&scan, xs, &found.probes[k]),
                 None => SectionHistory::new(&scan, xs, &mut work),
             }
         })
         .collect();
-    Ok(Findings { sim, units, probes, sections })
+    Ok(found)
 }
 
 /// The probes and sections of `field` followed from the state of `sim`, a run of `plan`.

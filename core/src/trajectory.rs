@@ -52,7 +52,9 @@ impl Trajectory {
         budget: &Budget,
         far: impl Fn(&State, &State) -> bool,
     ) -> Result<(Self, Vec<Passed>), SimError> {
-        let (mut pieces, mut events, mut passed) = (Vec::new(), Vec::new(), Vec::<Passed>::new());
+        // Room for the pieces of a short run (a record around stations keeps a few dozen), so
+        // that its pieces (432 bytes each) are not moved as the vector grows.
+        let (mut pieces, mut events, mut passed) = (Vec::with_capacity(32), Vec::new(), Vec::<Passed>::new());
         let steps0 = sim.stats().steps;
         while sim.t() < t_end {
             let left = Budget { max_steps: budget.max_steps.saturating_sub(sim.stats().steps - steps0), ..*budget };

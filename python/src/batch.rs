@@ -254,17 +254,20 @@ fn member(
     let run = inputs.build().map_err(|e| e.0)?;
     let budget =
         Budget { max_steps: run.options.max_steps, deadline: limit.map(|d| Instant::now() + d), cancel: Some(cancel) };
-    let (sim, found) = if ask.locate {
-        let found = runner::locate(&run, ask.field, &budget).map_err(|e| e.to_string())?;
-        (found.sim, Some(found))
+    // The simulation (4 kB) stays where it was made, in the findings or here.
+    let (mut plain, found);
+    let sim = if ask.locate {
+        found = Some(runner::locate(&run, ask.field, &budget).map_err(|e| e.to_string())?);
+        &found.as_ref().expect("just located").sim
     } else {
-        let mut sim = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
-            .map_err(|e| e.to_string())?
-            .sim;
+        found = None;
+        plain = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
+            .map_err(|e| e.to_string())?;
+        let sim = &mut plain.sim;
         sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
-        (sim, None)
+        &*sim
     };
-    let record = Record::of(&sim);
+    let record = Record::of(sim);
     let mut missing = Vec::new();
     for ((name, want), slot) in ask.outputs.iter().zip(row.iter_mut()) {
         let v = match want {
@@ -276,14 +279,14 @@ fn member(
                 Some(v.number())
             }
             Want::Located(c) => found.as_ref().and_then(|f| f.value(c.quantity, c.station, ask.physical)),
-            Want::Runout => runner::runout(&sim, &Units::new(run.params.scales, run.density), ask.physical),
+            Want::Runout => runner::runout(sim, &Units::new(run.params.scales, run.density), ask.physical),
         };
         match v {
             Some(v) => *slot = v,
             None => missing.push((name.as_str(), *want)),
         }
     }
-    Ok((!missing.is_empty()).then(|| note(&missing, ask.field, found.as_ref(), &sim)))
+    Ok((!missing.is_empty()).then(|| note(&missing, ask.field, found.as_ref(), sim)))
 }
 
 /// Why the outputs `missing` of a member do not occur in its run: a probe never reached, a

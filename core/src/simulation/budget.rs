@@ -33,10 +33,17 @@ impl Default for Budget<'_> {
 impl Budget<'_> {
     /// Why the call must stop now, after `steps` steps of it, if it must.
     pub(super) fn exceeded(&self, steps: u64, t: f64) -> Option<SimError> {
+        self.exceeded_in_run(steps, steps, t)
+    }
+
+    /// The same for a call that is one of many of a run (a piece of a recorded run): the deadline
+    /// and the cancel flag are looked at every [`BUDGET_CHECK_EVERY`] integrator steps of the
+    /// simulation (`run_steps`, its count so far), not at the start of every call.
+    pub(super) fn exceeded_in_run(&self, steps: u64, run_steps: u64, t: f64) -> Option<SimError> {
         if steps >= self.max_steps {
             return Some(SimError::WorkLimit { limit: Limit::Steps(self.max_steps), t });
         }
-        if steps.is_multiple_of(BUDGET_CHECK_EVERY) {
+        if run_steps.is_multiple_of(BUDGET_CHECK_EVERY) {
             if self.cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
                 return Some(SimError::Cancelled { t });
             }

@@ -407,7 +407,7 @@ impl Simulation {
             }
             Phase::Integrating => {
                 if self.pending.is_none() && self.integ.t() <= self.t && t_limit - self.t > h_min(t_limit) {
-                    if let Some(e) = budget.exceeded(0, self.t) {
+                    if let Some(e) = budget.exceeded_in_run(0, self.integ.stats().steps, self.t) {
                         return Err(e);
                     }
                     self.take_step(self.horizon.max(t_limit))?;
@@ -444,9 +444,9 @@ impl Simulation {
         // The state at the start of each step is the integrator's; the simulation's is set once,
         // where it stops.
         let (mut t0, mut y0) = (self.t, self.y);
-        let mut steps = 0u64;
+        let (mut steps, run_steps) = (0u64, self.integ.stats().steps);
         while t_limit - t0 > h_min(t_limit) {
-            if let Some(e) = budget.exceeded(steps, t0) {
+            if let Some(e) = budget.exceeded_in_run(steps, run_steps + steps, t0) {
                 return Err(e);
             }
             self.take_step(self.horizon.max(t_limit))?;
