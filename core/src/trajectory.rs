@@ -72,7 +72,7 @@ impl Trajectory {
                 }
                 continue;
             }
-            pieces.push(sim.next_piece(t_end, &mut keep, &left).map_err(|e| e.of_whole_run(budget))?);
+            sim.push_piece(t_end, &mut keep, &left, &mut pieces).map_err(|e| e.of_whole_run(budget))?;
         }
         Ok((Self::of_pieces(pieces, events), passed))
     }

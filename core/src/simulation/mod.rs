@@ -381,29 +381,44 @@ impl Simulation {
     }
 
     /// Advances to the end of the current smooth piece of the run (the end of an integrator step,
-    /// a switch, the series' hand-over, a stop), but not beyond `t_limit`, and returns that piece:
-    /// the state at any time in it, from the integrator's dense output, the series or the closed
-    /// form. The pieces of a run, one after another, give its state at every time (the field,
-    /// probes and peak maps are computed from them).
-    pub fn next_piece(
+    /// a switch, the series' hand-over, a stop), but not beyond `t_limit`, and appends that piece
+    /// to `pieces`: the state at any time in it, from the integrator's dense output, the series
+    /// or the closed form. The pieces of a run, one after another, give its state at every time
+    /// (the field, probes and peak maps are computed from them). The piece is written where it is
+    /// kept (a step's dense output is 400 bytes), and stays there when the advance fails.
+    pub fn push_piece(
         &mut self,
         t_limit: f64,
         on_event: &mut dyn FnMut(&Event),
         budget: &Budget,
-    ) -> Result<Piece, SimError> {
+        pieces: &mut Vec<Piece>,
+    ) -> Result<(), SimError> {
         if !(t_limit.is_finite() && t_limit > self.t) {
             return Err(SimError::BadTime { now: self.t, requested: t_limit });
         }
         let t0 = self.t;
-        let (end, eval) = match self.phase {
-            Phase::Still => (t_limit, Eval::Constant(self.y)),
+        let (mode, mode_y) = (self.mode(), self.mode_y());
+        let end = match self.phase {
+            Phase::Still => {
+                pieces.push(Piece { t0, t1: t_limit, eval: Eval::Constant(self.y), mode, mode_y });
+                t_limit
+            }
             Phase::Series { series, t0: ts, t_handover, .. } => {
-                ((ts + t_handover).min(t_limit), Eval::Series { series: Box::new(series), t0: ts })
+                let end = (ts + t_handover).min(t_limit);
+                pieces.push(Piece {
+                    t0,
+                    t1: end,
+                    eval: Eval::Series { series: Box::new(series), t0: ts },
+                    mode,
+                    mode_y,
+                });
+                end
             }
             Phase::ClosedForm { t0: tc, x0, u0 } => {
-                let t_stop = tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0);
+                let end = (tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0)).min(t_limit);
                 let eval = Eval::Closed { a: self.coef.u1(), k: self.coef.drag, t0: tc, x0, u0, y: self.y };
-                (t_stop.min(t_limit), eval)
+                pieces.push(Piece { t0, t1: end, eval, mode, mode_y });
+                end
             }
             Phase::Integrating => {
                 if self.pending.is_none() && self.integ.t() <= self.t && t_limit - self.t > h_min(t_limit) {
@@ -413,23 +428,23 @@ impl Simulation {
                     self.take_step(self.horizon.max(t_limit))?;
                 }
                 let end = self.pending.map_or(self.integ.t(), |(te, _)| te).min(t_limit).max(self.t);
+                let end = if end > self.t { end } else { t_limit };
                 let sys = System { c: &self.coef, m: self.deform };
                 self.integ.prepare_dense(&sys);
-                (if end > self.t { end } else { t_limit }, Eval::Dense(self.integ.dense_step()))
+                pieces.push(Piece { t0, t1: end, eval: Eval::Dense(self.integ.dense_step()), mode, mode_y });
+                end
             }
         };
-        let (mode, mode_y) = (self.mode(), self.mode_y());
-        self.advance_to_within(end, on_event, budget)?;
-        Ok(Piece { t0, t1: end, eval, mode, mode_y })
+        self.advance_to_within(end, on_event, budget)
     }
 
     /// Advances over whole integrator steps, one after another, while each ends before `t_limit`
     /// with no switch inside it and `far(y0, y1)` holds for the states at its ends, and returns
     /// where the last of them ended, if any did: the time and the state there (as
     /// [`Piece::state`] gives it at the end of the step, before a switch there acts). The first
-    /// step taken that does not qualify is kept for [`Simulation::next_piece`], the simulation
+    /// step taken that does not qualify is kept for [`Simulation::push_piece`], the simulation
     /// left at its start. Outside the integrator's phase, or inside a step, it does nothing. A run
-    /// made of these and `next_piece` is, step for step, the run of `next_piece` alone, without
+    /// made of these and `push_piece` is, step for step, the run of `push_piece` alone, without
     /// the dense output of the steps passed.
     pub fn advance_while(
         &mut self,

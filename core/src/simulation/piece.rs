@@ -20,7 +20,7 @@ pub(super) enum Eval {
     Dense(DenseStep),
 }
 
-/// One smooth piece `[t0, t1]` of a run (see [`Simulation::next_piece`]): its state at any time
+/// One smooth piece `[t0, t1]` of a run (see [`Simulation::push_piece`]): its state at any time
 /// in it, and its modes.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Piece {
