@@ -57,7 +57,8 @@ from avalanche_simsol import _native
 ROOT = Path(__file__).resolve().parents[2]
 FIG4 = ROOT / "examples" / "fig04_eps_xy_1.toml"
 DAM = ROOT / "examples" / "physical_dam.toml"
-NATIVE = ROOT / "target" / "release" / "examples" / "native_loop"
+# Built with the wheel's cargo profile, so that both sides of the comparison are optimised alike.
+NATIVE = ROOT / "target" / "wheel" / "examples" / "native_loop"
 BASELINES = ROOT / "target" / "bench-baseline"
 RTOL = 1e-6
 
@@ -268,7 +269,7 @@ def main():
         stations(args)
         return
     subprocess.run(
-        ["cargo", "build", "--release", "--quiet", "--locked", "-p", "avalanche-simsol-python", "--example", "native_loop"],
+        ["cargo", "build", "--profile", "wheel", "--quiet", "--locked", "-p", "avalanche-simsol-python", "--example", "native_loop"],
         cwd=ROOT,
         check=True,
     )
