@@ -246,6 +246,36 @@ mod tests {
         }
     }
 
+    /// A record, kept whole or passing steps, stops at a deadline that has passed and at a cancel
+    /// flag that is set, with the error that says which (the clock is read every 64 steps of the
+    /// run, not at every piece), and not when neither is reached.
+    #[test]
+    fn a_record_stops_at_its_deadline_and_its_cancel_flag() {
+        use crate::simulation::Limit;
+        use std::sync::atomic::AtomicBool;
+        use std::time::{Duration, Instant};
+        let set = AtomicBool::new(true);
+        let past = Instant::now();
+        std::thread::sleep(Duration::from_millis(2));
+        for passing in [false, true] {
+            let record = |budget: &Budget| {
+                let (mut s, t_end) = sim("dopri5", 40.0);
+                let far = move |_: &State, _: &State| passing;
+                Trajectory::record_passing(&mut s, t_end, &mut |_| {}, budget, far).map(|(tr, _)| tr.span())
+            };
+            let late = Budget { deadline: Some(past), ..Budget::default() };
+            assert!(
+                matches!(record(&late), Err(SimError::WorkLimit { limit: Limit::Deadline, .. })),
+                "passing {passing}: {:?}",
+                record(&late)
+            );
+            let cancelled = Budget { cancel: Some(&set), ..Budget::default() };
+            assert!(matches!(record(&cancelled), Err(SimError::Cancelled { .. })), "passing {passing}");
+            let ahead = Budget { deadline: Some(Instant::now() + Duration::from_secs(600)), ..Budget::default() };
+            assert_eq!(record(&ahead).unwrap(), (0.0, 10.0), "passing {passing}");
+        }
+    }
+
     #[test]
     fn a_pile_at_rest_is_one_constant_piece() {
         let (mut s, t_end) = sim("dopri5", 20.0);
