@@ -103,6 +103,12 @@ def stations(args):
     print(f"   with every station value:        {t_with / n * 1e6:8.2f} us/member (wall, best)")
     print(f"   ratio with / without:            min {min(ratios):.2f}x, median {float(np.median(ratios)):.2f}x   (target <= 1.5x)")
     print(f"   front_m of both bit-identical:   {'yes' if same else 'NO'}")
+    if shutil.which("valgrind"):
+        # Instructions do not depend on the machine's load: a member of each kind, counted by
+        # callgrind as the difference of batches of 2001 and 1 members.
+        env = {**os.environ, "PYTHONHASHSEED": "0"}
+        per = {w: per_call(lambda k, w=w: [sys.executable, __file__, "--child", "dam", k, w], calls=2000, env=env) for w in ("with", "without")}
+        print(f"   instructions per member:         {per['with'] / 1e3:.1f} k with, {per['without'] / 1e3:.1f} k without: {per['with'] / per['without']:.3f}x (callgrind, 2000 members)")
     big = dam_members(args.dam_million, seed=19)
     t = time.perf_counter()
     batch = av.simulate_many(dam, big, outputs=[*names, "front_m"])
@@ -213,6 +219,11 @@ def run_child(kind, args):
     elif kind == "calls":  # exactly this many simulate calls (counted by callgrind)
         for _ in range(int(args[0])):
             av.simulate(base, dimensionless=True)
+        print(0)
+    elif kind == "dam":  # exactly this many dam members, with every station value or front_m only (callgrind)
+        dam = av.Scenario.from_toml(DAM)
+        outputs = [*dam.station_outputs(), "front_m"] if args[1] == "with" else ["front_m"]
+        av.simulate_many(dam, dam_members(int(args[0])), outputs=outputs)
         print(0)
     elif kind == "million":  # seconds for the batch, and the members' x_c written to a file
         params = members(int(args[0]), seed=6)
