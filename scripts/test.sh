@@ -30,7 +30,7 @@ echo "== FMU: build (glibc 2.17, cargo-zigbuild $(sed -n 's/^zigbuild_version=//
 cargo test --quiet --locked -p avalanche-fmu --features package --bin package-fmu
 scripts/build-fmu.sh
 
-echo "== Python package: build the abi3 wheel (maturin from requirements.txt, release, in target/) into .venv"
+echo "== Python package: build the abi3 wheel (maturin from requirements.txt, cargo profile wheel, in target/) into .venv"
 PATH="$PWD/.venv/bin:$PATH" MATURIN_PEP517_ARGS="--locked" \
   .venv/bin/pip install --quiet --disable-pip-version-check --no-build-isolation --no-deps --force-reinstall ./python
 
