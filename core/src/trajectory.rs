@@ -62,15 +62,13 @@ impl Trajectory {
                 events.push(*e);
                 on_event(e);
             };
-            if !pieces.is_empty()
-                && let Some((t1, y1)) =
-                    sim.advance_while(t_end, &mut keep, &left, &far).map_err(|e| e.of_whole_run(budget))?
-            {
-                match passed.last_mut() {
-                    Some(p) if p.next == pieces.len() => (p.t1, p.y1) = (t1, y1),
-                    _ => passed.push(Passed { next: pieces.len(), t1, y1 }),
-                }
-                continue;
+            if !pieces.is_empty() {
+                let pass = |next: usize, t1: f64, y1: State| match passed.last_mut() {
+                    Some(p) if p.next == next => (p.t1, p.y1) = (t1, y1),
+                    _ => passed.push(Passed { next, t1, y1 }),
+                };
+                sim.advance_while(t_end, &mut keep, &left, &far, &mut pieces, pass)
+                    .map_err(|e| e.of_whole_run(budget))?;
             }
             sim.push_piece(t_end, &mut keep, &left, &mut pieces).map_err(|e| e.of_whole_run(budget))?;
         }
@@ -208,7 +206,12 @@ mod tests {
         for (method, zeta) in [("dopri5", 40.0), ("dop853", 40.0), ("rodas4", 40.0), ("rk4", 40.0), ("auto", 40.0)] {
             let (mut a, t_end) = sim(method, zeta);
             let mut b = a;
-            let whole = Trajectory::record(&mut a, t_end, &mut |_| {}, &Budget::default()).unwrap();
+            // The run of push_piece alone.
+            let (mut pieces, mut events) = (Vec::new(), Vec::new());
+            while a.t() < t_end {
+                a.push_piece(t_end, &mut |e| events.push(*e), &Budget::default(), &mut pieces).unwrap();
+            }
+            let whole = Trajectory::of_pieces(pieces, events);
             // Pass the steps while the centre is between 0.5 and 2, and after 4.
             let far = |y0: &State, y1: &State| (y0[XC] > 0.5 && y1[XC] < 2.0) || y0[XC] > 4.0;
             let (part, passed) =

@@ -439,27 +439,33 @@ impl Simulation {
     }
 
     /// Advances over whole integrator steps, one after another, while each ends before `t_limit`
-    /// with no switch inside it and `far(y0, y1)` holds for the states at its ends, and returns
-    /// where the last of them ended, if any did: the time and the state there (as
-    /// [`Piece::state`] gives it at the end of the step, before a switch there acts). The first
-    /// step taken that does not qualify is kept for [`Simulation::push_piece`], the simulation
-    /// left at its start. Outside the integrator's phase, or inside a step, it does nothing. A run
-    /// made of these and `push_piece` is, step for step, the run of `push_piece` alone, without
-    /// the dense output of the steps passed.
+    /// with no switch inside it: a step for which `far(y0, y1)` holds for the states at its ends
+    /// is passed without its dense output, any other appended to `pieces` as
+    /// [`Simulation::push_piece`] would append it. Each stretch of steps passed is reported once
+    /// it ends, to `passed(n, t1, y1)`: the number of pieces before it, its end time and the
+    /// state there (as [`Piece::state`] gives it at the end of the step). The first step taken
+    /// that does not qualify is left for `push_piece`, the simulation at its start. Outside the
+    /// integrator's phase, or inside a step, it does nothing. A run made of these and `push_piece`
+    /// is, step for step, the run of `push_piece` alone, without the dense output of the steps
+    /// passed.
     pub fn advance_while(
         &mut self,
         t_limit: f64,
         on_event: &mut dyn FnMut(&Event),
         budget: &Budget,
         far: impl Fn(&State, &State) -> bool,
-    ) -> Result<Option<(f64, State)>, SimError> {
+        pieces: &mut Vec<Piece>,
+        mut passed: impl FnMut(usize, f64, State),
+    ) -> Result<(), SimError> {
         if !(matches!(self.phase, Phase::Integrating) && self.pending.is_none() && self.integ.t() == self.t) {
-            return Ok(None);
+            return Ok(());
         }
         // The state at the start of each step is the integrator's; the simulation's is set once,
-        // where it stops.
+        // where it stops. No switch happens on the way, so the modes stay.
         let (mut t0, mut y0) = (self.t, self.y);
+        let (mode, mode_y) = (self.mode(), self.mode_y());
         let (mut steps, run_steps) = (0u64, self.integ.stats().steps);
+        let mut gap = None;
         while t_limit - t0 > h_min(t_limit) {
             if let Some(e) = budget.exceeded_in_run(steps, run_steps + steps, t0) {
                 return Err(e);
@@ -467,18 +473,30 @@ impl Simulation {
             self.take_step(self.horizon.max(t_limit))?;
             steps += 1;
             let (t1, y1) = (self.integ.t(), *self.integ.y());
-            if self.pending.is_some() || t1 >= t_limit || !far(&y0, &y1) {
+            if self.pending.is_some() || t1 >= t_limit {
                 break;
+            }
+            if far(&y0, &y1) {
+                gap = Some((t1, y1));
+            } else {
+                if let Some((tg, yg)) = gap.take() {
+                    passed(pieces.len(), tg, yg);
+                }
+                let sys = System { c: &self.coef, m: self.deform };
+                self.integ.prepare_dense(&sys);
+                pieces.push(Piece { t0, t1, eval: Eval::Dense(self.integ.dense_step()), mode, mode_y });
             }
             self.reach(t1, on_event);
             (t0, y0) = (t1, y1);
         }
-        if t0 == self.t {
-            return Ok(None);
+        if let Some((tg, yg)) = gap {
+            passed(pieces.len(), tg, yg);
         }
-        self.accept(t0, y0)?;
-        self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
-        Ok(Some((t0, y0)))
+        if t0 != self.t {
+            self.accept(t0, y0)?;
+            self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
+        }
+        Ok(())
     }
 
     /// The state at `t` inside the integrator's last step, from its dense output.
