@@ -443,11 +443,16 @@ impl Instance {
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
     fn track_validity(&mut self, first: bool) {
         let validity = match &self.model.run {
-            Run::Cs(sim, _) => *sim.validity(),
-            Run::Me(c, _) => *c.validity(),
+            Run::Cs(sim, _) => sim.validity(),
+            Run::Me(c, _) => c.validity(),
             Run::None => return,
         };
         let valid = validity.valid();
+        if !first && valid == self.model.valid {
+            // Nothing to say (every step of a run that stays valid, or stays invalid).
+            return;
+        }
+        let validity = *validity;
         let time = self.model.time;
         if first || (self.model.valid && !valid) {
             for w in validity.warnings() {

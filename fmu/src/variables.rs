@@ -543,16 +543,19 @@ pub fn variables() -> &'static [Variable] {
     })
 }
 
-/// The variable with value reference `vr` (binary search in the table's positions sorted by value
-/// reference: every get and set goes through here).
+/// The variable with value reference `vr`: every get and set goes through here, so it is a table
+/// indexed by value reference (they are numbered from 0 up, one per line of
+/// fmu/value-references.txt, a removed variable's number left unused).
 pub fn by_vr(vr: u32) -> Option<&'static Variable> {
-    static SORTED: OnceLock<[(u32, usize); N_VARIABLES]> = OnceLock::new();
-    let sorted = SORTED.get_or_init(|| {
-        let mut s: [(u32, usize); N_VARIABLES] = std::array::from_fn(|k| (variables()[k].vr, k));
-        s.sort_unstable();
-        s
+    static AT: OnceLock<Vec<Option<usize>>> = OnceLock::new();
+    let at = AT.get_or_init(|| {
+        let mut at = vec![None; variables().iter().map(|v| v.vr as usize + 1).max().unwrap_or(0)];
+        for (k, v) in variables().iter().enumerate() {
+            at[v.vr as usize] = Some(k);
+        }
+        at
     });
-    sorted.binary_search_by_key(&vr, |(v, _)| *v).ok().map(|j| &variables()[sorted[j].1])
+    at.get(vr as usize).copied().flatten().map(|k| &variables()[k])
 }
 
 /// The variable named `name`.
@@ -685,11 +688,15 @@ impl Settings {
     /// The tunables of the inputs, for a run whose fixed parameters are `params`.
     pub fn tunables(&self, params: &Parameters) -> Tunables {
         use ParamId::*;
+        // Where the four are held, found once: every step reads them.
+        static AT: OnceLock<[Option<usize>; 4]> = OnceLock::new();
+        let at = AT.get_or_init(|| [Slope, BedFront, BedRear, VoellmyXi].map(|id| Self::position(id.into())));
+        let v = |k: usize| at[k].map_or(f64::NAN, |j| self.values[j]);
         Tunables {
-            zeta: self.get(Slope),
-            delta_front: self.get(BedFront),
-            delta_rear: self.get(BedRear),
-            xi: xi_from_physical(self.get(VoellmyXi), params.eps_x, params.scales.gravity),
+            zeta: v(0),
+            delta_front: v(1),
+            delta_rear: v(2),
+            xi: xi_from_physical(v(3), params.eps_x, params.scales.gravity),
         }
     }
 }
@@ -710,7 +717,10 @@ mod tests {
             assert_eq!(by_vr(var.vr).unwrap().name, var.name);
             assert_eq!(v.iter().filter(|w| w.name == var.name).count(), 1, "{} twice", var.name);
         }
-        assert!(by_vr(v.iter().map(|w| w.vr).max().unwrap() + 1).is_none());
+        let max = v.iter().map(|w| w.vr).max().unwrap();
+        assert!(by_vr(max + 1).is_none() && by_vr(u32::MAX).is_none());
+        // The look-up is a table indexed by value reference: the numbers stay dense.
+        assert!((max as usize) < 2 * N_VARIABLES, "value references up to {max} for {N_VARIABLES} variables");
     }
 
     #[test]
