@@ -613,18 +613,21 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// Where `id`'s value is held: its position among the settings, found by binary search in
-    /// them sorted by id (every getter and each step's inputs go through here).
+    /// Where `id`'s value is held: its position among the settings (every get and set, and each
+    /// step's inputs, go through here). A parameter-table row is found by its index, in a table
+    /// made once; the few slot settings follow the rows, in their own order.
     fn position(id: SettingId) -> Option<usize> {
-        static SORTED: OnceLock<[(SettingId, usize); N_SETTINGS]> = OnceLock::new();
-        let sorted = SORTED.get_or_init(|| {
-            let v: Vec<_> = settings().enumerate().map(|(k, s)| (s.id(), k)).collect();
-            let mut v: [(SettingId, usize); N_SETTINGS] =
-                v.try_into().unwrap_or_else(|v: Vec<_>| panic!("{} FMU settings, not {N_SETTINGS}", v.len()));
-            v.sort_unstable();
-            v
-        });
-        sorted.binary_search_by(|(i, _)| i.cmp(&id)).ok().map(|j| sorted[j].1)
+        static ROWS: OnceLock<[Option<usize>; ParamId::COUNT]> = OnceLock::new();
+        match id {
+            SettingId::Param(p) => ROWS.get_or_init(|| {
+                let mut at = [None; ParamId::COUNT];
+                for (k, row) in fmi_rows().enumerate() {
+                    at[row.id.index()] = Some(k);
+                }
+                at
+            })[p.index()],
+            slot => slot_settings().iter().position(|s| s.id == slot).map(|j| count_fmi_rows() + j),
+        }
     }
 
     /// The value of a parameter or input (NaN for a row that is not an FMU variable).
@@ -688,15 +691,11 @@ impl Settings {
     /// The tunables of the inputs, for a run whose fixed parameters are `params`.
     pub fn tunables(&self, params: &Parameters) -> Tunables {
         use ParamId::*;
-        // Where the four are held, found once: every step reads them.
-        static AT: OnceLock<[Option<usize>; 4]> = OnceLock::new();
-        let at = AT.get_or_init(|| [Slope, BedFront, BedRear, VoellmyXi].map(|id| Self::position(id.into())));
-        let v = |k: usize| at[k].map_or(f64::NAN, |j| self.values[j]);
         Tunables {
-            zeta: v(0),
-            delta_front: v(1),
-            delta_rear: v(2),
-            xi: xi_from_physical(v(3), params.eps_x, params.scales.gravity),
+            zeta: self.get(Slope),
+            delta_front: self.get(BedFront),
+            delta_rear: self.get(BedRear),
+            xi: xi_from_physical(self.get(VoellmyXi), params.eps_x, params.scales.gravity),
         }
     }
 }
@@ -721,6 +720,19 @@ mod tests {
         assert!(by_vr(max + 1).is_none() && by_vr(u32::MAX).is_none());
         // The look-up is a table indexed by value reference: the numbers stay dense.
         assert!((max as usize) < 2 * N_VARIABLES, "value references up to {max} for {N_VARIABLES} variables");
+    }
+
+    /// Every setting is held where `settings()` lists it, and a table row that is no FMU
+    /// variable has no place (its value reads as NaN).
+    #[test]
+    fn each_setting_is_found_at_its_place() {
+        for (k, setting) in settings().enumerate() {
+            assert_eq!(Settings::position(setting.id()), Some(k), "{:?}", setting.id());
+        }
+        for row in PARAMETERS.iter().filter(|p| p.fmi == Fmi::No) {
+            assert_eq!(Settings::position(row.id.into()), None, "{:?}", row.id);
+            assert!(defaults().settings.get(row.id).is_nan());
+        }
     }
 
     #[test]
