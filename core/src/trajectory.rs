@@ -63,10 +63,8 @@ impl Trajectory {
                 on_event(e);
             };
             if !pieces.is_empty() {
-                let pass = |next: usize, t1: f64, y1: State| match passed.last_mut() {
-                    Some(p) if p.next == next => (p.t1, p.y1) = (t1, y1),
-                    _ => passed.push(Passed { next, t1, y1 }),
-                };
+                // Each stretch passed ends before a piece kept (the one push_piece appends next).
+                let pass = |next: usize, t1: f64, y1: State| passed.push(Passed { next, t1, y1 });
                 sim.advance_while(t_end, &mut keep, &left, &far, &mut pieces, pass)
                     .map_err(|e| e.of_whole_run(budget))?;
             }

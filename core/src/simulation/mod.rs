@@ -366,8 +366,13 @@ impl Simulation {
                 }
             }
         }
-        self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
+        self.settle_rear();
         Ok(())
+    }
+
+    /// Whether the rear moves up-slope in the state the simulation stops at.
+    fn settle_rear(&mut self) {
+        self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
     }
 
     /// Reports the rear moving up-slope once the simulation reaches the time it began.
@@ -384,8 +389,7 @@ impl Simulation {
     /// a switch, the series' hand-over, a stop), but not beyond `t_limit`, and appends that piece
     /// to `pieces`: the state at any time in it, from the integrator's dense output, the series
     /// or the closed form. The pieces of a run, one after another, give its state at every time
-    /// (the field, probes and peak maps are computed from them). The piece is written where it is
-    /// kept (a step's dense output is 400 bytes), and stays there when the advance fails.
+    /// (the field, probes and peak maps are computed from them).
     pub fn push_piece(
         &mut self,
         t_limit: f64,
@@ -397,28 +401,15 @@ impl Simulation {
             return Err(SimError::BadTime { now: self.t, requested: t_limit });
         }
         let t0 = self.t;
-        let (mode, mode_y) = (self.mode(), self.mode_y());
-        let end = match self.phase {
-            Phase::Still => {
-                pieces.push(Piece { t0, t1: t_limit, eval: Eval::Constant(self.y), mode, mode_y });
-                t_limit
-            }
+        let (end, eval) = match self.phase {
+            Phase::Still => (t_limit, Eval::Constant(self.y)),
             Phase::Series { series, t0: ts, t_handover, .. } => {
-                let end = (ts + t_handover).min(t_limit);
-                pieces.push(Piece {
-                    t0,
-                    t1: end,
-                    eval: Eval::Series { series: Box::new(series), t0: ts },
-                    mode,
-                    mode_y,
-                });
-                end
+                ((ts + t_handover).min(t_limit), Eval::Series { series: Box::new(series), t0: ts })
             }
             Phase::ClosedForm { t0: tc, x0, u0 } => {
-                let end = (tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0)).min(t_limit);
+                let t_stop = tc + centre_stop_time(self.coef.u1(), self.coef.drag, u0);
                 let eval = Eval::Closed { a: self.coef.u1(), k: self.coef.drag, t0: tc, x0, u0, y: self.y };
-                pieces.push(Piece { t0, t1: end, eval, mode, mode_y });
-                end
+                (t_stop.min(t_limit), eval)
             }
             Phase::Integrating => {
                 if self.pending.is_none() && self.integ.t() <= self.t && t_limit - self.t > h_min(t_limit) {
@@ -428,14 +419,18 @@ impl Simulation {
                     self.take_step(self.horizon.max(t_limit))?;
                 }
                 let end = self.pending.map_or(self.integ.t(), |(te, _)| te).min(t_limit).max(self.t);
-                let end = if end > self.t { end } else { t_limit };
-                let sys = System { c: &self.coef, m: self.deform };
-                self.integ.prepare_dense(&sys);
-                pieces.push(Piece { t0, t1: end, eval: Eval::Dense(self.integ.dense_step()), mode, mode_y });
-                end
+                (if end > self.t { end } else { t_limit }, self.dense_eval())
             }
         };
+        pieces.push(Piece { t0, t1: end, eval, mode: self.mode(), mode_y: self.mode_y() });
         self.advance_to_within(end, on_event, budget)
+    }
+
+    /// The integrator's last step as a piece's evaluation: its dense output.
+    fn dense_eval(&mut self) -> Eval {
+        let sys = System { c: &self.coef, m: self.deform };
+        self.integ.prepare_dense(&sys);
+        Eval::Dense(self.integ.dense_step())
     }
 
     /// Advances over whole integrator steps, one after another, while each ends before `t_limit`
@@ -482,9 +477,7 @@ impl Simulation {
                 if let Some((tg, yg)) = gap.take() {
                     passed(pieces.len(), tg, yg);
                 }
-                let sys = System { c: &self.coef, m: self.deform };
-                self.integ.prepare_dense(&sys);
-                pieces.push(Piece { t0, t1, eval: Eval::Dense(self.integ.dense_step()), mode, mode_y });
+                pieces.push(Piece { t0, t1, eval: self.dense_eval(), mode, mode_y });
             }
             self.reach(t1, on_event);
             (t0, y0) = (t1, y1);
@@ -494,7 +487,7 @@ impl Simulation {
         }
         if t0 != self.t {
             self.accept(t0, y0)?;
-            self.validity.rear_upslope_now = self.motion == Motion::Moving && switching::rear_speed(&self.y) < 0.0;
+            self.settle_rear();
         }
         Ok(())
     }
