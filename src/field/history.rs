@@ -311,21 +311,17 @@ impl<'a> Scan<'a> {
         // A stretch of them starts with the sample the whole run's scan has before them and ends
         // with their last: both lie where nothing at `xs` is covered (the pieces on either side
         // do not reach `xs`), so that each sample looked at has the neighbours it has in the
-        // scan of the whole run.
-        // The states at each piece's ends.
-        let ends: Vec<(State, State)> = pieces.iter().map(|p| (p.state(p.t0), p.state(p.t1))).collect();
-        let keep: Vec<bool> = match xs {
-            None => vec![true; pieces.len()],
-            Some(xs) => ends.iter().map(|(y0, y1)| reaches(y0, y1, xs)).collect(),
-        };
-        // How many sample intervals each sampled piece needs (none for a piece of no duration),
-        // so that the samples are stored without growing.
-        let mut per_piece = Vec::with_capacity(pieces.len());
+        // scan of the whole run. With it, how many sample intervals each sampled piece needs
+        // (none for a piece of no duration), so that the samples are stored without growing; a
+        // piece's end states are evaluated here, where they are used, and not kept.
+        let (mut keep, mut per_piece) = (Vec::with_capacity(pieces.len()), Vec::with_capacity(pieces.len()));
         let mut k = 1;
-        for ((p, &kept), (y0, y1)) in pieces.iter().zip(&keep).zip(&ends) {
+        for p in pieces {
+            let (y0, y1) = (p.state(p.t0), p.state(p.t1));
+            let kept = xs.is_none_or(|xs| reaches(&y0, &y1, xs));
             let n = if kept && lasting(p) {
                 let ym = p.state(p.t0 + 0.5 * (p.t1 - p.t0));
-                let moved = movement(y0, &ym) + movement(&ym, y1);
+                let moved = movement(&y0, &ym) + movement(&ym, &y1);
                 (moved / STEP).ceil().max(1.0)
             } else {
                 0.0
@@ -334,6 +330,7 @@ impl<'a> Scan<'a> {
                 return Err(FieldError::TooLong { samples: k as f64 + n });
             }
             k += n as usize;
+            keep.push(kept);
             per_piece.push(n as usize);
         }
         // Each sample's state comes from the piece it is taken in, the piece that holds its time;
@@ -341,8 +338,14 @@ impl<'a> Scan<'a> {
         // of the last piece of some duration before, kept or passed).
         let (mut t, mut snap) = (Vec::with_capacity(k), Vec::with_capacity(k));
         let mut segments = Vec::new();
-        let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, ends[0].0));
-        let (mut before, mut open) = (None::<(f64, State)>, None);
+        let first = pieces.first().map_or((timeline.t_end, timeline.y0), |p| (p.t0, p.state(p.t0)));
+        // The end of the last piece of some duration, or of the last steps passed, so far: its
+        // state is taken only where a stretch starts after it.
+        enum Before<'p> {
+            Piece(&'p Piece),
+            Passed(&'p Passed),
+        }
+        let (mut before, mut open) = (None::<Before>, None);
         let last_lasting = pieces.iter().rposition(lasting);
         // Whether the run has a sample after piece `i` begins: a piece of some duration from
         // `i` on, or steps passed after it.
@@ -353,30 +356,30 @@ impl<'a> Scan<'a> {
                 if let Some((lo, start)) = open.take() {
                     segments.push(Segment { lo, hi: t.len(), start, end: false });
                 }
-                before = Some((g.t1, g.y1));
+                before = Some(Before::Passed(g));
             }
             if keep[i] {
                 if open.is_none() {
                     open = Some((t.len(), before.is_none()));
-                    let (tb, yb) = before.unwrap_or(first);
+                    let (tb, yb) = match before {
+                        None => first,
+                        Some(Before::Piece(q)) => (q.t1, q.state(q.t1)),
+                        Some(Before::Passed(g)) => (g.t1, g.y1),
+                    };
                     t.push(tb);
                     snap.push(Snapshot::new(&yb));
                 }
                 let n = per_piece[i];
-                for j in 1..n {
-                    let tj = p.t0 + (p.t1 - p.t0) * j as f64 / n as f64;
+                for j in 1..=n {
+                    let tj = if j < n { p.t0 + (p.t1 - p.t0) * j as f64 / n as f64 } else { p.t1 };
                     t.push(tj);
                     snap.push(Snapshot::new(&p.state(tj)));
-                }
-                if n > 0 {
-                    t.push(p.t1);
-                    snap.push(Snapshot::new(&ends[i].1));
                 }
             } else if let Some((lo, start)) = open.take() {
                 segments.push(Segment { lo, hi: t.len(), start, end: !later(i) });
             }
             if lasting(p) {
-                before = Some((p.t1, ends[i].1));
+                before = Some(Before::Piece(p));
             }
         }
         if let Some((lo, start)) = open {
