@@ -419,32 +419,32 @@ static TABLE: [Output; N_OUTPUTS] = {
         t[i] = PILE[i];
         i += 1;
     }
-    each_slot!(PROBES, PROBE_QUANTITIES, |k, r| {
-        let w = &SLOT_WORDS[i - PILE.len()];
-        t[i] = Output {
+    // The row of station slot `k` in group `g`, named and described by its words.
+    const fn slot_row(
+        w: &'static (Name, Description),
+        unit: &'static str,
+        kind: Kind,
+        g: Group,
+        k: usize,
+        compute: Compute,
+    ) -> Output {
+        Output {
             name: w.0.as_str(),
-            unit: r.unit,
+            unit,
             description: w.1.as_str(),
-            kind: r.kind,
-            group: Group::Probe,
+            kind,
+            group: g,
             dimensionless_column: None,
             slot: Some(k),
-            compute: Compute::Probe(r.value),
-        };
+            compute,
+        }
+    }
+    each_slot!(PROBES, PROBE_QUANTITIES, |k, r| {
+        t[i] = slot_row(&SLOT_WORDS[i - PILE.len()], r.unit, r.kind, Group::Probe, k, Compute::Probe(r.value));
         i += 1;
     });
     each_slot!(SECTIONS, SECTION_QUANTITIES, |k, r| {
-        let w = &SLOT_WORDS[i - PILE.len()];
-        t[i] = Output {
-            name: w.0.as_str(),
-            unit: r.unit,
-            description: w.1.as_str(),
-            kind: r.kind,
-            group: Group::Section,
-            dimensionless_column: None,
-            slot: Some(k),
-            compute: Compute::Section(r.value),
-        };
+        t[i] = slot_row(&SLOT_WORDS[i - PILE.len()], r.unit, r.kind, Group::Section, k, Compute::Section(r.value));
         i += 1;
     });
     t
