@@ -129,13 +129,11 @@ pub fn run_within<E>(
     run_over(scenario, times, scenario.t_end, follow, budget, sink, on_event)
 }
 
-/// A run of a plan to its end, with what it located at each probe and section of its field
-/// (arrival, passage, peaks; first and last material, volume passed): the values of
-/// [`LOCATED`], the same the CLI's `probe` reports.
+/// What a run of a plan located at each probe and section of its field (arrival, passage,
+/// peaks; first and last material, volume passed): the values of [`LOCATED`], the same the CLI's
+/// `probe` reports.
 #[derive(Debug, Clone)]
 pub struct Findings {
-    /// The simulation at the end of the run.
-    pub sim: Simulation,
     pub units: Units,
     /// In the order of the field's probes and sections.
     pub probes: Vec<PointHistory>,
@@ -151,12 +149,6 @@ impl Findings {
             LocatedValue::Section(f) => f(self.sections.get(k)?),
         };
         v.map(|v| q.measure.show(v, &self.units, physical))
-    }
-
-    /// The run-out: the front of the deposit, `(x_c + g) L_x` [m] (`physical`) or in `L_x`,
-    /// when the pile has stopped by the end of the run.
-    pub fn runout(&self, physical: bool) -> Option<f64> {
-        runout(&self.sim, &self.units, physical)
     }
 }
 
@@ -218,34 +210,35 @@ impl std::fmt::Display for LocateError {
 
 impl std::error::Error for LocateError {}
 
-/// Runs `plan` to its end time within `budget` and locates the values of every probe and section
-/// of `field` on its dense output ([`Findings`]). Only the part of the run in which the pile can
-/// reach a station is kept and scanned ([`Timeline::record_around`]); should the bound that
-/// decides it be found not to hold, the run is made again, kept whole and scanned whole.
-pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findings, LocateError> {
-    let begin = || {
-        start(plan, field, Follow::Pile, plan.t_end, &mut |_| {}).map(|s| s.sim).map_err(|e| match e {
-            StartError::Sim(e) => LocateError::Sim(e),
-            StartError::Field(e) => LocateError::Field(e),
-        })
-    };
+/// Runs `sim`, the simulation of `plan` at its start ([`start`]), to the plan's end time within
+/// `budget` and locates the values of every probe and section of `field` on its dense output
+/// ([`Findings`]). Only the part of the run in which the pile can reach a station is kept and
+/// scanned ([`Timeline::record_around`]); should the bound that decides it be found not to hold,
+/// the run is made again from the start, kept whole and scanned whole (it is, step for step, the
+/// run `sim` made). The simulation stays the caller's: a member of an ensemble runs where it was
+/// made, with or without stations.
+pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget, sim: &mut Simulation) -> Result<Findings, LocateError> {
     let units = Units::new(plan.params.scales, plan.density);
-    // The findings are made first, so that the simulation (4 kB) is run where it is returned.
-    let mut found = Findings { sim: begin()?, units, probes: Vec::new(), sections: Vec::new() };
     let xs: Vec<f64> =
         field.probes.iter().map(|p| p.x.x(&units)).chain(field.sections.iter().map(|c| c.x.x(&units))).collect();
-    let around = Timeline::record_around(&mut found.sim, plan.t_end, budget, &xs).map_err(LocateError::Sim)?;
+    let around = Timeline::record_around(sim, plan.t_end, budget, &xs).map_err(LocateError::Sim)?;
     let whole;
     let scan = match Scan::around_only(&around, units.eps_xy(), &xs).map_err(LocateError::Field)? {
         Some(scan) => scan,
         None => {
-            whole = Timeline::record(&mut begin()?, plan.t_end, budget).map_err(LocateError::Sim)?;
+            let mut again = start(plan, field, Follow::Pile, plan.t_end, &mut |_| {})
+                .map_err(|e| match e {
+                    StartError::Sim(e) => LocateError::Sim(e),
+                    StartError::Field(e) => LocateError::Field(e),
+                })?
+                .sim;
+            whole = Timeline::record(&mut again, plan.t_end, budget).map_err(LocateError::Sim)?;
             Scan::new(&whole, units.eps_xy()).map_err(LocateError::Field)?
         }
     };
     let mut work = Work::default();
     let at = |p: &crate::scenario::ProbeSpec| (p.x.x(&units), p.y.y(&units));
-    found.probes = field
+    let probes: Vec<PointHistory> = field
         .probes
         .iter()
         .map(|p| {
@@ -255,18 +248,18 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget) -> Result<Findin
         .collect();
     // A section through a probe on the track's axis (a dam's line and its probe) has that
     // probe's crossings.
-    found.sections = field
+    let sections = field
         .sections
         .iter()
         .map(|c| {
             let xs = c.x.x(&units);
             match field.probes.iter().position(|p| at(p) == (xs, 0.0)) {
-                Some(k) => SectionHistory::of_axis_point(&scan, xs, &found.probes[k]),
+                Some(k) => SectionHistory::of_axis_point(&scan, xs, &probes[k]),
                 None => SectionHistory::new(&scan, xs, &mut work),
             }
         })
         .collect();
-    Ok(found)
+    Ok(Findings { units, probes, sections })
 }
 
 /// The probes and sections of `field` followed from the state of `sim`, a run of `plan`.
@@ -535,11 +528,10 @@ mod tests {
             x: crate::scenario::Length::Metres(1e6),
             y: crate::scenario::Length::Metres(0.0),
         });
-        let found = locate(&s.plan(), &s.field, &Budget::default()).unwrap();
-        let timeline = {
-            let mut sim = start(&s.plan(), &s.field, Follow::Pile, s.t_end, &mut |_| {}).unwrap().sim;
-            Timeline::record(&mut sim, s.t_end, &Budget::default()).unwrap()
-        };
+        let begin = || start(&s.plan(), &s.field, Follow::Pile, s.t_end, &mut |_| {}).unwrap().sim;
+        let mut sim = begin();
+        let found = locate(&s.plan(), &s.field, &Budget::default(), &mut sim).unwrap();
+        let timeline = Timeline::record(&mut begin(), s.t_end, &Budget::default()).unwrap();
         let arrival = LOCATED.iter().find(|q| q.stem == "arrival_time").unwrap();
         let peak = LOCATED.iter().find(|q| q.stem == "peak_pressure").unwrap();
         assert_eq!(found.value(arrival, 2, true), None, "never reached");
@@ -583,6 +575,7 @@ mod tests {
         let passed = LOCATED.iter().find(|q| q.stem == "volume_passed").unwrap();
         let v = found.value(passed, 0, true).unwrap();
         assert!((v - last.stations.sections[0].volume_m3).abs() <= 1e-9 * v, "{v} vs the station's");
-        assert_eq!(found.runout(true), None, "the dam scenario is still moving at its end");
+        assert_eq!(*sim.state(), timeline.state(s.t_end), "the run located is the whole run");
+        assert_eq!(runout(&sim, &found.units, true), None, "the dam scenario is still moving at its end");
     }
 }

@@ -254,19 +254,17 @@ fn member(
     let run = inputs.build().map_err(|e| e.0)?;
     let budget =
         Budget { max_steps: run.options.max_steps, deadline: limit.map(|d| Instant::now() + d), cancel: Some(cancel) };
-    // The simulation (4 kB) stays where it was made, in the findings or here.
-    let (mut plain, found);
-    let sim = if ask.locate {
-        found = Some(runner::locate(&run, ask.field, &budget).map_err(|e| e.to_string())?);
-        &found.as_ref().expect("just located").sim
+    // The simulation (4 kB) stays where it was made, with or without stations.
+    let mut plain = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
+        .map_err(|e| e.to_string())?;
+    let sim = &mut plain.sim;
+    let found = if ask.locate {
+        Some(runner::locate(&run, ask.field, &budget, sim).map_err(|e| e.to_string())?)
     } else {
-        found = None;
-        plain = runner::start(&run, &FieldSetup::default(), runner::Follow::Pile, run.t_end, &mut |_| {})
-            .map_err(|e| e.to_string())?;
-        let sim = &mut plain.sim;
         sim.advance_to_within(run.t_end, &mut |_| {}, &budget).map_err(|e| e.to_string())?;
-        &*sim
+        None
     };
+    let sim = &*sim;
     let record = Record::of(sim);
     let mut missing = Vec::new();
     for ((name, want), slot) in ask.outputs.iter().zip(row.iter_mut()) {

@@ -625,7 +625,7 @@ fn swept_scenario(kind: usize, u: &mut impl FnMut() -> f64) -> Scenario {
 #[test]
 fn a_scan_around_the_stations_is_the_scan_of_the_whole_run_and_agrees_with_brute_force() {
     use avalanche_simsol::field::history::PointHistory;
-    use avalanche_simsol::runner::locate;
+    use avalanche_simsol::runner::{Follow, locate};
     use avalanche_simsol::scenario::{FieldSetup, Length, ProbeSpec, SectionSpec};
     let mut u = common::uniforms(1818);
     let (mut windowed, mut reached, mut missed, mut cases) = (0, 0, 0, 0);
@@ -684,12 +684,10 @@ fn a_scan_around_the_stations_is_the_scan_of_the_whole_run_and_agrees_with_brute
                 .collect(),
             ..FieldSetup::default()
         };
-        let found = locate(&s.plan(), &field, &Budget::default()).unwrap();
-        assert_eq!(
-            (found.sim.t(), found.sim.state()),
-            (tl.span().1, &tl.state(tl.span().1)),
-            "case {case}: the same run"
-        );
+        let mut sim =
+            avalanche_simsol::runner::start(&s.plan(), &field, Follow::Pile, s.t_end, &mut |_| {}).unwrap().sim;
+        let found = locate(&s.plan(), &field, &Budget::default(), &mut sim).unwrap();
+        assert_eq!((sim.t(), sim.state()), (tl.span().1, &tl.state(tl.span().1)), "case {case}: the same run");
         let whole = Scan::new(&tl, units.eps_xy()).unwrap();
         let xs: Vec<f64> = points.iter().map(|p| p.0).collect();
         windowed += usize::from(Scan::around(&tl, units.eps_xy(), &xs).unwrap().times().len() < whole.times().len());

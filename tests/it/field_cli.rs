@@ -98,9 +98,10 @@ fn the_physical_probe_csv_sections_and_summary_carry_units_and_located_times() {
     assert_eq!(j["sections"][0]["first"], dam["arrival"], "the front reaches the section's axis point first");
     assert_eq!(j["units"]["pressure"], "Pa");
     // The summary's numbers are the core's located values (what Python's station outputs read).
-    use avalanche_simsol::runner::{locate, located_columns};
+    use avalanche_simsol::runner::{Follow, locate, located_columns, start};
     let s = avalanche_simsol::scenario::Scenario::from_file(&example("physical_dam.toml")).unwrap();
-    let found = locate(&s.plan(), &s.field, &avalanche_simsol::simulation::Budget::default()).unwrap();
+    let mut sim = start(&s.plan(), &s.field, Follow::Pile, s.t_end, &mut |_| {}).unwrap().sim;
+    let found = locate(&s.plan(), &s.field, &avalanche_simsol::simulation::Budget::default(), &mut sim).unwrap();
     let columns = located_columns(&s.field, true);
     let value = |name: &str| {
         let (_, c) = columns.iter().find(|(n, _)| n == name).unwrap_or_else(|| panic!("no {name}"));
