@@ -3,8 +3,8 @@
 //! rule for the probes of the CLI and the other faces, the sections and every cell of a peak map.
 //!
 //! The times come from the run's dense output ([`Timeline`]), not from its output grid:
-//! - the run is sampled so finely that between two samples the pile moves by at most 5 % of its
-//!   semi-axes ([`STEP`]; some 40 samples while the footprint passes a point); the samples include
+//! - the run is sampled so finely that between two samples the pile moves by at most 10 % of its
+//!   semi-axes ([`STEP`]; some 20 samples while the footprint passes a point); the samples include
 //!   every piece boundary (steps, switches, hand-over);
 //! - the coverage `1 − ν² − μ²` (positive inside the footprint) is a smooth function of time: its
 //!   sign changes between samples bracket the arrival and exit times, which safeguarded Newton
@@ -32,7 +32,7 @@ use crate::simulation::{Budget, Event, Piece, SimError, Simulation};
 use crate::trajectory::{Passed, Trajectory};
 
 /// Largest movement of the pile between two samples, relative to its semi-axes.
-pub const STEP: f64 = 0.05;
+pub const STEP: f64 = 0.1;
 /// Most samples a run may need (the memory of about 100 MB).
 pub const MAX_SAMPLES: usize = 2_000_000;
 /// Relative width (of the refined bracket) to which peak times are located.
