@@ -604,7 +604,8 @@ pub unsafe fn get_state(c: *mut c_void, slot: *mut *mut c_void) -> fmi2Status {
 /// As for [`guard`].
 pub unsafe fn set_state(c: *mut c_void, s: *mut c_void) -> fmi2Status {
     let body = |inst: &mut Instance| {
-        inst.model = same_interface(inst, live_states().get(s)?)?;
+        let model = same_interface(inst, live_states().get(s)?)?;
+        inst.restore(model);
         Ok(Status::Ok)
     };
     // SAFETY: per the function's contract.

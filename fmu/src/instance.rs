@@ -17,6 +17,7 @@ use avalanche_simsol::model::table::ParamSpec;
 use avalanche_simsol::outputs::Record;
 use avalanche_simsol::runner::{self, Follow, Start, StartError};
 use avalanche_simsol::scenario::Plan;
+use avalanche_simsol::simulation::Validity;
 use avalanche_simsol::simulation::{Budget, Event, Limit, SimError};
 use serde::{Deserialize, Serialize};
 
@@ -147,6 +148,11 @@ pub struct Instance {
     /// `loggingOn` of the instantiation, for reset.
     logging_on_at_start: bool,
     pub model: FmuState,
+    /// Whether the settings may differ from the inputs the Co-Simulation run goes with: inputs
+    /// were set, or the model was restored or reset, since the last communication step. The next
+    /// step applies them (they act from its communication point on); a step with none set only
+    /// advances.
+    inputs_pending: bool,
 }
 
 /// What an event update found (fmi2NewDiscreteStates, fmi3UpdateDiscreteStates).
@@ -295,7 +301,7 @@ fn log_event(logger: &Logger, e: &Event, time_scale: f64) {
 
 impl Instance {
     pub fn new(logger: Logger, logging_on: bool, interface: Interface) -> Instance {
-        Instance { logger, logging_on_at_start: logging_on, model: FmuState::initial(interface) }
+        Instance { logger, logging_on_at_start: logging_on, model: FmuState::initial(interface), inputs_pending: true }
     }
 
     pub fn version(&self) -> Version {
@@ -441,6 +447,7 @@ impl Instance {
     }
 
     /// Logs the validity warnings when the conditions stop holding; remembers the new value.
+    #[inline]
     fn track_validity(&mut self, first: bool) {
         let validity = match &self.model.run {
             Run::Cs(sim, _) => sim.validity(),
@@ -448,11 +455,16 @@ impl Instance {
             Run::None => return,
         };
         let valid = validity.valid();
-        if !first && valid == self.model.valid {
-            // Nothing to say (every step of a run that stays valid, or stays invalid).
-            return;
+        if first || valid != self.model.valid {
+            let validity = *validity;
+            self.say_validity(first, valid, &validity);
         }
-        let validity = *validity;
+        // Otherwise nothing to say (every step of a run that stays valid, or stays invalid).
+    }
+
+    /// What [`Instance::track_validity`] logs where there is something to say.
+    #[cold]
+    fn say_validity(&mut self, first: bool, valid: bool, validity: &Validity) {
         let time = self.model.time;
         if first || (self.model.valid && !valid) {
             for w in validity.warnings() {
@@ -485,8 +497,14 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    /// Puts `model` in place of the instance's (a restored FMU state).
+    pub fn restore(&mut self, model: FmuState) {
+        self.model = model;
+        self.inputs_pending = true;
+    }
+
     pub fn reset(&mut self) -> Result<Status, String> {
-        self.model = FmuState::initial(self.model.interface);
+        self.restore(FmuState::initial(self.model.interface));
         self.logger.flags = Flags::at_instantiation(self.logging_on_at_start);
         Ok(Status::Ok)
     }
@@ -606,6 +624,7 @@ impl Instance {
             Run::None => {}
         }
         model.settings = s;
+        self.inputs_pending = true;
         Ok(Status::Ok)
     }
 
@@ -626,16 +645,19 @@ impl Instance {
         {
             return Err(format!("the step from {t} s by {h} s ends at {t_end} s, past stopTime = {stop} s"));
         }
-        let Instance { logger, model, .. } = self;
+        let Instance { logger, model, inputs_pending, .. } = self;
         let Run::Cs(sim, stations) = &mut model.run else {
             return Err("no simulation to step".into());
         };
         let ts = sim.params().scales.time();
         let on_event = &mut |e: &Event| log_event(logger, e, ts);
         // The inputs were checked when they were set; they act from this communication point on.
-        let tunables = model.settings.tunables(sim.params());
-        if tunables != sim.params().tunables {
-            sim.set_tunables_with(tunables, on_event).map_err(|e| sim_error(&e))?;
+        if *inputs_pending {
+            let tunables = model.settings.tunables(sim.params());
+            if tunables != sim.params().tunables {
+                sim.set_tunables_with(tunables, on_event).map_err(|e| sim_error(&e))?;
+            }
+            *inputs_pending = false;
         }
         let target = (t_end / ts).max(sim.t());
         let max_steps = sim.options().max_steps;
@@ -824,6 +846,46 @@ mod tests {
 
     fn vr(name: &str) -> u32 {
         crate::variables::by_name(name).unwrap().vr
+    }
+
+    /// An input set between steps acts from the next step on, and only then; a state restored
+    /// brings its own inputs, which act from its next step, whatever was set before.
+    #[test]
+    fn inputs_act_from_the_next_step_and_a_restored_state_brings_its_own() {
+        let mut i = initialized(Interface::Fmi2Cs);
+        let slope = |i: &Instance| {
+            let Run::Cs(sim, _) = &i.model.run else { panic!() };
+            sim.params().tunables.zeta
+        };
+        let step = |i: &mut Instance, t: f64| assert_eq!(i.call(Call::DoStep, |inst| inst.do_step(t, 1.0)), Status::Ok);
+        let set = |i: &mut Instance, deg: f64| {
+            let x = deg.to_radians();
+            assert_eq!(
+                i.call(Call::Set(Access::Float64), |inst| inst.set(Access::Float64, &[vr("slope.angle")], &|_| x)),
+                Status::Ok
+            );
+        };
+        step(&mut i, 0.0);
+        let (before, saved) = (slope(&i), i.model);
+        set(&mut i, 39.0);
+        assert_eq!(slope(&i), before, "an input acts from the next communication point, not when it is set");
+        step(&mut i, 1.0);
+        assert_eq!(slope(&i), 39f64.to_radians());
+        step(&mut i, 2.0);
+        assert_eq!(slope(&i), 39f64.to_radians(), "a step with no input set keeps the inputs");
+        // The state saved before the input was set: its slope acts again from its next step.
+        set(&mut i, 38.0);
+        i.restore(saved);
+        step(&mut i, 1.0);
+        assert_eq!(slope(&i), before);
+        // A state whose settings were set after its run last took them (saved between a set and
+        // the next step) applies them at its next step.
+        set(&mut i, 37.0);
+        let pending = i.model;
+        step(&mut i, 2.0);
+        i.restore(pending);
+        step(&mut i, 2.0);
+        assert_eq!(slope(&i), 37f64.to_radians());
     }
 
     /// A solver failure inside a step is fmi2Error naming the step, and the instance is in `error`.

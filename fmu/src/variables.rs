@@ -617,15 +617,21 @@ impl Settings {
     /// step's inputs, go through here). A parameter-table row is found by its index, in a table
     /// made once; the few slot settings follow the rows, in their own order.
     fn position(id: SettingId) -> Option<usize> {
-        static ROWS: OnceLock<[Option<usize>; ParamId::COUNT]> = OnceLock::new();
-        match id {
-            SettingId::Param(p) => ROWS.get_or_init(|| {
-                let mut at = [None; ParamId::COUNT];
-                for (k, row) in fmi_rows().enumerate() {
-                    at[row.id.index()] = Some(k);
+        /// Each parameter-table row's position among the settings, made at compile time.
+        const ROWS: [Option<usize>; ParamId::COUNT] = {
+            let mut at = [None; ParamId::COUNT];
+            let (mut k, mut i) = (0, 0);
+            while i < PARAMETERS.len() {
+                if !matches!(PARAMETERS[i].fmi, Fmi::No) {
+                    at[PARAMETERS[i].id.index()] = Some(k);
+                    k += 1;
                 }
-                at
-            })[p.index()],
+                i += 1;
+            }
+            at
+        };
+        match id {
+            SettingId::Param(p) => ROWS[p.index()],
             slot => slot_settings().iter().position(|s| s.id == slot).map(|j| count_fmi_rows() + j),
         }
     }
