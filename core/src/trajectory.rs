@@ -183,15 +183,15 @@ mod tests {
     }
 
     /// A step of a trajectory holds its dense output's coefficients, not the integrator: at most a
-    /// fifth of the 2,168 bytes a piece took when it held one (2,144 for the integrator, 24 for
-    /// the piece's times and modes).
+    /// fifth of the 2,168 bytes a piece took when it held one (2,144 for the integrator then, 24 for
+    /// the piece's times and modes), and under a third of an integrator now.
     #[test]
     fn a_piece_holds_a_fifth_of_what_a_piece_holding_an_integrator_held() {
         use std::mem::size_of;
         let (piece, integrator) = (size_of::<Piece>(), size_of::<crate::solver::Integrator>());
         eprintln!("piece {piece} B, integrator {integrator} B");
         assert!(piece * 5 <= 2168, "a piece takes {piece} bytes");
-        assert!(piece * 4 <= integrator, "a piece takes {piece} bytes, an integrator {integrator}");
+        assert!(piece * 3 <= integrator, "a piece takes {piece} bytes, an integrator {integrator}");
     }
 
     /// A record that passes steps (`record_passing`) is the whole record's run: the same steps,

@@ -156,6 +156,19 @@ fn combine(coefs: &[(usize, f64)], k: &[State; N_STAGES_EXT]) -> State {
     acc
 }
 
+/// The argument y + h Σ_j a_j k_j of a stage, the newest stage (the row's last) added last: each
+/// stage waits for the one before, and this way one multiply and one add stand between them, the
+/// sum of the older stages formed while the newest is evaluated.
+#[inline(always)]
+fn stage_argument(y: &State, h: f64, coefs: &[(usize, f64)], k: &[State; N_STAGES_EXT]) -> State {
+    let (&(newest, a), older) = coefs.split_last().expect("a stage after the first");
+    let mut acc = *y;
+    for &(j, b) in older {
+        acc += k[j] * (h * b);
+    }
+    acc + k[newest] * (h * a)
+}
+
 #[inline]
 fn all_finite(v: &State) -> bool {
     v.as_slice().iter().all(|x| x.is_finite())
@@ -211,10 +224,6 @@ fn contd8_with_rate(r: &[State; 8], s: f64) -> (State, State) {
 pub struct Dop853 {
     core: Core,
     ctrl: PiController,
-    /// The last accepted step: its start value and stages, the three extra dense-output stages
-    /// among them (every step checks its dense output, so they are always there).
-    y_prev: State,
-    k: [State; N_STAGES_EXT],
     /// Dense output coefficients of the last accepted step (Hairer's rcont1..rcont8).
     rcont: [State; 8],
 }
@@ -224,7 +233,7 @@ impl Stepper for Dop853 {
 
     fn new(tol: Tolerances) -> Self {
         let z = State::zeros();
-        Dop853 { core: Core::new(tol), ctrl: PiController::new(7), y_prev: z, k: [z; N_STAGES_EXT], rcont: [z; 8] }
+        Dop853 { core: Core::new(tol), ctrl: PiController::new(7), rcont: [z; 8] }
     }
 
     core_access!();
@@ -233,7 +242,6 @@ impl Stepper for Dop853 {
         self.core.start(sys, t, y);
         self.ctrl.reset();
         let z = State::zeros();
-        self.y_prev = y;
         self.rcont = [y, z, z, z, z, z, z, z];
     }
 
@@ -244,7 +252,7 @@ impl Stepper for Dop853 {
             let mut k = [State::zeros(); N_STAGES_EXT];
             k[0] = self.core.f;
             for i in 1..N_STAGES {
-                k[i] = sys.rhs(&(y + combine(A[i], &k) * h));
+                k[i] = sys.rhs(&stage_argument(&y, h, A[i], &k));
             }
             let incr = combine(A[N_STAGES], &k); // Σ b_j k_j
             let y1 = y + incr * h;
@@ -294,8 +302,6 @@ impl Stepper for Dop853 {
             }
 
             self.ctrl = ctrl;
-            self.y_prev = y;
-            self.k = k;
             self.rcont = rcont;
             self.core.accept(h, clipped, t_limit, y1, k[N_STAGES], hnew);
             return Ok(());

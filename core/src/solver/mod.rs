@@ -498,7 +498,6 @@ pub fn h_min(t: f64) -> f64 {
 
 /// Any of the integrators, dispatched by match (all plain `Copy` data).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
-#[expect(clippy::large_enum_variant, reason = "integrator state is plain Copy data held inline (snapshots are copies)")]
 pub enum Integrator {
     Rk4(rk4::Rk4),
     Dopri5(auto::Switching<dopri5::Dopri5>),
