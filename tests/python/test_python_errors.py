@@ -196,8 +196,14 @@ def test_ctrl_c_stops_a_batch_and_is_raised(fig4):
     def interrupt(done):
         os.kill(os.getpid(), signal.SIGINT)
 
-    with pytest.raises(KeyboardInterrupt):
-        _native.simulate_many(fig4._s, ["eps_x"], [np.full(200_000, 0.3)], ["x_c"], True, None, interrupt)
+    # Python makes SIGINT a KeyboardInterrupt only when it starts with SIGINT not ignored, and a
+    # shell's background job inherits it ignored: the test sets the handler it is about.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            _native.simulate_many(fig4._s, ["eps_x"], [np.full(200_000, 0.3)], ["x_c"], True, None, interrupt)
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_a_time_limit_is_seconds_in_the_clis_range_for_a_run_and_a_batch(fig4):
