@@ -210,6 +210,15 @@ impl std::fmt::Display for LocateError {
 
 impl std::error::Error for LocateError {}
 
+impl From<StartError> for LocateError {
+    fn from(e: StartError) -> Self {
+        match e {
+            StartError::Sim(e) => LocateError::Sim(e),
+            StartError::Field(e) => LocateError::Field(e),
+        }
+    }
+}
+
 /// Runs `sim`, the simulation of `plan` at its start ([`start`]), to the plan's end time within
 /// `budget` and locates the values of every probe and section of `field` on its dense output
 /// ([`Findings`]). Only the part of the run in which the pile can reach a station is kept and
@@ -226,12 +235,7 @@ pub fn locate(plan: &Plan, field: &FieldSetup, budget: &Budget, sim: &mut Simula
     let scan = match Scan::around_only(&around, units.eps_xy(), &xs).map_err(LocateError::Field)? {
         Some(scan) => scan,
         None => {
-            let mut again = start(plan, field, Follow::Pile, plan.t_end, &mut |_| {})
-                .map_err(|e| match e {
-                    StartError::Sim(e) => LocateError::Sim(e),
-                    StartError::Field(e) => LocateError::Field(e),
-                })?
-                .sim;
+            let mut again = start(plan, field, Follow::Pile, plan.t_end, &mut |_| {})?.sim;
             whole = Timeline::record(&mut again, plan.t_end, budget).map_err(LocateError::Sim)?;
             Scan::new(&whole, units.eps_xy()).map_err(LocateError::Field)?
         }
