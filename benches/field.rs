@@ -8,6 +8,8 @@
 //!   500 × 500 raster over the area the base covers, all cores, against the baseline of today's
 //!   per-member peak maps on the same raster (timed on a few members in the same run, all cores,
 //!   and multiplied by the members);
+//! - the run's CSV: the time its text takes (the run with its CSV less the same run taking the
+//!   same values without text) against the solve stepped to the output times;
 //! - probes and sections: what four probes and two sections add to a run that writes its default
 //!   CSV (101 rows of 18 columns, formatted into memory as `avalanche-simsol run` formats them;
 //!   the file writes are not timed). Counted: the run kept as its pieces instead of only stepped
@@ -96,6 +98,76 @@ fn run_csv(s: &Scenario) -> usize {
     out.len()
 }
 
+/// The run `run_csv` makes, with every value of its CSV taken from each record but no text.
+fn run_values(s: &Scenario) -> f64 {
+    let cols: Vec<_> = outputs::csv_columns(false).into_iter().map(|(_, o)| o).collect();
+    let mut sum = 0.0;
+    runner::run(
+        s,
+        |r: &Record| -> Result<(), ()> {
+            for o in &cols {
+                if let Value::Real(x) = o.value(r) {
+                    sum += x;
+                }
+            }
+            Ok(())
+        },
+        |_| {},
+    )
+    .unwrap();
+    sum
+}
+
+/// The CSV's text against the solve: the run with its CSV, the same run taking the same values
+/// without text, and the solve stepped to the output times, each timed once in each of 1001
+/// rounds (medians over the rounds).
+fn csv_text() {
+    let s = fig4();
+    let times: Vec<f64> = runner::output_times(s.t_end, s.output_dt).collect();
+    let mut parts: [Box<dyn FnMut()>; 3] = [
+        Box::new(|| {
+            black_box(run_csv(black_box(&s)));
+        }),
+        Box::new(|| {
+            black_box(run_values(black_box(&s)));
+        }),
+        Box::new(|| {
+            let mut sim = Simulation::new(s.params, s.options).unwrap();
+            sim.set_horizon(s.t_end);
+            for &t in &times {
+                sim.advance_to(t).unwrap();
+                black_box(sim.state());
+            }
+        }),
+    ];
+    let rounds: Vec<[f64; 3]> = (0..1021)
+        .map(|_| {
+            let mut t = [0.0; 3];
+            for (k, f) in parts.iter_mut().enumerate() {
+                let t0 = Instant::now();
+                f();
+                t[k] = t0.elapsed().as_secs_f64();
+            }
+            t
+        })
+        .skip(20)
+        .collect();
+    let part = |k: usize| mid(rounds.iter().map(|t| t[k]).collect());
+    let text = mid(rounds.iter().map(|t| t[0] - t[1]).collect());
+    println!(
+        "the run's CSV ({} rows of {} columns): its text {:.1} us = {:.2} x the solve stepped to the output times \
+         ({:.1} us; the run with its CSV {:.1} us, without the text {:.1} us; medians of {} rounds)",
+        times.len(),
+        outputs::csv_columns(false).len(),
+        text * 1e6,
+        text / part(2),
+        part(2) * 1e6,
+        part(0) * 1e6,
+        part(1) * 1e6,
+        rounds.len()
+    );
+}
+
 fn main() {
     let s = fig4();
     let units = Units::new(s.params.scales, 200.0);
@@ -103,6 +175,7 @@ fn main() {
         black_box(solve(black_box(&s)));
     });
     println!("one solve of the Fig. 4 case (dopri5, rtol 1e-8, trajectory kept): {:.1} us", t_solve * 1e6);
+    csv_text();
 
     // Field evaluation.
     let tl = solve(&s);

@@ -649,8 +649,8 @@ pub fn csv_value(v: Value) -> String {
 }
 
 /// Appends a value as CSV writes it: a mode by its name, a boolean as 0 or 1, a real number in
-/// the shortest form that reads back as the same `f64` (`0.25`, `-3.0`, `1.5e-7`, `6.02e23`: the
-/// `ryu` crate's shortest round-trip digits, exponent notation below 1e-5 and from 1e16).
+/// the shortest form that reads back as the same `f64` (`0.25`, `-3.0`, `1.5e-7`, `6.02e+23`: the
+/// `zmij` crate's shortest round-trip digits, exponent notation below 1e-5 and from 1e16).
 pub fn push_csv_value(out: &mut String, v: Value) {
     match v {
         Value::Mode(m) => out.push_str(m.name()),
@@ -659,7 +659,7 @@ pub fn push_csv_value(out: &mut String, v: Value) {
             use std::fmt::Write;
             let _ = write!(out, "{i}");
         }
-        Value::Real(x) => out.push_str(ryu::Buffer::new().format(x)),
+        Value::Real(x) => out.push_str(zmij::Buffer::new().format(x)),
     }
 }
 
@@ -704,7 +704,7 @@ mod tests {
         assert_eq!(csv_value(Value::Real(0.25)), "0.25");
         assert_eq!(csv_value(Value::Real(1.0)), "1.0");
         assert_eq!(csv_value(Value::Real(1.5e-7)), "1.5e-7");
-        assert_eq!(csv_value(Value::Real(6.02e23)), "6.02e23");
+        assert_eq!(csv_value(Value::Real(6.02e23)), "6.02e+23");
         assert_eq!(csv_value(Value::Boolean(true)), "1");
         assert_eq!(csv_value(Value::Integer(-7)), "-7");
     }
