@@ -314,7 +314,24 @@ impl Instance {
 
     /// Runs `call` under the state machine: an illegal call, or a body that fails, logs the reason
     /// and puts the instance into the version's error state; in `fatal` only fmi2Fatal answers.
+    #[inline(always)]
     pub fn call(&mut self, call: Call, body: impl FnOnce(&mut Instance) -> Result<Status, String>) -> Status {
+        let state = self.model.state;
+        if state == MachineState::Fatal || !call.legal_in(self.model.interface, state) {
+            return self.refuse(call);
+        }
+        match body(self) {
+            Ok(s) => s,
+            Err(msg) => self.fail(call, &msg),
+        }
+    }
+
+    /// What [`Instance::call`] answers a call the state machine refuses: in `fatal` only
+    /// fmi2Fatal; elsewhere the illegal call is logged and the instance enters the version's
+    /// error state.
+    #[cold]
+    #[inline(never)]
+    fn refuse(&mut self, call: Call) -> Status {
         let (state, v) = (self.model.state, self.version());
         if state == MachineState::Fatal {
             self.log(
@@ -324,23 +341,23 @@ impl Instance {
             );
             return Status::Fatal;
         }
-        if !call.legal_in(self.model.interface, state) {
-            self.log(
-                Status::Error,
-                Category::StatusError,
-                &format!("{}: illegal call in state {} ({})", call.name(v), state.name(v), self.model.interface.name()),
-            );
-            self.model.state = self.model.interface.on_error();
-            return Status::Error;
-        }
-        match body(self) {
-            Ok(s) => s,
-            Err(msg) => {
-                self.log(Status::Error, Category::StatusError, &format!("{}: {msg}", call.name(v)));
-                self.model.state = self.model.interface.on_error();
-                Status::Error
-            }
-        }
+        self.log(
+            Status::Error,
+            Category::StatusError,
+            &format!("{}: illegal call in state {} ({})", call.name(v), state.name(v), self.model.interface.name()),
+        );
+        self.model.state = self.model.interface.on_error();
+        Status::Error
+    }
+
+    /// What [`Instance::call`] answers a body that failed with `msg`: logged, and the instance
+    /// enters the version's error state.
+    #[cold]
+    #[inline(never)]
+    fn fail(&mut self, call: Call, msg: &str) -> Status {
+        self.log(Status::Error, Category::StatusError, &format!("{}: {msg}", call.name(self.version())));
+        self.model.state = self.model.interface.on_error();
+        Status::Error
     }
 
     fn initialized(&self) -> bool {
@@ -628,6 +645,7 @@ impl Instance {
         Ok(Status::Ok)
     }
 
+    #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {
         if !(h.is_finite() && h > 0.0) {
             return Err(format!("communicationStepSize = {h} s must be a finite number > 0"));

@@ -329,6 +329,7 @@ impl Call {
     }
 
     /// The states in which the call is legal for interface `i`: the table.
+    #[inline(always)]
     fn allowed(self, i: Interface) -> u16 {
         match i {
             Interface::Fmi2Cs => self.allowed_cs2(),
@@ -337,6 +338,7 @@ impl Call {
         }
     }
 
+    #[inline(always)]
     fn allowed_cs2(self) -> u16 {
         use cs2::*;
         match self {
@@ -364,6 +366,7 @@ impl Call {
         }
     }
 
+    #[inline(always)]
     fn allowed_me2(self) -> u16 {
         use me2::*;
         match self {
@@ -395,6 +398,7 @@ impl Call {
         }
     }
 
+    #[inline(always)]
     fn allowed_3(self, me: bool) -> u16 {
         use v3::*;
         let cs = !me;
@@ -443,7 +447,9 @@ impl Call {
         }
     }
 
-    /// Whether the call is legal in `state` for interface `i`.
+    /// Whether the call is legal in `state` for interface `i`. Inlined, so that a call site's
+    /// constant call folds the table to its row.
+    #[inline(always)]
     pub fn legal_in(self, i: Interface, state: MachineState) -> bool {
         self.allowed(i) & state.bit() != 0
     }
