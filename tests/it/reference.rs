@@ -5,7 +5,7 @@
 use crate::common;
 
 use avalanche_simsol::Method;
-use avalanche_simsol::simulation::{Event, EventKind, SimError, Simulation};
+use avalanche_simsol::simulation::{Event, EventKind, Mode, SimError, Simulation};
 use avalanche_simsol::solver::SolverError;
 
 /// Max over rows and components of |y − y_ref| / max(1, |y_ref|), and the mode mismatches.
@@ -213,6 +213,26 @@ fn loose_tolerances_still_find_the_stop_quickly() {
                 let t = deposit.unwrap_or_else(|| panic!("{name} {method} rtol {rtol:e}: no deposit"));
                 assert!((t - t_ref).abs() < 100.0 * rtol, "{name} {method} rtol {rtol:e}: deposit at {t} vs {t_ref}");
                 assert!(sim.stats().rhs_evals < 3000, "{name} {method} rtol {rtol:e}: {:?}", sim.stats());
+            }
+        }
+    }
+}
+
+#[test]
+fn a_pile_decelerating_to_its_stop_is_not_stepped_with_alternating_rejections() {
+    // Toward the stop each step's error grows with the step over the time left: a controller
+    // that sizes the next step for the error just seen has every other step rejected there (the
+    // PI rule alone: 9-14 rejections in each of these runs, 2-6 with dop853 at rtol 1e-5 and
+    // 1e-6; with the predictive factor 0-3).
+    for name in ["stop_drag", "stop_nodrag"] {
+        let sc = common::scenario(name);
+        for method in [Method::Dopri5, Method::Dop853] {
+            for rtol in [1e-5, 1e-6, 1e-7, 1e-8, 1e-9] {
+                let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, 1e-2)).unwrap();
+                sim.advance_to(sc.t_end).unwrap();
+                assert_eq!(sim.mode(), Mode::Deposited, "{name} {method} rtol {rtol:e}");
+                let st = sim.stats();
+                assert!(st.rejected <= 3, "{name} {method} rtol {rtol:e}: {st:?}");
             }
         }
     }
