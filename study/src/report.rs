@@ -67,6 +67,9 @@ pub fn fmt_time(s: f64) -> String {
 /// The error levels at which solvers are compared ("at equal achieved error").
 pub const LEVELS: [f64; 3] = [1e-4, 1e-7, 1e-10];
 
+/// Target 3: `auto` within this factor of the fastest of our adaptive methods (issue 20).
+pub const AUTO_WITHIN: f64 = 1.1;
+
 /// The headline table: per scenario and error level, the cost of each solver (median wall
 /// time of its cheapest run reaching that error), markdown.
 pub fn headline(points: &[Point], scenarios: &[(String, String)]) -> String {
@@ -166,11 +169,12 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
         let _ = writeln!(out, "| {l:.0e} | {} | {} | {r} | {} |", f(&o), f(&p), if met { "yes" } else { "**no**" });
     }
     let _ = writeln!(out, "\nTarget 2 overall: {}.", if all2 { "met" } else { "**missed**" });
-    // 3. auto ≤ 1.25× the fastest of ours at every tolerance
+    // 3. auto ≤ 1.1× the fastest of ours at every tolerance
     let _ = writeln!(
         out,
-        "\n**Target 3: at every tolerance (rtol 1e-3 … 1e-12) `auto` is within 1.25× of the fastest of our adaptive \
-         methods at that tolerance.** Per scenario, the worst ratio and the tolerance it occurs at.\n"
+        "\n**Target 3: at every tolerance (rtol 1e-3 … 1e-12) `auto` is within {AUTO_WITHIN}× of the fastest of our \
+         adaptive methods at that tolerance** (1.25× before issue 20). Per scenario, the worst ratio and the tolerance \
+         it occurs at.\n"
     );
     let _ = writeln!(out, "| scenario | worst auto / fastest | at rtol | fastest there | met |");
     let _ = writeln!(out, "|---|---|---|---|---|");
@@ -203,7 +207,7 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
                 worst = Some((a / b, rtol, s));
             }
         }
-        let met = !auto_failed && worst.as_ref().is_some_and(|w| w.0 <= 1.25);
+        let met = !auto_failed && worst.as_ref().is_some_and(|w| w.0 <= AUTO_WITHIN);
         all3 &= met;
         let (r, rt, s) = worst.map_or(("–".into(), "–".into(), "–".into()), |(r, rt, s)| {
             (format!("{r:.2}"), format!("{rt:.0e}"), s)

@@ -167,7 +167,8 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
     let start =
         ours::solve(&sc.until(1.0).expect("a shorter run"), Method::Dop853, ours::tolerances(1e-12)).expect("start");
     let y0 = start.y.last().copied().expect("a row");
-    let mut integ = Integrator::new(method, Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() });
+    let mut integ =
+        Integrator::new(method, Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() }, c.drag_rate(p.u0));
     integ.reset(&sys, 1.0, State::from_column_slice(&y0));
     let t_switch = 6.62;
     let mut outcome = "reached t_end".to_string();

@@ -219,6 +219,26 @@ fn loose_tolerances_still_find_the_stop_quickly() {
 }
 
 #[test]
+fn auto_runs_as_dop853_or_dopri5_by_the_tolerance_and_the_drag() {
+    // Its drag relaxes Fig. 4's speed at a rate of about 0.4, strong drag's (Xi = 1e-5) at about
+    // 400: auto is step for step the method it picks.
+    for (name, rtol, picks) in [
+        ("fig4_stick", 1e-8, Method::Dopri5),
+        ("fig4_stick", 1e-9, Method::Dop853),
+        ("strong_drag", 1e-9, Method::Dopri5),
+        ("strong_drag", 1e-12, Method::Dopri5),
+    ] {
+        let sc = common::scenario(name);
+        let run = |method| {
+            let mut sim = Simulation::new(sc.params(), sc.options(method, rtol, 1e-3)).unwrap();
+            sim.advance_to(sc.t_end).unwrap();
+            (sim.stats(), *sim.state())
+        };
+        assert_eq!(run(Method::Auto), run(picks), "{name} rtol {rtol:e}");
+    }
+}
+
+#[test]
 fn a_pile_decelerating_to_its_stop_is_not_stepped_with_alternating_rejections() {
     // Toward the stop each step's error grows with the step over the time left: a controller
     // that sizes the next step for the error just seen has every other step rejected there (the

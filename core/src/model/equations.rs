@@ -152,6 +152,19 @@ impl Coefficients {
         self.a - self.c
     }
 
+    /// How fast the Voellmy drag relaxes the centre's speed: 2κu, the drag's part of
+    /// [`stiffness`], with κ = drag f g at the release shape (f = g = 1) and u the larger of the
+    /// release speed `u0` and the terminal speed of a rigid pile √((A − C)/κ) (when A > C);
+    /// 0 without drag. Per unit of dimensionless time.
+    pub fn drag_rate(&self, u0: f64) -> f64 {
+        if self.drag > 0.0 {
+            let terminal = (self.u1().max(0.0) / self.drag).sqrt();
+            2.0 * self.drag * u0.max(terminal)
+        } else {
+            0.0
+        }
+    }
+
     /// Earth-pressure acceleration of g: 4BV/(π g² f) − ΔC/2 (g'' at g' = 0).
     pub fn gdd_at_rest(&self, x: Axis, g: f64, f: f64) -> f64 {
         self.pressure_x[x.passive() as usize] / (g * g * f) - 0.5 * self.dc

@@ -60,8 +60,12 @@ impl Simulation {
         if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && h.is_finite() && h > 0.0) {
             return fail("its integrator's step is not finite");
         }
-        let fresh = Integrator::new(self.opts.method, self.opts.tol);
-        if !integ.uses(&self.opts.tol) || std::mem::discriminant(integ) != std::mem::discriminant(&fresh) {
+        // `auto`'s explicit method follows the drag at the start, which an input may have changed
+        // since: either of the two it can take is the one of its options.
+        let of_options =
+            |drag_rate| std::mem::discriminant(&Integrator::new(self.opts.method, self.opts.tol, drag_rate));
+        let kind = std::mem::discriminant(integ);
+        if !integ.uses(&self.opts.tol) || (kind != of_options(0.0) && kind != of_options(f64::INFINITY)) {
             return fail("its integrator is not the one of its options");
         }
         if self.pending.is_some_and(|(te, _)| !(te >= self.t && te <= t1))

@@ -147,7 +147,7 @@ impl Simulation {
             motion: Motion::Rest,
             deform: Deformation { x: Axis::Extend, y: Axis::Extend },
             phase: Phase::Still,
-            integ: Integrator::new(opts.method, opts.tol),
+            integ: Integrator::new(opts.method, opts.tol, coef.drag_rate(params.u0)),
             pending: None,
             pending_rear: None,
             horizon: f64::INFINITY,

@@ -2,7 +2,8 @@
 //! RODAS4 while it is stiff. Every adaptive explicit method of the crate runs inside it, so that
 //! a stiff stretch of a run (the singular Coulomb term C f'/u_c while u_c is tiny near the
 //! friction threshold or a stop, strong Voellmy drag) is never left to the explicit method to
-//! crawl through; `auto` chooses the explicit method by the tolerance as well.
+//! crawl through; `auto` chooses the explicit method by the tolerance and the drag
+//! ([`takes_dop853`]).
 //!
 //! The measure is h·ρ, with ρ = [`OdeSystem::stiffness`] the system's largest rate at the step's
 //! end: an explicit step is stable only while h·ρ stays below the method's stability limit on
@@ -45,8 +46,21 @@ pub const NONSTIFF_FRACTION: f64 = 0.3;
 pub const NONSTIFF_STEPS: u32 = 10;
 
 /// `auto` uses DOP853 below this relative tolerance and DOPRI5 from it up (Hairer's practice:
-/// the higher order pays at tight tolerances; measured in the study, docs/study.md).
-pub const DOP853_BELOW: f64 = 5e-10;
+/// the higher order pays at tight tolerances; measured in the study, docs/study.md) …
+pub const DOP853_BELOW: f64 = 2e-9;
+/// … unless the drag relaxes the speed faster than this rate (the problem's
+/// [`crate::model::Coefficients::drag_rate`], per unit of dimensionless time): there DOPRI5 at
+/// every tolerance. DOP853's long steps buy nothing where the drag's rate bounds them, and its
+/// dense output misses the fast relaxation (measured over Ξ = 1e-5 … ∞ at rtol 1e-8 … 1e-12: at
+/// rates from 12 up DOP853 took 1.1–1.4× DOPRI5's right-hand sides at rtol 1e-9 and 1e-10, at
+/// rates up to 4.5 at most 1.04× from 1e-9 down).
+pub const FAST_DRAG: f64 = 10.0;
+
+/// Whether `auto` takes DOP853 (else DOPRI5) for the relative tolerance `rtol` on a problem whose
+/// drag relaxes the speed at `drag_rate`.
+pub fn takes_dop853(rtol: f64, drag_rate: f64) -> bool {
+    rtol < DOP853_BELOW && !(drag_rate >= FAST_DRAG)
+}
 
 /// Which method takes the steps.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
@@ -350,11 +364,29 @@ mod tests {
     }
 
     #[test]
+    fn auto_takes_dop853_below_its_tolerance_unless_the_drag_is_fast() {
+        for (rtol, rate, dop853) in [
+            (1e-8, 0.0, false),
+            (2e-9, 0.0, false),
+            (1e-9, 0.0, true),
+            (1e-12, 0.0, true),
+            (1e-9, 9.9, true),
+            (1e-9, 10.0, false),
+            (1e-12, 400.0, false),
+        ] {
+            assert_eq!(takes_dop853(rtol, rate), dop853, "rtol {rtol:e}, drag rate {rate}");
+            let tol = Tolerances { rtol, atol: 1e-3 * rtol, ..Tolerances::default() };
+            let integ = crate::solver::Integrator::new(crate::solver::Method::Auto, tol, rate);
+            assert_eq!(matches!(integ, crate::solver::Integrator::Dop853(_)), dop853, "rtol {rtol:e}, rate {rate}");
+        }
+    }
+
+    #[test]
     fn restart_takes_the_given_step_without_an_initial_guess_in_every_method() {
         use crate::solver::Method;
         let y0 = State::from_row_slice(&Y0_LIN);
         for method in Method::ALL {
-            let mut st = crate::solver::Integrator::new(method, tol());
+            let mut st = crate::solver::Integrator::new(method, tol(), 0.0);
             st.restart(&Linear, 1.0, y0, 0.01);
             // f (and J for rodas4) at the start, no evaluation for a step-size guess.
             assert_eq!(st.stats().rhs_evals, 1, "{method}");

@@ -518,8 +518,9 @@ macro_rules! dispatch {
 
 impl Integrator {
     /// The stepper of `method`: the explicit methods inside the stiffness switch, `auto` as the
-    /// explicit method its tolerance calls for.
-    pub fn new(method: Method, tol: Tolerances) -> Self {
+    /// explicit method its tolerance and the problem's `drag_rate` call for
+    /// ([`auto::takes_dop853`]; the other methods do not look at it).
+    pub fn new(method: Method, tol: Tolerances, drag_rate: f64) -> Self {
         let dop853 = || Integrator::Dop853(auto::Switching::new(tol));
         let dopri5 = || Integrator::Dopri5(auto::Switching::new(tol));
         match method {
@@ -527,7 +528,7 @@ impl Integrator {
             Method::Dopri5 => dopri5(),
             Method::Dop853 => dop853(),
             Method::Rodas4 => Integrator::Rodas4(rodas4::Rodas4::new(tol)),
-            Method::Auto if tol.rtol < auto::DOP853_BELOW => dop853(),
+            Method::Auto if auto::takes_dop853(tol.rtol, drag_rate) => dop853(),
             Method::Auto => dopri5(),
         }
     }
@@ -609,7 +610,7 @@ mod tests {
             // (rk4's fixed step of 0.3 holds a loose tolerance only.)
             let rtol = if method == Method::Rk4 { 1e-1 } else { 1e-6 };
             let tol = Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 0.3, ..Tolerances::default() };
-            let mut s = Integrator::new(method, tol);
+            let mut s = Integrator::new(method, tol, 0.0);
             s.reset(&Edge, 0.0, State::new(1.0, 0.0, 1.0, 0.0, 0.0, 0.0));
             let err = loop {
                 match s.step(&Edge, 10.0) {
