@@ -7,6 +7,7 @@ use crate::scenario::StudyScenario;
 use avalanche_simsol::model::Form;
 use avalanche_simsol::model::{Axis, Coefficients, Deformation, FD, GD, Jacobian, State, jacobian, rhs};
 use avalanche_simsol::scenario::Inputs;
+use avalanche_simsol::solver::auto::Problem;
 use avalanche_simsol::solver::{Integrator, OdeSystem};
 use avalanche_simsol::{Method, Tolerances};
 use serde::Serialize;
@@ -167,8 +168,8 @@ pub fn chatter(sc: &StudyScenario, method: Method, budget_steps: u64) -> Chatter
     let start =
         ours::solve(&sc.until(1.0).expect("a shorter run"), Method::Dop853, ours::tolerances(1e-12)).expect("start");
     let y0 = start.y.last().copied().expect("a row");
-    let mut integ =
-        Integrator::new(method, Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() }, c.drag_rate(p.u0));
+    let tol = Tolerances { rtol: 1e-6, atol: 1e-9, ..Tolerances::default() };
+    let mut integ = Integrator::new(method, tol, Problem { drag_rate: c.drag_rate(p.u0), stopping: c.u1() <= 0.0 });
     integ.reset(&sys, 1.0, State::from_column_slice(&y0));
     let t_switch = 6.62;
     let mut outcome = "reached t_end".to_string();

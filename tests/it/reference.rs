@@ -239,6 +239,37 @@ fn auto_runs_as_dop853_or_dopri5_by_the_tolerance_and_the_drag() {
 }
 
 #[test]
+fn auto_takes_dopri5_from_where_a_flattened_slope_sets_the_pile_on_its_way_to_a_stop() {
+    // At rtol 1e-9 auto runs as DOP853 on a 40° slope, and as DOPRI5 from where the slope
+    // flattens to 20° (A < C): its work goes on from DOP853's, and it deposits where DOP853 does.
+    use avalanche_simsol::model::DimensionlessInputs;
+    use avalanche_simsol::{Options, Parameters, Tolerances};
+    let d = DimensionlessInputs { eps_x: 0.2, xi: 100.0, ..DimensionlessInputs::FIG4 };
+    let p = Parameters::from_dimensionless(&d.with_degrees(40.0, 35.0, 30.0, 30.0)).unwrap();
+    let mut flat = p.tunables;
+    flat.zeta = 20f64.to_radians();
+    let run = |method| {
+        let tol = Tolerances { rtol: 1e-9, atol: 1e-12, ..Tolerances::default() };
+        let mut sim = Simulation::new(p, Options { method, tol, ..Options::default() }).unwrap();
+        sim.advance_to(3.0).unwrap();
+        let before = sim.stats();
+        sim.set_tunables(flat).unwrap();
+        sim.advance_to(10.0).unwrap();
+        assert_eq!(sim.mode(), Mode::Deposited, "{method}");
+        (before, sim.stats(), *sim.state())
+    };
+    let (auto_before, auto_after, auto_end) = run(Method::Auto);
+    let (dop853_before, _, dop853_end) = run(Method::Dop853);
+    let (_, dopri5_after, _) = run(Method::Dopri5);
+    assert_eq!(auto_before, dop853_before);
+    let (rhs, steps) = (auto_after.rhs_evals - auto_before.rhs_evals, auto_after.steps - auto_before.steps);
+    assert!(rhs < 7 * steps, "after the change {rhs} evaluations in {steps} steps: not DOPRI5's 6 a step");
+    assert!(auto_after.rhs_evals < dopri5_after.rhs_evals + auto_before.rhs_evals, "{auto_after:?}");
+    let far = (auto_end - dop853_end).amax();
+    assert!(far < 1e-7, "deposits {far} apart");
+}
+
+#[test]
 fn a_pile_decelerating_to_its_stop_is_not_stepped_with_alternating_rejections() {
     // Toward the stop each step's error grows with the step over the time left: a controller
     // that sizes the next step for the error just seen has every other step rejected there (the

@@ -60,10 +60,12 @@ impl Simulation {
         if !(t0.is_finite() && t1.is_finite() && t0 <= t1 && h.is_finite() && h > 0.0) {
             return fail("its integrator's step is not finite");
         }
-        // `auto`'s explicit method follows the drag at the start, which an input may have changed
-        // since: either of the two it can take is the one of its options.
-        let of_options =
-            |drag_rate| std::mem::discriminant(&Integrator::new(self.opts.method, self.opts.tol, drag_rate));
+        // `auto`'s explicit method follows the problem where the integration last restarted:
+        // either of the two it can take is the one of its options.
+        let of_options = |drag_rate| {
+            let problem = crate::solver::auto::Problem { drag_rate, stopping: false };
+            std::mem::discriminant(&Integrator::new(self.opts.method, self.opts.tol, problem))
+        };
         let kind = std::mem::discriminant(integ);
         if !integ.uses(&self.opts.tol) || (kind != of_options(0.0) && kind != of_options(f64::INFINITY)) {
             return fail("its integrator is not the one of its options");

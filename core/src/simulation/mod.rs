@@ -68,6 +68,11 @@ impl OdeSystem for System<'_> {
     const POSITIVE: [bool; 6] = POSITIVE;
 }
 
+/// What `auto` chooses its explicit method by at speed `u` ([`crate::solver::auto::Problem`]).
+fn auto_problem(c: &Coefficients, u: f64) -> crate::solver::auto::Problem {
+    crate::solver::auto::Problem { drag_rate: c.drag_rate(u), stopping: c.u1() <= 0.0 }
+}
+
 /// Where the series ends: its hand-over time for the tolerances, or earlier, where a switching
 /// function falls on it (the series continues the start's mode, which holds only until then).
 pub fn series_end(c: &Coefficients, series: &Series, tol: Tolerances) -> (f64, Option<Switch>) {
@@ -147,7 +152,7 @@ impl Simulation {
             motion: Motion::Rest,
             deform: Deformation { x: Axis::Extend, y: Axis::Extend },
             phase: Phase::Still,
-            integ: Integrator::new(opts.method, opts.tol, coef.drag_rate(params.u0)),
+            integ: Integrator::new(opts.method, opts.tol, auto_problem(&coef, params.u0)),
             pending: None,
             pending_rear: None,
             horizon: f64::INFINITY,
@@ -239,8 +244,9 @@ impl Simulation {
     /// (a switch, a changed input), with the step size it had.
     fn start_integrator(&mut self) {
         let sys = System { c: &self.coef, m: self.deform };
+        let h = self.integ.h_next();
+        self.integ.suit(self.opts.method, auto_problem(&self.coef, self.y[UC]));
         if self.phase == Phase::Integrating {
-            let h = self.integ.h_next();
             self.integ.restart(&sys, self.t, self.y, h);
         } else {
             self.integ.reset(&sys, self.t, self.y);

@@ -2,8 +2,8 @@
 //! RODAS4 while it is stiff. Every adaptive explicit method of the crate runs inside it, so that
 //! a stiff stretch of a run (the singular Coulomb term C f'/u_c while u_c is tiny near the
 //! friction threshold or a stop, strong Voellmy drag) is never left to the explicit method to
-//! crawl through; `auto` chooses the explicit method by the tolerance and the drag
-//! ([`takes_dop853`]).
+//! crawl through; `auto` chooses the explicit method by the tolerance, the drag and whether the
+//! pile is on its way to a stop ([`takes_dop853`]), afresh wherever the integration restarts.
 //!
 //! The measure is h·ρ, with ρ = [`OdeSystem::stiffness`] the system's largest rate at the step's
 //! end: an explicit step is stable only while h·ρ stays below the method's stability limit on
@@ -45,21 +45,35 @@ pub const NONSTIFF_FRACTION: f64 = 0.3;
 /// … for this many accepted steps in a row.
 pub const NONSTIFF_STEPS: u32 = 10;
 
+/// What `auto` chooses its explicit method by besides the tolerance, taken where the
+/// integration (re)starts: how fast the drag relaxes the speed
+/// ([`crate::model::Coefficients::drag_rate`], per unit of dimensionless time) and whether the
+/// pile is on its way to a stop (A ≤ C: the slope does not hold it even without drag).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Problem {
+    pub drag_rate: f64,
+    pub stopping: bool,
+}
+
 /// `auto` uses DOP853 below this relative tolerance and DOPRI5 from it up (Hairer's practice:
 /// the higher order pays at tight tolerances; measured in the study, docs/study.md) …
 pub const DOP853_BELOW: f64 = 2e-9;
-/// … unless the drag relaxes the speed faster than this rate (the problem's
-/// [`crate::model::Coefficients::drag_rate`], per unit of dimensionless time): there DOPRI5 at
-/// every tolerance. DOP853's long steps buy nothing where the drag's rate bounds them, and its
-/// dense output misses the fast relaxation (measured over Ξ = 1e-5 … ∞ at rtol 1e-8 … 1e-12: at
-/// rates from 12 up DOP853 took 1.1–1.4× DOPRI5's right-hand sides at rtol 1e-9 and 1e-10, at
-/// rates up to 4.5 at most 1.04× from 1e-9 down).
+/// … and below this one on the way to a stop, where each step's error grows with the step over
+/// the time left and the steps of both methods shrink alike: there DOP853's dearer steps pay only
+/// at tighter tolerances (the study's stop_drag and slope_flattens at rtol 1e-9: DOP853 1.02×
+/// and 1.10× DOPRI5's time, at 1e-10 0.90× and 0.96×) …
+pub const DOP853_BELOW_STOPPING: f64 = 5e-10;
+/// … and not at all where the drag relaxes the speed faster than this rate: DOP853's long steps
+/// buy nothing where the drag's rate bounds them, and its dense output misses the fast
+/// relaxation (measured over Ξ = 1e-5 … ∞ at rtol 1e-8 … 1e-12: at rates from 12 up DOP853 took
+/// 1.1–1.4× DOPRI5's right-hand sides at rtol 1e-9 and 1e-10, at rates up to 4.5 at most 1.04×
+/// from 1e-9 down).
 pub const FAST_DRAG: f64 = 10.0;
 
-/// Whether `auto` takes DOP853 (else DOPRI5) for the relative tolerance `rtol` on a problem whose
-/// drag relaxes the speed at `drag_rate`.
-pub fn takes_dop853(rtol: f64, drag_rate: f64) -> bool {
-    rtol < DOP853_BELOW && !(drag_rate >= FAST_DRAG)
+/// Whether `auto` takes DOP853 (else DOPRI5) for the relative tolerance `rtol` on `problem`.
+pub fn takes_dop853(rtol: f64, problem: Problem) -> bool {
+    let below = if problem.stopping { DOP853_BELOW_STOPPING } else { DOP853_BELOW };
+    rtol < below && !(problem.drag_rate >= FAST_DRAG)
 }
 
 /// Which method takes the steps.
@@ -365,19 +379,24 @@ mod tests {
 
     #[test]
     fn auto_takes_dop853_below_its_tolerance_unless_the_drag_is_fast() {
-        for (rtol, rate, dop853) in [
-            (1e-8, 0.0, false),
-            (2e-9, 0.0, false),
-            (1e-9, 0.0, true),
-            (1e-12, 0.0, true),
-            (1e-9, 9.9, true),
-            (1e-9, 10.0, false),
-            (1e-12, 400.0, false),
+        for (rtol, drag_rate, stopping, dop853) in [
+            (1e-8, 0.0, false, false),
+            (2e-9, 0.0, false, false),
+            (1e-9, 0.0, false, true),
+            (1e-12, 0.0, false, true),
+            (1e-9, 9.9, false, true),
+            (1e-9, 10.0, false, false),
+            (1e-12, 400.0, false, false),
+            (1e-9, 0.0, true, false),
+            (5e-10, 0.0, true, false),
+            (1e-10, 0.0, true, true),
+            (1e-12, 400.0, true, false),
         ] {
-            assert_eq!(takes_dop853(rtol, rate), dop853, "rtol {rtol:e}, drag rate {rate}");
+            let problem = Problem { drag_rate, stopping };
+            assert_eq!(takes_dop853(rtol, problem), dop853, "rtol {rtol:e}, {problem:?}");
             let tol = Tolerances { rtol, atol: 1e-3 * rtol, ..Tolerances::default() };
-            let integ = crate::solver::Integrator::new(crate::solver::Method::Auto, tol, rate);
-            assert_eq!(matches!(integ, crate::solver::Integrator::Dop853(_)), dop853, "rtol {rtol:e}, rate {rate}");
+            let integ = crate::solver::Integrator::new(crate::solver::Method::Auto, tol, problem);
+            assert_eq!(matches!(integ, crate::solver::Integrator::Dop853(_)), dop853, "rtol {rtol:e}, {problem:?}");
         }
     }
 
@@ -386,7 +405,7 @@ mod tests {
         use crate::solver::Method;
         let y0 = State::from_row_slice(&Y0_LIN);
         for method in Method::ALL {
-            let mut st = crate::solver::Integrator::new(method, tol(), 0.0);
+            let mut st = crate::solver::Integrator::new(method, tol(), Problem::default());
             st.restart(&Linear, 1.0, y0, 0.01);
             // f (and J for rodas4) at the start, no evaluation for a step-size guess.
             assert_eq!(st.stats().rhs_evals, 1, "{method}");

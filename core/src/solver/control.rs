@@ -89,12 +89,13 @@ fn powers(error_order: u32) -> &'static Powers {
 /// Where the accepted steps have shrunk twice in a row, Gustafsson's predictive factor (as
 /// rodas.f takes it, here with the exponent 1/(q+1)) caps the step:
 /// h_new ≤ h r SAFE (err_acc / err²)^(1/(q+1)), with err_acc = max(err, 1e-2) of the step
-/// accepted before and r = h / h_acc its shrink, taken as at most the square of the shrink before
-/// it (a step halved by a rejection after steady steps is no trend). The PI rule assumes the error constant stays as it was; where it
-/// grows step after step (a pile decelerating to a stop: the steps shrink with the time left),
-/// each PI step comes out too long and the steps alternate rejected and accepted. The factor
-/// foresees the growth from the last two steps. Steps that grow or hold, or shrink once (the error
-/// estimates of a step near its stability limit go up and down), keep the PI rule alone.
+/// accepted before and r = h / h_acc the last shrink, taken as at most the square of the shrink
+/// before it (a step halved by a rejection after steady steps is no trend). The PI rule assumes
+/// that the error constant stays as it was; where it grows step after step (a pile decelerating
+/// to a stop: the steps shrink with the time left), each PI step comes out too long and the steps
+/// alternate rejected and accepted. The factor foresees the growth from the last two steps. Steps
+/// that grow or hold, or shrink once (the error estimates of a step near its stability limit go
+/// up and down), keep the PI rule alone.
 ///
 /// The first step after a (re)start has no accepted step before it for the PI term to look at,
 /// so it is controlled by the elementary rule h (err_ss / err)^(1/(q+1)) (Hairer, Nørsett &

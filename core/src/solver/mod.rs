@@ -518,9 +518,9 @@ macro_rules! dispatch {
 
 impl Integrator {
     /// The stepper of `method`: the explicit methods inside the stiffness switch, `auto` as the
-    /// explicit method its tolerance and the problem's `drag_rate` call for
-    /// ([`auto::takes_dop853`]; the other methods do not look at it).
-    pub fn new(method: Method, tol: Tolerances, drag_rate: f64) -> Self {
+    /// explicit method its tolerance and `problem` call for ([`auto::takes_dop853`]; the other
+    /// methods do not look at it).
+    pub fn new(method: Method, tol: Tolerances, problem: auto::Problem) -> Self {
         let dop853 = || Integrator::Dop853(auto::Switching::new(tol));
         let dopri5 = || Integrator::Dopri5(auto::Switching::new(tol));
         match method {
@@ -528,9 +528,28 @@ impl Integrator {
             Method::Dopri5 => dopri5(),
             Method::Dop853 => dop853(),
             Method::Rodas4 => Integrator::Rodas4(rodas4::Rodas4::new(tol)),
-            Method::Auto if auto::takes_dop853(tol.rtol, drag_rate) => dop853(),
+            Method::Auto if auto::takes_dop853(tol.rtol, problem) => dop853(),
             Method::Auto => dopri5(),
         }
+    }
+    /// For `auto` (`method`), the explicit method `problem` calls for now: a different one
+    /// replaces the stepper, with its work so far (the caller restarts it).
+    pub fn suit(&mut self, method: Method, problem: auto::Problem) {
+        if method != Method::Auto {
+            return;
+        }
+        let (tol, stats) = (self.core().tol, self.stats());
+        let mut fresh = Integrator::new(method, tol, problem);
+        if std::mem::discriminant(&fresh) != std::mem::discriminant(self) {
+            fresh.core_mut().stats = stats;
+            *self = fresh;
+        }
+    }
+    fn core(&self) -> &Core {
+        dispatch!(self, s => s.core())
+    }
+    fn core_mut(&mut self) -> &mut Core {
+        dispatch!(self, s => s.core_mut())
     }
     pub fn reset<S: OdeSystem>(&mut self, sys: &S, t: f64, y: State) {
         dispatch!(self, s => s.reset(sys, t, y))
@@ -610,7 +629,7 @@ mod tests {
             // (rk4's fixed step of 0.3 holds a loose tolerance only.)
             let rtol = if method == Method::Rk4 { 1e-1 } else { 1e-6 };
             let tol = Tolerances { rtol, atol: rtol * 1e-2, h_fixed: 0.3, ..Tolerances::default() };
-            let mut s = Integrator::new(method, tol, 0.0);
+            let mut s = Integrator::new(method, tol, auto::Problem::default());
             s.reset(&Edge, 0.0, State::new(1.0, 0.0, 1.0, 0.0, 0.0, 0.0));
             let err = loop {
                 match s.step(&Edge, 10.0) {
