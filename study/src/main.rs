@@ -176,10 +176,14 @@ fn measure_rust(cli: &Cli, scenarios: &[StudyScenario], refs: &[Reference]) -> V
                 Setting { scenario: &sc.name, solver: "ours/rk4", family: "ours", rtol: f64::NAN, atol: f64::NAN, h };
             keep(point(s, res, wall, r));
         }
-        for &m in &adaptive {
-            for &rtol in &rtols {
-                let tol = ours::tolerances(rtol);
-                let (res, wall) = measure::timed(rep, || ours::solve(sc, m, tol));
+        // The adaptive methods at one tolerance in turns: `auto` is compared with the fastest.
+        for &rtol in &rtols {
+            let tol = ours::tolerances(rtol);
+            let mut solves: Vec<Box<dyn FnMut() -> Result<Traj, String>>> =
+                adaptive.iter().map(|&m| Box::new(move || ours::solve(sc, m, tol)) as Box<dyn FnMut() -> _>).collect();
+            let mut fs: Vec<&mut dyn FnMut() -> Result<Traj, String>> =
+                solves.iter_mut().map(|f| f.as_mut() as &mut dyn FnMut() -> _).collect();
+            for (&m, (res, wall)) in adaptive.iter().zip(measure::timed_in_turns(rep, &mut fs)) {
                 let solver = format!("ours/{}", m.name());
                 let s =
                     Setting { scenario: &sc.name, solver: &solver, family: "ours", rtol, atol: tol.atol, h: f64::NAN };
@@ -398,7 +402,7 @@ fn write_report(
     Ok(())
 }
 
-const METHOD_NOTES: &str = "How it is measured: every solver solves each scenario completely (start from rest by the early-time series, every switch located as an event, a restart after it, the slope change applied at its time), with outputs on the scenario's grid (`output_dt` = 0.1). **Error**: max over the six outputs (x_c, u_c, g, g', f, f') and over the output grid of |y − y_ref| divided by the output's largest |y_ref|, against the independent SciPy oracle of `tests/data/reference` (DOP853/Radau at rtol 1e-13, written from [model.md](model.md) alone) and, for `slope_flattens`, `study/data/reference` (the same oracle model with the slope schedule, DOP853 at rtol 1e-13, checked against Radau to 3e-14). **Event error**: max |t − t_ref| over the reference's switch and deposit times (a missing event counts as ∞). **Wall time**: median of repeated full solves in one process after one warm-up run (release build for Rust), spread in the CSV (min, quartiles, max). **RHS evaluations**: as counted by each solver (ours: `Simulation::stats()`; SciPy: `nfev`, which includes the finite-difference Jacobians of Radau and LSODA; Rust peers: a counter in the closure). Tolerances: rtol 1e-3 … 1e-12, atol = 1e-3 · rtol for every adaptive solver; rk4 at fixed steps 0.1 … 5e-4. Peers get the same model (SciPy: the oracle's Python model; Rust peers: the core's right-hand side) and the events their API allows (SciPy: terminal events and a restart loop; ode_solvers: a stop in `solout` and location on its continuous output model). A run that fails or exceeds its budget (SciPy: 30 s per solve) is listed under Failures and drawn as × above the chart, never dropped.";
+const METHOD_NOTES: &str = "How it is measured: every solver solves each scenario completely (start from rest by the early-time series, every switch located as an event, a restart after it, the slope change applied at its time), with outputs on the scenario's grid (`output_dt` = 0.1). **Error**: max over the six outputs (x_c, u_c, g, g', f, f') and over the output grid of |y − y_ref| divided by the output's largest |y_ref|, against the independent SciPy oracle of `tests/data/reference` (DOP853/Radau at rtol 1e-13, written from [model.md](model.md) alone) and, for `slope_flattens`, `study/data/reference` (the same oracle model with the slope schedule, DOP853 at rtol 1e-13, checked against Radau to 3e-14). **Event error**: max |t − t_ref| over the reference's switch and deposit times (a missing event counts as ∞). **Wall time**: median of repeated full solves in one process after one warm-up run (release build for Rust), spread in the CSV (min, quartiles, max); our four adaptive methods at one tolerance are timed in turns, one solve of each per round. **RHS evaluations**: as counted by each solver (ours: `Simulation::stats()`; SciPy: `nfev`, which includes the finite-difference Jacobians of Radau and LSODA; Rust peers: a counter in the closure). Tolerances: rtol 1e-3 … 1e-12, atol = 1e-3 · rtol for every adaptive solver; rk4 at fixed steps 0.1 … 5e-4. Peers get the same model (SciPy: the oracle's Python model; Rust peers: the core's right-hand side) and the events their API allows (SciPy: terminal events and a restart loop; ode_solvers: a stop in `solout` and location on its continuous output model). A run that fails or exceeds its budget (SciPy: 30 s per solve) is listed under Failures and drawn as × above the chart, never dropped.";
 
 fn line(p: &Point) -> String {
     format!(

@@ -127,6 +127,33 @@ pub fn timed<T, E>(rep: Repeat, mut f: impl FnMut() -> Result<T, E>) -> (Result<
     (first, Timing::of(walls))
 }
 
+/// As [`timed`] for several solves of one setting, timed in turns: each round runs every solve
+/// once, so that a change of the machine's load reaches all of them alike (the ratios between
+/// them are the figures to read). The rounds are as many as [`timed`] would give their sum.
+pub fn timed_in_turns<T, E>(rep: Repeat, fs: &mut [&mut dyn FnMut() -> Result<T, E>]) -> Vec<(Result<T, E>, Timing)> {
+    let mut firsts = Vec::with_capacity(fs.len());
+    let mut w0 = 0.0;
+    for f in fs.iter_mut() {
+        let t0 = Instant::now();
+        firsts.push(f());
+        w0 += t0.elapsed().as_secs_f64();
+    }
+    let rounds = ((fs.len() as f64 * rep.target_s / w0.max(1e-9)) as usize).clamp(rep.min, rep.max);
+    let mut walls: Vec<Vec<f64>> = fs.iter().map(|_| Vec::with_capacity(rounds)).collect();
+    for _ in 0..rounds {
+        for (k, f) in fs.iter_mut().enumerate() {
+            if firsts[k].is_err() {
+                continue;
+            }
+            let t = Instant::now();
+            let r = f();
+            walls[k].push(t.elapsed().as_secs_f64());
+            std::hint::black_box(&r.is_ok());
+        }
+    }
+    firsts.into_iter().zip(walls).map(|(first, w)| (first, Timing::of(w))).collect()
+}
+
 /// One point of the study: a solver at one setting on one scenario.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Point {
