@@ -76,12 +76,23 @@ pub struct Timing {
     pub p25: f64,
     pub p75: f64,
     pub repeats: usize,
+    /// Timed in turns with others ([`timed_in_turns`]): the median over the rounds of this
+    /// solve's time over that of the solve with the least median in the same round; NaN else.
+    pub to_fastest: f64,
 }
 
 impl Timing {
     pub fn of(mut w: Vec<f64>) -> Timing {
         if w.is_empty() {
-            return Timing { median: f64::NAN, min: f64::NAN, max: f64::NAN, p25: f64::NAN, p75: f64::NAN, repeats: 0 };
+            return Timing {
+                median: f64::NAN,
+                min: f64::NAN,
+                max: f64::NAN,
+                p25: f64::NAN,
+                p75: f64::NAN,
+                repeats: 0,
+                to_fastest: f64::NAN,
+            };
         }
         w.sort_by(f64::total_cmp);
         let q = |p: f64| {
@@ -89,7 +100,15 @@ impl Timing {
             let (i, f) = (x.floor() as usize, x.fract());
             if i + 1 < w.len() { w[i] * (1.0 - f) + w[i + 1] * f } else { w[i] }
         };
-        Timing { median: q(0.5), min: w[0], max: w[w.len() - 1], p25: q(0.25), p75: q(0.75), repeats: w.len() }
+        Timing {
+            median: q(0.5),
+            min: w[0],
+            max: w[w.len() - 1],
+            p25: q(0.25),
+            p75: q(0.75),
+            repeats: w.len(),
+            to_fastest: f64::NAN,
+        }
     }
 }
 
@@ -129,7 +148,8 @@ pub fn timed<T, E>(rep: Repeat, mut f: impl FnMut() -> Result<T, E>) -> (Result<
 
 /// As [`timed`] for several solves of one setting, timed in turns: each round runs every solve
 /// once, so that a change of the machine's load reaches all of them alike (the ratios between
-/// them are the figures to read). The rounds are as many as [`timed`] would give their sum.
+/// them are the figures to read; [`Timing::to_fastest`] is the ratio of each to the fastest,
+/// round by round). The rounds are as many as [`timed`] would give their sum.
 pub fn timed_in_turns<T, E>(rep: Repeat, fs: &mut [&mut dyn FnMut() -> Result<T, E>]) -> Vec<(Result<T, E>, Timing)> {
     let mut firsts = Vec::with_capacity(fs.len());
     let mut w0 = 0.0;
@@ -151,7 +171,19 @@ pub fn timed_in_turns<T, E>(rep: Repeat, fs: &mut [&mut dyn FnMut() -> Result<T,
             std::hint::black_box(&r.is_ok());
         }
     }
-    firsts.into_iter().zip(walls).map(|(first, w)| (first, Timing::of(w))).collect()
+    let mut timings: Vec<Timing> = walls.iter().map(|w| Timing::of(w.clone())).collect();
+    let fastest = (0..fs.len())
+        .filter(|&k| walls[k].len() == rounds)
+        .min_by(|&a, &b| timings[a].median.total_cmp(&timings[b].median));
+    if let Some(f) = fastest {
+        for (k, t) in timings.iter_mut().enumerate() {
+            if walls[k].len() == rounds {
+                let ratios: Vec<f64> = walls[k].iter().zip(&walls[f]).map(|(a, b)| a / b).collect();
+                t.to_fastest = Timing::of(ratios).median;
+            }
+        }
+    }
+    firsts.into_iter().zip(timings).collect()
 }
 
 /// One point of the study: a solver at one setting on one scenario.

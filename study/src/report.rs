@@ -4,7 +4,7 @@ use crate::measure::Point;
 use std::collections::BTreeSet;
 use std::fmt::Write as _;
 
-pub const CSV_HEADER: &str = "scenario,solver,family,setting,rtol,atol,h,status,err_state,err_event,extra_events,wall_median_s,wall_min_s,wall_p25_s,wall_p75_s,wall_max_s,repeats,rhs_evals,jac_evals,steps";
+pub const CSV_HEADER: &str = "scenario,solver,family,setting,rtol,atol,h,status,err_state,err_event,extra_events,wall_median_s,wall_min_s,wall_p25_s,wall_p75_s,wall_max_s,repeats,rhs_evals,jac_evals,steps,to_fastest_in_turns";
 
 pub fn csv(points: &[Point]) -> String {
     let mut s = String::from(CSV_HEADER);
@@ -12,7 +12,7 @@ pub fn csv(points: &[Point]) -> String {
     for p in points {
         let _ = writeln!(
             s,
-            "{},{},{},{},{:e},{:e},{:e},\"{}\",{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{},{},{},{}",
+            "{},{},{},{},{:e},{:e},{:e},\"{}\",{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{},{},{},{},{:e}",
             p.scenario,
             p.solver,
             p.family,
@@ -32,7 +32,8 @@ pub fn csv(points: &[Point]) -> String {
             p.wall.repeats,
             p.rhs_evals,
             p.jac_evals,
-            p.steps
+            p.steps,
+            p.wall.to_fastest
         );
     }
     s
@@ -173,8 +174,9 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
     let _ = writeln!(
         out,
         "\n**Target 3: at every tolerance (rtol 1e-3 … 1e-12) `auto` is within {AUTO_WITHIN}× of the fastest of our \
-         adaptive methods at that tolerance** (1.25× before issue 20). Per scenario, the worst ratio and the tolerance \
-         it occurs at.\n"
+         adaptive methods at that tolerance** (1.25× before issue 20). The four are timed in turns; the ratio is the \
+         median over the rounds of `auto`'s time over the fastest method's in the same round. Per scenario, the worst \
+         ratio and the tolerance it occurs at.\n"
     );
     let _ = writeln!(out, "| scenario | worst auto / fastest | at rtol | fastest there | met |");
     let _ = writeln!(out, "|---|---|---|---|---|");
@@ -201,10 +203,17 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
                 .iter()
                 .filter_map(|s| at(sc, s, rtol).map(|v| (v, s.to_string())))
                 .min_by(|x, y| x.0.total_cmp(&y.0));
-            if let Some((b, s)) = fastest
-                && worst.as_ref().is_none_or(|w| a / b > w.0)
-            {
-                worst = Some((a / b, rtol, s));
+            // Timed in turns: the ratio round by round; else the ratio of the medians.
+            let in_turns = points
+                .iter()
+                .find(|p| p.ok() && p.scenario == *sc && p.solver == "ours/auto" && p.rtol == rtol)
+                .map(|p| p.wall.to_fastest)
+                .filter(|r| r.is_finite());
+            if let Some((b, s)) = fastest {
+                let ratio = in_turns.unwrap_or(a / b);
+                if worst.as_ref().is_none_or(|w| ratio > w.0) {
+                    worst = Some((ratio, rtol, s));
+                }
             }
         }
         let met = !auto_failed && worst.as_ref().is_some_and(|w| w.0 <= AUTO_WITHIN);
