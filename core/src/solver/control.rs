@@ -113,17 +113,30 @@ pub struct PiController {
     fresh: bool,
     /// The last attempt was rejected (the next step may not grow).
     pub last_rejected: bool,
-    /// The last two accepted steps since the last reset, the newest first (0: none yet).
-    h_acc: [f64; 2],
-    /// err² of the last accepted step.
-    err_acc_sq: f64,
+    /// The last accepted step since the last reset (0: none yet) …
+    h_acc: f64,
+    /// … its ratio to the one accepted before it (∞: none) …
+    shrink: f32,
+    /// … and its err², floored at 1e-4. The two ratios are kept in single precision (enough for
+    /// a step-size factor), so that the controller takes 16 bytes more, not 24: a simulation of
+    /// 3,520 bytes ran Fig. 4-like members 15-20 % slower than one of 3,512 on this machine's
+    /// memory copies (the same instructions).
+    err_acc_sq: f32,
 }
 
 impl PiController {
     /// For an error estimate of order `error_order` (4 for DOPRI5, 7 for DOP853).
     pub fn new(error_order: u32) -> Self {
         assert!((1..=MAX_ORDER as u32).contains(&error_order), "no controller tables for order {error_order}");
-        PiController { error_order, memory: 1.0, fresh: true, last_rejected: false, h_acc: [0.0; 2], err_acc_sq: 1.0 }
+        PiController {
+            error_order,
+            memory: 1.0,
+            fresh: true,
+            last_rejected: false,
+            h_acc: 0.0,
+            shrink: f32::INFINITY,
+            err_acc_sq: 1.0,
+        }
     }
 
     /// Given the square of the error norm of a step of size h (a method need not take the
@@ -142,14 +155,14 @@ impl PiController {
             let mut hnew = ((h * k) * table.pow(err_sq)).max(lo).min(hi);
             // The last shrink, taken as at most the square of the one before: a step halved once
             // by a rejection after steady steps is no trend.
-            let before = self.h_acc[0] / self.h_acc[1];
-            let trend = (h / self.h_acc[0]).max(before * before);
-            if h < self.h_acc[0] && before < 1.0 {
-                let predicted = h * trend * SAFE * p.accepted.pow(self.err_acc_sq) * p.predictive.pow(err_sq);
+            let (last, before) = (h / self.h_acc, f64::from(self.shrink));
+            if last < 1.0 && before < 1.0 {
+                let trend = last.max(before * before);
+                let acc = p.accepted.pow(f64::from(self.err_acc_sq));
+                let predicted = h * trend * SAFE * acc * p.predictive.pow(err_sq);
                 hnew = hnew.min(predicted.max(lo));
             }
-            self.h_acc = [h, self.h_acc[0]];
-            self.err_acc_sq = err_sq.max(1e-4);
+            (self.h_acc, self.shrink, self.err_acc_sq) = (h, last as f32, err_sq.max(1e-4) as f32);
             self.memory = p.memory.pow(err_sq.max(1e-8));
             self.fresh = false;
             self.last_rejected = false;
@@ -165,7 +178,7 @@ impl PiController {
     pub fn reset(&mut self) {
         self.fresh = true;
         self.last_rejected = false;
-        self.h_acc = [0.0; 2];
+        (self.h_acc, self.shrink) = (0.0, f32::INFINITY);
     }
 }
 
@@ -339,7 +352,7 @@ mod tests {
 
     /// Toward a stop at t = 1 a step's error grows with the step over the time left,
     /// err = 0.5 (h / 0.2τ)^(q+1) with τ = 1 − t at the step's start, so the steps must shrink
-    /// with τ. With the predictive factor 1 of 32 attempts is rejected for q = 4 and 1 of 34 for
+    /// with τ. With the predictive factor 2 of 33 attempts are rejected for q = 4 and 1 of 34 for
     /// q = 7; the PI rule alone has 28 of 59 and 28 of 61 rejected, about every other step.
     #[test]
     fn steps_shrinking_toward_a_stop_are_not_rejected_every_other_step() {

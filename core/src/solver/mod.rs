@@ -535,15 +535,13 @@ impl Integrator {
     /// For `auto` (`method`), the explicit method `problem` calls for now: a different one
     /// replaces the stepper, with its work so far (the caller restarts it).
     pub fn suit(&mut self, method: Method, problem: auto::Problem) {
-        if method != Method::Auto {
+        let tol = self.core().tol;
+        if method != Method::Auto || auto::takes_dop853(tol.rtol, problem) == matches!(self, Integrator::Dop853(_)) {
             return;
         }
-        let (tol, stats) = (self.core().tol, self.stats());
-        let mut fresh = Integrator::new(method, tol, problem);
-        if std::mem::discriminant(&fresh) != std::mem::discriminant(self) {
-            fresh.core_mut().stats = stats;
-            *self = fresh;
-        }
+        let stats = self.stats();
+        *self = Integrator::new(method, tol, problem);
+        self.core_mut().stats = stats;
     }
     fn core(&self) -> &Core {
         dispatch!(self, s => s.core())
