@@ -98,6 +98,34 @@ fn run_csv(s: &Scenario) -> usize {
     out.len()
 }
 
+/// The solve of `s` stepped to the output `times` (the run's work without its records).
+fn step_to(s: &Scenario, times: &[f64]) {
+    let mut sim = Simulation::new(s.params, s.options).unwrap();
+    sim.set_horizon(s.t_end);
+    for &t in times {
+        sim.advance_to(t).unwrap();
+        black_box(sim.state());
+    }
+}
+
+/// Each part timed once in each of 1001 rounds, after 20 rounds not timed: a time slice lost to
+/// other work on a shared machine spoils one call of one round, not a part's whole measurement.
+fn in_rounds<const N: usize>(parts: &mut [Box<dyn FnMut() + '_>; N]) -> Vec<[f64; N]> {
+    let mut round = || {
+        let mut t = [0.0; N];
+        for (k, f) in parts.iter_mut().enumerate() {
+            let t0 = Instant::now();
+            f();
+            t[k] = t0.elapsed().as_secs_f64();
+        }
+        t
+    };
+    for _ in 0..20 {
+        round();
+    }
+    (0..1001).map(|_| round()).collect()
+}
+
 /// The run `run_csv` makes, with every value of its CSV taken from each record but no text.
 fn run_values(s: &Scenario) -> f64 {
     let cols: Vec<_> = outputs::csv_columns(false).into_iter().map(|(_, o)| o).collect();
@@ -131,27 +159,9 @@ fn csv_text() {
         Box::new(|| {
             black_box(run_values(black_box(&s)));
         }),
-        Box::new(|| {
-            let mut sim = Simulation::new(s.params, s.options).unwrap();
-            sim.set_horizon(s.t_end);
-            for &t in &times {
-                sim.advance_to(t).unwrap();
-                black_box(sim.state());
-            }
-        }),
+        Box::new(|| step_to(&s, &times)),
     ];
-    let rounds: Vec<[f64; 3]> = (0..1021)
-        .map(|_| {
-            let mut t = [0.0; 3];
-            for (k, f) in parts.iter_mut().enumerate() {
-                let t0 = Instant::now();
-                f();
-                t[k] = t0.elapsed().as_secs_f64();
-            }
-            t
-        })
-        .skip(20)
-        .collect();
+    let rounds = in_rounds(&mut parts);
     let part = |k: usize| mid(rounds.iter().map(|t| t[k]).collect());
     let text = mid(rounds.iter().map(|t| t[0] - t[1]).collect());
     println!(
@@ -246,14 +256,7 @@ fn main() {
         Box::new(|| {
             black_box(solve(black_box(&s)));
         }),
-        Box::new(|| {
-            let mut sim = Simulation::new(s.params, s.options).unwrap();
-            sim.set_horizon(s.t_end);
-            for &t in &times {
-                sim.advance_to(t).unwrap();
-                black_box(sim.state());
-            }
-        }),
+        Box::new(|| step_to(&s, &times)),
         // The located summaries: the sampled run, each probe's history, each section's.
         Box::new(|| {
             let scan = Scan::new(&tl, units.eps_xy()).unwrap();
@@ -274,21 +277,7 @@ fn main() {
             black_box(rows_csv(black_box(&rows), PROBE_ROW * probes.len() * times.len()));
         }),
     ];
-    // Each round calls every part once, timing each call: a time slice lost to other work on a
-    // shared machine spoils one call of one round, not a part's whole measurement.
-    let mut round = || {
-        let mut t = [0.0; 6];
-        for (k, f) in parts.iter_mut().enumerate() {
-            let t0 = Instant::now();
-            f();
-            t[k] = t0.elapsed().as_secs_f64();
-        }
-        t
-    };
-    for _ in 0..20 {
-        round();
-    }
-    let rounds: Vec<[f64; 6]> = (0..1001).map(|_| round()).collect();
+    let rounds = in_rounds(&mut parts);
     let added = |t: &[f64; 6]| (t[1] - t[2]).max(0.0) + t[3] + t[4];
     let mut ratios: Vec<f64> = rounds.iter().map(|t| added(t) / t[0]).collect();
     ratios.sort_by(f64::total_cmp);
