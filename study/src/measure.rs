@@ -129,58 +129,43 @@ impl Default for Repeat {
 
 /// Runs `f` warm, then repeatedly; returns the warm-up's result and the timing.
 pub fn timed<T, E>(rep: Repeat, mut f: impl FnMut() -> Result<T, E>) -> (Result<T, E>, Timing) {
-    let t0 = Instant::now();
-    let first = f();
-    let w0 = t0.elapsed().as_secs_f64();
-    if first.is_err() {
-        return (first, Timing::of(vec![w0]));
-    }
-    let n = ((rep.target_s / w0.max(1e-9)) as usize).clamp(rep.min, rep.max);
-    let mut walls = Vec::with_capacity(n);
-    for _ in 0..n {
-        let t = Instant::now();
-        let r = f();
-        walls.push(t.elapsed().as_secs_f64());
-        std::hint::black_box(&r.is_ok());
-    }
-    (first, Timing::of(walls))
+    let mut one = timed_in_turns(rep, &mut [&mut f]);
+    one.pop().expect("one solve timed")
 }
 
 /// As [`timed`] for several solves of one setting, timed in turns: each round runs every solve
 /// once, so that a change of the machine's load reaches all of them alike (the ratios between
 /// them are the figures to read; [`Timing::to_fastest`] is the ratio of each to the fastest,
-/// round by round). The rounds are as many as [`timed`] would give their sum.
+/// round by round, when there are several). The rounds are as many as [`timed`] would give their
+/// sum. A solve whose warm-up run fails is not repeated: its timing is that run's.
 pub fn timed_in_turns<T, E>(rep: Repeat, fs: &mut [&mut dyn FnMut() -> Result<T, E>]) -> Vec<(Result<T, E>, Timing)> {
     let mut firsts = Vec::with_capacity(fs.len());
-    let mut w0 = 0.0;
+    let mut walls: Vec<Vec<f64>> = Vec::with_capacity(fs.len());
     for f in fs.iter_mut() {
         let t0 = Instant::now();
         firsts.push(f());
-        w0 += t0.elapsed().as_secs_f64();
+        walls.push(vec![t0.elapsed().as_secs_f64()]);
     }
+    let w0: f64 = walls.iter().map(|w| w[0]).sum();
     let rounds = ((fs.len() as f64 * rep.target_s / w0.max(1e-9)) as usize).clamp(rep.min, rep.max);
-    let mut walls: Vec<Vec<f64>> = fs.iter().map(|_| Vec::with_capacity(rounds)).collect();
+    let repeated: Vec<usize> = (0..fs.len()).filter(|&k| firsts[k].is_ok()).collect();
+    for &k in &repeated {
+        walls[k].clear();
+    }
     for _ in 0..rounds {
-        for (k, f) in fs.iter_mut().enumerate() {
-            if firsts[k].is_err() {
-                continue;
-            }
+        for &k in &repeated {
             let t = Instant::now();
-            let r = f();
+            let r = fs[k]();
             walls[k].push(t.elapsed().as_secs_f64());
             std::hint::black_box(&r.is_ok());
         }
     }
     let mut timings: Vec<Timing> = walls.iter().map(|w| Timing::of(w.clone())).collect();
-    let fastest = (0..fs.len())
-        .filter(|&k| walls[k].len() == rounds)
-        .min_by(|&a, &b| timings[a].median.total_cmp(&timings[b].median));
-    if let Some(f) = fastest {
-        for (k, t) in timings.iter_mut().enumerate() {
-            if walls[k].len() == rounds {
-                let ratios: Vec<f64> = walls[k].iter().zip(&walls[f]).map(|(a, b)| a / b).collect();
-                t.to_fastest = Timing::of(ratios).median;
-            }
+    let fastest = repeated.iter().copied().min_by(|&a, &b| timings[a].median.total_cmp(&timings[b].median));
+    if let Some(f) = fastest.filter(|_| fs.len() > 1) {
+        for &k in &repeated {
+            let ratios: Vec<f64> = walls[k].iter().zip(&walls[f]).map(|(a, b)| a / b).collect();
+            timings[k].to_fastest = Timing::of(ratios).median;
         }
     }
     firsts.into_iter().zip(timings).collect()

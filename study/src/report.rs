@@ -182,12 +182,10 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
     let _ = writeln!(out, "|---|---|---|---|---|");
     let mut all3 = true;
     let adaptive = ["ours/dopri5", "ours/dop853", "ours/rodas4", "ours/auto"];
-    let at = |sc: &str, solver: &str, rtol: f64| {
-        points
-            .iter()
-            .find(|p| p.ok() && p.scenario == sc && p.solver == solver && p.rtol == rtol)
-            .map(|p| p.wall.median)
+    let point = |sc: &str, solver: &str, rtol: f64| {
+        points.iter().find(|p| p.ok() && p.scenario == sc && p.solver == solver && p.rtol == rtol)
     };
+    let at = |sc: &str, solver: &str, rtol: f64| point(sc, solver, rtol).map(|p| p.wall.median);
     for (sc, title) in scenarios {
         let mut rtols: Vec<f64> =
             points.iter().filter(|p| p.scenario == *sc && p.solver == "ours/auto").map(|p| p.rtol).collect();
@@ -195,7 +193,7 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
         let mut worst: Option<(f64, f64, String)> = None;
         let mut auto_failed = false;
         for &rtol in &rtols {
-            let Some(a) = at(sc, "ours/auto", rtol) else {
+            let Some(auto) = point(sc, "ours/auto", rtol) else {
                 auto_failed = true;
                 continue;
             };
@@ -203,14 +201,9 @@ pub fn targets(points: &[Point], scenarios: &[(String, String)]) -> String {
                 .iter()
                 .filter_map(|s| at(sc, s, rtol).map(|v| (v, s.to_string())))
                 .min_by(|x, y| x.0.total_cmp(&y.0));
-            // Timed in turns: the ratio round by round; else the ratio of the medians.
-            let in_turns = points
-                .iter()
-                .find(|p| p.ok() && p.scenario == *sc && p.solver == "ours/auto" && p.rtol == rtol)
-                .map(|p| p.wall.to_fastest)
-                .filter(|r| r.is_finite());
             if let Some((b, s)) = fastest {
-                let ratio = in_turns.unwrap_or(a / b);
+                // Timed in turns: the ratio round by round; else the ratio of the medians.
+                let ratio = Some(auto.wall.to_fastest).filter(|r| r.is_finite()).unwrap_or(auto.wall.median / b);
                 if worst.as_ref().is_none_or(|w| ratio > w.0) {
                     worst = Some((ratio, rtol, s));
                 }
