@@ -3,7 +3,7 @@
 
 use super::{Model, Motion, Options, Phase, Simulation, series_end};
 use crate::model::{Coefficients, F, FD, G, GD, Parameters, Series, UC, XC, centre_closed_form};
-use crate::solver::Integrator;
+use crate::solver::{Integrator, Method, auto};
 
 impl Simulation {
     /// Checks a simulation that came from outside (a deserialized FMU state) as strictly as a set
@@ -61,13 +61,16 @@ impl Simulation {
             return fail("its integrator's step is not finite");
         }
         // `auto`'s explicit method follows the problem where the integration last restarted:
-        // either of the two it can take is the one of its options.
-        let of_options = |drag_rate| {
-            let problem = crate::solver::auto::Problem { drag_rate, stopping: false };
-            std::mem::discriminant(&Integrator::new(self.opts.method, self.opts.tol, problem))
+        // DOPRI5, or DOP853 where its tolerance lets any problem take it.
+        let of_options = match (self.opts.method, integ) {
+            (Method::Auto, Integrator::Dopri5(_)) => true,
+            (Method::Auto, Integrator::Dop853(_)) => auto::takes_dop853(self.opts.tol.rtol, auto::Problem::default()),
+            (m, _) => {
+                std::mem::discriminant(integ)
+                    == std::mem::discriminant(&Integrator::new(m, self.opts.tol, auto::Problem::default()))
+            }
         };
-        let kind = std::mem::discriminant(integ);
-        if !integ.uses(&self.opts.tol) || (kind != of_options(0.0) && kind != of_options(f64::INFINITY)) {
+        if !integ.uses(&self.opts.tol) || !of_options {
             return fail("its integrator is not the one of its options");
         }
         if self.pending.is_some_and(|(te, _)| !(te >= self.t && te <= t1))
