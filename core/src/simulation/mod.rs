@@ -531,9 +531,11 @@ impl Simulation {
     /// ends (values and rates) leave room for a fall and rise inside the step that the ends hide
     /// (a switch pair inside one step), which sampling the dense output then finds.
     fn take_step(&mut self, t_limit: f64) -> Result<(), SimError> {
-        let (t0, y0, f0) = (self.integ.t(), *self.integ.y(), *self.integ.f());
+        let (t0, y0, f0) = self.integ.end();
         let (c, m) = (&self.coef, self.deform);
         let sys = System { c, m };
+        // The switches that can fire with these coefficients.
+        let armed = Switch::ALL.map(|sw| (sw, switching::armed(c, sw)));
         // While the Coulomb term C f'/u_c acts faster than a step (a start from a tiny speed,
         // near the friction threshold or a stop), its rate C/u_c must not change by more than
         // half within a step: no error estimate of a fixed-stage method sees a stiffness that
@@ -553,8 +555,8 @@ impl Simulation {
             let h = (self.integ.t() - t0) / 16.0;
             let y1 = *self.integ.y();
             let unresolved = h >= h_min(t0)
-                && Switch::ALL.into_iter().any(|sw| {
-                    switching::armed(c, sw)
+                && armed.into_iter().any(|(sw, armed)| {
+                    armed
                         && just_switched_and_fell(c, m, sw, &y0, &y1)
                         && rise_and_fall(&mut self.integ, &sys, sw, (t0, &y0, &f0)) == RiseAndFall::Unresolved
                 });
@@ -563,11 +565,11 @@ impl Simulation {
             }
             self.integ.restart(&sys, t0, y0, h);
         }
-        let (t1, y1, f1) = (self.integ.t(), *self.integ.y(), *self.integ.f());
+        let (t1, y1, f1) = self.integ.end();
         self.validity.conditioning.observe(m, t1, &y1);
         let mut first: Option<(f64, Switch)> = None;
-        for sw in Switch::ALL {
-            if !switching::armed(c, sw) {
+        for (sw, armed) in armed {
+            if !armed {
                 continue;
             }
             let value = |y: &State| switching::value(c, m, sw, y);

@@ -64,6 +64,7 @@ pub fn hermite(s0: f64, r0: f64, s1: f64, r1: f64, h: f64, x: f64) -> f64 {
 /// smaller end value when both ends are above 0 (a fall and rise the ends hide), or is not
 /// monotone when the function falls through 0 (the zero found might not be the first). Only then
 /// does the function need to be sampled.
+#[inline]
 pub fn may_turn(s0: f64, r0: f64, s1: f64, r1: f64, h: f64) -> bool {
     // A monotone interpolant cannot turn (Fritsch and Carlson's condition: end slopes of the
     // sign of the change, and within three times it): the usual case, settled without sampling.
@@ -71,6 +72,12 @@ pub fn may_turn(s0: f64, r0: f64, s1: f64, r1: f64, h: f64) -> bool {
     if d != 0.0 && m0 * d >= 0.0 && m1 * d >= 0.0 && m0 * m0 + m1 * m1 <= 9.0 * d * d {
         return false;
     }
+    turns_inside(s0, r0, s1, r1, h)
+}
+
+/// [`may_turn`] where the interpolant is not monotone.
+#[inline(never)]
+fn turns_inside(s0: f64, r0: f64, s1: f64, r1: f64, h: f64) -> bool {
     if s1 <= 0.0 {
         return true;
     }

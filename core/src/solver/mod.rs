@@ -585,6 +585,11 @@ impl Integrator {
     pub fn f(&self) -> &State {
         dispatch!(self, s => s.f())
     }
+    /// The time, state and right-hand side at the end of the last step, found once.
+    pub fn end(&self) -> (f64, State, State) {
+        let core = self.core();
+        (core.at.t, core.at.y, core.f)
+    }
     pub fn uses(&self, tol: &Tolerances) -> bool {
         dispatch!(self, s => s.uses(tol))
     }
