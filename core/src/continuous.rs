@@ -23,8 +23,8 @@
 
 use crate::model::switching::{self, After, Switch};
 use crate::model::{
-    Coefficients, Deformation, F, FD, G, GD, Jacobian, Parameters, Series, State, Tunables, UC, XC, jacobian, rhs,
-    semi_axes_positive,
+    Coefficients, Deformation, F, FD, G, GD, Jacobian, ORDERS, Parameters, Series, State, Tunables, UC, XC, jacobian,
+    rhs, semi_axes_positive,
 };
 use crate::simulation::{
     Event, EventCounts, EventKind, Mode, Model, Motion, Options, SimError, Simulation, Validity, check_settings,
@@ -129,11 +129,11 @@ pub struct Continuous {
 
 /// The time derivatives of a moving pile at `y` in mode `m`: the right-hand side, or, at the
 /// instant of a start from rest (u_c = f' = 0, where C f'/u_c is 0/0), its limit: the first
-/// coefficients of the series that starts there.
+/// coefficients of the series that starts there (of the lowest order: only they are read).
 fn moving_rates(c: &Coefficients, m: Deformation, y: &State) -> State {
     if y[UC] == 0.0
         && y[FD] == 0.0
-        && let Some(s) = Series::new(c, y[XC], y[G], y[F])
+        && let Some(s) = Series::new(c, y[XC], y[G], y[F], ORDERS[0])
     {
         return State::from_fn(|i, _| s.coefficient(1, i));
     }
@@ -398,7 +398,7 @@ impl Continuous {
     /// pile move; otherwise the pile stays where it is.
     fn start(&mut self, on_event: &mut dyn FnMut(&Event)) {
         let y = self.y;
-        match Series::new(&self.coef, y[XC], y[G], y[F]) {
+        match Series::new(&self.coef, y[XC], y[G], y[F], Series::order_for(self.opts.tol.rtol)) {
             Some(series) => {
                 let (t_handover, then) = series_end(&self.coef, &series, self.opts.tol);
                 self.y = series.eval(0.0);
@@ -460,7 +460,7 @@ impl Continuous {
             }
             (Regime::Moving, Motion::Moving) => Ok(()),
             (Regime::Series(s), Motion::Moving) => {
-                let again = series_of_start(&self.coef, &s.series);
+                let again = series_of_start(&self.coef, self.opts.tol.rtol, &s.series);
                 if again != Some(s.series)
                     || s.series.mode != self.deform
                     || !(s.t0.is_finite() && s.t_handover > 0.0 && s.t_handover <= 0.5)

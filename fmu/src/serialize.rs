@@ -19,7 +19,7 @@ pub const MAGIC: &[u8; 8] = b"AVSIMFMU";
 /// The version of the byte format. The layout of the payload (every serialized type's fields and
 /// variants) is pinned per version in `fmu/tests/data/state-layout-v<N>.txt`, and a test fails
 /// when it changes: a new layout needs a new version.
-pub const FORMAT_VERSION: u32 = 8;
+pub const FORMAT_VERSION: u32 = 9;
 const HEADER: usize = 8 + 4 + 16 + 8;
 const TRAILER: usize = 4;
 

@@ -7,7 +7,7 @@
 use crate::measure::Timing;
 use crate::ours;
 use crate::scenario::StudyScenario;
-use avalanche_simsol::model::{self, Coefficients, Deformation, Jacobian, Series, State};
+use avalanche_simsol::model::{self, Coefficients, Deformation, Jacobian, SERIES_ORDER, Series, State};
 use avalanche_simsol::solver::dop853::Dop853;
 use avalanche_simsol::solver::dopri5::Dopri5;
 use avalanche_simsol::solver::{OdeSystem, Stepper};
@@ -114,7 +114,7 @@ fn per_solve(mut f: impl FnMut() -> Result<Work, String>) -> f64 {
 pub fn compare(sc: &StudyScenario, rtols: &[f64]) -> Result<Vec<Row>, String> {
     let p = sc.parameters();
     let c = Coefficients::new(&p);
-    let series = Series::new(&c, 0.0, 1.0, 1.0).ok_or("the pile does not start from rest")?;
+    let series = Series::new(&c, 0.0, 1.0, 1.0, SERIES_ORDER).ok_or("the pile does not start from rest")?;
     let (y0, m) = (series.eval(T0), series.mode);
     let mut rows = Vec::new();
     for (name, dop853) in [("dopri5", false), ("dop853", true)] {

@@ -109,7 +109,9 @@ fn start(
         return Now { t: 0.0, y, m: switching::modes(c, &y), moving: true };
     }
     let rest = Deformation { x: Axis::Extend, y: Axis::Extend };
-    let Some(s) = Series::new(c, 0.0, 1.0, 1.0) else { return Now { t: 0.0, y, m: rest, moving: false } };
+    let Some(s) = Series::new(c, 0.0, 1.0, 1.0, Series::order_for(rtol)) else {
+        return Now { t: 0.0, y, m: rest, moving: false };
+    };
     let th = s.handover_time(rtol, atol, 0.5);
     while rows.len() < grid.len() && grid[rows.len()] <= th {
         rows.push(arr(&s.eval(grid[rows.len()])));

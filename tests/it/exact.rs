@@ -123,18 +123,18 @@ fn closed_form_covers_every_branch_and_agrees_with_the_ode() {
 
 #[test]
 fn series_matches_the_oracle_up_to_the_hand_over() {
-    // The oracle integrates from t = 1e-5 with SciPy at rtol 1e-13; our series (order SERIES_ORDER) is used
-    // up to the hand-over time chosen for the tolerance. Every oracle row before the hand-over,
+    // The oracle integrates from t = 1e-5 with SciPy at rtol 1e-13; the run's series (of the
+    // order its tolerance takes) is used up to the hand-over time chosen for the tolerance. Every oracle row before the hand-over,
     // and the hand-over state itself (one integrator step of the oracle grid later), must agree
     // within the tolerance.
     for name in ["fig4_stick", "gentle", "strong_drag", "stick_start", "eps_xy_half"] {
         let sc = common::scenario(name);
         let rows = common::rows(name);
-        for rtol in [1e-6, 1e-8, 1e-10] {
+        for rtol in [1e-4, 1e-6, 1e-8, 1e-10] {
             let p = sc.params();
             let sim = Simulation::new(p, opts(Method::Dopri5, rtol)).unwrap();
-            let ts = sim.series().expect("starts from rest").2;
-            let series = Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).unwrap();
+            let (series, _, ts, _) = sim.series().expect("starts from rest");
+            assert_eq!(series.order(), Series::order_for(rtol));
             assert!(ts >= 0.05 || name == "strong_drag", "{name} rtol {rtol:e}: hand-over only at {ts}");
             let mut checked = 0;
             for r in rows.iter().filter(|r| r.t <= ts) {

@@ -8,6 +8,6 @@ pub mod table;
 
 pub use equations::*;
 pub use params::*;
-pub use series::{SERIES_ORDER, Series};
+pub use series::{ORDERS, SERIES_ORDER, Series};
 pub use switching::{Switch, U_STOP};
 pub use table::{Form, MaybeInf, PARAMETERS, ParamId, ParamSpec, ParameterError};

@@ -6,14 +6,20 @@ use super::equations::{Axis, Coefficients, Deformation, F, FD, G, GD, State, UC,
 use super::switching;
 use serde::{Deserialize, Serialize};
 
-/// Order of the early-time Taylor series. On the paper's Fig. 4 case the series converges to
-/// t ≈ 1.3; at order 24 it holds rtol 1e-8 to t ≈ 0.49 (order 16: 0.27), which saves the
-/// integrator four steps for about 4 000 more instructions of recurrences.
+/// The highest order of the early-time Taylor series ([`Series::order_for`] picks the order of
+/// a run by its tolerance). On the paper's Fig. 4 case the series converges to t ≈ 1.3; at order
+/// 24 it holds rtol 1e-8 to t ≈ 0.49 (order 16: 0.27).
 pub const SERIES_ORDER: usize = 24;
 
+/// The orders a series is built to: the recurrences and the evaluation are compiled for each,
+/// with their loop bounds known.
+const LOW: usize = 12;
+const MID: usize = 16;
+pub const ORDERS: [usize; 3] = [LOW, MID, SERIES_ORDER];
+
 /// The early-time series of a pile starting from rest at (x0, g0, f0) with all rates zero:
-/// (4.16)/(4.17) with the corrections of docs/model.md §5 (g3 = 0, ΔC in g2), continued to order
-/// [`SERIES_ORDER`] by the Taylor recurrences of (4.14). The singular term C f'/u_c is the ratio
+/// (4.16)/(4.17) with the corrections of docs/model.md §5 (g3 = 0, ΔC in g2), continued to one
+/// of the [`ORDERS`] by the Taylor recurrences of (4.14). The singular term C f'/u_c is the ratio
 /// of two series that both vanish at t = 0, divided as power series, so every coefficient is
 /// exact; the higher order lets the integrator take over later, where the start's singularity no
 /// longer limits its steps.
@@ -25,13 +31,39 @@ pub struct Series {
     pub g2: f64,
     pub f2: f64,
     pub mode: Deformation,
-    /// Taylor coefficients: `coef[k][i]` multiplies t^k in component i.
+    /// The order: the last coefficient that is not 0 by construction.
+    order: u8,
+    /// Taylor coefficients: `coef[k][i]` multiplies t^k in component i (0 above the order).
     coef: [[f64; 6]; SERIES_ORDER + 1],
 }
 
 impl Series {
-    /// The series for a start from rest; `None` when the pile cannot start (u1 ≤ 0).
-    pub fn new(c: &Coefficients, x0: f64, g0: f64, f0: f64) -> Option<Self> {
+    /// The order of the series of a run at relative tolerance `rtol`. Whatever the order, the
+    /// series hands over where its truncation error is a hundredth of the tolerance; a higher
+    /// order holds that longer and saves the integrator steps, for recurrences whose work grows
+    /// with the square of the order. The instructions of whole runs (start, series and
+    /// integration to t = 10; callgrind) chose the bounds:
+    /// - Fig. 4-like ensemble members: at rtol 1e-3 … 1e-5 order 12 is the least (32.3 k against
+    ///   39.2 k at order 24 for 1e-3, 48.3 k against 54.0 k for 1e-5), at 1e-6 and 1e-7 order 16
+    ///   (64.9 k against 69.8 k, 90.2 k against 94.2 k);
+    /// - the Fig. 4 solve at 1e-8 takes 141.8 k at order 24 and 145.2 k at order 16, a pile that
+    ///   sticks on its series at 1e-8 (a series that converges to t ≈ 0.03 only) 217.4 k and
+    ///   214.6 k, strong drag 206.5 k and 205.1 k: order 24 from 1e-8 down, where the orders differ
+    ///   by about 2 % either way.
+    pub fn order_for(rtol: f64) -> usize {
+        if rtol >= 1e-5 {
+            LOW
+        } else if rtol > 1e-8 {
+            MID
+        } else {
+            SERIES_ORDER
+        }
+    }
+
+    /// The series of order `order` (one of [`ORDERS`]) for a start from rest; `None` when the
+    /// pile cannot start (u1 ≤ 0).
+    pub fn new(c: &Coefficients, x0: f64, g0: f64, f0: f64, order: usize) -> Option<Self> {
+        assert!(ORDERS.contains(&order), "no series of order {order}");
         if !switching::starts(c) {
             return None;
         }
@@ -47,11 +79,20 @@ impl Series {
         };
         let f2 = c.fdd_at_rest(x, mode.y, g0, f0) / (1.0 + c.c / u1);
         let u3 = -2.0 * c.drag * f0 * g0 * u1 * u1;
-        let coef = taylor(c, mode, x0, g0, f0);
-        Some(Series { u1, u3, g2, f2, mode, coef })
+        let coef = match order {
+            LOW => taylor::<LOW>(c, mode, x0, g0, f0),
+            MID => taylor::<MID>(c, mode, x0, g0, f0),
+            _ => taylor::<SERIES_ORDER>(c, mode, x0, g0, f0),
+        };
+        Some(Series { u1, u3, g2, f2, mode, order: order as u8, coef })
     }
 
-    /// The Taylor coefficient of t^k of component i (k ≤ [`SERIES_ORDER`]).
+    /// The order of the series.
+    pub fn order(&self) -> usize {
+        usize::from(self.order)
+    }
+
+    /// The Taylor coefficient of t^k of component i (k ≤ [`SERIES_ORDER`]; 0 above the order).
     pub fn coefficient(&self, k: usize, i: usize) -> f64 {
         self.coef[k][i]
     }
@@ -59,14 +100,24 @@ impl Series {
     /// The state at time `t` after the start: Horner in t² over each component's coefficients of
     /// its parity (x_c, g, f even; u_c, g', f' odd, times t), half the chain of Horner in t.
     pub fn eval(&self, t: f64) -> State {
-        let s = t * t;
+        match self.order() {
+            LOW => self.horner::<{ LOW / 2 }>(t),
+            MID => self.horner::<{ MID / 2 }>(t),
+            _ => self.horner::<{ SERIES_ORDER / 2 }>(t),
+        }
+    }
+
+    /// [`Series::eval`] of the series of order 2N.
+    fn horner<const N: usize>(&self, t: f64) -> State {
+        let (s, n) = (t * t, N);
         let mut y = [0.0; 6];
-        for k in (0..=SERIES_ORDER / 2).rev() {
+        // The order's power t^(2n) has the even components alone (the odd ones end at t^(2n−1)).
+        for i in [XC, G, F] {
+            y[i] = self.coef[2 * n][i];
+        }
+        for k in (0..n).rev() {
             for (i, yi) in y.iter_mut().enumerate() {
-                let j = 2 * k + i % 2;
-                if j <= SERIES_ORDER {
-                    *yi = *yi * s + self.coef[j][i];
-                }
+                *yi = *yi * s + self.coef[2 * k + i % 2][i];
             }
         }
         for i in [UC, GD, FD] {
@@ -77,12 +128,12 @@ impl Series {
 
     /// The time derivative of the series at time `t` after the start.
     pub fn rate(&self, t: f64) -> State {
-        State::from_fn(|i, _| (1..=SERIES_ORDER).rev().fold(0.0, |d, k| d * t + k as f64 * self.coef[k][i]))
+        State::from_fn(|i, _| (1..=self.order()).rev().fold(0.0, |d, k| d * t + k as f64 * self.coef[k][i]))
     }
 
     /// Estimated truncation error of each component at time `t`: the last two terms.
     pub fn truncation(&self, t: f64) -> State {
-        let n = SERIES_ORDER;
+        let n = self.order();
         let tn1 = pow_by_squaring(t, n - 1);
         let tn = tn1 * t;
         State::from_fn(|i, _| (self.coef[n - 1][i] * tn1).abs() + (self.coef[n][i] * tn).abs())
@@ -117,7 +168,7 @@ impl Series {
             if r <= 1.0 {
                 return t;
             }
-            t *= (0.98 * r.powf(-1.0 / (SERIES_ORDER - 1) as f64)).min(0.98);
+            t *= (0.98 * r.powf(-1.0 / (self.order() - 1) as f64)).min(0.98);
         }
         t
     }
@@ -145,7 +196,13 @@ fn pow_by_squaring(t: f64, mut n: usize) -> f64 {
 /// system is unchanged under t → −t with the rates reversed, and u_c|u_c| = u_c² in the series).
 /// So every other coefficient of every series here is exactly 0, and the sums run over the
 /// others only: a quarter of the work of the full recurrences.
-fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64; 6]; SERIES_ORDER + 1] {
+fn taylor<const ORDER: usize>(
+    c: &Coefficients,
+    m: Deformation,
+    x0: f64,
+    g0: f64,
+    f0: f64,
+) -> [[f64; 6]; SERIES_ORDER + 1] {
     const N: usize = SERIES_ORDER;
     const EVEN: usize = 0;
     const ODD: usize = 1;
@@ -174,11 +231,22 @@ fn taylor(c: &Coefficients, m: Deformation, x0: f64, g0: f64, f0: f64) -> [[f64;
     let u1 = c.u1();
     // The divisors, inverted once: the recurrences are a chain from one order to the next, and a
     // multiplication is a third of a division's latency on it.
-    let inv_kp: [f64; N] = std::array::from_fn(|k| 1.0 / (k + 1) as f64);
-    let inv_fd: [f64; N] = std::array::from_fn(|k| 1.0 / ((k + 1) as f64 + c.c / u1));
+    const INV_KP: [f64; N] = {
+        let mut inv = [0.0; N];
+        let mut k = 0;
+        while k < N {
+            inv[k] = 1.0 / (k + 1) as f64;
+            k += 1;
+        }
+        inv
+    };
+    let mut inv_fd = [0.0; N];
+    for (k, inv) in inv_fd.iter_mut().enumerate().take(ORDER) {
+        *inv = 1.0 / ((k + 1) as f64 + c.c / u1);
+    }
     let inv_u1 = 1.0 / u1;
-    for k in 0..N {
-        let inv_k = inv_kp[k];
+    for k in 0..ORDER {
+        let inv_k = INV_KP[k];
         if k % 2 == 0 {
             // Even products; the odd rates' next coefficients.
             fg[k] = cauchy(&f, EVEN, &g, k);
@@ -223,7 +291,7 @@ mod tests {
     #[test]
     fn taylor_coefficients_agree_with_the_printed_series_and_hand_derived_fourth_order_terms() {
         for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY), coef(35.0, 25.0, 0.01)] {
-            let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+            let s = Series::new(&c, 0.0, 1.0, 1.0, SERIES_ORDER).unwrap();
             let k = |n: usize, i: usize| s.coefficient(n, i);
             // (4.16)/(4.17) as corrected: u = u1 t + u3 t³/6, x = u1 t²/2 + u3 t⁴/24,
             // g = 1 + g2 t²/2 (g3 = 0), f = 1 + f2 t²/2.
@@ -254,7 +322,7 @@ mod tests {
     fn series_satisfies_the_equations() {
         // The residual of the series' derivative against the right-hand side is O(t^N).
         let c = coef(35.0, 25.0, 10.0);
-        let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+        let s = Series::new(&c, 0.0, 1.0, 1.0, SERIES_ORDER).unwrap();
         for t in [0.01, 0.05, 0.1] {
             let f = rhs(&c, s.mode, &s.eval(t));
             let d = State::from_fn(|i, _| {
@@ -273,7 +341,7 @@ mod tests {
             (0..6).all(|i| e[i] <= 0.01 * (rtol * 1e-2 + rtol * y[i].abs()))
         };
         for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY), coef(35.0, 25.0, 0.01)] {
-            let s = Series::new(&c, 0.0, 1.0, 1.0).unwrap();
+            let s = Series::new(&c, 0.0, 1.0, 1.0, SERIES_ORDER).unwrap();
             for rtol in [1e-4, 1e-6, 1e-8, 1e-10, 1e-12] {
                 let t = s.handover_time(rtol, rtol * 1e-2, 0.5);
                 assert!(holds(&s, t, rtol), "rtol {rtol:e}: fails at its own hand-over {t}");
@@ -283,11 +351,54 @@ mod tests {
     }
 
     #[test]
+    fn each_order_has_the_coefficients_of_the_highest_up_to_it_and_zeros_above() {
+        for c in [coef(35.0, 25.0, 10.0), coef(30.0, 30.0, f64::INFINITY), coef(35.0, 25.0, 0.01)] {
+            let full = Series::new(&c, 0.2, 1.3, 0.7, SERIES_ORDER).unwrap();
+            for order in ORDERS {
+                let s = Series::new(&c, 0.2, 1.3, 0.7, order).unwrap();
+                assert_eq!(
+                    (s.order(), s.mode, s.u1, s.u3, s.g2, s.f2),
+                    (order, full.mode, full.u1, full.u3, full.g2, full.f2)
+                );
+                for k in 0..=SERIES_ORDER {
+                    for i in 0..6 {
+                        let expect = if k <= order { full.coefficient(k, i) } else { 0.0 };
+                        assert_eq!(s.coefficient(k, i), expect, "order {order}: t^{k} of component {i}");
+                    }
+                }
+                // Its value and rate are its own coefficients' sums (Horner by parity, in t).
+                for t in [0.0f64, 0.1, 0.4] {
+                    let sum = |d: usize| {
+                        State::from_fn(|i, _| {
+                            (d..=order)
+                                .map(|k| {
+                                    (k - d + 1..=k).product::<usize>() as f64
+                                        * s.coefficient(k, i)
+                                        * t.powi((k - d) as i32)
+                                })
+                                .sum()
+                        })
+                    };
+                    assert!((s.eval(t) - sum(0)).amax() <= 1e-15 * sum(0).amax(), "order {order} at {t}");
+                    assert!((s.rate(t) - sum(1)).amax() <= 1e-14 * sum(1).amax().max(1.0), "order {order} at {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_order_falls_with_the_tolerance_from_twelve_to_twenty_four() {
+        let orders: Vec<usize> = [1e-2, 1e-5, 9.9e-6, 1e-7, 1.1e-8, 1e-8, 1e-12].map(Series::order_for).into();
+        assert_eq!(orders, [12, 12, 16, 16, 16, 24, 24]);
+        assert!(orders.iter().all(|o| ORDERS.contains(o)));
+    }
+
+    #[test]
     fn a_pile_on_a_slope_gentler_than_its_friction_has_no_series() {
         let d = DimensionlessInputs { eps_x: 0.3, eps_xy: 0.7, ..DimensionlessInputs::FIG4 };
         let mut p = Parameters::from_dimensionless(&d.with_degrees(20.0, 35.0, 25.0, 25.0)).unwrap();
-        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());
+        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0, SERIES_ORDER).is_none());
         p.tunables.zeta = 25f64.to_radians(); // tan ζ = tan δ̄: u1 = 0, still at rest
-        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0).is_none());
+        assert!(Series::new(&Coefficients::new(&p), 0.0, 1.0, 1.0, SERIES_ORDER).is_none());
     }
 }
