@@ -251,9 +251,13 @@ impl Stepper for Dop853 {
             let y = self.core.at.y;
             let mut k = [State::zeros(); N_STAGES_EXT];
             k[0] = self.core.f;
-            for i in 1..N_STAGES {
-                k[i] = sys.rhs(&stage_argument(&y, h, A[i], &k));
+            // Each stage by its number written out: every row of coefficients is then a constant,
+            // and its sum unrolls with fixed indices (a loop over the stages kept the rows'
+            // indices and lengths at run time, a fifth of the step's instructions).
+            macro_rules! stages {
+                ($($i:literal)*) => { $( k[$i] = sys.rhs(&stage_argument(&y, h, A[$i], &k)); )* };
             }
+            stages!(1 2 3 4 5 6 7 8 9 10 11);
             let incr = combine(A[N_STAGES], &k); // Σ b_j k_j
             let y1 = y + incr * h;
             k[N_STAGES] = sys.rhs(&y1);
@@ -287,9 +291,10 @@ impl Stepper for Dop853 {
             // between the step's ends too. Its error at mid-step is estimated from its defect
             // there, p'(mid) − f(p(mid)), over half the step; a step whose estimate exceeds the
             // tolerance is taken again shorter (the error is O(h^8)).
-            for (i, a) in A.iter().enumerate().take(N_STAGES_EXT).skip(N_STAGES + 1) {
-                k[i] = sys.rhs(&(y + combine(a, &k) * h));
+            macro_rules! dense_stages {
+                ($($i:literal)*) => { $( k[$i] = sys.rhs(&(y + combine(A[$i], &k) * h)); )* };
             }
+            dense_stages!(13 14 15);
             let rcont = dense_coefficients(&y, &y1, h, &k);
             let (p_mid, rate_mid) = contd8_with_rate(&rcont, 0.5);
             let defect = rate_mid / h - sys.rhs(&p_mid);
