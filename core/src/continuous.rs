@@ -398,7 +398,7 @@ impl Continuous {
     /// pile move; otherwise the pile stays where it is.
     fn start(&mut self, on_event: &mut dyn FnMut(&Event)) {
         let y = self.y;
-        match Series::new(&self.coef, y[XC], y[G], y[F], Series::order_for(self.opts.tol.rtol)) {
+        match Series::new(&self.coef, y[XC], y[G], y[F], self.opts.series_order()) {
             Some(series) => {
                 let (t_handover, then) = series_end(&self.coef, &series, self.opts.tol);
                 self.y = series.eval(0.0);
@@ -460,7 +460,7 @@ impl Continuous {
             }
             (Regime::Moving, Motion::Moving) => Ok(()),
             (Regime::Series(s), Motion::Moving) => {
-                let again = series_of_start(&self.coef, self.opts.tol.rtol, &s.series);
+                let again = series_of_start(&self.coef, &self.opts, &s.series);
                 if again != Some(s.series)
                     || s.series.mode != self.deform
                     || !(s.t0.is_finite() && s.t_handover > 0.0 && s.t_handover <= 0.5)

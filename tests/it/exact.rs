@@ -3,7 +3,7 @@
 
 use crate::common;
 
-use avalanche_simsol::model::{Coefficients, DimensionlessInputs, Series, UC, XC, centre_closed_form};
+use avalanche_simsol::model::{Coefficients, DimensionlessInputs, UC, XC, centre_closed_form};
 use avalanche_simsol::simulation::{EventKind, Mode, Simulation};
 use avalanche_simsol::{Method, Model, Options, Parameters, Tolerances};
 
@@ -134,7 +134,7 @@ fn series_matches_the_oracle_up_to_the_hand_over() {
             let p = sc.params();
             let sim = Simulation::new(p, opts(Method::Dopri5, rtol)).unwrap();
             let (series, _, ts, _) = sim.series().expect("starts from rest");
-            assert_eq!(series.order(), Series::order_for(rtol));
+            assert_eq!(series.order(), opts(Method::Dopri5, rtol).series_order());
             assert!(ts >= 0.05 || name == "strong_drag", "{name} rtol {rtol:e}: hand-over only at {ts}");
             let mut checked = 0;
             for r in rows.iter().filter(|r| r.t <= ts) {

@@ -24,7 +24,7 @@ impl Simulation {
         match (self.phase, self.motion) {
             (Phase::Still, Motion::Rest | Motion::Deposited) if still_rates && self.y[UC] == 0.0 => Ok(()),
             (Phase::Series { series, t0, t_handover, then }, Motion::Moving) => {
-                let again = series_of_start(&self.coef, self.opts.tol.rtol, &series);
+                let again = series_of_start(&self.coef, &self.opts, &series);
                 let span =
                     t0.is_finite() && t_handover > 0.0 && t_handover <= 0.5 && (t0..=t0 + t_handover).contains(&self.t);
                 let end = again.map(|s| series_end(&self.coef, &s, self.opts.tol));
@@ -105,9 +105,9 @@ pub(crate) fn check_settings(params: &Parameters, opts: &Options, coef: &Coeffic
 }
 
 /// The early-time series that the start of `series` gives (its centre and semi-axes at rest) in a
-/// run at relative tolerance `rtol`: the one a restored series must be.
-pub(crate) fn series_of_start(coef: &Coefficients, rtol: f64, series: &Series) -> Option<Series> {
-    let order = Series::order_for(rtol);
+/// run with options `opts`: the one a restored series must be.
+pub(crate) fn series_of_start(coef: &Coefficients, opts: &Options, series: &Series) -> Option<Series> {
+    let order = opts.series_order();
     Series::new(coef, series.coefficient(0, XC), series.coefficient(0, G), series.coefficient(0, F), order)
 }
 

@@ -194,7 +194,7 @@ impl Simulation {
         }
         let can_start = switching::starts(&self.coef);
         let barely = (u > 0.0 && y[GD] == 0.0 && y[FD] == 0.0)
-            .then(|| Series::new(&self.coef, y[XC], y[G], y[F], Series::order_for(self.opts.tol.rtol)))
+            .then(|| Series::new(&self.coef, y[XC], y[G], y[F], self.opts.series_order()))
             .flatten()
             .and_then(|s| s.at_speed(u, self.opts.tol.rtol, self.opts.tol.atol, slowest(&s, self.t)).map(|ts| (s, ts)));
         if let Some((series, ts)) = barely {
@@ -216,7 +216,7 @@ impl Simulation {
             self.motion = Motion::Deposited;
             self.phase = Phase::Still;
             self.counts.report(Event { t: self.t, kind: EventKind::Deposit }, on_event);
-        } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F], Series::order_for(self.opts.tol.rtol)) {
+        } else if let Some(series) = Series::new(&self.coef, y[XC], y[G], y[F], self.opts.series_order()) {
             self.counts.report(Event { t: self.t, kind: EventKind::Start }, on_event);
             self.start_series(series, self.t, on_event);
         } else {

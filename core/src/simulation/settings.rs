@@ -1,7 +1,7 @@
 //! What a run is asked for besides its parameters: the model and the integration options.
 
 use super::DEFAULT_MAX_STEPS;
-use crate::model::{ParamId, ParameterError};
+use crate::model::{ParamId, ParameterError, SERIES_ORDER, Series};
 use crate::solver::{Method, Tolerances};
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +38,14 @@ impl Default for Options {
 }
 
 impl Options {
+    /// The order of the early-time series of a run with these options: by the tolerance
+    /// ([`Series::order_for`]), the highest for DOP853 (on Fig. 4 at rtol 1e-5 its run took 239
+    /// right-hand sides with the series of order 12 and 195 with order 24: its long steps make
+    /// every step the series saves count).
+    pub fn series_order(&self) -> usize {
+        if self.method == Method::Dop853 { SERIES_ORDER } else { Series::order_for(self.tol.rtol) }
+    }
+
     /// Checks every option against the parameter table (atol > 0: a component can be exactly 0
     /// for good, g' while the pile sticks, and a pure relative scale would divide by zero there).
     pub fn validate(&self) -> Result<(), ParameterError> {
@@ -73,5 +81,20 @@ mod tests {
             ParameterError::Range { id: ParamId::Atol, value: -1.0 }
         );
         assert_eq!(bad(Options { max_steps: 0, ..d }), ParameterError::Range { id: ParamId::MaxSteps, value: 0.0 });
+    }
+
+    #[test]
+    fn dop853_runs_take_the_highest_order_of_series_the_others_the_tolerances() {
+        for rtol in [1e-3, 1e-6, 1e-8, 1e-11] {
+            for method in Method::ALL {
+                let o = Options {
+                    method,
+                    tol: Tolerances { rtol, atol: 1e-3 * rtol, ..Tolerances::default() },
+                    ..Options::default()
+                };
+                let expect = if method == Method::Dop853 { SERIES_ORDER } else { Series::order_for(rtol) };
+                assert_eq!(o.series_order(), expect, "{method} at rtol {rtol:e}");
+            }
+        }
     }
 }
