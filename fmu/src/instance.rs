@@ -647,10 +647,11 @@ impl Instance {
 
     #[inline(always)]
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<Status, String> {
-        if !(h.is_finite() && h > 0.0) {
+        if !(h > 0.0 && h < f64::INFINITY) {
             return Err(format!("communicationStepSize = {h} s must be a finite number > 0"));
         }
-        if !(t.is_finite() && near(t, self.model.time)) {
+        // The usual call goes on from exactly the FMU's time.
+        if !(t.is_finite() && (t == self.model.time || near(t, self.model.time))) {
             return Err(format!(
                 "currentCommunicationPoint = {t} s does not match the FMU's time {} s",
                 self.model.time
