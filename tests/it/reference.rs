@@ -223,8 +223,8 @@ fn auto_runs_as_dop853_or_dopri5_by_the_tolerance_and_the_drag() {
     // Its drag relaxes Fig. 4's speed at a rate of about 0.4, strong drag's (Xi = 1e-5) at about
     // 400: auto is step for step the method it picks.
     for (name, rtol, picks) in [
-        ("fig4_stick", 1e-8, Method::Dopri5),
-        ("fig4_stick", 1e-9, Method::Dop853),
+        ("fig4_stick", 1e-7, Method::Dopri5),
+        ("fig4_stick", 1e-8, Method::Dop853),
         ("strong_drag", 1e-9, Method::Dopri5),
         ("strong_drag", 1e-12, Method::Dopri5),
     ] {
@@ -240,7 +240,7 @@ fn auto_runs_as_dop853_or_dopri5_by_the_tolerance_and_the_drag() {
 
 #[test]
 fn auto_takes_dopri5_from_where_a_flattened_slope_sets_the_pile_on_its_way_to_a_stop() {
-    // At rtol 1e-9 auto runs as DOP853 on a 40° slope, and as DOPRI5 from where the slope
+    // At rtol 5e-9 auto runs as DOP853 on a 40° slope, and as DOPRI5 from where the slope
     // flattens to 20° (A < C): its work goes on from DOP853's, and it deposits where DOP853 does.
     use avalanche_simsol::model::DimensionlessInputs;
     use avalanche_simsol::{Options, Parameters, Tolerances};
@@ -249,7 +249,7 @@ fn auto_takes_dopri5_from_where_a_flattened_slope_sets_the_pile_on_its_way_to_a_
     let mut flat = p.tunables;
     flat.zeta = 20f64.to_radians();
     let run = |method| {
-        let tol = Tolerances { rtol: 1e-9, atol: 1e-12, ..Tolerances::default() };
+        let tol = Tolerances { rtol: 5e-9, atol: 5e-12, ..Tolerances::default() };
         let mut sim = Simulation::new(p, Options { method, tol, ..Options::default() }).unwrap();
         sim.advance_to(3.0).unwrap();
         let before = sim.stats();

@@ -56,13 +56,15 @@ pub struct Problem {
 }
 
 /// `auto` uses DOP853 below this relative tolerance and DOPRI5 from it up (Hairer's practice:
-/// the higher order pays at tight tolerances; measured in the study, docs/study.md) …
-pub const DOP853_BELOW: f64 = 2e-9;
+/// the higher order pays at tight tolerances). Measured in the study (docs/study.md): DOP853's
+/// time over DOPRI5's on fig4_stick and steep 1.07× and 1.03× at rtol 1e-7, 0.91× and 0.94× at
+/// 1e-8; and the instructions of full runs over Ξ = 1 … ∞, ζ = 35° … 50° at 1e-8: 0.69–0.99× …
+pub const DOP853_BELOW: f64 = 2e-8;
 /// … and below this one on the way to a stop, where each step's error grows with the step over
 /// the time left and the steps of both methods shrink alike: there DOP853's dearer steps pay only
-/// at tighter tolerances (the study's stop_drag and slope_flattens at rtol 1e-9: DOP853 1.02×
-/// and 1.10× DOPRI5's time, at 1e-10 0.90× and 0.96×) …
-pub const DOP853_BELOW_STOPPING: f64 = 5e-10;
+/// at tighter tolerances (the study's stop_drag and slope_flattens at rtol 1e-8: DOP853 1.05×
+/// and 1.10× DOPRI5's time, at 1e-9 0.94× and 0.94×) …
+pub const DOP853_BELOW_STOPPING: f64 = 2e-9;
 /// … and not at all where the drag relaxes the speed faster than this rate: DOP853's long steps
 /// buy nothing where the drag's rate bounds them, and its dense output misses the fast
 /// relaxation (measured over Ξ = 1e-5 … ∞ at rtol 1e-8 … 1e-12: at rates from 12 up DOP853 took
@@ -380,16 +382,16 @@ mod tests {
     #[test]
     fn auto_takes_dop853_below_its_tolerance_unless_the_drag_is_fast() {
         for (rtol, drag_rate, stopping, dop853) in [
-            (1e-8, 0.0, false, false),
-            (2e-9, 0.0, false, false),
-            (1e-9, 0.0, false, true),
+            (1e-7, 0.0, false, false),
+            (2e-8, 0.0, false, false),
+            (1e-8, 0.0, false, true),
             (1e-12, 0.0, false, true),
-            (1e-9, 9.9, false, true),
-            (1e-9, 10.0, false, false),
+            (1e-8, 9.9, false, true),
+            (1e-8, 10.0, false, false),
             (1e-12, 400.0, false, false),
-            (1e-9, 0.0, true, false),
-            (5e-10, 0.0, true, false),
-            (1e-10, 0.0, true, true),
+            (1e-8, 0.0, true, false),
+            (2e-9, 0.0, true, false),
+            (1e-9, 0.0, true, true),
             (1e-12, 400.0, true, false),
         ] {
             let problem = Problem { drag_rate, stopping };
