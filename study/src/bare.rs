@@ -156,7 +156,7 @@ pub fn section(rows: &[Row]) -> String {
     let mut md = String::new();
     let _ = writeln!(
         md,
-        "The Fig. 4 case from t = {T0} (the early-time series' state, in its mode) to t = {T1} in that one mode: the bare stepper (`step` until t = {T1}; no events, no output grid), the same right-hand side and tolerances (atol = 1e-3 · rtol) for both. Ours keeps its dense output (DOP853: and the check that it holds the tolerance inside each step); ode_solvers' Dop853 has none. {ROUNDS} rounds in turns, each a batch of about 10 ms per side; **ratio = ode_solvers / ours** (> 1: ours is faster): of the two sides' fastest rounds (the least each costs, which other work on the machine can only raise), and the median and minimum of the rounds' ratios.\n"
+        "The Fig. 4 case from t = {T0} (the early-time series' state, in its mode) to t = {T1} in that one mode: the bare stepper (`step` until t = {T1}; no events, no output grid), the same right-hand side and tolerances (atol = 1e-3 · rtol) for both. Both form the dense output on every step (ode_solvers' `Dop853::new` has `OutputType::Dense`: its 12 stages and 3 more a step); ours also checks, with one evaluation more, that it holds the tolerance inside the step. {ROUNDS} rounds in turns, each a batch of about 10 ms per side; **ratio = ode_solvers / ours** (> 1: ours is faster): of the two sides' fastest rounds (the least each costs, which other work on the machine can only raise), and the median and minimum of the rounds' ratios.\n"
     );
     let _ = writeln!(
         md,

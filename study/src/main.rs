@@ -376,7 +376,7 @@ fn write_report(
     let _ = writeln!(md, "\n## Near the floor: the Fig. 4 solve against its right-hand side\n\n{near_floor}");
     let _ = writeln!(
         md,
-        "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no dense output, so it cannot locate the events of a full solve and is not in this table; both are compared as bare steppers below.\n\n{}",
+        "\n## Against ode_solvers 0.6 on identical work\n\nThe same right-hand side (the core's), the same tolerances, the same events and output grid (the full solves above), per tolerance; ratio = ode_solvers / ours (> 1: we are faster). ode_solvers' Dop853 has no continuous output model (its dense output is read on a fixed grid only), so it cannot locate the events of a full solve and is not in this table; both are compared as bare steppers below.\n\n{}",
         report::peer_ratios(points, "ours/dopri5", "ode_solvers/dopri5")
     );
     let _ = writeln!(md, "\n### The bare steppers, Dopri5 and Dop853\n\n{bare_steppers}");

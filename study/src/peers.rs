@@ -188,8 +188,9 @@ fn arr(v: &State) -> [f64; 6] {
 // ode_solvers
 // ------------------------------------------------------------------------------------------
 
-/// `ode_solvers::Dopri5` with its continuous output model (the crate's dense output; its Dop853
-/// has none, so it is not in the study).
+/// `ode_solvers::Dopri5` with its continuous output model (the crate's interpolant between steps;
+/// its Dop853 has none, its dense output is read on a fixed grid only, so it is not in the full
+/// solves).
 pub struct OdeSolversDopri5 {
     pub rtol: f64,
     pub atol: f64,
