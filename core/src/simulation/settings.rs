@@ -39,11 +39,16 @@ impl Default for Options {
 
 impl Options {
     /// The order of the early-time series of a run with these options: by the tolerance
-    /// ([`Series::order_for`]), the highest for DOP853 (on Fig. 4 at rtol 1e-5 its run took 239
-    /// right-hand sides with the series of order 12 and 195 with order 24: its long steps make
-    /// every step the series saves count).
+    /// ([`Series::order_for`], measured with DOPRI5) for DOPRI5 and `auto`, the highest for the
+    /// others, whose steps make every step the series saves count (Fig. 4 at rtol 1e-5, DOP853:
+    /// 239 right-hand sides with the series of order 12, 195 with order 24; at 1e-6, RODAS4:
+    /// 328 k instructions with order 16, 318 k with 24, strong drag 217 k and 207 k; rk4's fixed
+    /// steps alike).
     pub fn series_order(&self) -> usize {
-        if self.method == Method::Dop853 { SERIES_ORDER } else { Series::order_for(self.tol.rtol) }
+        match self.method {
+            Method::Dopri5 | Method::Auto => Series::order_for(self.tol.rtol),
+            Method::Dop853 | Method::Rodas4 | Method::Rk4 => SERIES_ORDER,
+        }
     }
 
     /// Checks every option against the parameter table (atol > 0: a component can be exactly 0
@@ -84,7 +89,7 @@ mod tests {
     }
 
     #[test]
-    fn dop853_runs_take_the_highest_order_of_series_the_others_the_tolerances() {
+    fn dopri5_and_auto_runs_take_the_tolerances_order_of_series_the_others_the_highest() {
         for rtol in [1e-3, 1e-6, 1e-8, 1e-11] {
             for method in Method::ALL {
                 let o = Options {
@@ -92,7 +97,8 @@ mod tests {
                     tol: Tolerances { rtol, atol: 1e-3 * rtol, ..Tolerances::default() },
                     ..Options::default()
                 };
-                let expect = if method == Method::Dop853 { SERIES_ORDER } else { Series::order_for(rtol) };
+                let by_tolerance = matches!(method, Method::Dopri5 | Method::Auto);
+                let expect = if by_tolerance { Series::order_for(rtol) } else { SERIES_ORDER };
                 assert_eq!(o.series_order(), expect, "{method} at rtol {rtol:e}");
             }
         }
