@@ -114,7 +114,7 @@ pub(crate) fn series_of_start(coef: &Coefficients, opts: &Options, series: &Seri
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::DimensionlessInputs;
+    use crate::model::{DimensionlessInputs, ORDERS};
 
     /// A run of the Fig. 4 pile to `t`, as a restored state would hold it.
     fn at(t: f64) -> Simulation {
@@ -138,6 +138,20 @@ mod tests {
             let mut later = s;
             later.t = f64::NAN;
             assert!(later.check().is_err(), "t = {t}: a time that is not finite");
+        }
+    }
+
+    #[test]
+    fn a_restored_series_of_another_order_than_its_options_take_is_refused() {
+        let s = at(0.01);
+        let Phase::Series { t0, t_handover, then, .. } = s.phase else { panic!("not on its series at t = 0.01") };
+        for order in ORDERS.into_iter().filter(|&o| o != s.opts.series_order()) {
+            // The same start and the state that series gives: only the order differs.
+            let other = Series::new(&s.coef, 0.0, 1.0, 1.0, order).unwrap();
+            let mut tampered = s;
+            tampered.phase = Phase::Series { series: other, t0, t_handover, then };
+            tampered.y = other.eval(s.t - t0);
+            assert!(tampered.check().is_err(), "a series of order {order}");
         }
     }
 }
