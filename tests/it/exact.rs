@@ -124,9 +124,9 @@ fn closed_form_covers_every_branch_and_agrees_with_the_ode() {
 #[test]
 fn series_matches_the_oracle_up_to_the_hand_over() {
     // The oracle integrates from t = 1e-5 with SciPy at rtol 1e-13; the run's series (of the
-    // order its tolerance takes) is used up to the hand-over time chosen for the tolerance. Every oracle row before the hand-over,
-    // and the hand-over state itself (one integrator step of the oracle grid later), must agree
-    // within the tolerance.
+    // order its options take) is used up to the hand-over time chosen for the tolerance. Every
+    // oracle row before the hand-over, and the hand-over state itself (one integrator step of the
+    // oracle grid later), must agree within the tolerance.
     for name in ["fig4_stick", "gentle", "strong_drag", "stick_start", "eps_xy_half"] {
         let sc = common::scenario(name);
         let rows = common::rows(name);
